@@ -1,0 +1,93 @@
+cmake_minimum_required(VERSION 3.25)
+project(dmg VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Fourier transform on the discrete motion group for OMPL planning")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DMG_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(DMG_BUILD_BENCH "Build the benchmark executables" ON)
+option(DMG_BUILD_DEMOS "Build the demos" ON)
+option(DMG_SANITIZE_THREAD "Build with ThreadSanitizer" OFF)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3 fftw3f)
+find_package(PNG REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+set(DMG_WARNINGS -Wall -Wextra -Wpedantic)
+if(DMG_SANITIZE_THREAD)
+  add_compile_options(-fsanitize=thread -g -O1)
+  add_link_options(-fsanitize=thread)
+endif()
+
+# ---- the library: one target, dmg::dmg --------------------------------------------------
+add_library(dmg SHARED)
+add_library(dmg::dmg ALIAS dmg)
+set_target_properties(dmg PROPERTIES EXPORT_NAME dmg VERSION ${PROJECT_VERSION} SOVERSION 0)
+target_compile_options(dmg PRIVATE ${DMG_WARNINGS})
+target_include_directories(dmg
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# No FFTW, Eigen or libpng type appears in a public header: they stay private.
+target_link_libraries(dmg PRIVATE PkgConfig::FFTW3 Eigen3::Eigen PNG::PNG Threads::Threads)
+
+# Core: grids, files, images, progress.
+target_sources(dmg PRIVATE
+  src/grid.cpp
+  src/npy.cpp
+  src/png_image.cpp
+  src/progress.cpp)
+# The Fourier transform on the discrete motion group and its references.
+target_sources(dmg PRIVATE
+  src/fft.cpp
+  src/fourier.cpp
+  src/direct.cpp
+  src/ansatz.cpp)
+# Discretely actuated arms and workspace densities.
+target_sources(dmg PRIVATE
+  src/arm.cpp
+  src/workspace.cpp)
+
+# ---- the command-line tool ----------------------------------------------------------------
+add_executable(dmg_cli src/cli/main.cpp src/cli/convolve_command.cpp src/cli/workspace_command.cpp)
+set_target_properties(dmg_cli PROPERTIES OUTPUT_NAME dmg)
+target_compile_options(dmg_cli PRIVATE ${DMG_WARNINGS})
+target_include_directories(dmg_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(dmg_cli PRIVATE dmg::dmg CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+if(DMG_BUILD_DEMOS)
+  add_subdirectory(demos)
+endif()
+if(DMG_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(DMG_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# ---- install and package config -----------------------------------------------------------
+install(TARGETS dmg dmg_cli EXPORT dmgTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/dmg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT dmgTargets NAMESPACE dmg:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dmg)
+configure_package_config_file(cmake/dmgConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/dmgConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dmg)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/dmgConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/dmgConfig.cmake ${PROJECT_BINARY_DIR}/dmgConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dmg)

@@ -1,0 +1,37 @@
+// A progress bar for long work (grid precomputation, convolution, benchmarks), drawn on
+// stderr only when stderr is a terminal, so logs and CI output stay clean.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstddef>
+#include <mutex>
+#include <string>
+
+namespace dmg {
+
+class Progress {
+ public:
+  /// `total` units of work; `enabled` false silences it even on a TTY.
+  Progress(std::string label, std::size_t total, bool enabled = true);
+  ~Progress();  ///< finishes the line
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+
+  /// Thread-safe; redraws at most every 100 ms.
+  void advance(std::size_t units = 1);
+  void finish();
+  bool active() const { return active_; }
+
+ private:
+  void draw(std::size_t done);
+  std::string label_;
+  std::size_t total_;
+  bool active_;
+  std::atomic<std::size_t> done_{0};
+  std::mutex drawMutex_;
+  std::chrono::steady_clock::time_point start_, lastDraw_;
+  bool finished_ = false;
+};
+
+}  // namespace dmg

@@ -1,0 +1,68 @@
+// A small move-only RAII wrapper around FFTW's 2-D real transforms (private header).
+//
+// FFTW's rule is that only fftw_execute* is thread-safe: plans are made and destroyed under
+// one global mutex here, and executed with the new-array functions on buffers that the
+// caller allocates with FftBuffer (FFTW's own allocator, so alignment matches the plan's).
+#pragma once
+
+#include <complex>
+#include <cstddef>
+#include <memory>
+
+namespace dmg::detail {
+
+/// FFTW-aligned storage. Value-initialised to zero.
+template <class V>
+class FftBuffer {
+ public:
+  FftBuffer() = default;
+  explicit FftBuffer(std::size_t n);
+  V* data() { return data_.get(); }
+  const V* data() const { return data_.get(); }
+  std::size_t size() const { return size_; }
+  V& operator[](std::size_t i) { return data_[i]; }
+  const V& operator[](std::size_t i) const { return data_[i]; }
+  void zero();
+
+ private:
+  struct Free {
+    void operator()(V* p) const;
+  };
+  std::unique_ptr<V[], Free> data_;
+  std::size_t size_ = 0;
+};
+
+/// Forward (r2c) and inverse (c2r) 2-D transforms of a rows × cols real array, row-major.
+/// The half spectrum has rows × (cols/2 + 1) complex values. Neither direction scales:
+/// inverse(forward(x)) = rows·cols·x, as in FFTW.
+template <class T>
+class RealFft2D {
+ public:
+  RealFft2D(int rows, int cols);
+  ~RealFft2D();
+  RealFft2D(RealFft2D&&) noexcept;
+  RealFft2D& operator=(RealFft2D&&) noexcept;
+  RealFft2D(const RealFft2D&) = delete;
+  RealFft2D& operator=(const RealFft2D&) = delete;
+
+  int rows() const { return rows_; }
+  int cols() const { return cols_; }
+  int halfCols() const { return cols_ / 2 + 1; }
+  std::size_t realSize() const { return static_cast<std::size_t>(rows_) * cols_; }
+  std::size_t complexSize() const { return static_cast<std::size_t>(rows_) * halfCols(); }
+
+  /// Thread-safe. `in` and `out` are FftBuffers of realSize() and complexSize().
+  void forward(T* in, std::complex<T>* out) const;
+  /// Thread-safe. Destroys the contents of `in` (FFTW's c2r does).
+  void inverse(std::complex<T>* in, T* out) const;
+
+ private:
+  struct Plans;
+  int rows_ = 0, cols_ = 0;
+  std::unique_ptr<Plans> plans_;
+};
+
+/// The smallest n' >= n whose prime factors are 2, 3, 5 and 7 (sizes FFTW is fast at).
+int goodFftSize(int n);
+
+}  // namespace dmg::detail
