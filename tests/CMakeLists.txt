@@ -1,0 +1,16 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per unit, each discovered by ctest. Tests may use private headers in src/.
+function(dmg_add_test name)
+  add_executable(${name} ${name}.cpp ${ARGN})
+  target_compile_options(${name} PRIVATE ${DMG_WARNINGS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(${name} PRIVATE dmg::dmg GTest::gtest GTest::gtest_main Threads::Threads)
+  target_compile_definitions(${name} PRIVATE DMG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             DMG_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+# Core
+dmg_add_test(test_grid)
