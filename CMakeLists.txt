@@ -25,6 +25,7 @@ pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3 fftw3f)
 find_package(PNG REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 set(DMG_WARNINGS -Wall -Wextra -Wpedantic)
 if(DMG_SANITIZE_THREAD)
@@ -41,7 +42,7 @@ target_include_directories(dmg
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # No FFTW, Eigen or libpng type appears in a public header: they stay private.
-target_link_libraries(dmg PRIVATE PkgConfig::FFTW3 Eigen3::Eigen PNG::PNG Threads::Threads)
+target_link_libraries(dmg PRIVATE PkgConfig::FFTW3 Eigen3::Eigen PNG::PNG yaml-cpp Threads::Threads)
 
 # Core: grids, files, images, progress.
 target_sources(dmg PRIVATE
