@@ -82,7 +82,8 @@ struct DmgFourier<T>::Impl {
       if (n % 2 == 1 && nphi % 2 == 1) ++nphi;  // N·N_φ even: −p is a polar point too
     }
     angles = n * nphi;
-    dRho = std::min(kTwoPi / (ax.frame * grid.cell), kTwoPi / (ay.frame * grid.cell));
+    dRho = std::min(kTwoPi / (ax.frame * grid.cell), kTwoPi / (ay.frame * grid.cell)) /
+           options.radialOversampling;
     const double rhoCorner = std::hypot(M_PI / grid.cell, M_PI / grid.cell);
     radii = options.nradii ? options.nradii : static_cast<int>(std::ceil(rhoCorner / dRho)) + 2;
     buildForwardTaps();
@@ -296,6 +297,9 @@ DmgFourier<T>::DmgFourier(const GridSpec& grid, const FourierOptions& options) {
     throw std::invalid_argument("DmgFourier: option 'padding' must be a finite number >= 1");
   if (options.nphi < 0)
     throw std::invalid_argument("DmgFourier: option 'nphi' must be >= 1 (or 0 for automatic)");
+  if (!(options.radialOversampling >= 1.0) || !std::isfinite(options.radialOversampling))
+    throw std::invalid_argument(
+        "DmgFourier: option 'radialOversampling' must be a finite number >= 1");
   if (options.nradii < 0 || options.nradii == 1)
     throw std::invalid_argument("DmgFourier: option 'nradii' must be >= 2 (or 0 for automatic)");
   impl_ = std::make_unique<Impl>(grid, options);

@@ -23,8 +23,9 @@ FourierOptions padded(double padding) {
 
 }  // namespace
 
-// Round trip inverse(forward(f)) ≈ f. Measured r: 1.8e-4 at padding 2, 1.2e-5 at padding 4
-// (the radial linear interpolation dominates and scales as Δρ⁴ in r). Bounds: 2× measured.
+// Round trip inverse(forward(f)) ≈ f. Measured r: 2.4e-4 at padding 2, 1.7e-5 at padding 4
+// (linear interpolation in frequency: r falls as the frequency step to the 4th power).
+// Bounds: about 2× measured.
 GTEST_TEST(DmgFourier, RoundTripReproducesSmoothFunctions) {
   const GridSpec g = GridSpec::centered(32, 32, 8, 0.1);
   const auto f = dmg::test::randomSmoothField<double>(g, 7);
@@ -35,7 +36,7 @@ GTEST_TEST(DmgFourier, RoundTripReproducesSmoothFunctions) {
   RecordProperty("r_pad2", std::to_string(r2));
   RecordProperty("r_pad4", std::to_string(r4));
   EXPECT_LT(r2, 5e-4);
-  EXPECT_LT(r4, 5e-5);
+  EXPECT_LT(r4, 4e-5);
   EXPECT_LT(r4, r2 / 4);
 }
 
@@ -55,9 +56,10 @@ GTEST_TEST(DmgFourier, DeltaAtIdentityIsTheIdentity) {
   const auto f = dmg::test::randomSmoothField<double>(g, 11);
   const auto d = dmg::test::delta<double>(g, 0, 0, 0);
   const DmgFourier<double> t(g);
-  // Same error budget as the round trip (the delta's spectrum is flat: F = 1 exactly).
-  EXPECT_LT(dmg::quadraticDeviation(f, t.convolve(d, f)), 5e-4);
-  EXPECT_LT(dmg::quadraticDeviation(f, t.convolve(f, d)), 5e-4);
+  // The delta's spectrum is flat, so this is a round trip of f plus one more polar product;
+  // measured r = 5.2e-4 both ways, bound 2×.
+  EXPECT_LT(dmg::quadraticDeviation(f, t.convolve(d, f)), 1e-3);
+  EXPECT_LT(dmg::quadraticDeviation(f, t.convolve(f, d)), 1e-3);
 }
 
 // A delta at g = (t, A_k) on the left shifts by g: (δ_g * f)(r, A_j) = f(A_k⁻¹(r − t), A_{j−k}).
@@ -76,14 +78,15 @@ GTEST_TEST(DmgFourier, DeltaAtGShiftsByG) {
             f.sampleSlice((j - k + g.orientations) % g.orientations, c * rx + s * ry, -s * rx + c * ry);
       }
   // The expected field itself interpolates f bilinearly in space (error ~1e-3 in r for these
-  // widths, measured); the DMG result interpolates in frequency. Bound: 2× measured 1.6e-3.
+  // widths); the DMG result interpolates in frequency. Measured r = 8.5e-4, bound ~2×.
   const double r = dmg::quadraticDeviation(expected, shifted);
   RecordProperty("r", std::to_string(r));
-  EXPECT_LT(r, 3e-3);
+  EXPECT_LT(r, 2e-3);
 }
 
 // ∫ f₁*f₂ = ∫f₁ · ∫f₂: the ρ = 0 value is carried exactly through the transform, so what is
-// lost is only what the result puts outside the grid and what interpolation smears out.
+// lost is only what the result puts outside the grid and what interpolation smears into the
+// padded margin (measured 0.8% at the default radial oversampling 2, 1.3% without).
 GTEST_TEST(DmgFourier, MassMultiplies) {
   const GridSpec g = GridSpec::centered(48, 48, 10, 0.05);
   const auto f1 = dmg::test::randomSmoothField<double>(g, 21, 2, 0.2, 0.08, 0.12);

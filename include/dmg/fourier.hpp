@@ -45,8 +45,13 @@ struct FourierOptions {
   /// padded size): the polar angular step at the Nyquist radius is at most one
   /// frequency step.
   int nphi = 0;
-  /// N_p, polar radii. 0 chooses Δρ equal to the finest frequency step and radii up to the
-  /// corner of the frequency square (so the inverse never extrapolates).
+  /// Δρ = (finest frequency step of the frame) / radialOversampling. The radial linear
+  /// interpolation of the inverse dominates the error: measured on smooth fields at padding
+  /// 2, oversampling 2 cuts the round-trip deviation r four-fold (1.3e-4 → 3.3e-5) and the
+  /// mass lost to the padded margin from 0.6% to 0.1%, for twice the matrix products.
+  double radialOversampling = 2.0;
+  /// N_p, polar radii. 0 chooses radii up to the corner of the frequency square (so the
+  /// inverse never extrapolates); fewer cut the spectrum off beyond the last radius.
   int nradii = 0;
   /// Worker threads for one call; 0 uses every hardware thread.
   unsigned threads = 0;

@@ -1,0 +1,17 @@
+// The `dmg` tool's subcommands. Each registers itself on the app and runs through `run()`
+// when chosen; errors are exceptions, turned into one line on stderr and exit code 1 by main.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace dmg::cli {
+
+/// A chosen subcommand's body; returns the process exit code.
+using Action = std::function<int()>;
+
+void addConvolveCommand(CLI::App& app, Action& action);
+void addWorkspaceCommand(CLI::App& app, Action& action);
+
+}  // namespace dmg::cli
