@@ -21,8 +21,13 @@ struct RgbImage {
   std::uint8_t* pixel(int x, int y) { return rgb.data() + 3 * (static_cast<std::size_t>(y) * width + x); }
 };
 
-/// Throws std::runtime_error naming the file when it cannot be written.
+/// Throws std::runtime_error naming the file when it cannot be written (and
+/// std::invalid_argument for an empty image or one whose rgb size is not 3·width·height).
 void writePng(const std::string& path, const RgbImage& image);
+
+/// Reads any PNG as 8-bit RGB (grey, palette and 16-bit are converted, transparency is
+/// composited onto white). Throws std::runtime_error naming the file when it cannot be read.
+RgbImage readPng(const std::string& path);
 
 enum class GreyScale { Linear, Log };
 

@@ -22,6 +22,8 @@ class Progress {
   void advance(std::size_t units = 1);
   void finish();
   bool active() const { return active_; }
+  /// Units advanced so far (may exceed total).
+  std::size_t done() const { return done_.load(); }
 
  private:
   void draw(std::size_t done);
