@@ -14,3 +14,18 @@ endfunction()
 
 # Core
 dmg_add_test(test_grid)
+dmg_add_test(test_npy)
+dmg_add_test(test_png)
+dmg_add_test(test_progress)
+
+# The transform
+dmg_add_test(test_fourier)
+dmg_add_test(test_fourier_vs_direct)
+
+# Transform references
+dmg_add_test(test_direct)
+dmg_add_test(test_ansatz)
+
+# Arms
+dmg_add_test(test_arm)
+dmg_add_test(test_workspace)
