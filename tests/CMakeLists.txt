@@ -21,6 +21,7 @@ dmg_add_test(test_progress)
 # The transform
 dmg_add_test(test_fourier)
 dmg_add_test(test_fourier_vs_direct)
+dmg_add_test(test_paper_ansatz)
 
 # Transform references
 dmg_add_test(test_direct)
