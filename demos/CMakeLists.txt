@@ -1,0 +1,4 @@
+add_executable(dmg_convolve_demo convolve_densities.cpp)
+target_compile_options(dmg_convolve_demo PRIVATE ${DMG_WARNINGS})
+target_link_libraries(dmg_convolve_demo PRIVATE dmg::dmg CLI11::CLI11)
+target_compile_definitions(dmg_convolve_demo PRIVATE DMG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -12,6 +12,13 @@ function(dmg_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
+# The installed package works for another CMake project (find_package(dmg), dmg::dmg).
+add_test(NAME consumer_find_package
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer-test -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 300)
+
 # Core
 dmg_add_test(test_grid)
 dmg_add_test(test_npy)
@@ -30,3 +37,4 @@ dmg_add_test(test_ansatz)
 # Arms
 dmg_add_test(test_arm)
 dmg_add_test(test_workspace)
+
