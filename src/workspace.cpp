@@ -35,7 +35,11 @@ Frame toFrame(const Pose2& p) {
   double th = std::fmod(p.theta, kTwoPi);
   if (th < 0) th += kTwoPi;
   if (th >= kTwoPi) th -= kTwoPi;
-  return {p.x, p.y, std::cos(p.theta), std::sin(p.theta), th};
+  double c = std::cos(p.theta), s = std::sin(p.theta);
+  // Quarter turns exactly (revolute stops at multiples of π/2 then compose without noise).
+  if (std::abs(c) < 1e-15) c = 0, s = s > 0 ? 1 : -1;
+  if (std::abs(s) < 1e-15) s = 0, c = c > 0 ? 1 : -1;
+  return {p.x, p.y, c, s, th};
 }
 
 /// The binning rule of workspace.hpp, for θ already in [0, 2π).
@@ -76,57 +80,87 @@ struct Kinematics {
     }
   }
   int modules() const { return static_cast<int>(states.size()); }
+
+  /// The same chain with runs of consecutive modules merged into single modules of at most
+  /// `maxStates` states (their products in mixed radix): a uniform state of the merged
+  /// module is a uniform state of each of its parts, and sampling composes fewer frames.
+  Kinematics grouped(std::size_t maxStates) const {
+    Kinematics g;
+    int d = 0;
+    while (d < modules()) {
+      std::vector<Frame> run(table.begin() + offset[d], table.begin() + offset[d] + states[d]);
+      ++d;
+      while (d < modules() && run.size() * states[d] <= maxStates) {
+        std::vector<Frame> next;
+        next.reserve(run.size() * states[d]);
+        for (const Frame& a : run)
+          for (int k = 0; k < states[d]; ++k) next.push_back(compose(a, table[offset[d] + k]));
+        run.swap(next);
+        ++d;
+      }
+      g.offset.push_back(g.table.size());
+      g.states.push_back(static_cast<int>(run.size()));
+      g.table.insert(g.table.end(), run.begin(), run.end());
+    }
+    return g;
+  }
 };
 
-/// One worker's counts: a dense 32-bit array when the worker bins at least grid.size()/8
-/// frames, else the list of bin indices (on a fine grid with few configurations, clearing
-/// and merging a dense array per worker would cost more than the kinematics).
+/// One worker's counts: a dense 32-bit array when the worker bins at least twice as many
+/// frames as the grid has samples, else a list of bin indices flushed every 2^20 entries (on
+/// a fine grid with few configurations, clearing and merging a dense array per worker would
+/// cost more than the kinematics).
 class Tally {
  public:
+  static constexpr std::size_t kListCapacity = std::size_t(1) << 20;
   Tally(std::size_t gridSize, std::uint64_t expected)
-      : dense_(expected >= gridSize / 8) {
+      : dense_(expected / 2 >= gridSize) {
     if (dense_)
       counts_.assign(gridSize, 0u);
     else
-      list_.reserve(static_cast<std::size_t>(expected));
+      list_.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(expected, kListCapacity)));
   }
-  void add(long idx) {
-    if (dense_)
+  /// True when the list is full and must be merged now.
+  bool add(long idx) {
+    if (dense_) {
       ++counts_[static_cast<std::size_t>(idx)];
-    else
-      list_.push_back(static_cast<std::uint32_t>(idx));
+      return false;
+    }
+    list_.push_back(static_cast<std::uint32_t>(idx));
+    return list_.size() >= kListCapacity;
   }
   std::uint64_t dropped = 0;
 
  private:
+  template <class>
   friend class CountMerger;
   bool dense_;
   std::vector<std::uint32_t> counts_, list_;
 };
 
-/// Accumulates the workers' tallies into the shared result (integer sums: the result does
-/// not depend on the merge order).
+/// Accumulates the workers' tallies into the shared result `total` (integer sums, exact in
+/// Acc by the callers' choice of Acc, so the result does not depend on the merge order).
+template <class Acc>
 class CountMerger {
  public:
-  explicit CountMerger(std::size_t size) : total_(size, 0) {}
+  explicit CountMerger(Acc* total) : total_(total) {}
   void merge(Tally& t) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (t.dense_) {
-      for (std::size_t i = 0; i < t.counts_.size(); ++i) total_[i] += t.counts_[i];
+      for (std::size_t i = 0; i < t.counts_.size(); ++i) total_[i] += static_cast<Acc>(t.counts_[i]);
       std::fill(t.counts_.begin(), t.counts_.end(), 0u);
     } else {
-      for (std::uint32_t i : t.list_) ++total_[i];
+      for (std::uint32_t i : t.list_) total_[i] += Acc(1);
       t.list_.clear();
     }
     dropped_ += t.dropped;
     t.dropped = 0;
   }
-  std::vector<std::uint64_t>& total() { return total_; }
   std::uint64_t dropped() const { return dropped_; }
 
  private:
   std::mutex mutex_;
-  std::vector<std::uint64_t> total_;
+  Acc* total_;
   std::uint64_t dropped_ = 0;
 };
 
@@ -135,8 +169,9 @@ constexpr std::uint64_t kFlushEvery = std::uint64_t(1) << 31;
 
 /// Enumerates configurations [begin, end) of a segment with K states per module (mixed radix,
 /// module 0 most significant), reusing the prefix products.
+template <class Acc>
 void enumerateRange(const Kinematics& kin, int K, std::uint64_t begin, std::uint64_t end,
-                    const Binner& bin, Tally& tally) {
+                    const Binner& bin, Tally& tally, CountMerger<Acc>& merger) {
   const int m = kin.modules();
   std::vector<int> digit(m);
   std::uint64_t rest = begin;
@@ -165,8 +200,8 @@ void enumerateRange(const Kinematics& kin, int K, std::uint64_t begin, std::uint
       const long idx = bin(x, y, th);
       if (idx < 0)
         ++drop;
-      else
-        tally.add(idx);
+      else if (tally.add(idx))
+        merger.merge(tally);
     }
     remaining -= static_cast<std::uint64_t>(k1 - k0);
     if (remaining == 0) break;
@@ -241,27 +276,38 @@ class Rng {
 
 constexpr std::uint64_t kMonteCarloBlock = 1 << 16;
 
-template <class T>
-Field<T> toDensity(const GridSpec& grid, const std::vector<std::uint64_t>& counts, double scale) {
+/// A density from counts that `fill(Acc* out)` adds into a zeroed grid-sized buffer; at most
+/// `maxCount` per sample. Counts go straight into the field when T holds them exactly (no
+/// grid-sized temporary: fresh memory is slow to fault in), else through 32- or 64-bit ints.
+template <class T, class Fill>
+Field<T> densityVia(const GridSpec& grid, std::uint64_t maxCount, double scale, Fill&& fill) {
   Field<T> f(grid);
   T* out = f.data();
-  for (std::size_t i = 0; i < counts.size(); ++i)
-    out[i] = static_cast<T>(static_cast<double>(counts[i]) * scale);
+  const std::size_t n = f.size();
+  if (maxCount <= (std::uint64_t(1) << std::numeric_limits<T>::digits)) {
+    fill(out);
+    for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<T>(static_cast<double>(out[i]) * scale);
+  } else if (maxCount <= std::numeric_limits<std::uint32_t>::max()) {
+    std::vector<std::uint32_t> c(n, 0u);
+    fill(c.data());
+    for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<T>(static_cast<double>(c[i]) * scale);
+  } else {
+    std::vector<std::uint64_t> c(n, 0u);
+    fill(c.data());
+    for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<T>(static_cast<double>(c[i]) * scale);
+  }
   return f;
 }
 
-template <class T>
-Field<T> monteCarlo(const Kinematics& kin, long double total, const GridSpec& grid,
-                    std::uint64_t samples, std::uint64_t seed, unsigned threads,
-                    BinningStats* stats) {
-  grid.validate();
-  if (samples == 0) throw std::invalid_argument("monteCarloDensity: expected samples >= 1");
-  if (kin.modules() == 0) throw std::invalid_argument("monteCarloDensity: the arm has no modules");
+/// Adds the Monte Carlo counts into `out`; returns the number dropped.
+template <class Acc>
+std::uint64_t monteCarloInto(const Kinematics& modules, const GridSpec& grid,
+                             std::uint64_t samples, std::uint64_t seed, unsigned threads,
+                             Acc* out) {
+  const Kinematics kin = modules.grouped(1024);  // e.g. 12 VGT modules → 4 composes of 512
   const Binner bin(grid);
   const std::uint64_t blocks = (samples + kMonteCarloBlock - 1) / kMonteCarloBlock;
-  if (blocks > static_cast<std::uint64_t>(std::numeric_limits<long>::max()))
-    throw std::invalid_argument("monteCarloDensity: too many samples");
-  CountMerger merger(grid.size());
+  CountMerger<Acc> merger(out);
   const int m = kin.modules();
   detail::parallelFor(
       static_cast<long>(blocks),
@@ -287,21 +333,84 @@ Field<T> monteCarlo(const Kinematics& kin, long double total, const GridSpec& gr
             const long idx = bin(g.x, g.y, g.th);
             if (idx < 0)
               ++tally.dropped;
-            else
-              tally.add(idx);
+            else if (tally.add(idx))
+              merger.merge(tally);
           }
           sinceFlush += n;
         }
         merger.merge(tally);
       },
       threads);
-  if (stats) {
-    stats->configurations = samples;
-    stats->dropped = merger.dropped();
-  }
+  return merger.dropped();
+}
+
+template <class T>
+Field<T> monteCarlo(const Kinematics& kin, long double total, const GridSpec& grid,
+                    std::uint64_t samples, std::uint64_t seed, unsigned threads,
+                    BinningStats* stats) {
+  grid.validate();
+  if (samples == 0) throw std::invalid_argument("monteCarloDensity: expected samples >= 1");
+  if (kin.modules() == 0) throw std::invalid_argument("monteCarloDensity: the arm has no modules");
+  if ((samples + kMonteCarloBlock - 1) / kMonteCarloBlock >
+      static_cast<std::uint64_t>(std::numeric_limits<long>::max()))
+    throw std::invalid_argument("monteCarloDensity: too many samples");
   const double scale =
       static_cast<double>(total / static_cast<long double>(samples)) / grid.cellVolume();
-  return toDensity<T>(grid, merger.total(), scale);
+  std::uint64_t dropped = 0;
+  Field<T> f = densityVia<T>(grid, samples, scale, [&](auto* out) {
+    dropped = monteCarloInto(kin, grid, samples, seed, threads, out);
+  });
+  if (stats) {
+    stats->configurations = samples;
+    stats->dropped = dropped;
+  }
+  return f;
+}
+
+/// Adds the brute-force counts into `out`; returns the number dropped. The caller has
+/// checked the grid and the configuration count.
+template <class Acc>
+std::uint64_t bruteForceInto(const ArmSegment& segment, const GridSpec& grid, unsigned threads,
+                             Acc* out) {
+  Kinematics kin;
+  kin.add(segment);
+  const int K = segment.statesPerModule();
+  const std::uint64_t total = static_cast<std::uint64_t>(segment.configurationCount());
+  // Chunks of at most 2^31 configurations so that 32-bit local counters cannot overflow;
+  // at most one thread per 16384 configurations (each one has its own tally).
+  if (threads == 0) threads = detail::workerCount();
+  threads = static_cast<unsigned>(std::max<std::uint64_t>(
+      1, std::min<std::uint64_t>(threads, (total + 16383) / 16384)));
+  const std::uint64_t chunks =
+      std::max<std::uint64_t>(threads, (total + kFlushEvery - 1) / kFlushEvery);
+  const std::uint64_t chunkSize = (total + chunks - 1) / chunks;
+  const Binner bin(grid);
+  CountMerger<Acc> merger(out);
+  detail::parallelFor(
+      static_cast<long>(chunks),
+      [&](long c0, long c1) {
+        const std::uint64_t mine =
+            std::min(total, static_cast<std::uint64_t>(c1) * chunkSize) -
+            std::min(total, static_cast<std::uint64_t>(c0) * chunkSize);
+        Tally tally(grid.size(), mine);
+        for (long c = c0; c < c1; ++c) {
+          const std::uint64_t begin = static_cast<std::uint64_t>(c) * chunkSize;
+          const std::uint64_t end = std::min(total, begin + chunkSize);
+          if (begin >= end) continue;
+          enumerateRange(kin, K, begin, end, bin, tally, merger);
+          merger.merge(tally);
+        }
+      },
+      threads);
+  return merger.dropped();
+}
+
+void checkBruteForce(const ArmSegment& segment, const GridSpec& grid) {
+  grid.validate();
+  if (!segment.bruteForceFeasible())
+    throw std::invalid_argument(
+        "bruteForceDensity: " + segment.describe() +
+        ": more configurations than the brute-force limit 2^32; split the segment");
 }
 
 }  // namespace
@@ -357,52 +466,30 @@ GridSpec reachGrid(const ArmSegment& segment, double cell, int orientations) {
 
 std::vector<std::uint64_t> bruteForceCounts(const ArmSegment& segment, const GridSpec& grid,
                                             unsigned threads, BinningStats* stats) {
-  grid.validate();
-  if (!segment.bruteForceFeasible())
-    throw std::invalid_argument(
-        "bruteForceDensity: " + segment.describe() +
-        ": more configurations than the brute-force limit 2^32; split the segment");
-  Kinematics kin;
-  kin.add(segment);
-  const int K = segment.statesPerModule();
-  const std::uint64_t total = static_cast<std::uint64_t>(segment.configurationCount());
-  // Chunks of at most 2^31 configurations so that 32-bit local counters cannot overflow;
-  // at most one thread per 16384 configurations (each one has its own tally).
-  if (threads == 0) threads = detail::workerCount();
-  threads = static_cast<unsigned>(std::max<std::uint64_t>(
-      1, std::min<std::uint64_t>(threads, (total + 16383) / 16384)));
-  const std::uint64_t chunks = std::max<std::uint64_t>(threads, (total + kFlushEvery - 1) / kFlushEvery);
-  const std::uint64_t chunkSize = (total + chunks - 1) / chunks;
-  const Binner bin(grid);
-  CountMerger merger(grid.size());
-  detail::parallelFor(
-      static_cast<long>(chunks),
-      [&](long c0, long c1) {
-        const std::uint64_t mine =
-            std::min(total, static_cast<std::uint64_t>(c1) * chunkSize) -
-            std::min(total, static_cast<std::uint64_t>(c0) * chunkSize);
-        Tally tally(grid.size(), mine);
-        for (long c = c0; c < c1; ++c) {
-          const std::uint64_t begin = static_cast<std::uint64_t>(c) * chunkSize;
-          const std::uint64_t end = std::min(total, begin + chunkSize);
-          if (begin >= end) continue;
-          enumerateRange(kin, K, begin, end, bin, tally);
-          merger.merge(tally);
-        }
-      },
-      threads);
+  checkBruteForce(segment, grid);
+  std::vector<std::uint64_t> counts(grid.size(), 0);
+  const std::uint64_t dropped = bruteForceInto(segment, grid, threads, counts.data());
   if (stats) {
-    stats->configurations = total;
-    stats->dropped = merger.dropped();
+    stats->configurations = static_cast<std::uint64_t>(segment.configurationCount());
+    stats->dropped = dropped;
   }
-  return std::move(merger.total());
+  return counts;
 }
 
 template <class T>
 Field<T> bruteForceDensity(const ArmSegment& segment, const GridSpec& grid, unsigned threads,
                            BinningStats* stats) {
-  const auto counts = bruteForceCounts(segment, grid, threads, stats);
-  return toDensity<T>(grid, counts, 1.0 / grid.cellVolume());
+  checkBruteForce(segment, grid);
+  const auto total = static_cast<std::uint64_t>(segment.configurationCount());
+  std::uint64_t dropped = 0;
+  Field<T> f = densityVia<T>(grid, total, 1.0 / grid.cellVolume(), [&](auto* out) {
+    dropped = bruteForceInto(segment, grid, threads, out);
+  });
+  if (stats) {
+    stats->configurations = total;
+    stats->dropped = dropped;
+  }
+  return f;
 }
 
 template <class T>

@@ -38,3 +38,8 @@ dmg_add_test(test_ansatz)
 dmg_add_test(test_arm)
 dmg_add_test(test_workspace)
 
+# Command line
+dmg_add_test(test_cli)
+add_dependencies(test_cli dmg_cli)
+target_compile_definitions(test_cli PRIVATE DMG_CLI="$<TARGET_FILE:dmg_cli>")
+target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)

@@ -29,7 +29,7 @@
 // them (base first); every description may carry a `split:` that cuts it into consecutive
 // segments (the paper's halves, each computed by brute force, the whole by convolution).
 //
-//   name: vgt12                 # optional, any string
+//   name: vgt12                 # optional (default: the file name without extension)
 //   type: binary_vgt            # or: revolute
 //   modules: 12                 # binary_vgt: integer >= 1
 //   l_min: 0.12                 # binary_vgt: actuator lengths, 0 < l_min < l_max (metres)

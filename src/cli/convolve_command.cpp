@@ -1,5 +1,6 @@
 // dmg convolve A.npy B.npy --cell H -o C.npy: f_A * f_B on G_N (DESIGN.md §2 measure).
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -80,6 +81,19 @@ int runConvolve(const ConvolveArgs& args) {
   return 0;
 }
 
+/// A finite number in [low, high] (CLI11's Range lets NaN through: every comparison is false).
+CLI::Validator finiteIn(double low, double high, bool lowExclusive, const std::string& what) {
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double v = 0;
+        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v) || v < low ||
+            (lowExclusive && v == low) || v > high)
+          return "expected " + what + ", got " + text;
+        return {};
+      },
+      what);
+}
+
 }  // namespace
 
 void addConvolveCommand(CLI::App& app, Action& action) {
@@ -91,13 +105,14 @@ void addConvolveCommand(CLI::App& app, Action& action) {
       "dx dy dθ, so mass(A*B) = mass(A)·mass(B); the paper's eq. (13) is this divided by (2π)².");
   cmd->add_option("a", args->a, "first factor (applied at the base: A * B)")->required();
   cmd->add_option("b", args->b, "second factor")->required();
-  cmd->add_option("--cell", args->cell, "cell size h in metres")->required()->check(
-      CLI::PositiveNumber);
+  cmd->add_option("--cell", args->cell, "cell size h in metres")
+      ->required()
+      ->check(finiteIn(0, 1e6, true, "a finite cell size in metres, > 0 and <= 1e6"));
   cmd->add_option("-o,--output", args->out, "output .npy (float32, or float64 with --double)")
       ->required();
   cmd->add_option("--pad", args->padding, "zero-padding factor of the FFT frame (>= 1)")
       ->capture_default_str()
-      ->check(CLI::Range(1.0, 16.0));
+      ->check(finiteIn(1, 16, false, "a padding factor from 1 to 16"));
   cmd->add_option("--nphi", args->nphi, "polar angles per rotation segment (0: automatic)")
       ->capture_default_str()
       ->check(CLI::Range(0, 100000));
