@@ -495,8 +495,7 @@ class ArmParser {
         const long long v = integer(sp[i], f);
         if (v < 1) fail(f, sp[i], "expected a positive integer, got " + std::to_string(v));
         sum += v;
-        if (sum > total) break;
-        parts.push_back(static_cast<int>(v));
+        if (sum <= total) parts.push_back(static_cast<int>(v));
       }
       if (sum != total)
         fail(splitField, sp, "expected parts summing to " + std::to_string(total) + " (" +
