@@ -3,6 +3,8 @@
 // functions. Error cases check the exit code, that the message names the file (or option)
 // and what was expected, and that no output file is left behind.
 #include <gtest/gtest.h>
+
+#include "support/npy_bytes.hpp"
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -88,16 +90,6 @@ std::pair<Field<float>, Field<float>> writeInputs(const std::string& dir, const 
           dmg::readFieldNpy<float>(dir + "b.npy", kCell)};
 }
 
-/// A v1.0 .npy file laid out the way numpy writes it, with an arbitrary header dictionary.
-std::string npyV1(const std::string& dict, const std::string& data) {
-  std::string header = dict;
-  header.append(63 - (10 + header.size()) % 64, ' ');
-  header += '\n';
-  std::string out("\x93NUMPY\x01\x00", 8);
-  out += static_cast<char>(header.size() & 0xFF);
-  out += static_cast<char>(header.size() >> 8);
-  return out + header + data;
-}
 
 void writeBytes(const std::string& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary)
@@ -270,7 +262,7 @@ GTEST_TEST(Cli, ConvolveWrongDtypeFails) {
   writeInputs(dir, smallGrid());
   const std::string ints(4 * 16 * 16 * 4, '\0');
   writeBytes(dir + "int.npy",
-             npyV1("{'descr': '<i4', 'fortran_order': False, 'shape': (4, 16, 16), }", ints));
+             dmg::test::npyV1("{'descr': '<i4', 'fortran_order': False, 'shape': (4, 16, 16), }", ints));
   const std::string out = dir + "c.npy";
   expectFailure(runDmg(dir, convolveArgs(dir + "a.npy", dir + "int.npy", out)), out,
                 {dir + "int.npy", "expected dtype '<f4' or '<f8'", "'<i4'"});

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "support/npy_bytes.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -27,17 +29,6 @@ void writeBytes(const std::string& path, const std::string& bytes) {
       .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
 }
 
-/// A v1.0 .npy file laid out the way numpy writes it: dict padded with spaces and '\n' to a
-/// multiple of 64 bytes including the 10-byte preamble, then the raw data.
-std::string npyV1(const std::string& dict, const std::string& data) {
-  std::string header = dict;
-  header.append(63 - (10 + header.size()) % 64, ' ');
-  header += '\n';
-  std::string out("\x93NUMPY\x01\x00", 8);
-  out += static_cast<char>(header.size() & 0xFF);
-  out += static_cast<char>(header.size() >> 8);
-  return out + header + data;
-}
 
 template <class T>
 std::string littleEndian(const std::vector<T>& values) {
@@ -144,7 +135,7 @@ GTEST_TEST(Npy, OneAndZeroDimensionalShapesRoundTrip) {
 GTEST_TEST(Npy, ReadsTheByteLayoutNumpyWrites) {
   // np.save(p, np.arange(6.0).reshape(2, 3) / 4)
   const std::string path = tempPath("numpy_layout.npy");
-  const std::string file = npyV1(kDict23, littleEndian<double>({0, 0.25, 0.5, 0.75, 1, 1.25}));
+  const std::string file = dmg::test::npyV1(kDict23, littleEndian<double>({0, 0.25, 0.5, 0.75, 1, 1.25}));
   ASSERT_EQ(file.size(), 128u + 48u);
   writeBytes(path, file);
   const dmg::NpyArray a = dmg::readNpy(path);
@@ -163,7 +154,7 @@ GTEST_TEST(Npy, AcceptsKeysInAnyOrderAndVersions2And3) {
   const std::string data = littleEndian<float>({1, 2});
   const std::string dict = "{'shape': (2,), 'fortran_order': False, 'descr': '<f4'}";
   const std::string path = tempPath("any_order.npy");
-  writeBytes(path, npyV1(dict, data));
+  writeBytes(path, dmg::test::npyV1(dict, data));
   EXPECT_EQ(dmg::readNpy(path).values, (std::vector<double>{1, 2}));
 
   for (char version : {'\x02', '\x03'}) {
@@ -196,32 +187,32 @@ GTEST_TEST(Npy, WritesVersion2WhenTheHeaderDoesNotFitVersion1) {
 GTEST_TEST(Npy, RejectsBadDtypesNamingThem) {
   const std::string data(48, '\0');
   expectRejected("i8.npy",
-                 npyV1("{'descr': '<i8', 'fortran_order': False, 'shape': (2, 3), }", data),
+                 dmg::test::npyV1("{'descr': '<i8', 'fortran_order': False, 'shape': (2, 3), }", data),
                  "expected dtype '<f4' or '<f8', got '<i8'");
   const std::string big = errorOf([&] {
     const std::string path = tempPath("big_endian.npy");
-    writeBytes(path, npyV1("{'descr': '>f8', 'fortran_order': False, 'shape': (2, 3), }", data));
+    writeBytes(path, dmg::test::npyV1("{'descr': '>f8', 'fortran_order': False, 'shape': (2, 3), }", data));
     dmg::readNpy(path);
   });
   EXPECT_NE(big.find("'>f8'"), std::string::npos) << big;
   EXPECT_NE(big.find("big-endian is not supported"), std::string::npos) << big;
   expectRejected("native.npy",
-                 npyV1("{'descr': '=f8', 'fortran_order': False, 'shape': (2, 3), }", data),
+                 dmg::test::npyV1("{'descr': '=f8', 'fortran_order': False, 'shape': (2, 3), }", data),
                  "got '=f8'");
   expectRejected("structured.npy",
-                 npyV1("{'descr': [('a', '<f8')], 'fortran_order': False, 'shape': (6,), }", data),
+                 dmg::test::npyV1("{'descr': [('a', '<f8')], 'fortran_order': False, 'shape': (6,), }", data),
                  "descr");
 }
 
 GTEST_TEST(Npy, RejectsFortranOrder) {
   expectRejected(
       "fortran.npy",
-      npyV1("{'descr': '<f8', 'fortran_order': True, 'shape': (2, 3), }", std::string(48, '\0')),
+      dmg::test::npyV1("{'descr': '<f8', 'fortran_order': True, 'shape': (2, 3), }", std::string(48, '\0')),
       "fortran_order");
 }
 
 GTEST_TEST(Npy, RejectsBadMagicAndTruncation) {
-  const std::string good = npyV1(kDict23, std::string(48, '\0'));
+  const std::string good = dmg::test::npyV1(kDict23, std::string(48, '\0'));
   expectRejected("empty.npy", "", "truncated");
   expectRejected("short.npy", good.substr(0, 7), "truncated");
   expectRejected("magic.npy", "PK\x03\x04" + good.substr(4), "magic");
@@ -236,28 +227,28 @@ GTEST_TEST(Npy, RejectsBadMagicAndTruncation) {
 GTEST_TEST(Npy, RejectsHeadersThatDoNotParse) {
   const std::string d(48, '\0');
   expectRejected("no_brace.npy",
-                 npyV1("'descr': '<f8', 'fortran_order': False, 'shape': (2, 3)", d), "'{'");
-  expectRejected("no_shape.npy", npyV1("{'descr': '<f8', 'fortran_order': False, }", d), "'shape'");
-  expectRejected("no_descr.npy", npyV1("{'fortran_order': False, 'shape': (2, 3), }", d),
+                 dmg::test::npyV1("'descr': '<f8', 'fortran_order': False, 'shape': (2, 3)", d), "'{'");
+  expectRejected("no_shape.npy", dmg::test::npyV1("{'descr': '<f8', 'fortran_order': False, }", d), "'shape'");
+  expectRejected("no_descr.npy", dmg::test::npyV1("{'fortran_order': False, 'shape': (2, 3), }", d),
                  "'descr'");
   expectRejected("extra_key.npy",
-                 npyV1("{'descr': '<f8', 'fortran_order': False, 'shape': (2, 3), 'x': 1}", d),
+                 dmg::test::npyV1("{'descr': '<f8', 'fortran_order': False, 'shape': (2, 3), 'x': 1}", d),
                  "'x'");
   expectRejected("bad_bool.npy",
-                 npyV1("{'descr': '<f8', 'fortran_order': 0, 'shape': (2, 3), }", d),
+                 dmg::test::npyV1("{'descr': '<f8', 'fortran_order': 0, 'shape': (2, 3), }", d),
                  "fortran_order");
   expectRejected("neg_dim.npy",
-                 npyV1("{'descr': '<f8', 'fortran_order': False, 'shape': (-2, 3), }", d),
+                 dmg::test::npyV1("{'descr': '<f8', 'fortran_order': False, 'shape': (-2, 3), }", d),
                  "'shape'");
   expectRejected("not_tuple.npy",
-                 npyV1("{'descr': '<f8', 'fortran_order': False, 'shape': (6), }", d), "'shape'");
+                 dmg::test::npyV1("{'descr': '<f8', 'fortran_order': False, 'shape': (6), }", d), "'shape'");
   expectRejected("list.npy",
-                 npyV1("{'descr': '<f8', 'fortran_order': False, 'shape': [2, 3], }", d), "'('");
-  expectRejected("unterminated.npy", npyV1("{'descr': '<f8, 'fortran_order': False}", d), "header");
-  expectRejected("trailing.npy", npyV1(kDict23 + " junk", d), "after the header");
+                 dmg::test::npyV1("{'descr': '<f8', 'fortran_order': False, 'shape': [2, 3], }", d), "'('");
+  expectRejected("unterminated.npy", dmg::test::npyV1("{'descr': '<f8, 'fortran_order': False}", d), "header");
+  expectRejected("trailing.npy", dmg::test::npyV1(kDict23 + " junk", d), "after the header");
   expectRejected(
       "huge_dim.npy",
-      npyV1("{'descr': '<f8', 'fortran_order': False, 'shape': (99999999999999999999999,), }", d),
+      dmg::test::npyV1("{'descr': '<f8', 'fortran_order': False, 'shape': (99999999999999999999999,), }", d),
       "'shape'");
 }
 
@@ -266,17 +257,17 @@ GTEST_TEST(Npy, RefusesHugeShapesBeforeAllocating) {
   // (an attempted 8 PB allocation would throw std::bad_alloc, not runtime_error).
   const std::string dict =
       "{'descr': '<f8', 'fortran_order': False, 'shape': (100000, 100000, 100000), }";
-  std::string file = npyV1(dict, "");
+  std::string file = dmg::test::npyV1(dict, "");
   file.append(200 - file.size(), '\0');
   ASSERT_EQ(file.size(), 200u);
   expectRejected("hostile.npy", file, "shape (100000, 100000, 100000)");
   // A product that overflows 64 bits.
   expectRejected(
       "overflow.npy",
-      npyV1("{'descr': '<f4', 'fortran_order': False, 'shape': (4294967296, 4294967296), }", ""),
+      dmg::test::npyV1("{'descr': '<f4', 'fortran_order': False, 'shape': (4294967296, 4294967296), }", ""),
       "overflows");
   // Header length beyond the end of the file.
-  std::string longHeader = npyV1(kDict23, "");
+  std::string longHeader = dmg::test::npyV1(kDict23, "");
   longHeader[9] = '\x7f';
   expectRejected("long_header.npy", longHeader, "truncated");
 }
@@ -284,10 +275,10 @@ GTEST_TEST(Npy, RefusesHugeShapesBeforeAllocating) {
 GTEST_TEST(Npy, RejectsNonFiniteValues) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  expectRejected("nan.npy", npyV1(kDict23, littleEndian<double>({0, 1, nan, 3, 4, 5})),
+  expectRejected("nan.npy", dmg::test::npyV1(kDict23, littleEndian<double>({0, 1, nan, 3, 4, 5})),
                  "element 2 is nan");
   expectRejected("inf.npy",
-                 npyV1("{'descr': '<f4', 'fortran_order': False, 'shape': (2,), }",
+                 dmg::test::npyV1("{'descr': '<f4', 'fortran_order': False, 'shape': (2,), }",
                        littleEndian<float>({-std::numeric_limits<float>::infinity(), 0})),
                  "element 0 is -inf");
   (void)inf;
@@ -325,7 +316,7 @@ GTEST_TEST(Npy, WriteErrorsNameThePath) {
 GTEST_TEST(Npy, CorruptedFilesThrowRuntimeErrorAndNeverCrash) {
   // Every truncation and single-byte corruption of a valid file either reads or throws
   // std::runtime_error (anything else, e.g. bad_alloc or a crash, fails the test).
-  const std::string good = npyV1(kDict23, littleEndian<double>({1, 2, 3, 4, 5, 6}));
+  const std::string good = dmg::test::npyV1(kDict23, littleEndian<double>({1, 2, 3, 4, 5, 6}));
   const std::string path = tempPath("corrupt.npy");
   auto readOrRuntimeError = [&](const std::string& bytes, const std::string& what) {
     writeBytes(path, bytes);
