@@ -54,6 +54,7 @@ target_sources(dmg PRIVATE
 target_sources(dmg PRIVATE
   src/fft.cpp
   src/fourier.cpp
+  src/large_buffer.cpp
   src/direct.cpp
   src/ansatz.cpp)
 # Discretely actuated arms and workspace densities.

@@ -1,0 +1,10 @@
+# Benchmark executables: plain programs that print tables of timings and ratios.
+add_executable(bench_convolution bench_convolution.cpp)
+target_compile_options(bench_convolution PRIVATE ${DMG_WARNINGS})
+target_include_directories(bench_convolution PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(bench_convolution PRIVATE dmg::dmg Eigen3::Eigen PkgConfig::FFTW3
+                                                Threads::Threads nlohmann_json::nlohmann_json)
+
+# Smoke test (registered when the top level enables testing): --quick takes ~15 s on 2 cores.
+add_test(NAME bench_convolution_quick COMMAND bench_convolution --quick)
+set_tests_properties(bench_convolution_quick PROPERTIES LABELS bench TIMEOUT 120)

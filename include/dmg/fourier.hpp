@@ -36,6 +36,28 @@
 
 namespace dmg {
 
+namespace detail {
+void* allocateLarge(std::size_t bytes);  ///< throws std::bad_alloc
+void freeLarge(void* p) noexcept;
+
+/// Allocator for spectra (hundreds of MB): 2 MiB-aligned and advised for transparent huge
+/// pages, because first-touching such a buffer in 4 KiB pages costs seconds on these
+/// machines (measured: 1.9 s for 539 MB, 0.06 s with huge pages).
+template <class V>
+struct LargeBufferAllocator {
+  using value_type = V;
+  LargeBufferAllocator() = default;
+  template <class U>
+  LargeBufferAllocator(const LargeBufferAllocator<U>&) noexcept {}
+  V* allocate(std::size_t n) { return static_cast<V*>(allocateLarge(n * sizeof(V))); }
+  void deallocate(V* p, std::size_t) noexcept { freeLarge(p); }
+  template <class U>
+  bool operator==(const LargeBufferAllocator<U>&) const noexcept { return true; }
+  template <class U>
+  bool operator!=(const LargeBufferAllocator<U>&) const noexcept { return false; }
+};
+}  // namespace detail
+
 struct FourierOptions {
   /// Each axis of the FFT frame is at least `padding`·n cells (rounded up to a size of
   /// factors 2, 3, 5, 7). Must be >= 1; 2 keeps any convolution of two fields on the grid
@@ -63,7 +85,7 @@ struct PolarSpectrum {
   int slices = 0;
   int radii = 0;
   int angles = 0;
-  std::vector<std::complex<T>> values;
+  std::vector<std::complex<T>, detail::LargeBufferAllocator<std::complex<T>>> values;
   std::complex<T>* ring(int slice, int k) {
     return values.data() + (static_cast<std::size_t>(slice) * radii + k) * angles;
   }
