@@ -31,10 +31,16 @@ inline Frame compose(const Frame& a, const Frame& b) {
 
 constexpr Frame kIdentity{0, 0, 1, 0, 0};
 
-Frame toFrame(const Pose2& p) {
-  double th = std::fmod(p.theta, kTwoPi);
+/// θ reduced into [0, 2π), the range Frame and Binner work in.
+double angleInTurn(double theta) {
+  double th = std::fmod(theta, kTwoPi);
   if (th < 0) th += kTwoPi;
   if (th >= kTwoPi) th -= kTwoPi;
+  return th;
+}
+
+Frame toFrame(const Pose2& p) {
+  const double th = angleInTurn(p.theta);
   double c = std::cos(p.theta), s = std::sin(p.theta);
   // Quarter turns exactly (revolute stops at multiples of π/2 then compose without noise).
   if (std::abs(c) < 1e-15) c = 0, s = s > 0 ? 1 : -1;
@@ -416,15 +422,12 @@ void checkBruteForce(const ArmSegment& segment, const GridSpec& grid) {
 }  // namespace
 
 bool binPose(const GridSpec& grid, const Pose2& g, int& ix, int& iy, int& j) {
-  const double fx = std::floor((g.x - grid.originX) / grid.cell + 0.5 + kBinTieTolerance);
-  const double fy = std::floor((g.y - grid.originY) / grid.cell + 0.5 + kBinTieTolerance);
-  if (!(fx >= 0 && fx < grid.nx && fy >= 0 && fy < grid.ny)) return false;
-  ix = static_cast<int>(fx);
-  iy = static_cast<int>(fy);
-  const double u = std::floor(g.theta * grid.orientations / kTwoPi + 0.5 + kBinTieTolerance);
-  double r = std::fmod(u, static_cast<double>(grid.orientations));
-  if (r < 0) r += grid.orientations;
-  j = static_cast<int>(r);
+  // The same Binner as the enumeration's hot loop: one binning rule, one implementation.
+  const long index = Binner(grid)(g.x, g.y, angleInTurn(g.theta));
+  if (index < 0) return false;
+  ix = static_cast<int>(index % grid.nx);
+  iy = static_cast<int>(index / grid.nx % grid.ny);
+  j = static_cast<int>(index / (static_cast<long>(grid.nx) * grid.ny));
   return true;
 }
 
