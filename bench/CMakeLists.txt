@@ -1,7 +1,8 @@
 # Benchmark executables: plain programs that print tables of timings and ratios.
 add_executable(bench_convolution bench_convolution.cpp)
 target_compile_options(bench_convolution PRIVATE ${DMG_WARNINGS})
-target_include_directories(bench_convolution PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# tests/support: the same random test fields the tests use.
+target_include_directories(bench_convolution PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(bench_convolution PRIVATE dmg::dmg Eigen3::Eigen PkgConfig::FFTW3
                                                 Threads::Threads nlohmann_json::nlohmann_json)
 

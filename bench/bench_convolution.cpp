@@ -17,7 +17,6 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
-#include <random>
 #include <string>
 #include <thread>
 #include <vector>
@@ -27,6 +26,7 @@
 #include "dmg/progress.hpp"
 #include "fft.hpp"
 #include "parallel.hpp"
+#include "support/fields.hpp"
 
 namespace {
 
@@ -67,24 +67,11 @@ std::string fmtTime(double s) {
   return buf;
 }
 
-/// Three Gaussian bumps per slice at random places and widths, plus `baseline` everywhere
+/// The tests' smooth random field (a few Gaussian bumps per slice) plus `baseline` everywhere
 /// (baseline > 0 leaves no zero sample, so the direct sum skips nothing).
 FieldF smoothField(const GridSpec& g, unsigned seed, float baseline = 0) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(0, 1);
-  FieldF f(g, baseline);
-  const double ex = g.nx * g.cell, ey = g.ny * g.cell;
-  for (int j = 0; j < g.orientations; ++j)
-    for (int b = 0; b < 3; ++b) {
-      const double cx = g.x(0) + ex * (0.25 + 0.5 * u(rng));
-      const double cy = g.y(0) + ey * (0.25 + 0.5 * u(rng));
-      const double sigma = (0.04 + 0.08 * u(rng)) * std::min(ex, ey), amp = 0.5 + 0.5 * u(rng);
-      for (int iy = 0; iy < g.ny; ++iy)
-        for (int ix = 0; ix < g.nx; ++ix) {
-          const double dx = g.x(ix) - cx, dy = g.y(iy) - cy;
-          f(ix, iy, j) += static_cast<float>(amp * std::exp(-(dx * dx + dy * dy) / (2 * sigma * sigma)));
-        }
-    }
+  FieldF f = dmg::test::randomSmoothField<float>(g, seed);
+  for (float& v : f.values()) v += baseline;
   return f;
 }
 
