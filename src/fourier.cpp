@@ -8,19 +8,13 @@
 #include <string>
 
 #include "fft.hpp"
+#include "polar_grid.hpp"
 #include "parallel.hpp"
 
 namespace dmg {
 namespace {
 
-/// One corner of a bilinear interpolation: a value of the source array, its weight, and
-/// (for the half spectrum) whether it stands for the conjugate of a mirrored frequency.
-template <class T>
-struct Tap {
-  std::int32_t index;
-  T weight;
-  bool conjugate;
-};
+using detail::Tap;
 
 /// Where the world origin sits in the padded FFT frame along one axis. Cell i of the grid
 /// goes to frame index (i − shift) mod M, so the world origin lands at frame index δ ∈
@@ -33,8 +27,6 @@ struct AxisPlacement {
     const int n = (cellIndex - shift) % frame;
     return n < 0 ? n + frame : n;
   }
-  // Signed frequency of DFT bin b ∈ [0, M).
-  int frequency(int bin) const { return bin <= frame / 2 ? bin : bin - frame; }
 };
 
 AxisPlacement placeAxis(int cells, double origin, double cell, double padding) {
@@ -56,6 +48,7 @@ struct DmgFourier<T>::Impl {
   GridSpec grid;
   FourierOptions options;
   AxisPlacement ax, ay;
+  detail::PolarGrid polar;
   int halfX = 0;  // Mx/2 + 1 columns of the half spectrum
   int nphi = 0, radii = 0, angles = 0;
   double dRho = 0;
@@ -72,93 +65,39 @@ struct DmgFourier<T>::Impl {
         options(o),
         ax(placeAxis(g.nx, g.originX, g.cell, o.padding)),
         ay(placeAxis(g.ny, g.originY, g.cell, o.padding)),
+        polar(detail::PolarGrid::make(ax.frame, ay.frame, g.cell, g.orientations, o.nphi,
+                                      o.radialOversampling, o.nradii)),
         fft(ay.frame, ax.frame) {
-    halfX = ax.frame / 2 + 1;
-    const int n = grid.orientations;
-    const int frameMax = std::max(ax.frame, ay.frame);
-    nphi = options.nphi;
-    if (nphi == 0) {
-      nphi = static_cast<int>(std::ceil(M_PI * frameMax / n));
-      if (n % 2 == 1 && nphi % 2 == 1) ++nphi;  // N·N_φ even: −p is a polar point too
-    }
-    angles = n * nphi;
-    dRho = std::min(kTwoPi / (ax.frame * grid.cell), kTwoPi / (ay.frame * grid.cell)) /
-           options.radialOversampling;
-    const double rhoCorner = std::hypot(M_PI / grid.cell, M_PI / grid.cell);
-    radii = options.nradii ? options.nradii : static_cast<int>(std::ceil(rhoCorner / dRho)) + 2;
-    buildForwardTaps();
-    buildInverseTaps();
+    halfX = polar.halfX;
+    nphi = polar.nphi;
+    radii = polar.radii;
+    angles = polar.angles;
+    dRho = polar.dRho;
+    forwardTaps = detail::polarFromSpectrumTaps<T>(polar);
+    inverseTaps = detail::spectrumFromPolarTaps<T>(polar);
+    buildPhases();
   }
 
-  double px(int kx) const { return kTwoPi * kx / (ax.frame * grid.cell); }
-  double py(int ky) const { return kTwoPi * ky / (ay.frame * grid.cell); }
-
-  // Half-spectrum tap for integer frequency (kx, ky); frequencies beyond Nyquist are taken as
-  // zero (band-limited functions), so no aliased value is ever interpolated.
-  bool spectrumTap(int kx, int ky, T weight, Tap<T>& tap) const {
-    if (std::abs(kx) > ax.frame / 2 || std::abs(ky) > ay.frame / 2) return false;
-    bool conj = false;
-    if (kx < 0) {  // F(−p) = conj F(p) for real f
-      kx = -kx;
-      ky = -ky;
-      conj = true;
-    }
-    const int row = ky < 0 ? ky + ay.frame : ky;
-    tap = Tap<T>{static_cast<std::int32_t>(row * halfX + kx), weight, conj};
-    return true;
-  }
-
-  void buildForwardTaps() {
-    const std::size_t points = static_cast<std::size_t>(radii) * angles;
-    forwardTaps.assign(points * 4, Tap<T>{0, T(0), false});
-    forwardPhase.resize(points);
+  // The world origin's sub-cell offset δ becomes an exact phase factor on each side.
+  void buildPhases() {
     const double h = grid.cell;
-    const double h2 = h * h;
-    for (int k = 0; k < radii; ++k) {
-      const double rho = k * dRho;
+    forwardPhase.resize(polar.points());
+    for (int k = 0; k < radii; ++k)
       for (int t = 0; t < angles; ++t) {
-        const double psi = kTwoPi * t / angles;
-        const double qx = rho * std::cos(psi), qy = rho * std::sin(psi);
-        const double fx = qx * ax.frame * h / kTwoPi, fy = qy * ay.frame * h / kTwoPi;
-        const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
-        const double wx = fx - x0, wy = fy - y0;
-        const std::size_t p = static_cast<std::size_t>(k) * angles + t;
-        const double w[4] = {(1 - wx) * (1 - wy), wx * (1 - wy), (1 - wx) * wy, wx * wy};
-        const int cx[4] = {x0, x0 + 1, x0, x0 + 1}, cy[4] = {y0, y0, y0 + 1, y0 + 1};
-        for (int c = 0; c < 4; ++c) spectrumTap(cx[c], cy[c], T(w[c]), forwardTaps[p * 4 + c]);
+        double qx, qy;
+        polar.polarPoint(k, t, qx, qy);
         const double phase = qx * h * ax.delta + qy * h * ay.delta;
-        forwardPhase[p] = Complex(T(h2 * std::cos(phase)), T(h2 * std::sin(phase)));
+        forwardPhase[static_cast<std::size_t>(k) * angles + t] =
+            Complex(T(h * h * std::cos(phase)), T(h * h * std::sin(phase)));
       }
-    }
-  }
-
-  void buildInverseTaps() {
-    const std::size_t bins = static_cast<std::size_t>(ay.frame) * halfX;
-    inverseTaps.resize(bins * 4);
-    inversePhase.resize(bins);
-    const double h = grid.cell;
+    inversePhase.resize(polar.bins());
     const double scale = 1.0 / (static_cast<double>(ax.frame) * ay.frame * h * h);
     for (int row = 0; row < ay.frame; ++row) {
-      const double qy = py(ay.frequency(row));
+      const double qy = polar.py(polar.rowFrequency(row));
       for (int col = 0; col < halfX; ++col) {
-        const double qx = px(col);
-        const std::size_t b = static_cast<std::size_t>(row) * halfX + col;
-        const double fr = std::hypot(qx, qy) / dRho;
-        double ft = std::atan2(qy, qx) / kTwoPi * angles;
-        if (ft < 0) ft += angles;
-        // Beyond the last radius (only with a user-chosen N_p) the spectrum is taken as zero.
-        const double inside = fr <= radii - 1 ? 1.0 : 0.0;
-        const int k0 = std::min(static_cast<int>(fr), radii - 2);
-        const int t0 = static_cast<int>(ft) % angles;
-        const double wr = std::min(fr - k0, 1.0), wt = ft - std::floor(ft);
-        const int t1 = (t0 + 1) % angles;
-        auto at = [&](int k, int t) { return static_cast<std::int32_t>(k * angles + t); };
-        inverseTaps[b * 4 + 0] = Tap<T>{at(k0, t0), T(inside * (1 - wr) * (1 - wt)), false};
-        inverseTaps[b * 4 + 1] = Tap<T>{at(k0, t1), T(inside * (1 - wr) * wt), false};
-        inverseTaps[b * 4 + 2] = Tap<T>{at(k0 + 1, t0), T(inside * wr * (1 - wt)), false};
-        inverseTaps[b * 4 + 3] = Tap<T>{at(k0 + 1, t1), T(inside * wr * wt), false};
-        const double phase = -(qx * h * ax.delta + qy * h * ay.delta);
-        inversePhase[b] = Complex(T(scale * std::cos(phase)), T(scale * std::sin(phase)));
+        const double phase = -(polar.px(col) * h * ax.delta + qy * h * ay.delta);
+        inversePhase[static_cast<std::size_t>(row) * halfX + col] =
+            Complex(T(scale * std::cos(phase)), T(scale * std::sin(phase)));
       }
     }
   }
