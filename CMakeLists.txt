@@ -26,6 +26,10 @@ find_package(PNG REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(Boost 1.74 REQUIRED)          # header-only: Boost.Geometry
+find_package(assimp REQUIRED)              # COLLADA meshes (OMPL.app problems)
+find_package(fcl 0.7 REQUIRED)             # exact collision checks (dmg_ompl)
+find_package(ompl REQUIRED)                # OMPL 1.5: OMPL_INCLUDE_DIRS, OMPL_LIBRARIES
 
 set(DMG_WARNINGS -Wall -Wextra -Wpedantic)
 if(DMG_SANITIZE_THREAD)
@@ -42,7 +46,8 @@ target_include_directories(dmg
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # No FFTW, Eigen or libpng type appears in a public header: they stay private.
-target_link_libraries(dmg PRIVATE PkgConfig::FFTW3 Eigen3::Eigen PNG::PNG yaml-cpp Threads::Threads)
+target_link_libraries(dmg PRIVATE PkgConfig::FFTW3 Eigen3::Eigen PNG::PNG yaml-cpp Threads::Threads
+                                  Boost::headers assimp::assimp)
 
 # Core: grids, files, images, progress.
 target_sources(dmg PRIVATE
@@ -54,13 +59,43 @@ target_sources(dmg PRIVATE
 target_sources(dmg PRIVATE
   src/fft.cpp
   src/fourier.cpp
+  src/polar_grid.cpp
   src/large_buffer.cpp
   src/direct.cpp
   src/ansatz.cpp)
 # Discretely actuated arms and workspace densities.
 target_sources(dmg PRIVATE
   src/arm.cpp
-  src/workspace.cpp)
+  src/workspace.cpp
+  src/arm_density.cpp)
+# Planar geometry: polygons, margins, area-coverage rasterization.
+target_sources(dmg PRIVATE
+)
+# Worlds, robots and problems from files.
+target_sources(dmg PRIVATE
+)
+# Configuration-space obstacles: the SE(2) overlap grid and its file.
+target_sources(dmg PRIVATE
+)
+
+# ---- dmg::ompl: what OMPL programs plug in (validity checker, samplers, FCL) ---------------
+# A second library so that users of the core need neither OMPL nor FCL.
+add_library(dmg_ompl SHARED)
+add_library(dmg::ompl ALIAS dmg_ompl)
+set_target_properties(dmg_ompl PROPERTIES EXPORT_NAME ompl VERSION ${PROJECT_VERSION} SOVERSION 0)
+target_compile_options(dmg_ompl PRIVATE ${DMG_WARNINGS})
+target_include_directories(dmg_ompl
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+         ${OMPL_INCLUDE_DIRS}
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(dmg_ompl PUBLIC dmg::dmg ${OMPL_LIBRARIES} PRIVATE fcl Boost::headers Threads::Threads)
+# FCL collision checking of polygon worlds.
+target_sources(dmg_ompl PRIVATE
+  src/ompl/fcl_world.cpp
+)
+# Validity checkers and motion validators.
+target_sources(dmg_ompl PRIVATE
+)
 
 # ---- the command-line tool ----------------------------------------------------------------
 add_executable(dmg_cli src/cli/main.cpp src/cli/convolve_command.cpp src/cli/workspace_command.cpp)

@@ -1,0 +1,1 @@
+// FCL collision checking of polygon worlds: being written (issue 4).
