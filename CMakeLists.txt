@@ -54,6 +54,7 @@ target_sources(dmg PRIVATE
   src/grid.cpp
   src/npy.cpp
   src/png_image.cpp
+  src/world_image.cpp
   src/progress.cpp)
 # The Fourier transform on the discrete motion group and its references.
 target_sources(dmg PRIVATE
@@ -70,12 +71,23 @@ target_sources(dmg PRIVATE
   src/arm_density.cpp)
 # Planar geometry: polygons, margins, area-coverage rasterization.
 target_sources(dmg PRIVATE
+  src/geometry.cpp
+  src/rasterize.cpp
 )
 # Worlds, robots and problems from files.
 target_sources(dmg PRIVATE
-)
+  src/world.cpp
+  src/map_image.cpp
+  src/ros_map.cpp
+  src/polygon_world.cpp
+  src/robot_file.cpp
+  src/collada_mesh.cpp
+  src/problem_file.cpp)
 # Configuration-space obstacles: the SE(2) overlap grid and its file.
 target_sources(dmg PRIVATE
+  src/cspace_grid.cpp
+  src/cspace_build.cpp
+  src/cspace_file.cpp
 )
 
 # ---- dmg::ompl: what OMPL programs plug in (validity checker, samplers, FCL) ---------------
@@ -95,15 +107,31 @@ target_sources(dmg_ompl PRIVATE
 )
 # Validity checkers and motion validators.
 target_sources(dmg_ompl PRIVATE
+  src/ompl/fcl_validity_checker.cpp
+  src/ompl/state_spaces.cpp
+  src/ompl/motion_validation.cpp
+  src/ompl/grid_validity_checker.cpp
 )
+# Planning problems with OMPL: contexts, planners, pictures.
+target_sources(dmg_ompl PRIVATE
+  src/ompl/planning.cpp
+)
+# OMPL's headers are not -Wextra -Wpedantic clean: include them as system headers, here and
+# in every target that links dmg::ompl.
+target_include_directories(dmg_ompl SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
 
 # ---- the command-line tool ----------------------------------------------------------------
-add_executable(dmg_cli src/cli/main.cpp src/cli/convolve_command.cpp src/cli/workspace_command.cpp)
+add_executable(dmg_cli src/cli/main.cpp src/cli/convolve_command.cpp src/cli/workspace_command.cpp
+               src/cli/cspace_command.cpp src/cli/plan_command.cpp)
 set_target_properties(dmg_cli PROPERTIES OUTPUT_NAME dmg)
 target_compile_options(dmg_cli PRIVATE ${DMG_WARNINGS})
 target_include_directories(dmg_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(dmg_cli PRIVATE dmg::dmg CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(dmg_cli PRIVATE dmg::dmg dmg::ompl CLI11::CLI11 nlohmann_json::nlohmann_json)
 
+# Before the subdirectories: bench/ registers its --quick smoke tests with ctest too.
+if(DMG_BUILD_TESTS)
+  enable_testing()
+endif()
 if(DMG_BUILD_DEMOS)
   add_subdirectory(demos)
 endif()
@@ -111,12 +139,11 @@ if(DMG_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 if(DMG_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 
 # ---- install and package config -----------------------------------------------------------
-install(TARGETS dmg dmg_cli EXPORT dmgTargets
+install(TARGETS dmg dmg_ompl dmg_cli EXPORT dmgTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -2,3 +2,9 @@ add_executable(dmg_convolve_demo convolve_densities.cpp)
 target_compile_options(dmg_convolve_demo PRIVATE ${DMG_WARNINGS})
 target_link_libraries(dmg_convolve_demo PRIVATE dmg::dmg CLI11::CLI11)
 target_compile_definitions(dmg_convolve_demo PRIVATE DMG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The main demo (README's first command): planning with the grid-first validity checker.
+add_executable(dmg_plan_demo plan_problem.cpp)
+target_compile_options(dmg_plan_demo PRIVATE ${DMG_WARNINGS})
+target_link_libraries(dmg_plan_demo PRIVATE dmg::ompl CLI11::CLI11)
+target_compile_definitions(dmg_plan_demo PRIVATE DMG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -37,9 +37,41 @@ dmg_add_test(test_ansatz)
 # Arms
 dmg_add_test(test_arm)
 dmg_add_test(test_workspace)
+dmg_add_test(test_arm_density)
+dmg_add_test(test_workspace_cli)
+add_dependencies(test_workspace_cli dmg_cli)
+target_compile_definitions(test_workspace_cli PRIVATE DMG_CLI="$<TARGET_FILE:dmg_cli>")
+target_link_libraries(test_workspace_cli PRIVATE nlohmann_json::nlohmann_json)
+
+# Worlds and problems
+dmg_add_test(test_ros_map)
+target_link_libraries(test_ros_map PRIVATE PNG::PNG)  # writes RGBA PNGs
+dmg_add_test(test_world)
+dmg_add_test(test_problem)
+
+# Geometry
+dmg_add_test(test_geometry)
+dmg_add_test(test_rasterize)
+# The tests check against Boost.Geometry directly (the library keeps it private).
+target_link_libraries(test_geometry PRIVATE Boost::headers)
+target_link_libraries(test_rasterize PRIVATE Boost::headers)
+
+# Configuration-space obstacles
+dmg_add_test(test_cspace)
+dmg_add_test(test_cspace_file)
+dmg_add_test(test_cspace_cli)
+add_dependencies(test_cspace_cli dmg_cli)
+target_compile_definitions(test_cspace_cli PRIVATE DMG_CLI="$<TARGET_FILE:dmg_cli>")
+target_link_libraries(test_cspace_cli PRIVATE nlohmann_json::nlohmann_json)
 
 # Command line
 dmg_add_test(test_cli)
 add_dependencies(test_cli dmg_cli)
 target_compile_definitions(test_cli PRIVATE DMG_CLI="$<TARGET_FILE:dmg_cli>")
 target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
+
+# OMPL integration
+foreach(name test_fcl_world test_fcl_validity_checker test_motion_validation test_ompl_planning)
+  dmg_add_test(${name})
+  target_link_libraries(${name} PRIVATE dmg::ompl)
+endforeach()

@@ -13,5 +13,7 @@ using Action = std::function<int()>;
 
 void addConvolveCommand(CLI::App& app, Action& action);
 void addWorkspaceCommand(CLI::App& app, Action& action);
+void addCspaceCommands(CLI::App& app, Action& action);  ///< cspace, query, render, export
+void addPlanCommands(CLI::App& app, Action& action);    ///< plan, check
 
 }  // namespace dmg::cli

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cli_support.hpp"
 #include "commands.hpp"
 #include "dmg/direct.hpp"
 #include "dmg/fourier.hpp"
@@ -79,19 +80,6 @@ int runConvolve(const ConvolveArgs& args) {
               << ", result " << result.mass() << "\n";
   }
   return 0;
-}
-
-/// A finite number in [low, high] (CLI11's Range lets NaN through: every comparison is false).
-CLI::Validator finiteIn(double low, double high, bool lowExclusive, const std::string& what) {
-  return CLI::Validator(
-      [=](std::string& text) -> std::string {
-        double v = 0;
-        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v) || v < low ||
-            (lowExclusive && v == low) || v > high)
-          return "expected " + what + ", got " + text;
-        return {};
-      },
-      what);
 }
 
 }  // namespace

@@ -10,6 +10,8 @@ int main(int argc, char** argv) {
   dmg::cli::Action action;
   dmg::cli::addConvolveCommand(app, action);
   dmg::cli::addWorkspaceCommand(app, action);
+  dmg::cli::addCspaceCommands(app, action);
+  dmg::cli::addPlanCommands(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -6,3 +6,6 @@ set(CMAKE_CXX_STANDARD 17)
 find_package(dmg 0.1 REQUIRED)
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE dmg::dmg)
+# dmg::ompl brings OMPL with it: an OMPL program gets the grid checker's type.
+add_executable(consumer_ompl main_ompl.cpp)
+target_link_libraries(consumer_ompl PRIVATE dmg::ompl)

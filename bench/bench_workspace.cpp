@@ -1,0 +1,279 @@
+// Workspace-density benchmark for the paper's two arms (Kyatkin & Chirikjian 1999, §4.2–4.3):
+// the 12-module binary VGT as 6+6 on 128×128×10 and the 6-link revolute arm (K = 60) as 3+3
+// on 256×256×60. For each: accuracy of the convolved density against a Monte Carlo estimate
+// of the whole arm on the same grid (smoothed r with σ = 2 cells, per-cell r, mass ratio),
+// the fraction of Monte Carlo-occupied samples the boundary mode marks reachable, and, in one
+// run, the time of each segment's brute force, of the convolution and of its floor (the FFTs
+// and N×N matrix products alone, as in bench_convolution), printed as ratios.
+//
+//   bench_workspace [--quick] [--samples S] [--json FILE]
+//
+// --quick (the ctest smoke test) halves the grids, uses 10^6 samples and the transform's
+// default padding. Timings are wall-clock on a shared machine; compare the ratios.
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "dmg/arm.hpp"
+#include "dmg/arm_density.hpp"
+#include "dmg/fourier.hpp"
+#include "dmg/workspace.hpp"
+#include "fft.hpp"
+#include "parallel.hpp"
+#include "support/smoothing.hpp"
+
+namespace {
+
+using dmg::Field;
+using dmg::GridSpec;
+using Clock = std::chrono::steady_clock;
+using Complex = std::complex<float>;
+using Matrix = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic>;
+
+template <class F>
+double seconds(F&& f) {
+  const auto t0 = Clock::now();
+  f();
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string fmtTime(double s) {
+  char buf[32];
+  if (s < 1e-3)
+    std::snprintf(buf, sizeof buf, "%.0f us", s * 1e6);
+  else if (s < 1)
+    std::snprintf(buf, sizeof buf, "%.1f ms", s * 1e3);
+  else
+    std::snprintf(buf, sizeof buf, "%.2f s", s);
+  return buf;
+}
+
+/// The FFTs and products the chain cannot avoid: N forward real FFTs of the padded frame per
+/// distinct factor, N inverse ones, radii·N_φ products of N×N complex matrices per product.
+/// No padding copies, interpolation or gathering (as bench_convolution's floor).
+struct Floor {
+  double fft = 0, products = 0;
+  double total() const { return fft + products; }
+};
+
+Floor timeFloor(const dmg::DmgFourier<float>& t, int forwards, int products) {
+  using dmg::detail::FftBuffer;
+  using dmg::detail::parallelFor;
+  const int n = t.grid().orientations;
+  const dmg::detail::RealFft2D<float> fft(t.paddedNy(), t.paddedNx());
+  std::vector<FftBuffer<float>> frames;
+  for (int j = 0; j < n; ++j) {
+    frames.emplace_back(fft.realSize());
+    std::fill_n(frames.back().data(), fft.realSize(), 0.0f);
+    frames.back().data()[j] = 1.0f;
+  }
+  std::vector<FftBuffer<Complex>> spectra;
+  for (int j = 0; j < n; ++j) spectra.emplace_back(fft.complexSize());
+  Floor f;
+  f.fft = seconds([&] {
+    for (int k = 0; k < forwards; ++k)
+      parallelFor(n, [&](long b, long e) {
+        for (long j = b; j < e; ++j) fft.forward(frames[j].data(), spectra[j].data());
+      });
+    parallelFor(n, [&](long b, long e) {  // c2r destroys its input: the spectra are scratch now
+      for (long j = b; j < e; ++j) fft.inverse(spectra[j].data(), frames[j].data());
+    });
+  });
+  const Matrix a = Matrix::Random(n, n), b = Matrix::Random(n, n);
+  std::atomic<double> sink{0};
+  f.products = seconds([&] {
+    for (int p = 0; p < products; ++p)
+      parallelFor(t.radii(), [&](long begin, long end) {
+        const Matrix m1 = a, m2 = b;
+        Matrix prod(n, n);
+        float acc = 0;
+        for (long k = begin; k < end; ++k)
+          for (int phi = 0; phi < t.nphi(); ++phi) {
+            prod.noalias() = m2 * m1;
+            acc += prod(0, 0).real();
+          }
+        sink = sink + acc;
+      });
+  });
+  return f;
+}
+
+struct Case {
+  std::string name, file;
+  int cells, n;
+};
+
+struct Row {
+  std::string name;
+  GridSpec grid;
+  std::vector<double> bruteSeconds;  // per distinct segment
+  double plan = 0, chain = 0, boundary = 0, monteCarlo = 0;
+  Floor floor;
+  int products = 0;
+  double smoothedR = 0, cellR = 0, massVsMc = 0, massVsCount = 0, coverage = 0, extra = 0;
+  double noise = 0;
+  std::uint64_t samples = 0;
+};
+
+Row runCase(const Case& c, bool quick, std::uint64_t samples) {
+  Row row;
+  row.name = c.name;
+  const dmg::Arm arm = dmg::loadArm(std::string(DMG_SOURCE_DIR) + "/" + c.file);
+  // The paper's even grid sizes: cell (cells/2, cells/2) at the base, so the box reaches
+  // cells/2 − 1 cells on its short side; keep 2 cells of margin beyond the reach bound.
+  const double cell = arm.reach() / (c.cells / 2 - 3);
+  const GridSpec g = GridSpec::centered(c.cells, c.cells, c.n, cell);
+  row.grid = g;
+  dmg::ArmDensityOptions options;
+  if (quick) options.fourier = dmg::FourierOptions{};
+  options.progress = false;
+
+  // Brute force of each distinct segment, and the chain in one transform.
+  const auto runs = dmg::segmentRuns(arm);
+  std::vector<Field<float>> densities;
+  for (const auto& r : runs) {
+    row.bruteSeconds.push_back(seconds([&] {
+      densities.push_back(dmg::bruteForceDensity<float>(arm.segments[r.first], g));
+    }));
+  }
+  std::unique_ptr<dmg::DmgFourier<float>> t;
+  row.plan = seconds([&] { t = std::make_unique<dmg::DmgFourier<float>>(g, options.fourier); });
+  std::vector<const Field<float>*> factors;
+  std::vector<int> counts;
+  std::vector<double> scales;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    factors.push_back(&densities[i]);
+    counts.push_back(runs[i].count);
+    scales.push_back(1.0 / static_cast<double>(arm.segments[runs[i].first].configurationCount()));
+  }
+  Field<float> w;
+  row.chain = seconds([&] {
+    w = dmg::convolveChain(*t, factors, counts, scales, true, &row.products);
+    const float total = static_cast<float>(arm.configurationCount());
+    for (float& v : w.values()) v *= total;
+  });
+  row.floor = timeFloor(*t, static_cast<int>(runs.size()), row.products);
+  t.reset();
+
+  dmg::ArmDensityStats bs;
+  Field<float> reach;
+  row.boundary = seconds([&] { reach = dmg::armReachableSet<float>(arm, g, options, &bs); });
+  row.noise = bs.noise;
+
+  row.samples = samples;
+  Field<float> mc;
+  row.monteCarlo = seconds([&] { mc = dmg::monteCarloDensity<float>(arm, g, samples, 2024); });
+  row.smoothedR = dmg::quadraticDeviation(dmg::test::smoothSlices(mc, 2.0), dmg::test::smoothSlices(w, 2.0));
+  row.cellR = dmg::quadraticDeviation(mc, w);
+  row.massVsMc = w.mass() / mc.mass();
+  row.massVsCount = w.mass() / static_cast<double>(arm.configurationCount());
+  const dmg::test::Coverage cov = dmg::test::coverage(mc, reach);
+  row.coverage = cov.fraction();
+  row.extra = static_cast<double>(cov.extra) / cov.occupied;
+  return row;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false;
+  std::string jsonPath;
+  std::uint64_t samples = 0;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--quick")) {
+      quick = true;
+    } else if (!std::strcmp(argv[i], "--json") && i + 1 < argc) {
+      jsonPath = argv[++i];
+    } else if (!std::strcmp(argv[i], "--samples") && i + 1 < argc) {
+      samples = std::strtoull(argv[++i], nullptr, 10);
+    } else {
+      std::fprintf(stderr, "usage: %s [--quick] [--samples S] [--json FILE]\n", argv[0]);
+      return 2;
+    }
+  }
+  if (samples == 0) samples = quick ? 1000000 : 100000000;
+  std::vector<Case> cases{{"VGT 12 = 6+6", "maps/arms/vgt12.yaml", 128, 10},
+                          {"revolute 6 = 3+3", "maps/arms/revolute6.yaml", 256, 60}};
+  if (quick)
+    for (Case& c : cases) c.cells /= 2;
+  const auto start = Clock::now();
+  std::vector<Row> rows;
+  for (const Case& c : cases) rows.push_back(runCase(c, quick, samples));
+  const double runTime = std::chrono::duration<double>(Clock::now() - start).count();
+
+  const dmg::ArmDensityOptions defaults;
+  std::printf("Workspace densities: float, %u threads, padding %.0f, radial oversampling %.0f%s\n",
+              dmg::detail::workerCount(), quick ? 2.0 : defaults.fourier.padding,
+              quick ? 2.0 : defaults.fourier.radialOversampling, quick ? ", --quick" : "");
+  std::printf("\n1. Accuracy against Monte Carlo of the whole arm (%.3g samples, same grid)\n",
+              static_cast<double>(samples));
+  std::printf("%-18s %-12s %10s %10s %9s %9s %9s %9s %8s\n", "arm", "grid", "smooth r", "cell r",
+              "mass/MC", "mass/K^m", "boundary", "extra", "noise");
+  for (const Row& r : rows)
+    std::printf("%-18s %-12s %10.3g %10.3g %9.4f %9.4f %8.2f%% %8.2f%% %8.2g\n", r.name.c_str(),
+                (std::to_string(r.grid.nx) + "x" + std::to_string(r.grid.ny) + "x" +
+                 std::to_string(r.grid.orientations)).c_str(),
+                r.smoothedR, r.cellR, r.massVsMc, r.massVsCount, 100 * r.coverage, 100 * r.extra,
+                r.noise);
+  std::printf("boundary: MC-occupied samples marked reachable; extra: other marked samples, "
+              "per MC-occupied one;\nnoise: -min/max of the boundary convolution\n");
+
+  std::printf("\n2. Time (one run)\n");
+  std::printf("%-18s %10s %9s %10s %10s %10s %8s | %9s %9s %9s\n", "arm", "brute/seg", "plan",
+              "convolve", "floor", "boundary", "products", "conv/flr", "fft", "prod");
+  for (const Row& r : rows) {
+    std::string brute;
+    for (double s : r.bruteSeconds) brute += (brute.empty() ? "" : "+") + fmtTime(s);
+    std::printf("%-18s %10s %9s %10s %10s %10s %8d | %8.2fx %9s %9s\n", r.name.c_str(),
+                brute.c_str(), fmtTime(r.plan).c_str(), fmtTime(r.chain).c_str(),
+                fmtTime(r.floor.total()).c_str(), fmtTime(r.boundary).c_str(), r.products,
+                r.chain / r.floor.total(), fmtTime(r.floor.fft).c_str(),
+                fmtTime(r.floor.products).c_str());
+  }
+  std::printf("convolve: forward of each distinct segment, the products, one inverse (plan not "
+              "included);\nfloor: those FFTs and NxN products alone; paper: 35 s and 15 min "
+              "on a 250-MHz workstation\n");
+  std::printf("\nRun time: %.1f s\n", runTime);
+
+  if (!jsonPath.empty()) {
+    nlohmann::json out;
+    for (const Row& r : rows)
+      out["cases"].push_back({{"arm", r.name},
+                              {"grid", {r.grid.nx, r.grid.ny, r.grid.orientations}},
+                              {"cell", r.grid.cell},
+                              {"samples", r.samples},
+                              {"smoothed_r", r.smoothedR},
+                              {"cell_r", r.cellR},
+                              {"mass_over_mc", r.massVsMc},
+                              {"mass_over_count", r.massVsCount},
+                              {"boundary_coverage", r.coverage},
+                              {"boundary_extra", r.extra},
+                              {"boundary_noise", r.noise},
+                              {"brute_force_s", r.bruteSeconds},
+                              {"plan_s", r.plan},
+                              {"convolve_s", r.chain},
+                              {"floor_s", r.floor.total()},
+                              {"boundary_s", r.boundary},
+                              {"monte_carlo_s", r.monteCarlo}});
+    out["run_seconds"] = runTime;
+    std::ofstream file(jsonPath);
+    file << out.dump(2) << '\n';
+    if (!file) {
+      std::fprintf(stderr, "bench_workspace: cannot write %s\n", jsonPath.c_str());
+      return 1;
+    }
+  }
+  return 0;
+}

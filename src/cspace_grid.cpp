@@ -1,0 +1,131 @@
+// OverlapGrid lookups and the small shared definitions of cspace.hpp.
+#include <sys/mman.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "cspace_storage.hpp"
+
+namespace dmg {
+
+const char* toString(CellClass c) {
+  switch (c) {
+    case CellClass::Free: return "free";
+    case CellClass::Band: return "band";
+    case CellClass::Collision: return "collision";
+    case CellClass::OutOfBounds: return "out_of_bounds";
+  }
+  return "?";
+}
+
+const char* toString(OverlapMethod m) {
+  switch (m) {
+    case OverlapMethod::Dmg: return "dmg";
+    case OverlapMethod::Rotate: return "rotate";
+    case OverlapMethod::Direct: return "direct";
+  }
+  return "?";
+}
+
+OverlapMethod parseOverlapMethod(const std::string& name) {
+  if (name == "dmg") return OverlapMethod::Dmg;
+  if (name == "rotate") return OverlapMethod::Rotate;
+  if (name == "direct") return OverlapMethod::Direct;
+  throw std::invalid_argument("method '" + name + "': expected dmg, rotate or direct");
+}
+
+GridSpec cspaceGrid(const Box2& bounds, const CspaceOptions& options) {
+  if (bounds.empty() || !std::isfinite(bounds.minX) || !std::isfinite(bounds.maxX) ||
+      !std::isfinite(bounds.minY) || !std::isfinite(bounds.maxY) || bounds.maxX <= bounds.minX ||
+      bounds.maxY <= bounds.minY)
+    throw std::invalid_argument("state bounds: expected finite min < max on both axes");
+  const double longer = std::max(bounds.maxX - bounds.minX, bounds.maxY - bounds.minY);
+  const double h = options.cell == 0 ? longer / 512 : options.cell;
+  if (!(h > 0) || !std::isfinite(h))
+    throw std::invalid_argument("option 'cell': expected a finite cell size > 0 (metres)");
+  if (options.orientations < 1 || options.orientations > 4096)
+    throw std::invalid_argument("option 'orientations': expected 1..4096");
+  const double cellsX = std::ceil((bounds.maxX - bounds.minX) / h - 1e-9);
+  const double cellsY = std::ceil((bounds.maxY - bounds.minY) / h - 1e-9);
+  if (cellsX * cellsY * options.orientations > 4294967296.0 || cellsX > 1 << 20 || cellsY > 1 << 20)
+    throw std::invalid_argument("option 'cell': a cell of " + std::to_string(h) +
+                                " m gives more than 2^32 samples; choose a larger cell");
+  GridSpec g;
+  g.nx = std::max(1, static_cast<int>(cellsX));
+  g.ny = std::max(1, static_cast<int>(cellsY));
+  g.orientations = options.orientations;
+  g.cell = h;
+  g.originX = bounds.minX + h / 2;
+  g.originY = bounds.minY + h / 2;
+  return g;
+}
+
+double worstCaseDisplacement(const GridSpec& grid, double rMax) {
+  return grid.cell * std::sqrt(0.5) + 2 * rMax * std::sin(M_PI / (2.0 * grid.orientations));
+}
+
+OverlapGrid::Storage::~Storage() {
+  if (map) munmap(map, mapBytes);
+}
+
+OverlapGrid::OverlapGrid() = default;
+OverlapGrid::~OverlapGrid() = default;
+OverlapGrid::OverlapGrid(OverlapGrid&&) noexcept = default;
+OverlapGrid& OverlapGrid::operator=(OverlapGrid&&) noexcept = default;
+OverlapGrid::OverlapGrid(std::shared_ptr<const Storage> storage) : storage_(std::move(storage)) {}
+
+const GridSpec& OverlapGrid::spec() const { return storage_->spec; }
+const CspaceBuildInfo& OverlapGrid::info() const { return storage_->info; }
+bool OverlapGrid::hasOverlap() const { return storage_ && storage_->overlap; }
+const float* OverlapGrid::overlapData() const { return storage_->overlap; }
+const std::uint8_t* OverlapGrid::classData() const { return storage_->classes; }
+std::size_t OverlapGrid::classBytes() const { return storage_->classBytes; }
+
+CellClass OverlapGrid::classAt(int ix, int iy, int j) const {
+  const std::size_t i = storage_->spec.index(ix, iy, j);
+  return static_cast<CellClass>((storage_->classes[i / 4] >> (2 * (i % 4))) & 3u);
+}
+
+CellClass OverlapGrid::classify(double x, double y, double theta) const {
+  const GridSpec& g = storage_->spec;
+  if (!g.containsXY(x, y) || !std::isfinite(theta)) return CellClass::OutOfBounds;
+  // Nearest sample: the argument of cspace.hpp bounds the displacement to it.
+  const int ix = std::min(g.nx - 1, std::max(0, static_cast<int>(std::floor((x - g.originX) / g.cell + 0.5))));
+  const int iy = std::min(g.ny - 1, std::max(0, static_cast<int>(std::floor((y - g.originY) / g.cell + 0.5))));
+  double t = std::fmod(theta / kTwoPi * g.orientations, g.orientations);
+  if (t < 0) t += g.orientations;
+  const int j = static_cast<int>(std::floor(t + 0.5)) % g.orientations;
+  return classAt(ix, iy, j);
+}
+
+float OverlapGrid::overlap(double x, double y, double theta) const {
+  if (!hasOverlap()) throw std::logic_error("OverlapGrid::overlap: this grid has no overlap values");
+  const GridSpec& g = storage_->spec;
+  if (!g.containsXY(x, y) || !std::isfinite(theta)) return 0.0f;
+  const double fx = std::min(std::max((x - g.originX) / g.cell, 0.0), g.nx - 1.0);
+  const double fy = std::min(std::max((y - g.originY) / g.cell, 0.0), g.ny - 1.0);
+  double ft = std::fmod(theta / kTwoPi * g.orientations, g.orientations);
+  if (ft < 0) ft += g.orientations;
+  const int x0 = std::min(static_cast<int>(fx), std::max(g.nx - 2, 0));
+  const int y0 = std::min(static_cast<int>(fy), std::max(g.ny - 2, 0));
+  const int x1 = std::min(x0 + 1, g.nx - 1), y1 = std::min(y0 + 1, g.ny - 1);
+  const int j0 = static_cast<int>(ft) % g.orientations, j1 = (j0 + 1) % g.orientations;
+  const double wx = fx - x0, wy = fy - y0, wt = ft - std::floor(ft);
+  const float* c = storage_->overlap;
+  auto at = [&](int ix, int iy, int j) { return static_cast<double>(c[g.index(ix, iy, j)]); };
+  auto slice = [&](int j) {
+    return (1 - wy) * ((1 - wx) * at(x0, y0, j) + wx * at(x1, y0, j)) +
+           wy * ((1 - wx) * at(x0, y1, j) + wx * at(x1, y1, j));
+  };
+  return static_cast<float>((1 - wt) * slice(j0) + wt * slice(j1));
+}
+
+std::array<double, 3> OverlapGrid::classFractions() const {
+  std::array<std::size_t, 4> counts{};
+  const std::size_t n = storage_->spec.size();
+  for (std::size_t i = 0; i < n; ++i) ++counts[(storage_->classes[i / 4] >> (2 * (i % 4))) & 3u];
+  const double total = static_cast<double>(n);
+  return {counts[0] / total, counts[1] / total, counts[2] / total};
+}
+
+}  // namespace dmg

@@ -1,0 +1,85 @@
+// End to end: OMPL's SimpleSetup plans with RRTConnect through a polygon world using the
+// FCL-only validity checker and cell-size motion validation, for SE(2) and Dubins.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <memory>
+
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+
+#include "dmg/ompl/fcl_validity_checker.hpp"
+#include "dmg/ompl/motion_validation.hpp"
+#include "dmg/ompl/state_spaces.hpp"
+#include "support/random_polygons.hpp"
+
+namespace {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+// A 20 × 20 room split by a wall at x ∈ [9, 11] with a 3 m gap at y ∈ [14, 17], and a block.
+dmg::PolygonSet wallWorld() {
+  dmg::PolygonSet world = dmg::test::boxSet(9, 0, 11, 14);
+  world.push_back(dmg::test::boxSet(9, 17, 11, 20).front());
+  world.push_back(dmg::test::boxSet(3, 8, 6, 11).front());
+  return dmg::normalize(world);
+}
+
+void plan(const std::shared_ptr<ob::SE2StateSpace>& space, const char* name) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  ob::RealVectorBounds bounds(2);
+  bounds.setLow(0.0);
+  bounds.setHigh(20.0);
+  space->setBounds(bounds);
+  og::SimpleSetup setup(space);
+  const dmg::PolygonSet robot = dmg::test::lRobot();
+  const dmg::FclCollisionChecker collision(wallWorld(), robot);
+  auto checker = std::make_shared<dmg::FclValidityChecker>(setup.getSpaceInformation(), collision);
+  setup.setStateValidityChecker(checker);
+  dmg::useCellMotionValidation(*setup.getSpaceInformation(), 0.1, collision.robotRadius());
+  ob::ScopedState<ob::SE2StateSpace> start(space), goal(space);
+  start->setXY(3, 3);
+  start->setYaw(0);
+  goal->setXY(17, 3);
+  goal->setYaw(0);
+  setup.setStartAndGoalStates(start, goal);
+  setup.setPlanner(std::make_shared<og::RRTConnect>(setup.getSpaceInformation()));
+  const ob::PlannerStatus status = setup.solve(20.0);
+  ASSERT_EQ(status, ob::PlannerStatus::EXACT_SOLUTION) << name;
+  setup.simplifySolution();
+  og::PathGeometric path = setup.getSolutionPath();
+  EXPECT_TRUE(path.check()) << name;  // every state and every motion, via our validators
+  // Densely along the path, with the geometry directly (no counter, no bounds shortcut).
+  path.interpolate(2000);
+  int colliding = 0;
+  for (const ob::State* state : path.getStates()) {
+    const auto* s = state->as<ob::SE2StateSpace::StateType>();
+    colliding += collision.inCollision(s->getX(), s->getY(), s->getYaw());
+  }
+  EXPECT_EQ(colliding, 0) << name;
+  // The path goes through the gap: it has a state beyond the wall in y ∈ (14, 17) region.
+  bool throughGap = false;
+  for (const ob::State* state : path.getStates()) {
+    const auto* s = state->as<ob::SE2StateSpace::StateType>();
+    throughGap |= s->getX() > 9.5 && s->getX() < 10.5 && s->getY() > 14 && s->getY() < 17;
+  }
+  EXPECT_TRUE(throughGap) << name;
+  EXPECT_GT(checker->checkCount(), 100u);
+  std::printf("%s: solved, path length %.2f, %llu validity checks\n", name, path.length(),
+              static_cast<unsigned long long>(checker->checkCount()));
+}
+
+TEST(OmplPlanning, RRTConnectInSE2) { plan(std::make_shared<ob::SE2StateSpace>(), "SE2"); }
+
+TEST(OmplPlanning, RRTConnectWithDubins) { plan(std::make_shared<dmg::DubinsStateSpace>(1.0), "Dubins"); }
+
+TEST(OmplPlanning, RRTConnectWithReedsShepp) {
+  plan(std::make_shared<dmg::ReedsSheppStateSpace>(1.0), "Reeds-Shepp");
+}
+
+}  // namespace
