@@ -68,7 +68,9 @@ target_sources(dmg PRIVATE
 target_sources(dmg PRIVATE
   src/arm.cpp
   src/workspace.cpp
-  src/arm_density.cpp)
+  src/arm_density.cpp
+  src/arm_ik.cpp
+  src/tail_cache.cpp)
 # Planar geometry: polygons, margins, area-coverage rasterization.
 target_sources(dmg PRIVATE
   src/geometry.cpp
@@ -115,6 +117,16 @@ target_sources(dmg_ompl PRIVATE
 # Planning problems with OMPL: contexts, planners, pictures.
 target_sources(dmg_ompl PRIVATE
   src/ompl/planning.cpp
+  src/ompl/benchmark.cpp
+)
+# Discretely actuated arms with OMPL: lattice state space, link validity, density-guided goal
+# regions and samplers, the arm planning context, and the planners of planners/.
+target_sources(dmg_ompl PRIVATE
+  src/ompl/arm_state_space.cpp
+  src/ompl/arm_validity_checker.cpp
+  src/ompl/arm_sampling.cpp
+  src/ompl/arm_planning.cpp
+  planners/density_lattice_planner.cpp
 )
 # OMPL's headers are not -Wextra -Wpedantic clean: include them as system headers, here and
 # in every target that links dmg::ompl.
@@ -122,7 +134,9 @@ target_include_directories(dmg_ompl SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
 
 # ---- the command-line tool ----------------------------------------------------------------
 add_executable(dmg_cli src/cli/main.cpp src/cli/convolve_command.cpp src/cli/workspace_command.cpp
-               src/cli/cspace_command.cpp src/cli/plan_command.cpp)
+               src/cli/cspace_command.cpp src/cli/plan_command.cpp
+               src/cli/bench_command.cpp src/cli/ik_command.cpp
+               src/cli/plan_arm_command.cpp)
 set_target_properties(dmg_cli PROPERTIES OUTPUT_NAME dmg)
 target_compile_options(dmg_cli PRIVATE ${DMG_WARNINGS})
 target_include_directories(dmg_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -19,3 +19,39 @@ target_link_libraries(bench_workspace PRIVATE dmg::dmg Eigen3::Eigen PkgConfig::
                                               Threads::Threads nlohmann_json::nlohmann_json)
 add_test(NAME bench_workspace_quick COMMAND bench_workspace --quick)
 set_tests_properties(bench_workspace_quick PROPERTIES LABELS "bench;workspace" TIMEOUT 300)
+
+# C-space grid builds: dmg vs rotate vs their FFT floor, and dmg's accuracy.
+add_executable(bench_cspace bench_cspace.cpp)
+target_compile_options(bench_cspace PRIVATE ${DMG_WARNINGS})
+target_include_directories(bench_cspace PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(bench_cspace PRIVATE DMG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(bench_cspace PRIVATE dmg::dmg PkgConfig::FFTW3 Threads::Threads nlohmann_json::nlohmann_json)
+add_test(NAME bench_cspace_quick COMMAND bench_cspace --quick)
+set_tests_properties(bench_cspace_quick PROPERTIES LABELS bench TIMEOUT 300)
+
+# Validity checks: the grid-first checker against FCL only, per bundled problem and resolution.
+add_executable(bench_validity bench_validity.cpp)
+target_compile_options(bench_validity PRIVATE ${DMG_WARNINGS})
+target_compile_definitions(bench_validity PRIVATE DMG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(bench_validity PRIVATE dmg::dmg dmg::ompl nlohmann_json::nlohmann_json)
+# --quick: coarse grids and 2000 states per set; fails on any unsound answer.
+add_test(NAME bench_validity_quick COMMAND bench_validity --quick)
+set_tests_properties(bench_validity_quick PROPERTIES LABELS bench TIMEOUT 300)
+
+# Density-guided IK of the paper's two arms against uniform sampling (include/dmg/arm_ik.hpp).
+add_executable(bench_arm_ik bench_arm_ik.cpp)
+target_compile_options(bench_arm_ik PRIVATE ${DMG_WARNINGS})
+target_include_directories(bench_arm_ik PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(bench_arm_ik PRIVATE DMG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(bench_arm_ik PRIVATE dmg::dmg Threads::Threads)
+add_test(NAME bench_arm_ik_quick COMMAND bench_arm_ik --quick)
+set_tests_properties(bench_arm_ik_quick PROPERTIES LABELS bench TIMEOUT 300)
+
+# Arm planning among obstacles: DLP and RRTConnect with density / uniform goal sampling.
+add_executable(bench_arm_planning bench_arm_planning.cpp)
+target_compile_options(bench_arm_planning PRIVATE ${DMG_WARNINGS})
+target_compile_definitions(bench_arm_planning PRIVATE DMG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                      DMG_BINARY_DIR="${PROJECT_BINARY_DIR}")
+target_link_libraries(bench_arm_planning PRIVATE dmg::ompl CLI11::CLI11)
+add_test(NAME bench_arm_planning_quick COMMAND bench_arm_planning --quick)
+set_tests_properties(bench_arm_planning_quick PROPERTIES LABELS bench TIMEOUT 120)

@@ -28,7 +28,13 @@
 #include "parallel.hpp"
 #include "support/fields.hpp"
 
+#include "bench_support.hpp"
+
 namespace {
+
+using dmg::bench::fmtTime;
+using dmg::bench::median;
+using dmg::bench::seconds;
 
 using dmg::FieldF;
 using dmg::GridSpec;
@@ -39,32 +45,8 @@ using nlohmann::json;
 
 constexpr double kCell = 0.01;
 
-template <class F>
-double seconds(F&& f) {
-  const auto t0 = Clock::now();
-  f();
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 std::string label(const GridSpec& g) {
   return std::to_string(g.nx) + "x" + std::to_string(g.ny) + "x" + std::to_string(g.orientations);
-}
-
-std::string fmtTime(double s) {
-  char buf[32];
-  if (s < 1e-3)
-    std::snprintf(buf, sizeof buf, "%.0f us", s * 1e6);
-  else if (s < 1)
-    std::snprintf(buf, sizeof buf, "%.1f ms", s * 1e3);
-  else
-    std::snprintf(buf, sizeof buf, "%.2f s", s);
-  return buf;
 }
 
 /// The tests' smooth random field (a few Gaussian bumps per slice) plus `baseline` everywhere

@@ -34,31 +34,18 @@
 #include "parallel.hpp"
 #include "support/smoothing.hpp"
 
+#include "bench_support.hpp"
+
 namespace {
+
+using dmg::bench::fmtTime;
+using dmg::bench::seconds;
 
 using dmg::Field;
 using dmg::GridSpec;
 using Clock = std::chrono::steady_clock;
 using Complex = std::complex<float>;
 using Matrix = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic>;
-
-template <class F>
-double seconds(F&& f) {
-  const auto t0 = Clock::now();
-  f();
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-std::string fmtTime(double s) {
-  char buf[32];
-  if (s < 1e-3)
-    std::snprintf(buf, sizeof buf, "%.0f us", s * 1e6);
-  else if (s < 1)
-    std::snprintf(buf, sizeof buf, "%.1f ms", s * 1e3);
-  else
-    std::snprintf(buf, sizeof buf, "%.2f s", s);
-  return buf;
-}
 
 /// The FFTs and products the chain cannot avoid: N forward real FFTs of the padded frame per
 /// distinct factor, N inverse ones, radii·N_φ products of N×N complex matrices per product.

@@ -8,3 +8,9 @@ add_executable(dmg_plan_demo plan_problem.cpp)
 target_compile_options(dmg_plan_demo PRIVATE ${DMG_WARNINGS})
 target_link_libraries(dmg_plan_demo PRIVATE dmg::ompl CLI11::CLI11)
 target_compile_definitions(dmg_plan_demo PRIVATE DMG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Arm demo: a discretely actuated arm planned round an obstacle, its motion drawn.
+add_executable(dmg_plan_arm_demo plan_arm.cpp)
+target_compile_options(dmg_plan_arm_demo PRIVATE ${DMG_WARNINGS})
+target_link_libraries(dmg_plan_arm_demo PRIVATE dmg::ompl CLI11::CLI11)
+target_compile_definitions(dmg_plan_arm_demo PRIVATE DMG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

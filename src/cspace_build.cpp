@@ -98,12 +98,12 @@ MemoryEstimate estimate(const Plan& p, bool storeOverlap) {
   m.result = packedClassBytes(samples) + (storeOverlap ? samples * sizeof(float) : 0);
   const std::size_t real = static_cast<std::size_t>(p.frame.nx) * p.frame.ny * sizeof(double);
   const std::size_t half = static_cast<std::size_t>(p.frame.ny) * (p.frame.nx / 2 + 1) * sizeof(Complex);
-  m.working = real          // the obstacle raster while its spectra are made
-              + 3 * half    // spectra of coverage, touched and full obstacle rasters
-              + p.threads * (real + half + p.grid.sliceSize());  // per worker: FFT buffers, classes
+  m.working = 2 * real      // the obstacle raster and an FFT frame while its spectra are made
+              + 4 * half    // spectra of the obstacles' coverage and 3 thresholded rasters
+              + p.threads * (real + 2 * half + p.grid.sliceSize());  // per worker: FFT buffers, classes
   if (p.info.method == OverlapMethod::Dmg)
     m.working += p.polar.points() * sizeof(Complex) + p.polar.bins() * 4 * sizeof(detail::Tap<float>);
-  if (p.info.method == OverlapMethod::Direct) m.working += 2 * real;
+  if (p.info.method == OverlapMethod::Direct) m.working += 4 * real;
   return m;
 }
 
@@ -123,11 +123,21 @@ std::string gib(std::size_t bytes) {
   return text;
 }
 
+/// The three pairs of coverage thresholds whose sum exceeds 1 (cspace.hpp, collision):
+/// index 0 = (obstacle, eroded robot) both > ½, 1 = obstacle full and robot touched,
+/// 2 = obstacle touched and robot full.
+constexpr double kHalf = 0.5 + kTouchedCoverage;
+struct CoveragePair {
+  double obstacle, robot;
+};
+constexpr CoveragePair kCollisionPairs[3] = {
+    {kHalf, kHalf}, {kFullCoverage, kTouchedCoverage}, {kTouchedCoverage, kFullCoverage}};
+
 /// The robot's rasters at one orientation, on the kernel frame.
 struct KernelRasters {
   std::vector<double> weighted;  // rim-weighted coverage (eq. 1's f₂)
   std::vector<double> touched;   // dilated robot: 1 where coverage > kTouchedCoverage
-  std::vector<double> full;      // eroded robot: 1 where coverage > ½
+  std::vector<double> eroded[3];  // eroded robot thresholded as kCollisionPairs[i].robot
 };
 
 std::vector<double> weightedRaster(const Plan& p, double theta, const CspaceOptions& o) {
@@ -150,9 +160,9 @@ KernelRasters kernelRasters(const Plan& p, double theta, const CspaceOptions& o)
   KernelRasters k;
   k.weighted = weightedRaster(p, theta, o);
   k.touched = thresholded(rasterizeCoverage(transformed(p.dilated, turn), p.kernel), kTouchedCoverage);
-  k.full = thresholded(p.eroded.empty() ? std::vector<double>(k.weighted.size(), 0.0)
-                                        : rasterizeCoverage(transformed(p.eroded, turn), p.kernel),
-                       0.5 + 1e-9);
+  const std::vector<double> eroded = p.eroded.empty() ? std::vector<double>(k.weighted.size(), 0.0)
+                                                      : rasterizeCoverage(transformed(p.eroded, turn), p.kernel);
+  for (int i = 0; i < 3; ++i) k.eroded[i] = thresholded(eroded, kCollisionPairs[i].robot);
   return k;
 }
 
@@ -171,10 +181,13 @@ class Correlator {
     };
     coverage_ = spectrum(0, false);
     touched_ = spectrum(kTouchedCoverage, true);
-    full_ = spectrum(0.5 + 1e-9, true);
+    half_ = spectrum(kHalf, true);
+    full_ = spectrum(kFullCoverage, true);
   }
 
-  enum Which { Coverage, Touched, Full };
+  enum Which { Coverage, Touched, Half, Full };
+  /// The obstacle raster of kCollisionPairs[i].
+  static Which pairObstacle(int i) { return i == 0 ? Half : i == 1 ? Full : Touched; }
 
   struct Buffers {
     detail::FftBuffer<double> real;
@@ -201,10 +214,25 @@ class Correlator {
   /// b.half holds a kernel spectrum K̂; leaves Σ_y O(y)·K(y − x) in b.real (frame layout,
   /// already divided by the frame size).
   void correlateSpectrum(Which which, Buffers& b) const {
-    const detail::FftBuffer<Complex>& o = which == Coverage ? coverage_ : which == Touched ? touched_ : full_;
+    const detail::FftBuffer<Complex>& o = spectrum(which);
     const double scale = 1.0 / (static_cast<double>(plan_.frame.nx) * plan_.frame.ny);
     for (std::size_t i = 0; i < b.half.size(); ++i) b.half[i] = o[i] * std::conj(b.half[i]) * scale;
     fft_.inverse(b.half.data(), b.real.data());
+  }
+
+  /// Σ over the collision pairs of their correlations, by one inverse FFT (the counts are
+  /// non-negative integers, so the sum is >= 1 exactly when one of them is).
+  void correlateCollisionPairs(const KernelRasters& k, Buffers& b, detail::FftBuffer<Complex>& sum) const {
+    const double scale = 1.0 / (static_cast<double>(plan_.frame.nx) * plan_.frame.ny);
+    for (int i = 0; i < 3; ++i) {
+      kernelSpectrum(k.eroded[i], b);
+      const detail::FftBuffer<Complex>& o = spectrum(pairObstacle(i));
+      for (std::size_t f = 0; f < b.half.size(); ++f) {
+        const Complex term = o[f] * std::conj(b.half[f]) * scale;
+        sum[f] = i == 0 ? term : sum[f] + term;
+      }
+    }
+    fft_.inverse(sum.data(), b.real.data());
   }
 
   void correlate(const std::vector<double>& kernel, Which which, Buffers& b) const {
@@ -220,7 +248,10 @@ class Correlator {
  private:
   const Plan& plan_;
   detail::RealFft2D<double> fft_;
-  detail::FftBuffer<Complex> coverage_, touched_, full_;
+  const detail::FftBuffer<Complex>& spectrum(Which w) const {
+    return w == Coverage ? coverage_ : w == Touched ? touched_ : w == Half ? half_ : full_;
+  }
+  detail::FftBuffer<Complex> coverage_, touched_, half_, full_;
 };
 
 /// The paper's rotation: the robot's spectrum once on the polar grid; orientation j reads it
@@ -231,31 +262,34 @@ class PolarRobot {
       : plan_(p), taps_(detail::spectrumFromPolarTaps<float>(p.polar)) {
     Correlator::Buffers b = c.buffers();
     c.kernelSpectrum(kernel0, b);
-    const std::vector<detail::Tap<float>> forward = detail::polarFromSpectrumTaps<float>(p.polar);
+    // Taps computed point by point: stored, they would take 48 bytes per polar point (about
+    // 1 GB on a 2048² frame) for a single use.
     polar_.resize(p.polar.points());
-    for (std::size_t i = 0; i < polar_.size(); ++i) {
-      Complex v(0);
-      for (int k = 0; k < 4; ++k) {
-        const detail::Tap<float>& t = forward[i * 4 + k];
-        if (t.weight == 0.0f) continue;
-        const Complex s = b.half[t.index];
-        v += static_cast<double>(t.weight) * (t.conjugate ? std::conj(s) : s);
+    for (int k = 0; k < p.polar.radii; ++k)
+      for (int t = 0; t < p.polar.angles; ++t) {
+        detail::Tap<double> taps[4];
+        detail::polarPointTaps(p.polar, k, t, taps);
+        Complex v(0);
+        for (const detail::Tap<double>& tap : taps) {
+          if (tap.weight == 0) continue;
+          const Complex s = b.half[tap.index];
+          v += tap.weight * (tap.conjugate ? std::conj(s) : s);
+        }
+        polar_[static_cast<std::size_t>(k) * p.polar.angles + t] = v;
       }
-      polar_[i] = v;
-    }
   }
 
   /// K̂(A_j⁻¹ p) at every half-spectrum bin, into `half`.
   void rotatedSpectrum(int j, detail::FftBuffer<Complex>& half) const {
     const detail::PolarGrid& g = plan_.polar;
-    const int shift = j * g.nphi;
+    const int shift = (j * g.nphi) % g.angles;
     for (std::size_t bin = 0; bin < g.bins(); ++bin) {
       Complex v(0);
       for (int k = 0; k < 4; ++k) {
         const detail::Tap<float>& t = taps_[bin * 4 + k];
-        const int radius = t.index / g.angles, angle = t.index % g.angles;
-        const int source = radius * g.angles + (angle - shift % g.angles + g.angles) % g.angles;
-        v += static_cast<double>(t.weight) * polar_[source];
+        const int angle = t.index % g.angles;  // t.index = radius·angles + angle
+        const int shifted = angle >= shift ? angle - shift : angle - shift + g.angles;
+        v += static_cast<double>(t.weight) * polar_[t.index - angle + shifted];
       }
       half[bin] = v;
     }
@@ -284,9 +318,9 @@ void directCorrelate(const Plan& p, const std::vector<double>& obstacles,
     }
 }
 
-CellClass decide(double touchedCount, double fullCount) {
+CellClass decide(double touchedCount, double collisionCount) {
   if (touchedCount < 0.5) return CellClass::Free;
-  if (fullCount > 0.5) return CellClass::Collision;
+  if (collisionCount > 0.5) return CellClass::Collision;
   return CellClass::Band;
 }
 
@@ -308,7 +342,7 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
                              " working), more than the " + gib(limit) +
                              " allowed; use a larger cell, fewer orientations or no overlap values");
   if (options.method == OverlapMethod::Direct) {
-    const double ops = 3.0 * plan.grid.size() * plan.kernel.nx * plan.kernel.ny;
+    const double ops = 5.0 * plan.grid.size() * plan.kernel.nx * plan.kernel.ny;
     if (ops > kMaxDirectOperations)
       throw std::invalid_argument("method 'direct' would take " + std::to_string(ops) +
                                   " multiply-adds; it is a reference for small grids — use dmg or rotate");
@@ -320,15 +354,16 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
   storage->ownedClasses.assign(packedClassBytes(plan.grid.size()), 0);
   if (options.storeOverlap) storage->ownedOverlap.assign(plan.grid.size(), 0.0f);
 
-  const std::vector<double> obstacles = rasterizeCoverage(world.obstacles, plan.frame);
+  std::vector<double> obstacles = rasterizeCoverage(world.obstacles, plan.frame);
   std::unique_ptr<Correlator> correlator;
   std::unique_ptr<PolarRobot> polarRobot;
-  std::vector<double> touchedObstacles, fullObstacles;
+  std::vector<double> touchedObstacles, pairObstacles[3];
   if (options.method == OverlapMethod::Direct) {
     touchedObstacles = thresholded(obstacles, kTouchedCoverage);
-    fullObstacles = thresholded(obstacles, 0.5 + 1e-9);
+    for (int i = 0; i < 3; ++i) pairObstacles[i] = thresholded(obstacles, kCollisionPairs[i].obstacle);
   } else {
     correlator = std::make_unique<Correlator>(plan, obstacles);
+    std::vector<double>().swap(obstacles);  // the spectra hold everything the FFTs need
     if (options.method == OverlapMethod::Dmg)
       polarRobot = std::make_unique<PolarRobot>(plan, *correlator, weightedRaster(plan, 0.0, options));
   }
@@ -340,9 +375,13 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
       g.orientations,
       [&](long begin, long end) {
         std::vector<std::uint8_t> classes(g.sliceSize());
-        std::vector<double> weighted, touched, full;
+        std::vector<double> weighted, touched, full, term;
         std::unique_ptr<Correlator::Buffers> b;
-        if (correlator) b = std::make_unique<Correlator::Buffers>(correlator->buffers());
+        std::unique_ptr<detail::FftBuffer<Complex>> sum;
+        if (correlator) {
+          b = std::make_unique<Correlator::Buffers>(correlator->buffers());
+          sum = std::make_unique<detail::FftBuffer<Complex>>(correlator->fft().complexSize());
+        }
         for (long jl = begin; jl < end; ++jl) {
           const int j = static_cast<int>(jl);
           const KernelRasters k = kernelRasters(plan, g.theta(j), options);
@@ -356,12 +395,16 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
           };
           if (options.method == OverlapMethod::Direct) {
             directCorrelate(plan, touchedObstacles, k.touched, touched);
-            directCorrelate(plan, fullObstacles, k.full, full);
+            full.assign(g.sliceSize(), 0.0);  // Σ over the collision pairs
+            for (int i = 0; i < 3; ++i) {
+              directCorrelate(plan, pairObstacles[i], k.eroded[i], term);
+              for (std::size_t s = 0; s < full.size(); ++s) full[s] += term[s];
+            }
             if (c) directCorrelate(plan, obstacles, k.weighted, weighted);
           } else {
             correlator->correlate(k.touched, Correlator::Touched, *b);
             collect(touched);
-            correlator->correlate(k.full, Correlator::Full, *b);
+            correlator->correlateCollisionPairs(k, *b, *sum);
             collect(full);
             if (c) {
               if (polarRobot) {

@@ -55,21 +55,26 @@ bool spectrumTap(const PolarGrid& g, int kx, int ky, T weight, Tap<T>& tap) {
 }  // namespace
 
 template <class T>
-std::vector<Tap<T>> polarFromSpectrumTaps(const PolarGrid& g) {
-  std::vector<Tap<T>> taps(g.points() * 4, Tap<T>{0, T(0), false});
-  for (int k = 0; k < g.radii; ++k) {
-    for (int t = 0; t < g.angles; ++t) {
-      double qx, qy;
-      g.polarPoint(k, t, qx, qy);
-      const double fx = qx * g.frameX * g.cell / kTwoPi, fy = qy * g.frameY * g.cell / kTwoPi;
-      const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
-      const double wx = fx - x0, wy = fy - y0;
-      const std::size_t p = static_cast<std::size_t>(k) * g.angles + t;
-      const double w[4] = {(1 - wx) * (1 - wy), wx * (1 - wy), (1 - wx) * wy, wx * wy};
-      const int cx[4] = {x0, x0 + 1, x0, x0 + 1}, cy[4] = {y0, y0, y0 + 1, y0 + 1};
-      for (int c = 0; c < 4; ++c) spectrumTap(g, cx[c], cy[c], T(w[c]), taps[p * 4 + c]);
-    }
+void polarPointTaps(const PolarGrid& g, int k, int t, Tap<T> taps[4]) {
+  double qx, qy;
+  g.polarPoint(k, t, qx, qy);
+  const double fx = qx * g.frameX * g.cell / kTwoPi, fy = qy * g.frameY * g.cell / kTwoPi;
+  const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
+  const double wx = fx - x0, wy = fy - y0;
+  const double w[4] = {(1 - wx) * (1 - wy), wx * (1 - wy), (1 - wx) * wy, wx * wy};
+  const int cx[4] = {x0, x0 + 1, x0, x0 + 1}, cy[4] = {y0, y0, y0 + 1, y0 + 1};
+  for (int c = 0; c < 4; ++c) {
+    taps[c] = Tap<T>{0, T(0), false};
+    spectrumTap(g, cx[c], cy[c], T(w[c]), taps[c]);
   }
+}
+
+template <class T>
+std::vector<Tap<T>> polarFromSpectrumTaps(const PolarGrid& g) {
+  std::vector<Tap<T>> taps(g.points() * 4);
+  for (int k = 0; k < g.radii; ++k)
+    for (int t = 0; t < g.angles; ++t)
+      polarPointTaps(g, k, t, taps.data() + (static_cast<std::size_t>(k) * g.angles + t) * 4);
   return taps;
 }
 
@@ -99,6 +104,8 @@ std::vector<Tap<T>> spectrumFromPolarTaps(const PolarGrid& g) {
   return taps;
 }
 
+template void polarPointTaps<float>(const PolarGrid&, int, int, Tap<float>[4]);
+template void polarPointTaps<double>(const PolarGrid&, int, int, Tap<double>[4]);
 template std::vector<Tap<float>> polarFromSpectrumTaps<float>(const PolarGrid&);
 template std::vector<Tap<double>> polarFromSpectrumTaps<double>(const PolarGrid&);
 template std::vector<Tap<float>> spectrumFromPolarTaps<float>(const PolarGrid&);

@@ -43,8 +43,12 @@ struct PolarGrid {
   void polarPoint(int k, int t, double& qx, double& qy) const;
 };
 
-/// 4 taps per polar point into the half spectrum; frequencies beyond Nyquist get weight 0
-/// (band-limited functions: no aliased value is ever interpolated).
+/// The 4 taps of polar point (k, t) into the half spectrum; frequencies beyond Nyquist get
+/// weight 0 (band-limited functions: no aliased value is ever interpolated).
+template <class T>
+void polarPointTaps(const PolarGrid& g, int k, int t, Tap<T> taps[4]);
+
+/// polarPointTaps for every polar point, at [(k·angles + t)·4 + c].
 template <class T>
 std::vector<Tap<T>> polarFromSpectrumTaps(const PolarGrid& g);
 

@@ -75,3 +75,29 @@ foreach(name test_fcl_world test_fcl_validity_checker test_motion_validation tes
   dmg_add_test(${name})
   target_link_libraries(${name} PRIVATE dmg::ompl)
 endforeach()
+
+# Validity from the grid
+foreach(name test_grid_soundness test_grid_validity_checker)
+  dmg_add_test(${name})
+  target_link_libraries(${name} PRIVATE dmg::ompl)
+endforeach()
+add_dependencies(test_grid_validity_checker dmg_cli)
+target_compile_definitions(test_grid_validity_checker PRIVATE DMG_CLI="$<TARGET_FILE:dmg_cli>")
+target_link_libraries(test_grid_validity_checker PRIVATE nlohmann_json::nlohmann_json)
+
+# Arm inverse kinematics
+dmg_add_test(test_arm_ik)
+dmg_add_test(test_ik_cli)
+add_dependencies(test_ik_cli dmg_cli)
+target_compile_definitions(test_ik_cli PRIVATE DMG_CLI="$<TARGET_FILE:dmg_cli>")
+target_link_libraries(test_ik_cli PRIVATE nlohmann_json::nlohmann_json)
+
+# Benchmarks
+dmg_add_test(test_bench_cli)
+add_dependencies(test_bench_cli dmg_cli)
+target_compile_definitions(test_bench_cli PRIVATE DMG_CLI="$<TARGET_FILE:dmg_cli>")
+target_link_libraries(test_bench_cli PRIVATE nlohmann_json::nlohmann_json)
+
+# Arm planning
+dmg_add_test(test_arm_planning)
+target_link_libraries(test_arm_planning PRIVATE dmg::ompl)

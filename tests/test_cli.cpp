@@ -4,6 +4,8 @@
 // and what was expected, and that no output file is left behind.
 #include <gtest/gtest.h>
 
+#include "support/cli_run.hpp"
+
 #include "support/npy_bytes.hpp"
 #include <sys/wait.h>
 
@@ -34,44 +36,11 @@ namespace fs = std::filesystem;
 
 constexpr double kCell = 0.1;
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string readAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-/// A fresh directory for one test under gtest's temp dir.
-std::string testDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir =
-      fs::path(::testing::TempDir()) / ("dmg_cli_" + std::string(info->name()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string() + "/";
-}
-
-std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-/// Runs `dmg <args>` (args already shell-quoted where needed), capturing stdout and stderr.
-CliRun runDmg(const std::string& dir, const std::string& args) {
-  const std::string outPath = dir + "stdout.txt", errPath = dir + "stderr.txt";
-  const std::string command = quoted(DMG_CLI) + " " + args + " >" + quoted(outPath) + " 2>" +
-                              quoted(errPath) + " </dev/null";
-  const int status = std::system(command.c_str());
-  CliRun r;
-  r.code = status == -1 ? -1 : (WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status));
-  r.out = readAll(outPath);
-  r.err = readAll(errPath);
-  return r;
-}
+using dmg::test::CliRun;
+using dmg::test::quoted;
+using dmg::test::readAll;
+using dmg::test::runDmg;
+std::string testDir() { return dmg::test::testDir("dmg_cli_"); }
 
 std::string convolveArgs(const std::string& a, const std::string& b, const std::string& out,
                          const std::string& extra = "--cell 0.1") {

@@ -31,7 +31,7 @@ TEST(CspaceCli, BuildsQueriesRendersAndExports) {
   const test::CliRun built = runDmg(dir, buildArgs(grid, "--json"));
   ASSERT_EQ(built.code, 0) << built.err;
   const auto summary = nlohmann::json::parse(built.out);
-  EXPECT_EQ(summary["method"], "dmg");
+  EXPECT_EQ(summary["method"], "rotate");
   EXPECT_EQ(summary["grid"]["orientations"], 8);
   const double free = summary["classes"]["free"], band = summary["classes"]["band"], col = summary["classes"]["collision"];
   EXPECT_NEAR(free + band + col, 1.0, 1e-9);

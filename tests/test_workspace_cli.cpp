@@ -3,6 +3,8 @@
 // cases check the exit code, that the message names the file or option and what was
 // expected, and that no output file (not even a partial one) is left behind.
 #include <gtest/gtest.h>
+
+#include "support/cli_run.hpp"
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -27,41 +29,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string readAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-std::string testDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(::testing::TempDir()) / ("dmg_ws_cli_" + std::string(info->name()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string() + "/";
-}
-
-std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-CliRun runDmg(const std::string& dir, const std::string& args) {
-  const std::string outPath = dir + "stdout.txt", errPath = dir + "stderr.txt";
-  const std::string command = quoted(DMG_CLI) + " " + args + " >" + quoted(outPath) + " 2>" +
-                              quoted(errPath) + " </dev/null";
-  const int status = std::system(command.c_str());
-  CliRun r;
-  r.code = status == -1 ? -1 : (WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status));
-  r.out = readAll(outPath);
-  r.err = readAll(errPath);
-  return r;
-}
+using dmg::test::CliRun;
+using dmg::test::quoted;
+using dmg::test::readAll;
+using dmg::test::runDmg;
+std::string testDir() { return dmg::test::testDir("dmg_ws_cli_"); }
 
 void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 

@@ -7,7 +7,7 @@
 // at a sample sits on the pixel lattice. Obstacles and robot are rasterized by exact area
 // coverage (geometry.hpp), so c converges to the exact area ratio as the cell shrinks.
 //
-// Methods for c (OverlapMethod):
+// Methods for c (OverlapMethod; the classes below are the same whichever is chosen):
 //  * Dmg — the paper's: one FFT of the robot, Cartesian → polar interpolation onto N·N_φ
 //    angles, the rotation by θ_j as an index shift of j·N_φ angles, polar → Cartesian,
 //    product with the obstacles' spectrum, one inverse FFT per orientation.
@@ -38,10 +38,14 @@
 //    interior points q of the obstacle lie arbitrarily close to p; the pixel P holding q has
 //    obstacle coverage > 0, and every point of P is within h·√2 of q, so P ⊂ robot(s) ⊕ D:
 //    P is touched by both, the count is >= 1, and s is not free.
-//  * collision ⇔ some pixel has coverage > ½ both by the obstacles and by the robot eroded
-//    by `margin`: then the two share more than half a pixel each, so they overlap with
-//    positive area, and robot(g) ⊇ robot(s) ⊖ margin overlaps the obstacle for every g whose
-//    nearest sample is s.
+//  * collision ⇔ some pixel is covered by the obstacles and by the robot eroded by `margin`
+//    with coverages a + b > 1: then the two share more than a·cell² + b·cell² − cell² > 0 of
+//    that pixel, so they overlap with positive area, and robot(g) ⊇ robot(s) ⊖ margin overlaps
+//    the obstacle for every g whose nearest sample is s. The test is the sum of three integer
+//    counts, one per threshold pair (a > ½ and b > ½; a full and b touched; a touched and b
+//    full — full meaning coverage > kFullCoverage), computed with one inverse FFT. The second
+//    and third pairs matter for thin robots and thin walls: an L of 0.25 m bars eroded by
+//    0.1 m never covers half of a 0.11 m pixel, but a wall's inner pixels are full.
 //  * band: everything else — these states go to an exact check (FCL) in the validity checker.
 // Dilation and erosion are conservative polygon offsets (geometry.hpp), so the argument holds
 // for the polygons used. Obstacle slivers thinner than ~1e-9 of a cell are below resolution.
@@ -69,11 +73,18 @@ OverlapMethod parseOverlapMethod(const std::string& name);  ///< "dmg" | "rotate
 
 /// Coverage above which a pixel counts as touched by a shape (see the classes above).
 constexpr double kTouchedCoverage = 1e-9;
+/// Coverage above which a pixel counts as full: kFullCoverage + kTouchedCoverage > 1, and
+/// both are far beyond the rasterizer's rounding (~1e-12).
+constexpr double kFullCoverage = 1 - 0.5e-9;
 
 struct CspaceOptions {
   double cell = 0;            ///< h in metres; 0: the state box's longer side / 512
   int orientations = 72;      ///< N
-  OverlapMethod method = OverlapMethod::Dmg;
+  /// Rotate by default: measured (bench/bench_cspace, 2 cores) it is 1.3–1.5× faster than Dmg
+  /// here — for a robot much smaller than the map, rasterizing it at θ_j and one FFT cost less
+  /// than the polar rotation of a whole frame's spectrum — and it is exact. Dmg agrees with it
+  /// to r ≈ 1e-5. The classes do not depend on the method.
+  OverlapMethod method = OverlapMethod::Rotate;
   int nphi = 0;               ///< Dmg: polar angles per rotation step, 0 = auto (fourier.hpp)
   double rimValue = 1;        ///< V >= 1 (1: no rim)
   double rimScale = 1;        ///< k >= 1: the inner robot is scaled by 1/k
@@ -93,7 +104,11 @@ struct MemoryEstimate {
 
 /// Parameters a grid was built with (stored in the grid file).
 struct CspaceBuildInfo {
-  OverlapMethod method = OverlapMethod::Dmg;
+  /// Rotate by default: measured (bench/bench_cspace, 2 cores) it is 1.3–1.5× faster than Dmg
+  /// here — for a robot much smaller than the map, rasterizing it at θ_j and one FFT cost less
+  /// than the polar rotation of a whole frame's spectrum — and it is exact. Dmg agrees with it
+  /// to r ≈ 1e-5. The classes do not depend on the method.
+  OverlapMethod method = OverlapMethod::Rotate;
   int nphi = 0;
   double rimValue = 1, rimScale = 1;
   double displacement = 0;  ///< m, worst case

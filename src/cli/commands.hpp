@@ -15,5 +15,8 @@ void addConvolveCommand(CLI::App& app, Action& action);
 void addWorkspaceCommand(CLI::App& app, Action& action);
 void addCspaceCommands(CLI::App& app, Action& action);  ///< cspace, query, render, export
 void addPlanCommands(CLI::App& app, Action& action);    ///< plan, check
+void addBenchCommand(CLI::App& app, Action& action);
+void addIkCommand(CLI::App& app, Action& action);       ///< ik (arm_ik.hpp)
+void addPlanArmCommand(CLI::App& app, Action& action);  ///< plan-arm (arm_planning.hpp)
 
 }  // namespace dmg::cli

@@ -58,7 +58,7 @@ struct Inputs {
 
 struct CspaceArgs {
   Inputs inputs;
-  std::string out, rim, method = "dmg";
+  std::string out, rim, method = "rotate";
   double cell = 0, margin = 0, memoryGiB = 0;
   int orientations = 72, nphi = 0;
   bool noOverlap = false, json = false;
@@ -144,38 +144,35 @@ OverlapGrid openGrid(const std::string& path, const Inputs& inputs, World* world
 
 struct QueryArgs {
   std::string grid, states, out;
+  bool json = false;
 };
 
 int runQuery(const QueryArgs& a) {
   const OverlapGrid grid = loadOverlapGrid(a.grid);
-  std::ifstream in(a.states);
-  if (!in) throw std::runtime_error("states file '" + a.states + "': cannot open");
-  std::ofstream file;
-  if (!a.out.empty()) {
-    file.open(a.out);
-    if (!file) throw std::runtime_error("output '" + a.out + "': cannot be written");
-  }
-  std::ostream& out = a.out.empty() ? std::cout : file;
+  if (!a.out.empty()) checkWritable(a.out, "output");
+  // Answers are collected first, so a malformed line leaves no half-written output file.
+  if (a.json && a.out.empty()) throw std::invalid_argument("--json needs -o: stdout carries the summary");
+  std::ostringstream out;
   out << "x,y,theta,overlap,class\n";
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream fields(line);
-    double v[3];
-    char c1 = 0, c2 = 0;
-    if (!(fields >> v[0] >> c1 >> v[1] >> c2 >> v[2]) || c1 != ',' || c2 != ',' ||
-        !(fields >> std::ws).eof() || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2])) {
-      if (number == 1 && line.rfind("x", 0) == 0) continue;  // a header line
-      throw std::runtime_error("states file '" + a.states + "' line " + std::to_string(number) +
-                               ": expected x,y,theta (three finite numbers), got '" + line + "'");
-    }
-    const CellClass c = grid.classify(v[0], v[1], v[2]);
-    out << v[0] << ',' << v[1] << ',' << v[2] << ',';
-    if (grid.hasOverlap()) out << grid.overlap(v[0], v[1], v[2]);
+  std::size_t counts[4] = {0, 0, 0, 0};
+  forEachState(a.states, [&](double x, double y, double theta) {
+    const CellClass c = grid.classify(x, y, theta);
+    ++counts[static_cast<int>(c)];
+    out << x << ',' << y << ',' << theta << ',';
+    if (grid.hasOverlap()) out << grid.overlap(x, y, theta);
     out << ',' << toString(c) << '\n';
+  });
+  if (a.out.empty()) {
+    std::cout << out.str();
+  } else if (!(std::ofstream(a.out) << out.str())) {
+    throw std::runtime_error("output '" + a.out + "': write failed");
   }
+  if (a.json)
+    std::cout << nlohmann::json{{"command", "query"}, {"grid", a.grid}, {"output", a.out},
+                                {"states", counts[0] + counts[1] + counts[2] + counts[3]},
+                                {"free", counts[0]}, {"band", counts[1]}, {"collision", counts[2]},
+                                {"out_of_bounds", counts[3]}}.dump()
+              << "\n";
   return 0;
 }
 
@@ -184,6 +181,7 @@ struct RenderArgs {
   Inputs inputs;
   double theta = 0, epsilon = 0.03;
   int zoom = 2;
+  bool json = false;
 };
 
 /// The paper's Figs. 3–4: C-obstacle grey levels, the contour c = ε (red), the band (amber),
@@ -235,13 +233,19 @@ int runRender(const RenderArgs& a) {
                     static_cast<std::uint8_t>(gr), static_cast<std::uint8_t>(b));
     }
   writePng(a.out, image);
-  std::cout << "slice θ = " << g.theta(j) << " (j = " << j << ") -> " << a.out << "\n";
+  if (a.json)
+    std::cout << nlohmann::json{{"command", "render"}, {"grid", a.grid}, {"output", a.out}, {"slice", j},
+                                {"theta", g.theta(j)}, {"epsilon", a.epsilon}, {"width", image.width},
+                                {"height", image.height}}.dump()
+              << "\n";
+  else
+    std::cout << "slice θ = " << g.theta(j) << " (j = " << j << ") -> " << a.out << "\n";
   return 0;
 }
 
 struct ExportArgs {
   std::string grid, out;
-  bool classes = false;
+  bool classes = false, json = false;
 };
 
 int runExport(const ExportArgs& a) {
@@ -255,11 +259,17 @@ int runExport(const ExportArgs& a) {
       for (int iy = 0; iy < g.ny; ++iy)
         for (int ix = 0; ix < g.nx; ++ix) values[g.index(ix, iy, j)] = static_cast<float>(grid.classAt(ix, iy, j));
     writeNpy(a.out, shape, values.data());
-    std::cout << "classes (0 free, 1 band, 2 collision) -> " << a.out << "\n";
   } else {
     writeNpy(a.out, shape, grid.overlapData());
-    std::cout << "overlap c -> " << a.out << "\n";
   }
+  const bool classes = a.classes || !grid.hasOverlap();
+  if (a.json)
+    std::cout << nlohmann::json{{"command", "export"}, {"grid", a.grid}, {"output", a.out},
+                                {"values", classes ? "classes" : "overlap"},
+                                {"shape", shape}}.dump()
+              << "\n";
+  else
+    std::cout << (classes ? "classes (0 free, 1 band, 2 collision) -> " : "overlap c -> ") << a.out << "\n";
   return 0;
 }
 
@@ -295,6 +305,7 @@ void addCspaceCommands(CLI::App& app, Action& action) {
     cmd->add_option("grid", a->grid, "grid file")->required();
     cmd->add_option("--states", a->states, "CSV of x,y,theta lines")->required();
     cmd->add_option("-o,--output", a->out, "output CSV (default: stdout)");
+    cmd->add_flag("--json", a->json, "with -o: print a one-line JSON summary (class counts)");
     cmd->callback([a, &action] { action = [a] { return runQuery(*a); }; });
   }
   {
@@ -308,6 +319,7 @@ void addCspaceCommands(CLI::App& app, Action& action) {
         ->check(finiteIn(0, 1, false, "a level in [0, 1]"));
     cmd->add_option("--zoom", a->zoom, "pixels per cell")->capture_default_str()->check(CLI::Range(1, 16));
     cmd->add_option("-o,--output", a->out, "PNG to write")->required();
+    cmd->add_flag("--json", a->json, "print a one-line JSON summary");
     cmd->callback([a, &action] { action = [a] { return runRender(*a); }; });
   }
   {
@@ -316,6 +328,7 @@ void addCspaceCommands(CLI::App& app, Action& action) {
     cmd->add_option("grid", a->grid, "grid file")->required();
     cmd->add_flag("--classes", a->classes, "export the classes (0 free, 1 band, 2 collision)");
     cmd->add_option("-o,--output", a->out, ".npy to write")->required();
+    cmd->add_flag("--json", a->json, "print a one-line JSON summary");
     cmd->callback([a, &action] { action = [a] { return runExport(*a); }; });
   }
 }

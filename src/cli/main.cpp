@@ -12,6 +12,9 @@ int main(int argc, char** argv) {
   dmg::cli::addWorkspaceCommand(app, action);
   dmg::cli::addCspaceCommands(app, action);
   dmg::cli::addPlanCommands(app, action);
+  dmg::cli::addBenchCommand(app, action);
+  dmg::cli::addIkCommand(app, action);
+  dmg::cli::addPlanArmCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -15,42 +15,10 @@
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "dmg/ompl/planning.hpp"
+#include "planning_args.hpp"
 
 namespace dmg::cli {
 namespace {
-
-/// The options every planning command shares.
-struct PlanningArgs {
-  std::string problem, checker = "grid", space = "se2", gridCache;
-  double cell = 0, turningRadius = 1;
-  int orientations = 72;
-
-  void add(CLI::App* cmd) {
-    cmd->add_option("--problem", problem, "problem .cfg (OMPL.app format; world and robot may be ours)")->required();
-    cmd->add_option("--checker", checker, "grid (grid first, FCL in the band) or fcl (FCL only)")
-        ->capture_default_str()->check(CLI::IsMember({"grid", "fcl"}));
-    cmd->add_option("--space", space, "se2, dubins or reedsshepp")->capture_default_str()
-        ->check(CLI::IsMember({"se2", "dubins", "reedsshepp"}));
-    cmd->add_option("--turning-radius", turningRadius, "Dubins / Reeds–Shepp turning radius (m)")
-        ->capture_default_str()->check(finiteIn(0, 1e6, true, "a radius in metres > 0"));
-    cmd->add_option("--cell", cell, "grid cell size in metres (0: the bounds' longer side / 512)")
-        ->capture_default_str()->check(finiteIn(0, 1e6, false, "a cell size in metres >= 0"));
-    cmd->add_option("--orientations", orientations, "grid orientations N")->capture_default_str()->check(CLI::Range(1, 4096));
-    cmd->add_option("--grid", gridCache, "grid cache file (default: beside the problem)");
-  }
-
-  PlanningContext context() const {
-    PlanningOptions o;
-    o.space = space == "dubins" ? SpaceKind::Dubins : space == "reedsshepp" ? SpaceKind::ReedsShepp : SpaceKind::SE2;
-    o.turningRadius = turningRadius;
-    o.checker = checker == "fcl" ? CheckerKind::Fcl : CheckerKind::Grid;
-    o.grid.cell = cell;
-    o.grid.orientations = orientations;
-    o.grid.storeOverlap = false;  // planning needs only the classes
-    o.gridCache = gridCache;
-    return makePlanningContext(loadProblem(problem), o);
-  }
-};
 
 struct PlanArgs {
   PlanningArgs planning;
@@ -110,28 +78,14 @@ struct CheckArgs {
 };
 
 int runCheck(const CheckArgs& a) {
-  std::ifstream in(a.states);
-  if (!in) throw std::runtime_error("states file '" + a.states + "': cannot open");
+  if (!std::ifstream(a.states)) throw std::runtime_error("states file '" + a.states + "': cannot open");
   const PlanningContext c = a.planning.context();
   std::cout << "x,y,theta,valid,source\n";
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream fields(line);
-    double x, y, t;
-    char c1 = 0, c2 = 0;
-    if (!(fields >> x >> c1 >> y >> c2 >> t) || c1 != ',' || c2 != ',' || !(fields >> std::ws).eof() ||
-        !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(t)) {
-      if (number == 1 && line.rfind("x", 0) == 0) continue;  // a header line
-      throw std::runtime_error("states file '" + a.states + "' line " + std::to_string(number) +
-                               ": expected x,y,theta (three finite numbers), got '" + line + "'");
-    }
+  forEachState(a.states, [&](double x, double y, double theta) {
     std::string source;
-    const bool valid = c.check(x, y, t, &source);
-    std::cout << x << ',' << y << ',' << t << ',' << (valid ? "true" : "false") << ',' << source << '\n';
-  }
+    const bool valid = c.check(x, y, theta, &source);
+    std::cout << x << ',' << y << ',' << theta << ',' << (valid ? "true" : "false") << ',' << source << '\n';
+  });
   return 0;
 }
 

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_support.hpp"
 #include "commands.hpp"
 #include "dmg/arm.hpp"
 #include "dmg/arm_density.hpp"
@@ -272,18 +273,6 @@ int runWorkspace(const WorkspaceArgs& args) {
   return 0;
 }
 
-/// A finite number in [low, high] (CLI11's Range lets NaN through).
-CLI::Validator finiteIn(double low, double high, const std::string& what) {
-  return CLI::Validator(
-      [=](std::string& text) -> std::string {
-        double v = 0;
-        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v) || v < low || v > high)
-          return "expected " + what + ", got " + text;
-        return {};
-      },
-      what);
-}
-
 }  // namespace
 
 void addWorkspaceCommand(CLI::App& app, Action& action) {
@@ -300,7 +289,7 @@ void addWorkspaceCommand(CLI::App& app, Action& action) {
       ->delimiter(',');
   cmd->add_option("--cell", args->cell, "cell size in metres (0: the arm's reach / 62)")
       ->capture_default_str()
-      ->check(finiteIn(0, 1e6, "a cell size in metres, 0 (automatic) to 1e6"));
+      ->check(finiteIn(0, 1e6, false, "a cell size in metres, 0 (automatic) to 1e6"));
   cmd->add_option("--orientations", args->orientations,
                   "N (0: the common stop count of revolute arms, else 10)")
       ->capture_default_str()
@@ -313,7 +302,7 @@ void addWorkspaceCommand(CLI::App& app, Action& action) {
                 "W-reachable.npy beside W.npy; the PNG contour follows it)");
   cmd->add_option("--pad", args->padding, "zero-padding factor of the FFT frame (>= 2)")
       ->capture_default_str()
-      ->check(finiteIn(2, 16, "a padding factor from 2 to 16"));
+      ->check(finiteIn(2, 16, false, "a padding factor from 2 to 16"));
   cmd->add_option("-o,--output", args->out, "output .npy (float32)")->required();
   cmd->add_option("--png", args->png, "PNG slices, linear scale; the log scale goes to *-log.png");
   cmd->add_flag("--json", args->json, "print a one-line JSON summary");

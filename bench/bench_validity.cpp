@@ -1,0 +1,352 @@
+// Validity-check benchmark: the grid-first GridValidityChecker against the FCL-only
+// FclValidityChecker (the baseline OMPL.app users have), both measured in this process on the
+// same states, for each bundled problem and several grid resolutions.
+//
+//   bench_validity [--quick] [--json FILE] [--levels D:N,D:N,...] [--states M] [--problems NAME,...]
+//
+// A level D:N is the grid cell = the bounds' longer side / D with N orientations; the default
+// 450:72,900:144 halves the cell and doubles N. Two state sets per problem, the same at every
+// level: uniform in the bounds, and "near path" — Gaussian perturbations (σ = the robot's
+// radius in x and y, 0.5 rad in θ) of a path RRTConnect found, the states a planner queries
+// in narrow passages, where the band is densest. Per set: the share of states the grid sends
+// to FCL (band), time per isValid for each checker, their ratio, and disagreements with FCL
+// (must be 0 both ways, grid_validity_checker.hpp). Grids are built here, timed, cached in a
+// temporary folder only to load them the way planning does, and deleted.
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/util/Console.h>
+
+#include "dmg/ompl/planning.hpp"
+#include "dmg/progress.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace ob = ::ompl::base;
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+struct Level {
+  int divisor, orientations;
+};
+
+struct Options {
+  bool quick = false;
+  std::string json;
+  std::vector<Level> levels = {{450, 72}, {900, 144}};
+  std::size_t states = 100000;
+  std::string only;  // problem names containing one of these (comma-separated); "" = all
+};
+
+template <class F>
+double seconds(F&& f) {
+  const auto t0 = Clock::now();
+  f();
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string fmtTime(double s) {
+  char buf[32];
+  if (s < 1e-6)
+    std::snprintf(buf, sizeof buf, "%.0f ns", s * 1e9);
+  else if (s < 1e-3)
+    std::snprintf(buf, sizeof buf, "%.2f us", s * 1e6);
+  else if (s < 1)
+    std::snprintf(buf, sizeof buf, "%.1f ms", s * 1e3);
+  else
+    std::snprintf(buf, sizeof buf, "%.1f s", s);
+  return buf;
+}
+
+/// OMPL states for poses, owned by the space information that allocated them.
+class StateSet {
+ public:
+  StateSet(ob::SpaceInformationPtr si, const std::vector<dmg::Pose2>& poses) : si_(std::move(si)) {
+    for (const dmg::Pose2& g : poses) {
+      ob::State* s = si_->allocState();
+      auto* se2 = s->as<ob::SE2StateSpace::StateType>();
+      se2->setXY(g.x, g.y);
+      se2->setYaw(g.theta);
+      states_.push_back(s);
+    }
+  }
+  ~StateSet() {
+    for (ob::State* s : states_) si_->freeState(s);
+  }
+  StateSet(const StateSet&) = delete;
+  StateSet& operator=(const StateSet&) = delete;
+  const std::vector<ob::State*>& states() const { return states_; }
+
+ private:
+  ob::SpaceInformationPtr si_;
+  std::vector<ob::State*> states_;
+};
+
+std::vector<dmg::Pose2> uniformPoses(const dmg::Box2& b, std::size_t n, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> x(b.minX, b.maxX), y(b.minY, b.maxY), t(-M_PI, M_PI);
+  std::vector<dmg::Pose2> v(n);
+  for (dmg::Pose2& g : v) g = {x(rng), y(rng), t(rng)};
+  return v;
+}
+
+std::vector<dmg::Pose2> nearPathPoses(const std::vector<dmg::Pose2>& path, const dmg::Box2& b, double sigma,
+                                      std::size_t n, std::mt19937_64& rng) {
+  std::uniform_int_distribution<std::size_t> pick(0, path.size() - 1);
+  std::normal_distribution<double> d(0, sigma), dt(0, 0.5);
+  std::vector<dmg::Pose2> v(n);
+  for (dmg::Pose2& g : v) {
+    const dmg::Pose2& p = path[pick(rng)];
+    g = {std::clamp(p.x + d(rng), b.minX, b.maxX), std::clamp(p.y + d(rng), b.minY, b.maxY),
+         std::remainder(p.theta + dt(rng), 2 * M_PI)};
+  }
+  return v;
+}
+
+struct Row {
+  std::string set;
+  double band = 0;          // share of states the grid checker sent to FCL
+  double fcl = 0, grid = 0;  // seconds per isValid
+  double fclBand = 0;        // seconds per FCL check of the band states alone (what the grid pays)
+  double lookup = 0;         // seconds per OverlapGrid::classify alone (the grid checker's floor)
+  std::size_t unsound = 0;   // grid valid, FCL in collision
+  std::size_t strict = 0;    // grid invalid, FCL free
+};
+
+volatile int gSink = 0;
+
+Row measure(const std::string& name, const StateSet& set, dmg::PlanningContext& grid,
+            dmg::PlanningContext& fcl, int reps) {
+  const std::vector<ob::State*>& states = set.states();
+  const double n = static_cast<double>(states.size());
+  Row r;
+  r.set = name;
+  std::vector<char> fclValid(states.size()), gridValid(states.size());
+  r.fcl = seconds([&] {
+            for (std::size_t i = 0; i < states.size(); ++i) fclValid[i] = fcl.fclChecker->isValid(states[i]);
+          }) / n;
+  grid.resetCounts();
+  std::vector<double> times;
+  for (int k = 0; k < reps; ++k)
+    times.push_back(seconds([&] {
+      for (std::size_t i = 0; i < states.size(); ++i) gridValid[i] = grid.gridChecker->isValid(states[i]);
+    }));
+  std::sort(times.begin(), times.end());
+  r.grid = times[times.size() / 2] / n;
+  r.band = grid.fclAnswers() / (n * reps);
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    r.unsound += gridValid[i] && !fclValid[i];
+    r.strict += !gridValid[i] && fclValid[i];
+  }
+  // Band states lie near obstacles, where FCL costs more than its average over all states:
+  // this is why the grid's time is not (1 - band) of FCL's.
+  std::vector<const ob::State*> band;
+  for (const ob::State* s : states) {
+    const auto* se2 = s->as<ob::SE2StateSpace::StateType>();
+    if (grid.grid->classify(se2->getX(), se2->getY(), se2->getYaw()) == dmg::CellClass::Band) band.push_back(s);
+  }
+  std::vector<double> lookups;
+  for (int k = 0; k < reps; ++k)
+    lookups.push_back(seconds([&] {
+      int sum = 0;
+      for (const ob::State* s : states) {
+        const auto* se2 = s->as<ob::SE2StateSpace::StateType>();
+        sum += static_cast<int>(grid.grid->classify(se2->getX(), se2->getY(), se2->getYaw()));
+      }
+      gSink = sum;  // keeps the loop from being optimised away
+    }));
+  std::sort(lookups.begin(), lookups.end());
+  r.lookup = lookups[lookups.size() / 2] / n;
+  if (!band.empty())
+    r.fclBand = seconds([&] {
+                  for (const ob::State* s : band) fclValid[0] = fcl.fclChecker->isValid(s);
+                }) / band.size();
+  return r;
+}
+
+bool parseLevels(const char* text, std::vector<Level>& levels) {
+  levels.clear();
+  std::string s = text;
+  std::size_t pos = 0;
+  while (pos <= s.size()) {
+    const std::size_t end = std::min(s.find(',', pos), s.size());
+    Level l{};
+    if (std::sscanf(s.substr(pos, end - pos).c_str(), "%d:%d", &l.divisor, &l.orientations) != 2 ||
+        l.divisor < 8 || l.orientations < 1)
+      return false;
+    levels.push_back(l);
+    pos = end + 1;
+  }
+  return !levels.empty();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  bool levelsGiven = false;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--quick")) {
+      opt.quick = true;
+    } else if (!std::strcmp(argv[i], "--json") && i + 1 < argc) {
+      opt.json = argv[++i];
+    } else if (!std::strcmp(argv[i], "--levels") && i + 1 < argc && parseLevels(argv[i + 1], opt.levels)) {
+      levelsGiven = true;
+      ++i;
+    } else if (!std::strcmp(argv[i], "--problems") && i + 1 < argc) {
+      opt.only = argv[++i];
+    } else if (!std::strcmp(argv[i], "--states") && i + 1 < argc && std::atol(argv[i + 1]) > 0) {
+      opt.states = static_cast<std::size_t>(std::atol(argv[++i]));
+    } else {
+      std::fprintf(stderr, "usage: %s [--quick] [--json FILE] [--levels D:N,...] [--states M] [--problems NAME,...]\n", argv[0]);
+      return 2;
+    }
+  }
+  if (opt.quick) {  // a smoke test: coarse grids, few states
+    if (!levelsGiven) opt.levels = {{100, 16}, {200, 32}};
+    opt.states = std::min<std::size_t>(opt.states, 2000);
+  }
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  const auto start = Clock::now();
+  const std::string root = DMG_SOURCE_DIR;
+  std::vector<std::string> problems;
+  for (const char* p : {"maps/ompl-mazes/normal.cfg", "maps/ompl-mazes/thick.cfg", "maps/worlds/maze.cfg",
+                        "maps/worlds/bugtrap.cfg"}) {
+    bool keep = opt.only.empty();
+    std::stringstream names(opt.only);
+    for (std::string n; std::getline(names, n, ',');) keep = keep || (!n.empty() && std::strstr(p, n.c_str()));
+    if (keep) problems.push_back(p);
+  }
+  const fs::path tmp = fs::temp_directory_path() / ("dmg_bench_validity_" + std::to_string(::getpid()));
+  fs::create_directories(tmp);
+  const int reps = 3;
+
+  struct Result {
+    std::string problem;
+    dmg::GridSpec spec;
+    double buildSeconds = 0;
+    std::size_t estimateBytes = 0, classBytes = 0;
+    std::array<double, 3> classes{};
+    std::vector<Row> rows;
+  };
+  std::vector<Result> results;
+  dmg::Progress progress("bench_validity", problems.size() * (1 + opt.levels.size()));
+  for (const std::string& rel : problems) {
+    const dmg::Problem problem = dmg::loadProblem(root + "/" + rel);
+    const dmg::Box2& b = problem.bounds;
+    const double side = std::max(b.maxX - b.minX, b.maxY - b.minY);
+    std::mt19937_64 rng(42);
+    const std::vector<dmg::Pose2> uniform = uniformPoses(b, opt.states, rng);
+    std::vector<dmg::Pose2> nearPath;
+    for (std::size_t li = 0; li < opt.levels.size(); ++li) {
+      const Level& level = opt.levels[li];
+      dmg::PlanningOptions o;
+      o.grid.cell = side / level.divisor;
+      o.grid.orientations = level.orientations;
+      o.grid.storeOverlap = false;  // what planning uses
+      o.grid.progress = false;
+      Result res;
+      res.problem = problem.name;
+      res.spec = dmg::cspaceGrid(b, o.grid);
+      res.estimateBytes = dmg::estimateCspaceMemory(problem.world, problem.robot, b, o.grid).total();
+      o.gridCache = (tmp / (problem.name + ".dmgc")).string();
+      {
+        dmg::OverlapGrid built;
+        res.buildSeconds = seconds([&] { built = dmg::buildOverlapGrid(problem.world, problem.robot, b, o.grid); });
+        res.classBytes = built.classBytes();
+        res.classes = built.classFractions();
+        dmg::saveOverlapGrid(o.gridCache, built);
+      }
+      o.checker = dmg::CheckerKind::Grid;
+      dmg::PlanningContext grid = dmg::makePlanningContext(problem, o);  // loads the file just saved
+      o.checker = dmg::CheckerKind::Fcl;
+      dmg::PlanningContext fcl = dmg::makePlanningContext(problem, o);
+      if (li == 0) {  // the path whose neighbourhood is sampled, planned once per problem
+        const dmg::PlanOutcome plan = dmg::solvePlan(grid, "rrtconnect", opt.quick ? 5 : 10);
+        const std::vector<dmg::Pose2> path =
+            plan.solved ? plan.dense : std::vector<dmg::Pose2>{problem.start, problem.goal};
+        nearPath = nearPathPoses(path, b, dmg::maxRadius(problem.robot.shape), opt.states, rng);
+        progress.advance();
+      }
+      const ob::SpaceInformationPtr si = grid.setup->getSpaceInformation();
+      res.rows.push_back(measure("uniform", StateSet(si, uniform), grid, fcl, reps));
+      res.rows.push_back(measure("near path", StateSet(si, nearPath), grid, fcl, reps));
+      results.push_back(res);
+      fs::remove(o.gridCache);
+      progress.advance();
+    }
+  }
+  progress.finish();
+  fs::remove_all(tmp);
+  const double runTime = std::chrono::duration<double>(Clock::now() - start).count();
+
+  json out;
+  out["machine"] = {{"hardware_concurrency", std::thread::hardware_concurrency()}, {"quick", opt.quick}};
+  out["states_per_set"] = opt.states;
+  std::printf("Validity-check benchmark: grid-first checker vs FCL only, %zu states per set, %u hardware "
+              "threads%s\n",
+              opt.states, std::thread::hardware_concurrency(), opt.quick ? ", --quick" : "");
+  std::printf("Per-check times are single-threaded; the grid's includes its FCL calls in the band. "
+              "Build: all threads.\n\n");
+  std::printf("%-12s %-15s %8s %9s %8s %7s | %-9s %6s %9s %9s %8s %9s %7s %7s\n", "problem", "grid", "cell", "build",
+              "est.mem", "classes", "states", "band", "fcl", "grid", "fcl/grid", "fcl@band", "lookup", "wrong");
+  double worstUniform = 1e300, worstNear = 1e300;
+  for (const Result& r : results) {
+    const std::string g = std::to_string(r.spec.nx) + "x" + std::to_string(r.spec.ny) + "x" +
+                          std::to_string(r.spec.orientations);
+    json jr = {{"problem", r.problem}, {"grid", g}, {"cell", r.spec.cell}, {"build_seconds", r.buildSeconds},
+               {"estimate_bytes", r.estimateBytes}, {"class_bytes", r.classBytes},
+               {"sample_fractions", {{"free", r.classes[0]}, {"band", r.classes[1]}, {"collision", r.classes[2]}}}};
+    for (std::size_t k = 0; k < r.rows.size(); ++k) {
+      const Row& w = r.rows[k];
+      char head[160] = "";
+      if (k == 0)
+        std::snprintf(head, sizeof head, "%-12s %-15s %8.4f %9s %6.0fMB %5.1fMB", r.problem.c_str(), g.c_str(),
+                      r.spec.cell, fmtTime(r.buildSeconds).c_str(), r.estimateBytes / 1e6, r.classBytes / 1e6);
+      const double speedup = w.fcl / w.grid;
+      (k == 0 ? worstUniform : worstNear) = std::min(k == 0 ? worstUniform : worstNear, speedup);
+      std::printf("%-70s | %-9s %5.1f%% %9s %9s %7.1fx %9s %7s %3zu/%zu\n", head, w.set.c_str(), 100 * w.band,
+                  fmtTime(w.fcl).c_str(), fmtTime(w.grid).c_str(), speedup, fmtTime(w.fclBand).c_str(),
+                  fmtTime(w.lookup).c_str(), w.unsound, w.strict);
+      jr["sets"].push_back({{"states", w.set}, {"band", w.band}, {"fcl_seconds", w.fcl},
+                            {"grid_seconds", w.grid}, {"speedup", speedup}, {"fcl_band_seconds", w.fclBand}, {"lookup_seconds", w.lookup},
+                            {"grid_valid_fcl_collides", w.unsound}, {"grid_invalid_fcl_free", w.strict}});
+    }
+    out["results"].push_back(jr);
+  }
+  std::printf("\nfcl@band = FCL per check on the band states alone; lookup = classify() alone;\n"
+              "grid ~ lookup + band * fcl@band.\n");
+  std::printf("wrong = grid valid but FCL collides / grid invalid but FCL free (both must be 0).\n");
+  std::printf("Goal (checks >= 20x faster than FCL): uniform %s (worst %.1fx), near path %s (worst %.1fx)\n",
+              worstUniform >= 20 ? "met" : "NOT met", worstUniform, worstNear >= 20 ? "met" : "NOT met", worstNear);
+  std::printf("\nRun time: %.1f s\n", runTime);
+  out["run_seconds"] = runTime;
+  if (!opt.json.empty()) {
+    std::ofstream file(opt.json);
+    file << out.dump(2) << '\n';
+    if (!file) {
+      std::fprintf(stderr, "bench_validity: cannot write %s\n", opt.json.c_str());
+      return 1;
+    }
+  }
+  for (const Result& r : results)
+    for (const Row& w : r.rows)
+      if (w.unsound) return 1;  // an unsound answer fails the smoke test
+  return 0;
+}

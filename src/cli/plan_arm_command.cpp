@@ -1,0 +1,124 @@
+// dmg plan-arm: motion planning for a discretely actuated arm among obstacles, from a start
+// configuration to a goal end-effector frame (density-guided goal sampling, arm_planning.hpp).
+#include <algorithm>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include <ompl/util/Console.h>
+
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "dmg/ompl/arm_planning.hpp"
+
+namespace dmg::cli {
+namespace {
+
+struct PlanArmArgs {
+  std::string arm, map, start, goal, base = "0,0,0", planner = "dlp", tolerance = "0.05,0.1", png, tailCache;
+  double runtime = 10, linkWidth = 0.01;
+  bool json = false;
+};
+
+int runPlanArm(const PlanArmArgs& a) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  if (!a.png.empty()) checkWritable(a.png, "--png");
+  const std::vector<std::string> known = armPlannerNames();
+  if (std::find(known.begin(), known.end(), a.planner) == known.end()) makeArmPlanner(a.planner, nullptr);  // throws
+  const Pose2 goal = parsePose(a.goal, "--goal");
+  const Pose2 base = parsePose(a.base, "--base");
+  const std::vector<int> start = parseArmStates(a.start, "--start");
+  const std::size_t comma = a.tolerance.find(',');
+  double tp = 0, ta = 0;
+  try {
+    std::size_t u1 = 0, u2 = 0;
+    if (comma == std::string::npos) throw std::invalid_argument("");
+    tp = std::stod(a.tolerance.substr(0, comma), &u1);
+    ta = std::stod(a.tolerance.substr(comma + 1), &u2);
+    if (u1 != comma || u2 != a.tolerance.size() - comma - 1 || !(tp >= 0) || !(ta >= 0)) throw std::invalid_argument("");
+  } catch (const std::exception&) {
+    throw std::invalid_argument("--tolerance '" + a.tolerance + "': expected P,A (metres, radians; both >= 0)");
+  }
+  const Arm arm = loadArm(a.arm);
+  const World world = loadWorld(a.map);
+  IkOptions ik;
+  ik.cachePath = a.tailCache.empty() ? defaultTailCachePath(a.arm, ik.cell, ik.orientations) : a.tailCache;
+  auto sampler = std::make_shared<const DensityIkSampler>(arm, ik);
+  ArmPlanningOptions o;
+  o.base = base;
+  o.linkWidth = a.linkWidth;
+  o.positionTolerance = tp;
+  o.orientationTolerance = ta;
+  ArmPlanningContext c = makeArmPlanningContext(arm, world, start, goal, o, sampler);
+  const bool reachable = c.goalRegion->canSample();
+  const ArmPlanOutcome out = solveArmPlan(c, a.planner, a.runtime);
+  if (!a.png.empty()) drawArmPlan(c, out, a.png);
+  nlohmann::json s;
+  s["command"] = "plan-arm";
+  s["arm"] = a.arm;
+  s["map"] = a.map;
+  s["planner"] = a.planner;
+  s["goal"] = {goal.x, goal.y, goal.theta};
+  s["tolerance"] = {tp, ta};
+  s["reachable"] = reachable;
+  s["solved"] = out.solved;
+  s["path_valid"] = out.pathValid;
+  s["solve_seconds"] = out.solveSeconds;
+  s["checks"] = out.checks;
+  s["goal_proposals"] = out.goalProposals;
+  s["tails_from_cache"] = sampler->loadedFromCache();
+  s["path"] = out.path;
+  s["lattice_steps"] = out.dense.empty() ? 0 : out.dense.size() - 1;
+  if (!out.path.empty()) {
+    s["end_frame"] = {out.end.frame.x, out.end.frame.y, out.end.frame.theta};
+    s["position_error"] = out.end.positionError;
+    s["orientation_error"] = out.end.orientationError;
+  }
+  if (a.json) {
+    std::cout << s.dump() << "\n";
+  } else {
+    std::cout << arm.describe() << "\n";
+    if (!reachable) std::cout << "the goal is unreachable within the tolerance (workspace density)\n";
+    std::cout << a.planner << (out.solved ? " reached the goal" : " did not reach the goal") << " in " << out.solveSeconds
+              << " s; " << out.checks << " validity checks, " << out.goalProposals << " goal proposals\n";
+    if (!out.path.empty()) {
+      std::cout << "path (" << out.path.size() << " waypoints, " << out.dense.size() - 1 << " lattice steps, "
+                << (out.pathValid ? "valid" : "INVALID") << "):\n";
+      for (const auto& p : out.path) {
+        for (std::size_t i = 0; i < p.size(); ++i) std::cout << (i ? "," : "") << p[i];
+        std::cout << "\n";
+      }
+      std::cout << "end frame " << out.end.frame.x << " " << out.end.frame.y << " " << out.end.frame.theta
+                << " (position error " << out.end.positionError << " m, orientation error " << out.end.orientationError
+                << " rad)\n";
+    }
+    if (!a.png.empty()) std::cout << "picture: " << a.png << "\n";
+  }
+  return out.solved ? 0 : 2;
+}
+
+}  // namespace
+
+void addPlanArmCommand(CLI::App& app, Action& action) {
+  auto a = std::make_shared<PlanArmArgs>();
+  CLI::App* cmd = app.add_subcommand("plan-arm", "Plan a discretely actuated arm among obstacles to a goal end-effector frame");
+  cmd->add_option("--arm", a->arm, "arm .yaml (binary_vgt / revolute)")->required();
+  cmd->add_option("--map", a->map, "world: polygon .yaml, ROS map .yaml or .dae")->required();
+  cmd->add_option("--start", a->start, "start module states, comma-separated (e.g. 0,0,0,0,0,0,0,0,0,0,0,0)")->required();
+  cmd->add_option("--goal", a->goal, "goal end-effector frame x,y,theta (world)")->required();
+  cmd->add_option("--base", a->base, "the arm's base frame x,y,theta in the world")->capture_default_str();
+  cmd->add_option("--planner", a->planner, "dlp (density lattice planner) or an OMPL planner (rrtconnect, ...)")
+      ->capture_default_str();
+  cmd->add_option("--tolerance", a->tolerance, "goal tolerance P,A: position (m), orientation (rad)")->capture_default_str();
+  cmd->add_option("--runtime", a->runtime, "planning time limit in seconds")->capture_default_str()
+      ->check(finiteIn(0, 1e6, true, "seconds > 0"));
+  cmd->add_option("--link-width", a->linkWidth, "width of the link rectangles (m)")->capture_default_str()
+      ->check(finiteIn(0, 1e3, true, "a width in metres > 0"));
+  cmd->add_option("--tails", a->tailCache, "tail-density cache file (default: beside the arm file)");
+  cmd->add_option("--png", a->png, "write a picture of the motion");
+  cmd->add_flag("--json", a->json, "print a one-line JSON summary");
+  cmd->callback([a, &action] { action = [a] { return runPlanArm(*a); }; });
+}
+
+}  // namespace dmg::cli

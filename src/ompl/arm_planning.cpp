@@ -1,0 +1,211 @@
+// Arm planning contexts, planner names, outcomes and pictures (see the header).
+#include "dmg/ompl/arm_planning.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
+
+#include "dmg/ompl/density_lattice_planner.hpp"
+#include "dmg/ompl/planning.hpp"
+#include "dmg/world_image.hpp"
+
+namespace dmg {
+
+namespace ob = ::ompl::base;
+namespace og = ::ompl::geometric;
+
+ArmPlanningContext makeArmPlanningContext(const Arm& arm, const World& world, const std::vector<int>& start,
+                                          const Pose2& goal, const ArmPlanningOptions& options,
+                                          std::shared_ptr<const DensityIkSampler> sampler) {
+  ArmPlanningContext c;
+  c.arm = arm;
+  c.world = world;
+  c.start = start;
+  c.goal = goal;
+  c.options = options;
+  c.sampler = std::move(sampler);
+  c.space = std::make_shared<ArmStateSpace>(arm);
+  if (options.densitySamplingProbability > 0) {
+    if (!c.sampler) throw std::invalid_argument("arm planning: density sampling needs a DensityIkSampler");
+    useDensityStateSampler(*c.space, c.sampler, goal, options.base, options.densitySamplingProbability);
+  }
+  c.setup = std::make_shared<og::SimpleSetup>(c.space);
+  const ob::SpaceInformationPtr si = c.setup->getSpaceInformation();
+  ArmBodyOptions body;
+  body.base = options.base;
+  body.linkWidth = options.linkWidth;
+  body.selfCollision = options.selfCollision;
+  c.checker = std::make_shared<ArmValidityChecker>(si, world.obstacles, body);
+  c.setup->setStateValidityChecker(c.checker);
+  if (options.densitySamplingProbability > 0)
+    useDensityValidStateSampler(*si, c.sampler, goal, options.base, options.densitySamplingProbability);
+
+  ob::ScopedState<ArmStateSpace> s(c.space);
+  c.space->fromVector(start, s.get());  // throws for a malformed start
+  std::string why;
+  if (!c.checker->check(start, &why)) throw std::runtime_error("the start configuration is invalid: " + why);
+  c.setup->setStartState(s);
+
+  ArmGoalOptions g;
+  g.base = options.base;
+  g.positionTolerance = options.positionTolerance;
+  g.orientationTolerance = options.orientationTolerance;
+  g.proposal = options.goalProposal;
+  g.attempts = options.goalAttempts;
+  c.goalRegion = std::make_shared<ArmGoalRegion>(si, c.sampler, goal, g);
+  c.setup->setGoal(c.goalRegion);
+  c.setup->setup();
+  return c;
+}
+
+std::vector<std::string> armPlannerNames() {
+  std::vector<std::string> names{"dlp"};
+  for (const std::string& n : plannerNames()) names.push_back(n);
+  return names;
+}
+
+ob::PlannerPtr makeArmPlanner(const std::string& name, const ob::SpaceInformationPtr& si) {
+  if (name == "dlp") {
+    if (!si) throw std::invalid_argument("makeArmPlanner: no SpaceInformation");
+    return std::make_shared<DensityLatticePlanner>(si);
+  }
+  const std::vector<std::string> names = plannerNames();
+  if (std::find(names.begin(), names.end(), name) == names.end()) {
+    std::string known;
+    for (const std::string& n : armPlannerNames()) known += (known.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("planner '" + name + "': expected one of " + known);
+  }
+  return makePlanner(name, si);
+}
+
+ArmPlanOutcome solveArmPlan(ArmPlanningContext& context, const std::string& plannerName, double runtime,
+                            bool simplify) {
+  ArmPlanOutcome out;
+  out.planner = plannerName;
+  og::SimpleSetup& setup = *context.setup;
+  setup.clear();
+  setup.setPlanner(makeArmPlanner(plannerName, setup.getSpaceInformation()));
+  context.checker->resetCount();
+  const std::uint64_t proposals0 = context.goalRegion->proposals();
+  const auto t0 = std::chrono::steady_clock::now();
+  const ob::PlannerStatus status = setup.solve(runtime);
+  out.solveSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.checks = context.checker->checkCount();
+  out.goalProposals = context.goalRegion->proposals() - proposals0;
+  if (status != ob::PlannerStatus::EXACT_SOLUTION && status != ob::PlannerStatus::APPROXIMATE_SOLUTION) return out;
+  // Simplify only OMPL's random paths: DLP's are already lattice paths towards the goal.
+  og::PathGeometric path = setup.getSolutionPath();
+  if (simplify && plannerName != "dlp" && status == ob::PlannerStatus::EXACT_SOLUTION) {
+    // Vertex reduction and shortcuts only: OMPL's full simplify() (B-spline smoothing,
+    // checkAndRepair) left about one path in ten invalid in this asymmetric lattice space, so
+    // a simplified path that fails its check is replaced by the planner's own.
+    og::PathGeometric shorter = path;
+    og::PathSimplifier simplifier(setup.getSpaceInformation());
+    simplifier.reduceVertices(shorter);
+    simplifier.shortcutPath(shorter);
+    if (shorter.check()) path = shorter;
+  }
+  out.pathValid = path.check();
+  for (const ob::State* s : path.getStates()) out.path.push_back(context.space->toVector(s));
+  for (std::size_t i = 0; i + 1 < out.path.size(); ++i) {
+    const auto w = context.space->walk(out.path[i], out.path[i + 1]);
+    out.dense.insert(out.dense.end(), w.begin() + (i == 0 ? 0 : 1), w.end());
+  }
+  if (out.path.size() == 1) out.dense = out.path;
+  if (!out.path.empty()) out.end = context.goalRegion->evaluate(out.path.back());
+  out.solved = status == ob::PlannerStatus::EXACT_SOLUTION && out.pathValid && !out.path.empty() &&
+               context.goalRegion->withinTolerance(out.end);
+  return out;
+}
+
+void drawArmPlan(const ArmPlanningContext& context, const ArmPlanOutcome& outcome, const std::string& pngPath,
+                 int maxPixels) {
+  const Pose2& b = context.options.base;
+  const double r = context.arm.reach() * 1.05;
+  Box2 view{b.x - r, b.y - r, b.x + r, b.y + r};
+  if (!context.world.extent.empty()) {
+    view.minX = std::min(view.minX, context.world.extent.minX);
+    view.minY = std::min(view.minY, context.world.extent.minY);
+    view.maxX = std::max(view.maxX, context.world.extent.maxX);
+    view.maxY = std::max(view.maxY, context.world.extent.maxY);
+  }
+  WorldCanvas canvas(view, maxPixels);
+  canvas.drawObstacles(context.world.obstacles);
+  // Links drawn at least two pixels wide, so thin links stay visible.
+  ArmBodyOptions o = context.checker->body().options();
+  o.linkWidth = std::max(o.linkWidth, 2 * canvas.pixelSize());
+  const ArmBody body(context.arm, o);
+  auto drawArm = [&](const std::vector<int>& states, const std::array<std::uint8_t, 3>& rgb, double opacity) {
+    PolygonSet links;
+    for (const ArmLink& l : body.links(states)) links.push_back(body.polygon(l));
+    canvas.fill(links, rgb, opacity);
+  };
+  const std::vector<std::vector<int>>& dense = outcome.dense.empty() ? std::vector<std::vector<int>>{context.start}
+                                                                     : outcome.dense;
+  const std::size_t shown = std::min<std::size_t>(8, dense.size());
+  for (std::size_t k = 1; k + 1 < shown; ++k) drawArm(dense[k * (dense.size() - 1) / (shown - 1)], {90, 120, 200}, 0.35);
+  drawArm(context.start, {30, 170, 60}, 0.9);
+  if (!outcome.dense.empty()) drawArm(dense.back(), {240, 140, 20}, 0.9);
+  std::vector<Point2> trace;
+  for (const auto& s : dense) {
+    const Pose2 e = b * context.arm.forward(s);
+    trace.push_back({e.x, e.y});
+  }
+  canvas.drawPolyline(trace, {220, 30, 30}, 2);
+  // The goal frame: an arrow along its x axis.
+  const Pose2& g = context.goal;
+  const double a = 0.08 * context.arm.reach();
+  const auto tip = g.apply(a, 0), left = g.apply(0.7 * a, 0.2 * a), right = g.apply(0.7 * a, -0.2 * a);
+  canvas.drawPolyline({{g.x, g.y}, {tip[0], tip[1]}, {left[0], left[1]}, {tip[0], tip[1]}, {right[0], right[1]}},
+                      {200, 0, 0}, 3);
+  writePng(pngPath, canvas.image());
+}
+
+std::vector<int> parseArmStates(const std::string& text, const std::string& what) {
+  std::vector<int> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    std::size_t used = 0;
+    int v = 0;
+    try {
+      v = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || item.find_first_not_of(" \t", used) != std::string::npos)
+      throw std::invalid_argument(what + " '" + text + "': expected comma-separated integers, got '" + item + "'");
+    out.push_back(v);
+  }
+  if (out.empty() || (!text.empty() && text.back() == ','))
+    throw std::invalid_argument(what + " '" + text + "': expected comma-separated integers");
+  return out;
+}
+
+Pose2 parsePose(const std::string& text, const std::string& what) {
+  std::stringstream in(text);
+  std::string item;
+  std::vector<double> v;
+  while (std::getline(in, item, ',')) {
+    std::size_t used = 0;
+    double d = 0;
+    try {
+      d = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || item.find_first_not_of(" \t", used) != std::string::npos || !std::isfinite(d))
+      throw std::invalid_argument(what + " '" + text + "': expected x,y,theta (three finite numbers)");
+    v.push_back(d);
+  }
+  if (v.size() != 3 || text.back() == ',')
+    throw std::invalid_argument(what + " '" + text + "': expected x,y,theta (three finite numbers)");
+  return {v[0], v[1], v[2]};
+}
+
+}  // namespace dmg

@@ -1,0 +1,225 @@
+// Arm link bodies and the arm validity checker (see the header).
+#include "dmg/ompl/arm_validity_checker.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <ompl/base/SpaceInformation.h>
+
+#include "dmg/ompl/arm_state_space.hpp"
+
+namespace dmg {
+
+namespace ob = ::ompl::base;
+
+namespace {
+
+// Node ids: level j (the frame after j modules) has left 3j, right 3j + 1, centre 3j + 2.
+int leftNode(int level) { return 3 * level; }
+int rightNode(int level) { return 3 * level + 1; }
+int centreNode(int level) { return 3 * level + 2; }
+
+Point2 place(const Pose2& g, const std::array<double, 2>& p) {
+  const auto w = g.apply(p[0], p[1]);
+  return {w[0], w[1]};
+}
+
+ArmLink makeLink(Point2 a, Point2 b, int shape, std::array<int, 3> nodes, int module) {
+  ArmLink l;
+  l.a = a;
+  l.b = b;
+  l.pose = Pose2{a.x, a.y, std::atan2(b.y - a.y, b.x - a.x)};
+  l.shape = shape;
+  l.nodes = nodes;
+  l.module = module;
+  return l;
+}
+
+}  // namespace
+
+ArmBody::ArmBody(const Arm& arm, const ArmBodyOptions& options) : arm_(arm), options_(options) {
+  if (!(std::isfinite(options.linkWidth) && options.linkWidth > 0))
+    throw std::invalid_argument("arm body: link width must be finite and > 0");
+  for (const ArmSegment& seg : arm.segments) {
+    std::vector<VgtNodes> nodes;
+    std::vector<int> shapes;
+    if (seg.type() == ArmSegment::Type::BinaryVgt) {
+      for (int s = 0; s < 8; ++s) nodes.push_back(seg.vgtNodes(s));
+      shapes = {shapeOf(seg.lMin()), shapeOf(seg.lMax()), shapeOf(seg.s())};
+    } else {
+      for (double L : seg.links()) shapes.push_back(L > 0 ? shapeOf(L) : -1);
+    }
+    nodes_.push_back(std::move(nodes));
+    shapes_.push_back(std::move(shapes));
+  }
+}
+
+int ArmBody::shapeOf(double length) {
+  for (std::size_t i = 0; i < lengths_.size(); ++i)
+    if (std::fabs(lengths_[i] - length) <= 1e-12 * std::max(1.0, length)) return static_cast<int>(i);
+  lengths_.push_back(length);
+  return static_cast<int>(lengths_.size()) - 1;
+}
+
+std::vector<Pose2> ArmBody::frames(const std::vector<int>& states) const {
+  std::vector<Pose2> f = arm_.frames(states);
+  for (Pose2& g : f) g = options_.base * g;
+  return f;
+}
+
+std::vector<ArmLink> ArmBody::links(const std::vector<int>& states) const {
+  const std::vector<Pose2> f = frames(states);
+  std::vector<ArmLink> out;
+  out.reserve(states.size() * 4 + 1);
+  int j = 0;        // global module index = level of its base frame
+  int centre = centreNode(0);  // id of the current level's centre (zero-length links alias it)
+  for (std::size_t si = 0; si < arm_.segments.size(); ++si) {
+    const ArmSegment& seg = arm_.segments[si];
+    const std::vector<int>& sh = shapes_[si];
+    for (int m = 0; m < seg.modules(); ++m, ++j) {
+      const Pose2& g = f[static_cast<std::size_t>(j)];
+      const int state = states[static_cast<std::size_t>(j)];
+      if (seg.type() == ArmSegment::Type::BinaryVgt) {
+        const VgtNodes& n = nodes_[si][static_cast<std::size_t>(state)];
+        const Point2 bl = place(g, n.bl), br = place(g, n.br), tl = place(g, n.tl), tr = place(g, n.tr);
+        const int L0 = leftNode(j), R0 = rightNode(j), L1 = leftNode(j + 1), R1 = rightNode(j + 1);
+        const int next = centreNode(j + 1);
+        // The bottom crossbar is the previous module's top crossbar, unless this VGT segment
+        // starts the arm, follows a revolute one or has another crossbar length.
+        const ArmSegment* prev = si > 0 ? &arm_.segments[si - 1] : nullptr;
+        if (m == 0 && !(prev && prev->type() == ArmSegment::Type::BinaryVgt && prev->s() == seg.s()))
+          out.push_back(makeLink(bl, br, sh[2], {L0, R0, centre}, j));
+        // State bit k set: actuator q_{k+1} at l_max (arm.hpp).
+        out.push_back(makeLink(bl, tl, sh[(state & 1) ? 1 : 0], {L0, L1, -1}, j));
+        out.push_back(makeLink(br, tr, sh[(state & 2) ? 1 : 0], {R0, R1, -1}, j));
+        out.push_back(makeLink(br, tl, sh[(state & 4) ? 1 : 0], {R0, L1, -1}, j));
+        out.push_back(makeLink(tl, tr, sh[2], {L1, R1, next}, j));
+        centre = next;
+      } else {
+        const Pose2& h = f[static_cast<std::size_t>(j) + 1];
+        if (sh[static_cast<std::size_t>(m)] < 0) continue;  // zero length: the next level is this one
+        const int next = centreNode(j + 1);
+        out.push_back(makeLink({g.x, g.y}, {h.x, h.y}, sh[static_cast<std::size_t>(m)], {centre, next, -1}, j));
+        centre = next;
+      }
+    }
+  }
+  return out;
+}
+
+PolygonSet ArmBody::linkShape(double length) const {
+  const double h = options_.linkWidth / 2;
+  return {Polygon{{{0, -h}, {length, -h}, {length, h}, {0, h}}, {}}};
+}
+
+Polygon ArmBody::polygon(const ArmLink& link) const {
+  return transformed(linkShape(lengths_[static_cast<std::size_t>(link.shape)]), link.pose).front();
+}
+
+bool ArmBody::adjacent(const ArmLink& a, const ArmLink& b) {
+  for (int u : a.nodes)
+    if (u >= 0 && std::find(b.nodes.begin(), b.nodes.end(), u) != b.nodes.end()) return true;
+  return false;
+}
+
+bool linksIntersect(const ArmLink& a, const ArmLink& b, double width) {
+  const double h = width / 2;
+  auto corners = [h](const ArmLink& l, Point2* c, Point2& axis) {
+    const double dx = l.b.x - l.a.x, dy = l.b.y - l.a.y;
+    const double len = std::hypot(dx, dy);
+    axis = len > 0 ? Point2{dx / len, dy / len} : Point2{1, 0};
+    const double nx = -axis.y * h, ny = axis.x * h;
+    c[0] = {l.a.x - nx, l.a.y - ny};
+    c[1] = {l.b.x - nx, l.b.y - ny};
+    c[2] = {l.b.x + nx, l.b.y + ny};
+    c[3] = {l.a.x + nx, l.a.y + ny};
+  };
+  Point2 ca[4], cb[4], ua, ub;
+  corners(a, ca, ua);
+  corners(b, cb, ub);
+  // Cull: each rectangle lies within (length + w) / 2 of its centre.
+  const double ra = 0.5 * (std::hypot(a.b.x - a.a.x, a.b.y - a.a.y) + width);
+  const double rb = 0.5 * (std::hypot(b.b.x - b.a.x, b.b.y - b.a.y) + width);
+  const double cx = 0.5 * (a.a.x + a.b.x - b.a.x - b.b.x), cy = 0.5 * (a.a.y + a.b.y - b.a.y - b.b.y);
+  if (cx * cx + cy * cy > (ra + rb) * (ra + rb)) return false;
+  const Point2 axes[4] = {ua, {-ua.y, ua.x}, ub, {-ub.y, ub.x}};
+  for (const Point2& ax : axes) {
+    double minA = 1e300, maxA = -1e300, minB = 1e300, maxB = -1e300;
+    for (int i = 0; i < 4; ++i) {
+      const double pa = ca[i].x * ax.x + ca[i].y * ax.y, pb = cb[i].x * ax.x + cb[i].y * ax.y;
+      minA = std::min(minA, pa);
+      maxA = std::max(maxA, pa);
+      minB = std::min(minB, pb);
+      maxB = std::max(maxB, pb);
+    }
+    if (maxA < minB || maxB < minA) return false;  // a separating axis: closed sets apart
+  }
+  return true;
+}
+
+// ---- the checker ---------------------------------------------------------------------------
+
+namespace {
+const ArmStateSpace& armSpace(const ob::SpaceInformationPtr& si) {
+  const auto* space = si ? dynamic_cast<const ArmStateSpace*>(si->getStateSpace().get()) : nullptr;
+  if (!space) throw std::invalid_argument("ArmValidityChecker: the state space must be an ArmStateSpace");
+  return *space;
+}
+}  // namespace
+
+ArmValidityChecker::ArmValidityChecker(const ob::SpaceInformationPtr& si, const PolygonSet& obstacles,
+                                       const ArmBodyOptions& options)
+    : ob::StateValidityChecker(si), body_(armSpace(si).arm(), options), obstacles_(obstacles) {
+  for (double L : body_.shapeLengths()) fcl_.emplace_back(obstacles_, body_.linkShape(L));
+}
+
+bool ArmValidityChecker::obstacleCollision(const std::vector<ArmLink>& links, int* which) const {
+  for (std::size_t i = 0; i < links.size(); ++i)
+    if (fcl_[static_cast<std::size_t>(links[i].shape)].inCollision(links[i].pose)) {
+      if (which) *which = static_cast<int>(i);
+      return true;
+    }
+  return false;
+}
+
+bool ArmValidityChecker::selfCollision(const std::vector<ArmLink>& links, int* first, int* second) const {
+  const double w = body_.options().linkWidth;
+  for (std::size_t i = 0; i < links.size(); ++i)
+    for (std::size_t k = i + 1; k < links.size(); ++k) {
+      if (ArmBody::adjacent(links[i], links[k])) continue;
+      if (linksIntersect(links[i], links[k], w)) {
+        if (first) *first = static_cast<int>(i);
+        if (second) *second = static_cast<int>(k);
+        return true;
+      }
+    }
+  return false;
+}
+
+bool ArmValidityChecker::check(const std::vector<int>& states, std::string* why) const {
+  const std::vector<ArmLink> links = body_.links(states);
+  int i = -1, k = -1;
+  // Obstacles first: among obstacles a colliding configuration usually hits them.
+  if (obstacleCollision(links, &i)) {
+    if (why) *why = "link " + std::to_string(i) + " (module " + std::to_string(links[i].module) + ") hits an obstacle";
+    return false;
+  }
+  if (body_.options().selfCollision && selfCollision(links, &i, &k)) {
+    if (why)
+      *why = "links " + std::to_string(i) + " and " + std::to_string(k) + " (modules " +
+             std::to_string(links[i].module) + ", " + std::to_string(links[k].module) + ") collide";
+    return false;
+  }
+  if (why) why->clear();
+  return true;
+}
+
+bool ArmValidityChecker::isValid(const ob::State* state) const {
+  checks_.fetch_add(1, std::memory_order_relaxed);
+  if (!si_->satisfiesBounds(state)) return false;
+  const auto& space = *si_->getStateSpace()->as<ArmStateSpace>();
+  return check(space.toVector(state));
+}
+
+}  // namespace dmg
