@@ -124,6 +124,7 @@ target_sources(dmg_ompl PRIVATE
 target_sources(dmg_ompl PRIVATE
   src/ompl/arm_state_space.cpp
   src/ompl/arm_validity_checker.cpp
+  src/ompl/arm_motion_validator.cpp
   src/ompl/arm_sampling.cpp
   src/ompl/arm_planning.cpp
   planners/density_lattice_planner.cpp

@@ -117,7 +117,8 @@ ob::PlannerStatus DensityLatticePlanner::solve(const ob::PlannerTerminationCondi
   };
   std::priority_queue<Entry> open;
   std::unordered_map<std::uint64_t, double> bestG;  // lowest g pushed per state
-  std::unordered_map<std::uint64_t, bool> closed;
+  std::unordered_map<std::uint64_t, bool> closed;      // expanded (true) or an invalid state
+  std::unordered_map<std::uint64_t, bool> stateValid;  // isValid per state, checked once
   std::vector<std::uint64_t> nodeKey;
 
   std::vector<int> cur = space_->toVector(start);
@@ -154,9 +155,22 @@ ob::PlannerStatus DensityLatticePlanner::solve(const ob::PlannerTerminationCondi
       cur[static_cast<std::size_t>(n.module)] = n.value;
     }
     space_->fromVector(cur, tmp);
-    const bool valid = n.parent < 0 || si_->isValid(tmp);  // the start was checked by pis_
-    closed[k] = valid;
-    if (!valid) continue;
+    if (n.parent >= 0) {  // the start was checked by pis_
+      // The state once (cached), then the motion of this edge into it: a state valid on its
+      // own may still be reached only through a swing that hits an obstacle.
+      auto sv = stateValid.find(k);
+      if (sv == stateValid.end()) sv = stateValid.emplace(k, si_->isValid(tmp)).first;
+      if (!sv->second) {
+        closed[k] = false;
+        continue;
+      }
+      const int pe = nodes_[static_cast<std::size_t>(n.parent)].expanded;
+      if (!si_->checkMotion(expandedStates_[static_cast<std::size_t>(pe)], tmp)) {
+        bestG.erase(k);  // the edge fails, not the state: other parents may still push it
+        continue;
+      }
+    }
+    closed[k] = true;
     ++expansions_;
     nodes_[static_cast<std::size_t>(e.node)].expanded = static_cast<int>(expandedStates_.size());
     expandedStates_.push_back(si_->cloneState(tmp));

@@ -73,9 +73,12 @@ VgtNodes solveVgt(double q1, double q2, double q3, double s, int state) {
   VgtNodes n;
   n.bl = {0.0, s / 2};
   n.br = {0.0, -s / 2};
-  const std::string which = "binary_vgt: fields 'l_min', 'l_max', 's': in state " +
-                            std::to_string(state) + " (q1 = " + num(q1) + ", q2 = " + num(q2) +
-                            ", q3 = " + num(q3) + ", s = " + num(s) + ") ";
+  // state < 0: lengths between the states (ArmSegment::vgtNodesAt).
+  const std::string which = (state >= 0 ? "binary_vgt: fields 'l_min', 'l_max', 's': in state " +
+                                              std::to_string(state)
+                                        : std::string("binary_vgt: at intermediate actuator lengths")) +
+                            " (q1 = " + num(q1) + ", q2 = " + num(q2) + ", q3 = " + num(q3) +
+                            ", s = " + num(s) + ") ";
   // T_L: circles (B_R, q3) and (B_L, q1); from B_R to B_L the x > 0 side is on the right.
   if (!intersectCircles(n.br, q3, n.bl, q1, /*left=*/false, n.tl))
     throw std::invalid_argument(which +
@@ -241,6 +244,34 @@ VgtNodes ArmSegment::vgtNodes(int state) const {
     throw std::out_of_range("vgtNodes: state " + std::to_string(state) + " not in [0, 8)");
   return solveVgt((state & 1) ? lMax_ : lMin_, (state & 2) ? lMax_ : lMin_,
                   (state & 4) ? lMax_ : lMin_, s_, state);
+}
+
+VgtNodes ArmSegment::vgtNodesAt(double q1, double q2, double q3) const {
+  if (type_ != Type::BinaryVgt) throw std::logic_error("vgtNodesAt: not a binary_vgt segment");
+  if (!(std::isfinite(q1) && std::isfinite(q2) && std::isfinite(q3)))
+    throw std::invalid_argument("vgtNodesAt: actuator lengths must be finite");
+  return solveVgt(q1, q2, q3, s_, -1);
+}
+
+Pose2 ArmSegment::vgtTransformAt(double q1, double q2, double q3) const {
+  // The same two calls buildTables() makes, so the lattice lengths give the table's frames.
+  return vgtEndFrame(vgtNodesAt(q1, q2, q3));
+}
+
+std::array<double, 3> ArmSegment::vgtLengths(int state) const {
+  if (type_ != Type::BinaryVgt) throw std::logic_error("vgtLengths: not a binary_vgt segment");
+  if (state < 0 || state >= 8)
+    throw std::out_of_range("vgtLengths: state " + std::to_string(state) + " not in [0, 8)");
+  return {(state & 1) ? lMax_ : lMin_, (state & 2) ? lMax_ : lMin_, (state & 4) ? lMax_ : lMin_};
+}
+
+Pose2 ArmSegment::revoluteTransformAt(int module, double phi) const {
+  if (type_ != Type::Revolute) throw std::logic_error("revoluteTransformAt: not a revolute segment");
+  if (module < 0 || module >= modules_)
+    throw std::out_of_range("revoluteTransformAt: module " + std::to_string(module) + " not in [0, " +
+                            std::to_string(modules_) + ")");
+  const double L = links_[static_cast<std::size_t>(module)];
+  return {L * std::cos(phi), L * std::sin(phi), phi};
 }
 
 std::vector<int> ArmSegment::configuration(std::uint64_t index) const {

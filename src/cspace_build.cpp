@@ -66,10 +66,10 @@ Plan makePlan(const World& world, const Robot& robot, const Box2& bounds, const 
         "option 'margin': " + std::to_string(o.margin) +
         " m is below the worst-case displacement to the nearest sample, " +
         std::to_string(info.displacement) + " m (cell·√2/2 + 2·r_max·sin(π/2N)); use at least that");
-  // The pixel-diagonal term of the free test, plus slack for rounding: Boost.Geometry snaps
-  // offset polygons to ~1e-8 of their extent (geometry.cpp), so offsets get 1e-6 of it.
+  // δ of the free test (cspace.hpp), plus slack for rounding: Boost.Geometry snaps offset
+  // polygons to ~1e-8 of their extent (geometry.cpp), so offsets get 1e-6 of it.
   const double slack = 1e-6 * (info.robotMaxRadius + h);
-  info.dilation = info.margin + h * std::sqrt(2.0) + slack;
+  info.dilation = info.margin + kFreeSlack * h + slack;
   info.worldDigest = geometryDigest(world.obstacles);
   info.robotDigest = geometryDigest(robot.shape);
   info.stateBounds = bounds;

@@ -101,3 +101,5 @@ target_link_libraries(test_bench_cli PRIVATE nlohmann_json::nlohmann_json)
 # Arm planning
 dmg_add_test(test_arm_planning)
 target_link_libraries(test_arm_planning PRIVATE dmg::ompl)
+dmg_add_test(test_arm_motion)
+target_link_libraries(test_arm_motion PRIVATE dmg::ompl)

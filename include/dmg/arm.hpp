@@ -128,6 +128,21 @@ class ArmSegment {
   /// The truss nodes of a VGT module in state `state`, in the module's base frame.
   /// Throws std::logic_error for a revolute segment.
   VgtNodes vgtNodes(int state) const;
+  /// The truss nodes of a VGT module at any actuator lengths q1, q2, q3 (not only l_min or
+  /// l_max: the continuous motion between two states), in the module's base frame, by the same
+  /// circle intersections as the states (at the lattice lengths the result is vgtNodes(state)
+  /// bit for bit). Throws std::invalid_argument when the circles do not meet in two points,
+  /// std::logic_error for a revolute segment. Linear interpolation between two of the 8 states
+  /// always stays possible: each condition (|q1 − q3| < s < q1 + q3, |s − q2| < q3 < s + q2)
+  /// is convex in the lengths, so holding at both ends it holds in between.
+  VgtNodes vgtNodesAt(double q1, double q2, double q3) const;
+  /// The end frame of a VGT module at actuator lengths q1, q2, q3, in its base frame (at the
+  /// lattice lengths: moduleTransform(module, state) bit for bit). Throws as vgtNodesAt.
+  Pose2 vgtTransformAt(double q1, double q2, double q3) const;
+  /// The actuator lengths (q1, q2, q3) of VGT state `state` (bit k set: q_{k+1} = l_max).
+  std::array<double, 3> vgtLengths(int state) const;
+  /// The transform of revolute joint `module` at any joint angle phi: (L cos φ, L sin φ, φ).
+  Pose2 revoluteTransformAt(int module, double phi) const;
   /// The configuration numbered `index` (mixed radix, module 0 most significant).
   std::vector<int> configuration(std::uint64_t index) const;
 

@@ -32,12 +32,16 @@
 // comes from an integer count computed by a double-precision FFT correlation of 0/1 rasters,
 // exact after rounding to the nearest integer (FFT error ≪ 0.5):
 //  * free ⇔ no pixel is both "touched" by the obstacles (coverage > kTouchedCoverage) and
-//    touched by the robot dilated by D = margin + h·√2 (margin >= m, CspaceOptions::margin;
-//    both offsets get 1e-6·(r_max + h) more, for the ~1e-8 snapping of Boost's polygon offsets).
-//    Why that is sound: if robot(g) shares a point p with an obstacle, p ∈ robot(s) ⊕ m, and
-//    interior points q of the obstacle lie arbitrarily close to p; the pixel P holding q has
-//    obstacle coverage > 0, and every point of P is within h·√2 of q, so P ⊂ robot(s) ⊕ D:
-//    P is touched by both, the count is >= 1, and s is not free.
+//    touched by the robot dilated by D = margin + δ, δ = kFreeSlack·h (margin >= m,
+//    CspaceOptions::margin; both offsets get 1e-6·(r_max + h) more, for the ~1e-8 snapping of
+//    Boost's polygon offsets). Why that is sound: if robot(g) shares a point p with an
+//    obstacle, p ∈ robot(s) ⊕ m, so the disc B(p, δ) lies in robot(s) ⊕ D. The obstacle is a
+//    union of polygons, one of which holds p; its part inside B(p, δ) has area at least
+//    α·δ²/2, α its smallest interior angle, and at least a quarter of that lies in one pixel P.
+//    So P's coverage by the obstacle and by robot(s) ⊕ D both exceed α·δ²/(8h²) = α·3.1e-4,
+//    which is above kTouchedCoverage for every corner wider than α = 3.2e-6 rad (0.0002°):
+//    P is touched by both, the count is >= 1, and s is not free. (Version 1 and 2 grids used
+//    δ = h·√2 — pixel-sized, assumption-free, and twice the band.)
 //  * collision ⇔ some pixel is covered by the obstacles and by the robot eroded by `margin`
 //    with coverages a + b > 1: then the two share more than a·cell² + b·cell² − cell² > 0 of
 //    that pixel, so they overlap with positive area, and robot(g) ⊇ robot(s) ⊖ margin overlaps
@@ -76,6 +80,9 @@ constexpr double kTouchedCoverage = 1e-9;
 /// Coverage above which a pixel counts as full: kFullCoverage + kTouchedCoverage > 1, and
 /// both are far beyond the rasterizer's rounding (~1e-12).
 constexpr double kFullCoverage = 1 - 0.5e-9;
+/// δ/h of the free test's dilation (above): obstacle corners sharper than 3.2e-6 rad are
+/// below the resolution of the argument.
+constexpr double kFreeSlack = 0.05;
 
 struct CspaceOptions {
   double cell = 0;            ///< h in metres; 0: the state box's longer side / 512
@@ -113,7 +120,7 @@ struct CspaceBuildInfo {
   double rimValue = 1, rimScale = 1;
   double displacement = 0;  ///< m, worst case
   double margin = 0;        ///< >= m
-  double dilation = 0;      ///< D = margin + h·√2
+  double dilation = 0;      ///< D = margin + kFreeSlack·h
   double robotMaxRadius = 0;
   double robotArea = 0;
   std::uint64_t worldDigest = 0;
@@ -169,7 +176,7 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
                              const CspaceOptions& options);
 
 // ---- The grid file ---------------------------------------------------------------------------
-// Little-endian binary, version kGridFileVersion:
+// Little-endian binary, version kGridFileVersion (the class rules are part of the version):
 //   header (512 bytes): magic "DMGCSPACE\0\0\0\0\0\0\0", u32 version, u32 header size, the
 //   GridSpec, CspaceBuildInfo, u64 offsets and sizes of the class and overlap sections, a
 //   64-bit checksum of the data sections and one of the header itself;
@@ -178,7 +185,10 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
 // wrong — a short or truncated file, a wrong magic or version, inconsistent sizes, a header
 // or data checksum mismatch, or (when expected digests are given) a grid built for another
 // world or robot. It never hands out a half-checked grid.
-constexpr std::uint32_t kGridFileVersion = 1;
+// Version 3: the free test dilates by margin + kFreeSlack·h (version ≤ 2: + h·√2) and the
+// collision class uses the three coverage pairs above (version 1: one). Older files are
+// refused, and loadOrBuildGrid rebuilds them.
+constexpr std::uint32_t kGridFileVersion = 3;
 
 void saveOverlapGrid(const std::string& path, const OverlapGrid& grid);
 

@@ -209,7 +209,7 @@ void addBenchCommand(CLI::App& app, Action& action) {
   auto a = std::make_shared<BenchArgs>();
   CLI::App* cmd = app.add_subcommand(
       "bench", "Benchmark OMPL planners with the grid-first checker against FCL only (ompl::tools::Benchmark)");
-  a->planning.add(cmd, /*withChecker=*/false);
+  a->planning.add(cmd, /*withChecker=*/false, "in --out");
   cmd->add_option("--planners", a->planners, "comma-separated OMPL planners")->capture_default_str();
   CLI::Option* runs = cmd->add_option("--runs", a->runs, "runs per planner and checker (default: the problem's "
                                                            "run_count, else 10)")->check(CLI::Range(1u, 100000u));

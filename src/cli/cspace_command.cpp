@@ -215,7 +215,8 @@ int runRender(const RenderArgs& a) {
         b = 0.5 * b + 0.5 * 60;
       }
       if (!obstacles.empty()) {
-        const double o = obstacles[static_cast<std::size_t>(iy) * g.nx + ix];
+        // Semi-transparent, so the C-obstacle's grey levels show inside the obstacles too.
+        const double o = 0.6 * obstacles[static_cast<std::size_t>(iy) * g.nx + ix];
         r = (1 - o) * r + o * 40;
         gr = (1 - o) * gr + o * 70;
         b = (1 - o) * b + o * 200;

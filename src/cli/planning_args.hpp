@@ -16,8 +16,9 @@ struct PlanningArgs {
   double cell = 0, turningRadius = 1;
   int orientations = 72;
 
-  /// `withChecker` false for commands that run both checkers (`dmg bench`).
-  void add(CLI::App* cmd, bool withChecker = true) {
+  /// `withChecker` false for commands that run both checkers (`dmg bench`), which also keep
+  /// the grid elsewhere (`gridDefault`).
+  void add(CLI::App* cmd, bool withChecker = true, const std::string& gridDefault = "beside the problem") {
     cmd->add_option("--problem", problem, "problem .cfg (OMPL.app format; world and robot may be ours)")->required();
     if (withChecker)
       cmd->add_option("--checker", checker, "grid (grid first, FCL in the band) or fcl (FCL only)")
@@ -29,7 +30,7 @@ struct PlanningArgs {
     cmd->add_option("--cell", cell, "grid cell size in metres (0: the bounds' longer side / 512)")
         ->capture_default_str()->check(finiteIn(0, 1e6, false, "a cell size in metres >= 0"));
     cmd->add_option("--orientations", orientations, "grid orientations N")->capture_default_str()->check(CLI::Range(1, 4096));
-    cmd->add_option("--grid", gridCache, "grid cache file (default: beside the problem)");
+    cmd->add_option("--grid", gridCache, "grid cache file (default: " + gridDefault + ")");
   }
 
   PlanningOptions options() const {

@@ -42,6 +42,10 @@ ArmPlanningContext makeArmPlanningContext(const Arm& arm, const World& world, co
   body.selfCollision = options.selfCollision;
   c.checker = std::make_shared<ArmValidityChecker>(si, world.obstacles, body);
   c.setup->setStateValidityChecker(c.checker);
+  // The swing between lattice states too, not only the states (arm_motion_validator.hpp);
+  // SpaceInformation::setup() keeps a validator set before it.
+  c.motionValidator = std::make_shared<ArmMotionValidator>(si, c.checker, options.motionResolution);
+  si->setMotionValidator(c.motionValidator);
   if (options.densitySamplingProbability > 0)
     useDensityValidStateSampler(*si, c.sampler, goal, options.base, options.densitySamplingProbability);
 
@@ -151,9 +155,17 @@ void drawArmPlan(const ArmPlanningContext& context, const ArmPlanOutcome& outcom
   for (std::size_t k = 1; k + 1 < shown; ++k) drawArm(dense[k * (dense.size() - 1) / (shown - 1)], {90, 120, 200}, 0.35);
   drawArm(context.start, {30, 170, 60}, 0.9);
   if (!outcome.dense.empty()) drawArm(dense.back(), {240, 140, 20}, 0.9);
+  // The tip's path through the continuous motion of every step (the configurations the motion
+  // validator checks), not straight lines between lattice points: those cut corners the arm
+  // does not.
   std::vector<Point2> trace;
-  for (const auto& s : dense) {
-    const Pose2 e = b * context.arm.forward(s);
+  for (std::size_t i = 0; i < dense.size(); ++i) {
+    if (i > 0 && context.motionValidator) {
+      for (const auto& smp : context.motionValidator->stepSamples(dense[i - 1], dense[i]))
+        trace.push_back({smp.frames.back().x, smp.frames.back().y});
+      continue;
+    }
+    const Pose2 e = b * context.arm.forward(dense[i]);
     trace.push_back({e.x, e.y});
   }
   canvas.drawPolyline(trace, {220, 30, 30}, 2);

@@ -4,9 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include <ompl/base/SpaceInformation.h>
 
+#include "dmg/grid.hpp"  // kTwoPi
 #include "dmg/ompl/arm_state_space.hpp"
 
 namespace dmg {
@@ -69,7 +71,58 @@ std::vector<Pose2> ArmBody::frames(const std::vector<int>& states) const {
 }
 
 std::vector<ArmLink> ArmBody::links(const std::vector<int>& states) const {
-  const std::vector<Pose2> f = frames(states);
+  return build(states, frames(states), -1, nullptr, nullptr);
+}
+
+std::vector<ArmLink> ArmBody::linksBetween(const std::vector<int>& states, int module, int target, double t,
+                                           std::vector<Pose2>* framesOut) const {
+  if (module < 0 || static_cast<std::size_t>(module) >= states.size())
+    throw std::out_of_range("linksBetween: module " + std::to_string(module) + " out of range");
+  if (!(t >= 0 && t <= 1)) throw std::out_of_range("linksBetween: t must be in [0, 1]");
+  std::vector<int> to = states;
+  to[static_cast<std::size_t>(module)] = target;
+  // The ends exactly as the lattice states (the same frames and nodes as links()).
+  if (t == 0 || t == 1) {
+    const std::vector<int>& s = t == 0 ? states : to;
+    std::vector<Pose2> f = frames(s);
+    std::vector<ArmLink> out = build(s, f, -1, nullptr, nullptr);
+    if (framesOut) *framesOut = std::move(f);
+    return out;
+  }
+  (void)frames(to);  // throws for a bad target
+  // The moving module's transform at t; the chain is composed module by module.
+  std::size_t si = 0;
+  int local = module;
+  while (local >= arm_.segments[si].modules()) local -= arm_.segments[si++].modules();
+  const ArmSegment& seg = arm_.segments[si];
+  const int from = states[static_cast<std::size_t>(module)];
+  Pose2 moving;
+  VgtNodes nodes;
+  std::array<double, 3> q{};
+  if (seg.type() == ArmSegment::Type::BinaryVgt) {
+    const auto qa = seg.vgtLengths(from), qb = seg.vgtLengths(target);
+    for (int k = 0; k < 3; ++k) q[k] = qa[k] + t * (qb[k] - qa[k]);
+    nodes = seg.vgtNodesAt(q[0], q[1], q[2]);
+    moving = seg.vgtTransformAt(q[0], q[1], q[2]);
+  } else {
+    const int K = seg.stops();
+    const int up = ((target - from) % K + K) % K;
+    const int signedStops = up <= K - up ? up : up - K;  // the short way; a tie goes up
+    moving = seg.revoluteTransformAt(local, kTwoPi * (from + t * signedStops) / K);
+  }
+  std::vector<Pose2> f{options_.base};
+  int j = 0;
+  for (const ArmSegment& sg : arm_.segments)
+    for (int m = 0; m < sg.modules(); ++m, ++j)
+      f.push_back(f.back() * (j == module ? moving : sg.moduleTransform(m, states[static_cast<std::size_t>(j)])));
+  std::vector<ArmLink> out = seg.type() == ArmSegment::Type::BinaryVgt ? build(states, f, module, &nodes, &q)
+                                                                        : build(states, f, -1, nullptr, nullptr);
+  if (framesOut) *framesOut = std::move(f);
+  return out;
+}
+
+std::vector<ArmLink> ArmBody::build(const std::vector<int>& states, const std::vector<Pose2>& f, int moving,
+                                    const VgtNodes* movingNodes, const std::array<double, 3>* movingLengths) const {
   std::vector<ArmLink> out;
   out.reserve(states.size() * 4 + 1);
   int j = 0;        // global module index = level of its base frame
@@ -81,7 +134,13 @@ std::vector<ArmLink> ArmBody::links(const std::vector<int>& states) const {
       const Pose2& g = f[static_cast<std::size_t>(j)];
       const int state = states[static_cast<std::size_t>(j)];
       if (seg.type() == ArmSegment::Type::BinaryVgt) {
-        const VgtNodes& n = nodes_[si][static_cast<std::size_t>(state)];
+        const bool between = j == moving && movingNodes && movingLengths;
+        const VgtNodes& n = between ? *movingNodes : nodes_[si][static_cast<std::size_t>(state)];
+        // Actuator k's shape: its state's, or between l_min and l_max the l_min piece.
+        auto actuator = [&](int k) {
+          if (between) return sh[(*movingLengths)[static_cast<std::size_t>(k)] == seg.lMax() ? 1 : 0];
+          return sh[(state >> k) & 1];
+        };
         const Point2 bl = place(g, n.bl), br = place(g, n.br), tl = place(g, n.tl), tr = place(g, n.tr);
         const int L0 = leftNode(j), R0 = rightNode(j), L1 = leftNode(j + 1), R1 = rightNode(j + 1);
         const int next = centreNode(j + 1);
@@ -91,9 +150,9 @@ std::vector<ArmLink> ArmBody::links(const std::vector<int>& states) const {
         if (m == 0 && !(prev && prev->type() == ArmSegment::Type::BinaryVgt && prev->s() == seg.s()))
           out.push_back(makeLink(bl, br, sh[2], {L0, R0, centre}, j));
         // State bit k set: actuator q_{k+1} at l_max (arm.hpp).
-        out.push_back(makeLink(bl, tl, sh[(state & 1) ? 1 : 0], {L0, L1, -1}, j));
-        out.push_back(makeLink(br, tr, sh[(state & 2) ? 1 : 0], {R0, R1, -1}, j));
-        out.push_back(makeLink(br, tl, sh[(state & 4) ? 1 : 0], {R0, L1, -1}, j));
+        out.push_back(makeLink(bl, tl, actuator(0), {L0, L1, -1}, j));
+        out.push_back(makeLink(br, tr, actuator(1), {R0, R1, -1}, j));
+        out.push_back(makeLink(br, tl, actuator(2), {R0, L1, -1}, j));
         out.push_back(makeLink(tl, tr, sh[2], {L1, R1, next}, j));
         centre = next;
       } else {
@@ -195,6 +254,50 @@ bool ArmValidityChecker::selfCollision(const std::vector<ArmLink>& links, int* f
       }
     }
   return false;
+}
+
+bool ArmValidityChecker::checkLinks(const std::vector<ArmLink>& links, int moving, std::string* why) const {
+  checks_.fetch_add(1, std::memory_order_relaxed);
+  const std::vector<double>& lengths = body_.shapeLengths();
+  auto fail = [&](const std::string& what) {
+    if (why) *why = what;
+    return false;
+  };
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    const ArmLink& l = links[i];
+    if (moving >= 0 && l.module < moving) continue;  // fixed during the step
+    const FclCollisionChecker& fcl = fcl_[static_cast<std::size_t>(l.shape)];
+    const double L = lengths[static_cast<std::size_t>(l.shape)];
+    const double len = std::hypot(l.b.x - l.a.x, l.b.y - l.a.y);
+    bool hit = false;
+    if (std::fabs(len - L) <= 1e-9 * std::max(1.0, L)) {
+      hit = fcl.inCollision(l.pose);
+    } else {
+      if (L > len) throw std::logic_error("checkLinks: a link is shorter than its shape");
+      // n pieces [o_k, o_k + L] with o_k = k (len − L) / (n − 1): consecutive ones overlap
+      // since (len − L) / (n − 1) <= L when n >= len / L, so their union is [0, len] exactly.
+      const int n = static_cast<int>(std::ceil(len / L - 1e-12));
+      const double c = std::cos(l.pose.theta), s = std::sin(l.pose.theta);
+      for (int k = 0; k < n && !hit; ++k) {
+        const double o = n > 1 ? k * (len - L) / (n - 1) : 0.0;
+        hit = fcl.inCollision(Pose2{l.pose.x + o * c, l.pose.y + o * s, l.pose.theta});
+      }
+    }
+    if (hit) return fail("link " + std::to_string(i) + " (module " + std::to_string(l.module) + ") hits an obstacle");
+  }
+  if (body_.options().selfCollision) {
+    const double w = body_.options().linkWidth;
+    for (std::size_t i = 0; i < links.size(); ++i)
+      for (std::size_t k = i + 1; k < links.size(); ++k) {
+        const int mi = links[i].module, mk = links[k].module;
+        if (moving >= 0 && ((mi < moving && mk < moving) || (mi > moving && mk > moving))) continue;
+        if (ArmBody::adjacent(links[i], links[k]) || !linksIntersect(links[i], links[k], w)) continue;
+        return fail("links " + std::to_string(i) + " and " + std::to_string(k) + " (modules " + std::to_string(mi) +
+                    ", " + std::to_string(mk) + ") collide");
+      }
+  }
+  if (why) why->clear();
+  return true;
 }
 
 bool ArmValidityChecker::check(const std::vector<int>& states, std::string* why) const {

@@ -2,7 +2,8 @@
 // the arm demo, the benchmark and the tests share, so that all of them plan the same way.
 //
 // The state space is ArmStateSpace (lattice walks), validity ArmValidityChecker (links vs map
-// with FCL, self-collision), motions checked at every lattice point, the goal an ArmGoalRegion
+// with FCL, self-collision), motions checked by ArmMotionValidator (every lattice point and the
+// continuous swing of each step, at motionResolution), the goal an ArmGoalRegion
 // (end frame within tolerance of the goal frame) proposing density-guided or uniform goal
 // configurations. Planners: "dlp" (DensityLatticePlanner) and OMPL's (planning.hpp's names).
 #pragma once
@@ -14,6 +15,7 @@
 #include <ompl/geometric/SimpleSetup.h>
 
 #include "dmg/arm_ik.hpp"
+#include "dmg/ompl/arm_motion_validator.hpp"
 #include "dmg/ompl/arm_sampling.hpp"
 #include "dmg/ompl/arm_state_space.hpp"
 #include "dmg/ompl/arm_validity_checker.hpp"
@@ -25,6 +27,9 @@ struct ArmPlanningOptions {
   Pose2 base;                       ///< the arm's base in the world
   double linkWidth = 0.01;          ///< ArmBodyOptions::linkWidth
   bool selfCollision = true;
+  /// ArmMotionValidator's resolution: the most any link point moves between two checked
+  /// configurations of a step (m); <= 0: the link width.
+  double motionResolution = 0;
   double positionTolerance = 0.05;  ///< metres
   double orientationTolerance = 0.1;  ///< radians
   GoalProposal goalProposal = GoalProposal::Density;
@@ -43,6 +48,7 @@ struct ArmPlanningContext {
   std::shared_ptr<ArmStateSpace> space;
   std::shared_ptr<::ompl::geometric::SimpleSetup> setup;
   std::shared_ptr<ArmValidityChecker> checker;
+  std::shared_ptr<ArmMotionValidator> motionValidator;  ///< installed in the setup's SpaceInformation
   std::shared_ptr<ArmGoalRegion> goalRegion;
 };
 

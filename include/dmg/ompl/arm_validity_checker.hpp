@@ -72,9 +72,25 @@ class ArmBody {
   static bool adjacent(const ArmLink& a, const ArmLink& b);
   /// World frames: the base, then each module's end frame (Arm::frames moved by the base).
   std::vector<Pose2> frames(const std::vector<int>& states) const;
+  /// The placed links of a configuration between two lattice states: `states`, except that
+  /// module `module` (global index) is a fraction t ∈ [0, 1] of its continuous motion towards
+  /// state `target` — a VGT module's actuators change linearly in length from the old to the
+  /// new lengths (ArmSegment::vgtNodesAt), a revolute joint turns the short way (a tie goes up,
+  /// as ArmStateSpace::stepToward). t = 0 gives links(states) and t = 1 links(states with
+  /// target), exactly; the links come in the same order and with the same nodes for every t.
+  /// A VGT actuator between l_min and l_max keeps the l_min shape (the piece that
+  /// ArmValidityChecker::checkLinks covers it with); its length is |b − a|. `frames`
+  /// (optional) receives the world frames of the configuration. Throws std::out_of_range for
+  /// a bad module, target or t.
+  std::vector<ArmLink> linksBetween(const std::vector<int>& states, int module, int target, double t,
+                                    std::vector<Pose2>* frames = nullptr) const;
 
  private:
   int shapeOf(double length);
+  /// The links of `states` placed by world frames `f`; module `moving` (if >= 0) uses the
+  /// given nodes and actuator lengths instead of its state's (VGT only).
+  std::vector<ArmLink> build(const std::vector<int>& states, const std::vector<Pose2>& f, int moving,
+                             const VgtNodes* movingNodes, const std::array<double, 3>* movingLengths) const;
   Arm arm_;
   ArmBodyOptions options_;
   std::vector<double> lengths_;
@@ -100,6 +116,17 @@ class ArmValidityChecker : public ::ompl::base::StateValidityChecker {
   /// The parts of the check, for tests and reports.
   bool obstacleCollision(const std::vector<ArmLink>& links, int* which = nullptr) const;
   bool selfCollision(const std::vector<ArmLink>& links, int* first = nullptr, int* second = nullptr) const;
+  /// The check of an explicit list of placed links, e.g. an intermediate configuration from
+  /// ArmBody::linksBetween: obstacles, then (unless disabled) self-collision. A link's length
+  /// is |b − a|; when that is not its shape's length (an actuator between l_min and l_max) the
+  /// link is covered exactly by ⌈|b − a| / L⌉ overlapping copies of its shape of length L ≤
+  /// |b − a| (std::logic_error if longer), so the FCL checkers of the lattice shapes serve.
+  /// `moving` >= 0 names the one module that moves in a lattice step: links of lower modules
+  /// are fixed and links of higher ones move rigidly together, so fixed links are not checked
+  /// against the obstacles, and pairs of two fixed or two rigid links are not checked against
+  /// each other — both are as at the step's lattice ends, which the caller checks in full.
+  /// Counts as one check (checkCount).
+  bool checkLinks(const std::vector<ArmLink>& links, int moving = -1, std::string* why = nullptr) const;
 
   const ArmBody& body() const { return body_; }
   const PolygonSet& obstacles() const { return obstacles_; }

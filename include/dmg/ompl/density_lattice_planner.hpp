@@ -13,12 +13,16 @@
 //     (the density-guided ArmGoalRegion: valid, end frame within tolerance);
 //  2. it runs weighted A* on the lattice from the start: a step changes one module (a VGT
 //     module to any of its other 7 states, a revolute joint by one stop), costs 1, and is
-//     valid when the state it reaches is valid (the ArmStateSpace motion model: every lattice
-//     point of a motion is checked). f = g + weight · h with h = the lattice distance to the
+//     valid when the state it reaches is valid and si's motion validator accepts the step
+//     (in the arm planning setup ArmMotionValidator: the continuous swing of the step, not
+//     only its ends). f = g + weight · h with h = the lattice distance to the
 //     nearest target — admissible for those targets, so weight 1 finds a shortest lattice path
 //     to one of them — ties broken by the end frame's distance to the goal (distanceGoal), so
 //     the search leans towards the goal frame. Validity is checked lazily, when a node is
-//     expanded, so generated but never expanded neighbours cost no collision check;
+//     expanded, so generated but never expanded neighbours cost no collision check: the
+//     state once, the step into it (checkMotion from the parent) for every edge expanded, so
+//     every edge of the returned path has been validated; an edge that fails leaves its
+//     state open to other parents;
 //  3. it stops at the first expanded state that satisfies the goal (a target or any other
 //     state whose end frame is within tolerance) and returns the lattice path; when the
 //     search runs out (max_expansions, the termination condition, or an exhausted lattice) it
