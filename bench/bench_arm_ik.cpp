@@ -25,29 +25,16 @@
 #include "dmg/workspace.hpp"
 #include "parallel.hpp"
 
+#include "bench_support.hpp"
+
 namespace {
+
+using dmg::bench::fmtTime;
+using dmg::bench::median;
+using dmg::bench::secondsSince;
 
 using dmg::Pose2;
 using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-std::string fmtTime(double s) {
-  char buf[32];
-  if (s < 1e-3)
-    std::snprintf(buf, sizeof buf, "%.1f us", s * 1e6);
-  else if (s < 1)
-    std::snprintf(buf, sizeof buf, "%.2f ms", s * 1e3);
-  else
-    std::snprintf(buf, sizeof buf, "%.2f s", s);
-  return buf;
-}
 
 std::vector<int> randomStates(const dmg::Arm& arm, std::mt19937_64& rng) {
   std::vector<int> s;

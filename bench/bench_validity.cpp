@@ -36,7 +36,12 @@
 #include "dmg/ompl/planning.hpp"
 #include "dmg/progress.hpp"
 
+#include "bench_support.hpp"
+
 namespace {
+
+using dmg::bench::fmtTime;
+using dmg::bench::seconds;
 
 namespace fs = std::filesystem;
 namespace ob = ::ompl::base;
@@ -54,26 +59,6 @@ struct Options {
   std::size_t states = 100000;
   std::string only;  // problem names containing one of these (comma-separated); "" = all
 };
-
-template <class F>
-double seconds(F&& f) {
-  const auto t0 = Clock::now();
-  f();
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-std::string fmtTime(double s) {
-  char buf[32];
-  if (s < 1e-6)
-    std::snprintf(buf, sizeof buf, "%.0f ns", s * 1e9);
-  else if (s < 1e-3)
-    std::snprintf(buf, sizeof buf, "%.2f us", s * 1e6);
-  else if (s < 1)
-    std::snprintf(buf, sizeof buf, "%.1f ms", s * 1e3);
-  else
-    std::snprintf(buf, sizeof buf, "%.1f s", s);
-  return buf;
-}
 
 /// OMPL states for poses, owned by the space information that allocated them.
 class StateSet {

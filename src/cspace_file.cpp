@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "atomic_file.hpp"
 #include "cspace_storage.hpp"
 #include "hash.hpp"
 
@@ -135,10 +136,7 @@ void saveOverlapGrid(const std::string& path, const OverlapGrid& grid) {
   const std::uint64_t hc = headerChecksum(header.data());
   std::memcpy(header.data() + kHeaderChecksumAt, &hc, 8);
 
-  const std::string temp = path + ".part";
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("grid file '" + path + "': cannot create '" + temp + "'");
+  detail::writeFileAtomically(path, "grid file", [&](std::ostream& out) {
     out.write(reinterpret_cast<const char*>(header.data()), static_cast<std::streamsize>(header.size()));
     out.write(reinterpret_cast<const char*>(grid.classData()), static_cast<std::streamsize>(s.classBytes));
     if (s.overlapBytes) {
@@ -146,17 +144,7 @@ void saveOverlapGrid(const std::string& path, const OverlapGrid& grid) {
       out.write(gap.data(), static_cast<std::streamsize>(gap.size()));
       out.write(reinterpret_cast<const char*>(overlap), static_cast<std::streamsize>(s.overlapBytes));
     }
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(temp.c_str());
-      throw std::runtime_error("grid file '" + path + "': write failed (disk full?)");
-    }
-  }
-  if (std::rename(temp.c_str(), path.c_str()) != 0) {
-    std::remove(temp.c_str());
-    throw std::runtime_error("grid file '" + path + "': cannot rename '" + temp + "' onto it");
-  }
+  });
 }
 
 OverlapGrid loadOverlapGrid(const std::string& path, const ExpectedInputs& expected) {

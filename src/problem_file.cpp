@@ -146,19 +146,6 @@ class Ini {
   std::map<std::string, Section> sections_;
 };
 
-std::string readCfg(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open problem file");
-  in.seekg(0, std::ios::end);
-  const auto size = in.tellg();
-  if (size < 0 || static_cast<std::size_t>(size) > kMaxCfgBytes)
-    throw std::runtime_error(path + ": expected a problem file of at most 16 MiB");
-  in.seekg(0);
-  std::string text(static_cast<std::size_t>(size), '\0');
-  in.read(text.data(), size);
-  if (in.gcount() != size) throw std::runtime_error(path + ": cannot read problem file");
-  return text;
-}
 
 std::string stem(const std::string& path) {
   std::string base = path.substr(path.find_last_of("/\\") + 1);
@@ -171,7 +158,7 @@ std::string stem(const std::string& path) {
 
 Problem loadProblem(const std::string& cfgPath, const WorldOptions& options) {
   Ini ini(cfgPath);
-  ini.parse(readCfg(cfgPath));
+  ini.parse(detail::readTextFile(cfgPath, kMaxCfgBytes, "problem file"));
   if (!ini.section("problem"))
     throw std::runtime_error(cfgPath + ": section [problem]: missing; expected robot, world, "
                              "start, goal and volume keys");

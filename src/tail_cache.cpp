@@ -7,6 +7,7 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "atomic_file.hpp"
 #include "hash.hpp"
 
 namespace dmg::detail {
@@ -97,25 +98,11 @@ void saveTailCache(const std::string& path, std::uint64_t digest,
   }
   put(header, checksum(header.data(), header.size()));
 
-  const std::string temp = path + ".part";
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("tail cache '" + path + "': cannot create '" + temp + "'");
+  detail::writeFileAtomically(path, "tail cache", [&](std::ostream& out) {
     out.write(reinterpret_cast<const char*>(header.data()), static_cast<std::streamsize>(header.size()));
     for (const Field<float>& f : tails)
-      out.write(reinterpret_cast<const char*>(f.data()),
-                static_cast<std::streamsize>(f.size() * sizeof(float)));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(temp.c_str());
-      throw std::runtime_error("tail cache '" + path + "': write failed (disk full?)");
-    }
-  }
-  if (std::rename(temp.c_str(), path.c_str()) != 0) {
-    std::remove(temp.c_str());
-    throw std::runtime_error("tail cache '" + path + "': cannot rename '" + temp + "' onto it");
-  }
+      out.write(reinterpret_cast<const char*>(f.data()), static_cast<std::streamsize>(f.size() * sizeof(float)));
+  });
 }
 
 std::vector<Field<float>> loadTailCache(const std::string& path, std::uint64_t digest,

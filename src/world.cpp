@@ -34,18 +34,23 @@ std::string resolveRelative(const std::string& baseFile, const std::string& rela
   return baseFile.substr(0, slash + 1) + relative;
 }
 
-YAML::Node loadYamlFile(const std::string& path) {
-  constexpr std::size_t kMaxYamlBytes = std::size_t{64} << 20;  // descriptions, not data
+std::string readTextFile(const std::string& path, std::size_t maxBytes, const std::string& kind) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open file");
+  if (!in) throw std::runtime_error(path + ": cannot open " + kind);
   in.seekg(0, std::ios::end);
   const auto size = in.tellg();
-  if (size < 0 || static_cast<std::size_t>(size) > kMaxYamlBytes)
-    throw std::runtime_error(path + ": expected a YAML file of at most 64 MiB");
+  if (size < 0 || static_cast<std::size_t>(size) > maxBytes)
+    throw std::runtime_error(path + ": expected a " + kind + " of at most " + std::to_string(maxBytes >> 20) + " MiB");
   in.seekg(0);
   std::string text(static_cast<std::size_t>(size), '\0');
   in.read(text.data(), size);
-  if (in.gcount() != size) throw std::runtime_error(path + ": cannot read file");
+  if (in.gcount() != size) throw std::runtime_error(path + ": cannot read " + kind);
+  return text;
+}
+
+YAML::Node loadYamlFile(const std::string& path) {
+  constexpr std::size_t kMaxYamlBytes = std::size_t{64} << 20;  // descriptions, not data
+  const std::string text = readTextFile(path, kMaxYamlBytes, "YAML file");
   try {
     return YAML::Load(text);
   } catch (const YAML::ParserException& e) {
