@@ -5,9 +5,11 @@
 //   (c) RRTConnect with uniform goal sampling (uniform configurations kept when their end frame
 //       is within tolerance and they are valid: GoalProposal::Uniform).
 // Every run builds a fresh planning context (no goals carried over); the tail densities are
-// computed once. Medians are over successful runs; "-" when none succeeded.
+// computed once. Medians are over successful runs; "-" when none succeeded. Motions are checked
+// by ArmMotionValidator (the continuous swing of every lattice step at the link width), so
+// "checks" counts the swing's intermediate configurations as well as the lattice states.
 //
-//   bench_arm_planning [--runs 20] [--time 5] [--goal 1.2,1.0,-0.5] [--tolerance 0.05,0.1] [--quick]
+//   bench_arm_planning [--runs 20] [--time 5] [--goal 1.0,-1.3,-0.8] [--tolerance 0.05,0.1] [--quick]
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -40,7 +42,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Arm planning among obstacles: DLP vs RRTConnect with density / uniform goal sampling"};
   int runs = 20;
   double time = 5;
-  std::string goalText = "1.2,1.0,-0.5", tolText = "0.05,0.1";
+  std::string goalText = "1.0,-1.3,-0.8", tolText = "0.05,0.1";
   bool quick = false;
   app.add_option("--runs", runs, "runs per planner")->capture_default_str();
   app.add_option("--time", time, "time limit per run (s)")->capture_default_str();

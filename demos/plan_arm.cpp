@@ -2,7 +2,7 @@
 // the density lattice planner (density-guided goal configurations, Ebert-Uphoff & Chirikjian
 // 1996; workspace densities, Kyatkin & Chirikjian 1999), and draws the motion.
 //
-//   dmg_plan_arm_demo [--planner dlp|rrtconnect] [--goal 1.2,1.0,-0.5] [--runtime 10] [--out demo-out]
+//   dmg_plan_arm_demo [--planner dlp|rrtconnect] [--goal 1.0,-1.3,-0.8] [--runtime 10] [--out demo-out]
 //
 // Writes <out>/plan_arm.png: the map, the arm at several configurations along the path (start
 // green, end orange), the end-effector trace (red) and the goal frame (red arrow).
@@ -18,7 +18,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"Plan a discretely actuated arm among obstacles and draw its motion"};
   const std::string arms = std::string(DMG_SOURCE_DIR) + "/maps/arms/";
-  std::string armPath = arms + "vgt12.yaml", map = arms + "obstacles.yaml", planner = "dlp", goalText = "1.2,1.0,-0.5";
+  std::string armPath = arms + "vgt12.yaml", map = arms + "obstacles.yaml", planner = "dlp", goalText = "1.0,-1.3,-0.8";
   std::string out = "demo-out";
   double runtime = 10;
   app.add_option("--arm", armPath, "arm .yaml")->capture_default_str();

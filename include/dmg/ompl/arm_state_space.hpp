@@ -10,9 +10,10 @@
 //  * interpolate(from, to, t) takes the first round(t · distance) steps of one fixed walk from
 //    `from` to `to`: modules base first, each changed completely (revolute joints one stop at a
 //    time the short way round) before the next;
-//  * validSegmentCount() = distance, so OMPL's DiscreteMotionValidator checks every lattice
-//    point of a motion (and only those: the arm is checked at its discrete states, as in the
-//    papers; the continuous switching motion between two states is not swept).
+//  * validSegmentCount() = distance, so a motion validator sees every lattice point of a
+//    motion. OMPL's DiscreteMotionValidator checks only those; the arm planning setup installs
+//    ArmMotionValidator (arm_motion_validator.hpp), which also checks the continuous switching
+//    motion of each step at a bounded resolution.
 // The walk from b to a is not the walk from a to b reversed (hasSymmetricInterpolate() is
 // false); OMPL's planners check motions in the direction the path takes them.
 #pragma once
