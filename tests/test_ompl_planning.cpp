@@ -22,6 +22,8 @@ namespace {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
+constexpr double kCell = 0.1;  // the motion-check resolution
+
 // A 20 × 20 room split by a wall at x ∈ [9, 11] with a 3 m gap at y ∈ [14, 17], and a block.
 dmg::PolygonSet wallWorld() {
   dmg::PolygonSet world = dmg::test::boxSet(9, 0, 11, 14);
@@ -41,7 +43,7 @@ void plan(const std::shared_ptr<ob::SE2StateSpace>& space, const char* name) {
   const dmg::FclCollisionChecker collision(wallWorld(), robot);
   auto checker = std::make_shared<dmg::FclValidityChecker>(setup.getSpaceInformation(), collision);
   setup.setStateValidityChecker(checker);
-  dmg::useCellMotionValidation(*setup.getSpaceInformation(), 0.1, collision.robotRadius());
+  dmg::useCellMotionValidation(*setup.getSpaceInformation(), kCell, collision.robotRadius());
   ob::ScopedState<ob::SE2StateSpace> start(space), goal(space);
   start->setXY(3, 3);
   start->setYaw(0);
@@ -54,14 +56,23 @@ void plan(const std::shared_ptr<ob::SE2StateSpace>& space, const char* name) {
   setup.simplifySolution();
   og::PathGeometric path = setup.getSolutionPath();
   EXPECT_TRUE(path.check()) << name;  // every state and every motion, via our validators
-  // Densely along the path, with the geometry directly (no counter, no bounds shortcut).
+  // Densely along the path, with the geometry directly (no counter, no bounds shortcut). A
+  // discrete motion check cannot promise the full robot is free between checked states — a
+  // corner may graze an obstacle by less than the resolution — but it does promise that the
+  // robot eroded by the resolution is: no robot point moves more than one cell between checks,
+  // so every point of the eroded robot at an intermediate state lies in the robot at a
+  // checked, collision-free state.
   path.interpolate(2000);
-  int colliding = 0;
+  const dmg::FclCollisionChecker core(wallWorld(), dmg::erode(robot, kCell));
+  int colliding = 0, grazing = 0;
   for (const ob::State* state : path.getStates()) {
     const auto* s = state->as<ob::SE2StateSpace::StateType>();
-    colliding += collision.inCollision(s->getX(), s->getY(), s->getYaw());
+    colliding += core.inCollision(s->getX(), s->getY(), s->getYaw());
+    grazing += collision.inCollision(s->getX(), s->getY(), s->getYaw());
   }
   EXPECT_EQ(colliding, 0) << name;
+  std::printf("%s: %d of %zu dense states graze an obstacle by less than a cell\n", name, grazing,
+              path.getStateCount());
   // The path goes through the gap: it has a state beyond the wall in y ∈ (14, 17) region.
   bool throughGap = false;
   for (const ob::State* state : path.getStates()) {

@@ -50,6 +50,9 @@ int runPlanArm(const PlanArmArgs& a) {
   o.linkWidth = a.linkWidth;
   o.positionTolerance = tp;
   o.orientationTolerance = ta;
+  if (start.size() != static_cast<std::size_t>(arm.modules()))
+    throw std::invalid_argument("--start: expected " + std::to_string(arm.modules()) + " module states for arm '" +
+                                a.arm + "', got " + std::to_string(start.size()));
   ArmPlanningContext c = makeArmPlanningContext(arm, world, start, goal, o, sampler);
   const bool reachable = c.goalRegion->canSample();
   const ArmPlanOutcome out = solveArmPlan(c, a.planner, a.runtime);

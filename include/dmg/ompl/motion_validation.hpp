@@ -13,6 +13,11 @@
 //    fraction × extent per segment): the reference point moves the curve length L, the heading
 //    turns L/ρ, so a point moves at most L·(1 + r_max/ρ): fraction = h / ((1 + r_max/ρ)·extent).
 // That is roughly h / extent, shrunk by how far rotation carries the robot's far points.
+// What this promises, and what it does not: between two checked states every point of the
+// robot eroded by h lies in the robot at one of them, so the eroded robot never collides along
+// a validated motion; the full robot may graze an obstacle by less than h between checks
+// (tests/test_ompl_planning.cpp sees 0–2 of 2000 dense states do so). Choose h below the
+// clearance your robot can give up.
 // OMPL's own Dubins and Reeds–Shepp classes are refused: in 1.5.2 they count segments from
 // the straight-line distance, not the curve (state_spaces.hpp).
 #pragma once
