@@ -29,6 +29,7 @@
 #include "support/fields.hpp"
 
 #include "bench_support.hpp"
+#include "product_floor.hpp"
 
 namespace {
 
@@ -105,8 +106,6 @@ FloorTimes timeFloor(const dmg::DmgFourier<float>& t, const FieldF& f, int reps,
   }
   std::vector<FftBuffer<Complex>> spectra;
   for (int s = 0; s < 2 * n; ++s) spectra.emplace_back(fft.complexSize());
-  const Matrix a = Matrix::Random(n, n), b = Matrix::Random(n, n);
-  std::atomic<double> sink{0};  // keeps the products observable
 
   std::vector<double> fwd, mul, inv;
   for (int r = 0; r < reps; ++r) {
@@ -115,19 +114,7 @@ FloorTimes timeFloor(const dmg::DmgFourier<float>& t, const FieldF& f, int reps,
         for (long s = begin; s < end; ++s) fft.forward(frames[s % n].data(), spectra[s].data());
       });
     }));
-    mul.push_back(seconds([&] {
-      parallelFor(t.radii(), [&](long begin, long end) {
-        const Matrix m1 = a, m2 = b;
-        Matrix prod(n, n);
-        float acc = 0;
-        for (long k = begin; k < end; ++k)
-          for (int phi = 0; phi < t.nphi(); ++phi) {
-            prod.noalias() = m2 * m1;
-            acc += prod(0, 0).real();
-          }
-        sink = sink + acc;
-      });
-    }));
+    mul.push_back(dmg::bench::timeMatrixProducts(t, n));
     inv.push_back(seconds([&] {  // c2r destroys its input: run it on a copy
       parallelFor(n, [&](long begin, long end) {
         FftBuffer<Complex> half(fft.complexSize());

@@ -35,6 +35,7 @@
 #include "support/smoothing.hpp"
 
 #include "bench_support.hpp"
+#include "product_floor.hpp"
 
 namespace {
 
@@ -78,22 +79,8 @@ Floor timeFloor(const dmg::DmgFourier<float>& t, int forwards, int products) {
       for (long j = b; j < e; ++j) fft.inverse(spectra[j].data(), frames[j].data());
     });
   });
-  const Matrix a = Matrix::Random(n, n), b = Matrix::Random(n, n);
-  std::atomic<double> sink{0};
-  f.products = seconds([&] {
-    for (int p = 0; p < products; ++p)
-      parallelFor(t.radii(), [&](long begin, long end) {
-        const Matrix m1 = a, m2 = b;
-        Matrix prod(n, n);
-        float acc = 0;
-        for (long k = begin; k < end; ++k)
-          for (int phi = 0; phi < t.nphi(); ++phi) {
-            prod.noalias() = m2 * m1;
-            acc += prod(0, 0).real();
-          }
-        sink = sink + acc;
-      });
-  });
+  f.products = 0;
+  for (int p = 0; p < products; ++p) f.products += dmg::bench::timeMatrixProducts(t, n);
   return f;
 }
 

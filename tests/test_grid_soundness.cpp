@@ -44,6 +44,7 @@
 #include "dmg/cspace.hpp"
 #include "dmg/ompl/fcl_world.hpp"
 #include "dmg/ompl/grid_validity_checker.hpp"
+#include "dmg/ompl/planning.hpp"
 #include "dmg/world.hpp"
 
 namespace {
@@ -179,12 +180,7 @@ TEST_P(GridSoundness, GridCheckerIsNeverWrong) {
   const dmg::CspaceBuildInfo& info = grid->info();
 
   auto space = std::make_shared<ob::SE2StateSpace>();
-  ob::RealVectorBounds rb(2);
-  rb.setLow(0, b.minX);
-  rb.setLow(1, b.minY);
-  rb.setHigh(0, b.maxX);
-  rb.setHigh(1, b.maxY);
-  space->setBounds(rb);
+  space->setBounds(dmg::realVectorBounds(b));
   auto si = std::make_shared<ob::SpaceInformation>(space);
   auto checker = std::make_shared<dmg::GridValidityChecker>(si, grid, problem.world, problem.robot);
   si->setStateValidityChecker(checker);

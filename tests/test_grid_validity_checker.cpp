@@ -65,12 +65,7 @@ dmg::CspaceOptions smallOptions() {
 
 ob::SpaceInformationPtr makeSi(const dmg::Box2& b) {
   auto space = std::make_shared<ob::SE2StateSpace>();
-  ob::RealVectorBounds rb(2);
-  rb.setLow(0, b.minX);
-  rb.setLow(1, b.minY);
-  rb.setHigh(0, b.maxX);
-  rb.setHigh(1, b.maxY);
-  space->setBounds(rb);
+  space->setBounds(dmg::realVectorBounds(b));
   return std::make_shared<ob::SpaceInformation>(space);
 }
 

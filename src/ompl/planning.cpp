@@ -64,6 +64,15 @@ ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPt
   return std::make_shared<og::BITstar>(si);  // the last name in plannerNames()
 }
 
+ob::RealVectorBounds realVectorBounds(const Box2& box) {
+  ob::RealVectorBounds bounds(2);
+  bounds.setLow(0, box.minX);
+  bounds.setLow(1, box.minY);
+  bounds.setHigh(0, box.maxX);
+  bounds.setHigh(1, box.maxY);
+  return bounds;
+}
+
 std::string defaultGridCache(const std::string& problemPath, const GridSpec& spec) {
   char suffix[64];
   std::snprintf(suffix, sizeof suffix, ".%g-%d.dmgc", spec.cell, spec.orientations);
@@ -88,12 +97,7 @@ PlanningContext makePlanningContext(Problem problem, const PlanningOptions& opti
   c.problem = std::move(problem);
   const Problem& p = c.problem;
   auto space = makeSpace(options);
-  ob::RealVectorBounds bounds(2);
-  bounds.setLow(0, p.bounds.minX);
-  bounds.setLow(1, p.bounds.minY);
-  bounds.setHigh(0, p.bounds.maxX);
-  bounds.setHigh(1, p.bounds.maxY);
-  space->setBounds(bounds);
+  space->setBounds(realVectorBounds(p.bounds));
   c.setup = std::make_shared<og::SimpleSetup>(space);
   const ob::SpaceInformationPtr si = c.setup->getSpaceInformation();
   const GridSpec spec = cspaceGrid(p.bounds, options.grid);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <ompl/base/Planner.h>
+#include <ompl/base/spaces/RealVectorBounds.h>
 #include <ompl/geometric/SimpleSetup.h>
 
 #include "dmg/cspace.hpp"
@@ -64,6 +65,9 @@ struct PlanningContext {
 
 /// Loads nothing: `problem` is already read. Sets start and goal from the problem.
 PlanningContext makePlanningContext(Problem problem, const PlanningOptions& options);
+
+/// OMPL's x–y bounds for a box (what an SE2StateSpace takes).
+::ompl::base::RealVectorBounds realVectorBounds(const Box2& box);
 
 /// One planning run's result.
 struct PlanOutcome {
