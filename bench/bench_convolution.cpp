@@ -28,6 +28,7 @@
 #include "parallel.hpp"
 #include "support/fields.hpp"
 
+#include "bench_json.hpp"
 #include "bench_support.hpp"
 #include "product_floor.hpp"
 
@@ -357,13 +358,6 @@ int main(int argc, char** argv) {
 
   std::printf("\nRun time: %.1f s\n", runTime);
   out["run_seconds"] = runTime;
-  if (!opt.json.empty()) {
-    std::ofstream file(opt.json);
-    file << out.dump(2) << '\n';
-    if (!file) {
-      std::fprintf(stderr, "bench_convolution: cannot write %s\n", opt.json.c_str());
-      return 1;
-    }
-  }
+  if (!dmg::bench::writeJson(opt.json, out, "bench_convolution")) return 1;
   return 0;
 }

@@ -21,11 +21,11 @@
 #include <string>
 #include <vector>
 
+#include "bench_json.hpp"
+#include "bench_support.hpp"
 #include "dmg/cspace.hpp"
 #include "fft.hpp"
 #include "parallel.hpp"
-
-#include "bench_support.hpp"
 
 namespace {
 
@@ -141,6 +141,5 @@ int main(int argc, char** argv) {
   }
   std::printf("\nfloor r / floor d: the FFTs alone of rotate (5+3 per orientation) and dmg (4+3);\n"
               "r(c): quadratic deviation of dmg's c from rotate's; paper: 30 s for c alone, 256²×C10.\n");
-  if (!jsonPath.empty()) std::ofstream(jsonPath) << rows.dump(2) << "\n";
-  return 0;
+  return dmg::bench::writeJson(jsonPath, rows, "bench_cspace") ? 0 : 1;
 }

@@ -36,6 +36,7 @@
 #include "dmg/ompl/planning.hpp"
 #include "dmg/progress.hpp"
 
+#include "bench_json.hpp"
 #include "bench_support.hpp"
 
 namespace {
@@ -322,14 +323,7 @@ int main(int argc, char** argv) {
               worstUniform >= 20 ? "met" : "NOT met", worstUniform, worstNear >= 20 ? "met" : "NOT met", worstNear);
   std::printf("\nRun time: %.1f s\n", runTime);
   out["run_seconds"] = runTime;
-  if (!opt.json.empty()) {
-    std::ofstream file(opt.json);
-    file << out.dump(2) << '\n';
-    if (!file) {
-      std::fprintf(stderr, "bench_validity: cannot write %s\n", opt.json.c_str());
-      return 1;
-    }
-  }
+  if (!dmg::bench::writeJson(opt.json, out, "bench_validity")) return 1;
   for (const Result& r : results)
     for (const Row& w : r.rows)
       if (w.unsound) return 1;  // an unsound answer fails the smoke test

@@ -10,6 +10,8 @@
 #include <stdexcept>
 
 #include "dmg/grid.hpp"
+#include "text_file.hpp"
+#include "yaml_fields.hpp"
 
 namespace dmg {
 
@@ -378,29 +380,15 @@ std::string Arm::describe() const {
 
 namespace {
 
-class ArmParser {
+/// The arm files' fields on top of the readers' shared checked access (yaml_fields.hpp):
+/// dotted field paths, integers and the allowed-key check.
+class ArmParser : public detail::YamlFields {
  public:
-  explicit ArmParser(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const std::string& field, const YAML::Node& node,
-                         const std::string& what) const {
-    std::string msg = source_;
-    if (!field.empty()) msg += ": field '" + field + "'";
-    if (node.IsDefined() && node.Mark().line >= 0)
-      msg += " (line " + std::to_string(node.Mark().line + 1) + ")";
-    msg += ": " + what;
-    throw std::runtime_error(msg);
-  }
+  using detail::YamlFields::YamlFields;
+  using detail::YamlFields::require;
 
   static std::string join(const std::string& prefix, const std::string& key) {
     return prefix.empty() ? key : prefix + "." + key;
-  }
-
-  static std::string scalarText(const YAML::Node& n) {
-    if (n.IsScalar()) return "'" + n.Scalar() + "'";
-    if (n.IsSequence()) return "a list";
-    if (n.IsMap()) return "a mapping";
-    return "nothing";
   }
 
   YAML::Node require(const YAML::Node& map, const std::string& prefix, const std::string& key,
@@ -410,24 +398,12 @@ class ArmParser {
     return n;
   }
 
-  double number(const YAML::Node& n, const std::string& field) const {
-    if (!n.IsScalar()) fail(field, n, "expected a number, got " + scalarText(n));
-    double v;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(field, n, "expected a number, got " + scalarText(n));
-    }
-    if (!std::isfinite(v)) fail(field, n, "expected a finite number, got " + scalarText(n));
-    return v;
-  }
-
   long long integer(const YAML::Node& n, const std::string& field) const {
-    if (!n.IsScalar()) fail(field, n, "expected an integer, got " + scalarText(n));
+    if (!n.IsScalar()) fail(field, n, "expected an integer, got " + describe(n));
     try {
       return n.as<long long>();
     } catch (const YAML::Exception&) {
-      fail(field, n, "expected an integer, got " + scalarText(n));
+      fail(field, n, "expected an integer, got " + describe(n));
     }
   }
 
@@ -448,11 +424,11 @@ class ArmParser {
                    std::vector<ArmSegment>& out) const {
     if (!map.IsMap())
       fail(prefix, map, "expected a mapping with 'type' (binary_vgt or revolute), got " +
-                             scalarText(map));
+                             describe(map));
     const YAML::Node typeNode = require(map, prefix, "type", "binary_vgt or revolute");
     if (!typeNode.IsScalar())
       fail(join(prefix, "type"), typeNode, "expected binary_vgt or revolute, got " +
-                                                scalarText(typeNode));
+                                                describe(typeNode));
     const std::string type = typeNode.Scalar();
     std::set<std::string> allowed{"type", "split"};
     if (topLevel) allowed.insert("name");
@@ -497,7 +473,7 @@ class ArmParser {
       countField = join(prefix, "links");
       const YAML::Node ln = require(map, prefix, "links", "a list of link lengths");
       if (!ln.IsSequence() || ln.size() == 0)
-        fail(countField, ln, "expected a non-empty list of link lengths, got " + scalarText(ln));
+        fail(countField, ln, "expected a non-empty list of link lengths, got " + describe(ln));
       if (ln.size() > 100000) fail(countField, ln, "expected at most 100000 links");
       for (std::size_t i = 0; i < ln.size(); ++i) {
         const std::string f = countField + "[" + std::to_string(i) + "]";
@@ -508,7 +484,7 @@ class ArmParser {
       total = static_cast<int>(links.size());
     } else {
       fail(join(prefix, "type"), typeNode,
-           "expected binary_vgt or revolute, got " + scalarText(typeNode));
+           "expected binary_vgt or revolute, got " + describe(typeNode));
     }
 
     // The split into brute-force segments.
@@ -518,7 +494,7 @@ class ArmParser {
     if (sp && !sp.IsNull()) {
       if (!sp.IsSequence() || sp.size() == 0)
         fail(splitField, sp, "expected a list of positive integers summing to " +
-                                  std::to_string(total) + ", got " + scalarText(sp));
+                                  std::to_string(total) + ", got " + describe(sp));
       parts.clear();
       long long sum = 0;
       for (std::size_t i = 0; i < sp.size(); ++i) {
@@ -561,10 +537,10 @@ class ArmParser {
   Arm parse(const YAML::Node& root) const {
     if (!root.IsMap())
       fail("", root, "expected a mapping with 'type' or 'segments' at the top level, got " +
-                          scalarText(root));
+                          describe(root));
     Arm arm;
     if (const YAML::Node nn = root["name"]; nn && !nn.IsNull()) {
-      if (!nn.IsScalar()) fail("name", nn, "expected a string, got " + scalarText(nn));
+      if (!nn.IsScalar()) fail("name", nn, "expected a string, got " + describe(nn));
       arm.name = nn.Scalar();
     }
     const YAML::Node segs = root["segments"];
@@ -572,7 +548,7 @@ class ArmParser {
       if (root["type"]) fail("type", root, "expected either 'type' or 'segments' at the top level, not both");
       checkKeys(root, "", {"name", "segments"}, "an arm with 'segments'");
       if (!segs.IsSequence() || segs.size() == 0)
-        fail("segments", segs, "expected a non-empty list of segments, got " + scalarText(segs));
+        fail("segments", segs, "expected a non-empty list of segments, got " + describe(segs));
       for (std::size_t i = 0; i < segs.size(); ++i)
         segmentSpec(segs[i], "segments[" + std::to_string(i) + "]", false, arm.segments);
     } else {
@@ -583,8 +559,6 @@ class ArmParser {
     return arm;
   }
 
- private:
-  std::string source_;
 };
 
 }  // namespace
@@ -607,18 +581,9 @@ Arm parseArm(const std::string& yamlText, const std::string& source) {
 }
 
 Arm loadArm(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open arm file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw std::runtime_error(path + ": cannot read arm file");
-  Arm arm = parseArm(text.str(), path);
-  if (arm.name.empty()) {
-    std::string base = path.substr(path.find_last_of("/\\") + 1);
-    if (const auto dot = base.find_last_of('.'); dot != std::string::npos && dot > 0)
-      base = base.substr(0, dot);
-    arm.name = base;
-  }
+  constexpr std::size_t kMaxArmBytes = std::size_t{16} << 20;  // a description, not data
+  Arm arm = parseArm(detail::readTextFile(path, kMaxArmBytes, "arm file"), path);
+  if (arm.name.empty()) arm.name = detail::fileStem(path);
   return arm;
 }
 

@@ -146,14 +146,6 @@ class Ini {
   std::map<std::string, Section> sections_;
 };
 
-
-std::string stem(const std::string& path) {
-  std::string base = path.substr(path.find_last_of("/\\") + 1);
-  if (const auto dot = base.find_last_of('.'); dot != std::string::npos && dot > 0)
-    base = base.substr(0, dot);
-  return base;
-}
-
 }  // namespace
 
 Problem loadProblem(const std::string& cfgPath, const WorldOptions& options) {
@@ -167,7 +159,7 @@ Problem loadProblem(const std::string& cfgPath, const WorldOptions& options) {
   Problem problem;
   problem.source = cfgPath;
   const Entry* nameEntry = ini.find(P, "name");
-  problem.name = nameEntry && !nameEntry->value.empty() ? nameEntry->value : stem(cfgPath);
+  problem.name = nameEntry && !nameEntry->value.empty() ? nameEntry->value : detail::fileStem(cfgPath);
 
   // Numbers first: a malformed file fails before any mesh is read.
   problem.start = {ini.requireNumber(P, "start.x"), ini.requireNumber(P, "start.y"),

@@ -34,20 +34,6 @@ std::string resolveRelative(const std::string& baseFile, const std::string& rela
   return baseFile.substr(0, slash + 1) + relative;
 }
 
-std::string readTextFile(const std::string& path, std::size_t maxBytes, const std::string& kind) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open " + kind);
-  in.seekg(0, std::ios::end);
-  const auto size = in.tellg();
-  if (size < 0 || static_cast<std::size_t>(size) > maxBytes)
-    throw std::runtime_error(path + ": expected a " + kind + " of at most " + std::to_string(maxBytes >> 20) + " MiB");
-  in.seekg(0);
-  std::string text(static_cast<std::size_t>(size), '\0');
-  in.read(text.data(), size);
-  if (in.gcount() != size) throw std::runtime_error(path + ": cannot read " + kind);
-  return text;
-}
-
 YAML::Node loadYamlFile(const std::string& path) {
   constexpr std::size_t kMaxYamlBytes = std::size_t{64} << 20;  // descriptions, not data
   const std::string text = readTextFile(path, kMaxYamlBytes, "YAML file");
@@ -62,16 +48,6 @@ YAML::Node loadYamlFile(const std::string& path) {
 
 }  // namespace detail
 
-namespace {
-
-std::string stem(const std::string& path) {
-  std::string base = path.substr(path.find_last_of("/\\") + 1);
-  if (const auto dot = base.find_last_of('.'); dot != std::string::npos && dot > 0)
-    base = base.substr(0, dot);
-  return base;
-}
-
-}  // namespace
 
 World loadWorld(const std::string& path, const WorldOptions& options) {
   const std::string ext = detail::extensionOf(path);
@@ -119,7 +95,7 @@ Robot loadRobot(const std::string& path) {
     throw std::runtime_error(path + ": expected a robot file ending in .yaml, .yml or .dae, "
                              "got '." + ext + "'");
   }
-  if (robot.name.empty()) robot.name = stem(path);
+  if (robot.name.empty()) robot.name = detail::fileStem(path);
   return robot;
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "dmg/world.hpp"
+#include "text_file.hpp"
 
 namespace YAML {
 class Node;
@@ -43,8 +44,6 @@ Robot loadRobotYaml(const std::string& path, const YAML::Node& root);
 PolygonSet loadColladaOutline(const std::string& path, Point2* referencePoint);
 
 /// Parses a YAML file, turning syntax errors into "<path>: YAML syntax error at line L ...".
-/// The whole file, refusing (with the path and `kind` in the message) files over maxBytes.
-std::string readTextFile(const std::string& path, std::size_t maxBytes, const std::string& kind);
 YAML::Node loadYamlFile(const std::string& path);
 /// The folder part of a path ("" for a bare file name), and `relative` resolved against it
 /// (an absolute `relative` is kept).
