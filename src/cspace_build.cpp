@@ -439,6 +439,7 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
   storage->classes = storage->ownedClasses.data();
   storage->classBytes = storage->ownedClasses.size();
   storage->overlap = options.storeOverlap ? storage->ownedOverlap.data() : nullptr;
+  summarizeClasses(*storage);
   return OverlapGrid(std::move(storage));
 }
 

@@ -214,6 +214,7 @@ OverlapGrid loadOverlapGrid(const std::string& path, const ExpectedInputs& expec
     if (storage->info.robotDigest != expected.robotDigest)
       refuse(path, "built for another robot (robot digest differs); rebuild it for this robot");
   }
+  summarizeClasses(*storage);
   return OverlapGrid(std::move(storage));
 }
 

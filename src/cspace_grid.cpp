@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "cspace_storage.hpp"
+#include "parallel.hpp"
 
 namespace dmg {
 
@@ -81,9 +82,52 @@ const float* OverlapGrid::overlapData() const { return storage_->overlap; }
 const std::uint8_t* OverlapGrid::classData() const { return storage_->classes; }
 std::size_t OverlapGrid::classBytes() const { return storage_->classBytes; }
 
+namespace {
+
+unsigned packedCode(const std::uint8_t* packed, std::size_t i) { return (packed[i / 4] >> (2 * (i % 4))) & 3u; }
+
+}  // namespace
+
+void summarizeClasses(OverlapGrid::Storage& storage) {
+  const GridSpec& g = storage.spec;
+  constexpr int kShift = ClassSummary::kShift;
+  ClassSummary& sum = storage.summary;
+  sum.bx = ((g.nx - 1) >> kShift) + 1;
+  sum.by = ((g.ny - 1) >> kShift) + 1;
+  sum.bt = ((g.orientations - 1) >> kShift) + 1;
+  const std::size_t blocksPerSlab = static_cast<std::size_t>(sum.bx) * sum.by;
+  std::vector<std::uint8_t> codes(blocksPerSlab * sum.bt);
+  constexpr std::uint8_t kUnset = 0xff, kMixed = static_cast<std::uint8_t>(CellClass::Band);
+  // One slab of blocks (2^kShift orientations) per task: tasks write disjoint ranges.
+  detail::parallelFor(sum.bt, [&](long begin, long end) {
+    for (long t = begin; t < end; ++t) {
+      std::uint8_t* slab = codes.data() + blocksPerSlab * t;
+      std::fill(slab, slab + blocksPerSlab, kUnset);
+      const int j1 = std::min<int>(g.orientations, static_cast<int>((t + 1) << kShift));
+      for (int j = static_cast<int>(t << kShift); j < j1; ++j)
+        for (int iy = 0; iy < g.ny; ++iy) {
+          std::uint8_t* row = slab + static_cast<std::size_t>(iy >> kShift) * sum.bx;
+          const std::size_t first = g.index(0, iy, j);
+          for (int ix = 0; ix < g.nx; ++ix) {
+            const auto c = static_cast<std::uint8_t>(packedCode(storage.classes, first + ix));
+            std::uint8_t& b = row[ix >> kShift];
+            b = b == kUnset || b == c ? c : kMixed;
+          }
+        }
+    }
+  });
+  sum.codes.assign(packedClassBytes(codes.size()), 0);
+  for (std::size_t b = 0; b < codes.size(); ++b)
+    sum.codes[b / 4] = static_cast<std::uint8_t>(sum.codes[b / 4] | (codes[b] << (2 * (b % 4))));
+}
+
 CellClass OverlapGrid::classAt(int ix, int iy, int j) const {
-  const std::size_t i = storage_->spec.index(ix, iy, j);
-  return static_cast<CellClass>((storage_->classes[i / 4] >> (2 * (i % 4))) & 3u);
+  const Storage& st = *storage_;
+  constexpr int kShift = ClassSummary::kShift;
+  const std::size_t block = (static_cast<std::size_t>(j >> kShift) * st.summary.by + (iy >> kShift)) * st.summary.bx + (ix >> kShift);
+  const unsigned code = packedCode(st.summary.codes.data(), block);
+  if (code != static_cast<unsigned>(CellClass::Band)) return static_cast<CellClass>(code);
+  return static_cast<CellClass>(packedCode(st.classes, st.spec.index(ix, iy, j)));
 }
 
 CellClass OverlapGrid::classify(double x, double y, double theta) const {

@@ -2,6 +2,7 @@
 // methods against each other, and the soundness of the classes between samples.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -160,6 +161,33 @@ TEST(Cspace, ClassesAreSoundBetweenSamples) {
   EXPECT_GT(counts[0], 2000);  // the classes are not vacuous
   EXPECT_GT(counts[2], 1000);
   std::printf("free %d band %d collision %d of 20000\n", counts[0], counts[1], counts[2]);
+}
+
+// classAt answers from a coarse summary of 4×4×4 blocks where a block is all Free or all
+// Collision (cspace_storage.hpp): it must equal the packed class of every sample, including the
+// partial blocks at the edges (23 × 17 cells, 7 orientations: no side a multiple of 4).
+TEST(Cspace, LookupsThroughTheBlockSummaryEqualThePackedClasses) {
+  Robot square;
+  square.shape = normalize({rect(-0.3, -0.3, 0.3, 0.3)});  // wide enough to erode by the margin
+  square.source = "square";
+  const OverlapGrid grid = buildOverlapGrid(testWorld(), square, Box2{-0.05, -0.05, 2.25, 1.65},
+                                            options(OverlapMethod::Rotate, 0.1, 7));
+  const GridSpec& g = grid.spec();
+  ASSERT_EQ(g.nx, 23);
+  ASSERT_EQ(g.ny, 17);
+  std::array<std::size_t, 3> seen{};
+  for (int j = 0; j < g.orientations; ++j)
+    for (int iy = 0; iy < g.ny; ++iy)
+      for (int ix = 0; ix < g.nx; ++ix) {
+        const std::size_t i = g.index(ix, iy, j);
+        const auto packed = static_cast<CellClass>((grid.classData()[i / 4] >> (2 * (i % 4))) & 3u);
+        ASSERT_EQ(grid.classAt(ix, iy, j), packed) << ix << "," << iy << "," << j;
+        ++seen[static_cast<std::size_t>(packed)];
+      }
+  // All three classes occur, so both the summary's shortcut and its fall-through are exercised.
+  EXPECT_GT(seen[0], 64u);
+  EXPECT_GT(seen[1], 0u);
+  EXPECT_GT(seen[2], 64u);
 }
 
 TEST(Cspace, OutsideTheBoxIsOutOfBounds) {
