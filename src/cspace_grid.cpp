@@ -88,29 +88,32 @@ unsigned packedCode(const std::uint8_t* packed, std::size_t i) { return (packed[
 
 }  // namespace
 
-void summarizeClasses(OverlapGrid::Storage& storage) {
-  const GridSpec& g = storage.spec;
-  constexpr int kShift = ClassSummary::kShift;
-  ClassSummary& sum = storage.summary;
-  sum.bx = ((g.nx - 1) >> kShift) + 1;
-  sum.by = ((g.ny - 1) >> kShift) + 1;
-  sum.bt = ((g.orientations - 1) >> kShift) + 1;
+namespace {
+
+/// The summary with blocks of 2^shift samples of a grid of nx × ny × nt whose (finer) codes
+/// `code(ix, iy, j)` gives; shift is relative to those codes' indices.
+template <class Code>
+ClassSummary summarize(int nx, int ny, int nt, int shift, const Code& code) {
+  ClassSummary sum;
+  sum.shift = shift;
+  sum.bx = ((nx - 1) >> shift) + 1;
+  sum.by = ((ny - 1) >> shift) + 1;
+  sum.bt = ((nt - 1) >> shift) + 1;
   const std::size_t blocksPerSlab = static_cast<std::size_t>(sum.bx) * sum.by;
   std::vector<std::uint8_t> codes(blocksPerSlab * sum.bt);
   constexpr std::uint8_t kUnset = 0xff, kMixed = static_cast<std::uint8_t>(CellClass::Band);
-  // One slab of blocks (2^kShift orientations) per task: tasks write disjoint ranges.
+  // One slab of blocks (2^shift orientations) per task: tasks write disjoint ranges.
   detail::parallelFor(sum.bt, [&](long begin, long end) {
     for (long t = begin; t < end; ++t) {
       std::uint8_t* slab = codes.data() + blocksPerSlab * t;
       std::fill(slab, slab + blocksPerSlab, kUnset);
-      const int j1 = std::min<int>(g.orientations, static_cast<int>((t + 1) << kShift));
-      for (int j = static_cast<int>(t << kShift); j < j1; ++j)
-        for (int iy = 0; iy < g.ny; ++iy) {
-          std::uint8_t* row = slab + static_cast<std::size_t>(iy >> kShift) * sum.bx;
-          const std::size_t first = g.index(0, iy, j);
-          for (int ix = 0; ix < g.nx; ++ix) {
-            const auto c = static_cast<std::uint8_t>(packedCode(storage.classes, first + ix));
-            std::uint8_t& b = row[ix >> kShift];
+      const int j1 = std::min<int>(nt, static_cast<int>((t + 1) << shift));
+      for (int j = static_cast<int>(t << shift); j < j1; ++j)
+        for (int iy = 0; iy < ny; ++iy) {
+          std::uint8_t* row = slab + static_cast<std::size_t>(iy >> shift) * sum.bx;
+          for (int ix = 0; ix < nx; ++ix) {
+            const auto c = static_cast<std::uint8_t>(code(ix, iy, j));
+            std::uint8_t& b = row[ix >> shift];
             b = b == kUnset || b == c ? c : kMixed;
           }
         }
@@ -119,14 +122,30 @@ void summarizeClasses(OverlapGrid::Storage& storage) {
   sum.codes.assign(packedClassBytes(codes.size()), 0);
   for (std::size_t b = 0; b < codes.size(); ++b)
     sum.codes[b / 4] = static_cast<std::uint8_t>(sum.codes[b / 4] | (codes[b] << (2 * (b % 4))));
+  return sum;
+}
+
+}  // namespace
+
+void summarizeClasses(OverlapGrid::Storage& storage) {
+  const GridSpec& g = storage.spec;
+  const std::uint8_t* classes = storage.classes;
+  ClassSummary fine = summarize(g.nx, g.ny, g.orientations, 2, [&](int ix, int iy, int j) {
+    return packedCode(classes, g.index(ix, iy, j));
+  });
+  ClassSummary coarse = summarize(fine.bx, fine.by, fine.bt, 2, [&](int bx, int by, int bt) {
+    return fine.code(bx << 2, by << 2, bt << 2);
+  });
+  coarse.shift = 4;  // in sample indices
+  storage.summaries = {std::move(coarse), std::move(fine)};
 }
 
 CellClass OverlapGrid::classAt(int ix, int iy, int j) const {
   const Storage& st = *storage_;
-  constexpr int kShift = ClassSummary::kShift;
-  const std::size_t block = (static_cast<std::size_t>(j >> kShift) * st.summary.by + (iy >> kShift)) * st.summary.bx + (ix >> kShift);
-  const unsigned code = packedCode(st.summary.codes.data(), block);
-  if (code != static_cast<unsigned>(CellClass::Band)) return static_cast<CellClass>(code);
+  for (const ClassSummary& level : st.summaries) {
+    const unsigned code = level.code(ix, iy, j);
+    if (code != static_cast<unsigned>(CellClass::Band)) return static_cast<CellClass>(code);
+  }
   return static_cast<CellClass>(packedCode(st.classes, st.spec.index(ix, iy, j)));
 }
 

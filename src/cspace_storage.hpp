@@ -2,6 +2,7 @@
 // read-only memory map of a grid file.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -9,17 +10,22 @@
 
 namespace dmg {
 
-/// The coarse level in front of the packed classes (cspace_grid.cpp). Why: a planner's queries
+/// Coarse levels in front of the packed classes (cspace_grid.cpp). Why: a planner's queries
 /// are spread over the whole grid, and a grid of 10^8 samples (29 MB of classes) misses every
-/// cache, so each lookup costs a DRAM access (~100 ns measured, bench_validity). One 2-bit code
-/// per block of 2^kSummaryShift samples along x, y and θ — Free or Collision when every sample
-/// of the block has that class, Band ("look at the samples") otherwise — is 64× smaller and
-/// stays in cache; most queries end there. It is derived from the classes (never stored in a
-/// file), so it cannot disagree with them.
+/// cache, so each lookup costs a DRAM access (~100 ns measured, bench_validity). A level holds
+/// one 2-bit code per block of 2^shift samples along x, y and θ — Free or Collision when every
+/// sample of the block has that class, Band ("look closer") otherwise. Two levels, blocks of
+/// 16³ and 4³ samples (4096× and 64× smaller than the classes), stay in cache and answer most
+/// queries. They are derived from the classes (never stored in a file), so they cannot disagree.
 struct ClassSummary {
-  static constexpr int kShift = 2;  ///< blocks of 4 × 4 × 4 samples
+  int shift = 0;                    ///< blocks of 2^shift samples along x, y and θ
   int bx = 0, by = 0, bt = 0;       ///< blocks along x, y, θ
   std::vector<std::uint8_t> codes;  ///< block b's code: bits 2(b mod 4)..+1 of byte b/4
+
+  unsigned code(int ix, int iy, int j) const {
+    const std::size_t b = (static_cast<std::size_t>(j >> shift) * by + (iy >> shift)) * bx + (ix >> shift);
+    return (codes[b / 4] >> (2 * (b % 4))) & 3u;
+  }
 };
 
 struct OverlapGrid::Storage {
@@ -29,7 +35,8 @@ struct OverlapGrid::Storage {
   std::size_t classBytes = 0;
   const float* overlap = nullptr;         ///< grid layout, or nullptr
 
-  ClassSummary summary;  ///< filled by summarizeClasses() once the classes are in place
+  /// Filled by summarizeClasses() once the classes are in place: blocks of 16³, then 4³.
+  std::array<ClassSummary, 2> summaries;
 
   std::vector<std::uint8_t> ownedClasses;
   std::vector<float> ownedOverlap;
@@ -42,7 +49,7 @@ struct OverlapGrid::Storage {
   ~Storage();
 };
 
-/// Fills storage.summary from storage.classes (all hardware threads).
+/// Fills storage.summaries from storage.classes (all hardware threads).
 void summarizeClasses(OverlapGrid::Storage& storage);
 
 /// Bytes of the packed classes of `samples` samples.

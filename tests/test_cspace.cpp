@@ -163,31 +163,40 @@ TEST(Cspace, ClassesAreSoundBetweenSamples) {
   std::printf("free %d band %d collision %d of 20000\n", counts[0], counts[1], counts[2]);
 }
 
-// classAt answers from a coarse summary of 4×4×4 blocks where a block is all Free or all
-// Collision (cspace_storage.hpp): it must equal the packed class of every sample, including the
-// partial blocks at the edges (23 × 17 cells, 7 orientations: no side a multiple of 4).
-TEST(Cspace, LookupsThroughTheBlockSummaryEqualThePackedClasses) {
+// classAt answers from coarse summaries (blocks of 16³, then 4³ samples) where a block is all
+// Free or all Collision (cspace_storage.hpp): it must equal the packed class of every sample,
+// including the partial blocks at the edges (no side below a multiple of 4 or 16), on a small
+// grid and on one with 16³ blocks wholly free and wholly inside the wide pillar.
+TEST(Cspace, LookupsThroughTheBlockSummariesEqualThePackedClasses) {
+  World world = testWorld();
+  world.obstacles = normalize({rect(1, 1, 2, 2.5), rect(-2.5, -2.5, 0.5, 0.2)});
   Robot square;
-  square.shape = normalize({rect(-0.3, -0.3, 0.3, 0.3)});  // wide enough to erode by the margin
+  square.shape = normalize({rect(-0.2, -0.2, 0.2, 0.2)});  // wide enough to erode by the margin
   square.source = "square";
-  const OverlapGrid grid = buildOverlapGrid(testWorld(), square, Box2{-0.05, -0.05, 2.25, 1.65},
-                                            options(OverlapMethod::Rotate, 0.1, 7));
-  const GridSpec& g = grid.spec();
-  ASSERT_EQ(g.nx, 23);
-  ASSERT_EQ(g.ny, 17);
-  std::array<std::size_t, 3> seen{};
-  for (int j = 0; j < g.orientations; ++j)
-    for (int iy = 0; iy < g.ny; ++iy)
-      for (int ix = 0; ix < g.nx; ++ix) {
-        const std::size_t i = g.index(ix, iy, j);
-        const auto packed = static_cast<CellClass>((grid.classData()[i / 4] >> (2 * (i % 4))) & 3u);
-        ASSERT_EQ(grid.classAt(ix, iy, j), packed) << ix << "," << iy << "," << j;
-        ++seen[static_cast<std::size_t>(packed)];
-      }
-  // All three classes occur, so both the summary's shortcut and its fall-through are exercised.
-  EXPECT_GT(seen[0], 64u);
-  EXPECT_GT(seen[1], 0u);
-  EXPECT_GT(seen[2], 64u);
+  struct Case {
+    Box2 box;
+    double cell;
+    int n;
+    std::size_t minFree;
+  };
+  for (const Case& k : {Case{{-0.05, -0.05, 2.25, 1.65}, 0.1, 7, 64}, Case{{-2.9, -2.9, 2.95, 2.95}, 0.05, 37, 8 * 4096}}) {
+    const OverlapGrid grid = buildOverlapGrid(world, square, k.box, options(OverlapMethod::Rotate, k.cell, k.n));
+    const GridSpec& g = grid.spec();
+    ASSERT_TRUE(g.nx % 4 && g.ny % 4 && g.orientations % 4) << g.describe();
+    std::array<std::size_t, 3> seen{};
+    for (int j = 0; j < g.orientations; ++j)
+      for (int iy = 0; iy < g.ny; ++iy)
+        for (int ix = 0; ix < g.nx; ++ix) {
+          const std::size_t i = g.index(ix, iy, j);
+          const auto packed = static_cast<CellClass>((grid.classData()[i / 4] >> (2 * (i % 4))) & 3u);
+          ASSERT_EQ(grid.classAt(ix, iy, j), packed) << g.describe() << " at " << ix << "," << iy << "," << j;
+          ++seen[static_cast<std::size_t>(packed)];
+        }
+    // All three classes occur in bulk, so the summaries' shortcuts and fall-through are exercised.
+    EXPECT_GT(seen[0], k.minFree) << g.describe();
+    EXPECT_GT(seen[1], 0u) << g.describe();
+    EXPECT_GT(seen[2], 64u) << g.describe();
+  }
 }
 
 TEST(Cspace, OutsideTheBoxIsOutOfBounds) {
