@@ -3,7 +3,14 @@
 //   (a) DLP, the density lattice planner (density-guided goal configurations + lattice A*),
 //   (b) RRTConnect with the density-guided goal sampler (ArmGoalRegion, GoalProposal::Density),
 //   (c) RRTConnect with uniform goal sampling (uniform configurations kept when their end frame
-//       is within tolerance and they are valid: GoalProposal::Uniform).
+//       is within tolerance and they are valid: GoalProposal::Uniform);
+// and on the revolute arm (maps/arms/revolute6.yaml, start straight up: stops 15,0,0,0,0,0; the
+// same goal), (d) RRTConnect with density goals on the lattice against RRTConnect in
+// continuous joint angles (arm_joint_space.hpp) with
+//   (e) density goals: lattice configurations from the density sampler, as angles,
+//   (f) uniform goals: uniformly random angles kept when within tolerance and valid.
+// In continuous joint space "steps" counts the states at the motion resolution (the link
+// width), i.e. what OMPL's DiscreteMotionValidator checks along the path.
 // Every run builds a fresh planning context (no goals carried over); the tail densities are
 // computed once. Medians are over successful runs; "-" when none succeeded. Motions are checked
 // by ArmMotionValidator (the continuous swing of every lattice step at the link width), so
@@ -20,6 +27,7 @@
 
 #include <ompl/util/Console.h>
 
+#include "dmg/ompl/arm_joint_space.hpp"
 #include "dmg/ompl/arm_planning.hpp"
 
 namespace {
@@ -34,6 +42,22 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/// One table row: success rate and medians over the successful runs ("-" when none).
+void printRow(const char* label, int ok, int runs, const std::vector<double>& seconds, const std::vector<double>& checks,
+              const std::vector<double>& steps) {
+  char med[32] = "-", mx[32] = "-", mc[32] = "-", ms[32] = "-";
+  if (ok > 0) {
+    std::snprintf(med, sizeof med, "%.3f", median(seconds));
+    std::snprintf(mx, sizeof mx, "%.3f", *std::max_element(seconds.begin(), seconds.end()));
+    std::snprintf(mc, sizeof mc, "%.0f", median(checks));
+    std::snprintf(ms, sizeof ms, "%.0f", median(steps));
+  }
+  char rate[32];
+  std::snprintf(rate, sizeof rate, "%d/%d", ok, runs);
+  std::printf("%-40s %9s %12s %12s %14s %14s\n", label, rate, med, mx, mc, ms);
+  std::fflush(stdout);
 }
 
 }  // namespace
@@ -91,17 +115,45 @@ int main(int argc, char** argv) {
         checks.push_back(static_cast<double>(out.checks));
         steps.push_back(static_cast<double>(out.dense.size() - 1));
       }
-      char med[32] = "-", mx[32] = "-", mc[32] = "-", ms[32] = "-";
-      if (ok > 0) {
-        std::snprintf(med, sizeof med, "%.3f", median(seconds));
-        std::snprintf(mx, sizeof mx, "%.3f", *std::max_element(seconds.begin(), seconds.end()));
-        std::snprintf(mc, sizeof mc, "%.0f", median(checks));
-        std::snprintf(ms, sizeof ms, "%.0f", median(steps));
+      printRow(v.label, ok, runs, seconds, checks, steps);
+      if (v.proposal == dmg::GoalProposal::Density && ok == 0) anyFailure = true;
+    }
+
+    // The revolute arm: the lattice against continuous joint angles.
+    const dmg::Arm rev = dmg::loadArm(arms + "revolute6.yaml");
+    dmg::IkOptions revIk = ik;
+    revIk.cachePath = std::string(DMG_BINARY_DIR) + "/bench_arm_planning_revolute6.tails";
+    const auto revSampler = std::make_shared<const dmg::DensityIkSampler>(rev, revIk);
+    const std::vector<int> revStart{15, 0, 0, 0, 0, 0};
+    const std::vector<double> revStartAngles = dmg::ArmJointStateSpace(rev).anglesOf(revStart);
+    std::printf("\narm %s, start 15,0,0,0,0,0 (straight up), same goal and tolerance\n", rev.name.c_str());
+    const Variant revVariants[] = {{"(d) lattice RRTConnect + density goals", "lattice", dmg::GoalProposal::Density},
+                                   {"(e) joint-angle RRTConnect + density", "continuous", dmg::GoalProposal::Density},
+                                   {"(f) joint-angle RRTConnect + uniform", "continuous", dmg::GoalProposal::Uniform}};
+    for (const Variant& v : revVariants) {
+      int ok = 0;
+      std::vector<double> seconds, checks, steps;
+      // Both outcomes have solved, solveSeconds, checks and dense (lattice points / checked states).
+      auto record = [&](const auto& out) {
+        if (!out.solved) return;
+        ++ok;
+        seconds.push_back(out.solveSeconds);
+        checks.push_back(static_cast<double>(out.checks));
+        steps.push_back(static_cast<double>(out.dense.size()) - 1);
+      };
+      for (int r = 0; r < runs; ++r) {
+        dmg::ArmPlanningOptions o = options;
+        o.goalProposal = v.proposal;
+        if (std::string(v.planner) == "lattice") {
+          dmg::ArmPlanningContext c = dmg::makeArmPlanningContext(rev, world, revStart, goal, o, revSampler);
+          record(dmg::solveArmPlan(c, "rrtconnect", time));
+        } else {
+          dmg::ArmJointPlanningContext c =
+              dmg::makeArmJointPlanningContext(rev, world, revStartAngles, goal, o, revSampler);
+          record(dmg::solveArmJointPlan(c, "rrtconnect", time));
+        }
       }
-      char rate[32];
-      std::snprintf(rate, sizeof rate, "%d/%d", ok, runs);
-      std::printf("%-40s %9s %12s %12s %14s %14s\n", v.label, rate, med, mx, mc, ms);
-      std::fflush(stdout);
+      printRow(v.label, ok, runs, seconds, checks, steps);
       if (v.proposal == dmg::GoalProposal::Density && ok == 0) anyFailure = true;
     }
     // The smoke test fails when the density-guided planners never reach the goal.

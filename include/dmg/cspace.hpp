@@ -129,7 +129,11 @@ struct CspaceBuildInfo {
 };
 
 /// The precomputed grid: 2-bit classes for every sample, optionally the overlap c.
-/// Immutable once built or loaded; every const member is thread-safe.
+/// Immutable once built or loaded; every const member is thread-safe. Lookups (classify,
+/// classAt) first read two in-memory summaries — one 2-bit code per block of 16³ and of 4³
+/// samples, set where the whole block is Free or Collision — built from the classes when the
+/// grid is built or loaded (~1/64 of the classes' size, so they stay in cache; measured ~100 →
+/// ~50 ns per uniformly random lookup on 29 MB of classes, bench_validity).
 class OverlapGrid {
  public:
   OverlapGrid();

@@ -10,6 +10,7 @@
 
 #include "cli_support.hpp"
 #include "commands.hpp"
+#include "dmg/ompl/arm_joint_space.hpp"
 #include "dmg/ompl/arm_planning.hpp"
 
 namespace dmg::cli {
@@ -19,7 +20,13 @@ struct PlanArmArgs {
   std::string arm, map, start, goal, base = "0,0,0", planner = "dlp", tolerance = "0.05,0.1", png, tailCache;
   double runtime = 10, linkWidth = 0.01;
   bool json = false;
+  bool continuous = false;    ///< plan in continuous joint angles (revolute arms)
+  bool plannerGiven = false;  ///< --planner was on the command line
 };
+
+int runPlanArmContinuous(const PlanArmArgs& a, const Arm& arm, const World& world, const std::vector<int>& start,
+                         const Pose2& goal, const ArmPlanningOptions& o,
+                         const std::shared_ptr<const DensityIkSampler>& sampler);
 
 int runPlanArm(const PlanArmArgs& a) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
@@ -41,6 +48,16 @@ int runPlanArm(const PlanArmArgs& a) {
     throw std::invalid_argument("--tolerance '" + a.tolerance + "': expected P,A (metres, radians; both >= 0)");
   }
   const Arm arm = loadArm(a.arm);
+  // Before the tail densities are computed: --continuous needs joint angles.
+  if (a.continuous)
+    for (const ArmSegment& seg : arm.segments)
+      if (seg.type() != ArmSegment::Type::Revolute)
+        throw std::invalid_argument("--continuous: arm '" + a.arm + "' has a " + seg.typeName() +
+                                    " segment; continuous joint angles need a revolute arm (plan it without "
+                                    "--continuous, on the lattice)");
+  if (a.continuous && a.plannerGiven && a.planner == "dlp")
+    throw std::invalid_argument("--planner dlp plans on the stop lattice; with --continuous use an OMPL planner "
+                                "(e.g. rrtconnect)");
   const World world = loadWorld(a.map);
   IkOptions ik;
   ik.cachePath = a.tailCache.empty() ? defaultTailCachePath(a.arm, ik.cell, ik.orientations) : a.tailCache;
@@ -53,6 +70,7 @@ int runPlanArm(const PlanArmArgs& a) {
   if (start.size() != static_cast<std::size_t>(arm.modules()))
     throw std::invalid_argument("--start: expected " + std::to_string(arm.modules()) + " module states for arm '" +
                                 a.arm + "', got " + std::to_string(start.size()));
+  if (a.continuous) return runPlanArmContinuous(a, arm, world, start, goal, o, sampler);
   ArmPlanningContext c = makeArmPlanningContext(arm, world, start, goal, o, sampler);
   const bool reachable = c.goalRegion->canSample();
   const ArmPlanOutcome out = solveArmPlan(c, a.planner, a.runtime);
@@ -101,6 +119,62 @@ int runPlanArm(const PlanArmArgs& a) {
   return out.solved ? 0 : 2;
 }
 
+// --continuous: the start is given in stops (stop k = 2πk/K); the path is joint angles.
+int runPlanArmContinuous(const PlanArmArgs& a, const Arm& arm, const World& world, const std::vector<int>& start,
+                         const Pose2& goal, const ArmPlanningOptions& o,
+                         const std::shared_ptr<const DensityIkSampler>& sampler) {
+  const std::string planner = a.plannerGiven ? a.planner : "rrtconnect";
+  ArmJointPlanningContext c =
+      makeArmJointPlanningContext(arm, world, ArmJointStateSpace(arm, o.linkWidth).anglesOf(start), goal, o, sampler);
+  const bool reachable = c.goalRegion->canSample();
+  const ArmJointPlanOutcome out = solveArmJointPlan(c, planner, a.runtime);
+  if (!a.png.empty()) drawArmJointPlan(c, out, a.png);
+  nlohmann::json s;
+  s["command"] = "plan-arm";
+  s["continuous"] = true;
+  s["arm"] = a.arm;
+  s["map"] = a.map;
+  s["planner"] = planner;
+  s["goal"] = {goal.x, goal.y, goal.theta};
+  s["tolerance"] = {o.positionTolerance, o.orientationTolerance};
+  s["reachable"] = reachable;
+  s["solved"] = out.solved;
+  s["path_valid"] = out.pathValid;
+  s["solve_seconds"] = out.solveSeconds;
+  s["checks"] = out.checks;
+  s["goal_proposals"] = out.goalProposals;
+  s["tails_from_cache"] = sampler->loadedFromCache();
+  s["path"] = out.path;  // joint angles (rad), base first
+  s["motion_resolution"] = c.space->motionResolution();
+  s["interpolated_states"] = out.dense.size();
+  if (!out.path.empty()) {
+    s["end_frame"] = {out.end.frame.x, out.end.frame.y, out.end.frame.theta};
+    s["position_error"] = out.end.positionError;
+    s["orientation_error"] = out.end.orientationError;
+  }
+  if (a.json) {
+    std::cout << s.dump() << "\n";
+  } else {
+    std::cout << arm.describe() << "; continuous joint angles\n";
+    if (!reachable) std::cout << "the goal is unreachable within the tolerance (workspace density)\n";
+    std::cout << planner << (out.solved ? " reached the goal" : " did not reach the goal") << " in " << out.solveSeconds
+              << " s; " << out.checks << " validity checks, " << out.goalProposals << " goal proposals\n";
+    if (!out.path.empty()) {
+      std::cout << "path (" << out.path.size() << " waypoints in radians, " << out.dense.size()
+                << " states at the motion resolution, " << (out.pathValid ? "valid" : "INVALID") << "):\n";
+      for (const auto& p : out.path) {
+        for (std::size_t i = 0; i < p.size(); ++i) std::cout << (i ? "," : "") << p[i];
+        std::cout << "\n";
+      }
+      std::cout << "end frame " << out.end.frame.x << " " << out.end.frame.y << " " << out.end.frame.theta
+                << " (position error " << out.end.positionError << " m, orientation error " << out.end.orientationError
+                << " rad)\n";
+    }
+    if (!a.png.empty()) std::cout << "picture: " << a.png << "\n";
+  }
+  return out.solved ? 0 : 2;
+}
+
 }  // namespace
 
 void addPlanArmCommand(CLI::App& app, Action& action) {
@@ -121,7 +195,12 @@ void addPlanArmCommand(CLI::App& app, Action& action) {
   cmd->add_option("--tails", a->tailCache, "tail-density cache file (default: beside the arm file)");
   cmd->add_option("--png", a->png, "write a picture of the motion");
   cmd->add_flag("--json", a->json, "print a one-line JSON summary");
-  cmd->callback([a, &action] { action = [a] { return runPlanArm(*a); }; });
+  cmd->add_flag("--continuous", a->continuous,
+                "revolute arms: plan in continuous joint angles (--start in stops; planner default rrtconnect)");
+  cmd->callback([a, cmd, &action] {
+    a->plannerGiven = cmd->count("--planner") > 0;
+    action = [a] { return runPlanArm(*a); };
+  });
 }
 
 }  // namespace dmg::cli

@@ -19,6 +19,22 @@ namespace dmg {
 namespace ob = ::ompl::base;
 namespace og = ::ompl::geometric;
 
+ArmBodyOptions armBodyOptions(const ArmPlanningOptions& options) {
+  ArmBodyOptions body;
+  body.base = options.base;
+  body.linkWidth = options.linkWidth;
+  body.selfCollision = options.selfCollision;
+  return body;
+}
+
+ArmCheckerOptions armCheckerOptions(const ArmPlanningOptions& options) {
+  ArmCheckerOptions grid;
+  grid.useGrid = options.useGrid;
+  grid.gridCell = options.gridCell;
+  grid.gridOrientations = options.gridOrientations;
+  return grid;
+}
+
 ArmPlanningContext makeArmPlanningContext(const Arm& arm, const World& world, const std::vector<int>& start,
                                           const Pose2& goal, const ArmPlanningOptions& options,
                                           std::shared_ptr<const DensityIkSampler> sampler) {
@@ -36,11 +52,7 @@ ArmPlanningContext makeArmPlanningContext(const Arm& arm, const World& world, co
   }
   c.setup = std::make_shared<og::SimpleSetup>(c.space);
   const ob::SpaceInformationPtr si = c.setup->getSpaceInformation();
-  ArmBodyOptions body;
-  body.base = options.base;
-  body.linkWidth = options.linkWidth;
-  body.selfCollision = options.selfCollision;
-  c.checker = std::make_shared<ArmValidityChecker>(si, world.obstacles, body);
+  c.checker = std::make_shared<ArmValidityChecker>(si, world.obstacles, armBodyOptions(options), armCheckerOptions(options));
   c.setup->setStateValidityChecker(c.checker);
   // The swing between lattice states too, not only the states (arm_motion_validator.hpp);
   // SpaceInformation::setup() keeps a validator set before it.

@@ -2,8 +2,9 @@
 // the arm demo, the benchmark and the tests share, so that all of them plan the same way.
 //
 // The state space is ArmStateSpace (lattice walks), validity ArmValidityChecker (links vs map
-// with FCL, self-collision), motions checked by ArmMotionValidator (every lattice point and the
-// continuous swing of each step, at motionResolution), the goal an ArmGoalRegion
+// with per-link-shape overlap grids and FCL in their band, self-collision), motions checked by
+// ArmMotionValidator (every lattice point and the continuous swing of each step, at
+// motionResolution), the goal an ArmGoalRegion
 // (end frame within tolerance of the goal frame) proposing density-guided or uniform goal
 // configurations. Planners: "dlp" (DensityLatticePlanner) and OMPL's (planning.hpp's names).
 #pragma once
@@ -36,7 +37,16 @@ struct ArmPlanningOptions {
   int goalAttempts = 0;             ///< ArmGoalOptions::attempts
   /// > 0: install DensityArmStateSampler (and the valid-state sampler) with this probability.
   double densitySamplingProbability = 0;
+  /// ArmCheckerOptions: per-link-shape overlap grids in front of FCL (same answers, faster).
+  bool useGrid = true;
+  double gridCell = 0;              ///< 0: the grids' box side / 256 (arm_validity_checker.hpp)
+  int gridOrientations = 72;
 };
+
+/// The body and checker options the planning options imply (shared by the lattice and the
+/// joint-angle setups).
+ArmBodyOptions armBodyOptions(const ArmPlanningOptions& options);
+ArmCheckerOptions armCheckerOptions(const ArmPlanningOptions& options);
 
 struct ArmPlanningContext {
   Arm arm;

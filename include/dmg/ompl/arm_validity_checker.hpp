@@ -1,5 +1,6 @@
 // Validity of a discretely actuated arm's configuration among planar obstacles: every link is a
-// rigid planar body, checked against the map with FCL and against the arm's other links.
+// rigid planar body, checked against the map (a per-link-shape overlap grid, FCL where the
+// grid is unsure) and against the arm's other links.
 //
 // The bodies (ArmBody). Links are thin rectangles of width w (ArmBodyOptions::linkWidth,
 // 0.01 m by default) from one node to another:
@@ -14,24 +15,60 @@
 // and are "adjacent": they always touch and are not checked against each other.
 //
 // Checks (ArmValidityChecker): a state is valid iff it satisfies the space's bounds, no link
-// shares a point with the obstacles (FclCollisionChecker, exact and closed: touching counts;
-// one checker per distinct link length, each link placed by its pose), and, unless disabled, no
-// two non-adjacent links share a point (exact separating-axis test on the rectangles, after a
-// bounding-circle cull). A per-link-shape overlap grid (cspace.hpp) in front of FCL is not
-// used: the links are thin, so almost every placed link would fall in the grid's band anyway.
+// shares a point with the obstacles (exact and closed: touching counts; each link placed by its
+// pose), and, unless disabled, no two non-adjacent links share a point (exact separating-axis
+// test on the rectangles, after a bounding-circle cull).
 //
-// Thread safety: the geometry is built once and never modified; the check counter is atomic.
+// The obstacle check of one placed link, per distinct link shape (ArmBody::shapeLengths(): the
+// rectangle [0, L] × [−w/2, w/2], reference point the link's origin a):
+//   grid Free       → no collision  (grid)
+//   grid Collision  → collision     (grid)
+//   Band / OutOfBounds → FclCollisionChecker::inCollision, one checker per shape (fcl)
+// The grid is an SE(2) overlap grid (cspace.hpp) of that shape among the obstacles, classes only
+// (storeOverlap = false), built in the constructor when ArmCheckerOptions::useGrid is set.
+// Sound for the same reason as GridValidityChecker's: cspace.hpp's Free and Collision classes
+// hold for every pose whose nearest sample has them (the margin covers the displacement to the
+// nearest sample, cell·√2/2 + 2·r_max·sin(π/2N), r_max = √(L² + w²/4)), so a grid answer is
+// FCL's answer; everything the grid is unsure of — poses within about the margin of an
+// obstacle, and any pose outside its box — goes to FCL. The band is about the distance to the
+// obstacles, not about thinness: a link far from every obstacle is Free. Thinness only takes
+// away the Collision class (a link thinner than twice the margin, ~2 cm, erodes to nothing), so
+// colliding links are answered by FCL. The copies of a lattice shape that checkLinks covers a VGT actuator between
+// l_min and l_max with are placed links of that shape, so they are served the same way.
+//
+// The grids' box: the base ± (Arm::reach() + the longest shape length) on both axes. Every
+// link origin is a truss node, a frame origin (within reach of the base) or a node at most s/2
+// beside one; copies start on their link; the extra length is slack for the continuous motion
+// between lattice states. A pose outside the box still gets FCL's answer, never "invalid".
+// Default cell: the box's side / 256 (vgt12: 0.020 m, revolute6: 0.016 m), N = 72. Measured
+// (tests/test_arm_grid_checker.cpp, ReportTimings with DMG_ARM_GRID_SWEEP=1; bundled arms and map, w = 0.01 m, 2
+// shared cores): the grid's share of link checks hardly depends on the cell — of isValid's link
+// checks on uniform configurations 98.6 / 98.5 / 98.3 / 97.7 % (vgt12) at 0.005 / 0.01 / 0.02 /
+// 0.04 m, on configurations touching obstacles 96 → 94 % (vgt12) and 83 → 80 % (revolute6),
+// since what the grid cannot answer is mostly the colliding links themselves — and neither does
+// the time per check (the obstacle part of isValid ~6× faster at every cell), while the build
+// grows as N/cell² (0.25 s for vgt12's 2 grids and 0.45 s for revolute6's 3 at the defaults,
+// 0.7–2 s at 0.01 m, 5–13 s at 0.005 m; 2.4 and 3.5 MB of classes at the defaults). Per isValid
+// (uniform configurations): vgt12 36 → 27 µs (the obstacle part 10.4 → 1.8 µs; the rest is
+// self-collision), revolute6 3.0 → 1.5 µs. 256 per side keeps the build bounded for any arm size; the remaining band is about
+// equally the cell (cell·√2/2) and the rotation step (2·r_max·sin(π/2N) ≈ 0.01–0.02 m).
+// No obstacles: no grids (FCL answers at once).
+//
+// Thread safety: the geometry and the grids are built once and never modified; the counters
+// are atomic.
 #pragma once
 
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <ompl/base/StateValidityChecker.h>
 
 #include "dmg/arm.hpp"
+#include "dmg/cspace.hpp"
 #include "dmg/geometry.hpp"
 #include "dmg/ompl/fcl_world.hpp"
 
@@ -100,6 +137,14 @@ class ArmBody {
   std::vector<std::vector<int>> shapes_;
 };
 
+/// The overlap grids in front of FCL (see the header comment).
+struct ArmCheckerOptions {
+  bool useGrid = false;       ///< off: FCL only (the reference); the arm planning setup turns it on
+  double gridCell = 0;        ///< grid cell (m); 0 = the grids' box side / 256 (see above)
+  int gridOrientations = 72;  ///< N
+  unsigned gridThreads = 0;   ///< threads of the grid build; 0 = all
+};
+
 /// Exact separating-axis test of two placed link rectangles of width w (touching counts).
 bool linksIntersect(const ArmLink& a, const ArmLink& b, double width);
 
@@ -107,13 +152,18 @@ class ArmValidityChecker : public ::ompl::base::StateValidityChecker {
  public:
   /// si's state space must be an ArmStateSpace (std::invalid_argument otherwise); `obstacles`
   /// in world coordinates (normalized, see geometry.hpp).
+  /// With checker.useGrid, builds one overlap grid per link shape (cspace.hpp's exceptions for
+  /// bad grid options).
   ArmValidityChecker(const ::ompl::base::SpaceInformationPtr& si, const PolygonSet& obstacles,
-                     const ArmBodyOptions& options = {});
+                     const ArmBodyOptions& options = {}, const ArmCheckerOptions& checker = {});
 
   bool isValid(const ::ompl::base::State* state) const override;
   /// The same answer for a configuration; `why` (optional) says what collides.
   bool check(const std::vector<int>& states, std::string* why = nullptr) const;
   /// The parts of the check, for tests and reports.
+  /// Whether a link of shape `shape` placed at `pose` shares a point with the obstacles
+  /// (grid first, FCL where the grid is unsure). Counted in gridAnswers()/fclAnswers().
+  bool linkHitsObstacles(int shape, const Pose2& pose) const;
   bool obstacleCollision(const std::vector<ArmLink>& links, int* which = nullptr) const;
   bool selfCollision(const std::vector<ArmLink>& links, int* first = nullptr, int* second = nullptr) const;
   /// The check of an explicit list of placed links, e.g. an intermediate configuration from
@@ -132,12 +182,28 @@ class ArmValidityChecker : public ::ompl::base::StateValidityChecker {
   const PolygonSet& obstacles() const { return obstacles_; }
   std::uint64_t checkCount() const { return checks_.load(std::memory_order_relaxed); }
   void resetCount() { checks_.store(0, std::memory_order_relaxed); }
+  /// Link-against-obstacle answers by source (each placed link or copy is one answer).
+  std::uint64_t gridAnswers() const { return grid_answers_.load(std::memory_order_relaxed); }
+  std::uint64_t fclAnswers() const { return fcl_answers_.load(std::memory_order_relaxed); }
+  void resetAnswerCounts();
+
+  const ArmCheckerOptions& checkerOptions() const { return checker_; }
+  /// The grid of shape `shape`, or nullptr (grid off, or no obstacles).
+  const OverlapGrid* grid(int shape) const;
+  /// The grids' x–y box (above), whether or not grids are used.
+  Box2 gridBounds() const;
+  double gridBuildSeconds() const { return grid_seconds_; }
 
  private:
   ArmBody body_;
   PolygonSet obstacles_;
+  ArmCheckerOptions checker_;
   std::vector<FclCollisionChecker> fcl_;  ///< one per shape
+  std::vector<std::shared_ptr<const OverlapGrid>> grids_;  ///< one per shape, or none
+  double grid_seconds_ = 0;
   mutable std::atomic<std::uint64_t> checks_{0};
+  mutable std::atomic<std::uint64_t> grid_answers_{0};
+  mutable std::atomic<std::uint64_t> fcl_answers_{0};
 };
 
 }  // namespace dmg
