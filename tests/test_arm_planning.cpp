@@ -213,22 +213,31 @@ TEST(ArmValidityChecker, MatchesPolygonReferenceOnRandomConfigurations) {
 
 TEST(ArmValidityChecker, RevoluteSelfCollisionMatchesReference) {
   // Revolute chains fold onto themselves often: compare with pairwise polygon tests of
-  // non-consecutive links, no obstacles.
+  // non-consecutive links and, for consecutive links (which meet at a joint), of the parts
+  // farther than the joint clearance (the link width, by default) from it; no obstacles.
   const dmg::Arm arm = dmg::loadArm(kArms + "revolute6.yaml");
   auto space = std::make_shared<dmg::ArmStateSpace>(arm);
   auto si = std::make_shared<ob::SpaceInformation>(space);
   dmg::ArmValidityChecker checker(si, {}, {});
   std::mt19937_64 rng(5);
   int collide = 0;
+  const double w = 0.01;
   for (int trial = 0; trial < 400; ++trial) {
     const auto s = randomStates(*space, rng);
     const auto frames = arm.frames(s);
-    std::vector<dmg::Polygon> polys;
-    for (std::size_t i = 0; i + 1 < frames.size(); ++i)
-      polys.push_back(rectangle({frames[i].x, frames[i].y}, {frames[i + 1].x, frames[i + 1].y}, 0.01));
+    std::vector<dmg::Polygon> polys, head, tail;  // link i; without its last w; without its first w
+    for (std::size_t i = 0; i + 1 < frames.size(); ++i) {
+      const std::array<double, 2> a{frames[i].x, frames[i].y}, b{frames[i + 1].x, frames[i + 1].y};
+      const double L = std::hypot(b[0] - a[0], b[1] - a[1]), ux = (b[0] - a[0]) / L * w, uy = (b[1] - a[1]) / L * w;
+      polys.push_back(rectangle(a, b, w));
+      head.push_back(rectangle(a, {b[0] - ux, b[1] - uy}, w));
+      tail.push_back(rectangle({a[0] + ux, a[1] + uy}, b, w));
+    }
     bool ref = false;
-    for (std::size_t i = 0; i < polys.size(); ++i)
+    for (std::size_t i = 0; i < polys.size(); ++i) {
+      if (i + 1 < polys.size()) ref = ref || dmg::intersects({head[i]}, {tail[i + 1]});
       for (std::size_t k = i + 2; k < polys.size(); ++k) ref = ref || dmg::intersects({polys[i]}, {polys[k]});
+    }
     EXPECT_EQ(checker.selfCollision(checker.body().links(s)), ref) << "trial " << trial;
     collide += ref;
   }

@@ -39,11 +39,27 @@ ArmLink makeLink(Point2 a, Point2 b, int shape, std::array<int, 3> nodes, int mo
   return l;
 }
 
+// The pieces of `l` farther than c along its axis from the joint, a point of its axis: [0, s − c]
+// and [s + c, len] (s the joint's position along l), those of positive length. Returns how many.
+int awayFromJoint(const ArmLink& l, const Point2& joint, double c, ArmLink piece[2]) {
+  const double dx = l.b.x - l.a.x, dy = l.b.y - l.a.y, len = std::hypot(dx, dy);
+  if (!(len > 0)) return 0;
+  const double ux = dx / len, uy = dy / len;
+  const double s = (joint.x - l.a.x) * ux + (joint.y - l.a.y) * uy;
+  auto at = [&](double t) { return Point2{l.a.x + t * ux, l.a.y + t * uy}; };
+  int n = 0;
+  if (s - c > 0) piece[n++] = makeLink(l.a, at(s - c), l.shape, l.nodes, l.module);
+  if (s + c < len) piece[n++] = makeLink(at(s + c), l.b, l.shape, l.nodes, l.module);
+  return n;
+}
+
 }  // namespace
 
 ArmBody::ArmBody(const Arm& arm, const ArmBodyOptions& options) : arm_(arm), options_(options) {
   if (!(std::isfinite(options.linkWidth) && options.linkWidth > 0))
     throw std::invalid_argument("arm body: link width must be finite and > 0");
+  if (!std::isfinite(options.jointClearance)) throw std::invalid_argument("arm body: joint clearance must be finite");
+  if (options_.jointClearance <= 0) options_.jointClearance = options_.linkWidth;
   for (const ArmSegment& seg : arm.segments) {
     std::vector<VgtNodes> nodes;
     std::vector<int> shapes;
@@ -161,6 +177,7 @@ std::vector<ArmLink> ArmBody::build(const std::vector<int>& states, const std::v
         if (sh[static_cast<std::size_t>(m)] < 0) continue;  // zero length: the next level is this one
         const int next = centreNode(j + 1);
         out.push_back(makeLink({g.x, g.y}, {h.x, h.y}, sh[static_cast<std::size_t>(m)], {centre, next, -1}, j));
+        out.back().revolute = true;
         centre = next;
       }
     }
@@ -218,9 +235,30 @@ bool linksIntersect(const ArmLink& a, const ArmLink& b, double width) {
   return true;
 }
 
+bool linksCollide(const ArmLink& a, const ArmLink& b, double width, double clearance) {
+  if (!ArmBody::adjacent(a, b)) return linksIntersect(a, b, width);
+  // Adjacent: only at a revolute joint, one link's node a shared by the other, is there a fold.
+  auto sharesJointOf = [](const ArmLink& r, const ArmLink& o) {
+    return r.revolute && std::find(o.nodes.begin(), o.nodes.end(), r.nodes[0]) != o.nodes.end();
+  };
+  const ArmLink* joint = sharesJointOf(a, b) ? &a : sharesJointOf(b, a) ? &b : nullptr;
+  if (!joint) return false;  // truss geometry or a rigid mount
+  ArmLink pa[2], pb[2];
+  const int na = awayFromJoint(a, joint->a, clearance, pa), nb = awayFromJoint(b, joint->a, clearance, pb);
+  for (int i = 0; i < na; ++i)
+    for (int k = 0; k < nb; ++k)
+      if (linksIntersect(pa[i], pb[k], width)) return true;
+  return false;
+}
+
 // ---- the checker ---------------------------------------------------------------------------
 
 namespace {
+// Adjacent links only collide by folding over each other at their joint: say so.
+std::string foldNote(const ArmLink& a, const ArmLink& b) {
+  return ArmBody::adjacent(a, b) ? " (folded over each other at their joint)" : "";
+}
+
 const ArmStateSpace& armSpace(const ob::SpaceInformationPtr& si) {
   const auto* space = si ? dynamic_cast<const ArmStateSpace*>(si->getStateSpace().get()) : nullptr;
   if (!space) throw std::invalid_argument("ArmValidityChecker: the state space must be an ArmStateSpace");
@@ -289,11 +327,10 @@ bool ArmValidityChecker::obstacleCollision(const std::vector<ArmLink>& links, in
 }
 
 bool ArmValidityChecker::selfCollision(const std::vector<ArmLink>& links, int* first, int* second) const {
-  const double w = body_.options().linkWidth;
+  const double w = body_.options().linkWidth, c = body_.options().jointClearance;
   for (std::size_t i = 0; i < links.size(); ++i)
     for (std::size_t k = i + 1; k < links.size(); ++k) {
-      if (ArmBody::adjacent(links[i], links[k])) continue;
-      if (linksIntersect(links[i], links[k], w)) {
+      if (linksCollide(links[i], links[k], w, c)) {
         if (first) *first = static_cast<int>(i);
         if (second) *second = static_cast<int>(k);
         return true;
@@ -331,14 +368,16 @@ bool ArmValidityChecker::checkLinks(const std::vector<ArmLink>& links, int movin
     if (hit) return fail("link " + std::to_string(i) + " (module " + std::to_string(l.module) + ") hits an obstacle");
   }
   if (body_.options().selfCollision) {
-    const double w = body_.options().linkWidth;
+    const double w = body_.options().linkWidth, c = body_.options().jointClearance;
     for (std::size_t i = 0; i < links.size(); ++i)
       for (std::size_t k = i + 1; k < links.size(); ++k) {
         const int mi = links[i].module, mk = links[k].module;
+        // Two fixed or two rigidly carried links: as at the step's ends (the header, also for
+        // the links at the turning joint, which are never both).
         if (moving >= 0 && ((mi < moving && mk < moving) || (mi > moving && mk > moving))) continue;
-        if (ArmBody::adjacent(links[i], links[k]) || !linksIntersect(links[i], links[k], w)) continue;
+        if (!linksCollide(links[i], links[k], w, c)) continue;
         return fail("links " + std::to_string(i) + " and " + std::to_string(k) + " (modules " + std::to_string(mi) +
-                    ", " + std::to_string(mk) + ") collide");
+                    ", " + std::to_string(mk) + ") collide" + foldNote(links[i], links[k]));
       }
   }
   if (why) why->clear();
@@ -356,7 +395,8 @@ bool ArmValidityChecker::check(const std::vector<int>& states, std::string* why)
   if (body_.options().selfCollision && selfCollision(links, &i, &k)) {
     if (why)
       *why = "links " + std::to_string(i) + " and " + std::to_string(k) + " (modules " +
-             std::to_string(links[i].module) + ", " + std::to_string(links[k].module) + ") collide";
+             std::to_string(links[i].module) + ", " + std::to_string(links[k].module) + ") collide" +
+             foldNote(links[i], links[k]);
     return false;
   }
   if (why) why->clear();

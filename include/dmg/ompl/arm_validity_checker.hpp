@@ -12,12 +12,36 @@
 //    length links have no body).
 // Each link names the truss nodes it joins — left, right and centre (frame origin) of each
 // level; a crossbar holds all three of its level. Two links that share a node are joined there
-// and are "adjacent": they always touch and are not checked against each other.
+// and are "adjacent" (ArmBody::adjacent): they always touch, so their whole rectangles are not
+// checked against each other.
+//
+// Links folding over each other at a revolute joint. All links lie in one plane, so two links
+// that meet at a revolute joint — the joint's link (ArmLink::revolute, from its joint, node a)
+// and the link it turns against there: the previous revolute link, ending at the joint, or the
+// top crossbar of a VGT module, whose centre the joint is — collide when they overlap away from
+// the joint: when their parts farther than c = ArmBodyOptions::jointClearance (default: the
+// link width w) from the joint, measured along each link's axis, share a point. A link ending
+// at the joint keeps [c, L] from it (nothing when L <= c); a crossbar keeps its two halves
+// beyond c from its centre. The other adjacent pairs are exempt: the links of the VGT truss
+// (fixed geometry) and a VGT module's bottom crossbar on the end of a revolute link (a rigid
+// mount, not a joint).
+// The largest turn. Let two links of width w leave the joint at an angle α to each other
+// (α = π − |φ| for a revolute joint turned by φ; straight: α = π). Their kept parts, the strips
+// t ∈ [c, L], |v| <= w/2 along each, are mirror images in the bisector of α; the point of each
+// nearest the bisector is its inner corner at t = c, at signed distance c·sin(α/2) − (w/2)·cos(α/2)
+// from it. So they share a point (on the bisector) iff tan(α/2) <= w / (2c), whatever the
+// lengths (both > c): a joint may turn by |φ| < φ_max = π − 2·atan(w / (2c)). With c = w,
+// φ_max = π − 2·atan(1/2) = π − atan(4/3) ≈ 2.2143 rad (126.87°): of 60 stops (6° each) a joint
+// may take stops 0..21 and 39..59, and 22..38 fold its links over each other
+// (tests/test_arm_fold.cpp checks this and the angle itself). A revolute link on a VGT top
+// crossbar leaves it at a right angle when straight (α = π/2 − |φ| to the nearer half), so
+// there |φ| < π/2 − 2·atan(w / (2c)) ≈ 36.87° (c = w, s/2 > c).
 //
 // Checks (ArmValidityChecker): a state is valid iff it satisfies the space's bounds, no link
 // shares a point with the obstacles (exact and closed: touching counts; each link placed by its
-// pose), and, unless disabled, no two non-adjacent links share a point (exact separating-axis
-// test on the rectangles, after a bounding-circle cull).
+// pose), and, unless disabled, no two links collide (linksCollide: non-adjacent links share a
+// point, or adjacent ones fold over each other at a revolute joint as above; exact
+// separating-axis tests on the rectangles, after a bounding-circle cull).
 //
 // The obstacle check of one placed link, per distinct link shape (ArmBody::shapeLengths(): the
 // rectangle [0, L] × [−w/2, w/2], reference point the link's origin a):
@@ -77,7 +101,11 @@ namespace dmg {
 struct ArmBodyOptions {
   double linkWidth = 0.01;      ///< width of every link rectangle (m), > 0
   Pose2 base;                   ///< the arm's base frame in the world
-  bool selfCollision = true;    ///< check non-adjacent links against each other
+  bool selfCollision = true;    ///< check the links against each other (the header)
+  /// c (m): at a revolute joint only the parts of its two links farther than c from the joint
+  /// are checked against each other (the header); <= 0: the link width. ArmBody::options()
+  /// holds the value used. Throws (ArmBody) when not finite.
+  double jointClearance = 0;
 };
 
 /// One placed link: a rectangle of `length` × width along the x axis of `pose`, starting at its
@@ -88,12 +116,14 @@ struct ArmLink {
   int shape = 0;               ///< index into ArmBody::shapeLengths()
   std::array<int, 3> nodes{{-1, -1, -1}};  ///< the node ids it touches (−1: unused)
   int module = 0;              ///< the module it belongs to
+  bool revolute = false;       ///< a revolute joint's link: it turns about node a (nodes[0])
 };
 
 /// The geometry of an arm's links (no collision checking).
 class ArmBody {
  public:
-  /// Throws std::invalid_argument for a width that is not finite and positive.
+  /// Throws std::invalid_argument for a width that is not finite and positive or a joint
+  /// clearance that is not finite.
   ArmBody(const Arm& arm, const ArmBodyOptions& options);
 
   const Arm& arm() const { return arm_; }
@@ -106,6 +136,7 @@ class ArmBody {
   PolygonSet linkShape(double length) const;
   /// The world polygon of a placed link.
   Polygon polygon(const ArmLink& link) const;
+  /// The links share a node (the header); says nothing about a joint between them.
   static bool adjacent(const ArmLink& a, const ArmLink& b);
   /// World frames: the base, then each module's end frame (Arm::frames moved by the base).
   std::vector<Pose2> frames(const std::vector<int>& states) const;
@@ -147,6 +178,10 @@ struct ArmCheckerOptions {
 
 /// Exact separating-axis test of two placed link rectangles of width w (touching counts).
 bool linksIntersect(const ArmLink& a, const ArmLink& b, double width);
+/// The self-collision of one pair (the header): non-adjacent links intersect; adjacent links
+/// meeting at a revolute joint intersect away from it (joint clearance c); other adjacent pairs
+/// never collide.
+bool linksCollide(const ArmLink& a, const ArmLink& b, double width, double clearance);
 
 class ArmValidityChecker : public ::ompl::base::StateValidityChecker {
  public:
@@ -175,6 +210,9 @@ class ArmValidityChecker : public ::ompl::base::StateValidityChecker {
   /// are fixed and links of higher ones move rigidly together, so fixed links are not checked
   /// against the obstacles, and pairs of two fixed or two rigid links are not checked against
   /// each other — both are as at the step's lattice ends, which the caller checks in full.
+  /// The two links at the joint that turns are never such a pair — the link it turns against
+  /// belongs to a lower module, the joint's link to `moving` or (after zero-length links) a
+  /// higher one — so their fold is checked at every intermediate configuration.
   /// Counts as one check (checkCount).
   bool checkLinks(const std::vector<ArmLink>& links, int moving = -1, std::string* why = nullptr) const;
 
