@@ -20,8 +20,8 @@ int main(int argc, char** argv) {
   CLI::App app{"Plan a problem with OMPL and the grid-first validity checker"};
   std::string problemPath = std::string(DMG_SOURCE_DIR) + "/maps/ompl-mazes/normal.cfg";
   std::string planner = "rrtconnect", map, robot, out = "demo-out";
-  double runtime = 10, cell = 0.1;
-  int orientations = 72;
+  double runtime = 10, cell = 0;
+  int orientations = dmg::planningGridOptions().orientations;
   bool dubins = false, reedsShepp = false, fclOnly = false;
   app.add_option("--problem", problemPath, "problem .cfg")->capture_default_str();
   app.add_option("--planner", planner, "OMPL planner (rrtconnect, prm, kpiece, rrtstar, ...)")->capture_default_str();
@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
   app.add_flag("--reedsshepp", reedsShepp, "Reeds–Shepp car (turning radius 1 m)")->excludes("--dubins");
   app.add_option("--map", map, "replace the problem's world (ROS map .yaml, polygon .yaml, .dae)");
   app.add_option("--robot", robot, "replace the problem's robot (.yaml or .dae)");
-  app.add_option("--cell", cell, "grid cell size in metres")->capture_default_str();
+  app.add_option("--cell", cell, "grid cell size in metres (0: the bounds' longer side / 1024)")->capture_default_str();
   app.add_option("--orientations", orientations, "grid orientations")->capture_default_str();
   app.add_flag("--fcl", fclOnly, "FCL only, no grid (the baseline)");
   app.add_option("--out", out, "output folder")->capture_default_str();

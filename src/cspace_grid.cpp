@@ -41,7 +41,9 @@ GridSpec cspaceGrid(const Box2& bounds, const CspaceOptions& options) {
       bounds.maxY <= bounds.minY)
     throw std::invalid_argument("state bounds: expected finite min < max on both axes");
   const double longer = std::max(bounds.maxX - bounds.minX, bounds.maxY - bounds.minY);
-  const double h = options.cell == 0 ? longer / 512 : options.cell;
+  if (options.cell == 0 && options.cellsPerSide < 1)
+    throw std::invalid_argument("option 'cellsPerSide': expected >= 1 (with cell 0)");
+  const double h = options.cell == 0 ? longer / options.cellsPerSide : options.cell;
   if (!(h > 0) || !std::isfinite(h))
     throw std::invalid_argument("option 'cell': expected a finite cell size > 0 (metres)");
   if (options.orientations < 1 || options.orientations > 4096)

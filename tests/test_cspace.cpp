@@ -255,6 +255,10 @@ TEST(Cspace, BadOptionsAreRefusedByName) {
   bad.orientations = 0;
   refused(bad, "orientations");
   bad = o;
+  bad.cell = 0;
+  bad.cellsPerSide = 0;
+  refused(bad, "cellsPerSide");
+  bad = o;
   bad.margin = 0.01;  // below the worst-case displacement
   refused(bad, "margin");
   bad = o;

@@ -85,7 +85,8 @@ constexpr double kFullCoverage = 1 - 0.5e-9;
 constexpr double kFreeSlack = 0.05;
 
 struct CspaceOptions {
-  double cell = 0;            ///< h in metres; 0: the state box's longer side / 512
+  double cell = 0;            ///< h in metres; 0: the state box's longer side / cellsPerSide
+  int cellsPerSide = 512;     ///< used when cell is 0
   int orientations = 72;      ///< N
   /// Rotate by default: measured (bench/bench_cspace, 2 cores) it is 1.3–1.5× faster than Dmg
   /// here — for a robot much smaller than the map, rasterizing it at θ_j and one FFT cost less

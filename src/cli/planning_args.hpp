@@ -14,7 +14,7 @@ namespace dmg::cli {
 struct PlanningArgs {
   std::string problem, checker = "grid", space = "se2", gridCache;
   double cell = 0, turningRadius = 1;
-  int orientations = 72;
+  int orientations = planningGridOptions().orientations;
 
   /// `withChecker` false for commands that run both checkers (`dmg bench`), which also keep
   /// the grid elsewhere (`gridDefault`).
@@ -27,7 +27,8 @@ struct PlanningArgs {
         ->check(CLI::IsMember({"se2", "dubins", "reedsshepp"}));
     cmd->add_option("--turning-radius", turningRadius, "Dubins / Reeds–Shepp turning radius (m)")
         ->capture_default_str()->check(finiteIn(0, 1e6, true, "a radius in metres > 0"));
-    cmd->add_option("--cell", cell, "grid cell size in metres (0: the bounds' longer side / 512)")
+    cmd->add_option("--cell", cell, "grid cell size in metres (0: the bounds' longer side / " +
+                                      std::to_string(planningGridOptions().cellsPerSide) + ")")
         ->capture_default_str()->check(finiteIn(0, 1e6, false, "a cell size in metres >= 0"));
     cmd->add_option("--orientations", orientations, "grid orientations N")->capture_default_str()->check(CLI::Range(1, 4096));
     cmd->add_option("--grid", gridCache, "grid cache file (default: " + gridDefault + ")");
@@ -40,7 +41,6 @@ struct PlanningArgs {
     o.checker = checker == "fcl" ? CheckerKind::Fcl : CheckerKind::Grid;
     o.grid.cell = cell;
     o.grid.orientations = orientations;
-    o.grid.storeOverlap = false;  // planning needs only the classes
     o.gridCache = gridCache;
     return o;
   }

@@ -73,6 +73,14 @@ ob::RealVectorBounds realVectorBounds(const Box2& box) {
   return bounds;
 }
 
+CspaceOptions planningGridOptions() {
+  CspaceOptions o;
+  o.cellsPerSide = 1024;
+  o.orientations = 144;
+  o.storeOverlap = false;  // planning needs only the classes
+  return o;
+}
+
 std::string defaultGridCache(const std::string& problemPath, const GridSpec& spec) {
   char suffix[64];
   std::snprintf(suffix, sizeof suffix, ".%g-%d.dmgc", spec.cell, spec.orientations);
