@@ -28,6 +28,63 @@ int runPlanArmContinuous(const PlanArmArgs& a, const Arm& arm, const World& worl
                          const Pose2& goal, const ArmPlanningOptions& o,
                          const std::shared_ptr<const DensityIkSampler>& sampler);
 
+// The outcome's report, shared by the lattice and the --continuous branch (their outcomes differ
+// only in the type of the path's configurations): the common JSON fields, to which each branch
+// adds its own, ...
+template <class Outcome>
+nlohmann::json planJson(const PlanArmArgs& a, const std::string& planner, const Pose2& goal,
+                        const ArmPlanningOptions& o, bool reachable, const DensityIkSampler& sampler,
+                        const Outcome& out) {
+  nlohmann::json s;
+  s["command"] = "plan-arm";
+  s["arm"] = a.arm;
+  s["map"] = a.map;
+  s["planner"] = planner;
+  s["goal"] = {goal.x, goal.y, goal.theta};
+  s["tolerance"] = {o.positionTolerance, o.orientationTolerance};
+  s["reachable"] = reachable;
+  s["solved"] = out.solved;
+  s["path_valid"] = out.pathValid;
+  s["solve_seconds"] = out.solveSeconds;
+  s["checks"] = out.checks;
+  s["goal_proposals"] = out.goalProposals;
+  s["tails_from_cache"] = sampler.loadedFromCache();
+  s["path"] = out.path;  // stops, or with --continuous joint angles (rad); base first
+  if (!out.path.empty()) {
+    s["end_frame"] = {out.end.frame.x, out.end.frame.y, out.end.frame.theta};
+    s["position_error"] = out.end.positionError;
+    s["orientation_error"] = out.end.orientationError;
+  }
+  return s;
+}
+
+// ... and the printing: the JSON line with --json, else text (`title` the arm, `steps` the path's
+// size). Returns the exit code: 0 solved, 2 not.
+template <class Outcome>
+int reportPlan(const PlanArmArgs& a, const nlohmann::json& s, const std::string& title, const std::string& planner,
+               bool reachable, const Outcome& out, const std::string& steps) {
+  if (a.json) {
+    std::cout << s.dump() << "\n";
+  } else {
+    std::cout << title << "\n";
+    if (!reachable) std::cout << "the goal is unreachable within the tolerance (workspace density)\n";
+    std::cout << planner << (out.solved ? " reached the goal" : " did not reach the goal") << " in " << out.solveSeconds
+              << " s; " << out.checks << " validity checks, " << out.goalProposals << " goal proposals\n";
+    if (!out.path.empty()) {
+      std::cout << "path (" << steps << ", " << (out.pathValid ? "valid" : "INVALID") << "):\n";
+      for (const auto& p : out.path) {
+        for (std::size_t i = 0; i < p.size(); ++i) std::cout << (i ? "," : "") << p[i];
+        std::cout << "\n";
+      }
+      std::cout << "end frame " << out.end.frame.x << " " << out.end.frame.y << " " << out.end.frame.theta
+                << " (position error " << out.end.positionError << " m, orientation error " << out.end.orientationError
+                << " rad)\n";
+    }
+    if (!a.png.empty()) std::cout << "picture: " << a.png << "\n";
+  }
+  return out.solved ? 0 : 2;
+}
+
 int runPlanArm(const PlanArmArgs& a) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   if (!a.png.empty()) checkWritable(a.png, "--png");
@@ -75,48 +132,11 @@ int runPlanArm(const PlanArmArgs& a) {
   const bool reachable = c.goalRegion->canSample();
   const ArmPlanOutcome out = solveArmPlan(c, a.planner, a.runtime);
   if (!a.png.empty()) drawArmPlan(c, out, a.png);
-  nlohmann::json s;
-  s["command"] = "plan-arm";
-  s["arm"] = a.arm;
-  s["map"] = a.map;
-  s["planner"] = a.planner;
-  s["goal"] = {goal.x, goal.y, goal.theta};
-  s["tolerance"] = {tp, ta};
-  s["reachable"] = reachable;
-  s["solved"] = out.solved;
-  s["path_valid"] = out.pathValid;
-  s["solve_seconds"] = out.solveSeconds;
-  s["checks"] = out.checks;
-  s["goal_proposals"] = out.goalProposals;
-  s["tails_from_cache"] = sampler->loadedFromCache();
-  s["path"] = out.path;
+  nlohmann::json s = planJson(a, a.planner, goal, o, reachable, *sampler, out);
   s["lattice_steps"] = out.dense.empty() ? 0 : out.dense.size() - 1;
-  if (!out.path.empty()) {
-    s["end_frame"] = {out.end.frame.x, out.end.frame.y, out.end.frame.theta};
-    s["position_error"] = out.end.positionError;
-    s["orientation_error"] = out.end.orientationError;
-  }
-  if (a.json) {
-    std::cout << s.dump() << "\n";
-  } else {
-    std::cout << arm.describe() << "\n";
-    if (!reachable) std::cout << "the goal is unreachable within the tolerance (workspace density)\n";
-    std::cout << a.planner << (out.solved ? " reached the goal" : " did not reach the goal") << " in " << out.solveSeconds
-              << " s; " << out.checks << " validity checks, " << out.goalProposals << " goal proposals\n";
-    if (!out.path.empty()) {
-      std::cout << "path (" << out.path.size() << " waypoints, " << out.dense.size() - 1 << " lattice steps, "
-                << (out.pathValid ? "valid" : "INVALID") << "):\n";
-      for (const auto& p : out.path) {
-        for (std::size_t i = 0; i < p.size(); ++i) std::cout << (i ? "," : "") << p[i];
-        std::cout << "\n";
-      }
-      std::cout << "end frame " << out.end.frame.x << " " << out.end.frame.y << " " << out.end.frame.theta
-                << " (position error " << out.end.positionError << " m, orientation error " << out.end.orientationError
-                << " rad)\n";
-    }
-    if (!a.png.empty()) std::cout << "picture: " << a.png << "\n";
-  }
-  return out.solved ? 0 : 2;
+  const std::string steps = std::to_string(out.path.size()) + " waypoints, " +
+                            std::to_string(out.dense.empty() ? 0 : out.dense.size() - 1) + " lattice steps";
+  return reportPlan(a, s, arm.describe(), a.planner, reachable, out, steps);
 }
 
 // --continuous: the start is given in stops (stop k = 2πk/K); the path is joint angles.
@@ -129,50 +149,13 @@ int runPlanArmContinuous(const PlanArmArgs& a, const Arm& arm, const World& worl
   const bool reachable = c.goalRegion->canSample();
   const ArmJointPlanOutcome out = solveArmJointPlan(c, planner, a.runtime);
   if (!a.png.empty()) drawArmJointPlan(c, out, a.png);
-  nlohmann::json s;
-  s["command"] = "plan-arm";
+  nlohmann::json s = planJson(a, planner, goal, o, reachable, *sampler, out);
   s["continuous"] = true;
-  s["arm"] = a.arm;
-  s["map"] = a.map;
-  s["planner"] = planner;
-  s["goal"] = {goal.x, goal.y, goal.theta};
-  s["tolerance"] = {o.positionTolerance, o.orientationTolerance};
-  s["reachable"] = reachable;
-  s["solved"] = out.solved;
-  s["path_valid"] = out.pathValid;
-  s["solve_seconds"] = out.solveSeconds;
-  s["checks"] = out.checks;
-  s["goal_proposals"] = out.goalProposals;
-  s["tails_from_cache"] = sampler->loadedFromCache();
-  s["path"] = out.path;  // joint angles (rad), base first
   s["motion_resolution"] = c.space->motionResolution();
   s["interpolated_states"] = out.dense.size();
-  if (!out.path.empty()) {
-    s["end_frame"] = {out.end.frame.x, out.end.frame.y, out.end.frame.theta};
-    s["position_error"] = out.end.positionError;
-    s["orientation_error"] = out.end.orientationError;
-  }
-  if (a.json) {
-    std::cout << s.dump() << "\n";
-  } else {
-    std::cout << arm.describe() << "; continuous joint angles\n";
-    if (!reachable) std::cout << "the goal is unreachable within the tolerance (workspace density)\n";
-    std::cout << planner << (out.solved ? " reached the goal" : " did not reach the goal") << " in " << out.solveSeconds
-              << " s; " << out.checks << " validity checks, " << out.goalProposals << " goal proposals\n";
-    if (!out.path.empty()) {
-      std::cout << "path (" << out.path.size() << " waypoints in radians, " << out.dense.size()
-                << " states at the motion resolution, " << (out.pathValid ? "valid" : "INVALID") << "):\n";
-      for (const auto& p : out.path) {
-        for (std::size_t i = 0; i < p.size(); ++i) std::cout << (i ? "," : "") << p[i];
-        std::cout << "\n";
-      }
-      std::cout << "end frame " << out.end.frame.x << " " << out.end.frame.y << " " << out.end.frame.theta
-                << " (position error " << out.end.positionError << " m, orientation error " << out.end.orientationError
-                << " rad)\n";
-    }
-    if (!a.png.empty()) std::cout << "picture: " << a.png << "\n";
-  }
-  return out.solved ? 0 : 2;
+  const std::string steps = std::to_string(out.path.size()) + " waypoints in radians, " +
+                            std::to_string(out.dense.size()) + " states at the motion resolution";
+  return reportPlan(a, s, arm.describe() + "; continuous joint angles", planner, reachable, out, steps);
 }
 
 }  // namespace

@@ -2,7 +2,6 @@
 #include "dmg/ompl/arm_joint_space.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -12,8 +11,8 @@
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/SO2StateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
-#include <ompl/geometric/PathSimplifier.h>
 
+#include "arm_solve.hpp"
 #include "dmg/grid.hpp"  // kTwoPi
 #include "dmg/ompl/arm_state_space.hpp"
 #include "dmg/ompl/planning.hpp"
@@ -258,26 +257,16 @@ bool ArmJointGoalRegion::propose(std::vector<double>& out, std::mt19937_64& rng)
     found = true;
   }
   si_->freeState(st);
-  if (found) {
-    std::lock_guard<std::mutex> lock(poolMutex_);
-    pool_.push_back(out);
-  }
+  if (found) pool_.add(out);
   return found;
 }
 
 void ArmJointGoalRegion::sampleGoal(ob::State* st) const {
   std::mt19937_64& rng = armSamplerRng();
   std::vector<double> a;
-  if (propose(a, rng)) {
+  if (propose(a, rng) || pool_.pick(rng, a)) {
     space_->fromVector(a, st);
     return;
-  }
-  {
-    std::lock_guard<std::mutex> lock(poolMutex_);
-    if (!pool_.empty()) {
-      space_->fromVector(pool_[std::uniform_int_distribution<std::size_t>(0, pool_.size() - 1)(rng)], st);
-      return;
-    }
   }
   // Nothing valid found yet: a state outside the bounds, which planners skip as invalid.
   for (int j = 0; j < space_->joints(); ++j) angleAt(st, j) = 4.0;
@@ -302,10 +291,7 @@ bool ArmJointGoalRegion::isSatisfied(const ob::State* st, double* distance) cons
   return withinTolerance(s);
 }
 
-std::vector<std::vector<double>> ArmJointGoalRegion::foundGoals() const {
-  std::lock_guard<std::mutex> lock(poolMutex_);
-  return pool_;
-}
+std::vector<std::vector<double>> ArmJointGoalRegion::foundGoals() const { return pool_.all(); }
 
 // ---- state sampler -------------------------------------------------------------------------
 
@@ -380,13 +366,7 @@ ArmJointPlanningContext makeArmJointPlanningContext(const Arm& arm, const World&
   if (!c.checker->check(c.start, &why)) throw std::runtime_error("the start configuration is invalid: " + why);
   c.setup->setStartState(s);
 
-  ArmGoalOptions g;
-  g.base = options.base;
-  g.positionTolerance = options.positionTolerance;
-  g.orientationTolerance = options.orientationTolerance;
-  g.proposal = options.goalProposal;
-  g.attempts = options.goalAttempts;
-  c.goalRegion = std::make_shared<ArmJointGoalRegion>(si, c.sampler, goal, g);
+  c.goalRegion = std::make_shared<ArmJointGoalRegion>(si, c.sampler, goal, armGoalOptions(options));
   c.setup->setGoal(c.goalRegion);
   c.setup->setup();
   return c;
@@ -399,34 +379,17 @@ ArmJointPlanOutcome solveArmJointPlan(ArmJointPlanningContext& context, const st
                                 "planner (rrtconnect, ...)");
   ArmJointPlanOutcome out;
   out.planner = plannerName;
-  og::SimpleSetup& setup = *context.setup;
-  setup.clear();
-  setup.setPlanner(makePlanner(plannerName, setup.getSpaceInformation()));
-  context.checker->resetCount();
-  const std::uint64_t proposals0 = context.goalRegion->proposals();
-  const auto t0 = std::chrono::steady_clock::now();
-  const ob::PlannerStatus status = setup.solve(runtime);
-  out.solveSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out.checks = context.checker->checkCount();
-  out.goalProposals = context.goalRegion->proposals() - proposals0;
-  if (status != ob::PlannerStatus::EXACT_SOLUTION && status != ob::PlannerStatus::APPROXIMATE_SOLUTION) return out;
-  og::PathGeometric path = setup.getSolutionPath();
-  if (simplify && status == ob::PlannerStatus::EXACT_SOLUTION) {
-    // The lattice setup's simplification (vertex reduction, shortcuts), kept only if valid.
-    og::PathGeometric shorter = path;
-    og::PathSimplifier simplifier(setup.getSpaceInformation());
-    simplifier.reduceVertices(shorter);
-    simplifier.shortcutPath(shorter);
-    if (shorter.check()) path = shorter;
-  }
-  out.pathValid = path.check();
+  detail::ArmSolution solution =
+      detail::solveArmSetup(context, makePlanner(plannerName, context.setup->getSpaceInformation()), runtime,
+                            simplify, out);
+  if (!solution.path) return out;
+  og::PathGeometric& path = *solution.path;  // non-const: OMPL 1.5 has no const getStates()
   for (const ob::State* s : path.getStates()) out.path.push_back(context.space->toVector(s));
   og::PathGeometric dense = path;
   dense.interpolate();  // validSegmentCount per segment: the states the motion validator checks
   for (const ob::State* s : dense.getStates()) out.dense.push_back(context.space->toVector(s));
   if (!out.path.empty()) out.end = context.goalRegion->evaluate(out.path.back());
-  out.solved = status == ob::PlannerStatus::EXACT_SOLUTION && out.pathValid && !out.path.empty() &&
-               context.goalRegion->withinTolerance(out.end);
+  out.solved = solution.exact && out.pathValid && !out.path.empty() && context.goalRegion->withinTolerance(out.end);
   return out;
 }
 

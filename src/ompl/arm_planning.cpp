@@ -2,14 +2,13 @@
 #include "dmg/ompl/arm_planning.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
 #include <ompl/geometric/PathGeometric.h>
-#include <ompl/geometric/PathSimplifier.h>
 
+#include "arm_solve.hpp"
 #include "dmg/ompl/density_lattice_planner.hpp"
 #include "dmg/ompl/planning.hpp"
 #include "dmg/world_image.hpp"
@@ -33,6 +32,16 @@ ArmCheckerOptions armCheckerOptions(const ArmPlanningOptions& options) {
   grid.gridCell = options.gridCell;
   grid.gridOrientations = options.gridOrientations;
   return grid;
+}
+
+ArmGoalOptions armGoalOptions(const ArmPlanningOptions& options) {
+  ArmGoalOptions g;
+  g.base = options.base;
+  g.positionTolerance = options.positionTolerance;
+  g.orientationTolerance = options.orientationTolerance;
+  g.proposal = options.goalProposal;
+  g.attempts = options.goalAttempts;
+  return g;
 }
 
 ArmPlanningContext makeArmPlanningContext(const Arm& arm, const World& world, const std::vector<int>& start,
@@ -67,13 +76,7 @@ ArmPlanningContext makeArmPlanningContext(const Arm& arm, const World& world, co
   if (!c.checker->check(start, &why)) throw std::runtime_error("the start configuration is invalid: " + why);
   c.setup->setStartState(s);
 
-  ArmGoalOptions g;
-  g.base = options.base;
-  g.positionTolerance = options.positionTolerance;
-  g.orientationTolerance = options.orientationTolerance;
-  g.proposal = options.goalProposal;
-  g.attempts = options.goalAttempts;
-  c.goalRegion = std::make_shared<ArmGoalRegion>(si, c.sampler, goal, g);
+  c.goalRegion = std::make_shared<ArmGoalRegion>(si, c.sampler, goal, armGoalOptions(options));
   c.setup->setGoal(c.goalRegion);
   c.setup->setup();
   return c;
@@ -103,30 +106,12 @@ ArmPlanOutcome solveArmPlan(ArmPlanningContext& context, const std::string& plan
                             bool simplify) {
   ArmPlanOutcome out;
   out.planner = plannerName;
-  og::SimpleSetup& setup = *context.setup;
-  setup.clear();
-  setup.setPlanner(makeArmPlanner(plannerName, setup.getSpaceInformation()));
-  context.checker->resetCount();
-  const std::uint64_t proposals0 = context.goalRegion->proposals();
-  const auto t0 = std::chrono::steady_clock::now();
-  const ob::PlannerStatus status = setup.solve(runtime);
-  out.solveSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out.checks = context.checker->checkCount();
-  out.goalProposals = context.goalRegion->proposals() - proposals0;
-  if (status != ob::PlannerStatus::EXACT_SOLUTION && status != ob::PlannerStatus::APPROXIMATE_SOLUTION) return out;
   // Simplify only OMPL's random paths: DLP's are already lattice paths towards the goal.
-  og::PathGeometric path = setup.getSolutionPath();
-  if (simplify && plannerName != "dlp" && status == ob::PlannerStatus::EXACT_SOLUTION) {
-    // Vertex reduction and shortcuts only: OMPL's full simplify() (B-spline smoothing,
-    // checkAndRepair) left about one path in ten invalid in this asymmetric lattice space, so
-    // a simplified path that fails its check is replaced by the planner's own.
-    og::PathGeometric shorter = path;
-    og::PathSimplifier simplifier(setup.getSpaceInformation());
-    simplifier.reduceVertices(shorter);
-    simplifier.shortcutPath(shorter);
-    if (shorter.check()) path = shorter;
-  }
-  out.pathValid = path.check();
+  detail::ArmSolution solution =
+      detail::solveArmSetup(context, makeArmPlanner(plannerName, context.setup->getSpaceInformation()), runtime,
+                            simplify && plannerName != "dlp", out);
+  if (!solution.path) return out;
+  og::PathGeometric& path = *solution.path;  // non-const: OMPL 1.5 has no const getStates()
   for (const ob::State* s : path.getStates()) out.path.push_back(context.space->toVector(s));
   for (std::size_t i = 0; i + 1 < out.path.size(); ++i) {
     const auto w = context.space->walk(out.path[i], out.path[i + 1]);
@@ -134,8 +119,7 @@ ArmPlanOutcome solveArmPlan(ArmPlanningContext& context, const std::string& plan
   }
   if (out.path.size() == 1) out.dense = out.path;
   if (!out.path.empty()) out.end = context.goalRegion->evaluate(out.path.back());
-  out.solved = status == ob::PlannerStatus::EXACT_SOLUTION && out.pathValid && !out.path.empty() &&
-               context.goalRegion->withinTolerance(out.end);
+  out.solved = solution.exact && out.pathValid && !out.path.empty() && context.goalRegion->withinTolerance(out.end);
   return out;
 }
 

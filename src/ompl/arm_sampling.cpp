@@ -90,26 +90,16 @@ bool ArmGoalRegion::propose(std::vector<int>& out, std::mt19937_64& rng) const {
     found = true;
   }
   si_->freeState(st);
-  if (found) {
-    std::lock_guard<std::mutex> lock(poolMutex_);
-    pool_.push_back(out);
-  }
+  if (found) pool_.add(out);
   return found;
 }
 
 void ArmGoalRegion::sampleGoal(ob::State* st) const {
   std::mt19937_64& rng = armSamplerRng();
   std::vector<int> c;
-  if (propose(c, rng)) {
+  if (propose(c, rng) || pool_.pick(rng, c)) {
     space_->fromVector(c, st);
     return;
-  }
-  {
-    std::lock_guard<std::mutex> lock(poolMutex_);
-    if (!pool_.empty()) {
-      space_->fromVector(pool_[std::uniform_int_distribution<std::size_t>(0, pool_.size() - 1)(rng)], st);
-      return;
-    }
   }
   // Nothing valid found yet: a state outside the bounds, which planners skip as invalid.
   auto* v = st->as<ArmStateSpace::StateType>()->values;
@@ -135,10 +125,7 @@ bool ArmGoalRegion::isSatisfied(const ob::State* st, double* distance) const {
   return withinTolerance(s);
 }
 
-std::vector<std::vector<int>> ArmGoalRegion::foundGoals() const {
-  std::lock_guard<std::mutex> lock(poolMutex_);
-  return pool_;
-}
+std::vector<std::vector<int>> ArmGoalRegion::foundGoals() const { return pool_.all(); }
 
 // ---- state samplers ------------------------------------------------------------------------
 

@@ -49,7 +49,6 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
-#include <mutex>
 #include <random>
 #include <string>
 #include <vector>
@@ -197,8 +196,7 @@ class ArmJointGoalRegion : public ::ompl::base::GoalSampleableRegion {
   Pose2 base_;
   GoalProposal proposal_;
   int attempts_ = 0;
-  mutable std::mutex poolMutex_;
-  mutable std::vector<std::vector<double>> pool_;
+  mutable ArmGoalPool<std::vector<double>> pool_;  ///< arm_sampling.hpp
   mutable std::atomic<std::uint64_t> proposals_{0};
 };
 
@@ -250,16 +248,11 @@ ArmJointPlanningContext makeArmJointPlanningContext(const Arm& arm, const World&
                                                     const ArmPlanningOptions& options,
                                                     std::shared_ptr<const DensityIkSampler> sampler);
 
-struct ArmJointPlanOutcome {
-  std::string planner;
-  bool solved = false;       ///< exact solution, valid path, end frame within tolerance
-  double solveSeconds = 0;
+/// ArmPlanSummary's fields (arm_planning.hpp) and the path in angles.
+struct ArmJointPlanOutcome : ArmPlanSummary {
   std::vector<std::vector<double>> path;   ///< waypoints (angles)
   std::vector<std::vector<double>> dense;  ///< the path at the motion validator's resolution
   ArmJointSample end;        ///< the last state and its frame errors
-  bool pathValid = false;    ///< PathGeometric::check()
-  std::uint64_t checks = 0;  ///< validity checks during solve
-  std::uint64_t goalProposals = 0;
 };
 
 /// Plans with an OMPL planner (planning.hpp's names; "dlp" is lattice-only and refused with

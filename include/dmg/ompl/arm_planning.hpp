@@ -43,10 +43,11 @@ struct ArmPlanningOptions {
   int gridOrientations = 72;
 };
 
-/// The body and checker options the planning options imply (shared by the lattice and the
+/// The body, checker and goal options the planning options imply (shared by the lattice and the
 /// joint-angle setups).
 ArmBodyOptions armBodyOptions(const ArmPlanningOptions& options);
 ArmCheckerOptions armCheckerOptions(const ArmPlanningOptions& options);
+ArmGoalOptions armGoalOptions(const ArmPlanningOptions& options);
 
 struct ArmPlanningContext {
   Arm arm;
@@ -75,16 +76,21 @@ std::vector<std::string> armPlannerNames();
 /// Throws std::invalid_argument listing armPlannerNames() for an unknown name.
 ::ompl::base::PlannerPtr makeArmPlanner(const std::string& name, const ::ompl::base::SpaceInformationPtr& si);
 
-struct ArmPlanOutcome {
+/// What a solve reports in both setups: the base of ArmPlanOutcome and of arm_joint_space.hpp's
+/// ArmJointPlanOutcome, which differ only in the type of their configurations.
+struct ArmPlanSummary {
   std::string planner;
   bool solved = false;        ///< exact solution, valid path, end frame within tolerance
   double solveSeconds = 0;
-  std::vector<std::vector<int>> path;   ///< waypoints
-  std::vector<std::vector<int>> dense;  ///< the lattice walk through them (every lattice point)
-  IkSample end;               ///< the last configuration and its frame errors
   bool pathValid = false;     ///< PathGeometric::check()
   std::uint64_t checks = 0;   ///< validity checks during solve
   std::uint64_t goalProposals = 0;
+};
+
+struct ArmPlanOutcome : ArmPlanSummary {
+  std::vector<std::vector<int>> path;   ///< waypoints
+  std::vector<std::vector<int>> dense;  ///< the lattice walk through them (every lattice point)
+  IkSample end;               ///< the last configuration and its frame errors
 };
 
 /// Plans with `planner` for up to `runtime` seconds (simplifying OMPL's paths when `simplify`).

@@ -49,6 +49,33 @@ struct ArmGoalOptions {
   int attempts = 0;
 };
 
+/// The goals a goal region has found so far (ArmGoalRegion's configurations, ArmJointGoalRegion's
+/// angles), behind a mutex because OMPL's planners sample goals from several threads: propose()
+/// adds each goal it finds, and sampleGoal() falls back on a random one when a batch finds none.
+template <class Config>
+class ArmGoalPool {
+ public:
+  void add(const Config& goal) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    goals_.push_back(goal);
+  }
+  /// A uniformly random goal found so far into `out`; false (rng untouched) while there is none.
+  bool pick(std::mt19937_64& rng, Config& out) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (goals_.empty()) return false;
+    out = goals_[std::uniform_int_distribution<std::size_t>(0, goals_.size() - 1)(rng)];
+    return true;
+  }
+  std::vector<Config> all() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return goals_;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<Config> goals_;
+};
+
 /// The goal "end frame within tolerance of g*": isSatisfied() iff position error <= positionTolerance
 /// and orientation error <= orientationTolerance (forward kinematics); distanceGoal() = position
 /// error + weight · orientation error. sampleGoal() returns valid configurations within tolerance:
@@ -90,8 +117,7 @@ class ArmGoalRegion : public ::ompl::base::GoalSampleableRegion {
   double weight_ = 0;
   int attempts_ = 0;
   bool reachable_ = true;
-  mutable std::mutex poolMutex_;
-  mutable std::vector<std::vector<int>> pool_;
+  mutable ArmGoalPool<std::vector<int>> pool_;
   mutable std::atomic<std::uint64_t> proposals_{0};
 };
 
