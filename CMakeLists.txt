@@ -128,6 +128,7 @@ target_sources(dmg_ompl PRIVATE
   src/ompl/arm_sampling.cpp
   src/ompl/arm_planning.cpp
   src/ompl/arm_joint_space.cpp
+  src/ompl/arm_picture.cpp
   planners/density_lattice_planner.cpp
 )
 # OMPL's headers are not -Wextra -Wpedantic clean: include them as system headers, here and

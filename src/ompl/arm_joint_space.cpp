@@ -12,11 +12,11 @@
 #include <ompl/base/spaces/SO2StateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 
+#include "arm_picture.hpp"
 #include "arm_solve.hpp"
 #include "dmg/grid.hpp"  // kTwoPi
 #include "dmg/ompl/arm_state_space.hpp"
 #include "dmg/ompl/planning.hpp"
-#include "dmg/world_image.hpp"
 
 namespace dmg {
 
@@ -395,45 +395,17 @@ ArmJointPlanOutcome solveArmJointPlan(ArmJointPlanningContext& context, const st
 
 void drawArmJointPlan(const ArmJointPlanningContext& context, const ArmJointPlanOutcome& outcome,
                       const std::string& pngPath, int maxPixels) {
-  const Pose2& b = context.options.base;
-  const double r = context.arm.reach() * 1.05;
-  Box2 view{b.x - r, b.y - r, b.x + r, b.y + r};
-  if (!context.world.extent.empty()) {
-    view.minX = std::min(view.minX, context.world.extent.minX);
-    view.minY = std::min(view.minY, context.world.extent.minY);
-    view.maxX = std::max(view.maxX, context.world.extent.maxX);
-    view.maxY = std::max(view.maxY, context.world.extent.maxY);
-  }
-  WorldCanvas canvas(view, maxPixels);
-  canvas.drawObstacles(context.world.obstacles);
-  // Links at least two pixels wide; the same arm gives the same shape indices as the checker's.
-  ArmBodyOptions o = context.checker->lattice().body().options();
-  o.linkWidth = std::max(o.linkWidth, 2 * canvas.pixelSize());
-  const ArmBody body(context.arm, o);
-  auto drawArm = [&](const std::vector<double>& angles, const std::array<std::uint8_t, 3>& rgb, double opacity) {
-    PolygonSet links;
-    for (const ArmLink& l : context.checker->links(angles)) links.push_back(body.polygon(l));
-    canvas.fill(links, rgb, opacity);
-  };
-  const std::vector<std::vector<double>> dense =
-      outcome.dense.empty() ? std::vector<std::vector<double>>{context.start} : outcome.dense;
-  const std::size_t shown = std::min<std::size_t>(8, dense.size());
-  for (std::size_t k = 1; k + 1 < shown; ++k)
-    drawArm(dense[k * (dense.size() - 1) / (shown - 1)], {90, 120, 200}, 0.35);
-  drawArm(context.start, {30, 170, 60}, 0.9);
-  if (!outcome.dense.empty()) drawArm(dense.back(), {240, 140, 20}, 0.9);
+  detail::ArmPicture picture(context.arm, context.checker->lattice().body().options(), context.world, maxPixels);
+  std::vector<std::vector<ArmLink>> path;
   std::vector<Point2> trace;
-  for (const auto& a : dense) {
-    const Pose2 e = b * context.space->forward(a);
+  for (const auto& a : outcome.dense.empty() ? std::vector<std::vector<double>>{context.start} : outcome.dense) {
+    if (!outcome.dense.empty()) path.push_back(context.checker->links(a));
+    const Pose2 e = context.options.base * context.space->forward(a);
     trace.push_back({e.x, e.y});
   }
-  canvas.drawPolyline(trace, {220, 30, 30}, 2);
-  const Pose2& g = context.goal;
-  const double a = 0.08 * context.arm.reach();
-  const auto tip = g.apply(a, 0), left = g.apply(0.7 * a, 0.2 * a), right = g.apply(0.7 * a, -0.2 * a);
-  canvas.drawPolyline({{g.x, g.y}, {tip[0], tip[1]}, {left[0], left[1]}, {tip[0], tip[1]}, {right[0], right[1]}},
-                      {200, 0, 0}, 3);
-  writePng(pngPath, canvas.image());
+  picture.drawMotion(context.checker->links(context.start), path, trace);
+  picture.drawGoal(context.goal, context.arm.reach());
+  picture.write(pngPath);
 }
 
 }  // namespace dmg

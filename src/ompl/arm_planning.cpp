@@ -8,10 +8,10 @@
 
 #include <ompl/geometric/PathGeometric.h>
 
+#include "arm_picture.hpp"
 #include "arm_solve.hpp"
 #include "dmg/ompl/density_lattice_planner.hpp"
 #include "dmg/ompl/planning.hpp"
-#include "dmg/world_image.hpp"
 
 namespace dmg {
 
@@ -125,53 +125,27 @@ ArmPlanOutcome solveArmPlan(ArmPlanningContext& context, const std::string& plan
 
 void drawArmPlan(const ArmPlanningContext& context, const ArmPlanOutcome& outcome, const std::string& pngPath,
                  int maxPixels) {
-  const Pose2& b = context.options.base;
-  const double r = context.arm.reach() * 1.05;
-  Box2 view{b.x - r, b.y - r, b.x + r, b.y + r};
-  if (!context.world.extent.empty()) {
-    view.minX = std::min(view.minX, context.world.extent.minX);
-    view.minY = std::min(view.minY, context.world.extent.minY);
-    view.maxX = std::max(view.maxX, context.world.extent.maxX);
-    view.maxY = std::max(view.maxY, context.world.extent.maxY);
-  }
-  WorldCanvas canvas(view, maxPixels);
-  canvas.drawObstacles(context.world.obstacles);
-  // Links drawn at least two pixels wide, so thin links stay visible.
-  ArmBodyOptions o = context.checker->body().options();
-  o.linkWidth = std::max(o.linkWidth, 2 * canvas.pixelSize());
-  const ArmBody body(context.arm, o);
-  auto drawArm = [&](const std::vector<int>& states, const std::array<std::uint8_t, 3>& rgb, double opacity) {
-    PolygonSet links;
-    for (const ArmLink& l : body.links(states)) links.push_back(body.polygon(l));
-    canvas.fill(links, rgb, opacity);
-  };
-  const std::vector<std::vector<int>>& dense = outcome.dense.empty() ? std::vector<std::vector<int>>{context.start}
-                                                                     : outcome.dense;
-  const std::size_t shown = std::min<std::size_t>(8, dense.size());
-  for (std::size_t k = 1; k + 1 < shown; ++k) drawArm(dense[k * (dense.size() - 1) / (shown - 1)], {90, 120, 200}, 0.35);
-  drawArm(context.start, {30, 170, 60}, 0.9);
-  if (!outcome.dense.empty()) drawArm(dense.back(), {240, 140, 20}, 0.9);
+  const ArmBody& body = context.checker->body();
+  detail::ArmPicture picture(context.arm, body.options(), context.world, maxPixels);
+  std::vector<std::vector<ArmLink>> path;
+  for (const auto& c : outcome.dense) path.push_back(body.links(c));
   // The tip's path through the continuous motion of every step (the configurations the motion
   // validator checks), not straight lines between lattice points: those cut corners the arm
   // does not.
   std::vector<Point2> trace;
+  const auto& dense = outcome.dense.empty() ? std::vector<std::vector<int>>{context.start} : outcome.dense;
   for (std::size_t i = 0; i < dense.size(); ++i) {
     if (i > 0 && context.motionValidator) {
       for (const auto& smp : context.motionValidator->stepSamples(dense[i - 1], dense[i]))
         trace.push_back({smp.frames.back().x, smp.frames.back().y});
       continue;
     }
-    const Pose2 e = b * context.arm.forward(dense[i]);
+    const Pose2 e = context.options.base * context.arm.forward(dense[i]);
     trace.push_back({e.x, e.y});
   }
-  canvas.drawPolyline(trace, {220, 30, 30}, 2);
-  // The goal frame: an arrow along its x axis.
-  const Pose2& g = context.goal;
-  const double a = 0.08 * context.arm.reach();
-  const auto tip = g.apply(a, 0), left = g.apply(0.7 * a, 0.2 * a), right = g.apply(0.7 * a, -0.2 * a);
-  canvas.drawPolyline({{g.x, g.y}, {tip[0], tip[1]}, {left[0], left[1]}, {tip[0], tip[1]}, {right[0], right[1]}},
-                      {200, 0, 0}, 3);
-  writePng(pngPath, canvas.image());
+  picture.drawMotion(body.links(context.start), path, trace);
+  picture.drawGoal(context.goal, context.arm.reach());
+  picture.write(pngPath);
 }
 
 std::vector<int> parseArmStates(const std::string& text, const std::string& what) {
