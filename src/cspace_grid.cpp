@@ -188,7 +188,7 @@ float OverlapGrid::overlap(double x, double y, double theta) const {
 std::array<double, 3> OverlapGrid::classFractions() const {
   std::array<std::size_t, 4> counts{};
   const std::size_t n = storage_->spec.size();
-  for (std::size_t i = 0; i < n; ++i) ++counts[(storage_->classes[i / 4] >> (2 * (i % 4))) & 3u];
+  for (std::size_t i = 0; i < n; ++i) ++counts[packedCode(storage_->classes, i)];
   const double total = static_cast<double>(n);
   return {counts[0] / total, counts[1] / total, counts[2] / total};
 }

@@ -16,14 +16,10 @@
 
 namespace dmg::detail {
 
-struct ArmPicture {
+class ArmPicture {
+ public:
   /// A canvas over the base ± 1.05 · reach and the world's extent, obstacles drawn.
   ArmPicture(const Arm& arm, const ArmBodyOptions& body, const World& world, int maxPixels);
-
-  WorldCanvas canvas;
-  /// The arm's body with links at least two pixels wide, so thin links stay visible (the same
-  /// arm, so the same shape indices as the checker's).
-  ArmBody wideBody;
 
   /// `path` holds the placed links of the configurations along the motion (start first; empty:
   /// no motion, only `start` is drawn); `trace` the tip's path.
@@ -33,6 +29,11 @@ struct ArmPicture {
   void write(const std::string& pngPath) const;
 
  private:
+  WorldCanvas canvas;
+  /// The arm's body with links at least two pixels wide, so thin links stay visible (the same
+  /// arm, so the same shape indices as the checker's).
+  ArmBody wideBody;
+
   void drawArm(const std::vector<ArmLink>& links, const std::array<std::uint8_t, 3>& rgb, double opacity);
 };
 
