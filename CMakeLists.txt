@@ -28,6 +28,10 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Boost 1.74 REQUIRED)          # header-only: Boost.Geometry
 find_package(assimp REQUIRED)              # COLLADA meshes (OMPL.app problems)
+find_package(pugixml REQUIRED)             # COLLADA checked as XML before Assimp reads it
+# Clipper 6 (libpolyclipping-dev): the exact integer union of world polygons (geometry.hpp).
+# Included as <polyclipping/clipper.hpp>; only the library is needed here.
+find_library(DMG_POLYCLIPPING_LIBRARY NAMES polyclipping REQUIRED)
 find_package(fcl 0.7 REQUIRED)             # exact collision checks (dmg_ompl)
 find_package(ompl REQUIRED)                # OMPL 1.5: OMPL_INCLUDE_DIRS, OMPL_LIBRARIES
 
@@ -47,7 +51,8 @@ target_include_directories(dmg
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # No FFTW, Eigen or libpng type appears in a public header: they stay private.
 target_link_libraries(dmg PRIVATE PkgConfig::FFTW3 Eigen3::Eigen PNG::PNG yaml-cpp Threads::Threads
-                                  Boost::headers assimp::assimp)
+                                  Boost::headers assimp::assimp pugixml::pugixml
+                                  ${DMG_POLYCLIPPING_LIBRARY})
 
 # Core: grids, files, images, progress.
 target_sources(dmg PRIVATE

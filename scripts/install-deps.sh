@@ -4,10 +4,13 @@
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
-  libompl-dev libboost-serialization-dev libboost-dev libboost-program-options-dev
+  libompl-dev libboost-dev libboost-program-options-dev
+  # OMPL's CMake config links these three by absolute path (.ci/run checks that they exist).
+  libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libfcl-dev libeigen3-dev libfftw3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libpng-dev libcli11-dev nlohmann-json3-dev libassimp-dev
+  libpolyclipping-dev libpugixml-dev
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -15,10 +18,12 @@ for p in "${packages[@]}"; do
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present"
-  exit 0
+else
+  echo "install-deps: installing ${missing[*]}"
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO=sudo
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
-echo "install-deps: installing ${missing[*]}"
-SUDO=""
-[ "$(id -u)" -eq 0 ] || SUDO=sudo
-$SUDO apt-get update -qq
-DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# What the found CMake configs link by absolute path must exist before anything is built.
+bash "$(dirname "$0")/check-found-configs.sh"
