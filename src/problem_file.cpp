@@ -1,18 +1,14 @@
 // OMPL.app problem files (*.cfg): a small INI dialect, the one OMPL.app reads with
 // boost::program_options, and the one problem format of this project (its `world` and
-// `robot` may also name our YAML maps and robots).
+// `robot` may also name our YAML maps and robots). The keys, and the policy for unknown and
+// repeated ones, are in include/dmg/world.hpp.
 //
 // Lines are `[section]`, `key = value`, blank, or comments starting with ';' or '#'; a ';' or
-// '#' after whitespace inside a value starts a trailing comment. A key may appear once per
-// section.
-//   [problem]   robot, world (paths relative to the .cfg's folder), start.x, start.y,
-//               goal.x, goal.y, volume.min.x/y, volume.max.x/y are required; start.theta
-//               and goal.theta default to 0; name defaults to the file's stem. Other keys
-//               (objective, control, ...) are accepted and ignored.
-//   [benchmark] time_limit (seconds >= 0), run_count (integer >= 0): optional.
-//   [planner]   each key names a planner (`rrt=`), `rrt.range = 5` lines set parameters: the
-//               planner list is the distinct names before the first '.', in file order.
-// Other sections are ignored.
+// '#' after whitespace inside a value starts a trailing comment. In [problem] and [benchmark]
+// a key may appear once; [planner] keeps every line in file order, since its entries are
+// told apart by position (a parameter belongs to the latest `type =` line of its type).
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -39,15 +35,21 @@ std::string trim(const std::string& s) {
 }
 
 struct Entry {
+  std::string key;
   std::string value;
   int line = 0;
 };
 
 struct Section {
-  std::map<std::string, Entry> keys;
-  std::vector<std::string> order;
+  std::map<std::string, Entry> keys;  ///< first occurrence (the only one outside [planner])
+  std::vector<Entry> lines;           ///< every key line, in file order
   int line = 0;
 };
+
+/// The sections a problem file may have (world.hpp): any other is an error.
+const char* const kSections[] = {"problem", "benchmark", "planner"};
+/// The one section whose keys may repeat.
+const char* const kPlannerSection = "planner";
 
 class Ini {
  public:
@@ -69,6 +71,11 @@ class Ini {
         if (s.back() != ']') failLine(line, "expected a section header '[name]', got '" + s + "'");
         current = trim(s.substr(1, s.size() - 2));
         if (current.empty()) failLine(line, "expected a section name inside '[]'");
+        bool known = false;
+        for (const char* k : kSections) known = known || current == k;
+        if (!known)
+          failLine(line, "section [" + current +
+                             "]: unknown; expected [problem], [benchmark] or [planner]");
         Section& sec = sections_[current];
         if (sec.line == 0) sec.line = line;
         continue;
@@ -78,6 +85,8 @@ class Ini {
         failLine(line, "expected '[section]', 'key = value' or a comment, got '" + s + "'");
       const std::string key = trim(s.substr(0, eq));
       if (key.empty()) failLine(line, "expected a key before '='");
+      if (current.empty())
+        failLine(line, "key '" + key + "' before any section; expected [problem] first");
       std::string value = s.substr(eq + 1);
       for (std::size_t i = 0; i < value.size(); ++i)
         if ((value[i] == ';' || value[i] == '#') &&
@@ -86,11 +95,13 @@ class Ini {
           break;
         }
       Section& sec = sections_[current];
-      if (const auto it = sec.keys.find(key); it != sec.keys.end())
+      const auto it = sec.keys.find(key);
+      if (it != sec.keys.end() && current != kPlannerSection)
         failLine(line, where(current, key) + ": repeated (first at line " +
                            std::to_string(it->second.line) + ")");
-      sec.keys[key] = {trim(value), line};
-      sec.order.push_back(key);
+      const Entry entry{key, trim(value), line};
+      if (it == sec.keys.end()) sec.keys[key] = entry;
+      sec.lines.push_back(entry);
     }
   }
 
@@ -146,6 +157,76 @@ class Ini {
   std::map<std::string, Section> sections_;
 };
 
+/// world.hpp's policy: a key the section does not know is an error naming its line and the
+/// keys expected (OMPL.app would drop it silently).
+void checkKnownKeys(const Ini& ini, const std::string& section,
+                    const std::vector<std::string>& known) {
+  const Section* sec = ini.section(section);
+  if (!sec) return;
+  for (const Entry& e : sec->lines) {
+    if (std::find(known.begin(), known.end(), e.key) != known.end()) continue;
+    std::string list;
+    for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+    ini.failLine(e.line, Ini::where(section, e.key) + ": unknown; expected one of " + list);
+  }
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+/// [planner] lines → entries: `type =` opens one, `type.param = value` joins the latest entry
+/// of its type (so two `aps =` lines with their own parameters stay two entries).
+std::vector<PlannerEntry> plannerEntries(const Ini& ini) {
+  std::vector<PlannerEntry> entries;
+  std::vector<int> nameLines;  // per entry: the line of its `type.name`, 0 when none yet
+  const Section* sec = ini.section(kPlannerSection);
+  if (!sec) return entries;
+  for (const Entry& e : sec->lines) {
+    const std::string key = lower(e.key);
+    const std::string at = Ini::where(kPlannerSection, e.key);
+    const auto dot = key.find('.');
+    const std::string type = key.substr(0, dot);
+    if (type.empty())
+      ini.failLine(e.line, at + ": expected 'type =' or 'type.param = value' (a planner "
+                                "type before the '.')");
+    if (dot == std::string::npos) {
+      entries.push_back({type, "", {}, e.line});
+      nameLines.push_back(0);
+      continue;
+    }
+    const std::string param = key.substr(dot + 1);
+    if (param.empty()) ini.failLine(e.line, at + ": expected a parameter name after '" + type + ".'");
+    std::size_t owner = entries.size();
+    for (std::size_t i = entries.size(); i-- > 0;)
+      if (entries[i].type == type) {
+        owner = i;
+        break;
+      }
+    if (owner == entries.size())
+      ini.failLine(e.line, at + ": a parameter before its planner; expected a '" + type +
+                               " =' line above it");
+    PlannerEntry& entry = entries[owner];
+    const std::string ofEntry = " of the '" + type + "' entry at line " + std::to_string(entry.line);
+    if (param == "name") {
+      if (nameLines[owner] != 0)
+        ini.failLine(e.line, at + ": repeated" + ofEntry + " (first at line " +
+                                 std::to_string(nameLines[owner]) + ")");
+      if (e.value.empty()) ini.failLine(e.line, at + ": expected a display name, got nothing");
+      entry.name = e.value;
+      nameLines[owner] = e.line;
+      continue;
+    }
+    for (const PlannerParameter& p : entry.parameters)
+      if (p.key == param)
+        ini.failLine(e.line, at + ": repeated" + ofEntry + " (first at line " +
+                                 std::to_string(p.line) + ")");
+    entry.parameters.push_back({param, e.value, e.line});
+  }
+  return entries;
+}
+
 }  // namespace
 
 Problem loadProblem(const std::string& cfgPath, const WorldOptions& options) {
@@ -161,6 +242,12 @@ Problem loadProblem(const std::string& cfgPath, const WorldOptions& options) {
   const Entry* nameEntry = ini.find(P, "name");
   problem.name = nameEntry && !nameEntry->value.empty() ? nameEntry->value : detail::fileStem(cfgPath);
 
+  checkKnownKeys(ini, P, {"name", "robot", "world", "start.x", "start.y", "start.theta", "goal.x",
+                         "goal.y", "goal.theta", "volume.min.x", "volume.min.y", "volume.max.x",
+                         "volume.max.y", "objective", "objective.threshold", "control",
+                         "threshold"});
+  checkKnownKeys(ini, "benchmark", {"time_limit", "mem_limit", "run_count", "output", "save_paths"});
+
   // Numbers first: a malformed file fails before any mesh is read.
   problem.start = {ini.requireNumber(P, "start.x"), ini.requireNumber(P, "start.y"),
                    ini.optionalNumber(P, "start.theta", 0.0)};
@@ -174,13 +261,17 @@ Problem loadProblem(const std::string& cfgPath, const WorldOptions& options) {
                              std::to_string(ini.find(P, "volume.max.y")->line) +
                              "): expected min < max in x and y");
 
-  if (ini.find("benchmark", "time_limit")) {
-    const Entry& e = *ini.find("benchmark", "time_limit");
-    problem.timeLimit = ini.optionalNumber("benchmark", "time_limit", 0.0);
-    if (problem.timeLimit < 0)
-      ini.failLine(e.line, Ini::where("benchmark", "time_limit") +
-                               ": expected seconds >= 0, got '" + e.value + "'");
-  }
+  const auto nonNegative = [&](const char* key, const char* expected) {
+    const Entry* e = ini.find("benchmark", key);
+    if (!e || e->value.empty()) return 0.0;
+    const double v = ini.number("benchmark", key, *e);
+    if (v < 0)
+      ini.failLine(e->line, Ini::where("benchmark", key) + ": expected " + expected + ", got '" +
+                                e->value + "'");
+    return v;
+  };
+  problem.timeLimit = nonNegative("time_limit", "seconds >= 0");
+  problem.memLimit = nonNegative("mem_limit", "megabytes >= 0");
   if (const Entry* e = ini.find("benchmark", "run_count"); e && !e->value.empty()) {
     const double v = ini.number("benchmark", "run_count", *e);
     if (v < 0 || v != std::floor(v) || v > 1e9)
@@ -188,13 +279,10 @@ Problem loadProblem(const std::string& cfgPath, const WorldOptions& options) {
                                 ": expected an integer >= 0, got '" + e->value + "'");
     problem.runCount = static_cast<int>(v);
   }
-  if (const Section* planners = ini.section("planner"))
-    for (const std::string& key : planners->order) {
-      const std::string name = key.substr(0, key.find('.'));
-      bool seen = false;
-      for (const auto& p : problem.planners) seen = seen || p == name;
-      if (!seen && !name.empty()) problem.planners.push_back(name);
-    }
+  if (const Entry* e = ini.find(P, "objective")) problem.objective = e->value;
+  if (const Entry* e = ini.find(P, "objective.threshold"); e && !e->value.empty())
+    problem.objectiveThreshold = ini.number(P, "objective.threshold", *e);
+  problem.planners = plannerEntries(ini);
 
   const Entry& worldEntry = ini.require(P, "world", "the world file (relative to the .cfg)");
   const Entry& robotEntry = ini.require(P, "robot", "the robot file (relative to the .cfg)");

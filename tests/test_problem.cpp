@@ -47,6 +47,33 @@ std::string problemText(const std::string& replaceKey = "", const std::string& w
   return s;
 }
 
+using Params = std::vector<std::pair<std::string, std::string>>;
+
+Params params(const PlannerEntry& e) {
+  Params out;
+  for (const PlannerParameter& p : e.parameters) out.emplace_back(p.key, p.value);
+  return out;
+}
+
+/// problemText() with its [planner] section replaced by `planner` (lines after "[planner]").
+std::string withPlanners(const std::string& planner) {
+  std::string s = problemText();
+  return s.substr(0, s.find("[planner]\n")) + "[planner]\n" + planner;
+}
+
+/// The line number of the first line of `text` that starts with `prefix`.
+int lineOf(const std::string& text, const std::string& prefix) {
+  int line = 1;
+  for (std::size_t at = 0;; ++line) {
+    if (text.compare(at, prefix.size(), prefix) == 0) return line;
+    at = text.find('\n', at);
+    if (at == std::string::npos) break;
+    ++at;
+  }
+  ADD_FAILURE() << "no line starts with " << prefix;
+  return 0;
+}
+
 std::string setUp(const std::string& dir) {
   writeFile(dir, "w.yaml", kWorld);
   std::filesystem::create_directories(dir + "/robots");
@@ -69,7 +96,16 @@ TEST(ProblemFile, ReadsEveryField) {
   EXPECT_DOUBLE_EQ(p.bounds.maxY, 10);
   EXPECT_DOUBLE_EQ(p.timeLimit, 20);
   EXPECT_EQ(p.runCount, 30);
-  EXPECT_EQ(p.planners, (std::vector<std::string>{"rrt", "prm"}));
+  EXPECT_DOUBLE_EQ(p.memLimit, 1000);
+  EXPECT_EQ(p.objective, "length");
+  EXPECT_FALSE(p.objectiveThreshold.has_value());
+  // `rrt.goal_bias` after `prm =` still belongs to the rrt entry: the latest of its type.
+  ASSERT_EQ(p.planners.size(), 2u);
+  EXPECT_EQ(p.planners[0].type, "rrt");
+  EXPECT_EQ(p.planners[0].name, "");
+  EXPECT_EQ(params(p.planners[0]), (Params{{"range", "5"}, {"goal_bias", "0.1"}}));
+  EXPECT_EQ(p.planners[1].type, "prm");
+  EXPECT_TRUE(p.planners[1].parameters.empty());
   EXPECT_NEAR(area(p.world.obstacles), 1.0, 1e-12);
   EXPECT_EQ(p.world.source, dir + "/w.yaml");
   EXPECT_EQ(p.robot.source, dir + "/robots/disc.yaml");
@@ -82,6 +118,7 @@ TEST(ProblemFile, ReadsEveryField) {
   const Problem q = loadProblem(writeFile(dir, "Bare.cfg", bare));
   EXPECT_EQ(q.name, "Bare");
   EXPECT_EQ(q.timeLimit, 0);
+  EXPECT_EQ(q.memLimit, 0);
   EXPECT_EQ(q.runCount, 0);
   EXPECT_TRUE(q.planners.empty());
 }
@@ -119,6 +156,103 @@ TEST(ProblemFile, Errors) {
   bad(edited(problemText(), "time_limit=20.0", "time_limit=-1"),
       {"[benchmark] key 'time_limit'", ">= 0"});
   expectErrorNaming([&] { loadProblem(dir + "/none.cfg"); }, {dir + "/none.cfg", "cannot open"});
+}
+
+// ---- [planner] entries -----------------------------------------------------------------------
+
+TEST(ProblemFile, RepeatedPlannersAreEntriesInFileOrder) {
+  // As OMPL.app's Barriers.cfg: one planner type twice with its own name and parameters.
+  const std::string dir = setUp(scratchDir());
+  const std::string text = withPlanners(
+      "aps=\naps.name=APS1\naps.num_planners=1\naps=\naps.name = APS4\naps.num_planners=4\n"
+      "rrt=\nrrt.range=2.5\nRRTConnect =\n; a comment between entries\naps.shortcut = 0\n");
+  const Problem p = loadProblem(writeFile(dir, "barriers.cfg", text));
+  ASSERT_EQ(p.planners.size(), 4u);
+  EXPECT_EQ(p.planners[0].type, "aps");
+  EXPECT_EQ(p.planners[0].name, "APS1");
+  EXPECT_EQ(params(p.planners[0]), (Params{{"num_planners", "1"}}));
+  EXPECT_EQ(p.planners[0].line, lineOf(text, "aps=\naps.name=APS1"));
+  EXPECT_EQ(p.planners[1].type, "aps");
+  EXPECT_EQ(p.planners[1].name, "APS4");
+  // The last line joins the latest aps entry, not the first.
+  EXPECT_EQ(params(p.planners[1]), (Params{{"num_planners", "4"}, {"shortcut", "0"}}));
+  EXPECT_EQ(p.planners[1].parameters[1].line, lineOf(text, "aps.shortcut"));
+  EXPECT_EQ(p.planners[2].type, "rrt");
+  EXPECT_EQ(p.planners[2].name, "");
+  EXPECT_EQ(params(p.planners[2]), (Params{{"range", "2.5"}}));
+  EXPECT_EQ(p.planners[3].type, "rrtconnect");  // read in lower case, as OMPL.app does
+  EXPECT_TRUE(p.planners[3].parameters.empty());
+}
+
+TEST(ProblemFile, PlannerSectionErrors) {
+  const std::string dir = setUp(scratchDir());
+  const auto bad = [&](const std::string& planner, const std::string& lineStart,
+                       const std::vector<std::string>& parts) {
+    const std::string text = withPlanners(planner);
+    const std::string path = writeFile(dir, "bad.cfg", text);
+    std::vector<std::string> all = parts;
+    all.push_back(path + ": line " + std::to_string(lineOf(text, lineStart)) + ":");
+    expectErrorNaming([&] { loadProblem(path); }, all);
+  };
+  bad("rrt.range = 2\nrrt =\n", "rrt.range", {"'rrt.range'", "before its planner", "'rrt ='"});
+  // A parameter of another type does not attach to the entry above it.
+  bad("prm =\nrrt.range = 2\n", "rrt.range", {"'rrt.range'", "before its planner"});
+  bad("rrt =\nrrt.range = 2\nrrt.range = 3\n", "rrt.range = 3", {"'rrt.range'", "repeated", "line"});
+  bad("rrt =\nrrt.name = A\nrrt.name = B\n", "rrt.name = B", {"'rrt.name'", "repeated"});
+  bad("rrt =\nrrt.name =\n", "rrt.name", {"'rrt.name'", "display name"});
+  bad("rrt =\n.range = 2\n", ".range", {"'.range'", "planner type before the '.'"});
+  bad("rrt =\nrrt. = 2\n", "rrt. =", {"'rrt.'", "parameter name"});
+  // Repeating a planner key opens a new entry, which has its own parameters again.
+  const Problem ok = loadProblem(writeFile(dir, "ok.cfg", withPlanners("rrt=\nrrt.range=1\nrrt=\nrrt.range=2\n")));
+  ASSERT_EQ(ok.planners.size(), 2u);
+  EXPECT_EQ(params(ok.planners[1]), (Params{{"range", "2"}}));
+}
+
+// ---- unknown keys ----------------------------------------------------------------------------
+
+TEST(ProblemFile, OmplAppOptionalKeysAreAccepted) {
+  const std::string dir = setUp(scratchDir());
+  std::string text = problemText("goal.theta", "goal.theta = 0.5\nobjective.threshold = 41.5\n"
+                                               "control = kinematic_car\nthreshold = 0.01");
+  text.replace(text.find("run_count=30"), 12, "run_count=30\noutput = results\nsave_paths = shortest");
+  const Problem p = loadProblem(writeFile(dir, "opt.cfg", text));
+  EXPECT_EQ(p.objective, "length");
+  ASSERT_TRUE(p.objectiveThreshold.has_value());
+  EXPECT_DOUBLE_EQ(*p.objectiveThreshold, 41.5);
+  EXPECT_DOUBLE_EQ(p.memLimit, 1000);
+  EXPECT_DOUBLE_EQ(p.goal.theta, 0.5);
+}
+
+TEST(ProblemFile, UnknownKeysAndSectionsAreErrors) {
+  // world.hpp's policy: OMPL.app would drop these silently; a typo must not change the problem.
+  const std::string dir = setUp(scratchDir());
+  const auto bad = [&](const std::string& text, const std::string& lineStart,
+                       const std::vector<std::string>& parts) {
+    const std::string path = writeFile(dir, "bad.cfg", text);
+    std::vector<std::string> all = parts;
+    all.push_back(path + ": line " + std::to_string(lineOf(text, lineStart)) + ":");
+    expectErrorNaming([&] { loadProblem(path); }, all);
+  };
+  bad(problemText("goal.theta", "goal.thetha = 0.8"), "goal.thetha",
+      {"[problem] key 'goal.thetha'", "unknown", "expected one of", "goal.theta"});
+  bad(problemText("start.y", "start.y = 1\nstart.z = 0"), "start.z",
+      {"[problem] key 'start.z'", "unknown"});
+  std::string t = problemText();
+  bad(t.replace(t.find("run_count=30"), 12, "run_count=30\nruns=5"), "runs=",
+      {"[benchmark] key 'runs'", "unknown", "run_count"});
+  t = problemText();
+  bad(t.replace(t.find("[planner]"), 9, "[planners]"), "[planners]",
+      {"section [planners]", "unknown", "[planner]"});
+  bad("robot = r.yaml\n[problem]\n", "robot", {"'robot'", "before any section"});
+  // Repeats stay errors in [problem] and [benchmark].
+  t = problemText();
+  bad(t.replace(t.find("mem_limit"), 9, "run_count=1\nmem_limit"), "run_count=30",
+      {"[benchmark] key 'run_count'", "repeated (first at line"});
+  t = problemText();
+  bad(t.replace(t.find("mem_limit=1000.0"), 16, "mem_limit=-1"), "mem_limit",
+      {"[benchmark] key 'mem_limit'", ">= 0", "'-1'"});
+  bad(problemText("goal.theta", "objective.threshold = short"), "objective.threshold",
+      {"[problem] key 'objective.threshold'", "finite number", "'short'"});
 }
 
 // ---- the bundled problems ------------------------------------------------------------------

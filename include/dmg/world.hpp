@@ -32,17 +32,37 @@
 //    is the origin.
 //  * COLLADA robot mesh (OMPL.app's *_robot.dae): projected as above and shifted so that the
 //    mean of its imported vertices (OMPL.app's reference point) is the origin.
-// Problem files: OMPL.app's `.cfg` (INI), `[problem]` keys robot, world (relative to the
-// .cfg's folder; may name any world or robot file above), start.x/y/theta,
-// goal.x/y/theta, volume.min.x/y, volume.max.x/y; `[benchmark]` time_limit, run_count;
-// `[planner]` names. Required: robot, world, start.x/y, goal.x/y and the four volume keys;
-// the thetas default to 0, `name` to the file's stem, time_limit and run_count to 0.
+// Problem files: OMPL.app's `.cfg` (INI), read as OMPL.app's benchmark reads it.
+//   [problem]   robot, world (relative to the .cfg's folder; may name any world or robot file
+//               above), start.x/y/theta, goal.x/y/theta, volume.min.x/y, volume.max.x/y.
+//               Required: robot, world, start.x/y, goal.x/y and the four volume keys; the
+//               thetas default to 0, `name` to the file's stem. OMPL.app's optional keys:
+//               `objective` and `objective.threshold` are kept (Problem::objective, dmg
+//               applies neither: `dmg bench` always stops at the first exact solution, see
+//               dmg/ompl/benchmark.hpp); `control` and `threshold` (OMPL.app's kinodynamic
+//               problems) are accepted and ignored: dmg plans geometrically.
+//   [benchmark] time_limit (seconds >= 0), mem_limit (MB >= 0), run_count (integer >= 0), all
+//               optional, 0 when absent; `output` and `save_paths` are accepted and ignored
+//               (`dmg bench --out` chooses the folder, paths are not saved).
+//   [planner]   `type =` starts a planner entry (value ignored, as by OMPL.app), and every
+//               `type.param = value` line after it, up to the next `type =`, belongs to that
+//               entry: `type.name` is its display name, the others are planner parameters
+//               (OMPL ParamSet names, applied by `dmg bench`). A type may be listed any
+//               number of times (OMPL.app's Barriers.cfg lists `aps` with 1 and 4 planners);
+//               a parameter before any `type =` line, or repeated within one entry, is an
+//               error naming its line. Planner keys are read in lower case, as by OMPL.app.
+// Unknown keys and sections are errors naming the file, the line and the key, with the keys
+// expected: OMPL.app ignores them silently, so a misspelt `goal.thetha` would plan to θ = 0
+// without a word, and a warning is lost in the output of a 30-run benchmark; every key of
+// OMPL.app's own problem files above is known. A key repeated in [problem] or [benchmark] is
+// an error naming both lines.
 //
 // Every error is a std::runtime_error whose message names the file, the field (with its line
 // where the format has lines) and what was expected.
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -66,6 +86,21 @@ struct Robot {
   std::string source;  ///< the file it was read from
 };
 
+/// One `type.param = value` line of a [planner] entry.
+struct PlannerParameter {
+  std::string key;    ///< after the type's '.': "range"
+  std::string value;  ///< as written: "2.5"
+  int line = 0;       ///< in the .cfg
+};
+
+/// One [planner] entry of a problem file: a `type =` line and the parameter lines after it.
+struct PlannerEntry {
+  std::string type;  ///< the planner key, lower case: "rrtconnect", "aps"
+  std::string name;  ///< `type.name`, the display name; "" = the planner's own OMPL name
+  std::vector<PlannerParameter> parameters;  ///< the other `type.param` lines, in file order
+  int line = 0;      ///< of the `type =` line; 0 when not read from a file
+};
+
 struct Problem {
   std::string name;
   std::string source;  ///< the .cfg
@@ -75,8 +110,11 @@ struct Problem {
   Pose2 goal;
   Box2 bounds;  ///< the state space's x–y bounds (volume.min/max)
   double timeLimit = 0;  ///< [benchmark] time_limit, 0 when absent
+  double memLimit = 0;   ///< [benchmark] mem_limit in MB, 0 when absent
   int runCount = 0;      ///< [benchmark] run_count, 0 when absent
-  std::vector<std::string> planners;  ///< [planner] names, in file order
+  std::string objective;  ///< [problem] objective as written ("" when absent); not applied
+  std::optional<double> objectiveThreshold;  ///< [problem] objective.threshold; not applied
+  std::vector<PlannerEntry> planners;  ///< [planner] entries, in file order
 };
 
 /// By content and extension: .yaml/.yml (ROS map when it has `image`, else polygon world),

@@ -1,5 +1,7 @@
 // dmg bench: OMPL's Benchmark of several planners under the grid-first checker and under the
 // FCL-only baseline on one problem; writes one OMPL .log per checker and prints the ratios.
+// The planners are the problem file's [planner] entries (each with its parameters and display
+// name, world.hpp) unless --planners replaces them; all are checked before any work.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -35,29 +37,24 @@ struct BenchArgs {
   double time = 10;
   bool json = false;
   bool runsGiven = false, timeGiven = false;  // else the problem's [benchmark] values
+  bool plannersGiven = false;                 // else the problem's [planner] entries
 };
 
-/// "a,b , c" → {"a", "b", "c"}; every name checked before any work.
-std::vector<std::string> parsePlanners(const std::string& list) {
-  std::vector<std::string> names;
+/// "a,b , c" → entries of types a, b and c without parameters (checked with the others, by
+/// checkPlannerEntries).
+std::vector<PlannerEntry> parsePlanners(const std::string& list) {
+  std::vector<PlannerEntry> entries;
   std::stringstream in(list);
   std::string name;
   while (std::getline(in, name, ',')) {
     name.erase(0, name.find_first_not_of(" \t"));
     name.erase(name.find_last_not_of(" \t") + 1);
     if (name.empty()) throw std::invalid_argument("--planners '" + list + "': an empty planner name");
-    const std::vector<std::string> known = plannerNames();
-    if (std::find(known.begin(), known.end(), name) == known.end()) {
-      try {
-        makePlanner(name, nullptr);  // throws, naming the known planners
-      } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(std::string("--planners: ") + e.what());
-      }
-    }
-    names.push_back(name);
+    PlannerEntry entry;
+    entry.type = name;
+    entries.push_back(entry);
   }
-  if (names.empty()) throw std::invalid_argument("--planners: no planner given");
-  return names;
+  return entries;
 }
 
 // The build time of a cached grid is kept beside it, so that a run that loads the grid can
@@ -92,8 +89,12 @@ std::string ratio(double a, double b) {
 
 int runBench(const BenchArgs& a) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  const std::vector<std::string> planners = parsePlanners(a.planners);
   Problem problem = loadProblem(a.planning.problem);
+  // --planners replaces the file's [planner] entries; without either, the default list.
+  const bool fromFile = !a.plannersGiven && !problem.planners.empty();
+  const std::vector<PlannerEntry> planners = fromFile ? problem.planners : parsePlanners(a.planners);
+  const std::string plannerSource = fromFile ? problem.source : "--planners";
+  checkPlannerEntries(planners, plannerSource);  // before the grid is built
   const unsigned runs = a.runsGiven || problem.runCount <= 0 ? a.runs : static_cast<unsigned>(problem.runCount);
   const double limit = a.timeGiven || !(problem.timeLimit > 0) ? a.time : problem.timeLimit;
   fs::create_directories(a.out);
@@ -122,8 +123,10 @@ int runBench(const BenchArgs& a) {
   Progress progress("dmg bench", 2 * planners.size() * runs);
   BenchmarkRequest request;
   request.planners = planners;
+  request.plannerSource = plannerSource;
   request.runs = runs;
   request.maxTime = limit;
+  if (p.memLimit > 0) request.maxMemMB = p.memLimit;  // [benchmark] mem_limit, as OMPL.app
   request.afterRun = [&progress] { progress.advance(); };
   request.parameters["grid_cell REAL"] = ompl::toString(spec.cell);
   request.parameters["grid_orientations INTEGER"] = std::to_string(spec.orientations);
@@ -161,7 +164,7 @@ int runBench(const BenchArgs& a) {
                             {"median_solve_seconds", r.medianSeconds}, {"checks_per_second", r.checksPerSecond()},
                             {"grid_checks", r.gridChecks}, {"fcl_checks", r.fclChecks}};
     };
-    s["planners"].push_back({{"planner", planners[i]}, {"grid", side(rg)}, {"fcl", side(rf)},
+    s["planners"].push_back({{"planner", rg.planner}, {"type", planners[i].type}, {"grid", side(rg)}, {"fcl", side(rf)},
                              {"solve_ratio", solve}, {"checks_ratio", checks}});
   }
   if (a.json) {
@@ -192,7 +195,7 @@ int runBench(const BenchArgs& a) {
     std::snprintf(tg, sizeof tg, "%.3f s", rg.medianSeconds);
     std::snprintf(sf, sizeof sf, "%u/%u", rf.solved, rf.runs);
     std::snprintf(sg, sizeof sg, "%u/%u", rg.solved, rg.runs);
-    std::printf("%-11s | %10s %10s %8s | %10s %10s %8s | %6s %6s | %6.1f%%\n", planners[i].c_str(), tf, tg,
+    std::printf("%-11s | %10s %10s %8s | %10s %10s %8s | %6s %6s | %6.1f%%\n", rg.planner.c_str(), tf, tg,
                 ratio(rf.medianSeconds, rg.medianSeconds).c_str(), rate(rf.checksPerSecond()).c_str(),
                 rate(rg.checksPerSecond()).c_str(), ratio(rg.checksPerSecond(), rf.checksPerSecond()).c_str(), sf,
                 sg, 100 * rg.fclFraction());
@@ -210,14 +213,18 @@ void addBenchCommand(CLI::App& app, Action& action) {
   CLI::App* cmd = app.add_subcommand(
       "bench", "Benchmark OMPL planners with the grid-first checker against FCL only (ompl::tools::Benchmark)");
   a->planning.add(cmd, /*withChecker=*/false, "in --out");
-  cmd->add_option("--planners", a->planners, "comma-separated OMPL planners")->capture_default_str();
+  CLI::Option* planners =
+      cmd->add_option("--planners", a->planners, "comma-separated OMPL planners, replacing the problem's [planner] "
+                                                 "entries (default: those, else this list)")
+          ->capture_default_str();
   CLI::Option* runs = cmd->add_option("--runs", a->runs, "runs per planner and checker (default: the problem's "
                                                            "run_count, else 10)")->check(CLI::Range(1u, 100000u));
   CLI::Option* time = cmd->add_option("--time", a->time, "seconds per run (default: the problem's time_limit, else 10)")
                           ->check(finiteIn(0, 1e6, true, "seconds > 0"));
   cmd->add_option("--out", a->out, "folder for the .log files and the grid cache")->capture_default_str();
   cmd->add_flag("--json", a->json, "print a one-line JSON summary instead of the table");
-  cmd->callback([a, runs, time, &action] {
+  cmd->callback([a, runs, time, planners, &action] {
+    a->plannersGiven = planners->count() > 0;
     a->runsGiven = runs->count() > 0;
     a->timeGiven = time->count() > 0;
     action = [a] { return runBench(*a); };

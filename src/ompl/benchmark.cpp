@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/tools/benchmark/Benchmark.h>
 
 namespace dmg {
@@ -78,12 +79,71 @@ double number(const ot::Benchmark::RunProperties& run, const std::string& key) {
   return it == run.end() || it->second.empty() ? 0 : std::stod(it->second);
 }
 
+/// "P.cfg: line 12", or the source alone for entries not read from a file.
+std::string at(const std::string& source, int line) {
+  return line > 0 ? source + ": line " + std::to_string(line) : source;
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string s;
+  for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
 }  // namespace
+
+std::string plannerLabel(const PlannerEntry& entry) { return entry.name.empty() ? entry.type : entry.name; }
+
+ob::PlannerPtr makeConfiguredPlanner(const PlannerEntry& entry, const ob::SpaceInformationPtr& si,
+                                     const std::string& source) {
+  ob::PlannerPtr planner;
+  try {
+    planner = makePlanner(entry.type, si);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(at(source, entry.line) + ": " + e.what());
+  }
+  if (!entry.name.empty()) planner->setName(entry.name);
+  const std::string which =
+      "planner '" + entry.type + "'" + (entry.name.empty() ? "" : " ('" + entry.name + "')");
+  ob::ParamSet& params = planner->params();
+  for (const PlannerParameter& p : entry.parameters) {
+    const std::string where = at(source, p.line) + ": [planner] key '" + entry.type + "." + p.key + "'";
+    if (!params.hasParam(p.key)) {
+      std::vector<std::string> names;
+      params.getParamNames(names);
+      throw std::invalid_argument(where + ": " + which + " has no parameter '" + p.key +
+                                  "'; expected one of " + (names.empty() ? "none" : joined(names)));
+    }
+    // A value is refused by a false return or, for numbers OMPL cannot parse, by an
+    // ompl::Exception ("Failed converting string to real number") naming neither.
+    bool set = false;
+    std::string reason;
+    try {
+      set = params.setParam(p.key, p.value);
+    } catch (const std::exception& e) {
+      reason = std::string(" (") + e.what() + ")";
+    }
+    if (!set) {
+      const std::string range = params.getParam(p.key)->getRangeSuggestion();
+      throw std::invalid_argument(where + ": " + which + " refused the value '" + p.value + "'" +
+                                  reason + (range.empty() ? "" : "; expected a value in " + range));
+    }
+  }
+  return planner;
+}
+
+void checkPlannerEntries(const std::vector<PlannerEntry>& entries, const std::string& source) {
+  if (entries.empty()) throw std::invalid_argument(source + ": no planners; expected at least one");
+  // Constructing a planner and setting its parameters needs a space but no problem.
+  auto space = std::make_shared<ob::SE2StateSpace>();
+  space->setBounds(realVectorBounds(Box2{0, 0, 1, 1}));
+  const auto si = std::make_shared<ob::SpaceInformation>(space);
+  for (const PlannerEntry& entry : entries) makeConfiguredPlanner(entry, si, source);
+}
 
 CheckerBenchmark runCheckerBenchmark(PlanningContext& context, const BenchmarkRequest& request,
                                      const std::string& logPath) {
-  for (const std::string& name : request.planners) makePlanner(name, context.setup->getSpaceInformation());
-  if (request.planners.empty()) throw std::invalid_argument("benchmark: no planners");
+  checkPlannerEntries(request.planners, request.plannerSource);
   std::ofstream log(logPath);  // opened first: fail before the long work
   if (!log) throw std::runtime_error("benchmark log '" + logPath + "': cannot be written");
 
@@ -105,8 +165,9 @@ CheckerBenchmark runCheckerBenchmark(PlanningContext& context, const BenchmarkRe
     bench.addExperimentParameter(key.substr(0, space), key.substr(space + 1), value);
   }
   bench.addExperimentParameter("stop_at_first_solution", "BOOLEAN", "1");
-  for (const std::string& name : request.planners)
-    bench.addPlanner(std::make_shared<CountingPlanner>(makePlanner(name, si), context, suffix));
+  for (const PlannerEntry& entry : request.planners)
+    bench.addPlanner(std::make_shared<CountingPlanner>(
+        makeConfiguredPlanner(entry, si, request.plannerSource), context, suffix));
   bench.setPostRunEvent([&request](const ob::PlannerPtr& planner, ot::Benchmark::RunProperties& run) {
     const auto* p = dynamic_cast<const CountingPlanner*>(planner.get());
     if (!p) return;
@@ -129,7 +190,7 @@ CheckerBenchmark runCheckerBenchmark(PlanningContext& context, const BenchmarkRe
   result.totalSeconds = exp.totalDuration;
   for (std::size_t i = 0; i < exp.planners.size(); ++i) {
     PlannerRuns r;
-    r.planner = request.planners[i];
+    r.planner = plannerLabel(request.planners[i]);
     r.logName = exp.planners[i].name;
     std::vector<double> times;
     for (const ot::Benchmark::RunProperties& run : exp.planners[i].runs) {

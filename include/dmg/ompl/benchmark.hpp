@@ -5,7 +5,8 @@
 // One Benchmark per checker, each on its own PlanningContext, so that each checker is
 // installed in its SpaceInformation exactly as a user installs it (no switching wrapper in
 // the measured path), and each .log is a complete OMPL experiment. Planner names carry the
-// checker ("RRTConnect_grid", "RRTConnect_fcl"): ompl_benchmark_statistics.py keys its
+// checker ("RRTConnect_grid", "RRTConnect_fcl"; a problem file's display name replaces the
+// planner's own: "APS4_grid"): ompl_benchmark_statistics.py keys its
 // plannerConfigs table by name and settings, so without the suffix the two logs merged into
 // one database would pool the two checkers' runs.
 //
@@ -35,8 +36,27 @@ inline constexpr const char* kGridChecksColumn = "grid checks INTEGER";
 inline constexpr const char* kFclChecksColumn = "fcl checks INTEGER";
 inline constexpr const char* kChecksPerSecondColumn = "checks per second REAL";
 
+/// The planner of a problem file's [planner] entry (world.hpp), its parameters applied
+/// through its ParamSet (`params().setParam(key, value)`, as OMPL.app's benchmark does) and
+/// its display name, when it has one, set as its name. Throws std::invalid_argument naming
+/// `source` (the .cfg, or "--planners" for entries of the command line), the line, the key
+/// and the planner for a type makePlanner() cannot make, a parameter the planner does not
+/// have (listing those it has) or a value it refuses.
+::ompl::base::PlannerPtr makeConfiguredPlanner(const PlannerEntry& entry,
+                                               const ::ompl::base::SpaceInformationPtr& si,
+                                               const std::string& source);
+/// makeConfiguredPlanner() for every entry on a scratch SE(2) space: the checks above before
+/// any work (a grid build, a first benchmark). Throws as it does, and for an empty list.
+void checkPlannerEntries(const std::vector<PlannerEntry>& entries, const std::string& source);
+
+/// The label of an entry in reports: its display name, else its type.
+std::string plannerLabel(const PlannerEntry& entry);
+
 struct BenchmarkRequest {
-  std::vector<std::string> planners;  ///< plannerNames(); checked before any work
+  /// The planners, each entry once, in this order (two entries of one type with different
+  /// parameters are two planners); `plannerSource` names them in errors.
+  std::vector<PlannerEntry> planners;
+  std::string plannerSource;
   unsigned runs = 10;                 ///< per planner
   double maxTime = 10;                ///< seconds per run
   double maxMemMB = 4096;             ///< per run, as ompl::tools::Benchmark counts it
@@ -50,8 +70,8 @@ struct BenchmarkRequest {
 /// One planner's runs under one checker, read back from the recorded experiment (the .log's
 /// numbers).
 struct PlannerRuns {
-  std::string planner;  ///< as requested: "rrtconnect"
-  std::string logName;  ///< in the .log: "geometric_RRTConnect_grid"
+  std::string planner;  ///< plannerLabel() of the entry: "rrtconnect", "APS4"
+  std::string logName;  ///< in the .log: "geometric_RRTConnect_grid", "geometric_APS4_grid"
   unsigned runs = 0, solved = 0;
   double medianSeconds = 0;  ///< Benchmark's "time" over all runs; unsolved runs count at the limit
   double solveSeconds = 0;   ///< "time" summed over the runs
@@ -72,8 +92,8 @@ struct CheckerBenchmark {
 };
 
 /// Runs the request's planners on `context` (its checker is the one measured) and writes the
-/// experiment to `logPath` in OMPL's benchmark log format. Throws std::invalid_argument for an
-/// unknown planner and std::runtime_error when the log cannot be written.
+/// experiment to `logPath` in OMPL's benchmark log format. Throws std::invalid_argument as
+/// makeConfiguredPlanner() and std::runtime_error when the log cannot be written.
 CheckerBenchmark runCheckerBenchmark(PlanningContext& context, const BenchmarkRequest& request,
                                      const std::string& logPath);
 
