@@ -1,0 +1,3 @@
+type: revolute
+stops: 12
+links: [0.5, 0.0, 0.25]

@@ -1,0 +1,2 @@
+type: circle
+radius: 0.3

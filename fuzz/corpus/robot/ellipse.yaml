@@ -1,0 +1,4 @@
+type: ellipse
+a: 0.6
+b: 0.2
+name: ellipse

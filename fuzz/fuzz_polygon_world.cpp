@@ -1,0 +1,17 @@
+// libFuzzer harness: polygon world YAML (src/polygon_world.cpp) through the public loadWorld.
+#include <cstddef>
+#include <cstdint>
+
+#include "dmg/world.hpp"
+#include "fuzz_support.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace dmg::fuzz;
+  const std::string path = ScratchDir::get().write("input.yaml", data, size);
+  expectRefusalOrSuccess([&] {
+    const dmg::World w = dmg::loadWorld(path);
+    expectFinite(w.obstacles, "loadWorld (polygons): obstacle vertices are finite");
+    expectFinite(w.extent, "loadWorld (polygons): extent is a finite box");
+  });
+  return 0;
+}

@@ -1,0 +1,24 @@
+// libFuzzer harness: ROS map_server YAML (src/ros_map.cpp) through the public loadWorld, with
+// small fixed images beside it (map.pgm, map.ppm, map.png) for the YAML to name.
+#include <cstddef>
+#include <cstdint>
+
+#include "dmg/world.hpp"
+#include "fixtures.hpp"
+#include "fuzz_support.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace dmg::fuzz;
+  writeMapImages();
+  const std::string path = ScratchDir::get().write("input.yaml", data, size);
+  for (bool unknownIsObstacle : {true, false}) {
+    expectRefusalOrSuccess([&] {
+      dmg::WorldOptions options;
+      options.unknownIsObstacle = unknownIsObstacle;
+      const dmg::World w = dmg::loadWorld(path, options);
+      expectFinite(w.obstacles, "loadWorld (ROS map): obstacle vertices are finite");
+      expectFinite(w.extent, "loadWorld (ROS map): extent is a finite box");
+    });
+  }
+  return 0;
+}

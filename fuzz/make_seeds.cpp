@@ -1,0 +1,96 @@
+// Writes the binary seed files of the fuzz corpora with the library's own writers, so they
+// always match the current formats (a committed binary seed would go stale with a format
+// version): make_seeds OUT_DIR creates OUT_DIR/{npy,dmgc,dmgt,map_image}/.
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "dmg/arm.hpp"
+#include "dmg/cspace.hpp"
+#include "dmg/npy.hpp"
+#include "dmg/world.hpp"
+#include "fixtures.hpp"
+#include "tail_cache.hpp"
+
+namespace {
+
+std::string folder(const std::string& out, const std::string& name) {
+  const std::string dir = out + "/" + name;
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+void npySeeds(const std::string& dir) {
+  const std::vector<float> f = {0.f, 1.f, 2.5f, -3.f, 0.25f, 7.f, 1e-3f, 4.f};
+  const std::vector<double> d = {0.5, -1.0, 2.0, 3.0, 1e-9, 6.0};
+  dmg::writeNpy<float>(dir + "/f4-2x2x2.npy", {2, 2, 2}, f.data());
+  dmg::writeNpy<double>(dir + "/f8-2x3.npy", {2, 3}, d.data());
+  dmg::writeNpy<float>(dir + "/f4-8.npy", {8}, f.data());
+}
+
+void gridSeeds(const std::string& dir) {
+  dmg::World world;
+  dmg::Polygon block;
+  block.outer = {{0.8, 0.8}, {1.2, 0.8}, {1.2, 1.2}, {0.8, 1.2}};
+  world.obstacles = {block};
+  world.extent = {0, 0, 2, 2};
+  dmg::Robot robot;
+  dmg::Polygon body;
+  body.outer = {{-0.2, -0.1}, {0.2, -0.1}, {0.2, 0.1}, {-0.2, 0.1}};
+  robot.shape = {body};
+  dmg::CspaceOptions o;
+  o.cell = 0.25;
+  o.orientations = 4;
+  o.threads = 1;
+  o.progress = false;
+  // One grid with the overlap values and one with the classes only: both section layouts.
+  dmg::saveOverlapGrid(dir + "/small-overlap.dmgc", dmg::buildOverlapGrid(world, robot, world.extent, o));
+  o.storeOverlap = false;
+  dmg::saveOverlapGrid(dir + "/small-classes.dmgc", dmg::buildOverlapGrid(world, robot, world.extent, o));
+}
+
+void tailSeeds(const std::string& dir) {
+  const dmg::Arm arm = dmg::parseArm("type: revolute\nstops: 4\nlinks: [0.5, 0.5]\n", "seed");
+  const std::vector<dmg::GridSpec> grids = {dmg::GridSpec::centered(4, 4, 2, 0.5),
+                                            dmg::GridSpec::centered(2, 3, 1, 0.25)};
+  std::vector<dmg::Field<float>> tails;
+  for (const dmg::GridSpec& g : grids) {
+    dmg::Field<float> f(g, 0.f);
+    for (std::size_t i = 0; i < f.size(); ++i) f.data()[i] = static_cast<float>(i) * 0.5f;
+    tails.push_back(std::move(f));
+  }
+  const std::uint64_t digest = dmg::detail::tailCacheDigest(arm, grids, 1);
+  dmg::detail::saveTailCache(dir + "/two-tails.dmgt", digest, tails);
+  dmg::detail::saveTailCache(dir + "/no-tails.dmgt", digest, {});
+}
+
+void imageSeeds(const std::string& dir) {
+  dmg::fuzz::writePngFixture(dir + "/rgb.png");
+  std::ofstream(dir + "/grey.pgm", std::ios::binary) << dmg::fuzz::pgmFixture();
+  std::ofstream(dir + "/plain.ppm", std::ios::binary) << dmg::fuzz::ppmFixture();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: make_seeds OUT_DIR\n");
+    return 2;
+  }
+  try {
+    const std::string out = argv[1];
+    npySeeds(folder(out, "npy"));
+    gridSeeds(folder(out, "dmgc"));
+    tailSeeds(folder(out, "dmgt"));
+    imageSeeds(folder(out, "map_image"));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "make_seeds: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,218 @@
+#!/usr/bin/env bash
+# Hostile-input check: builds the library, the libFuzzer harnesses of fuzz/ and the reader
+# tests with clang and -fsanitize=address,undefined (plus libFuzzer's coverage), fuzzes every
+# reader for a bounded time, runs the reader and checker tests under the same sanitizers and
+# prints one table. Exits non-zero when a harness leaves a finding (crash, leak, timeout or
+# out-of-memory file) or a sanitizer test fails.
+#
+#   scripts/check-hostile.sh [--time SECONDS] [--jobs J] [--only fuzz_a,fuzz_b] [--no-tests]
+#                            [--build-dir DIR]
+#
+# --time (or DMG_FUZZ_TIME) is the fuzzing time per harness, default 45 s: with 2 harnesses
+# at a time (--jobs / DMG_FUZZ_JOBS) the ten harnesses take ~4 min, so the whole script stays
+# under 15 min on 2 cores from a warm ccache. The build folder (default build-fuzz, or
+# DMG_HOSTILE_BUILD_DIR) is reused, and so are the corpora grown in it (fuzz-corpus/), so a
+# later run starts where the last one stopped. Findings of this run: fuzz-findings/<stamp>/.
+set -euo pipefail
+
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+TIME=${DMG_FUZZ_TIME:-45}
+JOBS=${DMG_FUZZ_JOBS:-2}
+BUILD=${DMG_HOSTILE_BUILD_DIR:-$ROOT/build-fuzz}
+ONLY=""
+RUN_TESTS=1
+
+die() { echo "check-hostile: $*" >&2; exit 2; }
+
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --time) TIME=${2:?--time needs seconds}; shift 2 ;;
+    --jobs) JOBS=${2:?--jobs needs a count}; shift 2 ;;
+    --only) ONLY=${2:?--only needs harness names}; shift 2 ;;
+    --no-tests) RUN_TESTS=0; shift ;;
+    --build-dir) BUILD=${2:?--build-dir needs a folder}; shift 2 ;;
+    -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) die "unknown argument '$1' (see --help)" ;;
+  esac
+done
+[[ "$TIME" =~ ^[0-9]+$ && "$TIME" -ge 1 ]] || die "--time: expected whole seconds >= 1, got '$TIME'"
+[[ "$JOBS" =~ ^[0-9]+$ && "$JOBS" -ge 1 ]] || die "--jobs: expected a count >= 1, got '$JOBS'"
+for tool in clang clang++ cmake; do
+  command -v "$tool" >/dev/null || die "$tool not found on PATH (apt-get install clang cmake)"
+done
+GENERATOR=()
+command -v ninja >/dev/null && GENERATOR=(-G Ninja)
+LAUNCHER=()
+command -v ccache >/dev/null && LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+
+START=$(date +%s)
+
+# ---- harnesses: name, reader, -max_len, -timeout (s), dictionary, files of maps/ as seeds ----
+# -max_len keeps inputs near the size of real files of each kind (a 4 KiB grid header page
+# plus small sections for .dmgc). The COLLADA timeout is longer: Assimp parses a whole XML
+# document per input.
+HARNESSES=(
+  "fuzz_npy|npy (.npy)|4096|10||"
+  "fuzz_dmgc|grid file (.dmgc)|24576|10||"
+  "fuzz_dmgt|tail cache (.dmgt)|8192|10||"
+  "fuzz_ros_map|ROS map YAML|4096|10|yaml.dict|"
+  "fuzz_map_image|map image (PGM/PPM/PNG)|8192|10||"
+  "fuzz_polygon_world|polygon world YAML|8192|10|yaml.dict|maps/worlds/bugtrap.yaml maps/worlds/maze.yaml"
+  "fuzz_robot|robot YAML|4096|10|yaml.dict|maps/robots/car.yaml maps/robots/lshape.yaml"
+  "fuzz_arm|arm YAML|4096|10|yaml.dict|maps/arms/vgt12.yaml maps/arms/revolute6.yaml"
+  "fuzz_problem|problem (.cfg)|4096|10|cfg.dict|maps/worlds/bugtrap.cfg maps/ompl-mazes/normal.cfg"
+  "fuzz_collada|COLLADA (.dae)|8192|20|collada.dict|"
+)
+# The tests that read files or check validity, run under the same sanitizers. Not
+# consumer_find_package: it builds a separate project against the installed package with
+# the system compiler and no sanitizer flags, and an ASan-instrumented libdmg cannot be
+# linked into an uninstrumented executable (undefined __asan_* symbols).
+TESTS=(test_npy test_ros_map test_world test_problem test_cspace_file test_arm test_arm_ik
+       test_grid_validity_checker)
+
+selected=()
+for h in "${HARNESSES[@]}"; do
+  name=${h%%|*}
+  if [ -z "$ONLY" ] || [[ ",$ONLY," == *",$name,"* ]]; then selected+=("$h"); fi
+done
+[ ${#selected[@]} -gt 0 ] || die "--only '$ONLY' names no harness (fuzz_npy, fuzz_dmgc, ...)"
+
+# ---- build ---------------------------------------------------------------------------------
+SAN="-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+echo "check-hostile: configuring $BUILD (clang, $SAN)"
+cmake -S "$ROOT" -B "$BUILD" "${GENERATOR[@]}" "${LAUNCHER[@]}" \
+  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+  -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" -DCMAKE_CXX_FLAGS="$SAN" \
+  -DDMG_BUILD_FUZZ=ON -DDMG_BUILD_TESTS=ON -DDMG_BUILD_BENCH=OFF -DDMG_BUILD_DEMOS=OFF \
+  >"$BUILD.configure.log" 2>&1 || { cat "$BUILD.configure.log" >&2; die "configure failed (log above)"; }
+targets=(dmg_fuzzers)
+[ "$RUN_TESTS" -eq 1 ] && targets+=("${TESTS[@]}")
+echo "check-hostile: building ${targets[*]}"
+cmake --build "$BUILD" -j "$JOBS" --target "${targets[@]}" >"$BUILD/hostile-build.log" 2>&1 ||
+  { tail -40 "$BUILD/hostile-build.log" >&2; die "build failed (tail of $BUILD/hostile-build.log above)"; }
+BUILT=$(date +%s)
+
+# ---- sanitizer settings shared by harnesses and tests ----------------------------------------
+# Assimp leaks ~1 KB per failed import inside its own library; fuzz/lsan.supp suppresses
+# leaks whose stack is in libassimp only, so our leaks still count.
+export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
+export LSAN_OPTIONS="suppressions=$ROOT/fuzz/lsan.supp:print_suppressions=0"
+
+# ---- seeds -----------------------------------------------------------------------------------
+SEEDS=$BUILD/fuzz-seeds
+rm -rf "$SEEDS"
+"$BUILD/fuzz/fuzz_make_seeds" "$SEEDS" || die "fuzz_make_seeds failed to write the binary seeds"
+
+STAMP=$(date +%Y%m%d-%H%M%S)
+FINDINGS=$BUILD/fuzz-findings/$STAMP
+mkdir -p "$FINDINGS" "$BUILD/fuzz-corpus"
+
+# One harness: fork mode with crashes, timeouts and OOMs ignored, so a known defect found
+# early does not end the run; every finding is still written to its folder. The outer
+# `timeout` is a hard stop should libFuzzer itself hang.
+run_harness() {
+  local spec=$1 name reader maxlen timeout dict maps
+  IFS='|' read -r name reader maxlen timeout dict maps <<<"$spec"
+  local corpus=$BUILD/fuzz-corpus/$name out=$FINDINGS/$name seeds=()
+  mkdir -p "$corpus" "$out"
+  [ -d "$ROOT/fuzz/corpus/${name#fuzz_}" ] && seeds+=("$ROOT/fuzz/corpus/${name#fuzz_}")
+  [ -d "$SEEDS/${name#fuzz_}" ] && seeds+=("$SEEDS/${name#fuzz_}")
+  if [ -n "$maps" ]; then
+    mkdir -p "$SEEDS/maps-$name"
+    for f in $maps; do cp "$ROOT/$f" "$SEEDS/maps-$name/"; done
+    seeds+=("$SEEDS/maps-$name")
+  fi
+  local args=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1
+              -max_total_time="$TIME" -timeout="$timeout" -rss_limit_mb=2048 -malloc_limit_mb=2048
+              -max_len="$maxlen" -artifact_prefix="$out/" -print_final_stats=1)
+  [ -n "$dict" ] && args+=(-dict="$ROOT/fuzz/dict/$dict")
+  (cd "$out" && timeout --kill-after=30 $((TIME + 300)) "$BUILD/fuzz/$name" "${args[@]}" \
+     "$corpus" "${seeds[@]}" </dev/null >"$out/fuzz.log" 2>&1) || echo "exit $?" >"$out/exit"
+}
+export -f run_harness
+export BUILD ROOT SEEDS FINDINGS TIME
+
+echo "check-hostile: fuzzing ${#selected[@]} readers, ${TIME} s each, $JOBS at a time"
+printf '%s\n' "${selected[@]}" | xargs -d '\n' -P "$JOBS" -I{} bash -c 'run_harness "$1"' _ {}
+FUZZED=$(date +%s)
+
+# ---- tests under the sanitizers ----------------------------------------------------------------
+tests_status="skipped"
+tests_failed=0
+if [ "$RUN_TESTS" -eq 1 ]; then
+  # gtest_discover_tests names tests Suite.Name: select them by the suites of the chosen
+  # executables.
+  suites=()
+  for t in "${TESTS[@]}"; do
+    while read -r s; do suites+=("${s%.}"); done < <("$BUILD/tests/$t" --gtest_list_tests | grep -E '^[A-Za-z_0-9/]+\.$')
+  done
+  regex="^($(IFS='|'; echo "${suites[*]}"))\\."
+  echo "check-hostile: running ${#suites[@]} suites of ${TESTS[*]} under the sanitizers"
+  if ctest --test-dir "$BUILD" -R "$regex" -E consumer_find_package -j "$JOBS" --timeout 900 \
+       --output-on-failure >"$BUILD/hostile-tests.log" 2>&1; then
+    tests_status="passed"
+  else
+    tests_failed=1
+    tests_status="FAILED (see $BUILD/hostile-tests.log)"
+  fi
+  tests_summary=$(grep -E 'tests passed|tests failed' "$BUILD/hostile-tests.log" | tail -1 || true)
+  [ -n "$tests_summary" ] && tests_status="$tests_status: $tests_summary"
+fi
+END=$(date +%s)
+
+# ---- table -----------------------------------------------------------------------------------
+# Executions: libFuzzer's total at exit (in fork mode the parent's last "#N:" status line,
+# which sums its jobs).
+executions() {
+  local log=$1 n
+  n=$(grep -oE 'stat::number_of_executed_units: [0-9]+' "$log" | tail -1 | grep -oE '[0-9]+$' || true)
+  [ -z "$n" ] && n=$(grep -oE '^#[0-9]+' "$log" | tail -1 | tr -d '#' || true)
+  echo "${n:-?}"
+}
+# Where a finding stops, from re-running the harness on it: a broken promise's message, a
+# UBSan report's location, or else the first stack frame in our sources.
+signature() {
+  local harness=$1 file=$2 log sig
+  log=$(timeout 120 "$BUILD/fuzz/$harness" -timeout=25 -rss_limit_mb=2048 -malloc_limit_mb=2048 "$file" </dev/null 2>&1 || true)
+  sig=$(grep -oE 'breaks a promise: .*' <<<"$log" | head -1 || true)
+  [ -z "$sig" ] && sig=$(grep -oE '[^ ]*/(src|fuzz|planners)/[^ ]*: runtime error: .{0,60}' <<<"$log" | head -1 | sed "s|$ROOT/||" || true)
+  [ -z "$sig" ] && sig=$(grep -E '^ *#[0-9]+ .* in .*'"$ROOT"'/(src|fuzz|planners)/' <<<"$log" |
+                        grep -v 'LLVMFuzzerTestOneInput\|fuzz_support' | head -1 |
+                        sed -E 's/^ *#[0-9]+ 0x[0-9a-f]+ in //; s|'"$ROOT"'/||' || true)
+  [ -z "$sig" ] && sig=$(grep -oE 'ERROR: [A-Za-z]+: [a-z-]+|out-of-memory \(malloc\([0-9]+\)\)|ALARM: working on the last Unit for [0-9]+ seconds' <<<"$log" | head -1 || true)
+  echo "${sig:-no report on re-run (flaky or state-dependent)}"
+}
+
+findings_total=0
+printf '\n%-26s %-20s %12s  %s\n' "reader" "harness" "executions" "findings"
+printf '%-26s %-20s %12s  %s\n' "------" "-------" "----------" "--------"
+for spec in "${selected[@]}"; do
+  IFS='|' read -r name reader _ <<<"$spec"
+  out=$FINDINGS/$name
+  execs=$(executions "$out/fuzz.log")
+  files=()
+  while IFS= read -r -d '' f; do files+=("$f"); done < <(find "$out" -maxdepth 1 -type f \( -name 'crash-*' -o -name 'leak-*' -o -name 'timeout-*' -o -name 'oom-*' \) -print0 | sort -z)
+  if [ ${#files[@]} -eq 0 ]; then
+    summary="0"
+    [ -f "$out/exit" ] && ! grep -q 'Done [0-9]* runs\|INFO: exiting\|fuzzed for' "$out/fuzz.log" && summary="0 (harness stopped early: $(cat "$out/exit"), see $out/fuzz.log)" && findings_total=$((findings_total + 1))
+  else
+    findings_total=$((findings_total + ${#files[@]}))
+    kinds=$(for f in "${files[@]}"; do basename "$f" | cut -d- -f1; done | sort | uniq -c | awk '{printf "%s%s %s", sep, $1, $2; sep=", "}')
+    summary="${#files[@]} ($kinds) in $out"
+  fi
+  printf '%-26s %-20s %12s  %s\n' "$reader" "$name" "$execs" "$summary"
+  # Up to three distinct stop points per harness, so a known defect is recognised at a glance.
+  if [ ${#files[@]} -gt 0 ]; then
+    for f in "${files[@]:0:8}"; do echo "$(basename "$f" | cut -d- -f1): $(signature "$name" "$f")"; done |
+      sort | uniq -c | head -3 | sed 's/^/    /'
+  fi
+done
+echo
+echo "sanitizer tests: $tests_status"
+echo "wall time: build $((BUILT - START)) s, fuzzing $((FUZZED - BUILT)) s, tests $((END - FUZZED)) s, total $((END - START)) s"
+if [ "$findings_total" -gt 0 ] || [ "$tests_failed" -ne 0 ]; then
+  echo "check-hostile: FAILED: $findings_total finding file(s), tests $tests_status" >&2
+  exit 1
+fi
+echo "check-hostile: no findings, sanitizer tests passed"
