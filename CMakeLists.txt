@@ -14,6 +14,7 @@ option(DMG_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DMG_BUILD_BENCH "Build the benchmark executables" ON)
 option(DMG_BUILD_DEMOS "Build the demos" ON)
 option(DMG_SANITIZE_THREAD "Build with ThreadSanitizer" OFF)
+option(DMG_BUILD_FUZZ "Build the libFuzzer harnesses of the file readers (clang; scripts/check-hostile.sh)" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -162,6 +163,9 @@ if(DMG_BUILD_BENCH)
 endif()
 if(DMG_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(DMG_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # ---- install and package config -----------------------------------------------------------
