@@ -90,6 +90,7 @@ target_sources(dmg PRIVATE
   src/polygon_world.cpp
   src/robot_file.cpp
   src/collada_mesh.cpp
+  src/collada_check.cpp
   src/problem_file.cpp)
 # Configuration-space obstacles: the SE(2) overlap grid and its file.
 target_sources(dmg PRIVATE

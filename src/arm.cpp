@@ -52,6 +52,13 @@ std::string num(double v) {
   return s.str();
 }
 
+/// The longest length an arm may have, in metres (every link, actuator and crossbar). Far
+/// beyond any arm; what it guards is the arithmetic: 10^5 links of 1e6 m reach 1e11 m, whose
+/// default workspace cell (reach / 62) squared is still finite, while lengths near 1e300 make
+/// the cell volume overflow and every density silently 0 (mass NaN).
+constexpr double kMaxArmLength = 1e6;
+const std::string kLengthRange = "(0, 1e6] metres";
+
 /// Intersects the circles (p0, r0) and (p1, r1); returns the point to the left of the
 /// directed line p0 → p1 when `left`, else the one to the right. False when the circles do
 /// not meet in two distinct points.
@@ -126,9 +133,12 @@ ArmSegment ArmSegment::binaryVgt(int modules, double lMin, double lMax, double s
     throw std::invalid_argument("binary_vgt: field '" + field + "': expected " + expected);
   };
   if (modules < 1) fail("modules", "at least 1 module, got " + std::to_string(modules));
-  if (!(std::isfinite(lMin) && lMin > 0)) fail("l_min", "a finite length > 0, got " + num(lMin));
-  if (!(std::isfinite(lMax) && lMax > 0)) fail("l_max", "a finite length > 0, got " + num(lMax));
-  if (!(std::isfinite(s) && s > 0)) fail("s", "a finite length > 0, got " + num(s));
+  auto checkLength = [&](const std::string& field, double v) {
+    if (!(v > 0 && v <= kMaxArmLength)) fail(field, "a length in " + kLengthRange + ", got " + num(v));
+  };
+  checkLength("l_min", lMin);
+  checkLength("l_max", lMax);
+  checkLength("s", s);
   if (!(lMin < lMax))
     fail("l_min", "l_min < l_max, got l_min = " + num(lMin) + ", l_max = " + num(lMax));
   ArmSegment seg;
@@ -150,8 +160,8 @@ ArmSegment ArmSegment::revolute(std::vector<double> links, int stops) {
     fail("stops", "an integer K in [1, 2^20], got " + std::to_string(stops));
   if (links.empty()) fail("links", "at least one link length");
   for (std::size_t i = 0; i < links.size(); ++i)
-    if (!(std::isfinite(links[i]) && links[i] >= 0))
-      fail("links[" + std::to_string(i) + "]", "a finite length >= 0, got " + num(links[i]));
+    if (!(links[i] >= 0 && links[i] <= kMaxArmLength))
+      fail("links[" + std::to_string(i) + "]", "a length in [0, 1e6] metres, got " + num(links[i]));
   if (links.size() > 100000) fail("links", "at most 100000 links");
   ArmSegment seg;
   seg.type_ = Type::Revolute;
@@ -449,6 +459,9 @@ class ArmParser : public detail::YamlFields {
         const YAML::Node n = require(map, prefix, key, what);
         const double v = number(n, join(prefix, key));
         if (!(v > 0)) fail(join(prefix, key), n, "expected " + what + ", got " + num(v));
+        if (!(v <= kMaxArmLength))
+          fail(join(prefix, key), n, "expected a length in " + kLengthRange + " (" + what +
+                                         "), got " + num(v));
         return v;
       };
       lMin = length("l_min", "a length > 0 (the short actuator state, metres)");
@@ -479,6 +492,9 @@ class ArmParser : public detail::YamlFields {
         const std::string f = countField + "[" + std::to_string(i) + "]";
         const double v = number(ln[i], f);
         if (v < 0) fail(f, ln[i], "expected a length >= 0, got " + num(v));
+        if (!(v <= kMaxArmLength))
+          fail(f, ln[i], "expected a link length in [0, 1e6] metres, got " + num(v) +
+                             " (longer links make the arm's reach and workspace grid overflow)");
         links.push_back(v);
       }
       total = static_cast<int>(links.size());

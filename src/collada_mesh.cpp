@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "collada_check.hpp"
 #include "world_detail.hpp"
 
 namespace dmg::detail {
@@ -76,6 +77,7 @@ struct Flattener {
 }  // namespace
 
 PolygonSet loadColladaOutline(const std::string& path, Point2* referencePoint) {
+  checkColladaFile(path);  // Assimp 5.2 hangs or misreads on malformed arrays (collada_check.hpp)
   Assimp::Importer importer;
   // Keep what OMPL.app keeps: triangles, with identical vertices joined (the reference point
   // is a mean over those vertices, so the joining matters).

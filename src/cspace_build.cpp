@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <fstream>
 #include <mutex>
 #include <stdexcept>
@@ -33,6 +34,22 @@ struct Plan {
   detail::PolarGrid polar; // Dmg only
   unsigned threads = 1;
 };
+
+/// The FFT frame's side limit in pixels (grid plus the robot's kernel on both sides).
+constexpr double kMaxFrameSide = 1 << 20;
+
+std::string number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
+
+/// The smallest cell whose FFT frame stays within kMaxFrameSide for a grid over the same
+/// state box (cells scale as 1/h) and a robot reaching `reach` metres from its reference.
+double minimumCell(const GridSpec& grid, double reach) {
+  const double side = std::max(grid.nx, grid.ny) * grid.cell;  // the state box, rounded up
+  return (side + 2 * reach) / (kMaxFrameSide - 8);  // −8: the +1s and ceils of each side
+}
 
 void checkOptions(const CspaceOptions& o) {
   if (!(o.rimValue >= 1) || !std::isfinite(o.rimValue))
@@ -74,14 +91,36 @@ Plan makePlan(const World& world, const Robot& robot, const Box2& bounds, const 
   info.robotDigest = geometryDigest(robot.shape);
   info.stateBounds = bounds;
   if (o.rimValue > 1 && o.rimScale > 1) p.inner = scaled(p.robot, 1.0 / o.rimScale);
-  p.dilated = dilate(p.robot, info.dilation);
-  p.eroded = erode(p.robot, info.margin + slack);
-
+  // The kernel half-width in cells, in double: a cell far below the robot's size (a default
+  // cell that follows a tiny map) makes it overflow any integer. Refused before the robot is
+  // offset, and before any pixel count is formed in integers.
+  const double padCells = std::ceil((info.robotMaxRadius + info.dilation) / h) + 1;
+  const double wide = p.grid.nx + 2 * padCells, high = p.grid.ny + 2 * padCells;
+  if (!(wide <= kMaxFrameSide && high <= kMaxFrameSide))
+    throw std::invalid_argument(
+        "option 'cell': a cell of " + number(h) + " m" +
+        (o.cell == 0 ? " (the default: the state box's longer side / " +
+                           std::to_string(o.cellsPerSide) + ", from map '" + world.source + "')"
+                     : std::string()) +
+        " makes the FFT frame " + number(std::max(wide, high)) + " pixels per side (the grid " +
+        p.grid.describe() + " plus the dilated robot's radius of " +
+        number(info.robotMaxRadius + info.dilation) +
+        " m on each side); expected at most 2^20: use a cell of at least " +
+        number(minimumCell(p.grid, info.robotMaxRadius + info.dilation)) + " m");
+  try {
+    p.dilated = dilate(p.robot, info.dilation);
+    p.eroded = erode(p.robot, info.margin + slack);
+  } catch (const std::exception& e) {  // Boost.Geometry's integer rescaling can overflow
+    throw std::invalid_argument("robot '" + robot.source + "': offsetting its shape by the margin " +
+                                number(info.dilation) + " m (cell " + number(h) +
+                                " m): " + e.what() + "; expected a cell and margin within a few "
+                                "orders of magnitude of the robot's size");
+  }
   p.pad = static_cast<int>(std::ceil(maxRadius(p.dilated) / h)) + 1;
-  const long wide = static_cast<long>(p.grid.nx) + 2L * p.pad, high = static_cast<long>(p.grid.ny) + 2L * p.pad;
-  if (wide > (1L << 20) || high > (1L << 20))
+  if (!(p.grid.nx + 2.0 * p.pad <= kMaxFrameSide && p.grid.ny + 2.0 * p.pad <= kMaxFrameSide))
     throw std::invalid_argument("option 'cell': the FFT frame would exceed 2^20 pixels per side");
-  p.frame = PixelFrame{detail::goodFftSize(static_cast<int>(wide)), detail::goodFftSize(static_cast<int>(high)),
+  const int wideFrame = p.grid.nx + 2 * p.pad, highFrame = p.grid.ny + 2 * p.pad;
+  p.frame = PixelFrame{detail::goodFftSize(wideFrame), detail::goodFftSize(highFrame),
                        h, p.grid.originX - p.pad * h, p.grid.originY - p.pad * h};
   p.kernel = PixelFrame{2 * p.pad + 1, 2 * p.pad + 1, h, -p.pad * h, -p.pad * h};
   if (o.method == OverlapMethod::Dmg)

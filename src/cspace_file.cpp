@@ -109,6 +109,12 @@ std::uint64_t headerChecksum(const unsigned char* header) {
   return h.digest();
 }
 
+/// True when [offset, offset + bytes) lies inside a file of `size` bytes, decided without
+/// forming the sum (which a crafted header can make wrap).
+bool sectionInFile(std::uint64_t offset, std::uint64_t bytes, std::uint64_t size) {
+  return offset <= size && bytes <= size - offset;
+}
+
 [[noreturn]] void refuse(const std::string& path, const std::string& why) {
   throw std::runtime_error("grid file '" + path + "': " + why);
 }
@@ -197,16 +203,37 @@ OverlapGrid loadOverlapGrid(const std::string& path, const ExpectedInputs& expec
   if (s.overlapBytes != 0 && s.overlapBytes != samples * sizeof(float))
     refuse(path, "overlap section of " + std::to_string(s.overlapBytes) + " bytes, expected " +
                      std::to_string(samples * sizeof(float)) + " or none");
-  const std::uint64_t end = s.overlapBytes ? s.overlapOffset + s.overlapBytes : s.classOffset + s.classBytes;
-  if (s.classOffset < kHeaderBytes || s.classOffset % kAlignment || (s.overlapBytes && (s.overlapOffset < s.classOffset + s.classBytes || s.overlapOffset % kAlignment)))
-    refuse(path, "inconsistent section offsets");
+  // Offsets and sizes come from the file: every check below is written so that no sum can
+  // wrap (a crafted header whose offsets add up past 2^64 must not pass), and no pointer is
+  // formed before its section is known to lie inside the mapping.
+  if (s.classOffset < kHeaderBytes || s.classOffset % kAlignment)
+    refuse(path, "class section offset " + std::to_string(s.classOffset) +
+                     ": expected a multiple of " + std::to_string(kAlignment) +
+                     " after the header");
+  if (!sectionInFile(s.classOffset, s.classBytes, size))
+    refuse(path, "truncated or corrupt: the header puts the class section at " +
+                     std::to_string(s.classOffset) + " + " + std::to_string(s.classBytes) +
+                     " bytes, beyond the file's " + std::to_string(size) + " bytes");
+  const std::uint64_t classEnd = s.classOffset + s.classBytes;  // <= size: cannot wrap
+  if (s.overlapBytes) {
+    if (s.overlapOffset < classEnd || s.overlapOffset % kAlignment)
+      refuse(path, "overlap section offset " + std::to_string(s.overlapOffset) +
+                       ": expected a multiple of " + std::to_string(kAlignment) +
+                       " after the class section (which ends at " + std::to_string(classEnd) + ")");
+    if (!sectionInFile(s.overlapOffset, s.overlapBytes, size))
+      refuse(path, "truncated or corrupt: the header puts the overlap section at " +
+                       std::to_string(s.overlapOffset) + " + " + std::to_string(s.overlapBytes) +
+                       " bytes, beyond the file's " + std::to_string(size) + " bytes");
+  }
+  const std::uint64_t end = s.overlapBytes ? s.overlapOffset + s.overlapBytes : classEnd;
   if (end != size)
-    refuse(path, (size < end ? "truncated: " : "trailing data: ") + std::to_string(size) +
-                     " bytes, the header describes " + std::to_string(end));
+    refuse(path, "trailing data: " + std::to_string(size) + " bytes, the header describes " +
+                     std::to_string(end));
   storage->classes = bytes + s.classOffset;
   storage->classBytes = s.classBytes;
-  storage->overlap = s.overlapBytes ? reinterpret_cast<const float*>(bytes + s.overlapOffset) : nullptr;
-  if (dataChecksum(storage->classes, s.classBytes, bytes + s.overlapOffset, s.overlapBytes) != s.dataChecksum)
+  const unsigned char* overlapData = s.overlapBytes ? bytes + s.overlapOffset : nullptr;
+  storage->overlap = reinterpret_cast<const float*>(overlapData);
+  if (dataChecksum(storage->classes, s.classBytes, overlapData, s.overlapBytes) != s.dataChecksum)
     refuse(path, "data checksum mismatch (corrupted)");
   if (expected.check) {
     if (storage->info.worldDigest != expected.worldDigest)

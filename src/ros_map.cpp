@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -38,6 +39,13 @@ struct MapParams {
   double occupiedThresh = 0, freeThresh = 0;
   MapMode mode = MapMode::Trinary;
 };
+
+/// Metres: no real map is larger (the Earth's circumference is 4e7 m); beyond this, cell
+/// sizes and margins that follow the map make the geometry overflow (Boost.Geometry's integer
+/// rescaling refuses offsets near 1e20 m).
+constexpr double kMaxMapCoordinate = 1e9;
+/// A pixel keeps at least 2^12 doubles' steps across at 2^40 pixels from (0, 0).
+constexpr double kMaxPixelsFromZero = 1099511627776.0;
 
 constexpr std::int8_t kOccupied = 100;
 constexpr std::int8_t kUnknown = -1;
@@ -161,6 +169,39 @@ PolygonSet obstacleRectangles(const MapImage& img, const MapParams& p, bool unkn
   return out;
 }
 
+std::string num(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+
+/// Refuses a map whose extent the rest of the library cannot work with: non-finite or beyond
+/// kMaxMapCoordinate (its extent, cell sizes and margins must stay finite and within what
+/// Boost.Geometry's integer rescaling accepts), or so far from (0, 0) that doubles no longer
+/// resolve its pixels (corners would snap to neighbouring values: silent wrong geometry).
+/// The resolution is blamed when the map alone is too large, the origin otherwise.
+void checkExtent(const YamlFields& f, const YAML::Node& root, const MapParams& p,
+                 const MapImage& img, const Box2& extent) {
+  const std::string pixels = std::to_string(img.width) + " x " + std::to_string(img.height);
+  const double side = std::max(img.width, img.height) * p.resolution;
+  if (!(side <= kMaxMapCoordinate))
+    f.fail("resolution", root["resolution"],
+           "expected a finite positive resolution whose map extent is finite (at most " +
+               num(kMaxMapCoordinate) + " m per side), got " + num(p.resolution) +
+               " m per pixel: the " + pixels + " pixel image spans " + num(side) + " m");
+  const double reach = std::max({std::abs(extent.minX), std::abs(extent.maxX),
+                                 std::abs(extent.minY), std::abs(extent.maxY)});
+  const std::string origin = "[" + num(p.originX) + ", " + num(p.originY) + "]";
+  if (!(reach <= kMaxMapCoordinate))
+    f.fail("origin", root["origin"],
+           "expected an origin whose map extent is finite (within +-" + num(kMaxMapCoordinate) +
+               " m of (0, 0)), got " + origin + ": the map reaches " + num(reach) + " m");
+  if (reach / p.resolution > kMaxPixelsFromZero)
+    f.fail("origin", root["origin"],
+           "expected an origin within 2^40 pixels of (0, 0), where doubles still resolve a " +
+               num(p.resolution) + " m pixel; got " + origin + ", " + num(reach) + " m away");
+}
+
 }  // namespace
 
 World loadRosMap(const std::string& path, const YAML::Node& root, const WorldOptions& options) {
@@ -210,9 +251,10 @@ World loadRosMap(const std::string& path, const YAML::Node& root, const WorldOpt
 
   World world;
   world.source = path;
-  world.obstacles = obstacleRectangles(img, p, options.unknownIsObstacle);
-  // The image rectangle (its bounding box when the map is rotated).
-  RectangleEmitter frame(p, world.obstacles);
+  // The image rectangle (its bounding box when the map is rotated), checked before any
+  // geometry is made from it.
+  PolygonSet frameOnly;
+  RectangleEmitter frame(p, frameOnly);
   const Point2 corners[4] = {frame.corner(0, 0), frame.corner(img.width, 0),
                              frame.corner(img.width, img.height), frame.corner(0, img.height)};
   world.extent = {corners[0].x, corners[0].y, corners[0].x, corners[0].y};
@@ -222,6 +264,8 @@ World loadRosMap(const std::string& path, const YAML::Node& root, const WorldOpt
     world.extent.maxX = std::max(world.extent.maxX, c.x);
     world.extent.maxY = std::max(world.extent.maxY, c.y);
   }
+  checkExtent(f, root, p, img, world.extent);
+  world.obstacles = obstacleRectangles(img, p, options.unknownIsObstacle);
   return world;
 }
 

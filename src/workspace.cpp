@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -287,6 +288,20 @@ constexpr std::uint64_t kMonteCarloBlock = 1 << 16;
 /// grid-sized temporary: fresh memory is slow to fault in), else through 32- or 64-bit ints.
 template <class T, class Fill>
 Field<T> densityVia(const GridSpec& grid, std::uint64_t maxCount, double scale, Fill&& fill) {
+  // Every density is count · scale: with scale in T's normal range and the largest count's
+  // product finite, no value is 0 for a counted sample, infinite, or NaN (an arm of absurd
+  // lengths once gave a cell volume of inf, densities of 0 and a mass of NaN, silently).
+  const double largest = static_cast<double>(maxCount) * scale;
+  if (!(scale >= static_cast<double>(std::numeric_limits<T>::min()) &&
+        largest <= static_cast<double>(std::numeric_limits<T>::max())))
+  {
+    std::ostringstream o;
+    o << "workspace density: the grid " << grid.describe() << " has a cell volume of "
+      << grid.cellVolume() << " (cell^2 * 2pi/N), giving " << scale
+      << " per configuration in a sample; expected a cell (or arm lengths) whose densities fit "
+         "the field's floating-point range";
+    throw std::invalid_argument(o.str());
+  }
   Field<T> f(grid);
   T* out = f.data();
   const std::size_t n = f.size();
@@ -447,6 +462,9 @@ GridSpec reachGrid(const Arm& arm, double cell, int orientations) {
     throw std::invalid_argument("reachGrid: expected orientations >= 1 (or 0 for the default), got " +
                                 std::to_string(orientations));
   const double reach = arm.reach();
+  if (!std::isfinite(reach))
+    throw std::invalid_argument("reachGrid: expected an arm of finite reach, got " +
+                                std::to_string(reach) + " m");
   if (cell <= 0) cell = reach > 0 ? reach / 62 : 1.0;
   if (orientations == 0) orientations = defaultOrientations(arm);
   // Cells from the centre to the outermost centre: the reach plus 2 cells (less 1e-9 of a

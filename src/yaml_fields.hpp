@@ -4,7 +4,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -54,10 +56,23 @@ class YamlFields {
     try {
       v = n.as<double>();
     } catch (const YAML::Exception&) {
+      // yaml-cpp refuses a decimal beyond double's range like any other non-number; say why.
+      if (overflowsDouble(n.Scalar()))
+        fail(field, n, "expected a finite number, got " + describe(n) +
+                           ", which overflows double (magnitude above 1.8e308)");
       fail(field, n, "expected a number, got " + describe(n));
     }
     if (!std::isfinite(v)) fail(field, n, "expected a finite number, got " + describe(n));
     return v;
+  }
+
+  /// True when `text` is a decimal number whose magnitude is too large for a double.
+  static bool overflowsDouble(const std::string& text) {
+    if (text.empty()) return false;
+    errno = 0;
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    return end == text.c_str() + text.size() && errno == ERANGE && std::isinf(v);
   }
 
   double positive(const YAML::Node& n, const std::string& field) const {
