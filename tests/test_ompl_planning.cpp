@@ -1,9 +1,11 @@
 // End to end: OMPL's SimpleSetup plans with RRTConnect through a polygon world using the
-// FCL-only validity checker and cell-size motion validation, for SE(2) and Dubins.
+// FCL-only validity checker and cell-size motion validation, for SE(2) and Dubins; and
+// solvePlan refuses a problem whose start or goal is invalid, naming which, before planning.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <memory>
+#include <string>
 
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
@@ -14,8 +16,10 @@
 
 #include "dmg/ompl/fcl_validity_checker.hpp"
 #include "dmg/ompl/motion_validation.hpp"
+#include "dmg/ompl/planning.hpp"
 #include "dmg/ompl/state_spaces.hpp"
 #include "support/random_polygons.hpp"
+#include "support/world_files.hpp"
 
 namespace {
 
@@ -91,6 +95,72 @@ TEST(OmplPlanning, RRTConnectWithDubins) { plan(std::make_shared<dmg::DubinsStat
 
 TEST(OmplPlanning, RRTConnectWithReedsShepp) {
   plan(std::make_shared<dmg::ReedsSheppStateSpace>(1.0), "Reeds-Shepp");
+}
+
+// ---- start and goal checked before planning ---------------------------------------------------
+
+/// A 10 × 10 room with a block at [4, 6]², a disc robot of radius 0.25 and this start and goal.
+std::string blockProblem(const std::string& dir, const std::string& start, const std::string& goal) {
+  dmg::test::writeFile(dir, "w.yaml",
+                       "bounds: [0, 0, 10, 10]\npolygons:\n  - outer: [[4, 4], [6, 4], [6, 6], [4, 6]]\n");
+  dmg::test::writeFile(dir, "r.yaml", "type: circle\nradius: 0.25\n");
+  return dmg::test::writeFile(dir, "block.cfg",
+                              "[problem]\nrobot = r.yaml\nworld = w.yaml\n" + start + goal +
+                                  "volume.min.x = 0\nvolume.min.y = 0\nvolume.max.x = 10\n"
+                                  "volume.max.y = 10\n");
+}
+
+TEST(OmplPlanning, InvalidStartOrGoalIsNamedBeforePlanning) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  const std::string dir = dmg::test::scratchDir();
+  const std::string freeStart = "start.x = 1\nstart.y = 1\n", freeGoal = "goal.x = 9\ngoal.y = 9\n";
+  // Start inside the block (the robot wholly inside: only a containment test sees it), a goal
+  // whose disc overlaps the block's corner by 0.05, both, and a start outside the volume.
+  const std::string inside = "start.x = 5\nstart.y = 5\nstart.theta = 0.3\n";
+  const std::string grazing = "goal.x = 6.2\ngoal.y = 5\n";
+  struct Case {
+    std::string start, goal;
+    std::vector<std::string> named;
+    const char* notNamed;
+  };
+  const std::vector<Case> cases = {
+      {inside, freeGoal, {"the start (x, y, theta) = (5, 5, 0.3) collides"}, "the goal"},
+      {freeStart, grazing, {"the goal (x, y, theta) = (6.2, 5, 0) collides"}, "the start"},
+      {inside, grazing, {"the start (x, y, theta) = (5, 5, 0.3)", "the goal (x, y, theta) = (6.2, 5, 0)"}, nullptr},
+      {"start.x = -1\nstart.y = 5\n", freeGoal, {"the start (x, y, theta) = (-1, 5, 0) lies outside the volume"},
+       "the goal"},
+  };
+  for (const dmg::CheckerKind checker : {dmg::CheckerKind::Fcl, dmg::CheckerKind::Grid}) {
+    dmg::PlanningOptions options;
+    options.checker = checker;
+    options.grid.cell = 0.25;  // coarse: the verdict is the exact checker's, not the grid's
+    options.grid.orientations = 8;
+    for (const Case& c : cases) {
+      const std::string cfg = blockProblem(dir, c.start, c.goal);
+      options.gridCache = dir + "/block.dmgc";
+      dmg::PlanningContext context = dmg::makePlanningContext(dmg::loadProblem(cfg), options);
+      std::vector<std::string> parts = c.named;
+      parts.push_back(cfg + ":");
+      dmg::test::expectErrorNaming([&] { dmg::solvePlan(context, "rrtconnect", 5.0); }, parts);
+      std::string message;
+      try {
+        dmg::checkStartAndGoal(context);
+      } catch (const std::runtime_error& e) {
+        message = e.what();
+      }
+      EXPECT_FALSE(message.empty());
+      if (c.notNamed) {  // the valid one of the two is not blamed
+        EXPECT_EQ(message.find(c.notNamed), std::string::npos) << message;
+      }
+      // Refused before the planner ran: no state was checked.
+      EXPECT_EQ(context.gridAnswers() + context.fclAnswers(), 0u) << dmg::toString(checker);
+    }
+    // Valid start and goal: planning goes ahead.
+    dmg::PlanningContext ok = dmg::makePlanningContext(dmg::loadProblem(blockProblem(dir, freeStart, freeGoal)),
+                                                       options);
+    EXPECT_NO_THROW(dmg::checkStartAndGoal(ok));
+    EXPECT_TRUE(dmg::solvePlan(ok, "rrtconnect", 5.0).solved) << dmg::toString(checker);
+  }
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <ompl/geometric/PathGeometric.h>
 
 #include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/geometric/planners/AnytimePathShortening.h>
 #include <ompl/geometric/planners/est/EST.h>
 #include <ompl/geometric/planners/informedtrees/BITstar.h>
 #include <ompl/geometric/planners/kpiece/BKPIECE1.h>
@@ -37,7 +38,7 @@ const char* toString(CheckerKind c) { return c == CheckerKind::Grid ? "grid" : "
 
 std::vector<std::string> plannerNames() {
   return {"rrtconnect", "rrt", "rrtstar", "prm", "prmstar", "lazyprm", "kpiece",
-          "bkpiece", "lbkpiece", "est", "sbl", "prrt", "cforest", "bitstar"};
+          "bkpiece", "lbkpiece", "est", "sbl", "prrt", "cforest", "bitstar", "aps"};
 }
 
 ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPtr& si) {
@@ -61,7 +62,8 @@ ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPt
   if (name == "sbl") return std::make_shared<og::SBL>(si);
   if (name == "prrt") return std::make_shared<og::pRRT>(si);
   if (name == "cforest") return std::make_shared<og::CForest>(si);
-  return std::make_shared<og::BITstar>(si);  // the last name in plannerNames()
+  if (name == "bitstar") return std::make_shared<og::BITstar>(si);
+  return std::make_shared<og::AnytimePathShortening>(si);  // the last name in plannerNames()
 }
 
 ob::RealVectorBounds realVectorBounds(const Box2& box) {
@@ -160,8 +162,33 @@ bool PlanningContext::check(double x, double y, double theta, std::string* sourc
   return fclChecker->isValid(s.get());
 }
 
+void checkStartAndGoal(const PlanningContext& context) {
+  const Problem& p = context.problem;
+  const FclCollisionChecker& exact = context.gridChecker ? context.gridChecker->collisionChecker()
+                                                         : context.fclChecker->collisionChecker();
+  const ob::SpaceInformationPtr& si = context.setup->getSpaceInformation();
+  std::string problems;
+  for (const auto& [what, pose] : {std::pair<const char*, Pose2>{"start", p.start}, {"goal", p.goal}}) {
+    ob::ScopedState<ob::SE2StateSpace> s(si->getStateSpace());
+    s->setXY(pose.x, pose.y);
+    s->setYaw(pose.theta);
+    const char* why = !si->satisfiesBounds(s.get()) ? "lies outside the volume (volume.min/max)"
+                      : exact.inCollision(pose)     ? "collides with an obstacle"
+                                                    : nullptr;
+    if (!why) continue;
+    char line[200];
+    std::snprintf(line, sizeof line, "%s the %s (x, y, theta) = (%g, %g, %g) %s", problems.empty() ? "" : ";",
+                  what, pose.x, pose.y, pose.theta, why);
+    problems += line;
+  }
+  if (!problems.empty())
+    throw std::runtime_error(p.source + ":" + problems + "; expected a collision-free start and goal "
+                             "inside the volume (checked exactly, before planning)");
+}
+
 PlanOutcome solvePlan(PlanningContext& context, const std::string& plannerName, double runtime,
                       bool simplify) {
+  checkStartAndGoal(context);
   PlanOutcome out;
   out.planner = plannerName;
   og::SimpleSetup& setup = *context.setup;

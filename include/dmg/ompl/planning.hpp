@@ -46,7 +46,8 @@ struct PlanningOptions {
 };
 
 /// The OMPL planners `--planner` accepts (lower case): rrtconnect, rrt, rrtstar, prm,
-/// prmstar, lazyprm, kpiece, bkpiece, lbkpiece, est, sbl, prrt, cforest, bitstar.
+/// prmstar, lazyprm, kpiece, bkpiece, lbkpiece, est, sbl, prrt, cforest, bitstar, aps
+/// (AnytimePathShortening, which OMPL.app's benchmark files list).
 std::vector<std::string> plannerNames();
 /// Throws std::invalid_argument listing plannerNames() for an unknown name.
 ::ompl::base::PlannerPtr makePlanner(const std::string& name, const ::ompl::base::SpaceInformationPtr& si);
@@ -90,7 +91,16 @@ struct PlanOutcome {
   std::uint64_t gridAnswers = 0, fclAnswers = 0;  ///< during solve + simplify
 };
 
+/// Throws std::runtime_error when the problem's start or goal is not a valid state: the
+/// message names the problem file, which of the two (both when both are), its pose
+/// (x, y, theta) and why (collides with an obstacle, or lies outside the volume). The verdict
+/// is the exact one (FclCollisionChecker on the real geometry, and the space's bounds), never
+/// the grid's. Without it OMPL only logs "Skipping invalid start state" and the planner fails
+/// after its whole time limit for a reason the user is never told.
+void checkStartAndGoal(const PlanningContext& context);
+
 /// Plans with `planner` for up to `runtime` seconds, simplifies, checks the final path.
+/// Calls checkStartAndGoal() first (and throws as it does).
 PlanOutcome solvePlan(PlanningContext& context, const std::string& planner, double runtime,
                       bool simplify = true);
 
