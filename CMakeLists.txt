@@ -150,7 +150,8 @@ add_executable(dmg_cli src/cli/main.cpp src/cli/convolve_command.cpp src/cli/wor
 set_target_properties(dmg_cli PROPERTIES OUTPUT_NAME dmg)
 target_compile_options(dmg_cli PRIVATE ${DMG_WARNINGS})
 target_include_directories(dmg_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(dmg_cli PRIVATE dmg::dmg dmg::ompl CLI11::CLI11 nlohmann_json::nlohmann_json)
+# yaml-cpp: --split rewrites the arm file's `split:` before parsing (src/cli/arm_split.hpp).
+target_link_libraries(dmg_cli PRIVATE dmg::dmg dmg::ompl CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp)
 
 # Before the subdirectories: bench/ registers its --quick smoke tests with ctest too.
 if(DMG_BUILD_TESTS)

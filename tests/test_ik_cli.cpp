@@ -4,9 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "dmg/arm.hpp"
 #include "support/cli_run.hpp"
@@ -91,6 +94,34 @@ TEST(IkCli, UnreachableGoalExits3) {
   EXPECT_EQ(runDmg(dir, "ik --arm " + quoted(one) + " --goal 0.5,0,0.5 --tolerance 0.01,0.6").code, 0);
 }
 
+TEST(IkCli, SplitCutsAnArmWithoutSplitBeforeItIsBuilt) {
+  // 8^11 configurations in one segment: refused as the file stands, solved with --split 5,6.
+  const std::string dir = test::testDir("dmg_ik_cli_");
+  const std::string text = "type: binary_vgt\nmodules: 11\nl_min: 0.12\nl_max: 0.2\ns: 0.2\n";
+  std::ofstream(dir + "vgt11.yaml") << text;
+  std::ofstream(dir + "ref.yaml") << text << "split: [5, 6]\n";
+  const Arm ref = loadArm(dir + "ref.yaml");
+  const std::vector<int> states = {1, 2, 3, 4, 5, 6, 7, 0, 1, 2, 3};
+  const Pose2 goal = ref.forward(states);
+  char g[128];
+  std::snprintf(g, sizeof g, "--goal=%.17g,%.17g,%.17g", goal.x, goal.y, goal.theta);
+  const std::string args = "ik --no-cache --arm " + quoted(dir + "vgt11.yaml") + " " + g +
+                           " --cell 0.1 --orientations 8 --samples 5 --top 2 --json";
+  const test::CliRun alone = runDmg(dir, args);
+  EXPECT_EQ(alone.code, 1);
+  EXPECT_NE(alone.err.find("brute-force limit"), std::string::npos) << alone.err;
+  const test::CliRun r = runDmg(dir, args + " --split 5,6");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["reachable"].get<bool>());
+  ASSERT_FALSE(j["results"].empty());
+  const std::vector<int> best = j["results"][0]["states"];
+  ASSERT_EQ(best.size(), 11u);  // one state per module of the whole arm
+  const Pose2 f = ref.forward(best);
+  EXPECT_NEAR(f.x, j["results"][0]["frame"][0].get<double>(), 1e-12);
+  EXPECT_NEAR(f.y, j["results"][0]["frame"][1].get<double>(), 1e-12);
+}
+
 TEST(IkCli, BadInputsAreNamed) {
   const std::string dir = test::testDir("dmg_ik_cli_");
   const std::string armPath = writeArm(dir);
@@ -99,7 +130,7 @@ TEST(IkCli, BadInputsAreNamed) {
     expectFailure(runDmg(dir, arm + " --goal=" + quoted(goal)), {"--goal", "x,y,theta", goal});
   expectFailure(runDmg(dir, arm + " --goal 0.5,0,0 --tolerance 0.1"), {"--tolerance", "POS,ANG"});
   expectFailure(runDmg(dir, arm + " --goal 0.5,0,0 --tolerance=-1,0.1"), {"--tolerance", "non-negative"});
-  expectFailure(runDmg(dir, arm + " --goal 0.5,0,0 --split 2,2"), {"--split", "6 modules"});
+  expectFailure(runDmg(dir, arm + " --goal 0.5,0,0 --split 2,2"), {"--split 2,2 of", "summing to 6"});
   expectFailure(runDmg(dir, "ik --arm " + quoted(dir + "missing.yaml") + " --goal 0,0,0"), {"missing.yaml"});
   const std::string typo = dir + "typo.yaml";
   std::ofstream(typo) << "type: binary_vgt\nmodules: 3\nl_min: 0.12\nl_max: 0.2\ns: 0.2\nsplt: [1, 2]\n";

@@ -147,6 +147,44 @@ GTEST_TEST(WorkspaceCli, SplitOverridesTheFile) {
   EXPECT_DOUBLE_EQ(s.at("configurations").get<double>(), 4096.0);
 }
 
+GTEST_TEST(WorkspaceCli, SplitCutsAnArmTooLongForBruteForce) {
+  // 8^11 = 8589934592 configurations in one segment: the file alone is refused (no `split:`),
+  // and --split must cut it before the arm is built. The result equals the file with the
+  // same `split:` written in, bit for bit.
+  const std::string dir = testDir();
+  const std::string arm = "type: binary_vgt\nmodules: 11\nl_min: 0.12\nl_max: 0.2\ns: 0.2\n";
+  writeText(dir + "arm.yaml", arm);
+  writeText(dir + "split.yaml", arm + "split: [5, 6]\n");
+  const std::string grid = " --cell 0.1 --orientations 8 --json -o ";
+  const CliRun alone = runDmg(dir, "workspace --arm " + quoted(dir + "arm.yaml") + grid + quoted(dir + "A.npy"));
+  EXPECT_NE(alone.code, 0);
+  EXPECT_NE(alone.err.find("brute-force limit"), std::string::npos) << alone.err;
+  const CliRun r = runDmg(dir, "workspace --arm " + quoted(dir + "arm.yaml") + " --split 5,6" + grid +
+                                   quoted(dir + "W.npy"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json s = parseSummary(r);
+  ASSERT_EQ(s.at("segments").size(), 2u);
+  EXPECT_EQ(s.at("segments").at(0).at("modules"), 5);
+  EXPECT_EQ(s.at("segments").at(1).at("modules"), 6);
+  EXPECT_EQ(s.at("arm"), "arm");  // the file's stem, as without --split
+  EXPECT_DOUBLE_EQ(s.at("configurations").get<double>(), 8589934592.0);
+  const CliRun ref = runDmg(dir, "workspace --arm " + quoted(dir + "split.yaml") + grid + quoted(dir + "R.npy"));
+  ASSERT_EQ(ref.code, 0) << ref.err;
+  EXPECT_EQ(readAll(dir + "W.npy"), readAll(dir + "R.npy"));
+
+  // A `segments:` list is joined first, then cut.
+  writeText(dir + "list.yaml",
+            "segments:\n  - {type: binary_vgt, modules: 2, l_min: 0.12, l_max: 0.2, s: 0.2}\n"
+            "  - {type: binary_vgt, modules: 2, l_min: 0.12, l_max: 0.2, s: 0.2}\n");
+  const CliRun list = runDmg(dir, "workspace --arm " + quoted(dir + "list.yaml") + " --split 1,3" + grid +
+                                      quoted(dir + "L.npy"));
+  ASSERT_EQ(list.code, 0) << list.err;
+  const nlohmann::json l = parseSummary(list);
+  ASSERT_EQ(l.at("segments").size(), 2u);
+  EXPECT_EQ(l.at("segments").at(0).at("modules"), 1);
+  EXPECT_EQ(l.at("segments").at(1).at("modules"), 3);
+}
+
 GTEST_TEST(WorkspaceCli, BoundaryWritesTheReachableSet) {
   const std::string dir = testDir();
   writeText(dir + "arm.yaml", kRevolute);
@@ -201,8 +239,9 @@ GTEST_TEST(WorkspaceCli, BadSplitFails) {
   const std::string dir = testDir();
   writeText(dir + "arm.yaml", kVgt);
   const std::string base = "workspace --arm " + quoted(dir + "arm.yaml") + " -o " + quoted(dir + "W.npy");
-  expectFailure(runDmg(dir, base + " --split 2,3"), dir, {"--split", "summing to the 4 modules", "5"});
-  expectFailure(runDmg(dir, base + " --split 0,4"), dir, {"--split", "positive"});
+  // The arm files' own split rule (arm.hpp) words these.
+  expectFailure(runDmg(dir, base + " --split 2,3"), dir, {"--split 2,3 of", "summing to 4", "sum of 5"});
+  expectFailure(runDmg(dir, base + " --split 0,4"), dir, {"--split 0,4 of", "positive"});
   expectFailure(runDmg(dir, base + " --split a,b"), dir, {"--split"});
 }
 

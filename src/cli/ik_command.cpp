@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "arm_split.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "dmg/arm.hpp"
@@ -54,37 +55,6 @@ std::vector<double> parseNumbers(const std::string& text, std::size_t count, con
   return out;
 }
 
-/// The arm re-cut into segments of `parts` modules (--split overrides the file's split; the
-/// same rule as `dmg workspace --split`).
-Arm resplit(const Arm& arm, const std::vector<int>& parts, const std::string& file) {
-  ArmSegment whole = arm.segments.front();
-  try {
-    whole = joinedSegment(arm);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("--split: " + file + " holds segments of different kinds; " + e.what());
-  }
-  long sum = 0;
-  for (int p : parts) {
-    if (p < 1) throw std::invalid_argument("--split: expected positive integers, got " + std::to_string(p));
-    sum += p;
-  }
-  if (sum != whole.modules())
-    throw std::invalid_argument("--split: expected parts summing to the " + std::to_string(whole.modules()) +
-                                " modules of " + file + ", got a sum of " + std::to_string(sum));
-  Arm out;
-  out.name = arm.name;
-  int at = 0;
-  for (int p : parts) {
-    out.segments.push_back(
-        whole.type() == ArmSegment::Type::BinaryVgt
-            ? ArmSegment::binaryVgt(p, whole.lMin(), whole.lMax(), whole.s())
-            : ArmSegment::revolute(std::vector<double>(whole.links().begin() + at, whole.links().begin() + at + p),
-                                   whole.stops()));
-    at += p;
-  }
-  return out;
-}
-
 std::string statesText(const std::vector<int>& s) {
   std::string t;
   for (std::size_t i = 0; i < s.size(); ++i) t += (i ? "," : "") + std::to_string(s[i]);
@@ -100,10 +70,9 @@ int runIk(const IkArgs& args) {
     throw std::invalid_argument("--tolerance: expected non-negative POS,ANG, got '" + args.tolerance + "'");
   const Pose2 goal{g[0], g[1], g[2]};
 
-  Arm arm = loadArm(args.arm);
+  const Arm arm = loadArmWithSplit(args.arm, args.split);  // --split before the segments exist
   std::string cacheBase = args.arm;
   if (!args.split.empty()) {
-    arm = resplit(arm, args.split, args.arm);
     cacheBase += ".split";
     for (int p : args.split) cacheBase += "-" + std::to_string(p);
   }

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "arm_split.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "dmg/arm.hpp"
@@ -81,47 +82,6 @@ std::string withSuffix(const std::string& path, const std::string& suffix) {
   return path.substr(0, dot) + suffix + path.substr(dot);
 }
 
-/// The arm re-cut into segments of `parts` modules (--split overrides the file's split).
-Arm resplit(const Arm& arm, const std::vector<int>& parts, const std::string& file) {
-  ArmSegment whole = [&] {
-    try {
-      return joinedSegment(arm);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument("--split: " + file + " holds segments of different kinds; " +
-                                  e.what());
-    }
-  }();
-  long sum = 0;
-  for (int p : parts) {
-    if (p < 1) throw std::invalid_argument("--split: expected positive integers, got " + std::to_string(p));
-    sum += p;
-  }
-  if (sum != whole.modules())
-    throw std::invalid_argument("--split: expected parts summing to the " +
-                                std::to_string(whole.modules()) + " modules of " + file +
-                                ", got a sum of " + std::to_string(sum));
-  Arm out;
-  out.name = arm.name;
-  int at = 0;
-  for (int p : parts) {
-    ArmSegment seg = whole.type() == ArmSegment::Type::BinaryVgt
-                         ? ArmSegment::binaryVgt(p, whole.lMin(), whole.lMax(), whole.s())
-                         : ArmSegment::revolute(std::vector<double>(whole.links().begin() + at,
-                                                                    whole.links().begin() + at + p),
-                                                whole.stops());
-    if (!seg.bruteForceFeasible()) {
-      std::ostringstream o;
-      o << "--split: a segment of " << p << " modules has " << seg.statesPerModule() << "^" << p
-        << " = " << static_cast<double>(seg.configurationCount())
-        << " configurations, more than the brute-force limit 2^32; expected smaller parts";
-      throw std::invalid_argument(o.str());
-    }
-    out.segments.push_back(std::move(seg));
-    at += p;
-  }
-  return out;
-}
-
 /// Grey slices (tiled, θ_0 first) with the boundary of `reach` (cells of the set with a
 /// 4-neighbour outside it) in red.
 RgbImage slicesWithContour(const Field<float>& w, const Field<float>& reach, GreyScale scale) {
@@ -157,8 +117,7 @@ std::string countText(long double n) {
 
 int runWorkspace(const WorkspaceArgs& args) {
   const auto start = std::chrono::steady_clock::now();
-  Arm arm = loadArm(args.arm);
-  if (!args.split.empty()) arm = resplit(arm, args.split, args.arm);
+  const Arm arm = loadArmWithSplit(args.arm, args.split);  // --split before the segments exist
   const GridSpec grid = [&] {
     try {
       return reachGrid(arm, args.cell, args.orientations);
