@@ -44,11 +44,14 @@ std::string number(double v) {
   return text;
 }
 
-/// The smallest cell whose FFT frame stays within kMaxFrameSide for a grid over the same
-/// state box (cells scale as 1/h) and a robot reaching `reach` metres from its reference.
+/// A cell h' whose FFT frame stays within kMaxFrameSide for a grid over the same state box
+/// and a dilated robot reaching `reach` metres at the current cell. At h' the box takes at
+/// most side/h' + 1 cells, and the margin grows by less than 2h' (cell·√2/2 plus the free
+/// test's slack), so the pad is at most reach/h' + 4 cells: the frame is at most
+/// (side + 2·reach)/h' + 9 pixels; 16 leaves room for the printed rounding.
 double minimumCell(const GridSpec& grid, double reach) {
   const double side = std::max(grid.nx, grid.ny) * grid.cell;  // the state box, rounded up
-  return (side + 2 * reach) / (kMaxFrameSide - 8);  // −8: the +1s and ceils of each side
+  return (side + 2 * reach) / (kMaxFrameSide - 16);
 }
 
 void checkOptions(const CspaceOptions& o) {
@@ -91,22 +94,6 @@ Plan makePlan(const World& world, const Robot& robot, const Box2& bounds, const 
   info.robotDigest = geometryDigest(robot.shape);
   info.stateBounds = bounds;
   if (o.rimValue > 1 && o.rimScale > 1) p.inner = scaled(p.robot, 1.0 / o.rimScale);
-  // The kernel half-width in cells, in double: a cell far below the robot's size (a default
-  // cell that follows a tiny map) makes it overflow any integer. Refused before the robot is
-  // offset, and before any pixel count is formed in integers.
-  const double padCells = std::ceil((info.robotMaxRadius + info.dilation) / h) + 1;
-  const double wide = p.grid.nx + 2 * padCells, high = p.grid.ny + 2 * padCells;
-  if (!(wide <= kMaxFrameSide && high <= kMaxFrameSide))
-    throw std::invalid_argument(
-        "option 'cell': a cell of " + number(h) + " m" +
-        (o.cell == 0 ? " (the default: the state box's longer side / " +
-                           std::to_string(o.cellsPerSide) + ", from map '" + world.source + "')"
-                     : std::string()) +
-        " makes the FFT frame " + number(std::max(wide, high)) + " pixels per side (the grid " +
-        p.grid.describe() + " plus the dilated robot's radius of " +
-        number(info.robotMaxRadius + info.dilation) +
-        " m on each side); expected at most 2^20: use a cell of at least " +
-        number(minimumCell(p.grid, info.robotMaxRadius + info.dilation)) + " m");
   try {
     p.dilated = dilate(p.robot, info.dilation);
     p.eroded = erode(p.robot, info.margin + slack);
@@ -116,9 +103,23 @@ Plan makePlan(const World& world, const Robot& robot, const Box2& bounds, const 
                                 " m): " + e.what() + "; expected a cell and margin within a few "
                                 "orders of magnitude of the robot's size");
   }
-  p.pad = static_cast<int>(std::ceil(maxRadius(p.dilated) / h)) + 1;
-  if (!(p.grid.nx + 2.0 * p.pad <= kMaxFrameSide && p.grid.ny + 2.0 * p.pad <= kMaxFrameSide))
-    throw std::invalid_argument("option 'cell': the FFT frame would exceed 2^20 pixels per side");
+  // The kernel half-width in cells, in double: a cell far below the robot's size (a default
+  // cell that follows a tiny map) makes it overflow any integer, so it is refused before any
+  // pixel count is formed in integers.
+  const double reach = maxRadius(p.dilated);
+  const double padCells = std::ceil(reach / h) + 1;
+  const double wide = p.grid.nx + 2 * padCells, high = p.grid.ny + 2 * padCells;
+  if (!(wide <= kMaxFrameSide && high <= kMaxFrameSide))
+    throw std::invalid_argument(
+        "option 'cell': a cell of " + number(h) + " m" +
+        (o.cell == 0 ? " (the default: the state box's longer side / " +
+                           std::to_string(o.cellsPerSide) + ", from map '" + world.source + "')"
+                     : std::string()) +
+        " makes the FFT frame " + number(std::max(wide, high)) + " pixels per side (the grid " +
+        p.grid.describe() + " plus the dilated robot's radius of " + number(reach) +
+        " m on each side); expected at most 2^20: use a cell of at least " +
+        number(minimumCell(p.grid, reach)) + " m");
+  p.pad = static_cast<int>(padCells);
   const int wideFrame = p.grid.nx + 2 * p.pad, highFrame = p.grid.ny + 2 * p.pad;
   p.frame = PixelFrame{detail::goodFftSize(wideFrame), detail::goodFftSize(highFrame),
                        h, p.grid.originX - p.pad * h, p.grid.originY - p.pad * h};

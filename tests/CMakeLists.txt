@@ -64,6 +64,11 @@ add_dependencies(test_cspace_cli dmg_cli)
 target_compile_definitions(test_cspace_cli PRIVATE DMG_CLI="$<TARGET_FILE:dmg_cli>")
 target_link_libraries(test_cspace_cli PRIVATE nlohmann_json::nlohmann_json)
 
+# Hostile inputs (tests/data/hostile): clear errors, never a crash, hang or wrong answer.
+dmg_add_test(test_hostile_inputs)
+add_dependencies(test_hostile_inputs dmg_cli)
+target_compile_definitions(test_hostile_inputs PRIVATE DMG_CLI="$<TARGET_FILE:dmg_cli>")
+
 # Command line
 dmg_add_test(test_cli)
 add_dependencies(test_cli dmg_cli)
