@@ -80,6 +80,8 @@ target_sources(dmg PRIVATE
 # Planar geometry: polygons, margins, area-coverage rasterization.
 target_sources(dmg PRIVATE
   src/geometry.cpp
+  src/polygon_union.cpp
+  src/union_check.cpp
   src/rasterize.cpp
 )
 # Worlds, robots and problems from files.

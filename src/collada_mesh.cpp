@@ -96,7 +96,7 @@ PolygonSet loadColladaOutline(const std::string& path, Point2* referencePoint) {
     *referencePoint = {flat.sumX / static_cast<double>(flat.vertexCount),
                        flat.sumY / static_cast<double>(flat.vertexCount)};
   try {
-    return normalize(flat.triangles);
+    return verifiedUnion(flat.triangles);
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": triangles: " + e.what());
   }

@@ -1,10 +1,9 @@
-// Polygon operations of geometry.hpp on top of Boost.Geometry: union (normalize), Minkowski
-// margins (buffer), predicates, clipping areas, and the plain shape helpers. Boost types stay
-// in this file; the public header speaks Point2/Ring/Polygon only.
+// Polygon operations of geometry.hpp on top of Boost.Geometry: Minkowski margins (buffer),
+// predicates, clipping areas, and the plain shape helpers. The union (normalize) is in
+// polygon_union.cpp. Boost types stay in this file; the public header speaks Point2/Ring/Polygon.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -48,27 +47,6 @@ double signedArea(const Ring& ring) {
     s += a.x * b.y - b.x * a.y;
   }
   return 0.5 * s;
-}
-
-std::string ringName(std::size_t polygon, std::size_t ring) {
-  std::string s = "polygon " + std::to_string(polygon);
-  s += (ring == 0) ? " outer ring" : " hole " + std::to_string(ring - 1);
-  return s;
-}
-
-/// Checks a ring and returns it without a repeated closing vertex (tolerated on input).
-Ring checkedRing(const Ring& ring, std::size_t polygon, std::size_t ringIndex) {
-  for (std::size_t v = 0; v < ring.size(); ++v) {
-    if (!std::isfinite(ring[v].x) || !std::isfinite(ring[v].y))
-      throw std::invalid_argument("geometry: " + ringName(polygon, ringIndex) + " vertex " +
-                                  std::to_string(v) + " is not finite");
-  }
-  Ring r = ring;
-  if (r.size() >= 2 && r.front().x == r.back().x && r.front().y == r.back().y) r.pop_back();
-  if (r.size() < 3)
-    throw std::invalid_argument("geometry: " + ringName(polygon, ringIndex) + " has " +
-                                std::to_string(r.size()) + " distinct vertices (need >= 3)");
-  return r;
 }
 
 template <typename BRing>
@@ -131,99 +109,6 @@ PolygonSet fromBoost(const BMulti& multi) {
   return out;
 }
 
-/// Interleaves the low 16 bits of x and y: a Morton code, to order pieces spatially.
-std::uint32_t morton(std::uint32_t x, std::uint32_t y) {
-  const auto spread = [](std::uint32_t v) {
-    v &= 0xFFFF;
-    v = (v | (v << 8)) & 0x00FF00FF;
-    v = (v | (v << 4)) & 0x0F0F0F0F;
-    v = (v | (v << 2)) & 0x33333333;
-    v = (v | (v << 1)) & 0x55555555;
-    return v;
-  };
-  return spread(x) | (spread(y) << 1);
-}
-
-/// Validated, oriented, non-degenerate Boost polygons of the input, in spatial (Morton) order.
-std::vector<BPolygon> prepared(const PolygonSet& polygons) {
-  std::vector<BPolygon> pieces;
-  std::vector<std::pair<double, double>> centres;
-  pieces.reserve(polygons.size());
-  for (std::size_t i = 0; i < polygons.size(); ++i) {
-    Polygon p;
-    p.outer = checkedRing(polygons[i].outer, i, 0);
-    for (std::size_t h = 0; h < polygons[i].holes.size(); ++h)
-      p.holes.push_back(checkedRing(polygons[i].holes[h], i, h + 1));
-    BPolygon b = toBoost(p);
-    // Slivers (e.g. projections of vertical mesh faces) have no area but can upset the
-    // overlay; drop pieces thinner than ~1e-12 of their extent.
-    const BBox box = bg::return_envelope<BBox>(b);
-    const double w = box.max_corner().x() - box.min_corner().x();
-    const double h = box.max_corner().y() - box.min_corner().y();
-    const double extent2 = std::max(w, h) * std::max(w, h);
-    if (!(bg::area(b) > 1e-12 * extent2)) continue;
-    centres.emplace_back(0.5 * (box.min_corner().x() + box.max_corner().x()),
-                         0.5 * (box.min_corner().y() + box.max_corner().y()));
-    pieces.push_back(std::move(b));
-  }
-  if (pieces.size() < 3) return pieces;
-  // Order along a Z-curve so that neighbours in the list are neighbours in the plane: the
-  // pairwise union tree then merges overlapping pieces early and keeps intermediate results
-  // small (instead of carrying long lists of disjoint far-apart pieces).
-  double minX = centres[0].first, maxX = minX, minY = centres[0].second, maxY = minY;
-  for (const auto& c : centres) {
-    minX = std::min(minX, c.first);
-    maxX = std::max(maxX, c.first);
-    minY = std::min(minY, c.second);
-    maxY = std::max(maxY, c.second);
-  }
-  const double sx = (maxX > minX) ? 65535.0 / (maxX - minX) : 0.0;
-  const double sy = (maxY > minY) ? 65535.0 / (maxY - minY) : 0.0;
-  std::vector<std::pair<std::uint32_t, std::size_t>> keys(pieces.size());
-  for (std::size_t i = 0; i < pieces.size(); ++i) {
-    const auto qx = static_cast<std::uint32_t>((centres[i].first - minX) * sx);
-    const auto qy = static_cast<std::uint32_t>((centres[i].second - minY) * sy);
-    keys[i] = {morton(qx, qy), i};
-  }
-  std::sort(keys.begin(), keys.end());
-  std::vector<BPolygon> ordered;
-  ordered.reserve(pieces.size());
-  for (const auto& k : keys) ordered.push_back(std::move(pieces[k.second]));
-  return ordered;
-}
-
-/// The union of the pieces, pairwise in a balanced tree: O(n log n) overlay work for n small
-/// pieces instead of the O(n²) of adding them one by one to a growing result.
-BMulti unionAll(std::vector<BPolygon> pieces) {
-  std::vector<BMulti> level;
-  level.reserve(pieces.size());
-  for (BPolygon& p : pieces) {
-    BMulti m;
-    m.push_back(std::move(p));
-    level.push_back(std::move(m));
-  }
-  if (level.empty()) return {};
-  // A single input polygon may still touch or overlap itself at its holes; one overlay with
-  // an empty set makes it valid the same way as the merged ones.
-  if (level.size() == 1) {
-    BMulti out;
-    bg::union_(level[0], BMulti{}, out);
-    return out;
-  }
-  while (level.size() > 1) {
-    std::vector<BMulti> next;
-    next.reserve((level.size() + 1) / 2);
-    for (std::size_t i = 0; i + 1 < level.size(); i += 2) {
-      BMulti out;
-      bg::union_(level[i], level[i + 1], out);
-      next.push_back(std::move(out));
-    }
-    if (level.size() % 2 == 1) next.push_back(std::move(level.back()));
-    level = std::move(next);
-  }
-  return std::move(level.front());
-}
-
 void checkMargin(double margin, const char* who) {
   if (!(margin >= 0.0) || !std::isfinite(margin))
     throw std::invalid_argument(std::string(who) + ": margin must be finite and >= 0");
@@ -231,8 +116,10 @@ void checkMargin(double margin, const char* who) {
 
 /// Boost buffer with round joins on the circumscribed circle; distance < 0 erodes.
 PolygonSet buffered(const PolygonSet& polygons, double distance) {
-  const BMulti input = unionAll(prepared(polygons));
-  if (input.empty()) return {};
+  const PolygonSet merged = normalize(polygons);  // valid input for Boost's buffer
+  if (merged.empty()) return {};
+  BMulti input;
+  for (const Polygon& p : merged) input.push_back(toBoost(p));
   const int n = kCircleVertices;
   bg::strategy::buffer::distance_symmetric<double> dist(distance * circumscribedFactor());
   bg::strategy::buffer::side_straight side;
@@ -247,8 +134,6 @@ PolygonSet buffered(const PolygonSet& polygons, double distance) {
 BBox envelopeOf(const BPolygon& p) { return bg::return_envelope<BBox>(p); }
 
 }  // namespace
-
-PolygonSet normalize(const PolygonSet& polygons) { return fromBoost(unionAll(prepared(polygons))); }
 
 double area(const Polygon& polygon) {
   double a = std::abs(signedArea(polygon.outer));

@@ -43,7 +43,7 @@ World loadPolygonWorld(const std::string& path, const YAML::Node& root) {
   World world;
   world.source = path;
   try {
-    world.obstacles = normalize(raw);
+    world.obstacles = verifiedUnion(raw);
   } catch (const std::exception& e) {
     f.fail("polygons", list, std::string("invalid polygons: ") + e.what());
   }

@@ -76,7 +76,8 @@ target_compile_definitions(test_cli PRIVATE DMG_CLI="$<TARGET_FILE:dmg_cli>")
 target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
 
 # OMPL integration
-foreach(name test_fcl_world test_fcl_validity_checker test_motion_validation test_ompl_planning)
+foreach(name test_fcl_world test_fcl_validity_checker test_motion_validation test_ompl_planning
+             test_union)
   dmg_add_test(${name})
   target_link_libraries(${name} PRIVATE dmg::ompl)
 endforeach()

@@ -46,9 +46,31 @@ struct Box2 {
 /// Vertices per full circle used for circles, ellipses and round joins (circumscribed).
 constexpr int kCircleVertices = 128;
 
-/// The union of the polygons, oriented and simple as described above. Degenerate (zero-area)
-/// polygons disappear. Throws std::invalid_argument for non-finite coordinates.
+/// The union of the polygons, oriented and simple as described above.
+///  * Fill rule: a ring encloses the points it winds around a non-zero number of times (so a
+///    self-crossing "bow-tie" ring is its two lobes); a polygon is its outer ring's region
+///    minus its holes' regions. Zero-area pieces add nothing.
+///  * Throws std::invalid_argument for non-finite coordinates, rings of fewer than 3
+///    vertices, and a polygon whose holes cover all of its outer ring (naming the polygon):
+///    an obstacle never vanishes silently. A hole that only pokes out of its outer ring
+///    clips it, by the rule above.
+///  * Computed exactly by Clipper 6 (libpolyclipping) on integer coordinates: the input is
+///    snapped to a power-of-two grid of 2^-51 of its extent, and every intersection of the
+///    overlay is rounded to that grid. Why not Boost.Geometry's union, which this library
+///    used before: on mesh exports (every face several times, float-rounded vertices, shared
+///    edges and T-junctions) its floating-point overlay lost whole walls or invented area
+///    (765.72 m² of maze walls read as 632.28 m²); an integer overlay has no such cases.
 PolygonSet normalize(const PolygonSet& polygons);
+
+/// Checks that `result` is the union of `pieces` by tests that share no code with the
+/// overlay of normalize() (src/union_check.cpp): points well inside each piece are covered,
+/// the area lies between the largest piece's and the pieces' sum, and per-pixel exact
+/// coverage lies between the largest piece's and min(1, the pieces' sum). Throws
+/// std::runtime_error naming the failed test and where.
+void checkUnion(const PolygonSet& pieces, const PolygonSet& result);
+/// normalize() followed by checkUnion(). The readers of worlds and robots use it, so a wrong
+/// union is an error at load time, never a silently wrong grid.
+PolygonSet verifiedUnion(const PolygonSet& pieces);
 
 double area(const Polygon& polygon);     ///< holes subtracted; any orientation
 double area(const PolygonSet& polygons);  ///< sum of the members (normalize() first)
