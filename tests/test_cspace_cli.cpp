@@ -65,6 +65,26 @@ TEST(CspaceCli, BuildsQueriesRendersAndExports) {
   EXPECT_FLOAT_EQ(static_cast<float>(a.values[g.spec().index(3, 4, 5)]), g.overlapData()[g.spec().index(3, 4, 5)]);
 }
 
+// The summary reports the world as read, so a user can compare it with what the file holds:
+// two overlapping 2 × 2 squares (union 7) and a bow-tie (two lobes of area 1).
+TEST(CspaceCli, JsonReportsTheWorldRead) {
+  const std::string dir = test::testDir();
+  const std::string world = dir + "w.yaml";
+  std::ofstream(world) << "bounds: [-5, -5, 10, 10]\npolygons:\n"
+                          "  - outer: [[0, 0], [2, 0], [2, 2], [0, 2]]\n"
+                          "  - outer: [[1, 1], [3, 1], [3, 3], [1, 3]]\n"
+                          "  - outer: [[5, 5], [7, 7], [7, 5], [5, 7]]\n";
+  const std::string robot = std::string(DMG_SOURCE_DIR) + "/maps/robots/car.yaml";
+  const test::CliRun r = runDmg(dir, "cspace --map " + quoted(world) + " --robot " + quoted(robot) +
+                                         " --cell 0.25 --orientations 4 --json -o " + quoted(dir + "g.dmgc"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(summary["world"]["area"].get<double>(), 9.0, 1e-9);
+  EXPECT_GE(summary["world"]["polygons"].get<int>(), 2);
+  EXPECT_EQ(summary["world"]["source"], world);
+  EXPECT_EQ(summary["robot"]["source"], robot);
+}
+
 void expectFailure(const test::CliRun& r, std::initializer_list<std::string> needles) {
   EXPECT_NE(r.code, 0);
   for (const std::string& n : needles) EXPECT_NE(r.err.find(n), std::string::npos) << "missing '" << n << "' in: " << r.err;

@@ -112,7 +112,11 @@ int runCspace(const CspaceArgs& a) {
   s["margin"] = info.margin;
   s["displacement"] = info.displacement;
   s["dilation"] = info.dilation;
-  s["robot"] = {{"area", info.robotArea}, {"max_radius", info.robotMaxRadius}};
+  // What was read, so that a user can compare it with what the file should hold.
+  s["world"] = {{"polygons", world.obstacles.size()}, {"area", area(world.obstacles)},
+                {"source", world.source}};
+  s["robot"] = {{"area", info.robotArea}, {"max_radius", info.robotMaxRadius},
+                {"source", robot.source}};
   s["classes"] = {{"free", fractions[0]}, {"band", fractions[1]}, {"collision", fractions[2]}};
   s["memory_bytes"] = need.total();
   s["build_seconds"] = buildSeconds;
@@ -122,6 +126,8 @@ int runCspace(const CspaceArgs& a) {
   } else {
     std::cout << "C-space grid " << spec.describe() << " by " << toString(info.method) << " in "
               << buildSeconds << " s -> " << a.out << "\n"
+              << "world: " << world.obstacles.size() << " polygons, " << area(world.obstacles)
+              << " m^2 of obstacles, from " << world.source << "\n"
               << "classes: free " << 100 * fractions[0] << "%, band " << 100 * fractions[1]
               << "%, collision " << 100 * fractions[2] << "% (margin " << info.margin << " m)\n";
   }
