@@ -29,7 +29,7 @@
 namespace dmg {
 namespace {
 
-constexpr int kRasterSide = 1024;
+constexpr int kRasterSide = 512;
 /// Coverage is accumulated in double per edge crossing: errors ~1e-12. A lost or invented
 /// piece of area a shows up as a coverage error of at least a / (pixels it spans).
 constexpr double kCoverageTolerance = 1e-7;
