@@ -197,7 +197,8 @@ std::vector<PlannerEntry> plannerEntries(const Ini& ini) {
       continue;
     }
     const std::string param = key.substr(dot + 1);
-    if (param.empty()) ini.failLine(e.line, at + ": expected a parameter name after '" + type + ".'");
+    if (param.empty())
+      ini.failLine(e.line, at + ": expected a parameter name after '" + type + ".'");
     std::size_t owner = entries.size();
     for (std::size_t i = entries.size(); i-- > 0;)
       if (entries[i].type == type) {
@@ -208,7 +209,8 @@ std::vector<PlannerEntry> plannerEntries(const Ini& ini) {
       ini.failLine(e.line, at + ": a parameter before its planner; expected a '" + type +
                                " =' line above it");
     PlannerEntry& entry = entries[owner];
-    const std::string ofEntry = " of the '" + type + "' entry at line " + std::to_string(entry.line);
+    const std::string ofEntry =
+        " of the '" + type + "' entry at line " + std::to_string(entry.line);
     if (param == "name") {
       if (nameLines[owner] != 0)
         ini.failLine(e.line, at + ": repeated" + ofEntry + " (first at line " +
@@ -242,11 +244,12 @@ Problem loadProblem(const std::string& cfgPath, const WorldOptions& options) {
   const Entry* nameEntry = ini.find(P, "name");
   problem.name = nameEntry && !nameEntry->value.empty() ? nameEntry->value : detail::fileStem(cfgPath);
 
-  checkKnownKeys(ini, P, {"name", "robot", "world", "start.x", "start.y", "start.theta", "goal.x",
-                         "goal.y", "goal.theta", "volume.min.x", "volume.min.y", "volume.max.x",
-                         "volume.max.y", "objective", "objective.threshold", "control",
-                         "threshold"});
-  checkKnownKeys(ini, "benchmark", {"time_limit", "mem_limit", "run_count", "output", "save_paths"});
+  checkKnownKeys(ini, P,
+                 {"name", "robot", "world", "start.x", "start.y", "start.theta", "goal.x", "goal.y",
+                  "goal.theta", "volume.min.x", "volume.min.y", "volume.max.x", "volume.max.y",
+                  "objective", "objective.threshold", "control", "threshold"});
+  checkKnownKeys(ini, "benchmark",
+                 {"time_limit", "mem_limit", "run_count", "output", "save_paths"});
 
   // Numbers first: a malformed file fails before any mesh is read.
   problem.start = {ini.requireNumber(P, "start.x"), ini.requireNumber(P, "start.y"),

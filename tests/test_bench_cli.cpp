@@ -79,9 +79,10 @@ std::string entriesArgs(const std::string& cfg, const std::string& out) {
 TEST(BenchCli, RunsEachPlannerEntryWithItsParameters) {
   const std::string dir = test::testDir();
   // One type twice (as OMPL.app's Barriers.cfg lists aps), told apart by name and range.
-  const std::string cfg = entriesProblem(
-      dir, "rrtconnect =\nrrtconnect.name = RCshort\nrrtconnect.range = 0.75\n"
-           "rrtconnect =\nrrtconnect.name = RClong\nrrtconnect.range = 3.5\n");
+  const std::string cfg =
+      entriesProblem(dir,
+                     "rrtconnect =\nrrtconnect.name = RCshort\nrrtconnect.range = 0.75\n"
+                     "rrtconnect =\nrrtconnect.name = RClong\nrrtconnect.range = 3.5\n");
   const test::CliRun r = runDmg(dir, entriesArgs(cfg, dir + "out"));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("1 runs per planner"), std::string::npos) << r.out;  // run_count = 1
@@ -134,7 +135,8 @@ TEST(BenchCli, BadPlannerEntryIsNamedBeforeAnyWork) {
     EXPECT_EQ(r.code, 1) << c.planner;
     EXPECT_NE(r.err.find(cfg + ": line"), std::string::npos) << r.err;
     for (const std::string& needle : c.needles)
-      EXPECT_NE(r.err.find(needle), std::string::npos) << "missing '" << needle << "' in: " << r.err;
+      EXPECT_NE(r.err.find(needle), std::string::npos)
+          << "missing '" << needle << "' in: " << r.err;
     EXPECT_FALSE(fs::exists(dir + "out")) << "work started before the check: " << c.planner;
   }
 }

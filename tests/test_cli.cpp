@@ -1,7 +1,8 @@
 // End-to-end tests of `dmg convolve` (and of `dmg plan` refusing a colliding start): the
 // built executable is run as a user would run it, on .npy files written by the library, and
-// its output is compared with the library's own functions. Error cases check the exit code, that the message names the file (or option)
-// and what was expected, and that no output file is left behind.
+// its output is compared with the library's own functions. Error cases check the exit code,
+// that the message names the file (or option) and what was expected, and that no output file
+// is left behind.
 #include <gtest/gtest.h>
 
 #include "support/cli_run.hpp"
@@ -324,17 +325,21 @@ GTEST_TEST(Cli, ConvolveUnwritableOutputFails) {
 
 GTEST_TEST(Cli, PlanRefusesACollidingStartBeforePlanning) {
   const std::string dir = testDir();
-  std::ofstream(dir + "w.yaml") << "bounds: [0, 0, 10, 10]\npolygons:\n  - outer: [[4, 4], [6, 4], [6, 6], [4, 6]]\n";
+  std::ofstream(dir + "w.yaml")
+      << "bounds: [0, 0, 10, 10]\npolygons:\n  - outer: [[4, 4], [6, 4], [6, 6], [4, 6]]\n";
   std::ofstream(dir + "r.yaml") << "type: circle\nradius: 0.25\n";
-  std::ofstream(dir + "p.cfg") << "[problem]\nrobot = r.yaml\nworld = w.yaml\nstart.x = 4.5\nstart.y = 5.5\n"
-                                  "start.theta = 1.2\ngoal.x = 9\ngoal.y = 9\nvolume.min.x = 0\n"
-                                  "volume.min.y = 0\nvolume.max.x = 10\nvolume.max.y = 10\n";
+  std::ofstream(dir + "p.cfg")
+      << "[problem]\nrobot = r.yaml\nworld = w.yaml\nstart.x = 4.5\nstart.y = 5.5\n"
+         "start.theta = 1.2\ngoal.x = 9\ngoal.y = 9\nvolume.min.x = 0\n"
+         "volume.min.y = 0\nvolume.max.x = 10\nvolume.max.y = 10\n";
   for (const char* checker : {"fcl", "grid"}) {
-    const CliRun r = runDmg(dir, "plan --problem " + quoted(dir + "p.cfg") + " --checker " + checker +
-                                     " --cell 0.25 --orientations 8 --runtime 5");
+    const CliRun r = runDmg(dir, "plan --problem " + quoted(dir + "p.cfg") + " --checker " +
+                                     checker + " --cell 0.25 --orientations 8 --runtime 5");
     EXPECT_EQ(r.code, 1) << checker << ": " << r.out << r.err;
-    for (const std::string& needle : {dir + "p.cfg", std::string("the start (x, y, theta) = (4.5, 5.5, 1.2) collides")})
-      EXPECT_NE(r.err.find(needle), std::string::npos) << checker << ": missing '" << needle << "' in " << r.err;
+    for (const std::string& needle :
+         {dir + "p.cfg", std::string("the start (x, y, theta) = (4.5, 5.5, 1.2) collides")})
+      EXPECT_NE(r.err.find(needle), std::string::npos)
+          << checker << ": missing '" << needle << "' in " << r.err;
     EXPECT_EQ(r.err.find("the goal"), std::string::npos) << r.err;
     // Ours, not OMPL's log line, and no planning report.
     EXPECT_EQ(r.err.find("Skipping invalid start state"), std::string::npos) << r.err;

@@ -130,7 +130,8 @@ TEST(IkCli, BadInputsAreNamed) {
     expectFailure(runDmg(dir, arm + " --goal=" + quoted(goal)), {"--goal", "x,y,theta", goal});
   expectFailure(runDmg(dir, arm + " --goal 0.5,0,0 --tolerance 0.1"), {"--tolerance", "POS,ANG"});
   expectFailure(runDmg(dir, arm + " --goal 0.5,0,0 --tolerance=-1,0.1"), {"--tolerance", "non-negative"});
-  expectFailure(runDmg(dir, arm + " --goal 0.5,0,0 --split 2,2"), {"--split 2,2 of", "summing to 6"});
+  expectFailure(runDmg(dir, arm + " --goal 0.5,0,0 --split 2,2"),
+                {"--split 2,2 of", "summing to 6"});
   expectFailure(runDmg(dir, "ik --arm " + quoted(dir + "missing.yaml") + " --goal 0,0,0"), {"missing.yaml"});
   const std::string typo = dir + "typo.yaml";
   std::ofstream(typo) << "type: binary_vgt\nmodules: 3\nl_min: 0.12\nl_max: 0.2\ns: 0.2\nsplt: [1, 2]\n";

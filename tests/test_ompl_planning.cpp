@@ -100,9 +100,11 @@ TEST(OmplPlanning, RRTConnectWithReedsShepp) {
 // ---- start and goal checked before planning ---------------------------------------------------
 
 /// A 10 × 10 room with a block at [4, 6]², a disc robot of radius 0.25 and this start and goal.
-std::string blockProblem(const std::string& dir, const std::string& start, const std::string& goal) {
-  dmg::test::writeFile(dir, "w.yaml",
-                       "bounds: [0, 0, 10, 10]\npolygons:\n  - outer: [[4, 4], [6, 4], [6, 6], [4, 6]]\n");
+std::string blockProblem(const std::string& dir, const std::string& start,
+                         const std::string& goal) {
+  dmg::test::writeFile(
+      dir, "w.yaml",
+      "bounds: [0, 0, 10, 10]\npolygons:\n  - outer: [[4, 4], [6, 4], [6, 6], [4, 6]]\n");
   dmg::test::writeFile(dir, "r.yaml", "type: circle\nradius: 0.25\n");
   return dmg::test::writeFile(dir, "block.cfg",
                               "[problem]\nrobot = r.yaml\nworld = w.yaml\n" + start + goal +
@@ -126,8 +128,13 @@ TEST(OmplPlanning, InvalidStartOrGoalIsNamedBeforePlanning) {
   const std::vector<Case> cases = {
       {inside, freeGoal, {"the start (x, y, theta) = (5, 5, 0.3) collides"}, "the goal"},
       {freeStart, grazing, {"the goal (x, y, theta) = (6.2, 5, 0) collides"}, "the start"},
-      {inside, grazing, {"the start (x, y, theta) = (5, 5, 0.3)", "the goal (x, y, theta) = (6.2, 5, 0)"}, nullptr},
-      {"start.x = -1\nstart.y = 5\n", freeGoal, {"the start (x, y, theta) = (-1, 5, 0) lies outside the volume"},
+      {inside,
+       grazing,
+       {"the start (x, y, theta) = (5, 5, 0.3)", "the goal (x, y, theta) = (6.2, 5, 0)"},
+       nullptr},
+      {"start.x = -1\nstart.y = 5\n",
+       freeGoal,
+       {"the start (x, y, theta) = (-1, 5, 0) lies outside the volume"},
        "the goal"},
   };
   for (const dmg::CheckerKind checker : {dmg::CheckerKind::Fcl, dmg::CheckerKind::Grid}) {
@@ -156,8 +163,8 @@ TEST(OmplPlanning, InvalidStartOrGoalIsNamedBeforePlanning) {
       EXPECT_EQ(context.gridAnswers() + context.fclAnswers(), 0u) << dmg::toString(checker);
     }
     // Valid start and goal: planning goes ahead.
-    dmg::PlanningContext ok = dmg::makePlanningContext(dmg::loadProblem(blockProblem(dir, freeStart, freeGoal)),
-                                                       options);
+    dmg::PlanningContext ok =
+        dmg::makePlanningContext(dmg::loadProblem(blockProblem(dir, freeStart, freeGoal)), options);
     EXPECT_NO_THROW(dmg::checkStartAndGoal(ok));
     EXPECT_TRUE(dmg::solvePlan(ok, "rrtconnect", 5.0).solved) << dmg::toString(checker);
   }

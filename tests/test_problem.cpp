@@ -197,13 +197,15 @@ TEST(ProblemFile, PlannerSectionErrors) {
   bad("rrt.range = 2\nrrt =\n", "rrt.range", {"'rrt.range'", "before its planner", "'rrt ='"});
   // A parameter of another type does not attach to the entry above it.
   bad("prm =\nrrt.range = 2\n", "rrt.range", {"'rrt.range'", "before its planner"});
-  bad("rrt =\nrrt.range = 2\nrrt.range = 3\n", "rrt.range = 3", {"'rrt.range'", "repeated", "line"});
+  bad("rrt =\nrrt.range = 2\nrrt.range = 3\n", "rrt.range = 3",
+      {"'rrt.range'", "repeated", "line"});
   bad("rrt =\nrrt.name = A\nrrt.name = B\n", "rrt.name = B", {"'rrt.name'", "repeated"});
   bad("rrt =\nrrt.name =\n", "rrt.name", {"'rrt.name'", "display name"});
   bad("rrt =\n.range = 2\n", ".range", {"'.range'", "planner type before the '.'"});
   bad("rrt =\nrrt. = 2\n", "rrt. =", {"'rrt.'", "parameter name"});
   // Repeating a planner key opens a new entry, which has its own parameters again.
-  const Problem ok = loadProblem(writeFile(dir, "ok.cfg", withPlanners("rrt=\nrrt.range=1\nrrt=\nrrt.range=2\n")));
+  const Problem ok =
+      loadProblem(writeFile(dir, "ok.cfg", withPlanners("rrt=\nrrt.range=1\nrrt=\nrrt.range=2\n")));
   ASSERT_EQ(ok.planners.size(), 2u);
   EXPECT_EQ(params(ok.planners[1]), (Params{{"range", "2"}}));
 }
@@ -212,9 +214,11 @@ TEST(ProblemFile, PlannerSectionErrors) {
 
 TEST(ProblemFile, OmplAppOptionalKeysAreAccepted) {
   const std::string dir = setUp(scratchDir());
-  std::string text = problemText("goal.theta", "goal.theta = 0.5\nobjective.threshold = 41.5\n"
-                                               "control = kinematic_car\nthreshold = 0.01");
-  text.replace(text.find("run_count=30"), 12, "run_count=30\noutput = results\nsave_paths = shortest");
+  std::string text = problemText("goal.theta",
+                                 "goal.theta = 0.5\nobjective.threshold = 41.5\n"
+                                 "control = kinematic_car\nthreshold = 0.01");
+  text.replace(text.find("run_count=30"), 12,
+               "run_count=30\noutput = results\nsave_paths = shortest");
   const Problem p = loadProblem(writeFile(dir, "opt.cfg", text));
   EXPECT_EQ(p.objective, "length");
   ASSERT_TRUE(p.objectiveThreshold.has_value());
@@ -238,8 +242,8 @@ TEST(ProblemFile, UnknownKeysAndSectionsAreErrors) {
   bad(problemText("start.y", "start.y = 1\nstart.z = 0"), "start.z",
       {"[problem] key 'start.z'", "unknown"});
   std::string t = problemText();
-  bad(t.replace(t.find("run_count=30"), 12, "run_count=30\nruns=5"), "runs=",
-      {"[benchmark] key 'runs'", "unknown", "run_count"});
+  bad(t.replace(t.find("run_count=30"), 12, "run_count=30\nruns=5"),
+      "runs=", {"[benchmark] key 'runs'", "unknown", "run_count"});
   t = problemText();
   bad(t.replace(t.find("[planner]"), 9, "[planners]"), "[planners]",
       {"section [planners]", "unknown", "[planner]"});

@@ -156,11 +156,12 @@ GTEST_TEST(WorkspaceCli, SplitCutsAnArmTooLongForBruteForce) {
   writeText(dir + "arm.yaml", arm);
   writeText(dir + "split.yaml", arm + "split: [5, 6]\n");
   const std::string grid = " --cell 0.1 --orientations 8 --json -o ";
-  const CliRun alone = runDmg(dir, "workspace --arm " + quoted(dir + "arm.yaml") + grid + quoted(dir + "A.npy"));
+  const CliRun alone =
+      runDmg(dir, "workspace --arm " + quoted(dir + "arm.yaml") + grid + quoted(dir + "A.npy"));
   EXPECT_NE(alone.code, 0);
   EXPECT_NE(alone.err.find("brute-force limit"), std::string::npos) << alone.err;
-  const CliRun r = runDmg(dir, "workspace --arm " + quoted(dir + "arm.yaml") + " --split 5,6" + grid +
-                                   quoted(dir + "W.npy"));
+  const CliRun r = runDmg(dir, "workspace --arm " + quoted(dir + "arm.yaml") + " --split 5,6" +
+                                   grid + quoted(dir + "W.npy"));
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json s = parseSummary(r);
   ASSERT_EQ(s.at("segments").size(), 2u);
@@ -168,7 +169,8 @@ GTEST_TEST(WorkspaceCli, SplitCutsAnArmTooLongForBruteForce) {
   EXPECT_EQ(s.at("segments").at(1).at("modules"), 6);
   EXPECT_EQ(s.at("arm"), "arm");  // the file's stem, as without --split
   EXPECT_DOUBLE_EQ(s.at("configurations").get<double>(), 8589934592.0);
-  const CliRun ref = runDmg(dir, "workspace --arm " + quoted(dir + "split.yaml") + grid + quoted(dir + "R.npy"));
+  const CliRun ref =
+      runDmg(dir, "workspace --arm " + quoted(dir + "split.yaml") + grid + quoted(dir + "R.npy"));
   ASSERT_EQ(ref.code, 0) << ref.err;
   EXPECT_EQ(readAll(dir + "W.npy"), readAll(dir + "R.npy"));
 
@@ -176,8 +178,8 @@ GTEST_TEST(WorkspaceCli, SplitCutsAnArmTooLongForBruteForce) {
   writeText(dir + "list.yaml",
             "segments:\n  - {type: binary_vgt, modules: 2, l_min: 0.12, l_max: 0.2, s: 0.2}\n"
             "  - {type: binary_vgt, modules: 2, l_min: 0.12, l_max: 0.2, s: 0.2}\n");
-  const CliRun list = runDmg(dir, "workspace --arm " + quoted(dir + "list.yaml") + " --split 1,3" + grid +
-                                      quoted(dir + "L.npy"));
+  const CliRun list = runDmg(dir, "workspace --arm " + quoted(dir + "list.yaml") + " --split 1,3" +
+                                      grid + quoted(dir + "L.npy"));
   ASSERT_EQ(list.code, 0) << list.err;
   const nlohmann::json l = parseSummary(list);
   ASSERT_EQ(l.at("segments").size(), 2u);
@@ -240,7 +242,8 @@ GTEST_TEST(WorkspaceCli, BadSplitFails) {
   writeText(dir + "arm.yaml", kVgt);
   const std::string base = "workspace --arm " + quoted(dir + "arm.yaml") + " -o " + quoted(dir + "W.npy");
   // The arm files' own split rule (arm.hpp) words these.
-  expectFailure(runDmg(dir, base + " --split 2,3"), dir, {"--split 2,3 of", "summing to 4", "sum of 5"});
+  expectFailure(runDmg(dir, base + " --split 2,3"), dir,
+                {"--split 2,3 of", "summing to 4", "sum of 5"});
   expectFailure(runDmg(dir, base + " --split 0,4"), dir, {"--split 0,4 of", "positive"});
   expectFailure(runDmg(dir, base + " --split a,b"), dir, {"--split"});
 }

@@ -98,7 +98,7 @@ struct PlannerEntry {
   std::string type;  ///< the planner key, lower case: "rrtconnect", "aps"
   std::string name;  ///< `type.name`, the display name; "" = the planner's own OMPL name
   std::vector<PlannerParameter> parameters;  ///< the other `type.param` lines, in file order
-  int line = 0;      ///< of the `type =` line; 0 when not read from a file
+  int line = 0;                              ///< of the `type =` line; 0 when not read from a file
 };
 
 struct Problem {
@@ -114,7 +114,7 @@ struct Problem {
   int runCount = 0;      ///< [benchmark] run_count, 0 when absent
   std::string objective;  ///< [problem] objective as written ("" when absent); not applied
   std::optional<double> objectiveThreshold;  ///< [problem] objective.threshold; not applied
-  std::vector<PlannerEntry> planners;  ///< [planner] entries, in file order
+  std::vector<PlannerEntry> planners;        ///< [planner] entries, in file order
 };
 
 /// By content and extension: .yaml/.yml (ROS map when it has `image`, else polygon world),

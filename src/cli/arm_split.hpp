@@ -109,7 +109,8 @@ inline Arm loadArmWithSplit(const std::string& path, const std::vector<int>& par
     try {
       whole = arm_split_detail::describe(joinedSegment(singles), singles.name);
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(label + ": the file holds segments of different kinds; " + e.what());
+      throw std::invalid_argument(label + ": the file holds segments of different kinds; " +
+                                  e.what());
     }
   } else {
     whole = YAML::Clone(root);

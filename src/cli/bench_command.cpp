@@ -92,7 +92,8 @@ int runBench(const BenchArgs& a) {
   Problem problem = loadProblem(a.planning.problem);
   // --planners replaces the file's [planner] entries; without either, the default list.
   const bool fromFile = !a.plannersGiven && !problem.planners.empty();
-  const std::vector<PlannerEntry> planners = fromFile ? problem.planners : parsePlanners(a.planners);
+  const std::vector<PlannerEntry> planners =
+      fromFile ? problem.planners : parsePlanners(a.planners);
   const std::string plannerSource = fromFile ? problem.source : "--planners";
   checkPlannerEntries(planners, plannerSource);  // before the grid is built
   const unsigned runs = a.runsGiven || problem.runCount <= 0 ? a.runs : static_cast<unsigned>(problem.runCount);
@@ -164,8 +165,12 @@ int runBench(const BenchArgs& a) {
                             {"median_solve_seconds", r.medianSeconds}, {"checks_per_second", r.checksPerSecond()},
                             {"grid_checks", r.gridChecks}, {"fcl_checks", r.fclChecks}};
     };
-    s["planners"].push_back({{"planner", rg.planner}, {"type", planners[i].type}, {"grid", side(rg)}, {"fcl", side(rf)},
-                             {"solve_ratio", solve}, {"checks_ratio", checks}});
+    s["planners"].push_back({{"planner", rg.planner},
+                             {"type", planners[i].type},
+                             {"grid", side(rg)},
+                             {"fcl", side(rf)},
+                             {"solve_ratio", solve},
+                             {"checks_ratio", checks}});
   }
   if (a.json) {
     std::cout << s.dump() << "\n";
@@ -195,10 +200,11 @@ int runBench(const BenchArgs& a) {
     std::snprintf(tg, sizeof tg, "%.3f s", rg.medianSeconds);
     std::snprintf(sf, sizeof sf, "%u/%u", rf.solved, rf.runs);
     std::snprintf(sg, sizeof sg, "%u/%u", rg.solved, rg.runs);
-    std::printf("%-11s | %10s %10s %8s | %10s %10s %8s | %6s %6s | %6.1f%%\n", rg.planner.c_str(), tf, tg,
-                ratio(rf.medianSeconds, rg.medianSeconds).c_str(), rate(rf.checksPerSecond()).c_str(),
-                rate(rg.checksPerSecond()).c_str(), ratio(rg.checksPerSecond(), rf.checksPerSecond()).c_str(), sf,
-                sg, 100 * rg.fclFraction());
+    std::printf("%-11s | %10s %10s %8s | %10s %10s %8s | %6s %6s | %6.1f%%\n", rg.planner.c_str(),
+                tf, tg, ratio(rf.medianSeconds, rg.medianSeconds).c_str(),
+                rate(rf.checksPerSecond()).c_str(), rate(rg.checksPerSecond()).c_str(),
+                ratio(rg.checksPerSecond(), rf.checksPerSecond()).c_str(), sf, sg,
+                100 * rg.fclFraction());
   }
   std::printf("\ngoal: checks/s >= 20x: %s (worst %.1fx); planning >= 5x: %s (worst %.1fx)\n",
               worstChecks >= 20 ? "met" : "NOT met", worstChecks, worstSolve >= 5 ? "met" : "NOT met", worstSolve);
@@ -214,8 +220,9 @@ void addBenchCommand(CLI::App& app, Action& action) {
       "bench", "Benchmark OMPL planners with the grid-first checker against FCL only (ompl::tools::Benchmark)");
   a->planning.add(cmd, /*withChecker=*/false, "in --out");
   CLI::Option* planners =
-      cmd->add_option("--planners", a->planners, "comma-separated OMPL planners, replacing the problem's [planner] "
-                                                 "entries (default: those, else this list)")
+      cmd->add_option("--planners", a->planners,
+                      "comma-separated OMPL planners, replacing the problem's [planner] "
+                      "entries (default: those, else this list)")
           ->capture_default_str();
   CLI::Option* runs = cmd->add_option("--runs", a->runs, "runs per planner and checker (default: the problem's "
                                                            "run_count, else 10)")->check(CLI::Range(1u, 100000u));

@@ -92,7 +92,9 @@ std::string joined(const std::vector<std::string>& names) {
 
 }  // namespace
 
-std::string plannerLabel(const PlannerEntry& entry) { return entry.name.empty() ? entry.type : entry.name; }
+std::string plannerLabel(const PlannerEntry& entry) {
+  return entry.name.empty() ? entry.type : entry.name;
+}
 
 ob::PlannerPtr makeConfiguredPlanner(const PlannerEntry& entry, const ob::SpaceInformationPtr& si,
                                      const std::string& source) {
@@ -107,7 +109,8 @@ ob::PlannerPtr makeConfiguredPlanner(const PlannerEntry& entry, const ob::SpaceI
       "planner '" + entry.type + "'" + (entry.name.empty() ? "" : " ('" + entry.name + "')");
   ob::ParamSet& params = planner->params();
   for (const PlannerParameter& p : entry.parameters) {
-    const std::string where = at(source, p.line) + ": [planner] key '" + entry.type + "." + p.key + "'";
+    const std::string where =
+        at(source, p.line) + ": [planner] key '" + entry.type + "." + p.key + "'";
     if (!params.hasParam(p.key)) {
       std::vector<std::string> names;
       params.getParamNames(names);

@@ -10,6 +10,7 @@
 
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/geometric/planners/AnytimePathShortening.h>
+#include <ompl/geometric/planners/cforest/CForest.h>
 #include <ompl/geometric/planners/est/EST.h>
 #include <ompl/geometric/planners/informedtrees/BITstar.h>
 #include <ompl/geometric/planners/kpiece/BKPIECE1.h>
@@ -22,7 +23,6 @@
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/geometric/planners/rrt/pRRT.h>
-#include <ompl/geometric/planners/cforest/CForest.h>
 #include <ompl/geometric/planners/sbl/SBL.h>
 
 #include "dmg/ompl/motion_validation.hpp"
@@ -37,8 +37,8 @@ namespace og = ::ompl::geometric;
 const char* toString(CheckerKind c) { return c == CheckerKind::Grid ? "grid" : "fcl"; }
 
 std::vector<std::string> plannerNames() {
-  return {"rrtconnect", "rrt", "rrtstar", "prm", "prmstar", "lazyprm", "kpiece",
-          "bkpiece", "lbkpiece", "est", "sbl", "prrt", "cforest", "bitstar", "aps"};
+  return {"rrtconnect", "rrt", "rrtstar", "prm",  "prmstar", "lazyprm", "kpiece", "bkpiece",
+          "lbkpiece",   "est", "sbl",     "prrt", "cforest", "bitstar", "aps"};
 }
 
 ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPtr& si) {
@@ -168,7 +168,8 @@ void checkStartAndGoal(const PlanningContext& context) {
                                                          : context.fclChecker->collisionChecker();
   const ob::SpaceInformationPtr& si = context.setup->getSpaceInformation();
   std::string problems;
-  for (const auto& [what, pose] : {std::pair<const char*, Pose2>{"start", p.start}, {"goal", p.goal}}) {
+  for (const auto& [what, pose] :
+       {std::pair<const char*, Pose2>{"start", p.start}, {"goal", p.goal}}) {
     ob::ScopedState<ob::SE2StateSpace> s(si->getStateSpace());
     s->setXY(pose.x, pose.y);
     s->setYaw(pose.theta);
@@ -177,12 +178,13 @@ void checkStartAndGoal(const PlanningContext& context) {
                                                     : nullptr;
     if (!why) continue;
     char line[200];
-    std::snprintf(line, sizeof line, "%s the %s (x, y, theta) = (%g, %g, %g) %s", problems.empty() ? "" : ";",
-                  what, pose.x, pose.y, pose.theta, why);
+    std::snprintf(line, sizeof line, "%s the %s (x, y, theta) = (%g, %g, %g) %s",
+                  problems.empty() ? "" : ";", what, pose.x, pose.y, pose.theta, why);
     problems += line;
   }
   if (!problems.empty())
-    throw std::runtime_error(p.source + ":" + problems + "; expected a collision-free start and goal "
+    throw std::runtime_error(p.source + ":" + problems +
+                             "; expected a collision-free start and goal "
                              "inside the volume (checked exactly, before planning)");
 }
 
