@@ -18,7 +18,7 @@
 namespace dmg::detail {
 namespace {
 
-constexpr int kMaxDepth = 256;                // Assimp walks the XML recursively
+constexpr int kMaxDepth = 256;                 // Assimp walks the XML recursively
 constexpr std::uint64_t kMaxInputOffset = 63;  // (max offset + 1) multiplies Assimp's reserve
 constexpr std::uint64_t kMaxIndex = std::numeric_limits<std::int32_t>::max();  // strtol10's int
 
@@ -61,8 +61,10 @@ class Checker {
 
   void run() {
     if (const auto nul = text_.find('\0'); nul != std::string::npos)
-      throw std::runtime_error(path_ + ": cannot read COLLADA mesh: expected XML text, got a "
-                               "NUL byte at offset " + std::to_string(nul));
+      throw std::runtime_error(path_ +
+                               ": cannot read COLLADA mesh: expected XML text, got a "
+                               "NUL byte at offset " +
+                               std::to_string(nul));
     const pugi::xml_parse_result parsed =
         doc_.load_buffer(text_.data(), text_.size(), pugi::parse_default, pugi::encoding_utf8);
     if (!parsed)
@@ -70,8 +72,7 @@ class Checker {
                                std::to_string(lineOf(parsed.offset)) + " (offset " +
                                std::to_string(parsed.offset) + "): " + parsed.description());
     const pugi::xml_node root = doc_.document_element();
-    if (localName(root) != "COLLADA")
-      fail(root, "expected the root element <COLLADA>");
+    if (localName(root) != "COLLADA") fail(root, "expected the root element <COLLADA>");
     checkDepth(root);
     // Arrays first, then accessors and vertices (which refer to arrays), then primitives
     // (which refer to both): each pass only looks up what the earlier ones recorded.
@@ -103,8 +104,8 @@ class Checker {
 
   std::size_t lineOf(std::ptrdiff_t offset) const {
     const auto at = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, offset));
-    return static_cast<std::size_t>(
-        std::upper_bound(lineStarts_.begin(), lineStarts_.end(), at) - lineStarts_.begin() + 1);
+    return static_cast<std::size_t>(std::upper_bound(lineStarts_.begin(), lineStarts_.end(), at) -
+                                    lineStarts_.begin() + 1);
   }
 
   /// "<p> (line 9) of <triangles> in <geometry id="g">": the element, its id or line, and
@@ -160,9 +161,12 @@ class Checker {
 
   static const char* expectation(TokenKind kind) {
     switch (kind) {
-      case TokenKind::Index: return "non-negative integers below 2^31 separated by spaces";
-      case TokenKind::SignedInteger: return "integers of magnitude below 2^31 separated by spaces";
-      case TokenKind::Real: return "finite numbers separated by spaces";
+      case TokenKind::Index:
+        return "non-negative integers below 2^31 separated by spaces";
+      case TokenKind::SignedInteger:
+        return "integers of magnitude below 2^31 separated by spaces";
+      case TokenKind::Real:
+        return "finite numbers separated by spaces";
     }
     return "";
   }
@@ -227,8 +231,10 @@ class Checker {
     std::uint64_t v = 0;
     const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
     if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size() || v > kMaxIndex)
-      fail(n, std::string("attribute '") + name + "': expected a non-negative integer below "
-              "2^31, got '" + s + "'");
+      fail(n, std::string("attribute '") + name +
+                  "': expected a non-negative integer below "
+                  "2^31, got '" +
+                  s + "'");
     return v;
   }
 
@@ -328,8 +334,8 @@ class Checker {
       std::string sourceId;
       const std::uint64_t elements = elementsOf(in, sourceId);
       if (elements == 0 && sources_.count(sourceId) == 0) continue;  // unresolved: Assimp's turn
-      const std::string what = std::string(in.attribute("semantic").value()) + " source '" +
-                               sourceId + "'";
+      const std::string what =
+          std::string(in.attribute("semantic").value()) + " source '" + sourceId + "'";
       auto [it, fresh] = limits.try_emplace(offset, elements, what);
       if (!fresh && elements < it->second.first) it->second = {elements, what};
     }
@@ -340,8 +346,10 @@ class Checker {
       const pugi::xml_node vc = n.child("vcount");
       const Values v = vc ? values(vc, TokenKind::Index) : Values{};
       if (count > 0 && v.count != count)
-        fail(vc ? vc : n, "expected " + std::to_string(count) + " polygon sizes (the polylist's "
-                          "'count'), got " + std::to_string(v.count));
+        fail(vc ? vc : n, "expected " + std::to_string(count) +
+                              " polygon sizes (the polylist's "
+                              "'count'), got " +
+                              std::to_string(v.count));
       for (std::uint64_t k : v.indices) vertices += k;
     }
 
@@ -350,13 +358,15 @@ class Checker {
       const Values v = values(p, TokenKind::Index);
       indices += v.count;
       if (vertices > 0 && v.count != vertices * stride)
-        fail(p, "expected " + std::to_string(vertices) + " vertices of " +
-                    std::to_string(stride) + " indices each (" + std::to_string(vertices * stride) +
-                    " values, from <" + name + "> count=" + std::to_string(count) + "), got " +
+        fail(p, "expected " + std::to_string(vertices) + " vertices of " + std::to_string(stride) +
+                    " indices each (" + std::to_string(vertices * stride) + " values, from <" +
+                    name + "> count=" + std::to_string(count) + "), got " +
                     std::to_string(v.count));
       if (v.count % stride != 0)
-        fail(p, "expected a multiple of " + std::to_string(stride) + " indices (one per input "
-                "offset), got " + std::to_string(v.count));
+        fail(p, "expected a multiple of " + std::to_string(stride) +
+                    " indices (one per input "
+                    "offset), got " +
+                    std::to_string(v.count));
       for (std::size_t i = 0; i < v.indices.size(); ++i) {
         const auto limit = limits.find(i % stride);
         if (limit != limits.end() && v.indices[i] >= limit->second.first)
@@ -380,9 +390,9 @@ class Checker {
   const std::string& text_;
   std::vector<std::size_t> lineStarts_;
   pugi::xml_document doc_;
-  std::map<std::string, std::uint64_t> arrays_;        // array id → values
-  std::map<std::string, Accessor> sources_;            // source id → its accessor
-  std::map<std::string, std::string> vertexSources_;   // vertices id → POSITION source id
+  std::map<std::string, std::uint64_t> arrays_;       // array id → values
+  std::map<std::string, Accessor> sources_;           // source id → its accessor
+  std::map<std::string, std::string> vertexSources_;  // vertices id → POSITION source id
 };
 
 }  // namespace

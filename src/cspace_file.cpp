@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -119,6 +120,26 @@ bool sectionInFile(std::uint64_t offset, std::uint64_t bytes, std::uint64_t size
   throw std::runtime_error("grid file '" + path + "': " + why);
 }
 
+/// The build record's numbers are what a build could have written: finite, margins and sizes
+/// non-negative, rim factors >= 1, the state box non-empty (the header checksum only proves
+/// the writer meant them).
+void checkBuildInfo(const std::string& path, const CspaceBuildInfo& info) {
+  const std::pair<const char*, double> distances[] = {
+      {"displacement", info.displacement}, {"margin", info.margin}, {"dilation", info.dilation},
+      {"robot radius", info.robotMaxRadius}, {"robot area", info.robotArea}};
+  for (const auto& [name, v] : distances)
+    if (!(std::isfinite(v) && v >= 0))
+      refuse(path, std::string("build info '") + name + "': expected a finite value >= 0");
+  if (!(std::isfinite(info.rimValue) && info.rimValue >= 1 && std::isfinite(info.rimScale) &&
+        info.rimScale >= 1))
+    refuse(path, "build info 'rim': expected finite factors >= 1");
+  if (info.nphi < 0) refuse(path, "build info 'nphi': expected >= 0");
+  const Box2& b = info.stateBounds;
+  if (!(std::isfinite(b.minX) && std::isfinite(b.minY) && std::isfinite(b.maxX) &&
+        std::isfinite(b.maxY) && b.minX < b.maxX && b.minY < b.maxY))
+    refuse(path, "build info 'state bounds': expected finite min < max on both axes");
+}
+
 }  // namespace
 
 void saveOverlapGrid(const std::string& path, const OverlapGrid& grid) {
@@ -196,6 +217,7 @@ OverlapGrid loadOverlapGrid(const std::string& path, const ExpectedInputs& expec
     refuse(path, std::string("grid spec: ") + e.what());
   }
   if (static_cast<std::uint32_t>(storage->info.method) > 2) refuse(path, "unknown method code");
+  checkBuildInfo(path, storage->info);
   const std::size_t samples = storage->spec.size();
   if (s.classBytes != packedClassBytes(samples))
     refuse(path, "class section of " + std::to_string(s.classBytes) + " bytes, the grid " +

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -18,6 +19,7 @@
 #include "dmg/cspace.hpp"
 #include "dmg/workspace.hpp"
 #include "dmg/world.hpp"
+#include "hash.hpp"
 #include "support/cli_run.hpp"
 
 namespace dmg {
@@ -67,13 +69,17 @@ void expectRefused(const test::CliRun& r, const std::vector<std::string>& parts)
   expectNames(r.err, parts);
 }
 
+std::string readText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 /// `name` copied with its image into `dir`, with `from` replaced by `to` (variants of a map).
 std::string variant(const std::string& dir, const std::string& name, const std::string& from,
                     const std::string& to, const std::string& as) {
-  std::ifstream in(kHostile + name);
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string s = text.str();
+  std::string s = readText(kHostile + name);
   const auto at = s.find(from);
   EXPECT_NE(at, std::string::npos) << from << " not in " << name;
   s.replace(at, from.size(), to);
@@ -96,8 +102,7 @@ TEST(HostileGridFile, WrappedClassOffsetIsRefused) {
 TEST(HostileGridFile, WrappedOverlapOffsetIsRefused) {
   const std::string path = kHostile + "wrap_overlap.dmgc";
   expectNames(thrownMessage([&] { loadOverlapGrid(path); }),
-              {"grid file '" + path + "'",
-               "overlap section at 18446744073709432832 + 131072 bytes",
+              {"grid file '" + path + "'", "overlap section at 18446744073709432832 + 131072 bytes",
                "beyond the file's 12288 bytes"});
 }
 
@@ -105,23 +110,38 @@ TEST(HostileGridFile, QueryExitsWithTheReason) {
   const std::string dir = test::testDir("dmg_hostile_");
   std::ofstream(dir + "states.csv") << "x,y,theta\n0,0,0\n";
   for (const char* name : {"wrap_class.dmgc", "wrap_overlap.dmgc"}) {
-    const test::CliRun r =
-        runGuarded(dir, "query " + quoted(kHostile + name) + " --states " + quoted(dir + "states.csv"));
+    const test::CliRun r = runGuarded(
+        dir, "query " + quoted(kHostile + name) + " --states " + quoted(dir + "states.csv"));
     expectRefused(r, {name, "section at", "beyond the file's"});
     EXPECT_EQ(r.out, "");
   }
 }
 
+TEST(HostileGridFile, NonFiniteBuildInfoIsRefused) {
+  // A file written by a real build, then its margin (header bytes 96..103) set to NaN and the
+  // header checksum (bytes 504..511, over bytes 0..503) recomputed, as the repros do.
+  const std::string dir = test::testDir("dmg_hostile_");
+  const World world = loadWorld(kBugtrap);
+  CspaceOptions o;
+  o.cell = 0.5;
+  o.orientations = 4;
+  saveOverlapGrid(dir + "g.dmgc", buildOverlapGrid(world, loadRobot(kCar), world.extent, o));
+  std::string bytes = readText(dir + "g.dmgc");
+  const double nan = std::nan("");
+  std::memcpy(bytes.data() + 96, &nan, 8);
+  detail::Hasher64 h;
+  h.update(bytes.data(), 504);
+  const std::uint64_t checksum = h.digest();
+  std::memcpy(bytes.data() + 504, &checksum, 8);
+  std::ofstream(dir + "nan.dmgc", std::ios::binary) << bytes;
+  expectNames(thrownMessage([&] { loadOverlapGrid(dir + "nan.dmgc"); }),
+              {"grid file '" + dir + "nan.dmgc'", "build info 'margin': expected a finite value"});
+  EXPECT_NO_THROW(loadOverlapGrid(dir + "g.dmgc"));
+}
+
 // ---- D2: COLLADA that makes Assimp 5.2.5 allocate without bound ------------------------------
 
 const std::string kBadToken = kHostile + "collada-bad-token-in-p.dae";
-
-std::string readText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// The repro file with `from` replaced by `to`.
 std::string badTokenWith(const std::string& from, const std::string& to) {
@@ -193,15 +213,14 @@ TEST(HostileCollada, IndicesAreNonNegativeAndWithinTheirSource) {
   s.replace(s.find("<p>0 1 2"), 8, "<p>0 1 8");
   expectNames(checkMessage(s),
               {"index 8 (value 3, offset 0) is beyond the 8 elements of its VERTEX source 'pos'"});
-  expectNames(checkMessage(badTokenWith("<p>0 1 2", "<p>0 1 99999999999")),
-              {"got '99999999999'"});
+  expectNames(checkMessage(badTokenWith("<p>0 1 2", "<p>0 1 99999999999")), {"got '99999999999'"});
 }
 
 TEST(HostileCollada, TriangleCountsMustMatchTheIndices) {
   std::string s = badTokenWith(" x</p>", "</p>");
   s.replace(s.find("<triangles count=\"24\""), 21, "<triangles count=\"25\"");
-  expectNames(checkMessage(s), {"<p> (line 8)", "expected 75 vertices of 1 indices each",
-                                "got 72"});
+  expectNames(checkMessage(s),
+              {"<p> (line 8)", "expected 75 vertices of 1 indices each", "got 72"});
 }
 
 TEST(HostileCollada, PolylistCountsMustMatch) {
@@ -219,8 +238,8 @@ TEST(HostileCollada, NodeTransformsHoldTheirNumbers) {
 }
 
 TEST(HostileCollada, XmlThatDoesNotParseOrNestsTooDeepIsRefused) {
-  expectNames(checkMessage("<COLLADA><p>1 2"), {"mesh.dae", "cannot read COLLADA mesh",
-                                                "XML error at line 1"});
+  expectNames(checkMessage("<COLLADA><p>1 2"),
+              {"mesh.dae", "cannot read COLLADA mesh", "XML error at line 1"});
   std::string deep = "<COLLADA>";
   for (int i = 0; i < 300; ++i) deep += "<node>";
   for (int i = 0; i < 300; ++i) deep += "</node>";
@@ -249,8 +268,10 @@ TEST(HostileMapResolution, TinyResolutionsAreRefusedNamingTheCell) {
             ? kHostile + "map-resolution-1e-8.yaml"
             : variant(dir, "map-resolution-1e-8.yaml", "1e-8", r, std::string("m") + r + ".yaml");
     const std::string message = cspaceMessage(map);
-    expectNames(message, {"option 'cell'", "(the default: the state box's longer side / 512, from "
-                          "map '" + map + "')",
+    expectNames(message, {"option 'cell'",
+                          "(the default: the state box's longer side / 512, from "
+                          "map '" +
+                              map + "')",
                           "pixels per side", "expected at most 2^20", "use a cell of at least"});
     // The advice is right: the suggested cell passes the frame check (an estimate only:
     // nothing is allocated).
@@ -311,18 +332,18 @@ TEST(HostileMapExtent, OriginsWherePixelsLoseTheirPrecisionAreRefused) {
 
 TEST(HostileMapExtent, CommandLineNamesFileAndField) {
   const std::string dir = test::testDir("dmg_hostile_");
-  for (const auto& [name, field] : {std::pair<std::string, std::string>{"map-resolution-1e300.yaml", "resolution"},
-                                    {"map-origin-1e308.yaml", "origin"}}) {
-    const test::CliRun r = runGuarded(dir, "cspace --map " + quoted(kHostile + name) +
-                                               " --robot " + quoted(kCar) + " -o " + quoted(dir + "g.dmgc"));
+  for (const auto& [name, field] :
+       {std::pair<std::string, std::string>{"map-resolution-1e300.yaml", "resolution"},
+        {"map-origin-1e308.yaml", "origin"}}) {
+    const test::CliRun r = runGuarded(dir, "cspace --map " + quoted(kHostile + name) + " --robot " +
+                                               quoted(kCar) + " -o " + quoted(dir + "g.dmgc"));
     expectRefused(r, {name, "field '" + field + "'", "map extent is finite"});
   }
 }
 
 TEST(HostileYamlNumbers, NumbersThatOverflowDoubleNameFileAndField) {
   const std::string dir = test::testDir("dmg_hostile_");
-  const std::string map =
-      variant(dir, "map-resolution-1e300.yaml", "1e300", "1e400", "map.yaml");
+  const std::string map = variant(dir, "map-resolution-1e300.yaml", "1e300", "1e400", "map.yaml");
   expectNames(thrownMessage([&] { loadWorld(map); }),
               {map, "field 'resolution'", "got '1e400', which overflows double"});
   std::ofstream(dir + "world.yaml") << "bounds: [-1e999, 0, 10, 10]\npolygons: []\n";
@@ -343,7 +364,9 @@ TEST(HostileArm, AbsurdLinkLengthsNameTheField) {
   expectNames(thrownMessage([&] { loadArm(arm); }),
               {arm + ": field 'links[0]' (line 3)", "expected a link length in [0, 1e6] metres",
                "got 1e+300"});
-  expectNames(thrownMessage([] { ArmSegment::revolute({1, 1e300}, 60); }),
+  expectNames(thrownMessage([] {
+                ArmSegment::revolute({1, 1e300}, 60);
+              }),
               {"revolute: field 'links[1]'", "[0, 1e6] metres"});
   expectNames(thrownMessage([] { ArmSegment::binaryVgt(2, 1, 2, 1e7); }),
               {"binary_vgt: field 's'", "(0, 1e6] metres"});
@@ -368,8 +391,9 @@ TEST(HostileArm, TinyArmsAreRefusedInsteadOfOverflowingTheDensity) {
 
 TEST(HostileArm, WorkspaceCommandRefusesAndWritesNothing) {
   const std::string dir = test::testDir("dmg_hostile_");
-  const test::CliRun r = runGuarded(
-      dir, "workspace --arm " + quoted(kHostile + "arm-links-1e300.yaml") + " -o " + quoted(dir + "w.npy"));
+  const test::CliRun r =
+      runGuarded(dir, "workspace --arm " + quoted(kHostile + "arm-links-1e300.yaml") + " -o " +
+                          quoted(dir + "w.npy"));
   expectRefused(r, {"arm-links-1e300.yaml", "field 'links[0]'", "[0, 1e6] metres"});
   EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(dir + "w.npy"));
