@@ -12,6 +12,7 @@
 
 #include "dmg/progress.hpp"
 #include "dmg/workspace.hpp"
+#include "field_check.hpp"
 
 namespace dmg {
 namespace {
@@ -231,12 +232,8 @@ Field<T> armDensity(const Arm& arm, const GridSpec& grid, const ArmDensityOption
   st.convolutionSeconds = secondsSince(t0);
   // The last guard before a density is handed out: products of densities can leave the
   // field's range even when each factor is in it, and a NaN must never become a "result".
-  for (std::size_t i = 0; i < result.size(); ++i)
-    if (!std::isfinite(result.data()[i]))
-      throw std::overflow_error("armDensity: the density on grid " + grid.describe() +
-                                " is not finite at sample " + std::to_string(i) +
-                                "; expected a cell whose products of densities fit the "
-                                "field's floating-point range");
+  detail::requireFinite(result, "armDensity",
+                        "a cell whose products of densities fit the field's floating-point range");
   if (stats) *stats = st;
   return result;
 }

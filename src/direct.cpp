@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "fft.hpp"
+#include "field_check.hpp"
 #include "parallel.hpp"
 
 namespace dmg {
@@ -127,6 +128,7 @@ Field<T> convolveDirect(const Field<T>& f1, const Field<T>& f2, unsigned threads
         }
       },
       threads);
+  detail::requireFinite(out, "convolveDirect", detail::kConvolutionRange);
   return out;
 }
 
@@ -246,6 +248,7 @@ Field<T> convolveRotate(const Field<T>& f1, const Field<T>& f2, double padding, 
         }
       },
       threads);
+  detail::requireFinite(result, "convolveRotate", detail::kConvolutionRange);
   return result;
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "fft.hpp"
+#include "field_check.hpp"
 #include "polar_grid.hpp"
 #include "parallel.hpp"
 
@@ -295,7 +296,9 @@ PolarSpectrum<T> DmgFourier<T>::multiply(const PolarSpectrum<T>& f1,
 }
 template <class T>
 Field<T> DmgFourier<T>::convolve(const Field<T>& f1, const Field<T>& f2) const {
-  return impl_->inverse(impl_->multiply(impl_->forward(f1), impl_->forward(f2)));
+  Field<T> out = impl_->inverse(impl_->multiply(impl_->forward(f1), impl_->forward(f2)));
+  detail::requireFinite(out, "DmgFourier::convolve", detail::kConvolutionRange);
+  return out;
 }
 
 template class DmgFourier<float>;

@@ -17,6 +17,9 @@
 #include "dmg/arm.hpp"
 #include "dmg/arm_density.hpp"
 #include "dmg/cspace.hpp"
+#include "dmg/direct.hpp"
+#include "dmg/fourier.hpp"
+#include "dmg/npy.hpp"
 #include "dmg/workspace.hpp"
 #include "dmg/world.hpp"
 #include "hash.hpp"
@@ -397,6 +400,31 @@ TEST(HostileArm, WorkspaceCommandRefusesAndWritesNothing) {
   expectRefused(r, {"arm-links-1e300.yaml", "field 'links[0]'", "[0, 1e6] metres"});
   EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(dir + "w.npy"));
+}
+
+// ---- No command prints NaN: convolutions that leave float's range are refused ---------------
+
+TEST(HostileConvolution, OverflowingConvolutionsAreRefused) {
+  // Finite float inputs (3e38) whose convolution is far beyond float: each method refuses
+  // the result instead of returning NaN or infinity; in double the same inputs are fine.
+  const GridSpec g = GridSpec::centered(8, 8, 2, 1.0);
+  const Field<float> big(g, 3e38f);
+  const std::string range = "expected inputs whose convolution fits the field's floating-point";
+  expectNames(thrownMessage([&] { DmgFourier<float>(g).convolve(big, big); }),
+              {"DmgFourier::convolve: the result on grid 8x8x2", "is not finite", range});
+  expectNames(thrownMessage([&] { convolveRotate(big, big); }), {"convolveRotate", range});
+  expectNames(thrownMessage([&] { convolveDirect(big, big); }), {"convolveDirect", range});
+  const Field<double> bigDouble(g, 3e38);
+  EXPECT_TRUE(std::isfinite(convolveDirect(bigDouble, bigDouble).mass()));
+
+  const std::string dir = test::testDir("dmg_hostile_");
+  writeFieldNpy(dir + "big.npy", big);
+  const test::CliRun r =
+      runGuarded(dir, "convolve " + quoted(dir + "big.npy") + " " + quoted(dir + "big.npy") +
+                          " --cell 1 -o " + quoted(dir + "c.npy"));
+  expectRefused(r, {"is not finite", range});
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir + "c.npy"));
 }
 
 }  // namespace
