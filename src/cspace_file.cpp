@@ -140,6 +140,21 @@ void checkBuildInfo(const std::string& path, const CspaceBuildInfo& info) {
     refuse(path, "build info 'state bounds': expected finite min < max on both axes");
 }
 
+/// The data holds what a build writes: 2-bit codes 0..2 (code 3 is OutOfBounds, never
+/// stored) and overlap values c in [0, 1]. A file with recomputed checksums can hold anything
+/// else, and a NaN overlap would reach `dmg query`'s output. One pass, at memory speed.
+void checkValues(const std::string& path, const OverlapGrid::Storage& g, std::size_t samples) {
+  for (std::size_t i = 0; i < g.classBytes; ++i)
+    if (g.classes[i] & (g.classes[i] >> 1) & 0x55)
+      refuse(path, "class section: code 3 in byte " + std::to_string(i) +
+                       "; expected free, band or collision (codes 0, 1, 2)");
+  if (!g.overlap) return;
+  for (std::size_t i = 0; i < samples; ++i)
+    if (!(g.overlap[i] >= 0 && g.overlap[i] <= 1))
+      refuse(path, "overlap section: sample " + std::to_string(i) + " holds " +
+                       std::to_string(g.overlap[i]) + "; expected an overlap c in [0, 1]");
+}
+
 }  // namespace
 
 void saveOverlapGrid(const std::string& path, const OverlapGrid& grid) {
@@ -257,6 +272,7 @@ OverlapGrid loadOverlapGrid(const std::string& path, const ExpectedInputs& expec
   storage->overlap = reinterpret_cast<const float*>(overlapData);
   if (dataChecksum(storage->classes, s.classBytes, overlapData, s.overlapBytes) != s.dataChecksum)
     refuse(path, "data checksum mismatch (corrupted)");
+  checkValues(path, *storage, samples);
   if (expected.check) {
     if (storage->info.worldDigest != expected.worldDigest)
       refuse(path, "built for another map (world digest differs); rebuild it for this map");

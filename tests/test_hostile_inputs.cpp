@@ -142,6 +142,36 @@ TEST(HostileGridFile, NonFiniteBuildInfoIsRefused) {
   EXPECT_NO_THROW(loadOverlapGrid(dir + "g.dmgc"));
 }
 
+TEST(HostileGridFile, OverlapValuesOutsideZeroToOneAreRefused) {
+  // A real grid with its first overlap value set to NaN and both checksums recomputed (data:
+  // classes then overlap, stored at header byte 208; header: bytes 0..503 at 504).
+  const std::string dir = test::testDir("dmg_hostile_");
+  const World world = loadWorld(kBugtrap);
+  CspaceOptions o;
+  o.cell = 0.5;
+  o.orientations = 4;
+  saveOverlapGrid(dir + "g.dmgc", buildOverlapGrid(world, loadRobot(kCar), world.extent, o));
+  std::string bytes = readText(dir + "g.dmgc");
+  std::uint64_t section[4];  // class offset and bytes, overlap offset and bytes
+  std::memcpy(section, bytes.data() + 176, sizeof section);
+  ASSERT_GT(section[3], 0u);
+  const float nan = std::nanf("");
+  std::memcpy(bytes.data() + section[2], &nan, 4);
+  detail::Hasher64 data;
+  data.update(bytes.data() + section[0], section[1]);
+  data.update(bytes.data() + section[2], section[3]);
+  const std::uint64_t dataChecksum = data.digest();
+  std::memcpy(bytes.data() + 208, &dataChecksum, 8);
+  detail::Hasher64 header;
+  header.update(bytes.data(), 504);
+  const std::uint64_t headerChecksum = header.digest();
+  std::memcpy(bytes.data() + 504, &headerChecksum, 8);
+  std::ofstream(dir + "nan.dmgc", std::ios::binary) << bytes;
+  expectNames(thrownMessage([&] { loadOverlapGrid(dir + "nan.dmgc"); }),
+              {"grid file '" + dir + "nan.dmgc'", "overlap section: sample 0 holds nan",
+               "expected an overlap c in [0, 1]"});
+}
+
 // ---- D2: COLLADA that makes Assimp 5.2.5 allocate without bound ------------------------------
 
 const std::string kBadToken = kHostile + "collada-bad-token-in-p.dae";
