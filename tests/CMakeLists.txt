@@ -122,3 +122,6 @@ dmg_add_test(test_arm_joint_space)
 add_dependencies(test_arm_joint_space dmg_cli)
 target_compile_definitions(test_arm_joint_space PRIVATE DMG_CLI="$<TARGET_FILE:dmg_cli>")
 target_link_libraries(test_arm_joint_space PRIVATE dmg::ompl nlohmann_json::nlohmann_json)
+# Shared checkers and samplers from 8 threads (scripts/check-tsan.sh runs it under TSan).
+dmg_add_test(test_thread_safety)
+target_link_libraries(test_thread_safety PRIVATE dmg::ompl)
