@@ -63,12 +63,18 @@ HARNESSES=(
   "fuzz_problem|problem (.cfg)|4096|10|cfg.dict|maps/worlds/bugtrap.cfg maps/ompl-mazes/normal.cfg"
   "fuzz_collada|COLLADA (.dae)|8192|20|collada.dict|"
 )
-# The tests that read files or check validity, run under the same sanitizers. Not
-# consumer_find_package: it builds a separate project against the installed package with
-# the system compiler and no sanitizer flags, and an ASan-instrumented libdmg cannot be
-# linked into an uninstrumented executable (undefined __asan_* symbols).
+# The tests that read files or check validity, run under the same sanitizers. Excluded:
+#  * consumer_find_package: it installs the tree and builds a separate project against it
+#    with the system compiler and no sanitizer flags, and an ASan/UBSan/coverage-instrumented
+#    libdmg cannot be linked into an uninstrumented executable (undefined __asan_*,
+#    __ubsan_* and __sanitizer_cov_* symbols);
+#  * test_hostile_inputs' command-line cases: they run `dmg` under `ulimit -v 8 GiB`, and
+#    ASan reserves terabytes of shadow address space at start-up, so the instrumented CLI
+#    cannot start under that limit. Their in-process cases run.
 TESTS=(test_npy test_ros_map test_world test_problem test_cspace_file test_arm test_arm_ik
-       test_grid_validity_checker)
+       test_hostile_inputs test_grid_validity_checker)
+EXCLUDE='consumer_find_package|^Hostile[A-Za-z]*\.[A-Za-z]*(Command|QueryExits)'
+
 
 selected=()
 for h in "${HARNESSES[@]}"; do
@@ -99,6 +105,10 @@ export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1:strict_string_checks=1:dete
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 export LSAN_OPTIONS="suppressions=$ROOT/fuzz/lsan.supp:print_suppressions=0"
 
+# Every input is written to a file before the reader sees it: on tmpfs that costs about a
+# third of what it costs on disk (measured 2.7k -> 7.5k executions/s for .npy).
+if [ -z "${TMPDIR:-}" ] && [ -d /dev/shm ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi
+
 # ---- seeds -----------------------------------------------------------------------------------
 SEEDS=$BUILD/fuzz-seeds
 rm -rf "$SEEDS"
@@ -108,8 +118,11 @@ STAMP=$(date +%Y%m%d-%H%M%S)
 FINDINGS=$BUILD/fuzz-findings/$STAMP
 mkdir -p "$FINDINGS" "$BUILD/fuzz-corpus"
 
-# One harness: fork mode with crashes, timeouts and OOMs ignored, so a known defect found
-# early does not end the run; every finding is still written to its folder. The outer
+# One harness for TIME seconds. libFuzzer stops at its first finding, so a known defect
+# found early would end the run: the harness is restarted on the grown corpus until the
+# budget is spent (at most 25 rounds), and the executions of all rounds are summed from
+# libFuzzer's final stats. (Fork mode would keep going by itself, but its parent counts a
+# job's executions only when the job ends, which undercounts short runs badly.) The outer
 # `timeout` is a hard stop should libFuzzer itself hang.
 run_harness() {
   local spec=$1 name reader maxlen timeout dict maps
@@ -123,12 +136,27 @@ run_harness() {
     for f in $maps; do cp "$ROOT/$f" "$SEEDS/maps-$name/"; done
     seeds+=("$SEEDS/maps-$name")
   fi
-  local args=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1
-              -max_total_time="$TIME" -timeout="$timeout" -rss_limit_mb=2048 -malloc_limit_mb=2048
-              -max_len="$maxlen" -artifact_prefix="$out/" -print_final_stats=1)
+  local args=(-timeout="$timeout" -rss_limit_mb=2048 -malloc_limit_mb=2048 -max_len="$maxlen"
+              -artifact_prefix="$out/" -print_final_stats=1 -print_funcs=0)
   [ -n "$dict" ] && args+=(-dict="$ROOT/fuzz/dict/$dict")
-  (cd "$out" && timeout --kill-after=30 $((TIME + 300)) "$BUILD/fuzz/$name" "${args[@]}" \
-     "$corpus" "${seeds[@]}" </dev/null >"$out/fuzz.log" 2>&1) || echo "exit $?" >"$out/exit"
+  local deadline=$(( $(date +%s) + TIME )) round=0 total=0 left n log
+  while [ "$round" -lt 25 ]; do
+    left=$(( deadline - $(date +%s) ))
+    [ "$left" -ge 1 ] || break
+    round=$((round + 1))
+    log=$out/fuzz-$round.log
+    (cd "$out" && timeout --kill-after=30 $((left + 300)) "$BUILD/fuzz/$name" "${args[@]}" \
+       -max_total_time="$left" "$corpus" "${seeds[@]}" </dev/null >"$log" 2>&1) || true
+    n=$(grep -oE 'stat::number_of_executed_units: [0-9]+' "$log" | tail -1 | grep -oE '[0-9]+$' || true)
+    if [ -z "$n" ]; then  # no final stats: libFuzzer itself failed; say so in the table
+      echo "round $round ended without final stats (see $log)" >"$out/broken"
+      break
+    fi
+    total=$((total + n))
+    grep -qE '^Done [0-9]+ runs in' "$log" && break  # the budget is spent without a finding
+  done
+  echo "$total" >"$out/executions"
+  echo "$round" >"$out/rounds"
 }
 export -f run_harness
 export BUILD ROOT SEEDS FINDINGS TIME
@@ -149,7 +177,7 @@ if [ "$RUN_TESTS" -eq 1 ]; then
   done
   regex="^($(IFS='|'; echo "${suites[*]}"))\\."
   echo "check-hostile: running ${#suites[@]} suites of ${TESTS[*]} under the sanitizers"
-  if ctest --test-dir "$BUILD" -R "$regex" -E consumer_find_package -j "$JOBS" --timeout 900 \
+  if ctest --test-dir "$BUILD" -R "$regex" -E "$EXCLUDE" -j "$JOBS" --timeout 900 \
        --output-on-failure >"$BUILD/hostile-tests.log" 2>&1; then
     tests_status="passed"
   else
@@ -162,14 +190,6 @@ fi
 END=$(date +%s)
 
 # ---- table -----------------------------------------------------------------------------------
-# Executions: libFuzzer's total at exit (in fork mode the parent's last "#N:" status line,
-# which sums its jobs).
-executions() {
-  local log=$1 n
-  n=$(grep -oE 'stat::number_of_executed_units: [0-9]+' "$log" | tail -1 | grep -oE '[0-9]+$' || true)
-  [ -z "$n" ] && n=$(grep -oE '^#[0-9]+' "$log" | tail -1 | tr -d '#' || true)
-  echo "${n:-?}"
-}
 # Where a finding stops, from re-running the harness on it: a broken promise's message, a
 # UBSan report's location, or else the first stack frame in our sources.
 signature() {
@@ -190,16 +210,19 @@ printf '%-26s %-20s %12s  %s\n' "------" "-------" "----------" "--------"
 for spec in "${selected[@]}"; do
   IFS='|' read -r name reader _ <<<"$spec"
   out=$FINDINGS/$name
-  execs=$(executions "$out/fuzz.log")
+  execs=$(cat "$out/executions" 2>/dev/null || echo "?")
   files=()
   while IFS= read -r -d '' f; do files+=("$f"); done < <(find "$out" -maxdepth 1 -type f \( -name 'crash-*' -o -name 'leak-*' -o -name 'timeout-*' -o -name 'oom-*' \) -print0 | sort -z)
   if [ ${#files[@]} -eq 0 ]; then
     summary="0"
-    [ -f "$out/exit" ] && ! grep -q 'Done [0-9]* runs\|INFO: exiting\|fuzzed for' "$out/fuzz.log" && summary="0 (harness stopped early: $(cat "$out/exit"), see $out/fuzz.log)" && findings_total=$((findings_total + 1))
   else
     findings_total=$((findings_total + ${#files[@]}))
     kinds=$(for f in "${files[@]}"; do basename "$f" | cut -d- -f1; done | sort | uniq -c | awk '{printf "%s%s %s", sep, $1, $2; sep=", "}')
-    summary="${#files[@]} ($kinds) in $out"
+    summary="${#files[@]} ($kinds) in ${out#"$ROOT"/}"
+  fi
+  if [ -f "$out/broken" ]; then
+    summary="$summary; HARNESS BROKEN: $(cat "$out/broken")"
+    findings_total=$((findings_total + 1))
   fi
   printf '%-26s %-20s %12s  %s\n' "$reader" "$name" "$execs" "$summary"
   # Up to three distinct stop points per harness, so a known defect is recognised at a glance.
