@@ -120,43 +120,23 @@ TEST(HostileGridFile, QueryExitsWithTheReason) {
   }
 }
 
-TEST(HostileGridFile, NonFiniteBuildInfoIsRefused) {
-  // A file written by a real build, then its margin (header bytes 96..103) set to NaN and the
-  // header checksum (bytes 504..511, over bytes 0..503) recomputed, as the repros do.
-  const std::string dir = test::testDir("dmg_hostile_");
+/// The bytes of a small grid file written by a real build (bugtrap, the car, cell 0.5, N = 4)
+/// at dir + "g.dmgc".
+std::string builtGridFile(const std::string& dir) {
   const World world = loadWorld(kBugtrap);
   CspaceOptions o;
   o.cell = 0.5;
   o.orientations = 4;
   saveOverlapGrid(dir + "g.dmgc", buildOverlapGrid(world, loadRobot(kCar), world.extent, o));
-  std::string bytes = readText(dir + "g.dmgc");
-  const double nan = std::nan("");
-  std::memcpy(bytes.data() + 96, &nan, 8);
-  detail::Hasher64 h;
-  h.update(bytes.data(), 504);
-  const std::uint64_t checksum = h.digest();
-  std::memcpy(bytes.data() + 504, &checksum, 8);
-  std::ofstream(dir + "nan.dmgc", std::ios::binary) << bytes;
-  expectNames(thrownMessage([&] { loadOverlapGrid(dir + "nan.dmgc"); }),
-              {"grid file '" + dir + "nan.dmgc'", "build info 'margin': expected a finite value"});
-  EXPECT_NO_THROW(loadOverlapGrid(dir + "g.dmgc"));
+  return readText(dir + "g.dmgc");
 }
 
-TEST(HostileGridFile, OverlapValuesOutsideZeroToOneAreRefused) {
-  // A real grid with its first overlap value set to NaN and both checksums recomputed (data:
-  // classes then overlap, stored at header byte 208; header: bytes 0..503 at 504).
-  const std::string dir = test::testDir("dmg_hostile_");
-  const World world = loadWorld(kBugtrap);
-  CspaceOptions o;
-  o.cell = 0.5;
-  o.orientations = 4;
-  saveOverlapGrid(dir + "g.dmgc", buildOverlapGrid(world, loadRobot(kCar), world.extent, o));
-  std::string bytes = readText(dir + "g.dmgc");
+/// Writes `bytes` to dir + name after recomputing what the repros recompute: the data
+/// checksum (classes then overlap, at header byte 208) and the header checksum (bytes 0..503,
+/// at 504). Returns the path.
+std::string writeWithChecksums(const std::string& dir, const std::string& name, std::string bytes) {
   std::uint64_t section[4];  // class offset and bytes, overlap offset and bytes
   std::memcpy(section, bytes.data() + 176, sizeof section);
-  ASSERT_GT(section[3], 0u);
-  const float nan = std::nanf("");
-  std::memcpy(bytes.data() + section[2], &nan, 4);
   detail::Hasher64 data;
   data.update(bytes.data() + section[0], section[1]);
   data.update(bytes.data() + section[2], section[3]);
@@ -166,10 +146,43 @@ TEST(HostileGridFile, OverlapValuesOutsideZeroToOneAreRefused) {
   header.update(bytes.data(), 504);
   const std::uint64_t headerChecksum = header.digest();
   std::memcpy(bytes.data() + 504, &headerChecksum, 8);
-  std::ofstream(dir + "nan.dmgc", std::ios::binary) << bytes;
-  expectNames(thrownMessage([&] { loadOverlapGrid(dir + "nan.dmgc"); }),
-              {"grid file '" + dir + "nan.dmgc'", "overlap section: sample 0 holds nan",
+  std::ofstream(dir + name, std::ios::binary) << bytes;
+  return dir + name;
+}
+
+TEST(HostileGridFile, NonFiniteBuildInfoIsRefused) {
+  // The margin (header bytes 96..103) set to NaN.
+  const std::string dir = test::testDir("dmg_hostile_");
+  std::string bytes = builtGridFile(dir);
+  const double nan = std::nan("");
+  std::memcpy(bytes.data() + 96, &nan, 8);
+  const std::string path = writeWithChecksums(dir, "nan.dmgc", bytes);
+  expectNames(thrownMessage([&] { loadOverlapGrid(path); }),
+              {"grid file '" + path + "'", "build info 'margin': expected a finite value"});
+  EXPECT_NO_THROW(loadOverlapGrid(dir + "g.dmgc"));
+}
+
+TEST(HostileGridFile, DataNoBuildWritesIsRefused) {
+  const std::string dir = test::testDir("dmg_hostile_");
+  const std::string bytes = builtGridFile(dir);
+  std::uint64_t section[4];
+  std::memcpy(section, bytes.data() + 176, sizeof section);
+  ASSERT_GT(section[3], 0u);
+  // The first overlap value set to NaN.
+  std::string nanOverlap = bytes;
+  const float nan = std::nanf("");
+  std::memcpy(nanOverlap.data() + section[2], &nan, 4);
+  const std::string a = writeWithChecksums(dir, "nan.dmgc", nanOverlap);
+  expectNames(thrownMessage([&] { loadOverlapGrid(a); }),
+              {"grid file '" + a + "'", "overlap section: sample 0 holds nan",
                "expected an overlap c in [0, 1]"});
+  // Class code 3 (OutOfBounds, never stored) in the last class byte.
+  std::string code3 = bytes;
+  code3[section[0] + section[1] - 1] = static_cast<char>(0x03);
+  const std::string b = writeWithChecksums(dir, "code3.dmgc", code3);
+  expectNames(thrownMessage([&] { loadOverlapGrid(b); }),
+              {"class section: code 3 in byte " + std::to_string(section[1] - 1),
+               "expected free, band or collision"});
 }
 
 // ---- D2: COLLADA that makes Assimp 5.2.5 allocate without bound ------------------------------
