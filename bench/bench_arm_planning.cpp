@@ -1,4 +1,4 @@
-// Planning a discretely actuated arm among obstacles (issue 6): success rate and median time to
+// Planning a discretely actuated arm among obstacles: success rate and median time to
 // reach the goal frame within tolerance on the bundled arm map, for
 //   (a) DLP, the density lattice planner (density-guided goal configurations + lattice A*),
 //   (b) RRTConnect with the density-guided goal sampler (ArmGoalRegion, GoalProposal::Density),

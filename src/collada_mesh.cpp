@@ -1,5 +1,5 @@
 // COLLADA meshes (OMPL.app's *_planar_env.dae and *_robot.dae) read with Assimp and flattened
-// to the plane the way OMPL.app sees them (shared/omplapp-format.md).
+// to the plane the way OMPL.app sees them (docs/omplapp-files.md).
 //
 // Axes, as measured on Assimp 5.2 (tests/test_world.cpp writes the files): the importer
 // applies <unit meter> and, for <up_axis>Z_UP</up_axis>, a root transform

@@ -36,6 +36,7 @@ namespace cl = ClipperLib;
 /// Integer coordinates stay below 2^kSnapBits in magnitude: inside Clipper's 62-bit range,
 /// and exact in a double (2^53).
 constexpr int kSnapBits = 52;
+constexpr double kMaxCoordinate = 1e9;
 
 std::string ringName(std::size_t polygon, std::size_t ring) {
   std::string s = "polygon " + std::to_string(polygon);
@@ -49,6 +50,11 @@ void checkRing(const Ring& ring, std::size_t polygon, std::size_t ringIndex) {
     if (!std::isfinite(ring[v].x) || !std::isfinite(ring[v].y))
       throw std::invalid_argument("geometry: " + ringName(polygon, ringIndex) + " vertex " +
                                   std::to_string(v) + " is not finite");
+    // The same bound as the ROS map reader's: beyond it the extent of a world (and the snap
+    // grid, and every raster of it) stops being a sensible finite number.
+    if (std::abs(ring[v].x) > kMaxCoordinate || std::abs(ring[v].y) > kMaxCoordinate)
+      throw std::invalid_argument("geometry: " + ringName(polygon, ringIndex) + " vertex " +
+                                  std::to_string(v) + ": expected coordinates within +-1e9 m");
   }
   std::size_t n = ring.size();
   if (n >= 2 && ring.front().x == ring.back().x && ring.front().y == ring.back().y) --n;

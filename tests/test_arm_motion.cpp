@@ -22,7 +22,7 @@ const std::string kArms = std::string(DMG_SOURCE_DIR) + "/maps/arms/";
 // Below the block, reachable from the start without passing it. test_arm_planning.cpp's goal
 // behind the block (1.2, 1.0, -0.5) was reached by paths that jumped the arm across the block
 // between two lattice states; with the swing checked, DLP does not reach it within a minute and
-// RRTConnect only sometimes (see the closing note of issue 6's motion validator).
+// RRTConnect only sometimes (see dmg/ompl/arm_motion_validator.hpp).
 const dmg::Pose2 kGoal{1.0, -1.3, -0.8};
 
 dmg::Arm vgt() { return dmg::loadArm(kArms + "vgt12.yaml"); }

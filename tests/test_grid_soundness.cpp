@@ -1,4 +1,4 @@
-// Soundness of the grid-first validity checker (issue 4) on every problem in maps/ (globbed at
+// Soundness of the grid-first validity checker on every problem in maps/ (globbed at
 // run time, so new problems are covered), measured against the exact FCL check:
 //  * >= 10^6 uniform random states in the bounds and >= 10^5 states near obstacle boundaries;
 //  * ZERO states the grid checker calls valid that FCL calls in collision (the checker's

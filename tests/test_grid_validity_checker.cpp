@@ -1,4 +1,4 @@
-// The grid-first validity checker (issue 4): refusing a grid of another map or robot, the grid
+// The grid-first validity checker: refusing a grid of another map or robot, the grid
 // cache (stale and corrupted files rebuilt, never trusted), bounds, counters, clearance; bad
 // planning inputs through loadProblem and the `dmg plan` / `dmg check` command line; `dmg
 // check` agreeing with FCL line by line; `dmg plan --json` solving the bug trap.

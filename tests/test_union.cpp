@@ -261,6 +261,14 @@ TEST(UnionFillRule, PolygonWhoseHolesCoverItIsRefused) {
   EXPECT_NEAR(area(clipped), 15.0, 1e-12);
 }
 
+TEST(UnionFillRule, AbsurdCoordinatesAreRefused) {
+  const std::string dir = scratchDir();
+  const std::string far = writeFile(dir, "far.yaml", "polygons:\n  - outer: [[0, 0], [1e300, 0], [0, 1]]\n");
+  expectErrorNaming([&] { loadWorld(far); }, {far, "polygons", "polygon 0 outer ring vertex 1", "1e9"});
+  const std::string wide = writeFile(dir, "wide.yaml", "polygons:\n  - outer: [[-1e308, 0], [1e308, 0], [0, 1]]\n");
+  expectErrorNaming([&] { loadWorld(wide); }, {wide, "polygon 0 outer ring vertex 0", "1e9"});
+}
+
 TEST(UnionFillRule, SelfCrossingRobotsAreRefused) {
   const std::string path = dataFile("hostile/robot-self-intersecting.yaml");
   expectErrorNaming([&] { loadRobot(path); }, {path, "points", "simple polygon", "edges 0 and 2 cross"});

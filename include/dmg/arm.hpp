@@ -1,7 +1,7 @@
 // Discretely actuated planar arms: SE(2) poses, arm descriptions, forward kinematics and
 // the YAML arm files (Kyatkin & Chirikjian 1999, §1.2, §4.2–4.3).
 //
-// Conventions (shared/DESIGN.md §1): a pose g = (x, y, θ) rotates by θ, then translates by
+// Conventions (docs/conventions.md §1): a pose g = (x, y, θ) rotates by θ, then translates by
 // (x, y); composition is the product of homogeneous matrices, g⁻¹ = (−R(θ)ᵀ(x, y), −θ).
 //
 // An arm is a sequence of segments mounted one on the end frame of the previous one, the

@@ -1,5 +1,5 @@
 // Whole-arm workspace densities by convolution on G_N, and the paper's boundary mode
-// (Kyatkin & Chirikjian 1999, §4.2–4.3; shared/DESIGN.md §2).
+// (Kyatkin & Chirikjian 1999, §4.2–4.3; docs/conventions.md §2).
 //
 // Density. Every segment's brute-force density is computed on the whole arm's grid (the
 // segments' densities must share one grid to be convolved), and the arm's density is

@@ -1,5 +1,5 @@
 // Configuration-space obstacles of a planar rigid robot: the SE(2) overlap grid
-// (Kyatkin & Chirikjian 1999, eqs. 1, 15–17 and §4.1; shared/DESIGN.md §2–4).
+// (Kyatkin & Chirikjian 1999, eqs. 1, 15–17 and §4.1; docs/conventions.md §2–4).
 //
 // The overlap c(x, y, θ_j) = area(robot at (x, y, θ_j) ∩ obstacles) / area(robot) (eq. 1) is
 // sampled on a GridSpec whose x–y box covers the state bounds, with the rasterization pixel

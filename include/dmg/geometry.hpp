@@ -1,5 +1,5 @@
 // Planar polygon geometry: the exact shapes of obstacles and robots, the Minkowski margins of
-// the near-collision band (shared/DESIGN.md §4), and area-coverage rasterization onto a grid.
+// the near-collision band (docs/conventions.md §4), and area-coverage rasterization onto a grid.
 //
 // Conventions:
 //  * A Ring is a closed loop of vertices without the repeated first vertex. After
@@ -50,7 +50,8 @@ constexpr int kCircleVertices = 128;
 ///  * Fill rule: a ring encloses the points it winds around a non-zero number of times (so a
 ///    self-crossing "bow-tie" ring is its two lobes); a polygon is its outer ring's region
 ///    minus its holes' regions. Zero-area pieces add nothing.
-///  * Throws std::invalid_argument for non-finite coordinates, rings of fewer than 3
+///  * Throws std::invalid_argument for non-finite coordinates or any beyond ±1e9 (metres:
+///    the ROS map reader's bound too), rings of fewer than 3
 ///    vertices, and a polygon whose holes cover all of its outer ring (naming the polygon):
 ///    an obstacle never vanishes silently. A hole that only pokes out of its outer ring
 ///    clips it, by the rule above.

@@ -1,6 +1,6 @@
 // Functions on the discrete motion group G_N = R² ⋊ C_N sampled on a grid.
 //
-// Conventions (shared/DESIGN.md §1–2, fixed for the whole library):
+// Conventions (docs/conventions.md §1–2, fixed for the whole library):
 //  * A group element g = (x, y, θ) rotates by θ, then translates by (x, y).
 //  * C_N keeps θ_j = 2πj/N, j = 0..N−1; index arithmetic on j is mod N.
 //  * A grid is nx × ny square cells of side `cell` metres whose cell (0, 0) centre is the

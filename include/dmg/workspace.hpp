@@ -1,5 +1,5 @@
 // Workspace densities of discretely actuated arms (Kyatkin & Chirikjian 1999, §1.2, §4.2–4.3;
-// shared/DESIGN.md §2).
+// docs/conventions.md §2).
 //
 // The workspace density of a segment with K^m configurations is, per grid sample, the number
 // of configurations whose end frame lands in the sample's bin divided by the sample's volume

@@ -22,7 +22,7 @@
 //  * Polygon YAML: `polygons:` a list of {outer: [[x, y], ...], holes: [[[x, y], ...], ...]}
 //    in world coordinates (metres), optional `bounds: [min_x, min_y, max_x, max_y]`.
 //  * COLLADA (.dae, OMPL.app's *_planar_env.dae) read with Assimp; the planar shape is the
-//    projection X = x_file, Y = z_file (shared/omplapp-format.md). Precisely: X and Y of the
+//    projection X = x_file, Y = z_file (docs/omplapp-files.md). Precisely: X and Y of the
 //    vertices after Assimp's own transforms (<unit meter> scale, Z_UP → Y_UP as
 //    (x, y, z) → (x, z, −y)) and every node <matrix> from the root down, as OMPL.app uses them.
 // Robot files:

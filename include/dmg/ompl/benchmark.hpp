@@ -1,5 +1,5 @@
 // Benchmarking OMPL planners under one validity checker with ompl::tools::Benchmark: the
-// library part of `dmg bench` (issue 4), which runs this once for the grid-first checker and
+// library part of `dmg bench`, which runs this once for the grid-first checker and
 // once for the FCL-only baseline on the same problem.
 //
 // One Benchmark per checker, each on its own PlanningContext, so that each checker is

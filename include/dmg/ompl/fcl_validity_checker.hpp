@@ -1,5 +1,5 @@
 // The FCL-only state validity checker: what an OMPL.app user has today, and the baseline the
-// grid checker is measured against (issue 4).
+// grid checker is measured against.
 //
 // For state spaces derived from ompl::base::SE2StateSpace (SE2, Dubins, Reeds–Shepp, and
 // dmg's subclasses of the latter two). A state is valid iff it satisfies the space's bounds

@@ -1,11 +1,11 @@
 // Exact collision checks of a planar robot among planar obstacles with FCL: the reference that
-// the grid's near-collision band falls back on (shared/DESIGN.md §4), and on its own the
+// the grid's near-collision band falls back on (docs/conventions.md §4), and on its own the
 // FCL-only baseline that OMPL.app users have.
 //
 // Geometry. Every polygon (all rings, holes included) is extruded to a prism z ∈ [−1, 1] and
 // only its side walls become FCL triangles (two per edge, fcl::BVHModel<fcl::OBBRSSd>); the
 // caps are not triangulated. Mesh–mesh collide sees only crossing walls, so a robot wholly
-// inside an obstacle (the hole in OMPL.app's checks, shared/omplapp-format.md) or an obstacle
+// inside an obstacle (the hole in OMPL.app's checks, docs/omplapp-files.md) or an obstacle
 // wholly inside the robot would be missed. They are not, because two closed planar regions
 // intersect iff their boundaries intersect or one contains a point of the other:
 //   inCollision = walls collide (FCL)

@@ -1,5 +1,5 @@
-// The state-validity checker of issue 4: answers from the precomputed overlap grid where the
-// grid is sure, from an exact FCL check where it is not (shared/DESIGN.md §4).
+// The state-validity checker: answers from the precomputed overlap grid where the
+// grid is sure, from an exact FCL check where it is not (docs/conventions.md §4).
 //
 //   state outside the space's bounds or the grid's box → invalid (grid)
 //   nearest sample Free       → valid   (grid) — sound by the margin argument of cspace.hpp
