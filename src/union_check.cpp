@@ -34,19 +34,17 @@ constexpr int kRasterSide = 512;
 /// piece of area a shows up as a coverage error of at least a / (pixels it spans).
 constexpr double kCoverageTolerance = 1e-7;
 
-/// The winding number of ring around p (Sunday's crossing rule: half-open in y).
+/// What edge a → b adds to the winding number of p (Sunday's crossing rule: half-open in y,
+/// +1 for an upward edge with p on its left, −1 for a downward edge with p on its right).
+int crossing(Point2 a, Point2 b, Point2 p) {
+  const double side = (b.x - a.x) * (p.y - a.y) - (p.x - a.x) * (b.y - a.y);
+  if (a.y <= p.y) return (b.y > p.y && side > 0) ? 1 : 0;
+  return (b.y <= p.y && side < 0) ? -1 : 0;
+}
+
 int winding(const Ring& ring, Point2 p) {
   int w = 0;
-  for (std::size_t i = 0, n = ring.size(); i < n; ++i) {
-    const Point2& a = ring[i];
-    const Point2& b = ring[(i + 1) % n];
-    const double side = (b.x - a.x) * (p.y - a.y) - (p.x - a.x) * (b.y - a.y);
-    if (a.y <= p.y) {
-      if (b.y > p.y && side > 0) ++w;
-    } else if (b.y <= p.y && side < 0) {
-      --w;
-    }
-  }
+  for (std::size_t i = 0, n = ring.size(); i < n; ++i) w += crossing(ring[i], ring[(i + 1) % n], p);
   return w;
 }
 
@@ -98,14 +96,7 @@ class BandIndex {
     const long band = bandOf(p.y);
     if (band < 0 || band >= static_cast<long>(bands_.size())) return 0;
     int w = 0;
-    for (const auto& e : bands_[static_cast<std::size_t>(band)]) {
-      const double side = (e.b.x - e.a.x) * (p.y - e.a.y) - (p.x - e.a.x) * (e.b.y - e.a.y);
-      if (e.a.y <= p.y) {
-        if (e.b.y > p.y && side > 0) ++w;
-      } else if (e.b.y <= p.y && side < 0) {
-        --w;
-      }
-    }
+    for (const auto& e : bands_[static_cast<std::size_t>(band)]) w += crossing(e.a, e.b, p);
     return w;
   }
 
