@@ -49,14 +49,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::vector<unsigned char> bytes(data, data + size);
   repairPngCrcs(bytes);
   dir.write("input.img", bytes.data(), bytes.size());
-  for (bool unknownIsObstacle : {true, false}) {
-    expectRefusalOrSuccess([&] {
-      dmg::WorldOptions options;
-      options.unknownIsObstacle = unknownIsObstacle;
-      const dmg::World w = dmg::loadWorld(yaml, options);
-      expectFinite(w.obstacles, "loadWorld (map image): obstacle vertices are finite");
-      expectFinite(w.extent, "loadWorld (map image): extent is a finite box");
-    });
-  }
+  loadMapBothWays(yaml, "loadWorld (map image): obstacle vertices are finite",
+                  "loadWorld (map image): extent is a finite box");
   return 0;
 }

@@ -11,14 +11,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace dmg::fuzz;
   writeMapImages();
   const std::string path = ScratchDir::get().write("input.yaml", data, size);
-  for (bool unknownIsObstacle : {true, false}) {
-    expectRefusalOrSuccess([&] {
-      dmg::WorldOptions options;
-      options.unknownIsObstacle = unknownIsObstacle;
-      const dmg::World w = dmg::loadWorld(path, options);
-      expectFinite(w.obstacles, "loadWorld (ROS map): obstacle vertices are finite");
-      expectFinite(w.extent, "loadWorld (ROS map): extent is a finite box");
-    });
-  }
+  loadMapBothWays(path, "loadWorld (ROS map): obstacle vertices are finite",
+                  "loadWorld (ROS map): extent is a finite box");
   return 0;
 }

@@ -22,6 +22,7 @@
 #include <system_error>
 
 #include "dmg/geometry.hpp"
+#include "dmg/world.hpp"
 
 namespace dmg::fuzz {
 
@@ -67,13 +68,17 @@ class ScratchDir {
   std::string path_;
 };
 
-/// Runs `read`; a std::exception is the reader refusing the input and is swallowed.
+/// Runs `read`; a std::exception is the reader refusing the input and is swallowed (printed
+/// with DMG_FUZZ_VERBOSE=1 set, to see how far a corpus file gets: `fuzz_dmgc FILE`).
 template <class F>
 void expectRefusalOrSuccess(F&& read) {
+  static const bool verbose = std::getenv("DMG_FUZZ_VERBOSE") != nullptr;
   try {
     read();
-  } catch (const std::exception&) {
+    if (verbose) std::fprintf(stderr, "accepted\n");
+  } catch (const std::exception& e) {
     // Refused with a message: what a hostile or broken file should get.
+    if (verbose) std::fprintf(stderr, "refused: %s\n", e.what());
   }
 }
 
@@ -101,6 +106,20 @@ inline void expectFinite(const Box2& box, const char* what) {
   expect(std::isfinite(box.minX) && std::isfinite(box.minY) && std::isfinite(box.maxX) &&
              std::isfinite(box.maxY) && box.minX <= box.maxX && box.minY <= box.maxY,
          what);
+}
+
+/// Loads a map world both ways a user can (unknown cells as obstacles or free) and checks
+/// what an accepted map promises (the messages name the harness's reader).
+inline void loadMapBothWays(const std::string& yamlPath, const char* finiteVertices, const char* finiteExtent) {
+  for (bool unknownIsObstacle : {true, false}) {
+    expectRefusalOrSuccess([&] {
+      WorldOptions options;
+      options.unknownIsObstacle = unknownIsObstacle;
+      const World w = loadWorld(yamlPath, options);
+      expectFinite(w.obstacles, finiteVertices);
+      expectFinite(w.extent, finiteExtent);
+    });
+  }
 }
 
 }  // namespace dmg::fuzz
