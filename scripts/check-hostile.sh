@@ -238,4 +238,4 @@ if [ "$findings_total" -gt 0 ] || [ "$tests_failed" -ne 0 ]; then
   echo "check-hostile: FAILED: $findings_total finding file(s), tests $tests_status" >&2
   exit 1
 fi
-echo "check-hostile: no findings, sanitizer tests passed"
+echo "check-hostile: no findings; sanitizer tests $tests_status"
