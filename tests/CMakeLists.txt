@@ -83,7 +83,7 @@ foreach(name test_fcl_world test_fcl_validity_checker test_motion_validation tes
 endforeach()
 
 # Validity from the grid
-foreach(name test_grid_soundness test_grid_validity_checker)
+foreach(name test_grid_soundness test_soundness_raw test_grid_validity_checker)
   dmg_add_test(${name})
   target_link_libraries(${name} PRIVATE dmg::ompl)
 endforeach()
