@@ -68,12 +68,13 @@ HARNESSES=(
 #    with the system compiler and no sanitizer flags, and an ASan/UBSan/coverage-instrumented
 #    libdmg cannot be linked into an uninstrumented executable (undefined __asan_*,
 #    __ubsan_* and __sanitizer_cov_* symbols);
-#  * test_hostile_inputs' command-line cases: they run `dmg` under `ulimit -v 8 GiB`, and
-#    ASan reserves terabytes of shadow address space at start-up, so the instrumented CLI
-#    cannot start under that limit. Their in-process cases run.
+#  * test_hostile_inputs' command-line cases run `dmg` under `ulimit -v 8 GiB`, and ASan
+#    reserves terabytes of shadow address space at start-up, so the instrumented CLI cannot
+#    start under that limit. They run, and a failed test whose output is ASan's "failed to
+#    allocate" at start-up is listed as not runnable under ASan instead of as a failure.
 TESTS=(test_npy test_ros_map test_world test_problem test_cspace_file test_arm test_arm_ik
        test_hostile_inputs test_grid_validity_checker)
-EXCLUDE='consumer_find_package|^Hostile[A-Za-z]*\.[A-Za-z]*(Command|QueryExits)'
+EXCLUDE='consumer_find_package'
 
 
 selected=()
@@ -177,14 +178,26 @@ if [ "$RUN_TESTS" -eq 1 ]; then
   done
   regex="^($(IFS='|'; echo "${suites[*]}"))\\."
   echo "check-hostile: running ${#suites[@]} suites of ${TESTS[*]} under the sanitizers"
-  if ctest --test-dir "$BUILD" -R "$regex" -E "$EXCLUDE" -j "$JOBS" --timeout 900 \
-       --output-on-failure >"$BUILD/hostile-tests.log" 2>&1; then
-    tests_status="passed"
-  else
+  log=$BUILD/hostile-tests.log
+  ctest --test-dir "$BUILD" -R "$regex" -E "$EXCLUDE" -j "$JOBS" --timeout 900 \
+    --output-on-failure >"$log" 2>&1 || true
+  failed=$(grep -E '^ *[0-9]+/[0-9]+ Test +#[0-9]+: .*(\*\*\*Failed|\*\*\*Exception|\*\*\*Timeout|Not Run)' "$log" |
+           sed -E 's/.*Test +#[0-9]+: ([^ ]+) .*/\1/' | sort -u || true)
+  # Tests whose only trouble is an instrumented `dmg` that cannot start under `ulimit -v`.
+  unrunnable=$(awk '/^ *[0-9]+\/[0-9]+ Test +#[0-9]+: /{name=$0; sub(/.*Test +#[0-9]+: /, "", name); sub(/ .*/, "", name)}
+                    /AddressSanitizer failed to allocate/ && name != "" {print name}' "$log" | sort -u || true)
+  real=$(comm -23 <(echo "$failed" | sed '/^$/d') <(echo "$unrunnable" | sed '/^$/d'))
+  if [ -z "$(grep -E 'tests passed' "$log" || true)" ]; then
     tests_failed=1
-    tests_status="FAILED (see $BUILD/hostile-tests.log)"
+    tests_status="FAILED: ctest did not run (see $log)"
+  elif [ -n "$real" ]; then
+    tests_failed=1
+    tests_status="FAILED ($(echo "$real" | tr '\n' ' ')see $log)"
+  else
+    tests_status="passed"
   fi
-  tests_summary=$(grep -E 'tests passed|tests failed' "$BUILD/hostile-tests.log" | tail -1 || true)
+  [ -n "$unrunnable" ] && tests_status="$tests_status; not runnable under ASan (CLI under ulimit -v): $(echo "$unrunnable" | sed '/^$/d' | wc -l) ($(echo "$unrunnable" | tr '\n' ' ' | sed 's/ $//'))"
+  tests_summary=$(grep -E 'tests passed|tests failed' "$log" | tail -1 || true)
   [ -n "$tests_summary" ] && tests_status="$tests_status: $tests_summary"
 fi
 END=$(date +%s)
@@ -194,13 +207,15 @@ END=$(date +%s)
 # UBSan report's location, or else the first stack frame in our sources.
 signature() {
   local harness=$1 file=$2 log sig
-  log=$(timeout 120 "$BUILD/fuzz/$harness" -timeout=25 -rss_limit_mb=2048 -malloc_limit_mb=2048 "$file" </dev/null 2>&1 || true)
+  # Stack paths read $BUILD/../src/...: normalise them to the repository's.
+  log=$(timeout 120 "$BUILD/fuzz/$harness" -timeout=25 -rss_limit_mb=2048 -malloc_limit_mb=2048 "$file" </dev/null 2>&1 |
+        sed "s|$BUILD/\\.\\./|$ROOT/|g" || true)
   sig=$(grep -oE 'breaks a promise: .*' <<<"$log" | head -1 || true)
   [ -z "$sig" ] && sig=$(grep -oE '[^ ]*/(src|fuzz|planners)/[^ ]*: runtime error: .{0,60}' <<<"$log" | head -1 | sed "s|$ROOT/||" || true)
   [ -z "$sig" ] && sig=$(grep -E '^ *#[0-9]+ .* in .*'"$ROOT"'/(src|fuzz|planners)/' <<<"$log" |
                         grep -v 'LLVMFuzzerTestOneInput\|fuzz_support' | head -1 |
                         sed -E 's/^ *#[0-9]+ 0x[0-9a-f]+ in //; s|'"$ROOT"'/||' || true)
-  [ -z "$sig" ] && sig=$(grep -oE 'ERROR: [A-Za-z]+: [a-z-]+|out-of-memory \(malloc\([0-9]+\)\)|ALARM: working on the last Unit for [0-9]+ seconds' <<<"$log" | head -1 || true)
+  [ -z "$sig" ] && sig=$(grep -oE 'ERROR: [A-Za-z]+: [A-Za-z-]+( on unknown address [0-9a-fx]+)?|out-of-memory \(malloc\([0-9]+\)\)|ALARM: working on the last Unit for [0-9]+ seconds' <<<"$log" | head -1 || true)
   echo "${sig:-no report on re-run (flaky or state-dependent)}"
 }
 
