@@ -248,12 +248,15 @@ class Checker {
 
   void array(const pugi::xml_node& n, TokenKind kind) {
     const Values v = values(n, kind);
-    if (n.attribute("count")) {
-      const std::uint64_t declared = attributeCount(n, "count", 0);
-      if (declared != v.count)
-        fail(n, "attribute 'count': expected the number of values it holds, " +
-                    std::to_string(v.count) + ", got " + std::to_string(declared));
-    }
+    // COLLADA requires `count`, and Assimp 5.2 reads it unchecked: an array without one
+    // crashes its importer (a null pointer), so a missing count is refused like a wrong one.
+    if (!n.attribute("count"))
+      fail(n, "attribute 'count': missing; expected the number of values it holds, " +
+                  std::to_string(v.count));
+    const std::uint64_t declared = attributeCount(n, "count", 0);
+    if (declared != v.count)
+      fail(n, "attribute 'count': expected the number of values it holds, " +
+                  std::to_string(v.count) + ", got " + std::to_string(declared));
     if (const char* id = n.attribute("id").value(); *id) arrays_[id] = v.count;
   }
 

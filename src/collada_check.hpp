@@ -7,8 +7,9 @@
 // what Assimp would and refuse, with the file, the element and what was expected:
 //   - a file over kMaxColladaBytes, a NUL byte, XML that does not parse, elements nested
 //     deeper than 256;
-//   - <float_array>, <int_array> with anything but finite numbers, or a `count` other than
-//     the number of values (Assimp reserves `count`);
+//   - <float_array>, <int_array> with anything but finite numbers, or without a `count` or
+//     with one other than the number of values (Assimp reserves `count`, and crashes on an
+//     array that has none);
 //   - <p>, <vcount>, <h> with anything but non-negative integers, <v> with anything but
 //     integers (all below 2^31, Assimp's int);
 //   - <accessor> count / offset / stride that are not non-negative integers or reach past

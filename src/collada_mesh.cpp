@@ -46,6 +46,15 @@ struct Flattener {
       for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
         const aiVector3D p = transform * mesh->mVertices[v];
         xy[v] = {static_cast<double>(p.x), static_cast<double>(p.y)};
+        // Float overflow in a chain of node matrices (or Assimp's own conversions) gives
+        // inf/NaN, which would poison the robot's reference point and slip through the
+        // degenerate-triangle test (a NaN cross product is "not > 0").
+        if (!std::isfinite(xy[v].x) || !std::isfinite(xy[v].y))
+          throw std::runtime_error(path + ": mesh '" + std::string(mesh->mName.C_Str()) +
+                                   "' vertex " + std::to_string(v) +
+                                   ": expected finite coordinates after the node transforms, "
+                                   "got (" + std::to_string(xy[v].x) + ", " +
+                                   std::to_string(xy[v].y) + ")");
         sumX += xy[v].x;
         sumY += xy[v].y;
       }

@@ -240,6 +240,24 @@ TEST(HostileCollada, ArrayCountsMustMatchTheirValues) {
               {"attribute 'count'", "non-negative integer", "got '-1'"});
 }
 
+TEST(HostileCollada, ArraysWithoutACountAreRefused) {
+  // Found by fuzzing: Assimp 5.2 dereferences the missing attribute (SIGSEGV).
+  const std::string path = kHostile + "collada-float-array-without-count.dae";
+  expectNames(thrownMessage([&] { loadWorld(path); }),
+              {path, "<float_array id=\"pa\"> (line 5)", "attribute 'count': missing",
+               "expected the number of values it holds, 18"});
+  expectNames(checkMessage(badTokenWith(" count=\"24\"", "")), {"attribute 'count': missing"});
+}
+
+TEST(HostileCollada, NonFiniteVerticesAfterTheTransformsAreRefused) {
+  // Found by fuzzing: a degenerate node matrix made Assimp's vertices NaN; the robot came out
+  // with NaN vertices (the NaN triangles passed as degenerate, the NaN mean shifted the rest).
+  const std::string path = kHostile + "collada-robot-non-finite-outline.dae";
+  expectNames(thrownMessage([&] { loadRobot(path); }),
+              {path, "vertex 0", "expected finite coordinates after the node transforms"});
+  expectNames(thrownMessage([&] { loadWorld(path); }), {path, "expected finite coordinates"});
+}
+
 TEST(HostileCollada, FloatArraysHoldFiniteNumbersOnly) {
   expectNames(checkMessage(badTokenWith("0 0.0 0 4", "0 nan 0 4")),
               {"<float_array id=\"pa\">", "finite numbers", "got 'nan' (value 2)"});
