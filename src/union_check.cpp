@@ -11,7 +11,11 @@
 //  3. Coverage rasters. On a lattice of at most kRasterSide pixels per side over the input,
 //     every pixel's exact coverage by the union lies between the largest coverage by a
 //     single piece and min(1, Σ coverages by the pieces), to kCoverageTolerance. This catches
-//     lost and invented area wherever it is, down to a fraction of a pixel.
+//     lost and invented area wherever it is, down to a fraction of a pixel. The lower bound is
+//     only as strong as single pieces are large against a pixel (a pixel holding parts of
+//     several small pieces only demands as much as the largest part), hence the fine lattice
+//     even for few pieces: at 78² instead of 512², the test's 2 cm hole in a 1 m box of three
+//     triangles went unseen.
 // A piece's area and coverage use its own region: the raw ring for a triangle (the bulk of a
 // mesh), normalize() of that piece alone otherwise (only to resolve its own self-crossings;
 // the multi-piece overlay is what is under test).
