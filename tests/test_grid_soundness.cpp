@@ -46,6 +46,7 @@
 #include "dmg/ompl/grid_validity_checker.hpp"
 #include "dmg/ompl/planning.hpp"
 #include "dmg/world.hpp"
+#include "support/bundled_problems.hpp"
 
 namespace {
 
@@ -54,35 +55,10 @@ namespace ob = ompl::base;
 using Clock = std::chrono::steady_clock;
 constexpr double kPi = 3.14159265358979323846;
 
-long envLong(const char* name, long dflt) {
-  const char* v = std::getenv(name);
-  if (!v || !*v) return dflt;
-  char* end = nullptr;
-  const long n = std::strtol(v, &end, 10);
-  return end != v && n > 0 ? n : dflt;
-}
+using dmg::test::envLong;
 
-std::vector<std::string> problemFiles() {
-  std::vector<std::string> roots{std::string(DMG_SOURCE_DIR) + "/maps"};
-  if (const char* extra = std::getenv("DMG_SOUNDNESS_PROBLEMS"); extra && *extra) roots.push_back(extra);
-  std::vector<std::string> files;
-  for (const std::string& root : roots) {
-    if (!fs::is_directory(root)) continue;
-    for (const auto& e : fs::recursive_directory_iterator(root))
-      if (e.is_regular_file() && e.path().extension() == ".cfg") files.push_back(e.path().string());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
-std::string testName(const std::string& path) {
-  std::string rel = fs::path(path).lexically_relative(fs::path(DMG_SOURCE_DIR) / "maps").string();
-  if (rel.empty() || rel.rfind("..", 0) == 0) rel = "extra_" + fs::path(path).stem().string();
-  std::string name;
-  for (char c : rel.substr(0, rel.size() - (rel.size() >= 4 && rel.substr(rel.size() - 4) == ".cfg" ? 4 : 0)))
-    name += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
-  return name;
-}
+std::vector<std::string> problemFiles() { return dmg::test::bundledProblems("DMG_SOUNDNESS_PROBLEMS"); }
+std::string testName(const std::string& path) { return dmg::test::problemTestName(path); }
 
 struct State {
   double x, y, theta;

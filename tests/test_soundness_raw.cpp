@@ -68,6 +68,7 @@
 #include "dmg/ompl/grid_validity_checker.hpp"
 #include "dmg/ompl/planning.hpp"
 #include "dmg/world.hpp"
+#include "support/bundled_problems.hpp"
 #include "support/world_files.hpp"
 
 namespace {
@@ -766,13 +767,7 @@ std::vector<State> aroundContacts(const std::vector<Contact>& contacts, double e
 
 // ---- the check -------------------------------------------------------------------------
 
-long envLong(const char* name, long dflt) {
-  const char* v = std::getenv(name);
-  if (!v || !*v) return dflt;
-  char* end = nullptr;
-  const long n = std::strtol(v, &end, 10);
-  return end != v && n > 0 ? n : dflt;
-}
+using dmg::test::envLong;
 
 struct Tally {
   std::size_t states = 0, truthFree = 0, truthColliding = 0;
@@ -1004,26 +999,10 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
 }
 
 // ---- the bundled problems --------------------------------------------------------------
-// The same glob and names as test_grid_soundness.cpp, so that both tests see the same
-// problems; a shared helper in tests/support/ would change that test too, which this one
-// leaves alone.
+// Only maps/: the truth's parsers read ROS maps and polygon YAML, not OMPL.app's meshes.
 
-std::vector<std::string> problemFiles() {
-  std::vector<std::string> files;
-  const fs::path root = fs::path(DMG_SOURCE_DIR) / "maps";
-  for (const auto& e : fs::recursive_directory_iterator(root))
-    if (e.is_regular_file() && e.path().extension() == ".cfg") files.push_back(e.path().string());
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
-std::string testName(const std::string& path) {
-  std::string rel = fs::path(path).lexically_relative(fs::path(DMG_SOURCE_DIR) / "maps").string();
-  rel = rel.substr(0, rel.size() - 4);  // ".cfg"
-  for (char& c : rel)
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  return rel;
-}
+std::vector<std::string> problemFiles() { return dmg::test::bundledProblems(); }
+std::string testName(const std::string& path) { return dmg::test::problemTestName(path); }
 
 TEST(RawSoundnessProblems, MapsHoldTheBundledProblems) {
   const std::vector<std::string> files = problemFiles();
