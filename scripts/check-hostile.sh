@@ -37,13 +37,9 @@ while [ $# -gt 0 ]; do
 done
 [[ "$TIME" =~ ^[0-9]+$ && "$TIME" -ge 1 ]] || die "--time: expected whole seconds >= 1, got '$TIME'"
 [[ "$JOBS" =~ ^[0-9]+$ && "$JOBS" -ge 1 ]] || die "--jobs: expected a count >= 1, got '$JOBS'"
-for tool in clang clang++ cmake; do
-  command -v "$tool" >/dev/null || die "$tool not found on PATH (apt-get install clang cmake)"
-done
-GENERATOR=()
-command -v ninja >/dev/null && GENERATOR=(-G Ninja)
-LAUNCHER=()
-command -v ccache >/dev/null && LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+# shellcheck source=sanitizer-tools.sh
+source "$ROOT/scripts/sanitizer-tools.sh"
+require_sanitizer_tools clang clang++ cmake
 
 START=$(date +%s)
 
