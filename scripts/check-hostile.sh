@@ -5,20 +5,25 @@
 # prints one table. Exits non-zero when a harness leaves a finding (crash, leak, timeout or
 # out-of-memory file) or a sanitizer test fails.
 #
-#   scripts/check-hostile.sh [--time SECONDS] [--jobs J] [--only fuzz_a,fuzz_b] [--no-tests]
-#                            [--build-dir DIR]
+#   scripts/check-hostile.sh [--time SECONDS] [--runs N] [--jobs J] [--only fuzz_a,fuzz_b]
+#                            [--no-tests] [--build-dir DIR]
 #
 # --time (or DMG_FUZZ_TIME) is the fuzzing time per harness, default 45 s: with 2 harnesses
 # at a time (--jobs / DMG_FUZZ_JOBS) the ten harnesses take ~4 min, so the whole script stays
 # under 15 min on 2 cores from a warm ccache. The build folder (default build-fuzz, or
 # DMG_HOSTILE_BUILD_DIR) is reused, and so are the corpora grown in it (fuzz-corpus/), so a
 # later run starts where the last one stopped. Findings of this run: fuzz-findings/<stamp>/.
+# --runs N (or DMG_FUZZ_RUNS) is the long run: each harness goes on until it has executed N
+# inputs, with --time as a ceiling (default then 4 h); readers differ 10x in speed, so a
+# count, not a time, is what gives each the same depth. Run it at low priority with `nice`.
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 TIME=${DMG_FUZZ_TIME:-45}
 JOBS=${DMG_FUZZ_JOBS:-2}
 BUILD=${DMG_HOSTILE_BUILD_DIR:-$ROOT/build-fuzz}
+RUNS=${DMG_FUZZ_RUNS:-0}
+TIME_GIVEN=${DMG_FUZZ_TIME:+1}
 ONLY=""
 RUN_TESTS=1
 
@@ -26,17 +31,21 @@ die() { echo "check-hostile: $*" >&2; exit 2; }
 
 while [ $# -gt 0 ]; do
   case "$1" in
-    --time) TIME=${2:?--time needs seconds}; shift 2 ;;
+    --time) TIME=${2:?--time needs seconds}; TIME_GIVEN=1; shift 2 ;;
+    --runs) RUNS=${2:?--runs needs a count}; shift 2 ;;
     --jobs) JOBS=${2:?--jobs needs a count}; shift 2 ;;
     --only) ONLY=${2:?--only needs harness names}; shift 2 ;;
     --no-tests) RUN_TESTS=0; shift ;;
     --build-dir) BUILD=${2:?--build-dir needs a folder}; shift 2 ;;
-    -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
 done
 [[ "$TIME" =~ ^[0-9]+$ && "$TIME" -ge 1 ]] || die "--time: expected whole seconds >= 1, got '$TIME'"
 [[ "$JOBS" =~ ^[0-9]+$ && "$JOBS" -ge 1 ]] || die "--jobs: expected a count >= 1, got '$JOBS'"
+[[ "$RUNS" =~ ^[0-9]+$ ]] || die "--runs: expected a count of inputs, got '$RUNS'"
+# A long run by count gets a 4 h ceiling per harness unless --time says otherwise.
+if [ "$RUNS" -gt 0 ] && [ -z "$TIME_GIVEN" ]; then TIME=14400; fi
 # shellcheck source=sanitizer-tools.sh
 source "$ROOT/scripts/sanitizer-tools.sh"
 require_sanitizer_tools clang clang++ cmake
@@ -137,13 +146,18 @@ run_harness() {
               -artifact_prefix="$out/" -print_final_stats=1 -print_funcs=0)
   [ -n "$dict" ] && args+=(-dict="$ROOT/fuzz/dict/$dict")
   local deadline=$(( $(date +%s) + TIME )) round=0 total=0 left n log
+  local runs=()
   while [ "$round" -lt 25 ]; do
     left=$(( deadline - $(date +%s) ))
     [ "$left" -ge 1 ] || break
+    if [ "$RUNS" -gt 0 ]; then
+      [ "$total" -lt "$RUNS" ] || break
+      runs=(-runs=$((RUNS - total)))
+    fi
     round=$((round + 1))
     log=$out/fuzz-$round.log
     (cd "$out" && timeout --kill-after=30 $((left + 300)) "$BUILD/fuzz/$name" "${args[@]}" \
-       -max_total_time="$left" "$corpus" "${seeds[@]}" </dev/null >"$log" 2>&1) || true
+       "${runs[@]}" -max_total_time="$left" "$corpus" "${seeds[@]}" </dev/null >"$log" 2>&1) || true
     n=$(grep -oE 'stat::number_of_executed_units: [0-9]+' "$log" | tail -1 | grep -oE '[0-9]+$' || true)
     if [ -z "$n" ]; then  # no final stats: libFuzzer itself failed; say so in the table
       echo "round $round ended without final stats (see $log)" >"$out/broken"
@@ -156,9 +170,13 @@ run_harness() {
   echo "$round" >"$out/rounds"
 }
 export -f run_harness
-export BUILD ROOT SEEDS FINDINGS TIME
+export BUILD ROOT SEEDS FINDINGS TIME RUNS
 
-echo "check-hostile: fuzzing ${#selected[@]} readers, ${TIME} s each, $JOBS at a time"
+if [ "$RUNS" -gt 0 ]; then
+  echo "check-hostile: fuzzing ${#selected[@]} readers, $RUNS inputs each (at most ${TIME} s), $JOBS at a time"
+else
+  echo "check-hostile: fuzzing ${#selected[@]} readers, ${TIME} s each, $JOBS at a time"
+fi
 printf '%s\n' "${selected[@]}" | xargs -d '\n' -P "$JOBS" -I{} bash -c 'run_harness "$1"' _ {}
 FUZZED=$(date +%s)
 
