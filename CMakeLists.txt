@@ -55,51 +55,52 @@ target_link_libraries(dmg PRIVATE PkgConfig::FFTW3 Eigen3::Eigen PNG::PNG yaml-c
                                   Boost::headers assimp::assimp pugixml::pugixml
                                   ${DMG_POLYCLIPPING_LIBRARY})
 
-# Core: grids, files, images, progress.
+# One folder per layer, in src/<layer>/ and include/dmg/<layer>/; a layer includes only the
+# layers below it (README, "Layers").
+# core: grids, fields, SE(2) and angles, progress.
 target_sources(dmg PRIVATE
-  src/grid.cpp
-  src/npy.cpp
-  src/png_image.cpp
-  src/world_image.cpp
-  src/progress.cpp)
-# The Fourier transform on the discrete motion group and its references.
+  src/core/grid.cpp
+  src/core/progress.cpp)
+# transform: the Fourier transform on the discrete motion group and its reference sums.
 target_sources(dmg PRIVATE
-  src/fft.cpp
-  src/fourier.cpp
-  src/polar_grid.cpp
-  src/large_buffer.cpp
-  src/direct.cpp
-  src/ansatz.cpp)
-# Discretely actuated arms and workspace densities.
+  src/transform/fft.cpp
+  src/transform/fourier.cpp
+  src/transform/polar_grid.cpp
+  src/transform/large_buffer.cpp
+  src/transform/direct.cpp
+  src/transform/ansatz.cpp)
+# geometry: polygons, their union, margins, area-coverage rasterization.
 target_sources(dmg PRIVATE
-  src/arm.cpp
-  src/workspace.cpp
-  src/arm_density.cpp
-  src/arm_ik.cpp
-  src/tail_cache.cpp)
-# Planar geometry: polygons, margins, area-coverage rasterization.
+  src/geometry/geometry.cpp
+  src/geometry/polygon_union.cpp
+  src/geometry/union_check.cpp
+  src/geometry/rasterize.cpp)
+# arm: discretely actuated arms, workspace densities, inverse kinematics, the tail cache.
 target_sources(dmg PRIVATE
-  src/geometry.cpp
-  src/polygon_union.cpp
-  src/union_check.cpp
-  src/rasterize.cpp
-)
-# Worlds, robots and problems from files.
+  src/arm/arm.cpp
+  src/arm/workspace.cpp
+  src/arm/arm_density.cpp
+  src/arm/arm_ik.cpp
+  src/arm/tail_cache.cpp)
+# io: every user-facing reader and writer (npy, PNG, ROS maps, polygon worlds, robots,
+# COLLADA, OMPL.app .cfg).
 target_sources(dmg PRIVATE
-  src/world.cpp
-  src/map_image.cpp
-  src/ros_map.cpp
-  src/polygon_world.cpp
-  src/robot_file.cpp
-  src/collada_mesh.cpp
-  src/collada_check.cpp
-  src/problem_file.cpp)
-# Configuration-space obstacles: the SE(2) overlap grid and its file.
+  src/io/npy.cpp
+  src/io/png_image.cpp
+  src/io/world.cpp
+  src/io/world_image.cpp
+  src/io/map_image.cpp
+  src/io/ros_map.cpp
+  src/io/polygon_world.cpp
+  src/io/robot_file.cpp
+  src/io/collada_mesh.cpp
+  src/io/collada_check.cpp
+  src/io/problem_file.cpp)
+# cspace: configuration-space obstacles, the SE(2) overlap grid and its file.
 target_sources(dmg PRIVATE
-  src/cspace_grid.cpp
-  src/cspace_build.cpp
-  src/cspace_file.cpp
-)
+  src/cspace/cspace_grid.cpp
+  src/cspace/cspace_build.cpp
+  src/cspace/cspace_file.cpp)
 
 # ---- dmg::ompl: what OMPL programs plug in (validity checker, samplers, FCL) ---------------
 # A second library so that users of the core need neither OMPL nor FCL.
@@ -112,34 +113,27 @@ target_include_directories(dmg_ompl
          ${OMPL_INCLUDE_DIRS}
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(dmg_ompl PUBLIC dmg::dmg ${OMPL_LIBRARIES} PRIVATE fcl Boost::headers Threads::Threads)
-# FCL collision checking of polygon worlds.
+# ompl/se2: rigid bodies in SE(2): FCL worlds, the grid validity checker, motion
+# validation, state spaces, planning contexts and benchmarks.
 target_sources(dmg_ompl PRIVATE
-  src/ompl/fcl_world.cpp
-)
-# Validity checkers and motion validators.
-target_sources(dmg_ompl PRIVATE
-  src/ompl/fcl_validity_checker.cpp
-  src/ompl/state_spaces.cpp
-  src/ompl/motion_validation.cpp
-  src/ompl/grid_validity_checker.cpp
-)
-# Planning problems with OMPL: contexts, planners, pictures.
-target_sources(dmg_ompl PRIVATE
-  src/ompl/planning.cpp
-  src/ompl/benchmark.cpp
-)
-# Discretely actuated arms with OMPL: lattice state space, link validity, density-guided goal
+  src/ompl/se2/fcl_world.cpp
+  src/ompl/se2/fcl_validity_checker.cpp
+  src/ompl/se2/state_spaces.cpp
+  src/ompl/se2/motion_validation.cpp
+  src/ompl/se2/grid_validity_checker.cpp
+  src/ompl/se2/planning.cpp
+  src/ompl/se2/benchmark.cpp)
+# ompl/arm: discretely actuated arms: state spaces, link validity, density-guided goal
 # regions and samplers, the arm planning context, and the planners of planners/.
 target_sources(dmg_ompl PRIVATE
-  src/ompl/arm_state_space.cpp
-  src/ompl/arm_validity_checker.cpp
-  src/ompl/arm_motion_validator.cpp
-  src/ompl/arm_sampling.cpp
-  src/ompl/arm_planning.cpp
-  src/ompl/arm_joint_space.cpp
-  src/ompl/arm_picture.cpp
-  planners/density_lattice_planner.cpp
-)
+  src/ompl/arm/arm_state_space.cpp
+  src/ompl/arm/arm_validity_checker.cpp
+  src/ompl/arm/arm_motion_validator.cpp
+  src/ompl/arm/arm_sampling.cpp
+  src/ompl/arm/arm_planning.cpp
+  src/ompl/arm/arm_joint_space.cpp
+  src/ompl/arm/arm_picture.cpp
+  planners/density_lattice_planner.cpp)
 # OMPL's headers are not -Wextra -Wpedantic clean: include them as system headers, here and
 # in every target that links dmg::ompl.
 target_include_directories(dmg_ompl SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})

@@ -38,7 +38,7 @@ target_link_libraries(bench_validity PRIVATE dmg::dmg dmg::ompl nlohmann_json::n
 add_test(NAME bench_validity_quick COMMAND bench_validity --quick)
 set_tests_properties(bench_validity_quick PROPERTIES LABELS bench TIMEOUT 300)
 
-# Density-guided IK of the paper's two arms against uniform sampling (include/dmg/arm_ik.hpp).
+# Density-guided IK of the paper's two arms against uniform sampling (include/dmg/arm/arm_ik.hpp).
 add_executable(bench_arm_ik bench_arm_ik.cpp)
 target_compile_options(bench_arm_ik PRIVATE ${DMG_WARNINGS})
 target_include_directories(bench_arm_ik PRIVATE ${PROJECT_SOURCE_DIR}/src)

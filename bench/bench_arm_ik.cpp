@@ -1,4 +1,4 @@
-// Density-guided IK benchmark (include/dmg/arm_ik.hpp) on the paper's two arms: the 12-module
+// Density-guided IK benchmark (include/dmg/arm/arm_ik.hpp) on the paper's two arms: the 12-module
 // binary VGT as 6+6 and the 6-link revolute arm (K = 60) as 3+3. For random reachable goal
 // frames (end frames of uniformly random configurations): median position and orientation
 // error of the best (by position + orientationWeight·orientation error) of the first k
@@ -20,10 +20,10 @@
 #include <string>
 #include <vector>
 
-#include "dmg/arm.hpp"
-#include "dmg/arm_ik.hpp"
-#include "dmg/workspace.hpp"
-#include "parallel.hpp"
+#include "dmg/arm/arm.hpp"
+#include "dmg/arm/arm_ik.hpp"
+#include "dmg/arm/workspace.hpp"
+#include "core/detail/parallel.hpp"
 
 #include "bench_support.hpp"
 

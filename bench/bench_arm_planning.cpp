@@ -27,8 +27,8 @@
 
 #include <ompl/util/Console.h>
 
-#include "dmg/ompl/arm_joint_space.hpp"
-#include "dmg/ompl/arm_planning.hpp"
+#include "dmg/ompl/arm/arm_joint_space.hpp"
+#include "dmg/ompl/arm/arm_planning.hpp"
 
 namespace {
 

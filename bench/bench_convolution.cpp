@@ -1,6 +1,6 @@
-// Convolution benchmark: the DMG transform (include/dmg/fourier.hpp) against its floor — the
+// Convolution benchmark: the DMG transform (include/dmg/transform/fourier.hpp) against its floor — the
 // FFTs and matrix products it cannot avoid at the same sizes — and against the two reference
-// methods of include/dmg/direct.hpp. Float precision, the library's default threads.
+// methods of include/dmg/transform/direct.hpp. Float precision, the library's default threads.
 //
 //   bench_convolution [--quick] [--json FILE]
 //
@@ -21,11 +21,11 @@
 #include <thread>
 #include <vector>
 
-#include "dmg/direct.hpp"
-#include "dmg/fourier.hpp"
-#include "dmg/progress.hpp"
-#include "fft.hpp"
-#include "parallel.hpp"
+#include "dmg/transform/direct.hpp"
+#include "dmg/transform/fourier.hpp"
+#include "dmg/core/progress.hpp"
+#include "transform/detail/fft.hpp"
+#include "core/detail/parallel.hpp"
 #include "support/fields.hpp"
 
 #include "bench_json.hpp"

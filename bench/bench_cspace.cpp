@@ -1,4 +1,4 @@
-// C-space benchmark: building the overlap grid (include/dmg/cspace.hpp) by the paper's DMG
+// C-space benchmark: building the overlap grid (include/dmg/cspace/cspace.hpp) by the paper's DMG
 // method and by rotating the robot (Kavraki 1995), against the floor of the FFTs they run, and
 // the accuracy of c by DMG against rotate (exact up to rasterization) on the same grid.
 //
@@ -23,9 +23,9 @@
 
 #include "bench_json.hpp"
 #include "bench_support.hpp"
-#include "dmg/cspace.hpp"
-#include "fft.hpp"
-#include "parallel.hpp"
+#include "dmg/cspace/cspace.hpp"
+#include "transform/detail/fft.hpp"
+#include "core/detail/parallel.hpp"
 
 namespace {
 

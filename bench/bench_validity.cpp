@@ -33,8 +33,8 @@
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/util/Console.h>
 
-#include "dmg/ompl/planning.hpp"
-#include "dmg/progress.hpp"
+#include "dmg/ompl/se2/planning.hpp"
+#include "dmg/core/progress.hpp"
 
 #include "bench_json.hpp"
 #include "bench_support.hpp"

@@ -26,12 +26,12 @@
 #include <thread>
 #include <vector>
 
-#include "dmg/arm.hpp"
-#include "dmg/arm_density.hpp"
-#include "dmg/fourier.hpp"
-#include "dmg/workspace.hpp"
-#include "fft.hpp"
-#include "parallel.hpp"
+#include "dmg/arm/arm.hpp"
+#include "dmg/arm/arm_density.hpp"
+#include "dmg/transform/fourier.hpp"
+#include "dmg/arm/workspace.hpp"
+#include "transform/detail/fft.hpp"
+#include "core/detail/parallel.hpp"
 #include "support/smoothing.hpp"
 
 #include "bench_support.hpp"

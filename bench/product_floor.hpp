@@ -8,8 +8,8 @@
 #include <complex>
 
 #include "bench_support.hpp"
-#include "dmg/fourier.hpp"
-#include "parallel.hpp"
+#include "dmg/transform/fourier.hpp"
+#include "core/detail/parallel.hpp"
 
 namespace dmg::bench {
 

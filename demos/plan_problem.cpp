@@ -14,7 +14,7 @@
 
 #include <ompl/util/Console.h>
 
-#include "dmg/ompl/planning.hpp"
+#include "dmg/ompl/se2/planning.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"Plan a problem with OMPL and the grid-first validity checker"};

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-#include "dmg/png_image.hpp"
+#include "dmg/io/png_image.hpp"
 #include "fuzz_support.hpp"
 
 namespace dmg::fuzz {

@@ -1,4 +1,4 @@
-// libFuzzer harness: arm YAML (src/arm.cpp) through the public loadArm. An accepted arm must
+// libFuzzer harness: arm YAML (src/arm/arm.cpp) through the public loadArm. An accepted arm must
 // have a finite reach and finite frames in its all-zero configuration, since the densities,
 // IK and planning all start from those.
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "dmg/arm.hpp"
+#include "dmg/arm/arm.hpp"
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

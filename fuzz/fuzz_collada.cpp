@@ -1,10 +1,10 @@
-// libFuzzer harness: COLLADA meshes .dae (src/collada_mesh.cpp, Assimp inside) through the
+// libFuzzer harness: COLLADA meshes .dae (src/io/collada_mesh.cpp, Assimp inside) through the
 // public loadWorld and loadRobot, the two ways a user reaches them. Which of the two runs is
 // decided by the input's length, so one input always takes the same path.
 #include <cstddef>
 #include <cstdint>
 
-#include "dmg/world.hpp"
+#include "dmg/io/world.hpp"
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

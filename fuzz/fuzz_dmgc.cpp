@@ -1,4 +1,4 @@
-// libFuzzer harness: the grid file .dmgc (src/cspace_file.cpp, format in dmg/cspace.hpp).
+// libFuzzer harness: the grid file .dmgc (src/cspace/cspace_file.cpp, format in dmg/cspace/cspace.hpp).
 //
 // The reader checks a header checksum and a data checksum before it trusts any field, so a
 // mutated file would almost always stop there. The harness therefore repairs both
@@ -10,9 +10,9 @@
 #include <cstring>
 #include <vector>
 
-#include "dmg/cspace.hpp"
+#include "dmg/cspace/cspace.hpp"
 #include "fuzz_support.hpp"
-#include "hash.hpp"
+#include "core/detail/hash.hpp"
 
 namespace {
 

@@ -1,5 +1,5 @@
-// libFuzzer harness: the arm tail-density cache .dmgt (src/tail_cache.cpp, format in
-// src/tail_cache.hpp).
+// libFuzzer harness: the arm tail-density cache .dmgt (src/arm/tail_cache.cpp, format in
+// src/arm/detail/tail_cache.hpp).
 //
 // As for the grid file, the harness repairs the header checksum and every tail's data
 // checksum (Hasher64, as the writer computes them) so that mutations reach the record
@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "fuzz_support.hpp"
-#include "hash.hpp"
-#include "tail_cache.hpp"
+#include "core/detail/hash.hpp"
+#include "arm/detail/tail_cache.hpp"
 
 namespace {
 

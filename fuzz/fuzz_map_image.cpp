@@ -1,4 +1,4 @@
-// libFuzzer harness: map images (src/map_image.cpp: PGM/PPM of our own, PNG through libpng)
+// libFuzzer harness: map images (src/io/map_image.cpp: PGM/PPM of our own, PNG through libpng)
 // through the public loadWorld, with a fixed map YAML beside the image.
 //
 // libpng refuses a chunk whose CRC does not match, so a mutated PNG would rarely get past
@@ -11,7 +11,7 @@
 #include <cstring>
 #include <vector>
 
-#include "dmg/world.hpp"
+#include "dmg/io/world.hpp"
 #include "fixtures.hpp"
 #include "fuzz_support.hpp"
 

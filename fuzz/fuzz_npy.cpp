@@ -1,9 +1,9 @@
-// libFuzzer harness: NumPy .npy files (src/npy.cpp), as `dmg convolve` reads them.
+// libFuzzer harness: NumPy .npy files (src/io/npy.cpp), as `dmg convolve` reads them.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 
-#include "dmg/npy.hpp"
+#include "dmg/io/npy.hpp"
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,8 +1,8 @@
-// libFuzzer harness: polygon world YAML (src/polygon_world.cpp) through the public loadWorld.
+// libFuzzer harness: polygon world YAML (src/io/polygon_world.cpp) through the public loadWorld.
 #include <cstddef>
 #include <cstdint>
 
-#include "dmg/world.hpp"
+#include "dmg/io/world.hpp"
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

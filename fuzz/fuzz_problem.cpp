@@ -1,10 +1,10 @@
-// libFuzzer harness: OMPL.app problem files .cfg (src/problem_file.cpp) through the public
+// libFuzzer harness: OMPL.app problem files .cfg (src/io/problem_file.cpp) through the public
 // loadProblem, with a small robot (robot.yaml) and world (world.yaml) beside it to name.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 
-#include "dmg/world.hpp"
+#include "dmg/io/world.hpp"
 #include "fixtures.hpp"
 #include "fuzz_support.hpp"
 

@@ -1,8 +1,8 @@
-// libFuzzer harness: robot YAML (src/robot_file.cpp) through the public loadRobot.
+// libFuzzer harness: robot YAML (src/io/robot_file.cpp) through the public loadRobot.
 #include <cstddef>
 #include <cstdint>
 
-#include "dmg/world.hpp"
+#include "dmg/io/world.hpp"
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

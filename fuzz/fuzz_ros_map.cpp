@@ -1,9 +1,9 @@
-// libFuzzer harness: ROS map_server YAML (src/ros_map.cpp) through the public loadWorld, with
+// libFuzzer harness: ROS map_server YAML (src/io/ros_map.cpp) through the public loadWorld, with
 // small fixed images beside it (map.pgm, map.ppm, map.png) for the YAML to name.
 #include <cstddef>
 #include <cstdint>
 
-#include "dmg/world.hpp"
+#include "dmg/io/world.hpp"
 #include "fixtures.hpp"
 #include "fuzz_support.hpp"
 

@@ -21,8 +21,8 @@
 #include <string>
 #include <system_error>
 
-#include "dmg/geometry.hpp"
-#include "dmg/world.hpp"
+#include "dmg/geometry/geometry.hpp"
+#include "dmg/io/world.hpp"
 
 namespace dmg::fuzz {
 

@@ -10,12 +10,12 @@
 #include <string>
 #include <vector>
 
-#include "dmg/arm.hpp"
-#include "dmg/cspace.hpp"
-#include "dmg/npy.hpp"
-#include "dmg/world.hpp"
+#include "dmg/arm/arm.hpp"
+#include "dmg/cspace/cspace.hpp"
+#include "dmg/io/npy.hpp"
+#include "dmg/io/world.hpp"
 #include "fixtures.hpp"
-#include "tail_cache.hpp"
+#include "arm/detail/tail_cache.hpp"
 
 namespace {
 

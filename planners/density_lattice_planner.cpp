@@ -1,6 +1,6 @@
 // DensityLatticePlanner: weighted A* on the actuator lattice towards density-guided goal
-// configurations (see include/dmg/ompl/density_lattice_planner.hpp).
-#include "dmg/ompl/density_lattice_planner.hpp"
+// configurations (see include/dmg/ompl/arm/density_lattice_planner.hpp).
+#include "dmg/ompl/arm/density_lattice_planner.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,8 +14,8 @@
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/Exception.h>
 
-#include "dmg/ompl/arm_sampling.hpp"
-#include "dmg/ompl/arm_state_space.hpp"
+#include "dmg/ompl/arm/arm_sampling.hpp"
+#include "dmg/ompl/arm/arm_state_space.hpp"
 
 namespace dmg {
 

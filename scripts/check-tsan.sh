@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # ThreadSanitizer run of the multi-threaded tests: the SE(2) grid-first validity checker, the
 # density IK sampler and the density-guided arm samplers, each used by 8 threads on shared
-# objects and compared with one thread (tests/test_thread_safety.cpp, and the EightThreads*
+# objects and compared with one thread (tests/ompl/test_thread_safety.cpp, and the EightThreads*
 # tests of test_arm_planning, test_arm_joint_space and test_arm_grid_checker). Builds with
 # DMG_SANITIZE_THREAD=ON into its own folder (default build-tsan, or DMG_TSAN_BUILD_DIR;
 # reused, ccache when present), prints one line per test and exits non-zero on any

@@ -2,7 +2,7 @@
 // in place of its own. Private to the tool.
 //
 // The split is applied before the arm is built, by the arm files' own rule (the `split:` key,
-// include/dmg/arm.hpp, parsed by parseArm): building the arm first would refuse a file without
+// include/dmg/arm/arm.hpp, parsed by parseArm): building the arm first would refuse a file without
 // `split:` whose one segment is too long for brute force (60^6 configurations) before the
 // command line could cut it. So the description's `split:` is replaced in the YAML and the
 // text parsed again; no second copy of the rule exists here.
@@ -25,8 +25,8 @@
 #include <string>
 #include <vector>
 
-#include "dmg/arm.hpp"
-#include "dmg/arm_density.hpp"
+#include "dmg/arm/arm.hpp"
+#include "dmg/arm/arm_density.hpp"
 
 namespace dmg::cli {
 

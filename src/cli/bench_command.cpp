@@ -21,8 +21,8 @@
 
 #include "cli_support.hpp"
 #include "commands.hpp"
-#include "dmg/ompl/benchmark.hpp"
-#include "dmg/progress.hpp"
+#include "dmg/ompl/se2/benchmark.hpp"
+#include "dmg/core/progress.hpp"
 #include "planning_args.hpp"
 
 namespace dmg::cli {

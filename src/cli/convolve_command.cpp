@@ -8,9 +8,9 @@
 
 #include "cli_support.hpp"
 #include "commands.hpp"
-#include "dmg/direct.hpp"
-#include "dmg/fourier.hpp"
-#include "dmg/npy.hpp"
+#include "dmg/transform/direct.hpp"
+#include "dmg/transform/fourier.hpp"
+#include "dmg/io/npy.hpp"
 
 namespace dmg::cli {
 namespace {

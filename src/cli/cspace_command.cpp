@@ -11,10 +11,10 @@
 
 #include "cli_support.hpp"
 #include "commands.hpp"
-#include "dmg/cspace.hpp"
-#include "dmg/npy.hpp"
-#include "dmg/png_image.hpp"
-#include "dmg/world.hpp"
+#include "dmg/cspace/cspace.hpp"
+#include "dmg/io/npy.hpp"
+#include "dmg/io/png_image.hpp"
+#include "dmg/io/world.hpp"
 
 namespace dmg::cli {
 namespace {

@@ -1,5 +1,5 @@
 // dmg ik --arm ARM.yaml --goal x,y,theta: density-guided inverse kinematics of a discretely
-// actuated arm (include/dmg/arm_ik.hpp). Prints the best configurations found among the
+// actuated arm (include/dmg/arm/arm_ik.hpp). Prints the best configurations found among the
 // density-guided samples and the beam search, their frames and errors, the time per sample,
 // and whether the goal is reachable within the tolerances (exit code 3 when it is not).
 //
@@ -19,9 +19,9 @@
 #include "arm_split.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
-#include "dmg/arm.hpp"
-#include "dmg/arm_density.hpp"
-#include "dmg/arm_ik.hpp"
+#include "dmg/arm/arm.hpp"
+#include "dmg/arm/arm_density.hpp"
+#include "dmg/arm/arm_ik.hpp"
 
 namespace dmg::cli {
 namespace {
@@ -178,7 +178,7 @@ void addIkCommand(CLI::App& app, Action& action) {
       "Chirikjian 1996): segments chosen base first in proportion to the density of the rest of\n"
       "the arm at the frame still to reach, the last one solved exactly. Exit code 3 when the\n"
       "goal is unreachable within --tolerance.");
-  cmd->add_option("--arm", args->arm, "arm YAML (schema: include/dmg/arm.hpp)")->required();
+  cmd->add_option("--arm", args->arm, "arm YAML (schema: include/dmg/arm/arm.hpp)")->required();
   cmd->add_option("--goal", args->goal, "goal frame x,y,theta (metres, radians; --goal=-1,0,0 for negatives)")
       ->required();
   cmd->add_option("--samples", args->samples, "density-guided samples to draw")

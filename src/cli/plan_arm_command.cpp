@@ -10,8 +10,8 @@
 
 #include "cli_support.hpp"
 #include "commands.hpp"
-#include "dmg/ompl/arm_joint_space.hpp"
-#include "dmg/ompl/arm_planning.hpp"
+#include "dmg/ompl/arm/arm_joint_space.hpp"
+#include "dmg/ompl/arm/arm_planning.hpp"
 
 namespace dmg::cli {
 namespace {

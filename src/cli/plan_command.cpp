@@ -14,7 +14,7 @@
 
 #include "cli_support.hpp"
 #include "commands.hpp"
-#include "dmg/ompl/planning.hpp"
+#include "dmg/ompl/se2/planning.hpp"
 #include "planning_args.hpp"
 
 namespace dmg::cli {

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "cli_support.hpp"
-#include "dmg/ompl/planning.hpp"
+#include "dmg/ompl/se2/planning.hpp"
 
 namespace dmg::cli {
 

@@ -1,5 +1,5 @@
 // dmg workspace --arm ARM.yaml -o W.npy: the workspace density of a discretely actuated arm
-// (brute force per segment, convolution on G_N for the whole arm; include/dmg/arm_density.hpp),
+// (brute force per segment, convolution on G_N for the whole arm; include/dmg/arm/arm_density.hpp),
 // grey-level PNG slices with the workspace boundary, and a JSON summary.
 //
 // Outputs are written to temporary files beside their targets and renamed at the end, so a
@@ -22,11 +22,11 @@
 #include "arm_split.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
-#include "dmg/arm.hpp"
-#include "dmg/arm_density.hpp"
-#include "dmg/npy.hpp"
-#include "dmg/png_image.hpp"
-#include "dmg/workspace.hpp"
+#include "dmg/arm/arm.hpp"
+#include "dmg/arm/arm_density.hpp"
+#include "dmg/io/npy.hpp"
+#include "dmg/io/png_image.hpp"
+#include "dmg/arm/workspace.hpp"
 
 namespace dmg::cli {
 namespace {
@@ -242,7 +242,7 @@ void addWorkspaceCommand(CLI::App& app, Action& action) {
       "SE(2), mass = the number of configurations): each segment by brute force, the whole\n"
       "arm by convolution on G_N (or --method brute). Writes (N, ny, nx) float32 .npy on a grid\n"
       "centred on the base (cell (nx/2, ny/2) at the origin); --json states the grid.");
-  cmd->add_option("--arm", args->arm, "arm YAML (schema: include/dmg/arm.hpp)")->required();
+  cmd->add_option("--arm", args->arm, "arm YAML (schema: include/dmg/arm/arm.hpp)")->required();
   cmd->add_option("--split", args->split,
                   "module counts of the segments, base first, e.g. 6,6 (overrides the file's)")
       ->delimiter(',');

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <iostream>
 
-#include "dmg/fourier.hpp"
+#include "dmg/transform/fourier.hpp"
 
 int main() {
   const dmg::GridSpec g = dmg::GridSpec::centered(16, 16, 4, 0.1);

@@ -5,7 +5,7 @@
 #include <iostream>
 #include <memory>
 
-#include "dmg/ompl/planning.hpp"
+#include "dmg/ompl/se2/planning.hpp"
 
 int main() {
   dmg::Problem p;

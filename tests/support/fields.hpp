@@ -4,7 +4,7 @@
 #include <cmath>
 #include <random>
 
-#include "dmg/grid.hpp"
+#include "dmg/core/grid.hpp"
 
 namespace dmg::test {
 

@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "dmg/geometry.hpp"
+#include "dmg/geometry/geometry.hpp"
 
 namespace dmg::test {
 

@@ -11,7 +11,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "dmg/grid.hpp"
+#include "dmg/core/grid.hpp"
 
 namespace dmg::test {
 

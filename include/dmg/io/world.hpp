@@ -1,0 +1,130 @@
+// Worlds (2-D obstacles), robots and planning problems, read from the files users have.
+//
+// World files:
+//  * ROS map_server YAML (`image`, `resolution`, `origin`, `negate`, `occupied_thresh`,
+//    `free_thresh`, `mode`) with a PGM (P2/P5), PPM (P3/P6) or PNG image, Nav2 semantics
+//    (image path relative to the YAML's folder, origin = world pose of the lower-left corner
+//    of the image). Occupied cells become obstacles; unknown cells too unless
+//    `WorldOptions::unknownIsObstacle` is false. Runs of obstacle cells are merged into
+//    disjoint rectangles, so the exact geometry is the union of the obstacle cells.
+//    What counts as an obstacle: each pixel gets Nav2's OccupancyGrid value (shade = mean of
+//    R, G, B / 255, in trinary mode with any alpha channel averaged in; occ = negate ? shade :
+//    1 − shade), then
+//      trinary (default): occ > occupied_thresh → obstacle; occ < free_thresh → free;
+//                         otherwise unknown;
+//      scale: alpha < 255 → unknown; occ > occupied_thresh → obstacle; everything else free
+//             (Nav2's intermediate 0..99 values are free, as in its default trinary costmap);
+//      raw:   v = round(shade · 255) (negate ignored): v == 100 → obstacle; v > 100 → unknown;
+//             v < 100 → free.
+//    Unknown cells are obstacles unless WorldOptions::unknownIsObstacle is false. `negate`
+//    (0/1/true/false) and `mode` are optional; image, resolution, origin [x, y, yaw] and both
+//    thresholds are required. Images above 2^28 pixels are refused.
+//  * Polygon YAML: `polygons:` a list of {outer: [[x, y], ...], holes: [[[x, y], ...], ...]}
+//    in world coordinates (metres), optional `bounds: [min_x, min_y, max_x, max_y]`.
+//  * COLLADA (.dae, OMPL.app's *_planar_env.dae) read with Assimp; the planar shape is the
+//    projection X = x_file, Y = z_file (docs/omplapp-files.md). Precisely: X and Y of the
+//    vertices after Assimp's own transforms (<unit meter> scale, Z_UP → Y_UP as
+//    (x, y, z) → (x, z, −y)) and every node <matrix> from the root down, as OMPL.app uses them.
+// Robot files:
+//  * Robot YAML: `type: polygon` with `points: [[x, y], ...]` (any simple polygon, possibly
+//    non-convex), or `type: circle` with `radius`, or `type: ellipse` with `a`, `b` (semi-axes
+//    along body x and y). Optional `name`. Coordinates in the body frame: the reference point
+//    is the origin.
+//  * COLLADA robot mesh (OMPL.app's *_robot.dae): projected as above and shifted so that the
+//    mean of its imported vertices (OMPL.app's reference point) is the origin.
+// Problem files: OMPL.app's `.cfg` (INI), read as OMPL.app's benchmark reads it.
+//   [problem]   robot, world (relative to the .cfg's folder; may name any world or robot file
+//               above), start.x/y/theta, goal.x/y/theta, volume.min.x/y, volume.max.x/y.
+//               Required: robot, world, start.x/y, goal.x/y and the four volume keys; the
+//               thetas default to 0, `name` to the file's stem. OMPL.app's optional keys:
+//               `objective` and `objective.threshold` are kept (Problem::objective, dmg
+//               applies neither: `dmg bench` always stops at the first exact solution, see
+//               dmg/ompl/se2/benchmark.hpp); `control` and `threshold` (OMPL.app's kinodynamic
+//               problems) are accepted and ignored: dmg plans geometrically.
+//   [benchmark] time_limit (seconds >= 0), mem_limit (MB >= 0), run_count (integer >= 0), all
+//               optional, 0 when absent; `output` and `save_paths` are accepted and ignored
+//               (`dmg bench --out` chooses the folder, paths are not saved).
+//   [planner]   `type =` starts a planner entry (value ignored, as by OMPL.app), and every
+//               `type.param = value` line after it, up to the next `type =`, belongs to that
+//               entry: `type.name` is its display name, the others are planner parameters
+//               (OMPL ParamSet names, applied by `dmg bench`). A type may be listed any
+//               number of times (OMPL.app's Barriers.cfg lists `aps` with 1 and 4 planners);
+//               a parameter before any `type =` line, or repeated within one entry, is an
+//               error naming its line. Planner keys are read in lower case, as by OMPL.app.
+// Unknown keys and sections are errors naming the file, the line and the key, with the keys
+// expected: OMPL.app ignores them silently, so a misspelt `goal.thetha` would plan to θ = 0
+// without a word, and a warning is lost in the output of a 30-run benchmark; every key of
+// OMPL.app's own problem files above is known. A key repeated in [problem] or [benchmark] is
+// an error naming both lines.
+//
+// Every error is a std::runtime_error whose message names the file, the field (with its line
+// where the format has lines) and what was expected.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dmg/geometry/geometry.hpp"
+
+namespace dmg {
+
+struct WorldOptions {
+  bool unknownIsObstacle = true;  ///< ROS maps: unknown (between the thresholds) cells
+};
+
+struct World {
+  PolygonSet obstacles;  ///< world coordinates, disjoint interiors (see geometry.hpp)
+  Box2 extent;           ///< the map's own extent: image area, `bounds`, or the obstacles' box
+  std::string source;    ///< the file it was read from
+};
+
+struct Robot {
+  PolygonSet shape;    ///< body frame, reference point at the origin, disjoint interiors
+  std::string name;
+  std::string source;  ///< the file it was read from
+};
+
+/// One `type.param = value` line of a [planner] entry.
+struct PlannerParameter {
+  std::string key;    ///< after the type's '.': "range"
+  std::string value;  ///< as written: "2.5"
+  int line = 0;       ///< in the .cfg
+};
+
+/// One [planner] entry of a problem file: a `type =` line and the parameter lines after it.
+struct PlannerEntry {
+  std::string type;  ///< the planner key, lower case: "rrtconnect", "aps"
+  std::string name;  ///< `type.name`, the display name; "" = the planner's own OMPL name
+  std::vector<PlannerParameter> parameters;  ///< the other `type.param` lines, in file order
+  int line = 0;                              ///< of the `type =` line; 0 when not read from a file
+};
+
+struct Problem {
+  std::string name;
+  std::string source;  ///< the .cfg
+  World world;
+  Robot robot;
+  Pose2 start;
+  Pose2 goal;
+  Box2 bounds;  ///< the state space's x–y bounds (volume.min/max)
+  double timeLimit = 0;  ///< [benchmark] time_limit, 0 when absent
+  double memLimit = 0;   ///< [benchmark] mem_limit in MB, 0 when absent
+  int runCount = 0;      ///< [benchmark] run_count, 0 when absent
+  std::string objective;  ///< [problem] objective as written ("" when absent); not applied
+  std::optional<double> objectiveThreshold;  ///< [problem] objective.threshold; not applied
+  std::vector<PlannerEntry> planners;        ///< [planner] entries, in file order
+};
+
+/// By content and extension: .yaml/.yml (ROS map when it has `image`, else polygon world),
+/// .dae (COLLADA).
+World loadWorld(const std::string& path, const WorldOptions& options = {});
+/// .yaml/.yml robot description or .dae robot mesh.
+Robot loadRobot(const std::string& path);
+Problem loadProblem(const std::string& cfgPath, const WorldOptions& options = {});
+
+/// A 64-bit digest of the geometry (vertex coordinates, bit-exact) for grid-file checks.
+std::uint64_t geometryDigest(const PolygonSet& polygons);
+
+}  // namespace dmg

@@ -1,0 +1,486 @@
+// Building the overlap grid: rasters, FFT correlations, the classes (cspace.hpp explains the
+// margins and why the classes are sound).
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <fstream>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+#include "cspace/detail/cspace_storage.hpp"
+#include "dmg/core/progress.hpp"
+#include "transform/detail/fft.hpp"
+#include "core/detail/parallel.hpp"
+#include "transform/detail/polar_grid.hpp"
+
+namespace dmg {
+namespace {
+
+using Complex = std::complex<double>;
+
+/// The direct method refuses builds of more multiply-adds than this (about a minute).
+constexpr double kMaxDirectOperations = 2e10;
+
+/// Everything about a build that follows from the inputs before anything big is allocated.
+struct Plan {
+  GridSpec grid;
+  CspaceBuildInfo info;
+  PolygonSet robot, inner, dilated, eroded;  // body frame
+  int pad = 0;             // kernel half-width in pixels
+  PixelFrame frame;        // obstacle raster = FFT frame (grid + pad on each side, good sizes)
+  PixelFrame kernel;       // (2·pad + 1)² pixels centred on the reference point
+  detail::PolarGrid polar; // Dmg only
+  unsigned threads = 1;
+};
+
+/// The FFT frame's side limit in pixels (grid plus the robot's kernel on both sides).
+constexpr double kMaxFrameSide = 1 << 20;
+
+std::string number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
+
+/// A cell h' whose FFT frame stays within kMaxFrameSide for a grid over the same state box
+/// and a dilated robot reaching `reach` metres at the current cell. At h' the box takes at
+/// most side/h' + 1 cells, and the margin grows by less than 2h' (cell·√2/2 plus the free
+/// test's slack), so the pad is at most reach/h' + 4 cells: the frame is at most
+/// (side + 2·reach)/h' + 9 pixels; 16 leaves room for the printed rounding.
+double minimumCell(const GridSpec& grid, double reach) {
+  const double side = std::max(grid.nx, grid.ny) * grid.cell;  // the state box, rounded up
+  return (side + 2 * reach) / (kMaxFrameSide - 16);
+}
+
+void checkOptions(const CspaceOptions& o) {
+  if (!(o.rimValue >= 1) || !std::isfinite(o.rimValue))
+    throw std::invalid_argument("option 'rim' value V: expected a finite number >= 1");
+  if (!(o.rimScale >= 1) || !std::isfinite(o.rimScale))
+    throw std::invalid_argument("option 'rim' scale k: expected a finite number >= 1");
+  if (!(o.margin >= 0) || !std::isfinite(o.margin))
+    throw std::invalid_argument("option 'margin': expected a finite distance >= 0 (metres)");
+  if (o.nphi < 0) throw std::invalid_argument("option 'nphi': expected >= 1 (or 0 for automatic)");
+}
+
+Plan makePlan(const World& world, const Robot& robot, const Box2& bounds, const CspaceOptions& o) {
+  checkOptions(o);
+  Plan p;
+  p.grid = cspaceGrid(bounds, o);
+  const double h = p.grid.cell;
+  p.robot = robot.shape;
+  const double robotArea = area(p.robot);
+  if (p.robot.empty() || !(robotArea > 0))
+    throw std::invalid_argument("robot '" + robot.source + "': its shape has no area");
+  CspaceBuildInfo& info = p.info;
+  info.method = o.method;
+  info.rimValue = o.rimValue;
+  info.rimScale = o.rimScale;
+  info.robotMaxRadius = maxRadius(p.robot);
+  info.robotArea = robotArea;
+  info.displacement = worstCaseDisplacement(p.grid, info.robotMaxRadius);
+  info.margin = o.margin == 0 ? info.displacement : o.margin;
+  if (info.margin < info.displacement)
+    throw std::invalid_argument(
+        "option 'margin': " + std::to_string(o.margin) +
+        " m is below the worst-case displacement to the nearest sample, " +
+        std::to_string(info.displacement) + " m (cell·√2/2 + 2·r_max·sin(π/2N)); use at least that");
+  // δ of the free test (cspace.hpp), plus slack for rounding: Boost.Geometry snaps offset
+  // polygons to ~1e-8 of their extent (geometry.cpp), so offsets get 1e-6 of it.
+  const double slack = 1e-6 * (info.robotMaxRadius + h);
+  info.dilation = info.margin + kFreeSlack * h + slack;
+  info.worldDigest = geometryDigest(world.obstacles);
+  info.robotDigest = geometryDigest(robot.shape);
+  info.stateBounds = bounds;
+  if (o.rimValue > 1 && o.rimScale > 1) p.inner = scaled(p.robot, 1.0 / o.rimScale);
+  try {
+    p.dilated = dilate(p.robot, info.dilation);
+    p.eroded = erode(p.robot, info.margin + slack);
+  } catch (const std::exception& e) {  // Boost.Geometry's integer rescaling can overflow
+    throw std::invalid_argument("robot '" + robot.source + "': offsetting its shape by the margin " +
+                                number(info.dilation) + " m (cell " + number(h) +
+                                " m): " + e.what() + "; expected a cell and margin within a few "
+                                "orders of magnitude of the robot's size");
+  }
+  // The kernel half-width in cells, in double: a cell far below the robot's size (a default
+  // cell that follows a tiny map) makes it overflow any integer, so it is refused before any
+  // pixel count is formed in integers.
+  const double reach = maxRadius(p.dilated);
+  const double padCells = std::ceil(reach / h) + 1;
+  const double wide = p.grid.nx + 2 * padCells, high = p.grid.ny + 2 * padCells;
+  if (!(wide <= kMaxFrameSide && high <= kMaxFrameSide))
+    throw std::invalid_argument(
+        "option 'cell': a cell of " + number(h) + " m" +
+        (o.cell == 0 ? " (the default: the state box's longer side / " +
+                           std::to_string(o.cellsPerSide) + ", from map '" + world.source + "')"
+                     : std::string()) +
+        " makes the FFT frame " + number(std::max(wide, high)) + " pixels per side (the grid " +
+        p.grid.describe() + " plus the dilated robot's radius of " + number(reach) +
+        " m on each side); expected at most 2^20: use a cell of at least " +
+        number(minimumCell(p.grid, reach)) + " m");
+  p.pad = static_cast<int>(padCells);
+  const int wideFrame = p.grid.nx + 2 * p.pad, highFrame = p.grid.ny + 2 * p.pad;
+  p.frame = PixelFrame{detail::goodFftSize(wideFrame), detail::goodFftSize(highFrame),
+                       h, p.grid.originX - p.pad * h, p.grid.originY - p.pad * h};
+  p.kernel = PixelFrame{2 * p.pad + 1, 2 * p.pad + 1, h, -p.pad * h, -p.pad * h};
+  if (o.method == OverlapMethod::Dmg)
+    p.polar = detail::PolarGrid::make(p.frame.nx, p.frame.ny, h, p.grid.orientations, o.nphi, 2.0, 0);
+  info.nphi = o.method == OverlapMethod::Dmg ? p.polar.nphi : 0;
+  p.threads = o.threads ? o.threads : detail::workerCount();
+  p.threads = std::max(1u, std::min<unsigned>(p.threads, static_cast<unsigned>(p.grid.orientations)));
+  return p;
+}
+
+MemoryEstimate estimate(const Plan& p, bool storeOverlap) {
+  MemoryEstimate m;
+  const std::size_t samples = p.grid.size();
+  m.result = packedClassBytes(samples) + (storeOverlap ? samples * sizeof(float) : 0);
+  const std::size_t real = static_cast<std::size_t>(p.frame.nx) * p.frame.ny * sizeof(double);
+  const std::size_t half = static_cast<std::size_t>(p.frame.ny) * (p.frame.nx / 2 + 1) * sizeof(Complex);
+  m.working = 2 * real      // the obstacle raster and an FFT frame while its spectra are made
+              + 4 * half    // spectra of the obstacles' coverage and 3 thresholded rasters
+              + p.threads * (real + 2 * half + p.grid.sliceSize());  // per worker: FFT buffers, classes
+  if (p.info.method == OverlapMethod::Dmg)
+    m.working += p.polar.points() * sizeof(Complex) + p.polar.bins() * 4 * sizeof(detail::Tap<float>);
+  if (p.info.method == OverlapMethod::Direct) m.working += 4 * real;
+  return m;
+}
+
+std::size_t availableMemory() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  std::size_t kb = 0;
+  std::string unit;
+  while (in >> key >> kb >> unit)
+    if (key == "MemAvailable:") return kb * 1024;
+  return std::size_t(4) << 30;  // no /proc: assume 4 GiB
+}
+
+std::string gib(std::size_t bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f GiB", bytes / 1073741824.0);
+  return text;
+}
+
+/// The three pairs of coverage thresholds whose sum exceeds 1 (cspace.hpp, collision):
+/// index 0 = (obstacle, eroded robot) both > ½, 1 = obstacle full and robot touched,
+/// 2 = obstacle touched and robot full.
+constexpr double kHalf = 0.5 + kTouchedCoverage;
+struct CoveragePair {
+  double obstacle, robot;
+};
+constexpr CoveragePair kCollisionPairs[3] = {
+    {kHalf, kHalf}, {kFullCoverage, kTouchedCoverage}, {kTouchedCoverage, kFullCoverage}};
+
+/// The robot's rasters at one orientation, on the kernel frame.
+struct KernelRasters {
+  std::vector<double> weighted;  // rim-weighted coverage (eq. 1's f₂)
+  std::vector<double> touched;   // dilated robot: 1 where coverage > kTouchedCoverage
+  std::vector<double> eroded[3];  // eroded robot thresholded as kCollisionPairs[i].robot
+};
+
+std::vector<double> weightedRaster(const Plan& p, double theta, const CspaceOptions& o) {
+  const Pose2 turn{0, 0, theta};
+  std::vector<double> w = rasterizeCoverage(transformed(p.robot, turn), p.kernel);
+  if (!p.inner.empty()) {  // V in the rim, 1 inside: V·cov(R) − (V − 1)·cov(R/k)
+    const std::vector<double> in = rasterizeCoverage(transformed(p.inner, turn), p.kernel);
+    for (std::size_t i = 0; i < w.size(); ++i) w[i] = o.rimValue * w[i] - (o.rimValue - 1) * in[i];
+  }
+  return w;
+}
+
+std::vector<double> thresholded(std::vector<double> coverage, double above) {
+  for (double& v : coverage) v = v > above ? 1.0 : 0.0;
+  return coverage;
+}
+
+KernelRasters kernelRasters(const Plan& p, double theta, const CspaceOptions& o) {
+  const Pose2 turn{0, 0, theta};
+  KernelRasters k;
+  k.weighted = weightedRaster(p, theta, o);
+  k.touched = thresholded(rasterizeCoverage(transformed(p.dilated, turn), p.kernel), kTouchedCoverage);
+  const std::vector<double> eroded = p.eroded.empty() ? std::vector<double>(k.weighted.size(), 0.0)
+                                                      : rasterizeCoverage(transformed(p.eroded, turn), p.kernel);
+  for (int i = 0; i < 3; ++i) k.eroded[i] = thresholded(eroded, kCollisionPairs[i].robot);
+  return k;
+}
+
+/// FFT correlation of kernels with the obstacle rasters (double precision throughout).
+class Correlator {
+ public:
+  Correlator(const Plan& p, const std::vector<double>& obstacles)
+      : plan_(p), fft_(p.frame.ny, p.frame.nx) {
+    detail::FftBuffer<double> frame(fft_.realSize());
+    auto spectrum = [&](double threshold, bool binary) {
+      for (std::size_t i = 0; i < obstacles.size(); ++i)
+        frame[i] = binary ? (obstacles[i] > threshold ? 1.0 : 0.0) : obstacles[i];
+      detail::FftBuffer<Complex> s(fft_.complexSize());
+      fft_.forward(frame.data(), s.data());
+      return s;
+    };
+    coverage_ = spectrum(0, false);
+    touched_ = spectrum(kTouchedCoverage, true);
+    half_ = spectrum(kHalf, true);
+    full_ = spectrum(kFullCoverage, true);
+  }
+
+  enum Which { Coverage, Touched, Half, Full };
+  /// The obstacle raster of kCollisionPairs[i].
+  static Which pairObstacle(int i) { return i == 0 ? Half : i == 1 ? Full : Touched; }
+
+  struct Buffers {
+    detail::FftBuffer<double> real;
+    detail::FftBuffer<Complex> half;
+    explicit Buffers(const detail::RealFft2D<double>& f) : real(f.realSize()), half(f.complexSize()) {}
+  };
+  Buffers buffers() const { return Buffers(fft_); }
+  const detail::RealFft2D<double>& fft() const { return fft_; }
+
+  /// The half spectrum of a kernel raster placed with its reference pixel at frame index 0.
+  void kernelSpectrum(const std::vector<double>& kernel, Buffers& b) const {
+    b.real.zero();
+    const int n = plan_.kernel.nx, pad = plan_.pad, fx = plan_.frame.nx, fy = plan_.frame.ny;
+    for (int v = 0; v < n; ++v)
+      for (int u = 0; u < n; ++u) {
+        const double value = kernel[static_cast<std::size_t>(v) * n + u];
+        if (value == 0) continue;
+        const int x = (u - pad + fx) % fx, y = (v - pad + fy) % fy;
+        b.real[static_cast<std::size_t>(y) * fx + x] = value;
+      }
+    fft_.forward(b.real.data(), b.half.data());
+  }
+
+  /// b.half holds a kernel spectrum K̂; leaves Σ_y O(y)·K(y − x) in b.real (frame layout,
+  /// already divided by the frame size).
+  void correlateSpectrum(Which which, Buffers& b) const {
+    const detail::FftBuffer<Complex>& o = spectrum(which);
+    const double scale = 1.0 / (static_cast<double>(plan_.frame.nx) * plan_.frame.ny);
+    for (std::size_t i = 0; i < b.half.size(); ++i) b.half[i] = o[i] * std::conj(b.half[i]) * scale;
+    fft_.inverse(b.half.data(), b.real.data());
+  }
+
+  /// Σ over the collision pairs of their correlations, by one inverse FFT (the counts are
+  /// non-negative integers, so the sum is >= 1 exactly when one of them is).
+  void correlateCollisionPairs(const KernelRasters& k, Buffers& b, detail::FftBuffer<Complex>& sum) const {
+    const double scale = 1.0 / (static_cast<double>(plan_.frame.nx) * plan_.frame.ny);
+    for (int i = 0; i < 3; ++i) {
+      kernelSpectrum(k.eroded[i], b);
+      const detail::FftBuffer<Complex>& o = spectrum(pairObstacle(i));
+      for (std::size_t f = 0; f < b.half.size(); ++f) {
+        const Complex term = o[f] * std::conj(b.half[f]) * scale;
+        sum[f] = i == 0 ? term : sum[f] + term;
+      }
+    }
+    fft_.inverse(sum.data(), b.real.data());
+  }
+
+  void correlate(const std::vector<double>& kernel, Which which, Buffers& b) const {
+    kernelSpectrum(kernel, b);
+    correlateSpectrum(which, b);
+  }
+
+  /// The correlation at grid sample (ix, iy) after correlate().
+  double at(const Buffers& b, int ix, int iy) const {
+    return b.real[static_cast<std::size_t>(iy + plan_.pad) * plan_.frame.nx + ix + plan_.pad];
+  }
+
+ private:
+  const Plan& plan_;
+  detail::RealFft2D<double> fft_;
+  const detail::FftBuffer<Complex>& spectrum(Which w) const {
+    return w == Coverage ? coverage_ : w == Touched ? touched_ : w == Half ? half_ : full_;
+  }
+  detail::FftBuffer<Complex> coverage_, touched_, half_, full_;
+};
+
+/// The paper's rotation: the robot's spectrum once on the polar grid; orientation j reads it
+/// shifted by j·N_φ angles and interpolates back to the Cartesian bins.
+class PolarRobot {
+ public:
+  PolarRobot(const Plan& p, const Correlator& c, const std::vector<double>& kernel0)
+      : plan_(p), taps_(detail::spectrumFromPolarTaps<float>(p.polar)) {
+    Correlator::Buffers b = c.buffers();
+    c.kernelSpectrum(kernel0, b);
+    // Taps computed point by point: stored, they would take 48 bytes per polar point (about
+    // 1 GB on a 2048² frame) for a single use.
+    polar_.resize(p.polar.points());
+    for (int k = 0; k < p.polar.radii; ++k)
+      for (int t = 0; t < p.polar.angles; ++t) {
+        detail::Tap<double> taps[4];
+        detail::polarPointTaps(p.polar, k, t, taps);
+        Complex v(0);
+        for (const detail::Tap<double>& tap : taps) {
+          if (tap.weight == 0) continue;
+          const Complex s = b.half[tap.index];
+          v += tap.weight * (tap.conjugate ? std::conj(s) : s);
+        }
+        polar_[static_cast<std::size_t>(k) * p.polar.angles + t] = v;
+      }
+  }
+
+  /// K̂(A_j⁻¹ p) at every half-spectrum bin, into `half`.
+  void rotatedSpectrum(int j, detail::FftBuffer<Complex>& half) const {
+    const detail::PolarGrid& g = plan_.polar;
+    const int shift = (j * g.nphi) % g.angles;
+    for (std::size_t bin = 0; bin < g.bins(); ++bin) {
+      Complex v(0);
+      for (int k = 0; k < 4; ++k) {
+        const detail::Tap<float>& t = taps_[bin * 4 + k];
+        const int angle = t.index % g.angles;  // t.index = radius·angles + angle
+        const int shifted = angle >= shift ? angle - shift : angle - shift + g.angles;
+        v += static_cast<double>(t.weight) * polar_[t.index - angle + shifted];
+      }
+      half[bin] = v;
+    }
+  }
+
+ private:
+  const Plan& plan_;
+  std::vector<detail::Tap<float>> taps_;
+  std::vector<Complex> polar_;
+};
+
+/// Σ_u obstacles[x + u]·kernel[u] at every grid sample of one slice (the Direct method).
+void directCorrelate(const Plan& p, const std::vector<double>& obstacles,
+                     const std::vector<double>& kernel, std::vector<double>& out) {
+  const int n = p.kernel.nx, fx = p.frame.nx;
+  out.assign(p.grid.sliceSize(), 0.0);
+  for (int v = 0; v < n; ++v)
+    for (int u = 0; u < n; ++u) {
+      const double w = kernel[static_cast<std::size_t>(v) * n + u];
+      if (w == 0) continue;
+      for (int iy = 0; iy < p.grid.ny; ++iy) {
+        const double* row = obstacles.data() + static_cast<std::size_t>(iy + v) * fx + u;
+        double* dst = out.data() + static_cast<std::size_t>(iy) * p.grid.nx;
+        for (int ix = 0; ix < p.grid.nx; ++ix) dst[ix] += w * row[ix];
+      }
+    }
+}
+
+CellClass decide(double touchedCount, double collisionCount) {
+  if (touchedCount < 0.5) return CellClass::Free;
+  if (collisionCount > 0.5) return CellClass::Collision;
+  return CellClass::Band;
+}
+
+}  // namespace
+
+MemoryEstimate estimateCspaceMemory(const World& world, const Robot& robot, const Box2& bounds,
+                                    const CspaceOptions& options) {
+  return estimate(makePlan(world, robot, bounds, options), options.storeOverlap);
+}
+
+OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2& bounds,
+                             const CspaceOptions& options) {
+  const Plan plan = makePlan(world, robot, bounds, options);
+  const MemoryEstimate need = estimate(plan, options.storeOverlap);
+  const std::size_t limit = options.memoryLimit ? options.memoryLimit : availableMemory() / 10 * 8;
+  if (need.total() > limit)
+    throw std::runtime_error("the grid " + plan.grid.describe() + " needs " + gib(need.total()) +
+                             " (" + gib(need.result) + " result, " + gib(need.working) +
+                             " working), more than the " + gib(limit) +
+                             " allowed; use a larger cell, fewer orientations or no overlap values");
+  if (options.method == OverlapMethod::Direct) {
+    const double ops = 5.0 * plan.grid.size() * plan.kernel.nx * plan.kernel.ny;
+    if (ops > kMaxDirectOperations)
+      throw std::invalid_argument("method 'direct' would take " + std::to_string(ops) +
+                                  " multiply-adds; it is a reference for small grids — use dmg or rotate");
+  }
+
+  auto storage = std::make_shared<OverlapGrid::Storage>();
+  storage->spec = plan.grid;
+  storage->info = plan.info;
+  storage->ownedClasses.assign(packedClassBytes(plan.grid.size()), 0);
+  if (options.storeOverlap) storage->ownedOverlap.assign(plan.grid.size(), 0.0f);
+
+  std::vector<double> obstacles = rasterizeCoverage(world.obstacles, plan.frame);
+  std::unique_ptr<Correlator> correlator;
+  std::unique_ptr<PolarRobot> polarRobot;
+  std::vector<double> touchedObstacles, pairObstacles[3];
+  if (options.method == OverlapMethod::Direct) {
+    touchedObstacles = thresholded(obstacles, kTouchedCoverage);
+    for (int i = 0; i < 3; ++i) pairObstacles[i] = thresholded(obstacles, kCollisionPairs[i].obstacle);
+  } else {
+    correlator = std::make_unique<Correlator>(plan, obstacles);
+    std::vector<double>().swap(obstacles);  // the spectra hold everything the FFTs need
+    if (options.method == OverlapMethod::Dmg)
+      polarRobot = std::make_unique<PolarRobot>(plan, *correlator, weightedRaster(plan, 0.0, options));
+  }
+
+  const GridSpec& g = plan.grid;
+  std::mutex packMutex;
+  Progress progress("C-space " + std::string(toString(options.method)), g.orientations, options.progress);
+  detail::parallelFor(
+      g.orientations,
+      [&](long begin, long end) {
+        std::vector<std::uint8_t> classes(g.sliceSize());
+        std::vector<double> weighted, touched, full, term;
+        std::unique_ptr<Correlator::Buffers> b;
+        std::unique_ptr<detail::FftBuffer<Complex>> sum;
+        if (correlator) {
+          b = std::make_unique<Correlator::Buffers>(correlator->buffers());
+          sum = std::make_unique<detail::FftBuffer<Complex>>(correlator->fft().complexSize());
+        }
+        for (long jl = begin; jl < end; ++jl) {
+          const int j = static_cast<int>(jl);
+          const KernelRasters k = kernelRasters(plan, g.theta(j), options);
+          double weightedArea = 0;
+          for (double v : k.weighted) weightedArea += v;
+          float* c = options.storeOverlap ? storage->ownedOverlap.data() + g.sliceSize() * j : nullptr;
+          auto collect = [&](std::vector<double>& dst) {
+            dst.resize(g.sliceSize());
+            for (int iy = 0; iy < g.ny; ++iy)
+              for (int ix = 0; ix < g.nx; ++ix) dst[static_cast<std::size_t>(iy) * g.nx + ix] = correlator->at(*b, ix, iy);
+          };
+          if (options.method == OverlapMethod::Direct) {
+            directCorrelate(plan, touchedObstacles, k.touched, touched);
+            full.assign(g.sliceSize(), 0.0);  // Σ over the collision pairs
+            for (int i = 0; i < 3; ++i) {
+              directCorrelate(plan, pairObstacles[i], k.eroded[i], term);
+              for (std::size_t s = 0; s < full.size(); ++s) full[s] += term[s];
+            }
+            if (c) directCorrelate(plan, obstacles, k.weighted, weighted);
+          } else {
+            correlator->correlate(k.touched, Correlator::Touched, *b);
+            collect(touched);
+            correlator->correlateCollisionPairs(k, *b, *sum);
+            collect(full);
+            if (c) {
+              if (polarRobot) {
+                polarRobot->rotatedSpectrum(j, b->half);
+                correlator->correlateSpectrum(Correlator::Coverage, *b);
+              } else {
+                correlator->correlate(k.weighted, Correlator::Coverage, *b);
+              }
+              collect(weighted);
+            }
+          }
+          for (std::size_t i = 0; i < g.sliceSize(); ++i) {
+            classes[i] = static_cast<std::uint8_t>(decide(touched[i], full[i]));
+            if (c) c[i] = static_cast<float>(std::clamp(weighted[i] / weightedArea, 0.0, 1.0));
+          }
+          {
+            // Slices need not start on a byte boundary: pack under a lock.
+            std::lock_guard<std::mutex> lock(packMutex);
+            std::uint8_t* packed = storage->ownedClasses.data();
+            const std::size_t first = g.sliceSize() * j;
+            for (std::size_t i = 0; i < g.sliceSize(); ++i) {
+              const std::size_t s = first + i;
+              packed[s / 4] = static_cast<std::uint8_t>(packed[s / 4] | (classes[i] << (2 * (s % 4))));
+            }
+          }
+          progress.advance();
+        }
+      },
+      plan.threads);
+  progress.finish();
+
+  storage->classes = storage->ownedClasses.data();
+  storage->classBytes = storage->ownedClasses.size();
+  storage->overlap = options.storeOverlap ? storage->ownedOverlap.data() : nullptr;
+  summarizeClasses(*storage);
+  return OverlapGrid(std::move(storage));
+}
+
+}  // namespace dmg

@@ -1,0 +1,196 @@
+// OverlapGrid lookups and the small shared definitions of cspace.hpp.
+#include <sys/mman.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "cspace/detail/cspace_storage.hpp"
+#include "core/detail/parallel.hpp"
+
+namespace dmg {
+
+const char* toString(CellClass c) {
+  switch (c) {
+    case CellClass::Free: return "free";
+    case CellClass::Band: return "band";
+    case CellClass::Collision: return "collision";
+    case CellClass::OutOfBounds: return "out_of_bounds";
+  }
+  return "?";
+}
+
+const char* toString(OverlapMethod m) {
+  switch (m) {
+    case OverlapMethod::Dmg: return "dmg";
+    case OverlapMethod::Rotate: return "rotate";
+    case OverlapMethod::Direct: return "direct";
+  }
+  return "?";
+}
+
+OverlapMethod parseOverlapMethod(const std::string& name) {
+  if (name == "dmg") return OverlapMethod::Dmg;
+  if (name == "rotate") return OverlapMethod::Rotate;
+  if (name == "direct") return OverlapMethod::Direct;
+  throw std::invalid_argument("method '" + name + "': expected dmg, rotate or direct");
+}
+
+GridSpec cspaceGrid(const Box2& bounds, const CspaceOptions& options) {
+  if (bounds.empty() || !std::isfinite(bounds.minX) || !std::isfinite(bounds.maxX) ||
+      !std::isfinite(bounds.minY) || !std::isfinite(bounds.maxY) || bounds.maxX <= bounds.minX ||
+      bounds.maxY <= bounds.minY)
+    throw std::invalid_argument("state bounds: expected finite min < max on both axes");
+  const double longer = std::max(bounds.maxX - bounds.minX, bounds.maxY - bounds.minY);
+  if (options.cell == 0 && options.cellsPerSide < 1)
+    throw std::invalid_argument("option 'cellsPerSide': expected >= 1 (with cell 0)");
+  const double h = options.cell == 0 ? longer / options.cellsPerSide : options.cell;
+  if (!(h > 0) || !std::isfinite(h))
+    throw std::invalid_argument("option 'cell': expected a finite cell size > 0 (metres)");
+  if (options.orientations < 1 || options.orientations > 4096)
+    throw std::invalid_argument("option 'orientations': expected 1..4096");
+  const double cellsX = std::ceil((bounds.maxX - bounds.minX) / h - 1e-9);
+  const double cellsY = std::ceil((bounds.maxY - bounds.minY) / h - 1e-9);
+  if (cellsX * cellsY * options.orientations > 4294967296.0 || cellsX > 1 << 20 || cellsY > 1 << 20)
+    throw std::invalid_argument("option 'cell': a cell of " + std::to_string(h) +
+                                " m gives more than 2^32 samples; choose a larger cell");
+  GridSpec g;
+  g.nx = std::max(1, static_cast<int>(cellsX));
+  g.ny = std::max(1, static_cast<int>(cellsY));
+  g.orientations = options.orientations;
+  g.cell = h;
+  g.originX = bounds.minX + h / 2;
+  g.originY = bounds.minY + h / 2;
+  return g;
+}
+
+double worstCaseDisplacement(const GridSpec& grid, double rMax) {
+  return grid.cell * std::sqrt(0.5) + 2 * rMax * std::sin(M_PI / (2.0 * grid.orientations));
+}
+
+OverlapGrid::Storage::~Storage() {
+  if (map) munmap(map, mapBytes);
+}
+
+OverlapGrid::OverlapGrid() = default;
+OverlapGrid::~OverlapGrid() = default;
+OverlapGrid::OverlapGrid(OverlapGrid&&) noexcept = default;
+OverlapGrid& OverlapGrid::operator=(OverlapGrid&&) noexcept = default;
+OverlapGrid::OverlapGrid(std::shared_ptr<const Storage> storage) : storage_(std::move(storage)) {}
+
+const GridSpec& OverlapGrid::spec() const { return storage_->spec; }
+const CspaceBuildInfo& OverlapGrid::info() const { return storage_->info; }
+bool OverlapGrid::hasOverlap() const { return storage_ && storage_->overlap; }
+const float* OverlapGrid::overlapData() const { return storage_->overlap; }
+const std::uint8_t* OverlapGrid::classData() const { return storage_->classes; }
+std::size_t OverlapGrid::classBytes() const { return storage_->classBytes; }
+
+namespace {
+
+unsigned packedCode(const std::uint8_t* packed, std::size_t i) { return (packed[i / 4] >> (2 * (i % 4))) & 3u; }
+
+}  // namespace
+
+namespace {
+
+/// The summary with blocks of 2^shift samples of a grid of nx × ny × nt whose (finer) codes
+/// `code(ix, iy, j)` gives; shift is relative to those codes' indices.
+template <class Code>
+ClassSummary summarize(int nx, int ny, int nt, int shift, const Code& code) {
+  ClassSummary sum;
+  sum.shift = shift;
+  sum.bx = ((nx - 1) >> shift) + 1;
+  sum.by = ((ny - 1) >> shift) + 1;
+  sum.bt = ((nt - 1) >> shift) + 1;
+  const std::size_t blocksPerSlab = static_cast<std::size_t>(sum.bx) * sum.by;
+  std::vector<std::uint8_t> codes(blocksPerSlab * sum.bt);
+  constexpr std::uint8_t kUnset = 0xff, kMixed = static_cast<std::uint8_t>(CellClass::Band);
+  // One slab of blocks (2^shift orientations) per task: tasks write disjoint ranges.
+  detail::parallelFor(sum.bt, [&](long begin, long end) {
+    for (long t = begin; t < end; ++t) {
+      std::uint8_t* slab = codes.data() + blocksPerSlab * t;
+      std::fill(slab, slab + blocksPerSlab, kUnset);
+      const int j1 = std::min<int>(nt, static_cast<int>((t + 1) << shift));
+      for (int j = static_cast<int>(t << shift); j < j1; ++j)
+        for (int iy = 0; iy < ny; ++iy) {
+          std::uint8_t* row = slab + static_cast<std::size_t>(iy >> shift) * sum.bx;
+          for (int ix = 0; ix < nx; ++ix) {
+            const auto c = static_cast<std::uint8_t>(code(ix, iy, j));
+            std::uint8_t& b = row[ix >> shift];
+            b = b == kUnset || b == c ? c : kMixed;
+          }
+        }
+    }
+  });
+  sum.codes.assign(packedClassBytes(codes.size()), 0);
+  for (std::size_t b = 0; b < codes.size(); ++b)
+    sum.codes[b / 4] = static_cast<std::uint8_t>(sum.codes[b / 4] | (codes[b] << (2 * (b % 4))));
+  return sum;
+}
+
+}  // namespace
+
+void summarizeClasses(OverlapGrid::Storage& storage) {
+  const GridSpec& g = storage.spec;
+  const std::uint8_t* classes = storage.classes;
+  ClassSummary fine = summarize(g.nx, g.ny, g.orientations, 2, [&](int ix, int iy, int j) {
+    return packedCode(classes, g.index(ix, iy, j));
+  });
+  ClassSummary coarse = summarize(fine.bx, fine.by, fine.bt, 2, [&](int bx, int by, int bt) {
+    return fine.code(bx << 2, by << 2, bt << 2);
+  });
+  coarse.shift = 4;  // in sample indices
+  storage.summaries = {std::move(coarse), std::move(fine)};
+}
+
+CellClass OverlapGrid::classAt(int ix, int iy, int j) const {
+  const Storage& st = *storage_;
+  for (const ClassSummary& level : st.summaries) {
+    const unsigned code = level.code(ix, iy, j);
+    if (code != static_cast<unsigned>(CellClass::Band)) return static_cast<CellClass>(code);
+  }
+  return static_cast<CellClass>(packedCode(st.classes, st.spec.index(ix, iy, j)));
+}
+
+CellClass OverlapGrid::classify(double x, double y, double theta) const {
+  const GridSpec& g = storage_->spec;
+  if (!g.containsXY(x, y) || !std::isfinite(theta)) return CellClass::OutOfBounds;
+  // Nearest sample: the argument of cspace.hpp bounds the displacement to it.
+  const int ix = std::min(g.nx - 1, std::max(0, static_cast<int>(std::floor((x - g.originX) / g.cell + 0.5))));
+  const int iy = std::min(g.ny - 1, std::max(0, static_cast<int>(std::floor((y - g.originY) / g.cell + 0.5))));
+  double t = std::fmod(theta / kTwoPi * g.orientations, g.orientations);
+  if (t < 0) t += g.orientations;
+  const int j = static_cast<int>(std::floor(t + 0.5)) % g.orientations;
+  return classAt(ix, iy, j);
+}
+
+float OverlapGrid::overlap(double x, double y, double theta) const {
+  if (!hasOverlap()) throw std::logic_error("OverlapGrid::overlap: this grid has no overlap values");
+  const GridSpec& g = storage_->spec;
+  if (!g.containsXY(x, y) || !std::isfinite(theta)) return 0.0f;
+  const double fx = std::min(std::max((x - g.originX) / g.cell, 0.0), g.nx - 1.0);
+  const double fy = std::min(std::max((y - g.originY) / g.cell, 0.0), g.ny - 1.0);
+  double ft = std::fmod(theta / kTwoPi * g.orientations, g.orientations);
+  if (ft < 0) ft += g.orientations;
+  const int x0 = std::min(static_cast<int>(fx), std::max(g.nx - 2, 0));
+  const int y0 = std::min(static_cast<int>(fy), std::max(g.ny - 2, 0));
+  const int x1 = std::min(x0 + 1, g.nx - 1), y1 = std::min(y0 + 1, g.ny - 1);
+  const int j0 = static_cast<int>(ft) % g.orientations, j1 = (j0 + 1) % g.orientations;
+  const double wx = fx - x0, wy = fy - y0, wt = ft - std::floor(ft);
+  const float* c = storage_->overlap;
+  auto at = [&](int ix, int iy, int j) { return static_cast<double>(c[g.index(ix, iy, j)]); };
+  auto slice = [&](int j) {
+    return (1 - wy) * ((1 - wx) * at(x0, y0, j) + wx * at(x1, y0, j)) +
+           wy * ((1 - wx) * at(x0, y1, j) + wx * at(x1, y1, j));
+  };
+  return static_cast<float>((1 - wt) * slice(j0) + wt * slice(j1));
+}
+
+std::array<double, 3> OverlapGrid::classFractions() const {
+  std::array<std::size_t, 4> counts{};
+  const std::size_t n = storage_->spec.size();
+  for (std::size_t i = 0; i < n; ++i) ++counts[packedCode(storage_->classes, i)];
+  const double total = static_cast<double>(n);
+  return {counts[0] / total, counts[1] / total, counts[2] / total};
+}
+
+}  // namespace dmg

@@ -1,0 +1,66 @@
+// Polygon worlds in YAML: obstacles drawn directly in world coordinates (metres).
+//   polygons:
+//     - outer: [[x, y], ...]          # any orientation, at least 3 points
+//       holes: [[[x, y], ...], ...]   # optional
+//   bounds: [min_x, min_y, max_x, max_y]   # optional; else the obstacles' bounding box
+//   name: ...                              # optional
+// Overlapping polygons are allowed: the world is their union (normalize()).
+#include <yaml-cpp/yaml.h>
+
+#include <stdexcept>
+#include <string>
+
+#include "io/detail/world_detail.hpp"
+#include "io/detail/yaml_fields.hpp"
+
+namespace dmg::detail {
+
+World loadPolygonWorld(const std::string& path, const YAML::Node& root) {
+  const YamlFields f(path);
+  f.checkKeys(root, "", {"polygons", "bounds", "name"}, "a polygon world");
+  const YAML::Node list = f.require(root, "polygons", "a list of {outer, holes}");
+  if (!list.IsSequence())
+    f.fail("polygons", list, "expected a list of {outer, holes}, got " + YamlFields::describe(list));
+  PolygonSet raw;
+  raw.reserve(list.size());
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string field = "polygons[" + std::to_string(i) + "]";
+    const YAML::Node item = list[i];
+    if (!item.IsMap())
+      f.fail(field, item, "expected a mapping {outer, holes}, got " + YamlFields::describe(item));
+    f.checkKeys(item, field, {"outer", "holes"}, "a polygon");
+    Polygon poly;
+    poly.outer = f.ring(f.require(item, "outer", "a list of at least 3 points"), field + ".outer");
+    if (f.has(item, "holes")) {
+      const YAML::Node holes = item["holes"];
+      if (!holes.IsSequence())
+        f.fail(field + ".holes", holes, "expected a list of rings, got " + YamlFields::describe(holes));
+      for (std::size_t h = 0; h < holes.size(); ++h)
+        poly.holes.push_back(f.ring(holes[h], field + ".holes[" + std::to_string(h) + "]"));
+    }
+    raw.push_back(std::move(poly));
+  }
+  World world;
+  world.source = path;
+  try {
+    world.obstacles = verifiedUnion(raw);
+  } catch (const std::exception& e) {
+    f.fail("polygons", list, std::string("invalid polygons: ") + e.what());
+  }
+  if (f.has(root, "bounds")) {
+    const YAML::Node b = root["bounds"];
+    if (!b.IsSequence() || b.size() != 4)
+      f.fail("bounds", b, "expected [min_x, min_y, max_x, max_y], got " + YamlFields::describe(b));
+    world.extent = {f.number(b[0], "bounds[0]"), f.number(b[1], "bounds[1]"),
+                    f.number(b[2], "bounds[2]"), f.number(b[3], "bounds[3]")};
+    if (!(world.extent.minX < world.extent.maxX && world.extent.minY < world.extent.maxY))
+      f.fail("bounds", b, "expected min_x < max_x and min_y < max_y");
+  } else {
+    if (world.obstacles.empty())
+      f.fail("bounds", root, "missing; expected bounds when there are no obstacles");
+    world.extent = bounds(world.obstacles);
+  }
+  return world;
+}
+
+}  // namespace dmg::detail

@@ -1,0 +1,67 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dmg/core/grid.hpp"
+
+using dmg::Field;
+using dmg::GridSpec;
+
+GTEST_TEST(GridSpec, CenteredPutsMiddleCellOnOrigin) {
+  const GridSpec g = GridSpec::centered(8, 6, 4, 0.5);
+  EXPECT_DOUBLE_EQ(g.x(4), 0.0);
+  EXPECT_DOUBLE_EQ(g.y(3), 0.0);
+  EXPECT_EQ(g.index(1, 2, 3), (3u * 6 + 2) * 8 + 1);
+  EXPECT_DOUBLE_EQ(g.cellVolume(), 0.25 * dmg::kTwoPi / 4);
+}
+
+GTEST_TEST(GridSpec, ValidateNamesTheField) {
+  GridSpec g = GridSpec::centered(8, 6, 0, 0.5);
+  EXPECT_THROW(
+      {
+        try {
+          g.validate();
+        } catch (const std::invalid_argument& e) {
+          EXPECT_NE(std::string(e.what()).find("orientations"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      std::invalid_argument);
+  g.orientations = 3;
+  g.cell = -1;
+  EXPECT_THROW(g.validate(), std::invalid_argument);
+  g.cell = 1;
+  EXPECT_NO_THROW(g.validate());
+}
+
+GTEST_TEST(Field, MassIsTheHaarSum) {
+  Field<double> f(GridSpec::centered(4, 4, 8, 0.25), 2.0);
+  // 16 cells × 8 slices × value 2 × cell² 1/16 × 2π/8 = 4π.
+  EXPECT_NEAR(f.mass(), 4 * M_PI, 1e-12);
+}
+
+GTEST_TEST(Field, TrilinearSampleMatchesHandInterpolation) {
+  Field<double> f(GridSpec::centered(4, 4, 4, 1.0));
+  // f = x + 2y + 10 j on the samples: trilinear interpolation reproduces it inside.
+  for (int j = 0; j < 4; ++j)
+    for (int iy = 0; iy < 4; ++iy)
+      for (int ix = 0; ix < 4; ++ix) f(ix, iy, j) = f.spec().x(ix) + 2 * f.spec().y(iy) + 10 * j;
+  const double theta = dmg::kTwoPi / 4 * 1.25;  // a quarter of the way from j=1 to j=2
+  EXPECT_NEAR(f.sample(0.3, -0.7, theta), 0.3 - 1.4 + 12.5, 1e-12);
+  // θ wraps: between j = 3 and j = 0 (value 30 → 0).
+  EXPECT_NEAR(f.sample(0, 0, dmg::kTwoPi * (3.5 / 4)), 15.0, 1e-12);
+  EXPECT_NEAR(f.sample(0, 0, -dmg::kTwoPi * (0.5 / 4)), 15.0, 1e-12);
+  // Outside the box: zero.
+  EXPECT_EQ(f.sample(5.0, 0, 0), 0.0);
+  EXPECT_TRUE(f.spec().containsXY(-2.5, 1.5));
+  EXPECT_FALSE(f.spec().containsXY(-2.6, 0));
+}
+
+GTEST_TEST(Field, QuadraticDeviationIsTheRatioOfSquaredNorms) {
+  const GridSpec g = GridSpec::centered(2, 1, 1, 1.0);
+  Field<double> a(g, std::vector<double>{3, 4});
+  Field<double> b(g, std::vector<double>{3, 5});
+  EXPECT_NEAR(dmg::quadraticDeviation(a, b), 1.0 / 25.0, 1e-15);
+  Field<double> other(GridSpec::centered(1, 2, 1, 1.0));
+  EXPECT_THROW(dmg::quadraticDeviation(a, other), std::invalid_argument);
+}

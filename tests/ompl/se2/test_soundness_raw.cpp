@@ -1,0 +1,1134 @@
+// Soundness of the grid-first validity checker against a truth that shares no code with the
+// library: this test reads the raw files itself (the .cfg, ROS map YAML + PGM, polygon world
+// YAML, robot YAML) with its own small parsers and decides "the robot at (x, y, θ) touches the
+// obstacles" with its own exact predicates, so a bug in the library's readers, its union, its
+// rasterizer, its FCL wrapper or Boost.Geometry cannot hide behind an identical bug in the
+// reference (tests/ompl/se2/test_grid_soundness.cpp compares with the library's own FCL check).
+//
+// The truth, for closed sets (touching counts):
+//   collides ⇔ a robot edge meets an obstacle boundary edge (segment–segment, collinear
+//              overlap included) || a robot vertex lies in the obstacles (winding number with
+//              the non-zero rule, holes subtracted; for ROS maps: inside a closed obstacle
+//              pixel square) || an obstacle boundary vertex lies in the robot.
+// Two closed planar regions meet iff their boundaries meet or one holds a point of the other,
+// and when the boundaries do not meet each connected piece of one lies wholly inside or
+// outside the other, so one vertex per piece decides; every boundary vertex is tested anyway.
+// Orientation signs are computed in doubles: a state within ~1e-15 m of touching could be
+// misjudged. No state is sampled on purpose at a touching pose: the smallest offset from a
+// contact found by bisection is 1e-6 m, and uniform samples touch with probability zero.
+//
+// States per problem, θ uniform: uniform in the volume; near obstacle boundaries (a point on
+// a raw boundary edge offset by up to r_max + 2 cells); and a contact found by bisection
+// along a random ray from a free state, offset by ±ε, ε log-uniform in [1e-6 m, the grid's
+// margin]. Checked at side/400 × 72 (as test_grid_soundness.cpp) and at the planning default
+// side/1024 × 144 (planningGridOptions()). Asserted: zero wrong answers of the checker in
+// either direction, zero grid-Free states that collide, zero grid-Collision states that are
+// free, and that each counted category is populated, so no zero is vacuous.
+//
+// Thin wedges: cspace.hpp's margin argument holds for obstacle corners wider than
+// α = 3.2e-6 rad (a pixel must see α·δ²/(8h²) > kTouchedCoverage of the corner). A world
+// written by this test holds wedges of 0.5°, 0.05° and 4e-6 rad (covered: asserted), another
+// wedges of 1e-7, 1e-9 and 1e-11 rad (below the documented resolution: counts printed only).
+// Measured (10^6 states): none wrong up to 1e-7 rad; at 1e-9 rad ~1% of the tip states and at
+// 1e-11 rad every colliding one are answered valid from a Free sample (the library's FCL
+// agrees with the truth there: the grid's raster does not see the sliver).
+//
+// The twins of library code here (INI/YAML/PGM reading, winding numbers, segment tests) are
+// intended: the reference must not share code with what it checks.
+//
+// Environment: DMG_SOUNDNESS_STATES = uniform states per problem (default 150000); the other
+// sets scale with it: half as many near-boundary states, n/50 ray contacts and n/150 contacts
+// per wedge tip (two states each).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/util/Console.h>
+
+#include "dmg/cspace/cspace.hpp"
+#include "dmg/ompl/se2/grid_validity_checker.hpp"
+#include "dmg/ompl/se2/planning.hpp"
+#include "dmg/io/world.hpp"
+#include "support/bundled_problems.hpp"
+#include "support/world_files.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace ob = ompl::base;
+constexpr double kPi = 3.14159265358979323846;
+
+// ---- raw geometry: the exact predicates of the truth ------------------------------------
+
+struct Pt {
+  double x, y;
+};
+using Ring = std::vector<Pt>;
+
+struct Box {
+  double minX = 1e300, minY = 1e300, maxX = -1e300, maxY = -1e300;
+  void add(Pt p) {
+    minX = std::min(minX, p.x), minY = std::min(minY, p.y);
+    maxX = std::max(maxX, p.x), maxY = std::max(maxY, p.y);
+  }
+  bool overlaps(const Box& o) const {
+    return minX <= o.maxX && o.minX <= maxX && minY <= o.maxY && o.minY <= maxY;
+  }
+  bool contains(Pt p) const { return minX <= p.x && p.x <= maxX && minY <= p.y && p.y <= maxY; }
+};
+
+double orient(Pt o, Pt a, Pt b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
+
+/// p on the closed segment ab, given that o, a, b are collinear.
+bool withinBox(Pt a, Pt b, Pt p) {
+  return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y &&
+         p.y <= std::max(a.y, b.y);
+}
+
+/// Closed segments ab and cd share a point (proper crossing, an endpoint on the other segment,
+/// or collinear overlap).
+bool segmentsMeet(Pt a, Pt b, Pt c, Pt d) {
+  const double d1 = orient(c, d, a), d2 = orient(c, d, b);
+  const double d3 = orient(a, b, c), d4 = orient(a, b, d);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
+    return true;
+  return (d1 == 0 && withinBox(c, d, a)) || (d2 == 0 && withinBox(c, d, b)) ||
+         (d3 == 0 && withinBox(a, b, c)) || (d4 == 0 && withinBox(a, b, d));
+}
+
+bool onRing(const Ring& r, Pt p) {
+  for (std::size_t i = 0, n = r.size(); i < n; ++i) {
+    const Pt a = r[i], b = r[(i + 1) % n];
+    if (orient(a, b, p) == 0 && withinBox(a, b, p)) return true;
+  }
+  return false;
+}
+
+/// Winding number of the closed ring r around p (p not on r).
+int winding(const Ring& r, Pt p) {
+  int w = 0;
+  for (std::size_t i = 0, n = r.size(); i < n; ++i) {
+    const Pt a = r[i], b = r[(i + 1) % n];
+    if (a.y <= p.y) {
+      if (b.y > p.y && orient(a, b, p) > 0) ++w;
+    } else if (b.y <= p.y && orient(a, b, p) < 0) {
+      --w;
+    }
+  }
+  return w;
+}
+
+/// The closed region a ring encloses by the non-zero rule.
+bool ringHolds(const Ring& r, Pt p) { return onRing(r, p) || winding(r, p) != 0; }
+
+struct RawPolygon {
+  Ring outer;
+  std::vector<Ring> holes;
+  Box box;
+};
+
+/// The closure of (outer minus holes): a point on any ring counts, which is right when every
+/// hole lies inside its outer ring and holes do not cross (checked when the world is read).
+bool polygonHolds(const RawPolygon& poly, Pt p) {
+  if (!poly.box.contains(p)) return false;
+  if (onRing(poly.outer, p)) return true;
+  for (const Ring& h : poly.holes)
+    if (onRing(h, p)) return true;
+  if (winding(poly.outer, p) == 0) return false;
+  for (const Ring& h : poly.holes)
+    if (winding(h, p) != 0) return false;
+  return true;
+}
+
+// ---- raw files -------------------------------------------------------------------------
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+
+std::string unquote(std::string s) {
+  s = trim(s);
+  if (s.size() >= 2 && (s.front() == '"' || s.front() == '\'') && s.back() == s.front())
+    s = s.substr(1, s.size() - 2);
+  return s;
+}
+
+double number(const std::string& text, const std::string& what) {
+  const std::string t = unquote(text);
+  char* end = nullptr;
+  const double v = std::strtod(t.c_str(), &end);
+  if (t.empty() || end != t.c_str() + t.size() || !std::isfinite(v))
+    throw std::runtime_error(what + ": expected a number, got '" + t + "'");
+  return v;
+}
+
+/// [problem] of an OMPL.app .cfg: key → value (';' and '#' start comments).
+std::map<std::string, std::string> readCfgProblem(const std::string& path) {
+  std::istringstream in(readText(path));
+  std::map<std::string, std::string> keys;
+  std::string line, section;
+  while (std::getline(in, line)) {
+    line = trim(line.substr(0, line.find_first_of(";#")));
+    if (line.empty()) continue;
+    if (line.front() == '[') {
+      section = trim(line.substr(1, line.find(']') - 1));
+      continue;
+    }
+    const auto eq = line.find('=');
+    if (section == "problem" && eq != std::string::npos)
+      keys[trim(line.substr(0, eq))] = trim(line.substr(eq + 1));
+  }
+  return keys;
+}
+
+/// The YAML subset the bundled files use: top-level `key: value` where the value is a scalar,
+/// a flow list (possibly over several lines) or an indented block (kept as text). Comments
+/// ('#' to the end of a line) are dropped.
+std::map<std::string, std::string> readYamlTop(const std::string& path) {
+  std::istringstream in(readText(path));
+  std::map<std::string, std::string> keys;
+  std::string line, current;
+  while (std::getline(in, line)) {
+    line = line.substr(0, line.find('#'));
+    if (trim(line).empty()) continue;
+    if (!std::isspace(static_cast<unsigned char>(line[0])) && line[0] != '-') {
+      const auto colon = line.find(':');
+      if (colon == std::string::npos) throw std::runtime_error(path + ": expected 'key: value'");
+      current = trim(line.substr(0, colon));
+      keys[current] = line.substr(colon + 1);
+    } else {
+      if (current.empty()) throw std::runtime_error(path + ": indented text before any key");
+      keys[current] += "\n" + line;
+    }
+  }
+  return keys;
+}
+
+/// A nested flow list of numbers: [1, [2, 3], ...].
+struct Node {
+  bool isList = false;
+  double value = 0;
+  std::vector<Node> items;
+};
+
+Node parseFlow(const std::string& s, std::size_t& i, const std::string& what) {
+  auto skip = [&] {
+    while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+  };
+  skip();
+  Node n;
+  if (i < s.size() && s[i] == '[') {
+    n.isList = true;
+    ++i;
+    skip();
+    if (i < s.size() && s[i] == ']') return ++i, n;
+    while (true) {
+      n.items.push_back(parseFlow(s, i, what));
+      skip();
+      if (i < s.size() && s[i] == ',') {
+        ++i;
+      } else if (i < s.size() && s[i] == ']') {
+        ++i;
+        return n;
+      } else {
+        throw std::runtime_error(what + ": expected ',' or ']' in a flow list");
+      }
+    }
+  }
+  const std::size_t start = i;
+  while (i < s.size() && s[i] != ',' && s[i] != ']' && s[i] != '[') ++i;
+  n.value = number(s.substr(start, i - start), what);
+  return n;
+}
+
+Node parseFlowAll(const std::string& s, const std::string& what) {
+  std::size_t i = 0;
+  Node n = parseFlow(s, i, what);
+  if (!trim(s.substr(i)).empty()) throw std::runtime_error(what + ": text after the flow list");
+  return n;
+}
+
+Ring ringOf(const Node& n, const std::string& what) {
+  Ring r;
+  if (!n.isList) throw std::runtime_error(what + ": expected a list of points");
+  for (const Node& p : n.items) {
+    if (!p.isList || p.items.size() != 2 || p.items[0].isList || p.items[1].isList)
+      throw std::runtime_error(what + ": expected [x, y]");
+    r.push_back({p.items[0].value, p.items[1].value});
+  }
+  if (r.size() >= 2 && r.front().x == r.back().x && r.front().y == r.back().y) r.pop_back();
+  if (r.size() < 3) throw std::runtime_error(what + ": fewer than 3 points");
+  return r;
+}
+
+/// `polygons:` as a block list of {outer: [...], holes: [[...], ...]} items (flow lists).
+std::vector<RawPolygon> readPolygonWorld(const std::string& path) {
+  const auto top = readYamlTop(path);
+  const auto it = top.find("polygons");
+  if (it == top.end()) throw std::runtime_error(path + ": no polygons");
+  // Split the block at item markers ("- "), then each item at its keys.
+  std::vector<std::string> items;
+  std::istringstream in(it->second);
+  std::string line;
+  while (std::getline(in, line)) {
+    const std::string t = trim(line);
+    if (t.empty()) continue;
+    if (t[0] == '-') {
+      items.push_back(t.substr(1));
+    } else {
+      if (items.empty()) throw std::runtime_error(path + ": polygons: expected '- outer:'");
+      items.back() += "\n" + t;
+    }
+  }
+  std::vector<RawPolygon> polys;
+  for (const std::string& item : items) {
+    RawPolygon poly;
+    const auto o = item.find("outer:"), h = item.find("holes:");
+    if (o == std::string::npos) throw std::runtime_error(path + ": a polygon without outer");
+    const std::string what = path + ": polygon " + std::to_string(polys.size());
+    const std::size_t oEnd = h != std::string::npos && h > o ? h : item.size();
+    if (!trim(item.substr(0, o)).empty() ||
+        (h != std::string::npos && h < o && !trim(item.substr(0, h)).empty()))
+      throw std::runtime_error(what + ": unexpected text (the truth reads outer and holes)");
+    poly.outer = ringOf(parseFlowAll(item.substr(o + 6, oEnd - o - 6), what), what + " outer");
+    if (h != std::string::npos) {
+      const std::size_t hEnd = o > h ? o : item.size();
+      const Node holes = parseFlowAll(item.substr(h + 6, hEnd - h - 6), what + " holes");
+      if (!holes.isList) throw std::runtime_error(what + ": holes: expected a list of rings");
+      for (const Node& ring : holes.items) poly.holes.push_back(ringOf(ring, what + " hole"));
+    }
+    for (const Pt& p : poly.outer) poly.box.add(p);
+    polys.push_back(std::move(poly));
+  }
+  return polys;
+}
+
+/// P5 (binary) or P2 (ASCII) PGM: width, height, maxval and the samples, row 0 at the top.
+struct Pgm {
+  int width = 0, height = 0, maxval = 0;
+  std::vector<int> samples;
+};
+
+Pgm readPgm(const std::string& path) {
+  const std::string d = readText(path);
+  std::size_t i = 0;
+  auto token = [&] {
+    while (i < d.size()) {
+      if (std::isspace(static_cast<unsigned char>(d[i]))) {
+        ++i;
+      } else if (d[i] == '#') {
+        while (i < d.size() && d[i] != '\n') ++i;
+      } else {
+        break;
+      }
+    }
+    const std::size_t s = i;
+    while (i < d.size() && !std::isspace(static_cast<unsigned char>(d[i])) && d[i] != '#') ++i;
+    return d.substr(s, i - s);
+  };
+  const std::string magic = token();
+  if (magic != "P5" && magic != "P2")
+    throw std::runtime_error(path + ": the truth reads P5/P2 PGM only, got " + magic);
+  Pgm g;
+  g.width = std::stoi(token());
+  g.height = std::stoi(token());
+  g.maxval = std::stoi(token());
+  const std::size_t n = static_cast<std::size_t>(g.width) * static_cast<std::size_t>(g.height);
+  g.samples.resize(n);
+  if (magic == "P2") {
+    for (std::size_t k = 0; k < n; ++k) g.samples[k] = std::stoi(token());
+    return g;
+  }
+  ++i;  // the single whitespace byte after maxval
+  const std::size_t bytes = g.maxval > 255 ? 2 : 1;
+  if (d.size() < i + n * bytes) throw std::runtime_error(path + ": truncated");
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto b0 = static_cast<unsigned char>(d[i + k * bytes]);
+    g.samples[k] = bytes == 1 ? b0 : b0 * 256 + static_cast<unsigned char>(d[i + 2 * k + 1]);
+  }
+  return g;
+}
+
+/// A ROS map read by Nav2's rules (as dmg/io/world.hpp states them): shade = sample / maxval,
+/// occ = negate ? shade : 1 − shade; trinary: occ > occupied_thresh → occupied,
+/// occ < free_thresh → free, else unknown; scale: occupied iff occ > occupied_thresh (a PGM
+/// has no alpha); raw: v = round(255 · shade), 100 → occupied, > 100 → unknown. Unknown
+/// counts as obstacle (the library's default). Samples are read as v / maxval; the bundled
+/// images have maxval 255, where that is also the library's 8-bit value.
+struct RawMap {
+  int width = 0, height = 0;
+  double resolution = 0, originX = 0, originY = 0, yaw = 0;
+  std::vector<std::uint8_t> obstacle;  ///< row 0 = top of the image
+  bool at(int col, int rowFromBottom) const {
+    if (col < 0 || col >= width || rowFromBottom < 0 || rowFromBottom >= height) return false;
+    return obstacle[static_cast<std::size_t>(height - 1 - rowFromBottom) * width + col] != 0;
+  }
+  /// Image-local (metres from the lower-left corner, along the image axes) → world.
+  Pt toWorld(double lx, double ly) const {
+    return {originX + std::cos(yaw) * lx - std::sin(yaw) * ly,
+            originY + std::sin(yaw) * lx + std::cos(yaw) * ly};
+  }
+  Pt toLocal(Pt p) const {
+    const double dx = p.x - originX, dy = p.y - originY;
+    return {std::cos(yaw) * dx + std::sin(yaw) * dy, -std::sin(yaw) * dx + std::cos(yaw) * dy};
+  }
+};
+
+RawMap readRosMap(const std::string& path, const std::map<std::string, std::string>& keys) {
+  auto get = [&](const char* k) {
+    const auto it = keys.find(k);
+    if (it == keys.end()) throw std::runtime_error(path + ": no " + k);
+    return trim(it->second);
+  };
+  RawMap m;
+  m.resolution = number(get("resolution"), path + ": resolution");
+  const Node origin = parseFlowAll(get("origin"), path + ": origin");
+  if (!origin.isList || origin.items.size() != 3) throw std::runtime_error(path + ": origin");
+  m.originX = origin.items[0].value, m.originY = origin.items[1].value;
+  m.yaw = origin.items[2].value;
+  const double occThresh = number(get("occupied_thresh"), path + ": occupied_thresh");
+  const double freeThresh = number(get("free_thresh"), path + ": free_thresh");
+  bool negate = false;
+  if (keys.count("negate")) {
+    const std::string n = unquote(get("negate"));
+    negate = n == "1" || n == "true";
+  }
+  const std::string mode = keys.count("mode") ? unquote(get("mode")) : "trinary";
+  const Pgm img = readPgm((fs::path(path).parent_path() / unquote(get("image"))).string());
+  m.width = img.width, m.height = img.height;
+  m.obstacle.resize(img.samples.size());
+  for (std::size_t k = 0; k < img.samples.size(); ++k) {
+    const double shade = static_cast<double>(img.samples[k]) / img.maxval;
+    const double occ = negate ? shade : 1 - shade;
+    bool obstacle = false;
+    if (mode == "trinary") {
+      obstacle = occ > occThresh || occ >= freeThresh;  // occupied or unknown
+    } else if (mode == "scale") {
+      obstacle = occ > occThresh;
+    } else if (mode == "raw") {
+      obstacle = std::lround(shade * 255) >= 100;  // 100 occupied, above unknown
+    } else {
+      throw std::runtime_error(path + ": mode " + mode);
+    }
+    m.obstacle[k] = obstacle;
+  }
+  return m;
+}
+
+struct RawRobot {
+  Ring points;  ///< body frame
+  double radius = 0;
+};
+
+/// `type: polygon` robots; other types are reported by the caller (empty points).
+RawRobot readRobot(const std::string& path, std::string* skipReason) {
+  RawRobot r;
+  if (fs::path(path).extension() != ".yaml" && fs::path(path).extension() != ".yml") {
+    *skipReason = path + ": the truth reads YAML robots only";
+    return r;
+  }
+  const auto keys = readYamlTop(path);
+  const std::string type = keys.count("type") ? unquote(keys.at("type")) : "";
+  if (type != "polygon") {
+    *skipReason = path + ": robot type '" + type + "' (the truth reads polygon robots only)";
+    return r;
+  }
+  r.points = ringOf(parseFlowAll(keys.at("points"), path + ": points"), path + ": points");
+  for (const Pt& p : r.points) r.radius = std::max(r.radius, std::hypot(p.x, p.y));
+  return r;
+}
+
+// ---- the truth -------------------------------------------------------------------------
+
+struct Segment {
+  Pt a, b;
+  Box box;
+};
+
+/// Obstacles as closed sets with their boundary edges bucketed on a uniform grid.
+class Truth {
+ public:
+  /// Scratch space of one thread: a stamp per edge, so each candidate edge is tested once.
+  struct Scratch {
+    std::vector<std::uint32_t> stamp;
+    std::uint32_t generation = 0;
+    unsigned thread = 0;  ///< which worker of parallelFor owns it
+  };
+
+  Truth(std::vector<RawPolygon> polygons, std::unique_ptr<RawMap> map, RawRobot robot)
+      : polygons_(std::move(polygons)), map_(std::move(map)), robot_(std::move(robot)) {
+    if (map_) {
+      // The boundary of a union of closed squares: the sides of obstacle pixels whose
+      // neighbour across the side is not an obstacle (or lies outside the image).
+      const double h = map_->resolution;
+      for (int r = 0; r < map_->height; ++r)
+        for (int c = 0; c < map_->width; ++c) {
+          if (!map_->at(c, r)) continue;
+          const double x0 = c * h, y0 = r * h, x1 = (c + 1) * h, y1 = (r + 1) * h;
+          if (!map_->at(c, r - 1)) addEdge(map_->toWorld(x0, y0), map_->toWorld(x1, y0));
+          if (!map_->at(c + 1, r)) addEdge(map_->toWorld(x1, y0), map_->toWorld(x1, y1));
+          if (!map_->at(c, r + 1)) addEdge(map_->toWorld(x1, y1), map_->toWorld(x0, y1));
+          if (!map_->at(c - 1, r)) addEdge(map_->toWorld(x0, y1), map_->toWorld(x0, y0));
+        }
+    } else {
+      checkHoles();
+      for (const RawPolygon& p : polygons_) {
+        addRing(p.outer);
+        for (const Ring& hole : p.holes) addRing(hole);
+      }
+    }
+    Box all;
+    for (const Segment& s : edges_) all.add(s.a), all.add(s.b);
+    // Buckets about the robot's radius wide: a placed robot spans a few of them, and each
+    // holds few edges. At most 1024 per side so that huge worlds stay small in memory.
+    bucket_ =
+        std::max({robot_.radius, (all.maxX - all.minX) / 1024, (all.maxY - all.minY) / 1024, 1e-9});
+    bx0_ = all.minX, by0_ = all.minY;
+    nx_ = static_cast<int>((all.maxX - all.minX) / bucket_) + 1;
+    ny_ = static_cast<int>((all.maxY - all.minY) / bucket_) + 1;
+    cells_.resize(static_cast<std::size_t>(nx_) * ny_);
+    polyCells_.resize(cells_.size());
+    for (std::size_t k = 0; k < edges_.size(); ++k)
+      forCells(edges_[k].box, [&](std::size_t c) { cells_[c].push_back(k); });
+    for (std::size_t k = 0; k < polygons_.size(); ++k)
+      forCells(polygons_[k].box, [&](std::size_t c) { polyCells_[c].push_back(k); });
+  }
+
+  const std::vector<Segment>& edges() const { return edges_; }
+  double robotRadius() const { return robot_.radius; }
+
+  /// The closed obstacle set holds p.
+  bool obstacleHolds(Pt p) const {
+    if (map_) {
+      const Pt l = map_->toLocal(p);
+      const double u = l.x / map_->resolution, v = l.y / map_->resolution;
+      const int c = static_cast<int>(std::floor(u)), r = static_cast<int>(std::floor(v));
+      // On a pixel side (u or v integral) the closed squares on both sides hold p.
+      const bool su = u == std::floor(u), sv = v == std::floor(v);
+      return map_->at(c, r) || (su && map_->at(c - 1, r)) || (sv && map_->at(c, r - 1)) ||
+             (su && sv && map_->at(c - 1, r - 1));
+    }
+    const int cx = static_cast<int>(std::floor((p.x - bx0_) / bucket_));
+    const int cy = static_cast<int>(std::floor((p.y - by0_) / bucket_));
+    if (cx < 0 || cy < 0 || cx >= nx_ || cy >= ny_) return false;
+    for (std::size_t k : polyCells_[static_cast<std::size_t>(cy) * nx_ + cx])
+      if (polygonHolds(polygons_[k], p)) return true;
+    return false;
+  }
+
+  /// The robot placed at (x, y, θ) shares a point with the obstacles.
+  bool collides(double x, double y, double theta, Scratch& scratch) const {
+    const double c = std::cos(theta), s = std::sin(theta);
+    Ring placed(robot_.points.size());
+    Box box;
+    for (std::size_t i = 0; i < placed.size(); ++i) {
+      const Pt q = robot_.points[i];
+      placed[i] = {x + c * q.x - s * q.y, y + s * q.x + c * q.y};
+      box.add(placed[i]);
+    }
+    for (const Pt& p : placed)
+      if (obstacleHolds(p)) return true;
+    if (scratch.stamp.size() != edges_.size()) scratch.stamp.assign(edges_.size(), 0);
+    if (++scratch.generation == 0) {
+      std::fill(scratch.stamp.begin(), scratch.stamp.end(), 0);
+      scratch.generation = 1;
+    }
+    bool hit = false;
+    forCells(box, [&](std::size_t cell) {
+      if (hit) return;
+      for (std::size_t k : cells_[cell]) {
+        if (scratch.stamp[k] == scratch.generation) continue;
+        scratch.stamp[k] = scratch.generation;
+        const Segment& e = edges_[k];
+        if (!e.box.overlaps(box)) continue;
+        for (std::size_t i = 0, n = placed.size(); i < n && !hit; ++i)
+          hit = segmentsMeet(placed[i], placed[(i + 1) % n], e.a, e.b);
+        if (hit || ringHolds(placed, e.a)) {
+          hit = true;
+          return;
+        }
+      }
+    });
+    return hit;
+  }
+
+ private:
+  void addEdge(Pt a, Pt b) {
+    Segment s{a, b, {}};
+    s.box.add(a), s.box.add(b);
+    edges_.push_back(s);
+  }
+  void addRing(const Ring& r) {
+    for (std::size_t i = 0; i < r.size(); ++i) addEdge(r[i], r[(i + 1) % r.size()]);
+  }
+  /// polygonHolds() counts hole edges as obstacle: right only when each hole lies inside its
+  /// outer ring and no two of the polygon's rings cross. Refuse anything else rather than
+  /// judge it wrongly.
+  void checkHoles() const {
+    for (std::size_t k = 0; k < polygons_.size(); ++k) {
+      const RawPolygon& p = polygons_[k];
+      std::vector<const Ring*> rings{&p.outer};
+      for (const Ring& h : p.holes) {
+        rings.push_back(&h);
+        for (const Pt& q : h)
+          if (onRing(p.outer, q) || winding(p.outer, q) == 0)
+            throw std::runtime_error("polygon " + std::to_string(k) +
+                                     ": a hole vertex not strictly inside the outer ring");
+      }
+      for (std::size_t i = 0; i < rings.size(); ++i)
+        for (std::size_t j = i + 1; j < rings.size(); ++j)
+          for (std::size_t a = 0; a < rings[i]->size(); ++a)
+            for (std::size_t b = 0; b < rings[j]->size(); ++b)
+              if (segmentsMeet((*rings[i])[a], (*rings[i])[(a + 1) % rings[i]->size()],
+                               (*rings[j])[b], (*rings[j])[(b + 1) % rings[j]->size()]))
+                throw std::runtime_error("polygon " + std::to_string(k) + ": rings meet");
+    }
+  }
+  template <class F>
+  void forCells(const Box& b, F f) const {
+    const int x0 = std::max(0, static_cast<int>(std::floor((b.minX - bx0_) / bucket_)));
+    const int y0 = std::max(0, static_cast<int>(std::floor((b.minY - by0_) / bucket_)));
+    const int x1 = std::min(nx_ - 1, static_cast<int>(std::floor((b.maxX - bx0_) / bucket_)));
+    const int y1 = std::min(ny_ - 1, static_cast<int>(std::floor((b.maxY - by0_) / bucket_)));
+    for (int cy = y0; cy <= y1; ++cy)
+      for (int cx = x0; cx <= x1; ++cx) f(static_cast<std::size_t>(cy) * nx_ + cx);
+  }
+
+  std::vector<RawPolygon> polygons_;
+  std::unique_ptr<RawMap> map_;
+  RawRobot robot_;
+  std::vector<Segment> edges_;
+  double bucket_ = 1, bx0_ = 0, by0_ = 0;
+  int nx_ = 1, ny_ = 1;
+  std::vector<std::vector<std::size_t>> cells_, polyCells_;
+};
+
+struct RawProblem {
+  std::unique_ptr<Truth> truth;
+  Box volume;
+  std::string skip;  ///< non-empty: why the truth cannot judge this problem
+};
+
+RawProblem readRawProblem(const std::string& cfg) {
+  RawProblem p;
+  const auto keys = readCfgProblem(cfg);
+  const fs::path dir = fs::path(cfg).parent_path();
+  auto get = [&](const char* k) {
+    const auto it = keys.find(k);
+    if (it == keys.end()) throw std::runtime_error(cfg + ": no " + std::string(k));
+    return it->second;
+  };
+  p.volume.add(
+      {number(get("volume.min.x"), "volume.min.x"), number(get("volume.min.y"), "volume.min.y")});
+  p.volume.add(
+      {number(get("volume.max.x"), "volume.max.x"), number(get("volume.max.y"), "volume.max.y")});
+  RawRobot robot = readRobot((dir / get("robot")).string(), &p.skip);
+  if (!p.skip.empty()) return p;
+  const std::string world = (dir / get("world")).string();
+  if (fs::path(world).extension() != ".yaml" && fs::path(world).extension() != ".yml") {
+    p.skip = world + ": the truth reads YAML worlds only";
+    return p;
+  }
+  const auto top = readYamlTop(world);
+  if (top.count("image")) {
+    p.truth =
+        std::make_unique<Truth>(std::vector<RawPolygon>{},
+                                std::make_unique<RawMap>(readRosMap(world, top)), std::move(robot));
+  } else {
+    p.truth = std::make_unique<Truth>(readPolygonWorld(world), nullptr, std::move(robot));
+  }
+  return p;
+}
+
+// ---- states ----------------------------------------------------------------------------
+
+struct State {
+  double x, y, theta;
+};
+
+template <class F>
+void parallelFor(std::size_t n, unsigned threads, F f) {
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < threads; ++t)
+    pool.emplace_back([&, t] {
+      Truth::Scratch scratch;
+      scratch.thread = t;
+      for (std::size_t i = n * t / threads, hi = n * (t + 1) / threads; i < hi; ++i) f(i, scratch);
+    });
+  for (auto& th : pool) th.join();
+}
+
+/// Two threads: CI runs tests on 2 cores.
+constexpr unsigned kThreads = 2;
+
+/// A contact found by bisection: the pose at distance t along `dir` from `from` is free for
+/// t <= tFree and collides at tHit, tHit − tFree below 1e-12 m.
+struct Contact {
+  State from;
+  double dx, dy, tFree, tHit;
+  int tag;  ///< which wedge it aimed at (wedge worlds), −1 otherwise
+};
+
+bool inVolume(const Box& v, double x, double y) { return v.contains({x, y}); }
+
+/// Marches from a free pose along (dx, dy) in steps of `step` until the truth collides, then
+/// bisects. Contacts with features thinner than `step` may be skipped; that only picks which
+/// contact is found.
+bool findContact(const Truth& truth, const Box& vol, State from, double dx, double dy, double step,
+                 double maxDistance, Truth::Scratch& scratch, Contact* out) {
+  double lo = 0, hi = -1;
+  for (double t = step; t <= maxDistance; t += step) {
+    const double x = from.x + t * dx, y = from.y + t * dy;
+    if (!inVolume(vol, x, y)) return false;
+    if (truth.collides(x, y, from.theta, scratch)) {
+      hi = t;
+      break;
+    }
+    lo = t;
+  }
+  if (hi < 0) return false;
+  // 1e-12 m: far below the smallest offset (1e-6 m) put on either side of the contact.
+  while (hi - lo > 1e-12) {
+    const double mid = 0.5 * (lo + hi);
+    (truth.collides(from.x + mid * dx, from.y + mid * dy, from.theta, scratch) ? hi : lo) = mid;
+  }
+  *out = {from, dx, dy, lo, hi, -1};
+  return true;
+}
+
+std::vector<Contact> randomContacts(const Truth& truth, const Box& vol, double step, std::size_t n,
+                                    std::uint64_t seed) {
+  std::vector<Contact> out(n);
+  std::vector<std::uint8_t> ok(n, 0);
+  parallelFor(n, kThreads, [&](std::size_t i, Truth::Scratch& scratch) {
+    std::mt19937_64 rng(seed + 7919 * i);
+    std::uniform_real_distribution<double> ux(vol.minX, vol.maxX), uy(vol.minY, vol.maxY),
+        ut(-kPi, kPi);
+    const double diag = std::hypot(vol.maxX - vol.minX, vol.maxY - vol.minY);
+    for (int attempt = 0; attempt < 1000 && !ok[i]; ++attempt) {
+      const State s{ux(rng), uy(rng), ut(rng)};
+      if (truth.collides(s.x, s.y, s.theta, scratch)) continue;
+      const double phi = ut(rng);
+      ok[i] =
+          findContact(truth, vol, s, std::cos(phi), std::sin(phi), step, diag, scratch, &out[i]);
+    }
+  });
+  std::vector<Contact> found;
+  for (std::size_t i = 0; i < n; ++i)
+    if (ok[i]) found.push_back(out[i]);
+  return found;
+}
+
+/// ±ε about each contact, ε log-uniform in [1e-6 m, epsMax]: 1e-6 m keeps every state far
+/// from touching (see the header); epsMax = the grid's margin, the band's half-width.
+std::vector<State> aroundContacts(const std::vector<Contact>& contacts, double epsMax,
+                                  std::mt19937_64& rng, std::vector<int>* tags) {
+  std::uniform_real_distribution<double> ue(std::log(1e-6), std::log(std::max(epsMax, 2e-6)));
+  std::vector<State> s;
+  for (const Contact& c : contacts) {
+    const double eOut = std::exp(ue(rng)), eIn = std::exp(ue(rng));
+    s.push_back(
+        {c.from.x + (c.tFree - eOut) * c.dx, c.from.y + (c.tFree - eOut) * c.dy, c.from.theta});
+    s.push_back({c.from.x + (c.tHit + eIn) * c.dx, c.from.y + (c.tHit + eIn) * c.dy, c.from.theta});
+    if (tags) tags->push_back(c.tag), tags->push_back(c.tag);
+  }
+  return s;
+}
+
+// ---- the check -------------------------------------------------------------------------
+
+using dmg::test::envLong;
+
+struct Tally {
+  std::size_t states = 0, truthFree = 0, truthColliding = 0;
+  std::size_t cls[4] = {0, 0, 0, 0};
+  std::size_t validButColliding = 0, invalidButFree = 0;
+  std::size_t gridFreeColliding = 0, gridCollisionFree = 0;
+  std::size_t wrong() const { return validButColliding + invalidButFree; }
+};
+
+/// A wedge for the wedge worlds: tip, axis (unit, from the tip into the wedge), angle.
+struct Wedge {
+  Pt tip;
+  double ax, ay, angle;
+  std::string label;
+};
+
+struct Options {
+  std::size_t nUniform, nNear, nContacts, nTipContacts;
+  bool assertWedges = true;  ///< false: wedges sharper than the documented assumption
+};
+
+Options defaultOptions() {
+  // 150000 uniform states per problem: the binary runs in ~41 s on 2 cores (measured), ~36 s
+  // of which are the grid builds (the same run at 4000 states), inside CI's ~90 s per binary
+  // even when another test shares the cores. More states cost little; the builds are fixed.
+  const auto n = static_cast<std::size_t>(envLong("DMG_SOUNDNESS_STATES", 150000));
+  return {n, n / 2, std::max<std::size_t>(n / 50, 100), std::max<std::size_t>(n / 150, 50)};
+}
+
+/// Runs the whole comparison for one problem, at both resolutions.
+void checkProblem(const std::string& name, const std::string& cfg, const Options& opt,
+                  const std::vector<Wedge>& wedges = {}) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  RawProblem raw = readRawProblem(cfg);
+  if (!raw.skip.empty()) GTEST_SKIP() << raw.skip;
+  const Truth& truth = *raw.truth;
+  const dmg::Problem problem = dmg::loadProblem(cfg);
+  const Box& vol = raw.volume;
+  const double side = std::max(vol.maxX - vol.minX, vol.maxY - vol.minY);
+  std::mt19937_64 rng(0x7a11 + std::hash<std::string>{}(name));
+
+  // Resolution-independent states: uniform, near the raw boundary, contacts.
+  std::vector<State> uniform(opt.nUniform);
+  std::uniform_real_distribution<double> ux(vol.minX, vol.maxX), uy(vol.minY, vol.maxY),
+      ut(-kPi, kPi), u01(0, 1);
+  for (State& s : uniform) s = {ux(rng), uy(rng), ut(rng)};
+  const double coarseCell = side / 400;
+  std::vector<State> near;
+  {
+    // r_max + 2 cells (of the coarser grid): every pose whose robot can reach the boundary
+    // edge's neighbourhood where the band lies.
+    const double reach = truth.robotRadius() + 2 * coarseCell;
+    std::vector<double> lengths;
+    for (const Segment& e : truth.edges())
+      lengths.push_back(std::hypot(e.b.x - e.a.x, e.b.y - e.a.y));
+    std::discrete_distribution<std::size_t> pick(lengths.begin(), lengths.end());
+    for (std::size_t tries = 0; near.size() < opt.nNear && tries < 100 * opt.nNear; ++tries) {
+      const Segment& e = truth.edges()[pick(rng)];
+      const double t = u01(rng), r = reach * std::sqrt(u01(rng)), phi = 2 * kPi * u01(rng);
+      const double x = e.a.x + t * (e.b.x - e.a.x) + r * std::cos(phi);
+      const double y = e.a.y + t * (e.b.y - e.a.y) + r * std::sin(phi);
+      if (inVolume(vol, x, y)) near.push_back({x, y, ut(rng)});
+    }
+  }
+  // Step of the ray march: a quarter of the finer cell, finer than every bundled wall.
+  const double step = side / 1024 / 4;
+  std::vector<Contact> contacts = randomContacts(truth, vol, step, opt.nContacts, rng());
+  // Wedge worlds: contacts aimed at each tip from within ±60° of its axis, starting r_max + 2
+  // cells away, so that most first contacts are at the tip itself.
+  std::vector<Contact> tipContacts;
+  for (std::size_t w = 0; w < wedges.size(); ++w) {
+    std::vector<Contact> found(opt.nTipContacts);
+    std::vector<std::uint8_t> ok(found.size(), 0);
+    const std::uint64_t seed = rng();
+    parallelFor(found.size(), kThreads, [&](std::size_t i, Truth::Scratch& scratch) {
+      std::mt19937_64 r(seed + 104729 * i);
+      std::uniform_real_distribution<double> ua(-kPi / 3, kPi / 3), uth(-kPi, kPi);
+      for (int attempt = 0; attempt < 100 && !ok[i]; ++attempt) {
+        const double a = ua(r) + std::atan2(wedges[w].ay, wedges[w].ax);
+        const double dx = std::cos(a), dy = std::sin(a);
+        const double back = truth.robotRadius() + 2 * coarseCell;
+        const State s{wedges[w].tip.x - back * dx, wedges[w].tip.y - back * dy, uth(r)};
+        if (!inVolume(vol, s.x, s.y) || truth.collides(s.x, s.y, s.theta, scratch)) continue;
+        ok[i] = findContact(truth, vol, s, dx, dy, step, 2 * back, scratch, &found[i]);
+        found[i].tag = static_cast<int>(w);
+      }
+    });
+    for (std::size_t i = 0; i < found.size(); ++i)
+      if (ok[i]) tipContacts.push_back(found[i]);
+  }
+
+  std::printf(
+      "\n[%s] %zu polygons (library), %zu raw boundary edges, robot r_max %.3f; "
+      "%zu uniform, %zu near-boundary states, %zu ray contacts, %zu tip contacts\n",
+      name.c_str(), problem.world.obstacles.size(), truth.edges().size(), truth.robotRadius(),
+      uniform.size(), near.size(), contacts.size(), tipContacts.size());
+
+  struct Resolution {
+    const char* label;
+    int cellsPerSide, orientations;
+  };
+  const dmg::CspaceOptions planning = dmg::planningGridOptions();
+  for (const Resolution& res :
+       {Resolution{"side/400 x 72", 400, 72},
+        Resolution{"planning default", planning.cellsPerSide, planning.orientations}}) {
+    dmg::CspaceOptions o;
+    o.cell = side / res.cellsPerSide;
+    o.orientations = res.orientations;
+    o.storeOverlap = false;
+    o.progress = false;
+    o.threads = kThreads;
+    auto grid = std::make_shared<const dmg::OverlapGrid>(
+        dmg::buildOverlapGrid(problem.world, problem.robot, problem.bounds, o));
+    const double margin = grid->info().margin;
+    auto space = std::make_shared<ob::SE2StateSpace>();
+    space->setBounds(dmg::realVectorBounds(problem.bounds));
+    auto si = std::make_shared<ob::SpaceInformation>(space);
+    auto checker =
+        std::make_shared<dmg::GridValidityChecker>(si, grid, problem.world, problem.robot);
+    si->setStateValidityChecker(checker);
+    si->setup();
+
+    std::vector<int> tipTags;
+    const std::vector<State> bisect = aroundContacts(contacts, margin, rng, nullptr);
+    const std::vector<State> tips = aroundContacts(tipContacts, margin, rng, &tipTags);
+    const std::vector<std::pair<const char*, const std::vector<State>*>> sets{
+        {"uniform", &uniform},
+        {"near-boundary", &near},
+        {"bisection", &bisect},
+        {"wedge tips", &tips}};
+    std::printf("  %s: cell %.5f, N %d, margin %.5f\n", res.label, grid->spec().cell,
+                grid->spec().orientations, margin);
+    Tally total;
+    std::vector<Tally> perWedge(wedges.size());
+    std::size_t shown = 0;
+    for (const auto& [label, states] : sets) {
+      if (states->empty()) continue;
+      const std::size_t n = states->size();
+      std::vector<std::uint8_t> collides(n), valid(n), cls(n);
+      std::vector<ob::ScopedState<ob::SE2StateSpace>> omplStates(
+          kThreads, ob::ScopedState<ob::SE2StateSpace>(space));
+      parallelFor(n, kThreads, [&](std::size_t i, Truth::Scratch& scratch) {
+        const State& s = (*states)[i];
+        collides[i] = truth.collides(s.x, s.y, s.theta, scratch);
+        ob::ScopedState<ob::SE2StateSpace>& st = omplStates[scratch.thread];
+        st->setXY(s.x, s.y);
+        st->setYaw(s.theta);
+        valid[i] = si->isValid(st.get());
+        cls[i] = static_cast<std::uint8_t>(grid->classify(s.x, s.y, s.theta));
+      });
+      Tally t;
+      for (std::size_t i = 0; i < n; ++i) {
+        ++t.states;
+        ++(collides[i] ? t.truthColliding : t.truthFree);
+        ++t.cls[cls[i]];
+        const bool wrongValid = valid[i] && collides[i], wrongInvalid = !valid[i] && !collides[i];
+        t.validButColliding += wrongValid;
+        t.invalidButFree += wrongInvalid;
+        t.gridFreeColliding += cls[i] == static_cast<int>(dmg::CellClass::Free) && collides[i];
+        t.gridCollisionFree +=
+            cls[i] == static_cast<int>(dmg::CellClass::Collision) && !collides[i];
+        if (states == &tips) {
+          Tally& w = perWedge[tipTags[i]];
+          ++w.states, ++(collides[i] ? w.truthColliding : w.truthFree), ++w.cls[cls[i]];
+          w.validButColliding += wrongValid, w.invalidButFree += wrongInvalid;
+        }
+        const bool wedgeExcused = !opt.assertWedges;
+        if ((wrongValid || wrongInvalid) && shown < 10) {
+          ++shown;
+          const State& s = (*states)[i];
+          std::printf(
+              "    %s %s state (%.17g, %.17g, %.17g): checker %s, raw truth %s, "
+              "grid class %s, library FCL %s\n",
+              wedgeExcused ? "[below the documented corner angle]" : "WRONG", label, s.x, s.y,
+              s.theta, valid[i] ? "valid" : "invalid", collides[i] ? "colliding" : "free",
+              dmg::toString(static_cast<dmg::CellClass>(cls[i])),
+              checker->collisionChecker().inCollision(s.x, s.y, s.theta) ? "collision" : "free");
+        }
+      }
+      std::printf(
+          "    %-13s %7zu states: truth free %7zu / colliding %7zu; grid free %6.2f%% "
+          "band %6.2f%% collision %6.2f%%; valid-but-colliding %zu, "
+          "invalid-but-free %zu, Free-colliding %zu, Collision-free %zu\n",
+          label, n, t.truthFree, t.truthColliding, 100.0 * t.cls[0] / n, 100.0 * t.cls[1] / n,
+          100.0 * t.cls[2] / n, t.validButColliding, t.invalidButFree, t.gridFreeColliding,
+          t.gridCollisionFree);
+      total.states += t.states, total.truthFree += t.truthFree;
+      total.truthColliding += t.truthColliding;
+      for (int k = 0; k < 4; ++k) total.cls[k] += t.cls[k];
+      total.validButColliding += t.validButColliding, total.invalidButFree += t.invalidButFree;
+      total.gridFreeColliding += t.gridFreeColliding;
+      total.gridCollisionFree += t.gridCollisionFree;
+
+      // Populated categories, so that the zeros below mean something: 5% of the states
+      // free and 5% colliding, and (uniform) 5% of them answered from each grid class.
+      if (states == &uniform) {
+        EXPECT_GT(t.truthFree, n / 20) << res.label << ": too few free uniform states";
+        EXPECT_GT(t.truthColliding, n / 20) << res.label << ": too few colliding states";
+        EXPECT_GT(t.cls[0], n / 20) << res.label << ": too few grid-Free states";
+        EXPECT_GT(t.cls[2], n / 20) << res.label << ": too few grid-Collision states";
+      }
+      if (states == &bisect) {
+        // >= 1000 band states at the default counts (6000 bisection states); a quarter of
+        // them when DMG_SOUNDNESS_STATES asks for fewer.
+        EXPECT_GE(t.cls[1], std::min<std::size_t>(1000, n / 4)) << res.label;
+        EXPECT_GT(t.truthFree, n / 20) << res.label;
+        EXPECT_GT(t.truthColliding, n / 20) << res.label;
+      }
+    }
+    for (std::size_t w = 0; w < wedges.size(); ++w)
+      std::printf(
+          "    wedge %-12s %5zu tip states: truth free %5zu / colliding %5zu, band "
+          "%5zu; valid-but-colliding %zu, invalid-but-free %zu\n",
+          wedges[w].label.c_str(), perWedge[w].states, perWedge[w].truthFree,
+          perWedge[w].truthColliding, perWedge[w].cls[1], perWedge[w].validButColliding,
+          perWedge[w].invalidButFree);
+    std::fflush(stdout);
+    if (opt.assertWedges) {
+      EXPECT_EQ(total.validButColliding, 0u) << res.label
+                                             << ": valid for the checker, "
+                                                "colliding for the raw truth";
+      EXPECT_EQ(total.invalidButFree, 0u) << res.label
+                                          << ": invalid for the checker, free "
+                                             "for the raw truth";
+      EXPECT_EQ(total.gridFreeColliding, 0u) << res.label << ": grid-Free states that collide";
+      EXPECT_EQ(total.gridCollisionFree, 0u) << res.label << ": grid-Collision states, free";
+    }
+  }
+}
+
+// ---- the bundled problems --------------------------------------------------------------
+// Only maps/: the truth's parsers read ROS maps and polygon YAML, not OMPL.app's meshes.
+
+std::vector<std::string> problemFiles() { return dmg::test::bundledProblems(); }
+std::string testName(const std::string& path) { return dmg::test::problemTestName(path); }
+
+TEST(RawSoundnessProblems, MapsHoldTheBundledProblems) {
+  const std::vector<std::string> files = problemFiles();
+  for (const char* p :
+       {"ompl-mazes/normal.cfg", "ompl-mazes/thick.cfg", "worlds/maze.cfg", "worlds/bugtrap.cfg"})
+    EXPECT_NE(std::find(files.begin(), files.end(), std::string(DMG_SOURCE_DIR) + "/maps/" + p),
+              files.end())
+        << p;
+}
+
+class RawSoundness : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RawSoundness, CheckerAgreesWithRawTruth) {
+  checkProblem(testName(GetParam()), GetParam(), defaultOptions());
+}
+
+INSTANTIATE_TEST_SUITE_P(Maps, RawSoundness, ::testing::ValuesIn(problemFiles()),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           return testName(info.param);
+                         });
+
+// ---- the truth on hand-made cases ---------------------------------------------------------
+
+/// Each clause of the truth decides at least one case here, so none of them is dead code.
+RawRobot robotOf(Ring points) {
+  RawRobot r{std::move(points), 0};
+  for (const Pt& p : r.points) r.radius = std::max(r.radius, std::hypot(p.x, p.y));
+  return r;
+}
+
+RawPolygon polygonOf(Ring outer, std::vector<Ring> holes = {}) {
+  RawPolygon p{std::move(outer), std::move(holes), {}};
+  for (const Pt& q : p.outer) p.box.add(q);
+  return p;
+}
+
+TEST(RawSoundnessTruth, DecidesHandMadeCases) {
+  // Binary fractions, so that the touching cases below are exact in doubles.
+  const RawRobot tri = robotOf({{-0.125, -0.125}, {0.125, -0.125}, {0, 0.125}});
+  // The hole clockwise: the non-zero rule does not care about orientation.
+  const RawPolygon square = polygonOf({{0, 0}, {1, 0}, {1, 1}, {0, 1}},
+                                      {{{0.3, 0.3}, {0.3, 0.7}, {0.7, 0.7}, {0.7, 0.3}}});
+  const Truth t({square}, nullptr, tri);
+  Truth::Scratch s;
+  EXPECT_TRUE(t.collides(0.15, 0.15, 0, s));   // wholly inside the material: vertex in obstacle
+  EXPECT_FALSE(t.collides(0.5, 0.5, 0.3, s));  // wholly inside the hole
+  EXPECT_FALSE(t.collides(2, 2, 1, s));        // far away
+  EXPECT_TRUE(t.collides(0.5, 1.125, 0, s));   // base edge on the top edge: touching counts
+  EXPECT_FALSE(t.collides(0.5, 1.125 + 1e-9, 0, s));
+  // A 4 m bar across the square, its ends outside and no vertex of either inside the other:
+  // only the edge–edge clause sees it.
+  const Truth tbar({square}, nullptr, robotOf({{-2, -0.01}, {2, -0.01}, {2, 0.01}, {-2, 0.01}}));
+  EXPECT_TRUE(tbar.collides(0.5, 0.15, 0, s));
+  EXPECT_FALSE(tbar.collides(0.5, 1.5, 0, s));
+
+  // A big robot around a small obstacle: only "an obstacle vertex lies in the robot" sees it.
+  const Truth tb({polygonOf({{0, 0}, {0.01, 0}, {0, 0.01}})}, nullptr,
+                 robotOf({{-5, -5}, {5, -5}, {5, 5}, {-5, 5}}));
+  EXPECT_TRUE(tb.collides(1, 1, 0.2, s));
+  EXPECT_FALSE(tb.collides(20, 20, 0.2, s));
+
+  // A 3 × 2 ROS map, 1 m pixels, origin (10, 20): only the top-left pixel (row 0, col 0) is
+  // occupied, so the obstacle is [10, 11] × [21, 22] (row 0 is the top of the image).
+  auto map = std::make_unique<RawMap>();
+  map->width = 3, map->height = 2, map->resolution = 1, map->originX = 10, map->originY = 20;
+  map->obstacle = std::vector<std::uint8_t>{1, 0, 0, 0, 0, 0};
+  const Truth tm({}, std::move(map), tri);
+  EXPECT_TRUE(tm.collides(10.5, 21.5, 0, s));
+  EXPECT_FALSE(tm.collides(10.5, 20.5, 0, s));
+  EXPECT_TRUE(tm.collides(11.125, 21.5, 0, s));  // the left vertex on the pixel's side
+  EXPECT_FALSE(tm.collides(11.125 + 1e-9, 21.5, 0, s));
+}
+
+// ---- thin wedges -----------------------------------------------------------------------
+
+/// A 10 m × 10 m world: a frame of 0.5 m walls, a 2 m block, and one wedge per angle (3 m
+/// long, tips pointing into open space), with a small L robot; written as the raw files.
+std::vector<Wedge> writeWedgeWorld(const std::string& dir, const std::vector<double>& angles,
+                                   const std::vector<std::string>& labels) {
+  std::vector<Wedge> wedges;
+  std::ostringstream w;
+  w.precision(17);
+  w << "polygons:\n"
+    << "  - outer: [[0, 0], [10, 0], [10, 0.5], [0, 0.5]]\n"
+    << "  - outer: [[0, 9.5], [10, 9.5], [10, 10], [0, 10]]\n"
+    << "  - outer: [[0, 0], [0.5, 0], [0.5, 10], [0, 10]]\n"
+    << "  - outer: [[9.5, 0], [10, 0], [10, 10], [9.5, 10]]\n"
+    << "  - outer: [[6.5, 6.5], [8.5, 6.5], [8.5, 8.5], [6.5, 8.5]]\n";
+  for (std::size_t k = 0; k < angles.size(); ++k) {
+    // Wedge k: tip at (2 + 1.5 k, 2), axis pointing up-right, length 3 m.
+    const double axis = kPi / 2 - 0.3 * static_cast<double>(k), len = 3;
+    const Pt tip{2.0 + 1.5 * static_cast<double>(k), 2.0};
+    const double half = angles[k] / 2;
+    const Pt a{tip.x + len * std::cos(axis - half), tip.y + len * std::sin(axis - half)};
+    const Pt b{tip.x + len * std::cos(axis + half), tip.y + len * std::sin(axis + half)};
+    w << "  - outer: [[" << tip.x << ", " << tip.y << "], [" << a.x << ", " << a.y << "], [" << b.x
+      << ", " << b.y << "]]\n";
+    wedges.push_back({tip, std::cos(axis), std::sin(axis), angles[k], labels[k]});
+  }
+  dmg::test::writeFile(dir, "wedges.yaml", w.str());
+  dmg::test::writeFile(dir, "robot.yaml",
+                       "type: polygon\npoints: [[-0.3, -0.2], [0.3, -0.2], [0.3, 0.0], "
+                       "[-0.1, 0.0], [-0.1, 0.2], [-0.3, 0.2]]\n");
+  dmg::test::writeFile(dir, "wedges.cfg",
+                       "[problem]\nrobot = robot.yaml\nworld = wedges.yaml\nstart.x = 1\n"
+                       "start.y = 1\ngoal.x = 9\ngoal.y = 9\nvolume.min.x = 0\n"
+                       "volume.min.y = 0\nvolume.max.x = 10\nvolume.max.y = 10\n");
+  return wedges;
+}
+
+TEST(RawSoundnessWedges, WedgesTheMarginArgumentCovers) {
+  // 0.5°, 0.05° and 4e-6 rad: all wider than cspace.hpp's 3.2e-6 rad, so asserted.
+  const std::string dir = dmg::test::scratchDir();
+  const auto wedges = writeWedgeWorld(dir, {0.5 * kPi / 180, 0.05 * kPi / 180, 4e-6},
+                                      {"0.5deg", "0.05deg", "4e-6rad"});
+  checkProblem("wedges_covered", dir + "/wedges.cfg", defaultOptions(), wedges);
+}
+
+TEST(RawSoundnessWedges, WedgesSharperThanTheDocumentedAngle) {
+  // 1e-7, 1e-9 and 1e-11 rad: below cspace.hpp's 3.2e-6 rad, where the margin argument makes
+  // no promise; wrong answers are printed, not asserted.
+  const std::string dir = dmg::test::scratchDir();
+  const auto wedges = writeWedgeWorld(dir, {1e-7, 1e-9, 1e-11}, {"1e-7rad", "1e-9rad", "1e-11rad"});
+  Options o = defaultOptions();
+  o.assertWedges = false;
+  checkProblem("wedges_sharp", dir + "/wedges.cfg", o, wedges);
+}
+
+}  // namespace
