@@ -15,30 +15,6 @@
 
 namespace dmg {
 
-// ---- Pose2 ---------------------------------------------------------------------------------
-
-Pose2 Pose2::operator*(const Pose2& b) const {
-  const double c = std::cos(theta), s = std::sin(theta);
-  return {x + c * b.x - s * b.y, y + s * b.x + c * b.y, theta + b.theta};
-}
-
-Pose2 Pose2::inverse() const {
-  const double c = std::cos(theta), s = std::sin(theta);
-  return {-(c * x + s * y), -(-s * x + c * y), -theta};
-}
-
-std::array<double, 2> Pose2::apply(double px, double py) const {
-  const double c = std::cos(theta), s = std::sin(theta);
-  return {x + c * px - s * py, y + s * px + c * py};
-}
-
-double wrapAngle(double theta) {
-  if (!std::isfinite(theta)) return theta;
-  double r = std::remainder(theta, kTwoPi);  // [−π, π]
-  if (r <= -kTwoPi / 2) r += kTwoPi;
-  return r;
-}
-
 // ---- VGT geometry --------------------------------------------------------------------------
 
 namespace {

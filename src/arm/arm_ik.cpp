@@ -23,7 +23,6 @@
 namespace dmg {
 namespace {
 
-constexpr double kPi = kTwoPi / 2;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Convolved tails are computed at padding 2, radial oversampling 2 (arm_density.hpp: the
@@ -31,24 +30,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// enters the cache digest so that a change of method makes old files stale.
 constexpr std::uint64_t kTailMethod = 0x7461696c2d320202ULL;
 
-/// |a − b| on the circle, for a, b in (−π, π].
-inline double angleGap(double a, double b) {
-  double d = a - b;
-  if (d > kPi) d -= kTwoPi;
-  else if (d < -kPi) d += kTwoPi;
-  return std::abs(d);
-}
-
-/// Every configuration's end frame of one segment in its base frame, index = mixed radix.
-struct EndFrames {
-  std::vector<double> x, y, th, c, s;  // th wrapped to (−π, π]; c, s its cosine and sine
-  std::size_t size() const { return x.size(); }
-  /// e_c⁻¹ q (θ not wrapped).
-  Pose2 remaining(std::size_t i, const Pose2& q) const {
-    const double dx = q.x - x[i], dy = q.y - y[i];
-    return {c[i] * dx + s[i] * dy, -s[i] * dx + c[i] * dy, q.theta - th[i]};
-  }
-};
+/// Every configuration's end frame of one segment in its base frame, index = mixed radix;
+/// θ wrapped to (−π, π].
+using EndFrames = std::vector<RotatedPose2>;
 
 EndFrames enumerateEndFrames(const ArmSegment& seg) {
   std::vector<Pose2> list{Pose2::identity()};
@@ -59,15 +43,9 @@ EndFrames enumerateEndFrames(const ArmSegment& seg) {
       for (int k = 0; k < seg.statesPerModule(); ++k) next.push_back(a * seg.moduleTransform(m, k));
     list.swap(next);
   }
-  EndFrames f;
-  for (auto* v : {&f.x, &f.y, &f.th, &f.c, &f.s}) v->resize(list.size());
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    f.x[i] = list[i].x;
-    f.y[i] = list[i].y;
-    f.th[i] = wrapAngle(list[i].theta);
-    f.c[i] = std::cos(f.th[i]);
-    f.s[i] = std::sin(f.th[i]);
-  }
+  EndFrames f(list.size());
+  for (std::size_t i = 0; i < list.size(); ++i)
+    f[i] = RotatedPose2::of({list[i].x, list[i].y, wrapAngle(list[i].theta)});
   return f;
 }
 
@@ -78,24 +56,26 @@ EndFrames enumerateEndFrames(const ArmSegment& seg) {
 class ExactSolver {
  public:
   ExactSolver(const EndFrames& f, double weight) : weight_(weight) {
-    const auto [xlo, xhi] = std::minmax_element(f.x.begin(), f.x.end());
-    const auto [ylo, yhi] = std::minmax_element(f.y.begin(), f.y.end());
-    x0_ = *xlo;
-    y0_ = *ylo;
-    b_ = std::max({*xhi - *xlo, *yhi - *ylo, 1e-9}) / kBucketsAcross;
-    nbx_ = std::min(kBucketsAcross, static_cast<int>((*xhi - *xlo) / b_)) + 1;
-    nby_ = std::min(kBucketsAcross, static_cast<int>((*yhi - *ylo) / b_)) + 1;
+    const auto byX = [](const RotatedPose2& a, const RotatedPose2& b) { return a.x < b.x; };
+    const auto byY = [](const RotatedPose2& a, const RotatedPose2& b) { return a.y < b.y; };
+    const double xlo = std::min_element(f.begin(), f.end(), byX)->x, xhi = std::max_element(f.begin(), f.end(), byX)->x;
+    const double ylo = std::min_element(f.begin(), f.end(), byY)->y, yhi = std::max_element(f.begin(), f.end(), byY)->y;
+    x0_ = xlo;
+    y0_ = ylo;
+    b_ = std::max({xhi - xlo, yhi - ylo, 1e-9}) / kBucketsAcross;
+    nbx_ = std::min(kBucketsAcross, static_cast<int>((xhi - xlo) / b_)) + 1;
+    nby_ = std::min(kBucketsAcross, static_cast<int>((yhi - ylo) / b_)) + 1;
     std::vector<std::uint32_t> bucket(f.size());
     start_.assign(static_cast<std::size_t>(nbx_) * nby_ + 1, 0);
     for (std::size_t i = 0; i < f.size(); ++i) {
-      bucket[i] = static_cast<std::uint32_t>(cellY(f.y[i]) * nbx_ + cellX(f.x[i]));
+      bucket[i] = static_cast<std::uint32_t>(cellY(f[i].y) * nbx_ + cellX(f[i].x));
       ++start_[bucket[i] + 1];
     }
     for (std::size_t b = 1; b < start_.size(); ++b) start_[b] += start_[b - 1];
     std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
     points_.resize(f.size());
     for (std::size_t i = 0; i < f.size(); ++i)  // increasing i inside each bucket
-      points_[fill[bucket[i]]++] = {f.x[i], f.y[i], f.th[i], static_cast<std::uint32_t>(i)};
+      points_[fill[bucket[i]]++] = {f[i].x, f[i].y, f[i].theta, static_cast<std::uint32_t>(i)};
   }
 
   /// (cost, configuration index); rth in (−π, π].
@@ -107,7 +87,7 @@ class ExactSolver {
       const std::size_t b = static_cast<std::size_t>(iy) * nbx_ + ix;
       for (std::uint32_t p = start_[b]; p < start_[b + 1]; ++p) {
         const Point& q = points_[p];
-        const double cost = std::hypot(q.x - rx, q.y - ry) + weight_ * angleGap(q.th, rth);
+        const double cost = std::hypot(q.x - rx, q.y - ry) + weight_ * angularDistance(q.th, rth);
         if (cost < best || (cost == best && q.index < bestIndex)) best = cost, bestIndex = q.index;
       }
     };
@@ -278,7 +258,7 @@ struct Tail {
     const double reach = posTol + halfDiagonal + slack;
     const double th = wrapAngle(r.theta), angReach = angTol + kPi / g.orientations;
     for (int j = 0; j < g.orientations; ++j)
-      if (angleGap(wrapAngle(g.theta(j)), th) <= angReach && gap(ix, iy, j) <= reach) return true;
+      if (angularDistance(wrapAngle(g.theta(j)), th) <= angReach && gap(ix, iy, j) <= reach) return true;
     return false;
   }
 };
@@ -333,7 +313,7 @@ struct DensityIkSampler::Impl {
     detail::parallelFor(
         static_cast<long>(f.size()),
         [&](long b, long e) {
-          for (long i = b; i < e; ++i) w[i] = t.at(f.remaining(static_cast<std::size_t>(i), q), options.lookup);
+          for (long i = b; i < e; ++i) w[i] = t.at(f[static_cast<std::size_t>(i)].inverseTimes(q), options.lookup);
         },
         options.threads);
   }
@@ -346,14 +326,14 @@ struct DensityIkSampler::Impl {
     std::size_t best = 0;
     double bestD = kInf;
     for (std::size_t i = 0; i < f.size(); ++i) {
-      const double d = std::hypot(f.x[i] - q.x, f.y[i] - q.y);
+      const double d = std::hypot(f[i].x - q.x, f[i].y - q.y);
       if (d < bestD) bestD = d, best = i;
     }
     return best;
   }
 
   Pose2 advance(std::size_t segment, std::size_t c, const Pose2& q) const {
-    Pose2 r = frames[segment].remaining(c, q);
+    Pose2 r = frames[segment][c].inverseTimes(q);
     r.theta = wrapAngle(r.theta);
     return r;
   }
@@ -519,7 +499,7 @@ std::vector<IkSample> DensityIkSampler::best(const Pose2& goal, int k) const {
     const double th = wrapAngle(goal.theta);
     std::vector<std::pair<double, std::size_t>> costs(f.size());
     for (std::size_t i = 0; i < f.size(); ++i)
-      costs[i] = {std::hypot(f.x[i] - goal.x, f.y[i] - goal.y) + m.weight * angleGap(f.th[i], th), i};
+      costs[i] = {std::hypot(f[i].x - goal.x, f[i].y - goal.y) + m.weight * angularDistance(f[i].theta, th), i};
     const std::size_t n = std::min<std::size_t>(k, costs.size());
     std::partial_sort(costs.begin(), costs.begin() + static_cast<std::ptrdiff_t>(n), costs.end());
     for (std::size_t i = 0; i < n; ++i) out.push_back(m.makeSample({costs[i].second}, goal));
@@ -598,7 +578,7 @@ bool DensityIkSampler::reachable(const Pose2& goal, double positionTolerance,
       static_cast<long>(f.size()),
       [&](long b, long e) {
         for (long i = b; i < e && !found.load(std::memory_order_relaxed); ++i)
-          if (t.near(f.remaining(static_cast<std::size_t>(i), q), positionTolerance, orientationTolerance))
+          if (t.near(f[static_cast<std::size_t>(i)].inverseTimes(q), positionTolerance, orientationTolerance))
             found = true;
       },
       m.options.threads);

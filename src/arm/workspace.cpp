@@ -14,31 +14,18 @@ namespace dmg {
 
 namespace {
 
-/// A module transform with its rotation cached; th is kept in [0, 2π).
-struct Frame {
-  double x, y, c, s, th;
-};
+/// A module transform with its rotation cached and θ kept in [0, 2π), the range Binner
+/// works in.
+using Frame = RotatedPose2;
 
+/// a · b with θ kept in [0, 2π) (both factors already are).
 inline Frame compose(const Frame& a, const Frame& b) {
-  Frame r;
-  r.x = a.x + a.c * b.x - a.s * b.y;
-  r.y = a.y + a.s * b.x + a.c * b.y;
-  r.c = a.c * b.c - a.s * b.s;
-  r.s = a.s * b.c + a.c * b.s;
-  r.th = a.th + b.th;
-  if (r.th >= kTwoPi) r.th -= kTwoPi;
+  Frame r = a * b;
+  if (r.theta >= kTwoPi) r.theta -= kTwoPi;
   return r;
 }
 
-constexpr Frame kIdentity{0, 0, 1, 0, 0};
-
-/// θ reduced into [0, 2π), the range Frame and Binner work in.
-double angleInTurn(double theta) {
-  double th = std::fmod(theta, kTwoPi);
-  if (th < 0) th += kTwoPi;
-  if (th >= kTwoPi) th -= kTwoPi;
-  return th;
-}
+constexpr Frame kIdentity{};
 
 Frame toFrame(const Pose2& p) {
   const double th = angleInTurn(p.theta);
@@ -202,7 +189,7 @@ void enumerateRange(const Kinematics& kin, int K, std::uint64_t begin, std::uint
       const Frame& t = last[k];
       const double x = p.x + p.c * t.x - p.s * t.y;
       const double y = p.y + p.s * t.x + p.c * t.y;
-      double th = p.th + t.th;
+      double th = p.theta + t.theta;
       if (th >= kTwoPi) th -= kTwoPi;
       const long idx = bin(x, y, th);
       if (idx < 0)
@@ -351,7 +338,7 @@ std::uint64_t monteCarloInto(const Kinematics& modules, const GridSpec& grid,
             for (int d = 1; d < m; ++d)
               g = compose(g, kin.table[kin.offset[d] +
                                        rng.below(static_cast<std::uint32_t>(kin.states[d]))]);
-            const long idx = bin(g.x, g.y, g.th);
+            const long idx = bin(g.x, g.y, g.theta);
             if (idx < 0)
               ++tally.dropped;
             else if (tally.add(idx))

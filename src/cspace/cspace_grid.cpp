@@ -64,7 +64,7 @@ GridSpec cspaceGrid(const Box2& bounds, const CspaceOptions& options) {
 }
 
 double worstCaseDisplacement(const GridSpec& grid, double rMax) {
-  return grid.cell * std::sqrt(0.5) + 2 * rMax * std::sin(M_PI / (2.0 * grid.orientations));
+  return grid.cell * std::sqrt(0.5) + 2 * rMax * std::sin(kPi / (2.0 * grid.orientations));
 }
 
 OverlapGrid::Storage::~Storage() {

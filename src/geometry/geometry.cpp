@@ -31,8 +31,6 @@ using BPolygon = bg::model::polygon<BPoint, /*ClockWise=*/false, /*Closed=*/true
 using BMulti = bg::model::multi_polygon<BPolygon>;
 using BBox = bg::model::box<BPoint>;
 
-constexpr double kPi = 3.14159265358979323846;
-
 /// Radius factor putting polygon vertices on a larger circle so that every edge (chord of at
 /// most 2π/kCircleVertices, which Boost's join_round guarantees by rounding its step count up)
 /// stays outside the true circle: chord distance r'·cos(π/n) = r. The 1e-12 absorbs the

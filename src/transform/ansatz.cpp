@@ -6,15 +6,6 @@
 namespace dmg {
 namespace {
 
-constexpr double kPi = kTwoPi / 2;
-
-/// a reduced into (−π, π]; values already there are returned unchanged.
-double wrapPi(double a) {
-  if (a > -kPi && a <= kPi) return a;
-  const double r = a - kTwoPi * std::ceil((a - kPi) / kTwoPi);
-  return r <= -kPi ? r + kTwoPi : (r > kPi ? r - kTwoPi : r);
-}
-
 double normalPdf(double u, double sigma) {
   const double z = u / sigma;
   return std::exp(-0.5 * z * z) / (sigma * std::sqrt(kTwoPi));
@@ -23,14 +14,14 @@ double normalPdf(double u, double sigma) {
 }  // namespace
 
 double ansatz(double x, double y, double theta, const AnsatzParams& p) {
-  const double t = wrapPi(theta);
+  const double t = wrapAngle(theta);
   const double c = std::cos(t);
   const double ridge = 0.5 * (1 + c) * p.c1 + 0.5 * (1 - c) * p.c2;
   const double r = std::hypot(x, y);
-  const double phi = wrapPi(std::atan2(y, x));  // atan2 gives −π on the negative x axis
+  const double phi = wrapAngle(std::atan2(y, x));  // atan2 gives −π on the negative x axis
   const double weight = (1 + p.c3 * c) * (1 + p.c3 * c);
   return p.c5 * normalPdf(r - ridge, p.sigma1) * weight *
-         normalPdf(wrapPi(phi - p.c4 * t), p.sigma2);
+         normalPdf(wrapAngle(phi - p.c4 * t), p.sigma2);
 }
 
 template <class T>

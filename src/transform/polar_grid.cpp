@@ -17,12 +17,12 @@ PolarGrid PolarGrid::make(int frameX, int frameY, double cell, int orientations,
   const int n = orientations;
   g.nphi = nphi;
   if (g.nphi == 0) {
-    g.nphi = static_cast<int>(std::ceil(M_PI * std::max(frameX, frameY) / n));
+    g.nphi = static_cast<int>(std::ceil(kPi * std::max(frameX, frameY) / n));
     if (n % 2 == 1 && g.nphi % 2 == 1) ++g.nphi;  // N·N_φ even: −p is a polar point too
   }
   g.angles = n * g.nphi;
   g.dRho = std::min(kTwoPi / (frameX * cell), kTwoPi / (frameY * cell)) / radialOversampling;
-  const double rhoCorner = std::hypot(M_PI / cell, M_PI / cell);
+  const double rhoCorner = std::hypot(kPi / cell, kPi / cell);
   g.radii = nradii ? nradii : static_cast<int>(std::ceil(rhoCorner / g.dRho)) + 2;
   return g;
 }

@@ -58,29 +58,9 @@
 #include <string>
 #include <vector>
 
+#include "dmg/core/se2.hpp"
+
 namespace dmg {
-
-/// An element of SE(2): rotate by theta, then translate by (x, y). theta is not wrapped by
-/// composition (it is the sum of the factors' angles); use wrapAngle() to reduce it.
-struct Pose2 {
-  double x = 0.0;
-  double y = 0.0;
-  double theta = 0.0;
-
-  static Pose2 identity() { return {}; }
-  /// Composition a·b (apply b in a's frame): (p_a + R(θ_a) p_b, θ_a + θ_b).
-  Pose2 operator*(const Pose2& b) const;
-  /// (−R(θ)ᵀ(x, y), −θ).
-  Pose2 inverse() const;
-  /// The world image R(θ)(px, py) + (x, y) of a point given in this frame.
-  std::array<double, 2> apply(double px, double py) const;
-};
-
-inline Pose2 compose(const Pose2& a, const Pose2& b) { return a * b; }
-inline Pose2 inverse(const Pose2& g) { return g.inverse(); }
-
-/// The angle reduced to (−π, π].
-double wrapAngle(double theta);
 
 /// Brute force refuses segments with more configurations than this (2^32).
 constexpr double kMaxBruteForceConfigurations = 4294967296.0;

@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-namespace dmg {
+#include "dmg/core/se2.hpp"
 
-constexpr double kTwoPi = 6.283185307179586476925286766559;
+namespace dmg {
 
 /// The sampling of a function on G_N: translations on a regular grid times N rotations.
 struct GridSpec {

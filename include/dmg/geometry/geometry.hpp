@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "dmg/arm/arm.hpp"  // Pose2
+#include "dmg/core/se2.hpp"
 
 namespace dmg {
 

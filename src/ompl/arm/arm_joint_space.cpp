@@ -25,8 +25,6 @@ namespace og = ::ompl::geometric;
 
 namespace {
 
-constexpr double kPi = kTwoPi / 2;
-
 /// SO2StateSpace's range [−π, π) (its satisfiesBounds and enforceBounds).
 double wrapSo2(double phi) {
   double v = std::fmod(phi, kTwoPi);

@@ -11,12 +11,13 @@
 
 #include "dmg/ompl/se2/state_spaces.hpp"
 
+#include "dmg/core/se2.hpp"
+
 namespace dmg {
 
 namespace ob = ::ompl::base;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 // OMPL accepts fractions in (0, 1); a cell larger than the whole space checks the ends only.
 double usable(double fraction, double extent) {
