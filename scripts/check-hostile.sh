@@ -5,8 +5,8 @@
 # prints one table. Exits non-zero when a harness leaves a finding (crash, leak, timeout or
 # out-of-memory file) or a sanitizer test fails.
 #
-#   scripts/check-hostile.sh [--time SECONDS] [--runs N] [--jobs J] [--only fuzz_a,fuzz_b]
-#                            [--no-tests] [--build-dir DIR]
+#   scripts/check-hostile.sh [--time SECONDS] [--runs N] [--input-timeout S] [--jobs J]
+#                            [--only fuzz_a,fuzz_b] [--no-tests] [--build-dir DIR]
 #
 # --time (or DMG_FUZZ_TIME) is the fuzzing time per harness, default 45 s: with 2 harnesses
 # at a time (--jobs / DMG_FUZZ_JOBS) the ten harnesses take ~4 min, so the whole script stays
@@ -15,7 +15,9 @@
 # later run starts where the last one stopped. Findings of this run: fuzz-findings/<stamp>/.
 # --runs N (or DMG_FUZZ_RUNS) is the long run: each harness goes on until it has executed N
 # inputs, with --time as a ceiling (default then 4 h); readers differ 10x in speed, so a
-# count, not a time, is what gives each the same depth. Run it at low priority with `nice`.
+# count, not a time, is what gives each the same depth. libFuzzer's per-input timeout is wall
+# time: a run under `nice` beside other work starves and reports slow inputs as hangs, so
+# give such a run --input-timeout (seconds, for every harness; 10-20 s by default).
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -23,6 +25,7 @@ TIME=${DMG_FUZZ_TIME:-45}
 JOBS=${DMG_FUZZ_JOBS:-2}
 BUILD=${DMG_HOSTILE_BUILD_DIR:-$ROOT/build-fuzz}
 RUNS=${DMG_FUZZ_RUNS:-0}
+INPUT_TIMEOUT=${DMG_FUZZ_INPUT_TIMEOUT:-0}
 TIME_GIVEN=${DMG_FUZZ_TIME:+1}
 ONLY=""
 RUN_TESTS=1
@@ -32,17 +35,19 @@ die() { echo "check-hostile: $*" >&2; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --time) TIME=${2:?--time needs seconds}; TIME_GIVEN=1; shift 2 ;;
+    --input-timeout) INPUT_TIMEOUT=${2:?--input-timeout needs seconds}; shift 2 ;;
     --runs) RUNS=${2:?--runs needs a count}; shift 2 ;;
     --jobs) JOBS=${2:?--jobs needs a count}; shift 2 ;;
     --only) ONLY=${2:?--only needs harness names}; shift 2 ;;
     --no-tests) RUN_TESTS=0; shift ;;
     --build-dir) BUILD=${2:?--build-dir needs a folder}; shift 2 ;;
-    -h|--help) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
 done
 [[ "$TIME" =~ ^[0-9]+$ && "$TIME" -ge 1 ]] || die "--time: expected whole seconds >= 1, got '$TIME'"
 [[ "$JOBS" =~ ^[0-9]+$ && "$JOBS" -ge 1 ]] || die "--jobs: expected a count >= 1, got '$JOBS'"
+[[ "$INPUT_TIMEOUT" =~ ^[0-9]+$ ]] || die "--input-timeout: expected whole seconds, got '$INPUT_TIMEOUT'"
 [[ "$RUNS" =~ ^[0-9]+$ ]] || die "--runs: expected a count of inputs, got '$RUNS'"
 # A long run by count gets a 4 h ceiling per harness unless --time says otherwise.
 if [ "$RUNS" -gt 0 ] && [ -z "$TIME_GIVEN" ]; then TIME=14400; fi
@@ -133,6 +138,7 @@ mkdir -p "$FINDINGS" "$BUILD/fuzz-corpus"
 run_harness() {
   local spec=$1 name reader maxlen timeout dict maps
   IFS='|' read -r name reader maxlen timeout dict maps <<<"$spec"
+  [ "$INPUT_TIMEOUT" -gt 0 ] && timeout=$INPUT_TIMEOUT
   local corpus=$BUILD/fuzz-corpus/$name out=$FINDINGS/$name seeds=()
   mkdir -p "$corpus" "$out"
   [ -d "$ROOT/fuzz/corpus/${name#fuzz_}" ] && seeds+=("$ROOT/fuzz/corpus/${name#fuzz_}")
@@ -170,7 +176,7 @@ run_harness() {
   echo "$round" >"$out/rounds"
 }
 export -f run_harness
-export BUILD ROOT SEEDS FINDINGS TIME RUNS
+export BUILD ROOT SEEDS FINDINGS TIME RUNS INPUT_TIMEOUT
 
 if [ "$RUNS" -gt 0 ]; then
   echo "check-hostile: fuzzing ${#selected[@]} readers, $RUNS inputs each (at most ${TIME} s), $JOBS at a time"
