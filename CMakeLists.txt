@@ -111,9 +111,14 @@ set_target_properties(dmg_ompl PROPERTIES EXPORT_NAME ompl VERSION ${PROJECT_VER
 target_compile_options(dmg_ompl PRIVATE ${DMG_WARNINGS})
 target_include_directories(dmg_ompl
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-         ${OMPL_INCLUDE_DIRS}
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(dmg_ompl PUBLIC dmg::dmg ${OMPL_LIBRARIES} PRIVATE fcl Boost::headers Threads::Threads)
+# OMPL is public (its types are in our headers). Built here, dmg::ompl uses what find_package
+# found; installed, it names dmg::OMPL, a target the package config makes from the OMPL that
+# the consumer's find_dependency(ompl) finds: an imported ompl::ompl (OMPL >= 1.7) or the
+# OMPL_INCLUDE_DIRS / OMPL_LIBRARIES variables (1.5). No OMPL path is frozen into the package.
+target_link_libraries(dmg_ompl
+  PUBLIC dmg::dmg "$<BUILD_INTERFACE:${OMPL_LIBRARIES}>" $<INSTALL_INTERFACE:dmg::OMPL>
+  PRIVATE fcl Boost::headers Threads::Threads)
 # ompl/se2: rigid bodies in SE(2): FCL worlds, the grid validity checker, motion
 # validation, state spaces, planning contexts and benchmarks.
 target_sources(dmg_ompl PRIVATE
@@ -137,7 +142,7 @@ target_sources(dmg_ompl PRIVATE
   planners/density_lattice_planner.cpp)
 # OMPL's headers are not -Wextra -Wpedantic clean: include them as system headers, here and
 # in every target that links dmg::ompl.
-target_include_directories(dmg_ompl SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
+target_include_directories(dmg_ompl SYSTEM PUBLIC "$<BUILD_INTERFACE:${OMPL_INCLUDE_DIRS}>")
 
 # ---- the command-line tool ----------------------------------------------------------------
 add_executable(dmg_cli src/cli/main.cpp src/cli/convolve_command.cpp src/cli/workspace_command.cpp
