@@ -92,11 +92,16 @@ TEST(Cspace, RotateConvergesToTheExactAreaAsTheCellShrinks) {
   const double exact = exactOverlap(w, r, x, y, theta);
   ASSERT_GT(exact, 0.05);
   ASSERT_LT(exact, 0.95);
-  double previous = 1;
-  for (double cell : {0.1, 0.05, 0.025}) {
+  const auto errorAt = [&](double cell) {
     const OverlapGrid grid = buildOverlapGrid(w, r, Box2{1.6 - cell / 2, 0.8 - cell / 2, 1.6 + cell / 2, 0.8 + cell / 2},
                                               options(OverlapMethod::Rotate, cell, 4));
-    const double error = std::abs(grid.overlapData()[grid.spec().index(0, 0, 1)] - exact);
+    return std::abs(grid.overlapData()[grid.spec().index(0, 0, 1)] - exact);
+  };
+  // The coarsest cell only sets the baseline, so that every asserted step has a real previous
+  // error to beat.
+  double previous = errorAt(0.2);
+  for (double cell : {0.1, 0.05, 0.025}) {
+    const double error = errorAt(cell);
     EXPECT_LT(error, previous * 0.75 + 1e-6) << "cell " << cell;  // O(h): halves, allow noise
     previous = error;
   }
@@ -132,7 +137,10 @@ TEST(Cspace, DmgMethodAgreesWithRotate) {
   }
   const double r2 = num / den;
   std::printf("dmg vs rotate: quadratic deviation r = %.3g, max |Δc| = %.3g\n", r2, worst);
-  EXPECT_LT(r2, 1e-3);
+  // Measured r = 2.0e-5 and max |Δc| = 0.0097 (cell 0.05, 12 orientations): bounds with about
+  // 2x slack; the inputs are fixed, so only rounding varies between runs.
+  EXPECT_LT(r2, 5e-5);
+  EXPECT_LT(worst, 0.02);
   EXPECT_EQ(0, std::memcmp(dmgGrid.classData(), rotate.classData(), rotate.classBytes()))
       << "classes come from the same exact counts whatever the overlap method";
 }

@@ -45,10 +45,16 @@ TEST_P(VsDirect, BothOrdersMatchTheDirectSum) {
   RecordProperty("r12_pad2", std::to_string(r12));
   RecordProperty("r21_pad2", std::to_string(r21));
   RecordProperty("r12_pad4", std::to_string(r12pad4));
-  // The bound, 0.5%; the measured values are printed as test properties.
-  EXPECT_LT(r12, 5e-3);
-  EXPECT_LT(r21, 5e-3);
-  EXPECT_LT(r12pad4, r12);
+  // Bounds: the measured deviation with about 2x slack (the fields have fixed seeds, so the
+  // slack covers only FFT rounding and plan differences, not luck). Measured at the defaults
+  // (float): smooth 4.3e-4 / 4.5e-4 at padding 2 and 4.3e-5 at padding 4; indicator 7.1e-4 /
+  // 7.1e-4 and 3.3e-4. The values of each run are printed as test properties.
+  const double boundPad2 = ind ? 1.5e-3 : 1e-3;
+  const double boundPad4 = ind ? 7e-4 : 1e-4;
+  EXPECT_LT(r12, boundPad2);
+  EXPECT_LT(r21, boundPad2);
+  EXPECT_LT(r12pad4, boundPad4);
+  EXPECT_LT(r12pad4, r12);  // padding is what buys accuracy
   // The two orders really differ (the group is not commutative), by far more than the error.
   EXPECT_GT(dmg::quadraticDeviation(d12, d21), 10 * std::max(r12, r21));
 }

@@ -511,7 +511,10 @@ TEST(PlanCommand, JsonSolvesTheBugTrapWithFewFclChecks) {
     EXPECT_TRUE(j["path_valid"].get<bool>());
     const auto gridChecks = j["grid_checks"].get<std::uint64_t>(), fclChecks = j["fcl_checks"].get<std::uint64_t>();
     EXPECT_GT(gridChecks + fclChecks, 0u);
-    EXPECT_LT(fclChecks, gridChecks + fclChecks);
+    // "Few": FCL answers only states in the near-collision band. Measured over 5 plans of
+    // this problem: 0.07% – 2.1% of the checks; bound 10% (5x the worst seen), since the
+    // planner is randomised and the band is a thin shell around the obstacles.
+    EXPECT_LT(static_cast<double>(fclChecks), 0.10 * static_cast<double>(gridChecks + fclChecks));
     EXPECT_EQ(j["grid_rebuilt"].get<bool>(), run == 0);
     EXPECT_EQ(j["grid_file"], grid);
     ASSERT_GE(j["path"].size(), 2u);
