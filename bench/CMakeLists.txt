@@ -1,4 +1,8 @@
 # Benchmark executables: plain programs that print tables of timings and ratios.
+# Each is also registered with ctest as bench_<name>_smoke: a run of --quick, end to end at
+# small sizes. A smoke test fails when the bench cannot run or finds a wrong answer it checks
+# (bench_validity: an unsound validity answer); the speed goals it prints as "met" /
+# "NOT met" are timings and never fail a test, since these machines are shared and noisy.
 add_executable(bench_convolution bench_convolution.cpp)
 target_compile_options(bench_convolution PRIVATE ${DMG_WARNINGS})
 # tests/support: the same random test fields the tests use.
@@ -7,8 +11,8 @@ target_link_libraries(bench_convolution PRIVATE dmg::dmg Eigen3::Eigen PkgConfig
                                                 Threads::Threads nlohmann_json::nlohmann_json)
 
 # Smoke test (registered when the top level enables testing): --quick takes ~15 s on 2 cores.
-add_test(NAME bench_convolution_quick COMMAND bench_convolution --quick)
-set_tests_properties(bench_convolution_quick PROPERTIES LABELS bench TIMEOUT 120)
+add_test(NAME bench_convolution_smoke COMMAND bench_convolution --quick)
+set_tests_properties(bench_convolution_smoke PROPERTIES LABELS bench TIMEOUT 120)
 
 # Workspace densities of the paper's two arms: accuracy vs Monte Carlo and time vs the floor.
 add_executable(bench_workspace bench_workspace.cpp)
@@ -17,8 +21,8 @@ target_include_directories(bench_workspace PRIVATE ${PROJECT_SOURCE_DIR}/src ${P
 target_compile_definitions(bench_workspace PRIVATE DMG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(bench_workspace PRIVATE dmg::dmg Eigen3::Eigen PkgConfig::FFTW3
                                               Threads::Threads nlohmann_json::nlohmann_json)
-add_test(NAME bench_workspace_quick COMMAND bench_workspace --quick)
-set_tests_properties(bench_workspace_quick PROPERTIES LABELS "bench;workspace" TIMEOUT 300)
+add_test(NAME bench_workspace_smoke COMMAND bench_workspace --quick)
+set_tests_properties(bench_workspace_smoke PROPERTIES LABELS "bench;workspace" TIMEOUT 300)
 
 # C-space grid builds: dmg vs rotate vs their FFT floor, and dmg's accuracy.
 add_executable(bench_cspace bench_cspace.cpp)
@@ -26,8 +30,8 @@ target_compile_options(bench_cspace PRIVATE ${DMG_WARNINGS})
 target_include_directories(bench_cspace PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(bench_cspace PRIVATE DMG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(bench_cspace PRIVATE dmg::dmg PkgConfig::FFTW3 Threads::Threads nlohmann_json::nlohmann_json)
-add_test(NAME bench_cspace_quick COMMAND bench_cspace --quick)
-set_tests_properties(bench_cspace_quick PROPERTIES LABELS bench TIMEOUT 300)
+add_test(NAME bench_cspace_smoke COMMAND bench_cspace --quick)
+set_tests_properties(bench_cspace_smoke PROPERTIES LABELS bench TIMEOUT 300)
 
 # Validity checks: the grid-first checker against FCL only, per bundled problem and resolution.
 add_executable(bench_validity bench_validity.cpp)
@@ -35,8 +39,8 @@ target_compile_options(bench_validity PRIVATE ${DMG_WARNINGS})
 target_compile_definitions(bench_validity PRIVATE DMG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(bench_validity PRIVATE dmg::dmg dmg::ompl nlohmann_json::nlohmann_json)
 # --quick: coarse grids and 2000 states per set; fails on any unsound answer.
-add_test(NAME bench_validity_quick COMMAND bench_validity --quick)
-set_tests_properties(bench_validity_quick PROPERTIES LABELS bench TIMEOUT 300)
+add_test(NAME bench_validity_smoke COMMAND bench_validity --quick)
+set_tests_properties(bench_validity_smoke PROPERTIES LABELS bench TIMEOUT 300)
 
 # Density-guided IK of the paper's two arms against uniform sampling (include/dmg/arm/arm_ik.hpp).
 add_executable(bench_arm_ik bench_arm_ik.cpp)
@@ -44,8 +48,8 @@ target_compile_options(bench_arm_ik PRIVATE ${DMG_WARNINGS})
 target_include_directories(bench_arm_ik PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(bench_arm_ik PRIVATE DMG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(bench_arm_ik PRIVATE dmg::dmg Threads::Threads)
-add_test(NAME bench_arm_ik_quick COMMAND bench_arm_ik --quick)
-set_tests_properties(bench_arm_ik_quick PROPERTIES LABELS bench TIMEOUT 300)
+add_test(NAME bench_arm_ik_smoke COMMAND bench_arm_ik --quick)
+set_tests_properties(bench_arm_ik_smoke PROPERTIES LABELS bench TIMEOUT 300)
 
 # Arm planning among obstacles: DLP and RRTConnect with density / uniform goal sampling.
 add_executable(bench_arm_planning bench_arm_planning.cpp)
@@ -53,5 +57,5 @@ target_compile_options(bench_arm_planning PRIVATE ${DMG_WARNINGS})
 target_compile_definitions(bench_arm_planning PRIVATE DMG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                       DMG_BINARY_DIR="${PROJECT_BINARY_DIR}")
 target_link_libraries(bench_arm_planning PRIVATE dmg::ompl CLI11::CLI11)
-add_test(NAME bench_arm_planning_quick COMMAND bench_arm_planning --quick)
-set_tests_properties(bench_arm_planning_quick PROPERTIES LABELS bench TIMEOUT 120)
+add_test(NAME bench_arm_planning_smoke COMMAND bench_arm_planning --quick)
+set_tests_properties(bench_arm_planning_smoke PROPERTIES LABELS bench TIMEOUT 120)
