@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "dmg/core/grid.hpp"
+#include "support/tent_interpolation.hpp"
 
 using dmg::Field;
 using dmg::GridSpec;
@@ -55,6 +57,29 @@ GTEST_TEST(Field, TrilinearSampleMatchesHandInterpolation) {
   EXPECT_EQ(f.sample(5.0, 0, 0), 0.0);
   EXPECT_TRUE(f.spec().containsXY(-2.5, 1.5));
   EXPECT_FALSE(f.spec().containsXY(-2.6, 0));
+}
+
+// sampleSlice on random (non-linear) values at random points, near and beyond the edges too,
+// against the tent-weighted sum written in tests/support (no shared code). 1e-12: both are
+// sums of four products of doubles of order 1.
+GTEST_TEST(Field, SampleSliceIsTheTentWeightedSumOfTheCentres) {
+  const GridSpec g{7, 5, 3, 0.3, -0.4, 1.1};
+  Field<double> f(g);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> value(-1, 1);
+  for (std::size_t i = 0; i < f.size(); ++i) f.data()[i] = value(rng);
+  std::uniform_real_distribution<double> px(g.originX - 2 * g.cell, g.originX + (g.nx + 1) * g.cell);
+  std::uniform_real_distribution<double> py(g.originY - 2 * g.cell, g.originY + (g.ny + 1) * g.cell);
+  int inside = 0;
+  for (int k = 0; k < 5000; ++k) {
+    const int j = k % g.orientations;
+    const double x = px(rng), y = py(rng);
+    const double expected = dmg::test::tentInterpolation(f, j, x, y);
+    inside += expected != 0.0;
+    EXPECT_NEAR(f.sampleSlice(j, x, y), expected, 1e-12) << "j " << j << " at (" << x << ", " << y << ")";
+  }
+  EXPECT_GT(inside, 1500);  // the box is 35 of the 80 sampled cells: ~2190 points inside
+  EXPECT_LT(inside, 5000);
 }
 
 GTEST_TEST(Field, QuadraticDeviationIsTheRatioOfSquaredNorms) {

@@ -13,6 +13,7 @@
 
 #include "dmg/transform/direct.hpp"
 #include "dmg/core/grid.hpp"
+#include "support/tent_interpolation.hpp"
 
 using dmg::Field;
 using dmg::GridSpec;
@@ -196,8 +197,9 @@ GTEST_TEST(ConvolveRotate, DeltaAtIdentityReturnsF2) {
 }
 
 // A delta at g = (t, A_1): (δ_g * f)(r, A_j) = f(A_1⁻¹(r − t), A_{j−1}), the left translation
-// by g. Expected values come straight from Field::sampleSlice; N = 6 makes A_1 a 60° turn, so
-// the points fall between cell centres. Same tolerances as the identity (only rounding).
+// by g. Expected values come from the tests' own tent-weighted interpolation
+// (tests/support/tent_interpolation.hpp), not from Field::sampleSlice, which the reference
+// convolutions use; N = 6 makes A_1 a 60° turn, so the points fall between cell centres. Same tolerances as the identity (only rounding).
 GTEST_TEST(ConvolveDirect, DeltaAtMotionTranslatesAndRotates) {
   for (const GridSpec& g : {GridSpec::centered(20, 24, 6, 0.1), unaligned(17, 13, 5, 1.0)}) {
     const Field<double> f = bumps<double>(g, 13);
@@ -209,8 +211,8 @@ GTEST_TEST(ConvolveDirect, DeltaAtMotionTranslatesAndRotates) {
       for (int iy = 0; iy < g.ny; ++iy)
         for (int ix = 0; ix < g.nx; ++ix) {
           const double dx = g.cell * (ix - tx), dy = g.cell * (iy - ty);  // r − t
-          expected(ix, iy, j) = f.sampleSlice((j + g.orientations - 1) % g.orientations,
-                                              c * dx + s * dy, -s * dx + c * dy);
+          expected(ix, iy, j) = dmg::test::tentInterpolation(f, (j + g.orientations - 1) % g.orientations,
+                                                             c * dx + s * dy, -s * dx + c * dy);
         }
     EXPECT_LT(maxRelError(dmg::convolveDirect(d, f), expected), 1e-12) << g.describe();
     EXPECT_LT(maxRelError(dmg::convolveRotate(d, f), expected), 1e-12) << g.describe();
