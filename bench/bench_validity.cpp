@@ -124,17 +124,27 @@ Row measure(const std::string& name, const StateSet& set, dmg::PlanningContext& 
   Row r;
   r.set = name;
   std::vector<char> fclValid(states.size()), gridValid(states.size());
-  r.fcl = seconds([&] {
-            for (std::size_t i = 0; i < states.size(); ++i) fclValid[i] = fcl.fclChecker->isValid(states[i]);
-          }) / n;
+  // Both checkers get the same treatment: `reps` passes each, the median taken, and the order
+  // alternating between repetitions, so that neither always runs on caches (FCL's band
+  // structures, the grid's pages) that the other has just warmed.
   grid.resetCounts();
-  std::vector<double> times;
-  for (int k = 0; k < reps; ++k)
-    times.push_back(seconds([&] {
+  std::vector<double> fclTimes, gridTimes;
+  const auto timeFcl = [&] {
+    fclTimes.push_back(seconds([&] {
+      for (std::size_t i = 0; i < states.size(); ++i) fclValid[i] = fcl.fclChecker->isValid(states[i]);
+    }));
+  };
+  const auto timeGrid = [&] {
+    gridTimes.push_back(seconds([&] {
       for (std::size_t i = 0; i < states.size(); ++i) gridValid[i] = grid.gridChecker->isValid(states[i]);
     }));
-  std::sort(times.begin(), times.end());
-  r.grid = times[times.size() / 2] / n;
+  };
+  for (int k = 0; k < reps; ++k) {
+    if (k % 2 == 0) timeFcl(), timeGrid();
+    else timeGrid(), timeFcl();
+  }
+  r.fcl = dmg::bench::median(fclTimes) / n;
+  r.grid = dmg::bench::median(gridTimes) / n;
   r.band = grid.fclAnswers() / (n * reps);
   for (std::size_t i = 0; i < states.size(); ++i) {
     r.unsound += gridValid[i] && !fclValid[i];
@@ -159,10 +169,16 @@ Row measure(const std::string& name, const StateSet& set, dmg::PlanningContext& 
     }));
   std::sort(lookups.begin(), lookups.end());
   r.lookup = lookups[lookups.size() / 2] / n;
-  if (!band.empty())
-    r.fclBand = seconds([&] {
-                  for (const ob::State* s : band) fclValid[0] = fcl.fclChecker->isValid(s);
-                }) / band.size();
+  if (!band.empty()) {
+    std::vector<double> bandTimes;
+    char sink = 0;
+    for (int k = 0; k < reps; ++k)
+      bandTimes.push_back(seconds([&] {
+        for (const ob::State* s : band) sink ^= static_cast<char>(fcl.fclChecker->isValid(s));
+      }));
+    gSink = sink;
+    r.fclBand = dmg::bench::median(bandTimes) / static_cast<double>(band.size());
+  }
   return r;
 }
 
