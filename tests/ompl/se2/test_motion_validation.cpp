@@ -2,6 +2,8 @@
 // segments along the curve (OMPL 1.5.2 counts them from the straight-line distance).
 #include <gtest/gtest.h>
 
+#include <utility>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -44,7 +46,7 @@ void setState(ob::State* state, double x, double y, double theta) {
 // facing the same way. The Dubins curve is a loop of length ~ 2πρ + more; the straight-line
 // distance is 1 m.
 template <class Ours, class Theirs>
-void compareCounts(const char* name) {
+std::pair<double, unsigned> compareCounts(const char* name) {
   auto ours = bounded(std::make_shared<Ours>(2.0), 20.0);
   auto theirs = bounded(std::make_shared<Theirs>(2.0), 20.0);
   for (ob::StateSpace* s : {static_cast<ob::StateSpace*>(ours.get()), static_cast<ob::StateSpace*>(theirs.get())}) {
@@ -68,10 +70,15 @@ void compareCounts(const char* name) {
   EXPECT_GT(oursCount, 3 * theirsCount);
   ours->freeState(a);
   ours->freeState(b);
+  return {length, oursCount};
 }
 
 TEST(StateSpaces, DubinsCountsSegmentsAlongTheCurve) {
-  compareCounts<dmg::DubinsStateSpace, ob::DubinsStateSpace>("Dubins");
+  const auto [length, count] = compareCounts<dmg::DubinsStateSpace, ob::DubinsStateSpace>("Dubins");
+  // README's example: turning around to a point 1 m behind is a 13.57 m curve, checked in 46
+  // segments of 0.30 m (1% of the 20 m space's extent; OMPL 1.5.2 counts 4).
+  EXPECT_NEAR(length, 13.566, 1e-3);
+  EXPECT_EQ(count, 46u);
 }
 
 TEST(StateSpaces, ReedsSheppCountsSegmentsAlongTheCurve) {
