@@ -159,6 +159,19 @@ GTEST_TEST(ArmDensity, Vgt3Plus3MatchesBruteForceOfTheJoinedArm) {
   EXPECT_LT(c.smoothedR, 0.01);
 }
 
+// The same arm at the defaults (padding 3), which users get: measured mass loss 1.08% and
+// smoothed r 0.75%, so the 1% mass goal is not met there (README says so). Bounds about 2x
+// the measured values: they catch a regression at the defaults, not the goal.
+GTEST_TEST(ArmDensity, Vgt3Plus3AtTheDefaultsLosesAboutOnePercent) {
+  const Arm arm = vgt33();
+  const GridSpec g = dmg::reachGrid(arm);
+  const Field<float> w = dmg::armDensity<float>(arm, g);
+  const Comparison c = compareWithJoined(arm, w);
+  EXPECT_GT(c.massRatio, 1.0 - 0.022);
+  EXPECT_LT(c.massRatio, 1.0 + 1e-3);
+  EXPECT_LT(c.smoothedR, 0.015);
+}
+
 // The group is not commutative: W₂ * W₁ (the halves swapped) is another arm. Its distance
 // from the joined arm's brute force must be far above the correct order's.
 GTEST_TEST(ArmDensity, OrderIsBaseFirst) {
