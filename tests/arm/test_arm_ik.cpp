@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -146,6 +147,40 @@ TEST(ArmIk, BeatsUniformSampling) {
     std::nth_element(guided.begin(), guided.begin() + 30, guided.end());
     std::nth_element(uniform.begin(), uniform.begin() + 30, uniform.end());
     EXPECT_LT(guided[30] * 10, uniform[30]) << arm.name << ": guided " << guided[30] << ", uniform " << uniform[30];
+  }
+}
+
+// README's accuracy claim on the paper's two arms (maps/arms): the median position error of
+// the best (by position + weight·orientation) of 10 guided samples, over 40 reachable goals
+// (end frames of random configurations). bench_arm_ik measures it on 200 goals: 1.8 mm for
+// both arms, against 387 / 423 mm for the best of 10 uniform configurations. Bounds: 5 mm
+// (the median of 40 goals scatters more than that of 200; about 3x) and a uniform median
+// above 100 mm, so that the goals are not trivially easy.
+TEST(ArmIk, PaperArmsReachTheirGoalsWithinMillimetres) {
+  for (const char* file : {"vgt12.yaml", "revolute6.yaml"}) {
+    const Arm arm = loadArm(std::string(DMG_SOURCE_DIR) + "/maps/arms/" + file);
+    const DensityIkSampler ik(arm, quiet());
+    const double w = ik.orientationWeight();
+    std::mt19937_64 rng(77);
+    std::vector<double> guided, uniform;
+    for (int t = 0; t < 40; ++t) {
+      const Pose2 goal = arm.forward(randomStates(arm, rng));
+      double bestCost = 1e18, bestPosition = 0, u = 1e18;
+      for (int k = 0; k < 10; ++k) {
+        const IkSample sample = ik.sample(goal, rng);
+        if (cost(sample, w) < bestCost) bestCost = cost(sample, w), bestPosition = sample.positionError;
+        const Pose2 f = arm.forward(randomStates(arm, rng));
+        u = std::min(u, std::hypot(f.x - goal.x, f.y - goal.y));
+      }
+      guided.push_back(bestPosition);
+      uniform.push_back(u);
+    }
+    std::nth_element(guided.begin(), guided.begin() + 20, guided.end());
+    std::nth_element(uniform.begin(), uniform.begin() + 20, uniform.end());
+    std::printf("%s: median position error, best of 10: guided %.2f mm, uniform %.0f mm\n", file,
+                1e3 * guided[20], 1e3 * uniform[20]);
+    EXPECT_LT(guided[20], 5e-3) << file;
+    EXPECT_GT(uniform[20], 0.1) << file;
   }
 }
 
