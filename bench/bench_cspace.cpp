@@ -4,6 +4,10 @@
 //
 //   bench_cspace [--quick] [--json FILE]
 //
+// A second table (not in --quick) builds OMPL's normal maze on a 2048² grid × 72 orientations
+// once, by the default method, and prints its time, the process's peak resident memory and
+// the build's own memory estimate (estimateCspaceMemory), which refuses builds above the limit.
+//
 // Cases: the paper's §4.1 setting (an ellipse among a polygon, 256²×C₁₀, N_φ = 20, paper:
 // 30 s on a 250-MHz SGI for c alone) and OMPL's "normal" maze with our car (450²×72).
 // Our builds also compute the exact-count correlations of the classes: per orientation rotate
@@ -12,6 +16,7 @@
 // (4 + 3) and pays the polar rotation instead.
 // Wall-clock medians; the ratios are what to compare between machines.
 #include <nlohmann/json.hpp>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -86,6 +91,13 @@ double fftFloor(int frameX, int frameY, int orientations, int forward, int inver
   });
 }
 
+/// The process's peak resident set so far, bytes (Linux reports ru_maxrss in KiB).
+double peakResidentBytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return 1024.0 * static_cast<double>(usage.ru_maxrss);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -141,5 +153,29 @@ int main(int argc, char** argv) {
   }
   std::printf("\nfloor r / floor d: the FFTs alone of rotate (5+3 per orientation) and dmg (4+3);\n"
               "r(c): quadratic deviation of dmg's c from rotate's; paper: 30 s for c alone, 256²×C10.\n");
-  return dmg::bench::writeJson(jsonPath, rows, "bench_cspace") ? 0 : 1;
+  nlohmann::json out = {{"builds", rows}};
+  if (!quick) {
+    // The large map last: the cases above peak far lower, so the process's peak is this build's.
+    Case big = mazeCase(2048, 72);
+    dmg::CspaceOptions o;
+    o.cell = big.cell;
+    o.orientations = big.orientations;
+    o.progress = true;
+    const dmg::MemoryEstimate estimate = dmg::estimateCspaceMemory(big.world, big.robot, big.bounds, o);
+    const double before = peakResidentBytes();
+    double built = 0;
+    {
+      dmg::OverlapGrid grid;
+      built = seconds([&] { grid = dmg::buildOverlapGrid(big.world, big.robot, big.bounds, o); });
+    }
+    const double peak = peakResidentBytes();
+    std::printf("\nLarge map: %s, 2048x2048x72 by %s, one build\n", big.name.c_str(),
+                o.method == dmg::OverlapMethod::Rotate ? "rotate" : "dmg");
+    std::printf("  build %.1f s, process peak %.2f GB (%.2f GB before), estimate %.2f GB, peak / estimate %.2f\n",
+                built, peak / 1e9, before / 1e9, static_cast<double>(estimate.total()) / 1e9,
+                peak / static_cast<double>(estimate.total()));
+    out["large_map"] = {{"grid", "2048x2048x72"}, {"build_s", built}, {"peak_bytes", peak},
+                        {"estimate_bytes", estimate.total()}};
+  }
+  return dmg::bench::writeJson(jsonPath, out, "bench_cspace") ? 0 : 1;
 }
