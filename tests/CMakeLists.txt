@@ -28,10 +28,11 @@ function(dmg_add_test path)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-# The installed package works for another CMake project (find_package(dmg), dmg::dmg).
+# The installed package works for another CMake project (find_package(dmg), dmg::dmg and
+# dmg::ompl); the consumer is pointed at the OMPL this build used (scripts/check-ompl.sh).
 add_test(NAME consumer_find_package
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
-                 -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DOMPL_DIR=${ompl_DIR}
                  -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer-test -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 300)
 

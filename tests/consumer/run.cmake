@@ -1,13 +1,19 @@
 # ctest driver: install the built tree into a scratch prefix, then configure, build and run
-# the consumer project against it. Variables: BUILD_DIR, SOURCE_DIR, WORK_DIR.
+# the consumer project against it. Variables: BUILD_DIR, SOURCE_DIR, WORK_DIR, OMPL_DIR.
 file(REMOVE_RECURSE "${WORK_DIR}")
 execute_process(COMMAND ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${WORK_DIR}/prefix"
                 RESULT_VARIABLE rc OUTPUT_QUIET)
 if(rc)
   message(FATAL_ERROR "install failed: ${rc}")
 endif()
+# The consumer's find_dependency(ompl) must find the OMPL this tree was built against, which
+# need not be the system's (OMPL_DIR: the folder of its omplConfig.cmake).
+set(ompl_hint "")
+if(OMPL_DIR)
+  set(ompl_hint "-Dompl_DIR=${OMPL_DIR}")
+endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -S "${SOURCE_DIR}" -B "${WORK_DIR}/build"
-                        "-DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix" -DCMAKE_BUILD_TYPE=Release
+                        "-DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix" -DCMAKE_BUILD_TYPE=Release ${ompl_hint}
                 RESULT_VARIABLE rc)
 if(rc)
   message(FATAL_ERROR "consumer configure failed: ${rc}")

@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include <ompl/config.h>
 #include <ompl/base/DiscreteMotionValidator.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
@@ -42,6 +43,17 @@ void setState(ob::State* state, double x, double y, double theta) {
   s->setYaw(theta);
 }
 
+// What OMPL's own space counts for a curved motion, against ours (the curve length over the
+// longest valid segment). Before 1.7 it follows the straight chord and the heading change,
+// not the curve, and undercounts; from 1.7 on it counts along the curve, as ours does.
+void expectOmplCount(unsigned ours, unsigned theirs) {
+#if OMPL_VERSION_VALUE >= 1007000
+  EXPECT_EQ(ours, theirs);
+#else
+  EXPECT_GT(ours, 3 * theirs);
+#endif
+}
+
 // Segment counts for a motion that turns around: from (10, 10, 0) to a point 1 m behind,
 // facing the same way. The Dubins curve is a loop of length ~ 2πρ + more; the straight-line
 // distance is 1 m.
@@ -63,11 +75,10 @@ std::pair<double, unsigned> compareCounts(const char* name) {
   const unsigned theirsCount = theirs->validSegmentCount(a, b);
   const double segment = ours->getLongestValidSegmentLength();
   EXPECT_EQ(oursCount, static_cast<unsigned>(std::ceil(length / segment)));
-  std::printf("%s: curve length %.3f, segment %.4f: %u segments along the curve, OMPL 1.5.2 %u\n", name,
-              length, segment, oursCount, theirsCount);
-  // The 1.5.2 count follows the 1 m chord (and the zero heading change), not the curve.
+  std::printf("%s: curve length %.3f, segment %.4f: %u segments along the curve, OMPL %d.%d.%d %u\n", name,
+              length, segment, oursCount, OMPL_MAJOR_VERSION, OMPL_MINOR_VERSION, OMPL_PATCH_VERSION, theirsCount);
   EXPECT_GT(length, 4.0);
-  EXPECT_GT(oursCount, 3 * theirsCount);
+  expectOmplCount(oursCount, theirsCount);
   ours->freeState(a);
   ours->freeState(b);
   return {length, oursCount};
@@ -96,10 +107,10 @@ TEST(StateSpaces, ReedsSheppCountsSegmentsAlongTheCurve) {
   const double length = ours->distance(a, b);
   const unsigned oursCount = ours->validSegmentCount(a, b), theirsCount = theirs->validSegmentCount(a, b);
   EXPECT_EQ(oursCount, static_cast<unsigned>(std::ceil(length / ours->getLongestValidSegmentLength())));
-  std::printf("Reeds-Shepp: curve length %.3f: %u segments along the curve, OMPL 1.5.2 %u\n", length,
-              oursCount, theirsCount);
+  std::printf("Reeds-Shepp: curve length %.3f: %u segments along the curve, OMPL %d.%d.%d %u\n", length,
+              oursCount, OMPL_MAJOR_VERSION, OMPL_MINOR_VERSION, OMPL_PATCH_VERSION, theirsCount);
   EXPECT_GT(length, 3.0);
-  EXPECT_GT(oursCount, 3 * theirsCount);
+  expectOmplCount(oursCount, theirsCount);
   ours->freeState(a);
   ours->freeState(b);
 }
