@@ -1,6 +1,6 @@
 // The reference convolutions on G_N (include/dmg/transform/direct.hpp).
 //
-// Both methods compute, with the measure of DESIGN.md §2,
+// Both methods compute, with the measure of docs/conventions.md §2,
 //   (f₁*f₂)(r, A_j) = (2π/N) Σ_i Σ_a h² f₁(a, A_i) f₂(A_i⁻¹(r − a), A_{j−i}),
 // r and a cell centres, f₂ looked up between its samples by Field::sampleSlice (bilinear,
 // zero outside its box).

@@ -30,22 +30,19 @@
 // doubling. The exact convolution of two indicators is, at a sample, the measure of the ways
 // to reach it: ≥ 0, and 0 off the reachable set. The DMG output adds interpolation noise of
 // either sign (the paper's "oscillations"). Two choices, both measured on the small arms of
-// tests/arm/test_arm_density.cpp and on the paper's arms in bench/bench_workspace.cpp:
+// tests/arm/test_arm_density.cpp and on the paper's arms in bench/bench_workspace.cpp (the
+// numbers: docs/results.md#arm-densities):
 //  * Threshold: reachable where the convolution exceeds kBoundaryThreshold = 5e-3 of its
-//    maximum (the low end of the paper's ε = 0.005–0.035). Measured noise: the most negative
-//    output is 1.7% (revolute 3+3, K = 12) to 2.8% (VGT 3+3, C₁₀) of the maximum, the largest
-//    value more than 3 cells from any reachable sample 0.3% and 1.3% — so a lower threshold
-//    marks noise as reachable, while a higher one drops the rim: at 1e-2 / 2e-2 coverage
-//    falls to 98% / 95% (revolute) and 98% / 94% (VGT).
+//    maximum (the low end of the paper's ε = 0.005–0.035). Far from the reachable set the
+//    output's noise is of the order of this threshold, so a lower one marks noise as
+//    reachable, while a higher one drops the rim and coverage falls.
 //  * Dilation by one cell (3×3, per slice) after each threshold: the convolution is sampled at
-//    cell centres, brute force marks any cell whose box a frame lands in. Without it 2–13%
-//    of the brute-force cells, all on the rim, are missed at thresholds of 3e-3 to 1e-2.
-// The result covers 99.6% (revolute 3+3) and 98.5% (VGT 3+3: the C₁₀ rotation bins are 36°
-// wide, and the convolution rotates the upper segment by the bin's angle, not the frame's)
-// of the samples brute force of the joined arm occupies, and marks 0.27 and 0.75 times as
-// many samples again, on the rim. On the paper's arms (bench_workspace, 10^8 Monte Carlo
-// samples) it marks 99.94% (VGT 6+6, 128²×10) and 99.05% (revolute 3+3, 256²×60) of the
-// Monte Carlo-occupied samples, where the noise (−min/max) is only 9e-4 and 1.2e-4.
+//    cell centres, brute force marks any cell whose box a frame lands in. Without it part of
+//    the brute-force cells, all on the rim, are missed.
+// The result covers nearly all the samples brute force of the joined arm occupies (a little
+// less for VGT on C₁₀: its rotation bins are 36° wide, and the convolution rotates the upper
+// segment by the bin's angle, not the frame's), and marks a rim of further samples around
+// them; on the paper's arms it marks nearly all the Monte Carlo-occupied samples.
 #pragma once
 
 #include <cstdint>
@@ -65,13 +62,11 @@ constexpr double kBoundaryThreshold = 5e-3;
 struct ArmDensityOptions {
   /// Padding 3 and radial oversampling 4 instead of the transform's 2 and 2: the
   /// interpolations move part of the mass of a result that fills the grid into the cropped
-  /// margin, and an arm's density does fill its reach grid. Measured mass loss (VGT 3+3 on
-  /// 129²×10 / revolute 3+3 on 129²×12): 2.4% / 1.4% at (2, 2), 1.5% / 0.9% at (3, 2),
-  /// 1.1% / 0.7% at (3, 4), 0.6% / – at (4, 4). The price is memory and time: a 256²×60
-  /// spectrum is 0.56 GB at (2, 2) and 2.6 GB at (3, 4) (the revolute 3+3 chain peaks at
-  /// 7.6 GB), and that convolution took 89 s instead of a few seconds at (2, 2). Any padding
-  /// >= 2 keeps the chain free of wrap-around; pick (2, 2) when memory or time matter more
-  /// than the last percent of mass.
+  /// margin, and an arm's density does fill its reach grid; the measured mass loss falls with
+  /// both (docs/results.md#arm-densities). The price is memory and time: a spectrum at (3, 4)
+  /// is several times the size of one at (2, 2), and the paper's 256²×60 convolution takes
+  /// many times as long. Any padding >= 2 keeps the chain free of wrap-around; pick (2, 2)
+  /// when memory or time matter more than the last percent of mass.
   FourierOptions fourier = [] {
     FourierOptions o;
     o.padding = 3;

@@ -15,11 +15,10 @@
 // goal alone): further samples at that goal skip the base segment's pass of lookups, which
 // is most of the cost of a sample (bench/bench_arm_ik.cpp). Results do not depend on it.
 //
-// Tail grids (measured in bench_arm_ik --explore, 300 reachable goals of the paper's arms):
-// blurring the tails never helped; trilinear and nearest lookups are within noise of each
-// other at the default cell (reach/62); a finer cell helps, most on the revolute arm (median
-// best-of-10 position error 1.9 mm at reach/62, 0.5 mm at reach/248 with nearest lookup, for
-// a 3.6 s tail build instead of 1 s and 4× the lookup time).
+// Tail grids (measured in bench_arm_ik --explore on the paper's arms; the numbers:
+// docs/results.md#ik): blurring the tails never helped; trilinear and nearest lookups are
+// within noise of each other at the default cell (reach/62); a finer cell helps, most on the
+// revolute arm, for a longer tail build and slower lookups.
 #pragma once
 
 #include <cstdint>

@@ -23,7 +23,7 @@
 // weighted area, so a small overlap lying wholly in the rim reads q = V/(V − (V−1)/k²) times
 // its area ratio: the paper's ε' = ε/q. V = 1 (the default) is eq. (1) itself.
 //
-// ---- Classes: free, band, collision (DESIGN.md §4) ---------------------------------------
+// ---- Classes: free, band, collision (docs/conventions.md §4) ------------------------------
 // A state is classified by its NEAREST sample s. Between a state g and s every robot point
 // moves at most  m = h·√2/2 + 2·r_max·sin(π/(2N))  (translation to the nearest cell centre,
 // plus the chord of the rotation to the nearest θ_j; r_max = the robot's farthest point from
@@ -88,10 +88,11 @@ struct CspaceOptions {
   double cell = 0;            ///< h in metres; 0: the state box's longer side / cellsPerSide
   int cellsPerSide = 512;     ///< used when cell is 0
   int orientations = 72;      ///< N
-  /// Rotate by default: measured (bench/bench_cspace, 2 cores) it is 1.3–1.5× faster than Dmg
-  /// here — for a robot much smaller than the map, rasterizing it at θ_j and one FFT cost less
-  /// than the polar rotation of a whole frame's spectrum — and it is exact. Dmg agrees with it
-  /// to r ≈ 1e-5. The classes do not depend on the method.
+  /// Rotate by default: it was faster than Dmg in every full-size case measured
+  /// (bench/bench_cspace, docs/results.md#cspace-build) — for a robot much smaller than the
+  /// map, rasterizing it at θ_j and one FFT cost less than the polar rotation of a whole
+  /// frame's spectrum — and it is exact; Dmg's c stays close to it. The classes do not depend
+  /// on the method.
   OverlapMethod method = OverlapMethod::Rotate;
   int nphi = 0;               ///< Dmg: polar angles per rotation step, 0 = auto (fourier.hpp)
   double rimValue = 1;        ///< V >= 1 (1: no rim)
@@ -112,10 +113,11 @@ struct MemoryEstimate {
 
 /// Parameters a grid was built with (stored in the grid file).
 struct CspaceBuildInfo {
-  /// Rotate by default: measured (bench/bench_cspace, 2 cores) it is 1.3–1.5× faster than Dmg
-  /// here — for a robot much smaller than the map, rasterizing it at θ_j and one FFT cost less
-  /// than the polar rotation of a whole frame's spectrum — and it is exact. Dmg agrees with it
-  /// to r ≈ 1e-5. The classes do not depend on the method.
+  /// Rotate by default: it was faster than Dmg in every full-size case measured
+  /// (bench/bench_cspace, docs/results.md#cspace-build) — for a robot much smaller than the
+  /// map, rasterizing it at θ_j and one FFT cost less than the polar rotation of a whole
+  /// frame's spectrum — and it is exact; Dmg's c stays close to it. The classes do not depend
+  /// on the method.
   OverlapMethod method = OverlapMethod::Rotate;
   int nphi = 0;
   double rimValue = 1, rimScale = 1;
@@ -133,8 +135,8 @@ struct CspaceBuildInfo {
 /// Immutable once built or loaded; every const member is thread-safe. Lookups (classify,
 /// classAt) first read two in-memory summaries — one 2-bit code per block of 16³ and of 4³
 /// samples, set where the whole block is Free or Collision — built from the classes when the
-/// grid is built or loaded (~1/64 of the classes' size, so they stay in cache; measured ~100 →
-/// ~50 ns per uniformly random lookup on 29 MB of classes, bench_validity).
+/// grid is built or loaded (~1/64 of the classes' size, so they stay in cache and spare most
+/// lookups a DRAM access; measured in bench/bench_validity, docs/results.md#validity).
 class OverlapGrid {
  public:
   OverlapGrid();
@@ -181,6 +183,7 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
                              const CspaceOptions& options);
 
 // ---- The grid file ---------------------------------------------------------------------------
+// Byte layout, checksums and staleness in full: docs/formats.md#dmgc.
 // Little-endian binary, version kGridFileVersion (the class rules are part of the version):
 //   header (512 bytes): magic "DMGCSPACE\0\0\0\0\0\0\0", u32 version, u32 header size, the
 //   GridSpec, CspaceBuildInfo, u64 offsets and sizes of the class and overlap sections, a

@@ -60,7 +60,8 @@ constexpr int kCircleVertices = 128;
 ///    overlay is rounded to that grid. Why not Boost.Geometry's union, which this library
 ///    used before: on mesh exports (every face several times, float-rounded vertices, shared
 ///    edges and T-junctions) its floating-point overlay lost whole walls or invented area
-///    (765.72 m² of maze walls read as 632.28 m²); an integer overlay has no such cases.
+///    (measured on maze exports: docs/results.md#geometry); an integer overlay has no such
+///    cases.
 PolygonSet normalize(const PolygonSet& polygons);
 
 /// Checks that `result` is the union of `pieces` by tests that share no code with the

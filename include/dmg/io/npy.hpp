@@ -1,6 +1,6 @@
 // NumPy .npy files (format versions 1.0, 2.0 and 3.0; little-endian float32 or float64;
 // C order). A Field is stored with shape (N, ny, nx): numpy's f[j, iy, ix] is the value at
-// orientation θ_j, cell (ix, iy) — exactly the library's memory layout (DESIGN.md §1).
+// orientation θ_j, cell (ix, iy) — exactly the library's memory layout (docs/conventions.md §1).
 //
 // Reading is strict: a truncated file, a header that does not parse, a dtype other than
 // '<f4'/'<f8', Fortran order, a shape whose data does not match the file size, or a

@@ -1,4 +1,4 @@
-// Two more ways to compute the convolution of DESIGN.md §2 on G_N, used as references for the
+// Two more ways to compute the convolution of docs/conventions.md §2 on G_N, used as references for the
 // DMG transform (include/dmg/transform/fourier.hpp) and offered to users who want them:
 //
 //  * convolveDirect — the direct sum of eq. (13) with our measure:

@@ -7,7 +7,7 @@
 // N·N_φ angles ψ_t = 2πt/(N·N_φ). In the paper's notation the matrix element is
 // f̂_mn(ρ, φ) = F_{n−m}(ρ·u_n^φ), u_n^φ the direction of angle index t = n·N_φ + φ.
 //
-// Convolution (eq. 13–14). With the measure of DESIGN.md §2,
+// Convolution (eq. 13–14). With the measure of docs/conventions.md §2,
 //   (f₁ * f₂)(r, A_j) = (2π/N) Σ_i ∫ f₁(a, A_i) f₂(A_i⁻¹(r − a), A_{j−i}) d²a,
 // so ∫(f₁*f₂) = ∫f₁·∫f₂. Since a rotation by A_i shifts the polar angle index by i·N_φ,
 //   G_j(ρ, t) = (2π/N) Σ_i F₁,ᵢ(ρ, t) · F₂,ⱼ₋ᵢ(ρ, t − i·N_φ),
@@ -22,7 +22,8 @@
 // Accuracy. The two interpolations are where the method loses accuracy; zero padding (the
 // frequency grid gets finer) and a denser polar grid reduce it. The result's support must fit
 // in the padded frame (it is the sum of the supports): padding 2 is enough for any two
-// functions on the same grid. Measured errors are in tests/transform/test_fourier.cpp and the README.
+// functions on the same grid. Measured errors: docs/results.md#transform-accuracy (the tests in
+// tests/transform/ check them).
 //
 // Thread safety: construction plans the FFTs (under FFTW's global planner lock); afterwards
 // every const member may be called from several threads at once.
@@ -42,7 +43,7 @@ void freeLarge(void* p) noexcept;
 
 /// Allocator for spectra (hundreds of MB): 2 MiB-aligned and advised for transparent huge
 /// pages, because first-touching such a buffer in 4 KiB pages costs seconds on these
-/// machines (measured: 1.9 s for 539 MB, 0.06 s with huge pages).
+/// machines, many times what it costs with huge pages (docs/results.md#transform-speed).
 template <class V>
 struct LargeBufferAllocator {
   using value_type = V;
@@ -68,9 +69,9 @@ struct FourierOptions {
   /// frequency step.
   int nphi = 0;
   /// Δρ = (finest frequency step of the frame) / radialOversampling. The radial linear
-  /// interpolation of the inverse dominates the error: measured on smooth fields at padding
-  /// 2, oversampling 2 cuts the round-trip deviation r four-fold (1.3e-4 → 3.3e-5) and the
-  /// mass lost to the padded margin from 0.6% to 0.1%, for twice the matrix products.
+  /// interpolation of the inverse dominates the error: on smooth fields at padding 2,
+  /// oversampling 2 cuts both the round-trip deviation r and the mass lost to the padded
+  /// margin several-fold, for twice the matrix products (docs/results.md#transform-accuracy).
   double radialOversampling = 2.0;
   /// N_p, polar radii. 0 chooses radii up to the corner of the frequency square (so the
   /// inverse never extrapolates); fewer cut the spectrum off beyond the last radius.

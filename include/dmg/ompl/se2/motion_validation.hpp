@@ -16,8 +16,8 @@
 // What this promises, and what it does not: between two checked states every point of the
 // robot eroded by h lies in the robot at one of them, so the eroded robot never collides along
 // a validated motion; the full robot may graze an obstacle by less than h between checks
-// (tests/ompl/se2/test_ompl_planning.cpp sees 0–2 of 2000 dense states do so). Choose h below the
-// clearance your robot can give up.
+// (tests/ompl/se2/test_ompl_planning.cpp counts the dense states of a path that do:
+// docs/results.md#planning). Choose h below the clearance your robot can give up.
 // OMPL's own Dubins and Reeds–Shepp classes are refused: in 1.5.2 they count segments from
 // the straight-line distance, not the curve (state_spaces.hpp).
 #pragma once

@@ -32,9 +32,8 @@ const char* toString(CheckerKind c);
 /// The grid planning builds by default: the bounds' longer side / 1024 × 144 orientations,
 /// classes only. Why finer than `dmg cspace`'s 512 × 72: the share of a planner's checks that
 /// fall in the band (and go to FCL) halves with the cell, and that share sets the speedup —
-/// measured with `dmg bench` (5 runs each): RRTConnect on OMPL's normal maze 4.6× → 8.4×
-/// faster than FCL alone, KPIECE on our maze 8.8× → 10.5×, for a build of 5–9 s instead of
-/// 0.5–1 s (2 cores), done once and cached.
+/// measured with `dmg bench`, the finer grid makes planners faster against FCL alone for a
+/// build several times as long, done once and cached (docs/results.md#planning).
 CspaceOptions planningGridOptions();
 
 struct PlanningOptions {
