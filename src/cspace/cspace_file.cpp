@@ -1,4 +1,4 @@
-// The grid file (format in cspace.hpp): written whole to a temporary file and renamed, read
+// The grid file (format in cspace.hpp and docs/formats.md#dmgc): written whole to a temporary file and renamed, read
 // by memory-mapping and checked completely before a grid is handed out.
 #include <fcntl.h>
 #include <sys/mman.h>

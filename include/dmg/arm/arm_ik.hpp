@@ -7,7 +7,7 @@
 // The tail densities W_{i+1..s} (i = 1..s−1) are computed once with the convolution machinery
 // (arm_density.hpp) on a grid covering the tail's reach, and cached on disk beside the arm file
 // with the grid file's integrity rules (magic, version, arm digest, checksum; a stale or
-// corrupt cache is rebuilt, never trusted).
+// corrupt cache is rebuilt, never trusted). File format: docs/formats.md#dmgt.
 //
 // Thread safety: a DensityIkSampler is immutable after construction; every const member may be
 // called from several threads at once (each call brings its own random generator). sample()

@@ -3,7 +3,7 @@
 // magic, format version, a digest of everything the densities depend on (the arm's segments,
 // the tail grids, the density method), checksums of header and data, written to a temporary
 // file and renamed. A file that fails any check is refused with a message naming it; the
-// sampler then rebuilds it.
+// sampler then rebuilds it. Described for users in docs/formats.md#dmgt.
 //
 // Layout (little-endian):
 //   0   magic "DMGTAILS" + 8 zero bytes
