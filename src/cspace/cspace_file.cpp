@@ -1,5 +1,5 @@
-// The grid file (format in cspace.hpp and docs/formats.md#dmgc): written whole to a temporary file and renamed, read
-// by memory-mapping and checked completely before a grid is handed out.
+// The grid file (format in cspace.hpp and docs/formats.md#dmgc): written whole to a temporary
+// file and renamed, read by memory-mapping and checked completely before a grid is handed out.
 #include <fcntl.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
