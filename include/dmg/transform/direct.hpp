@@ -1,5 +1,6 @@
-// Two more ways to compute the convolution of docs/conventions.md §2 on G_N, used as references for the
-// DMG transform (include/dmg/transform/fourier.hpp) and offered to users who want them:
+// Two more ways to compute the convolution of docs/conventions.md §2 on G_N, used as
+// references for the DMG transform (include/dmg/transform/fourier.hpp) and offered to users
+// who want them:
 //
 //  * convolveDirect — the direct sum of eq. (13) with our measure:
 //      (f₁*f₂)(r, A_j) = (2π/N) Σ_i Σ_a cell² f₁(a, A_i) f₂(A_i⁻¹(r − a), A_{j−i}),
