@@ -75,7 +75,7 @@ GTEST_TEST(ArmPose, InverseAndAssociativity) {
   expectPoseNear(a.inverse() * a, Pose2{}, 1e-12);
   expectPoseNear((a * b) * c, a * (b * c), 1e-12);
   expectPoseNear((a * b).inverse(), b.inverse() * a.inverse(), 1e-12);
-  // DESIGN.md §1: g⁻¹ = (−R(θ)ᵀ(x, y), −θ).
+  // docs/conventions.md §1: g⁻¹ = (−R(θ)ᵀ(x, y), −θ).
   const Pose2 ai = dmg::inverse(a);
   EXPECT_NEAR(ai.x, -(std::cos(2.1) * 0.3 + std::sin(2.1) * -1.2), 1e-12);
   EXPECT_NEAR(ai.y, -(-std::sin(2.1) * 0.3 + std::cos(2.1) * -1.2), 1e-12);

@@ -3,11 +3,11 @@
 // the whole chain and never touches the Fourier transform.
 //
 // Tolerances:
-//  * mass within 1% (the bound): the ρ = 0 frequency is carried exactly, and what the
+//  * mass within 1% (the goal): the ρ = 0 frequency is carried exactly, and what the
 //    transform's interpolation smears beyond the grid is cropped; measured 0.66–0.80%
 //    (revolute, default padding 3) and 0.64% (VGT, padding 4; 1.08% at the default).
 //  * quadratic deviation r < 1% after smoothing each slice of both with σ = 2 cells (the
-//    issue's bound; see tests/support/smoothing.hpp for why smoothed); measured 0.03%
+//    goal; see tests/support/smoothing.hpp for why smoothed); measured 0.03%
 //    (revolute, K = N: stops on samples) and 0.7% (VGT on C₁₀: 36° orientation bins).
 //    The per-cell r is printed, not tested: binning alone makes it 20–50%.
 //  * doubling vs sequential products: r < 1e-9. Both evaluate the same product of the same

@@ -1,6 +1,7 @@
 // The DMG convolution (eq. 14) against the direct sum of eq. (13) — the independent
 // reference — on smooth random functions and on indicator functions of small sets.
-// Issue requirement: quadratic deviation r below 0.5% at padding 2, lower at padding 4.
+// Goal: quadratic deviation r below 0.5% at padding 2, lower at padding 4; the bounds below
+// are tighter, from the measured values.
 #include <gtest/gtest.h>
 
 #include "dmg/transform/direct.hpp"
