@@ -8,6 +8,10 @@
 // far too few states along it and may pass a curve through an obstacle. These subclasses
 // return the base StateSpace::validSegmentCount(), which divides distance() — the curve
 // length — by the longest valid segment. Use them instead of OMPL's classes.
+//
+// They are needed only before OMPL 1.7: from 1.7 on OMPL's own Dubins and Reeds–Shepp spaces
+// count along the curve, and these subclasses give the same counts (tested on both versions,
+// tests/ompl/se2/test_motion_validation.cpp), so code written against them stays correct.
 #pragma once
 
 #include <ompl/base/spaces/DubinsStateSpace.h>
