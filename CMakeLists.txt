@@ -75,13 +75,15 @@ target_sources(dmg PRIVATE
   src/geometry/polygon_union.cpp
   src/geometry/union_check.cpp
   src/geometry/rasterize.cpp)
-# arm: discretely actuated arms, workspace densities, inverse kinematics, the tail cache.
+# arm: discretely actuated arms, workspace densities, inverse kinematics, the tail cache,
+# the link bodies.
 target_sources(dmg PRIVATE
   src/arm/arm.cpp
   src/arm/workspace.cpp
   src/arm/arm_density.cpp
   src/arm/arm_ik.cpp
-  src/arm/tail_cache.cpp)
+  src/arm/tail_cache.cpp
+  src/arm/arm_body.cpp)
 # io: every user-facing reader and writer (npy, PNG, ROS maps, polygon worlds, robots,
 # COLLADA, OMPL.app .cfg).
 target_sources(dmg PRIVATE

@@ -1,4 +1,4 @@
-// Links folding over each other at a revolute joint (arm_validity_checker.hpp, "Links folding
+// Links folding over each other at a revolute joint (dmg/arm/arm_body.hpp, "Links folding
 // over each other"): the stops of a 60-stop joint against the derived largest turn
 // φ_max = π − 2·atan(w / (2c)), the angle itself found by bisection, the joint clearance, the
 // exempt VGT pairs and a link turning against a VGT crossbar, an independent Boost.Geometry

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "dmg/ompl/arm/arm_validity_checker.hpp"
+#include "dmg/arm/arm_body.hpp"
 #include "dmg/io/world.hpp"
 #include "dmg/io/world_image.hpp"
 
