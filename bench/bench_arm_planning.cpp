@@ -106,9 +106,10 @@ int main(int argc, char** argv) {
       for (int r = 0; r < runs; ++r) {
         dmg::ArmPlanningOptions o = options;
         o.goalProposal = v.proposal;
-        dmg::ArmPlanningContext c =
-            dmg::makeArmPlanningContext(arm, world, std::vector<int>(12, 0), goal, o, sampler);
-        const dmg::ArmPlanOutcome out = dmg::solveArmPlan(c, v.planner, time);
+        dmg::ArmPlanningContext<dmg::ArmStateSpace> c =
+            dmg::makeArmPlanningContext<dmg::ArmStateSpace>(arm, world, std::vector<int>(12, 0),
+                                                            goal, o, sampler);
+        const dmg::ArmPlanOutcome<std::vector<int>> out = dmg::solveArmPlan(c, v.planner, time);
         if (!out.solved) continue;
         ++ok;
         seconds.push_back(out.solveSeconds);
@@ -145,12 +146,15 @@ int main(int argc, char** argv) {
         dmg::ArmPlanningOptions o = options;
         o.goalProposal = v.proposal;
         if (std::string(v.planner) == "lattice") {
-          dmg::ArmPlanningContext c = dmg::makeArmPlanningContext(rev, world, revStart, goal, o, revSampler);
+          dmg::ArmPlanningContext<dmg::ArmStateSpace> c =
+              dmg::makeArmPlanningContext<dmg::ArmStateSpace>(rev, world, revStart, goal, o,
+                                                              revSampler);
           record(dmg::solveArmPlan(c, "rrtconnect", time));
         } else {
-          dmg::ArmJointPlanningContext c =
-              dmg::makeArmJointPlanningContext(rev, world, revStartAngles, goal, o, revSampler);
-          record(dmg::solveArmJointPlan(c, "rrtconnect", time));
+          dmg::ArmPlanningContext<dmg::ArmJointStateSpace> c =
+              dmg::makeArmPlanningContext<dmg::ArmJointStateSpace>(rev, world, revStartAngles, goal,
+                                                                   o, revSampler);
+          record(dmg::solveArmPlan(c, "rrtconnect", time));
         }
       }
       printRow(v.label, ok, runs, seconds, checks, steps);

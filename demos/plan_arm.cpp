@@ -35,9 +35,10 @@ int main(int argc, char** argv) {
     dmg::IkOptions ik;
     ik.cachePath = out + "/" + arm.name + ".tails";
     auto sampler = std::make_shared<const dmg::DensityIkSampler>(arm, ik);
-    dmg::ArmPlanningContext c = dmg::makeArmPlanningContext(arm, dmg::loadWorld(map), std::vector<int>(arm.modules(), 0),
-                                                            dmg::parsePose(goalText, "--goal"), {}, sampler);
-    const dmg::ArmPlanOutcome r = dmg::solveArmPlan(c, planner, runtime);
+    dmg::ArmPlanningContext<dmg::ArmStateSpace> c = dmg::makeArmPlanningContext<dmg::ArmStateSpace>(
+        arm, dmg::loadWorld(map), std::vector<int>(arm.modules(), 0),
+        dmg::parsePose(goalText, "--goal"), {}, sampler);
+    const dmg::ArmPlanOutcome<std::vector<int>> r = dmg::solveArmPlan(c, planner, runtime);
     std::cout << planner << (r.solved ? " reached the goal" : " did not reach the goal") << " in " << r.solveSeconds
               << " s (" << r.checks << " validity checks)\n";
     if (!r.path.empty())

@@ -82,7 +82,7 @@ ob::PlannerStatus DensityLatticePlanner::solve(const ob::PlannerTerminationCondi
   goalNode_ = -1;
 
   // 1. Goal configurations.
-  const auto* armGoal = dynamic_cast<const ArmGoalRegion*>(goal);
+  const auto* armGoal = dynamic_cast<const ArmGoalRegion<std::vector<int>>*>(goal);
   ob::State* tmp = si_->allocState();
   for (int tries = 0; static_cast<int>(targets_.size()) < goalSamples_ && tries < 4 * goalSamples_ && !ptc; ++tries) {
     std::vector<int> c;

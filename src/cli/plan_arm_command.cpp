@@ -10,7 +10,6 @@
 
 #include "cli_support.hpp"
 #include "commands.hpp"
-#include "dmg/ompl/arm/arm_joint_space.hpp"
 #include "dmg/ompl/arm/arm_planning.hpp"
 
 namespace dmg::cli {
@@ -128,9 +127,9 @@ int runPlanArm(const PlanArmArgs& a) {
     throw std::invalid_argument("--start: expected " + std::to_string(arm.modules()) + " module states for arm '" +
                                 a.arm + "', got " + std::to_string(start.size()));
   if (a.continuous) return runPlanArmContinuous(a, arm, world, start, goal, o, sampler);
-  ArmPlanningContext c = makeArmPlanningContext(arm, world, start, goal, o, sampler);
+  ArmPlanningContext<ArmStateSpace> c = makeArmPlanningContext<ArmStateSpace>(arm, world, start, goal, o, sampler);
   const bool reachable = c.goalRegion->canSample();
-  const ArmPlanOutcome out = solveArmPlan(c, a.planner, a.runtime);
+  const ArmPlanOutcome<std::vector<int>> out = solveArmPlan(c, a.planner, a.runtime);
   if (!a.png.empty()) drawArmPlan(c, out, a.png);
   nlohmann::json s = planJson(a, a.planner, goal, o, reachable, *sampler, out);
   s["lattice_steps"] = out.dense.empty() ? 0 : out.dense.size() - 1;
@@ -144,11 +143,10 @@ int runPlanArmContinuous(const PlanArmArgs& a, const Arm& arm, const World& worl
                          const Pose2& goal, const ArmPlanningOptions& o,
                          const std::shared_ptr<const DensityIkSampler>& sampler) {
   const std::string planner = a.plannerGiven ? a.planner : "rrtconnect";
-  ArmJointPlanningContext c =
-      makeArmJointPlanningContext(arm, world, ArmJointStateSpace(arm, o.linkWidth).anglesOf(start), goal, o, sampler);
+  ArmPlanningContext<ArmJointStateSpace> c = makeArmPlanningContext<ArmJointStateSpace>(arm, world, ArmJointStateSpace(arm, o.linkWidth).anglesOf(start), goal, o, sampler);
   const bool reachable = c.goalRegion->canSample();
-  const ArmJointPlanOutcome out = solveArmJointPlan(c, planner, a.runtime);
-  if (!a.png.empty()) drawArmJointPlan(c, out, a.png);
+  const ArmPlanOutcome<std::vector<double>> out = solveArmPlan(c, planner, a.runtime);
+  if (!a.png.empty()) drawArmPlan(c, out, a.png);
   nlohmann::json s = planJson(a, planner, goal, o, reachable, *sampler, out);
   s["continuous"] = true;
   s["motion_resolution"] = c.space->motionResolution();

@@ -127,8 +127,10 @@ TEST(ThreadSafety, DensityIkSamplerGivesTheSamplesOfOneThread) {
 TEST(ThreadSafety, LatticeDensitySamplersShareTheirSamplerAndChecker) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   const auto sampler = revoluteSampler();
-  const dmg::ArmPlanningContext c = dmg::makeArmPlanningContext(
-      dmg::loadArm(kMaps + "arms/revolute6.yaml"), armObstacles(), kRevoluteStart, kArmGoal, {}, sampler);
+  const dmg::ArmPlanningContext<dmg::ArmStateSpace> c =
+      dmg::makeArmPlanningContext<dmg::ArmStateSpace>(dmg::loadArm(kMaps + "arms/revolute6.yaml"),
+                                                      armObstacles(), kRevoluteStart, kArmGoal, {},
+                                                      sampler);
   const dmg::ArmStateSpace& space = *c.space;
   const ob::SpaceInformation* si = c.setup->getSpaceInformation().get();
   // Per thread: states from DensityArmStateSampler with the checker's answer, and states from
@@ -169,12 +171,13 @@ TEST(ThreadSafety, JointDensitySamplersShareTheirSamplerAndChecker) {
   const auto sampler = revoluteSampler();
   const dmg::Arm arm = dmg::loadArm(kMaps + "arms/revolute6.yaml");
   const dmg::ArmJointStateSpace angles(arm);
-  const dmg::ArmJointPlanningContext c = dmg::makeArmJointPlanningContext(
-      arm, armObstacles(), angles.anglesOf(kRevoluteStart), kArmGoal, {}, sampler);
+  const dmg::ArmPlanningContext<dmg::ArmJointStateSpace> c =
+      dmg::makeArmPlanningContext<dmg::ArmJointStateSpace>(
+          arm, armObstacles(), angles.anglesOf(kRevoluteStart), kArmGoal, {}, sampler);
   const dmg::ArmJointStateSpace& space = *c.space;
   std::vector<std::vector<std::pair<std::vector<double>, bool>>> states(kThreads);
   inThreads([&](int t) {
-    dmg::DensityArmJointStateSampler jointSampler(&space, sampler, kArmGoal, 0.5);
+    dmg::DensityArmStateSampler jointSampler(&space, sampler, kArmGoal, 0.5);
     ob::State* st = space.allocState();
     ob::State* near = space.allocState();
     for (int i = 0; i < 100; ++i) {

@@ -121,7 +121,7 @@ class ArmBody {
   /// as ArmStateSpace::stepToward). t = 0 gives links(states) and t = 1 links(states with
   /// target), exactly; the links come in the same order and with the same nodes for every t.
   /// A VGT actuator between l_min and l_max keeps the l_min shape (the piece that
-  /// ArmValidityChecker::checkLinks covers it with); its length is |b − a|. `frames`
+  /// ArmLinkChecker::checkLinks covers it with); its length is |b − a|. `frames`
   /// (optional) receives the world frames of the configuration. Throws std::out_of_range for
   /// a bad module, target or t.
   std::vector<ArmLink> linksBetween(const std::vector<int>& states, int module, int target, double t,

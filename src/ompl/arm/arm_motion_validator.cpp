@@ -28,9 +28,9 @@ constexpr int kMaxDepth = 30;
 }  // namespace
 
 ArmMotionValidator::ArmMotionValidator(const ob::SpaceInformationPtr& si,
-                                       std::shared_ptr<const ArmValidityChecker> checker, double resolution)
+                                       std::shared_ptr<const ArmLinkChecker> checker, double resolution)
     : ob::MotionValidator(si), space_(armSpaceOf(si)), checker_(std::move(checker)), resolution_(resolution) {
-  if (!checker_) throw std::invalid_argument("ArmMotionValidator: no ArmValidityChecker");
+  if (!checker_) throw std::invalid_argument("ArmMotionValidator: no validity checker");
   if (!(resolution_ > 0)) resolution_ = checker_->body().options().linkWidth;
   if (!std::isfinite(resolution_)) throw std::invalid_argument("ArmMotionValidator: the resolution must be finite");
 }
@@ -130,7 +130,7 @@ bool ArmMotionValidator::check(const std::vector<int>& from, const std::vector<i
   const std::vector<std::vector<int>> walk = space_->walk(from, to);
   // The lattice points first (one check each, as OMPL's discrete validator), then the swings.
   for (std::size_t i = 1; i < walk.size(); ++i)
-    if (!checker_->check(walk[i], why)) {
+    if (!checker_->linksValid(checker_->body().links(walk[i]), why)) {
       if (why) *why = "lattice point " + std::to_string(i) + ": " + *why;
       return false;
     }

@@ -22,29 +22,13 @@ std::mt19937_64& armSamplerRng() {
   return rng;
 }
 
-namespace {
-
-const ArmStateSpace* armSpace(const ob::SpaceInformationPtr& si, const char* who) {
-  const auto* space = si ? dynamic_cast<const ArmStateSpace*>(si->getStateSpace().get()) : nullptr;
-  if (!space) throw std::invalid_argument(std::string(who) + ": the state space must be an ArmStateSpace");
-  return space;
-}
-
-std::vector<int> uniformConfiguration(const ArmStateSpace& space, std::mt19937_64& rng) {
-  std::vector<int> v(static_cast<std::size_t>(space.modules()));
-  for (int m = 0; m < space.modules(); ++m)
-    v[static_cast<std::size_t>(m)] = std::uniform_int_distribution<int>(0, space.statesOf(m) - 1)(rng);
-  return v;
-}
-
-}  // namespace
-
 // ---- goal region ---------------------------------------------------------------------------
 
-ArmGoalRegion::ArmGoalRegion(const ob::SpaceInformationPtr& si, std::shared_ptr<const DensityIkSampler> sampler,
-                             const Pose2& goal, const ArmGoalOptions& options)
+template <class Config>
+ArmGoalRegion<Config>::ArmGoalRegion(const ob::SpaceInformationPtr& si, std::shared_ptr<const DensityIkSampler> sampler,
+                                     const Pose2& goal, const ArmGoalOptions& options)
     : ob::GoalSampleableRegion(si),
-      space_(armSpace(si, "ArmGoalRegion")),
+      space_(&armSpaceOf<Config>(si, "ArmGoalRegion")),
       sampler_(std::move(sampler)),
       goal_(goal),
       localGoal_(options.base.inverse() * goal),
@@ -62,31 +46,35 @@ ArmGoalRegion::ArmGoalRegion(const ob::SpaceInformationPtr& si, std::shared_ptr<
   if (sampler_) reachable_ = sampler_->reachable(localGoal_, options.positionTolerance, options.orientationTolerance);
 }
 
-IkSample ArmGoalRegion::evaluate(const std::vector<int>& states) const {
-  IkSample s;
-  s.states = states;
-  s.frame = options_.base * space_->arm().forward(states);
+template <class Config>
+ArmGoalSample<Config> ArmGoalRegion<Config>::evaluate(const Config& config) const {
+  ArmGoalSample<Config> s;
+  s.config = config;
+  s.frame = options_.base * space_->endFrame(config);
   s.positionError = std::hypot(s.frame.x - goal_.x, s.frame.y - goal_.y);
   s.orientationError = std::fabs(wrapAngle(s.frame.theta - goal_.theta));
   return s;
 }
 
-bool ArmGoalRegion::withinTolerance(const IkSample& s) const {
+template <class Config>
+bool ArmGoalRegion<Config>::withinTolerance(const ArmGoalSample<Config>& s) const {
   return s.positionError <= options_.positionTolerance && s.orientationError <= options_.orientationTolerance;
 }
 
-bool ArmGoalRegion::propose(std::vector<int>& out, std::mt19937_64& rng) const {
+template <class Config>
+bool ArmGoalRegion<Config>::propose(Config& out, std::mt19937_64& rng) const {
   if (!reachable_) return false;
   ob::State* st = si_->allocState();
   bool found = false;
   for (int i = 0; i < attempts_ && !found; ++i) {
     proposals_.fetch_add(1, std::memory_order_relaxed);
-    std::vector<int> c = options_.proposal == GoalProposal::Density ? sampler_->sample(localGoal_, rng).states
-                                                                    : uniformConfiguration(*space_, rng);
+    const Config c = options_.proposal == GoalProposal::Density
+                         ? space_->fromStops(sampler_->sample(localGoal_, rng).states)
+                         : space_->uniformConfiguration(rng);
     if (!withinTolerance(evaluate(c))) continue;  // cheap forward kinematics before the collision check
     space_->fromVector(c, st);
     if (!si_->isValid(st)) continue;
-    out = std::move(c);
+    out = space_->toVector(st);  // as the state holds it (angles wrapped)
     found = true;
   }
   si_->freeState(st);
@@ -94,44 +82,65 @@ bool ArmGoalRegion::propose(std::vector<int>& out, std::mt19937_64& rng) const {
   return found;
 }
 
-void ArmGoalRegion::sampleGoal(ob::State* st) const {
+template <class Config>
+void ArmGoalRegion<Config>::sampleGoal(ob::State* st) const {
   std::mt19937_64& rng = armSamplerRng();
-  std::vector<int> c;
+  Config c;
   if (propose(c, rng) || pool_.pick(rng, c)) {
     space_->fromVector(c, st);
     return;
   }
   // Nothing valid found yet: a state outside the bounds, which planners skip as invalid.
-  auto* v = st->as<ArmStateSpace::StateType>()->values;
-  for (int m = 0; m < space_->modules(); ++m) v[m] = -1;
+  space_->setOutOfBounds(st);
 }
 
-unsigned int ArmGoalRegion::maxSampleCount() const { return reachable_ ? UINT_MAX : 0u; }
+template <class Config>
+unsigned int ArmGoalRegion<Config>::maxSampleCount() const {
+  return reachable_ ? UINT_MAX : 0u;
+}
 
-double ArmGoalRegion::distanceGoal(const ob::State* st) const {
-  const IkSample s = evaluate(space_->toVector(st));
+template <class Config>
+double ArmGoalRegion<Config>::distanceGoal(const ob::State* st) const {
+  const ArmGoalSample<Config> s = evaluate(space_->toVector(st));
   return s.positionError + weight_ * s.orientationError;
 }
 
-bool ArmGoalRegion::isSatisfied(const ob::State* st) const { return isSatisfied(st, nullptr); }
+template <class Config>
+bool ArmGoalRegion<Config>::isSatisfied(const ob::State* st) const {
+  return isSatisfied(st, nullptr);
+}
 
-bool ArmGoalRegion::isSatisfied(const ob::State* st, double* distance) const {
-  if (!space_->satisfiesBounds(st)) {
+template <class Config>
+bool ArmGoalRegion<Config>::isSatisfied(const ob::State* st, double* distance) const {
+  if (!si_->getStateSpace()->satisfiesBounds(st)) {
     if (distance) *distance = std::numeric_limits<double>::infinity();
     return false;
   }
-  const IkSample s = evaluate(space_->toVector(st));
+  const ArmGoalSample<Config> s = evaluate(space_->toVector(st));
   if (distance) *distance = s.positionError + weight_ * s.orientationError;
   return withinTolerance(s);
 }
 
-std::vector<std::vector<int>> ArmGoalRegion::foundGoals() const { return pool_.all(); }
+template class ArmGoalRegion<std::vector<int>>;
+template class ArmGoalRegion<std::vector<double>>;
 
 // ---- state samplers ------------------------------------------------------------------------
 
-DensityArmStateSampler::DensityArmStateSampler(const ArmStateSpace* space, std::shared_ptr<const DensityIkSampler> sampler,
+namespace {
+const ArmSpaceBase* armSpaceBase(const ob::StateSpace* space, const char* who) {
+  const auto* arm = dynamic_cast<const ArmSpaceBase*>(space);
+  if (!arm) throw std::invalid_argument(std::string(who) + ": the state space must be an arm space");
+  return arm;
+}
+}  // namespace
+
+DensityArmStateSampler::DensityArmStateSampler(const ob::StateSpace* space, std::shared_ptr<const DensityIkSampler> sampler,
                                                const Pose2& localGoal, double probability)
-    : ArmUniformStateSampler(space), arm_(space), sampler_(std::move(sampler)), localGoal_(localGoal),
+    : ob::StateSampler(space),
+      arm_(armSpaceBase(space, "DensityArmStateSampler")),
+      uniform_(space->allocDefaultStateSampler()),
+      sampler_(std::move(sampler)),
+      localGoal_(localGoal),
       probability_(probability) {
   if (!sampler_) throw std::invalid_argument("DensityArmStateSampler: no DensityIkSampler");
   if (!(probability >= 0 && probability <= 1))
@@ -140,18 +149,23 @@ DensityArmStateSampler::DensityArmStateSampler(const ArmStateSpace* space, std::
 
 void DensityArmStateSampler::sampleUniform(ob::State* state) {
   if (probability_ > 0 && rng_.uniform01() < probability_)
-    arm_->fromVector(sampler_->sample(localGoal_, armSamplerRng()).states, state);
+    arm_->stateFromStops(sampler_->sample(localGoal_, armSamplerRng()).states, state);
   else
-    ArmUniformStateSampler::sampleUniform(state);
+    uniform_->sampleUniform(state);
+}
+
+void DensityArmStateSampler::sampleUniformNear(ob::State* state, const ob::State* near, double distance) {
+  uniform_->sampleUniformNear(state, near, distance);
+}
+
+void DensityArmStateSampler::sampleGaussian(ob::State* state, const ob::State* mean, double stdDev) {
+  uniform_->sampleGaussian(state, mean, stdDev);
 }
 
 DensityArmValidStateSampler::DensityArmValidStateSampler(const ob::SpaceInformation* si,
                                                          std::shared_ptr<const DensityIkSampler> sampler,
                                                          const Pose2& localGoal, double probability)
-    : ob::ValidStateSampler(si),
-      sampler_(si->getStateSpace()->as<ArmStateSpace>(), std::move(sampler), localGoal, probability) {
-  if (!dynamic_cast<const ArmStateSpace*>(si->getStateSpace().get()))
-    throw std::invalid_argument("DensityArmValidStateSampler: the state space must be an ArmStateSpace");
+    : ob::ValidStateSampler(si), sampler_(si->getStateSpace().get(), std::move(sampler), localGoal, probability) {
   name_ = "density_arm";
 }
 
@@ -171,16 +185,18 @@ bool DensityArmValidStateSampler::sampleNear(ob::State* state, const ob::State* 
   return false;
 }
 
-void useDensityStateSampler(ArmStateSpace& space, std::shared_ptr<const DensityIkSampler> sampler, const Pose2& goal,
+void useDensityStateSampler(ob::StateSpace& space, std::shared_ptr<const DensityIkSampler> sampler, const Pose2& goal,
                             const Pose2& base, double probability) {
+  armSpaceBase(&space, "useDensityStateSampler");  // fail here rather than in a planner thread
   const Pose2 local = base.inverse() * goal;
   space.setStateSamplerAllocator([sampler, local, probability](const ob::StateSpace* s) -> ob::StateSamplerPtr {
-    return std::make_shared<DensityArmStateSampler>(s->as<ArmStateSpace>(), sampler, local, probability);
+    return std::make_shared<DensityArmStateSampler>(s, sampler, local, probability);
   });
 }
 
 void useDensityValidStateSampler(ob::SpaceInformation& si, std::shared_ptr<const DensityIkSampler> sampler,
                                  const Pose2& goal, const Pose2& base, double probability) {
+  armSpaceBase(si.getStateSpace().get(), "useDensityValidStateSampler");
   const Pose2 local = base.inverse() * goal;
   si.setValidStateSamplerAllocator([sampler, local, probability](const ob::SpaceInformation* s) -> ob::ValidStateSamplerPtr {
     return std::make_shared<DensityArmValidStateSampler>(s, sampler, local, probability);

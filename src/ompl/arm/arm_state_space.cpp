@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "dmg/ompl/arm/arm_motion_validator.hpp"
+
 namespace dmg {
 
 namespace ob = ::ompl::base;
@@ -25,6 +27,40 @@ ArmStateSpace::ArmStateSpace(const Arm& arm) : arm_(arm) {
       wraps_.push_back(seg.type() == ArmSegment::Type::Revolute);
     }
   if (states_.empty()) throw std::invalid_argument("ArmStateSpace: the arm has no modules");
+}
+
+ArmStateSpace::ArmStateSpace(const Arm& arm, const ArmBodyOptions&) : ArmStateSpace(arm) {}
+
+ArmPosture ArmStateSpace::posture(const std::vector<int>& values) const { return {values, arm_.frames(values)}; }
+
+Pose2 ArmStateSpace::endFrame(const std::vector<int>& values) const { return arm_.forward(values); }
+
+std::vector<int> ArmStateSpace::uniformConfiguration(std::mt19937_64& rng) const {
+  std::vector<int> v(states_.size());
+  for (int m = 0; m < modules(); ++m)
+    v[static_cast<std::size_t>(m)] = std::uniform_int_distribution<int>(0, statesOf(m) - 1)(rng);
+  return v;
+}
+
+void ArmStateSpace::setOutOfBounds(ob::State* state) const {
+  std::fill(vals(state), vals(state) + states_.size(), -1);
+}
+
+std::vector<Pose2> ArmStateSpace::checkedEndFrames(const ob::MotionValidator& validator, const ArmBody& body,
+                                                   const std::vector<int>& from, const std::vector<int>& to) const {
+  const auto* swing = dynamic_cast<const ArmMotionValidator*>(&validator);
+  if (!swing) return ArmSpace::checkedEndFrames(validator, body, from, to);
+  std::vector<Pose2> out;
+  const std::vector<std::vector<int>> w = walk(from, to);
+  for (std::size_t i = 1; i < w.size(); ++i)
+    for (const ArmMotionValidator::Sample& s : swing->stepSamples(w[i - 1], w[i])) out.push_back(s.frames.back());
+  return out;
+}
+
+ob::MotionValidatorPtr ArmStateSpace::allocArmMotionValidator(const ob::SpaceInformationPtr& si,
+                                                              std::shared_ptr<const ArmLinkChecker> checker,
+                                                              double resolution) {
+  return std::make_shared<ArmMotionValidator>(si, std::move(checker), resolution);
 }
 
 std::vector<int> ArmStateSpace::toVector(const ob::State* state) const {

@@ -1,4 +1,4 @@
-// The arm validity checker (see the header).
+// The arm validity checks of placed links (see the header).
 #include "dmg/ompl/arm/arm_validity_checker.hpp"
 
 #include <algorithm>
@@ -7,13 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include <ompl/base/SpaceInformation.h>
-
-#include "dmg/ompl/arm/arm_state_space.hpp"
-
 namespace dmg {
-
-namespace ob = ::ompl::base;
 
 // ---- the checker ---------------------------------------------------------------------------
 
@@ -23,16 +17,11 @@ std::string foldNote(const ArmLink& a, const ArmLink& b) {
   return ArmBody::adjacent(a, b) ? " (folded over each other at their joint)" : "";
 }
 
-const ArmStateSpace& armSpace(const ob::SpaceInformationPtr& si) {
-  const auto* space = si ? dynamic_cast<const ArmStateSpace*>(si->getStateSpace().get()) : nullptr;
-  if (!space) throw std::invalid_argument("ArmValidityChecker: the state space must be an ArmStateSpace");
-  return *space;
-}
 }  // namespace
 
-ArmValidityChecker::ArmValidityChecker(const ob::SpaceInformationPtr& si, const PolygonSet& obstacles,
-                                       const ArmBodyOptions& options, const ArmCheckerOptions& checker)
-    : ob::StateValidityChecker(si), body_(armSpace(si).arm(), options), obstacles_(obstacles), checker_(checker) {
+ArmLinkChecker::ArmLinkChecker(const Arm& arm, const PolygonSet& obstacles, const ArmBodyOptions& options,
+                               const ArmCheckerOptions& checker)
+    : body_(arm, options), obstacles_(obstacles), checker_(checker) {
   for (double L : body_.shapeLengths()) fcl_.emplace_back(obstacles_, body_.linkShape(L));
   if (!checker_.useGrid || obstacles_.empty()) return;
   const auto t0 = std::chrono::steady_clock::now();
@@ -51,23 +40,23 @@ ArmValidityChecker::ArmValidityChecker(const ob::SpaceInformationPtr& si, const 
   grid_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-Box2 ArmValidityChecker::gridBounds() const {
+Box2 ArmLinkChecker::gridBounds() const {
   const std::vector<double>& lengths = body_.shapeLengths();
   const double r = body_.arm().reach() + (lengths.empty() ? 0.0 : *std::max_element(lengths.begin(), lengths.end()));
   const Pose2& b = body_.options().base;
   return {b.x - r, b.y - r, b.x + r, b.y + r};
 }
 
-const OverlapGrid* ArmValidityChecker::grid(int shape) const {
+const OverlapGrid* ArmLinkChecker::grid(int shape) const {
   return grids_.empty() ? nullptr : grids_.at(static_cast<std::size_t>(shape)).get();
 }
 
-void ArmValidityChecker::resetAnswerCounts() {
+void ArmLinkChecker::resetAnswerCounts() {
   grid_answers_.store(0, std::memory_order_relaxed);
   fcl_answers_.store(0, std::memory_order_relaxed);
 }
 
-bool ArmValidityChecker::linkHitsObstacles(int shape, const Pose2& pose) const {
+bool ArmLinkChecker::linkHitsObstacles(int shape, const Pose2& pose) const {
   const auto k = static_cast<std::size_t>(shape);
   if (!grids_.empty()) {
     const CellClass c = grids_[k]->classify(pose.x, pose.y, pose.theta);
@@ -81,7 +70,7 @@ bool ArmValidityChecker::linkHitsObstacles(int shape, const Pose2& pose) const {
   return fcl_[k].inCollision(pose);
 }
 
-bool ArmValidityChecker::obstacleCollision(const std::vector<ArmLink>& links, int* which) const {
+bool ArmLinkChecker::obstacleCollision(const std::vector<ArmLink>& links, int* which) const {
   for (std::size_t i = 0; i < links.size(); ++i)
     if (linkHitsObstacles(links[i].shape, links[i].pose)) {
       if (which) *which = static_cast<int>(i);
@@ -90,7 +79,7 @@ bool ArmValidityChecker::obstacleCollision(const std::vector<ArmLink>& links, in
   return false;
 }
 
-bool ArmValidityChecker::selfCollision(const std::vector<ArmLink>& links, int* first, int* second) const {
+bool ArmLinkChecker::selfCollision(const std::vector<ArmLink>& links, int* first, int* second) const {
   const double w = body_.options().linkWidth, c = body_.options().jointClearance;
   for (std::size_t i = 0; i < links.size(); ++i)
     for (std::size_t k = i + 1; k < links.size(); ++k) {
@@ -103,8 +92,16 @@ bool ArmValidityChecker::selfCollision(const std::vector<ArmLink>& links, int* f
   return false;
 }
 
-bool ArmValidityChecker::checkLinks(const std::vector<ArmLink>& links, int moving, std::string* why) const {
-  checks_.fetch_add(1, std::memory_order_relaxed);
+bool ArmLinkChecker::checkLinks(const std::vector<ArmLink>& links, int moving, std::string* why) const {
+  countCheck();
+  return checkPlaced(links, moving, why);
+}
+
+bool ArmLinkChecker::linksValid(const std::vector<ArmLink>& links, std::string* why) const {
+  return checkPlaced(links, -1, why);
+}
+
+bool ArmLinkChecker::checkPlaced(const std::vector<ArmLink>& links, int moving, std::string* why) const {
   const std::vector<double>& lengths = body_.shapeLengths();
   auto fail = [&](const std::string& what) {
     if (why) *why = what;
@@ -146,32 +143,6 @@ bool ArmValidityChecker::checkLinks(const std::vector<ArmLink>& links, int movin
   }
   if (why) why->clear();
   return true;
-}
-
-bool ArmValidityChecker::check(const std::vector<int>& states, std::string* why) const {
-  const std::vector<ArmLink> links = body_.links(states);
-  int i = -1, k = -1;
-  // Obstacles first: among obstacles a colliding configuration usually hits them.
-  if (obstacleCollision(links, &i)) {
-    if (why) *why = "link " + std::to_string(i) + " (module " + std::to_string(links[i].module) + ") hits an obstacle";
-    return false;
-  }
-  if (body_.options().selfCollision && selfCollision(links, &i, &k)) {
-    if (why)
-      *why = "links " + std::to_string(i) + " and " + std::to_string(k) + " (modules " +
-             std::to_string(links[i].module) + ", " + std::to_string(links[k].module) + ") collide" +
-             foldNote(links[i], links[k]);
-    return false;
-  }
-  if (why) why->clear();
-  return true;
-}
-
-bool ArmValidityChecker::isValid(const ob::State* state) const {
-  checks_.fetch_add(1, std::memory_order_relaxed);
-  if (!si_->satisfiesBounds(state)) return false;
-  const auto& space = *si_->getStateSpace()->as<ArmStateSpace>();
-  return check(space.toVector(state));
 }
 
 }  // namespace dmg

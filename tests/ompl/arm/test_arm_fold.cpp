@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
 
 #include "dmg/core/grid.hpp"  // kTwoPi
@@ -35,28 +36,30 @@ double largestTurn(double w, double c) { return M_PI - 2 * std::atan(w / (2 * c)
 struct Lattice {
   std::shared_ptr<dmg::ArmStateSpace> space;
   ob::SpaceInformationPtr si;
-  std::shared_ptr<dmg::ArmValidityChecker> checker;
+  std::shared_ptr<dmg::ArmValidityChecker<std::vector<int>>> checker;
 };
 
 Lattice lattice(const dmg::Arm& arm, const dmg::ArmBodyOptions& o = {}) {
   Lattice r;
   r.space = std::make_shared<dmg::ArmStateSpace>(arm);
   r.si = std::make_shared<ob::SpaceInformation>(r.space);
-  r.checker = std::make_shared<dmg::ArmValidityChecker>(r.si, dmg::PolygonSet{}, o);
+  r.checker =
+      std::make_shared<dmg::ArmValidityChecker<std::vector<int>>>(r.si, dmg::PolygonSet{}, o);
   return r;
 }
 
 struct Joints {
   std::shared_ptr<dmg::ArmJointStateSpace> space;
   ob::SpaceInformationPtr si;
-  std::shared_ptr<dmg::ArmJointValidityChecker> checker;
+  std::shared_ptr<dmg::ArmValidityChecker<std::vector<double>>> checker;
 };
 
 Joints joints(const dmg::Arm& arm, const dmg::ArmBodyOptions& o = {}) {
   Joints r;
   r.space = std::make_shared<dmg::ArmJointStateSpace>(arm, o.linkWidth);
   r.si = std::make_shared<ob::SpaceInformation>(r.space);
-  r.checker = std::make_shared<dmg::ArmJointValidityChecker>(r.si, dmg::PolygonSet{}, o);
+  r.checker =
+      std::make_shared<dmg::ArmValidityChecker<std::vector<double>>>(r.si, dmg::PolygonSet{}, o);
   return r;
 }
 
@@ -115,7 +118,7 @@ TEST(ArmFold, TheLargestTurnIsWhereTheShortenedLinksFirstTouch) {
       dmg::ArmBodyOptions o;
       o.jointClearance = c;
       const Joints r = joints(revoluteArm(lengths), o);
-      const double cUsed = r.checker->lattice().body().options().jointClearance;
+      const double cUsed = r.checker->body().options().jointClearance;
       EXPECT_EQ(cUsed, c > 0 ? c : kWidth);
       for (double sign : {1.0, -1.0}) {
         double lo = 0, hi = M_PI;  // valid at lo, invalid at hi

@@ -29,7 +29,7 @@ dmg::World obstacles() { return dmg::loadWorld(kArms + "obstacles.yaml"); }
 struct Rig {
   std::shared_ptr<dmg::ArmStateSpace> space;
   ob::SpaceInformationPtr si;
-  std::shared_ptr<dmg::ArmValidityChecker> fcl, grid;
+  std::shared_ptr<dmg::ArmValidityChecker<std::vector<int>>> fcl, grid;
 };
 
 Rig rig(const std::string& armFile, double cell = 0, int orientations = 72) {
@@ -37,12 +37,13 @@ Rig rig(const std::string& armFile, double cell = 0, int orientations = 72) {
   r.space = std::make_shared<dmg::ArmStateSpace>(dmg::loadArm(kArms + armFile));
   r.si = std::make_shared<ob::SpaceInformation>(r.space);
   const dmg::World w = obstacles();
-  r.fcl = std::make_shared<dmg::ArmValidityChecker>(r.si, w.obstacles);
+  r.fcl = std::make_shared<dmg::ArmValidityChecker<std::vector<int>>>(r.si, w.obstacles);
   dmg::ArmCheckerOptions g;
   g.useGrid = true;
   g.gridCell = cell;
   g.gridOrientations = orientations;
-  r.grid = std::make_shared<dmg::ArmValidityChecker>(r.si, w.obstacles, dmg::ArmBodyOptions{}, g);
+  r.grid = std::make_shared<dmg::ArmValidityChecker<std::vector<int>>>(r.si, w.obstacles,
+                                                                       dmg::ArmBodyOptions{}, g);
   r.si->setStateValidityChecker(r.grid);
   r.si->setup();
   return r;
@@ -77,7 +78,7 @@ std::vector<Config> nearObstacleConfigs(const Rig& r, int count, int around, std
   return out;
 }
 
-double share(const dmg::ArmValidityChecker& c) {
+double share(const dmg::ArmValidityChecker<std::vector<int>>& c) {
   const double g = static_cast<double>(c.gridAnswers()), f = static_cast<double>(c.fclAnswers());
   return g + f > 0 ? g / (g + f) : 0;
 }
@@ -180,11 +181,14 @@ TEST(ArmGridChecker, OptionsAndFallbacks) {
   EXPECT_TRUE(r.grid->linkHitsObstacles(0, dmg::Pose2{1.1, 0, 0}));
   // The planning setup uses the grid by default (the start: the arm straight down).
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
-  const auto c = dmg::makeArmPlanningContext(r.space->arm(), obstacles(), Config{45, 0, 0, 0, 0, 0}, dmg::Pose2{0.5, 0.5, 0}, [] {
-    dmg::ArmPlanningOptions o;
-    o.goalProposal = dmg::GoalProposal::Uniform;
-    return o;
-  }(), nullptr);
+  const auto c = dmg::makeArmPlanningContext<dmg::ArmStateSpace>(
+      r.space->arm(), obstacles(), Config{45, 0, 0, 0, 0, 0}, dmg::Pose2{0.5, 0.5, 0},
+      [] {
+        dmg::ArmPlanningOptions o;
+        o.goalProposal = dmg::GoalProposal::Uniform;
+        return o;
+      }(),
+      nullptr);
   EXPECT_TRUE(c.checker->checkerOptions().useGrid);
   EXPECT_NE(c.checker->grid(0), nullptr);
 }
@@ -238,10 +242,11 @@ TEST(ArmGridChecker, EightThreadsSampleGoalsAndStates) {
   const auto sampler = vgtSampler();
   const dmg::Pose2 goal{1.0, -1.3, -0.8};
   dmg::ArmPlanningOptions o;  // useGrid: on
-  const dmg::ArmPlanningContext c =
-      dmg::makeArmPlanningContext(dmg::loadArm(kArms + "vgt12.yaml"), obstacles(), Config(12, 0), goal, o, sampler);
+  const dmg::ArmPlanningContext<dmg::ArmStateSpace> c =
+      dmg::makeArmPlanningContext<dmg::ArmStateSpace>(dmg::loadArm(kArms + "vgt12.yaml"),
+                                                      obstacles(), Config(12, 0), goal, o, sampler);
   const auto& space = *c.space;
-  dmg::ArmValidityChecker fcl(c.setup->getSpaceInformation(), c.world.obstacles);
+  dmg::ArmValidityChecker<std::vector<int>> fcl(c.setup->getSpaceInformation(), c.world.obstacles);
   ASSERT_TRUE(c.checker->checkerOptions().useGrid);
 
   // ArmGoalRegion::propose with fixed seeds: 8 threads on the shared region give one thread's
@@ -311,8 +316,8 @@ TEST(ArmGridChecker, EightThreadsSampleGoalsAndStates) {
 
 // ---- measurements (printed, not asserted) ------------------------------------------------
 
-double microsecondsPerIsValid(const dmg::ArmValidityChecker& checker, const dmg::ArmStateSpace& space,
-                              const std::vector<Config>& configs) {
+double microsecondsPerIsValid(const dmg::ArmValidityChecker<std::vector<int>>& checker,
+                              const dmg::ArmStateSpace& space, const std::vector<Config>& configs) {
   ob::State* s = space.allocState();
   int valid = 0;
   const auto t0 = std::chrono::steady_clock::now();
@@ -327,7 +332,8 @@ double microsecondsPerIsValid(const dmg::ArmValidityChecker& checker, const dmg:
 }
 
 // The obstacle part alone (links placed beforehand), to separate it from self-collision.
-double microsecondsPerObstacleCheck(const dmg::ArmValidityChecker& checker, const std::vector<std::vector<dmg::ArmLink>>& links) {
+double microsecondsPerObstacleCheck(const dmg::ArmValidityChecker<std::vector<int>>& checker,
+                                    const std::vector<std::vector<dmg::ArmLink>>& links) {
   int hits = 0;
   const auto t0 = std::chrono::steady_clock::now();
   for (const auto& l : links) hits += checker.obstacleCollision(l);

@@ -1,4 +1,5 @@
-// Continuous joint angles for revolute arms (arm_joint_space.hpp): the lattice conversions and
+// Continuous joint angles for revolute arms (arm_joint_space.hpp), planned by the one arm
+// planning stack (arm_planning.hpp): the lattice conversions and
 // forward kinematics against Arm::forward, the space's metric and its motion bound against
 // link displacements measured here, validity against the lattice checker, the density-guided
 // goal region and sampler, planning with RRTConnect among the bundled obstacles, and the
@@ -20,6 +21,7 @@
 
 #include "dmg/core/grid.hpp"  // kTwoPi
 #include "dmg/ompl/arm/arm_joint_space.hpp"
+#include "dmg/ompl/arm/arm_planning.hpp"
 #include "support/cli_run.hpp"
 
 namespace {
@@ -46,11 +48,12 @@ std::shared_ptr<const dmg::DensityIkSampler> revoluteSampler() {
   return sampler;
 }
 
-dmg::ArmJointPlanningContext jointContext(const dmg::ArmPlanningOptions& o = {}) {
+dmg::ArmPlanningContext<dmg::ArmJointStateSpace> jointContext(
+    const dmg::ArmPlanningOptions& o = {}) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   const dmg::ArmJointStateSpace space(revolute());
-  return dmg::makeArmJointPlanningContext(revolute(), obstacles(), space.anglesOf(kStartStops), kGoal, o,
-                                          revoluteSampler());
+  return dmg::makeArmPlanningContext<dmg::ArmJointStateSpace>(
+      revolute(), obstacles(), space.anglesOf(kStartStops), kGoal, o, revoluteSampler());
 }
 
 std::vector<int> randomStops(const dmg::ArmJointStateSpace& s, std::mt19937_64& rng) {
@@ -198,7 +201,7 @@ TEST(ArmJointStateSpace, DistanceIsAMetric) {
 // The header's claim: the distance bounds every link point's displacement, so the states a
 // DiscreteMotionValidator checks are within the resolution of each other.
 TEST(ArmJointStateSpace, DistanceBoundsLinkDisplacementAndSetsTheResolution) {
-  dmg::ArmJointPlanningContext c = jointContext();
+  dmg::ArmPlanningContext<dmg::ArmJointStateSpace> c = jointContext();
   const auto& space = c.space;
   const double w = c.options.linkWidth;
   EXPECT_DOUBLE_EQ(space->motionResolution(), w);
@@ -251,7 +254,8 @@ TEST(ArmJointStateSpace, RefusesArmsThatAreNotRevolute) {
   mixed.segments.push_back(dmg::ArmSegment::revolute({0.3, 0.25}, 12));
   mixed.segments.push_back(dmg::ArmSegment::binaryVgt(2, 0.12, 0.2, 0.2));
   EXPECT_THROW(dmg::ArmJointStateSpace{mixed}, std::invalid_argument);
-  EXPECT_THROW(dmg::makeArmJointPlanningContext(vgt, obstacles(), std::vector<double>(12, 0.0), kGoal, {}, nullptr),
+  EXPECT_THROW(dmg::makeArmPlanningContext<dmg::ArmJointStateSpace>(
+                   vgt, obstacles(), std::vector<double>(12, 0.0), kGoal, {}, nullptr),
                std::invalid_argument);
   EXPECT_THROW(dmg::ArmJointStateSpace(revolute(), 0.0), std::invalid_argument);
 }
@@ -259,10 +263,11 @@ TEST(ArmJointStateSpace, RefusesArmsThatAreNotRevolute) {
 // ---- validity ------------------------------------------------------------------------------
 
 TEST(ArmJointValidityChecker, EqualsTheLatticeCheckerAtLatticeAngles) {
-  const dmg::ArmJointPlanningContext c = jointContext();
+  const dmg::ArmPlanningContext<dmg::ArmJointStateSpace> c = jointContext();
   // An independent lattice setup: its own ArmStateSpace and ArmValidityChecker.
-  const dmg::ArmPlanningContext lattice =
-      dmg::makeArmPlanningContext(revolute(), obstacles(), kStartStops, kGoal, {}, revoluteSampler());
+  const dmg::ArmPlanningContext<dmg::ArmStateSpace> lattice =
+      dmg::makeArmPlanningContext<dmg::ArmStateSpace>(revolute(), obstacles(), kStartStops, kGoal,
+                                                      {}, revoluteSampler());
   std::mt19937_64 rng(17);
   int valid = 0, obstacle = 0, self = 0, differ = 0;
   for (int t = 0; t < 10000; ++t) {
@@ -300,14 +305,16 @@ TEST(ArmJointValidityChecker, EqualsTheLatticeCheckerAtLatticeAngles) {
   std::string why;
   EXPECT_FALSE(c.checker->check(std::vector<double>(6, 0.0), &why));
   EXPECT_NE(why.find("obstacle"), std::string::npos) << why;
-  EXPECT_THROW(dmg::makeArmJointPlanningContext(revolute(), obstacles(), std::vector<double>(6, 0.0), kGoal, {},
-                                                revoluteSampler()),
-               std::runtime_error);
+  EXPECT_THROW(
+      dmg::makeArmPlanningContext<dmg::ArmJointStateSpace>(
+          revolute(), obstacles(), std::vector<double>(6, 0.0), kGoal, {}, revoluteSampler()),
+      std::runtime_error);
 }
 
 // ---- goal and samplers ---------------------------------------------------------------------
 
-void expectWithinTolerance(const dmg::ArmJointPlanningContext& c, const std::vector<double>& angles) {
+void expectWithinTolerance(const dmg::ArmPlanningContext<dmg::ArmJointStateSpace>& c,
+                           const std::vector<double>& angles) {
   const dmg::Pose2 end = c.options.base * referenceForward(c.arm, angles);  // forward kinematics here
   EXPECT_LE(std::hypot(end.x - kGoal.x, end.y - kGoal.y), c.options.positionTolerance);
   EXPECT_LE(std::fabs(dmg::wrapAngle(end.theta - kGoal.theta)), c.options.orientationTolerance);
@@ -315,7 +322,7 @@ void expectWithinTolerance(const dmg::ArmJointPlanningContext& c, const std::vec
 }
 
 TEST(ArmJointGoalRegion, DensitySamplesLieWithinTheTolerance) {
-  const dmg::ArmJointPlanningContext c = jointContext();
+  const dmg::ArmPlanningContext<dmg::ArmJointStateSpace> c = jointContext();
   EXPECT_TRUE(c.goalRegion->canSample());
   ob::ScopedState<> s(c.space);
   for (int i = 0; i < 20; ++i) {
@@ -344,7 +351,7 @@ TEST(ArmJointGoalRegion, UniformProposalsAndUnreachableGoals) {
   dmg::ArmPlanningOptions o;
   o.goalProposal = dmg::GoalProposal::Uniform;
   o.goalAttempts = 2000;
-  const dmg::ArmJointPlanningContext c = jointContext(o);
+  const dmg::ArmPlanningContext<dmg::ArmJointStateSpace> c = jointContext(o);
   ob::ScopedState<> s(c.space);
   // 2000 uniform angles rarely hit the frame tolerance: then the sample is out of bounds.
   int hits = 0;
@@ -362,13 +369,16 @@ TEST(ArmJointGoalRegion, UniformProposalsAndUnreachableGoals) {
     EXPECT_LE(c.goalRegion->proposals(), 5u * 2000u);
   }
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-  const auto far = dmg::makeArmJointPlanningContext(revolute(), obstacles(), c.start, dmg::Pose2{5, 5, 0}, {},
-                                                    revoluteSampler());
+  const auto far = dmg::makeArmPlanningContext<dmg::ArmJointStateSpace>(
+      revolute(), obstacles(), c.start, dmg::Pose2{5, 5, 0}, {}, revoluteSampler());
   EXPECT_FALSE(far.goalRegion->canSample());
 }
 
 TEST(ArmJointGoalRegion, EightThreadsSampleAndCheckConcurrently) {
-  const dmg::ArmJointPlanningContext c = jointContext();
+  const dmg::ArmPlanningContext<dmg::ArmJointStateSpace> c = jointContext();
+  // A lattice checker of the same arm, map and options, for the lattice answers.
+  const auto lattice = dmg::makeArmPlanningContext<dmg::ArmStateSpace>(
+      revolute(), obstacles(), kStartStops, kGoal, {}, revoluteSampler());
   std::atomic<int> bad{0}, total{0};
   std::vector<std::thread> threads;
   for (int t = 0; t < 8; ++t)
@@ -380,7 +390,7 @@ TEST(ArmJointGoalRegion, EightThreadsSampleAndCheckConcurrently) {
         ++total;
         if (!c.space->satisfiesBounds(s) || !c.goalRegion->isSatisfied(s) || !c.checker->isValid(s)) ++bad;
         const auto stops = randomStops(*c.space, rng);
-        if (c.checker->check(c.space->anglesOf(stops)) != c.checker->lattice().check(stops)) ++bad;
+        if (c.checker->check(c.space->anglesOf(stops)) != lattice.checker->check(stops)) ++bad;
       }
       c.space->freeState(s);
     });
@@ -391,9 +401,9 @@ TEST(ArmJointGoalRegion, EightThreadsSampleAndCheckConcurrently) {
 }
 
 TEST(DensityArmJointStateSampler, MixesDensityAndUniformSamples) {
-  const dmg::ArmJointPlanningContext c = jointContext();
-  dmg::DensityArmJointStateSampler all(c.space.get(), revoluteSampler(), kGoal, 1.0);
-  dmg::DensityArmJointStateSampler none(c.space.get(), revoluteSampler(), kGoal, 0.0);
+  const dmg::ArmPlanningContext<dmg::ArmJointStateSpace> c = jointContext();
+  dmg::DensityArmStateSampler all(c.space.get(), revoluteSampler(), kGoal, 1.0);
+  dmg::DensityArmStateSampler none(c.space.get(), revoluteSampler(), kGoal, 0.0);
   ob::ScopedState<> s(c.space), n(c.space);
   int nearAll = 0, nearNone = 0;
   for (int i = 0; i < 40; ++i) {
@@ -408,15 +418,18 @@ TEST(DensityArmJointStateSampler, MixesDensityAndUniformSamples) {
   }
   EXPECT_GE(nearAll, 28);
   EXPECT_LE(nearNone, 3);
-  EXPECT_THROW(dmg::DensityArmJointStateSampler(c.space.get(), nullptr, kGoal, 0.5), std::invalid_argument);
-  EXPECT_THROW(dmg::DensityArmJointStateSampler(c.space.get(), revoluteSampler(), kGoal, 1.5), std::invalid_argument);
+  EXPECT_THROW(dmg::DensityArmStateSampler(c.space.get(), nullptr, kGoal, 0.5),
+               std::invalid_argument);
+  EXPECT_THROW(dmg::DensityArmStateSampler(c.space.get(), revoluteSampler(), kGoal, 1.5),
+               std::invalid_argument);
 }
 
 // ---- planning ------------------------------------------------------------------------------
 
 // Every state of the path at the validator's resolution is valid and within the resolution of
 // the next; the path starts at the start and ends within tolerance of the goal.
-void expectGoodPath(const dmg::ArmJointPlanningContext& c, const dmg::ArmJointPlanOutcome& out) {
+void expectGoodPath(const dmg::ArmPlanningContext<dmg::ArmJointStateSpace>& c,
+                    const dmg::ArmPlanOutcome<std::vector<double>>& out) {
   ASSERT_FALSE(out.dense.empty());
   EXPECT_TRUE(out.pathValid);
   for (std::size_t j = 0; j < 6; ++j) EXPECT_NEAR(out.dense.front()[j], c.start[j], 1e-12);
@@ -444,8 +457,8 @@ TEST(ArmJointPlanning, RrtConnectWithDensityGoalsReachesTheGoalFrame) {
   std::vector<double> seconds;
   for (int run = 0; run < 10; ++run) {
     ompl::RNG::setSeed(4100 + run);
-    dmg::ArmJointPlanningContext c = jointContext();
-    const dmg::ArmJointPlanOutcome out = dmg::solveArmJointPlan(c, "rrtconnect", 10.0);
+    dmg::ArmPlanningContext<dmg::ArmJointStateSpace> c = jointContext();
+    const dmg::ArmPlanOutcome<std::vector<double>> out = dmg::solveArmPlan(c, "rrtconnect", 10.0);
     if (!out.solved) continue;
     ++reached;
     seconds.push_back(out.solveSeconds);
@@ -465,8 +478,8 @@ TEST(ArmJointPlanning, UniformGoalBaselineIsMeasured) {
     ompl::RNG::setSeed(5100 + run);
     dmg::ArmPlanningOptions o;
     o.goalProposal = dmg::GoalProposal::Uniform;
-    dmg::ArmJointPlanningContext c = jointContext(o);
-    const dmg::ArmJointPlanOutcome out = dmg::solveArmJointPlan(c, "rrtconnect", 5.0);
+    dmg::ArmPlanningContext<dmg::ArmJointStateSpace> c = jointContext(o);
+    const dmg::ArmPlanOutcome<std::vector<double>> out = dmg::solveArmPlan(c, "rrtconnect", 5.0);
     proposals.push_back(static_cast<double>(out.goalProposals));
     if (!out.solved) continue;
     ++reached;
@@ -481,12 +494,12 @@ TEST(ArmJointPlanning, DensityStateSamplingAndRefusedPlanners) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   dmg::ArmPlanningOptions o;
   o.densitySamplingProbability = 0.2;
-  dmg::ArmJointPlanningContext c = jointContext(o);
-  const dmg::ArmJointPlanOutcome out = dmg::solveArmJointPlan(c, "rrtconnect", 10.0);
+  dmg::ArmPlanningContext<dmg::ArmJointStateSpace> c = jointContext(o);
+  const dmg::ArmPlanOutcome<std::vector<double>> out = dmg::solveArmPlan(c, "rrtconnect", 10.0);
   ASSERT_TRUE(out.solved);
   expectGoodPath(c, out);
-  EXPECT_THROW(dmg::solveArmJointPlan(c, "dlp", 1.0), std::invalid_argument);
-  EXPECT_THROW(dmg::solveArmJointPlan(c, "nope", 1.0), std::invalid_argument);
+  EXPECT_THROW(dmg::solveArmPlan(c, "dlp", 1.0), std::invalid_argument);
+  EXPECT_THROW(dmg::solveArmPlan(c, "nope", 1.0), std::invalid_argument);
 }
 
 // ---- the command line ----------------------------------------------------------------------

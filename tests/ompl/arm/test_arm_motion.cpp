@@ -36,7 +36,7 @@ dmg::Polygon square(double cx, double cy, double half) {
 struct Rig {
   std::shared_ptr<dmg::ArmStateSpace> space;
   ob::SpaceInformationPtr si;
-  std::shared_ptr<dmg::ArmValidityChecker> checker;
+  std::shared_ptr<dmg::ArmValidityChecker<std::vector<int>>> checker;
   std::shared_ptr<dmg::ArmMotionValidator> validator;
 };
 
@@ -44,7 +44,8 @@ Rig rig(const dmg::Arm& arm, const dmg::PolygonSet& obstacles, double resolution
   Rig r;
   r.space = std::make_shared<dmg::ArmStateSpace>(arm);
   r.si = std::make_shared<ob::SpaceInformation>(r.space);
-  r.checker = std::make_shared<dmg::ArmValidityChecker>(r.si, dmg::normalize(obstacles));
+  r.checker =
+      std::make_shared<dmg::ArmValidityChecker<std::vector<int>>>(r.si, dmg::normalize(obstacles));
   r.si->setStateValidityChecker(r.checker);
   r.validator = std::make_shared<dmg::ArmMotionValidator>(r.si, r.checker, resolution);
   r.si->setMotionValidator(r.validator);
@@ -331,8 +332,15 @@ bool boxesMeet(const dmg::Box2& a, const dmg::Box2& b) {
 // consecutive re-checked configurations is at most resolution / 10 (doubling the split until it
 // is), each configuration checked with polygon intersection against the map and itself.
 // Returns the first collision found ("" when none).
-std::string denseRecheck(const dmg::ArmPlanningContext& c, const dmg::ArmPlanOutcome& out, std::size_t* count = nullptr) {
-  const double w = c.options.linkWidth, fine = c.motionValidator->resolution() / 10;
+// The lattice setup's motion validator, an ArmMotionValidator.
+const dmg::ArmMotionValidator& swing(const dmg::ArmPlanningContext<dmg::ArmStateSpace>& c) {
+  return dynamic_cast<const dmg::ArmMotionValidator&>(*c.motionValidator);
+}
+
+std::string denseRecheck(const dmg::ArmPlanningContext<dmg::ArmStateSpace>& c,
+                         const dmg::ArmPlanOutcome<std::vector<int>>& out,
+                         std::size_t* count = nullptr) {
+  const double w = c.options.linkWidth, fine = swing(c).resolution() / 10;
   std::vector<dmg::Box2> obstacleBoxes;
   for (const auto& p : c.world.obstacles) obstacleBoxes.push_back(dmg::bounds({p}));
   std::size_t configurations = 0;
@@ -373,10 +381,11 @@ std::string denseRecheck(const dmg::ArmPlanningContext& c, const dmg::ArmPlanOut
   return "";
 }
 
-void expectDenseRecheck(const dmg::ArmPlanningContext& c, const dmg::ArmPlanOutcome& out) {
+void expectDenseRecheck(const dmg::ArmPlanningContext<dmg::ArmStateSpace>& c,
+                        const dmg::ArmPlanOutcome<std::vector<int>>& out) {
   ASSERT_TRUE(out.solved) << out.planner;
   for (std::size_t i = 1; i < out.dense.size(); ++i)
-    EXPECT_TRUE(c.motionValidator->check(out.dense[i - 1], out.dense[i])) << out.planner << " step " << i;
+    EXPECT_TRUE(swing(c).check(out.dense[i - 1], out.dense[i])) << out.planner << " step " << i;
   std::size_t n = 0;
   EXPECT_EQ(denseRecheck(c, out, &n), "");
   std::printf("%s: %zu lattice steps re-checked at %zu configurations\n", out.planner.c_str(), out.dense.size() - 1, n);
@@ -392,25 +401,26 @@ std::shared_ptr<const dmg::DensityIkSampler> vgtSampler() {
   return sampler;
 }
 
-dmg::ArmPlanningContext vgtContext() {
+dmg::ArmPlanningContext<dmg::ArmStateSpace> vgtContext() {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
-  return dmg::makeArmPlanningContext(vgt(), dmg::loadWorld(kArms + "obstacles.yaml"), std::vector<int>(12, 0), kGoal, {},
-                                     vgtSampler());
+  return dmg::makeArmPlanningContext<dmg::ArmStateSpace>(
+      vgt(), dmg::loadWorld(kArms + "obstacles.yaml"), std::vector<int>(12, 0), kGoal, {},
+      vgtSampler());
 }
 
 TEST(ArmMotionPlanning, TheSetupInstallsTheValidator) {
-  const dmg::ArmPlanningContext c = vgtContext();
+  const dmg::ArmPlanningContext<dmg::ArmStateSpace> c = vgtContext();
   EXPECT_EQ(c.setup->getSpaceInformation()->getMotionValidator().get(), c.motionValidator.get());
-  EXPECT_EQ(c.motionValidator->resolution(), c.options.linkWidth);
+  EXPECT_EQ(swing(c).resolution(), c.options.linkWidth);
 }
 
 TEST(ArmMotionPlanning, DlpPathPassesADenseRecheck) {
-  dmg::ArmPlanningContext c = vgtContext();
+  dmg::ArmPlanningContext<dmg::ArmStateSpace> c = vgtContext();
   expectDenseRecheck(c, dmg::solveArmPlan(c, "dlp", 60.0));
 }
 
 TEST(ArmMotionPlanning, RrtConnectPathPassesADenseRecheck) {
-  dmg::ArmPlanningContext c = vgtContext();
+  dmg::ArmPlanningContext<dmg::ArmStateSpace> c = vgtContext();
   expectDenseRecheck(c, dmg::solveArmPlan(c, "rrtconnect", 60.0));
 }
 
@@ -418,11 +428,12 @@ TEST(ArmMotionPlanning, RrtConnectPathPassesADenseRecheck) {
 // validator), DLP's path to the goal behind the block jumps the arm across it.
 TEST(ArmMotionPlanning, LatticeOnlyPathsFailTheDenseRecheck) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
-  dmg::ArmPlanningContext c = dmg::makeArmPlanningContext(vgt(), dmg::loadWorld(kArms + "obstacles.yaml"),
-                                                          std::vector<int>(12, 0), dmg::Pose2{1.2, 1.0, -0.5}, {}, vgtSampler());
+  dmg::ArmPlanningContext<dmg::ArmStateSpace> c = dmg::makeArmPlanningContext<dmg::ArmStateSpace>(
+      vgt(), dmg::loadWorld(kArms + "obstacles.yaml"), std::vector<int>(12, 0),
+      dmg::Pose2{1.2, 1.0, -0.5}, {}, vgtSampler());
   const ob::SpaceInformationPtr si = c.setup->getSpaceInformation();
   si->setMotionValidator(std::make_shared<ob::DiscreteMotionValidator>(si));
-  const dmg::ArmPlanOutcome out = dmg::solveArmPlan(c, "dlp", 20.0);
+  const dmg::ArmPlanOutcome<std::vector<int>> out = dmg::solveArmPlan(c, "dlp", 20.0);
   ASSERT_TRUE(out.solved);
   const std::string hit = denseRecheck(c, out);
   EXPECT_NE(hit, "");

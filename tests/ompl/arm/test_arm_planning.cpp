@@ -38,9 +38,10 @@ std::shared_ptr<const dmg::DensityIkSampler> vgtSampler() {
   return sampler;
 }
 
-dmg::ArmPlanningContext vgtContext(const dmg::ArmPlanningOptions& o = {}) {
+dmg::ArmPlanningContext<dmg::ArmStateSpace> vgtContext(const dmg::ArmPlanningOptions& o = {}) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
-  return dmg::makeArmPlanningContext(vgt(), obstacles(), std::vector<int>(12, 0), kGoal, o, vgtSampler());
+  return dmg::makeArmPlanningContext<dmg::ArmStateSpace>(
+      vgt(), obstacles(), std::vector<int>(12, 0), kGoal, o, vgtSampler());
 }
 
 std::vector<int> randomStates(const dmg::ArmStateSpace& s, std::mt19937_64& rng) {
@@ -175,7 +176,7 @@ bool referenceSelfCollides(const std::vector<RefLink>& links) {
 }
 
 TEST(ArmValidityChecker, MatchesPolygonReferenceOnRandomConfigurations) {
-  const dmg::ArmPlanningContext c = vgtContext();
+  const dmg::ArmPlanningContext<dmg::ArmStateSpace> c = vgtContext();
   const dmg::Arm arm = vgt();
   std::mt19937_64 rng(11);
   int valid = 0, obstacle = 0, self = 0;
@@ -218,7 +219,7 @@ TEST(ArmValidityChecker, RevoluteSelfCollisionMatchesReference) {
   const dmg::Arm arm = dmg::loadArm(kArms + "revolute6.yaml");
   auto space = std::make_shared<dmg::ArmStateSpace>(arm);
   auto si = std::make_shared<ob::SpaceInformation>(space);
-  dmg::ArmValidityChecker checker(si, {}, {});
+  dmg::ArmValidityChecker<std::vector<int>> checker(si, {}, {});
   std::mt19937_64 rng(5);
   int collide = 0;
   const double w = 0.01;
@@ -246,24 +247,27 @@ TEST(ArmValidityChecker, RevoluteSelfCollisionMatchesReference) {
 }
 
 TEST(ArmValidityChecker, StartIsValidAndCountsChecks) {
-  dmg::ArmPlanningContext c = vgtContext();
+  dmg::ArmPlanningContext<dmg::ArmStateSpace> c = vgtContext();
   c.checker->resetCount();
   ob::ScopedState<dmg::ArmStateSpace> s(c.space);
   c.space->fromVector(std::vector<int>(12, 0), s.get());
   EXPECT_TRUE(c.checker->isValid(s.get()));
   EXPECT_EQ(c.checker->checkCount(), 1u);
   // A malformed or colliding start is refused with a clear error.
-  EXPECT_THROW(dmg::makeArmPlanningContext(vgt(), obstacles(), std::vector<int>(11, 0), kGoal, {}, vgtSampler()),
+  EXPECT_THROW(dmg::makeArmPlanningContext<dmg::ArmStateSpace>(
+                   vgt(), obstacles(), std::vector<int>(11, 0), kGoal, {}, vgtSampler()),
                std::invalid_argument);
   dmg::ArmPlanningOptions o;
   o.base = dmg::Pose2{1.2, -0.5, 0};  // inside the block
-  EXPECT_THROW(dmg::makeArmPlanningContext(vgt(), obstacles(), std::vector<int>(12, 0), kGoal, o, vgtSampler()),
+  EXPECT_THROW(dmg::makeArmPlanningContext<dmg::ArmStateSpace>(
+                   vgt(), obstacles(), std::vector<int>(12, 0), kGoal, o, vgtSampler()),
                std::runtime_error);
 }
 
 // ---- goal region ---------------------------------------------------------------------------
 
-void expectReachesGoal(const dmg::ArmPlanningContext& c, const std::vector<int>& states) {
+void expectReachesGoal(const dmg::ArmPlanningContext<dmg::ArmStateSpace>& c,
+                       const std::vector<int>& states) {
   const dmg::Pose2 end = c.options.base * c.arm.forward(states);  // forward kinematics here
   EXPECT_LE(std::hypot(end.x - kGoal.x, end.y - kGoal.y), c.options.positionTolerance);
   EXPECT_LE(std::fabs(dmg::wrapAngle(end.theta - kGoal.theta)), c.options.orientationTolerance);
@@ -271,7 +275,7 @@ void expectReachesGoal(const dmg::ArmPlanningContext& c, const std::vector<int>&
 }
 
 TEST(ArmGoalRegion, SamplesSatisfyTheGoal) {
-  const dmg::ArmPlanningContext c = vgtContext();
+  const dmg::ArmPlanningContext<dmg::ArmStateSpace> c = vgtContext();
   ob::ScopedState<dmg::ArmStateSpace> s(c.space);
   for (int i = 0; i < 10; ++i) {
     c.goalRegion->sampleGoal(s.get());
@@ -292,14 +296,15 @@ TEST(ArmGoalRegion, SamplesSatisfyTheGoal) {
 
 TEST(ArmGoalRegion, UnreachableGoalCannotBeSampled) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-  auto c = dmg::makeArmPlanningContext(vgt(), obstacles(), std::vector<int>(12, 0), dmg::Pose2{5, 5, 0}, {}, vgtSampler());
+  auto c = dmg::makeArmPlanningContext<dmg::ArmStateSpace>(
+      vgt(), obstacles(), std::vector<int>(12, 0), dmg::Pose2{5, 5, 0}, {}, vgtSampler());
   EXPECT_FALSE(c.goalRegion->canSample());
-  const dmg::ArmPlanOutcome out = dmg::solveArmPlan(c, "dlp", 2.0);
+  const dmg::ArmPlanOutcome<std::vector<int>> out = dmg::solveArmPlan(c, "dlp", 2.0);
   EXPECT_FALSE(out.solved);
 }
 
 TEST(ArmGoalRegion, EightThreadsSampleGoalsConcurrently) {
-  const dmg::ArmPlanningContext c = vgtContext();
+  const dmg::ArmPlanningContext<dmg::ArmStateSpace> c = vgtContext();
   std::atomic<int> bad{0}, total{0};
   std::vector<std::thread> threads;
   for (int t = 0; t < 8; ++t)
@@ -321,7 +326,7 @@ TEST(ArmGoalRegion, EightThreadsSampleGoalsConcurrently) {
 }
 
 TEST(DensityArmSamplers, StateSamplerMixesDensityAndUniform) {
-  const dmg::ArmPlanningContext c = vgtContext();
+  const dmg::ArmPlanningContext<dmg::ArmStateSpace> c = vgtContext();
   const dmg::Pose2 local = kGoal;  // base at the origin
   dmg::DensityArmStateSampler all(c.space.get(), vgtSampler(), local, 1.0), none(c.space.get(), vgtSampler(), local, 0.0);
   ob::ScopedState<dmg::ArmStateSpace> s(c.space);
@@ -343,7 +348,8 @@ TEST(DensityArmSamplers, StateSamplerMixesDensityAndUniform) {
 
 // ---- planners ------------------------------------------------------------------------------
 
-void expectGoodPath(const dmg::ArmPlanningContext& c, const dmg::ArmPlanOutcome& out) {
+void expectGoodPath(const dmg::ArmPlanningContext<dmg::ArmStateSpace>& c,
+                    const dmg::ArmPlanOutcome<std::vector<int>>& out) {
   ASSERT_TRUE(out.solved) << out.planner << ": path valid " << out.pathValid << ", " << out.path.size()
                           << " states, end errors " << out.end.positionError << ", " << out.end.orientationError;
   EXPECT_TRUE(out.pathValid);
@@ -361,8 +367,8 @@ void expectGoodPath(const dmg::ArmPlanningContext& c, const dmg::ArmPlanOutcome&
 }
 
 TEST(DensityLatticePlanner, FindsAValidLatticePathToTheGoalFrame) {
-  dmg::ArmPlanningContext c = vgtContext();
-  const dmg::ArmPlanOutcome out = dmg::solveArmPlan(c, "dlp", 20.0);
+  dmg::ArmPlanningContext<dmg::ArmStateSpace> c = vgtContext();
+  const dmg::ArmPlanOutcome<std::vector<int>> out = dmg::solveArmPlan(c, "dlp", 20.0);
   expectGoodPath(c, out);
   // Planner data: the search tree, rooted at the start, with the goal vertex.
   ob::PlannerData data(c.setup->getSpaceInformation());
@@ -380,7 +386,7 @@ TEST(DensityLatticePlanner, FindsAValidLatticePathToTheGoalFrame) {
 }
 
 TEST(DensityLatticePlanner, RrtConnectWithTheDensityGoalSamplerToo) {
-  dmg::ArmPlanningContext c = vgtContext();
+  dmg::ArmPlanningContext<dmg::ArmStateSpace> c = vgtContext();
   expectGoodPath(c, dmg::solveArmPlan(c, "rrtconnect", 20.0));
 }
 

@@ -13,7 +13,7 @@
 // 0 = t_0 < t_1 < … < t_n = 1 (ArmBody::linksBetween) such that between consecutive ones no
 // point of any link moves more than `resolution` (default: the link width). The ends are the
 // lattice states, checked in full (ArmValidityChecker::isValid); the intermediate ones with
-// ArmValidityChecker::checkLinks (obstacles, self-collision) with the parts that cannot have
+// ArmLinkChecker::checkLinks (obstacles, self-collision) with the parts that cannot have
 // changed skipped. The t_i come from a uniform split by the bound over the whole step, refined
 // by bisection wherever the bound between neighbours still exceeds the resolution.
 //
@@ -69,7 +69,7 @@ class ArmMotionValidator : public ::ompl::base::MotionValidator {
 
   /// si's space must be an ArmStateSpace and `checker` its validity checker (both
   /// std::invalid_argument otherwise); resolution <= 0 means the checker's link width.
-  ArmMotionValidator(const ::ompl::base::SpaceInformationPtr& si, std::shared_ptr<const ArmValidityChecker> checker,
+  ArmMotionValidator(const ::ompl::base::SpaceInformationPtr& si, std::shared_ptr<const ArmLinkChecker> checker,
                      double resolution = 0);
 
   bool checkMotion(const ::ompl::base::State* s1, const ::ompl::base::State* s2) const override;
@@ -92,11 +92,11 @@ class ArmMotionValidator : public ::ompl::base::MotionValidator {
   static double displacementBound(const Sample& a, const Sample& b, int moving, double width);
 
   double resolution() const { return resolution_; }
-  const ArmValidityChecker& checker() const { return *checker_; }
+  const ArmLinkChecker& checker() const { return *checker_; }
 
  private:
   const ArmStateSpace* space_;
-  std::shared_ptr<const ArmValidityChecker> checker_;
+  std::shared_ptr<const ArmLinkChecker> checker_;
   double resolution_;
 };
 

@@ -1,26 +1,45 @@
 // Planning a discretely actuated arm among obstacles with OMPL: the setup that `dmg plan-arm`,
-// the arm demo, the benchmark and the tests share, so that all of them plan the same way.
+// the arm demo, the benchmark and the tests share, so that all of them plan the same way, in
+// any arm state space (arm_space.hpp): ArmStateSpace (the stop lattice) or ArmJointStateSpace
+// (continuous joint angles of a revolute arm).
 //
-// The state space is ArmStateSpace (lattice walks), validity ArmValidityChecker (links vs map
-// with per-link-shape overlap grids and FCL in their band, self-collision), motions checked by
-// ArmMotionValidator (every lattice point and the continuous swing of each step, at
-// motionResolution), the goal an ArmGoalRegion
-// (end frame within tolerance of the goal frame) proposing density-guided or uniform goal
-// configurations. Planners: "dlp" (DensityLatticePlanner) and OMPL's (planning.hpp's names).
+// The setup (makeArmPlanningContext<Space>): the space, ArmValidityChecker (links vs map with
+// per-link-shape overlap grids and FCL in their band, self-collision), the space's motion
+// validator (on the lattice ArmMotionValidator: every lattice point and the continuous swing of
+// each step, at motionResolution; in joint angles OMPL's DiscreteMotionValidator at the
+// space's resolution bound), the goal an ArmGoalRegion (end frame within tolerance of the goal
+// frame) proposing density-guided or uniform goal configurations, and optionally the density
+// state samplers. Planners: "dlp" (DensityLatticePlanner, lattice only) and OMPL's
+// (planning.hpp's names).
+//
+// Only the space differs between the setups; everything a space supplies is its ArmSpace
+// interface, so a further space plans with this same code.
+//
+// Thread safety: what the setup hands to OMPL (checker, goal region, samplers) may be called
+// from several planning threads; the context itself is for one thread.
 #pragma once
 
+#include <cstdint>
 #include <memory>
+#include <optional>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+#include <ompl/base/ScopedState.h>
+#include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/SimpleSetup.h>
 
+#include "dmg/arm/arm_body.hpp"
 #include "dmg/arm/arm_ik.hpp"
+#include "dmg/io/world.hpp"
+#include "dmg/ompl/arm/arm_joint_space.hpp"
 #include "dmg/ompl/arm/arm_motion_validator.hpp"
 #include "dmg/ompl/arm/arm_sampling.hpp"
+#include "dmg/ompl/arm/arm_space.hpp"
 #include "dmg/ompl/arm/arm_state_space.hpp"
 #include "dmg/ompl/arm/arm_validity_checker.hpp"
-#include "dmg/io/world.hpp"
 
 namespace dmg {
 
@@ -28,8 +47,8 @@ struct ArmPlanningOptions {
   Pose2 base;                       ///< the arm's base in the world
   double linkWidth = 0.01;          ///< ArmBodyOptions::linkWidth
   bool selfCollision = true;
-  /// ArmMotionValidator's resolution: the most any link point moves between two checked
-  /// configurations of a step (m); <= 0: the link width.
+  /// The motion validator's resolution: the most any link point moves between two checked
+  /// configurations (m); <= 0: the link width.
   double motionResolution = 0;
   double positionTolerance = 0.05;  ///< metres
   double orientationTolerance = 0.1;  ///< radians
@@ -43,41 +62,85 @@ struct ArmPlanningOptions {
   int gridOrientations = 72;
 };
 
-/// The body, checker and goal options the planning options imply (shared by the lattice and the
-/// joint-angle setups).
+/// The body, checker and goal options the planning options imply.
 ArmBodyOptions armBodyOptions(const ArmPlanningOptions& options);
 ArmCheckerOptions armCheckerOptions(const ArmPlanningOptions& options);
 ArmGoalOptions armGoalOptions(const ArmPlanningOptions& options);
 
+/// A planning setup in the arm state space `Space` (an OMPL state space and an ArmSpace).
+template <class Space>
 struct ArmPlanningContext {
+  using Configuration = typename Space::Configuration;
   Arm arm;
   World world;
-  std::vector<int> start;
+  Configuration start;  ///< as the space holds it (joint angles wrapped)
   Pose2 goal;
   ArmPlanningOptions options;
   std::shared_ptr<const DensityIkSampler> sampler;
-  std::shared_ptr<ArmStateSpace> space;
+  std::shared_ptr<Space> space;
   std::shared_ptr<::ompl::geometric::SimpleSetup> setup;
-  std::shared_ptr<ArmValidityChecker> checker;
-  std::shared_ptr<ArmMotionValidator> motionValidator;  ///< installed in the setup's SpaceInformation
-  std::shared_ptr<ArmGoalRegion> goalRegion;
+  std::shared_ptr<ArmValidityChecker<Configuration>> checker;
+  /// The space's motion validator (ArmSpace::allocArmMotionValidator), installed in the setup's
+  /// SpaceInformation (SpaceInformation::setup() keeps a validator set before it).
+  ::ompl::base::MotionValidatorPtr motionValidator;
+  std::shared_ptr<ArmGoalRegion<Configuration>> goalRegion;
 };
 
 /// Builds the context. `sampler` (for this arm) may be shared between contexts; it may be null
-/// only with GoalProposal::Uniform and no density sampling. Throws std::invalid_argument for a
-/// malformed start (wrong count, state out of range) and std::runtime_error for an invalid start
-/// (naming what collides).
-ArmPlanningContext makeArmPlanningContext(const Arm& arm, const World& world, const std::vector<int>& start,
-                                          const Pose2& goal, const ArmPlanningOptions& options,
-                                          std::shared_ptr<const DensityIkSampler> sampler);
+/// only with GoalProposal::Uniform and no density sampling. Throws std::invalid_argument for an
+/// arm the space cannot hold (ArmJointStateSpace: one that is not revolute) or a malformed
+/// start (wrong count, state out of range), and std::runtime_error for an invalid start (naming
+/// what collides).
+template <class Space>
+ArmPlanningContext<Space> makeArmPlanningContext(const Arm& arm, const World& world,
+                                                 const typename Space::Configuration& start, const Pose2& goal,
+                                                 const ArmPlanningOptions& options,
+                                                 std::shared_ptr<const DensityIkSampler> sampler) {
+  using Config = typename Space::Configuration;
+  static_assert(std::is_base_of_v<::ompl::base::StateSpace, Space> && std::is_base_of_v<ArmSpace<Config>, Space>,
+                "an arm planning space is an OMPL state space and an ArmSpace (arm_space.hpp)");
+  namespace ob = ::ompl::base;
+  ArmPlanningContext<Space> c;
+  c.arm = arm;
+  c.world = world;
+  c.goal = goal;
+  c.options = options;
+  c.sampler = std::move(sampler);
+  c.space = std::make_shared<Space>(arm, armBodyOptions(options));
+  if (options.densitySamplingProbability > 0) {
+    if (!c.sampler) throw std::invalid_argument("arm planning: density sampling needs a DensityIkSampler");
+    useDensityStateSampler(*c.space, c.sampler, goal, options.base, options.densitySamplingProbability);
+  }
+  c.setup = std::make_shared<::ompl::geometric::SimpleSetup>(c.space);
+  const ob::SpaceInformationPtr si = c.setup->getSpaceInformation();
+  c.checker = std::make_shared<ArmValidityChecker<Config>>(si, world.obstacles, armBodyOptions(options),
+                                                           armCheckerOptions(options));
+  c.setup->setStateValidityChecker(c.checker);
+  c.motionValidator = c.space->allocArmMotionValidator(si, c.checker, options.motionResolution);
+  si->setMotionValidator(c.motionValidator);
+  if (options.densitySamplingProbability > 0)
+    useDensityValidStateSampler(*si, c.sampler, goal, options.base, options.densitySamplingProbability);
+
+  ob::ScopedState<> s(c.space);
+  c.space->fromVector(start, s.get());  // throws for a malformed start
+  c.start = c.space->toVector(s.get());
+  std::string why;
+  if (!c.checker->check(c.start, &why)) throw std::runtime_error("the start configuration is invalid: " + why);
+  c.setup->setStartState(s);
+
+  c.goalRegion = std::make_shared<ArmGoalRegion<Config>>(si, c.sampler, goal, armGoalOptions(options));
+  c.setup->setGoal(c.goalRegion);
+  c.setup->setup();
+  return c;
+}
 
 /// "dlp" followed by planning.hpp's plannerNames().
 std::vector<std::string> armPlannerNames();
-/// Throws std::invalid_argument listing armPlannerNames() for an unknown name.
+/// Throws std::invalid_argument listing armPlannerNames() for an unknown name, and for "dlp" on
+/// a space that is not the lattice (ArmStateSpace).
 ::ompl::base::PlannerPtr makeArmPlanner(const std::string& name, const ::ompl::base::SpaceInformationPtr& si);
 
-/// What a solve reports in both setups: the base of ArmPlanOutcome and of arm_joint_space.hpp's
-/// ArmJointPlanOutcome, which differ only in the type of their configurations.
+/// What a solve reports, whatever the configurations.
 struct ArmPlanSummary {
   std::string planner;
   bool solved = false;        ///< exact solution, valid path, end frame within tolerance
@@ -87,20 +150,83 @@ struct ArmPlanSummary {
   std::uint64_t goalProposals = 0;
 };
 
+template <class Config>
 struct ArmPlanOutcome : ArmPlanSummary {
-  std::vector<std::vector<int>> path;   ///< waypoints
-  std::vector<std::vector<int>> dense;  ///< the lattice walk through them (every lattice point)
-  IkSample end;               ///< the last configuration and its frame errors
+  std::vector<Config> path;   ///< waypoints
+  /// The path at the space's validSegmentCount: the states OMPL's interpolation gives between
+  /// the waypoints (on the lattice every lattice point of the walk, in joint angles the states
+  /// at the motion resolution), consecutive equal states once.
+  std::vector<Config> dense;
+  ArmGoalSample<Config> end;  ///< the last configuration and its frame errors
 };
 
-/// Plans with `planner` for up to `runtime` seconds (simplifying OMPL's paths when `simplify`).
-ArmPlanOutcome solveArmPlan(ArmPlanningContext& context, const std::string& planner, double runtime,
-                            bool simplify = true);
+/// The part of a solve that does not depend on the configurations: solves `setup` with the
+/// planner named `planner` for up to `runtime` seconds, filling out's planner, solveSeconds,
+/// checks (of `checker`, counted during the solve only) and, when there is a path, pathValid.
+/// With `simplify`, an exact path of an OMPL planner (not DLP's, already a lattice path towards
+/// the goal) is shortened by vertex reduction and shortcuts only: OMPL's full simplify()
+/// (B-spline smoothing, checkAndRepair) left about one path in ten invalid in the asymmetric
+/// lattice space, so a shortened path that fails its check is replaced by the planner's own.
+struct ArmSolution {
+  bool exact = false;                                    ///< PlannerStatus::EXACT_SOLUTION
+  std::optional<::ompl::geometric::PathGeometric> path;  ///< none unless exact or approximate
+};
+ArmSolution solveArmSetup(::ompl::geometric::SimpleSetup& setup, ArmLinkChecker& checker, const std::string& planner,
+                          double runtime, bool simplify, ArmPlanSummary& out);
 
-/// A PNG: the map, the arm at several configurations along the path (start green, end orange),
-/// the end-effector trace (red) and the goal frame (a red arrow).
-void drawArmPlan(const ArmPlanningContext& context, const ArmPlanOutcome& outcome, const std::string& pngPath,
-                 int maxPixels = 900);
+/// Plans with `planner` for up to `runtime` seconds (simplifying OMPL's paths when `simplify`).
+template <class Space>
+ArmPlanOutcome<typename Space::Configuration> solveArmPlan(ArmPlanningContext<Space>& context,
+                                                           const std::string& planner, double runtime,
+                                                           bool simplify = true) {
+  ArmPlanOutcome<typename Space::Configuration> out;
+  const std::uint64_t proposals0 = context.goalRegion->proposals();
+  const ArmSolution solution = solveArmSetup(*context.setup, *context.checker, planner, runtime, simplify, out);
+  out.goalProposals = context.goalRegion->proposals() - proposals0;
+  if (!solution.path) return out;
+  ::ompl::geometric::PathGeometric path = *solution.path;  // non-const: OMPL 1.5 has no const getStates()
+  for (const ::ompl::base::State* s : path.getStates()) out.path.push_back(context.space->toVector(s));
+  path.interpolate();  // validSegmentCount per segment: the states a discrete motion check visits
+  const ::ompl::base::State* previous = nullptr;
+  for (const ::ompl::base::State* s : path.getStates()) {
+    if (!previous || !context.space->equalStates(previous, s)) out.dense.push_back(context.space->toVector(s));
+    previous = s;
+  }
+  if (!out.path.empty()) out.end = context.goalRegion->evaluate(out.path.back());
+  out.solved = solution.exact && out.pathValid && !out.path.empty() && context.goalRegion->withinTolerance(out.end);
+  return out;
+}
+
+/// The picture drawArmPlan writes, from placed links: the map around the arm's reach, the arm
+/// at `start` (green), at up to six configurations of `path` (blue, translucent) and at its
+/// last (orange; `path` empty: no motion), the tip's `trace` (red) and the goal frame (a red
+/// arrow). Links are drawn at least two pixels wide.
+void drawArmMotion(const ArmBody& body, const World& world, const std::vector<ArmLink>& start,
+                   const std::vector<std::vector<ArmLink>>& path, const std::vector<Point2>& trace, const Pose2& goal,
+                   const std::string& pngPath, int maxPixels = 900);
+
+/// A PNG of a plan: the arm along outcome.dense and the tip through every configuration the
+/// motion validator checks (ArmSpace::checkedEndFrames), as drawArmMotion.
+template <class Space>
+void drawArmPlan(const ArmPlanningContext<Space>& context,
+                 const ArmPlanOutcome<typename Space::Configuration>& outcome, const std::string& pngPath,
+                 int maxPixels = 900) {
+  using Config = typename Space::Configuration;
+  const ArmBody& body = context.checker->body();
+  std::vector<std::vector<ArmLink>> path;
+  for (const Config& q : outcome.dense) path.push_back(context.checker->links(q));
+  std::vector<Point2> trace;
+  const std::vector<Config>& dense = outcome.dense.empty() ? std::vector<Config>{context.start} : outcome.dense;
+  for (std::size_t i = 0; i < dense.size(); ++i) {
+    const std::vector<Pose2> ends =
+        i > 0 && context.motionValidator
+            ? context.space->checkedEndFrames(*context.motionValidator, body, dense[i - 1], dense[i])
+            : std::vector<Pose2>{context.options.base * context.space->endFrame(dense[i])};
+    for (const Pose2& e : ends) trace.push_back({e.x, e.y});
+  }
+  drawArmMotion(body, context.world, context.checker->links(context.start), path, trace, context.goal, pngPath,
+                maxPixels);
+}
 
 /// Parses "s0,s1,...": comma-separated integers. Throws std::invalid_argument naming `what`.
 std::vector<int> parseArmStates(const std::string& text, const std::string& what = "states");

@@ -16,17 +16,24 @@
 //    motion of each step at a bounded resolution.
 // The walk from b to a is not the walk from a to b reversed (hasSymmetricInterpolate() is
 // false); OMPL's planners check motions in the direction the path takes them.
+//
+// As an ArmSpace (arm_space.hpp) a state is its configuration itself: its posture is the
+// configuration with Arm::frames, its end frame Arm::forward, a density sample is already one,
+// and its motion validator is ArmMotionValidator.
 #pragma once
 
+#include <memory>
+#include <random>
 #include <vector>
 
 #include <ompl/base/StateSpace.h>
 
 #include "dmg/arm/arm.hpp"
+#include "dmg/ompl/arm/arm_space.hpp"
 
 namespace dmg {
 
-class ArmStateSpace : public ::ompl::base::StateSpace {
+class ArmStateSpace : public ::ompl::base::StateSpace, public ArmSpace<std::vector<int>> {
  public:
   class StateType : public ::ompl::base::State {
    public:
@@ -35,15 +42,36 @@ class ArmStateSpace : public ::ompl::base::StateSpace {
 
   /// Throws std::invalid_argument for an arm without modules.
   explicit ArmStateSpace(const Arm& arm);
+  /// The lattice does not depend on the body (makeArmPlanningContext's constructor).
+  ArmStateSpace(const Arm& arm, const ArmBodyOptions& body);
 
-  const Arm& arm() const { return arm_; }
+  const Arm& arm() const override { return arm_; }
   int modules() const { return static_cast<int>(states_.size()); }
   int statesOf(int module) const { return states_[static_cast<std::size_t>(module)]; }
   bool wraps(int module) const { return wraps_[static_cast<std::size_t>(module)]; }
 
   /// Conversions; fromVector throws std::invalid_argument for a wrong size or a state out of range.
-  std::vector<int> toVector(const ::ompl::base::State* state) const;
-  void fromVector(const std::vector<int>& values, ::ompl::base::State* state) const;
+  std::vector<int> toVector(const ::ompl::base::State* state) const override;
+  void fromVector(const std::vector<int>& values, ::ompl::base::State* state) const override;
+
+  // ArmSpace (the header).
+  ArmPosture posture(const std::vector<int>& values) const override;
+  Pose2 endFrame(const std::vector<int>& values) const override;
+  std::vector<int> fromStops(const std::vector<int>& stops) const override { return stops; }
+  /// Uniform states per module.
+  std::vector<int> uniformConfiguration(std::mt19937_64& rng) const override;
+  /// Every module at state −1.
+  void setOutOfBounds(::ompl::base::State* state) const override;
+  /// With an ArmMotionValidator, the end frames of its step samples (the continuous swing of
+  /// every lattice step, not straight lines between lattice points: those cut corners the arm
+  /// does not); else the end frame of `to`.
+  std::vector<Pose2> checkedEndFrames(const ::ompl::base::MotionValidator& validator, const ArmBody& body,
+                                      const std::vector<int>& from, const std::vector<int>& to) const override;
+  /// ArmMotionValidator (arm_motion_validator.hpp) at `resolution`.
+  ::ompl::base::MotionValidatorPtr allocArmMotionValidator(const ::ompl::base::SpaceInformationPtr& si,
+                                                           std::shared_ptr<const ArmLinkChecker> checker,
+                                                           double resolution) override;
+
   /// Lattice distance of one module between states a and b.
   int moduleDistance(int module, int a, int b) const;
   /// The whole walk from `from` to `to` as configurations (from first, to last).

@@ -1,16 +1,15 @@
-// Validity of a discretely actuated arm's configuration among planar obstacles: every link is a
-// rigid planar body, checked against the map (a per-link-shape overlap grid, FCL where the
-// grid is unsure) and against the arm's other links.
-//
-// The bodies (ArmBody, ArmLink) and their self-collision (linksCollide: links folding over each
-// other at a revolute joint, and the largest turn a joint may take) are pure geometry:
-// dmg/arm/arm_body.hpp.
+// Validity of a discretely actuated arm's configuration among planar obstacles, in any arm state
+// space (arm_space.hpp): the configuration's links (ArmBody, dmg/arm/arm_body.hpp: placed from
+// the space's posture of it) are checked against the map (a per-link-shape overlap grid, FCL
+// where the grid is unsure) and against each other.
 //
 // Checks (ArmValidityChecker): a state is valid iff it satisfies the space's bounds, no link
 // shares a point with the obstacles (exact and closed: touching counts; each link placed by its
 // pose), and, unless disabled, no two links collide (linksCollide: non-adjacent links share a
-// point, or adjacent ones fold over each other at a revolute joint as in arm_body.hpp; exact
-// separating-axis tests on the rectangles, after a bounding-circle cull).
+// point, or adjacent ones fold over each other at a revolute joint, arm_body.hpp; exact
+// separating-axis tests on the rectangles, after a bounding-circle cull). The checks work on
+// placed links only (ArmLinkChecker), so every space — lattice states, continuous joint angles,
+// the intermediate configurations of a lattice step — is checked by the same code.
 //
 // The obstacle check of one placed link, per distinct link shape (ArmBody::shapeLengths(): the
 // rectangle [0, L] × [−w/2, w/2], reference point the link's origin a):
@@ -33,22 +32,17 @@
 // link origin is a truss node, a frame origin (within reach of the base) or a node at most s/2
 // beside one; copies start on their link; the extra length is slack for the continuous motion
 // between lattice states. A pose outside the box still gets FCL's answer, never "invalid".
-// Default cell: the box's side / 256 (vgt12: 0.020 m, revolute6: 0.016 m), N = 72. Measured
-// (tests/ompl/arm/test_arm_grid_checker.cpp, ReportTimings with DMG_ARM_GRID_SWEEP=1; bundled arms and map, w = 0.01 m, 2
-// shared cores): the grid's share of link checks hardly depends on the cell — of isValid's link
-// checks on uniform configurations 98.6 / 98.5 / 98.3 / 97.7 % (vgt12) at 0.005 / 0.01 / 0.02 /
-// 0.04 m, on configurations touching obstacles 96 → 94 % (vgt12) and 83 → 80 % (revolute6),
-// since what the grid cannot answer is mostly the colliding links themselves — and neither does
-// the time per check (the obstacle part of isValid ~6× faster at every cell), while the build
-// grows as N/cell² (0.25 s for vgt12's 2 grids and 0.45 s for revolute6's 3 at the defaults,
-// 0.7–2 s at 0.01 m, 5–13 s at 0.005 m; 2.4 and 3.5 MB of classes at the defaults). Per isValid
-// (uniform configurations): vgt12 36 → 27 µs (the obstacle part 10.4 → 1.8 µs; the rest is
-// self-collision), revolute6 3.0 → 1.5 µs. 256 per side keeps the build bounded for any arm size; the remaining band is about
-// equally the cell (cell·√2/2) and the rotation step (2·r_max·sin(π/2N) ≈ 0.01–0.02 m).
+// Default cell: the box's side / 256 (vgt12: 0.020 m, revolute6: 0.016 m), N = 72. Why a fixed
+// count per side rather than a fixed cell: the grid's share of the link checks hardly depends on
+// the cell, since what the grid cannot answer is mostly the colliding links themselves, and
+// neither does the time per check, while the build grows as N/cell²; 256 per side keeps the
+// build bounded for any arm size (tests/ompl/arm/test_arm_grid_checker.cpp, ReportTimings with
+// DMG_ARM_GRID_SWEEP=1, measures the sweep). The remaining band is about equally the cell
+// (cell·√2/2) and the rotation step (2·r_max·sin(π/2N) ≈ 0.01–0.02 m).
 // No obstacles: no grids (FCL answers at once).
 //
 // Thread safety: the geometry and the grids are built once and never modified; the counters
-// are atomic.
+// are atomic; so one checker serves all of OMPL's planning threads.
 #pragma once
 
 #include <atomic>
@@ -57,12 +51,14 @@
 #include <string>
 #include <vector>
 
+#include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateValidityChecker.h>
 
 #include "dmg/arm/arm.hpp"
 #include "dmg/arm/arm_body.hpp"
 #include "dmg/cspace/cspace.hpp"
 #include "dmg/geometry/geometry.hpp"
+#include "dmg/ompl/arm/arm_space.hpp"
 #include "dmg/ompl/se2/fcl_world.hpp"
 
 namespace dmg {
@@ -75,29 +71,28 @@ struct ArmCheckerOptions {
   unsigned gridThreads = 0;   ///< threads of the grid build; 0 = all
 };
 
-class ArmValidityChecker : public ::ompl::base::StateValidityChecker {
+/// The checks of placed links (the header), whatever state space they come from.
+class ArmLinkChecker {
  public:
-  /// si's state space must be an ArmStateSpace (std::invalid_argument otherwise); `obstacles`
-  /// in world coordinates (normalized, see geometry.hpp).
-  /// With checker.useGrid, builds one overlap grid per link shape (cspace.hpp's exceptions for
-  /// bad grid options).
-  ArmValidityChecker(const ::ompl::base::SpaceInformationPtr& si, const PolygonSet& obstacles,
-                     const ArmBodyOptions& options = {}, const ArmCheckerOptions& checker = {});
+  /// `obstacles` in world coordinates (normalized, see geometry.hpp). With checker.useGrid,
+  /// builds one overlap grid per link shape (cspace.hpp's exceptions for bad grid options).
+  ArmLinkChecker(const Arm& arm, const PolygonSet& obstacles, const ArmBodyOptions& options = {},
+                 const ArmCheckerOptions& checker = {});
 
-  bool isValid(const ::ompl::base::State* state) const override;
-  /// The same answer for a configuration; `why` (optional) says what collides.
-  bool check(const std::vector<int>& states, std::string* why = nullptr) const;
+  /// Placed links (e.g. ArmBody::links) against the obstacles, then (unless disabled) each
+  /// other; `why` (optional) says what collides. Not counted in checkCount().
+  bool linksValid(const std::vector<ArmLink>& links, std::string* why = nullptr) const;
   /// The parts of the check, for tests and reports.
   /// Whether a link of shape `shape` placed at `pose` shares a point with the obstacles
   /// (grid first, FCL where the grid is unsure). Counted in gridAnswers()/fclAnswers().
   bool linkHitsObstacles(int shape, const Pose2& pose) const;
   bool obstacleCollision(const std::vector<ArmLink>& links, int* which = nullptr) const;
   bool selfCollision(const std::vector<ArmLink>& links, int* first = nullptr, int* second = nullptr) const;
-  /// The check of an explicit list of placed links, e.g. an intermediate configuration from
-  /// ArmBody::linksBetween: obstacles, then (unless disabled) self-collision. A link's length
-  /// is |b − a|; when that is not its shape's length (an actuator between l_min and l_max) the
-  /// link is covered exactly by ⌈|b − a| / L⌉ overlapping copies of its shape of length L ≤
-  /// |b − a| (std::logic_error if longer), so the FCL checkers of the lattice shapes serve.
+  /// linksValid() of an explicit list of placed links, e.g. an intermediate configuration from
+  /// ArmBody::linksBetween. A link's length is |b − a|; when that is not its shape's length (an
+  /// actuator between l_min and l_max) the link is covered exactly by ⌈|b − a| / L⌉
+  /// overlapping copies of its shape of length L ≤ |b − a| (std::logic_error if longer), so
+  /// the FCL checkers of the lattice shapes serve.
   /// `moving` >= 0 names the one module that moves in a lattice step: links of lower modules
   /// are fixed and links of higher ones move rigidly together, so fixed links are not checked
   /// against the obstacles, and pairs of two fixed or two rigid links are not checked against
@@ -110,6 +105,7 @@ class ArmValidityChecker : public ::ompl::base::StateValidityChecker {
 
   const ArmBody& body() const { return body_; }
   const PolygonSet& obstacles() const { return obstacles_; }
+  /// Checks counted: isValid() calls and checkLinks() calls.
   std::uint64_t checkCount() const { return checks_.load(std::memory_order_relaxed); }
   void resetCount() { checks_.store(0, std::memory_order_relaxed); }
   /// Link-against-obstacle answers by source (each placed link or copy is one answer).
@@ -124,7 +120,12 @@ class ArmValidityChecker : public ::ompl::base::StateValidityChecker {
   Box2 gridBounds() const;
   double gridBuildSeconds() const { return grid_seconds_; }
 
+ protected:
+  void countCheck() const { checks_.fetch_add(1, std::memory_order_relaxed); }
+
  private:
+  bool checkPlaced(const std::vector<ArmLink>& links, int moving, std::string* why) const;
+
   ArmBody body_;
   PolygonSet obstacles_;
   ArmCheckerOptions checker_;
@@ -134,6 +135,38 @@ class ArmValidityChecker : public ::ompl::base::StateValidityChecker {
   mutable std::atomic<std::uint64_t> checks_{0};
   mutable std::atomic<std::uint64_t> grid_answers_{0};
   mutable std::atomic<std::uint64_t> fcl_answers_{0};
+};
+
+/// The OMPL validity checker of an arm space whose configurations are `Config`
+/// (ArmValidityChecker<std::vector<int>> for ArmStateSpace, <std::vector<double>> for
+/// ArmJointStateSpace): a state's links placed from the space's posture, checked by
+/// ArmLinkChecker.
+template <class Config>
+class ArmValidityChecker : public ::ompl::base::StateValidityChecker, public ArmLinkChecker {
+ public:
+  /// si's state space must be an ArmSpace<Config> (std::invalid_argument otherwise); the rest
+  /// as for ArmLinkChecker.
+  ArmValidityChecker(const ::ompl::base::SpaceInformationPtr& si, const PolygonSet& obstacles,
+                     const ArmBodyOptions& options = {}, const ArmCheckerOptions& checker = {})
+      : ::ompl::base::StateValidityChecker(si),
+        ArmLinkChecker(armSpaceOf<Config>(si, "ArmValidityChecker").arm(), obstacles, options, checker),
+        space_(&armSpaceOf<Config>(si, "ArmValidityChecker")) {}
+
+  /// Bounds, then check(); counts as one check.
+  bool isValid(const ::ompl::base::State* state) const override {
+    countCheck();
+    return si_->satisfiesBounds(state) && check(space_->toVector(state));
+  }
+  /// The same answer for a configuration (linksValid of its links); `why` (optional) says what
+  /// collides. Not counted.
+  bool check(const Config& config, std::string* why = nullptr) const { return linksValid(links(config), why); }
+  /// The placed links of a configuration in the world.
+  std::vector<ArmLink> links(const Config& config) const { return body().links(space_->posture(config)); }
+  /// World frames: the base, then each module's end frame.
+  std::vector<Pose2> frames(const Config& config) const { return body().frames(space_->posture(config)); }
+
+ private:
+  const ArmSpace<Config>* space_;
 };
 
 }  // namespace dmg

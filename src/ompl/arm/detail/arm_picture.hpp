@@ -1,7 +1,7 @@
-// The picture of an arm's motion that the lattice and the joint-angle planners share
-// (drawArmPlan, drawArmJointPlan): the map around the arm's reach, the arm at its start
-// (green), at up to six configurations along the path (blue, translucent) and at its end
-// (orange), the tip's trace (red) and the goal frame as an arrow. Private.
+// The picture of an arm's motion (drawArmMotion, arm_planning.hpp): the map around the arm's
+// reach, the arm at its start (green), at up to six configurations along the path (blue,
+// translucent) and at its end (orange), the tip's trace (red) and the goal frame as an arrow.
+// Private.
 #pragma once
 
 #include <array>
