@@ -1,10 +1,9 @@
 // dmg plan-arm: motion planning for a discretely actuated arm among obstacles, from a start
-// configuration to a goal end-effector frame (density-guided goal sampling, arm_planning.hpp).
-#include <algorithm>
+// configuration to a goal end-effector frame (density-guided goal sampling, arm_planning.hpp),
+// on the stop lattice or, with --continuous, in joint angles. One planning stack serves both
+// (the space is a template argument), so this file is the options and the printing.
 #include <iostream>
-#include <memory>
 #include <nlohmann/json.hpp>
-#include <string>
 
 #include <ompl/util/Console.h>
 
@@ -18,142 +17,83 @@ namespace {
 struct PlanArmArgs {
   std::string arm, map, start, goal, base = "0,0,0", planner = "dlp", tolerance = "0.05,0.1", png, tailCache;
   double runtime = 10, linkWidth = 0.01;
-  bool json = false;
-  bool continuous = false;    ///< plan in continuous joint angles (revolute arms)
-  bool plannerGiven = false;  ///< --planner was on the command line
+  bool json = false, continuous = false;  ///< continuous: plan in joint angles (revolute arms)
 };
 
-int runPlanArmContinuous(const PlanArmArgs& a, const Arm& arm, const World& world, const std::vector<int>& start,
-                         const Pose2& goal, const ArmPlanningOptions& o,
-                         const std::shared_ptr<const DensityIkSampler>& sampler);
-
-// The outcome's report, shared by the lattice and the --continuous branch (their outcomes differ
-// only in the type of the path's configurations): the common JSON fields, to which each branch
-// adds its own, ...
-template <class Outcome>
-nlohmann::json planJson(const PlanArmArgs& a, const std::string& planner, const Pose2& goal,
-                        const ArmPlanningOptions& o, bool reachable, const DensityIkSampler& sampler,
-                        const Outcome& out) {
-  nlohmann::json s;
-  s["command"] = "plan-arm";
-  s["arm"] = a.arm;
-  s["map"] = a.map;
-  s["planner"] = planner;
-  s["goal"] = {goal.x, goal.y, goal.theta};
-  s["tolerance"] = {o.positionTolerance, o.orientationTolerance};
-  s["reachable"] = reachable;
-  s["solved"] = out.solved;
-  s["path_valid"] = out.pathValid;
-  s["solve_seconds"] = out.solveSeconds;
-  s["checks"] = out.checks;
-  s["goal_proposals"] = out.goalProposals;
-  s["tails_from_cache"] = sampler.loadedFromCache();
-  s["path"] = out.path;  // stops, or with --continuous joint angles (rad); base first
-  if (!out.path.empty()) {
-    s["end_frame"] = {out.end.frame.x, out.end.frame.y, out.end.frame.theta};
-    s["position_error"] = out.end.positionError;
-    s["orientation_error"] = out.end.orientationError;
-  }
-  return s;
-}
-
-// ... and the printing: the JSON line with --json, else text (`title` the arm, `steps` the path's
-// size). Returns the exit code: 0 solved, 2 not.
-template <class Outcome>
-int reportPlan(const PlanArmArgs& a, const nlohmann::json& s, const std::string& title, const std::string& planner,
-               bool reachable, const Outcome& out, const std::string& steps) {
+// Plans in `Space` from the start in stops (stop k = 2πk/K in joint angles) and prints the
+// outcome: a JSON line with --json, else text. Returns the exit code: 0 solved, 2 not.
+template <class Space>
+int plan(const PlanArmArgs& a, const Arm& arm, const World& world, const std::vector<int>& stops, const Pose2& goal,
+         const ArmPlanningOptions& o, const std::shared_ptr<const DensityIkSampler>& sampler) {
+  auto c = makeArmPlanningContext<Space>(arm, world, Space(arm, armBodyOptions(o)).fromStops(stops), goal, o, sampler);
+  const bool reachable = c.goalRegion->canSample();
+  const auto out = solveArmPlan(c, a.planner, a.runtime);
+  if (!a.png.empty()) drawArmPlan(c, out, a.png);
+  const std::size_t states = out.dense.size(), steps = states ? states - 1 : 0;
+  const auto& e = out.end;
+  nlohmann::json s = {{"command", "plan-arm"}, {"arm", a.arm}, {"map", a.map}, {"planner", a.planner},
+                      {"goal", {goal.x, goal.y, goal.theta}}, {"tolerance", {o.positionTolerance, o.orientationTolerance}},
+                      {"reachable", reachable}, {"solved", out.solved}, {"path_valid", out.pathValid},
+                      {"solve_seconds", out.solveSeconds}, {"checks", out.checks}, {"goal_proposals", out.goalProposals},
+                      {"tails_from_cache", sampler->loadedFromCache()}, {"path", out.path}};  // stops, or radians
+  if (!out.path.empty())
+    s.update({{"end_frame", {e.frame.x, e.frame.y, e.frame.theta}}, {"position_error", e.positionError},
+              {"orientation_error", e.orientationError}});
+  if (a.continuous)  // the resolution the joint space takes (ArmJointStateSpace::allocArmMotionValidator)
+    s.update({{"continuous", true}, {"motion_resolution", o.motionResolution > 0 ? o.motionResolution : o.linkWidth},
+              {"interpolated_states", states}});
+  else
+    s["lattice_steps"] = steps;
   if (a.json) {
     std::cout << s.dump() << "\n";
-  } else {
-    std::cout << title << "\n";
-    if (!reachable) std::cout << "the goal is unreachable within the tolerance (workspace density)\n";
-    std::cout << planner << (out.solved ? " reached the goal" : " did not reach the goal") << " in " << out.solveSeconds
-              << " s; " << out.checks << " validity checks, " << out.goalProposals << " goal proposals\n";
-    if (!out.path.empty()) {
-      std::cout << "path (" << steps << ", " << (out.pathValid ? "valid" : "INVALID") << "):\n";
-      for (const auto& p : out.path) {
-        for (std::size_t i = 0; i < p.size(); ++i) std::cout << (i ? "," : "") << p[i];
-        std::cout << "\n";
-      }
-      std::cout << "end frame " << out.end.frame.x << " " << out.end.frame.y << " " << out.end.frame.theta
-                << " (position error " << out.end.positionError << " m, orientation error " << out.end.orientationError
-                << " rad)\n";
-    }
-    if (!a.png.empty()) std::cout << "picture: " << a.png << "\n";
+    return out.solved ? 0 : 2;
   }
+  std::cout << arm.describe() << (a.continuous ? "; continuous joint angles\n" : "\n")
+            << (reachable ? "" : "the goal is unreachable within the tolerance (workspace density)\n") << a.planner
+            << (out.solved ? " reached the goal" : " did not reach the goal") << " in " << out.solveSeconds << " s; "
+            << out.checks << " validity checks, " << out.goalProposals << " goal proposals\n";
+  if (!out.path.empty()) {
+    std::cout << "path (" << out.path.size() << " waypoints"
+              << (a.continuous ? " in radians, " + std::to_string(states) + " states at the motion resolution"
+                               : ", " + std::to_string(steps) + " lattice steps")
+              << ", " << (out.pathValid ? "valid" : "INVALID") << "):\n";
+    for (const auto& p : out.path)
+      for (std::size_t i = 0; i < p.size(); ++i) std::cout << (i ? "," : "") << p[i] << (i + 1 < p.size() ? "" : "\n");
+    std::cout << "end frame " << e.frame.x << " " << e.frame.y << " " << e.frame.theta << " (position error "
+              << e.positionError << " m, orientation error " << e.orientationError << " rad)\n";
+  }
+  if (!a.png.empty()) std::cout << "picture: " << a.png << "\n";
   return out.solved ? 0 : 2;
 }
 
 int runPlanArm(const PlanArmArgs& a) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   if (!a.png.empty()) checkWritable(a.png, "--png");
-  const std::vector<std::string> known = armPlannerNames();
-  if (std::find(known.begin(), known.end(), a.planner) == known.end()) makeArmPlanner(a.planner, nullptr);  // throws
+  makeArmPlanner(a.planner, nullptr);  // throws for an unknown name, before any long work
+  ArmPlanningOptions o;
   const Pose2 goal = parsePose(a.goal, "--goal");
-  const Pose2 base = parsePose(a.base, "--base");
+  o.base = parsePose(a.base, "--base");
+  o.linkWidth = a.linkWidth;
   const std::vector<int> start = parseArmStates(a.start, "--start");
-  const std::size_t comma = a.tolerance.find(',');
-  double tp = 0, ta = 0;
-  try {
-    std::size_t u1 = 0, u2 = 0;
-    if (comma == std::string::npos) throw std::invalid_argument("");
-    tp = std::stod(a.tolerance.substr(0, comma), &u1);
-    ta = std::stod(a.tolerance.substr(comma + 1), &u2);
-    if (u1 != comma || u2 != a.tolerance.size() - comma - 1 || !(tp >= 0) || !(ta >= 0)) throw std::invalid_argument("");
-  } catch (const std::exception&) {
-    throw std::invalid_argument("--tolerance '" + a.tolerance + "': expected P,A (metres, radians; both >= 0)");
-  }
+  parseTolerance(a.tolerance, o, "--tolerance");
   const Arm arm = loadArm(a.arm);
-  // Before the tail densities are computed: --continuous needs joint angles.
-  if (a.continuous)
-    for (const ArmSegment& seg : arm.segments)
-      if (seg.type() != ArmSegment::Type::Revolute)
-        throw std::invalid_argument("--continuous: arm '" + a.arm + "' has a " + seg.typeName() +
-                                    " segment; continuous joint angles need a revolute arm (plan it without "
-                                    "--continuous, on the lattice)");
-  if (a.continuous && a.plannerGiven && a.planner == "dlp")
+  try {  // before the tail densities are computed: the joint space holds revolute arms only
+    if (a.continuous) ArmJointStateSpace(arm, armBodyOptions(o));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--continuous: ") + e.what());
+  }
+  if (a.continuous && a.planner == "dlp")
     throw std::invalid_argument("--planner dlp plans on the stop lattice; with --continuous use an OMPL planner "
                                 "(e.g. rrtconnect)");
   const World world = loadWorld(a.map);
-  IkOptions ik;
-  ik.cachePath = a.tailCache.empty() ? defaultTailCachePath(a.arm, ik.cell, ik.orientations) : a.tailCache;
-  auto sampler = std::make_shared<const DensityIkSampler>(arm, ik);
-  ArmPlanningOptions o;
-  o.base = base;
-  o.linkWidth = a.linkWidth;
-  o.positionTolerance = tp;
-  o.orientationTolerance = ta;
   if (start.size() != static_cast<std::size_t>(arm.modules()))
     throw std::invalid_argument("--start: expected " + std::to_string(arm.modules()) + " module states for arm '" +
                                 a.arm + "', got " + std::to_string(start.size()));
-  if (a.continuous) return runPlanArmContinuous(a, arm, world, start, goal, o, sampler);
-  ArmPlanningContext<ArmStateSpace> c = makeArmPlanningContext<ArmStateSpace>(arm, world, start, goal, o, sampler);
-  const bool reachable = c.goalRegion->canSample();
-  const ArmPlanOutcome<std::vector<int>> out = solveArmPlan(c, a.planner, a.runtime);
-  if (!a.png.empty()) drawArmPlan(c, out, a.png);
-  nlohmann::json s = planJson(a, a.planner, goal, o, reachable, *sampler, out);
-  s["lattice_steps"] = out.dense.empty() ? 0 : out.dense.size() - 1;
-  const std::string steps = std::to_string(out.path.size()) + " waypoints, " +
-                            std::to_string(out.dense.empty() ? 0 : out.dense.size() - 1) + " lattice steps";
-  return reportPlan(a, s, arm.describe(), a.planner, reachable, out, steps);
-}
-
-// --continuous: the start is given in stops (stop k = 2πk/K); the path is joint angles.
-int runPlanArmContinuous(const PlanArmArgs& a, const Arm& arm, const World& world, const std::vector<int>& start,
-                         const Pose2& goal, const ArmPlanningOptions& o,
-                         const std::shared_ptr<const DensityIkSampler>& sampler) {
-  const std::string planner = a.plannerGiven ? a.planner : "rrtconnect";
-  ArmPlanningContext<ArmJointStateSpace> c = makeArmPlanningContext<ArmJointStateSpace>(arm, world, ArmJointStateSpace(arm, o.linkWidth).anglesOf(start), goal, o, sampler);
-  const bool reachable = c.goalRegion->canSample();
-  const ArmPlanOutcome<std::vector<double>> out = solveArmPlan(c, planner, a.runtime);
-  if (!a.png.empty()) drawArmPlan(c, out, a.png);
-  nlohmann::json s = planJson(a, planner, goal, o, reachable, *sampler, out);
-  s["continuous"] = true;
-  s["motion_resolution"] = c.space->motionResolution();
-  s["interpolated_states"] = out.dense.size();
-  const std::string steps = std::to_string(out.path.size()) + " waypoints in radians, " +
-                            std::to_string(out.dense.size()) + " states at the motion resolution";
-  return reportPlan(a, s, arm.describe() + "; continuous joint angles", planner, reachable, out, steps);
+  IkOptions ik;
+  ik.cachePath = a.tailCache.empty() ? defaultTailCachePath(a.arm, ik.cell, ik.orientations) : a.tailCache;
+  auto sampler = std::make_shared<const DensityIkSampler>(arm, ik);
+  return a.continuous ? plan<ArmJointStateSpace>(a, arm, world, start, goal, o, sampler)
+                      : plan<ArmStateSpace>(a, arm, world, start, goal, o, sampler);
 }
 
 }  // namespace
@@ -178,8 +118,8 @@ void addPlanArmCommand(CLI::App& app, Action& action) {
   cmd->add_flag("--json", a->json, "print a one-line JSON summary");
   cmd->add_flag("--continuous", a->continuous,
                 "revolute arms: plan in continuous joint angles (--start in stops; planner default rrtconnect)");
-  cmd->callback([a, cmd, &action] {
-    a->plannerGiven = cmd->count("--planner") > 0;
+  cmd->callback([a, cmd, &action] {  // --continuous without --planner: rrtconnect (dlp: lattice only)
+    if (a->continuous && cmd->count("--planner") == 0) a->planner = "rrtconnect";
     action = [a] { return runPlanArm(*a); };
   });
 }

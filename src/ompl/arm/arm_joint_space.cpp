@@ -55,8 +55,8 @@ ArmJointStateSpace::ArmJointStateSpace(const Arm& arm, double linkWidth) : arm_(
     if (seg.type() != ArmSegment::Type::Revolute)
       throw std::invalid_argument("ArmJointStateSpace: arm '" + arm.name + "' segment " + std::to_string(s) + " is " +
                                   seg.typeName() +
-                                  "; continuous joint angles need every segment revolute (a binary VGT module has "
-                                  "no joint angle: plan it on the lattice)");
+                                  "; continuous joint angles need a revolute arm (a binary VGT module has no joint "
+                                  "angle: plan it on the lattice)");
     for (int m = 0; m < seg.modules(); ++m) {
       stops_.push_back(seg.stops());
       lengths.push_back(seg.links()[static_cast<std::size_t>(m)]);

@@ -53,7 +53,7 @@ std::vector<std::string> armPlannerNames() {
 
 ob::PlannerPtr makeArmPlanner(const std::string& name, const ob::SpaceInformationPtr& si) {
   if (name == "dlp") {
-    if (!si) throw std::invalid_argument("makeArmPlanner: no SpaceInformation");
+    if (!si) return nullptr;  // the name alone (the header)
     if (!dynamic_cast<const ArmStateSpace*>(si->getStateSpace().get()))
       throw std::invalid_argument("planner 'dlp' plans on the stop lattice (ArmStateSpace); in continuous joint "
                                   "angles use an OMPL planner (rrtconnect, ...)");
@@ -65,7 +65,7 @@ ob::PlannerPtr makeArmPlanner(const std::string& name, const ob::SpaceInformatio
     for (const std::string& n : armPlannerNames()) known += (known.empty() ? "" : ", ") + n;
     throw std::invalid_argument("planner '" + name + "': expected one of " + known);
   }
-  return makePlanner(name, si);
+  return si ? makePlanner(name, si) : nullptr;
 }
 
 ArmSolution solveArmSetup(og::SimpleSetup& setup, ArmLinkChecker& checker, const std::string& plannerName,
@@ -146,6 +146,23 @@ Pose2 parsePose(const std::string& text, const std::string& what) {
   if (v.size() != 3 || text.back() == ',')
     throw std::invalid_argument(what + " '" + text + "': expected x,y,theta (three finite numbers)");
   return {v[0], v[1], v[2]};
+}
+
+void parseTolerance(const std::string& text, ArmPlanningOptions& options, const std::string& what) {
+  const std::size_t comma = text.find(',');
+  std::size_t u1 = 0, u2 = 0;
+  double p = 0, a = 0;
+  try {
+    p = std::stod(text.substr(0, comma), &u1);
+    a = std::stod(text.substr(comma + 1), &u2);
+  } catch (const std::exception&) {
+    u1 = std::string::npos;
+  }
+  // Both numbers whole (nothing after them), neither negative nor NaN.
+  if (comma == std::string::npos || u1 != comma || u2 != text.size() - comma - 1 || !(p >= 0) || !(a >= 0))
+    throw std::invalid_argument(what + " '" + text + "': expected P,A (metres, radians; both >= 0)");
+  options.positionTolerance = p;
+  options.orientationTolerance = a;
 }
 
 }  // namespace dmg

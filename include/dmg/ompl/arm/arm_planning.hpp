@@ -137,7 +137,8 @@ ArmPlanningContext<Space> makeArmPlanningContext(const Arm& arm, const World& wo
 /// "dlp" followed by planning.hpp's plannerNames().
 std::vector<std::string> armPlannerNames();
 /// Throws std::invalid_argument listing armPlannerNames() for an unknown name, and for "dlp" on
-/// a space that is not the lattice (ArmStateSpace).
+/// a space that is not the lattice (ArmStateSpace). A null `si` checks the name only and
+/// returns null (so that a command refuses a bad name before any long work).
 ::ompl::base::PlannerPtr makeArmPlanner(const std::string& name, const ::ompl::base::SpaceInformationPtr& si);
 
 /// What a solve reports, whatever the configurations.
@@ -232,5 +233,9 @@ void drawArmPlan(const ArmPlanningContext<Space>& context,
 std::vector<int> parseArmStates(const std::string& text, const std::string& what = "states");
 /// Parses "x,y,theta" (three finite numbers). Throws std::invalid_argument naming `what`.
 Pose2 parsePose(const std::string& text, const std::string& what = "pose");
+/// Parses a goal tolerance "P,A" (position in metres, orientation in radians; two numbers
+/// >= 0) into ArmPlanningOptions::positionTolerance and orientationTolerance. Throws
+/// std::invalid_argument naming `what`.
+void parseTolerance(const std::string& text, ArmPlanningOptions& options, const std::string& what = "tolerance");
 
 }  // namespace dmg
