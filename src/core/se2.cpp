@@ -18,6 +18,13 @@ double angleInTurn(double theta) {
   return th;
 }
 
+double wrapAngleSo2(double theta) {
+  double v = std::fmod(theta, kTwoPi);
+  if (v < -kPi) v += kTwoPi;
+  else if (v >= kPi) v -= kTwoPi;
+  return v;
+}
+
 Pose2 Pose2::operator*(const Pose2& b) const {
   const double c = std::cos(theta), s = std::sin(theta);
   return {x + c * b.x - s * b.y, y + s * b.x + c * b.y, theta + b.theta};

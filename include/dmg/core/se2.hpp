@@ -2,8 +2,9 @@
 //
 // Conventions (docs/conventions.md §1): a pose g = (x, y, θ) rotates by θ, then translates by
 // (x, y); composition is the product of homogeneous matrices, g⁻¹ = (−R(θ)ᵀ(x, y), −θ).
-// Angles are radians. Two ranges are used, each named by its helper: (−π, π] for poses and
-// differences (wrapAngle), [0, 2π) for the orientation index of a grid (angleInTurn).
+// Angles are radians. Three ranges are used, each named by its helper: (−π, π] for poses and
+// differences (wrapAngle), [0, 2π) for the orientation index of a grid (angleInTurn), and
+// OMPL's SO(2) range [−π, π) for states handed to OMPL (wrapAngleSo2).
 #pragma once
 
 #include <array>
@@ -18,6 +19,10 @@ double wrapAngle(double theta);
 
 /// The angle reduced to [0, 2π).
 double angleInTurn(double theta);
+
+/// The angle reduced to [−π, π), the range of OMPL's SO2StateSpace (its satisfiesBounds and
+/// enforceBounds), which the joint-angle arm space stores.
+double wrapAngleSo2(double theta);
 
 /// |a − b| on the circle, in [0, π], for a and b already in (−π, π]: one branch instead of a
 /// remainder, since inverse kinematics calls it once per candidate configuration.

@@ -10,7 +10,7 @@
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/SO2StateSpace.h>
 
-#include "dmg/core/grid.hpp"  // kTwoPi
+#include "dmg/core/se2.hpp"
 #include "dmg/ompl/arm/arm_validity_checker.hpp"
 
 namespace dmg {
@@ -18,14 +18,6 @@ namespace dmg {
 namespace ob = ::ompl::base;
 
 namespace {
-
-/// SO2StateSpace's range [−π, π) (its satisfiesBounds and enforceBounds).
-double wrapSo2(double phi) {
-  double v = std::fmod(phi, kTwoPi);
-  if (v < -kPi) v += kTwoPi;
-  else if (v >= kPi) v -= kTwoPi;
-  return v;
-}
 
 double& angleAt(ob::State* s, int joint) {
   return s->as<ob::CompoundState>()->components[joint]->as<ob::SO2StateSpace::StateType>()->value;
@@ -110,7 +102,7 @@ void ArmJointStateSpace::fromVector(const std::vector<double>& angles, ob::State
     const double a = angles[static_cast<std::size_t>(j)];
     if (!std::isfinite(a))
       throw std::invalid_argument("ArmJointStateSpace: joint " + std::to_string(j) + " angle is not finite");
-    angleAt(state, j) = wrapSo2(a);
+    angleAt(state, j) = wrapAngleSo2(a);
   }
 }
 
@@ -122,7 +114,7 @@ std::vector<double> ArmJointStateSpace::anglesOf(const std::vector<int>& stops) 
     if (stops[j] < 0 || stops[j] >= K)
       throw std::invalid_argument("ArmJointStateSpace: joint " + std::to_string(j) + " stop " +
                                   std::to_string(stops[j]) + " not in [0, " + std::to_string(K) + ")");
-    out[j] = wrapSo2(kTwoPi * stops[j] / K);  // the lattice's own angle expression (ArmSegment)
+    out[j] = wrapAngleSo2(kTwoPi * stops[j] / K);  // the lattice's own angle expression (ArmSegment)
   }
   return out;
 }
@@ -132,7 +124,7 @@ std::vector<int> ArmJointStateSpace::nearestStops(const std::vector<double>& ang
   std::vector<int> out(angles.size());
   for (std::size_t j = 0; j < angles.size(); ++j) {
     const int K = stops_[j];
-    const long k = std::lround(wrapSo2(angles[j]) * K / kTwoPi);  // in [−K/2, K/2]
+    const long k = std::lround(wrapAngleSo2(angles[j]) * K / kTwoPi);  // in [−K/2, K/2]
     out[j] = static_cast<int>(((k % K) + K) % K);
   }
   return out;

@@ -11,6 +11,7 @@
 #include <ompl/geometric/PathSimplifier.h>
 
 #include "ompl/arm/detail/arm_picture.hpp"
+#include "ompl/se2/detail/ompl_compat.hpp"
 #include "dmg/ompl/arm/density_lattice_planner.hpp"
 #include "dmg/ompl/se2/planning.hpp"
 
@@ -89,7 +90,7 @@ ArmSolution solveArmSetup(og::SimpleSetup& setup, ArmLinkChecker& checker, const
     og::PathGeometric shorter = path;
     og::PathSimplifier simplifier(setup.getSpaceInformation());
     simplifier.reduceVertices(shorter);
-    simplifier.shortcutPath(shorter);
+    detail::shortcutPath(simplifier, shorter);
     if (shorter.check()) path = shorter;
   }
   out.pathValid = path.check();

@@ -9,6 +9,8 @@
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include "dmg/core/se2.hpp"
+
 namespace dmg {
 
 namespace ob = ::ompl::base;
@@ -39,7 +41,7 @@ ArmGoalRegion<Config>::ArmGoalRegion(const ob::SpaceInformationPtr& si, std::sha
     throw std::invalid_argument("ArmGoalRegion: density proposals need a DensityIkSampler");
   weight_ = options.orientationWeight > 0 ? options.orientationWeight
             : sampler_                    ? sampler_->orientationWeight()
-                                          : space_->arm().reach() / 3.14159265358979323846;
+                                          : space_->arm().reach() / kPi;
   attempts_ = options.attempts > 0 ? options.attempts : options.proposal == GoalProposal::Density ? 50 : 100000;
   setThreshold(options.positionTolerance + weight_ * options.orientationTolerance);
   // The density sampler can prove a goal unreachable; then there is nothing to sample.
