@@ -78,11 +78,14 @@ target_sources(dmg PRIVATE
 # arm: discretely actuated arms, workspace densities, inverse kinematics, the tail cache.
 target_sources(dmg PRIVATE
   src/arm/arm.cpp
+  src/arm/arm_split.cpp
+  src/arm/arm_workspace.cpp
+  src/arm/ik_search.cpp
   src/arm/workspace.cpp
   src/arm/arm_density.cpp
   src/arm/arm_ik.cpp
   src/arm/tail_cache.cpp)
-# io: every user-facing reader and writer (npy, PNG, ROS maps, polygon worlds, robots,
+# io: every user-facing reader and writer (npy, PNG, ROS maps, polygon worlds, robots, arms,
 # COLLADA, OMPL.app .cfg).
 target_sources(dmg PRIVATE
   src/io/npy.cpp
@@ -93,6 +96,9 @@ target_sources(dmg PRIVATE
   src/io/ros_map.cpp
   src/io/polygon_world.cpp
   src/io/robot_file.cpp
+  src/io/arm_file.cpp
+  src/io/states_file.cpp
+  src/io/field_image.cpp
   src/io/collada_mesh.cpp
   src/io/collada_check.cpp
   src/io/problem_file.cpp)
@@ -100,7 +106,8 @@ target_sources(dmg PRIVATE
 target_sources(dmg PRIVATE
   src/cspace/cspace_grid.cpp
   src/cspace/cspace_build.cpp
-  src/cspace/cspace_file.cpp)
+  src/cspace/cspace_file.cpp
+  src/cspace/cspace_export.cpp)
 
 # ---- dmg::ompl: what OMPL programs plug in (validity checker, samplers, FCL) ---------------
 # A second library so that users of the core need neither OMPL nor FCL.
@@ -122,7 +129,8 @@ target_sources(dmg_ompl PRIVATE
   src/ompl/se2/motion_validation.cpp
   src/ompl/se2/grid_validity_checker.cpp
   src/ompl/se2/planning.cpp
-  src/ompl/se2/benchmark.cpp)
+  src/ompl/se2/benchmark.cpp
+  src/ompl/se2/checker_comparison.cpp)
 # ompl/arm: discretely actuated arms: state spaces, link validity, density-guided goal
 # regions and samplers, the arm planning context, and the planners of planners/.
 target_sources(dmg_ompl PRIVATE
@@ -146,8 +154,8 @@ add_executable(dmg_cli src/cli/main.cpp src/cli/convolve_command.cpp src/cli/wor
 set_target_properties(dmg_cli PROPERTIES OUTPUT_NAME dmg)
 target_compile_options(dmg_cli PRIVATE ${DMG_WARNINGS})
 target_include_directories(dmg_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
-# yaml-cpp: --split rewrites the arm file's `split:` before parsing (src/cli/arm_split.hpp).
-target_link_libraries(dmg_cli PRIVATE dmg::dmg dmg::ompl CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp)
+# Options and printing only: what the commands do is the library's.
+target_link_libraries(dmg_cli PRIVATE dmg::dmg dmg::ompl CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # Before the subdirectories: bench/ registers its --quick smoke tests with ctest too.
 if(DMG_BUILD_TESTS)

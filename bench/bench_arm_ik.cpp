@@ -23,6 +23,7 @@
 #include "dmg/arm/arm.hpp"
 #include "dmg/arm/arm_ik.hpp"
 #include "dmg/arm/workspace.hpp"
+#include "dmg/io/arm_file.hpp"
 #include "core/detail/parallel.hpp"
 
 #include "bench_support.hpp"

@@ -29,6 +29,7 @@
 
 #include "dmg/ompl/arm/arm_joint_space.hpp"
 #include "dmg/ompl/arm/arm_planning.hpp"
+#include "dmg/io/arm_file.hpp"
 
 namespace {
 

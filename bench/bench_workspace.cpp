@@ -30,6 +30,7 @@
 #include "dmg/arm/arm_density.hpp"
 #include "dmg/transform/fourier.hpp"
 #include "dmg/arm/workspace.hpp"
+#include "dmg/io/arm_file.hpp"
 #include "transform/detail/fft.hpp"
 #include "core/detail/parallel.hpp"
 #include "support/smoothing.hpp"

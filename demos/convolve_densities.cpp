@@ -15,6 +15,7 @@
 #include "dmg/io/npy.hpp"
 #include "dmg/io/png_image.hpp"
 #include "dmg/arm/workspace.hpp"
+#include "dmg/io/arm_file.hpp"
 
 namespace {
 
@@ -37,7 +38,7 @@ int main(int argc, char** argv) {
   std::string outDir = "demo-out";
   double cell = 0;
   int orientations = 0;
-  app.add_option("--arm", armPath, "arm YAML (schema: include/dmg/arm/arm.hpp)")->capture_default_str();
+  app.add_option("--arm", armPath, "arm YAML (schema: include/dmg/io/arm_file.hpp)")->capture_default_str();
   app.add_option("--cell", cell, "cell size in metres (0: reach/62)");
   app.add_option("--orientations", orientations, "N (0: the arm's stop count, or 10)");
   app.add_option("--out", outDir, "output folder")->capture_default_str();

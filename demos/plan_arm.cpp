@@ -14,6 +14,7 @@
 #include <ompl/util/Console.h>
 
 #include "dmg/ompl/arm/arm_planning.hpp"
+#include "dmg/io/arm_file.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"Plan a discretely actuated arm among obstacles and draw its motion"};

@@ -1,12 +1,13 @@
-// libFuzzer harness: arm YAML (src/arm/arm.cpp) through the public loadArm. An accepted arm must
-// have a finite reach and finite frames in its all-zero configuration, since the densities,
-// IK and planning all start from those.
+// libFuzzer harness: arm YAML (src/io/arm_file.cpp) through the public loadArm. An accepted arm
+// must have a finite reach and finite frames in its all-zero configuration, since the
+// densities, IK and planning all start from those.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
 #include "dmg/arm/arm.hpp"
+#include "dmg/io/arm_file.hpp"
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -14,6 +14,7 @@
 #include "dmg/cspace/cspace.hpp"
 #include "dmg/io/npy.hpp"
 #include "dmg/io/world.hpp"
+#include "dmg/io/arm_file.hpp"
 #include "fixtures.hpp"
 #include "arm/detail/tail_cache.hpp"
 

@@ -57,6 +57,7 @@ dmg_add_test(io/test_png)
 dmg_add_test(io/test_ros_map LIBS PNG::PNG)  # writes RGBA PNGs
 dmg_add_test(io/test_world)
 dmg_add_test(io/test_problem)
+dmg_add_test(io/test_arm_file)
 # Hostile inputs (tests/data/hostile): clear errors, never a crash, hang or wrong answer.
 dmg_add_test(io/test_hostile_inputs CLI)
 
@@ -65,10 +66,14 @@ dmg_add_test(arm/test_arm)
 dmg_add_test(arm/test_workspace)
 dmg_add_test(arm/test_arm_density)
 dmg_add_test(arm/test_arm_ik)
+dmg_add_test(arm/test_arm_split)
+dmg_add_test(arm/test_arm_workspace)
+dmg_add_test(arm/test_ik_search)
 
 # cspace
 dmg_add_test(cspace/test_cspace)
 dmg_add_test(cspace/test_cspace_file)
+dmg_add_test(cspace/test_cspace_export)
 
 # ompl/se2: FCL, validity from the grid, motion validation, planning
 dmg_add_test(ompl/se2/test_fcl_world OMPL)

@@ -1,17 +1,53 @@
-// Small helpers the `dmg` subcommands share (private to the tool).
+// What the `dmg` subcommands share (private to the tool): option checks, the one parser of
+// comma-separated lists, the options of the arm and of the planning commands, and the means
+// of printing (iostream, JSON).
 #pragma once
 
 #include <CLI/CLI.hpp>
 
+#include <nlohmann/json.hpp>
+
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
-#include <functional>
+#include <iostream>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "dmg/io/arm_file.hpp"
+#include "dmg/ompl/se2/planning.hpp"
 
 namespace dmg::cli {
+
+using Clock = std::chrono::steady_clock;
+inline double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+/// Subcommand `name` whose action, once it is chosen and parsed, is run(*args). Its callback
+/// holds `args` (CLI11 keeps one: set no other).
+template <class Args>
+CLI::App* command(CLI::App& app, Action& action, const std::string& name, const std::string& help,
+                  const std::shared_ptr<Args>& args, int (*run)(const Args&)) {
+  CLI::App* cmd = app.add_subcommand(name, help);
+  cmd->final_callback([args, run, &action] { action = [args, run] { return run(*args); }; });
+  return cmd;
+}
+
+/// f(), with `prefix: ` before (and `suffix` after) the message of a std::invalid_argument it
+/// throws: a library error said in terms of the options that caused it.
+template <class F>
+auto naming(const std::string& prefix, F&& f, const std::string& suffix = "") -> decltype(f()) {
+  try {
+    return f();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(prefix + ": " + e.what() + suffix);
+  }
+}
 
 /// A finite number in [low, high] (CLI11's Range lets NaN through: every comparison is false).
 inline CLI::Validator finiteIn(double low, double high, bool lowExclusive, const std::string& what) {
@@ -37,28 +73,81 @@ inline void checkWritable(const std::string& path, const std::string& what) {
   std::remove(probe.c_str());
 }
 
-/// Reads a states file: one `x,y,theta` per line; blank lines, `#` comments and a first line
-/// starting with "x" (a header) are skipped. Calls `state` for each; throws naming the file,
-/// the line and what was expected at the first malformed line.
-inline void forEachState(const std::string& path, const std::function<void(double, double, double)>& state) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("states file '" + path + "': cannot open");
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream fields(line);
-    double x, y, t;
-    char c1 = 0, c2 = 0;
-    if (!(fields >> x >> c1 >> y >> c2 >> t) || c1 != ',' || c2 != ',' || !(fields >> std::ws).eof() ||
-        !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(t)) {
-      if (number == 1 && line.rfind("x", 0) == 0) continue;
-      throw std::runtime_error("states file '" + path + "' line " + std::to_string(number) +
-                               ": expected x,y,theta (three finite numbers), got '" + line + "'");
-    }
-    state(x, y, t);
-  }
+/// The items of a comma-separated list as written ("a,,b" holds an empty item; a trailing
+/// comma ends the list).
+inline std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) items.push_back(item);
+  return items;
 }
+
+/// `count` comma-separated finite numbers, each >= `min`, or an error naming the option and
+/// the form.
+inline std::vector<double> parseNumbers(const std::string& text, std::size_t count, const std::string& option,
+                                        const std::string& form, double min = -HUGE_VAL) {
+  const std::vector<std::string> items = splitList(text);
+  std::vector<double> out;
+  for (const std::string& item : items) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (end != item.c_str() && *end == '\0' && std::isfinite(v) && v >= min) out.push_back(v);
+  }
+  if (out.size() != count || items.size() != count || (!text.empty() && text.back() == ','))
+    throw std::invalid_argument(option + ": expected " + form + ", got '" + text + "'");
+  return out;
+}
+
+/// --arm and --split of the arm commands: the split is the loader's (dmg/io/arm_file.hpp).
+struct ArmArgs {
+  std::string path;
+  std::vector<int> split;
+
+  void add(CLI::App* cmd) {
+    cmd->add_option("--arm", path, "arm YAML (schema: include/dmg/io/arm_file.hpp)")->required();
+    cmd->add_option("--split", split, "module counts of the segments, base first, e.g. 6,6 (overrides the file's)")
+        ->delimiter(',');
+  }
+  Arm load() const { return loadArm(path, split); }
+};
+
+/// The options every planning command shares (`dmg plan`, `check`, `bench`): the problem, the
+/// state space and the grid's resolution and cache.
+struct PlanningArgs {
+  std::string problem, checker = "grid", space = "se2", gridCache;
+  double cell = 0, turningRadius = 1;
+  int orientations = planningGridOptions().orientations;
+
+  /// `withChecker` false for commands that run both checkers (`dmg bench`), which also keep
+  /// the grid elsewhere (`gridDefault`).
+  void add(CLI::App* cmd, bool withChecker = true, const std::string& gridDefault = "beside the problem") {
+    cmd->add_option("--problem", problem, "problem .cfg (OMPL.app format; world and robot may be ours)")->required();
+    if (withChecker)
+      cmd->add_option("--checker", checker, "grid (grid first, FCL in the band) or fcl (FCL only)")
+          ->capture_default_str()->check(CLI::IsMember({"grid", "fcl"}));
+    cmd->add_option("--space", space, "se2, dubins or reedsshepp")->capture_default_str()
+        ->check(CLI::IsMember({"se2", "dubins", "reedsshepp"}));
+    cmd->add_option("--turning-radius", turningRadius, "Dubins / Reeds–Shepp turning radius (m)")
+        ->capture_default_str()->check(finiteIn(0, 1e6, true, "a radius in metres > 0"));
+    cmd->add_option("--cell", cell, "grid cell size in metres (0: the bounds' longer side / " +
+                                      std::to_string(planningGridOptions().cellsPerSide) + ")")
+        ->capture_default_str()->check(finiteIn(0, 1e6, false, "a cell size in metres >= 0"));
+    cmd->add_option("--orientations", orientations, "grid orientations N")->capture_default_str()->check(CLI::Range(1, 4096));
+    cmd->add_option("--grid", gridCache, "grid cache file (default: " + gridDefault + ")");
+  }
+
+  PlanningOptions options() const {
+    PlanningOptions o;
+    o.space = space == "dubins" ? SpaceKind::Dubins : space == "reedsshepp" ? SpaceKind::ReedsShepp : SpaceKind::SE2;
+    o.turningRadius = turningRadius;
+    o.checker = checker == "fcl" ? CheckerKind::Fcl : CheckerKind::Grid;
+    o.grid.cell = cell;
+    o.grid.orientations = orientations;
+    o.gridCache = gridCache;
+    return o;
+  }
+
+  PlanningContext context() const { return makePlanningContext(loadProblem(problem), options()); }
+};
 
 }  // namespace dmg::cli

@@ -5,16 +5,13 @@
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
+  using namespace dmg::cli;
   CLI::App app{"dmg: Fourier transform on the discrete motion group for motion planning"};
   app.require_subcommand(1);
-  dmg::cli::Action action;
-  dmg::cli::addConvolveCommand(app, action);
-  dmg::cli::addWorkspaceCommand(app, action);
-  dmg::cli::addCspaceCommands(app, action);
-  dmg::cli::addPlanCommands(app, action);
-  dmg::cli::addBenchCommand(app, action);
-  dmg::cli::addIkCommand(app, action);
-  dmg::cli::addPlanArmCommand(app, action);
+  Action action;
+  for (auto add : {addConvolveCommand, addWorkspaceCommand, addCspaceCommands, addPlanCommands, addBenchCommand,
+                   addIkCommand, addPlanArmCommand})
+    add(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,28 +1,18 @@
 // dmg plan | check: planning a problem file with OMPL, and single validity answers, with the
-// grid-first checker or the FCL-only baseline.
-#include <algorithm>
-#include <cmath>
-#include <fstream>
-#include <iostream>
-#include <memory>
-#include <nlohmann/json.hpp>
-#include <sstream>
-#include <stdexcept>
-#include <string>
-
+// grid-first checker or the FCL-only baseline (dmg/ompl/se2/planning.hpp).
 #include <ompl/util/Console.h>
 
+#include <algorithm>
+
 #include "cli_support.hpp"
-#include "commands.hpp"
-#include "dmg/ompl/se2/planning.hpp"
-#include "planning_args.hpp"
+#include "dmg/io/states_file.hpp"
 
 namespace dmg::cli {
 namespace {
 
 struct PlanArgs {
   PlanningArgs planning;
-  std::string planner = "rrtconnect", png;
+  std::string planner = "rrtconnect", png, states;
   double runtime = 5;
   bool json = false, noSimplify = false;
 };
@@ -36,50 +26,35 @@ int runPlan(const PlanArgs& a) {
   PlanningContext c = a.planning.context();
   const PlanOutcome out = solvePlan(c, a.planner, a.runtime, !a.noSimplify);
   if (!a.png.empty()) drawPlan(c, out, a.png);
-  nlohmann::json s;
-  s["command"] = "plan";
-  s["problem"] = a.planning.problem;
-  s["planner"] = a.planner;
-  s["checker"] = a.planning.checker;
-  s["solved"] = out.solved;
-  s["path_valid"] = out.pathValid;
-  s["length"] = out.length;
-  s["solve_seconds"] = out.solveSeconds;
-  s["simplify_seconds"] = out.simplifySeconds;
-  s["grid_checks"] = out.gridAnswers;
-  s["fcl_checks"] = out.fclAnswers;
-  s["grid_seconds"] = c.gridSeconds;
-  s["grid_rebuilt"] = c.gridRebuilt;
-  s["grid_file"] = c.gridPath;
-  s["path"] = nlohmann::json::array();
+  nlohmann::json s = {{"command", "plan"}, {"problem", a.planning.problem}, {"planner", a.planner},
+                      {"checker", a.planning.checker}, {"solved", out.solved}, {"path_valid", out.pathValid},
+                      {"length", out.length}, {"solve_seconds", out.solveSeconds},
+                      {"simplify_seconds", out.simplifySeconds}, {"grid_checks", out.gridAnswers},
+                      {"fcl_checks", out.fclAnswers}, {"grid_seconds", c.gridSeconds},
+                      {"grid_rebuilt", c.gridRebuilt}, {"grid_file", c.gridPath}, {"path", nlohmann::json::array()}};
   for (const Pose2& g : out.path) s["path"].push_back({g.x, g.y, g.theta});
   if (a.json) {
     std::cout << s.dump() << "\n";
-  } else {
-    if (!c.gridPath.empty())
-      std::cout << "grid " << c.grid->spec().describe() << (c.gridRebuilt ? " built (" + c.gridReason + ")" : " loaded")
-                << " in " << c.gridSeconds << " s: " << c.gridPath << "\n";
-    std::cout << a.planner << (out.solved ? " solved" : " found no exact solution") << " in " << out.solveSeconds
-              << " s (+" << out.simplifySeconds << " s simplify); checks: " << out.gridAnswers << " grid, "
-              << out.fclAnswers << " fcl\n";
-    if (out.solved) {
-      std::cout << "path (" << out.path.size() << " states, length " << out.length << ", "
-                << (out.pathValid ? "valid" : "INVALID") << "):\n";
-      for (const Pose2& g : out.path) std::cout << g.x << " " << g.y << " " << g.theta << "\n";
-    }
-    if (!a.png.empty()) std::cout << "picture: " << a.png << "\n";
+    return out.solved && out.pathValid ? 0 : 2;
   }
+  if (!c.gridPath.empty())
+    std::cout << "grid " << c.grid->spec().describe() << (c.gridRebuilt ? " built (" + c.gridReason + ")" : " loaded")
+              << " in " << c.gridSeconds << " s: " << c.gridPath << "\n";
+  std::cout << a.planner << (out.solved ? " solved" : " found no exact solution") << " in " << out.solveSeconds
+            << " s (+" << out.simplifySeconds << " s simplify); checks: " << out.gridAnswers << " grid, "
+            << out.fclAnswers << " fcl\n";
+  if (out.solved) {
+    std::cout << "path (" << out.path.size() << " states, length " << out.length << ", "
+              << (out.pathValid ? "valid" : "INVALID") << "):\n";
+    for (const Pose2& g : out.path) std::cout << g.x << " " << g.y << " " << g.theta << "\n";
+  }
+  if (!a.png.empty()) std::cout << "picture: " << a.png << "\n";
   return out.solved && out.pathValid ? 0 : 2;
 }
 
-struct CheckArgs {
-  PlanningArgs planning;
-  std::string states;
-};
-
-int runCheck(const CheckArgs& a) {
+int runCheck(const PlanArgs& a) {
   if (!std::ifstream(a.states)) throw std::runtime_error("states file '" + a.states + "': cannot open");
-  const PlanningContext c = a.planning.context();
+  const PlanningContext c = a.planning.context();  // after that check: building a grid takes long
   std::cout << "x,y,theta,valid,source\n";
   forEachState(a.states, [&](double x, double y, double theta) {
     std::string source;
@@ -92,25 +67,22 @@ int runCheck(const CheckArgs& a) {
 }  // namespace
 
 void addPlanCommands(CLI::App& app, Action& action) {
-  {
-    auto a = std::make_shared<PlanArgs>();
-    CLI::App* cmd = app.add_subcommand("plan", "Plan a problem with OMPL using the grid-first validity checker (or FCL only)");
-    a->planning.add(cmd);
-    cmd->add_option("--planner", a->planner, "OMPL planner")->capture_default_str();
-    cmd->add_option("--runtime", a->runtime, "planning time limit in seconds")->capture_default_str()
-        ->check(finiteIn(0, 1e6, true, "seconds > 0"));
-    cmd->add_flag("--no-simplify", a->noSimplify, "keep the planner's raw path");
-    cmd->add_option("--png", a->png, "write a picture of the path");
-    cmd->add_flag("--json", a->json, "print a one-line JSON summary");
-    cmd->callback([a, &action] { action = [a] { return runPlan(*a); }; });
-  }
-  {
-    auto a = std::make_shared<CheckArgs>();
-    CLI::App* cmd = app.add_subcommand("check", "Validity of states x,y,theta: prints x,y,theta,valid,source (grid or fcl)");
-    a->planning.add(cmd);
-    cmd->add_option("--states", a->states, "CSV of x,y,theta lines")->required();
-    cmd->callback([a, &action] { action = [a] { return runCheck(*a); }; });
-  }
+  auto p = std::make_shared<PlanArgs>();
+  CLI::App* cmd = command(app, action, "plan", "Plan a problem with OMPL using the grid-first validity checker (or FCL only)",
+                          p, runPlan);
+  p->planning.add(cmd);
+  cmd->add_option("--planner", p->planner, "OMPL planner")->capture_default_str();
+  cmd->add_option("--runtime", p->runtime, "planning time limit in seconds")->capture_default_str()
+      ->check(finiteIn(0, 1e6, true, "seconds > 0"));
+  cmd->add_flag("--no-simplify", p->noSimplify, "keep the planner's raw path");
+  cmd->add_option("--png", p->png, "write a picture of the path");
+  cmd->add_flag("--json", p->json, "print a one-line JSON summary");
+
+  auto c = std::make_shared<PlanArgs>();
+  cmd = command(app, action, "check", "Validity of states x,y,theta: prints x,y,theta,valid,source (grid or fcl)", c,
+                runCheck);
+  c->planning.add(cmd);
+  cmd->add_option("--states", c->states, "CSV of x,y,theta lines")->required();
 }
 
 }  // namespace dmg::cli

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "dmg/arm/arm.hpp"
+#include "dmg/io/arm_file.hpp"
 
 using dmg::Arm;
 using dmg::ArmSegment;

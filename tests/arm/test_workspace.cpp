@@ -8,6 +8,7 @@
 
 #include "dmg/arm/arm.hpp"
 #include "dmg/arm/workspace.hpp"
+#include "dmg/io/arm_file.hpp"
 
 using dmg::Arm;
 using dmg::ArmSegment;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "dmg/arm/arm.hpp"
+#include "dmg/io/arm_file.hpp"
 #include "support/cli_run.hpp"
 
 namespace dmg {

@@ -8,6 +8,7 @@
 
 #include "dmg/arm/arm.hpp"
 #include "dmg/io/png_image.hpp"
+#include "dmg/io/arm_file.hpp"
 #include "support/cli_run.hpp"
 
 namespace {

@@ -21,6 +21,7 @@
 #include "dmg/io/npy.hpp"
 #include "dmg/io/png_image.hpp"
 #include "dmg/arm/workspace.hpp"
+#include "dmg/io/arm_file.hpp"
 
 using dmg::Field;
 using dmg::GridSpec;

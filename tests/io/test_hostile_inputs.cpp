@@ -22,6 +22,7 @@
 #include "dmg/io/npy.hpp"
 #include "dmg/arm/workspace.hpp"
 #include "dmg/io/world.hpp"
+#include "dmg/io/arm_file.hpp"
 #include "core/detail/hash.hpp"
 #include "support/cli_run.hpp"
 

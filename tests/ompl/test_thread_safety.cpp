@@ -26,6 +26,7 @@
 #include "dmg/ompl/se2/grid_validity_checker.hpp"
 #include "dmg/ompl/se2/planning.hpp"
 #include "dmg/io/world.hpp"
+#include "dmg/io/arm_file.hpp"
 
 namespace {
 

@@ -24,33 +24,7 @@
 // numbered in mixed radix with module 0 the most significant digit (the enumeration order of
 // the brute-force density).
 //
-// ---- Arm files (YAML) ----------------------------------------------------------------------
-// A file holds either one segment description at the top level, or a `segments:` list of
-// them (base first); every description may carry a `split:` that cuts it into consecutive
-// segments (the paper's halves, each computed by brute force, the whole by convolution).
-//
-//   name: vgt12                 # optional (default: the file name without extension)
-//   type: binary_vgt            # or: revolute
-//   modules: 12                 # binary_vgt: integer >= 1
-//   l_min: 0.12                 # binary_vgt: actuator lengths, 0 < l_min < l_max (metres)
-//   l_max: 0.2
-//   s: 0.2                      # binary_vgt: crossbar length > 0
-//   split: [6, 6]               # optional: positive integers summing to the module count
-//
-//   type: revolute
-//   stops: 60                   # revolute: K >= 1 (at most 2^20)
-//   links: [0.2, 0.3, 0.3, 0.2, 0.3, 0.4]   # revolute: lengths >= 0, one per joint
-//   split: [3, 3]               # optional: sums to the number of links
-//
-//   segments:                   # heterogeneous arms
-//     - {type: binary_vgt, modules: 6, l_min: 0.12, l_max: 0.2, s: 0.2}
-//     - {type: revolute, stops: 60, links: [0.2, 0.3]}
-//
-// Unknown keys are errors (they are usually typos). The VGT geometry must be possible in all
-// 8 states (the circles above must intersect in two points). Each resulting segment must
-// have at most kMaxBruteForceConfigurations configurations, since it is computed by brute
-// force; split longer arms. Every error is a std::runtime_error whose message names the
-// file, the field (e.g. `segments[1].links[2]`, with its line) and what was expected.
+// Arm files (YAML), their schema and reader: dmg/io/arm_file.hpp.
 #pragma once
 
 #include <array>
@@ -180,10 +154,5 @@ struct Arm {
 };
 
 inline long double configurationCount(const Arm& arm) { return arm.configurationCount(); }
-
-/// Reads an arm file (schema above). Throws std::runtime_error naming the file and field.
-Arm loadArm(const std::string& path);
-/// Parses arm YAML text; `source` names it in error messages.
-Arm parseArm(const std::string& yamlText, const std::string& source = "<string>");
 
 }  // namespace dmg

@@ -19,6 +19,7 @@
 #include "dmg/ompl/arm/arm_joint_space.hpp"
 #include "dmg/ompl/arm/arm_state_space.hpp"
 #include "dmg/ompl/arm/arm_validity_checker.hpp"
+#include "dmg/io/arm_file.hpp"
 
 namespace {
 

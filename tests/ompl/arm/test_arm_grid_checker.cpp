@@ -15,6 +15,7 @@
 #include <ompl/util/Console.h>
 
 #include "dmg/ompl/arm/arm_planning.hpp"
+#include "dmg/io/arm_file.hpp"
 
 namespace {
 

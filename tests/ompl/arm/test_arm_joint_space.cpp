@@ -20,6 +20,7 @@
 
 #include "dmg/core/grid.hpp"  // kTwoPi
 #include "dmg/ompl/arm/arm_joint_space.hpp"
+#include "dmg/io/arm_file.hpp"
 #include "support/cli_run.hpp"
 
 namespace {

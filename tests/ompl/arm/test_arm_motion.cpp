@@ -13,6 +13,7 @@
 
 #include "dmg/ompl/arm/arm_motion_validator.hpp"
 #include "dmg/ompl/arm/arm_planning.hpp"
+#include "dmg/io/arm_file.hpp"
 
 namespace {
 

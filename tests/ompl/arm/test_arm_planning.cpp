@@ -14,6 +14,7 @@
 
 #include "dmg/ompl/arm/arm_planning.hpp"
 #include "dmg/ompl/arm/density_lattice_planner.hpp"
+#include "dmg/io/arm_file.hpp"
 
 namespace {
 

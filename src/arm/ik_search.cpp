@@ -1,0 +1,35 @@
+#include "dmg/arm/ik_search.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <random>
+
+namespace dmg {
+
+IkSearch searchIk(const DensityIkSampler& ik, const Pose2& goal, int samples, int top,
+                  std::uint64_t seed) {
+  using Clock = std::chrono::steady_clock;
+  IkSearch out;
+  std::mt19937_64 rng(seed);
+  std::vector<IkSample> found;
+  const auto t0 = Clock::now();
+  for (int k = 0; k < samples; ++k) found.push_back(ik.sample(goal, rng));
+  out.sampleSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  const auto t1 = Clock::now();
+  const std::vector<IkSample> beam = ik.best(goal, top);
+  out.beamSeconds = std::chrono::duration<double>(Clock::now() - t1).count();
+  found.insert(found.end(), beam.begin(), beam.end());
+  const double w = ik.orientationWeight();
+  std::stable_sort(found.begin(), found.end(), [&](const IkSample& a, const IkSample& b) {
+    return a.positionError + w * a.orientationError < b.positionError + w * b.orientationError;
+  });
+  for (const IkSample& s : found) {
+    if (static_cast<int>(out.results.size()) == top) break;
+    const bool seen = std::any_of(out.results.begin(), out.results.end(),
+                                  [&](const IkSample& r) { return r.states == s.states; });
+    if (!seen) out.results.push_back(s);
+  }
+  return out;
+}
+
+}  // namespace dmg

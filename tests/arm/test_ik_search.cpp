@@ -1,0 +1,41 @@
+// The merged IK answers of `dmg ik` (include/dmg/arm/ik_search.hpp): real configurations of the
+// arm, best first by the sampler's own cost, each once, and no more than asked for.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "dmg/arm/ik_search.hpp"
+
+namespace dmg {
+namespace {
+
+TEST(IkSearch, RanksDistinctConfigurationsBestFirst) {
+  Arm arm;
+  arm.segments = {ArmSegment::binaryVgt(3, 0.12, 0.2, 0.2), ArmSegment::binaryVgt(3, 0.12, 0.2, 0.2)};
+  IkOptions o;
+  o.progress = false;
+  const DensityIkSampler ik(arm, o);
+  const Pose2 goal = arm.forward({1, 2, 3, 4, 5, 6});
+  const IkSearch s = searchIk(ik, goal, 30, 4, 1);
+  ASSERT_FALSE(s.results.empty());
+  EXPECT_LE(s.results.size(), 4u);
+  std::set<std::vector<int>> seen;
+  double previous = -1;
+  for (const IkSample& r : s.results) {
+    EXPECT_TRUE(seen.insert(r.states).second) << "a configuration twice";
+    // The frame is the configuration's (forward kinematics, same products: 1e-12 for rounding).
+    const Pose2 f = arm.forward(r.states);
+    EXPECT_NEAR(f.x, r.frame.x, 1e-12);
+    EXPECT_NEAR(f.y, r.frame.y, 1e-12);
+    const double cost = r.positionError + ik.orientationWeight() * r.orientationError;
+    EXPECT_GE(cost, previous);
+    previous = cost;
+  }
+  // The goal is a configuration of the arm: the last segment's exact solve finds it.
+  EXPECT_LT(s.results.front().positionError, 1e-9);
+  EXPECT_EQ(searchIk(ik, goal, 30, 4, 1).results.front().states, s.results.front().states);  // seeded
+}
+
+}  // namespace
+}  // namespace dmg
