@@ -68,7 +68,8 @@ target_sources(dmg PRIVATE
   src/transform/polar_grid.cpp
   src/transform/large_buffer.cpp
   src/transform/direct.cpp
-  src/transform/ansatz.cpp)
+  src/transform/ansatz.cpp
+  src/transform/convolution.cpp)
 # geometry: polygons, their union, margins, area-coverage rasterization.
 target_sources(dmg PRIVATE
   src/geometry/geometry.cpp
@@ -99,9 +100,11 @@ target_sources(dmg PRIVATE
   src/io/arm_file.cpp
   src/io/states_file.cpp
   src/io/field_image.cpp
+  src/io/workspace_files.cpp
   src/io/collada_mesh.cpp
   src/io/collada_check.cpp
-  src/io/problem_file.cpp)
+  src/io/problem_file.cpp
+  src/io/map_problem.cpp)
 # cspace: configuration-space obstacles, the SE(2) overlap grid and its file.
 target_sources(dmg PRIVATE
   src/cspace/cspace_grid.cpp

@@ -58,6 +58,7 @@ dmg_add_test(io/test_ros_map LIBS PNG::PNG)  # writes RGBA PNGs
 dmg_add_test(io/test_world)
 dmg_add_test(io/test_problem)
 dmg_add_test(io/test_arm_file)
+dmg_add_test(io/test_workspace_files)
 # Hostile inputs (tests/data/hostile): clear errors, never a crash, hang or wrong answer.
 dmg_add_test(io/test_hostile_inputs CLI)
 

@@ -25,12 +25,10 @@ int runBench(const BenchArgs& a) {
   request.problem = a.planning.problem;
   request.options = a.planning.options();
   request.outDir = a.out;
-  for (std::string name : splitList(a.planners)) {  // entries without parameters
-    name.erase(0, name.find_first_not_of(" \t"));
-    name.erase(name.find_last_not_of(" \t") + 1);
-    if (name.empty()) throw std::invalid_argument("--planners '" + a.planners + "': an empty planner name");
-    request.planners.push_back(PlannerEntry{});
-    request.planners.back().type = name;
+  for (const std::string& name : splitList(a.planners)) {  // entries without parameters
+    request.planners.emplace_back().type = CLI::detail::trim_copy(name, " \t");
+    if (request.planners.back().type.empty())
+      throw std::invalid_argument("--planners '" + a.planners + "': an empty planner name");
   }
   request.plannerSource = "--planners";
   request.plannersFirst = a.plannersOption->count() > 0;

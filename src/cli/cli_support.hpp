@@ -38,6 +38,12 @@ CLI::App* command(CLI::App& app, Action& action, const std::string& name, const 
   return cmd;
 }
 
+/// Prints a command's one-line JSON summary (--json) and returns its exit code.
+inline int printJson(const nlohmann::json& summary, int code = 0) {
+  std::cout << summary.dump() << "\n";
+  return code;
+}
+
 /// f(), with `prefix: ` before (and `suffix` after) the message of a std::invalid_argument it
 /// throws: a library error said in terms of the options that caused it.
 template <class F>
@@ -51,26 +57,21 @@ auto naming(const std::string& prefix, F&& f, const std::string& suffix = "") ->
 
 /// A finite number in [low, high] (CLI11's Range lets NaN through: every comparison is false).
 inline CLI::Validator finiteIn(double low, double high, bool lowExclusive, const std::string& what) {
-  return CLI::Validator(
-      [=](std::string& text) -> std::string {
-        double v = 0;
-        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v) || v < low ||
-            (lowExclusive && v == low) || v > high)
-          return "expected " + what + ", got " + text;
-        return {};
-      },
-      what);
+  auto check = [=](std::string& text) -> std::string {
+    double v = 0;
+    const bool ok = CLI::detail::lexical_cast(text, v) && std::isfinite(v) && v >= low && !(lowExclusive && v == low) &&
+                    v <= high;
+    return ok ? "" : "expected " + what + ", got " + text;
+  };
+  return CLI::Validator(check, what);
 }
 
 /// Fails early, before long work, when `path` cannot be created (missing folder, no
 /// permission). Leaves nothing behind.
 inline void checkWritable(const std::string& path, const std::string& what) {
-  const std::string probe = path + ".probe";
-  {
-    std::ofstream out(probe, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(what + " '" + path + "': cannot be written (does its folder exist?)");
-  }
-  std::remove(probe.c_str());
+  if (!std::ofstream(path + ".probe", std::ios::binary | std::ios::trunc))
+    throw std::runtime_error(what + " '" + path + "': cannot be written (does its folder exist?)");
+  std::remove((path + ".probe").c_str());
 }
 
 /// The items of a comma-separated list as written ("a,,b" holds an empty item; a trailing
@@ -114,9 +115,8 @@ struct ArmArgs {
 /// The options every planning command shares (`dmg plan`, `check`, `bench`): the problem, the
 /// state space and the grid's resolution and cache.
 struct PlanningArgs {
-  std::string problem, checker = "grid", space = "se2", gridCache;
-  double cell = 0, turningRadius = 1;
-  int orientations = planningGridOptions().orientations;
+  std::string problem, checker = "grid", space = "se2";
+  PlanningOptions o;  // the library's defaults; space and checker from their names, in options()
 
   /// `withChecker` false for commands that run both checkers (`dmg bench`), which also keep
   /// the grid elsewhere (`gridDefault`).
@@ -127,24 +127,20 @@ struct PlanningArgs {
           ->capture_default_str()->check(CLI::IsMember({"grid", "fcl"}));
     cmd->add_option("--space", space, "se2, dubins or reedsshepp")->capture_default_str()
         ->check(CLI::IsMember({"se2", "dubins", "reedsshepp"}));
-    cmd->add_option("--turning-radius", turningRadius, "Dubins / Reeds–Shepp turning radius (m)")
+    cmd->add_option("--turning-radius", o.turningRadius, "Dubins / Reeds–Shepp turning radius (m)")
         ->capture_default_str()->check(finiteIn(0, 1e6, true, "a radius in metres > 0"));
-    cmd->add_option("--cell", cell, "grid cell size in metres (0: the bounds' longer side / " +
+    cmd->add_option("--cell", o.grid.cell, "grid cell size in metres (0: the bounds' longer side / " +
                                       std::to_string(planningGridOptions().cellsPerSide) + ")")
         ->capture_default_str()->check(finiteIn(0, 1e6, false, "a cell size in metres >= 0"));
-    cmd->add_option("--orientations", orientations, "grid orientations N")->capture_default_str()->check(CLI::Range(1, 4096));
-    cmd->add_option("--grid", gridCache, "grid cache file (default: " + gridDefault + ")");
+    cmd->add_option("--orientations", o.grid.orientations, "grid orientations N")->capture_default_str()->check(CLI::Range(1, 4096));
+    cmd->add_option("--grid", o.gridCache, "grid cache file (default: " + gridDefault + ")");
   }
 
   PlanningOptions options() const {
-    PlanningOptions o;
-    o.space = space == "dubins" ? SpaceKind::Dubins : space == "reedsshepp" ? SpaceKind::ReedsShepp : SpaceKind::SE2;
-    o.turningRadius = turningRadius;
-    o.checker = checker == "fcl" ? CheckerKind::Fcl : CheckerKind::Grid;
-    o.grid.cell = cell;
-    o.grid.orientations = orientations;
-    o.gridCache = gridCache;
-    return o;
+    PlanningOptions p = o;
+    p.space = space == "dubins" ? SpaceKind::Dubins : space == "reedsshepp" ? SpaceKind::ReedsShepp : SpaceKind::SE2;
+    p.checker = checker == "fcl" ? CheckerKind::Fcl : CheckerKind::Grid;
+    return p;
   }
 
   PlanningContext context() const { return makePlanningContext(loadProblem(problem), options()); }

@@ -2,8 +2,7 @@
 
 #include "cli_support.hpp"
 #include "dmg/io/npy.hpp"
-#include "dmg/transform/direct.hpp"
-#include "dmg/transform/fourier.hpp"
+#include "dmg/transform/convolution.hpp"
 
 namespace dmg::cli {
 namespace {
@@ -27,32 +26,23 @@ int runConvolve(const ConvolveArgs& a) {
   if (g != fb.spec())
     throw std::invalid_argument(a.b + ": expected the shape of " + a.a + " " + shapeText(g) + ", got " +
                                 shapeText(fb.spec()));
-  nlohmann::json s;
   const auto computeStart = Clock::now();
-  Field<T> result;
-  if (a.method == "direct") {
-    result = convolveDirect(fa, fb);
-  } else if (a.method == "rotate") {
-    result = convolveRotate(fa, fb, a.fourier.padding);
-  } else {
-    const DmgFourier<T> transform(g, a.fourier);
-    s = {{"nphi", transform.nphi()}, {"radii", transform.radii()},
-         {"frame", {transform.paddedNx(), transform.paddedNy()}}};
-    result = transform.convolve(fa, fb);
-  }
+  ConvolutionInfo info;
+  const Field<T> result = convolve(fa, fb, parseConvolutionMethod(a.method), a.fourier, &info);
   const double seconds = secondsSince(computeStart);
   writeFieldNpy(a.out, result);
-  s.update({{"command", "convolve"}, {"method", a.method}, {"precision", a.precision}, {"padding", a.fourier.padding},
-            {"grid", {{"nx", g.nx}, {"ny", g.ny}, {"orientations", g.orientations}, {"cell", g.cell},
-                      {"origin", {g.originX, g.originY}}}},
-            {"mass", {{"a", fa.mass()}, {"b", fb.mass()}, {"result", result.mass()}}}, {"seconds", seconds},
-            {"total_seconds", secondsSince(start)}, {"output", a.out}});
-  if (a.json)
-    std::cout << s.dump() << "\n";
-  else
-    std::cout << "convolved " << a.a << " * " << a.b << " on " << g.describe() << " with " << a.method << " in "
-              << seconds << " s -> " << a.out << "\nmass: " << fa.mass() << " * " << fb.mass() << " = "
-              << fa.mass() * fb.mass() << ", result " << result.mass() << "\n";
+  nlohmann::json s = {
+      {"command", "convolve"}, {"method", a.method}, {"precision", a.precision}, {"padding", a.fourier.padding},
+      {"grid", {{"nx", g.nx}, {"ny", g.ny}, {"orientations", g.orientations}, {"cell", g.cell},
+                {"origin", {g.originX, g.originY}}}},
+      {"mass", {{"a", fa.mass()}, {"b", fb.mass()}, {"result", result.mass()}}}, {"seconds", seconds},
+      {"total_seconds", secondsSince(start)}, {"output", a.out}};
+  if (a.method == "dmg")
+    s.update({{"nphi", info.nphi}, {"radii", info.radii}, {"frame", {info.paddedNx, info.paddedNy}}});
+  if (a.json) return printJson(s);
+  std::cout << "convolved " << a.a << " * " << a.b << " on " << g.describe() << " with " << a.method << " in "
+            << seconds << " s -> " << a.out << "\nmass: " << fa.mass() << " * " << fb.mass() << " = "
+            << fa.mass() * fb.mass() << ", result " << result.mass() << "\n";
   return 0;
 }
 

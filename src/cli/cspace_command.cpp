@@ -3,6 +3,7 @@
 
 #include "cli_support.hpp"
 #include "dmg/cspace/cspace_export.hpp"
+#include "dmg/io/map_problem.hpp"
 #include "dmg/io/npy.hpp"
 
 namespace dmg::cli {
@@ -27,21 +28,18 @@ struct Inputs {
   Problem load() const {
     WorldOptions wo;
     wo.unknownIsObstacle = !unknownFree;
-    if (!problem.empty()) return loadProblem(problem, wo);
-    Problem p;
-    p.world = loadWorld(map, wo);
-    p.robot = loadRobot(robot);
-    p.bounds = p.world.extent;
-    return p;
+    return problem.empty() ? problemFromMap(map, robot, wo) : loadProblem(problem, wo);
   }
 };
 
+/// The options of the four commands (a grid built, or a grid file read).
 struct CspaceArgs {
   Inputs inputs;
   CspaceOptions o;  // the defaults are the library's
-  std::string out, rim, method = "rotate";
-  double memoryGiB = 0;
-  bool noOverlap = false, json = false;
+  std::string out, rim, method = "rotate", grid, states;
+  double memoryGiB = 0, theta = 0, epsilon = 0.03;
+  int zoom = 2;
+  bool noOverlap = false, classes = false, json = false;
 };
 
 int runCspace(const CspaceArgs& a) {
@@ -51,11 +49,9 @@ int runCspace(const CspaceArgs& a) {
   const World& world = in.world;
   CspaceOptions o = a.o;
   o.method = parseOverlapMethod(a.method);
-  if (!a.rim.empty()) {
-    const std::vector<double> rim = parseNumbers(a.rim, 2, "--rim", "V,k (e.g. 10,1.1)");
-    o.rimValue = rim[0];
-    o.rimScale = rim[1];
-  }
+  const std::vector<double> rim =
+      a.rim.empty() ? std::vector<double>{o.rimValue, o.rimScale} : parseNumbers(a.rim, 2, "--rim", "V,k (e.g. 10,1.1)");
+  o.rimValue = rim[0], o.rimScale = rim[1];
   o.storeOverlap = !a.noOverlap;
   o.memoryLimit = static_cast<std::size_t>(a.memoryGiB * 1073741824.0);
   const MemoryEstimate need = estimateCspaceMemory(world, in.robot, in.bounds, o);
@@ -79,10 +75,7 @@ int runCspace(const CspaceArgs& a) {
       {"robot", {{"area", info.robotArea}, {"max_radius", info.robotMaxRadius}, {"source", in.robot.source}}},
       {"classes", {{"free", f[0]}, {"band", f[1]}, {"collision", f[2]}}}, {"memory_bytes", need.total()},
       {"build_seconds", buildSeconds}, {"total_seconds", secondsSince(start)}};
-  if (a.json) {
-    std::cout << s.dump() << "\n";
-    return 0;
-  }
+  if (a.json) return printJson(s);
   std::cout << "C-space grid " << spec.describe() << " by " << toString(info.method) << " in " << buildSeconds
             << " s -> " << a.out << "\nworld: " << world.obstacles.size() << " polygons, " << area(world.obstacles)
             << " m^2 of obstacles, from " << world.source << "\nclasses: free " << 100 * f[0] << "%, band "
@@ -90,15 +83,7 @@ int runCspace(const CspaceArgs& a) {
   return 0;
 }
 
-struct GridArgs {
-  std::string grid, states, out;
-  Inputs inputs;
-  double theta = 0, epsilon = 0.03;
-  int zoom = 2;
-  bool classes = false, json = false;
-};
-
-int runQuery(const GridArgs& a) {
+int runQuery(const CspaceArgs& a) {
   const OverlapGrid grid = loadOverlapGrid(a.grid);
   if (!a.out.empty()) checkWritable(a.out, "output");
   if (a.json && a.out.empty()) throw std::invalid_argument("--json needs -o: stdout carries the summary");
@@ -109,13 +94,12 @@ int runQuery(const GridArgs& a) {
   else if (!(std::ofstream(a.out) << csv))
     throw std::runtime_error("output '" + a.out + "': write failed");
   if (a.json)
-    std::cout << nlohmann::json{{"command", "query"}, {"grid", a.grid}, {"output", a.out},
-                                {"states", n[0] + n[1] + n[2] + n[3]}, {"free", n[0]}, {"band", n[1]},
-                                {"collision", n[2]}, {"out_of_bounds", n[3]}}.dump() << "\n";
+    printJson({{"command", "query"}, {"grid", a.grid}, {"output", a.out}, {"states", n[0] + n[1] + n[2] + n[3]},
+               {"free", n[0]}, {"band", n[1]}, {"collision", n[2]}, {"out_of_bounds", n[3]}});
   return 0;
 }
 
-int runRender(const GridArgs& a) {
+int runRender(const CspaceArgs& a) {
   PolygonSet obstacles;
   ExpectedInputs expected;  // with inputs given, a grid built for other ones is refused
   if (a.inputs.given()) {
@@ -128,15 +112,14 @@ int runRender(const GridArgs& a) {
   const RgbImage image = cspaceSliceImage(grid, j, a.epsilon, a.zoom, obstacles);
   writePng(a.out, image);
   if (a.json)
-    std::cout << nlohmann::json{{"command", "render"}, {"grid", a.grid}, {"output", a.out}, {"slice", j},
-                                {"theta", grid.spec().theta(j)}, {"epsilon", a.epsilon}, {"width", image.width},
-                                {"height", image.height}}.dump() << "\n";
-  else
-    std::cout << "slice θ = " << grid.spec().theta(j) << " (j = " << j << ") -> " << a.out << "\n";
+    return printJson({{"command", "render"}, {"grid", a.grid}, {"output", a.out}, {"slice", j},
+                      {"theta", grid.spec().theta(j)}, {"epsilon", a.epsilon}, {"width", image.width},
+                      {"height", image.height}});
+  std::cout << "slice θ = " << grid.spec().theta(j) << " (j = " << j << ") -> " << a.out << "\n";
   return 0;
 }
 
-int runExport(const GridArgs& a) {
+int runExport(const CspaceArgs& a) {
   const OverlapGrid grid = loadOverlapGrid(a.grid);
   const GridSpec& g = grid.spec();
   const std::vector<std::size_t> shape{static_cast<std::size_t>(g.orientations), static_cast<std::size_t>(g.ny),
@@ -144,10 +127,9 @@ int runExport(const GridArgs& a) {
   const bool classes = a.classes || !grid.hasOverlap();
   writeNpy(a.out, shape, classes ? classValues(grid).data() : grid.overlapData());
   if (a.json)
-    std::cout << nlohmann::json{{"command", "export"}, {"grid", a.grid}, {"output", a.out},
-                                {"values", classes ? "classes" : "overlap"}, {"shape", shape}}.dump() << "\n";
-  else
-    std::cout << (classes ? "classes (0 free, 1 band, 2 collision) -> " : "overlap c -> ") << a.out << "\n";
+    return printJson({{"command", "export"}, {"grid", a.grid}, {"output", a.out},
+                      {"values", classes ? "classes" : "overlap"}, {"shape", shape}});
+  std::cout << (classes ? "classes (0 free, 1 band, 2 collision) -> " : "overlap c -> ") << a.out << "\n";
   return 0;
 }
 
@@ -177,22 +159,21 @@ void addCspaceCommands(CLI::App& app, Action& action) {
   cmd->add_flag("--json", c->json, "print a one-line JSON summary");
 
   // query, render, export: a grid file, -o and --json.
-  auto gridCommand = [&](const char* name, const char* help, auto run, const char* output, const char* json) {
-    auto g = std::make_shared<GridArgs>();
+  auto gridCommand = [&](const char* name, const char* help, auto run, const char* output) {
+    auto g = std::make_shared<CspaceArgs>();
     CLI::App* sub = command(app, action, name, help, g, +run);
     sub->add_option("grid", g->grid, "grid file")->required();
-    sub->add_option("-o,--output", g->out, output);
-    sub->add_flag("--json", g->json, json);
+    const bool query = run == runQuery;  // to stdout without -o, which its --json then needs
+    sub->add_option("-o,--output", g->out, output)->required(!query);
+    sub->add_flag("--json", g->json,
+                  query ? "with -o: print a one-line JSON summary (class counts)" : "print a one-line JSON summary");
     return std::make_pair(sub, g);
   };
-  const char* summary = "print a one-line JSON summary";
   auto [query, q] = gridCommand("query", "Look states up in a grid: lines x,y,theta -> x,y,theta,overlap,class",
-                                runQuery, "output CSV (default: stdout)",
-                                "with -o: print a one-line JSON summary (class counts)");
+                                runQuery, "output CSV (default: stdout)");
   query->add_option("--states", q->states, "CSV of x,y,theta lines")->required();
   auto [render, r] = gridCommand("render", "PNG of one orientation slice: C-obstacle grey levels, contour c = ε, band",
-                                 runRender, "PNG to write", summary);
-  render->get_option("--output")->required();
+                                 runRender, "PNG to write");
   r->inputs.add(render);
   render->add_option("--theta", r->theta, "orientation in radians (nearest slice)")->capture_default_str()
       ->check(finiteIn(-1e6, 1e6, false, "an angle in radians"));
@@ -200,8 +181,7 @@ void addCspaceCommands(CLI::App& app, Action& action) {
       ->check(finiteIn(0, 1, false, "a level in [0, 1]"));
   render->add_option("--zoom", r->zoom, "pixels per cell")->capture_default_str()->check(CLI::Range(1, 16));
   auto [exportCmd, e] = gridCommand("export", "Write a grid's overlap values (or classes) as .npy (N, ny, nx) float32",
-                                    runExport, ".npy to write", summary);
-  exportCmd->get_option("--output")->required();
+                                    runExport, ".npy to write");
   exportCmd->add_flag("--classes", e->classes, "export the classes (0 free, 1 band, 2 collision)");
 }
 

@@ -50,8 +50,7 @@ int runIk(const IkArgs& a) {
     for (const IkSample& s : found.results)
       j["results"].push_back({{"states", s.states}, {"frame", {s.frame.x, s.frame.y, s.frame.theta}},
                               {"position_error", s.positionError}, {"orientation_error", s.orientationError}});
-    std::cout << j.dump() << "\n";
-    return reachable ? 0 : 3;
+    return printJson(j, reachable ? 0 : 3);
   }
   std::cout << "ik for " << arm.describe() << "\ngoal (" << goal.x << ", " << goal.y << ", " << goal.theta << ")\n";
   if (options.cachePath.empty())
@@ -60,19 +59,10 @@ int runIk(const IkArgs& a) {
     std::cout << "tails " << (ik.loadedFromCache() ? "loaded from " : "computed in " + std::to_string(ik.tailSeconds()) + " s, cached in ")
               << options.cachePath << "\n";
   if (!ik.cacheStatus().empty()) std::cout << "cache: " << ik.cacheStatus() << "\n";
-  std::cout << "  #  position error  orientation error  frame (x, y, theta)             states\n";
-  for (std::size_t i = 0; i < found.results.size(); ++i) {
-    const IkSample& s = found.results[i];
-    std::printf("%3zu  %14.6f  %17.6f  (%8.5f, %8.5f, %8.5f)  %s\n", i + 1, s.positionError, s.orientationError,
-                s.frame.x, s.frame.y, s.frame.theta, CLI::detail::join(s.states, ",").c_str());
-  }
-  std::cout << a.samples << " samples, " << perSample * 1e3 << " ms per sample; beam search best(" << a.top << ") "
+  std::cout << found.table() << a.samples << " samples, " << perSample * 1e3 << " ms per sample; beam search best(" << a.top << ") "
             << found.beamSeconds * 1e3 << " ms\n";
-  if (reachable)
-    std::cout << "reachable within " << tol[0] << " m and " << tol[1] << " rad\n";
-  else
-    std::cout << "unreachable: no configuration of the arm comes within " << tol[0] << " m and " << tol[1]
-              << " rad of the goal (best effort above)\n";
+  std::cout << (reachable ? "reachable within " : "unreachable: no configuration of the arm comes within ") << tol[0]
+            << " m and " << tol[1] << (reachable ? " rad\n" : " rad of the goal (best effort above)\n");
   return reachable ? 0 : 3;
 }
 

@@ -12,11 +12,7 @@ int main(int argc, char** argv) {
   for (auto add : {addConvolveCommand, addWorkspaceCommand, addCspaceCommands, addPlanCommands, addBenchCommand,
                    addIkCommand, addPlanArmCommand})
     add(app, action);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  CLI11_PARSE(app, argc, argv);
   try {
     return action ? action() : 1;
   } catch (const std::exception& e) {

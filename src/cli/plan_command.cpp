@@ -20,8 +20,7 @@ struct PlanArgs {
 int runPlan(const PlanArgs& a) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   if (!a.png.empty()) checkWritable(a.png, "--png");
-  const std::vector<std::string> known = plannerNames();
-  if (std::find(known.begin(), known.end(), a.planner) == known.end())
+  if (const auto known = plannerNames(); std::find(known.begin(), known.end(), a.planner) == known.end())
     makePlanner(a.planner, nullptr);  // throws, naming the known planners, before any work
   PlanningContext c = a.planning.context();
   const PlanOutcome out = solvePlan(c, a.planner, a.runtime, !a.noSimplify);
@@ -33,10 +32,7 @@ int runPlan(const PlanArgs& a) {
                       {"fcl_checks", out.fclAnswers}, {"grid_seconds", c.gridSeconds},
                       {"grid_rebuilt", c.gridRebuilt}, {"grid_file", c.gridPath}, {"path", nlohmann::json::array()}};
   for (const Pose2& g : out.path) s["path"].push_back({g.x, g.y, g.theta});
-  if (a.json) {
-    std::cout << s.dump() << "\n";
-    return out.solved && out.pathValid ? 0 : 2;
-  }
+  if (a.json) return printJson(s, out.solved && out.pathValid ? 0 : 2);
   if (!c.gridPath.empty())
     std::cout << "grid " << c.grid->spec().describe() << (c.gridRebuilt ? " built (" + c.gridReason + ")" : " loaded")
               << " in " << c.gridSeconds << " s: " << c.gridPath << "\n";

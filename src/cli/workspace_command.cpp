@@ -1,15 +1,12 @@
 // dmg workspace --arm ARM.yaml -o W.npy: the workspace density of a discretely actuated arm
 // (dmg/arm/arm_workspace.hpp), grey-level PNG slices with the workspace boundary, and a JSON
-// summary. Every output is reserved before the work and renamed into place at the end, so an
-// unwritable path fails at once and a failing run leaves no partial file.
+// summary; the files all or nothing (dmg/io/workspace_files.hpp).
 
 #include "cli_support.hpp"
-#include "core/detail/atomic_file.hpp"
 #include "dmg/arm/arm_split.hpp"
 #include "dmg/arm/arm_workspace.hpp"
 #include "dmg/arm/workspace.hpp"
-#include "dmg/io/field_image.hpp"
-#include "dmg/io/npy.hpp"
+#include "dmg/io/workspace_files.hpp"
 
 namespace dmg::cli {
 namespace {
@@ -23,14 +20,6 @@ struct WorkspaceArgs {
   bool boundary = false, json = false;
 };
 
-/// "W.png" → "W-log.png" (the suffix goes before the extension, or at the end).
-std::string withSuffix(const std::string& path, const std::string& suffix) {
-  const auto slash = path.find_last_of('/'), dot = path.find_last_of('.');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash) || dot == slash + 1)
-    return path + suffix;
-  return path.substr(0, dot) + suffix + path.substr(dot);
-}
-
 int runWorkspace(const WorkspaceArgs& a) {
   const auto start = Clock::now();
   const Arm arm = a.arm.load();
@@ -38,23 +27,10 @@ int runWorkspace(const WorkspaceArgs& a) {
   const bool brute = a.method == "brute";
   if (brute)  // before the outputs are reserved
     naming("--method brute: " + a.arm.path, [&] { return bruteForceArm(arm); }, "; use --method convolve");
-  detail::AtomicFiles files;
-  const std::string npy = files.reserve(a.out), reachPath = withSuffix(a.out, "-reachable");
-  const std::string reachTemp = a.boundary ? files.reserve(reachPath) : "";
-  const std::string logPng = a.png.empty() ? "" : withSuffix(a.png, "-log");
-  const std::string pngTemp = a.png.empty() ? "" : files.reserve(a.png);
-  const std::string logTemp = a.png.empty() ? "" : files.reserve(logPng);
-
-  const ArmWorkspace w = armWorkspace(arm, grid, brute ? WorkspaceMethod::Brute : WorkspaceMethod::Convolve,
-                                      a.boundary, a.options);
-  writeFieldNpy(npy, w.density);
-  if (a.boundary) writeFieldNpy(reachTemp, w.reach);
-  if (!a.png.empty()) {
-    writePng(pngTemp, slicesWithContour(w.density, w.reach, GreyScale::Linear));
-    writePng(logTemp, slicesWithContour(w.density, w.reach, GreyScale::Log));
-  }
-  files.commit();
-
+  const WorkspaceFiles files = WorkspaceFiles::named(a.out, a.png, a.boundary);
+  const ArmWorkspace w = writeWorkspace(files, [&] {
+    return armWorkspace(arm, grid, brute ? WorkspaceMethod::Brute : WorkspaceMethod::Convolve, a.boundary, a.options);
+  });
   const double seconds = secondsSince(start);
   const std::string mode = toString(w.reachMode);
   nlohmann::json s = {
@@ -74,17 +50,14 @@ int runWorkspace(const WorkspaceArgs& a) {
     s["segments"].push_back({{"type", seg.typeName()}, {"modules", seg.modules()},
                              {"configurations", static_cast<double>(seg.configurationCount())}});
   if (a.boundary && !brute) s["boundary"]["noise"] = w.boundary.noise;
-  if (a.boundary) s["reachable"] = reachPath;
-  if (!a.png.empty()) s["png"] = {a.png, logPng};
-  if (a.json) {
-    std::cout << s.dump() << "\n";
-    return 0;
-  }
+  if (a.boundary) s["reachable"] = files.reachable;
+  if (!a.png.empty()) s["png"] = {a.png, files.logPng};
+  if (a.json) return printJson(s);
   std::cout << "workspace of " << arm.describe() << "\non " << grid.describe() << " by " << a.method << " in "
             << seconds << " s -> " << a.out << "\nmass " << w.density.mass() << " of "
             << countText(w.stats.configurations) << " configurations (" << countText(w.stats.dropped)
             << " dropped), " << w.reachable << " reachable samples (" << mode << ")\n";
-  if (!a.png.empty()) std::cout << "slices: " << a.png << ", " << logPng << "\n";
+  if (!a.png.empty()) std::cout << "slices: " << a.png << ", " << files.logPng << "\n";
   return 0;
 }
 

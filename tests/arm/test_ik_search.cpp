@@ -2,6 +2,7 @@
 // arm, best first by the sampler's own cost, each once, and no more than asked for.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -35,6 +36,15 @@ TEST(IkSearch, RanksDistinctConfigurationsBestFirst) {
   // The goal is a configuration of the arm: the last segment's exact solve finds it.
   EXPECT_LT(s.results.front().positionError, 1e-9);
   EXPECT_EQ(searchIk(ik, goal, 30, 4, 1).results.front().states, s.results.front().states);  // seeded
+
+  // The table: a header, then a line a result, its states last.
+  const std::string table = s.table();
+  EXPECT_EQ(static_cast<std::size_t>(std::count(table.begin(), table.end(), '\n')), s.results.size() + 1);
+  EXPECT_EQ(table.rfind("  #  position error", 0), 0u);
+  EXPECT_NE(table.find("\n  1  "), std::string::npos);
+  std::string states;
+  for (int v : s.results.front().states) states += (states.empty() ? "" : ",") + std::to_string(v);
+  EXPECT_NE(table.find(states + "\n"), std::string::npos) << table;
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "dmg/arm/arm_ik.hpp"
@@ -13,6 +14,10 @@ struct IkSearch {
   std::vector<IkSample> results;  ///< best first, each configuration once
   double sampleSeconds = 0;       ///< all the samples
   double beamSeconds = 0;
+
+  /// The results as a text table, a header line then one line per result: rank, position
+  /// and orientation errors, frame (x, y, theta) and the states, base first.
+  std::string table() const;
 };
 
 /// `samples` draws of ik.sample (one generator seeded with `seed`) and ik.best(goal, top),
