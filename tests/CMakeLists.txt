@@ -45,6 +45,7 @@ dmg_add_test(transform/test_fourier_vs_direct)
 dmg_add_test(transform/test_paper_ansatz)
 dmg_add_test(transform/test_direct)
 dmg_add_test(transform/test_ansatz)
+dmg_add_test(transform/test_convolution)
 
 # geometry (checked against Boost.Geometry directly: the library keeps it private)
 dmg_add_test(geometry/test_geometry LIBS Boost::headers)

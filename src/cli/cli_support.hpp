@@ -1,6 +1,5 @@
 // What the `dmg` subcommands share (private to the tool): option checks, the one parser of
-// comma-separated lists, the options of the arm and of the planning commands, and the means
-// of printing (iostream, JSON).
+// comma-separated lists, the arm and planning options, and printing (iostream, JSON).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -28,8 +27,7 @@ namespace dmg::cli {
 using Clock = std::chrono::steady_clock;
 inline double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-/// Subcommand `name` whose action, once it is chosen and parsed, is run(*args). Its callback
-/// holds `args` (CLI11 keeps one: set no other).
+/// Subcommand `name` whose action is run(*args); its callback holds `args` (CLI11 keeps one).
 template <class Args>
 CLI::App* command(CLI::App& app, Action& action, const std::string& name, const std::string& help,
                   const std::shared_ptr<Args>& args, int (*run)(const Args&)) {
@@ -44,8 +42,7 @@ inline int printJson(const nlohmann::json& summary, int code = 0) {
   return code;
 }
 
-/// f(), with `prefix: ` before (and `suffix` after) the message of a std::invalid_argument it
-/// throws: a library error said in terms of the options that caused it.
+/// f(), a std::invalid_argument it throws said in terms of the options: "prefix: what suffix".
 template <class F>
 auto naming(const std::string& prefix, F&& f, const std::string& suffix = "") -> decltype(f()) {
   try {
@@ -66,16 +63,14 @@ inline CLI::Validator finiteIn(double low, double high, bool lowExclusive, const
   return CLI::Validator(check, what);
 }
 
-/// Fails early, before long work, when `path` cannot be created (missing folder, no
-/// permission). Leaves nothing behind.
+/// Fails before long work when `path` cannot be created (no folder, no permission); leaves nothing.
 inline void checkWritable(const std::string& path, const std::string& what) {
   if (!std::ofstream(path + ".probe", std::ios::binary | std::ios::trunc))
     throw std::runtime_error(what + " '" + path + "': cannot be written (does its folder exist?)");
   std::remove((path + ".probe").c_str());
 }
 
-/// The items of a comma-separated list as written ("a,,b" holds an empty item; a trailing
-/// comma ends the list).
+/// The items of a comma-separated list as written: "a,,b" holds an empty one, "a,b," does not.
 inline std::vector<std::string> splitList(const std::string& text) {
   std::vector<std::string> items;
   std::stringstream in(text);
@@ -83,8 +78,7 @@ inline std::vector<std::string> splitList(const std::string& text) {
   return items;
 }
 
-/// `count` comma-separated finite numbers, each >= `min`, or an error naming the option and
-/// the form.
+/// `count` comma-separated finite numbers >= `min`, or an error naming the option and the form.
 inline std::vector<double> parseNumbers(const std::string& text, std::size_t count, const std::string& option,
                                         const std::string& form, double min = -HUGE_VAL) {
   const std::vector<std::string> items = splitList(text);
@@ -118,8 +112,7 @@ struct PlanningArgs {
   std::string problem, checker = "grid", space = "se2";
   PlanningOptions o;  // the library's defaults; space and checker from their names, in options()
 
-  /// `withChecker` false for commands that run both checkers (`dmg bench`), which also keep
-  /// the grid elsewhere (`gridDefault`).
+  /// `withChecker` false for `dmg bench`, which runs both and keeps the grid in `gridDefault`.
   void add(CLI::App* cmd, bool withChecker = true, const std::string& gridDefault = "beside the problem") {
     cmd->add_option("--problem", problem, "problem .cfg (OMPL.app format; world and robot may be ours)")->required();
     if (withChecker)
@@ -142,7 +135,6 @@ struct PlanningArgs {
     p.checker = checker == "fcl" ? CheckerKind::Fcl : CheckerKind::Grid;
     return p;
   }
-
   PlanningContext context() const { return makePlanningContext(loadProblem(problem), options()); }
 };
 

@@ -46,7 +46,6 @@ int runCspace(const CspaceArgs& a) {
   const auto start = Clock::now();
   checkWritable(a.out, "output grid");
   const Problem in = a.inputs.load();
-  const World& world = in.world;
   CspaceOptions o = a.o;
   o.method = parseOverlapMethod(a.method);
   const std::vector<double> rim =
@@ -54,13 +53,13 @@ int runCspace(const CspaceArgs& a) {
   o.rimValue = rim[0], o.rimScale = rim[1];
   o.storeOverlap = !a.noOverlap;
   o.memoryLimit = static_cast<std::size_t>(a.memoryGiB * 1073741824.0);
-  const MemoryEstimate need = estimateCspaceMemory(world, in.robot, in.bounds, o);
+  const MemoryEstimate need = estimateCspaceMemory(in.world, in.robot, in.bounds, o);
   const GridSpec spec = cspaceGrid(in.bounds, o);
   if (!a.json)
     std::cerr << "building " << spec.describe() << " (" << toString(o.method) << "), needs "
               << need.total() / 1048576.0 << " MiB\n";
   const auto buildStart = Clock::now();
-  const OverlapGrid grid = buildOverlapGrid(world, in.robot, in.bounds, o);
+  const OverlapGrid grid = buildOverlapGrid(in.world, in.robot, in.bounds, o);
   const double buildSeconds = secondsSince(buildStart);
   saveOverlapGrid(a.out, grid);
   const auto f = grid.classFractions();
@@ -71,14 +70,14 @@ int runCspace(const CspaceArgs& a) {
                 {"origin", {spec.originX, spec.originY}}}},
       {"margin", info.margin}, {"displacement", info.displacement}, {"dilation", info.dilation},
       // What was read, so that a user can compare it with what the file should hold.
-      {"world", {{"polygons", world.obstacles.size()}, {"area", area(world.obstacles)}, {"source", world.source}}},
+      {"world", {{"polygons", in.world.obstacles.size()}, {"area", area(in.world.obstacles)}, {"source", in.world.source}}},
       {"robot", {{"area", info.robotArea}, {"max_radius", info.robotMaxRadius}, {"source", in.robot.source}}},
       {"classes", {{"free", f[0]}, {"band", f[1]}, {"collision", f[2]}}}, {"memory_bytes", need.total()},
       {"build_seconds", buildSeconds}, {"total_seconds", secondsSince(start)}};
   if (a.json) return printJson(s);
   std::cout << "C-space grid " << spec.describe() << " by " << toString(info.method) << " in " << buildSeconds
-            << " s -> " << a.out << "\nworld: " << world.obstacles.size() << " polygons, " << area(world.obstacles)
-            << " m^2 of obstacles, from " << world.source << "\nclasses: free " << 100 * f[0] << "%, band "
+            << " s -> " << a.out << "\nworld: " << in.world.obstacles.size() << " polygons, " << area(in.world.obstacles)
+            << " m^2 of obstacles, from " << in.world.source << "\nclasses: free " << 100 * f[0] << "%, band "
             << 100 * f[1] << "%, collision " << 100 * f[2] << "% (margin " << info.margin << " m)\n";
   return 0;
 }

@@ -27,14 +27,16 @@ int runIk(const IkArgs& a) {
   const Pose2 goal{g[0], g[1], g[2]};
   const Arm arm = a.arm.load();
   std::string cacheBase = a.arm.path;  // a split arm has other tails than the file's
-  for (std::size_t i = 0; i < a.arm.split.size(); ++i) cacheBase += (i ? "-" : ".split-") + std::to_string(a.arm.split[i]);
+  for (std::size_t i = 0; i < a.arm.split.size(); ++i)
+    cacheBase += (i ? "-" : ".split-") + std::to_string(a.arm.split[i]);
   for (std::size_t i = 0; i < arm.segments.size(); ++i)  // the sampler's limit, said with the file
     if (arm.segments[i].configurationCount() > kMaxIkSegmentConfigurations)
       throw std::invalid_argument(a.arm.path + ": segment " + std::to_string(i) + " has " +
                                   configurationsText(arm.segments[i]) +
                                   "; each segment is enumerated per sample, so at most 2^24 = 16777216 (split the arm)");
   IkOptions options = a.options;
-  if (!a.noCache) options.cachePath = a.cache.empty() ? defaultTailCachePath(cacheBase, options.cell, options.orientations) : a.cache;
+  if (!a.noCache)
+    options.cachePath = a.cache.empty() ? defaultTailCachePath(cacheBase, options.cell, options.orientations) : a.cache;
   const DensityIkSampler ik = naming("--cell/--orientations", [&] { return DensityIkSampler(arm, options); });
   const IkSearch found = searchIk(ik, goal, a.samples, a.top, a.seed);
   const bool reachable = ik.reachable(goal, tol[0], tol[1]);
@@ -56,11 +58,12 @@ int runIk(const IkArgs& a) {
   if (options.cachePath.empty())
     std::cout << "tails computed in " << ik.tailSeconds() << " s (no cache)\n";
   else
-    std::cout << "tails " << (ik.loadedFromCache() ? "loaded from " : "computed in " + std::to_string(ik.tailSeconds()) + " s, cached in ")
+    std::cout << "tails "
+              << (ik.loadedFromCache() ? "loaded from " : "computed in " + std::to_string(ik.tailSeconds()) + " s, cached in ")
               << options.cachePath << "\n";
   if (!ik.cacheStatus().empty()) std::cout << "cache: " << ik.cacheStatus() << "\n";
-  std::cout << found.table() << a.samples << " samples, " << perSample * 1e3 << " ms per sample; beam search best(" << a.top << ") "
-            << found.beamSeconds * 1e3 << " ms\n";
+  std::cout << found.table() << a.samples << " samples, " << perSample * 1e3 << " ms per sample; beam search best("
+            << a.top << ") " << found.beamSeconds * 1e3 << " ms\n";
   std::cout << (reachable ? "reachable within " : "unreachable: no configuration of the arm comes within ") << tol[0]
             << " m and " << tol[1] << (reachable ? " rad\n" : " rad of the goal (best effort above)\n");
   return reachable ? 0 : 3;
@@ -84,8 +87,9 @@ void addIkCommand(CLI::App& app, Action& action) {
   cmd->add_option("--tolerance", a->tolerance, "POS,ANG: reachable within these (metres, radians)")->capture_default_str();
   cmd->add_option("--cell", a->options.cell, "tail-density cell in metres (0: each tail's reach / 62)")->capture_default_str()
       ->check(finiteIn(0, 1e6, false, "a cell size in metres, 0 (automatic) to 1e6"));
-  cmd->add_option("--orientations", a->options.orientations, "tail-density N (0: the common stop count of revolute arms, else 10)")
-      ->capture_default_str()->check(CLI::Range(0, 100000));
+  cmd->add_option("--orientations", a->options.orientations,
+                  "tail-density N (0: the common stop count of revolute arms, else 10)")->capture_default_str()
+      ->check(CLI::Range(0, 100000));
   cmd->add_option("--seed", a->seed, "random seed of the samples")->capture_default_str();
   cmd->add_option("--cache", a->cache, "tail cache file (default: beside the arm file)");
   cmd->add_flag("--no-cache", a->noCache, "neither read nor write a tail cache");

@@ -25,12 +25,12 @@ int runPlan(const PlanArgs& a) {
   PlanningContext c = a.planning.context();
   const PlanOutcome out = solvePlan(c, a.planner, a.runtime, !a.noSimplify);
   if (!a.png.empty()) drawPlan(c, out, a.png);
-  nlohmann::json s = {{"command", "plan"}, {"problem", a.planning.problem}, {"planner", a.planner},
-                      {"checker", a.planning.checker}, {"solved", out.solved}, {"path_valid", out.pathValid},
-                      {"length", out.length}, {"solve_seconds", out.solveSeconds},
-                      {"simplify_seconds", out.simplifySeconds}, {"grid_checks", out.gridAnswers},
-                      {"fcl_checks", out.fclAnswers}, {"grid_seconds", c.gridSeconds},
-                      {"grid_rebuilt", c.gridRebuilt}, {"grid_file", c.gridPath}, {"path", nlohmann::json::array()}};
+  nlohmann::json s = {
+      {"command", "plan"}, {"problem", a.planning.problem}, {"planner", a.planner}, {"checker", a.planning.checker},
+      {"solved", out.solved}, {"path_valid", out.pathValid}, {"length", out.length}, {"solve_seconds", out.solveSeconds},
+      {"simplify_seconds", out.simplifySeconds}, {"grid_checks", out.gridAnswers}, {"fcl_checks", out.fclAnswers},
+      {"grid_seconds", c.gridSeconds}, {"grid_rebuilt", c.gridRebuilt}, {"grid_file", c.gridPath},
+      {"path", nlohmann::json::array()}};
   for (const Pose2& g : out.path) s["path"].push_back({g.x, g.y, g.theta});
   if (a.json) return printJson(s, out.solved && out.pathValid ? 0 : 2);
   if (!c.gridPath.empty())

@@ -32,20 +32,17 @@ int runWorkspace(const WorkspaceArgs& a) {
     return armWorkspace(arm, grid, brute ? WorkspaceMethod::Brute : WorkspaceMethod::Convolve, a.boundary, a.options);
   });
   const double seconds = secondsSince(start);
-  const std::string mode = toString(w.reachMode);
   nlohmann::json s = {
       {"command", "workspace"}, {"arm", arm.name}, {"method", a.method}, {"mass", w.density.mass()},
       {"grid", {{"cell", grid.cell}, {"N", grid.orientations}, {"nx", grid.nx}, {"ny", grid.ny},
                 {"originX", grid.originX}, {"originY", grid.originY}}},
-      {"configurations", static_cast<double>(w.stats.configurations)},
-      {"dropped", static_cast<double>(w.stats.dropped)}, {"convolutions", w.stats.convolutions},
+      {"configurations", static_cast<double>(w.stats.configurations)}, {"dropped", static_cast<double>(w.stats.dropped)},
+      {"convolutions", w.stats.convolutions}, {"time", seconds}, {"output", a.out},
       {"padding", brute ? nlohmann::json(nullptr) : nlohmann::json(a.options.fourier.padding)},
-      {"boundary", {{"mode", mode}, {"threshold", brute ? 0.0 : a.options.boundaryThreshold},
+      {"boundary", {{"mode", toString(w.reachMode)}, {"threshold", brute ? 0.0 : a.options.boundaryThreshold},
                     {"reachable_samples", w.reachable}}},
-      {"time", seconds}, {"output", a.out},
       {"seconds", {{"brute_force", w.stats.bruteForceSeconds + w.boundary.bruteForceSeconds},
-                   {"convolution", w.stats.convolutionSeconds + w.boundary.convolutionSeconds},
-                   {"total", seconds}}}};
+                   {"convolution", w.stats.convolutionSeconds + w.boundary.convolutionSeconds}, {"total", seconds}}}};
   for (const ArmSegment& seg : arm.segments)
     s["segments"].push_back({{"type", seg.typeName()}, {"modules", seg.modules()},
                              {"configurations", static_cast<double>(seg.configurationCount())}});
@@ -56,7 +53,7 @@ int runWorkspace(const WorkspaceArgs& a) {
   std::cout << "workspace of " << arm.describe() << "\non " << grid.describe() << " by " << a.method << " in "
             << seconds << " s -> " << a.out << "\nmass " << w.density.mass() << " of "
             << countText(w.stats.configurations) << " configurations (" << countText(w.stats.dropped)
-            << " dropped), " << w.reachable << " reachable samples (" << mode << ")\n";
+            << " dropped), " << w.reachable << " reachable samples (" << toString(w.reachMode) << ")\n";
   if (!a.png.empty()) std::cout << "slices: " << a.png << ", " << files.logPng << "\n";
   return 0;
 }
