@@ -5,21 +5,14 @@
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
+  using namespace dmg::cli;
   CLI::App app{"dmg: Fourier transform on the discrete motion group for motion planning"};
   app.require_subcommand(1);
-  dmg::cli::Action action;
-  dmg::cli::addConvolveCommand(app, action);
-  dmg::cli::addWorkspaceCommand(app, action);
-  dmg::cli::addCspaceCommands(app, action);
-  dmg::cli::addPlanCommands(app, action);
-  dmg::cli::addBenchCommand(app, action);
-  dmg::cli::addIkCommand(app, action);
-  dmg::cli::addPlanArmCommand(app, action);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  Action action;
+  for (auto add : {addConvolveCommand, addWorkspaceCommand, addCspaceCommands, addPlanCommands, addBenchCommand,
+                   addIkCommand, addPlanArmCommand})
+    add(app, action);
+  CLI11_PARSE(app, argc, argv);
   try {
     return action ? action() : 1;
   } catch (const std::exception& e) {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "dmg/arm/arm_ik.hpp"
+#include "dmg/io/arm_file.hpp"
 #include "dmg/arm/workspace.hpp"
 
 namespace dmg {

@@ -21,6 +21,7 @@
 
 #include "dmg/core/grid.hpp"  // kTwoPi
 #include "dmg/ompl/arm/arm_joint_space.hpp"
+#include "dmg/io/arm_file.hpp"
 #include "dmg/ompl/arm/arm_planning.hpp"
 #include "support/cli_run.hpp"
 
