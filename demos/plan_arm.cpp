@@ -40,11 +40,7 @@ int main(int argc, char** argv) {
         arm, dmg::loadWorld(map), std::vector<int>(arm.modules(), 0),
         dmg::parsePose(goalText, "--goal"), {}, sampler);
     const dmg::ArmPlanOutcome<std::vector<int>> r = dmg::solveArmPlan(c, planner, runtime);
-    std::cout << planner << (r.solved ? " reached the goal" : " did not reach the goal") << " in " << r.solveSeconds
-              << " s (" << r.checks << " validity checks)\n";
-    if (!r.path.empty())
-      std::cout << r.dense.size() - 1 << " lattice steps; end frame error " << r.end.positionError << " m, "
-                << r.end.orientationError << " rad\n";
+    dmg::printArmPlan(std::cout, r);
     dmg::drawArmPlan(c, r, out + "/plan_arm.png");
     std::cout << "picture: " << out << "/plan_arm.png\n";
     return r.solved ? 0 : 2;

@@ -36,6 +36,10 @@ add_test(NAME consumer_find_package
                  -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer-test -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 300)
 
+# The layers: every include points down the order of README's "Layers" section.
+add_test(NAME layers_include_only_down
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
+
 # core
 dmg_add_test(core/test_grid)
 dmg_add_test(core/test_progress)

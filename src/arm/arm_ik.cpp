@@ -585,10 +585,13 @@ bool DensityIkSampler::reachable(const Pose2& goal, double positionTolerance,
   return found;
 }
 
-std::string defaultTailCachePath(const std::string& armPath, double cell, int orientations) {
+std::string defaultTailCachePath(const std::string& armPath, double cell, int orientations,
+                                 const std::vector<int>& split) {
+  std::string base = armPath;
+  for (std::size_t i = 0; i < split.size(); ++i) base += (i ? "-" : ".split-") + std::to_string(split[i]);
   char buf[64];
   std::snprintf(buf, sizeof buf, ".tails-%.6g-%d.dmgt", cell, orientations);
-  return armPath + buf;
+  return base + buf;
 }
 
 }  // namespace dmg

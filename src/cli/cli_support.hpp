@@ -8,9 +8,7 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -19,6 +17,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "core/detail/atomic_file.hpp"
 #include "dmg/io/arm_file.hpp"
 #include "dmg/ompl/se2/planning.hpp"
 
@@ -63,12 +62,7 @@ inline CLI::Validator finiteIn(double low, double high, bool lowExclusive, const
   return CLI::Validator(check, what);
 }
 
-/// Fails before long work when `path` cannot be created (no folder, no permission); leaves nothing.
-inline void checkWritable(const std::string& path, const std::string& what) {
-  if (!std::ofstream(path + ".probe", std::ios::binary | std::ios::trunc))
-    throw std::runtime_error(what + " '" + path + "': cannot be written (does its folder exist?)");
-  std::remove((path + ".probe").c_str());
-}
+using detail::checkWritable;  // core/detail/atomic_file.hpp
 
 /// The items of a comma-separated list as written: "a,,b" holds an empty one, "a,b," does not.
 inline std::vector<std::string> splitList(const std::string& text) {

@@ -90,8 +90,8 @@ int runQuery(const CspaceArgs& a) {
   const std::string csv = queryStatesCsv(grid, a.states, n);
   if (a.out.empty())
     std::cout << csv;
-  else if (!(std::ofstream(a.out) << csv))
-    throw std::runtime_error("output '" + a.out + "': write failed");
+  else  // whole or not at all, like every file dmg writes
+    detail::writeFileAtomically(a.out, "output", [&](std::ostream& file) { file << csv; });
   if (a.json)
     printJson({{"command", "query"}, {"grid", a.grid}, {"output", a.out}, {"states", n[0] + n[1] + n[2] + n[3]},
                {"free", n[0]}, {"band", n[1]}, {"collision", n[2]}, {"out_of_bounds", n[3]}});

@@ -5,7 +5,6 @@
 // (arm_ik.hpp: a damaged or stale cache is rebuilt, an unwritable one only costs time).
 
 #include "cli_support.hpp"
-#include "dmg/arm/arm_split.hpp"
 #include "dmg/arm/ik_search.hpp"
 
 namespace dmg::cli {
@@ -26,18 +25,11 @@ int runIk(const IkArgs& a) {
   const std::vector<double> tol = parseNumbers(a.tolerance, 2, "--tolerance", "non-negative POS,ANG (metres, radians)", 0);
   const Pose2 goal{g[0], g[1], g[2]};
   const Arm arm = a.arm.load();
-  std::string cacheBase = a.arm.path;  // a split arm has other tails than the file's
-  for (std::size_t i = 0; i < a.arm.split.size(); ++i)
-    cacheBase += (i ? "-" : ".split-") + std::to_string(a.arm.split[i]);
-  for (std::size_t i = 0; i < arm.segments.size(); ++i)  // the sampler's limit, said with the file
-    if (arm.segments[i].configurationCount() > kMaxIkSegmentConfigurations)
-      throw std::invalid_argument(a.arm.path + ": segment " + std::to_string(i) + " has " +
-                                  configurationsText(arm.segments[i]) +
-                                  "; each segment is enumerated per sample, so at most 2^24 = 16777216 (split the arm)");
   IkOptions options = a.options;
   if (!a.noCache)
-    options.cachePath = a.cache.empty() ? defaultTailCachePath(cacheBase, options.cell, options.orientations) : a.cache;
-  const DensityIkSampler ik = naming("--cell/--orientations", [&] { return DensityIkSampler(arm, options); });
+    options.cachePath = a.cache.empty() ? defaultTailCachePath(a.arm.path, options.cell, options.orientations, a.arm.split)
+                                        : a.cache;
+  const DensityIkSampler ik = naming(a.arm.path, [&] { return DensityIkSampler(arm, options); });  // names the file
   const IkSearch found = searchIk(ik, goal, a.samples, a.top, a.seed);
   const bool reachable = ik.reachable(goal, tol[0], tol[1]);
   const double perSample = a.samples > 0 ? found.sampleSeconds / a.samples : 0;

@@ -2,20 +2,16 @@
 // configuration to a goal end-effector frame (density-guided goal sampling, arm_planning.hpp),
 // on the stop lattice or, with --continuous, in joint angles. One planning stack serves both
 // (the space is a template argument), so this file is the options and the printing.
-#include <iostream>
-#include <nlohmann/json.hpp>
-
 #include <ompl/util/Console.h>
 
 #include "cli_support.hpp"
-#include "commands.hpp"
 #include "dmg/ompl/arm/arm_planning.hpp"
 
 namespace dmg::cli {
 namespace {
 
 struct PlanArmArgs {
-  std::string arm, map, start, goal, base = "0,0,0", planner = "dlp", tolerance = "0.05,0.1", png, tailCache;
+  std::string arm, map, start, goal, base = "0,0,0", planner, tolerance = "0.05,0.1", png, tailCache;
   double runtime = 10, linkWidth = 0.01;
   bool json = false, continuous = false;  ///< continuous: plan in joint angles (revolute arms)
 };
@@ -29,7 +25,7 @@ int plan(const PlanArmArgs& a, const Arm& arm, const World& world, const std::ve
   const bool reachable = c.goalRegion->canSample();
   const auto out = solveArmPlan(c, a.planner, a.runtime);
   if (!a.png.empty()) drawArmPlan(c, out, a.png);
-  const std::size_t states = out.dense.size(), steps = states ? states - 1 : 0;
+  const std::size_t states = out.dense.size();  // lattice: steps + 1
   const auto& e = out.end;
   nlohmann::json s = {{"command", "plan-arm"}, {"arm", a.arm}, {"map", a.map}, {"planner", a.planner},
                       {"goal", {goal.x, goal.y, goal.theta}}, {"tolerance", {o.positionTolerance, o.orientationTolerance}},
@@ -43,31 +39,19 @@ int plan(const PlanArmArgs& a, const Arm& arm, const World& world, const std::ve
     s.update({{"continuous", true}, {"motion_resolution", o.motionResolution > 0 ? o.motionResolution : o.linkWidth},
               {"interpolated_states", states}});
   else
-    s["lattice_steps"] = steps;
-  if (a.json) {
-    std::cout << s.dump() << "\n";
-    return out.solved ? 0 : 2;
-  }
+    s["lattice_steps"] = states ? states - 1 : 0;
+  if (a.json) return printJson(s, out.solved ? 0 : 2);
   std::cout << arm.describe() << (a.continuous ? "; continuous joint angles\n" : "\n")
-            << (reachable ? "" : "the goal is unreachable within the tolerance (workspace density)\n") << a.planner
-            << (out.solved ? " reached the goal" : " did not reach the goal") << " in " << out.solveSeconds << " s; "
-            << out.checks << " validity checks, " << out.goalProposals << " goal proposals\n";
-  if (!out.path.empty()) {
-    std::cout << "path (" << out.path.size() << " waypoints"
-              << (a.continuous ? " in radians, " + std::to_string(states) + " states at the motion resolution"
-                               : ", " + std::to_string(steps) + " lattice steps")
-              << ", " << (out.pathValid ? "valid" : "INVALID") << "):\n";
-    for (const auto& p : out.path)
-      for (std::size_t i = 0; i < p.size(); ++i) std::cout << (i ? "," : "") << p[i] << (i + 1 < p.size() ? "" : "\n");
-    std::cout << "end frame " << e.frame.x << " " << e.frame.y << " " << e.frame.theta << " (position error "
-              << e.positionError << " m, orientation error " << e.orientationError << " rad)\n";
-  }
+            << (reachable ? "" : "the goal is unreachable within the tolerance (workspace density)\n");
+  printArmPlan(std::cout, out);
   if (!a.png.empty()) std::cout << "picture: " << a.png << "\n";
   return out.solved ? 0 : 2;
 }
 
-int runPlanArm(const PlanArmArgs& a) {
+int runPlanArm(const PlanArmArgs& args) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  PlanArmArgs a = args;
+  if (a.planner.empty()) a.planner = a.continuous ? "rrtconnect" : "dlp";  // dlp plans on the lattice only
   if (!a.png.empty()) checkWritable(a.png, "--png");
   makeArmPlanner(a.planner, nullptr);  // throws for an unknown name, before any long work
   ArmPlanningOptions o;
@@ -77,14 +61,12 @@ int runPlanArm(const PlanArmArgs& a) {
   const std::vector<int> start = parseArmStates(a.start, "--start");
   parseTolerance(a.tolerance, o, "--tolerance");
   const Arm arm = loadArm(a.arm);
-  try {  // before the tail densities are computed: the joint space holds revolute arms only
-    if (a.continuous) ArmJointStateSpace(arm, armBodyOptions(o));
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("--continuous: ") + e.what());
+  if (a.continuous) {  // before the tail densities are computed: the joint space holds revolute arms only
+    naming("--continuous", [&] { ArmJointStateSpace(arm, armBodyOptions(o)); });
+    if (a.planner == "dlp")
+      throw std::invalid_argument("--planner dlp plans on the stop lattice; with --continuous use an OMPL planner "
+                                  "(e.g. rrtconnect)");
   }
-  if (a.continuous && a.planner == "dlp")
-    throw std::invalid_argument("--planner dlp plans on the stop lattice; with --continuous use an OMPL planner "
-                                "(e.g. rrtconnect)");
   const World world = loadWorld(a.map);
   if (start.size() != static_cast<std::size_t>(arm.modules()))
     throw std::invalid_argument("--start: expected " + std::to_string(arm.modules()) + " module states for arm '" +
@@ -100,14 +82,15 @@ int runPlanArm(const PlanArmArgs& a) {
 
 void addPlanArmCommand(CLI::App& app, Action& action) {
   auto a = std::make_shared<PlanArmArgs>();
-  CLI::App* cmd = app.add_subcommand("plan-arm", "Plan a discretely actuated arm among obstacles to a goal end-effector frame");
+  CLI::App* cmd = command(app, action, "plan-arm", "Plan a discretely actuated arm among obstacles to a goal end-effector frame",
+                          a, runPlanArm);
   cmd->add_option("--arm", a->arm, "arm .yaml (binary_vgt / revolute)")->required();
   cmd->add_option("--map", a->map, "world: polygon .yaml, ROS map .yaml or .dae")->required();
   cmd->add_option("--start", a->start, "start module states, comma-separated (e.g. 0,0,0,0,0,0,0,0,0,0,0,0)")->required();
   cmd->add_option("--goal", a->goal, "goal end-effector frame x,y,theta (world)")->required();
   cmd->add_option("--base", a->base, "the arm's base frame x,y,theta in the world")->capture_default_str();
-  cmd->add_option("--planner", a->planner, "dlp (density lattice planner) or an OMPL planner (rrtconnect, ...)")
-      ->capture_default_str();
+  cmd->add_option("--planner", a->planner, "dlp (density lattice planner; the default on the lattice) or an OMPL "
+                  "planner (rrtconnect, the default with --continuous, ...)");
   cmd->add_option("--tolerance", a->tolerance, "goal tolerance P,A: position (m), orientation (rad)")->capture_default_str();
   cmd->add_option("--runtime", a->runtime, "planning time limit in seconds")->capture_default_str()
       ->check(finiteIn(0, 1e6, true, "seconds > 0"));
@@ -118,10 +101,6 @@ void addPlanArmCommand(CLI::App& app, Action& action) {
   cmd->add_flag("--json", a->json, "print a one-line JSON summary");
   cmd->add_flag("--continuous", a->continuous,
                 "revolute arms: plan in continuous joint angles (--start in stops; planner default rrtconnect)");
-  cmd->callback([a, cmd, &action] {  // --continuous without --planner: rrtconnect (dlp: lattice only)
-    if (a->continuous && cmd->count("--planner") == 0) a->planner = "rrtconnect";
-    action = [a] { return runPlanArm(*a); };
-  });
 }
 
 }  // namespace dmg::cli

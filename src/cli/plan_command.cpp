@@ -3,6 +3,7 @@
 #include <ompl/util/Console.h>
 
 #include <algorithm>
+#include <fstream>
 
 #include "cli_support.hpp"
 #include "dmg/io/states_file.hpp"

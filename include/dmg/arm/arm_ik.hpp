@@ -102,7 +102,10 @@ class DensityIkSampler {
   std::unique_ptr<Impl> impl_;
 };
 
-/// `<arm file>.tails-<cell>-<N>.dmgt`.
-std::string defaultTailCachePath(const std::string& armPath, double cell, int orientations);
+/// `<arm file>.tails-<cell>-<N>.dmgt`; for an arm cut at run time by `split` (the loader's
+/// override of the file's split), `<arm file>.split-6-6.tails-<cell>-<N>.dmgt`, since other
+/// segments have other tails.
+std::string defaultTailCachePath(const std::string& armPath, double cell, int orientations,
+                                 const std::vector<int>& split = {});
 
 }  // namespace dmg

@@ -71,4 +71,12 @@ class AtomicFiles {
   std::vector<File> files_;
 };
 
+/// Fails before long work when `path` cannot be created (no folder, no permission), naming it
+/// as `what`; leaves nothing behind.
+inline void checkWritable(const std::string& path, const std::string& what) {
+  if (!std::ofstream(path + ".probe", std::ios::binary | std::ios::trunc))
+    throw std::runtime_error(what + " '" + path + "': cannot be written (does its folder exist?)");
+  std::remove((path + ".probe").c_str());
+}
+
 }  // namespace dmg::detail

@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <ostream>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -227,6 +228,27 @@ void drawArmPlan(const ArmPlanningContext<Space>& context,
   }
   drawArmMotion(body, context.world, context.checker->links(context.start), path, trace, context.goal, pngPath,
                 maxPixels);
+}
+
+/// The outcome as text, as `dmg plan-arm` and the arm demo print it: whether the planner
+/// reached the goal and what it cost, then the path (a waypoint a line, in stops on the
+/// lattice, in radians in joint angles) and the end frame's errors.
+template <class Config>
+void printArmPlan(std::ostream& os, const ArmPlanOutcome<Config>& out) {
+  constexpr bool radians = std::is_floating_point_v<typename Config::value_type>;
+  const std::size_t states = out.dense.size(), steps = states ? states - 1 : 0;
+  os << out.planner << (out.solved ? " reached the goal" : " did not reach the goal") << " in " << out.solveSeconds
+     << " s; " << out.checks << " validity checks, " << out.goalProposals << " goal proposals\n";
+  if (out.path.empty()) return;
+  os << "path (" << out.path.size() << " waypoints"
+     << (radians ? " in radians, " + std::to_string(states) + " states at the motion resolution"
+                 : ", " + std::to_string(steps) + " lattice steps")
+     << ", " << (out.pathValid ? "valid" : "INVALID") << "):\n";
+  for (const Config& p : out.path)
+    for (std::size_t i = 0; i < p.size(); ++i) os << (i ? "," : "") << p[i] << (i + 1 < p.size() ? "" : "\n");
+  const auto& e = out.end;
+  os << "end frame " << e.frame.x << " " << e.frame.y << " " << e.frame.theta << " (position error "
+     << e.positionError << " m, orientation error " << e.orientationError << " rad)\n";
 }
 
 /// Parses "s0,s1,...": comma-separated integers. Throws std::invalid_argument naming `what`.
