@@ -317,6 +317,8 @@ TEST(ArmGridChecker, EightThreadsSampleGoalsAndStates) {
 
 // ---- measurements (printed, not asserted) ------------------------------------------------
 
+volatile int gSink = 0;
+
 double microsecondsPerIsValid(const dmg::ArmValidityChecker<std::vector<int>>& checker,
                               const dmg::ArmStateSpace& space, const std::vector<Config>& configs) {
   ob::State* s = space.allocState();
@@ -328,7 +330,7 @@ double microsecondsPerIsValid(const dmg::ArmValidityChecker<std::vector<int>>& c
   }
   const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   space.freeState(s);
-  EXPECT_GE(valid, 0);
+  gSink = valid;  // keeps the timed loop from being optimised away (a measurement: no assertion)
   return us / static_cast<double>(configs.size());
 }
 
@@ -339,7 +341,7 @@ double microsecondsPerObstacleCheck(const dmg::ArmValidityChecker<std::vector<in
   const auto t0 = std::chrono::steady_clock::now();
   for (const auto& l : links) hits += checker.obstacleCollision(l);
   const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_GE(hits, 0);
+  gSink = hits;
   return us / static_cast<double>(links.size());
 }
 

@@ -482,6 +482,8 @@ TEST(ArmJointPlanning, UniformGoalBaselineIsMeasured) {
     dmg::ArmPlanningContext<dmg::ArmJointStateSpace> c = jointContext(o);
     const dmg::ArmPlanOutcome<std::vector<double>> out = dmg::solveArmPlan(c, "rrtconnect", 5.0);
     proposals.push_back(static_cast<double>(out.goalProposals));
+    // Holds whether or not the baseline reaches the goal: the planner asked the region for goals.
+    EXPECT_GT(out.goalProposals, 0u);
     if (!out.solved) continue;
     ++reached;
     seconds.push_back(out.solveSeconds);

@@ -341,10 +341,13 @@ TEST(DensityArmSamplers, StateSamplerMixesDensityAndUniform) {
   EXPECT_GE(nearAll, 14);
   EXPECT_LE(nearNone, 3);
   dmg::DensityArmValidStateSampler valid(c.setup->getSpaceInformation().get(), vgtSampler(), local, 0.5);
+  int sampled = 0;
   for (int i = 0; i < 5; ++i)
     if (valid.sample(s.get())) {
+      ++sampled;
       EXPECT_TRUE(c.checker->check(c.space->toVector(s.get())));
     }
+  EXPECT_GE(sampled, 1);  // the check above ran: the valid-state sampler found valid states
 }
 
 // ---- planners ------------------------------------------------------------------------------
