@@ -186,6 +186,10 @@ if(DMG_BUILD_FUZZ)
 endif()
 
 # ---- install and package config -----------------------------------------------------------
+# Installed, the libraries find the dependencies they were linked against outside the system
+# folders (an OMPL in /opt/ompl-1.7.0 or a ROS prefix) without LD_LIBRARY_PATH: a consumer's
+# own RUNPATH does not apply to the dependencies of the libraries it loads.
+set_target_properties(dmg dmg_ompl dmg_cli PROPERTIES INSTALL_RPATH_USE_LINK_PATH TRUE)
 install(TARGETS dmg dmg_ompl dmg_cli EXPORT dmgTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
