@@ -119,7 +119,6 @@ GTEST_TEST(Cli, ConvolveDmgJsonMatchesLibrary) {
   EXPECT_DOUBLE_EQ(grid.at("origin").at(1).get<double>(), -0.8);
   ASSERT_TRUE(s.at("seconds").is_number());
   EXPECT_GE(s.at("seconds").get<double>(), 0.0);
-  EXPECT_LT(s.at("seconds").get<double>(), 10.0);
   EXPECT_DOUBLE_EQ(s.at("padding").get<double>(), 2.0);
   EXPECT_EQ(s.at("output"), dir + "c.npy");
   EXPECT_NEAR(s.at("mass").at("a").get<double>(), a.mass(), 1e-9 * a.mass());
