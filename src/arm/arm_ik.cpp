@@ -56,10 +56,11 @@ EndFrames enumerateEndFrames(const ArmSegment& seg) {
 class ExactSolver {
  public:
   ExactSolver(const EndFrames& f, double weight) : weight_(weight) {
-    const auto byX = [](const RotatedPose2& a, const RotatedPose2& b) { return a.x < b.x; };
-    const auto byY = [](const RotatedPose2& a, const RotatedPose2& b) { return a.y < b.y; };
-    const double xlo = std::min_element(f.begin(), f.end(), byX)->x, xhi = std::max_element(f.begin(), f.end(), byX)->x;
-    const double ylo = std::min_element(f.begin(), f.end(), byY)->y, yhi = std::max_element(f.begin(), f.end(), byY)->y;
+    const auto [xmin, xmax] =
+        std::minmax_element(f.begin(), f.end(), [](const RotatedPose2& a, const RotatedPose2& b) { return a.x < b.x; });
+    const auto [ymin, ymax] =
+        std::minmax_element(f.begin(), f.end(), [](const RotatedPose2& a, const RotatedPose2& b) { return a.y < b.y; });
+    const double xlo = xmin->x, xhi = xmax->x, ylo = ymin->y, yhi = ymax->y;
     x0_ = xlo;
     y0_ = ylo;
     b_ = std::max({xhi - xlo, yhi - ylo, 1e-9}) / kBucketsAcross;
