@@ -67,6 +67,7 @@ target_sources(dmg PRIVATE
   src/transform/fft.cpp
   src/transform/fourier.cpp
   src/transform/polar_grid.cpp
+  src/transform/ring_grid.cpp
   src/transform/large_buffer.cpp
   src/transform/direct.cpp
   src/transform/ansatz.cpp

@@ -2,6 +2,8 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -9,13 +11,13 @@
 
 #include "transform/detail/fft.hpp"
 #include "core/detail/field_check.hpp"
-#include "transform/detail/polar_grid.hpp"
+#include "transform/detail/ring_grid.hpp"
 #include "core/detail/parallel.hpp"
 
 namespace dmg {
 namespace {
 
-using detail::Tap;
+using detail::Stencil;
 
 /// Where the world origin sits in the padded FFT frame along one axis. Cell i of the grid
 /// goes to frame index (i − shift) mod M, so the world origin lands at frame index δ ∈
@@ -45,59 +47,68 @@ template <class T>
 struct DmgFourier<T>::Impl {
   using Complex = std::complex<T>;
   using Matrix = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic>;
+  using RealMatrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
+  using SliceMinor = std::vector<Complex, detail::LargeBufferAllocator<Complex>>;
 
   GridSpec grid;
   FourierOptions options;
   AxisPlacement ax, ay;
-  detail::PolarGrid polar;
-  int halfX = 0;  // Mx/2 + 1 columns of the half spectrum
-  int nphi = 0, radii = 0, angles = 0;
-  double dRho = 0;
+  detail::RingGrid rings;
+  int n = 0;  // N
   detail::RealFft2D<T> fft;
-  // forwardTaps[(k·angles + t)·4 + c]: half-spectrum corners of polar point (k, t).
-  std::vector<Tap<T>> forwardTaps;
-  std::vector<Complex> forwardPhase;  // h²·e^{i p·hδ} per polar point
-  // inverseTaps[b·4 + c]: polar corners of half-spectrum bin b = row·halfX + col.
-  std::vector<Tap<T>> inverseTaps;
-  std::vector<Complex> inversePhase;  // e^{−i p·hδ}/(Mx·My·h²) per half-spectrum bin
+  std::vector<Stencil<T>> toPolar;       // per polar point, ring order
+  std::vector<Complex> forwardPhase;     // h²·e^{i p·hδ} per polar point
+  std::vector<Stencil<T>> toSpectrum;    // per half-spectrum bin
+  std::vector<Complex> inversePhase;     // e^{−i p·hδ}/(Mx·My·h²) per bin
+  // The (ring, φ) blocks, one N×N matrix product each, in storage order.
+  std::vector<std::int32_t> blockRing, blockPhi;
+  std::vector<std::int32_t> blockSlot;   // first slot of the block
+  std::size_t blockOffset(std::size_t b) const { return static_cast<std::size_t>(blockSlot[b]) * n; }
 
   Impl(const GridSpec& g, const FourierOptions& o)
       : grid(g),
         options(o),
         ax(placeAxis(g.nx, g.originX, g.cell, o.padding)),
         ay(placeAxis(g.ny, g.originY, g.cell, o.padding)),
-        polar(detail::PolarGrid::make(ax.frame, ay.frame, g.cell, g.orientations, o.nphi,
-                                      o.radialOversampling, o.nradii)),
+        rings(detail::RingGrid::make(ax.frame, ay.frame, g.cell, g.orientations, o.nphi,
+                                     o.radialOversampling, o.angularOversampling, o.nradii,
+                                     o.kernel)),
+        n(g.orientations),
         fft(ay.frame, ax.frame) {
-    halfX = polar.halfX;
-    nphi = polar.nphi;
-    radii = polar.radii;
-    angles = polar.angles;
-    dRho = polar.dRho;
-    forwardTaps = detail::polarFromSpectrumTaps<T>(polar);
-    inverseTaps = detail::spectrumFromPolarTaps<T>(polar);
+    if (rings.points() * n > static_cast<std::size_t>(INT32_MAX))
+      throw std::invalid_argument("DmgFourier: the polar grid of " + g.describe() +
+                                  " is too large to index");
+    toPolar = detail::spectrumToPolar<T>(rings, o.kernel);
+    toSpectrum = detail::polarToSpectrum<T>(rings, o.kernel);
+    for (int k = 0; k < rings.radii; ++k) {
+      for (int phi = 0; phi < rings.nphi[k]; ++phi) {
+        blockRing.push_back(k);
+        blockPhi.push_back(phi);
+        blockSlot.push_back(static_cast<std::int32_t>(rings.start[k] + phi * n));
+      }
+    }
     buildPhases();
   }
 
   // The world origin's sub-cell offset δ becomes an exact phase factor on each side.
   void buildPhases() {
     const double h = grid.cell;
-    forwardPhase.resize(polar.points());
-    for (int k = 0; k < radii; ++k)
-      for (int t = 0; t < angles; ++t) {
+    forwardPhase.resize(rings.points());
+    for (int k = 0; k < rings.radii; ++k)
+      for (int t = 0; t < rings.angles(k); ++t) {
         double qx, qy;
-        polar.polarPoint(k, t, qx, qy);
+        rings.polarPoint(k, t, qx, qy);
         const double phase = qx * h * ax.delta + qy * h * ay.delta;
-        forwardPhase[static_cast<std::size_t>(k) * angles + t] =
+        forwardPhase[rings.start[k] + t] =
             Complex(T(h * h * std::cos(phase)), T(h * h * std::sin(phase)));
       }
-    inversePhase.resize(polar.bins());
+    inversePhase.resize(rings.bins());
     const double scale = 1.0 / (static_cast<double>(ax.frame) * ay.frame * h * h);
     for (int row = 0; row < ay.frame; ++row) {
-      const double qy = polar.py(polar.rowFrequency(row));
-      for (int col = 0; col < halfX; ++col) {
-        const double phase = -(polar.px(col) * h * ax.delta + qy * h * ay.delta);
-        inversePhase[static_cast<std::size_t>(row) * halfX + col] =
+      const double qy = rings.py(rings.rowFrequency(row));
+      for (int col = 0; col < rings.halfX; ++col) {
+        const double phase = -(rings.px(col) * h * ax.delta + qy * h * ay.delta);
+        inversePhase[static_cast<std::size_t>(row) * rings.halfX + col] =
             Complex(T(scale * std::cos(phase)), T(scale * std::sin(phase)));
       }
     }
@@ -111,74 +122,157 @@ struct DmgFourier<T>::Impl {
   }
 
   void checkSpectrum(const PolarSpectrum<T>& s, const char* what) const {
-    if (s.slices != grid.orientations || s.radii != radii || s.angles != angles ||
-        s.values.size() != static_cast<std::size_t>(s.slices) * radii * angles)
+    if (s.slices != n || s.points != rings.points() ||
+        s.values.size() != static_cast<std::size_t>(n) * rings.points())
       throw std::invalid_argument(std::string("DmgFourier: ") + what +
                                   " has a polar grid of another shape than this transform's");
   }
 
   PolarSpectrum<T> emptySpectrum() const {
     PolarSpectrum<T> s;
-    s.slices = grid.orientations;
-    s.radii = radii;
-    s.angles = angles;
-    s.values.assign(static_cast<std::size_t>(s.slices) * radii * angles, Complex(0));
+    s.slices = n;
+    s.points = rings.points();
+    s.values.resize(static_cast<std::size_t>(n) * rings.points());
     return s;
+  }
+
+  // Slices per FFT batch: a batch's half spectra are written slice-minor together, so each
+  // bin's write covers adjacent slices.
+  int batchSize() const {
+    const unsigned threads = options.threads ? options.threads : detail::workerCount();
+    return std::clamp((n + static_cast<int>(threads) - 1) / static_cast<int>(threads), 1, 8);
+  }
+
+  // acc[0..count) += w·src[0..count): interleaved (re, im) of the N slices of one point.
+  static void axpy(T* acc, const T* src, T w, int count) {
+    for (int i = 0; i < count; ++i) acc[i] += w * src[i];
+  }
+
+  // dst[s] = (acc[s] + conj(accConj[s]))·phase for the N slices (accConj null: none).
+  static void rotate(Complex* dst, const T* acc, const T* accConj, Complex phase, int count) {
+    const T pr = phase.real(), pi = phase.imag();
+    for (int s = 0; s < count; ++s) {
+      T re = acc[2 * s], im = acc[2 * s + 1];
+      if (accConj) {
+        re += accConj[2 * s];
+        im -= accConj[2 * s + 1];
+      }
+      dst[s] = Complex(re * pr - im * pi, re * pi + im * pr);
+    }
+  }
+
+  // ---- forward: FFTs, then the polar points of each (ring, φ) block ---------------------
+
+  // The half spectra of every slice of f, slice-minor: half[b·N + s]. One r2c FFT per slice.
+  SliceMinor halfSpectra(const Field<T>& f) const {
+    const std::size_t bins = rings.bins();
+    SliceMinor half(bins * n);
+    const int batch = batchSize();
+    detail::parallelFor(
+        (n + batch - 1) / batch,
+        [&](long begin, long end) {
+          detail::FftBuffer<T> frame(fft.realSize());
+          std::vector<detail::FftBuffer<Complex>> spectra;
+          for (int c = 0; c < batch; ++c) spectra.emplace_back(fft.complexSize());
+          // Zero once: every slice writes the same cells, and r2c out of place keeps its input.
+          frame.zero();
+          for (long group = begin; group < end; ++group) {
+            const int first = static_cast<int>(group) * batch, count = std::min(batch, n - first);
+            for (int c = 0; c < count; ++c) {
+              const T* s = f.slice(first + c);
+              for (int iy = 0; iy < grid.ny; ++iy) {
+                T* dst = frame.data() + static_cast<std::size_t>(ay.frameIndex(iy)) * ax.frame;
+                const T* src = s + static_cast<std::size_t>(iy) * grid.nx;
+                for (int ix = 0; ix < grid.nx; ++ix)
+                  dst[ax.frameIndex(ix)] = src[ix];
+              }
+              fft.forward(frame.data(), spectra[c].data());
+            }
+            for (std::size_t b = 0; b < bins; ++b)
+              for (int c = 0; c < count; ++c) half[b * n + first + c] = spectra[c][b];
+          }
+        },
+        options.threads);
+    return half;
+  }
+
+  // Block `b` (ring k, offset φ) of the polar spectrum: column c holds the N slices of polar
+  // point t = c·N_φ + φ. For real input F(−p) = conj F(p), and with N even the point half a
+  // turn away, column c + N/2, is in the same block: only half the columns are interpolated.
+  // `acc` holds 4N numbers: the direct and the conjugated taps' sums.
+  void polarBlock(const SliceMinor& half, std::size_t b, Complex* block, T* acc) const {
+    const int k = blockRing[b], phi = blockPhi[b], nphiK = rings.nphi[k];
+    const int computed = n % 2 == 0 ? n / 2 : n;
+    const T* values = reinterpret_cast<const T*>(half.data());
+    T* accConj = acc + 2 * n;
+    for (int c = 0; c < computed; ++c) {
+      const std::size_t p = rings.start[k] + static_cast<std::size_t>(c) * nphiK + phi;
+      std::fill(acc, acc + 4 * n, T(0));
+      const Stencil<T>& st = toPolar[p];
+      for (int i = 0; i < st.count; ++i)
+        axpy(st.conjugate[i] ? accConj : acc,
+             values + 2 * static_cast<std::size_t>(st.index[i]) * n, st.weight[i], 2 * n);
+      rotate(block + static_cast<std::size_t>(c) * n, acc, accConj, forwardPhase[p], n);
+    }
+    for (int c = computed; c < n; ++c) {
+      const Complex* mirror = block + static_cast<std::size_t>(c - n / 2) * n;
+      Complex* dst = block + static_cast<std::size_t>(c) * n;
+      for (int s = 0; s < n; ++s) dst[s] = std::conj(mirror[s]);
+    }
   }
 
   PolarSpectrum<T> forward(const Field<T>& f) const {
     checkGrid(f.spec(), "the input");
+    const SliceMinor half = halfSpectra(f);
     PolarSpectrum<T> out = emptySpectrum();
-    const std::size_t points = static_cast<std::size_t>(radii) * angles;
     detail::parallelFor(
-        grid.orientations,
+        static_cast<long>(blockRing.size()),
         [&](long begin, long end) {
-          detail::FftBuffer<T> frame(fft.realSize());
-          detail::FftBuffer<Complex> half(fft.complexSize());
-          for (long i = begin; i < end; ++i) {
-            frame.zero();
-            const T* s = f.slice(static_cast<int>(i));
-            for (int iy = 0; iy < grid.ny; ++iy) {
-              T* dst = frame.data() + static_cast<std::size_t>(ay.frameIndex(iy)) * ax.frame;
-              for (int ix = 0; ix < grid.nx; ++ix) dst[ax.frameIndex(ix)] = s[iy * grid.nx + ix];
-            }
-            fft.forward(frame.data(), half.data());
-            Complex* polar = out.ring(static_cast<int>(i), 0);
-            for (std::size_t p = 0; p < points; ++p) {
-              Complex v(0);
-              for (int c = 0; c < 4; ++c) {
-                const Tap<T>& tap = forwardTaps[p * 4 + c];
-                if (tap.weight == T(0)) continue;
-                const Complex value = half[tap.index];
-                v += tap.weight * (tap.conjugate ? std::conj(value) : value);
-              }
-              polar[p] = v * forwardPhase[p];
-            }
-          }
+          std::vector<T> acc(4 * n);
+          for (long b = begin; b < end; ++b)
+            polarBlock(half, b, out.values.data() + blockOffset(b), acc.data());
         },
         options.threads);
     return out;
   }
 
-  Field<T> inverse(const PolarSpectrum<T>& s) const {
+  // ---- inverse: every half-spectrum bin from its polar taps, then one c2r FFT per slice ---
+
+  // `scratch`, if given, is a buffer of bins·N values to use (a dead half spectrum).
+  Field<T> inverse(const PolarSpectrum<T>& s, SliceMinor* scratch = nullptr) const {
     checkSpectrum(s, "the spectrum");
-    Field<T> out(grid);
-    const std::size_t bins = static_cast<std::size_t>(ay.frame) * halfX;
+    const std::size_t bins = rings.bins();
+    SliceMinor own;
+    if (!scratch) {
+      own.resize(bins * n);
+      scratch = &own;
+    }
+    SliceMinor& spectra = *scratch;  // slice-major here: spectra[j·bins + b]
+    const T* polar = reinterpret_cast<const T*>(s.values.data());
     detail::parallelFor(
-        grid.orientations,
+        static_cast<long>(bins),
+        [&](long begin, long end) {
+          std::vector<T> acc(2 * n);
+          std::vector<Complex> row(n);
+          for (long b = begin; b < end; ++b) {
+            std::fill(acc.begin(), acc.end(), T(0));
+            const Stencil<T>& st = toSpectrum[b];
+            for (int c = 0; c < st.count; ++c)
+              axpy(acc.data(), polar + 2 * static_cast<std::size_t>(st.index[c]) * n,
+                   st.weight[c], 2 * n);
+            rotate(row.data(), acc.data(), nullptr, inversePhase[b], n);
+            for (int j = 0; j < n; ++j) spectra[j * bins + b] = row[j];
+          }
+        },
+        options.threads);
+    Field<T> out(grid);
+    detail::parallelFor(
+        n,
         [&](long begin, long end) {
           detail::FftBuffer<T> frame(fft.realSize());
           detail::FftBuffer<Complex> half(fft.complexSize());
           for (long j = begin; j < end; ++j) {
-            const Complex* polar = s.ring(static_cast<int>(j), 0);
-            for (std::size_t b = 0; b < bins; ++b) {
-              Complex v(0);
-              for (int c = 0; c < 4; ++c) {
-                const Tap<T>& tap = inverseTaps[b * 4 + c];
-                v += tap.weight * polar[tap.index];
-              }
-              half[b] = v * inversePhase[b];
-            }
+            std::copy_n(spectra.data() + j * bins, bins, half.data());
             fft.inverse(half.data(), frame.data());
             T* dst = out.slice(static_cast<int>(j));
             for (int iy = 0; iy < grid.ny; ++iy) {
@@ -191,42 +285,117 @@ struct DmgFourier<T>::Impl {
     return out;
   }
 
-  // Eq. (14): for each radius k and offset φ, Ĝ = (2π/N)·f̂₂·f̂₁ with f̂_mn = F_{n−m}(k, nN_φ+φ).
+  // ---- multiply: eq. (14), one N×N product per block -------------------------------------
+  //
+  // Ĝ = (2π/N)·f̂₂·f̂₁ with f̂_mn = F_{n−m}(ρ_k, ψ_{n·N_φ+φ}) = entry n·N + (n − m mod N) of the
+  // block. For N even, real inputs make f̂ = [[A, B], [B̄, Ā]] (N/2 blocks: entry (m + N/2,
+  // n + N/2) is the conjugate of (m, n), the same slice at −p). Such a matrix acts on vectors
+  // [x; x̄] as the real matrix R = [[Ar + Br, Bi − Ai], [Ai + Bi, Ar − Br]] acts on [Re x; Im x],
+  // and products correspond: R(f̂₂·f̂₁) = R(f̂₂)·R(f̂₁). One real N×N product costs a quarter of
+  // a complex one.
+
+  struct ProductScratch {
+    Matrix m1, m2, g;
+    RealMatrix r1, r2, rg;
+    explicit ProductScratch(int n) : m1(n, n), m2(n, n), g(n, n), r1(n, n), r2(n, n), rg(n, n) {}
+  };
+
+  void toReal(const Complex* block, RealMatrix& r) const {
+    const int h = n / 2;
+    for (int col = 0; col < h; ++col)
+      for (int row = 0; row < h; ++row) {
+        const Complex a = entry(block, row, col), bb = entry(block, row, col + h);
+        r(row, col) = a.real() + bb.real();
+        r(row, col + h) = bb.imag() - a.imag();
+        r(row + h, col) = a.imag() + bb.imag();
+        r(row + h, col + h) = a.real() - bb.real();
+      }
+  }
+
+  void fromReal(const RealMatrix& r, T norm, Complex* block) const {
+    const int h = n / 2;
+    for (int col = 0; col < h; ++col)
+      for (int row = 0; row < h; ++row) {
+        const T ar = (r(row, col) + r(row + h, col + h)) / 2, br = (r(row, col) - r(row + h, col + h)) / 2;
+        const T ai = (r(row + h, col) - r(row, col + h)) / 2, bi = (r(row + h, col) + r(row, col + h)) / 2;
+        const Complex a(norm * ar, norm * ai), bb(norm * br, norm * bi);
+        entry(block, row, col) = a;
+        entry(block, row + h, col + h) = std::conj(a);
+        entry(block, row, col + h) = bb;
+        entry(block, row + h, col) = std::conj(bb);
+      }
+  }
+
+  // f̂(m, n) inside a block.
+  Complex& entry(Complex* block, int m, int col) const {
+    const int slice = col >= m ? col - m : col - m + n;
+    return block[static_cast<std::size_t>(col) * n + slice];
+  }
+  const Complex& entry(const Complex* block, int m, int col) const {
+    const int slice = col >= m ? col - m : col - m + n;
+    return block[static_cast<std::size_t>(col) * n + slice];
+  }
+
+  void productBlock(const Complex* b1, const Complex* b2, Complex* out, ProductScratch& w) const {
+    const T norm = T(kTwoPi / n);
+    if (n % 2 == 0) {
+      toReal(b1, w.r1);
+      toReal(b2, w.r2);
+      w.rg.noalias() = w.r2 * w.r1;
+      fromReal(w.rg, norm, out);
+      return;
+    }
+    for (int col = 0; col < n; ++col)
+      for (int row = 0; row < n; ++row) {
+        w.m1(row, col) = entry(b1, row, col);
+        w.m2(row, col) = entry(b2, row, col);
+      }
+    w.g.noalias() = w.m2 * w.m1;
+    for (int col = 0; col < n; ++col)
+      for (int row = 0; row < n; ++row) entry(out, row, col) = norm * w.g(row, col);
+  }
+
   PolarSpectrum<T> multiply(const PolarSpectrum<T>& s1, const PolarSpectrum<T>& s2) const {
     checkSpectrum(s1, "the first spectrum");
     checkSpectrum(s2, "the second spectrum");
     PolarSpectrum<T> out = emptySpectrum();
-    const int n = grid.orientations;
-    const T norm = T(kTwoPi / n);
-    const std::size_t sliceStride = static_cast<std::size_t>(radii) * angles;
     detail::parallelFor(
-        radii,
+        static_cast<long>(blockRing.size()),
         [&](long begin, long end) {
-          Matrix m1(n, n), m2(n, n), g(n, n);
-          for (long k = begin; k < end; ++k) {
-            const std::size_t ringOffset = static_cast<std::size_t>(k) * angles;
-            for (int phi = 0; phi < nphi; ++phi) {
-              for (int col = 0; col < n; ++col) {
-                const std::size_t at = ringOffset + static_cast<std::size_t>(col) * nphi + phi;
-                for (int row = 0; row < n; ++row) {
-                  const int slice = ((col - row) % n + n) % n;
-                  m1(row, col) = s1.values[slice * sliceStride + at];
-                  m2(row, col) = s2.values[slice * sliceStride + at];
-                }
-              }
-              g.noalias() = m2 * m1;
-              for (int col = 0; col < n; ++col) {
-                const std::size_t at = ringOffset + static_cast<std::size_t>(col) * nphi + phi;
-                for (int row = 0; row < n; ++row) {
-                  const int slice = ((col - row) % n + n) % n;
-                  out.values[slice * sliceStride + at] = norm * g(row, col);
-                }
-              }
-            }
-          }
+          ProductScratch w(n);
+          for (long b = begin; b < end; ++b)
+            productBlock(s1.values.data() + blockOffset(b), s2.values.data() + blockOffset(b),
+                         out.values.data() + blockOffset(b), w);
         },
         options.threads);
     return out;
+  }
+
+  // ---- convolve: forward, multiply and inverse fused per block -----------------------------
+  // The polar spectra of the inputs are never stored: each block of both is interpolated
+  // from the half spectra, multiplied, and only the product is kept for the inverse.
+  Field<T> convolve(const Field<T>& f1, const Field<T>& f2) const {
+    checkGrid(f1.spec(), "the first input");
+    checkGrid(f2.spec(), "the second input");
+    PolarSpectrum<T> product = emptySpectrum();
+    SliceMinor half1 = halfSpectra(f1);
+    {
+      const SliceMinor half2 = halfSpectra(f2);
+      detail::parallelFor(
+          static_cast<long>(blockRing.size()),
+          [&](long begin, long end) {
+            std::vector<T> acc(4 * n);
+            std::vector<Complex> b1(static_cast<std::size_t>(n) * n), b2(b1.size());
+            ProductScratch w(n);
+            for (long b = begin; b < end; ++b) {
+              polarBlock(half1, b, b1.data(), acc.data());
+              polarBlock(half2, b, b2.data(), acc.data());
+              productBlock(b1.data(), b2.data(), product.values.data() + blockOffset(b), w);
+            }
+          },
+          options.threads);
+    }
+    return inverse(product, &half1);  // half1 is dead: its memory is the inverse's
   }
 };
 
@@ -240,6 +409,11 @@ DmgFourier<T>::DmgFourier(const GridSpec& grid, const FourierOptions& options) {
   if (!(options.radialOversampling >= 1.0) || !std::isfinite(options.radialOversampling))
     throw std::invalid_argument(
         "DmgFourier: option 'radialOversampling' must be a finite number >= 1");
+  if (!(options.angularOversampling > 0.0) || !std::isfinite(options.angularOversampling))
+    throw std::invalid_argument(
+        "DmgFourier: option 'angularOversampling' must be a finite number > 0");
+  if (options.kernel != FourierKernel::Linear && options.kernel != FourierKernel::Cubic)
+    throw std::invalid_argument("DmgFourier: option 'kernel' must be Linear or Cubic");
   if (options.nradii < 0 || options.nradii == 1)
     throw std::invalid_argument("DmgFourier: option 'nradii' must be >= 2 (or 0 for automatic)");
   impl_ = std::make_unique<Impl>(grid, options);
@@ -266,19 +440,27 @@ int DmgFourier<T>::paddedNy() const {
 }
 template <class T>
 int DmgFourier<T>::nphi() const {
-  return impl_->nphi;
+  return impl_->rings.maxNphi();
 }
 template <class T>
 int DmgFourier<T>::radii() const {
-  return impl_->radii;
+  return impl_->rings.radii;
 }
 template <class T>
 int DmgFourier<T>::angles() const {
-  return impl_->angles;
+  return impl_->n * impl_->rings.maxNphi();
+}
+template <class T>
+std::size_t DmgFourier<T>::points() const {
+  return impl_->rings.points();
+}
+template <class T>
+std::size_t DmgFourier<T>::products() const {
+  return impl_->rings.products();
 }
 template <class T>
 double DmgFourier<T>::radialStep() const {
-  return impl_->dRho;
+  return impl_->rings.dRho;
 }
 
 template <class T>
@@ -296,7 +478,7 @@ PolarSpectrum<T> DmgFourier<T>::multiply(const PolarSpectrum<T>& f1,
 }
 template <class T>
 Field<T> DmgFourier<T>::convolve(const Field<T>& f1, const Field<T>& f2) const {
-  Field<T> out = impl_->inverse(impl_->multiply(impl_->forward(f1), impl_->forward(f2)));
+  Field<T> out = impl_->convolve(f1, f2);
   detail::requireFinite(out, "DmgFourier::convolve", detail::kConvolutionRange);
   return out;
 }

@@ -138,13 +138,15 @@ GTEST_TEST(ArmDensity, Revolute3Plus3MatchesBruteForceOfTheJoinedArm) {
   EXPECT_EQ(static_cast<double>(st.configurations), std::pow(12.0, 6));
   EXPECT_EQ(static_cast<double>(st.dropped), 0.0);
   const Comparison c = compareWithJoined(arm, w);
-  EXPECT_NEAR(c.massRatio, 1.0, 0.01);
-  EXPECT_LT(c.smoothedR, 0.01);
+  // Measured: mass 0.999 (the goal: within 0.3%), smoothed r 3.1e-4 (the paper-era linear
+  // kernel: 3.4e-4). Bounds about 2×; the smoothed r is the binning's, not the transform's.
+  EXPECT_NEAR(c.massRatio, 1.0, 0.002);
+  EXPECT_LT(c.smoothedR, 7e-4);
 }
 
-// At the default padding 3 this arm loses 1.08% of its mass (smoothed r 0.75%): its density
-// fills the reach grid more than the revolute arm's does. Padding 4 (0.64%) is the setting
-// that meets the 1% bound on C₁₀; the paper's 6+6 case is measured in bench_workspace.
+// Padding 4: this arm's density fills its reach grid more than the revolute arm's does, and
+// more padding keeps the last 0.03% of its mass (0.9997 measured; 0.9972 at the defaults,
+// below); the paper's 6+6 case is measured in bench_workspace.
 GTEST_TEST(ArmDensity, Vgt3Plus3MatchesBruteForceOfTheJoinedArm) {
   const Arm arm = vgt33();
   const GridSpec g = dmg::reachGrid(arm);
@@ -155,19 +157,19 @@ GTEST_TEST(ArmDensity, Vgt3Plus3MatchesBruteForceOfTheJoinedArm) {
   EXPECT_EQ(st.bruteForceSegments, 1);  // identical halves: one brute force, W * W
   EXPECT_EQ(st.convolutions, 1);
   const Comparison c = compareWithJoined(arm, w);
-  EXPECT_NEAR(c.massRatio, 1.0, 0.01);
-  EXPECT_LT(c.smoothedR, 0.01);
+  EXPECT_NEAR(c.massRatio, 1.0, 6e-4);
+  EXPECT_LT(c.smoothedR, 0.0142);  // measured 0.71%: the 36° orientation bins, not the transform
 }
 
-// The same arm at the defaults (padding 3), which users get: measured mass loss 1.08% and
-// smoothed r 0.75%, so the 1% mass goal is not met there (README says so). Bounds about 2x
-// the measured values: they catch a regression at the defaults, not the goal.
-GTEST_TEST(ArmDensity, Vgt3Plus3AtTheDefaultsLosesAboutOnePercent) {
+// The same arm at the defaults (padding 2), which users get: measured mass loss 0.285% and
+// smoothed r 0.75%. The mass bound is the goal itself (0.3%): the fields are fixed, so only
+// FFT rounding separates runs.
+GTEST_TEST(ArmDensity, Vgt3Plus3AtTheDefaultsKeepsItsMassWithinAThirdOfAPercent) {
   const Arm arm = vgt33();
   const GridSpec g = dmg::reachGrid(arm);
   const Field<float> w = dmg::armDensity<float>(arm, g);
   const Comparison c = compareWithJoined(arm, w);
-  EXPECT_GT(c.massRatio, 1.0 - 0.022);
+  EXPECT_GT(c.massRatio, 1.0 - 0.003);
   EXPECT_LT(c.massRatio, 1.0 + 1e-3);
   EXPECT_LT(c.smoothedR, 0.015);
 }
@@ -266,16 +268,16 @@ void expectBoundaryCovers(const Arm& arm, double minCoverage, double maxFar) {
 }
 
 // Revolute with K = N: stops land on orientation samples, so only translation binning
-// separates the convolution from brute force: measured coverage 99.6%, and no mark more than
+// separates the convolution from brute force: measured coverage 99.58%, and no mark more than
 // 3 cells from the workspace (the threshold is above the far-field noise, 0.3% of the max).
 GTEST_TEST(ArmBoundary, Revolute3Plus3CoversBruteForce) {
   expectBoundaryCovers(revolute33(), 0.99, 0.001);
 }
 // VGT on C₁₀: the upper half is rotated by its base's bin angle (±18°), not the true one,
 // which moves its end by up to |p₂|·sin 18° ≈ 10 cells: part of the true rim is missed
-// (measured coverage 98.5%) and 8% of the occupied count is marked more than 3 cells away
-// (together with noise: this sparse 512-point segment leaves far-field noise at 1.3% of the
-// max, above the threshold).
+// (measured coverage 98.5%) and 10.6% of the occupied count is marked more than 3 cells away
+// (together with noise: this sparse 512-point segment leaves far-field noise above the
+// threshold; the cubic kernel's ringing adds to it: 8.0% with the paper's linear kernel).
 GTEST_TEST(ArmBoundary, Vgt3Plus3CoversBruteForce) { expectBoundaryCovers(vgt33(), 0.97, 0.12); }
 
 }  // namespace

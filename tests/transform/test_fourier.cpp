@@ -23,9 +23,9 @@ FourierOptions padded(double padding) {
 
 }  // namespace
 
-// Round trip inverse(forward(f)) ≈ f. Measured r: 2.4e-4 at padding 2, 1.7e-5 at padding 4
-// (linear interpolation in frequency: r falls as the frequency step to the 4th power).
-// Bounds: about 2× measured.
+// Round trip inverse(forward(f)) ≈ f. Measured r (cubic, the default): 5.5e-6 at padding 2,
+// 2.9e-8 at padding 4; the paper's linear kernel 6.1e-4 at padding 2. Bounds: about 2×
+// measured; the kernel comparison needs a 10× margin where 100× is measured.
 GTEST_TEST(DmgFourier, RoundTripReproducesSmoothFunctions) {
   const GridSpec g = GridSpec::centered(32, 32, 8, 0.1);
   const auto f = dmg::test::randomSmoothField<double>(g, 7);
@@ -35,9 +35,15 @@ GTEST_TEST(DmgFourier, RoundTripReproducesSmoothFunctions) {
   const double r4 = dmg::quadraticDeviation(f, t4.inverse(t4.forward(f)));
   RecordProperty("r_pad2", std::to_string(r2));
   RecordProperty("r_pad4", std::to_string(r4));
-  EXPECT_LT(r2, 5e-4);
-  EXPECT_LT(r4, 4e-5);
+  EXPECT_LT(r2, 1.2e-5);
+  EXPECT_LT(r4, 6e-8);
   EXPECT_LT(r4, r2 / 4);
+  FourierOptions linear = padded(2);
+  linear.kernel = dmg::FourierKernel::Linear;
+  const DmgFourier<double> tl(g, linear);
+  const double rLinear = dmg::quadraticDeviation(f, tl.inverse(tl.forward(f)));
+  RecordProperty("r_pad2_linear", std::to_string(rLinear));
+  EXPECT_GT(rLinear, 10 * r2);  // the cubic kernel is where the accuracy comes from
 }
 
 GTEST_TEST(DmgFourier, FloatAgreesWithDouble) {
@@ -57,9 +63,9 @@ GTEST_TEST(DmgFourier, DeltaAtIdentityIsTheIdentity) {
   const auto d = dmg::test::delta<double>(g, 0, 0, 0);
   const DmgFourier<double> t(g);
   // The delta's spectrum is flat, so this is a round trip of f plus one more polar product;
-  // measured r = 5.2e-4 both ways, bound 2×.
-  EXPECT_LT(dmg::quadraticDeviation(f, t.convolve(d, f)), 1e-3);
-  EXPECT_LT(dmg::quadraticDeviation(f, t.convolve(f, d)), 1e-3);
+  // measured r = 1.6e-5 both ways, bound 2.5×.
+  EXPECT_LT(dmg::quadraticDeviation(f, t.convolve(d, f)), 4e-5);
+  EXPECT_LT(dmg::quadraticDeviation(f, t.convolve(f, d)), 4e-5);
 }
 
 // A delta at g = (t, A_k) on the left shifts by g: (δ_g * f)(r, A_j) = f(A_k⁻¹(r − t), A_{j−k}).
@@ -77,22 +83,23 @@ GTEST_TEST(DmgFourier, DeltaAtGShiftsByG) {
         expected(ix, iy, j) =
             f.sampleSlice((j - k + g.orientations) % g.orientations, c * rx + s * ry, -s * rx + c * ry);
       }
-  // The expected field itself interpolates f bilinearly in space (error ~1e-3 in r for these
-  // widths); the DMG result interpolates in frequency. Measured r = 8.5e-4, bound ~2×.
+  // The expected field itself interpolates f bilinearly in space (error ~4e-4 in r for these
+  // widths: it is most of the deviation); the DMG result interpolates in frequency. Measured
+  // r = 4.2e-4, bound ~2×.
   const double r = dmg::quadraticDeviation(expected, shifted);
   RecordProperty("r", std::to_string(r));
-  EXPECT_LT(r, 2e-3);
+  EXPECT_LT(r, 1e-3);
 }
 
 // ∫ f₁*f₂ = ∫f₁ · ∫f₂: the ρ = 0 value is carried exactly through the transform, so what is
 // lost is only what the result puts outside the grid and what interpolation smears into the
-// padded margin (measured 0.8% at the default radial oversampling 2, 1.3% without).
+// padded margin: measured 0.045% at the defaults (the paper's linear kernel: 1.1%). Bound 2×.
 GTEST_TEST(DmgFourier, MassMultiplies) {
   const GridSpec g = GridSpec::centered(48, 48, 10, 0.05);
   const auto f1 = dmg::test::randomSmoothField<double>(g, 21, 2, 0.2, 0.08, 0.12);
   const auto f2 = dmg::test::randomSmoothField<double>(g, 22, 2, 0.2, 0.08, 0.12);
   const auto c = DmgFourier<double>(g).convolve(f1, f2);
-  EXPECT_NEAR(c.mass() / (f1.mass() * f2.mass()), 1.0, 0.01);
+  EXPECT_NEAR(c.mass() / (f1.mass() * f2.mass()), 1.0, 1e-3);
 }
 
 GTEST_TEST(DmgFourier, NotCommutative) {
@@ -146,5 +153,5 @@ GTEST_TEST(DmgFourier, SingleOrientationIsOrdinaryConvolution) {
   for (int iy = 0; iy < g.ny; ++iy)
     for (int ix = 0; ix < g.nx; ++ix)
       expected(ix, iy, 0) = (ix >= 2 && iy >= 1) ? f(ix - 2, iy - 1, 0) : 0.0;
-  EXPECT_LT(dmg::quadraticDeviation(expected, shifted), 5e-4);
+  EXPECT_LT(dmg::quadraticDeviation(expected, shifted), 5e-6);  // measured 1.9e-6
 }

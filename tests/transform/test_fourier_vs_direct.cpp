@@ -1,7 +1,9 @@
 // The DMG convolution (eq. 14) against the direct sum of eq. (13) — the independent
 // reference — on smooth random functions and on indicator functions of small sets.
-// Goal: quadratic deviation r below 0.5% at padding 2, lower at padding 4; the bounds below
-// are tighter, from the measured values.
+// Goal: quadratic deviation r at most 1e-4 on smooth fields; the bounds below are tighter,
+// from the measured values. The direct sum rotates f₂ by bilinear interpolation in space, the
+// DMG transform interpolates in frequency: on indicator functions the reference's own error
+// is most of the deviation, so padding no longer lowers it there.
 #include <gtest/gtest.h>
 
 #include "dmg/transform/direct.hpp"
@@ -48,14 +50,16 @@ TEST_P(VsDirect, BothOrdersMatchTheDirectSum) {
   RecordProperty("r12_pad4", std::to_string(r12pad4));
   // Bounds: the measured deviation with about 2x slack (the fields have fixed seeds, so the
   // slack covers only FFT rounding and plan differences, not luck). Measured at the defaults
-  // (float): smooth 4.3e-4 / 4.5e-4 at padding 2 and 4.3e-5 at padding 4; indicator 7.1e-4 /
-  // 7.1e-4 and 3.3e-4. The values of each run are printed as test properties.
-  const double boundPad2 = ind ? 1.5e-3 : 1e-3;
-  const double boundPad4 = ind ? 7e-4 : 1e-4;
+  // (double): smooth 3.1e-5 / 3.5e-5 at padding 2 and 9e-6 at padding 4; indicator 3.75e-4 /
+  // 2.7e-4 and 3.7e-4. The values of each run are printed as test properties.
+  const double boundPad2 = ind ? 8e-4 : 8e-5;
+  const double boundPad4 = ind ? 7e-4 : 2e-5;
   EXPECT_LT(r12, boundPad2);
   EXPECT_LT(r21, boundPad2);
   EXPECT_LT(r12pad4, boundPad4);
-  EXPECT_LT(r12pad4, r12);  // padding is what buys accuracy
+  if (!ind) {
+    EXPECT_LT(r12pad4, r12 / 2);  // on smooth fields padding still buys accuracy
+  }
   // The two orders really differ (the group is not commutative), by far more than the error.
   EXPECT_GT(dmg::quadraticDeviation(d12, d21), 10 * std::max(r12, r21));
 }

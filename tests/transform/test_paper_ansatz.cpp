@@ -53,17 +53,20 @@ GTEST_TEST(PaperAnsatz, SelfConvolutionOnC10MatchesTheContinuum) {
   RecordProperty("r_dmg_vs_continuum", std::to_string(rDmg));
   RecordProperty("r_exactC10_vs_continuum", std::to_string(rGroup));
   RecordProperty("mass_ratio_dmg", std::to_string(viaDmg.mass() / (f10.mass() * f10.mass())));
-  // Measured against the 4x finer continuum (float, padding 2): DMG r = 1.38e-3, far below
-  // the paper's 3.7%; the exact C10 sum r = 1.6e-5 (the integral over the middle rotation of
-  // this smooth function has converged at 10 samples, so the DMG interpolation is the whole
-  // error); the DMG result holds 98.2% of mass(f)^2 (f*f reaches the grid's edge and the
-  // interpolation smears the rest into the margin). Bounds: about 2x each, so a regression in
-  // the interpolation, the polar geometry or the matrix product shows up here.
-  EXPECT_LT(rDmg, 2.5e-3);
+  // Measured against the 4x finer continuum (float, padding 2): DMG r = 6.6e-5 (the paper's
+  // linear kernel gave 1.38e-3; the paper reports 3.7%); the exact C10 sum r = 1.6e-5 (the
+  // integral over the middle rotation of this smooth function has converged at 10 samples,
+  // so the DMG interpolation is most of the error); the DMG result holds 99.66% of mass(f)^2
+  // (f*f reaches the grid's edge and the interpolation smears the rest into the margin).
+  // Bounds: about 2x each, so a regression in the interpolation, the polar geometry or the
+  // matrix product shows up here.
+  EXPECT_LT(rDmg, 1.5e-4);
   EXPECT_LT(rGroup, 4e-5);
   const double massRatio = viaDmg.mass() / (f10.mass() * f10.mass());
-  EXPECT_GT(massRatio, 1.0 - 2 * 0.018);
-  EXPECT_LT(massRatio, 1.0 + 1e-3);  // interpolation weights sum to at most one
+  EXPECT_GT(massRatio, 1.0 - 2 * 0.0034);
+  // The frame's mass is exact (the ρ = 0 value); the grid can only gain where the cubic
+  // kernel's negative lobes put negative mass into the margin: not measurably here.
+  EXPECT_LT(massRatio, 1.0 + 1e-3);
   // The continuum's mass is the square of f's (the grid holds f*f): a check on the reference.
   EXPECT_NEAR(fineContinuum.mass() / (f200.mass() * f200.mass()), 1.0, 1e-3);
 }

@@ -60,19 +60,10 @@ namespace dmg {
 constexpr double kBoundaryThreshold = 5e-3;
 
 struct ArmDensityOptions {
-  /// Padding 3 and radial oversampling 4 instead of the transform's 2 and 2: the
-  /// interpolations move part of the mass of a result that fills the grid into the cropped
-  /// margin, and an arm's density does fill its reach grid; the measured mass loss falls with
-  /// both (docs/results.md#arm-densities). The price is memory and time: a spectrum at (3, 4)
-  /// is several times the size of one at (2, 2), and the paper's 256²×60 convolution takes
-  /// many times as long. Any padding >= 2 keeps the chain free of wrap-around; pick (2, 2)
-  /// when memory or time matter more than the last percent of mass.
-  FourierOptions fourier = [] {
-    FourierOptions o;
-    o.padding = 3;
-    o.radialOversampling = 4;
-    return o;
-  }();
+  /// The transform's defaults (padding 2, cubic interpolation): the density of an arm fills
+  /// its reach grid, and at these options the convolution keeps its mass to within 0.1%
+  /// (docs/results.md#arm-densities). Any padding >= 2 keeps the chain free of wrap-around.
+  FourierOptions fourier;
   bool doubling = true;             ///< false multiplies identical segments one by one
   double boundaryThreshold = kBoundaryThreshold;  ///< boundary mode, fraction of the maximum
   unsigned threads = 0;             ///< brute force and transform; 0: all hardware threads

@@ -2,9 +2,9 @@
 // IJRR 18(6) 1999, §2–3 and §4.2) and convolution as a product of N×N Fourier matrices.
 //
 // Transform (eq. 11). For each slice i, F_i(p) = ∫ e^{−i p·x} f(x, A_i) d²x: one real 2-D FFT
-// of the zero-padded slice, then bilinear interpolation of the half spectrum (Hermitian
-// symmetry gives the other half) onto a polar grid of radii ρ_k = k·Δρ, k = 0..N_p−1, and
-// N·N_φ angles ψ_t = 2πt/(N·N_φ). In the paper's notation the matrix element is
+// of the zero-padded slice, then interpolation of the half spectrum (Hermitian symmetry gives
+// the other half) onto a polar grid of rings ρ_k = k·Δρ, k = 0..N_p−1, ring k holding
+// N·N_φ(k) angles ψ_t = 2πt/(N·N_φ(k)). In the paper's notation the matrix element is
 // f̂_mn(ρ, φ) = F_{n−m}(ρ·u_n^φ), u_n^φ the direction of angle index t = n·N_φ + φ.
 //
 // Convolution (eq. 13–14). With the measure of docs/conventions.md §2,
@@ -16,14 +16,26 @@
 // ours divided by (2π)². Its area factor A in eq. (14) is the DFT's continuum scaling, which
 // here lives inside F (F = cell² · DFT).
 //
-// Inverse (eq. 12). Polar → Cartesian by bilinear interpolation in (ρ, ψ) at every frequency
-// of the padded FFT frame, then one inverse real FFT per orientation, cropped to the grid.
+// Inverse (eq. 12). Polar → Cartesian by interpolation in (ρ, ψ) at every frequency of the
+// padded FFT frame, then one inverse real FFT per orientation, cropped to the grid.
 //
-// Accuracy. The two interpolations are where the method loses accuracy; zero padding (the
-// frequency grid gets finer) and a denser polar grid reduce it. The result's support must fit
-// in the padded frame (it is the sum of the supports): padding 2 is enough for any two
-// functions on the same grid. Measured errors: docs/results.md#transform-accuracy (the tests in
-// tests/transform/ check them).
+// Where the speed comes from (docs/results.md#transform-speed):
+//  * Interpolation is the method's only error, and the paper's bilinear kernel needs a dense
+//    polar grid to be accurate. Keys' cubic kernel (FourierKernel::Cubic, the default) is
+//    exact on quadratics: at one polar sample per frequency step it is 30–100× more accurate
+//    than the linear kernel at two (test_fourier, test_fourier_vs_direct).
+//  * Each ring has as many angles as its circumference needs (N_φ grows with ρ), not the
+//    outer ring's: half the polar points.
+//  * Real inputs: F(−p) = conj F(p). With N even the point half a turn away is in the same
+//    matrix, so only half of each block is interpolated, and the matrix is [[A, B], [B̄, Ā]],
+//    which multiplies as a real N×N matrix: a quarter of the complex product's work.
+//  * convolve() fuses the steps: the polar spectra of the inputs are interpolated block by
+//    block from their half spectra and multiplied at once; only the product is stored.
+//
+// Accuracy. Zero padding (the frequency grid gets finer) and a denser polar grid reduce the
+// interpolation error. The result's support must fit in the padded frame (it is the sum of
+// the supports): padding 2 is enough for any two functions on the same grid. Measured errors:
+// docs/results.md#transform-accuracy (the tests in tests/transform/ check them).
 //
 // Thread safety: construction plans the FFTs (under FFTW's global planner lock); afterwards
 // every const member may be called from several threads at once.
@@ -31,6 +43,9 @@
 
 #include <complex>
 #include <memory>
+#include <new>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "dmg/core/grid.hpp"
@@ -52,6 +67,16 @@ struct LargeBufferAllocator {
   LargeBufferAllocator(const LargeBufferAllocator<U>&) noexcept {}
   V* allocate(std::size_t n) { return static_cast<V*>(allocateLarge(n * sizeof(V))); }
   void deallocate(V* p, std::size_t) noexcept { freeLarge(p); }
+  /// resize() leaves the values unset: every user writes all of them before reading any, and
+  /// zeroing hundreds of MB first would cost as much again as the kernel's first touch.
+  template <class U>
+  void construct(U*) noexcept {
+    static_assert(std::is_trivially_copyable_v<U>, "only for plain numbers");
+  }
+  template <class U, class A, class... Args>
+  void construct(U* p, A&& a, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<A>(a), std::forward<Args>(args)...);
+  }
   template <class U>
   bool operator==(const LargeBufferAllocator<U>&) const noexcept { return true; }
   template <class U>
@@ -59,40 +84,49 @@ struct LargeBufferAllocator {
 };
 }  // namespace detail
 
+/// How the transform interpolates between the FFT's Cartesian frequencies and the polar
+/// grid (both directions).
+enum class FourierKernel {
+  Linear,  ///< the paper's bilinear interpolation: 2 taps per axis
+  Cubic,   ///< Keys' cubic convolution (a = −½): 4 taps per axis, exact on quadratics
+};
+
 struct FourierOptions {
   /// Each axis of the FFT frame is at least `padding`·n cells (rounded up to a size of
   /// factors 2, 3, 5, 7). Must be >= 1; 2 keeps any convolution of two fields on the grid
   /// free of wrap-around.
   double padding = 2.0;
-  /// N_φ, polar angles per rotation segment. 0 chooses N·N_φ >= 2π·(M/2) (M the larger
-  /// padded size): the polar angular step at the Nyquist radius is at most one
-  /// frequency step.
+  /// Interpolation is the transform's only source of error: see FourierKernel.
+  FourierKernel kernel = FourierKernel::Cubic;
+  // (Dividing the input by the cubic kernel's spatial taper before the FFT, NUFFT-style
+  // deapodisation, was measured and left out: the taper's ghost copies come back through the
+  // frame's periodicity, so the corrected result over-counts mass by 0.2% and its deviation
+  // at 128²×10 grew fourfold.)
+  /// N_φ, polar angles per rotation segment. 0 (automatic) gives each ring of radius ρ its
+  /// own N_φ(ρ), the smallest whose arc step ρ·2π/(N·N_φ) is at most one frequency step of
+  /// the frame divided by `angularOversampling`. > 0: that N_φ on every ring (the paper's grid).
   int nphi = 0;
-  /// Δρ = (finest frequency step of the frame) / radialOversampling. The radial linear
-  /// interpolation of the inverse dominates the error: on smooth fields at padding 2,
-  /// oversampling 2 cuts both the round-trip deviation r and the mass lost to the padded
-  /// margin several-fold, for twice the matrix products (docs/results.md#transform-accuracy).
-  double radialOversampling = 2.0;
-  /// N_p, polar radii. 0 chooses radii up to the corner of the frequency square (so the
-  /// inverse never extrapolates); fewer cut the spectrum off beyond the last radius.
+  double angularOversampling = 1.0;
+  /// Δρ = (finest frequency step of the frame) / radialOversampling. With the cubic kernel 1
+  /// is enough (r ~1e-5 on smooth fields); 2 halves the deviation for twice the products.
+  double radialOversampling = 1.0;
+  /// N_p, polar radii. 0 chooses radii up to the corner of the frequency square plus the
+  /// kernel's stencil, so the inverse never extrapolates; fewer cut the spectrum off. (Rings
+  /// only up to the inscribed disk |p| <= π/h would halve the products, but the sharp circular
+  /// cutoff rings on non-smooth inputs: the boundary mode of arm densities marked 3× as many
+  /// samples far from the workspace. The products are not where the time goes.)
   int nradii = 0;
   /// Worker threads for one call; 0 uses every hardware thread.
   unsigned threads = 0;
 };
 
-/// F_i(ρ_k, ψ_t) of every slice i, stored at [(i·radii + k)·angles + t].
+/// F_i(ρ_k, ψ_t) of every slice i on the polar grid of one DmgFourier, in its private
+/// blocked layout (the N slices of a polar point adjacent): only that transform reads it.
 template <class T>
 struct PolarSpectrum {
   int slices = 0;
-  int radii = 0;
-  int angles = 0;
+  std::size_t points = 0;  ///< polar points per slice
   std::vector<std::complex<T>, detail::LargeBufferAllocator<std::complex<T>>> values;
-  std::complex<T>* ring(int slice, int k) {
-    return values.data() + (static_cast<std::size_t>(slice) * radii + k) * angles;
-  }
-  const std::complex<T>* ring(int slice, int k) const {
-    return values.data() + (static_cast<std::size_t>(slice) * radii + k) * angles;
-  }
 };
 
 /// The DMG Fourier transform for functions on one GridSpec. Plans once, reusable, and
@@ -109,9 +143,11 @@ class DmgFourier {
   const GridSpec& grid() const;
   int paddedNx() const;   ///< FFT frame along x
   int paddedNy() const;   ///< FFT frame along y
-  int nphi() const;       ///< N_φ
+  int nphi() const;       ///< N_φ of the outermost ring (of every ring if given)
   int radii() const;      ///< N_p
-  int angles() const;     ///< N·N_φ
+  int angles() const;     ///< N·N_φ of the outermost ring
+  std::size_t points() const;    ///< polar points per slice, all rings
+  std::size_t products() const;  ///< N×N matrix products per multiply (Σ over rings of N_φ)
   double radialStep() const;  ///< Δρ in rad/m
 
   /// Eq. (11): the polar spectra of every slice. f must live on grid().
