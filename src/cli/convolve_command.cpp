@@ -8,7 +8,7 @@ namespace dmg::cli {
 namespace {
 
 struct ConvolveArgs {
-  std::string a, b, out, method = "dmg", precision = "float";
+  std::string a, b, out, method = "auto", precision = "float";
   double cell = 0;
   FourierOptions fourier;  // padding and nphi from the command line
   bool json = false;
@@ -31,16 +31,20 @@ int runConvolve(const ConvolveArgs& a) {
   const Field<T> result = convolve(fa, fb, parseConvolutionMethod(a.method), a.fourier, &info);
   const double seconds = secondsSince(computeStart);
   writeFieldNpy(a.out, result);
+  const std::string method = toString(info.method);
+  // Say what ran and why when the size chose it.
+  const std::string how = a.method == "auto" ? method + " (auto: " + (method == "dmg" ? "nx·ny·N² > 64²·10²" : "nx·ny·N² <= 64²·10²") + ")" : method;
   nlohmann::json s = {
-      {"command", "convolve"}, {"method", a.method}, {"precision", a.precision}, {"padding", a.fourier.padding},
+      {"command", "convolve"}, {"method", method}, {"requested_method", a.method}, {"precision", a.precision}, {"padding", a.fourier.padding},
       {"grid", {{"nx", g.nx}, {"ny", g.ny}, {"orientations", g.orientations}, {"cell", g.cell},
                 {"origin", {g.originX, g.originY}}}},
       {"mass", {{"a", fa.mass()}, {"b", fb.mass()}, {"result", result.mass()}}}, {"seconds", seconds},
       {"total_seconds", secondsSince(start)}, {"output", a.out}};
-  if (a.method == "dmg")
-    s.update({{"nphi", info.nphi}, {"radii", info.radii}, {"frame", {info.paddedNx, info.paddedNy}}});
+  if (info.method == ConvolutionMethod::Dmg)
+    s.update({{"nphi", info.nphi}, {"radii", info.radii}, {"frame", {info.paddedNx, info.paddedNy}},
+              {"products", info.products}});
   if (a.json) return printJson(s);
-  std::cout << "convolved " << a.a << " * " << a.b << " on " << g.describe() << " with " << a.method << " in "
+  std::cout << "convolved " << a.a << " * " << a.b << " on " << g.describe() << " with " << how << " in "
             << seconds << " s -> " << a.out << "\nmass: " << fa.mass() << " * " << fb.mass() << " = "
             << fa.mass() * fb.mass() << ", result " << result.mass() << "\n";
   return 0;
@@ -64,8 +68,9 @@ void addConvolveCommand(CLI::App& app, Action& action) {
       ->check(finiteIn(1, 16, false, "a padding factor from 1 to 16"));
   cmd->add_option("--nphi", a->fourier.nphi, "polar angles per rotation segment (0: automatic)")
       ->capture_default_str()->check(CLI::Range(0, 100000));
-  cmd->add_option("--method", a->method, "dmg (paper), rotate (Kavraki), direct (sum)")->capture_default_str()
-      ->check(CLI::IsMember({"dmg", "rotate", "direct"}));
+  cmd->add_option("--method", a->method,
+                  "auto (dmg from 64x64x10 up, else rotate), dmg (paper), rotate (Kavraki), direct (sum)")
+      ->capture_default_str()->check(CLI::IsMember({"auto", "dmg", "rotate", "direct"}));
   cmd->add_flag_function("--double", [a](std::int64_t) { a->precision = "double"; },
                          "compute and write in double precision");
   cmd->add_flag("--json", a->json, "print a one-line JSON summary");

@@ -25,6 +25,7 @@
 
 #include "dmg/transform/direct.hpp"
 #include "dmg/transform/fourier.hpp"
+#include "dmg/transform/convolution.hpp"
 #include "dmg/io/npy.hpp"
 #include "support/fields.hpp"
 
@@ -103,12 +104,13 @@ GTEST_TEST(Cli, ConvolveDmgJsonMatchesLibrary) {
   ASSERT_EQ(a.spec(), g);  // the file's grid is the centred one: cell (8, 8) at the origin
 
   const CliRun r = runDmg(dir, convolveArgs(dir + "a.npy", dir + "b.npy", dir + "c.npy",
-                                         "--cell 0.1 --json"));
+                                         "--cell 0.1 --json --method dmg"));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err, "");
   const nlohmann::json s = parseSummary(r);
   EXPECT_EQ(s.at("command"), "convolve");
   EXPECT_EQ(s.at("method"), "dmg");
+  EXPECT_EQ(s.at("requested_method"), "dmg");
   EXPECT_EQ(s.at("precision"), "float");
   const nlohmann::json& grid = s.at("grid");
   EXPECT_EQ(grid.at("nx"), 16);
@@ -129,10 +131,30 @@ GTEST_TEST(Cli, ConvolveDmgJsonMatchesLibrary) {
   EXPECT_EQ(s.at("nphi"), transform.nphi());
   EXPECT_EQ(s.at("radii"), transform.radii());
   EXPECT_EQ(s.at("frame"), (nlohmann::json{transform.paddedNx(), transform.paddedNy()}));
+  EXPECT_EQ(s.at("products"), transform.products());
   const Field<float> reference = transform.convolve(a, b);
   EXPECT_LT(dmg::quadraticDeviation(reference, c), 1e-10);  // the same computation
   EXPECT_NEAR(s.at("mass").at("result").get<double>(), reference.mass(),
               1e-5 * reference.mass());
+}
+
+// Without --method the size decides, and the summary says which method ran: rotate below
+// 64²·10² cells·N², dmg above.
+GTEST_TEST(Cli, ConvolveAutoMethodFollowsTheGridSize) {
+  const std::string dir = testDir();
+  for (const auto& [grid, expected] : {std::pair{smallGrid(), "rotate"}, std::pair{smallGrid(96, 96, 8), "dmg"}}) {
+    SCOPED_TRACE(grid.describe());
+    const auto [a, b] = writeInputs(dir, grid);
+    const CliRun r = runDmg(dir, convolveArgs(dir + "a.npy", dir + "b.npy", dir + "c.npy", "--cell 0.1 --json"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const nlohmann::json s = parseSummary(r);
+    EXPECT_EQ(s.at("requested_method"), "auto");
+    EXPECT_EQ(s.at("method"), expected);
+    EXPECT_EQ(dmg::toString(dmg::chooseConvolutionMethod(grid)), std::string(expected));
+    const CliRun text = runDmg(dir, convolveArgs(dir + "a.npy", dir + "b.npy", dir + "c.npy", "--cell 0.1"));
+    ASSERT_EQ(text.code, 0) << text.err;
+    EXPECT_NE(text.out.find(std::string("with ") + expected + " (auto: "), std::string::npos) << text.out;
+  }
 }
 
 GTEST_TEST(Cli, ConvolveTextSummaryAndOptions) {
@@ -140,7 +162,7 @@ GTEST_TEST(Cli, ConvolveTextSummaryAndOptions) {
   const GridSpec g = smallGrid(12, 10, 3);  // non-square, odd N
   const auto [a, b] = writeInputs(dir, g);
   const CliRun r = runDmg(dir, convolveArgs(dir + "a.npy", dir + "b.npy", dir + "c.npy",
-                                         "--cell 0.1 --pad 3 --nphi 5"));
+                                         "--cell 0.1 --pad 3 --nphi 5 --method dmg"));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("convolved"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(dir + "c.npy"), std::string::npos) << r.out;
@@ -188,7 +210,7 @@ GTEST_TEST(Cli, ConvolveDoubleWritesFloat64) {
   const GridSpec g = smallGrid();
   writeInputs(dir, g);
   const CliRun r = runDmg(dir, convolveArgs(dir + "a.npy", dir + "b.npy", dir + "c.npy",
-                                         "--cell 0.1 --double --json"));
+                                         "--cell 0.1 --double --json --method dmg"));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(parseSummary(r).at("precision"), "double");
   const dmg::NpyArray array = dmg::readNpy(dir + "c.npy");

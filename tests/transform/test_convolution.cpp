@@ -33,9 +33,25 @@ TEST(Convolution, IsTheNamedMethod) {
   EXPECT_EQ(info.radii, transform.radii());
   EXPECT_EQ(info.paddedNx, transform.paddedNx());
   EXPECT_EQ(info.paddedNy, transform.paddedNy());
+  EXPECT_EQ(info.products, transform.products());
+  EXPECT_EQ(info.method, ConvolutionMethod::Dmg);
+  // Auto runs what chooseConvolutionMethod names, and says which.
+  const Field<float> viaAuto = convolve(a, b, ConvolutionMethod::Auto, o, &info);
+  EXPECT_EQ(info.method, dmg::chooseConvolutionMethod(g));
+  EXPECT_EQ(viaAuto.values(), convolve(a, b, info.method, o).values());
+}
+
+// The size rule's two sides, at its threshold nx·ny·N² = 64²·10².
+TEST(Convolution, AutoChoosesRotateOnSmallGridsAndDmgOnLarge) {
+  EXPECT_EQ(dmg::chooseConvolutionMethod(GridSpec::centered(64, 64, 10, 0.1)), ConvolutionMethod::Rotate);
+  EXPECT_EQ(dmg::chooseConvolutionMethod(GridSpec::centered(65, 64, 10, 0.1)), ConvolutionMethod::Dmg);
+  EXPECT_EQ(dmg::chooseConvolutionMethod(GridSpec::centered(128, 128, 10, 0.1)), ConvolutionMethod::Dmg);
+  EXPECT_EQ(dmg::chooseConvolutionMethod(GridSpec::centered(256, 256, 4, 0.1)), ConvolutionMethod::Dmg);
+  EXPECT_EQ(dmg::chooseConvolutionMethod(GridSpec::centered(16, 16, 4, 0.1)), ConvolutionMethod::Rotate);
 }
 
 TEST(Convolution, MethodNames) {
+  EXPECT_EQ(parseConvolutionMethod("auto"), ConvolutionMethod::Auto);
   EXPECT_EQ(parseConvolutionMethod("dmg"), ConvolutionMethod::Dmg);
   EXPECT_EQ(parseConvolutionMethod("rotate"), ConvolutionMethod::Rotate);
   EXPECT_EQ(parseConvolutionMethod("direct"), ConvolutionMethod::Direct);
