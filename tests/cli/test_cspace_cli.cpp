@@ -3,6 +3,8 @@
 // no output behind.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -83,6 +85,61 @@ TEST(CspaceCli, JsonReportsTheWorldRead) {
   EXPECT_GE(summary["world"]["polygons"].get<int>(), 2);
   EXPECT_EQ(summary["world"]["source"], world);
   EXPECT_EQ(summary["robot"]["source"], robot);
+}
+
+// `--unknown-free` through the CLI: a 10 × 10 ROS map of 0.5 m pixels written here holds 4
+// occupied pixels (1 m²) and 3 unknown ones (0.75 m²), apart. Unknown cells are obstacles by
+// default and free with the flag: the world read differs by exactly their area.
+TEST(CspaceCli, UnknownFreeDropsTheUnknownCells) {
+  const std::string dir = test::testDir();
+  std::string pixels(100, static_cast<char>(254));  // free: occ = 1 − 254/255 < free_thresh
+  for (int p : {11, 12, 21, 22}) pixels[p] = 0;       // occupied: occ = 1
+  for (int p : {75, 76, 77}) pixels[p] = static_cast<char>(128);  // unknown: occ ≈ 0.5
+  std::ofstream(dir + "m.pgm", std::ios::binary) << "P5\n10 10\n255\n" << pixels;
+  std::ofstream(dir + "m.yaml") << "image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0]\n"
+                                   "occupied_thresh: 0.65\nfree_thresh: 0.196\nnegate: 0\n";
+  std::ofstream(dir + "r.yaml") << "type: circle\nradius: 0.2\n";
+  auto build = [&](const std::string& extra) {
+    const test::CliRun r = runDmg(dir, "cspace --map " + quoted(dir + "m.yaml") + " --robot " +
+                                           quoted(dir + "r.yaml") + " --cell 0.1 --orientations 4 --json " +
+                                           extra + " -o " + quoted(dir + "g.dmgc"));
+    EXPECT_EQ(r.code, 0) << r.err;
+    return nlohmann::json::parse(r.out);
+  };
+  const auto blocked = build(""), freed = build("--unknown-free");
+  EXPECT_NEAR(blocked["world"]["area"].get<double>(), 1.75, 1e-9);
+  EXPECT_NEAR(freed["world"]["area"].get<double>(), 1.0, 1e-9);
+  EXPECT_GT(freed["classes"]["free"].get<double>(), blocked["classes"]["free"].get<double>());
+}
+
+// `--margin` above the minimum through the CLI: a wider band only moves samples into it. The
+// free test dilates the robot by the margin and the collision test erodes it by the margin, so
+// every sample Free (Collision) at twice the minimum margin is Free (Collision) at the minimum.
+TEST(CspaceCli, LargerMarginOnlyWidensTheBand) {
+  const std::string dir = test::testDir();
+  const test::CliRun narrowRun = runDmg(dir, buildArgs(dir + "narrow.dmgc", "--json"));
+  ASSERT_EQ(narrowRun.code, 0) << narrowRun.err;
+  const double minimum = nlohmann::json::parse(narrowRun.out)["displacement"].get<double>();
+  const double wanted = std::ceil(2 * minimum * 1e4) / 1e4;  // printed exactly below
+  char margin[32];
+  std::snprintf(margin, sizeof margin, "%.4f", wanted);
+  const test::CliRun wideRun = runDmg(dir, buildArgs(dir + "wide.dmgc", std::string("--json --margin ") + margin));
+  ASSERT_EQ(wideRun.code, 0) << wideRun.err;
+  EXPECT_NEAR(nlohmann::json::parse(wideRun.out)["margin"].get<double>(), wanted, 1e-12);
+  const OverlapGrid narrow = loadOverlapGrid(dir + "narrow.dmgc"), wide = loadOverlapGrid(dir + "wide.dmgc");
+  ASSERT_EQ(narrow.spec(), wide.spec());
+  const GridSpec& g = narrow.spec();
+  std::size_t widened = 0, wrong = 0;
+  for (int j = 0; j < g.orientations; ++j)
+    for (int iy = 0; iy < g.ny; ++iy)
+      for (int ix = 0; ix < g.nx; ++ix) {
+        const CellClass n = narrow.classAt(ix, iy, j), w = wide.classAt(ix, iy, j);
+        wrong += (w == CellClass::Free && n != CellClass::Free) ||
+                 (w == CellClass::Collision && n != CellClass::Collision);
+        widened += w == CellClass::Band && n != CellClass::Band;
+      }
+  EXPECT_EQ(wrong, 0u);
+  EXPECT_GT(widened, 0u);  // the margin did change something
 }
 
 void expectFailure(const test::CliRun& r, std::initializer_list<std::string> needles) {
