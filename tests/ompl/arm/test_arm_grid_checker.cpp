@@ -8,6 +8,13 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <string>
+#include <vector>
 #include <random>
 #include <thread>
 
@@ -79,13 +86,104 @@ std::vector<Config> nearObstacleConfigs(const Rig& r, int count, int around, std
   return out;
 }
 
+// ---- an exact reference that shares no code with the checkers ---------------------------
+// The obstacles read from the YAML file by the test itself (each "- outer: [[x, y], ...]" line
+// of maps/arms/obstacles.yaml), and a link rectangle against them decided by closed-set
+// predicates written here: two closed polygons meet iff an edge of one meets an edge of the
+// other or a vertex of one lies in the other.
+using Pt = std::array<double, 2>;
+using Poly = std::vector<Pt>;
+
+std::vector<Poly> rawObstacles() {
+  std::ifstream in(kArms + "obstacles.yaml");
+  std::vector<Poly> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto at = line.find("outer:");
+    if (at == std::string::npos || line.find('#') < at) continue;
+    std::vector<double> v;
+    std::string number;
+    for (char ch : line.substr(at + 6) + " ") {
+      if (std::isdigit(static_cast<unsigned char>(ch)) || ch == '-' || ch == '.' || ch == 'e') {
+        number += ch;
+      } else if (!number.empty()) {
+        v.push_back(std::stod(number));
+        number.clear();
+      }
+    }
+    Poly p;
+    for (std::size_t k = 0; k + 1 < v.size(); k += 2) p.push_back({v[k], v[k + 1]});
+    out.push_back(p);
+  }
+  return out;
+}
+
+double cross(const Pt& o, const Pt& a, const Pt& b) {
+  return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+}
+bool onSegment(const Pt& p, const Pt& a, const Pt& b) {
+  return std::min(a[0], b[0]) <= p[0] && p[0] <= std::max(a[0], b[0]) &&
+         std::min(a[1], b[1]) <= p[1] && p[1] <= std::max(a[1], b[1]);
+}
+bool segmentsMeet(const Pt& a, const Pt& b, const Pt& c, const Pt& d) {
+  const double d1 = cross(c, d, a), d2 = cross(c, d, b), d3 = cross(a, b, c), d4 = cross(a, b, d);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
+    return true;
+  return (d1 == 0 && onSegment(a, c, d)) || (d2 == 0 && onSegment(b, c, d)) ||
+         (d3 == 0 && onSegment(c, a, b)) || (d4 == 0 && onSegment(d, a, b));
+}
+bool inside(const Pt& p, const Poly& poly) {  // crossing number; boundary points are caught by the edges
+  bool in = false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
+    if ((poly[i][1] > p[1]) != (poly[j][1] > p[1]) &&
+        p[0] < (poly[j][0] - poly[i][0]) * (p[1] - poly[i][1]) / (poly[j][1] - poly[i][1]) + poly[i][0])
+      in = !in;
+  return in;
+}
+bool polygonsMeet(const Poly& a, const Poly& b) {
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t j = 0; j < b.size(); ++j)
+      if (segmentsMeet(a[i], a[(i + 1) % a.size()], b[j], b[(j + 1) % b.size()])) return true;
+  return inside(a[0], b) || inside(b[0], a);
+}
+// The smallest distance from a vertex of one to an edge of the other, over every obstacle:
+// near 0 when the two touch (how close a disagreement is to a tie).
+double gap(const Poly& rect, const std::vector<Poly>& obstacles) {
+  double best = 1e300;
+  auto vertexToEdges = [&](const Poly& from, const Poly& to) {
+    for (const Pt& v : from)
+      for (std::size_t e = 0; e < to.size(); ++e) {
+        const Pt& a = to[e];
+        const Pt& b = to[(e + 1) % to.size()];
+        const double dx = b[0] - a[0], dy = b[1] - a[1];
+        const double t = std::clamp(((v[0] - a[0]) * dx + (v[1] - a[1]) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
+        best = std::min(best, std::hypot(v[0] - a[0] - t * dx, v[1] - a[1] - t * dy));
+      }
+  };
+  for (const Poly& o : obstacles) {
+    vertexToEdges(rect, o);
+    vertexToEdges(o, rect);
+  }
+  return best;
+}
+
+// The link's rectangle [0, length] × [−w/2, w/2] in its pose's frame (arm_body.hpp).
+Poly linkRectangle(const dmg::Pose2& pose, double length, double width) {
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta), h = width / 2;
+  Poly r;
+  for (const auto& [u, v] : {Pt{0, -h}, Pt{length, -h}, Pt{length, h}, Pt{0, h}})
+    r.push_back({pose.x + c * u - s * v, pose.y + s * u + c * v});
+  return r;
+}
+
 double share(const dmg::ArmValidityChecker<std::vector<int>>& c) {
   const double g = static_cast<double>(c.gridAnswers()), f = static_cast<double>(c.fclAnswers());
   return g + f > 0 ? g / (g + f) : 0;
 }
 
 // Both checkers on every configuration: the same check() answer, and the same answer for
-// every link (not only up to the first hit). Prints the grid's shares.
+// every link (not only up to the first hit), as each other and as the exact rectangle-polygon
+// test above. Prints the grid's shares.
 void expectSameAnswers(const Rig& r, const std::vector<Config>& configs, const char* what) {
   r.grid->resetAnswerCounts();
   int differ = 0, invalid = 0;
@@ -96,12 +194,24 @@ void expectSameAnswers(const Rig& r, const std::vector<Config>& configs, const c
   }
   const double checkShare = share(*r.grid);
   r.grid->resetAnswerCounts();
-  long linkDiffer = 0, hits = 0, fclHits = 0, fclFree = 0;
+  static const std::vector<Poly> raw = rawObstacles();
+  const dmg::ArmBody& body = r.fcl->body();
+  long linkDiffer = 0, exactDiffer = 0, ties = 0, hits = 0, fclHits = 0, fclFree = 0;
   for (const Config& c : configs)
-    for (const dmg::ArmLink& l : r.fcl->body().links(c)) {
+    for (const dmg::ArmLink& l : body.links(c)) {
       const bool hit = r.fcl->linkHitsObstacles(l.shape, l.pose);
       const std::uint64_t fcl0 = r.grid->fclAnswers();
-      linkDiffer += r.grid->linkHitsObstacles(l.shape, l.pose) != hit;
+      const bool gridHit = r.grid->linkHitsObstacles(l.shape, l.pose);
+      linkDiffer += gridHit != hit;
+      const Poly rect = linkRectangle(l.pose, body.shapeLengths()[static_cast<std::size_t>(l.shape)],
+                                      body.options().linkWidth);
+      bool exact = false;
+      for (const Poly& o : raw) exact = exact || polygonsMeet(rect, o);
+      if (gridHit != exact) {
+        // A tie at exact contact (the VGT lattice puts link ends exactly on the block's edge)
+        // is decided by rounding; anything farther apart is a wrong answer.
+        (gap(rect, raw) < 1e-9 ? ties : exactDiffer) += 1;
+      }
       hits += hit;
       const bool byFcl = r.grid->fclAnswers() > fcl0;
       fclHits += byFcl && hit;
@@ -109,6 +219,9 @@ void expectSameAnswers(const Rig& r, const std::vector<Config>& configs, const c
     }
   EXPECT_EQ(differ, 0) << what;
   EXPECT_EQ(linkDiffer, 0) << what;
+  EXPECT_EQ(exactDiffer, 0) << what << ": against the exact rectangle-polygon test";
+  std::printf("[ exact    ] %-34s %ld links touch an obstacle to within 1e-9 m and got the other answer\n", what, ties);
+  EXPECT_EQ(raw.size(), 2u);  // the file's two obstacles were read
   EXPECT_GT(fclFree, 0) << what << ": the band's free side was exercised";
   std::printf("[ grid     ] %-34s %zu configs (%d invalid): grid answers %.1f%% of the link checks of check(), "
               "%.1f%% of all links (%ld hit: %ld answered by FCL; %ld free links answered by FCL)\n",

@@ -5,7 +5,10 @@
 //
 // Checks (ArmValidityChecker): a state is valid iff it satisfies the space's bounds, no link
 // shares a point with the obstacles (exact and closed: touching counts; each link placed by its
-// pose), and, unless disabled, no two links collide (linksCollide: non-adjacent links share a
+// pose — up to rounding: a link whose edge lies on an obstacle's edge to within ~1e-16 m can be
+// answered free, as FCL answers it; tests/ompl/arm/test_arm_grid_checker.cpp finds 7 such
+// lattice links of vgt12 in 1.2 million, every other link agreeing with an exact
+// rectangle-polygon test), and, unless disabled, no two links collide (linksCollide: non-adjacent links share a
 // point, or adjacent ones fold over each other at a revolute joint, arm_body.hpp; exact
 // separating-axis tests on the rectangles, after a bounding-circle cull). The checks work on
 // placed links only (ArmLinkChecker), so every space — lattice states, continuous joint angles,
