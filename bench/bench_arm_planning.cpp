@@ -12,7 +12,9 @@
 // In continuous joint space "steps" counts the states at the motion resolution (the link
 // width), i.e. what OMPL's DiscreteMotionValidator checks along the path.
 // Every run builds a fresh planning context (no goals carried over); the tail densities are
-// computed once. Medians are over successful runs; "-" when none succeeded. Motions are checked
+// computed once. "median s" and the checks and steps are over successful runs ("-" when none
+// succeeded), which flatters a planner that often fails; "median, fails at T" is over all runs,
+// a failed run counted at the time limit T (a lower bound on its time). Motions are checked
 // by ArmMotionValidator (the continuous swing of every lattice step at the link width), so
 // "checks" counts the swing's intermediate configurations as well as the lattice states.
 //
@@ -45,10 +47,15 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-/// One table row: success rate and medians over the successful runs ("-" when none).
-void printRow(const char* label, int ok, int runs, const std::vector<double>& seconds, const std::vector<double>& checks,
-              const std::vector<double>& steps) {
-  char med[32] = "-", mx[32] = "-", mc[32] = "-", ms[32] = "-";
+/// One table row: success rate, medians over the successful runs ("-" when none), and the
+/// median over all runs with each failure counted at the time limit.
+void printRow(const char* label, int ok, int runs, double limit, const std::vector<double>& seconds,
+              const std::vector<double>& checks, const std::vector<double>& steps) {
+  char med[32] = "-", mx[32] = "-", mc[32] = "-", ms[32] = "-", censored[32];
+  std::vector<double> all = seconds;
+  all.resize(static_cast<std::size_t>(runs), limit);
+  const double m = median(all);  // the limit itself when half the runs or more failed: a bound
+  std::snprintf(censored, sizeof censored, "%s%.3f", m >= limit ? ">=" : "", m);
   if (ok > 0) {
     std::snprintf(med, sizeof med, "%.3f", median(seconds));
     std::snprintf(mx, sizeof mx, "%.3f", *std::max_element(seconds.begin(), seconds.end()));
@@ -57,7 +64,7 @@ void printRow(const char* label, int ok, int runs, const std::vector<double>& se
   }
   char rate[32];
   std::snprintf(rate, sizeof rate, "%d/%d", ok, runs);
-  std::printf("%-40s %9s %12s %12s %14s %14s\n", label, rate, med, mx, mc, ms);
+  std::printf("%-40s %9s %12s %18s %12s %14s %14s\n", label, rate, med, censored, mx, mc, ms);
   std::fflush(stdout);
 }
 
@@ -98,8 +105,8 @@ int main(int argc, char** argv) {
     const Variant variants[] = {{"(a) DLP (density lattice planner)", "dlp", dmg::GoalProposal::Density},
                                 {"(b) RRTConnect + density goal sampler", "rrtconnect", dmg::GoalProposal::Density},
                                 {"(c) RRTConnect + uniform goal sampling", "rrtconnect", dmg::GoalProposal::Uniform}};
-    std::printf("%-40s %9s %12s %12s %14s %14s\n", "planner", "success", "median s", "max s", "median checks",
-                "median steps");
+    std::printf("%-40s %9s %12s %18s %12s %14s %14s\n", "planner", "success", "median s",
+                "median, fails at T", "max s", "median checks", "median steps");
     bool anyFailure = false;
     for (const Variant& v : variants) {
       int ok = 0;
@@ -117,7 +124,7 @@ int main(int argc, char** argv) {
         checks.push_back(static_cast<double>(out.checks));
         steps.push_back(static_cast<double>(out.dense.size() - 1));
       }
-      printRow(v.label, ok, runs, seconds, checks, steps);
+      printRow(v.label, ok, runs, time, seconds, checks, steps);
       if (v.proposal == dmg::GoalProposal::Density && ok == 0) anyFailure = true;
     }
 
@@ -158,7 +165,7 @@ int main(int argc, char** argv) {
           record(dmg::solveArmPlan(c, "rrtconnect", time));
         }
       }
-      printRow(v.label, ok, runs, seconds, checks, steps);
+      printRow(v.label, ok, runs, time, seconds, checks, steps);
       if (v.proposal == dmg::GoalProposal::Density && ok == 0) anyFailure = true;
     }
     // The smoke test fails when the density-guided planners never reach the goal.
