@@ -1,10 +1,14 @@
 // The DMG convolution (eq. 14) against the direct sum of eq. (13) — the independent
-// reference — on smooth random functions and on indicator functions of small sets.
+// reference — on smooth random functions and on indicator functions of small sets, and both
+// the DMG convolution and rotate-in-space against a closed form (turning Gaussians).
 // Goal: quadratic deviation r at most 1e-4 on smooth fields; the bounds below are tighter,
 // from the measured values. The direct sum rotates f₂ by bilinear interpolation in space, the
 // DMG transform interpolates in frequency: on indicator functions the reference's own error
 // is most of the deviation, so padding no longer lowers it there.
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
 
 #include "dmg/transform/direct.hpp"
 #include "dmg/transform/fourier.hpp"
@@ -67,3 +71,52 @@ TEST_P(VsDirect, BothOrdersMatchTheDirectSum) {
 INSTANTIATE_TEST_SUITE_P(Fields, VsDirect,
                          ::testing::Values(Case{"smooth", false}, Case{"indicator", true}),
                          [](const auto& info) { return std::string(info.param.name); });
+
+// Against a closed form that shares nothing with either method. Slice k of f is the Gaussian
+// exp(−|x − c_k|²/2σ²), c_k = ρ₀(cos 2πk/N, sin 2πk/N): it turns with the slice. With the
+// measure of fourier.hpp, (f * f)(r, A_j) = (2π/N) Σ_i ∫ f(a, A_i) f(A_i⁻¹(r − a), A_{j−i}) d²a,
+// and A_i c_{j−i} = c_j, so each term is a convolution of two Gaussians of variance σ²:
+//   (f * f)(r, A_j) = (2π/N) · πσ² · Σ_i exp(−|r − c_i − c_j|²/4σ²),
+// sampled at the cell centres. σ = 5 cells, ρ₀ = 10 cells on 128² × 12: the result stays inside
+// the grid (asserted below: its mass is mass(f)², so nothing is cropped).
+TEST(ClosedForm, TurningGaussiansMatchBothMethods) {
+  const int n = 12;
+  const double h = 0.05, sigma = 5 * h, rho0 = 10 * h;
+  const GridSpec g = GridSpec::centered(128, 128, n, h);
+  Field<double> f(g), exact(g);
+  auto centre = [&](int k, int axis) {
+    const double a = 2 * M_PI * k / n;
+    return rho0 * (axis == 0 ? std::cos(a) : std::sin(a));
+  };
+  for (int j = 0; j < n; ++j)
+    for (int iy = 0; iy < g.ny; ++iy)
+      for (int ix = 0; ix < g.nx; ++ix) {
+        const double x = g.x(ix), y = g.y(iy);
+        f(ix, iy, j) = std::exp(-(std::pow(x - centre(j, 0), 2) + std::pow(y - centre(j, 1), 2)) /
+                                (2 * sigma * sigma));
+        double sum = 0;
+        for (int i = 0; i < n; ++i)
+          sum += std::exp(-(std::pow(x - centre(i, 0) - centre(j, 0), 2) +
+                            std::pow(y - centre(i, 1) - centre(j, 1), 2)) /
+                          (4 * sigma * sigma));
+        exact(ix, iy, j) = 2 * M_PI / n * M_PI * sigma * sigma * sum;
+      }
+  EXPECT_NEAR(exact.mass() / (f.mass() * f.mass()), 1.0, 1e-9);  // a check on the reference
+  const double rDmg = dmg::quadraticDeviation(exact, DmgFourier<double>(g).convolve(f, f));
+  const auto viaRotate = dmg::convolveRotate(f, f);
+  const double rRotate = dmg::quadraticDeviation(exact, viaRotate);
+  const double massDmg = DmgFourier<double>(g).convolve(f, f).mass() / exact.mass();
+  RecordProperty("r_dmg", std::to_string(rDmg));
+  RecordProperty("r_rotate", std::to_string(rRotate));
+  RecordProperty("mass_dmg", std::to_string(massDmg));
+  std::printf("  closed form: r(dmg) %.3g, r(rotate) %.3g, mass(dmg)/exact %.6f\n", rDmg, rRotate, massDmg);
+  // Measured (double): r(dmg) 2.65e-7, r(rotate) 5.8e-7, mass(dmg) 0.99972. Bounds ~2×. DMG
+  // errs by interpolating the spectra (and smears 0.03% of the mass into the margin), rotate
+  // by resampling f₂ bilinearly; on this 5-cell-wide Gaussian the transform is the more
+  // accurate of the two. (On wider fields rotate's resampling is nearly exact: bench_convolution
+  // compares both on the 20-cell Gaussians of the 256²×60 case.)
+  EXPECT_LT(rDmg, 6e-7);
+  EXPECT_LT(rRotate, 1.2e-6);
+  EXPECT_LT(rDmg, rRotate);
+  EXPECT_NEAR(massDmg, 1.0, 6e-4);
+}
