@@ -90,7 +90,7 @@ struct FloorTimes {
 };
 
 /// 2N forward and N inverse real FFTs of the padded frame (parallel over slices) and
-/// radii·N_φ products of N×N complex matrices (parallel over radii), as the library runs them
+/// t.products() N×N products (product_floor.hpp: real for N even), as the library runs them
 /// but without padding copies, interpolation, or gathering the matrices from the spectra.
 FloorTimes timeFloor(const dmg::DmgFourier<float>& t, const FieldF& f, int reps,
                      dmg::Progress& progress) {
@@ -115,7 +115,7 @@ FloorTimes timeFloor(const dmg::DmgFourier<float>& t, const FieldF& f, int reps,
         for (long s = begin; s < end; ++s) fft.forward(frames[s % n].data(), spectra[s].data());
       });
     }));
-    mul.push_back(dmg::bench::timeMatrixProducts(t, n));
+    mul.push_back(dmg::bench::timeMatrixProducts(t));
     inv.push_back(seconds([&] {  // c2r destroys its input: run it on a copy
       parallelFor(n, [&](long begin, long end) {
         FftBuffer<Complex> half(fft.complexSize());
@@ -287,7 +287,8 @@ int main(int argc, char** argv) {
                 fmtTime(r.dmg.multiply).c_str(), fmtTime(r.dmg.inverse).c_str());
   }
 
-  std::printf("\n2. Floor: 2N fwd + N inv real FFTs of the frame, radii*nphi NxN complex products\n");
+  std::printf("\n2. Floor: 2N fwd + N inv real FFTs of the frame, t.products() NxN products "
+              "(real for N even)\n");
   std::printf("%-12s %9s %9s %9s %9s | %9s %9s %9s %9s\n", "grid", "fft fwd", "products",
               "fft inv", "floor", "DMG/floor", "fwd/fft", "mul/prod", "inv/fft");
   for (const DmgRow& r : dmgRows) {

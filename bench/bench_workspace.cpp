@@ -81,7 +81,7 @@ Floor timeFloor(const dmg::DmgFourier<float>& t, int forwards, int products) {
     });
   });
   f.products = 0;
-  for (int p = 0; p < products; ++p) f.products += dmg::bench::timeMatrixProducts(t, n);
+  for (int p = 0; p < products; ++p) f.products += dmg::bench::timeMatrixProducts(t);
   return f;
 }
 
