@@ -1,11 +1,15 @@
-// What every benchmark program shares: wall-clock timing, medians, readable durations.
+// What every benchmark program shares: wall-clock timing, medians, readable durations, peak
+// resident memory.
 #pragma once
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <string>
 #include <vector>
+
+#include <sys/resource.h>
 
 namespace dmg::bench {
 
@@ -40,6 +44,44 @@ inline std::string fmtTime(double s) {
     std::snprintf(buf, sizeof buf, "%.1f ms", s * 1e3);
   else
     std::snprintf(buf, sizeof buf, "%.2f s", s);
+  return buf;
+}
+
+/// Peak resident set of the whole process so far, in bytes (getrusage ru_maxrss, KiB on
+/// Linux); 0 when unavailable.
+inline double peakRssBytes() {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0;
+  return 1024.0 * static_cast<double>(usage.ru_maxrss);
+}
+
+/// Resets the kernel's high-water mark of this process's resident set (Linux: "5" written to
+/// /proc/self/clear_refs), so that peakSinceResetBytes() measures one step. False when the
+/// kernel does not allow it.
+inline bool resetPeakRss() {
+  std::ofstream f("/proc/self/clear_refs");
+  f << "5";
+  f.flush();
+  return static_cast<bool>(f);
+}
+
+/// VmHWM of /proc/self/status in bytes: the peak resident set since the last resetPeakRss()
+/// (or since the start); 0 when unavailable.
+inline double peakSinceResetBytes() {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("VmHWM:", 0) == 0) return 1024.0 * std::stod(line.substr(6));
+  return 0;
+}
+
+/// "812 MB", "1.42 GB" (decimal units).
+inline std::string fmtBytes(double b) {
+  char buf[32];
+  if (b < 1e9)
+    std::snprintf(buf, sizeof buf, "%.0f MB", b / 1e6);
+  else
+    std::snprintf(buf, sizeof buf, "%.2f GB", b / 1e9);
   return buf;
 }
 
