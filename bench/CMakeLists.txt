@@ -10,7 +10,8 @@ target_include_directories(bench_convolution PRIVATE ${PROJECT_SOURCE_DIR}/src $
 target_link_libraries(bench_convolution PRIVATE dmg::dmg Eigen3::Eigen PkgConfig::FFTW3
                                                 Threads::Threads nlohmann_json::nlohmann_json)
 
-# Smoke test (registered when the top level enables testing): --quick takes ~15 s on 2 cores.
+# Smoke test (registered when the top level enables testing): --quick (64²×10, 128²×10 and
+# 256²×20, no 256²×60 and no Gaussian table) takes ~5 s on 2 cores.
 add_test(NAME bench_convolution_smoke COMMAND bench_convolution --quick)
 set_tests_properties(bench_convolution_smoke PROPERTIES LABELS bench TIMEOUT 120)
 

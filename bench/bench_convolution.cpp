@@ -1,21 +1,35 @@
-// Convolution benchmark: the DMG transform (include/dmg/transform/fourier.hpp) against its floor — the
-// FFTs and matrix products it cannot avoid at the same sizes — and against the two reference
-// methods of include/dmg/transform/direct.hpp. Float precision, the library's default threads.
+// Convolution benchmark: the DMG transform (include/dmg/transform/fourier.hpp, its fused
+// convolve) side by side with rotate-in-space (convolveRotate of include/dmg/transform/direct.hpp,
+// equal to the direct sum to ~1e-14, so it is the accuracy reference where the direct sum is too
+// slow) and with the DMG's floor — the FFTs and matrix products it cannot avoid at the same
+// sizes. Float precision, the library's default threads.
 //
 //   bench_convolution [--quick] [--json FILE]
 //
-// Timings are wall-clock medians; the ratios are what to compare between machines and runs.
-#include <Eigen/Dense>
+// 1. One row per size (64²×10, 128²×10, 256²×20, 256²×60; --quick drops 256²×60) on the tests'
+//    smooth random fields: the polar grid (radii, products = N×N matrix products per multiply),
+//    plan, DMG convolve and rotate times (medians; rotate runs once at 256²×60, ~5 s), the floor
+//    (2N forward + N inverse real FFTs of the frame + the products: real N×N for N even,
+//    complex for N odd, bench/product_floor.hpp), the ratios, r = quadraticDeviation(rotate,
+//    DMG) and mass(DMG)/mass(rotate).
+// 2. The same columns at 256²×60 (not with --quick) for the field: f1 = f2 = a Gaussian
+//    of σ = 20 cells centred 40 cells from the grid centre, turning with the slice; plus both
+//    masses over ∫f1·∫f2 (less than 1 where the result reaches beyond the grid).
+// 3. The DMG split into forward (both inputs) / multiply / inverse against the floor's parts.
+// 4. The direct sum (convolveDirect) on small dense grids and its extrapolation to 128²×10.
+// Then goal lines ("met" / "NOT met": text only, the exit code stays 0 — a timing is never a
+// failure), and the process's peak RSS (getrusage; it includes rotate's buffers).
+//
+// Timings are wall-clock medians on a shared machine; the ratios are what to compare between
+// machines and runs. --json FILE writes every printed number.
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <complex>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <thread>
@@ -34,6 +48,7 @@
 
 namespace {
 
+using dmg::bench::fmtBytes;
 using dmg::bench::fmtTime;
 using dmg::bench::median;
 using dmg::bench::seconds;
@@ -41,7 +56,6 @@ using dmg::bench::seconds;
 using dmg::FieldF;
 using dmg::GridSpec;
 using Complex = std::complex<float>;
-using Matrix = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic>;
 using Clock = std::chrono::steady_clock;
 using nlohmann::json;
 
@@ -59,17 +73,39 @@ FieldF smoothField(const GridSpec& g, unsigned seed, float baseline = 0) {
   return f;
 }
 
-// ---- 1. the DMG convolution, whole and split ---------------------------------------------
+/// The field: in slice j a Gaussian of σ = `sigmaCells` cells (peak 1) centred
+/// `offsetCells`·(cos 2πj/N, sin 2πj/N) cells from the grid centre.
+FieldF turningGaussian(const GridSpec& g, double sigmaCells = 20, double offsetCells = 40) {
+  FieldF f(g);
+  const double s2 = 2 * sigmaCells * sigmaCells * g.cell * g.cell;
+  for (int j = 0; j < g.orientations; ++j) {
+    const double cx = offsetCells * g.cell * std::cos(g.theta(j));
+    const double cy = offsetCells * g.cell * std::sin(g.theta(j));
+    for (int iy = 0; iy < g.ny; ++iy)
+      for (int ix = 0; ix < g.nx; ++ix) {
+        const double dx = g.x(ix) - cx, dy = g.y(iy) - cy;
+        f(ix, iy, j) = static_cast<float>(std::exp(-(dx * dx + dy * dy) / s2));
+      }
+  }
+  return f;
+}
+
+// ---- the DMG convolution, whole and split ------------------------------------------------
 
 struct DmgTimes {
   double plan = 0, convolve = 0, forward = 0, multiply = 0, inverse = 0;  // forward: both inputs
 };
 
+/// Medians over `reps` of t.convolve (the fused path; its last result in `result`) and, one
+/// after the other, of forward (both inputs), multiply and inverse.
 DmgTimes timeDmg(const dmg::DmgFourier<float>& t, const FieldF& f1, const FieldF& f2, int reps,
-                 dmg::Progress& progress) {
+                 FieldF& result, dmg::Progress& progress) {
   std::vector<double> conv, fwd, mul, inv;
   for (int r = 0; r < reps; ++r) {
-    conv.push_back(seconds([&] { (void)t.convolve(f1, f2); }));
+    conv.push_back(seconds([&] { result = t.convolve(f1, f2); }));
+    progress.advance();
+  }
+  for (int r = 0; r < reps; ++r) {
     dmg::PolarSpectrum<float> s1, s2, g;
     fwd.push_back(seconds([&] {
       s1 = t.forward(f1);
@@ -82,16 +118,17 @@ DmgTimes timeDmg(const dmg::DmgFourier<float>& t, const FieldF& f1, const FieldF
   return {0, median(conv), median(fwd), median(mul), median(inv)};
 }
 
-// ---- 2. the floor: the same FFTs and matrix products, nothing else -------------------------
+// ---- the floor: the same FFTs and matrix products, nothing else -------------------------
 
 struct FloorTimes {
   double fftForward = 0, products = 0, fftInverse = 0;
   double total() const { return fftForward + products + fftInverse; }
 };
 
-/// 2N forward and N inverse real FFTs of the padded frame (parallel over slices) and
-/// t.products() N×N products (product_floor.hpp: real for N even), as the library runs them
-/// but without padding copies, interpolation, or gathering the matrices from the spectra.
+/// 2N forward and N inverse real FFTs of the padded frame (parallel over slices) and the
+/// t.products() N×N products of one multiply (product_floor.hpp: real for N even, complex for
+/// N odd), as the library runs them but without padding copies, interpolation, or gathering
+/// the matrices from the spectra.
 FloorTimes timeFloor(const dmg::DmgFourier<float>& t, const FieldF& f, int reps,
                      dmg::Progress& progress) {
   using dmg::detail::FftBuffer;
@@ -131,7 +168,126 @@ FloorTimes timeFloor(const dmg::DmgFourier<float>& t, const FieldF& f, int reps,
   return {median(fwd), median(mul), median(inv)};
 }
 
-// ---- 4. helpers for the direct sum's scaling fit ---------------------------------------------
+// ---- one row: DMG, floor and rotate on the same inputs -----------------------------------
+
+struct Row {
+  GridSpec grid;
+  int frameX = 0, frameY = 0, radii = 0, nphi = 0;
+  std::size_t points = 0, products = 0;
+  int dmgReps = 0, rotateReps = 0;
+  DmgTimes dmg;
+  FloorTimes floor;
+  double rotate = 0;  // median seconds
+  double r = 0;       // quadraticDeviation(rotate, DMG)
+  double massDmg = 0, massRotate = 0, massInputs = 0;  // massInputs = ∫f1·∫f2
+  double dmgOverFloor() const { return dmg.convolve / floor.total(); }
+  double rotateOverDmg() const { return rotate / dmg.convolve; }
+  double massRatio() const { return massDmg / massRotate; }
+};
+
+std::size_t rowSteps(int dmgReps, int rotateReps) { return 1 + 3 * dmgReps + rotateReps; }
+
+Row measureRow(const GridSpec& g, const FieldF& f1, const FieldF& f2, int dmgReps,
+               int rotateReps, dmg::Progress& progress) {
+  Row row;
+  row.grid = g;
+  row.dmgReps = dmgReps;
+  row.rotateReps = rotateReps;
+  std::unique_ptr<dmg::DmgFourier<float>> t;
+  const double plan = seconds([&] { t = std::make_unique<dmg::DmgFourier<float>>(g); });
+  progress.advance();
+  row.frameX = t->paddedNx();
+  row.frameY = t->paddedNy();
+  row.radii = t->radii();
+  row.nphi = t->nphi();
+  row.points = t->points();
+  row.products = t->products();
+  FieldF viaDmg, viaRotate;
+  row.dmg = timeDmg(*t, f1, f2, dmgReps, viaDmg, progress);
+  row.dmg.plan = plan;
+  row.floor = timeFloor(*t, f1, dmgReps, progress);
+  t.reset();
+  std::vector<double> times;
+  for (int r = 0; r < rotateReps; ++r) {
+    times.push_back(seconds([&] { viaRotate = dmg::convolveRotate(f1, f2, 2.0); }));
+    progress.advance();
+  }
+  row.rotate = median(times);
+  row.r = dmg::quadraticDeviation(viaRotate, viaDmg);
+  row.massDmg = viaDmg.mass();
+  row.massRotate = viaRotate.mass();
+  row.massInputs = f1.mass() * f2.mass();
+  return row;
+}
+
+void printTable(const std::vector<Row>& rows, bool inputMass) {
+  std::printf("%-12s %-9s %5s %8s | %8s %8s %8s %8s | %8s %8s %9s %9s", "grid", "frame",
+              "radii", "products", "plan", "DMG", "rotate", "floor", "DMG/flr", "rot/DMG", "r",
+              "mDMG/mrot");
+  if (inputMass) std::printf(" %9s %9s", "mDMG/in", "mrot/in");
+  std::printf("\n");
+  for (const Row& r : rows) {
+    const std::string frame = std::to_string(r.frameY) + "x" + std::to_string(r.frameX);
+    std::printf("%-12s %-9s %5d %8zu | %8s %8s %8s %8s | %7.2fx %7.1fx %9.2e %9.6f",
+                label(r.grid).c_str(), frame.c_str(), r.radii, r.products,
+                fmtTime(r.dmg.plan).c_str(), fmtTime(r.dmg.convolve).c_str(),
+                fmtTime(r.rotate).c_str(), fmtTime(r.floor.total()).c_str(), r.dmgOverFloor(),
+                r.rotateOverDmg(), r.r, r.massRatio());
+    if (inputMass) std::printf(" %9.6f %9.6f", r.massDmg / r.massInputs, r.massRotate / r.massInputs);
+    std::printf("\n");
+  }
+}
+
+json rowJson(const Row& r) {
+  return {{"grid", label(r.grid)},
+          {"frame", {r.frameY, r.frameX}},
+          {"radii", r.radii},
+          {"nphi_outer", r.nphi},
+          {"points", r.points},
+          {"products", r.products},
+          {"product_kind", dmg::bench::productKind(r.grid.orientations)},
+          {"dmg_reps", r.dmgReps},
+          {"rotate_reps", r.rotateReps},
+          {"plan_s", r.dmg.plan},
+          {"convolve_s", r.dmg.convolve},
+          {"forward_s", r.dmg.forward},
+          {"multiply_s", r.dmg.multiply},
+          {"inverse_s", r.dmg.inverse},
+          {"rotate_s", r.rotate},
+          {"floor", {{"fft_forward_s", r.floor.fftForward},
+                     {"products_s", r.floor.products},
+                     {"fft_inverse_s", r.floor.fftInverse},
+                     {"total_s", r.floor.total()}}},
+          {"dmg_over_floor", r.dmgOverFloor()},
+          {"rotate_over_dmg", r.rotateOverDmg()},
+          {"forward_over_fft", r.dmg.forward / r.floor.fftForward},
+          {"multiply_over_products", r.dmg.multiply / r.floor.products},
+          {"inverse_over_fft", r.dmg.inverse / r.floor.fftInverse},
+          {"r_vs_rotate", r.r},
+          {"mass_dmg", r.massDmg},
+          {"mass_rotate", r.massRotate},
+          {"mass_inputs", r.massInputs},
+          {"mass_dmg_over_rotate", r.massRatio()},
+          {"mass_dmg_over_inputs", r.massDmg / r.massInputs},
+          {"mass_rotate_over_inputs", r.massRotate / r.massInputs}};
+}
+
+/// Prints one goal line and records it.
+void goal(json& out, const std::string& text, bool met, const std::string& measured, double value) {
+  std::printf("Goal %s: %s, %s\n", text.c_str(), met ? "met" : "NOT met", measured.c_str());
+  out["goals"].push_back({{"goal", text}, {"met", met}, {"measured", measured}, {"value", value}});
+}
+
+/// The row of `rows` where key(row) is largest.
+template <class Key>
+const Row& worst(const std::vector<const Row*>& rows, Key key) {
+  const Row* w = rows.front();
+  for (const Row* r : rows)
+    if (key(*r) > key(*w)) w = r;
+  return *w;
+}
+
+// ---- table 4: helpers for the direct sum's scaling fit ---------------------------------------------
 
 double work(const GridSpec& g) {  // cells² · N²
   const double cells = static_cast<double>(g.nx) * g.ny;
@@ -180,70 +336,35 @@ int main(int argc, char** argv) {
   const auto start = Clock::now();
 
   struct Shape {
-    int cells, n, reps;
+    int cells, n, dmgReps, rotateReps;
   };
-  std::vector<Shape> dmgShapes = {{128, 10, 5}, {256, 20, 5}, {256, 60, 3}};
-  if (opt.quick) dmgShapes = {{128, 10, 1}, {256, 20, 1}};
-  const std::vector<Shape> directShapes = {{16, 4, 3}, {24, 4, 3}, {32, 4, 3}, {16, 8, 3}};
-  const int rotateReps = opt.quick ? 1 : 3;
-  const double rotateBudget = 60;  // seconds: beyond this 256²×60 is estimated, not run
+  std::vector<Shape> shapes = {{64, 10, 5, 3}, {128, 10, 5, 3}, {256, 20, 5, 3}, {256, 60, 3, 1}};
+  if (opt.quick) shapes = {{64, 10, 3, 3}, {128, 10, 3, 3}, {256, 20, 3, 1}};
+  const Shape gaussianShape{256, 60, 3, 1};
+  const std::vector<Shape> directShapes = {{16, 4, 3, 0}, {24, 4, 3, 0}, {32, 4, 3, 0}, {16, 8, 3, 0}};
   const int directReps = opt.quick ? 1 : 3;
 
-  std::size_t steps = directShapes.size() + 3;  // + the rotate steps
-  for (const Shape& s : dmgShapes) steps += 1 + 2 * s.reps;
+  std::size_t steps = directShapes.size();
+  for (const Shape& s : shapes) steps += rowSteps(s.dmgReps, s.rotateReps);
+  if (!opt.quick) steps += rowSteps(gaussianShape.dmgReps, gaussianShape.rotateReps);
   dmg::Progress progress("bench_convolution", steps);
 
-  // 1 + 2. DMG and floor.
-  struct DmgRow {
-    GridSpec grid;
-    int frameX, frameY, radii, nphi, angles;
-    DmgTimes dmg;
-    FloorTimes floor;
-  };
-  std::vector<DmgRow> dmgRows;
-  for (const Shape& s : dmgShapes) {
+  // 1. Smooth random fields, every size.
+  std::vector<Row> smoothRows;
+  for (const Shape& s : shapes) {
     const GridSpec g = GridSpec::centered(s.cells, s.cells, s.n, kCell);
     const FieldF f1 = smoothField(g, 1), f2 = smoothField(g, 2);
-    std::unique_ptr<dmg::DmgFourier<float>> t;
-    const double plan = seconds([&] { t = std::make_unique<dmg::DmgFourier<float>>(g); });
-    progress.advance();
-    DmgRow row{g, t->paddedNx(), t->paddedNy(), t->radii(), t->nphi(), t->angles(),
-               timeDmg(*t, f1, f2, s.reps, progress), timeFloor(*t, f1, s.reps, progress)};
-    row.dmg.plan = plan;
-    dmgRows.push_back(row);
+    smoothRows.push_back(measureRow(g, f1, f2, s.dmgReps, s.rotateReps, progress));
   }
-  auto dmgTime = [&](int cells, int n) {
-    for (const DmgRow& r : dmgRows)
-      if (r.grid.nx == cells && r.grid.orientations == n) return r.dmg.convolve;
-    return 0.0;
-  };
 
-  // 3. Rotate in space, padding 2.
-  struct RotateRow {
-    GridSpec grid;
-    double time;
-    bool estimated;
-  };
-  std::vector<RotateRow> rotateRows;
-  for (const Shape& s : std::vector<Shape>{{128, 10, rotateReps}, {256, 20, 1}}) {
-    const GridSpec g = GridSpec::centered(s.cells, s.cells, s.n, kCell);
-    const FieldF f1 = smoothField(g, 1), f2 = smoothField(g, 2);
-    std::vector<double> times;
-    for (int r = 0; r < s.reps; ++r)
-      times.push_back(seconds([&] { (void)dmg::convolveRotate(f1, f2, 2.0); }));
-    rotateRows.push_back({g, median(times), false});
-    progress.advance();
-  }
-  {  // 256²×60: N² pairs of FFTs, so 9× the 256²×20 time; run only if that fits the budget.
-    const GridSpec g = GridSpec::centered(256, 256, 60, kCell);
-    const double estimate = rotateRows.back().time * 9.0;
-    if (!opt.quick && estimate <= rotateBudget) {
-      const FieldF f1 = smoothField(g, 1), f2 = smoothField(g, 2);
-      rotateRows.push_back({g, seconds([&] { (void)dmg::convolveRotate(f1, f2, 2.0); }), false});
-    } else {
-      rotateRows.push_back({g, estimate, true});
-    }
-    progress.advance();
+  // 2. The turning Gaussian, f1 = f2, at 256²×60.
+  std::vector<Row> gaussianRows;
+  if (!opt.quick) {
+    const GridSpec g = GridSpec::centered(gaussianShape.cells, gaussianShape.cells,
+                                          gaussianShape.n, kCell);
+    const FieldF f = turningGaussian(g);
+    gaussianRows.push_back(
+        measureRow(g, f, f, gaussianShape.dmgReps, gaussianShape.rotateReps, progress));
   }
 
   // 4. The direct sum on small dense grids, and its extrapolation to 128²×10.
@@ -264,7 +385,7 @@ int main(int argc, char** argv) {
   progress.finish();
   const double runTime = std::chrono::duration<double>(Clock::now() - start).count();
 
-  // ---- the table ----
+  // ---- the tables ----
   json out;
   out["machine"] = {{"hardware_concurrency", std::thread::hardware_concurrency()},
                     {"threads", dmg::detail::workerCount()},
@@ -276,67 +397,45 @@ int main(int argc, char** argv) {
   std::printf("Timings are wall-clock medians on a shared machine; the ratios are the meaningful "
               "numbers.\n\n");
 
-  std::printf("1. DMG convolution (default options; forward = both inputs)\n");
-  std::printf("%-12s %-9s %6s %5s %7s | %9s %9s %9s %9s %9s\n", "grid", "frame", "radii", "nphi",
-              "angles", "plan", "convolve", "forward", "multiply", "inverse");
-  for (const DmgRow& r : dmgRows) {
-    const std::string frame = std::to_string(r.frameY) + "x" + std::to_string(r.frameX);
-    std::printf("%-12s %-9s %6d %5d %7d | %9s %9s %9s %9s %9s\n", label(r.grid).c_str(),
-                frame.c_str(), r.radii, r.nphi, r.angles, fmtTime(r.dmg.plan).c_str(),
-                fmtTime(r.dmg.convolve).c_str(), fmtTime(r.dmg.forward).c_str(),
-                fmtTime(r.dmg.multiply).c_str(), fmtTime(r.dmg.inverse).c_str());
+  std::printf("1. DMG (fused convolve, default options) side by side with rotate in space "
+              "(convolveRotate, padding 2)\n   and the floor; smooth random fields "
+              "(test::randomSmoothField seeds 1, 2)\n");
+  printTable(smoothRows, false);
+  std::string reps;
+  for (const Row& r : smoothRows)
+    reps += (reps.empty() ? "" : ", ") + std::to_string(r.dmgReps) + "/" + std::to_string(r.rotateReps);
+  std::printf("products: NxN matrix products per multiply (real for N even, complex for N odd);\n"
+              "DMG, floor, rotate: medians of (DMG/rotate runs per row) %s;\n"
+              "floor: 2N fwd + N inv real FFTs of the frame + the products;\n"
+              "r = sum|rotate - DMG|^2 / sum|rotate|^2; mDMG/mrot = mass(DMG) / mass(rotate)\n",
+              reps.c_str());
+  for (const Row& r : smoothRows) out["smooth"].push_back(rowJson(r));
+
+  if (!gaussianRows.empty()) {
+    std::printf("\n2. The issue's field: f1 = f2 = Gaussian, sigma 20 cells, centred 40 cells "
+                "from the grid centre, turning with the slice\n");
+    printTable(gaussianRows, true);
+    std::printf("mDMG/in, mrot/in: mass over int f1 * int f2 (below 1 where the result reaches "
+                "beyond the grid)\n");
+    for (const Row& r : gaussianRows) out["gaussian"].push_back(rowJson(r));
   }
 
-  std::printf("\n2. Floor: 2N fwd + N inv real FFTs of the frame, t.products() NxN products "
-              "(real for N even)\n");
-  std::printf("%-12s %9s %9s %9s %9s | %9s %9s %9s %9s\n", "grid", "fft fwd", "products",
-              "fft inv", "floor", "DMG/floor", "fwd/fft", "mul/prod", "inv/fft");
-  for (const DmgRow& r : dmgRows) {
+  std::printf("\n3. DMG split (forward = both inputs; medians, one after the other) against the "
+              "floor's parts\n");
+  std::printf("%-12s %-8s | %9s %9s %9s | %9s %9s %9s | %8s %8s %8s\n", "grid", "fields",
+              "forward", "multiply", "inverse", "fft fwd", "products", "fft inv", "fwd/fft",
+              "mul/prod", "inv/fft");
+  auto splitRow = [](const Row& r, const char* fields) {
     const FloorTimes& f = r.floor;
-    std::printf("%-12s %9s %9s %9s %9s | %8.2fx %8.2fx %8.2fx %8.2fx\n", label(r.grid).c_str(),
+    std::printf("%-12s %-8s | %9s %9s %9s | %9s %9s %9s | %7.2fx %7.2fx %7.2fx\n",
+                label(r.grid).c_str(), fields, fmtTime(r.dmg.forward).c_str(),
+                fmtTime(r.dmg.multiply).c_str(), fmtTime(r.dmg.inverse).c_str(),
                 fmtTime(f.fftForward).c_str(), fmtTime(f.products).c_str(),
-                fmtTime(f.fftInverse).c_str(), fmtTime(f.total()).c_str(),
-                r.dmg.convolve / f.total(), r.dmg.forward / f.fftForward,
+                fmtTime(f.fftInverse).c_str(), r.dmg.forward / f.fftForward,
                 r.dmg.multiply / f.products, r.dmg.inverse / f.fftInverse);
-    out["dmg"].push_back({{"grid", label(r.grid)},
-                          {"frame", {r.frameY, r.frameX}},
-                          {"radii", r.radii},
-                          {"nphi", r.nphi},
-                          {"angles", r.angles},
-                          {"plan_s", r.dmg.plan},
-                          {"convolve_s", r.dmg.convolve},
-                          {"forward_s", r.dmg.forward},
-                          {"multiply_s", r.dmg.multiply},
-                          {"inverse_s", r.dmg.inverse},
-                          {"floor", {{"fft_forward_s", f.fftForward},
-                                     {"products_s", f.products},
-                                     {"fft_inverse_s", f.fftInverse},
-                                     {"total_s", f.total()}}},
-                          {"dmg_over_floor", r.dmg.convolve / f.total()}});
-  }
-  for (const DmgRow& r : dmgRows)
-    if (r.grid.nx == 256 && r.grid.orientations == 60) {
-      const double ratio = r.dmg.convolve / r.floor.total();
-      std::printf("Goal (256x256x60 within 2x of its floor): %s, %.2fx\n",
-                  ratio <= 2 ? "met" : "NOT met", ratio);
-    }
-
-  std::printf("\n3. Rotate in space (convolveRotate, padding 2)\n");
-  std::printf("%-12s %11s %11s %11s\n", "grid", "rotate", "DMG", "rotate/DMG");
-  for (const RotateRow& r : rotateRows) {
-    const double d = dmgTime(r.grid.nx, r.grid.orientations);
-    const std::string t = fmtTime(r.time) + (r.estimated ? "*" : "");
-    char ratio[32] = "-";
-    if (d > 0) std::snprintf(ratio, sizeof ratio, "%.1fx", r.time / d);
-    std::printf("%-12s %11s %11s %11s\n", label(r.grid).c_str(), t.c_str(),
-                d > 0 ? fmtTime(d).c_str() : "-", ratio);
-    out["rotate"].push_back({{"grid", label(r.grid)},
-                             {"seconds", r.time},
-                             {"estimated", r.estimated},
-                             {"over_dmg", d > 0 ? json(r.time / d) : json(nullptr)}});
-  }
-  if (rotateRows.back().estimated)
-    std::printf("* estimated from 256x256x20 scaled by N^2 (9x), not run\n");
+  };
+  for (const Row& r : smoothRows) splitRow(r, "smooth");
+  for (const Row& r : gaussianRows) splitRow(r, "gaussian");
 
   std::printf("\n4. Direct sum (convolveDirect, dense inputs)\n");
   std::printf("%-12s %12s %11s\n", "grid", "cells^2*N^2", "time");
@@ -348,16 +447,70 @@ int main(int argc, char** argv) {
     out["direct"]["points"].push_back(
         {{"grid", label(g)}, {"work", directWork[i]}, {"seconds", directTime[i]}});
   }
-  const double dmgTarget = dmgTime(128, 10);
+  double dmgTarget = 0;
+  for (const Row& r : smoothRows)
+    if (r.grid.nx == 128 && r.grid.orientations == 10) dmgTarget = r.dmg.convolve;
   std::printf("time ~ work^%.3f; extrapolated to %s (work %.3g): %s, %.0fx the DMG\n",
               fit.exponent, label(target).c_str(), work(target), fmtTime(directTarget).c_str(),
               directTarget / dmgTarget);
   out["direct"]["exponent"] = fit.exponent;
   out["direct"]["extrapolated"] = {{"grid", label(target)},
+                                   {"work", work(target)},
                                    {"seconds", directTarget},
                                    {"over_dmg", directTarget / dmgTarget}};
 
-  std::printf("\nRun time: %.1f s\n", runTime);
+  // ---- goals (text only: a timing is never a failure) ----
+  std::printf("\n");
+  out["goals"] = json::array();
+  char buf[160];
+  const Row* big = nullptr;
+  for (const Row& r : smoothRows)
+    if (r.grid.nx == 256 && r.grid.orientations == 60) big = &r;
+  if (big) {
+    std::snprintf(buf, sizeof buf, "%s (smooth fields)", fmtTime(big->dmg.convolve).c_str());
+    goal(out, "256x256x60 DMG convolve <= 0.5 s", big->dmg.convolve <= 0.5, buf,
+         big->dmg.convolve);
+    std::snprintf(buf, sizeof buf, "%.2fx", big->dmgOverFloor());
+    goal(out, "256x256x60 DMG within 2x of its floor", big->dmgOverFloor() <= 2, buf,
+         big->dmgOverFloor());
+  } else {
+    std::printf("Goal 256x256x60 DMG convolve <= 0.5 s: not measured (--quick)\n");
+  }
+  struct Set {
+    const char* name;
+    const std::vector<Row>* rows;
+  };
+  for (const Set& set : {Set{"smooth fields", &smoothRows}, Set{"issue's Gaussian", &gaussianRows}}) {
+    if (set.rows->empty()) continue;
+    std::vector<const Row*> rows;
+    for (const Row& r : *set.rows) rows.push_back(&r);
+    const Row& wr = worst(rows, [](const Row& r) { return r.r; });
+    std::snprintf(buf, sizeof buf, "largest %.2e (%s)", wr.r, label(wr.grid).c_str());
+    goal(out, std::string("r <= 1e-4 at every size, ") + set.name, wr.r <= 1e-4, buf, wr.r);
+    auto massOff = [](const Row& r) { return std::abs(r.massRatio() - 1); };
+    const Row& wm = worst(rows, massOff);
+    std::snprintf(buf, sizeof buf, "largest %.4f%% (%s)", 100 * massOff(wm), label(wm.grid).c_str());
+    goal(out, std::string("|mass(DMG)/mass(rotate) - 1| <= 0.2% at every size, ") + set.name,
+         massOff(wm) <= 0.002, buf, massOff(wm));
+  }
+  {
+    std::vector<const Row*> rows;
+    for (const std::vector<Row>* set : {&smoothRows, &gaussianRows})
+      for (const Row& r : *set)
+        if (r.grid.sliceSize() * r.grid.orientations >= 128u * 128u * 10u) rows.push_back(&r);
+    const Row& slowest = worst(rows, [](const Row& r) { return -r.rotateOverDmg(); });
+    std::snprintf(buf, sizeof buf, "smallest rotate/DMG %.2fx (%s)", slowest.rotateOverDmg(),
+                  label(slowest.grid).c_str());
+    goal(out, "DMG faster than rotate at every size >= 128x128x10", slowest.rotateOverDmg() > 1,
+         buf, slowest.rotateOverDmg());
+  }
+
+  const double rss = dmg::bench::peakRssBytes();
+  std::printf("\nPeak RSS of the process: %s (includes rotate's buffers, the reference results and "
+              "the split run's spectra)\n",
+              fmtBytes(rss).c_str());
+  std::printf("Run time: %.1f s\n", runTime);
+  out["peak_rss_bytes"] = rss;
   out["run_seconds"] = runTime;
   if (!dmg::bench::writeJson(opt.json, out, "bench_convolution")) return 1;
   return 0;
