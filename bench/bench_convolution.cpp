@@ -228,12 +228,13 @@ void printTable(const std::vector<Row>& rows, bool inputMass) {
   std::printf("\n");
   for (const Row& r : rows) {
     const std::string frame = std::to_string(r.frameY) + "x" + std::to_string(r.frameX);
-    std::printf("%-12s %-9s %5d %8zu | %8s %8s %8s %8s | %7.2fx %7.1fx %9.2e %9.6f",
+    std::printf("%-12s %-9s %5d %8zu | %8s %8s %8s %8s | %7.2fx %7.2fx %9.2e %9.6f",
                 label(r.grid).c_str(), frame.c_str(), r.radii, r.products,
                 fmtTime(r.dmg.plan).c_str(), fmtTime(r.dmg.convolve).c_str(),
                 fmtTime(r.rotate).c_str(), fmtTime(r.floor.total()).c_str(), r.dmgOverFloor(),
                 r.rotateOverDmg(), r.r, r.massRatio());
-    if (inputMass) std::printf(" %9.6f %9.6f", r.massDmg / r.massInputs, r.massRotate / r.massInputs);
+    if (inputMass)
+      std::printf(" %9.6f %9.6f", r.massDmg / r.massInputs, r.massRotate / r.massInputs);
     std::printf("\n");
   }
 }
@@ -287,7 +288,7 @@ const Row& worst(const std::vector<const Row*>& rows, Key key) {
   return *w;
 }
 
-// ---- table 4: helpers for the direct sum's scaling fit ---------------------------------------------
+// ---- table 4: helpers for the direct sum's scaling fit ------------------------------------
 
 double work(const GridSpec& g) {  // cells² · N²
   const double cells = static_cast<double>(g.nx) * g.ny;
@@ -341,7 +342,8 @@ int main(int argc, char** argv) {
   std::vector<Shape> shapes = {{64, 10, 5, 3}, {128, 10, 5, 3}, {256, 20, 5, 3}, {256, 60, 3, 1}};
   if (opt.quick) shapes = {{64, 10, 3, 3}, {128, 10, 3, 3}, {256, 20, 3, 1}};
   const Shape gaussianShape{256, 60, 3, 1};
-  const std::vector<Shape> directShapes = {{16, 4, 3, 0}, {24, 4, 3, 0}, {32, 4, 3, 0}, {16, 8, 3, 0}};
+  const std::vector<Shape> directShapes = {
+      {16, 4, 3, 0}, {24, 4, 3, 0}, {32, 4, 3, 0}, {16, 8, 3, 0}};
   const int directReps = opt.quick ? 1 : 3;
 
   std::size_t steps = directShapes.size();
@@ -403,7 +405,8 @@ int main(int argc, char** argv) {
   printTable(smoothRows, false);
   std::string reps;
   for (const Row& r : smoothRows)
-    reps += (reps.empty() ? "" : ", ") + std::to_string(r.dmgReps) + "/" + std::to_string(r.rotateReps);
+    reps += (reps.empty() ? "" : ", ") + std::to_string(r.dmgReps) + "/" +
+            std::to_string(r.rotateReps);
   std::printf("products: NxN matrix products per multiply (real for N even, complex for N odd);\n"
               "DMG, floor, rotate: medians of (DMG/rotate runs per row) %s;\n"
               "floor: 2N fwd + N inv real FFTs of the frame + the products;\n"
@@ -480,7 +483,8 @@ int main(int argc, char** argv) {
     const char* name;
     const std::vector<Row>* rows;
   };
-  for (const Set& set : {Set{"smooth fields", &smoothRows}, Set{"issue's Gaussian", &gaussianRows}}) {
+  for (const Set& set :
+       {Set{"smooth fields", &smoothRows}, Set{"issue's Gaussian", &gaussianRows}}) {
     if (set.rows->empty()) continue;
     std::vector<const Row*> rows;
     for (const Row& r : *set.rows) rows.push_back(&r);
@@ -489,7 +493,8 @@ int main(int argc, char** argv) {
     goal(out, std::string("r <= 1e-4 at every size, ") + set.name, wr.r <= 1e-4, buf, wr.r);
     auto massOff = [](const Row& r) { return std::abs(r.massRatio() - 1); };
     const Row& wm = worst(rows, massOff);
-    std::snprintf(buf, sizeof buf, "largest %.4f%% (%s)", 100 * massOff(wm), label(wm.grid).c_str());
+    std::snprintf(buf, sizeof buf, "largest %.4f%% (%s)", 100 * massOff(wm),
+                  label(wm.grid).c_str());
     goal(out, std::string("|mass(DMG)/mass(rotate) - 1| <= 0.2% at every size, ") + set.name,
          massOff(wm) <= 0.002, buf, massOff(wm));
   }
