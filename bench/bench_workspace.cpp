@@ -4,24 +4,26 @@
 // of the whole arm on the same grid (smoothed r with σ = 2 cells, per-cell r, mass ratio),
 // the fraction of Monte Carlo-occupied samples the boundary mode marks reachable, and, in one
 // run, the time of each segment's brute force, of the convolution and of its floor (the FFTs
-// and N×N matrix products alone, as in bench_convolution), printed as ratios.
+// and the t.products() N×N matrix products alone — real for N even, complex for N odd — as in
+// bench_convolution, via bench/product_floor.hpp), printed as ratios, and the process's peak
+// resident memory while the transform is planned and the chain convolved. Then goal lines
+// ("met" / "NOT met", text only: the exit code stays 0, a timing is never a failure).
 //
 //   bench_workspace [--quick] [--samples S] [--json FILE]
 //
 // --quick (the ctest smoke test) halves the grids, uses 10^6 samples and the transform's
-// default padding. Timings are wall-clock on a shared machine; compare the ratios.
-#include <Eigen/Dense>
+// default padding; the time and memory goals, set for the full grids, are then not judged.
+// Timings are wall-clock on a shared machine; compare the ratios. --json FILE writes every
+// printed number.
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <complex>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -35,11 +37,13 @@
 #include "core/detail/parallel.hpp"
 #include "support/smoothing.hpp"
 
+#include "bench_json.hpp"
 #include "bench_support.hpp"
 #include "product_floor.hpp"
 
 namespace {
 
+using dmg::bench::fmtBytes;
 using dmg::bench::fmtTime;
 using dmg::bench::seconds;
 
@@ -47,11 +51,11 @@ using dmg::Field;
 using dmg::GridSpec;
 using Clock = std::chrono::steady_clock;
 using Complex = std::complex<float>;
-using Matrix = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic>;
 
 /// The FFTs and products the chain cannot avoid: N forward real FFTs of the padded frame per
-/// distinct factor, N inverse ones, radii·N_φ products of N×N complex matrices per product.
-/// No padding copies, interpolation or gathering (as bench_convolution's floor).
+/// distinct factor, N inverse ones, and per spectral product the t.products() N×N products of
+/// one multiply (real for N even, complex for N odd: bench/product_floor.hpp). No padding
+/// copies, interpolation or gathering (as bench_convolution's floor).
 struct Floor {
   double fft = 0, products = 0;
   double total() const { return fft + products; }
@@ -88,6 +92,7 @@ Floor timeFloor(const dmg::DmgFourier<float>& t, int forwards, int products) {
 struct Case {
   std::string name, file;
   int cells, n;
+  double goalSeconds = 0, goalBytes = 0;  // convolution time and peak RSS goals (0: none)
 };
 
 struct Row {
@@ -95,8 +100,16 @@ struct Row {
   GridSpec grid;
   std::vector<double> bruteSeconds;  // per distinct segment
   double plan = 0, chain = 0, boundary = 0, monteCarlo = 0;
+  double brute() const {
+    double s = 0;
+    for (double b : bruteSeconds) s += b;
+    return s;
+  }
   Floor floor;
-  int products = 0;
+  int products = 0;           // spectral products of the chain
+  std::size_t matrices = 0;   // N×N matrix products per spectral product (t.products())
+  double peakBytes = 0;       // the process's peak RSS over plan + chain; 0 if unknown
+  bool peakSinceReset = false;  // false: the process's peak so far (getrusage), not just this
   double smoothedR = 0, cellR = 0, massVsMc = 0, massVsCount = 0, coverage = 0, extra = 0;
   double noise = 0;
   std::uint64_t samples = 0;
@@ -123,8 +136,10 @@ Row runCase(const Case& c, bool quick, std::uint64_t samples) {
       densities.push_back(dmg::bruteForceDensity<float>(arm.segments[r.first], g));
     }));
   }
+  row.peakSinceReset = dmg::bench::resetPeakRss();
   std::unique_ptr<dmg::DmgFourier<float>> t;
   row.plan = seconds([&] { t = std::make_unique<dmg::DmgFourier<float>>(g, options.fourier); });
+  row.matrices = t->products();
   std::vector<const Field<float>*> factors;
   std::vector<int> counts;
   std::vector<double> scales;
@@ -139,6 +154,8 @@ Row runCase(const Case& c, bool quick, std::uint64_t samples) {
     const float total = static_cast<float>(arm.configurationCount());
     for (float& v : w.values()) v *= total;
   });
+  row.peakBytes =
+      row.peakSinceReset ? dmg::bench::peakSinceResetBytes() : dmg::bench::peakRssBytes();
   row.floor = timeFloor(*t, static_cast<int>(runs.size()), row.products);
   t.reset();
 
@@ -179,8 +196,8 @@ int main(int argc, char** argv) {
     }
   }
   if (samples == 0) samples = quick ? 1000000 : 100000000;
-  std::vector<Case> cases{{"VGT 12 = 6+6", "maps/arms/vgt12.yaml", 128, 10},
-                          {"revolute 6 = 3+3", "maps/arms/revolute6.yaml", 256, 60}};
+  std::vector<Case> cases{{"VGT 12 = 6+6", "maps/arms/vgt12.yaml", 128, 10, 0.3, 0},
+                          {"revolute 6 = 3+3", "maps/arms/revolute6.yaml", 256, 60, 3.0, 1.5e9}};
   if (quick)
     for (Case& c : cases) c.cells /= 2;
   const auto start = Clock::now();
@@ -190,8 +207,8 @@ int main(int argc, char** argv) {
 
   const dmg::ArmDensityOptions defaults;
   std::printf("Workspace densities: float, %u threads, padding %.0f, radial oversampling %.0f%s\n",
-              dmg::detail::workerCount(), quick ? 2.0 : defaults.fourier.padding,
-              quick ? 2.0 : defaults.fourier.radialOversampling, quick ? ", --quick" : "");
+              dmg::detail::workerCount(), defaults.fourier.padding,
+              defaults.fourier.radialOversampling, quick ? ", --quick" : "");
   std::printf("\n1. Accuracy against Monte Carlo of the whole arm (%.3g samples, same grid)\n",
               static_cast<double>(samples));
   std::printf("%-18s %-12s %10s %10s %9s %9s %9s %9s %8s\n", "arm", "grid", "smooth r", "cell r",
@@ -205,50 +222,108 @@ int main(int argc, char** argv) {
   std::printf("boundary: MC-occupied samples marked reachable; extra: other marked samples, "
               "per MC-occupied one;\nnoise: -min/max of the boundary convolution\n");
 
-  std::printf("\n2. Time (one run)\n");
-  std::printf("%-18s %10s %9s %10s %10s %10s %8s | %9s %9s %9s\n", "arm", "brute/seg", "plan",
-              "convolve", "floor", "boundary", "products", "conv/flr", "fft", "prod");
+  std::printf("\n2. Time (one run) and memory\n");
+  std::printf("%-18s %15s %9s %9s %9s %9s %10s %8s %8s | %8s %9s %9s\n", "arm", "brute/seg",
+              "plan", "convolve", "peak RSS", "floor", "boundary", "spectral", "NxN", "conv/flr",
+              "fft", "prod");
   for (const Row& r : rows) {
     std::string brute;
     for (double s : r.bruteSeconds) brute += (brute.empty() ? "" : "+") + fmtTime(s);
-    std::printf("%-18s %10s %9s %10s %10s %10s %8d | %8.2fx %9s %9s\n", r.name.c_str(),
+    std::printf("%-18s %15s %9s %9s %9s %9s %10s %8d %8zu | %7.2fx %9s %9s\n", r.name.c_str(),
                 brute.c_str(), fmtTime(r.plan).c_str(), fmtTime(r.chain).c_str(),
+                r.peakBytes > 0 ? fmtBytes(r.peakBytes).c_str() : "n/a",
                 fmtTime(r.floor.total()).c_str(), fmtTime(r.boundary).c_str(), r.products,
-                r.chain / r.floor.total(), fmtTime(r.floor.fft).c_str(),
+                r.matrices, r.chain / r.floor.total(), fmtTime(r.floor.fft).c_str(),
                 fmtTime(r.floor.products).c_str());
   }
-  std::printf("convolve: forward of each distinct segment, the products, one inverse (plan not "
-              "included);\nfloor: those FFTs and NxN products alone; paper: 35 s and 15 min "
-              "on a 250-MHz workstation\n");
-  std::printf("\nRun time: %.1f s\n", runTime);
+  std::printf("convolve: forward of each distinct segment, the spectral products, one inverse "
+              "(plan not included);\npeak RSS: the process's resident peak while planning and "
+              "convolving (VmHWM reset before the plan%s);\nspectral: products in the chain; "
+              "NxN: matrix products per spectral product (real for N even, complex for N odd);\n"
+              "floor: those FFTs and NxN products alone; paper: 35 s and 15 min on a 250-MHz "
+              "workstation\n",
+              rows.empty() || rows.front().peakSinceReset ? ""
+                                                          : "; not resettable here: the "
+                                                            "process's peak so far");
 
-  if (!jsonPath.empty()) {
-    nlohmann::json out;
-    for (const Row& r : rows)
-      out["cases"].push_back({{"arm", r.name},
-                              {"grid", {r.grid.nx, r.grid.ny, r.grid.orientations}},
-                              {"cell", r.grid.cell},
-                              {"samples", r.samples},
-                              {"smoothed_r", r.smoothedR},
-                              {"cell_r", r.cellR},
-                              {"mass_over_mc", r.massVsMc},
-                              {"mass_over_count", r.massVsCount},
-                              {"boundary_coverage", r.coverage},
-                              {"boundary_extra", r.extra},
-                              {"boundary_noise", r.noise},
-                              {"brute_force_s", r.bruteSeconds},
-                              {"plan_s", r.plan},
-                              {"convolve_s", r.chain},
-                              {"floor_s", r.floor.total()},
-                              {"boundary_s", r.boundary},
-                              {"monte_carlo_s", r.monteCarlo}});
-    out["run_seconds"] = runTime;
-    std::ofstream file(jsonPath);
-    file << out.dump(2) << '\n';
-    if (!file) {
-      std::fprintf(stderr, "bench_workspace: cannot write %s\n", jsonPath.c_str());
-      return 1;
+  // Goals: text only, a timing is never a failure.
+  nlohmann::json goals = nlohmann::json::array();
+  auto goal = [&](const std::string& text, const char* verdict, const std::string& measured,
+                  double value) {
+    std::printf("Goal %s: %s, %s\n", text.c_str(), verdict, measured.c_str());
+    goals.push_back(
+        {{"goal", text}, {"verdict", verdict}, {"measured", measured}, {"value", value}});
+  };
+  auto verdict = [](bool met) { return met ? "met" : "NOT met"; };
+  std::printf("\n");
+  char buf[160];
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Row& r = rows[i];
+    const Case& c = cases[i];
+    const std::string grid = std::to_string(r.grid.nx) + "x" + std::to_string(r.grid.ny) + "x" +
+                             std::to_string(r.grid.orientations);
+    const std::string where = r.name + " " + grid;
+    if (c.goalSeconds > 0) {
+      std::snprintf(buf, sizeof buf, "%s (brute force + plan + convolve: %s)%s",
+                    fmtTime(r.chain).c_str(), fmtTime(r.brute() + r.plan + r.chain).c_str(),
+                    quick ? " at --quick's halved grid" : "");
+      char text[96];
+      std::snprintf(text, sizeof text, "%s convolve <= %g s", where.c_str(), c.goalSeconds);
+      goal(text, quick ? "not judged (--quick)" : verdict(r.chain <= c.goalSeconds), buf, r.chain);
     }
+    if (c.goalBytes > 0) {
+      char text[96];
+      std::snprintf(text, sizeof text, "%s peak RSS <= %s", where.c_str(),
+                    fmtBytes(c.goalBytes).c_str());
+      const bool known = r.peakBytes > 0;
+      const char* v = quick    ? "not judged (--quick)"
+                      : !known ? "not measured"
+                               : verdict(r.peakBytes <= c.goalBytes);
+      goal(text, v, known ? fmtBytes(r.peakBytes) : std::string("n/a"), r.peakBytes);
+    }
+    const double massOff = std::abs(r.massVsCount - 1);
+    std::snprintf(buf, sizeof buf, "mass/K^m = %.4f (off by %.3f%%)", r.massVsCount, 100 * massOff);
+    goal(where + " mass within 0.3% of K^m", verdict(massOff <= 0.003), buf, r.massVsCount);
+    std::snprintf(buf, sizeof buf, "%.3g (%.3f%%) vs %.3g Monte Carlo samples", r.smoothedR,
+                  100 * r.smoothedR, static_cast<double>(r.samples));
+    goal(where + " smoothed r <= 0.5%", verdict(r.smoothedR <= 0.005), buf, r.smoothedR);
   }
-  return 0;
+  const double processPeak = dmg::bench::peakRssBytes();
+  std::printf("\nPeak RSS of the whole process: %s (includes Monte Carlo and the boundary mode)\n",
+              processPeak > 0 ? fmtBytes(processPeak).c_str() : "n/a");
+  std::printf("Run time: %.1f s\n", runTime);
+
+  nlohmann::json out;
+  for (const Row& r : rows)
+    out["cases"].push_back({{"arm", r.name},
+                            {"grid", {r.grid.nx, r.grid.ny, r.grid.orientations}},
+                            {"cell", r.grid.cell},
+                            {"samples", r.samples},
+                            {"smoothed_r", r.smoothedR},
+                            {"cell_r", r.cellR},
+                            {"mass_over_mc", r.massVsMc},
+                            {"mass_over_count", r.massVsCount},
+                            {"boundary_coverage", r.coverage},
+                            {"boundary_extra", r.extra},
+                            {"boundary_noise", r.noise},
+                            {"brute_force_s", r.bruteSeconds},
+                            {"plan_s", r.plan},
+                            {"convolve_s", r.chain},
+                            {"peak_rss_bytes", r.peakBytes},
+                            {"peak_rss_since_reset", r.peakSinceReset},
+                            {"spectral_products", r.products},
+                            {"matrix_products_each", r.matrices},
+                            {"product_kind", dmg::bench::productKind(r.grid.orientations)},
+                            {"floor_s", r.floor.total()},
+                            {"floor_fft_s", r.floor.fft},
+                            {"floor_products_s", r.floor.products},
+                            {"convolve_over_floor", r.chain / r.floor.total()},
+                            {"boundary_s", r.boundary},
+                            {"monte_carlo_s", r.monteCarlo}});
+  out["goals"] = goals;
+  out["quick"] = quick;
+  out["threads"] = dmg::detail::workerCount();
+  out["peak_rss_bytes"] = processPeak;
+  out["run_seconds"] = runTime;
+  return dmg::bench::writeJson(jsonPath, out, "bench_workspace") ? 0 : 1;
 }
