@@ -31,6 +31,7 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -273,12 +274,6 @@ json rowJson(const Row& r) {
           {"mass_rotate_over_inputs", r.massRotate / r.massInputs}};
 }
 
-/// Prints one goal line and records it.
-void goal(json& out, const std::string& text, bool met, const std::string& measured, double value) {
-  std::printf("Goal %s: %s, %s\n", text.c_str(), met ? "met" : "NOT met", measured.c_str());
-  out["goals"].push_back({{"goal", text}, {"met", met}, {"measured", measured}, {"value", value}});
-}
-
 /// The row of `rows` where key(row) is largest.
 template <class Key>
 const Row& worst(const std::vector<const Row*>& rows, Key key) {
@@ -464,20 +459,24 @@ int main(int argc, char** argv) {
 
   // ---- goals (text only: a timing is never a failure) ----
   std::printf("\n");
-  out["goals"] = json::array();
+  json goals = json::array();
+  auto goal = [&](const std::string& text, std::optional<bool> met, const std::string& measured,
+                  double value) {
+    dmg::bench::printGoal(goals, text, met, measured, value, "not measured (--quick)");
+  };
   char buf[160];
   const Row* big = nullptr;
   for (const Row& r : smoothRows)
     if (r.grid.nx == 256 && r.grid.orientations == 60) big = &r;
   if (big) {
     std::snprintf(buf, sizeof buf, "%s (smooth fields)", fmtTime(big->dmg.convolve).c_str());
-    goal(out, "256x256x60 DMG convolve <= 0.5 s", big->dmg.convolve <= 0.5, buf,
+    goal("256x256x60 DMG convolve <= 0.5 s", big->dmg.convolve <= 0.5, buf,
          big->dmg.convolve);
     std::snprintf(buf, sizeof buf, "%.2fx", big->dmgOverFloor());
-    goal(out, "256x256x60 DMG within 2x of its floor", big->dmgOverFloor() <= 2, buf,
+    goal("256x256x60 DMG within 2x of its floor", big->dmgOverFloor() <= 2, buf,
          big->dmgOverFloor());
   } else {
-    std::printf("Goal 256x256x60 DMG convolve <= 0.5 s: not measured (--quick)\n");
+    goal("256x256x60 DMG convolve <= 0.5 s", std::nullopt, "no 256x256x60 row", 0);
   }
   struct Set {
     const char* name;
@@ -490,12 +489,12 @@ int main(int argc, char** argv) {
     for (const Row& r : *set.rows) rows.push_back(&r);
     const Row& wr = worst(rows, [](const Row& r) { return r.r; });
     std::snprintf(buf, sizeof buf, "largest %.2e (%s)", wr.r, label(wr.grid).c_str());
-    goal(out, std::string("r <= 1e-4 at every size, ") + set.name, wr.r <= 1e-4, buf, wr.r);
+    goal(std::string("r <= 1e-4 at every size, ") + set.name, wr.r <= 1e-4, buf, wr.r);
     auto massOff = [](const Row& r) { return std::abs(r.massRatio() - 1); };
     const Row& wm = worst(rows, massOff);
     std::snprintf(buf, sizeof buf, "largest %.4f%% (%s)", 100 * massOff(wm),
                   label(wm.grid).c_str());
-    goal(out, std::string("|mass(DMG)/mass(rotate) - 1| <= 0.2% at every size, ") + set.name,
+    goal(std::string("|mass(DMG)/mass(rotate) - 1| <= 0.2% at every size, ") + set.name,
          massOff(wm) <= 0.002, buf, massOff(wm));
   }
   {
@@ -506,10 +505,11 @@ int main(int argc, char** argv) {
     const Row& slowest = worst(rows, [](const Row& r) { return -r.rotateOverDmg(); });
     std::snprintf(buf, sizeof buf, "smallest rotate/DMG %.2fx (%s)", slowest.rotateOverDmg(),
                   label(slowest.grid).c_str());
-    goal(out, "DMG faster than rotate at every size >= 128x128x10", slowest.rotateOverDmg() > 1,
+    goal("DMG faster than rotate at every size >= 128x128x10", slowest.rotateOverDmg() > 1,
          buf, slowest.rotateOverDmg());
   }
 
+  out["goals"] = goals;
   const double rss = dmg::bench::peakRssBytes();
   std::printf("\nPeak RSS of the process: %s (includes rotate's buffers, the reference results and "
               "the split run's spectra)\n",

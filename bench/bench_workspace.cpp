@@ -24,6 +24,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -248,13 +250,10 @@ int main(int argc, char** argv) {
 
   // Goals: text only, a timing is never a failure.
   nlohmann::json goals = nlohmann::json::array();
-  auto goal = [&](const std::string& text, const char* verdict, const std::string& measured,
-                  double value) {
-    std::printf("Goal %s: %s, %s\n", text.c_str(), verdict, measured.c_str());
-    goals.push_back(
-        {{"goal", text}, {"verdict", verdict}, {"measured", measured}, {"value", value}});
+  auto goal = [&](const std::string& text, std::optional<bool> met, const std::string& measured,
+                  double value, const char* notJudged = "not judged (--quick)") {
+    dmg::bench::printGoal(goals, text, met, measured, value, notJudged);
   };
-  auto verdict = [](bool met) { return met ? "met" : "NOT met"; };
   std::printf("\n");
   char buf[160];
   for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -269,24 +268,25 @@ int main(int argc, char** argv) {
                     quick ? " at --quick's halved grid" : "");
       char text[96];
       std::snprintf(text, sizeof text, "%s convolve <= %g s", where.c_str(), c.goalSeconds);
-      goal(text, quick ? "not judged (--quick)" : verdict(r.chain <= c.goalSeconds), buf, r.chain);
+      goal(text, quick ? std::nullopt : std::optional<bool>(r.chain <= c.goalSeconds), buf,
+           r.chain);
     }
     if (c.goalBytes > 0) {
       char text[96];
       std::snprintf(text, sizeof text, "%s peak RSS <= %s", where.c_str(),
                     fmtBytes(c.goalBytes).c_str());
       const bool known = r.peakBytes > 0;
-      const char* v = quick    ? "not judged (--quick)"
-                      : !known ? "not measured"
-                               : verdict(r.peakBytes <= c.goalBytes);
-      goal(text, v, known ? fmtBytes(r.peakBytes) : std::string("n/a"), r.peakBytes);
+      const std::optional<bool> met =
+          quick || !known ? std::nullopt : std::optional<bool>(r.peakBytes <= c.goalBytes);
+      goal(text, met, known ? fmtBytes(r.peakBytes) : std::string("n/a"), r.peakBytes,
+           quick ? "not judged (--quick)" : "not measured");
     }
     const double massOff = std::abs(r.massVsCount - 1);
     std::snprintf(buf, sizeof buf, "mass/K^m = %.4f (off by %.3f%%)", r.massVsCount, 100 * massOff);
-    goal(where + " mass within 0.3% of K^m", verdict(massOff <= 0.003), buf, r.massVsCount);
+    goal(where + " mass within 0.3% of K^m", massOff <= 0.003, buf, r.massVsCount);
     std::snprintf(buf, sizeof buf, "%.3g (%.3f%%) vs %.3g Monte Carlo samples", r.smoothedR,
                   100 * r.smoothedR, static_cast<double>(r.samples));
-    goal(where + " smoothed r <= 0.5%", verdict(r.smoothedR <= 0.005), buf, r.smoothedR);
+    goal(where + " smoothed r <= 0.5%", r.smoothedR <= 0.005, buf, r.smoothedR);
   }
   const double processPeak = dmg::bench::peakRssBytes();
   std::printf("\nPeak RSS of the whole process: %s (includes Monte Carlo and the boundary mode)\n",
@@ -322,6 +322,8 @@ int main(int argc, char** argv) {
                             {"monte_carlo_s", r.monteCarlo}});
   out["goals"] = goals;
   out["quick"] = quick;
+  out["padding"] = defaults.fourier.padding;
+  out["radial_oversampling"] = defaults.fourier.radialOversampling;
   out["threads"] = dmg::detail::workerCount();
   out["peak_rss_bytes"] = processPeak;
   out["run_seconds"] = runTime;
