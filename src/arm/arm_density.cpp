@@ -158,6 +158,25 @@ Field<T> convolveChain(const DmgFourier<T>& transform, const std::vector<const F
       throw std::invalid_argument("convolveChain: expected counts >= 1, got " +
                                   std::to_string(counts[i]));
   }
+  // One product (two segments, or a run of two identical ones): the fused convolution, which
+  // never stores the inputs' polar spectra; the same numbers as forward, multiply, inverse.
+  const bool single = (factors.size() == 2 && counts[0] == 1 && counts[1] == 1) ||
+                      (factors.size() == 1 && counts[0] == 2);
+  if (single) {
+    Field<T> a = *factors[0];
+    scaleField(a, scales[0]);
+    Field<T> b = a;
+    if (factors.size() == 2) {
+      b = *factors[1];
+      scaleField(b, scales[1]);
+    }
+    if (progress)
+      for (std::size_t i = 0; i < factors.size(); ++i) progress->advance();
+    Field<T> out = transform.convolve(a, b);
+    if (progress) progress->advance();
+    if (convolutions) *convolutions = 1;
+    return out;
+  }
   int products = 0;
   auto mul = [&](const PolarSpectrum<T>& a, const PolarSpectrum<T>& b) {
     ++products;
