@@ -25,10 +25,11 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// Convolved tails are computed at padding 2, radial oversampling 2 (arm_density.hpp: the
-/// last percent of mass does not matter for relative weights, memory and time do); the code
-/// enters the cache digest so that a change of method makes old files stale.
-constexpr std::uint64_t kTailMethod = 0x7461696c2d320202ULL;
+/// Convolved tails are computed at the transform's defaults (padding 2, Keys' cubic kernel,
+/// fourier.hpp); the code enters the cache digest so that a change of method makes old files
+/// stale: 0x…2d320202 was the linear kernel at radial oversampling 2, whose caches are now
+/// recomputed.
+constexpr std::uint64_t kTailMethod = 0x7461696c2d330301ULL;
 
 /// Every configuration's end frame of one segment in its base frame, index = mixed radix;
 /// θ wrapped to (−π, π].
@@ -399,9 +400,7 @@ DensityIkSampler::DensityIkSampler(const Arm& arm, const IkOptions& options)
       if (tail.segments.size() == 1) {
         raw.push_back(bruteForceDensity<float>(tail.segments.front(), grids[i - 1], options.threads));
       } else {
-        ArmDensityOptions ao;
-        ao.fourier.padding = 2;
-        ao.fourier.radialOversampling = 2;
+        ArmDensityOptions ao;  // the transform's defaults (kTailMethod names them)
         ao.threads = options.threads;
         ao.progress = options.progress;
         raw.push_back(armDensity<float>(tail, grids[i - 1], ao));
