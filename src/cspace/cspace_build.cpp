@@ -392,7 +392,7 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
   storage->spec = plan.grid;
   storage->info = plan.info;
   storage->ownedClasses.assign(packedClassBytes(plan.grid.size()), 0);
-  if (options.storeOverlap) storage->ownedOverlap.assign(plan.grid.size(), 0.0f);
+  if (options.storeOverlap) storage->ownedOverlap.resize(plan.grid.size());  // unset: all written below
 
   std::vector<double> obstacles = rasterizeCoverage(world.obstacles, plan.frame);
   std::unique_ptr<Correlator> correlator;

@@ -2,6 +2,8 @@
 
 #include <fftw3.h>
 
+#include "dmg/transform/fourier.hpp"  // allocateLarge
+
 #include <mutex>
 #include <new>
 #include <stdexcept>
@@ -71,12 +73,20 @@ typename Fftw<T>::Complex* asFftw(std::complex<T>* p) {
 
 }  // namespace
 
+// Frames and spectra of the C-space build and the transforms are tens to hundreds of MB:
+// those come from allocateLarge (2 MiB-aligned, advised for transparent huge pages), whose
+// first touch costs a small fraction of 4 KiB pages' (large_buffer.cpp). 2 MiB alignment is
+// more than any FFTW plan asks, so plans made on fftw_malloc'ed arrays execute on them.
+constexpr std::size_t kLargeBytes = std::size_t(2) << 20;
+
 template <class V>
 FftBuffer<V>::FftBuffer(std::size_t n) : size_(n) {
   using T = typename Scalar<V>::type;
-  void* p = Fftw<T>::malloc(sizeof(V) * (n ? n : 1));
+  const std::size_t bytes = sizeof(V) * (n ? n : 1);
+  const bool large = bytes >= kLargeBytes;
+  void* p = large ? allocateLarge(bytes) : Fftw<T>::malloc(bytes);
   if (!p) throw std::bad_alloc();
-  data_.reset(static_cast<V*>(p));
+  data_ = std::unique_ptr<V[], Free>(static_cast<V*>(p), Free{large});
   zero();
 }
 
@@ -87,7 +97,8 @@ void FftBuffer<V>::zero() {
 
 template <class V>
 void FftBuffer<V>::Free::operator()(V* p) const {
-  Fftw<typename Scalar<V>::type>::free(p);
+  if (large) freeLarge(p);
+  else Fftw<typename Scalar<V>::type>::free(p);
 }
 
 template <class T>

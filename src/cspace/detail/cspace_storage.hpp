@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "dmg/cspace/cspace.hpp"
+#include "dmg/transform/fourier.hpp"  // LargeBufferAllocator
 
 namespace dmg {
 
@@ -38,8 +39,11 @@ struct OverlapGrid::Storage {
   /// Filled by summarizeClasses() once the classes are in place: blocks of 16³, then 4³.
   std::array<ClassSummary, 2> summaries;
 
-  std::vector<std::uint8_t> ownedClasses;
-  std::vector<float> ownedOverlap;
+  // Built grids: the overlap values are 4 bytes per sample (1.2 GB at 2048²×72), so both
+  // come in huge pages (first touch in 4 KiB pages cost seconds), and resize() leaves the
+  // overlap values unset: the build writes every one.
+  std::vector<std::uint8_t, detail::LargeBufferAllocator<std::uint8_t>> ownedClasses;
+  std::vector<float, detail::LargeBufferAllocator<float>> ownedOverlap;
   void* map = nullptr;  ///< the mmap of a loaded file
   std::size_t mapBytes = 0;
 

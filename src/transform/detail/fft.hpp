@@ -11,7 +11,7 @@
 
 namespace dmg::detail {
 
-/// FFTW-aligned storage. Value-initialised to zero.
+/// FFTW-aligned storage (huge-page advised from 2 MiB up). Value-initialised to zero.
 template <class V>
 class FftBuffer {
  public:
@@ -26,6 +26,7 @@ class FftBuffer {
 
  private:
   struct Free {
+    bool large = false;  ///< from allocateLarge, else fftw_malloc
     void operator()(V* p) const;
   };
   std::unique_ptr<V[], Free> data_;
