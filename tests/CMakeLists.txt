@@ -51,6 +51,7 @@ dmg_add_test(transform/test_paper_ansatz)
 dmg_add_test(transform/test_direct)
 dmg_add_test(transform/test_ansatz)
 dmg_add_test(transform/test_convolution)
+dmg_add_test(transform/test_fft)
 
 # geometry (checked against Boost.Geometry directly: the library keeps it private)
 dmg_add_test(geometry/test_geometry LIBS Boost::headers)

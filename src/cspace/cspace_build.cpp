@@ -210,7 +210,7 @@ KernelRasters kernelRasters(const Plan& p, double theta, const CspaceOptions& o)
 class Correlator {
  public:
   Correlator(const Plan& p, const std::vector<double>& obstacles)
-      : plan_(p), fft_(p.frame.ny, p.frame.nx) {
+      : plan_(p), fft_(p.frame.ny, p.frame.nx), band_(p.frame.ny, p.frame.nx, p.pad, p.pad) {
     detail::FftBuffer<double> frame(fft_.realSize());
     auto spectrum = [&](double threshold, bool binary) {
       for (std::size_t i = 0; i < obstacles.size(); ++i)
@@ -232,23 +232,27 @@ class Correlator {
   struct Buffers {
     detail::FftBuffer<double> real;
     detail::FftBuffer<Complex> half;
-    explicit Buffers(const detail::RealFft2D<double>& f) : real(f.realSize()), half(f.complexSize()) {}
+    detail::FftBuffer<double> band;    // a kernel's rows in the frame's width
+    detail::FftBuffer<Complex> work;   // the banded transform's scratch
+    Buffers(const detail::RealFft2D<double>& f, const detail::BandRealFft2D<double>& k)
+        : real(f.realSize()), half(f.complexSize()), band(k.bandSize()), work(k.workSize()) {}
   };
-  Buffers buffers() const { return Buffers(fft_); }
+  Buffers buffers() const { return Buffers(fft_, band_); }
   const detail::RealFft2D<double>& fft() const { return fft_; }
 
-  /// The half spectrum of a kernel raster placed with its reference pixel at frame index 0.
+  /// The half spectrum of a kernel raster placed with its reference pixel at frame index 0:
+  /// kernel row v is frame row v − pad (wrapping), the band the banded transform expects.
   void kernelSpectrum(const std::vector<double>& kernel, Buffers& b) const {
-    b.real.zero();
-    const int n = plan_.kernel.nx, pad = plan_.pad, fx = plan_.frame.nx, fy = plan_.frame.ny;
+    b.band.zero();
+    const int n = plan_.kernel.nx, pad = plan_.pad, fx = plan_.frame.nx;
     for (int v = 0; v < n; ++v)
       for (int u = 0; u < n; ++u) {
         const double value = kernel[static_cast<std::size_t>(v) * n + u];
         if (value == 0) continue;
-        const int x = (u - pad + fx) % fx, y = (v - pad + fy) % fy;
-        b.real[static_cast<std::size_t>(y) * fx + x] = value;
+        const int x = (u - pad + fx) % fx;
+        b.band[static_cast<std::size_t>(v) * fx + x] = value;
       }
-    fft_.forward(b.real.data(), b.half.data());
+    band_.forward(b.band.data(), b.half.data(), b.work.data());
   }
 
   /// b.half holds a kernel spectrum K̂; leaves Σ_y O(y)·K(y − x) in b.real (frame layout,
@@ -288,6 +292,7 @@ class Correlator {
  private:
   const Plan& plan_;
   detail::RealFft2D<double> fft_;
+  detail::BandRealFft2D<double> band_;  // kernel spectra (their rows are a band of the frame's)
   const detail::FftBuffer<Complex>& spectrum(Which w) const {
     return w == Coverage ? coverage_ : w == Touched ? touched_ : w == Half ? half_ : full_;
   }

@@ -4,6 +4,7 @@
 
 #include "dmg/transform/fourier.hpp"  // allocateLarge
 
+#include <algorithm>
 #include <mutex>
 #include <new>
 #include <stdexcept>
@@ -33,8 +34,16 @@ struct Fftw<float> {
   static Plan c2r(int r, int c, Complex* in, float* out, unsigned f) {
     return fftwf_plan_dft_c2r_2d(r, c, in, out, f);
   }
+  static Plan manyR2c(int n, int howmany, float* in, int idist, Complex* out, int odist, unsigned f) {
+    return fftwf_plan_many_dft_r2c(1, &n, howmany, in, nullptr, 1, idist, out, nullptr, 1, odist, f);
+  }
+  static Plan manyColumns(int n, int howmany, Complex* in, int istride, Complex* out, int ostride, unsigned f) {
+    return fftwf_plan_many_dft(1, &n, howmany, in, nullptr, istride, 1, out, nullptr, ostride, 1, FFTW_FORWARD, f);
+  }
   static void exec(Plan p, float* in, Complex* out) { fftwf_execute_dft_r2c(p, in, out); }
   static void exec(Plan p, Complex* in, float* out) { fftwf_execute_dft_c2r(p, in, out); }
+  static void exec(Plan p, Complex* in, Complex* out) { fftwf_execute_dft(p, in, out); }
+  static int alignment(const void* p) { return fftwf_alignment_of(static_cast<float*>(const_cast<void*>(p))); }
   static void destroy(Plan p) { fftwf_destroy_plan(p); }
 };
 
@@ -50,8 +59,16 @@ struct Fftw<double> {
   static Plan c2r(int r, int c, Complex* in, double* out, unsigned f) {
     return fftw_plan_dft_c2r_2d(r, c, in, out, f);
   }
+  static Plan manyR2c(int n, int howmany, double* in, int idist, Complex* out, int odist, unsigned f) {
+    return fftw_plan_many_dft_r2c(1, &n, howmany, in, nullptr, 1, idist, out, nullptr, 1, odist, f);
+  }
+  static Plan manyColumns(int n, int howmany, Complex* in, int istride, Complex* out, int ostride, unsigned f) {
+    return fftw_plan_many_dft(1, &n, howmany, in, nullptr, istride, 1, out, nullptr, ostride, 1, FFTW_FORWARD, f);
+  }
   static void exec(Plan p, double* in, Complex* out) { fftw_execute_dft_r2c(p, in, out); }
   static void exec(Plan p, Complex* in, double* out) { fftw_execute_dft_c2r(p, in, out); }
+  static void exec(Plan p, Complex* in, Complex* out) { fftw_execute_dft(p, in, out); }
+  static int alignment(const void* p) { return fftw_alignment_of(static_cast<double*>(const_cast<void*>(p))); }
   static void destroy(Plan p) { fftw_destroy_plan(p); }
 };
 
@@ -151,6 +168,109 @@ void RealFft2D<T>::inverse(std::complex<T>* in, T* out) const {
   Fftw<T>::exec(plans_->inverse, asFftw(in), out);
 }
 
+template <class T>
+struct BandRealFft2D<T>::Plans {
+  typename Fftw<T>::Plan rows = nullptr;  // r2c of the band's rows
+  // The columns' length-q FFTs write output rows k₂, k₂ + p, …: those start at k₂·halfCols
+  // complex values, whose alignment (as FFTW sees it) can differ between k₂, and a plan may
+  // only run on arrays of the alignment it was made for. One plan per alignment that occurs.
+  std::vector<std::pair<int, typename Fftw<T>::Plan>> columns;
+  int bandAlignment = 0, workAlignment = 0;
+};
+
+template <class T>
+BandRealFft2D<T>::BandRealFft2D(int rows, int cols, int below, int above)
+    : rows_(rows), cols_(cols), below_(below), above_(above), plans_(new Plans) {
+  if (rows < 1 || cols < 1 || below < 0 || above < 0 || below + above + 1 > rows)
+    throw std::invalid_argument("fft: expected positive sizes and a band of at most the rows, got " +
+                                std::to_string(rows) + "x" + std::to_string(cols) + " with rows −" +
+                                std::to_string(below) + "..+" + std::to_string(above));
+  const int band = bandRows(), h = halfCols();
+  q_ = rows;
+  for (int q = band; q < rows; ++q)
+    if (rows % q == 0) {
+      q_ = q;
+      break;
+    }
+  p_ = rows / q_;
+  // w^{n·k₂} with n·k₂ reduced modulo rows in integers, so the angle is exact before cos/sin.
+  twiddle_.resize(static_cast<std::size_t>(p_) * band);
+  for (int k2 = 0; k2 < p_; ++k2)
+    for (int n = -below; n <= above; ++n) {
+      long long e = static_cast<long long>(n) * k2 % rows;
+      if (e < 0) e += rows;
+      const double angle = -2.0 * 3.14159265358979323846 * static_cast<double>(e) / rows;
+      twiddle_[static_cast<std::size_t>(k2) * band + n + below] = std::complex<T>(std::polar(1.0, angle));
+    }
+
+  FftBuffer<T> bandBuffer(bandSize());
+  FftBuffer<std::complex<T>> out(complexSize()), work(workSize());
+  std::complex<T>* spectra = work.data();
+  // With p = 1 the columns are transformed in place in `out`; else from a q-row scratch.
+  std::complex<T>* columnsIn = p_ == 1 ? out.data() : work.data() + static_cast<std::size_t>(band) * h;
+  std::lock_guard<std::mutex> lock(plannerMutex());
+  plans_->bandAlignment = Fftw<T>::alignment(bandBuffer.data());
+  plans_->workAlignment = Fftw<T>::alignment(work.data());
+  plans_->rows = Fftw<T>::manyR2c(cols, band, bandBuffer.data(), cols, asFftw(spectra), h,
+                                  FFTW_ESTIMATE | FFTW_DESTROY_INPUT);
+  if (!plans_->rows) throw std::runtime_error("fft: FFTW could not plan");
+  for (int k2 = 0; k2 < p_; ++k2) {
+    std::complex<T>* o = out.data() + static_cast<std::size_t>(k2) * h;
+    const int a = Fftw<T>::alignment(o);
+    bool known = false;
+    for (const auto& c : plans_->columns) known = known || c.first == a;
+    if (known) continue;
+    const auto plan = Fftw<T>::manyColumns(q_, h, asFftw(p_ == 1 ? o : columnsIn), h, asFftw(o), p_ * h,
+                                           FFTW_ESTIMATE | FFTW_DESTROY_INPUT);
+    if (!plan) throw std::runtime_error("fft: FFTW could not plan");
+    plans_->columns.emplace_back(a, plan);
+  }
+}
+
+template <class T>
+BandRealFft2D<T>::~BandRealFft2D() {
+  std::lock_guard<std::mutex> lock(plannerMutex());
+  if (plans_->rows) Fftw<T>::destroy(plans_->rows);
+  for (const auto& c : plans_->columns) Fftw<T>::destroy(c.second);
+}
+
+template <class T>
+std::size_t BandRealFft2D<T>::workSize() const {
+  const std::size_t h = halfCols();
+  return static_cast<std::size_t>(bandRows()) * h + (p_ == 1 ? 0 : static_cast<std::size_t>(q_) * h);
+}
+
+template <class T>
+void BandRealFft2D<T>::forward(T* band, std::complex<T>* out, std::complex<T>* work) const {
+  if (Fftw<T>::alignment(band) != plans_->bandAlignment || Fftw<T>::alignment(work) != plans_->workAlignment)
+    throw std::invalid_argument("fft: band or work buffer not aligned as planned (use FftBuffer)");
+  const int n = bandRows(), h = halfCols();
+  std::complex<T>* spectra = work;  // the band's row spectra, band row r = frame row r − below
+  Fftw<T>::exec(plans_->rows, band, asFftw(spectra));
+  std::complex<T>* columns = p_ == 1 ? out : work + static_cast<std::size_t>(n) * h;
+  for (int k2 = 0; k2 < p_; ++k2) {
+    // Row q of the length-q input is frame row n ≡ q (mod q): the band's row n, twiddled.
+    for (int q = 0; q < q_; ++q) {
+      std::complex<T>* dst = columns + static_cast<std::size_t>(q) * h;
+      const int row = q <= above_ ? q : q - q_;
+      if (row < -below_) {
+        std::fill(dst, dst + h, std::complex<T>(0));
+        continue;
+      }
+      const std::complex<T> w = twiddle_[static_cast<std::size_t>(k2) * n + row + below_];
+      const std::complex<T>* src = spectra + static_cast<std::size_t>(row + below_) * h;
+      for (int c = 0; c < h; ++c) dst[c] = src[c] * w;
+    }
+    std::complex<T>* o = out + static_cast<std::size_t>(k2) * h;
+    const int a = Fftw<T>::alignment(o);
+    typename Fftw<T>::Plan plan = nullptr;
+    for (const auto& c : plans_->columns)
+      if (c.first == a) plan = c.second;
+    if (!plan) throw std::invalid_argument("fft: output buffer not aligned as planned (use FftBuffer)");
+    Fftw<T>::exec(plan, asFftw(columns), asFftw(o));
+  }
+}
+
 int goodFftSize(int n) {
   if (n < 1) return 1;
   for (int m = n;; ++m) {
@@ -167,5 +287,7 @@ template class FftBuffer<std::complex<float>>;
 template class FftBuffer<std::complex<double>>;
 template class RealFft2D<float>;
 template class RealFft2D<double>;
+template class BandRealFft2D<float>;
+template class BandRealFft2D<double>;
 
 }  // namespace dmg::detail
