@@ -168,16 +168,23 @@ void RealFft2D<T>::inverse(std::complex<T>* in, T* out) const {
   Fftw<T>::exec(plans_->inverse, asFftw(in), out);
 }
 
+namespace {
+/// The columns' FFT length of a band of `band` rows: the smallest divisor of rows >= band.
+int columnLength(int rows, int band) {
+  for (int q = std::max(band, 1); q < rows; ++q)
+    if (rows % q == 0) return q;
+  return rows;
+}
+}  // namespace
+
 template <class T>
 struct BandRealFft2D<T>::Plans {
-  typename Fftw<T>::Plan rows = nullptr;  // r2c of the band's rows
-  // The columns' length-q FFTs write output rows k₂, k₂ + p, …: those start at k₂·halfCols
-  // complex values, whose alignment (as FFTW sees it) can differ between k₂, and a plan may
-  // only run on arrays of the alignment it was made for. One plan per alignment that occurs.
-  std::vector<std::pair<int, typename Fftw<T>::Plan>> columns;
-  int bandAlignment = 0, workAlignment = 0;
+  typename Fftw<T>::Plan rows = nullptr;     // r2c of the band's rows
+  typename Fftw<T>::Plan columns = nullptr;  // length-q FFTs of a block's columns, in place
+  int bandAlignment = 0, workAlignment = 0;  // of the arrays planned with
 };
 
+// work = [the band's row spectra: bandRows() rows | a block: q rows], halfCols() values each.
 template <class T>
 BandRealFft2D<T>::BandRealFft2D(int rows, int cols, int below, int above)
     : rows_(rows), cols_(cols), below_(below), above_(above), plans_(new Plans) {
@@ -186,12 +193,7 @@ BandRealFft2D<T>::BandRealFft2D(int rows, int cols, int below, int above)
                                 std::to_string(rows) + "x" + std::to_string(cols) + " with rows −" +
                                 std::to_string(below) + "..+" + std::to_string(above));
   const int band = bandRows(), h = halfCols();
-  q_ = rows;
-  for (int q = band; q < rows; ++q)
-    if (rows % q == 0) {
-      q_ = q;
-      break;
-    }
+  q_ = columnLength(rows, band);
   p_ = rows / q_;
   // w^{n·k₂} with n·k₂ reduced modulo rows in integers, so the angle is exact before cos/sin.
   twiddle_.resize(static_cast<std::size_t>(p_) * band);
@@ -204,71 +206,69 @@ BandRealFft2D<T>::BandRealFft2D(int rows, int cols, int below, int above)
     }
 
   FftBuffer<T> bandBuffer(bandSize());
-  FftBuffer<std::complex<T>> out(complexSize()), work(workSize());
-  std::complex<T>* spectra = work.data();
-  // With p = 1 the columns are transformed in place in `out`; else from a q-row scratch.
-  std::complex<T>* columnsIn = p_ == 1 ? out.data() : work.data() + static_cast<std::size_t>(band) * h;
+  FftBuffer<std::complex<T>> work(workSize());
+  std::complex<T>* block = work.data() + static_cast<std::size_t>(band) * h;
   std::lock_guard<std::mutex> lock(plannerMutex());
   plans_->bandAlignment = Fftw<T>::alignment(bandBuffer.data());
   plans_->workAlignment = Fftw<T>::alignment(work.data());
-  plans_->rows = Fftw<T>::manyR2c(cols, band, bandBuffer.data(), cols, asFftw(spectra), h,
+  plans_->rows = Fftw<T>::manyR2c(cols, band, bandBuffer.data(), cols, asFftw(work.data()), h,
                                   FFTW_ESTIMATE | FFTW_DESTROY_INPUT);
-  if (!plans_->rows) throw std::runtime_error("fft: FFTW could not plan");
-  for (int k2 = 0; k2 < p_; ++k2) {
-    std::complex<T>* o = out.data() + static_cast<std::size_t>(k2) * h;
-    const int a = Fftw<T>::alignment(o);
-    bool known = false;
-    for (const auto& c : plans_->columns) known = known || c.first == a;
-    if (known) continue;
-    const auto plan = Fftw<T>::manyColumns(q_, h, asFftw(p_ == 1 ? o : columnsIn), h, asFftw(o), p_ * h,
-                                           FFTW_ESTIMATE | FFTW_DESTROY_INPUT);
-    if (!plan) throw std::runtime_error("fft: FFTW could not plan");
-    plans_->columns.emplace_back(a, plan);
-  }
+  plans_->columns = Fftw<T>::manyColumns(q_, h, asFftw(block), h, asFftw(block), h, FFTW_ESTIMATE);
+  if (!plans_->rows || !plans_->columns) throw std::runtime_error("fft: FFTW could not plan");
 }
 
 template <class T>
 BandRealFft2D<T>::~BandRealFft2D() {
   std::lock_guard<std::mutex> lock(plannerMutex());
   if (plans_->rows) Fftw<T>::destroy(plans_->rows);
-  for (const auto& c : plans_->columns) Fftw<T>::destroy(c.second);
+  if (plans_->columns) Fftw<T>::destroy(plans_->columns);
 }
 
 template <class T>
-std::size_t BandRealFft2D<T>::workSize() const {
-  const std::size_t h = halfCols();
-  return static_cast<std::size_t>(bandRows()) * h + (p_ == 1 ? 0 : static_cast<std::size_t>(q_) * h);
+std::size_t BandRealFft2D<T>::workSize(int rows, int cols, int below, int above) {
+  const int band = below + above + 1;
+  return static_cast<std::size_t>(band + columnLength(rows, band)) * (cols / 2 + 1);
+}
+
+template <class T>
+void BandRealFft2D<T>::transformRows(T* band, std::complex<T>* work) const {
+  if (Fftw<T>::alignment(band) != plans_->bandAlignment || Fftw<T>::alignment(work) != plans_->workAlignment)
+    throw std::invalid_argument("fft: band or work buffer not aligned as planned (use FftBuffer)");
+  Fftw<T>::exec(plans_->rows, band, asFftw(work));
+}
+
+template <class T>
+std::complex<T>* BandRealFft2D<T>::transformBlock(int k2, std::complex<T>* work) const {
+  const int n = bandRows(), h = halfCols();
+  const std::complex<T>* spectra = work;  // band row r = frame row r − below
+  std::complex<T>* block = work + static_cast<std::size_t>(n) * h;
+  // Block row q is the sum over the frame rows ≡ q (mod q): the band's row, twiddled, or 0.
+  for (int q = 0; q < q_; ++q) {
+    std::complex<T>* dst = block + static_cast<std::size_t>(q) * h;
+    const int row = q <= above_ ? q : q - q_;
+    if (row < -below_) {
+      std::fill(dst, dst + h, std::complex<T>(0));
+      continue;
+    }
+    const std::complex<T> w = twiddle_[static_cast<std::size_t>(k2) * n + row + below_];
+    const std::complex<T>* src = spectra + static_cast<std::size_t>(row + below_) * h;
+    // The product written out: std::complex's also checks for NaN (Annex G), which keeps
+    // this loop from vectorising.
+    const T wr = w.real(), wi = w.imag();
+    for (int c = 0; c < h; ++c)
+      dst[c] = {src[c].real() * wr - src[c].imag() * wi, src[c].real() * wi + src[c].imag() * wr};
+  }
+  Fftw<T>::exec(plans_->columns, asFftw(block), asFftw(block));
+  return block;
 }
 
 template <class T>
 void BandRealFft2D<T>::forward(T* band, std::complex<T>* out, std::complex<T>* work) const {
-  if (Fftw<T>::alignment(band) != plans_->bandAlignment || Fftw<T>::alignment(work) != plans_->workAlignment)
-    throw std::invalid_argument("fft: band or work buffer not aligned as planned (use FftBuffer)");
-  const int n = bandRows(), h = halfCols();
-  std::complex<T>* spectra = work;  // the band's row spectra, band row r = frame row r − below
-  Fftw<T>::exec(plans_->rows, band, asFftw(spectra));
-  std::complex<T>* columns = p_ == 1 ? out : work + static_cast<std::size_t>(n) * h;
-  for (int k2 = 0; k2 < p_; ++k2) {
-    // Row q of the length-q input is frame row n ≡ q (mod q): the band's row n, twiddled.
-    for (int q = 0; q < q_; ++q) {
-      std::complex<T>* dst = columns + static_cast<std::size_t>(q) * h;
-      const int row = q <= above_ ? q : q - q_;
-      if (row < -below_) {
-        std::fill(dst, dst + h, std::complex<T>(0));
-        continue;
-      }
-      const std::complex<T> w = twiddle_[static_cast<std::size_t>(k2) * n + row + below_];
-      const std::complex<T>* src = spectra + static_cast<std::size_t>(row + below_) * h;
-      for (int c = 0; c < h; ++c) dst[c] = src[c] * w;
-    }
-    std::complex<T>* o = out + static_cast<std::size_t>(k2) * h;
-    const int a = Fftw<T>::alignment(o);
-    typename Fftw<T>::Plan plan = nullptr;
-    for (const auto& c : plans_->columns)
-      if (c.first == a) plan = c.second;
-    if (!plan) throw std::invalid_argument("fft: output buffer not aligned as planned (use FftBuffer)");
-    Fftw<T>::exec(plan, asFftw(columns), asFftw(o));
-  }
+  const std::size_t h = halfCols();
+  forEachBlock(band, work, [&](int k2, const std::complex<T>* rows) {
+    for (int k1 = 0; k1 < q_; ++k1)
+      std::copy(rows + k1 * h, rows + (k1 + 1) * h, out + (k2 + static_cast<std::size_t>(p_) * k1) * h);
+  });
 }
 
 int goodFftSize(int n) {

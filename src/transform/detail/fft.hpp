@@ -69,11 +69,14 @@ class RealFft2D {
 /// 0). Why: a full 2-D FFT transforms every row although only the band's are nonzero, and
 /// its column FFTs are as long as the frame although each column has only the band's
 /// entries. Here the rows' r2c runs on the band rows only, and the columns use the pruned
-/// DFT: with rows = P·Q and Q >= band rows, output row k = P·k₁ + k₂ is
-///     X[P·k₁ + k₂] = Σ_{n=−below}^{above} (x[n]·w^{n·k₂}) · w_Q^{(n mod Q)·k₁},  w = e^{−2πi/rows},
-/// so each k₂ is one twiddle of the band and FFTs of length Q instead of rows: rows·log Q
+/// DFT: with rows = p·q and q >= band rows, output row k = k₂ + p·k₁ is
+///     X[k₂ + p·k₁] = Σ_{n=−below}^{above} (x[n]·w^{n·k₂}) · w_q^{(n mod q)·k₁},  w = e^{−2πi/rows},
+/// so each k₂ is one twiddle of the band and FFTs of length q instead of rows: rows·log q
 /// instead of rows·log(rows), in cache. Measured on a 2160² frame with a 113-row band:
 /// about 15 ms instead of 60 for the full transform.
+///
+/// The spectrum comes in p blocks of q rows (forEachBlock), so that a caller who only
+/// multiplies it into something (a correlation) never writes or reads it whole.
 template <class T>
 class BandRealFft2D {
  public:
@@ -84,18 +87,32 @@ class BandRealFft2D {
 
   int bandRows() const { return below_ + above_ + 1; }
   int halfCols() const { return cols_ / 2 + 1; }
+  int blocks() const { return p_; }     ///< p
+  int blockRows() const { return q_; }  ///< q
   /// Reals of the band: band row r is frame row r − below (mod rows), `cols` values each.
   std::size_t bandSize() const { return static_cast<std::size_t>(bandRows()) * cols_; }
   std::size_t complexSize() const { return static_cast<std::size_t>(rows_) * halfCols(); }
-  /// Complex scratch values forward() needs.
-  std::size_t workSize() const;
+  /// Complex scratch values the transforms need.
+  std::size_t workSize() const { return workSize(rows_, cols_, below_, above_); }
+  /// The same without planning (memory estimates).
+  static std::size_t workSize(int rows, int cols, int below, int above);
 
-  /// Thread-safe. The half spectrum of the frame the band describes, as RealFft2D::forward
-  /// gives it. `band`, `out` and `work` are FftBuffers of bandSize(), complexSize() and
-  /// workSize(); `band` may be destroyed.
+  /// Thread-safe. Calls block(k₂, rows) for k₂ = 0..p−1, where `rows` holds q rows of
+  /// halfCols() values, its row k₁ being row k₂ + p·k₁ of the half spectrum that
+  /// RealFft2D::forward gives for the frame. `band` and `work` are FftBuffers of bandSize()
+  /// and workSize(); `band` may be destroyed, `rows` lives until block returns.
+  template <class Block>
+  void forEachBlock(T* band, std::complex<T>* work, Block&& block) const {
+    transformRows(band, work);
+    for (int k2 = 0; k2 < p_; ++k2) block(k2, static_cast<const std::complex<T>*>(transformBlock(k2, work)));
+  }
+  /// Thread-safe. The whole half spectrum into `out` (complexSize()).
   void forward(T* band, std::complex<T>* out, std::complex<T>* work) const;
 
  private:
+  void transformRows(T* band, std::complex<T>* work) const;
+  std::complex<T>* transformBlock(int k2, std::complex<T>* work) const;
+
   struct Plans;
   int rows_, cols_, below_, above_;
   int q_ = 0, p_ = 0;                     // rows = p·q, q >= bandRows()
