@@ -138,12 +138,19 @@ MemoryEstimate estimate(const Plan& p, bool storeOverlap) {
   m.result = packedClassBytes(samples) + (storeOverlap ? samples * sizeof(float) : 0);
   const std::size_t real = static_cast<std::size_t>(p.frame.nx) * p.frame.ny * sizeof(double);
   const std::size_t half = static_cast<std::size_t>(p.frame.ny) * (p.frame.nx / 2 + 1) * sizeof(Complex);
-  m.working = 2 * real      // the obstacle raster and an FFT frame while its spectra are made
-              + 4 * half    // spectra of the obstacles' coverage and 3 thresholded rasters
-              + p.threads * (real + 2 * half + p.grid.sliceSize());  // per worker: FFT buffers, classes
+  // The banded kernel transform's buffers (Correlator::Buffers::band and work).
+  const std::size_t band = (2 * static_cast<std::size_t>(p.pad) + 1) * p.frame.nx * sizeof(double) +
+                           detail::BandRealFft2D<double>::workSize(p.frame.ny, p.frame.nx, p.pad, p.pad) * sizeof(Complex);
+  const std::size_t spectra = (storeOverlap ? 4 : 3) * half;  // the obstacles' (Correlator)
+  // Two phases: the spectra are made from the obstacle raster, one frame per thread; the
+  // raster is freed before the workers allocate their FFT buffers and a slice of classes.
+  const std::size_t setup = real + std::min<std::size_t>(p.threads, 4) * real;
+  const std::size_t workers = p.threads * (real + half + band + p.grid.sliceSize());
+  m.working = spectra + std::max(setup, workers);
   if (p.info.method == OverlapMethod::Dmg)
     m.working += p.polar.points() * sizeof(Complex) + p.polar.bins() * 4 * sizeof(detail::Tap<float>);
-  if (p.info.method == OverlapMethod::Direct) m.working += 4 * real;
+  if (p.info.method == OverlapMethod::Direct)  // no FFT: the raster, 4 thresholded, 4 slices per worker
+    m.working = 5 * real + p.threads * (4 * sizeof(double) + 1) * p.grid.sliceSize();
   return m;
 }
 
@@ -206,23 +213,42 @@ KernelRasters kernelRasters(const Plan& p, double theta, const CspaceOptions& o)
   return k;
 }
 
+/// a·conj(b), written out: std::complex's product also checks for NaN (Annex G), a branch
+/// per value in loops that are memory-bound otherwise.
+inline Complex timesConj(const Complex& a, const Complex& b) {
+  return {a.real() * b.real() + a.imag() * b.imag(), a.imag() * b.real() - a.real() * b.imag()};
+}
+
 /// FFT correlation of kernels with the obstacle rasters (double precision throughout).
 class Correlator {
  public:
-  Correlator(const Plan& p, const std::vector<double>& obstacles)
+  /// The obstacles' spectra: their coverage (only when c is wanted) and the three
+  /// thresholded rasters, one per thread at a time. Each is stored divided by the frame
+  /// size, the inverse FFT's missing factor, so that no product pays for it again.
+  Correlator(const Plan& p, const std::vector<double>& obstacles, bool coverage)
       : plan_(p), fft_(p.frame.ny, p.frame.nx), band_(p.frame.ny, p.frame.nx, p.pad, p.pad) {
-    detail::FftBuffer<double> frame(fft_.realSize());
-    auto spectrum = [&](double threshold, bool binary) {
-      for (std::size_t i = 0; i < obstacles.size(); ++i)
-        frame[i] = binary ? (obstacles[i] > threshold ? 1.0 : 0.0) : obstacles[i];
-      detail::FftBuffer<Complex> s(fft_.complexSize());
-      fft_.forward(frame.data(), s.data());
-      return s;
+    struct Job {
+      Which which;
+      double threshold;  // below 0: the coverage itself
     };
-    coverage_ = spectrum(0, false);
-    touched_ = spectrum(kTouchedCoverage, true);
-    half_ = spectrum(kHalf, true);
-    full_ = spectrum(kFullCoverage, true);
+    std::vector<Job> jobs{{Touched, kTouchedCoverage}, {Half, kHalf}, {Full, kFullCoverage}};
+    if (coverage) jobs.push_back({Coverage, -1});
+    for (const Job& job : jobs) spectra_[job.which] = detail::FftBuffer<Complex>(fft_.complexSize());
+    const double scale = 1.0 / (static_cast<double>(p.frame.nx) * p.frame.ny);
+    detail::parallelFor(
+        static_cast<long>(jobs.size()),
+        [&](long begin, long end) {
+          detail::FftBuffer<double> frame(fft_.realSize());
+          for (long n = begin; n < end; ++n) {
+            const double t = jobs[n].threshold;
+            for (std::size_t i = 0; i < obstacles.size(); ++i)
+              frame[i] = t < 0 ? obstacles[i] : obstacles[i] > t ? 1.0 : 0.0;
+            detail::FftBuffer<Complex>& s = spectra_[jobs[n].which];
+            fft_.forward(frame.data(), s.data());
+            for (std::size_t i = 0; i < s.size(); ++i) s[i] *= scale;
+          }
+        },
+        p.threads);
   }
 
   enum Which { Coverage, Touched, Half, Full };
@@ -238,11 +264,41 @@ class Correlator {
         : real(f.realSize()), half(f.complexSize()), band(k.bandSize()), work(k.workSize()) {}
   };
   Buffers buffers() const { return Buffers(fft_, band_); }
-  const detail::RealFft2D<double>& fft() const { return fft_; }
 
-  /// The half spectrum of a kernel raster placed with its reference pixel at frame index 0:
-  /// kernel row v is frame row v − pad (wrapping), the band the banded transform expects.
+  /// The half spectrum of a kernel raster into b.half (see multiplyKernel).
   void kernelSpectrum(const std::vector<double>& kernel, Buffers& b) const {
+    placeKernel(kernel, b);
+    band_.forward(b.band.data(), b.half.data(), b.work.data());
+  }
+
+  /// b.half holds a kernel spectrum K̂; leaves Σ_y O(y)·K(y − x) in b.real (frame layout).
+  void correlateSpectrum(Which which, Buffers& b) const {
+    const detail::FftBuffer<Complex>& o = spectrum(which);
+    for (std::size_t i = 0; i < b.half.size(); ++i) b.half[i] = timesConj(o[i], b.half[i]);
+    fft_.inverse(b.half.data(), b.real.data());
+  }
+
+  /// Σ over the collision pairs of their correlations, by one inverse FFT (the counts are
+  /// non-negative integers, so the sum is >= 1 exactly when one of them is).
+  void correlateCollisionPairs(const KernelRasters& k, Buffers& b) const {
+    for (int i = 0; i < 3; ++i) multiplyKernel(k.eroded[i], pairObstacle(i), b, i > 0);
+    fft_.inverse(b.half.data(), b.real.data());
+  }
+
+  void correlate(const std::vector<double>& kernel, Which which, Buffers& b) const {
+    multiplyKernel(kernel, which, b, false);
+    fft_.inverse(b.half.data(), b.real.data());
+  }
+
+  /// The correlations at grid row iy after correlate(): element ix is sample (ix, iy).
+  const double* gridRow(const Buffers& b, int iy) const {
+    return b.real.data() + static_cast<std::size_t>(iy + plan_.pad) * plan_.frame.nx + plan_.pad;
+  }
+
+ private:
+  /// A kernel raster into b.band, placed with its reference pixel at frame index 0: kernel
+  /// row v is frame row v − pad (wrapping), the band the banded transform expects.
+  void placeKernel(const std::vector<double>& kernel, Buffers& b) const {
     b.band.zero();
     const int n = plan_.kernel.nx, pad = plan_.pad, fx = plan_.frame.nx;
     for (int v = 0; v < n; ++v)
@@ -252,51 +308,34 @@ class Correlator {
         const int x = (u - pad + fx) % fx;
         b.band[static_cast<std::size_t>(v) * fx + x] = value;
       }
-    band_.forward(b.band.data(), b.half.data(), b.work.data());
   }
 
-  /// b.half holds a kernel spectrum K̂; leaves Σ_y O(y)·K(y − x) in b.real (frame layout,
-  /// already divided by the frame size).
-  void correlateSpectrum(Which which, Buffers& b) const {
-    const detail::FftBuffer<Complex>& o = spectrum(which);
-    const double scale = 1.0 / (static_cast<double>(plan_.frame.nx) * plan_.frame.ny);
-    for (std::size_t i = 0; i < b.half.size(); ++i) b.half[i] = o[i] * std::conj(b.half[i]) * scale;
-    fft_.inverse(b.half.data(), b.real.data());
-  }
-
-  /// Σ over the collision pairs of their correlations, by one inverse FFT (the counts are
-  /// non-negative integers, so the sum is >= 1 exactly when one of them is).
-  void correlateCollisionPairs(const KernelRasters& k, Buffers& b, detail::FftBuffer<Complex>& sum) const {
-    const double scale = 1.0 / (static_cast<double>(plan_.frame.nx) * plan_.frame.ny);
-    for (int i = 0; i < 3; ++i) {
-      kernelSpectrum(k.eroded[i], b);
-      const detail::FftBuffer<Complex>& o = spectrum(pairObstacle(i));
-      for (std::size_t f = 0; f < b.half.size(); ++f) {
-        const Complex term = o[f] * std::conj(b.half[f]) * scale;
-        sum[f] = i == 0 ? term : sum[f] + term;
+  /// b.half = (or, with `add`, +=) Ô·conj(K̂) for a kernel raster: its spectrum is used block
+  /// by block as the banded transform makes it, never stored whole (one pass over b.half
+  /// and Ô instead of three).
+  void multiplyKernel(const std::vector<double>& kernel, Which which, Buffers& b, bool add) const {
+    placeKernel(kernel, b);
+    const Complex* o = spectrum(which).data();
+    Complex* dst = b.half.data();
+    const std::size_t h = band_.halfCols(), p = band_.blocks();
+    const int q = band_.blockRows();
+    band_.forEachBlock(b.band.data(), b.work.data(), [&](int k2, const Complex* rows) {
+      for (int k1 = 0; k1 < q; ++k1) {
+        const std::size_t at = (k2 + p * k1) * h;
+        const Complex* kr = rows + k1 * h;
+        if (add)
+          for (std::size_t c = 0; c < h; ++c) dst[at + c] += timesConj(o[at + c], kr[c]);
+        else
+          for (std::size_t c = 0; c < h; ++c) dst[at + c] = timesConj(o[at + c], kr[c]);
       }
-    }
-    fft_.inverse(sum.data(), b.real.data());
+    });
   }
 
-  void correlate(const std::vector<double>& kernel, Which which, Buffers& b) const {
-    kernelSpectrum(kernel, b);
-    correlateSpectrum(which, b);
-  }
-
-  /// The correlation at grid sample (ix, iy) after correlate().
-  double at(const Buffers& b, int ix, int iy) const {
-    return b.real[static_cast<std::size_t>(iy + plan_.pad) * plan_.frame.nx + ix + plan_.pad];
-  }
-
- private:
   const Plan& plan_;
   detail::RealFft2D<double> fft_;
   detail::BandRealFft2D<double> band_;  // kernel spectra (their rows are a band of the frame's)
-  const detail::FftBuffer<Complex>& spectrum(Which w) const {
-    return w == Coverage ? coverage_ : w == Touched ? touched_ : w == Half ? half_ : full_;
-  }
-  detail::FftBuffer<Complex> coverage_, touched_, half_, full_;
+  const detail::FftBuffer<Complex>& spectrum(Which w) const { return spectra_[w]; }
+  detail::FftBuffer<Complex> spectra_[4];  // by Which
 };
 
 /// The paper's rotation: the robot's spectrum once on the polar grid; orientation j reads it
@@ -363,10 +402,51 @@ void directCorrelate(const Plan& p, const std::vector<double>& obstacles,
     }
 }
 
-CellClass decide(double touchedCount, double collisionCount) {
-  if (touchedCount < 0.5) return CellClass::Free;
-  if (collisionCount > 0.5) return CellClass::Collision;
-  return CellClass::Band;
+/// A slice's classes from its two counts (cspace.hpp), in two passes so that each count can
+/// be read where its correlation left it: free where no pixel is touched by both, then
+/// collision among the rest where the collision count is >= 1, band otherwise.
+/// `count(iy)` points at grid row iy of the count.
+template <class Row>
+void classifyFree(const GridSpec& g, const Row& touchedCount, std::uint8_t* classes) {
+  for (int iy = 0; iy < g.ny; ++iy) {
+    const double* t = touchedCount(iy);
+    std::uint8_t* c = classes + static_cast<std::size_t>(iy) * g.nx;
+    for (int ix = 0; ix < g.nx; ++ix)
+      c[ix] = static_cast<std::uint8_t>(t[ix] < 0.5 ? CellClass::Free : CellClass::Band);
+  }
+}
+template <class Row>
+void classifyCollision(const GridSpec& g, const Row& collisionCount, std::uint8_t* classes) {
+  constexpr auto kBand = static_cast<std::uint8_t>(CellClass::Band);
+  for (int iy = 0; iy < g.ny; ++iy) {
+    const double* n = collisionCount(iy);
+    std::uint8_t* c = classes + static_cast<std::size_t>(iy) * g.nx;
+    for (int ix = 0; ix < g.nx; ++ix)
+      if (c[ix] == kBand && n[ix] > 0.5) c[ix] = static_cast<std::uint8_t>(CellClass::Collision);
+  }
+}
+
+/// c = weighted correlation / weighted area, clamped to [0, 1] (rounding), for one slice.
+template <class Row>
+void storeOverlap(const GridSpec& g, const Row& weighted, double weightedArea, float* c) {
+  for (int iy = 0; iy < g.ny; ++iy) {
+    const double* w = weighted(iy);
+    float* dst = c + static_cast<std::size_t>(iy) * g.nx;
+    for (int ix = 0; ix < g.nx; ++ix) dst[ix] = static_cast<float>(std::clamp(w[ix] / weightedArea, 0.0, 1.0));
+  }
+}
+
+/// Ors a slice's classes into the packed grid at sample `first`.
+void packSlice(const std::uint8_t* classes, std::size_t n, std::size_t first, std::uint8_t* packed) {
+  std::size_t i = 0;
+  if (first % 4 == 0)  // whole bytes: four samples at a time
+    for (; i + 4 <= n; i += 4)
+      packed[(first + i) / 4] |= static_cast<std::uint8_t>(classes[i] | classes[i + 1] << 2 | classes[i + 2] << 4 |
+                                                           classes[i + 3] << 6);
+  for (; i < n; ++i) {
+    const std::size_t s = first + i;
+    packed[s / 4] = static_cast<std::uint8_t>(packed[s / 4] | (classes[i] << (2 * (s % 4))));
+  }
 }
 
 }  // namespace
@@ -407,7 +487,7 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
     touchedObstacles = thresholded(obstacles, kTouchedCoverage);
     for (int i = 0; i < 3; ++i) pairObstacles[i] = thresholded(obstacles, kCollisionPairs[i].obstacle);
   } else {
-    correlator = std::make_unique<Correlator>(plan, obstacles);
+    correlator = std::make_unique<Correlator>(plan, obstacles, options.storeOverlap);
     std::vector<double>().swap(obstacles);  // the spectra hold everything the FFTs need
     if (options.method == OverlapMethod::Dmg)
       polarRobot = std::make_unique<PolarRobot>(plan, *correlator, weightedRaster(plan, 0.0, options));
@@ -420,24 +500,20 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
       g.orientations,
       [&](long begin, long end) {
         std::vector<std::uint8_t> classes(g.sliceSize());
-        std::vector<double> weighted, touched, full, term;
+        std::vector<double> weighted, touched, full, term;  // Direct only
         std::unique_ptr<Correlator::Buffers> b;
-        std::unique_ptr<detail::FftBuffer<Complex>> sum;
-        if (correlator) {
-          b = std::make_unique<Correlator::Buffers>(correlator->buffers());
-          sum = std::make_unique<detail::FftBuffer<Complex>>(correlator->fft().complexSize());
-        }
+        if (correlator) b = std::make_unique<Correlator::Buffers>(correlator->buffers());
+        // Each correlation is read in place: row iy of the FFT frame, or of a Direct slice.
+        const auto frameRow = [&](int iy) { return correlator->gridRow(*b, iy); };
+        const auto sliceRow = [&](const std::vector<double>& v) {
+          return [&v, &g](int iy) { return v.data() + static_cast<std::size_t>(iy) * g.nx; };
+        };
         for (long jl = begin; jl < end; ++jl) {
           const int j = static_cast<int>(jl);
           const KernelRasters k = kernelRasters(plan, g.theta(j), options);
           double weightedArea = 0;
           for (double v : k.weighted) weightedArea += v;
           float* c = options.storeOverlap ? storage->ownedOverlap.data() + g.sliceSize() * j : nullptr;
-          auto collect = [&](std::vector<double>& dst) {
-            dst.resize(g.sliceSize());
-            for (int iy = 0; iy < g.ny; ++iy)
-              for (int ix = 0; ix < g.nx; ++ix) dst[static_cast<std::size_t>(iy) * g.nx + ix] = correlator->at(*b, ix, iy);
-          };
           if (options.method == OverlapMethod::Direct) {
             directCorrelate(plan, touchedObstacles, k.touched, touched);
             full.assign(g.sliceSize(), 0.0);  // Σ over the collision pairs
@@ -445,12 +521,17 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
               directCorrelate(plan, pairObstacles[i], k.eroded[i], term);
               for (std::size_t s = 0; s < full.size(); ++s) full[s] += term[s];
             }
-            if (c) directCorrelate(plan, obstacles, k.weighted, weighted);
+            classifyFree(g, sliceRow(touched), classes.data());
+            classifyCollision(g, sliceRow(full), classes.data());
+            if (c) {
+              directCorrelate(plan, obstacles, k.weighted, weighted);
+              storeOverlap(g, sliceRow(weighted), weightedArea, c);
+            }
           } else {
             correlator->correlate(k.touched, Correlator::Touched, *b);
-            collect(touched);
-            correlator->correlateCollisionPairs(k, *b, *sum);
-            collect(full);
+            classifyFree(g, frameRow, classes.data());
+            correlator->correlateCollisionPairs(k, *b);
+            classifyCollision(g, frameRow, classes.data());
             if (c) {
               if (polarRobot) {
                 polarRobot->rotatedSpectrum(j, b->half);
@@ -458,22 +539,13 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
               } else {
                 correlator->correlate(k.weighted, Correlator::Coverage, *b);
               }
-              collect(weighted);
+              storeOverlap(g, frameRow, weightedArea, c);
             }
-          }
-          for (std::size_t i = 0; i < g.sliceSize(); ++i) {
-            classes[i] = static_cast<std::uint8_t>(decide(touched[i], full[i]));
-            if (c) c[i] = static_cast<float>(std::clamp(weighted[i] / weightedArea, 0.0, 1.0));
           }
           {
             // Slices need not start on a byte boundary: pack under a lock.
             std::lock_guard<std::mutex> lock(packMutex);
-            std::uint8_t* packed = storage->ownedClasses.data();
-            const std::size_t first = g.sliceSize() * j;
-            for (std::size_t i = 0; i < g.sliceSize(); ++i) {
-              const std::size_t s = first + i;
-              packed[s / 4] = static_cast<std::uint8_t>(packed[s / 4] | (classes[i] << (2 * (s % 4))));
-            }
+            packSlice(classes.data(), g.sliceSize(), g.sliceSize() * j, storage->ownedClasses.data());
           }
           progress.advance();
         }
