@@ -93,12 +93,12 @@ unsigned packedCode(const std::uint8_t* packed, std::size_t i) { return (packed[
 namespace {
 
 /// The summary with blocks of 2^shift samples of a grid of nx × ny × nt whose (finer) codes
-/// `code(ix, iy, j)` gives; shift is relative to those codes' indices.
+/// `code(ix, iy, j)` gives; shift is relative to those codes' indices, along x shiftX of them.
 template <class Code>
-ClassSummary summarize(int nx, int ny, int nt, int shift, const Code& code) {
+ClassSummary summarize(int nx, int ny, int nt, int shiftX, int shift, const Code& code) {
   ClassSummary sum;
   sum.shift = shift;
-  sum.bx = ((nx - 1) >> shift) + 1;
+  sum.bx = ((nx - 1) >> shiftX) + 1;
   sum.by = ((ny - 1) >> shift) + 1;
   sum.bt = ((nt - 1) >> shift) + 1;
   const std::size_t blocksPerSlab = static_cast<std::size_t>(sum.bx) * sum.by;
@@ -115,7 +115,7 @@ ClassSummary summarize(int nx, int ny, int nt, int shift, const Code& code) {
           std::uint8_t* row = slab + static_cast<std::size_t>(iy >> shift) * sum.bx;
           for (int ix = 0; ix < nx; ++ix) {
             const auto c = static_cast<std::uint8_t>(code(ix, iy, j));
-            std::uint8_t& b = row[ix >> shift];
+            std::uint8_t& b = row[ix >> shiftX];
             b = b == kUnset || b == c ? c : kMixed;
           }
         }
@@ -132,10 +132,21 @@ ClassSummary summarize(int nx, int ny, int nt, int shift, const Code& code) {
 void summarizeClasses(OverlapGrid::Storage& storage) {
   const GridSpec& g = storage.spec;
   const std::uint8_t* classes = storage.classes;
-  ClassSummary fine = summarize(g.nx, g.ny, g.orientations, 2, [&](int ix, int iy, int j) {
-    return packedCode(classes, g.index(ix, iy, j));
-  });
-  ClassSummary coarse = summarize(fine.bx, fine.by, fine.bt, 2, [&](int bx, int by, int bt) {
+  ClassSummary fine;
+  if (g.nx % 4 == 0) {
+    // Each byte is the 4 samples of one block row (rows start on bytes): a block is Free
+    // when its bytes are all 0x00, Collision when all 0xAA (4 × code 2), Band otherwise —
+    // a quarter of the work per sample, on a grid of 10^8 samples and more.
+    fine = summarize(g.nx / 4, g.ny, g.orientations, 0, 2, [&](int bx, int iy, int j) {
+      const std::uint8_t byte = classes[g.index(4 * bx, iy, j) / 4];
+      return byte == 0x00 ? CellClass::Free : byte == 0xAA ? CellClass::Collision : CellClass::Band;
+    });
+  } else {
+    fine = summarize(g.nx, g.ny, g.orientations, 2, 2, [&](int ix, int iy, int j) {
+      return packedCode(classes, g.index(ix, iy, j));
+    });
+  }
+  ClassSummary coarse = summarize(fine.bx, fine.by, fine.bt, 2, 2, [&](int bx, int by, int bt) {
     return fine.code(bx << 2, by << 2, bt << 2);
   });
   coarse.shift = 4;  // in sample indices

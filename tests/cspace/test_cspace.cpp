@@ -174,7 +174,9 @@ TEST(Cspace, ClassesAreSoundBetweenSamples) {
 // classAt answers from coarse summaries (blocks of 16³, then 4³ samples) where a block is all
 // Free or all Collision (cspace_storage.hpp): it must equal the packed class of every sample,
 // including the partial blocks at the edges (no side below a multiple of 4 or 16), on a small
-// grid and on one with 16³ blocks wholly free and wholly inside the wide pillar.
+// grid and on one with 16³ blocks wholly free and wholly inside the wide pillar; and on one
+// whose rows are whole bytes (nx a multiple of 4: the summary is made from the bytes), with
+// partial blocks along y and θ.
 TEST(Cspace, LookupsThroughTheBlockSummariesEqualThePackedClasses) {
   World world = testWorld();
   world.obstacles = normalize({rect(1, 1, 2, 2.5), rect(-2.5, -2.5, 0.5, 0.2)});
@@ -186,11 +188,14 @@ TEST(Cspace, LookupsThroughTheBlockSummariesEqualThePackedClasses) {
     double cell;
     int n;
     std::size_t minFree;
+    bool byteRows;
   };
-  for (const Case& k : {Case{{-0.05, -0.05, 2.25, 1.65}, 0.1, 7, 64}, Case{{-2.9, -2.9, 2.95, 2.95}, 0.05, 37, 8 * 4096}}) {
+  for (const Case& k : {Case{{-0.05, -0.05, 2.25, 1.65}, 0.1, 7, 64, false},
+                        Case{{-2.9, -2.9, 2.95, 2.95}, 0.05, 37, 8 * 4096, false},
+                        Case{{-2.9, -2.9, 3.5, 2.95}, 0.05, 37, 8 * 4096, true}}) {
     const OverlapGrid grid = buildOverlapGrid(world, square, k.box, options(OverlapMethod::Rotate, k.cell, k.n));
     const GridSpec& g = grid.spec();
-    ASSERT_TRUE(g.nx % 4 && g.ny % 4 && g.orientations % 4) << g.describe();
+    ASSERT_TRUE((k.byteRows ? g.nx % 4 == 0 : g.nx % 4 != 0) && g.ny % 4 && g.orientations % 4) << g.describe();
     std::array<std::size_t, 3> seen{};
     for (int j = 0; j < g.orientations; ++j)
       for (int iy = 0; iy < g.ny; ++iy)
