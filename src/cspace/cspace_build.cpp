@@ -427,12 +427,15 @@ void classifyCollision(const GridSpec& g, const Row& collisionCount, std::uint8_
 }
 
 /// c = weighted correlation / weighted area, clamped to [0, 1] (rounding), for one slice.
+/// By the reciprocal: a division per sample cost more than the rest of the loop, and the
+/// product differs from the quotient by an ulp of a double, far below c's float.
 template <class Row>
 void storeOverlap(const GridSpec& g, const Row& weighted, double weightedArea, float* c) {
+  const double perArea = 1.0 / weightedArea;
   for (int iy = 0; iy < g.ny; ++iy) {
     const double* w = weighted(iy);
     float* dst = c + static_cast<std::size_t>(iy) * g.nx;
-    for (int ix = 0; ix < g.nx; ++ix) dst[ix] = static_cast<float>(std::clamp(w[ix] / weightedArea, 0.0, 1.0));
+    for (int ix = 0; ix < g.nx; ++ix) dst[ix] = static_cast<float>(std::clamp(w[ix] * perArea, 0.0, 1.0));
   }
 }
 
