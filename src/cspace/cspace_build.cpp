@@ -138,9 +138,9 @@ MemoryEstimate estimate(const Plan& p, bool storeOverlap) {
   m.result = packedClassBytes(samples) + (storeOverlap ? samples * sizeof(float) : 0);
   const std::size_t real = static_cast<std::size_t>(p.frame.nx) * p.frame.ny * sizeof(double);
   const std::size_t half = static_cast<std::size_t>(p.frame.ny) * (p.frame.nx / 2 + 1) * sizeof(Complex);
-  // The banded kernel transform's buffers (Correlator::Buffers::band and work).
-  const std::size_t band = (2 * static_cast<std::size_t>(p.pad) + 1) * p.frame.nx * sizeof(double) +
-                           detail::BandRealFft2D<double>::workSize(p.frame.ny, p.frame.nx, p.pad, p.pad) * sizeof(Complex);
+  // The banded kernel transforms' buffers (Correlator::Buffers::band and work, 3 of each).
+  const std::size_t band = 3 * ((2 * static_cast<std::size_t>(p.pad) + 1) * p.frame.nx * sizeof(double) +
+                                detail::BandRealFft2D<double>::workSize(p.frame.ny, p.frame.nx, p.pad, p.pad) * sizeof(Complex));
   const std::size_t spectra = (storeOverlap ? 4 : 3) * half;  // the obstacles' (Correlator)
   // Two phases: the spectra are made from the obstacle raster, one frame per thread; the
   // raster is freed before the workers allocate their FFT buffers and a slice of classes.
@@ -255,20 +255,25 @@ class Correlator {
   /// The obstacle raster of kCollisionPairs[i].
   static Which pairObstacle(int i) { return i == 0 ? Half : i == 1 ? Full : Touched; }
 
+  /// Per thread. One band and work buffer per collision pair, whose spectra are made in step.
   struct Buffers {
     detail::FftBuffer<double> real;
     detail::FftBuffer<Complex> half;
-    detail::FftBuffer<double> band;    // a kernel's rows in the frame's width
-    detail::FftBuffer<Complex> work;   // the banded transform's scratch
+    detail::FftBuffer<double> band[3];   // kernels' rows in the frame's width
+    detail::FftBuffer<Complex> work[3];  // the banded transform's scratch
     Buffers(const detail::RealFft2D<double>& f, const detail::BandRealFft2D<double>& k)
-        : real(f.realSize()), half(f.complexSize()), band(k.bandSize()), work(k.workSize()) {}
+        : real(f.realSize()), half(f.complexSize()),
+          band{detail::FftBuffer<double>(k.bandSize()), detail::FftBuffer<double>(k.bandSize()),
+               detail::FftBuffer<double>(k.bandSize())},
+          work{detail::FftBuffer<Complex>(k.workSize()), detail::FftBuffer<Complex>(k.workSize()),
+               detail::FftBuffer<Complex>(k.workSize())} {}
   };
   Buffers buffers() const { return Buffers(fft_, band_); }
 
   /// The half spectrum of a kernel raster into b.half (see multiplyKernel).
   void kernelSpectrum(const std::vector<double>& kernel, Buffers& b) const {
-    placeKernel(kernel, b);
-    band_.forward(b.band.data(), b.half.data(), b.work.data());
+    placeKernel(kernel, b.band[0]);
+    band_.forward(b.band[0].data(), b.half.data(), b.work[0].data());
   }
 
   /// b.half holds a kernel spectrum K̂; leaves Σ_y O(y)·K(y − x) in b.real (frame layout).
@@ -279,14 +284,32 @@ class Correlator {
   }
 
   /// Σ over the collision pairs of their correlations, by one inverse FFT (the counts are
-  /// non-negative integers, so the sum is >= 1 exactly when one of them is).
+  /// non-negative integers, so the sum is >= 1 exactly when one of them is). The three
+  /// kernels' spectra are made in step, block by block, so the sum is written once.
   void correlateCollisionPairs(const KernelRasters& k, Buffers& b) const {
-    for (int i = 0; i < 3; ++i) multiplyKernel(k.eroded[i], pairObstacle(i), b, i > 0);
+    const Complex* o[3];
+    for (int i = 0; i < 3; ++i) {
+      placeKernel(k.eroded[i], b.band[i]);
+      band_.transformRows(b.band[i].data(), b.work[i].data());
+      o[i] = spectrum(pairObstacle(i)).data();
+    }
+    Complex* dst = b.half.data();
+    const std::size_t h = band_.halfCols(), p = band_.blocks();
+    for (int k2 = 0; k2 < band_.blocks(); ++k2) {
+      const Complex* rows[3];
+      for (int i = 0; i < 3; ++i) rows[i] = band_.transformBlock(k2, b.work[i].data());
+      for (int k1 = 0; k1 < band_.blockRows(); ++k1) {
+        const std::size_t at = (k2 + p * k1) * h, r = k1 * h;
+        for (std::size_t c = 0; c < h; ++c)
+          dst[at + c] = timesConj(o[0][at + c], rows[0][r + c]) + timesConj(o[1][at + c], rows[1][r + c]) +
+                        timesConj(o[2][at + c], rows[2][r + c]);
+      }
+    }
     fft_.inverse(b.half.data(), b.real.data());
   }
 
   void correlate(const std::vector<double>& kernel, Which which, Buffers& b) const {
-    multiplyKernel(kernel, which, b, false);
+    multiplyKernel(kernel, which, b);
     fft_.inverse(b.half.data(), b.real.data());
   }
 
@@ -296,37 +319,33 @@ class Correlator {
   }
 
  private:
-  /// A kernel raster into b.band, placed with its reference pixel at frame index 0: kernel
+  /// A kernel raster into `band`, placed with its reference pixel at frame index 0: kernel
   /// row v is frame row v − pad (wrapping), the band the banded transform expects.
-  void placeKernel(const std::vector<double>& kernel, Buffers& b) const {
-    b.band.zero();
+  void placeKernel(const std::vector<double>& kernel, detail::FftBuffer<double>& band) const {
+    band.zero();
     const int n = plan_.kernel.nx, pad = plan_.pad, fx = plan_.frame.nx;
     for (int v = 0; v < n; ++v)
       for (int u = 0; u < n; ++u) {
         const double value = kernel[static_cast<std::size_t>(v) * n + u];
         if (value == 0) continue;
         const int x = (u - pad + fx) % fx;
-        b.band[static_cast<std::size_t>(v) * fx + x] = value;
+        band[static_cast<std::size_t>(v) * fx + x] = value;
       }
   }
 
-  /// b.half = (or, with `add`, +=) Ô·conj(K̂) for a kernel raster: its spectrum is used block
-  /// by block as the banded transform makes it, never stored whole (one pass over b.half
-  /// and Ô instead of three).
-  void multiplyKernel(const std::vector<double>& kernel, Which which, Buffers& b, bool add) const {
-    placeKernel(kernel, b);
+  /// b.half = Ô·conj(K̂) for a kernel raster: its spectrum is used block by block as the
+  /// banded transform makes it, never stored whole (one pass over b.half and Ô).
+  void multiplyKernel(const std::vector<double>& kernel, Which which, Buffers& b) const {
+    placeKernel(kernel, b.band[0]);
     const Complex* o = spectrum(which).data();
     Complex* dst = b.half.data();
     const std::size_t h = band_.halfCols(), p = band_.blocks();
     const int q = band_.blockRows();
-    band_.forEachBlock(b.band.data(), b.work.data(), [&](int k2, const Complex* rows) {
+    band_.forEachBlock(b.band[0].data(), b.work[0].data(), [&](int k2, const Complex* rows) {
       for (int k1 = 0; k1 < q; ++k1) {
         const std::size_t at = (k2 + p * k1) * h;
         const Complex* kr = rows + k1 * h;
-        if (add)
-          for (std::size_t c = 0; c < h; ++c) dst[at + c] += timesConj(o[at + c], kr[c]);
-        else
-          for (std::size_t c = 0; c < h; ++c) dst[at + c] = timesConj(o[at + c], kr[c]);
+        for (std::size_t c = 0; c < h; ++c) dst[at + c] = timesConj(o[at + c], kr[c]);
       }
     });
   }

@@ -238,7 +238,7 @@ void BandRealFft2D<T>::transformRows(T* band, std::complex<T>* work) const {
 }
 
 template <class T>
-std::complex<T>* BandRealFft2D<T>::transformBlock(int k2, std::complex<T>* work) const {
+const std::complex<T>* BandRealFft2D<T>::transformBlock(int k2, std::complex<T>* work) const {
   const int n = bandRows(), h = halfCols();
   const std::complex<T>* spectra = work;  // band row r = frame row r − below
   std::complex<T>* block = work + static_cast<std::size_t>(n) * h;

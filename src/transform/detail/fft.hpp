@@ -104,14 +104,16 @@ class BandRealFft2D {
   template <class Block>
   void forEachBlock(T* band, std::complex<T>* work, Block&& block) const {
     transformRows(band, work);
-    for (int k2 = 0; k2 < p_; ++k2) block(k2, static_cast<const std::complex<T>*>(transformBlock(k2, work)));
+    for (int k2 = 0; k2 < p_; ++k2) block(k2, transformBlock(k2, work));
   }
+  /// The two steps of forEachBlock, for a caller that runs several transforms in step (one
+  /// work buffer each): transformRows once, then transformBlock(k₂) returns block k₂.
+  void transformRows(T* band, std::complex<T>* work) const;
+  const std::complex<T>* transformBlock(int k2, std::complex<T>* work) const;
   /// Thread-safe. The whole half spectrum into `out` (complexSize()).
   void forward(T* band, std::complex<T>* out, std::complex<T>* work) const;
 
  private:
-  void transformRows(T* band, std::complex<T>* work) const;
-  std::complex<T>* transformBlock(int k2, std::complex<T>* work) const;
 
   struct Plans;
   int rows_, cols_, below_, above_;
