@@ -8,10 +8,11 @@
 #include <complex>
 #include <cstddef>
 #include <memory>
+#include <vector>
 
 namespace dmg::detail {
 
-/// FFTW-aligned storage. Value-initialised to zero.
+/// FFTW-aligned storage (huge-page advised from 2 MiB up). Value-initialised to zero.
 template <class V>
 class FftBuffer {
  public:
@@ -26,6 +27,7 @@ class FftBuffer {
 
  private:
   struct Free {
+    bool large = false;  ///< from allocateLarge, else fftw_malloc
     void operator()(V* p) const;
   };
   std::unique_ptr<V[], Free> data_;
@@ -59,6 +61,64 @@ class RealFft2D {
  private:
   struct Plans;
   int rows_ = 0, cols_ = 0;
+  std::unique_ptr<Plans> plans_;
+};
+
+/// RealFft2D::forward for a rows × cols array that is zero outside a band of rows around row
+/// 0: rows −below..above, wrapping (a kernel raster placed with its reference pixel at index
+/// 0). Why: a full 2-D FFT transforms every row although only the band's are nonzero, and
+/// its column FFTs are as long as the frame although each column has only the band's
+/// entries. Here the rows' r2c runs on the band rows only, and the columns use the pruned
+/// DFT: with rows = p·q and q >= band rows, output row k = k₂ + p·k₁ is
+///     X[k₂ + p·k₁] = Σ_{n=−below}^{above} (x[n]·w^{n·k₂}) · w_q^{(n mod q)·k₁},  w = e^{−2πi/rows},
+/// so each k₂ is one twiddle of the band and FFTs of length q instead of rows: rows·log q
+/// instead of rows·log(rows), in cache. Measured on a 2160² frame with a 113-row band:
+/// about 15 ms instead of 60 for the full transform.
+///
+/// The spectrum comes in p blocks of q rows (forEachBlock), so that a caller who only
+/// multiplies it into something (a correlation) never writes or reads it whole.
+template <class T>
+class BandRealFft2D {
+ public:
+  BandRealFft2D(int rows, int cols, int below, int above);
+  ~BandRealFft2D();
+  BandRealFft2D(const BandRealFft2D&) = delete;
+  BandRealFft2D& operator=(const BandRealFft2D&) = delete;
+
+  int bandRows() const { return below_ + above_ + 1; }
+  int halfCols() const { return cols_ / 2 + 1; }
+  int blocks() const { return p_; }     ///< p
+  int blockRows() const { return q_; }  ///< q
+  /// Reals of the band: band row r is frame row r − below (mod rows), `cols` values each.
+  std::size_t bandSize() const { return static_cast<std::size_t>(bandRows()) * cols_; }
+  std::size_t complexSize() const { return static_cast<std::size_t>(rows_) * halfCols(); }
+  /// Complex scratch values the transforms need.
+  std::size_t workSize() const { return workSize(rows_, cols_, below_, above_); }
+  /// The same without planning (memory estimates).
+  static std::size_t workSize(int rows, int cols, int below, int above);
+
+  /// Thread-safe. Calls block(k₂, rows) for k₂ = 0..p−1, where `rows` holds q rows of
+  /// halfCols() values, its row k₁ being row k₂ + p·k₁ of the half spectrum that
+  /// RealFft2D::forward gives for the frame. `band` and `work` are FftBuffers of bandSize()
+  /// and workSize(); `band` may be destroyed, `rows` lives until block returns.
+  template <class Block>
+  void forEachBlock(T* band, std::complex<T>* work, Block&& block) const {
+    transformRows(band, work);
+    for (int k2 = 0; k2 < p_; ++k2) block(k2, transformBlock(k2, work));
+  }
+  /// The two steps of forEachBlock, for a caller that runs several transforms in step (one
+  /// work buffer each): transformRows once, then transformBlock(k₂) returns block k₂.
+  void transformRows(T* band, std::complex<T>* work) const;
+  const std::complex<T>* transformBlock(int k2, std::complex<T>* work) const;
+  /// Thread-safe. The whole half spectrum into `out` (complexSize()).
+  void forward(T* band, std::complex<T>* out, std::complex<T>* work) const;
+
+ private:
+
+  struct Plans;
+  int rows_, cols_, below_, above_;
+  int q_ = 0, p_ = 0;                     // rows = p·q, q >= bandRows()
+  std::vector<std::complex<T>> twiddle_;  // [k₂ · bandRows() + n + below] = w^{n·k₂}
   std::unique_ptr<Plans> plans_;
 };
 
