@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
     const dmg::GridSpec& g = rotate.spec();
     // The frame the build used: grid + robot reach on each side, good FFT sizes.
     const int pad = static_cast<int>(std::ceil(rotate.info().robotMaxRadius / g.cell + rotate.info().dilation / g.cell)) + 1;
-    const int fx = dmg::detail::goodFftSize(g.nx + 2 * pad), fy = dmg::detail::goodFftSize(g.ny + 2 * pad);
+    const int fx = dmg::detail::goodRealFftSize(g.nx + 2 * pad), fy = dmg::detail::goodRealFftSize(g.ny + 2 * pad);
     const double floorRotate = fftFloor(fx, fy, g.orientations, 5, 3);
     const double floorDmg = fftFloor(fx, fy, g.orientations, 4, 3);
     double num = 0, den = 0, worst = 0;

@@ -121,7 +121,7 @@ Plan makePlan(const World& world, const Robot& robot, const Box2& bounds, const 
         number(minimumCell(p.grid, reach)) + " m");
   p.pad = static_cast<int>(padCells);
   const int wideFrame = p.grid.nx + 2 * p.pad, highFrame = p.grid.ny + 2 * p.pad;
-  p.frame = PixelFrame{detail::goodFftSize(wideFrame), detail::goodFftSize(highFrame),
+  p.frame = PixelFrame{detail::goodRealFftSize(wideFrame), detail::goodRealFftSize(highFrame),
                        h, p.grid.originX - p.pad * h, p.grid.originY - p.pad * h};
   p.kernel = PixelFrame{2 * p.pad + 1, 2 * p.pad + 1, h, -p.pad * h, -p.pad * h};
   if (o.method == OverlapMethod::Dmg)

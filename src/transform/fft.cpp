@@ -281,6 +281,14 @@ int goodFftSize(int n) {
   }
 }
 
+int goodRealFftSize(int n) {
+  for (int m = goodFftSize(n);; m = goodFftSize(m + 1)) {
+    int threes = 0;
+    for (int r = m; r % 3 == 0; r /= 3) ++threes;
+    if (m % 2 == 0 && threes <= 2) return m;
+  }
+}
+
 template class FftBuffer<float>;
 template class FftBuffer<double>;
 template class FftBuffer<std::complex<float>>;

@@ -125,4 +125,13 @@ class BandRealFft2D {
 /// The smallest n' >= n whose prime factors are 2, 3, 5 and 7 (sizes FFTW is fast at).
 int goodFftSize(int n);
 
+/// The same for a side of 2-D real transforms planned with FFTW_ESTIMATE that run many times
+/// (the C-space build's frames): even, and with 3 at most twice. Odd sides get no
+/// half-length real transform and run 1.5–2× slower (2187², 2205², 2401² against 2160² here);
+/// with 27 | n the estimate planner picks radix-3, 6 and 12 passes: a 2160² inverse took
+/// 33–36 ms and 2240²'s 26–27 ms, and the 2048²×72 maze build 15–17 s of CPU instead of
+/// 12.4–13.3 s (measured back to back on the 2-core machine; at 1080 against 1120 no
+/// difference).
+int goodRealFftSize(int n);
+
 }  // namespace dmg::detail
