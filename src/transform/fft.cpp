@@ -132,8 +132,10 @@ RealFft2D<T>::RealFft2D(int rows, int cols) : rows_(rows), cols_(cols), plans_(n
   FftBuffer<T> real(realSize());
   FftBuffer<std::complex<T>> spectrum(complexSize());
   std::lock_guard<std::mutex> lock(plannerMutex());
-  // FFTW_ESTIMATE: planning is instant and leaves the buffers alone; MEASURE gained < 20%
-  // on these sizes, not worth seconds of planning per shape.
+  // FFTW_ESTIMATE: planning is instant, leaves the buffers alone and gives the same plan
+  // (so the same rounding) every run. MEASURE gained < 20% on most sizes, not worth seconds
+  // of planning per shape; where the estimate is far off (2160² inverse: 41 ms against 26 ms
+  // measured), goodRealFftSize steers the C-space frames away.
   plans_->forward = Fftw<T>::r2c(rows, cols, real.data(), asFftw(spectrum.data()), FFTW_ESTIMATE);
   plans_->inverse = Fftw<T>::c2r(rows, cols, asFftw(spectrum.data()), real.data(), FFTW_ESTIMATE);
   if (!plans_->forward || !plans_->inverse) throw std::runtime_error("fft: FFTW could not plan");
