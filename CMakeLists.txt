@@ -66,7 +66,6 @@ target_sources(dmg PRIVATE
 target_sources(dmg PRIVATE
   src/transform/fft.cpp
   src/transform/fourier.cpp
-  src/transform/polar_grid.cpp
   src/transform/ring_grid.cpp
   src/transform/large_buffer.cpp
   src/transform/direct.cpp

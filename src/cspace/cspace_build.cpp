@@ -13,7 +13,7 @@
 #include "dmg/core/progress.hpp"
 #include "transform/detail/fft.hpp"
 #include "core/detail/parallel.hpp"
-#include "transform/detail/polar_grid.hpp"
+#include "transform/detail/ring_grid.hpp"
 
 namespace dmg {
 namespace {
@@ -23,6 +23,20 @@ using Complex = std::complex<double>;
 /// The direct method refuses builds of more multiply-adds than this (about a minute).
 constexpr double kMaxDirectOperations = 2e10;
 
+/// The dmg method's interpolation between the FFT frame's spectrum and the polar rings.
+constexpr detail::Kernel kPolarKernel = detail::Kernel::Cubic;
+/// The robot's polar spectrum: single precision, since c is stored as a float.
+using PolarValue = std::complex<float>;
+/// A bin's taps into the polar slots (Keys' cubic: 4 rings × 4 angles; unused taps weigh 0),
+/// each slot as its (ring, φ) block and rotation n (slot = block·N + n, ring_grid.hpp), so that
+/// turning needs no division. N <= 4096 (cspace_grid.cpp) fits the 16 bits.
+struct BinTaps {
+  static constexpr int kCount = 16;
+  std::int32_t block[kCount];
+  std::uint16_t rotation[kCount];
+  float weight[kCount];
+};
+
 /// Everything about a build that follows from the inputs before anything big is allocated.
 struct Plan {
   GridSpec grid;
@@ -31,7 +45,7 @@ struct Plan {
   int pad = 0;             // kernel half-width in pixels
   PixelFrame frame;        // obstacle raster = FFT frame (grid + pad on each side, good sizes)
   PixelFrame kernel;       // (2·pad + 1)² pixels centred on the reference point
-  detail::PolarGrid polar; // Dmg only
+  detail::RingGrid polar;  // Dmg only
   unsigned threads = 1;
 };
 
@@ -125,8 +139,9 @@ Plan makePlan(const World& world, const Robot& robot, const Box2& bounds, const 
                        h, p.grid.originX - p.pad * h, p.grid.originY - p.pad * h};
   p.kernel = PixelFrame{2 * p.pad + 1, 2 * p.pad + 1, h, -p.pad * h, -p.pad * h};
   if (o.method == OverlapMethod::Dmg)
-    p.polar = detail::PolarGrid::make(p.frame.nx, p.frame.ny, h, p.grid.orientations, o.nphi, 2.0, 0);
-  info.nphi = o.method == OverlapMethod::Dmg ? p.polar.nphi : 0;
+    p.polar = detail::RingGrid::make(p.frame.nx, p.frame.ny, h, p.grid.orientations, o.nphi, 1.0, 1.0,
+                                     0, kPolarKernel);
+  info.nphi = o.method == OverlapMethod::Dmg ? p.polar.maxNphi() : 0;
   p.threads = o.threads ? o.threads : detail::workerCount();
   p.threads = std::max(1u, std::min<unsigned>(p.threads, static_cast<unsigned>(p.grid.orientations)));
   return p;
@@ -148,7 +163,7 @@ MemoryEstimate estimate(const Plan& p, bool storeOverlap) {
   const std::size_t workers = p.threads * (real + half + band + p.grid.sliceSize());
   m.working = spectra + std::max(setup, workers);
   if (p.info.method == OverlapMethod::Dmg)
-    m.working += p.polar.points() * sizeof(Complex) + p.polar.bins() * 4 * sizeof(detail::Tap<float>);
+    m.working += p.polar.points() * sizeof(PolarValue) + p.polar.bins() * sizeof(BinTaps);
   if (p.info.method == OverlapMethod::Direct)  // no FFT: the raster, 4 thresholded, 4 slices per worker
     m.working = 5 * real + p.threads * (4 * sizeof(double) + 1) * p.grid.sliceSize();
   return m;
@@ -357,51 +372,81 @@ class Correlator {
   detail::FftBuffer<Complex> spectra_[4];  // by Which
 };
 
-/// The paper's rotation: the robot's spectrum once on the polar grid; orientation j reads it
-/// shifted by j·N_φ angles and interpolates back to the Cartesian bins.
+/// The paper's rotation: the robot's spectrum once on the ring grid; orientation j reads it
+/// turned by j rotation steps, which on ring k is a shift of j·N_φ(k) angles, and
+/// interpolates back to the Cartesian bins. Keys' cubic kernel both ways, as the transform's
+/// default (fourier.hpp): one sample per frequency step is then enough.
 class PolarRobot {
  public:
-  PolarRobot(const Plan& p, const Correlator& c, const std::vector<double>& kernel0)
-      : plan_(p), taps_(detail::spectrumFromPolarTaps<float>(p.polar)) {
+  PolarRobot(const Plan& p, const Correlator& c, const std::vector<double>& kernel0) : plan_(p) {
+    const detail::RingGrid& g = p.polar;
+    if (g.points() > static_cast<std::size_t>(INT32_MAX))
+      throw std::invalid_argument("method 'dmg': the polar grid of " + std::to_string(g.points()) +
+                                  " points is too large to index; use method 'rotate' or a larger cell");
     Correlator::Buffers b = c.buffers();
     c.kernelSpectrum(kernel0, b);
-    // Taps computed point by point: stored, they would take 48 bytes per polar point (about
-    // 1 GB on a 2048² frame) for a single use.
-    polar_.resize(p.polar.points());
-    for (int k = 0; k < p.polar.radii; ++k)
-      for (int t = 0; t < p.polar.angles; ++t) {
-        detail::Tap<double> taps[4];
-        detail::polarPointTaps(p.polar, k, t, taps);
-        Complex v(0);
-        for (const detail::Tap<double>& tap : taps) {
-          if (tap.weight == 0) continue;
-          const Complex s = b.half[tap.index];
-          v += tap.weight * (tap.conjugate ? std::conj(s) : s);
-        }
-        polar_[static_cast<std::size_t>(k) * p.polar.angles + t] = v;
-      }
+    const int n = g.orientations;
+    // Stencils into the spectrum computed point by point: stored, they would take ~150 bytes
+    // per polar point for a single use. Values in the slot layout (ring_grid.hpp), one slice.
+    polar_.resize(g.points());
+    detail::parallelFor(
+        g.radii,
+        [&](long begin, long end) {
+          detail::Stencil<double> st;
+          for (long k = begin; k < end; ++k)
+            for (int t = 0; t < g.angles(static_cast<int>(k)); ++t) {
+              detail::polarPointStencil(g, kPolarKernel, static_cast<int>(k), t, st);
+              Complex v(0);
+              for (int i = 0; i < st.count; ++i) {
+                const Complex s = b.half[st.index[i]];
+                v += st.weight[i] * (st.conjugate[i] ? std::conj(s) : s);
+              }
+              polar_[g.offset(static_cast<int>(k), t, 0) / n] = PolarValue(v);
+            }
+        },
+        p.threads);
+    // The way back is the same for every orientation but for the shift: stored.
+    taps_.resize(g.bins());
+    detail::parallelFor(
+        g.frameY,
+        [&](long begin, long end) {
+          detail::Stencil<float> st;
+          const int n = g.orientations;
+          for (long row = begin; row < end; ++row)
+            for (int col = 0; col < g.halfX; ++col) {
+              detail::binStencil(g, kPolarKernel, static_cast<int>(row), col, st);
+              BinTaps& t = taps_[static_cast<std::size_t>(row) * g.halfX + col];
+              for (int i = 0; i < BinTaps::kCount; ++i) {
+                const std::int32_t slot = i < st.count ? st.index[i] : 0;
+                t.block[i] = slot / n;
+                t.rotation[i] = static_cast<std::uint16_t>(slot % n);
+                t.weight[i] = i < st.count ? st.weight[i] : 0.0f;
+              }
+            }
+        },
+        p.threads);
   }
 
-  /// K̂(A_j⁻¹ p) at every half-spectrum bin, into `half`.
+  /// K̂(A_j⁻¹ p) at every half-spectrum bin, into `half`: turning by j reads rotation
+  /// n − j (mod N) of the same (ring, φ) block.
   void rotatedSpectrum(int j, detail::FftBuffer<Complex>& half) const {
-    const detail::PolarGrid& g = plan_.polar;
-    const int shift = (j * g.nphi) % g.angles;
-    for (std::size_t bin = 0; bin < g.bins(); ++bin) {
-      Complex v(0);
-      for (int k = 0; k < 4; ++k) {
-        const detail::Tap<float>& t = taps_[bin * 4 + k];
-        const int angle = t.index % g.angles;  // t.index = radius·angles + angle
-        const int shifted = angle >= shift ? angle - shift : angle - shift + g.angles;
-        v += static_cast<double>(t.weight) * polar_[t.index - angle + shifted];
+    const int n = plan_.polar.orientations;
+    for (std::size_t bin = 0; bin < taps_.size(); ++bin) {
+      const BinTaps& t = taps_[bin];
+      std::complex<float> v(0);
+      for (int i = 0; i < BinTaps::kCount; ++i) {
+        const int r = t.rotation[i];
+        const std::size_t from = static_cast<std::size_t>(t.block[i]) * n + (r >= j ? r - j : r - j + n);
+        v += t.weight[i] * polar_[from];
       }
-      half[bin] = v;
+      half[bin] = Complex(v);
     }
   }
 
  private:
   const Plan& plan_;
-  std::vector<detail::Tap<float>> taps_;
-  std::vector<Complex> polar_;
+  std::vector<BinTaps> taps_;
+  std::vector<PolarValue> polar_;
 };
 
 /// Σ_u obstacles[x + u]·kernel[u] at every grid sample of one slice (the Direct method).

@@ -81,96 +81,99 @@ void RingGrid::polarPoint(int k, int t, double& qx, double& qy) const {
 }
 
 template <class T>
+void polarPointStencil(const RingGrid& g, Kernel kernel, int k, int t, Stencil<T>& s) {
+  s.count = 0;
+  double qx, qy;
+  g.polarPoint(k, t, qx, qy);
+  const double fx = qx * g.frameX * g.cell / kTwoPi, fy = qy * g.frameY * g.cell / kTwoPi;
+  const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
+  int firstX, firstY;
+  double wx[4], wy[4];
+  const int cx = axisTaps(kernel, fx - x0, firstX, wx);
+  const int cy = axisTaps(kernel, fy - y0, firstY, wy);
+  for (int j = 0; j < cy; ++j)
+    for (int i = 0; i < cx; ++i) {
+      int kx = x0 + firstX + i, ky = y0 + firstY + j;
+      // Beyond Nyquist the band-limited spectrum is zero: no aliased value is used.
+      if (std::abs(kx) > g.frameX / 2 || std::abs(ky) > g.frameY / 2) continue;
+      const double w = wx[i] * wy[j];
+      if (w == 0) continue;
+      bool conj = false;
+      if (kx < 0) {  // F(−p) = conj F(p) for real f
+        kx = -kx;
+        ky = -ky;
+        conj = true;
+      }
+      const int row = ky < 0 ? ky + g.frameY : ky;
+      s.index[s.count] = static_cast<std::int32_t>(row * g.halfX + kx);
+      s.weight[s.count] = T(w);
+      s.conjugate[s.count] = conj;
+      ++s.count;
+    }
+}
+
+template <class T>
+void binStencil(const RingGrid& g, Kernel kernel, int row, int col, Stencil<T>& s) {
+  s.count = 0;
+  const double qy = g.py(g.rowFrequency(row)), qx = g.px(col);
+  const double rho = std::hypot(qx, qy);
+  if (rho > g.reach) return;
+  const int n = g.orientations;
+  const double fr = rho / g.dRho;
+  const int k0 = static_cast<int>(std::floor(fr));
+  double psi = std::atan2(qy, qx);
+  if (psi < 0) psi += kTwoPi;
+  int firstR;
+  double wr[4];
+  const int cr = axisTaps(kernel, fr - k0, firstR, wr);
+  for (int i = 0; i < cr; ++i) {
+    int k = k0 + firstR + i;
+    double ringPsi = psi;
+    if (k < 0) {  // ring −k through the origin: the point at angle ψ + π
+      k = -k;
+      ringPsi += kPi;
+    }
+    if (k >= g.radii || wr[i] == 0) continue;
+    auto slot = [&](int t) { return static_cast<std::int32_t>(g.offset(k, t, 0) / n); };
+    if (k == 0) {  // the origin: every angle holds F(0)
+      s.index[s.count] = slot(0);
+      s.weight[s.count] = T(wr[i]);
+      s.conjugate[s.count] = false;
+      ++s.count;
+      continue;
+    }
+    const int a = g.angles(k);
+    double ft = ringPsi / kTwoPi * a;
+    ft -= a * std::floor(ft / a);
+    const int t0 = static_cast<int>(std::floor(ft));
+    int firstT;
+    double wt[4];
+    const int ct = axisTaps(kernel, ft - t0, firstT, wt);
+    for (int j = 0; j < ct; ++j) {
+      if (wt[j] == 0) continue;
+      const int t = ((t0 + firstT + j) % a + a) % a;
+      s.index[s.count] = slot(t);
+      s.weight[s.count] = T(wr[i] * wt[j]);
+      s.conjugate[s.count] = false;
+      ++s.count;
+    }
+  }
+}
+
+template <class T>
 std::vector<Stencil<T>> spectrumToPolar(const RingGrid& g, Kernel kernel) {
   std::vector<Stencil<T>> out(g.points());
   for (int k = 0; k < g.radii; ++k)
-    for (int t = 0; t < g.angles(k); ++t) {
-      double qx, qy;
-      g.polarPoint(k, t, qx, qy);
-      const double fx = qx * g.frameX * g.cell / kTwoPi, fy = qy * g.frameY * g.cell / kTwoPi;
-      const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
-      int firstX, firstY;
-      double wx[4], wy[4];
-      const int cx = axisTaps(kernel, fx - x0, firstX, wx);
-      const int cy = axisTaps(kernel, fy - y0, firstY, wy);
-      Stencil<T>& s = out[g.start[k] + t];
-      for (int j = 0; j < cy; ++j)
-        for (int i = 0; i < cx; ++i) {
-          int kx = x0 + firstX + i, ky = y0 + firstY + j;
-          // Beyond Nyquist the band-limited spectrum is zero: no aliased value is used.
-          if (std::abs(kx) > g.frameX / 2 || std::abs(ky) > g.frameY / 2) continue;
-          const double w = wx[i] * wy[j];
-          if (w == 0) continue;
-          bool conj = false;
-          if (kx < 0) {  // F(−p) = conj F(p) for real f
-            kx = -kx;
-            ky = -ky;
-            conj = true;
-          }
-          const int row = ky < 0 ? ky + g.frameY : ky;
-          s.index[s.count] = static_cast<std::int32_t>(row * g.halfX + kx);
-          s.weight[s.count] = T(w);
-          s.conjugate[s.count] = conj;
-          ++s.count;
-        }
-    }
+    for (int t = 0; t < g.angles(k); ++t) polarPointStencil(g, kernel, k, t, out[g.start[k] + t]);
   return out;
 }
 
 template <class T>
 std::vector<Stencil<T>> polarToSpectrum(const RingGrid& g, Kernel kernel) {
   std::vector<Stencil<T>> out(g.bins());
-  const int n = g.orientations;
-  for (int row = 0; row < g.frameY; ++row) {
-    const double qy = g.py(g.rowFrequency(row));
-    for (int col = 0; col < g.halfX; ++col) {
-      const double qx = g.px(col);
-      const double rho = std::hypot(qx, qy);
-      if (rho > g.reach) continue;
-      Stencil<T>& s = out[static_cast<std::size_t>(row) * g.halfX + col];
-      const double fr = rho / g.dRho;
-      const int k0 = static_cast<int>(std::floor(fr));
-      double psi = std::atan2(qy, qx);
-      if (psi < 0) psi += kTwoPi;
-      int firstR;
-      double wr[4];
-      const int cr = axisTaps(kernel, fr - k0, firstR, wr);
-      for (int i = 0; i < cr; ++i) {
-        int k = k0 + firstR + i;
-        double ringPsi = psi;
-        if (k < 0) {  // ring −k through the origin: the point at angle ψ + π
-          k = -k;
-          ringPsi += kPi;
-        }
-        if (k >= g.radii || wr[i] == 0) continue;
-        auto slot = [&](int t) {
-          return static_cast<std::int32_t>(g.offset(k, t, 0) / n);
-        };
-        if (k == 0) {  // the origin: every angle holds F(0)
-          s.index[s.count] = slot(0);
-          s.weight[s.count] = T(wr[i]);
-          s.conjugate[s.count] = false;
-          ++s.count;
-          continue;
-        }
-        const int a = g.angles(k);
-        double ft = ringPsi / kTwoPi * a;
-        ft -= a * std::floor(ft / a);
-        const int t0 = static_cast<int>(std::floor(ft));
-        int firstT;
-        double wt[4];
-        const int ct = axisTaps(kernel, ft - t0, firstT, wt);
-        for (int j = 0; j < ct; ++j) {
-          if (wt[j] == 0) continue;
-          const int t = ((t0 + firstT + j) % a + a) % a;
-          s.index[s.count] = slot(t);
-          s.weight[s.count] = T(wr[i] * wt[j]);
-          s.conjugate[s.count] = false;
-          ++s.count;
-        }
-      }
-    }
-  }
+  for (int row = 0; row < g.frameY; ++row)
+    for (int col = 0; col < g.halfX; ++col)
+      binStencil(g, kernel, row, col, out[static_cast<std::size_t>(row) * g.halfX + col]);
   return out;
 }
 
@@ -178,5 +181,7 @@ template std::vector<Stencil<float>> spectrumToPolar<float>(const RingGrid&, Ker
 template std::vector<Stencil<double>> spectrumToPolar<double>(const RingGrid&, Kernel);
 template std::vector<Stencil<float>> polarToSpectrum<float>(const RingGrid&, Kernel);
 template std::vector<Stencil<double>> polarToSpectrum<double>(const RingGrid&, Kernel);
+template void polarPointStencil<double>(const RingGrid&, Kernel, int, int, Stencil<double>&);
+template void binStencil<float>(const RingGrid&, Kernel, int, int, Stencil<float>&);
 
 }  // namespace dmg::detail

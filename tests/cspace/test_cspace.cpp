@@ -137,12 +137,47 @@ TEST(Cspace, DmgMethodAgreesWithRotate) {
   }
   const double r2 = num / den;
   std::printf("dmg vs rotate: quadratic deviation r = %.3g, max |Δc| = %.3g\n", r2, worst);
-  // Measured r = 2.0e-5 and max |Δc| = 0.0097 (cell 0.05, 12 orientations): bounds with about
-  // 2x slack; the inputs are fixed, so only rounding varies between runs.
-  EXPECT_LT(r2, 5e-5);
-  EXPECT_LT(worst, 0.02);
+  // Measured r = 3.3e-6 and max |Δc| = 0.0078 (cell 0.05, 12 orientations; the bilinear
+  // kernel gave 2.1e-5 and 0.0094): bounds with about 2x slack; the inputs are fixed, so only
+  // rounding varies between runs.
+  EXPECT_LT(r2, 7e-6);
+  EXPECT_LT(worst, 0.016);
   EXPECT_EQ(0, std::memcmp(dmgGrid.classData(), rotate.classData(), rotate.classBytes()))
       << "classes come from the same exact counts whatever the overlap method";
+}
+
+TEST(Cspace, DmgIsAsCloseToTheExactAreasAsRotate) {
+  // The dmg method turns orientation 0's raster in frequency space; rotate rasterises each
+  // turned robot. Both differ from the exact overlap by raster error at the robot's boundary;
+  // dmg adds its polar interpolation. Held against exact polygon areas at samples where the
+  // overlap is partial (elsewhere both are 0 or 1 to rounding).
+  const World w = testWorld();
+  const Robot r = lRobot();
+  const OverlapGrid dmgGrid = buildOverlapGrid(w, r, kBounds, options(OverlapMethod::Dmg, 0.05, 12));
+  const OverlapGrid rotate = buildOverlapGrid(w, r, kBounds, options(OverlapMethod::Rotate, 0.05, 12));
+  const GridSpec& g = rotate.spec();
+  std::mt19937 rng(11);
+  double dmgSq = 0, rotateSq = 0, exactSq = 0;
+  int partial = 0;
+  while (partial < 300) {
+    const int ix = rng() % g.nx, iy = rng() % g.ny, j = rng() % g.orientations;
+    const double exact = exactOverlap(w, r, g.x(ix), g.y(iy), g.theta(j));
+    if (!(exact > 0.02 && exact < 0.98)) continue;
+    const std::size_t i = g.index(ix, iy, j);
+    dmgSq += std::pow(dmgGrid.overlapData()[i] - exact, 2);
+    rotateSq += std::pow(rotate.overlapData()[i] - exact, 2);
+    exactSq += exact * exact;
+    ++partial;
+  }
+  const double rDmg = dmgSq / exactSq, rRotate = rotateSq / exactSq;
+  std::printf("against exact areas (%d partial samples): r dmg = %.3g, r rotate = %.3g\n", partial, rDmg,
+              rRotate);
+  // Measured r dmg 8.4e-6, rotate 4.2e-6. dmg's value is the same at 4x radial and angular
+  // oversampling (its interpolation has converged; what is left is that a turned raster is not
+  // the raster of the turned robot); the paper's bilinear kernel gave 2.3e-5. Fixed inputs, so
+  // only rounding varies: the bounds sit between the cubic and the linear kernel.
+  EXPECT_LT(rDmg, 1.4e-5);
+  EXPECT_LT(rDmg, 3 * rRotate);
 }
 
 TEST(Cspace, ClassesAreSoundBetweenSamples) {

@@ -8,9 +8,12 @@
 // coverage (geometry.hpp), so c converges to the exact area ratio as the cell shrinks.
 //
 // Methods for c (OverlapMethod; the classes below are the same whichever is chosen):
-//  * Dmg — the paper's: one FFT of the robot, Cartesian → polar interpolation onto N·N_φ
-//    angles, the rotation by θ_j as an index shift of j·N_φ angles, polar → Cartesian,
-//    product with the obstacles' spectrum, one inverse FFT per orientation.
+//  * Dmg — the paper's: one FFT of the robot, Cartesian → polar interpolation onto rings of
+//    N·N_φ(k) angles (the transform's ring grid and Keys' cubic kernel, fourier.hpp), the
+//    rotation by θ_j as an index shift of j·N_φ(k) angles, polar → Cartesian, product with
+//    the obstacles' spectrum, one inverse FFT per orientation. What it adds to rasterization
+//    error is interpolation, which has converged at these defaults: what is left is that a
+//    turned raster is not the raster of the turned robot (tests/cspace/test_cspace.cpp).
 //  * Rotate — Kavraki (1995): the robot rasterized at each θ_j, one FFT correlation each.
 //    Exact up to rasterization (double-precision FFTs).
 //  * Direct — the sum of eq. (1) over pixels, one orientation at a time (small grids; the
@@ -94,7 +97,7 @@ struct CspaceOptions {
   /// frame's spectrum — and it is exact; Dmg's c stays close to it. The classes do not depend
   /// on the method.
   OverlapMethod method = OverlapMethod::Rotate;
-  int nphi = 0;               ///< Dmg: polar angles per rotation step, 0 = auto (fourier.hpp)
+  int nphi = 0;               ///< Dmg: polar angles per rotation step on every ring, 0 = per ring (fourier.hpp)
   double rimValue = 1;        ///< V >= 1 (1: no rim)
   double rimScale = 1;        ///< k >= 1: the inner robot is scaled by 1/k
   double margin = 0;          ///< the band's margin; 0 = the worst-case displacement m; < m refused
@@ -119,7 +122,7 @@ struct CspaceBuildInfo {
   /// frame's spectrum — and it is exact; Dmg's c stays close to it. The classes do not depend
   /// on the method.
   OverlapMethod method = OverlapMethod::Rotate;
-  int nphi = 0;
+  int nphi = 0;  ///< Dmg: N_φ of the outermost ring (the options' nphi when that was > 0)
   double rimValue = 1, rimScale = 1;
   double displacement = 0;  ///< m, worst case
   double margin = 0;        ///< >= m

@@ -1,6 +1,7 @@
 // The polar sampling of the DMG transform (private header): rings of radius ρ_k = k·Δρ, each
 // with its own number of angles N·N_φ(k), and the interpolation stencils between the rings
-// and the half spectrum of a real 2-D FFT (fourier.cpp).
+// and the half spectrum of a real 2-D FFT (fourier.cpp, and the C-space's `dmg` method in
+// cspace_build.cpp, which rotates one robot spectrum by shifting it on the rings).
 //
 // Why rings of their own size: the angular step that interpolation needs is an arc length
 // (about one frequency step of the frame), so the number of angles grows with the radius.
@@ -69,13 +70,22 @@ struct RingGrid {
   void polarPoint(int k, int t, double& qx, double& qy) const;
 };
 
-/// For every polar point p = start[k] + t (ring order): its taps into the half spectrum
-/// (bin indices; beyond Nyquist weight 0; negative x frequencies as conjugates).
+/// The taps of polar point (k, t) into the half spectrum (bin indices; beyond Nyquist none;
+/// negative x frequencies as conjugates).
+template <class T>
+void polarPointStencil(const RingGrid& g, Kernel kernel, int k, int t, Stencil<T>& s);
+
+/// The taps of half-spectrum bin (row, col) into the polar points, as slots offset(k, t, 0)/N
+/// (the N slices of a slot are adjacent; slot % N is the rotation n of t = n·N_φ(k) + φ, since
+/// every ring starts at a multiple of N). None beyond `reach`.
+template <class T>
+void binStencil(const RingGrid& g, Kernel kernel, int row, int col, Stencil<T>& s);
+
+/// polarPointStencil for every polar point p = start[k] + t (ring order).
 template <class T>
 std::vector<Stencil<T>> spectrumToPolar(const RingGrid& g, Kernel kernel);
 
-/// For every half-spectrum bin b = row·halfX + col: its taps into the polar points, as slots
-/// offset(k, t, 0)/N (the N slices of a slot are adjacent). Bins beyond `reach` get none.
+/// binStencil for every half-spectrum bin b = row·halfX + col.
 template <class T>
 std::vector<Stencil<T>> polarToSpectrum(const RingGrid& g, Kernel kernel);
 
