@@ -153,8 +153,8 @@ MemoryEstimate estimate(const Plan& p, bool storeOverlap) {
   m.result = packedClassBytes(samples) + (storeOverlap ? samples * sizeof(float) : 0);
   const std::size_t real = static_cast<std::size_t>(p.frame.nx) * p.frame.ny * sizeof(double);
   const std::size_t half = static_cast<std::size_t>(p.frame.ny) * (p.frame.nx / 2 + 1) * sizeof(Complex);
-  // The banded kernel transforms' buffers (Correlator::Buffers::band and work, 3 of each).
-  const std::size_t band = 3 * ((2 * static_cast<std::size_t>(p.pad) + 1) * p.frame.nx * sizeof(double) +
+  // The banded kernel transforms' buffers (Correlator::Buffers::band and work, 4 of each).
+  const std::size_t band = 4 * ((2 * static_cast<std::size_t>(p.pad) + 1) * p.frame.nx * sizeof(double) +
                                 detail::BandRealFft2D<double>::workSize(p.frame.ny, p.frame.nx, p.pad, p.pad) * sizeof(Complex));
   const std::size_t spectra = (storeOverlap ? 4 : 3) * half;  // the obstacles' (Correlator)
   // Two phases: the spectra are made from the obstacle raster, one frame per thread; the
@@ -228,6 +228,24 @@ KernelRasters kernelRasters(const Plan& p, double theta, const CspaceOptions& o)
   return k;
 }
 
+/// m for packing a slice's two counts into one FFT (Correlator::correlateCounts), or 0 when
+/// they must not share one. m is one more than the largest possible touched count (the
+/// touched kernel's pixels: each meets at most one obstacle pixel per sample). Packing is
+/// exact while the FFTs' absolute error stays ≪ ½: a double FFT's error is at most about
+/// 4ε·log2(P) of the array's L2 norm (forward and inverse, P pixels), which is at most √P
+/// times its largest value m·(C + 1); packing is used when that bound is below 0.1. The
+/// counts alone (unpacked) are what the classes always rested on.
+double packingBase(const KernelRasters& k, const Plan& p) {
+  double touched = 0, collision = 0;
+  for (double v : k.touched) touched += v;
+  for (const std::vector<double>& e : k.eroded)
+    for (double v : e) collision += v;
+  const double m = touched + 1;
+  const double pixels = static_cast<double>(p.frame.nx) * p.frame.ny;
+  const double errorBound = 4 * 2.3e-16 * std::log2(pixels) * std::sqrt(pixels) * m * (collision + 1);
+  return errorBound < 0.1 ? m : 0;
+}
+
 /// a·conj(b), written out: std::complex's product also checks for NaN (Annex G), a branch
 /// per value in loops that are memory-bound otherwise.
 inline Complex timesConj(const Complex& a, const Complex& b) {
@@ -270,18 +288,21 @@ class Correlator {
   /// The obstacle raster of kCollisionPairs[i].
   static Which pairObstacle(int i) { return i == 0 ? Half : i == 1 ? Full : Touched; }
 
-  /// Per thread. One band and work buffer per collision pair, whose spectra are made in step.
+  /// Per thread. One band and work buffer per count kernel (the touched robot and the three
+  /// collision pairs), whose spectra are made in step.
+  static constexpr int kCountKernels = 4;
   struct Buffers {
     detail::FftBuffer<double> real;
     detail::FftBuffer<Complex> half;
-    detail::FftBuffer<double> band[3];   // kernels' rows in the frame's width
-    detail::FftBuffer<Complex> work[3];  // the banded transform's scratch
+    std::vector<detail::FftBuffer<double>> band;   // kernels' rows in the frame's width
+    std::vector<detail::FftBuffer<Complex>> work;  // the banded transform's scratch
     Buffers(const detail::RealFft2D<double>& f, const detail::BandRealFft2D<double>& k)
-        : real(f.realSize()), half(f.complexSize()),
-          band{detail::FftBuffer<double>(k.bandSize()), detail::FftBuffer<double>(k.bandSize()),
-               detail::FftBuffer<double>(k.bandSize())},
-          work{detail::FftBuffer<Complex>(k.workSize()), detail::FftBuffer<Complex>(k.workSize()),
-               detail::FftBuffer<Complex>(k.workSize())} {}
+        : real(f.realSize()), half(f.complexSize()) {
+      for (int i = 0; i < kCountKernels; ++i) {
+        band.emplace_back(k.bandSize());
+        work.emplace_back(k.workSize());
+      }
+    }
   };
   Buffers buffers() const { return Buffers(fft_, band_); }
 
@@ -298,26 +319,32 @@ class Correlator {
     fft_.inverse(b.half.data(), b.real.data());
   }
 
-  /// Σ over the collision pairs of their correlations, by one inverse FFT (the counts are
-  /// non-negative integers, so the sum is >= 1 exactly when one of them is). The three
+  /// Both counts of a slice by one inverse FFT: leaves T + m·C in b.real, T the touched count
+  /// (Σ_y Touched(y)·touched(y − x)) and C the collision count (the sum over the collision
+  /// pairs of their correlations, >= 1 exactly when one of them is). Both are non-negative
+  /// integers and T < m, so they are the remainder and quotient of the rounded value by m
+  /// (classifyPacked), exact while the FFT's error stays ≪ 0.5 (packingBase). The four
   /// kernels' spectra are made in step, block by block, so the sum is written once.
-  void correlateCollisionPairs(const KernelRasters& k, Buffers& b) const {
-    const Complex* o[3];
-    for (int i = 0; i < 3; ++i) {
-      placeKernel(k.eroded[i], b.band[i]);
+  /// Weighted: wT·T + wC·C (1 and m packed; 1, 0 and 0, 1 for one count at a time).
+  void correlateCounts(const KernelRasters& k, double wT, double wC, Buffers& b) const {
+    const std::vector<double>* kernels[kCountKernels] = {&k.touched, &k.eroded[0], &k.eroded[1], &k.eroded[2]};
+    const Complex* o[kCountKernels] = {spectrum(Touched).data(), spectrum(pairObstacle(0)).data(),
+                                       spectrum(pairObstacle(1)).data(), spectrum(pairObstacle(2)).data()};
+    for (int i = 0; i < kCountKernels; ++i) {
+      placeKernel(*kernels[i], b.band[i]);
       band_.transformRows(b.band[i].data(), b.work[i].data());
-      o[i] = spectrum(pairObstacle(i)).data();
     }
     Complex* dst = b.half.data();
     const std::size_t h = band_.halfCols(), p = band_.blocks();
     for (int k2 = 0; k2 < band_.blocks(); ++k2) {
-      const Complex* rows[3];
-      for (int i = 0; i < 3; ++i) rows[i] = band_.transformBlock(k2, b.work[i].data());
+      const Complex* rows[kCountKernels];
+      for (int i = 0; i < kCountKernels; ++i) rows[i] = band_.transformBlock(k2, b.work[i].data());
       for (int k1 = 0; k1 < band_.blockRows(); ++k1) {
         const std::size_t at = (k2 + p * k1) * h, r = k1 * h;
         for (std::size_t c = 0; c < h; ++c)
-          dst[at + c] = timesConj(o[0][at + c], rows[0][r + c]) + timesConj(o[1][at + c], rows[1][r + c]) +
-                        timesConj(o[2][at + c], rows[2][r + c]);
+          dst[at + c] = wT * timesConj(o[0][at + c], rows[0][r + c]) +
+                        wC * (timesConj(o[1][at + c], rows[1][r + c]) + timesConj(o[2][at + c], rows[2][r + c]) +
+                             timesConj(o[3][at + c], rows[3][r + c]));
       }
     }
     fft_.inverse(b.half.data(), b.real.data());
@@ -490,6 +517,22 @@ void classifyCollision(const GridSpec& g, const Row& collisionCount, std::uint8_
   }
 }
 
+/// The same from the packed counts T + m·C of Correlator::correlateCounts: C is the rounded
+/// quotient by m (T + ½ + rounding lies in [0, m), so the floor is exact), T what is left.
+template <class Row>
+void classifyPacked(const GridSpec& g, const Row& packed, double m, std::uint8_t* classes) {
+  const double perM = 1.0 / m;  // (T + ½)/m is at least ½/m from an integer: no division needed
+  for (int iy = 0; iy < g.ny; ++iy) {
+    const double* v = packed(iy);
+    std::uint8_t* c = classes + static_cast<std::size_t>(iy) * g.nx;
+    for (int ix = 0; ix < g.nx; ++ix) {
+      const double collision = std::floor((v[ix] + 0.5) * perM), touched = v[ix] - collision * m;
+      c[ix] = static_cast<std::uint8_t>(touched < 0.5 ? CellClass::Free
+                                        : collision > 0.5 ? CellClass::Collision : CellClass::Band);
+    }
+  }
+}
+
 /// c = weighted correlation / weighted area, clamped to [0, 1] (rounding), for one slice.
 /// By the reciprocal: a division per sample cost more than the rest of the loop, and the
 /// product differs from the quotient by an ulp of a double, far below c's float.
@@ -595,10 +638,16 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
               storeOverlap(g, sliceRow(weighted), weightedArea, c);
             }
           } else {
-            correlator->correlate(k.touched, Correlator::Touched, *b);
-            classifyFree(g, frameRow, classes.data());
-            correlator->correlateCollisionPairs(k, *b);
-            classifyCollision(g, frameRow, classes.data());
+            const double m = packingBase(k, plan);
+            if (m > 0) {
+              correlator->correlateCounts(k, 1, m, *b);
+              classifyPacked(g, frameRow, m, classes.data());
+            } else {  // counts too large to share one FFT exactly: one each
+              correlator->correlateCounts(k, 1, 0, *b);
+              classifyFree(g, frameRow, classes.data());
+              correlator->correlateCounts(k, 0, 1, *b);
+              classifyCollision(g, frameRow, classes.data());
+            }
             if (c) {
               if (polarRobot) {
                 polarRobot->rotatedSpectrum(j, b->half);

@@ -123,6 +123,38 @@ TEST(Cspace, DirectSumEqualsTheFftCorrelation) {
   EXPECT_EQ(0, std::memcmp(direct.classData(), rotate.classData(), direct.classBytes()));
 }
 
+TEST(Cspace, PackedCountsGiveTheDirectClassesForRobotsOfManyPixels) {
+  // The FFT methods round one inverse FFT to two pixel counts packed as T + m·C, m the robot's
+  // touched pixels + 1, and fall back to one FFT per count when the rounding bound of
+  // cspace_build.cpp (4ε·log2 P·√P·m·(C + 1) < 0.1) fails. The L robot dilated by the margin
+  // (0.13 m at 16 orientations) is ~0.7 m²: at cell 2.5 mm it touches ~1.0·10⁵ pixels (bound
+  // 0.025: packed), at 1.5 mm ~2.8·10⁵ (bound 0.33: one FFT per count), both measured. Both
+  // must give the direct sum's classes, a path of no FFT at all.
+  const World w = testWorld();
+  const Robot r = lRobot();
+  std::array<int, 4> counts{};
+  for (double cell : {0.0025, 0.0015}) {
+    // Boxes of 4² cells: inside the pillar (collision), near its left edge (band and
+    // collision), in the open (free). 16 orientations: a margin of 0.13 m.
+    for (const Point2 centre : {Point2{1.5, 1.75}, Point2{0.45, 1.75}, Point2{-1.0, -1.0}}) {
+      const Box2 box{centre.x - 2 * cell, centre.y - 2 * cell, centre.x + 2 * cell, centre.y + 2 * cell};
+      const OverlapGrid direct = buildOverlapGrid(w, r, box, options(OverlapMethod::Direct, cell, 16));
+      const OverlapGrid rotate = buildOverlapGrid(w, r, box, options(OverlapMethod::Rotate, cell, 16));
+      ASSERT_EQ(direct.spec(), rotate.spec());
+      const GridSpec& g = direct.spec();
+      for (int j = 0; j < g.orientations; ++j)
+        for (int iy = 0; iy < g.ny; ++iy)
+          for (int ix = 0; ix < g.nx; ++ix) ++counts[static_cast<int>(direct.classAt(ix, iy, j))];
+      EXPECT_EQ(0, std::memcmp(direct.classData(), rotate.classData(), direct.classBytes()))
+          << "cell " << cell << " at " << centre.x << ", " << centre.y;
+    }
+  }
+  std::printf("free %d, band %d, collision %d\n", counts[static_cast<int>(CellClass::Free)],
+              counts[static_cast<int>(CellClass::Band)], counts[static_cast<int>(CellClass::Collision)]);
+  for (CellClass c : {CellClass::Free, CellClass::Band, CellClass::Collision})
+    EXPECT_GT(counts[static_cast<int>(c)], 0) << "no " << toString(c) << " sample: the check would be vacuous";
+}
+
 TEST(Cspace, DmgMethodAgreesWithRotate) {
   const World w = testWorld();
   const Robot r = lRobot();
