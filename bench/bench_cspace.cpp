@@ -12,8 +12,9 @@
 // 30 s on a 250-MHz SGI for c alone) and OMPL's "normal" maze with our car (450²×72).
 // Our builds also compute the exact-count correlations of the classes: per orientation rotate
 // runs 5 forward FFTs (robot dilated, robot eroded at 3 thresholds, the rim-weighted robot)
-// and 3 inverse (free count, collision count, c); dmg skips the weighted robot's forward FFT
-// (4 + 3) and pays the polar rotation instead.
+// and 2 inverse (the free and collision counts packed in one, and c); dmg skips the weighted
+// robot's forward FFT (4 + 2) and pays the polar rotation instead. The kernels' forward FFTs
+// are banded (only the robot's rows are non-zero), cheaper than the floor's full ones.
 // Wall-clock medians; the ratios are what to compare between machines.
 #include <nlohmann/json.hpp>
 #include <sys/resource.h>
@@ -135,8 +136,8 @@ int main(int argc, char** argv) {
     // The frame the build used: grid + robot reach on each side, good FFT sizes.
     const int pad = static_cast<int>(std::ceil(rotate.info().robotMaxRadius / g.cell + rotate.info().dilation / g.cell)) + 1;
     const int fx = dmg::detail::goodRealFftSize(g.nx + 2 * pad), fy = dmg::detail::goodRealFftSize(g.ny + 2 * pad);
-    const double floorRotate = fftFloor(fx, fy, g.orientations, 5, 3);
-    const double floorDmg = fftFloor(fx, fy, g.orientations, 4, 3);
+    const double floorRotate = fftFloor(fx, fy, g.orientations, 5, 2);
+    const double floorDmg = fftFloor(fx, fy, g.orientations, 4, 2);
     double num = 0, den = 0, worst = 0;
     for (std::size_t i = 0; i < g.size(); ++i) {
       const double d = viaDmg.overlapData()[i] - rotate.overlapData()[i];
@@ -151,7 +152,7 @@ int main(int argc, char** argv) {
     rows.push_back({{"case", c.name}, {"grid", grid}, {"rotate_s", mr}, {"dmg_s", md}, {"floor_rotate_s", floorRotate},
                     {"floor_dmg_s", floorDmg}, {"r", num / den}, {"max_abs", worst}, {"nphi", viaDmg.info().nphi}});
   }
-  std::printf("\nfloor r / floor d: the FFTs alone of rotate (5+3 per orientation) and dmg (4+3);\n"
+  std::printf("\nfloor r / floor d: the FFTs alone of rotate (5+2 per orientation) and dmg (4+2);\n"
               "r(c): quadratic deviation of dmg's c from rotate's; paper: 30 s for c alone, 256²×C10.\n");
   nlohmann::json out = {{"builds", rows}};
   if (!quick) {

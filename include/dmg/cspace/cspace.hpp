@@ -50,7 +50,9 @@
 //    that pixel, so they overlap with positive area, and robot(g) ⊇ robot(s) ⊖ margin overlaps
 //    the obstacle for every g whose nearest sample is s. The test is the sum of three integer
 //    counts, one per threshold pair (a > ½ and b > ½; a full and b touched; a touched and b
-//    full — full meaning coverage > kFullCoverage), computed with one inverse FFT. The second
+//    full — full meaning coverage > kFullCoverage). Both counts come from one inverse FFT, as
+//    T + m·C with m above any touched count T, while a bound on the FFT's rounding allows it
+//    (cspace_build.cpp, packingBase), from one FFT each otherwise. The second
 //    and third pairs matter for thin robots and thin walls: an L of 0.25 m bars eroded by
 //    0.1 m never covers half of a 0.11 m pixel, but a wall's inner pixels are full.
 //  * band: everything else — these states go to an exact check (FCL) in the validity checker.
