@@ -1,5 +1,9 @@
-// Soundness of the grid-first validity checker on every problem in maps/ (globbed at
-// run time, so new problems are covered), measured against the exact FCL check:
+// Consistency of the grid-first validity checker with the library's own FCL check
+// (FclCollisionChecker, which answers its band) on every problem in maps/ (globbed at run
+// time, so new problems are covered). This is not the truth: a reading or FCL bug shared by
+// both would pass here. The truth independent of the library (its own parsers and exact
+// predicates, also held against FclCollisionChecker) is tests/ompl/se2/test_soundness_raw.cpp.
+// Here:
 //  * >= 10^6 uniform random states in the bounds and >= 10^5 states near obstacle boundaries;
 //  * ZERO states the grid checker calls valid that FCL calls in collision (the checker's
 //    promise), and ZERO states whose nearest sample is Collision (answered invalid from the

@@ -23,7 +23,9 @@
 // margin]. Checked at side/400 × 72 (as test_grid_soundness.cpp) and at the planning default
 // side/1024 × 144 (planningGridOptions()). Asserted: zero wrong answers of the checker in
 // either direction, zero grid-Free states that collide, zero grid-Collision states that are
-// free, and that each counted category is populated, so no zero is vacuous.
+// free, zero states on which the library's FCL check alone (FclCollisionChecker: what answers
+// the band, and all of FclValidityChecker) differs from the truth, and that each counted
+// category is populated, so no zero is vacuous.
 //
 // Thin wedges: cspace.hpp's margin argument holds for obstacle corners wider than
 // α = 3.2e-6 rad (a pixel must see α·δ²/(8h²) > kTouchedCoverage of the corner). A world
@@ -774,6 +776,7 @@ struct Tally {
   std::size_t cls[4] = {0, 0, 0, 0};
   std::size_t validButColliding = 0, invalidButFree = 0;
   std::size_t gridFreeColliding = 0, gridCollisionFree = 0;
+  std::size_t fclWrong = 0;  ///< the library's FCL check alone disagrees with the truth
   std::size_t wrong() const { return validButColliding + invalidButFree; }
 };
 
@@ -906,7 +909,7 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
     for (const auto& [label, states] : sets) {
       if (states->empty()) continue;
       const std::size_t n = states->size();
-      std::vector<std::uint8_t> collides(n), valid(n), cls(n);
+      std::vector<std::uint8_t> collides(n), valid(n), cls(n), fclCollides(n);
       std::vector<ob::ScopedState<ob::SE2StateSpace>> omplStates(
           kThreads, ob::ScopedState<ob::SE2StateSpace>(space));
       parallelFor(n, kThreads, [&](std::size_t i, Truth::Scratch& scratch) {
@@ -917,6 +920,8 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
         st->setYaw(s.theta);
         valid[i] = si->isValid(st.get());
         cls[i] = static_cast<std::uint8_t>(grid->classify(s.x, s.y, s.theta));
+        // The band's exact check (and FclValidityChecker's) on its own, on every state.
+        fclCollides[i] = checker->collisionChecker().inCollision(s.x, s.y, s.theta);
       });
       Tally t;
       for (std::size_t i = 0; i < n; ++i) {
@@ -926,6 +931,7 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
         const bool wrongValid = valid[i] && collides[i], wrongInvalid = !valid[i] && !collides[i];
         t.validButColliding += wrongValid;
         t.invalidButFree += wrongInvalid;
+        t.fclWrong += fclCollides[i] != collides[i];
         t.gridFreeColliding += cls[i] == static_cast<int>(dmg::CellClass::Free) && collides[i];
         t.gridCollisionFree +=
             cls[i] == static_cast<int>(dmg::CellClass::Collision) && !collides[i];
@@ -950,16 +956,17 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
       std::printf(
           "    %-13s %7zu states: truth free %7zu / colliding %7zu; grid free %6.2f%% "
           "band %6.2f%% collision %6.2f%%; valid-but-colliding %zu, "
-          "invalid-but-free %zu, Free-colliding %zu, Collision-free %zu\n",
+          "invalid-but-free %zu, Free-colliding %zu, Collision-free %zu; library FCL wrong %zu\n",
           label, n, t.truthFree, t.truthColliding, 100.0 * t.cls[0] / n, 100.0 * t.cls[1] / n,
           100.0 * t.cls[2] / n, t.validButColliding, t.invalidButFree, t.gridFreeColliding,
-          t.gridCollisionFree);
+          t.gridCollisionFree, t.fclWrong);
       total.states += t.states, total.truthFree += t.truthFree;
       total.truthColliding += t.truthColliding;
       for (int k = 0; k < 4; ++k) total.cls[k] += t.cls[k];
       total.validButColliding += t.validButColliding, total.invalidButFree += t.invalidButFree;
       total.gridFreeColliding += t.gridFreeColliding;
       total.gridCollisionFree += t.gridCollisionFree;
+      total.fclWrong += t.fclWrong;
 
       // Populated categories, so that the zeros below mean something: 5% of the states
       // free and 5% colliding, and (uniform) 5% of them answered from each grid class.
@@ -994,6 +1001,8 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
                                              "for the raw truth";
       EXPECT_EQ(total.gridFreeColliding, 0u) << res.label << ": grid-Free states that collide";
       EXPECT_EQ(total.gridCollisionFree, 0u) << res.label << ": grid-Collision states, free";
+      EXPECT_EQ(total.fclWrong, 0u) << res.label << ": the library's FCL check (FclCollisionChecker) "
+                                                 "disagrees with the raw truth";
     }
   }
 }
