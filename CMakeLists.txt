@@ -77,7 +77,8 @@ target_sources(dmg PRIVATE
   src/geometry/geometry.cpp
   src/geometry/polygon_union.cpp
   src/geometry/union_check.cpp
-  src/geometry/rasterize.cpp)
+  src/geometry/rasterize.cpp
+  src/geometry/extrude.cpp)
 # arm: discretely actuated arms, workspace densities, inverse kinematics, the tail cache,
 # the link bodies.
 target_sources(dmg PRIVATE
@@ -137,6 +138,7 @@ target_link_libraries(dmg_ompl
 target_sources(dmg_ompl PRIVATE
   src/ompl/se2/fcl_world.cpp
   src/ompl/se2/fcl_validity_checker.cpp
+  src/ompl/se2/mesh_checker.cpp
   src/ompl/se2/state_spaces.cpp
   src/ompl/se2/motion_validation.cpp
   src/ompl/se2/grid_validity_checker.cpp

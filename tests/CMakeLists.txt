@@ -85,6 +85,7 @@ dmg_add_test(cspace/test_cspace_export)
 
 # ompl/se2: FCL, validity from the grid, motion validation, planning
 dmg_add_test(ompl/se2/test_fcl_world OMPL)
+dmg_add_test(ompl/se2/test_mesh_checker OMPL)
 dmg_add_test(ompl/se2/test_fcl_validity_checker OMPL)
 dmg_add_test(ompl/se2/test_motion_validation OMPL)
 dmg_add_test(ompl/se2/test_ompl_planning OMPL)

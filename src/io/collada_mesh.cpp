@@ -29,63 +29,41 @@ namespace dmg::detail {
 
 namespace {
 
-struct Flattener {
-  const aiScene* scene;
-  PolygonSet triangles;
-  double sumX = 0, sumY = 0;
-  std::size_t vertexCount = 0;
-  std::size_t degenerate = 0;
-
-  void walk(const aiNode* node, const aiMatrix4x4& parent, int depth, const std::string& path) {
-    // Assimp builds the tree itself; the bound only guards against a pathological file.
-    if (depth > 256) throw std::runtime_error(path + ": node tree: expected depth <= 256");
-    const aiMatrix4x4 transform = parent * node->mTransformation;
-    for (unsigned m = 0; m < node->mNumMeshes; ++m) {
-      const aiMesh* mesh = scene->mMeshes[node->mMeshes[m]];
-      std::vector<Point2> xy(mesh->mNumVertices);
-      for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
-        const aiVector3D p = transform * mesh->mVertices[v];
-        xy[v] = {static_cast<double>(p.x), static_cast<double>(p.y)};
-        // Float overflow in a chain of node matrices (or Assimp's own conversions) gives
-        // inf/NaN, which would poison the robot's reference point and slip through the
-        // degenerate-triangle test (a NaN cross product is "not > 0").
-        if (!std::isfinite(xy[v].x) || !std::isfinite(xy[v].y))
-          throw std::runtime_error(path + ": mesh '" + std::string(mesh->mName.C_Str()) +
-                                   "' vertex " + std::to_string(v) +
-                                   ": expected finite coordinates after the node transforms, "
-                                   "got (" + std::to_string(xy[v].x) + ", " +
-                                   std::to_string(xy[v].y) + ")");
-        sumX += xy[v].x;
-        sumY += xy[v].y;
-      }
-      vertexCount += mesh->mNumVertices;
-      for (unsigned fi = 0; fi < mesh->mNumFaces; ++fi) {
-        const aiFace& face = mesh->mFaces[fi];
-        if (face.mNumIndices != 3) continue;  // points and lines (aiProcess_Triangulate leaves them)
-        const Point2 a = xy[face.mIndices[0]], b = xy[face.mIndices[1]], c = xy[face.mIndices[2]];
-        const double cross = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-        const double l2 = std::max({(b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y),
-                                    (c.x - a.x) * (c.x - a.x) + (c.y - a.y) * (c.y - a.y),
-                                    (c.x - b.x) * (c.x - b.x) + (c.y - b.y) * (c.y - b.y)});
-        // Side walls project to slivers; float rounding of the transform may leave them a
-        // hair of area, so "degenerate" is relative to the triangle's own size.
-        if (!(std::abs(cross) > 1e-9 * l2)) {
-          ++degenerate;
-          continue;
-        }
-        Polygon t;
-        t.outer = cross > 0 ? Ring{a, b, c} : Ring{a, c, b};  // counter-clockwise
-        triangles.push_back(std::move(t));
-      }
+// Every mesh instance of the scene with its vertices in world space: node mTransformation
+// composed from the root down (Assimp's own axis and unit transforms sit at the root).
+// `visit(mesh, vertices)` is called once per node instance of a mesh.
+template <class Visit>
+void walkMeshes(const aiScene& scene, const aiNode* node, const aiMatrix4x4& parent, int depth,
+                const std::string& path, std::vector<aiVector3D>& vertices, Visit&& visit) {
+  // Assimp builds the tree itself; the bound only guards against a pathological file.
+  if (depth > 256) throw std::runtime_error(path + ": node tree: expected depth <= 256");
+  const aiMatrix4x4 transform = parent * node->mTransformation;
+  for (unsigned m = 0; m < node->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene.mMeshes[node->mMeshes[m]];
+    vertices.resize(mesh->mNumVertices);
+    for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+      const aiVector3D p = transform * mesh->mVertices[v];
+      // Float overflow in a chain of node matrices (or Assimp's own conversions) gives
+      // inf/NaN, which would poison the robot's reference point and slip through the
+      // degenerate-triangle test (a NaN cross product is "not > 0").
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        throw std::runtime_error(path + ": mesh '" + std::string(mesh->mName.C_Str()) + "' vertex " +
+                                 std::to_string(v) +
+                                 ": expected finite coordinates after the node transforms, got (" +
+                                 std::to_string(p.x) + ", " + std::to_string(p.y) + ", " +
+                                 std::to_string(p.z) + ")");
+      vertices[v] = p;
     }
-    for (unsigned c = 0; c < node->mNumChildren; ++c)
-      walk(node->mChildren[c], transform, depth + 1, path);
+    visit(*mesh, vertices);
   }
-};
+  for (unsigned c = 0; c < node->mNumChildren; ++c)
+    walkMeshes(scene, node->mChildren[c], transform, depth + 1, path, vertices, visit);
+}
 
-}  // namespace
-
-PolygonSet loadColladaOutline(const std::string& path, Point2* referencePoint) {
+// Reads the file and calls `visit` for each mesh instance (walkMeshes); throws when the file
+// holds no vertex.
+template <class Visit>
+void readCollada(const std::string& path, Visit&& visit) {
   checkColladaFile(path);  // Assimp 5.2 hangs or misreads on malformed arrays (collada_check.hpp)
   Assimp::Importer importer;
   // Keep what OMPL.app keeps: triangles, with identical vertices joined (the reference point
@@ -94,21 +72,76 @@ PolygonSet loadColladaOutline(const std::string& path, Point2* referencePoint) {
       importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
   if (!scene || !scene->mRootNode)
     throw std::runtime_error(path + ": cannot read COLLADA mesh: " + importer.GetErrorString());
-  Flattener flat{scene, {}};
-  flat.walk(scene->mRootNode, aiMatrix4x4(), 0, path);
-  if (flat.vertexCount == 0)
+  std::size_t vertexCount = 0;
+  std::vector<aiVector3D> vertices;
+  walkMeshes(*scene, scene->mRootNode, aiMatrix4x4(), 0, path, vertices,
+             [&](const aiMesh& mesh, const std::vector<aiVector3D>& world) {
+               vertexCount += mesh.mNumVertices;
+               visit(mesh, world);
+             });
+  if (vertexCount == 0)
     throw std::runtime_error(path + ": meshes: expected at least one mesh with vertices");
-  if (flat.triangles.empty())
+}
+
+}  // namespace
+
+PolygonSet loadColladaOutline(const std::string& path, Point2* referencePoint) {
+  PolygonSet triangles;
+  double sumX = 0, sumY = 0;
+  std::size_t vertexCount = 0;
+  readCollada(path, [&](const aiMesh& mesh, const std::vector<aiVector3D>& world) {
+    std::vector<Point2> xy(world.size());
+    for (std::size_t v = 0; v < world.size(); ++v) {
+      xy[v] = {static_cast<double>(world[v].x), static_cast<double>(world[v].y)};
+      sumX += xy[v].x;
+      sumY += xy[v].y;
+    }
+    vertexCount += world.size();
+    for (unsigned fi = 0; fi < mesh.mNumFaces; ++fi) {
+      const aiFace& face = mesh.mFaces[fi];
+      if (face.mNumIndices != 3) continue;  // points and lines (aiProcess_Triangulate leaves them)
+      const Point2 a = xy[face.mIndices[0]], b = xy[face.mIndices[1]], c = xy[face.mIndices[2]];
+      const double cross = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+      const double l2 = std::max({(b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y),
+                                  (c.x - a.x) * (c.x - a.x) + (c.y - a.y) * (c.y - a.y),
+                                  (c.x - b.x) * (c.x - b.x) + (c.y - b.y) * (c.y - b.y)});
+      // Side walls project to slivers; float rounding of the transform may leave them a
+      // hair of area, so "degenerate" is relative to the triangle's own size.
+      if (!(std::abs(cross) > 1e-9 * l2)) continue;
+      Polygon t;
+      t.outer = cross > 0 ? Ring{a, b, c} : Ring{a, c, b};  // counter-clockwise
+      triangles.push_back(std::move(t));
+    }
+  });
+  if (triangles.empty())
     throw std::runtime_error(path + ": triangles: expected triangles of non-zero area in the "
                              "X-Y plane (X = x_file, Y = z_file for Z_UP), got none");
   if (referencePoint)
-    *referencePoint = {flat.sumX / static_cast<double>(flat.vertexCount),
-                       flat.sumY / static_cast<double>(flat.vertexCount)};
+    *referencePoint = {sumX / static_cast<double>(vertexCount), sumY / static_cast<double>(vertexCount)};
   try {
-    return verifiedUnion(flat.triangles);
+    return verifiedUnion(triangles);
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": triangles: " + e.what());
   }
 }
 
 }  // namespace dmg::detail
+
+namespace dmg {
+
+TriangleMesh loadColladaTriangles(const std::string& path) {
+  TriangleMesh out;
+  detail::readCollada(path, [&](const aiMesh& mesh, const std::vector<aiVector3D>& world) {
+    const auto base = static_cast<std::uint32_t>(out.vertices.size());
+    for (const aiVector3D& p : world)
+      out.vertices.push_back({static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(p.z)});
+    for (unsigned fi = 0; fi < mesh.mNumFaces; ++fi) {
+      const aiFace& face = mesh.mFaces[fi];
+      if (face.mNumIndices != 3) continue;  // points and lines, as above
+      out.triangles.push_back({base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
+    }
+  });
+  return out;
+}
+
+}  // namespace dmg

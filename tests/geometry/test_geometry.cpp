@@ -319,3 +319,50 @@ TEST(GeometryShapes, TransformsBoundsAreaAndRadius) {
 }
 
 }  // namespace
+
+namespace {
+
+// Area of the triangles of `mesh` lying in the plane z = `z` (the cap), and whether every
+// such triangle's centroid lies in `set`.
+double capArea(const TriangleMesh& mesh, double z, const PolygonSet& set, bool& centroidsInside) {
+  double sum = 0;
+  centroidsInside = true;
+  for (const auto& t : mesh.triangles) {
+    const auto &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+    if (a[2] != z || b[2] != z || c[2] != z) continue;
+    sum += 0.5 * std::abs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+    centroidsInside = centroidsInside && covers(set, {(a[0] + b[0] + c[0]) / 3, (a[1] + b[1] + c[1]) / 3});
+  }
+  return sum;
+}
+
+}  // namespace
+
+TEST(GeometryExtrude, CapsCoverThePolygonsHolesIncludedAndWallsFollowEveryEdge) {
+  // A square with a rectangular hole, and a non-convex L with a slanted edge beside it.
+  Polygon square;
+  square.outer = {{0, 0}, {4, 0}, {4, 4}, {0, 4}};
+  square.holes = {{{1, 1}, {1, 3}, {2, 3}, {2, 1}}};
+  Polygon ell;
+  ell.outer = {{5, 0}, {9, 0}, {9, 1}, {6, 1.5}, {6, 4}, {5, 4}};
+  const PolygonSet set = normalize({square, ell});
+  const double expected = (16 - 2) + (4 * 1 + 1 * 3 + 0.5 * 3 * 0.5);  // by hand: bar, post, wedge
+  ASSERT_NEAR(area(set), expected, 1e-12);
+
+  const TriangleMesh mesh = extrude(set, 0.0, 1.0, true);
+  bool inside0 = false, inside1 = false;
+  EXPECT_NEAR(capArea(mesh, 0.0, set, inside0), expected, 1e-9);
+  EXPECT_NEAR(capArea(mesh, 1.0, set, inside1), expected, 1e-9);
+  EXPECT_TRUE(inside0);  // the hole stays open
+  EXPECT_TRUE(inside1);
+
+  std::size_t edges = 0;
+  for (const Polygon& p : set) {
+    edges += p.outer.size();
+    for (const Ring& h : p.holes) edges += h.size();
+  }
+  const TriangleMesh walls = extrude(set, -1.0, 2.0, false);
+  EXPECT_EQ(walls.triangles.size(), 2 * edges);
+  for (const auto& v : walls.vertices) EXPECT_TRUE(v[2] == -1.0 || v[2] == 2.0);
+  EXPECT_TRUE(extrude({}, 0.0, 1.0, true).triangles.empty());
+}

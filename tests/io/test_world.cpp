@@ -2,6 +2,7 @@
 // geometry digest.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -258,6 +259,34 @@ TEST(Collada, RobotReferencePointIsTheMeanOfImportedVertices) {
   EXPECT_NEAR(b.maxX, 405 - 130, 1e-4);
   EXPECT_NEAR(b.minY, -3 - 97, 1e-4);
   EXPECT_NEAR(b.maxY, 197 - 97, 1e-4);
+}
+
+TEST(Collada, TrianglesIn3DAfterTheTransforms) {
+  const std::string dir = scratchDir();
+  DaeWriter dae;
+  dae.outline = kTrapezoid;
+  dae.normals = false;
+  dae.matrices = {scaleTranslate(100, 5, 7, -3)};
+  const std::string path = writeFile(dir, "car_robot.dae", dae.str());
+  const TriangleMesh mesh = loadColladaTriangles(path);
+  // The writer's triangles: caps (2 fans of 2 triangles, both sides) and walls (4 edges,
+  // 2 triangles, both sides): 8 + 16.
+  EXPECT_EQ(mesh.triangles.size(), 24u);
+  // File (x, y, z) -> node (100x + 5, 100y + 7, 100z - 3) -> Z_UP (X, Z, -Y).
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, sx = 0, sy = 0;
+  for (const auto& v : mesh.vertices)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], v[k]), hi[k] = std::max(hi[k], v[k]);
+  for (const auto& v : mesh.vertices) sx += v[0], sy += v[1];
+  EXPECT_NEAR(lo[0], 5, 1e-4);
+  EXPECT_NEAR(hi[0], 405, 1e-4);
+  EXPECT_NEAR(lo[1], -3, 1e-4);
+  EXPECT_NEAR(hi[1], 197, 1e-4);
+  EXPECT_NEAR(hi[2], -7, 1e-4);
+  EXPECT_NEAR(lo[2], -7 - 100 * dae.thickness, 1e-3);
+  // The same vertices as the robot's reference point (its mean): 8 distinct, (130, 97).
+  EXPECT_EQ(mesh.vertices.size(), 8u);
+  EXPECT_NEAR(sx / 8, 130, 1e-4);
+  EXPECT_NEAR(sy / 8, 97, 1e-4);
 }
 
 TEST(Collada, Errors) {

@@ -17,6 +17,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -118,5 +119,21 @@ struct PixelFrame {
 /// rounding ~1e-12) for normalized input. Pixels outside the frame are dropped, so shapes may
 /// extend beyond it. Cost O(pixels touched by edges + pixels inside).
 std::vector<double> rasterizeCoverage(const PolygonSet& polygons, const PixelFrame& frame);
+
+/// Triangles in 3-D: what FCL collides (dmg/ompl/se2/fcl_world.hpp) and what OMPL.app's
+/// COLLADA meshes hold (dmg/io/world.hpp, loadColladaTriangles).
+struct TriangleMesh {
+  std::vector<std::array<double, 3>> vertices;
+  std::vector<std::array<std::uint32_t, 3>> triangles;  ///< indices into `vertices`
+};
+
+/// The polygons extruded to prisms over z ∈ [z0, z1], the way OMPL.app's planar meshes are
+/// made. Side walls: two triangles per edge of every ring (holes included; zero-length edges
+/// and rings of fewer than 3 vertices are skipped). With `caps`, also the faces z = z0 and
+/// z = z1, each polygon cut into trapezoids between consecutive heights of its vertices (two
+/// triangles each, even–odd between the edges crossing the strip, so holes stay open): the
+/// cap triangles cover exactly the polygon, for the normalized sets above. The caps are not
+/// a conforming triangulation (T-junctions), which collision checks do not need.
+TriangleMesh extrude(const PolygonSet& polygons, double z0, double z1, bool caps);
 
 }  // namespace dmg

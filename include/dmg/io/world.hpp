@@ -124,6 +124,13 @@ World loadWorld(const std::string& path, const WorldOptions& options = {});
 Robot loadRobot(const std::string& path);
 Problem loadProblem(const std::string& cfgPath, const WorldOptions& options = {});
 
+/// The triangles of a COLLADA file in 3-D as OMPL.app's collision check collides them: every
+/// mesh's vertices after Assimp's transforms and the node transforms (the axes above, so the
+/// planar shape is X, Y and the extrusion runs along Z), one copy per node instance, points
+/// and lines dropped, read with the same checks and import flags as loadWorld. Not shifted:
+/// OMPL.app's robot reference point is the mean of these vertices' X and Y.
+TriangleMesh loadColladaTriangles(const std::string& path);
+
 /// A 64-bit digest of the geometry (vertex coordinates, bit-exact) for grid-file checks.
 std::uint64_t geometryDigest(const PolygonSet& polygons);
 

@@ -12,10 +12,12 @@
 
 #include <fcl/fcl.h>
 
+#include "ompl/se2/detail/fcl_mesh.hpp"
+
 namespace dmg {
 namespace {
 
-using Model = fcl::BVHModel<fcl::OBBRSSd>;
+using Model = detail::FclMesh;
 
 struct Segment {
   Point2 a, b;
@@ -96,26 +98,8 @@ void forEachEdge(const PolygonSet& set, F&& f) {
   }
 }
 
-// The side walls of the prisms over the polygons: two triangles per edge, z ∈ [−1, 1].
-std::shared_ptr<Model> wallModel(const PolygonSet& set) {
-  std::vector<fcl::Vector3d> vertices;
-  std::vector<fcl::Triangle> triangles;
-  forEachEdge(set, [&](const Segment& e) {
-    const auto base = static_cast<std::size_t>(vertices.size());
-    vertices.emplace_back(e.a.x, e.a.y, -1.0);
-    vertices.emplace_back(e.b.x, e.b.y, -1.0);
-    vertices.emplace_back(e.b.x, e.b.y, 1.0);
-    vertices.emplace_back(e.a.x, e.a.y, 1.0);
-    triangles.emplace_back(base, base + 1, base + 2);
-    triangles.emplace_back(base, base + 2, base + 3);
-  });
-  if (triangles.empty()) return nullptr;
-  auto model = std::make_shared<Model>();
-  model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
-  model->addSubModel(vertices, triangles);
-  model->endModel();
-  return model;
-}
+// The side walls of the prisms over the polygons (no caps: see the header), z ∈ [−1, 1].
+std::shared_ptr<Model> wallModel(const PolygonSet& set) { return detail::fclMesh(extrude(set, -1.0, 1.0, false)); }
 
 Box2 boxOf(const Ring& ring) {
   Box2 b{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
@@ -325,9 +309,7 @@ bool FclCollisionChecker::inCollision(double x, double y, double theta) const {
     if (m.index.contains(place(p))) return true;
 
   // 2. Crossing boundaries.
-  fcl::Transform3d tf = fcl::Transform3d::Identity();
-  tf.translation() = fcl::Vector3d(x, y, 0.0);
-  tf.linear() = fcl::AngleAxisd(theta, fcl::Vector3d::UnitZ()).toRotationMatrix();
+  const fcl::Transform3d tf = detail::planarPose(x, y, theta);
   fcl::CollisionRequestd request;
   fcl::CollisionResultd result;
   fcl::collide(m.robot.get(), tf, m.world.get(), fcl::Transform3d::Identity(), request, result);
@@ -372,9 +354,7 @@ double FclCollisionChecker::clearance(double x, double y, double theta) const {
   if (inCollision(x, y, theta)) return 0.0;
   // Disjoint closed sets: their distance is the distance between their boundaries, which
   // the wall meshes are (at z = 0 the closest points of two vertical walls are level).
-  fcl::Transform3d tf = fcl::Transform3d::Identity();
-  tf.translation() = fcl::Vector3d(x, y, 0.0);
-  tf.linear() = fcl::AngleAxisd(theta, fcl::Vector3d::UnitZ()).toRotationMatrix();
+  const fcl::Transform3d tf = detail::planarPose(x, y, theta);
   fcl::DistanceRequestd request;
   fcl::DistanceResultd result;
   fcl::distance(m.robot.get(), tf, m.world.get(), fcl::Transform3d::Identity(), request, result);
