@@ -1,5 +1,6 @@
 // COLLADA meshes (OMPL.app's *_planar_env.dae and *_robot.dae) read with Assimp and flattened
-// to the plane the way OMPL.app sees them (docs/omplapp-files.md).
+// to the plane the way OMPL.app sees them (docs/omplapp-files.md), or kept as 3-D triangles
+// for OMPL.app's own mesh–mesh check (loadColladaTriangles); both walk the scene alike.
 //
 // Axes, as measured on Assimp 5.2 (tests/io/test_world.cpp writes the files): the importer
 // applies <unit meter> and, for <up_axis>Z_UP</up_axis>, a root transform
