@@ -82,6 +82,8 @@ dmg_add_test(arm/test_ik_search)
 dmg_add_test(cspace/test_cspace)
 dmg_add_test(cspace/test_cspace_file)
 dmg_add_test(cspace/test_cspace_export)
+# builds of a few hundred MB in forked children: the estimate against the measured peak
+dmg_add_test(cspace/test_cspace_memory)
 
 # ompl/se2: FCL, validity from the grid, motion validation, planning
 dmg_add_test(ompl/se2/test_fcl_world OMPL)

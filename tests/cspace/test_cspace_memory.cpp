@@ -1,0 +1,118 @@
+// estimateCspaceMemory against the peak resident memory a build really reaches.
+//
+// The peak is measured without the estimate's help: each build runs in a forked child, which
+// reports its resident set just before the build (VmRSS, /proc/self/status) through a pipe;
+// the kernel reports the child's peak resident set (ru_maxrss) to wait4. Their difference is
+// what the build added. The child starts from this process's pages (fork keeps them
+// resident), so the baseline is small beside a build of a few hundred MB, and nothing else
+// runs in the child. This is its own test program: a fork is only safe while no other thread
+// runs, which a single-test process guarantees.
+#include <gtest/gtest.h>
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <string>
+
+#include "dmg/cspace/cspace.hpp"
+#include "dmg/io/world.hpp"
+
+namespace {
+
+using namespace dmg;
+
+// A field of /proc/self/status in bytes ("VmRSS:   1234 kB"); 0 when missing.
+long statusBytes(const char* key) {
+  std::ifstream in("/proc/self/status");
+  std::string name;
+  long kb = 0;
+  std::string rest;
+  while (in >> name) {
+    if (name == key) {
+      in >> kb;
+      return kb * 1024;
+    }
+    std::getline(in, rest);
+  }
+  return 0;
+}
+
+struct Measured {
+  double estimate = 0;  // bytes, estimateCspaceMemory().total()
+  double peak = 0;      // bytes the build added to the child's resident set at its peak
+};
+
+Measured measureBuild(OverlapMethod method, bool storeOverlap, double cell) {
+  const Problem problem = loadProblem(std::string(DMG_SOURCE_DIR) + "/maps/ompl-mazes/normal.cfg");
+  CspaceOptions o;
+  o.cell = cell;
+  o.orientations = 72;
+  o.method = method;
+  o.storeOverlap = storeOverlap;
+  o.threads = 2;  // the estimate counts per-thread buffers: fix the count on any machine
+  o.progress = false;
+  Measured m;
+  m.estimate = static_cast<double>(estimateCspaceMemory(problem.world, problem.robot, problem.bounds, o).total());
+
+  int fds[2];
+  if (pipe(fds) != 0) return m;
+  const pid_t child = fork();
+  if (child == 0) {
+    close(fds[0]);
+    // A small build first: after fork the child maps the shared libraries' code without
+    // counting it resident until it runs it, and the first build would count that code
+    // (tens of MB of FFTW, Assimp, libstdc++) as its own.
+    CspaceOptions small = o;
+    small.cell = o.cell * 10;
+    buildOverlapGrid(problem.world, problem.robot, problem.bounds, small);
+    const long before = statusBytes("VmRSS:");
+    const OverlapGrid grid = buildOverlapGrid(problem.world, problem.robot, problem.bounds, o);
+    const bool built = grid.classBytes() > 0;
+    const long sent = built ? before : -1;
+    const ssize_t n = write(fds[1], &sent, sizeof sent);
+    _exit(n == static_cast<ssize_t>(sizeof sent) ? 0 : 1);
+  }
+  close(fds[1]);
+  long before = -1;
+  const ssize_t got = read(fds[0], &before, sizeof before);
+  close(fds[0]);
+  int status = 0;
+  rusage usage{};
+  wait4(child, &status, 0, &usage);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the build's child failed";
+  EXPECT_EQ(got, static_cast<ssize_t>(sizeof before));
+  EXPECT_GT(before, 0);
+  m.peak = 1024.0 * static_cast<double>(usage.ru_maxrss) - static_cast<double>(before);  // ru_maxrss: KiB
+  return m;
+}
+
+// The band: estimate/peak measured 0.94–1.02 over the four builds below (two runs, 2 cores, a
+// busy machine); it allows twice the largest error seen (6%) on either side, since the peak
+// also depends on the allocator and the kernel, not only on what the plan allocates.
+constexpr double kLow = 0.88, kHigh = 1.12;
+
+// normal.cfg is a 45 m map: a cell of 0.05 m gives a 900² × 72 grid, 0.03 m 1500² × 72.
+void expectEstimateNearPeak(OverlapMethod method, bool storeOverlap, double cell) {
+  const Measured m = measureBuild(method, storeOverlap, cell);
+  const double ratio = m.estimate / m.peak;
+  std::printf("method %s, storeOverlap %d, cell %.2f m: estimate %.0f MB, measured peak %.0f MB, estimate/peak %.3f\n",
+              method == OverlapMethod::Dmg ? "dmg" : "rotate", storeOverlap ? 1 : 0, cell, m.estimate / 1e6,
+              m.peak / 1e6, ratio);
+  ASSERT_GT(m.peak, 100e6) << "the build is too small for the baseline to be negligible";
+  EXPECT_GE(ratio, kLow);
+  EXPECT_LE(ratio, kHigh);
+}
+
+}  // namespace
+
+// Without the overlap values rotate needs least: a finer grid keeps it above 100 MB.
+TEST(CspaceMemory, RotateEstimateIsNearThePeak) { expectEstimateNearPeak(OverlapMethod::Rotate, false, 0.03); }
+TEST(CspaceMemory, RotateWithOverlapEstimateIsNearThePeak) {
+  expectEstimateNearPeak(OverlapMethod::Rotate, true, 0.05);
+}
+TEST(CspaceMemory, DmgEstimateIsNearThePeak) { expectEstimateNearPeak(OverlapMethod::Dmg, false, 0.05); }
+TEST(CspaceMemory, DmgWithOverlapEstimateIsNearThePeak) { expectEstimateNearPeak(OverlapMethod::Dmg, true, 0.05); }
