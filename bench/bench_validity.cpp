@@ -1,16 +1,30 @@
-// Validity-check benchmark: the grid-first GridValidityChecker against the FCL-only
-// FclValidityChecker (the baseline OMPL.app users have), both measured in this process on the
-// same states, for each bundled problem and several grid resolutions.
+// Validity-check benchmark: the grid-first GridValidityChecker against two FCL baselines, all
+// three measured in this process on the same states, for each problem and several grid
+// resolutions:
+//  * "fcl": dmg's FclValidityChecker, the exact check the grid falls back on (FCL on the
+//    polygons' wall meshes plus containment tests, dmg/ompl/se2/fcl_world.hpp);
+//  * "mesh": OMPL.app's own check, FCL mesh–mesh collision of the robot's and the world's
+//    triangle meshes (dmg/ompl/se2/mesh_checker.hpp): the triangles of the .dae files when the
+//    problem names them, else the polygons extruded to prisms with caps, as OMPL.app's planar
+//    meshes are made. What OMPL.app users have today.
 //
 //   bench_validity [--quick] [--json FILE] [--levels D:N,D:N,...] [--states M] [--problems NAME,...]
+//
+// Problems: every .cfg below maps/, and below the folder DMG_SOUNDNESS_PROBLEMS names when set
+// (the soundness tests' variable: OMPL.app's resources/2D, say); --problems keeps those whose
+// path contains one of the names.
 //
 // A level D:N is the grid cell = the bounds' longer side / D with N orientations; the default
 // 450:72,900:144 halves the cell and doubles N. Two state sets per problem, the same at every
 // level: uniform in the bounds, and "near path" — Gaussian perturbations (σ = the robot's
 // radius in x and y, 0.5 rad in θ) of a path RRTConnect found, the states a planner queries
 // in narrow passages, where the band is densest. Per set: the share of states the grid sends
-// to FCL (band), time per isValid for each checker, their ratio, and disagreements with FCL
-// (must be 0 both ways, grid_validity_checker.hpp). Grids are built here, timed, cached in a
+// to FCL (band), time per isValid for each checker, the ratios fcl/grid and mesh/grid, the
+// grid's disagreements with FCL (must be 0 both ways, grid_validity_checker.hpp), and the
+// mesh check's with FCL. The mesh check sees only crossing surfaces, so it calls a robot free
+// that lies wholly inside an obstacle mesh: those states are OMPL.app's semantics, not the
+// grid's errors, and get their own column ("mesh hole": mesh free, FCL collides) beside the
+// other direction ("mesh extra": mesh collides, FCL free; expected 0 but for touching). Grids are built here, timed, cached in a
 // temporary folder only to load them the way planning does, and deleted.
 #include <nlohmann/json.hpp>
 
@@ -33,11 +47,13 @@
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/util/Console.h>
 
+#include "dmg/ompl/se2/mesh_checker.hpp"
 #include "dmg/ompl/se2/planning.hpp"
 #include "dmg/core/progress.hpp"
 
 #include "bench_json.hpp"
 #include "bench_support.hpp"
+#include "support/bundled_problems.hpp"
 
 namespace {
 
@@ -105,50 +121,67 @@ std::vector<dmg::Pose2> nearPathPoses(const std::vector<dmg::Pose2>& path, const
   return v;
 }
 
+/// OMPL.app's isValid (its FCLStateValidityChecker): the space's bounds, then the mesh check.
+class MeshValidityChecker : public ob::StateValidityChecker {
+ public:
+  MeshValidityChecker(const ob::SpaceInformationPtr& si, dmg::MeshCollisionChecker checker)
+      : ob::StateValidityChecker(si), checker_(std::move(checker)) {}
+  bool isValid(const ob::State* state) const override {
+    if (!si_->satisfiesBounds(state)) return false;
+    const auto* s = state->as<ob::SE2StateSpace::StateType>();
+    return !checker_.inCollision(s->getX(), s->getY(), s->getYaw());
+  }
+
+ private:
+  dmg::MeshCollisionChecker checker_;
+};
+
 struct Row {
   std::string set;
   double band = 0;          // share of states the grid checker sent to FCL
-  double fcl = 0, grid = 0;  // seconds per isValid
+  double fcl = 0, grid = 0, mesh = 0;  // seconds per isValid
   double fclBand = 0;        // seconds per FCL check of the band states alone (what the grid pays)
   double lookup = 0;         // seconds per OverlapGrid::classify alone (the grid checker's floor)
   std::size_t unsound = 0;   // grid valid, FCL in collision
   std::size_t strict = 0;    // grid invalid, FCL free
+  std::size_t meshHole = 0;   // mesh free, FCL collides (OMPL.app's semantics, not an error)
+  std::size_t meshExtra = 0;  // mesh collides, FCL free
 };
 
 volatile int gSink = 0;
 
 Row measure(const std::string& name, const StateSet& set, dmg::PlanningContext& grid,
-            dmg::PlanningContext& fcl, int reps) {
+            dmg::PlanningContext& fcl, const MeshValidityChecker& mesh, int reps) {
   const std::vector<ob::State*>& states = set.states();
   const double n = static_cast<double>(states.size());
   Row r;
   r.set = name;
-  std::vector<char> fclValid(states.size()), gridValid(states.size());
-  // Both checkers get the same treatment: `reps` passes each, the median taken, and the order
-  // alternating between repetitions, so that neither always runs on caches (FCL's band
-  // structures, the grid's pages) that the other has just warmed.
+  // The three checkers get the same treatment: `reps` passes each, the median taken, and the
+  // order rotating between repetitions (with reps = 3 each runs first, second and third once),
+  // so that none always runs on caches (FCL's structures, the grid's pages) that another has
+  // just warmed.
+  const ob::StateValidityChecker* checkers[3] = {fcl.fclChecker.get(), grid.gridChecker.get(), &mesh};
+  std::vector<char> valid[3];
+  std::vector<double> times[3];
   grid.resetCounts();
-  std::vector<double> fclTimes, gridTimes;
-  const auto timeFcl = [&] {
-    fclTimes.push_back(seconds([&] {
-      for (std::size_t i = 0; i < states.size(); ++i) fclValid[i] = fcl.fclChecker->isValid(states[i]);
-    }));
-  };
-  const auto timeGrid = [&] {
-    gridTimes.push_back(seconds([&] {
-      for (std::size_t i = 0; i < states.size(); ++i) gridValid[i] = grid.gridChecker->isValid(states[i]);
-    }));
-  };
-  for (int k = 0; k < reps; ++k) {
-    if (k % 2 == 0) timeFcl(), timeGrid();
-    else timeGrid(), timeFcl();
-  }
-  r.fcl = dmg::bench::median(fclTimes) / n;
-  r.grid = dmg::bench::median(gridTimes) / n;
+  for (int k = 0; k < reps; ++k)
+    for (int j = 0; j < 3; ++j) {
+      const int c = (k + j) % 3;
+      valid[c].resize(states.size());
+      times[c].push_back(seconds([&] {
+        for (std::size_t i = 0; i < states.size(); ++i) valid[c][i] = checkers[c]->isValid(states[i]);
+      }));
+    }
+  const std::vector<char>&fclValid = valid[0], &gridValid = valid[1], &meshValid = valid[2];
+  r.fcl = dmg::bench::median(times[0]) / n;
+  r.grid = dmg::bench::median(times[1]) / n;
+  r.mesh = dmg::bench::median(times[2]) / n;
   r.band = grid.fclAnswers() / (n * reps);
   for (std::size_t i = 0; i < states.size(); ++i) {
     r.unsound += gridValid[i] && !fclValid[i];
     r.strict += !gridValid[i] && fclValid[i];
+    r.meshHole += meshValid[i] && !fclValid[i];
+    r.meshExtra += !meshValid[i] && fclValid[i];
   }
   // Band states lie near obstacles, where FCL costs more than its average over all states:
   // this is why the grid's time is not (1 - band) of FCL's.
@@ -226,13 +259,11 @@ int main(int argc, char** argv) {
   }
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const auto start = Clock::now();
-  const std::string root = DMG_SOURCE_DIR;
   std::vector<std::string> problems;
-  for (const char* p : {"maps/ompl-mazes/normal.cfg", "maps/ompl-mazes/thick.cfg", "maps/worlds/maze.cfg",
-                        "maps/worlds/bugtrap.cfg"}) {
+  for (const std::string& p : dmg::test::bundledProblems("DMG_SOUNDNESS_PROBLEMS")) {
     bool keep = opt.only.empty();
     std::stringstream names(opt.only);
-    for (std::string n; std::getline(names, n, ',');) keep = keep || (!n.empty() && std::strstr(p, n.c_str()));
+    for (std::string n; std::getline(names, n, ',');) keep = keep || (!n.empty() && p.find(n) != std::string::npos);
     if (keep) problems.push_back(p);
   }
   const fs::path tmp = fs::temp_directory_path() / ("dmg_bench_validity_" + std::to_string(::getpid()));
@@ -241,6 +272,8 @@ int main(int argc, char** argv) {
 
   struct Result {
     std::string problem;
+    std::string meshes;  // where the mesh check's triangles came from
+    std::size_t worldTriangles = 0, robotTriangles = 0;
     dmg::GridSpec spec;
     double buildSeconds = 0;
     std::size_t estimateBytes = 0, classBytes = 0;
@@ -249,8 +282,12 @@ int main(int argc, char** argv) {
   };
   std::vector<Result> results;
   dmg::Progress progress("bench_validity", problems.size() * (1 + opt.levels.size()));
-  for (const std::string& rel : problems) {
-    const dmg::Problem problem = dmg::loadProblem(root + "/" + rel);
+  for (const std::string& path : problems) {
+    const dmg::Problem problem = dmg::loadProblem(path);
+    const dmg::ProblemMeshes meshes = dmg::omplAppMeshes(problem);
+    const dmg::MeshCollisionChecker meshChecker(meshes.world, meshes.robot);
+    const std::string meshSource = std::string(meshes.worldFromCollada ? "dae" : "extruded") + "/" +
+                                   (meshes.robotFromCollada ? "dae" : "extruded");
     const dmg::Box2& b = problem.bounds;
     const double side = std::max(b.maxX - b.minX, b.maxY - b.minY);
     std::mt19937_64 rng(42);
@@ -265,6 +302,9 @@ int main(int argc, char** argv) {
       o.grid.progress = false;
       Result res;
       res.problem = problem.name;
+      res.meshes = meshSource;
+      res.worldTriangles = meshChecker.worldTriangles();
+      res.robotTriangles = meshChecker.robotTriangles();
       res.spec = dmg::cspaceGrid(b, o.grid);
       res.estimateBytes = dmg::estimateCspaceMemory(problem.world, problem.robot, b, o.grid).total();
       o.gridCache = (tmp / (problem.name + ".dmgc")).string();
@@ -287,8 +327,9 @@ int main(int argc, char** argv) {
         progress.advance();
       }
       const ob::SpaceInformationPtr si = grid.setup->getSpaceInformation();
-      res.rows.push_back(measure("uniform", StateSet(si, uniform), grid, fcl, reps));
-      res.rows.push_back(measure("near path", StateSet(si, nearPath), grid, fcl, reps));
+      const MeshValidityChecker mesh(si, meshChecker);
+      res.rows.push_back(measure("uniform", StateSet(si, uniform), grid, fcl, mesh, reps));
+      res.rows.push_back(measure("near path", StateSet(si, nearPath), grid, fcl, mesh, reps));
       results.push_back(res);
       fs::remove(o.gridCache);
       progress.advance();
@@ -301,42 +342,56 @@ int main(int argc, char** argv) {
   json out;
   out["machine"] = {{"hardware_concurrency", std::thread::hardware_concurrency()}, {"quick", opt.quick}};
   out["states_per_set"] = opt.states;
-  std::printf("Validity-check benchmark: grid-first checker vs FCL only, %zu states per set, %u hardware "
-              "threads%s\n",
+  std::printf("Validity-check benchmark: grid-first checker vs dmg's FCL check (fcl) and OMPL.app's mesh-mesh "
+              "FCL check (mesh), %zu states per set, %u hardware threads%s\n",
               opt.states, std::thread::hardware_concurrency(), opt.quick ? ", --quick" : "");
   std::printf("Per-check times are single-threaded; the grid's includes its FCL calls in the band. "
               "Build: all threads.\n\n");
-  std::printf("%-12s %-15s %8s %9s %8s %7s | %-9s %6s %9s %9s %8s %9s %7s %7s\n", "problem", "grid", "cell", "build",
-              "est.mem", "classes", "states", "band", "fcl", "grid", "fcl/grid", "fcl@band", "lookup", "wrong");
-  double worstUniform = 1e300, worstNear = 1e300;
+  std::printf("%-12s %-15s %8s %9s %8s %7s | %-9s %6s %9s %9s %9s %8s %9s %9s %7s %7s %9s\n", "problem", "grid", "cell",
+              "build", "est.mem", "classes", "states", "band", "fcl", "mesh", "grid", "fcl/grid", "mesh/grid",
+              "fcl@band", "lookup", "wrong", "hole/xtra");
+  double worstUniform = 1e300, worstNear = 1e300, worstMeshUniform = 1e300, worstMeshNear = 1e300;
   for (const Result& r : results) {
     const std::string g = std::to_string(r.spec.nx) + "x" + std::to_string(r.spec.ny) + "x" +
                           std::to_string(r.spec.orientations);
     json jr = {{"problem", r.problem}, {"grid", g}, {"cell", r.spec.cell}, {"build_seconds", r.buildSeconds},
                {"estimate_bytes", r.estimateBytes}, {"class_bytes", r.classBytes},
-               {"sample_fractions", {{"free", r.classes[0]}, {"band", r.classes[1]}, {"collision", r.classes[2]}}}};
+               {"sample_fractions", {{"free", r.classes[0]}, {"band", r.classes[1]}, {"collision", r.classes[2]}}},
+               {"mesh_source", r.meshes}, {"mesh_world_triangles", r.worldTriangles},
+               {"mesh_robot_triangles", r.robotTriangles}};
     for (std::size_t k = 0; k < r.rows.size(); ++k) {
       const Row& w = r.rows[k];
       char head[160] = "";
       if (k == 0)
         std::snprintf(head, sizeof head, "%-12s %-15s %8.4f %9s %6.0fMB %5.1fMB", r.problem.c_str(), g.c_str(),
                       r.spec.cell, fmtTime(r.buildSeconds).c_str(), r.estimateBytes / 1e6, r.classBytes / 1e6);
-      const double speedup = w.fcl / w.grid;
+      const double speedup = w.fcl / w.grid, meshSpeedup = w.mesh / w.grid;
       (k == 0 ? worstUniform : worstNear) = std::min(k == 0 ? worstUniform : worstNear, speedup);
-      std::printf("%-70s | %-9s %5.1f%% %9s %9s %7.1fx %9s %7s %3zu/%zu\n", head, w.set.c_str(), 100 * w.band,
-                  fmtTime(w.fcl).c_str(), fmtTime(w.grid).c_str(), speedup, fmtTime(w.fclBand).c_str(),
-                  fmtTime(w.lookup).c_str(), w.unsound, w.strict);
+      (k == 0 ? worstMeshUniform : worstMeshNear) = std::min(k == 0 ? worstMeshUniform : worstMeshNear, meshSpeedup);
+      std::printf("%-70s | %-9s %5.1f%% %9s %9s %9s %7.1fx %8.1fx %9s %9s %3zu/%zu %4zu/%zu\n", head, w.set.c_str(),
+                  100 * w.band, fmtTime(w.fcl).c_str(), fmtTime(w.mesh).c_str(), fmtTime(w.grid).c_str(), speedup,
+                  meshSpeedup, fmtTime(w.fclBand).c_str(), fmtTime(w.lookup).c_str(), w.unsound, w.strict,
+                  w.meshHole, w.meshExtra);
       jr["sets"].push_back({{"states", w.set}, {"band", w.band}, {"fcl_seconds", w.fcl},
                             {"grid_seconds", w.grid}, {"speedup", speedup}, {"fcl_band_seconds", w.fclBand}, {"lookup_seconds", w.lookup},
-                            {"grid_valid_fcl_collides", w.unsound}, {"grid_invalid_fcl_free", w.strict}});
+                            {"grid_valid_fcl_collides", w.unsound}, {"grid_invalid_fcl_free", w.strict},
+                            {"mesh_seconds", w.mesh}, {"speedup_vs_mesh", meshSpeedup},
+                            {"mesh_free_fcl_collides", w.meshHole}, {"mesh_collides_fcl_free", w.meshExtra}});
     }
+    std::printf("%-70s |   mesh check: %s meshes (world/robot), %zu + %zu triangles\n", "", r.meshes.c_str(),
+                r.worldTriangles, r.robotTriangles);
     out["results"].push_back(jr);
   }
-  std::printf("\nfcl@band = FCL per check on the band states alone; lookup = classify() alone;\n"
+  std::printf("\nfcl = dmg's exact FCL check (walls + containment); mesh = OMPL.app's FCL mesh-mesh collide;\n"
+              "fcl@band = FCL per check on the band states alone; lookup = classify() alone;\n"
               "grid ~ lookup + band * fcl@band.\n");
   std::printf("wrong = grid valid but FCL collides / grid invalid but FCL free (both must be 0).\n");
+  std::printf("hole/xtra = mesh free but FCL collides (a robot inside an obstacle: OMPL.app's semantics, not\n"
+              "an error of the grid) / mesh collides but FCL free.\n");
   std::printf("Goal (checks >= 20x faster than FCL): uniform %s (worst %.1fx), near path %s (worst %.1fx)\n",
               worstUniform >= 20 ? "met" : "NOT met", worstUniform, worstNear >= 20 ? "met" : "NOT met", worstNear);
+  std::printf("Against OMPL.app's mesh check: worst %.1fx uniform, %.1fx near path\n", worstMeshUniform,
+              worstMeshNear);
   std::printf("\nRun time: %.1f s\n", runTime);
   out["run_seconds"] = runTime;
   if (!dmg::bench::writeJson(opt.json, out, "bench_validity")) return 1;
