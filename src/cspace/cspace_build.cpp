@@ -162,7 +162,7 @@ MemoryEstimate estimate(const Plan& p, bool storeOverlap) {
   const std::size_t setup = real + std::min<std::size_t>(p.threads, 4) * real;
   const std::size_t workers = p.threads * (real + half + band + p.grid.sliceSize());
   m.working = spectra + std::max(setup, workers);
-  if (p.info.method == OverlapMethod::Dmg)
+  if (p.info.method == OverlapMethod::Dmg && storeOverlap)
     m.working += p.polar.points() * sizeof(PolarValue) + p.polar.bins() * sizeof(BinTaps);
   if (p.info.method == OverlapMethod::Direct)  // no FFT: the raster, 4 thresholded, 4 slices per worker
     m.working = 5 * real + p.threads * (4 * sizeof(double) + 1) * p.grid.sliceSize();
@@ -599,7 +599,7 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
   } else {
     correlator = std::make_unique<Correlator>(plan, obstacles, options.storeOverlap);
     std::vector<double>().swap(obstacles);  // the spectra hold everything the FFTs need
-    if (options.method == OverlapMethod::Dmg)
+    if (options.method == OverlapMethod::Dmg && options.storeOverlap)  // only c uses it
       polarRobot = std::make_unique<PolarRobot>(plan, *correlator, weightedRaster(plan, 0.0, options));
   }
 

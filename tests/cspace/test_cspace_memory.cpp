@@ -114,5 +114,6 @@ TEST(CspaceMemory, RotateEstimateIsNearThePeak) { expectEstimateNearPeak(Overlap
 TEST(CspaceMemory, RotateWithOverlapEstimateIsNearThePeak) {
   expectEstimateNearPeak(OverlapMethod::Rotate, true, 0.05);
 }
-TEST(CspaceMemory, DmgEstimateIsNearThePeak) { expectEstimateNearPeak(OverlapMethod::Dmg, false, 0.05); }
+// Without c, dmg makes no polar spectrum (only c uses it) and needs what rotate needs.
+TEST(CspaceMemory, DmgEstimateIsNearThePeak) { expectEstimateNearPeak(OverlapMethod::Dmg, false, 0.03); }
 TEST(CspaceMemory, DmgWithOverlapEstimateIsNearThePeak) { expectEstimateNearPeak(OverlapMethod::Dmg, true, 0.05); }
