@@ -432,8 +432,9 @@ class PolarRobot {
             }
         },
         p.threads);
-    // The way back is the same for every orientation but for the shift: stored.
-    taps_.resize(g.bins());
+    // The way back is the same for every orientation but for the shift: stored, and not
+    // zero-filled first (default-initialised: every tap is written below).
+    taps_.reset(new BinTaps[g.bins()]);
     detail::parallelFor(
         g.frameY,
         [&](long begin, long end) {
@@ -458,7 +459,7 @@ class PolarRobot {
   /// n − j (mod N) of the same (ring, φ) block.
   void rotatedSpectrum(int j, detail::FftBuffer<Complex>& half) const {
     const int n = plan_.polar.orientations;
-    for (std::size_t bin = 0; bin < taps_.size(); ++bin) {
+    for (std::size_t bin = 0; bin < plan_.polar.bins(); ++bin) {
       const BinTaps& t = taps_[bin];
       std::complex<float> v(0);
       for (int i = 0; i < BinTaps::kCount; ++i) {
@@ -472,7 +473,7 @@ class PolarRobot {
 
  private:
   const Plan& plan_;
-  std::vector<BinTaps> taps_;
+  std::unique_ptr<BinTaps[]> taps_;
   std::vector<PolarValue> polar_;
 };
 
