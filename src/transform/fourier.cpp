@@ -241,6 +241,21 @@ struct DmgFourier<T>::Impl {
   // `scratch`, if given, is a buffer of bins·N values to use (a dead half spectrum).
   Field<T> inverse(const PolarSpectrum<T>& s, SliceMinor* scratch = nullptr) const {
     checkSpectrum(s, "the spectrum");
+    return inverseFrom(s.values.data(), false, scratch);
+  }
+
+  // Where polar slot `slot` (ring_grid.hpp) lives in a spectrum of half blocks (N even: only
+  // the columns n < N/2 of each block, since column n + N/2 is the conjugate of column n,
+  // the same slices at −p): its slot there, and whether it is read conjugated.
+  std::int32_t halfBlockSlot(std::int32_t slot, bool& conj) const {
+    const int h = n / 2, col = slot % n;
+    conj = col >= h;
+    return (slot - col) / 2 + (conj ? col - h : col);
+  }
+
+  // `values`: a full spectrum's (PolarSpectrum layout) or, with halfBlocks, the half blocks
+  // of convolve's product.
+  Field<T> inverseFrom(const Complex* values, bool halfBlocks, SliceMinor* scratch) const {
     const std::size_t bins = rings.bins();
     SliceMinor own;
     if (!scratch) {
@@ -248,19 +263,23 @@ struct DmgFourier<T>::Impl {
       scratch = &own;
     }
     SliceMinor& spectra = *scratch;  // slice-major here: spectra[j·bins + b]
-    const T* polar = reinterpret_cast<const T*>(s.values.data());
+    const T* polar = reinterpret_cast<const T*>(values);
     detail::parallelFor(
         static_cast<long>(bins),
         [&](long begin, long end) {
-          std::vector<T> acc(2 * n);
+          std::vector<T> acc(4 * n);
+          T* accConj = acc.data() + 2 * n;
           std::vector<Complex> row(n);
           for (long b = begin; b < end; ++b) {
             std::fill(acc.begin(), acc.end(), T(0));
             const Stencil<T>& st = toSpectrum[b];
-            for (int c = 0; c < st.count; ++c)
-              axpy(acc.data(), polar + 2 * static_cast<std::size_t>(st.index[c]) * n,
+            for (int c = 0; c < st.count; ++c) {
+              bool conj = false;
+              const std::int32_t slot = halfBlocks ? halfBlockSlot(st.index[c], conj) : st.index[c];
+              axpy(conj ? accConj : acc.data(), polar + 2 * static_cast<std::size_t>(slot) * n,
                    st.weight[c], 2 * n);
-            rotate(row.data(), acc.data(), nullptr, inversePhase[b], n);
+            }
+            rotate(row.data(), acc.data(), halfBlocks ? accConj : nullptr, inversePhase[b], n);
             for (int j = 0; j < n; ++j) spectra[j * bins + b] = row[j];
           }
         },
@@ -312,7 +331,8 @@ struct DmgFourier<T>::Impl {
       }
   }
 
-  void fromReal(const RealMatrix& r, T norm, Complex* block) const {
+  // halfBlock: only the columns < N/2 (their conjugates are the rest, halfBlockSlot).
+  void fromReal(const RealMatrix& r, T norm, Complex* block, bool halfBlock) const {
     const int h = n / 2;
     for (int col = 0; col < h; ++col)
       for (int row = 0; row < h; ++row) {
@@ -320,9 +340,10 @@ struct DmgFourier<T>::Impl {
         const T ai = (r(row + h, col) - r(row, col + h)) / 2, bi = (r(row + h, col) + r(row, col + h)) / 2;
         const Complex a(norm * ar, norm * ai), bb(norm * br, norm * bi);
         entry(block, row, col) = a;
+        entry(block, row + h, col) = std::conj(bb);
+        if (halfBlock) continue;
         entry(block, row + h, col + h) = std::conj(a);
         entry(block, row, col + h) = bb;
-        entry(block, row + h, col) = std::conj(bb);
       }
   }
 
@@ -336,13 +357,14 @@ struct DmgFourier<T>::Impl {
     return block[static_cast<std::size_t>(col) * n + slice];
   }
 
-  void productBlock(const Complex* b1, const Complex* b2, Complex* out, ProductScratch& w) const {
+  void productBlock(const Complex* b1, const Complex* b2, Complex* out, ProductScratch& w,
+                    bool halfBlock = false) const {
     const T norm = T(kTwoPi / n);
     if (n % 2 == 0) {
       toReal(b1, w.r1);
       toReal(b2, w.r2);
       w.rg.noalias() = w.r2 * w.r1;
-      fromReal(w.rg, norm, out);
+      fromReal(w.rg, norm, out, halfBlock);
       return;
     }
     for (int col = 0; col < n; ++col)
@@ -373,11 +395,14 @@ struct DmgFourier<T>::Impl {
 
   // ---- convolve: forward, multiply and inverse fused per block -----------------------------
   // The polar spectra of the inputs are never stored: each block of both is interpolated
-  // from the half spectra, multiplied, and only the product is kept for the inverse.
+  // from the half spectra, multiplied, and only the product is kept for the inverse. For N
+  // even only half of each product block is kept (halfBlockSlot): half the memory, fresh
+  // pages and reads of a full one.
   Field<T> convolve(const Field<T>& f1, const Field<T>& f2) const {
     checkGrid(f1.spec(), "the first input");
     checkGrid(f2.spec(), "the second input");
-    PolarSpectrum<T> product = emptySpectrum();
+    const bool halfBlocks = n % 2 == 0;
+    SliceMinor product(halfBlocks ? rings.points() * n / 2 : rings.points() * n);  // all written
     SliceMinor half1 = halfSpectra(f1);
     {
       const SliceMinor half2 = halfSpectra(f2);
@@ -390,12 +415,14 @@ struct DmgFourier<T>::Impl {
             for (long b = begin; b < end; ++b) {
               polarBlock(half1, b, b1.data(), acc.data());
               polarBlock(half2, b, b2.data(), acc.data());
-              productBlock(b1.data(), b2.data(), product.values.data() + blockOffset(b), w);
+              productBlock(b1.data(), b2.data(),
+                           product.data() + (halfBlocks ? blockOffset(b) / 2 : blockOffset(b)), w,
+                           halfBlocks);
             }
           },
           options.threads);
     }
-    return inverse(product, &half1);  // half1 is dead: its memory is the inverse's
+    return inverseFrom(product.data(), halfBlocks, &half1);  // half1 is dead: the inverse's
   }
 };
 

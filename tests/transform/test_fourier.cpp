@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <thread>
 
 #include "dmg/transform/fourier.hpp"
@@ -108,6 +109,22 @@ GTEST_TEST(DmgFourier, NotCommutative) {
   const auto f2 = dmg::test::randomSmoothField<double>(g, 2);
   const DmgFourier<double> t(g);
   EXPECT_GT(dmg::quadraticDeviation(t.convolve(f1, f2), t.convolve(f2, f1)), 1e-2);
+}
+
+GTEST_TEST(DmgFourier, FusedConvolveEqualsForwardMultiplyInverse) {
+  // convolve keeps, for N even, only half of each product block (the other half is its
+  // conjugate) and reads it back conjugated; the split path stores and reads whole blocks.
+  // Same arithmetic up to summation order: equal to double rounding (measured r 1.2e-32 for
+  // N = 6; N = 7 takes the whole-block path: 0).
+  for (int n : {6, 7}) {
+    const GridSpec g = GridSpec::centered(24, 20, n, 0.1);
+    const DmgFourier<double> t(g);
+    const auto f1 = dmg::test::randomSmoothField<double>(g, 3), f2 = dmg::test::randomSmoothField<double>(g, 4);
+    const auto split = t.inverse(t.multiply(t.forward(f1), t.forward(f2)));
+    const double r = dmg::quadraticDeviation(split, t.convolve(f1, f2));
+    std::printf("N = %d: r(split, fused) = %.3g\n", n, r);
+    EXPECT_LT(r, 1e-24) << "N = " << n;
+  }
 }
 
 GTEST_TEST(DmgFourier, ConcurrentCallsGiveTheSameAnswer) {
