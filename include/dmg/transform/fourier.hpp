@@ -30,7 +30,8 @@
 //    matrix, so only half of each block is interpolated, and the matrix is [[A, B], [B̄, Ā]],
 //    which multiplies as a real N×N matrix: a quarter of the complex product's work.
 //  * convolve() fuses the steps: the polar spectra of the inputs are interpolated block by
-//    block from their half spectra and multiplied at once; only the product is stored.
+//    block from their half spectra and multiplied at once; only the product is stored, and
+//    for N even only half of each of its blocks (the other half is the conjugate).
 //
 // Accuracy. Zero padding (the frequency grid gets finer) and a denser polar grid reduce the
 // interpolation error. The result's support must fit in the padded frame (it is the sum of
