@@ -74,6 +74,7 @@ class Checker {
     const pugi::xml_node root = doc_.document_element();
     if (localName(root) != "COLLADA") fail(root, "expected the root element <COLLADA>");
     checkDepth(root);
+    forEach(root, [&](const pugi::xml_node& n) { placement(n); });
     // Arrays first, then accessors and vertices (which refer to arrays), then primitives
     // (which refer to both): each pass only looks up what the earlier ones recorded.
     forEach(root, [&](const pugi::xml_node& n) {
@@ -245,6 +246,39 @@ class Checker {
   }
 
   // ---- elements ---------------------------------------------------------------------------
+
+  /// The schema's parents of the elements Assimp builds meshes and scenes from. Assimp 5.2
+  /// keeps parser state across elements it finds elsewhere (a <library_geometries> inside a
+  /// <mesh> crashed it, found by fuzzing), and no exporter writes them elsewhere.
+  void placement(const pugi::xml_node& n) const {
+    static const std::map<std::string, std::vector<std::string>> kParents = {
+        {"geometry", {"library_geometries"}},
+        {"mesh", {"geometry"}},
+        {"convex_mesh", {"geometry"}},
+        {"vertices", {"mesh", "convex_mesh"}},
+        {"triangles", {"mesh", "convex_mesh"}},
+        {"polylist", {"mesh", "convex_mesh"}},
+        {"polygons", {"mesh", "convex_mesh"}},
+        {"lines", {"mesh", "convex_mesh"}},
+        {"linestrips", {"mesh", "convex_mesh"}},
+        {"trifans", {"mesh", "convex_mesh"}},
+        {"tristrips", {"mesh", "convex_mesh"}},
+        {"visual_scene", {"library_visual_scenes"}},
+        {"node", {"node", "visual_scene", "library_nodes"}},
+        {"scene", {"COLLADA"}}};
+    const std::string name = localName(n);
+    const pugi::xml_node parentNode = n.parent();
+    const std::string parent =
+        parentNode && parentNode.type() == pugi::node_element ? localName(parentNode) : std::string();
+    std::vector<std::string> allowed;
+    if (name.rfind("library_", 0) == 0) allowed = {"COLLADA"};
+    const auto it = kParents.find(name);
+    if (it != kParents.end()) allowed = it->second;
+    if (allowed.empty() || std::find(allowed.begin(), allowed.end(), parent) != allowed.end()) return;
+    std::string list;
+    for (const std::string& a : allowed) list += (list.empty() ? "<" : " or <") + a + ">";
+    fail(n, "expected inside " + list + " (COLLADA's structure), found inside <" + parent + ">");
+  }
 
   void array(const pugi::xml_node& n, TokenKind kind) {
     const Values v = values(n, kind);

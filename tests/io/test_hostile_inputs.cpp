@@ -250,6 +250,25 @@ TEST(HostileCollada, ArraysWithoutACountAreRefused) {
   expectNames(checkMessage(badTokenWith(" count=\"24\"", "")), {"attribute 'count': missing"});
 }
 
+TEST(HostileCollada, ElementsOutsideTheirSchemaParentsAreRefused) {
+  // Found by fuzzing (minimised): a <library_geometries> inside a <mesh> crashes Assimp 5.2
+  // (SIGSEGV in its importer), through every reader of COLLADA.
+  const std::string path = kHostile + "collada-library-inside-mesh.dae";
+  const std::vector<std::string> expected = {
+      path, "<library_geometries> (line 1) of <mesh>", "expected inside <COLLADA>",
+      "found inside <mesh>"};
+  expectNames(thrownMessage([&] { loadWorld(path); }), expected);
+  expectNames(thrownMessage([&] { loadRobot(path); }), expected);
+  expectNames(thrownMessage([&] { loadColladaTriangles(path); }), expected);
+  // The other placements the check holds to the schema, on the valid repro mesh.
+  expectNames(checkMessage(badTokenWith("<library_geometries>", "<library_geometries><library_nodes/>")),
+              {"<library_nodes>", "expected inside <COLLADA>", "found inside <library_geometries>"});
+  expectNames(checkMessage(badTokenWith("<mesh>", "<mesh><geometry/>")),
+              {"<geometry>", "expected inside <library_geometries>", "found inside <mesh>"});
+  expectNames(checkMessage(badTokenWith("<triangles", "<node/><triangles")),
+              {"<node>", "expected inside <node> or <visual_scene> or <library_nodes>"});
+}
+
 TEST(HostileCollada, NonFiniteVerticesAfterTheTransformsAreRefused) {
   // Found by fuzzing: a degenerate node matrix made Assimp's vertices NaN; the robot came out
   // with NaN vertices (the NaN triangles passed as degenerate, the NaN mean shifted the rest).

@@ -7,6 +7,11 @@
 // what Assimp would and refuse, with the file, the element and what was expected:
 //   - a file over kMaxColladaBytes, a NUL byte, XML that does not parse, elements nested
 //     deeper than 256;
+//   - the elements Assimp builds meshes and scenes from outside their schema parents
+//     (<library_*> in <COLLADA>, <geometry> in <library_geometries>, <mesh> in <geometry>,
+//     <vertices> and primitives in <mesh>, <visual_scene> in <library_visual_scenes>,
+//     <node> in <node>, <visual_scene> or <library_nodes>): a <library_geometries> inside a
+//     <mesh> crashed Assimp 5.2;
 //   - <float_array>, <int_array> with anything but finite numbers, or without a `count` or
 //     with one other than the number of values (Assimp reserves `count`, and crashes on an
 //     array that has none);
