@@ -325,7 +325,8 @@ class Correlator {
   /// integers and T < m, so they are the remainder and quotient of the rounded value by m
   /// (classifyPacked), exact while the FFT's error stays ≪ 0.5 (packingBase). The four
   /// kernels' spectra are made in step, block by block, so the sum is written once.
-  /// Weighted: wT·T + wC·C (1 and m packed; 1, 0 and 0, 1 for one count at a time).
+  /// Weighted: wT·T + wC·C (1 and m packed; 0 and 1 for C alone, when T is correlated
+  /// on its own).
   void correlateCounts(const KernelRasters& k, double wT, double wC, Buffers& b) const {
     const std::vector<double>* kernels[kCountKernels] = {&k.touched, &k.eroded[0], &k.eroded[1], &k.eroded[2]};
     const Complex* o[kCountKernels] = {spectrum(Touched).data(), spectrum(pairObstacle(0)).data(),
@@ -439,7 +440,6 @@ class PolarRobot {
         g.frameY,
         [&](long begin, long end) {
           detail::Stencil<float> st;
-          const int n = g.orientations;
           for (long row = begin; row < end; ++row)
             for (int col = 0; col < g.halfX; ++col) {
               detail::binStencil(g, kPolarKernel, static_cast<int>(row), col, st);
@@ -644,7 +644,7 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
               correlator->correlateCounts(k, 1, m, *b);
               classifyPacked(g, frameRow, m, classes.data());
             } else {  // counts too large to share one FFT exactly: one each
-              correlator->correlateCounts(k, 1, 0, *b);
+              correlator->correlate(k.touched, Correlator::Touched, *b);
               classifyFree(g, frameRow, classes.data());
               correlator->correlateCounts(k, 0, 1, *b);
               classifyCollision(g, frameRow, classes.data());

@@ -61,10 +61,10 @@ void walkMeshes(const aiScene& scene, const aiNode* node, const aiMatrix4x4& par
     walkMeshes(scene, node->mChildren[c], transform, depth + 1, path, vertices, visit);
 }
 
-// Reads the file and calls `visit` for each mesh instance (walkMeshes); throws when the file
-// holds no vertex.
+// Reads the file and calls `visit` for each mesh instance (walkMeshes); returns the number of
+// vertices visited, and throws when there is none.
 template <class Visit>
-void readCollada(const std::string& path, Visit&& visit) {
+std::size_t readCollada(const std::string& path, Visit&& visit) {
   checkColladaFile(path);  // Assimp 5.2 hangs or misreads on malformed arrays (collada_check.hpp)
   Assimp::Importer importer;
   // Keep what OMPL.app keeps: triangles, with identical vertices joined (the reference point
@@ -82,6 +82,7 @@ void readCollada(const std::string& path, Visit&& visit) {
              });
   if (vertexCount == 0)
     throw std::runtime_error(path + ": meshes: expected at least one mesh with vertices");
+  return vertexCount;
 }
 
 }  // namespace
@@ -89,36 +90,38 @@ void readCollada(const std::string& path, Visit&& visit) {
 PolygonSet loadColladaOutline(const std::string& path, Point2* referencePoint) {
   PolygonSet triangles;
   double sumX = 0, sumY = 0;
-  std::size_t vertexCount = 0;
-  readCollada(path, [&](const aiMesh& mesh, const std::vector<aiVector3D>& world) {
-    std::vector<Point2> xy(world.size());
-    for (std::size_t v = 0; v < world.size(); ++v) {
-      xy[v] = {static_cast<double>(world[v].x), static_cast<double>(world[v].y)};
-      sumX += xy[v].x;
-      sumY += xy[v].y;
-    }
-    vertexCount += world.size();
-    for (unsigned fi = 0; fi < mesh.mNumFaces; ++fi) {
-      const aiFace& face = mesh.mFaces[fi];
-      if (face.mNumIndices != 3) continue;  // points and lines (aiProcess_Triangulate leaves them)
-      const Point2 a = xy[face.mIndices[0]], b = xy[face.mIndices[1]], c = xy[face.mIndices[2]];
-      const double cross = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-      const double l2 = std::max({(b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y),
-                                  (c.x - a.x) * (c.x - a.x) + (c.y - a.y) * (c.y - a.y),
-                                  (c.x - b.x) * (c.x - b.x) + (c.y - b.y) * (c.y - b.y)});
-      // Side walls project to slivers; float rounding of the transform may leave them a
-      // hair of area, so "degenerate" is relative to the triangle's own size.
-      if (!(std::abs(cross) > 1e-9 * l2)) continue;
-      Polygon t;
-      t.outer = cross > 0 ? Ring{a, b, c} : Ring{a, c, b};  // counter-clockwise
-      triangles.push_back(std::move(t));
-    }
-  });
+  const std::size_t vertexCount =
+      readCollada(path, [&](const aiMesh& mesh, const std::vector<aiVector3D>& world) {
+        std::vector<Point2> xy(world.size());
+        for (std::size_t v = 0; v < world.size(); ++v) {
+          xy[v] = {static_cast<double>(world[v].x), static_cast<double>(world[v].y)};
+          sumX += xy[v].x;
+          sumY += xy[v].y;
+        }
+        for (unsigned fi = 0; fi < mesh.mNumFaces; ++fi) {
+          const aiFace& face = mesh.mFaces[fi];
+          if (face.mNumIndices != 3)
+            continue;  // points and lines (aiProcess_Triangulate leaves them)
+          const Point2 a = xy[face.mIndices[0]], b = xy[face.mIndices[1]], c = xy[face.mIndices[2]];
+          const double cross = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+          const double l2 = std::max({(b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y),
+                                      (c.x - a.x) * (c.x - a.x) + (c.y - a.y) * (c.y - a.y),
+                                      (c.x - b.x) * (c.x - b.x) + (c.y - b.y) * (c.y - b.y)});
+          // Side walls project to slivers; float rounding of the transform may leave them a
+          // hair of area, so "degenerate" is relative to the triangle's own size.
+          if (!(std::abs(cross) > 1e-9 * l2)) continue;
+          Polygon t;
+          t.outer = cross > 0 ? Ring{a, b, c} : Ring{a, c, b};  // counter-clockwise
+          triangles.push_back(std::move(t));
+        }
+      });
   if (triangles.empty())
-    throw std::runtime_error(path + ": triangles: expected triangles of non-zero area in the "
+    throw std::runtime_error(path +
+                             ": triangles: expected triangles of non-zero area in the "
                              "X-Y plane (X = x_file, Y = z_file for Z_UP), got none");
   if (referencePoint)
-    *referencePoint = {sumX / static_cast<double>(vertexCount), sumY / static_cast<double>(vertexCount)};
+    *referencePoint = {sumX / static_cast<double>(vertexCount),
+                       sumY / static_cast<double>(vertexCount)};
   try {
     return verifiedUnion(triangles);
   } catch (const std::exception& e) {

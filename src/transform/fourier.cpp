@@ -267,11 +267,13 @@ struct DmgFourier<T>::Impl {
     detail::parallelFor(
         static_cast<long>(bins),
         [&](long begin, long end) {
+          // The conjugated taps' sums (accConj) are only read with half blocks.
+          const int used = halfBlocks ? 4 * n : 2 * n;
           std::vector<T> acc(4 * n);
           T* accConj = acc.data() + 2 * n;
           std::vector<Complex> row(n);
           for (long b = begin; b < end; ++b) {
-            std::fill(acc.begin(), acc.end(), T(0));
+            std::fill(acc.begin(), acc.begin() + used, T(0));
             const Stencil<T>& st = toSpectrum[b];
             for (int c = 0; c < st.count; ++c) {
               bool conj = false;
