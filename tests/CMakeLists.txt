@@ -103,6 +103,10 @@ dmg_add_test(ompl/arm/test_arm_fold OMPL)
 # Continuous joint angles for revolute arms (and `dmg plan-arm --continuous`).
 dmg_add_test(ompl/arm/test_arm_joint_space OMPL CLI)
 
+# bench: the benchmarks' raster SAT baseline (bench/raster_sat.hpp) is a correct check
+dmg_add_test(bench/test_raster_sat OMPL LIBS yaml-cpp)
+target_include_directories(test_raster_sat PRIVATE ${PROJECT_SOURCE_DIR})
+
 # Shared checkers and samplers from 8 threads (scripts/check-tsan.sh runs it under TSan).
 dmg_add_test(ompl/test_thread_safety OMPL)
 
