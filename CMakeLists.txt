@@ -77,7 +77,9 @@ target_sources(dmg PRIVATE
   src/geometry/polygon_union.cpp
   src/geometry/union_check.cpp
   src/geometry/rasterize.cpp
-  src/geometry/extrude.cpp)
+  src/geometry/extrude.cpp
+  src/geometry/planar_collision.cpp
+  src/geometry/detail/obstacle_index.cpp)
 # arm: discretely actuated arms, workspace densities, inverse kinematics, the tail cache,
 # the link bodies.
 target_sources(dmg PRIVATE
