@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
     }
     const dmg::PlanOutcome result = dmg::solvePlan(context, planner, runtime);
     std::cout << planner << (result.solved ? " solved" : " found no exact solution") << " in " << result.solveSeconds
-              << " s; validity answers: " << result.gridAnswers << " from the grid, " << result.fclAnswers
+              << " s; validity answers: " << result.gridAnswers << " from the grid, " << result.exactAnswers
               << " from FCL\n";
     if (!result.solved) return 2;
     std::cout << "simplified path (" << result.path.size() << " states, length " << result.length

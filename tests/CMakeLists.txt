@@ -66,6 +66,8 @@ dmg_add_test(io/test_world)
 dmg_add_test(io/test_problem)
 dmg_add_test(io/test_arm_file)
 dmg_add_test(io/test_workspace_files)
+# θ + 2πk read as one wrapped angle by every reader (states files, problem files).
+dmg_add_test(io/test_angle_wrap)
 # Hostile inputs (tests/data/hostile): clear errors, never a crash, hang or wrong answer.
 dmg_add_test(io/test_hostile_inputs CLI)
 
@@ -92,6 +94,7 @@ dmg_add_test(ompl/se2/test_fcl_validity_checker OMPL)
 dmg_add_test(ompl/se2/test_motion_validation OMPL)
 dmg_add_test(ompl/se2/test_ompl_planning OMPL)
 dmg_add_test(ompl/se2/test_grid_soundness OMPL)
+dmg_add_test(ompl/se2/test_band_check OMPL)
 dmg_add_test(ompl/se2/test_soundness_raw OMPL)
 dmg_add_test(ompl/se2/test_grid_validity_checker OMPL CLI)
 

@@ -23,13 +23,15 @@ int runPlan(const PlanArgs& a) {
   if (!a.png.empty()) checkWritable(a.png, "--png");
   if (const auto known = plannerNames(); std::find(known.begin(), known.end(), a.planner) == known.end())
     makePlanner(a.planner, nullptr);  // throws, naming the known planners, before any work
-  PlanningContext c = a.planning.context();
+  Problem problem = loadProblem(a.planning.problem);
+  checkStartAndGoal(problem);  // exactly, before the grid build, which can take minutes
+  PlanningContext c = makePlanningContext(std::move(problem), a.planning.options());
   const PlanOutcome out = solvePlan(c, a.planner, a.runtime, !a.noSimplify);
   if (!a.png.empty()) drawPlan(c, out, a.png);
   nlohmann::json s = {
       {"command", "plan"}, {"problem", a.planning.problem}, {"planner", a.planner}, {"checker", a.planning.checker},
       {"solved", out.solved}, {"path_valid", out.pathValid}, {"length", out.length}, {"solve_seconds", out.solveSeconds},
-      {"simplify_seconds", out.simplifySeconds}, {"grid_checks", out.gridAnswers}, {"fcl_checks", out.fclAnswers},
+      {"simplify_seconds", out.simplifySeconds}, {"grid_checks", out.gridAnswers}, {"exact_checks", out.exactAnswers},
       {"grid_seconds", c.gridSeconds}, {"grid_rebuilt", c.gridRebuilt}, {"grid_file", c.gridPath},
       {"path", nlohmann::json::array()}};
   for (const Pose2& g : out.path) s["path"].push_back({g.x, g.y, g.theta});
@@ -39,11 +41,12 @@ int runPlan(const PlanArgs& a) {
               << " in " << c.gridSeconds << " s: " << c.gridPath << "\n";
   std::cout << a.planner << (out.solved ? " solved" : " found no exact solution") << " in " << out.solveSeconds
             << " s (+" << out.simplifySeconds << " s simplify); checks: " << out.gridAnswers << " grid, "
-            << out.fclAnswers << " fcl\n";
+            << out.exactAnswers << " exact\n";
   if (out.solved) {
     std::cout << "path (" << out.path.size() << " states, length " << out.length << ", "
               << (out.pathValid ? "valid" : "INVALID") << "):\n";
-    for (const Pose2& g : out.path) std::cout << g.x << " " << g.y << " " << g.theta << "\n";
+    for (const Pose2& g : out.path)
+      std::cout << exactNumber(g.x) << " " << exactNumber(g.y) << " " << exactNumber(g.theta) << "\n";
   }
   if (!a.png.empty()) std::cout << "picture: " << a.png << "\n";
   return out.solved && out.pathValid ? 0 : 2;
@@ -56,7 +59,8 @@ int runCheck(const PlanArgs& a) {
   forEachState(a.states, [&](double x, double y, double theta) {
     std::string source;
     const bool valid = c.check(x, y, theta, &source);
-    std::cout << x << ',' << y << ',' << theta << ',' << (valid ? "true" : "false") << ',' << source << '\n';
+    std::cout << exactNumber(x) << ',' << exactNumber(y) << ',' << exactNumber(theta) << ','
+              << (valid ? "true" : "false") << ',' << source << '\n';
   });
   return 0;
 }

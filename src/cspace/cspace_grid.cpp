@@ -162,16 +162,21 @@ CellClass OverlapGrid::classAt(int ix, int iy, int j) const {
   return static_cast<CellClass>(packedCode(st.classes, st.spec.index(ix, iy, j)));
 }
 
-CellClass OverlapGrid::classify(double x, double y, double theta) const {
+CellClass OverlapGrid::nearestSample(double x, double y, double theta, int& ix, int& iy, int& j) const {
   const GridSpec& g = storage_->spec;
   if (!g.containsXY(x, y) || !std::isfinite(theta)) return CellClass::OutOfBounds;
   // Nearest sample: the argument of cspace.hpp bounds the displacement to it.
-  const int ix = std::min(g.nx - 1, std::max(0, static_cast<int>(std::floor((x - g.originX) / g.cell + 0.5))));
-  const int iy = std::min(g.ny - 1, std::max(0, static_cast<int>(std::floor((y - g.originY) / g.cell + 0.5))));
+  ix = std::min(g.nx - 1, std::max(0, static_cast<int>(std::floor((x - g.originX) / g.cell + 0.5))));
+  iy = std::min(g.ny - 1, std::max(0, static_cast<int>(std::floor((y - g.originY) / g.cell + 0.5))));
   double t = std::fmod(theta / kTwoPi * g.orientations, g.orientations);
   if (t < 0) t += g.orientations;
-  const int j = static_cast<int>(std::floor(t + 0.5)) % g.orientations;
+  j = static_cast<int>(std::floor(t + 0.5)) % g.orientations;
   return classAt(ix, iy, j);
+}
+
+CellClass OverlapGrid::classify(double x, double y, double theta) const {
+  int ix, iy, j;
+  return nearestSample(x, y, theta, ix, iy, j);
 }
 
 float OverlapGrid::overlap(double x, double y, double theta) const {

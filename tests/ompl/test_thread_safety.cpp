@@ -103,9 +103,9 @@ TEST(ThreadSafety, GridValidityCheckerGivesTheAnswersOfOneThread) {
   for (int t = 0; t < kThreads; ++t) EXPECT_EQ(many[static_cast<std::size_t>(t)], one) << "thread " << t;
 
   // The atomic counters lose no answer: two per state (isValid and check) in 1 + 8 runs.
-  EXPECT_EQ(checker.gridAnswers() + checker.fclAnswers(), 2u * poses.size() * (1 + kThreads));
+  EXPECT_EQ(checker.gridAnswers() + checker.exactAnswers(), 2u * poses.size() * (1 + kThreads));
   std::size_t fcl = 0;
-  for (const auto& a : one) fcl += a.second == dmg::GridValidityChecker::Source::Fcl;
+  for (const auto& a : one) fcl += a.second == dmg::GridValidityChecker::Source::Exact;
   EXPECT_GT(fcl, 0u) << "no state reached FCL: the test would not exercise the band";
 }
 

@@ -155,6 +155,9 @@ class OverlapGrid {
 
   /// Class of the sample nearest to (x, y, θ); OutOfBounds outside the grid's x–y box.
   CellClass classify(double x, double y, double theta) const;
+  /// classify(), also giving the nearest sample's indices (unset when OutOfBounds). θ is taken
+  /// mod 2π.
+  CellClass nearestSample(double x, double y, double theta, int& ix, int& iy, int& j) const;
   CellClass classAt(int ix, int iy, int j) const;
   /// c at (x, y, θ) by trilinear interpolation (0 outside); requires hasOverlap().
   float overlap(double x, double y, double theta) const;

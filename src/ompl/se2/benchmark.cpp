@@ -38,7 +38,7 @@ class CountingPlanner : public ob::Planner {
     const ob::PlannerStatus status = inner_->solve(ptc);
     seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     grid_ = context_.gridAnswers();
-    fcl_ = context_.fclAnswers();
+    fcl_ = context_.exactAnswers();
     return status;
   }
   void setProblemDefinition(const ob::ProblemDefinitionPtr& pdef) override {

@@ -1,6 +1,7 @@
 // The grid-first validity checker (see the header).
 #include "dmg/ompl/se2/grid_validity_checker.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
@@ -11,10 +12,22 @@ namespace dmg {
 
 namespace ob = ::ompl::base;
 
+const char* toString(BandCheck b) { return b == BandCheck::Exact ? "exact" : "fcl"; }
+
+BandCheck parseBandCheck(const std::string& name) {
+  if (name == "exact") return BandCheck::Exact;
+  if (name == "fcl") return BandCheck::Fcl;
+  throw std::invalid_argument("band check '" + name + "': expected exact or fcl");
+}
+
 GridValidityChecker::GridValidityChecker(const ob::SpaceInformationPtr& si,
                                          std::shared_ptr<const OverlapGrid> grid, const World& world,
-                                         const Robot& robot)
-    : ob::StateValidityChecker(si), grid_(std::move(grid)), fcl_(world.obstacles, robot.shape) {
+                                         const Robot& robot, const GridCheckerOptions& options)
+    : ob::StateValidityChecker(si),
+      grid_(std::move(grid)),
+      options_(options),
+      fcl_(world.obstacles, robot.shape),
+      planar_(world.obstacles, robot.shape) {
   if (!si || !dynamic_cast<const ob::SE2StateSpace*>(si->getStateSpace().get()))
     throw std::invalid_argument("GridValidityChecker: the state space must derive from SE2StateSpace");
   if (!grid_) throw std::invalid_argument("GridValidityChecker: no grid");
@@ -22,7 +35,16 @@ GridValidityChecker::GridValidityChecker(const ob::SpaceInformationPtr& si,
     throw std::invalid_argument("GridValidityChecker: the grid was built for another map than '" + world.source + "'");
   if (grid_->info().robotDigest != geometryDigest(robot.shape))
     throw std::invalid_argument("GridValidityChecker: the grid was built for another robot than '" + robot.source + "'");
+  if (!(options_.clearanceReach >= 0) || !std::isfinite(options_.clearanceReach))
+    throw std::invalid_argument("GridValidityChecker: clearanceReach must be a finite number >= 0");
+  robotRadius_ = std::max(grid_->info().robotMaxRadius, planar_.robotRadius());
+  if (options_.clearanceReach == 0) options_.clearanceReach = 2.0 * robotRadius_;
+  margin_ = grid_->info().margin;
   specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::EXACT;
+}
+
+bool GridValidityChecker::exactCollision(double x, double y, double theta) const {
+  return options_.band == BandCheck::Exact ? planar_.inCollision(x, y, theta) : fcl_.inCollision(x, y, theta);
 }
 
 bool GridValidityChecker::check(double x, double y, double theta, Source* source) const {
@@ -32,29 +54,64 @@ bool GridValidityChecker::check(double x, double y, double theta, Source* source
     if (source) *source = Source::Grid;
     return c == CellClass::Free;
   }
-  fcl_answers_.fetch_add(1, std::memory_order_relaxed);
-  if (source) *source = Source::Fcl;
-  return !fcl_.inCollision(x, y, theta);
+  exact_answers_.fetch_add(1, std::memory_order_relaxed);
+  if (source) *source = Source::Exact;
+  return !exactCollision(x, y, theta);
 }
 
+namespace {
+// The x–y bounds of the SE(2) space (the heading is never a bounds test: θ is taken mod 2π).
+bool withinXY(const ob::SpaceInformation& si, double x, double y) {
+  const auto& b = si.getStateSpace()->as<ob::SE2StateSpace>()->getBounds();
+  return x >= b.low[0] && x <= b.high[0] && y >= b.low[1] && y <= b.high[1];
+}
+}  // namespace
+
 bool GridValidityChecker::isValid(const ob::State* state) const {
-  if (!si_->satisfiesBounds(state)) {
+  const auto* s = state->as<ob::SE2StateSpace::StateType>();
+  if (!withinXY(*si_, s->getX(), s->getY())) {
     grid_answers_.fetch_add(1, std::memory_order_relaxed);
     return false;
   }
-  const auto* s = state->as<ob::SE2StateSpace::StateType>();
   return check(s->getX(), s->getY(), s->getYaw());
 }
 
+double GridValidityChecker::clearance(double x, double y, double theta) const {
+  if (!std::isfinite(theta)) return 0.0;
+  if (options_.band == BandCheck::Fcl) return fcl_.clearance(x, y, theta);
+  return planar_.clearance(x, y, theta, options_.clearanceReach);
+}
+
 double GridValidityChecker::clearance(const ob::State* state) const {
-  if (!si_->satisfiesBounds(state)) return 0.0;
   const auto* s = state->as<ob::SE2StateSpace::StateType>();
-  return fcl_.clearance(s->getX(), s->getY(), s->getYaw());
+  if (!withinXY(*si_, s->getX(), s->getY())) return 0.0;
+  return clearance(s->getX(), s->getY(), s->getYaw());
+}
+
+double GridValidityChecker::clearanceBound(double x, double y, double theta, double need) const {
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(theta)) return -1.0;
+  int ix, iy, j;
+  const CellClass c = grid_->nearestSample(x, y, theta, ix, iy, j);
+  if (c == CellClass::OutOfBounds || c == CellClass::Collision) return -1.0;
+  double bound = 0.0;
+  if (c == CellClass::Free) {
+    // robot(g) ⊂ robot(s) ⊕ disp(g, s), and Free means robot(s) ⊕ margin misses the obstacles
+    // (cspace.hpp), so robot(g) ⊕ (margin − disp) does too. 1e-9 of the scale for rounding.
+    const GridSpec& g = grid_->spec();
+    const double dTheta = theta - g.theta(j);
+    const double disp = std::hypot(x - g.x(ix), y - g.y(iy)) + 2.0 * robotRadius_ * std::abs(std::sin(0.5 * dTheta));
+    bound = margin_ - disp - 1e-9 * (margin_ + robotRadius_);
+    if (bound >= need) return bound;
+  }
+  const double exact = options_.band == BandCheck::Exact ? planar_.clearance(x, y, theta, need)
+                                                         : fcl_.clearance(x, y, theta);
+  if (!(exact > 0)) return -1.0;
+  return std::max(bound, exact);
 }
 
 void GridValidityChecker::resetCounts() {
   grid_answers_.store(0, std::memory_order_relaxed);
-  fcl_answers_.store(0, std::memory_order_relaxed);
+  exact_answers_.store(0, std::memory_order_relaxed);
 }
 
 std::shared_ptr<const OverlapGrid> loadOrBuildGrid(const std::string& path, const World& world,

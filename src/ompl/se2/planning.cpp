@@ -116,15 +116,18 @@ PlanningContext makePlanningContext(Problem problem, const PlanningOptions& opti
     const auto start = std::chrono::steady_clock::now();
     c.grid = loadOrBuildGrid(c.gridPath, p.world, p.robot, p.bounds, options.grid, &c.gridRebuilt, &c.gridReason);
     c.gridSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    c.gridChecker = std::make_shared<GridValidityChecker>(si, c.grid, p.world, p.robot);
+    c.gridChecker = std::make_shared<GridValidityChecker>(si, c.grid, p.world, p.robot, options.checkerOptions);
     c.setup->setStateValidityChecker(c.gridChecker);
+    // Every placement along a motion is proven free (motion_validation.hpp), at any cell.
+    useSweptMotionValidation(*si, c.gridChecker);
+    // The resolution then only sets how densely PathGeometric::interpolate() samples paths.
+    si->setStateValidityCheckingResolution(segmentFractionForCell(*space, spec.cell, maxRadius(p.robot.shape)));
   } else {
     c.fclChecker = std::make_shared<FclValidityChecker>(si, FclCollisionChecker(p.world.obstacles, p.robot.shape));
     c.setup->setStateValidityChecker(c.fclChecker);
+    // The baseline checks motions as OMPL.app does: sampled states, one cell of motion apart.
+    useCellMotionValidation(*si, spec.cell, maxRadius(p.robot.shape));
   }
-  // Motions are checked at the grid's cell size whichever checker answers, so that both
-  // checkers see the same motions and a comparison of the two is fair.
-  useCellMotionValidation(*si, spec.cell, maxRadius(p.robot.shape));
   ob::ScopedState<ob::SE2StateSpace> start(space), goal(space);
   start->setXY(p.start.x, p.start.y);
   start->setYaw(p.start.theta);
@@ -135,8 +138,8 @@ PlanningContext makePlanningContext(Problem problem, const PlanningOptions& opti
 }
 
 std::uint64_t PlanningContext::gridAnswers() const { return gridChecker ? gridChecker->gridAnswers() : 0; }
-std::uint64_t PlanningContext::fclAnswers() const {
-  return gridChecker ? gridChecker->fclAnswers() : fclChecker->checkCount();
+std::uint64_t PlanningContext::exactAnswers() const {
+  return gridChecker ? gridChecker->exactAnswers() : fclChecker->checkCount();
 }
 void PlanningContext::resetCounts() {
   if (gridChecker) gridChecker->resetCounts();
@@ -155,7 +158,7 @@ bool PlanningContext::check(double x, double y, double theta, std::string* sourc
     }
     GridValidityChecker::Source from;
     const bool valid = gridChecker->check(x, y, theta, &from);
-    if (source) *source = from == GridValidityChecker::Source::Grid ? "grid" : "fcl";
+    if (source) *source = from == GridValidityChecker::Source::Grid ? "grid" : toString(gridChecker->options().band);
     return valid;
   }
   if (source) *source = "fcl";
@@ -164,7 +167,7 @@ bool PlanningContext::check(double x, double y, double theta, std::string* sourc
 
 void checkStartAndGoal(const PlanningContext& context) {
   const Problem& p = context.problem;
-  const FclCollisionChecker& exact = context.gridChecker ? context.gridChecker->collisionChecker()
+  const FclCollisionChecker& exact = context.gridChecker ? context.gridChecker->fclChecker()
                                                          : context.fclChecker->collisionChecker();
   const ob::SpaceInformationPtr& si = context.setup->getSpaceInformation();
   std::string problems;
@@ -186,6 +189,18 @@ void checkStartAndGoal(const PlanningContext& context) {
     throw std::runtime_error(p.source + ":" + problems +
                              "; expected a collision-free start and goal "
                              "inside the volume (checked exactly, before planning)");
+}
+
+void checkStartAndGoal(const Problem& problem) {
+  // The same verdict from an FCL-only context: it costs one FCL world, not a grid build.
+  PlanningContext c;
+  c.problem = problem;
+  auto space = std::make_shared<ob::SE2StateSpace>();
+  space->setBounds(realVectorBounds(problem.bounds));
+  c.setup = std::make_shared<og::SimpleSetup>(space);
+  c.fclChecker = std::make_shared<FclValidityChecker>(
+      c.setup->getSpaceInformation(), FclCollisionChecker(problem.world.obstacles, problem.robot.shape));
+  checkStartAndGoal(c);
 }
 
 PlanOutcome solvePlan(PlanningContext& context, const std::string& plannerName, double runtime,
@@ -221,7 +236,7 @@ PlanOutcome solvePlan(PlanningContext& context, const std::string& plannerName, 
     out.dense = poses(path);
   }
   out.gridAnswers = context.gridAnswers();
-  out.fclAnswers = context.fclAnswers();
+  out.exactAnswers = context.exactAnswers();
   return out;
 }
 

@@ -234,8 +234,8 @@ TEST_P(GridSoundness, GridCheckerIsNeverWrong) {
   const double checkerUniformNs = runChecker(0, nUniform);
   const std::uint64_t gridCountUniform = checker->gridAnswers();
   const double checkerNearNs = runChecker(nUniform, n);
-  const std::uint64_t gridAnswers = checker->gridAnswers(), fclAnswers = checker->fclAnswers();
-  EXPECT_EQ(gridAnswers + fclAnswers, n);
+  const std::uint64_t gridAnswers = checker->gridAnswers(), exactAnswers = checker->exactAnswers();
+  EXPECT_EQ(gridAnswers + exactAnswers, n);
   for (std::size_t i = 0; i < n; ++i)
     cls[i] = static_cast<std::uint8_t>(grid->classify(states[i].x, states[i].y, states[i].theta));
 
@@ -273,9 +273,9 @@ TEST_P(GridSoundness, GridCheckerIsNeverWrong) {
   std::size_t mismatches = 0;
   for (std::size_t i = 0; i < n; ++i) mismatches += valid8[i] != valid[i];
   EXPECT_EQ(mismatches, 0u) << "8 threads answered differently from one thread";
-  EXPECT_EQ(checker->gridAnswers() + checker->fclAnswers(), n);
+  EXPECT_EQ(checker->gridAnswers() + checker->exactAnswers(), n);
   EXPECT_EQ(checker->gridAnswers(), gridAnswers);
-  EXPECT_EQ(checker->fclAnswers(), fclAnswers);
+  EXPECT_EQ(checker->exactAnswers(), exactAnswers);
 
   // ---- report ----
   auto pct = [](std::size_t k, std::size_t of) { return 100.0 * static_cast<double>(k) / static_cast<double>(of); };
@@ -295,7 +295,7 @@ TEST_P(GridSoundness, GridCheckerIsNeverWrong) {
                 t.cls[1] ? pct(t.bandColliding, t.cls[1]) : 0.0, t.validButColliding, t.gridInvalidButFree);
   }
   std::printf("  checker counters: %llu grid + %llu fcl = %zu (uniform part: %.2f%% grid)\n",
-              static_cast<unsigned long long>(gridAnswers), static_cast<unsigned long long>(fclAnswers), n,
+              static_cast<unsigned long long>(gridAnswers), static_cast<unsigned long long>(exactAnswers), n,
               pct(gridCountUniform, nUniform));
   std::printf("  time per answer (1 thread, this run): grid-only (classify) %.1f ns, FCL inCollision %.0f ns "
               "(%.0fx; %.0f ns on band states); checker isValid mean %.1f ns on uniform states (FCL/checker %.1fx), %.1f ns on "
@@ -303,7 +303,7 @@ TEST_P(GridSoundness, GridCheckerIsNeverWrong) {
               gridNs, fclNs, fclNs / gridNs, fclBandNs, checkerUniformNs, fclNs / checkerUniformNs, checkerNearNs,
               fclNs / checkerNearNs, refSeconds);
   std::printf("  8 threads: %zu answers differ, counters %llu + %llu\n", mismatches,
-              static_cast<unsigned long long>(checker->gridAnswers()), static_cast<unsigned long long>(checker->fclAnswers()));
+              static_cast<unsigned long long>(checker->gridAnswers()), static_cast<unsigned long long>(checker->exactAnswers()));
   std::fflush(stdout);
 
   EXPECT_GE(nCorner, near.size() / 2);

@@ -223,7 +223,7 @@ TEST(GridValidityChecker, StatesOutsideTheBoundsAreInvalid) {
     EXPECT_FALSE(checker->isValid(s.get())) << xy.first << ", " << xy.second;
     EXPECT_EQ(checker->clearance(s.get()), 0.0);
     // Outside the grid's box, check() says invalid from the grid too.
-    dmg::GridValidityChecker::Source src = dmg::GridValidityChecker::Source::Fcl;
+    dmg::GridValidityChecker::Source src = dmg::GridValidityChecker::Source::Exact;
     if (!gridA()->spec().containsXY(xy.first, xy.second)) {
       EXPECT_FALSE(checker->check(xy.first, xy.second, 0.3, &src));
       EXPECT_EQ(src, dmg::GridValidityChecker::Source::Grid);
@@ -248,7 +248,7 @@ TEST(GridValidityChecker, CountsGridAndFclAnswersAndMatchesFcl) {
   si->setup();
   const dmg::FclCollisionChecker fcl(worldA().obstacles, robotL().shape);
   EXPECT_EQ(checker->gridAnswers(), 0u);
-  EXPECT_EQ(checker->fclAnswers(), 0u);
+  EXPECT_EQ(checker->exactAnswers(), 0u);
   std::mt19937_64 rng(4);
   std::uniform_real_distribution<double> u(0.0, 10.0), ut(-kTestPi, kTestPi);
   ob::ScopedState<ob::SE2StateSpace> s(si);
@@ -258,29 +258,29 @@ TEST(GridValidityChecker, CountsGridAndFclAnswersAndMatchesFcl) {
     const double x = u(rng), y = u(rng), t = ut(rng);
     s->setXY(x, y);
     s->setYaw(t);
-    const std::uint64_t g0 = checker->gridAnswers(), f0 = checker->fclAnswers();
+    const std::uint64_t g0 = checker->gridAnswers(), f0 = checker->exactAnswers();
     const bool v = checker->isValid(s.get());
-    const bool grew = (checker->gridAnswers() - g0) + (checker->fclAnswers() - f0) == 1;
+    const bool grew = (checker->gridAnswers() - g0) + (checker->exactAnswers() - f0) == 1;
     EXPECT_TRUE(grew);
     sawGrid += checker->gridAnswers() - g0;
-    sawFcl += checker->fclAnswers() - f0;
+    sawFcl += checker->exactAnswers() - f0;
     // Inside the bounds the answer is FCL's, whichever answered.
     EXPECT_EQ(v, !fcl.inCollision(x, y, t)) << x << ", " << y << ", " << t;
     // The class decides the source.
     dmg::GridValidityChecker::Source src;
     checker->check(x, y, t, &src);
-    EXPECT_EQ(src == dmg::GridValidityChecker::Source::Fcl, gridA()->classify(x, y, t) == dmg::CellClass::Band);
+    EXPECT_EQ(src == dmg::GridValidityChecker::Source::Exact, gridA()->classify(x, y, t) == dmg::CellClass::Band);
   }
   EXPECT_GT(sawGrid, 0u);
   EXPECT_GT(sawFcl, 0u);
-  EXPECT_EQ(checker->gridAnswers() + checker->fclAnswers(), 2u * n);  // isValid + check
+  EXPECT_EQ(checker->gridAnswers() + checker->exactAnswers(), 2u * n);  // isValid + check
   checker->resetCounts();
   EXPECT_EQ(checker->gridAnswers(), 0u);
-  EXPECT_EQ(checker->fclAnswers(), 0u);
+  EXPECT_EQ(checker->exactAnswers(), 0u);
   // clearance() is not counted.
   s->setXY(2, 2);
   checker->clearance(s.get());
-  EXPECT_EQ(checker->gridAnswers() + checker->fclAnswers(), 0u);
+  EXPECT_EQ(checker->gridAnswers() + checker->exactAnswers(), 0u);
 }
 
 TEST(GridValidityChecker, ClearanceIsFclClearance) {
@@ -298,8 +298,16 @@ TEST(GridValidityChecker, ClearanceIsFclClearance) {
     const double x = u(rng), y = u(rng), t = ut(rng);
     s->setXY(x, y);
     s->setYaw(t);
-    const double c = checker->clearance(s.get());
-    EXPECT_EQ(c, fcl.clearance(x, y, t)) << x << ", " << y << ", " << t;
+    // The 2-D clearance is exact up to the reach (2 r_max by default), the reach beyond it;
+    // FCL's distance is the reference.
+    const double c = checker->clearance(s.get()), ref = fcl.clearance(x, y, t);
+    const double reach = checker->options().clearanceReach;
+    EXPECT_DOUBLE_EQ(reach, 2 * checker->robotRadius());
+    if (ref < reach) {
+      EXPECT_NEAR(c, ref, 1e-9) << x << ", " << y << ", " << t;
+    } else {
+      EXPECT_EQ(c, reach) << x << ", " << y << ", " << t;
+    }
     if (c > 0) {
       ++positive;
       EXPECT_TRUE(checker->isValid(s.get()));
@@ -458,7 +466,7 @@ TEST(CheckCommand, AgreesWithFclOnEveryLine) {
       ASSERT_NE(comma, std::string::npos) << lines[i + 1];
       const std::string v = rest.substr(0, comma), source = rest.substr(comma + 1);
       ASSERT_TRUE(v == "true" || v == "false") << lines[i + 1];
-      ASSERT_TRUE(source == "grid" || source == "fcl") << lines[i + 1];
+      ASSERT_TRUE(source == "grid" || source == "exact" || source == "fcl") << lines[i + 1];
       if (checker == "fcl") {
         EXPECT_EQ(source, "fcl") << lines[i + 1];
       }
@@ -509,7 +517,7 @@ TEST(PlanCommand, JsonSolvesTheBugTrapWithFewFclChecks) {
     EXPECT_EQ(j["planner"], "rrtconnect");
     EXPECT_TRUE(j["solved"].get<bool>());
     EXPECT_TRUE(j["path_valid"].get<bool>());
-    const auto gridChecks = j["grid_checks"].get<std::uint64_t>(), fclChecks = j["fcl_checks"].get<std::uint64_t>();
+    const auto gridChecks = j["grid_checks"].get<std::uint64_t>(), fclChecks = j["exact_checks"].get<std::uint64_t>();
     EXPECT_GT(gridChecks + fclChecks, 0u);
     // "Few": FCL answers only states in the near-collision band. Measured over 5 plans of
     // this problem: 0.07% – 2.1% of the checks; bound 10% (5x the worst seen), since the

@@ -160,7 +160,7 @@ TEST(OmplPlanning, InvalidStartOrGoalIsNamedBeforePlanning) {
         EXPECT_EQ(message.find(c.notNamed), std::string::npos) << message;
       }
       // Refused before the planner ran: no state was checked.
-      EXPECT_EQ(context.gridAnswers() + context.fclAnswers(), 0u) << dmg::toString(checker);
+      EXPECT_EQ(context.gridAnswers() + context.exactAnswers(), 0u) << dmg::toString(checker);
     }
     // Valid start and goal: planning goes ahead.
     dmg::PlanningContext ok =

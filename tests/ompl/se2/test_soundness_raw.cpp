@@ -921,7 +921,7 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
         valid[i] = si->isValid(st.get());
         cls[i] = static_cast<std::uint8_t>(grid->classify(s.x, s.y, s.theta));
         // The band's exact check (and FclValidityChecker's) on its own, on every state.
-        fclCollides[i] = checker->collisionChecker().inCollision(s.x, s.y, s.theta);
+        fclCollides[i] = checker->fclChecker().inCollision(s.x, s.y, s.theta);
       });
       Tally t;
       for (std::size_t i = 0; i < n; ++i) {
@@ -950,7 +950,7 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
               wedgeExcused ? "[below the documented corner angle]" : "WRONG", label, s.x, s.y,
               s.theta, valid[i] ? "valid" : "invalid", collides[i] ? "colliding" : "free",
               dmg::toString(static_cast<dmg::CellClass>(cls[i])),
-              checker->collisionChecker().inCollision(s.x, s.y, s.theta) ? "collision" : "free");
+              checker->fclChecker().inCollision(s.x, s.y, s.theta) ? "collision" : "free");
         }
       }
       std::printf(

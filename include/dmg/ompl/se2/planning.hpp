@@ -3,9 +3,10 @@
 //
 // A problem (world.hpp) gives the world, the robot, the start, the goal and the x–y bounds.
 // The state space is SE(2), Dubins or Reeds–Shepp (dmg's subclasses that count motion
-// segments along the curve, state_spaces.hpp) with those bounds; motions are checked at the
-// grid's cell size (motion_validation.hpp); the validity checker is the grid-first
-// GridValidityChecker or the FCL-only baseline. The grid is cached beside the problem:
+// segments along the curve, state_spaces.hpp) with those bounds. The validity checker is the
+// grid-first GridValidityChecker, whose motions are checked by the sound SweptMotionValidator
+// (every placement along a motion proven free), or the FCL-only baseline, whose motions are
+// sampled one cell apart as OMPL.app samples them (motion_validation.hpp). The grid is cached beside the problem:
 // `<problem>.<cell>-<N>.dmgc`, rebuilt whenever it is missing, corrupt or stale.
 #pragma once
 
@@ -40,6 +41,7 @@ struct PlanningOptions {
   SpaceKind space = SpaceKind::SE2;
   double turningRadius = 1.0;     ///< Dubins / Reeds–Shepp
   CheckerKind checker = CheckerKind::Grid;
+  GridCheckerOptions checkerOptions;  ///< the grid checker's band check and clearance reach
   CspaceOptions grid = planningGridOptions();
   std::string gridCache;          ///< "" = beside the problem file (see above)
 };
@@ -63,11 +65,13 @@ struct PlanningContext {
   std::string gridReason;     ///< why it was (re)built, or "cached"
   std::string gridPath;
 
-  /// Grid and FCL answers so far (the FCL-only checker counts all as FCL).
+  /// Answers from the grid and from an exact check so far (the FCL-only checker's are all
+  /// exact).
   std::uint64_t gridAnswers() const;
-  std::uint64_t fclAnswers() const;
+  std::uint64_t exactAnswers() const;
   void resetCounts();
-  /// The validity answer for one pose with its source: "grid" or "fcl".
+  /// The validity answer for one pose with its source: "grid", or the exact check that
+  /// answered ("exact" for the 2-D band check, "fcl").
   bool check(double x, double y, double theta, std::string* source) const;
 };
 
@@ -87,7 +91,7 @@ struct PlanOutcome {
   std::vector<Pose2> dense;  ///< the same path interpolated at the motion-check resolution
   double length = 0;        ///< in the space's distance
   bool pathValid = false;   ///< PathGeometric::check() of the final path
-  std::uint64_t gridAnswers = 0, fclAnswers = 0;  ///< during solve + simplify
+  std::uint64_t gridAnswers = 0, exactAnswers = 0;  ///< during solve + simplify
 };
 
 /// Throws std::runtime_error when the problem's start or goal is not a valid state: the
@@ -97,6 +101,10 @@ struct PlanOutcome {
 /// the grid's. Without it OMPL only logs "Skipping invalid start state" and the planner fails
 /// after its whole time limit for a reason the user is never told.
 void checkStartAndGoal(const PlanningContext& context);
+/// The same check and message for a problem alone, with no grid: `dmg plan` and `dmg bench`
+/// call it before makePlanningContext, so that a bad start or goal is refused before a grid
+/// build that can take minutes.
+void checkStartAndGoal(const Problem& problem);
 
 /// Plans with `planner` for up to `runtime` seconds, simplifies, checks the final path.
 /// Calls checkStartAndGoal() first (and throws as it does).
