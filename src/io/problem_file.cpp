@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "dmg/core/se2.hpp"
 #include "io/detail/world_detail.hpp"
 
 namespace dmg {
@@ -251,11 +252,13 @@ Problem loadProblem(const std::string& cfgPath, const WorldOptions& options) {
   checkKnownKeys(ini, "benchmark",
                  {"time_limit", "mem_limit", "run_count", "output", "save_paths"});
 
-  // Numbers first: a malformed file fails before any mesh is read.
+  // Numbers first: a malformed file fails before any mesh is read. The thetas are wrapped
+  // into OMPL's SE(2) range [−π, π) (wrapAngleSo2), which planning hands them to: θ and
+  // θ + 2πk are the same pose, and OMPL.app's own paths end at θ = +π.
   problem.start = {ini.requireNumber(P, "start.x"), ini.requireNumber(P, "start.y"),
-                   ini.optionalNumber(P, "start.theta", 0.0)};
+                   wrapAngleSo2(ini.optionalNumber(P, "start.theta", 0.0))};
   problem.goal = {ini.requireNumber(P, "goal.x"), ini.requireNumber(P, "goal.y"),
-                  ini.optionalNumber(P, "goal.theta", 0.0)};
+                  wrapAngleSo2(ini.optionalNumber(P, "goal.theta", 0.0))};
   problem.bounds = {ini.requireNumber(P, "volume.min.x"), ini.requireNumber(P, "volume.min.y"),
                     ini.requireNumber(P, "volume.max.x"), ini.requireNumber(P, "volume.max.y")};
   if (!(problem.bounds.minX < problem.bounds.maxX && problem.bounds.minY < problem.bounds.maxY))

@@ -36,7 +36,9 @@
 //   [problem]   robot, world (relative to the .cfg's folder; may name any world or robot file
 //               above), start.x/y/theta, goal.x/y/theta, volume.min.x/y, volume.max.x/y.
 //               Required: robot, world, start.x/y, goal.x/y and the four volume keys; the
-//               thetas default to 0, `name` to the file's stem. OMPL.app's optional keys:
+//               thetas default to 0, `name` to the file's stem. Every number must be finite;
+//               the thetas are then wrapped into OMPL's SE(2) range [−π, π) (wrapAngleSo2),
+//               so θ and θ + 2πk read as the same pose (π as −π). OMPL.app's optional keys:
 //               `objective` and `objective.threshold` are kept (Problem::objective, dmg
 //               applies neither: `dmg bench` always stops at the first exact solution, see
 //               dmg/ompl/se2/benchmark.hpp); `control` and `threshold` (OMPL.app's kinodynamic
