@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
@@ -39,6 +40,14 @@ CLI::App* command(CLI::App& app, Action& action, const std::string& name, const 
 inline int printJson(const nlohmann::json& summary, int code = 0) {
   std::cout << summary.dump() << "\n";
   return code;
+}
+
+/// A pose or state number as printed by the commands: %.17g, which reads back as the same
+/// double, so that an echoed input can be compared with what was written.
+inline std::string exactNumber(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", v);
+  return text;
 }
 
 /// f(), a std::invalid_argument it throws said in terms of the options: "prefix: what suffix".

@@ -76,6 +76,7 @@ std::string queryStatesCsv(const OverlapGrid& grid, const std::string& statesPat
                            std::array<std::size_t, 4>& counts) {
   counts = {0, 0, 0, 0};
   std::ostringstream out;
+  out.precision(17);  // %.17g: the echoed state reads back as the double that was read
   out << "x,y,theta,overlap,class\n";
   forEachState(statesPath, [&](double x, double y, double theta) {
     const CellClass c = grid.classify(x, y, theta);

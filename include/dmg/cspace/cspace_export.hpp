@@ -26,7 +26,8 @@ RgbImage cspaceSliceImage(const OverlapGrid& grid, int j, double epsilon, int zo
 std::vector<float> classValues(const OverlapGrid& grid);
 
 /// The states of a states file (dmg/io/states_file.hpp) looked up: the CSV lines
-/// `x,y,theta,overlap,class` under that header (overlap empty when the grid holds none), and
+/// `x,y,theta,overlap,class` under that header (overlap empty when the grid holds none; the
+/// numbers at 17 significant digits, theta as forEachState wraps it), and
 /// how many states fell in each CellClass. Throws as forEachState, before any line is
 /// returned, so a malformed file leaves no half-written output.
 std::string queryStatesCsv(const OverlapGrid& grid, const std::string& statesPath,
