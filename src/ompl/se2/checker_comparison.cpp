@@ -37,6 +37,7 @@ CheckerComparison compareCheckers(const CheckerComparisonRequest& request) {
   out.planners = fromFile ? problem.planners : request.planners;
   const std::string plannerSource = fromFile ? problem.source : request.plannerSource;
   checkPlannerEntries(out.planners, plannerSource);  // before the grid is built
+  checkStartAndGoal(problem);                         // so is this: else every run fails silently
   out.runs = request.runs > 0 ? request.runs
              : problem.runCount > 0 ? static_cast<unsigned>(problem.runCount) : 10;
   out.timeLimit = request.timeLimit > 0 ? request.timeLimit

@@ -43,12 +43,13 @@ struct CheckerComparison {
   std::vector<double> solveRatios, checksRatios;
 };
 
-/// Checks every planner before any work (checkPlannerEntries), then builds or loads the grid
-/// (its build time kept beside the cache as <grid>.build-seconds, so that a later run which
-/// only loads it can still state it) and runs the planners under both checkers, showing
-/// progress on a terminal. The grid's pages are touched before the first run so that it does
-/// not pay their faults. Throws as loadProblem, checkPlannerEntries and runCheckerBenchmark,
-/// and std::runtime_error naming a log that cannot be written.
+/// Checks every planner, the start and the goal before any work (checkPlannerEntries,
+/// checkStartAndGoal), then builds or loads the grid (its build time kept beside the cache as
+/// <grid>.build-seconds, so that a later run which only loads it can still state it) and runs
+/// the planners under both checkers, showing progress on a terminal. The grid's pages are
+/// touched before the first run so that it does not pay their faults. Throws as loadProblem,
+/// checkPlannerEntries, checkStartAndGoal and runCheckerBenchmark, and std::runtime_error
+/// naming a log that cannot be written.
 CheckerComparison compareCheckers(const CheckerComparisonRequest& request);
 
 /// The comparison as a text table for people: the grid, then per planner the median solve
