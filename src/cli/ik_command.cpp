@@ -23,7 +23,7 @@ int runIk(const IkArgs& a) {
   const auto start = Clock::now();
   const std::vector<double> g = parseNumbers(a.goal, 3, "--goal", "x,y,theta (three finite numbers; theta in radians)");
   const std::vector<double> tol = parseNumbers(a.tolerance, 2, "--tolerance", "non-negative POS,ANG (metres, radians)", 0);
-  const Pose2 goal{g[0], g[1], g[2]};
+  const Pose2 goal{g[0], g[1], wrapAngleSo2(g[2])};  // θ + 2πk is the same frame, as every angle read
   const Arm arm = a.arm.load();
   IkOptions options = a.options;
   if (!a.noCache)
@@ -46,7 +46,8 @@ int runIk(const IkArgs& a) {
                               {"position_error", s.positionError}, {"orientation_error", s.orientationError}});
     return printJson(j, reachable ? 0 : 3);
   }
-  std::cout << "ik for " << arm.describe() << "\ngoal (" << goal.x << ", " << goal.y << ", " << goal.theta << ")\n";
+  std::cout << "ik for " << arm.describe() << "\ngoal (" << exactNumber(goal.x) << ", " << exactNumber(goal.y) << ", "
+            << exactNumber(goal.theta) << ")\n";
   if (options.cachePath.empty())
     std::cout << "tails computed in " << ik.tailSeconds() << " s (no cache)\n";
   else

@@ -58,7 +58,7 @@ int runPlanArm(const PlanArmArgs& args) {
   const Pose2 goal = parsePose(a.goal, "--goal");
   o.base = parsePose(a.base, "--base");
   o.linkWidth = a.linkWidth;
-  const std::vector<int> start = parseArmStates(a.start, "--start");
+  std::vector<int> start = parseArmStates(a.start, "--start");
   parseTolerance(a.tolerance, o, "--tolerance");
   const Arm arm = loadArm(a.arm);
   if (a.continuous) {  // before the tail densities are computed: the joint space holds revolute arms only
@@ -71,6 +71,14 @@ int runPlanArm(const PlanArmArgs& args) {
   if (start.size() != static_cast<std::size_t>(arm.modules()))
     throw std::invalid_argument("--start: expected " + std::to_string(arm.modules()) + " module states for arm '" +
                                 a.arm + "', got " + std::to_string(start.size()));
+  // A revolute joint's stop s is the angle 2πs/K, so s and s + mK are one angle and read as
+  // the stop in [0, K), as every angle read is wrapped; a VGT module's states are no angle.
+  const ArmStateSpace lattice(arm);
+  for (int j = 0; j < lattice.modules(); ++j)
+    if (lattice.wraps(j)) {
+      const int k = lattice.statesOf(j);
+      start[j] = (start[j] % k + k) % k;
+    }
   IkOptions ik;
   ik.cachePath = a.tailCache.empty() ? defaultTailCachePath(a.arm, ik.cell, ik.orientations) : a.tailCache;
   auto sampler = std::make_shared<const DensityIkSampler>(arm, ik);
@@ -86,7 +94,7 @@ void addPlanArmCommand(CLI::App& app, Action& action) {
                           a, runPlanArm);
   cmd->add_option("--arm", a->arm, "arm .yaml (binary_vgt / revolute)")->required();
   cmd->add_option("--map", a->map, "world: polygon .yaml, ROS map .yaml or .dae")->required();
-  cmd->add_option("--start", a->start, "start module states, comma-separated (e.g. 0,0,0,0,0,0,0,0,0,0,0,0)")->required();
+  cmd->add_option("--start", a->start, "start module states, comma-separated (e.g. 0,0,0,0,0,0,0,0,0,0,0,0; a revolute stop modulo K)")->required();
   cmd->add_option("--goal", a->goal, "goal end-effector frame x,y,theta (world)")->required();
   cmd->add_option("--base", a->base, "the arm's base frame x,y,theta in the world")->capture_default_str();
   cmd->add_option("--planner", a->planner, "dlp (density lattice planner; the default on the lattice) or an OMPL "

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
@@ -129,24 +130,24 @@ std::vector<int> parseArmStates(const std::string& text, const std::string& what
 }
 
 Pose2 parsePose(const std::string& text, const std::string& what) {
+  static const char* const kNames[] = {"x", "y", "theta"};
+  const std::string expected = what + " '" + text + "': expected x,y,theta (three finite numbers)";
   std::stringstream in(text);
   std::string item;
   std::vector<double> v;
   while (std::getline(in, item, ',')) {
-    std::size_t used = 0;
-    double d = 0;
-    try {
-      d = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || item.find_first_not_of(" \t", used) != std::string::npos || !std::isfinite(d))
-      throw std::invalid_argument(what + " '" + text + "': expected x,y,theta (three finite numbers)");
+    char* end = nullptr;
+    const double d = std::strtod(item.c_str(), &end);  // "nan", "inf" and overflow (inf) parse
+    const std::size_t used = static_cast<std::size_t>(end - item.c_str());
+    if (used == 0 || item.find_first_not_of(" \t", used) != std::string::npos) throw std::invalid_argument(expected);
+    if (!std::isfinite(d) && v.size() < 3)
+      throw std::invalid_argument(what + " '" + text + "': " + kNames[v.size()] +
+                                  " is not a finite number; expected x,y,theta (three finite numbers)");
     v.push_back(d);
   }
-  if (v.size() != 3 || text.back() == ',')
-    throw std::invalid_argument(what + " '" + text + "': expected x,y,theta (three finite numbers)");
-  return {v[0], v[1], v[2]};
+  if (v.size() != 3 || text.back() == ',') throw std::invalid_argument(expected);
+  // θ in OMPL's SO(2) range, as every angle read: θ and θ + 2πk are the same frame.
+  return {v[0], v[1], wrapAngleSo2(v[2])};
 }
 
 void parseTolerance(const std::string& text, ArmPlanningOptions& options, const std::string& what) {

@@ -253,7 +253,9 @@ void printArmPlan(std::ostream& os, const ArmPlanOutcome<Config>& out) {
 
 /// Parses "s0,s1,...": comma-separated integers. Throws std::invalid_argument naming `what`.
 std::vector<int> parseArmStates(const std::string& text, const std::string& what = "states");
-/// Parses "x,y,theta" (three finite numbers). Throws std::invalid_argument naming `what`.
+/// Parses "x,y,theta" (three finite numbers), theta wrapped into [−π, π) (wrapAngleSo2), so
+/// that θ and θ + 2πk give the same frame. Throws std::invalid_argument naming `what` (and
+/// the field, for NaN or ±inf).
 Pose2 parsePose(const std::string& text, const std::string& what = "pose");
 /// Parses a goal tolerance "P,A" (position in metres, orientation in radians; two numbers
 /// >= 0) into ArmPlanningOptions::positionTolerance and orientationTolerance. Throws
