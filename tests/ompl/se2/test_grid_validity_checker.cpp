@@ -426,8 +426,8 @@ TEST(CheckCommand, AgreesWithFclOnEveryLine) {
   const std::string cfg = kMaps + "worlds/bugtrap.cfg";
   const dmg::Problem p = dmg::loadProblem(cfg);
   const dmg::FclCollisionChecker fcl(p.world.obstacles, p.robot.shape);
-  // States with 3 decimals (printed back exactly at the CLI's 6 significant digits): uniform,
-  // near the bug trap's walls, and a few outside the bounds.
+  // States with 3 decimals (the CLI echoes them at 17 significant digits, which reads back
+  // as the same double): uniform, near the bug trap's walls, and a few outside the bounds.
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-0.5, 20.5), un(5.5, 14.5), ut(-3.14, 3.14);
   std::vector<std::array<double, 3>> states;
