@@ -157,9 +157,10 @@ MemoryEstimate estimate(const Plan& p, bool storeOverlap) {
   const std::size_t band = 4 * ((2 * static_cast<std::size_t>(p.pad) + 1) * p.frame.nx * sizeof(double) +
                                 detail::BandRealFft2D<double>::workSize(p.frame.ny, p.frame.nx, p.pad, p.pad) * sizeof(Complex));
   const std::size_t spectra = (storeOverlap ? 4 : 3) * half;  // the obstacles' (Correlator)
-  // Two phases: the spectra are made from the obstacle raster, one frame per thread; the
-  // raster is freed before the workers allocate their FFT buffers and a slice of classes.
-  const std::size_t setup = real + std::min<std::size_t>(p.threads, 4) * real;
+  // Two phases: the spectra are made from the obstacle raster and its touched raster, one
+  // frame per thread; both are freed before the workers allocate their FFT buffers and a
+  // slice of classes.
+  const std::size_t setup = 2 * real + std::min<std::size_t>(p.threads, 4) * real;
   const std::size_t workers = p.threads * (real + half + band + p.grid.sliceSize());
   m.working = spectra + std::max(setup, workers);
   if (p.info.method == OverlapMethod::Dmg && storeOverlap)
@@ -217,6 +218,28 @@ std::vector<double> thresholded(std::vector<double> coverage, double above) {
   return coverage;
 }
 
+/// The obstacles' touched raster: coverage above kTouchedCoverage, and every pixel that holds
+/// an obstacle vertex (closed pixels: a vertex on a pixel's side marks the pixel its centre is
+/// nearest to). The vertices are what make the free test see an obstacle whose whole area is
+/// below kTouchedCoverage of a pixel (a 1 m post on a 30 km cell): cspace.hpp, case A.
+std::vector<double> touchedObstacles(const std::vector<double>& coverage, const PolygonSet& obstacles,
+                                     const PixelFrame& frame) {
+  std::vector<double> t = thresholded(coverage, kTouchedCoverage);
+  auto mark = [&](const Ring& ring) {
+    for (const Point2& v : ring) {
+      const double fx = std::floor((v.x - frame.originX) / frame.cell + 0.5);
+      const double fy = std::floor((v.y - frame.originY) / frame.cell + 0.5);
+      if (fx >= 0 && fy >= 0 && fx < frame.nx && fy < frame.ny)
+        t[static_cast<std::size_t>(fy) * frame.nx + static_cast<std::size_t>(fx)] = 1.0;
+    }
+  };
+  for (const Polygon& polygon : obstacles) {
+    mark(polygon.outer);
+    for (const Ring& hole : polygon.holes) mark(hole);
+  }
+  return t;
+}
+
 KernelRasters kernelRasters(const Plan& p, double theta, const CspaceOptions& o) {
   const Pose2 turn{0, 0, theta};
   KernelRasters k;
@@ -258,7 +281,7 @@ class Correlator {
   /// The obstacles' spectra: their coverage (only when c is wanted) and the three
   /// thresholded rasters, one per thread at a time. Each is stored divided by the frame
   /// size, the inverse FFT's missing factor, so that no product pays for it again.
-  Correlator(const Plan& p, const std::vector<double>& obstacles, bool coverage)
+  Correlator(const Plan& p, const std::vector<double>& obstacles, const std::vector<double>& touched, bool coverage)
       : plan_(p), fft_(p.frame.ny, p.frame.nx), band_(p.frame.ny, p.frame.nx, p.pad, p.pad) {
     struct Job {
       Which which;
@@ -274,8 +297,11 @@ class Correlator {
           detail::FftBuffer<double> frame(fft_.realSize());
           for (long n = begin; n < end; ++n) {
             const double t = jobs[n].threshold;
-            for (std::size_t i = 0; i < obstacles.size(); ++i)
-              frame[i] = t < 0 ? obstacles[i] : obstacles[i] > t ? 1.0 : 0.0;
+            if (jobs[n].which == Touched)
+              std::copy(touched.begin(), touched.end(), frame.data());
+            else
+              for (std::size_t i = 0; i < obstacles.size(); ++i)
+                frame[i] = t < 0 ? obstacles[i] : obstacles[i] > t ? 1.0 : 0.0;
             detail::FftBuffer<Complex>& s = spectra_[jobs[n].which];
             fft_.forward(frame.data(), s.data());
             for (std::size_t i = 0; i < s.size(); ++i) s[i] *= scale;
@@ -593,13 +619,13 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
   std::vector<double> obstacles = rasterizeCoverage(world.obstacles, plan.frame);
   std::unique_ptr<Correlator> correlator;
   std::unique_ptr<PolarRobot> polarRobot;
-  std::vector<double> touchedObstacles, pairObstacles[3];
+  std::vector<double> touchedRaster = touchedObstacles(obstacles, world.obstacles, plan.frame), pairObstacles[3];
   if (options.method == OverlapMethod::Direct) {
-    touchedObstacles = thresholded(obstacles, kTouchedCoverage);
     for (int i = 0; i < 3; ++i) pairObstacles[i] = thresholded(obstacles, kCollisionPairs[i].obstacle);
   } else {
-    correlator = std::make_unique<Correlator>(plan, obstacles, options.storeOverlap);
+    correlator = std::make_unique<Correlator>(plan, obstacles, touchedRaster, options.storeOverlap);
     std::vector<double>().swap(obstacles);  // the spectra hold everything the FFTs need
+    std::vector<double>().swap(touchedRaster);
     if (options.method == OverlapMethod::Dmg && options.storeOverlap)  // only c uses it
       polarRobot = std::make_unique<PolarRobot>(plan, *correlator, weightedRaster(plan, 0.0, options));
   }
@@ -626,7 +652,7 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
           for (double v : k.weighted) weightedArea += v;
           float* c = options.storeOverlap ? storage->ownedOverlap.data() + g.sliceSize() * j : nullptr;
           if (options.method == OverlapMethod::Direct) {
-            directCorrelate(plan, touchedObstacles, k.touched, touched);
+            directCorrelate(plan, touchedRaster, k.touched, touched);
             full.assign(g.sliceSize(), 0.0);  // Σ over the collision pairs
             for (int i = 0; i < 3; ++i) {
               directCorrelate(plan, pairObstacles[i], k.eroded[i], term);

@@ -43,7 +43,13 @@
 //    α·δ²/2, α its smallest interior angle, and at least a quarter of that lies in one pixel P.
 //    So P's coverage by the obstacle and by robot(s) ⊕ D both exceed α·δ²/(8h²) = α·3.1e-4,
 //    which is above kTouchedCoverage for every corner wider than α = 3.2e-6 rad (0.0002°):
-//    P is touched by both, the count is >= 1, and s is not free. (Version 1 and 2 grids used
+//    P is touched by both, the count is >= 1, and s is not free. That needs the obstacle to
+//    reach δ from p; one that does not (an obstacle of area below ~4e-9·h², a 1 m post on a
+//    30 km cell) is seen by its vertices instead: every pixel holding an obstacle vertex counts
+//    as touched by the obstacles, and if a vertex v lies within δ/2 of p, the disc B(v, δ/2)
+//    lies in robot(s) ⊕ D and covers a quarter disc, 4.9e-4·h², of v's pixel (case A). If no
+//    vertex is that near, the obstacle's boundary crosses B(p, δ/2) in straight edges only, and
+//    only a sliver between two such edges can have less area than the bound (below). (Version 1 and 2 grids used
 //    δ = h·√2 — pixel-sized, assumption-free, and twice the band.)
 //  * collision ⇔ some pixel is covered by the obstacles and by the robot eroded by `margin`
 //    with coverages a + b > 1: then the two share more than a·cell² + b·cell² − cell² > 0 of
@@ -201,10 +207,11 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
 // wrong — a short or truncated file, a wrong magic or version, inconsistent sizes, a header
 // or data checksum mismatch, or (when expected digests are given) a grid built for another
 // world or robot. It never hands out a half-checked grid.
-// Version 3: the free test dilates by margin + kFreeSlack·h (version ≤ 2: + h·√2) and the
-// collision class uses the three coverage pairs above (version 1: one). Older files are
-// refused, and loadOrBuildGrid rebuilds them.
-constexpr std::uint32_t kGridFileVersion = 3;
+// Version 4: obstacle vertices mark their pixels touched (version 3 missed obstacles of area
+// below ~4e-9·h²). Version 3: the free test dilates by margin + kFreeSlack·h (version ≤ 2:
+// + h·√2) and the collision class uses the three coverage pairs above (version 1: one). Older
+// files are refused, and loadOrBuildGrid rebuilds them.
+constexpr std::uint32_t kGridFileVersion = 4;
 
 void saveOverlapGrid(const std::string& path, const OverlapGrid& grid);
 
