@@ -54,7 +54,9 @@ TEST(CspaceExport, ClassValuesAndCsvAreTheGridsAnswers) {
   EXPECT_EQ(line, "x,y,theta,overlap,class");
   for (const auto& [x, y, t] : {std::array<double, 3>{1, 1, 0}, {-1.5, -1.5, 0.3}, {9, 9, 0}}) {
     std::getline(lines, line);
+    // At 17 significant digits (the CSV echoes what it read exactly, not at a stream's 6).
     std::ostringstream expected;
+    expected.precision(17);
     expected << x << ',' << y << ',' << t << ',' << grid.overlap(x, y, t) << ',' << toString(grid.classify(x, y, t));
     EXPECT_EQ(line, expected.str());
   }
