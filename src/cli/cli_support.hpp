@@ -112,15 +112,19 @@ struct ArmArgs {
 /// The options every planning command shares (`dmg plan`, `check`, `bench`): the problem, the
 /// state space and the grid's resolution and cache.
 struct PlanningArgs {
-  std::string problem, checker = "grid", space = "se2";
+  std::string problem, checker = "grid", space = "se2", band = "exact";
   PlanningOptions o;  // the library's defaults; space and checker from their names, in options()
 
   /// `withChecker` false for `dmg bench`, which runs both and keeps the grid in `gridDefault`.
   void add(CLI::App* cmd, bool withChecker = true, const std::string& gridDefault = "beside the problem") {
     cmd->add_option("--problem", problem, "problem .cfg (OMPL.app format; world and robot may be ours)")->required();
     if (withChecker)
-      cmd->add_option("--checker", checker, "grid (grid first, FCL in the band) or fcl (FCL only)")
+      cmd->add_option("--checker", checker, "grid (grid first, an exact check in the band) or fcl (FCL only)")
           ->capture_default_str()->check(CLI::IsMember({"grid", "fcl"}));
+    cmd->add_option("--band", band,
+                    "the grid checker's exact check in the near-collision band: exact (the 2-D check on "
+                    "the obstacle edges near the robot) or fcl (FCL, the reference); both are exact")
+        ->capture_default_str()->check(CLI::IsMember({"exact", "fcl"}));
     cmd->add_option("--space", space, "se2, dubins or reedsshepp")->capture_default_str()
         ->check(CLI::IsMember({"se2", "dubins", "reedsshepp"}));
     cmd->add_option("--turning-radius", o.turningRadius, "Dubins / Reeds–Shepp turning radius (m)")
@@ -136,6 +140,7 @@ struct PlanningArgs {
     PlanningOptions p = o;
     p.space = space == "dubins" ? SpaceKind::Dubins : space == "reedsshepp" ? SpaceKind::ReedsShepp : SpaceKind::SE2;
     p.checker = checker == "fcl" ? CheckerKind::Fcl : CheckerKind::Grid;
+    p.checkerOptions.band = parseBandCheck(band);
     return p;
   }
   PlanningContext context() const { return makePlanningContext(loadProblem(problem), options()); }

@@ -29,7 +29,7 @@ int runPlan(const PlanArgs& a) {
   const PlanOutcome out = solvePlan(c, a.planner, a.runtime, !a.noSimplify);
   if (!a.png.empty()) drawPlan(c, out, a.png);
   nlohmann::json s = {
-      {"command", "plan"}, {"problem", a.planning.problem}, {"planner", a.planner}, {"checker", a.planning.checker},
+      {"command", "plan"}, {"problem", a.planning.problem}, {"planner", a.planner}, {"checker", a.planning.checker}, {"band", a.planning.band},
       {"solved", out.solved}, {"path_valid", out.pathValid}, {"length", out.length}, {"solve_seconds", out.solveSeconds},
       {"simplify_seconds", out.simplifySeconds}, {"grid_checks", out.gridAnswers}, {"exact_checks", out.exactAnswers},
       {"grid_seconds", c.gridSeconds}, {"grid_rebuilt", c.gridRebuilt}, {"grid_file", c.gridPath},

@@ -1,5 +1,5 @@
 // Shared objects used from 8 threads give the answers of one thread: the SE(2) grid-first
-// validity checker, the density IK sampler, and the density-guided state samplers of the
+// validity checker and its swept motion check, the density IK sampler, and the density-guided state samplers of the
 // lattice and joint-angle arm spaces (one sampler per thread, as OMPL gives each planner
 // thread its own, over a shared DensityIkSampler and checker). OMPL's parallel planners
 // (pRRT, PRM, CForest) call these concurrently. scripts/check-tsan.sh runs this test under
@@ -24,6 +24,7 @@
 #include "dmg/ompl/arm/arm_planning.hpp"
 #include "dmg/ompl/arm/arm_sampling.hpp"
 #include "dmg/ompl/se2/grid_validity_checker.hpp"
+#include "dmg/ompl/se2/motion_validation.hpp"
 #include "dmg/ompl/se2/planning.hpp"
 #include "dmg/io/world.hpp"
 #include "dmg/io/arm_file.hpp"
@@ -107,6 +108,72 @@ TEST(ThreadSafety, GridValidityCheckerGivesTheAnswersOfOneThread) {
   std::size_t fcl = 0;
   for (const auto& a : one) fcl += a.second == dmg::GridValidityChecker::Source::Exact;
   EXPECT_GT(fcl, 0u) << "no state reached FCL: the test would not exercise the band";
+}
+
+// The swept motion check and clearance over one shared checker and validator: motions (with
+// their lastValid fraction) and clearances from 8 threads equal those of one thread. The
+// motions run along the trap's walls, so the band's exact clearances are exercised.
+TEST(ThreadSafety, SweptMotionValidatorGivesTheAnswersOfOneThread) {
+  const dmg::Problem p = dmg::loadProblem(kMaps + "worlds/bugtrap.cfg");
+  dmg::CspaceOptions o;
+  o.cell = 0.1;
+  o.orientations = 36;
+  o.storeOverlap = false;
+  o.progress = false;
+  o.threads = 2;
+  auto grid = std::make_shared<const dmg::OverlapGrid>(dmg::buildOverlapGrid(p.world, p.robot, p.bounds, o));
+  auto space = std::make_shared<ob::SE2StateSpace>();
+  space->setBounds(dmg::realVectorBounds(p.bounds));
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  auto checker = std::make_shared<dmg::GridValidityChecker>(si, grid, p.world, p.robot);
+  si->setStateValidityChecker(checker);
+  dmg::useSweptMotionValidation(*si, checker);
+  si->setup();
+  const ob::MotionValidator& validator = *si->getMotionValidator();
+
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> near(-0.6, 0.6), theta(-3.14159, 3.14159);
+  std::vector<std::array<double, 6>> motions;
+  const dmg::Ring& wall = p.world.obstacles.front().outer;
+  for (int i = 0; i < 400; ++i) {
+    const dmg::Point2 v = wall[static_cast<std::size_t>(i) % wall.size()];
+    motions.push_back({v.x + near(rng), v.y + near(rng), theta(rng), v.x + near(rng), v.y + near(rng), theta(rng)});
+  }
+  struct Answer {
+    bool valid;
+    double lastValid, clearance;
+    bool operator==(const Answer& o) const {
+      return valid == o.valid && lastValid == o.lastValid && clearance == o.clearance;
+    }
+  };
+  auto answers = [&](std::size_t first) {
+    std::vector<Answer> out(motions.size());
+    ob::State *a = space->allocState(), *b = space->allocState(), *last = space->allocState();
+    for (std::size_t k = 0; k < motions.size(); ++k) {
+      const std::size_t i = (first + k) % motions.size();
+      const auto& m = motions[i];
+      a->as<ob::SE2StateSpace::StateType>()->setXY(m[0], m[1]);
+      a->as<ob::SE2StateSpace::StateType>()->setYaw(m[2]);
+      b->as<ob::SE2StateSpace::StateType>()->setXY(m[3], m[4]);
+      b->as<ob::SE2StateSpace::StateType>()->setYaw(m[5]);
+      std::pair<ob::State*, double> lastValid{last, -1.0};
+      const bool valid = validator.checkMotion(a, b, lastValid);
+      out[i] = {valid, valid ? 1.0 : lastValid.second, checker->clearance(a)};
+    }
+    for (ob::State* st : {a, b, last}) space->freeState(st);
+    return out;
+  };
+  const auto one = answers(0);
+  std::vector<std::vector<Answer>> many(kThreads);
+  inThreads([&](int t) { many[static_cast<std::size_t>(t)] = answers(motions.size() * static_cast<std::size_t>(t) / kThreads); });
+  for (int t = 0; t < kThreads; ++t) EXPECT_TRUE(many[static_cast<std::size_t>(t)] == one) << "thread " << t;
+  std::size_t valid = 0;
+  for (const Answer& a : one) valid += a.valid;
+  EXPECT_GT(valid, 0u);
+  EXPECT_LT(valid, one.size());
+  const auto* swept = dynamic_cast<const dmg::SweptMotionValidator*>(&validator);
+  ASSERT_NE(swept, nullptr);
+  EXPECT_GT(swept->boundQueries(), 0u) << "no motion reached the band's clearances";
 }
 
 TEST(ThreadSafety, DensityIkSamplerGivesTheSamplesOfOneThread) {

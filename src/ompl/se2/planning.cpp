@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -130,9 +131,9 @@ PlanningContext makePlanningContext(Problem problem, const PlanningOptions& opti
   }
   ob::ScopedState<ob::SE2StateSpace> start(space), goal(space);
   start->setXY(p.start.x, p.start.y);
-  start->setYaw(p.start.theta);
+  start->setYaw(wrapAngleSo2(p.start.theta));  // θ mod 2π, into OMPL's SO(2) range
   goal->setXY(p.goal.x, p.goal.y);
-  goal->setYaw(p.goal.theta);
+  goal->setYaw(wrapAngleSo2(p.goal.theta));
   c.setup->setStartAndGoalStates(start, goal);
   return c;
 }
@@ -150,9 +151,9 @@ bool PlanningContext::check(double x, double y, double theta, std::string* sourc
   const ob::SpaceInformationPtr& si = setup->getSpaceInformation();
   ob::ScopedState<ob::SE2StateSpace> s(si->getStateSpace());
   s->setXY(x, y);
-  s->setYaw(theta);
+  s->setYaw(wrapAngleSo2(theta));
   if (gridChecker) {
-    if (!si->satisfiesBounds(s.get())) {
+    if (!si->satisfiesBounds(s.get()) || !std::isfinite(theta)) {
       if (source) *source = "grid";
       return false;
     }
@@ -175,13 +176,14 @@ void checkStartAndGoal(const PlanningContext& context) {
        {std::pair<const char*, Pose2>{"start", p.start}, {"goal", p.goal}}) {
     ob::ScopedState<ob::SE2StateSpace> s(si->getStateSpace());
     s->setXY(pose.x, pose.y);
-    s->setYaw(pose.theta);
-    const char* why = !si->satisfiesBounds(s.get()) ? "lies outside the volume (volume.min/max)"
+    s->setYaw(wrapAngleSo2(pose.theta));
+    const char* why = !std::isfinite(pose.theta)     ? "has a heading that is not a finite number"
+                      : !si->satisfiesBounds(s.get()) ? "lies outside the volume (volume.min/max)"
                       : exact.inCollision(pose)     ? "collides with an obstacle"
                                                     : nullptr;
     if (!why) continue;
-    char line[200];
-    std::snprintf(line, sizeof line, "%s the %s (x, y, theta) = (%g, %g, %g) %s",
+    char line[320];
+    std::snprintf(line, sizeof line, "%s the %s (x, y, theta) = (%.17g, %.17g, %.17g) %s",
                   problems.empty() ? "" : ";", what, pose.x, pose.y, pose.theta, why);
     problems += line;
   }

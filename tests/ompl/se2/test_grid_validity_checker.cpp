@@ -325,6 +325,40 @@ TEST(GridValidityChecker, ClearanceIsFclClearance) {
   EXPECT_NEAR(checker->clearance(s.get()), 0.5, 1e-9);
 }
 
+// θ is taken mod 2π by every entry point of the C++ API: isValid (whose SO(2) bounds would
+// refuse θ = π), check, clearance and the planning context; a NaN heading is invalid.
+TEST(GridValidityChecker, AnglesAreTakenModTwoPi) {
+  auto si = makeSi(kBounds);
+  auto checker = std::make_shared<dmg::GridValidityChecker>(si, gridA(), worldA(), robotL());
+  si->setStateValidityChecker(checker);
+  si->setup();
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 10.0), ut(-kTestPi, kTestPi);
+  ob::ScopedState<ob::SE2StateSpace> s(si);
+  int valid = 0, invalid = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const double x = u(rng), y = u(rng), t = i % 10 == 0 ? kTestPi : ut(rng);
+    const bool reference = checker->check(x, y, t);
+    (reference ? valid : invalid)++;
+    for (int k = -3; k <= 3; ++k) {
+      const double tk = t + 2 * kTestPi * k;
+      s->setXY(x, y);
+      s->setYaw(tk);
+      // θ + 2πk rounds differently from θ: a state within ~1e-15 rad of a grid tie or of
+      // touching could differ, which uniform states never are.
+      EXPECT_EQ(checker->check(x, y, tk), reference) << x << ", " << y << ", " << tk;
+      EXPECT_EQ(checker->isValid(s.get()), reference) << x << ", " << y << ", " << tk;
+      EXPECT_NEAR(checker->clearance(x, y, tk), checker->clearance(x, y, t), 1e-9);
+    }
+  }
+  EXPECT_GT(valid, 100);
+  EXPECT_GT(invalid, 100);
+  s->setXY(5, 5);
+  s->setYaw(std::nan(""));
+  EXPECT_FALSE(checker->isValid(s.get()));
+  EXPECT_FALSE(checker->check(5, 5, std::nan("")));
+}
+
 // ---- bad planning inputs ----------------------------------------------------------------------
 
 const std::string kMaps = std::string(DMG_SOURCE_DIR) + "/maps/";
