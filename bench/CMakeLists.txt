@@ -34,15 +34,17 @@ target_link_libraries(bench_cspace PRIVATE dmg::dmg PkgConfig::FFTW3 Threads::Th
 add_test(NAME bench_cspace_smoke COMMAND bench_cspace --quick)
 set_tests_properties(bench_cspace_smoke PROPERTIES LABELS bench TIMEOUT 300)
 
-# Validity checks: the grid-first checker against dmg's FCL check and OMPL.app's mesh check,
-# per problem and resolution.
+# Validity checks: the grid-first checker against dmg's FCL check, OMPL.app's mesh check and a
+# plain raster SAT check (raster_sat.hpp, ROS maps), per problem and resolution.
 add_executable(bench_validity bench_validity.cpp)
 target_compile_options(bench_validity PRIVATE ${DMG_WARNINGS})
 target_compile_definitions(bench_validity PRIVATE DMG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # tests/support: the soundness tests' list of problems (maps/ and DMG_SOUNDNESS_PROBLEMS).
 target_include_directories(bench_validity PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(bench_validity PRIVATE dmg::dmg dmg::ompl nlohmann_json::nlohmann_json)
-# --quick: coarse grids and 2000 states per set; fails on any unsound answer.
+# yaml-cpp: raster_sat.hpp reads the map's resolution and origin.
+target_link_libraries(bench_validity PRIVATE dmg::dmg dmg::ompl nlohmann_json::nlohmann_json yaml-cpp)
+# --quick: coarse grids and 2000 states per set; fails on any unsound answer of the grid
+# checker and on any SAT answer that differs from FCL's farther than 1e-9 m from touching.
 add_test(NAME bench_validity_smoke COMMAND bench_validity --quick)
 set_tests_properties(bench_validity_smoke PROPERTIES LABELS bench TIMEOUT 300)
 

@@ -1,12 +1,17 @@
-// Validity-check benchmark: the grid-first GridValidityChecker against two FCL baselines, all
-// three measured in this process on the same states, for each problem and several grid
-// resolutions:
+// Validity-check benchmark: the grid-first GridValidityChecker against three baselines, all
+// measured in this process on the same states, for each problem and several grid resolutions:
 //  * "fcl": dmg's FclValidityChecker, the exact check the grid falls back on (FCL on the
 //    polygons' wall meshes plus containment tests, dmg/ompl/se2/fcl_world.hpp);
 //  * "mesh": OMPL.app's own check, FCL mesh–mesh collision of the robot's and the world's
 //    triangle meshes (dmg/ompl/se2/mesh_checker.hpp): the triangles of the .dae files when the
 //    problem names them, else the polygons extruded to prisms with caps, as OMPL.app's planar
 //    meshes are made. What OMPL.app users have today.
+//  * "sat": a plain raster check for ROS maps (bench/raster_sat.hpp), what a user writes in an
+//    afternoon: the robot cut into convex pieces, each tested by separating axes against every
+//    occupied pixel square of the map's occupancy inside the placed robot's bounding box.
+//    ROS-map problems only ("n/a" for polygon and COLLADA worlds). Its answers are held
+//    against dmg's FCL check on every state: a disagreement farther than 1e-9 m from touching
+//    is a bench bug and fails the run.
 //
 //   bench_validity [--quick] [--json FILE] [--levels D:N,D:N,...] [--states M] [--problems NAME,...]
 //
@@ -15,17 +20,21 @@
 // path contains one of the names.
 //
 // A level D:N is the grid cell = the bounds' longer side / D with N orientations; the default
-// 450:72,900:144 halves the cell and doubles N. Two state sets per problem, the same at every
-// level: uniform in the bounds, and "near path" — Gaussian perturbations (σ = the robot's
+// 450:72,900:144 halves the cell and doubles N. Three state sets per problem, the same at every
+// level: uniform in the bounds; "near path" — Gaussian perturbations (σ = the robot's
 // radius in x and y, 0.5 rad in θ) of a path RRTConnect found, the states a planner queries
-// in narrow passages, where the band is densest. Per set: the share of states the grid sends
-// to FCL (band), time per isValid for each checker, the ratios fcl/grid and mesh/grid, the
-// grid's disagreements with FCL (must be 0 both ways, grid_validity_checker.hpp), and the
-// mesh check's with FCL. The mesh check sees only crossing surfaces, so it calls a robot free
-// that lies wholly inside an obstacle mesh: those states are OMPL.app's semantics, not the
-// grid's errors, and get their own column ("mesh hole": mesh free, FCL collides) beside the
-// other direction ("mesh extra": mesh collides, FCL free; expected 0 but for touching). Grids are built here, timed, cached in a
-// temporary folder only to load them the way planning does, and deleted.
+// in narrow passages, where the band is densest; and "near obst" — a point on an obstacle
+// edge (edges weighted by length) offset by up to the robot's radius, θ uniform (as the
+// soundness tests draw them), where every check has the most geometry to look at. Per set: the
+// share of states the grid sends to FCL (band), time per isValid for each checker, the ratios
+// fcl/grid, mesh/grid and sat/grid (baseline time over grid time, this run), the grid's
+// disagreements with FCL (must be 0 both ways, grid_validity_checker.hpp), the mesh check's
+// with FCL, and the SAT check's with FCL (within 1e-9 m of touching / beyond: must be 0).
+// The mesh check sees only crossing surfaces, so it calls a robot free that lies wholly inside
+// an obstacle mesh: those states are OMPL.app's semantics, not the grid's errors, and get
+// their own column ("mesh hole": mesh free, FCL collides) beside the other direction ("mesh
+// extra": mesh collides, FCL free; expected 0 but for touching). Grids are built here, timed,
+// cached in a temporary folder only to load them the way planning does, and deleted.
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
@@ -38,6 +47,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -53,6 +63,7 @@
 
 #include "bench_json.hpp"
 #include "bench_support.hpp"
+#include "raster_sat.hpp"
 #include "support/bundled_problems.hpp"
 
 namespace {
@@ -121,6 +132,50 @@ std::vector<dmg::Pose2> nearPathPoses(const std::vector<dmg::Pose2>& path, const
   return v;
 }
 
+/// A point on an obstacle edge (edges weighted by length, holes included) offset by a vector
+/// uniform in the disc of radius `reach`, θ uniform; redrawn until inside the bounds.
+std::vector<dmg::Pose2> nearObstaclePoses(const dmg::PolygonSet& obstacles, const dmg::Box2& b, double reach,
+                                          std::size_t n, std::mt19937_64& rng) {
+  std::vector<std::pair<dmg::Point2, dmg::Point2>> edges;
+  std::vector<double> lengths;
+  auto addRing = [&](const dmg::Ring& r) {
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      edges.push_back({r[i], r[(i + 1) % r.size()]});
+      lengths.push_back(std::hypot(edges.back().second.x - r[i].x, edges.back().second.y - r[i].y));
+    }
+  };
+  for (const dmg::Polygon& p : obstacles) {
+    addRing(p.outer);
+    for (const dmg::Ring& h : p.holes) addRing(h);
+  }
+  std::vector<dmg::Pose2> v;
+  if (edges.empty()) return v;
+  std::discrete_distribution<std::size_t> pick(lengths.begin(), lengths.end());
+  std::uniform_real_distribution<double> u(0.0, 1.0), t(-M_PI, M_PI);
+  for (std::size_t attempts = 0; v.size() < n && attempts < 100 * n; ++attempts) {
+    const auto& [p, q] = edges[pick(rng)];
+    const double a = u(rng), r = reach * std::sqrt(u(rng)), phi = 2 * M_PI * u(rng);
+    const double x = p.x + a * (q.x - p.x) + r * std::cos(phi), y = p.y + a * (q.y - p.y) + r * std::sin(phi);
+    if (x >= b.minX && x <= b.maxX && y >= b.minY && y <= b.maxY) v.push_back({x, y, t(rng)});
+  }
+  return v;
+}
+
+/// The raster SAT baseline as an isValid: the space's bounds, then the SAT check.
+class SatValidityChecker : public ob::StateValidityChecker {
+ public:
+  SatValidityChecker(const ob::SpaceInformationPtr& si, const dmg::bench::RasterSatChecker& checker)
+      : ob::StateValidityChecker(si), checker_(checker) {}
+  bool isValid(const ob::State* state) const override {
+    if (!si_->satisfiesBounds(state)) return false;
+    const auto* s = state->as<ob::SE2StateSpace::StateType>();
+    return !checker_.inCollision(s->getX(), s->getY(), s->getYaw());
+  }
+
+ private:
+  const dmg::bench::RasterSatChecker& checker_;
+};
+
 /// OMPL.app's isValid (its FCLStateValidityChecker): the space's bounds, then the mesh check.
 class MeshValidityChecker : public ob::StateValidityChecker {
  public:
@@ -140,33 +195,40 @@ struct Row {
   std::string set;
   double band = 0;          // share of states the grid checker sent to FCL
   double fcl = 0, grid = 0, mesh = 0;  // seconds per isValid
+  double sat = 0;                      // seconds per isValid; 0 when the world is no raster
   double fclBand = 0;        // seconds per FCL check of the band states alone (what the grid pays)
   double lookup = 0;         // seconds per OverlapGrid::classify alone (the grid checker's floor)
   std::size_t unsound = 0;   // grid valid, FCL in collision
   std::size_t strict = 0;    // grid invalid, FCL free
   std::size_t meshHole = 0;   // mesh free, FCL collides (OMPL.app's semantics, not an error)
   std::size_t meshExtra = 0;  // mesh collides, FCL free
+  std::size_t satTouching = 0;  // SAT and FCL differ within 1e-9 m of touching (either may answer)
+  std::size_t satWrong = 0;     // SAT and FCL differ farther from touching: a bug of the baseline
 };
+
+/// States within this distance of touching may be answered either way (fcl_world.hpp).
+constexpr double kTouching = 1e-9;
 
 volatile int gSink = 0;
 
 Row measure(const std::string& name, const StateSet& set, dmg::PlanningContext& grid,
-            dmg::PlanningContext& fcl, const MeshValidityChecker& mesh, int reps) {
+            dmg::PlanningContext& fcl, const MeshValidityChecker& mesh, const SatValidityChecker* sat,
+            const dmg::bench::RasterSatChecker* satRaw, int reps) {
   const std::vector<ob::State*>& states = set.states();
   const double n = static_cast<double>(states.size());
   Row r;
   r.set = name;
-  // The three checkers get the same treatment: `reps` passes each, the median taken, and the
-  // order rotating between repetitions (with reps = 3 each runs first, second and third once),
-  // so that none always runs on caches (FCL's structures, the grid's pages) that another has
-  // just warmed.
-  const ob::StateValidityChecker* checkers[3] = {fcl.fclChecker.get(), grid.gridChecker.get(), &mesh};
-  std::vector<char> valid[3];
-  std::vector<double> times[3];
+  // The checkers get the same treatment: `reps` passes each, the median taken, and the order
+  // rotating by one between repetitions, so that none always runs on caches (FCL's structures,
+  // the grid's pages, the raster) that another has just warmed.
+  const ob::StateValidityChecker* checkers[4] = {fcl.fclChecker.get(), grid.gridChecker.get(), &mesh, sat};
+  const int m = sat ? 4 : 3;
+  std::vector<char> valid[4];
+  std::vector<double> times[4];
   grid.resetCounts();
   for (int k = 0; k < reps; ++k)
-    for (int j = 0; j < 3; ++j) {
-      const int c = (k + j) % 3;
+    for (int j = 0; j < m; ++j) {
+      const int c = (k + j) % m;
       valid[c].resize(states.size());
       times[c].push_back(seconds([&] {
         for (std::size_t i = 0; i < states.size(); ++i) valid[c][i] = checkers[c]->isValid(states[i]);
@@ -176,12 +238,27 @@ Row measure(const std::string& name, const StateSet& set, dmg::PlanningContext& 
   r.fcl = dmg::bench::median(times[0]) / n;
   r.grid = dmg::bench::median(times[1]) / n;
   r.mesh = dmg::bench::median(times[2]) / n;
-  r.band = grid.fclAnswers() / (n * reps);
+  if (sat) r.sat = dmg::bench::median(times[3]) / n;
+  r.band = 1 - grid.gridAnswers() / (n * reps);  // every other answer came from the band's check
+  const dmg::FclCollisionChecker& exact = fcl.fclChecker->collisionChecker();
   for (std::size_t i = 0; i < states.size(); ++i) {
     r.unsound += gridValid[i] && !fclValid[i];
     r.strict += !gridValid[i] && fclValid[i];
     r.meshHole += meshValid[i] && !fclValid[i];
     r.meshExtra += !meshValid[i] && fclValid[i];
+    if (sat && valid[3][i] != fclValid[i]) {
+      // Both test the bounds alike, so the two differ on collision: near touching when SAT's
+      // separation is within kTouching of 0 and, where FCL calls the state free, FCL's own
+      // distance too.
+      const auto* se2 = states[i]->as<ob::SE2StateSpace::StateType>();
+      const double x = se2->getX(), y = se2->getY(), t = se2->getYaw();
+      const double sep = satRaw->separation(x, y, t);
+      const double d = fclValid[i] ? exact.clearance(x, y, t) : sep;
+      if (std::abs(sep) <= kTouching && std::abs(d) <= kTouching)
+        ++r.satTouching;
+      else
+        ++r.satWrong;
+    }
   }
   // Band states lie near obstacles, where FCL costs more than its average over all states:
   // this is why the grid's time is not (1 - band) of FCL's.
@@ -213,6 +290,13 @@ Row measure(const std::string& name, const StateSet& set, dmg::PlanningContext& 
     r.fclBand = dmg::bench::median(bandTimes) / static_cast<double>(band.size());
   }
   return r;
+}
+
+/// "12.3x", and two decimals below 1 ("0.25x": the baseline is faster).
+std::string fmtRatio(double r) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, r < 0.995 ? "%.2fx" : "%.1fx", r);
+  return buf;
 }
 
 bool parseLevels(const char* text, std::vector<Level>& levels) {
@@ -278,6 +362,8 @@ int main(int argc, char** argv) {
     double buildSeconds = 0;
     std::size_t estimateBytes = 0, classBytes = 0;
     std::array<double, 3> classes{};
+    std::size_t satPieces = 0, satPixels = 0;  // 0 when the world is no raster
+    double satResolution = 0;
     std::vector<Row> rows;
   };
   std::vector<Result> results;
@@ -290,8 +376,14 @@ int main(int argc, char** argv) {
                                    (meshes.robotFromCollada ? "dae" : "extruded");
     const dmg::Box2& b = problem.bounds;
     const double side = std::max(b.maxX - b.minX, b.maxY - b.minY);
+    // The raster SAT baseline, for ROS maps only.
+    std::optional<dmg::bench::RasterSatChecker> satChecker;
+    if (std::optional<dmg::bench::OccupancyRaster> raster = dmg::bench::loadOccupancyRaster(problem.world))
+      satChecker.emplace(std::move(*raster), problem.robot.shape);
     std::mt19937_64 rng(42);
     const std::vector<dmg::Pose2> uniform = uniformPoses(b, opt.states, rng);
+    const std::vector<dmg::Pose2> nearObstacles =
+        nearObstaclePoses(problem.world.obstacles, b, dmg::maxRadius(problem.robot.shape), opt.states, rng);
     std::vector<dmg::Pose2> nearPath;
     for (std::size_t li = 0; li < opt.levels.size(); ++li) {
       const Level& level = opt.levels[li];
@@ -305,6 +397,11 @@ int main(int argc, char** argv) {
       res.meshes = meshSource;
       res.worldTriangles = meshChecker.worldTriangles();
       res.robotTriangles = meshChecker.robotTriangles();
+      if (satChecker) {
+        res.satPieces = satChecker->pieces().size();
+        res.satPixels = satChecker->raster().occupiedCount();
+        res.satResolution = satChecker->raster().resolution;
+      }
       res.spec = dmg::cspaceGrid(b, o.grid);
       res.estimateBytes = dmg::estimateCspaceMemory(problem.world, problem.robot, b, o.grid).total();
       o.gridCache = (tmp / (problem.name + ".dmgc")).string();
@@ -328,8 +425,14 @@ int main(int argc, char** argv) {
       }
       const ob::SpaceInformationPtr si = grid.setup->getSpaceInformation();
       const MeshValidityChecker mesh(si, meshChecker);
-      res.rows.push_back(measure("uniform", StateSet(si, uniform), grid, fcl, mesh, reps));
-      res.rows.push_back(measure("near path", StateSet(si, nearPath), grid, fcl, mesh, reps));
+      std::optional<SatValidityChecker> sat;
+      if (satChecker) sat.emplace(si, *satChecker);
+      const SatValidityChecker* satp = sat ? &*sat : nullptr;
+      const dmg::bench::RasterSatChecker* satRaw = satChecker ? &*satChecker : nullptr;
+      res.rows.push_back(measure("uniform", StateSet(si, uniform), grid, fcl, mesh, satp, satRaw, reps));
+      res.rows.push_back(measure("near path", StateSet(si, nearPath), grid, fcl, mesh, satp, satRaw, reps));
+      if (!nearObstacles.empty())
+        res.rows.push_back(measure("near obst", StateSet(si, nearObstacles), grid, fcl, mesh, satp, satRaw, reps));
       results.push_back(res);
       fs::remove(o.gridCache);
       progress.advance();
@@ -342,15 +445,25 @@ int main(int argc, char** argv) {
   json out;
   out["machine"] = {{"hardware_concurrency", std::thread::hardware_concurrency()}, {"quick", opt.quick}};
   out["states_per_set"] = opt.states;
-  std::printf("Validity-check benchmark: grid-first checker vs dmg's FCL check (fcl) and OMPL.app's mesh-mesh "
-              "FCL check (mesh), %zu states per set, %u hardware threads%s\n",
+  std::printf("Validity-check benchmark: grid-first checker vs dmg's FCL check (fcl), OMPL.app's mesh-mesh "
+              "FCL check (mesh) and a plain raster SAT check (sat), %zu states per set, %u hardware threads%s\n",
               opt.states, std::thread::hardware_concurrency(), opt.quick ? ", --quick" : "");
   std::printf("Per-check times are single-threaded; the grid's includes its FCL calls in the band. "
               "Build: all threads.\n\n");
-  std::printf("%-12s %-15s %8s %9s %8s %7s | %-9s %6s %9s %9s %9s %8s %9s %9s %7s %7s %9s\n", "problem", "grid", "cell",
-              "build", "est.mem", "classes", "states", "band", "fcl", "mesh", "grid", "fcl/grid", "mesh/grid",
-              "fcl@band", "lookup", "wrong", "hole/xtra");
-  double worstUniform = 1e300, worstNear = 1e300, worstMeshUniform = 1e300, worstMeshNear = 1e300;
+  std::printf("%-12s %-15s %8s %9s %8s %7s | %-9s %6s %9s %9s %9s %9s %8s %9s %8s %9s %9s %7s %9s %9s\n", "problem",
+              "grid", "cell", "build", "est.mem", "classes", "states", "band", "fcl", "mesh", "sat", "grid", "fcl/grid",
+              "mesh/grid", "sat/grid", "fcl@band", "lookup", "wrong", "hole/xtra", "sat:t/w");
+  // The smallest ratio per state set and baseline, over problems and levels.
+  struct Worst {
+    double fcl = 1e300, mesh = 1e300, sat = 1e300;
+  };
+  std::vector<std::pair<std::string, Worst>> worst;
+  auto worstFor = [&](const std::string& set) -> Worst& {
+    for (auto& [name, w] : worst)
+      if (name == set) return w;
+    worst.push_back({set, Worst{}});
+    return worst.back().second;
+  };
   for (const Result& r : results) {
     const std::string g = std::to_string(r.spec.nx) + "x" + std::to_string(r.spec.ny) + "x" +
                           std::to_string(r.spec.orientations);
@@ -359,44 +472,70 @@ int main(int argc, char** argv) {
                {"sample_fractions", {{"free", r.classes[0]}, {"band", r.classes[1]}, {"collision", r.classes[2]}}},
                {"mesh_source", r.meshes}, {"mesh_world_triangles", r.worldTriangles},
                {"mesh_robot_triangles", r.robotTriangles}};
+    if (r.satPieces)
+      jr["sat"] = {{"robot_pieces", r.satPieces}, {"occupied_pixels", r.satPixels}, {"resolution", r.satResolution}};
     for (std::size_t k = 0; k < r.rows.size(); ++k) {
       const Row& w = r.rows[k];
       char head[160] = "";
       if (k == 0)
         std::snprintf(head, sizeof head, "%-12s %-15s %8.4f %9s %6.0fMB %5.1fMB", r.problem.c_str(), g.c_str(),
                       r.spec.cell, fmtTime(r.buildSeconds).c_str(), r.estimateBytes / 1e6, r.classBytes / 1e6);
-      const double speedup = w.fcl / w.grid, meshSpeedup = w.mesh / w.grid;
-      (k == 0 ? worstUniform : worstNear) = std::min(k == 0 ? worstUniform : worstNear, speedup);
-      (k == 0 ? worstMeshUniform : worstMeshNear) = std::min(k == 0 ? worstMeshUniform : worstMeshNear, meshSpeedup);
-      std::printf("%-70s | %-9s %5.1f%% %9s %9s %9s %7.1fx %8.1fx %9s %9s %3zu/%zu %4zu/%zu\n", head, w.set.c_str(),
-                  100 * w.band, fmtTime(w.fcl).c_str(), fmtTime(w.mesh).c_str(), fmtTime(w.grid).c_str(), speedup,
-                  meshSpeedup, fmtTime(w.fclBand).c_str(), fmtTime(w.lookup).c_str(), w.unsound, w.strict,
-                  w.meshHole, w.meshExtra);
-      jr["sets"].push_back({{"states", w.set}, {"band", w.band}, {"fcl_seconds", w.fcl},
-                            {"grid_seconds", w.grid}, {"speedup", speedup}, {"fcl_band_seconds", w.fclBand}, {"lookup_seconds", w.lookup},
-                            {"grid_valid_fcl_collides", w.unsound}, {"grid_invalid_fcl_free", w.strict},
-                            {"mesh_seconds", w.mesh}, {"speedup_vs_mesh", meshSpeedup},
-                            {"mesh_free_fcl_collides", w.meshHole}, {"mesh_collides_fcl_free", w.meshExtra}});
+      const double speedup = w.fcl / w.grid, meshSpeedup = w.mesh / w.grid, satSpeedup = w.sat / w.grid;
+      Worst& wr = worstFor(w.set);
+      wr.fcl = std::min(wr.fcl, speedup);
+      wr.mesh = std::min(wr.mesh, meshSpeedup);
+      char satTime[16] = "n/a", satRatio[16] = "n/a", satCount[32] = "-";
+      if (r.satPieces) {
+        wr.sat = std::min(wr.sat, satSpeedup);
+        std::snprintf(satTime, sizeof satTime, "%s", fmtTime(w.sat).c_str());
+        std::snprintf(satRatio, sizeof satRatio, "%s", fmtRatio(satSpeedup).c_str());
+        std::snprintf(satCount, sizeof satCount, "%zu/%zu", w.satTouching, w.satWrong);
+      }
+      std::printf("%-70s | %-9s %5.1f%% %9s %9s %9s %9s %8s %9s %8s %9s %9s %3zu/%zu %4zu/%zu %9s\n", head,
+                  w.set.c_str(), 100 * w.band, fmtTime(w.fcl).c_str(), fmtTime(w.mesh).c_str(), satTime,
+                  fmtTime(w.grid).c_str(), fmtRatio(speedup).c_str(), fmtRatio(meshSpeedup).c_str(), satRatio, fmtTime(w.fclBand).c_str(),
+                  fmtTime(w.lookup).c_str(), w.unsound, w.strict, w.meshHole, w.meshExtra, satCount);
+      json js = {{"states", w.set}, {"band", w.band}, {"fcl_seconds", w.fcl},
+                 {"grid_seconds", w.grid}, {"speedup", speedup}, {"fcl_band_seconds", w.fclBand}, {"lookup_seconds", w.lookup},
+                 {"grid_valid_fcl_collides", w.unsound}, {"grid_invalid_fcl_free", w.strict},
+                 {"mesh_seconds", w.mesh}, {"speedup_vs_mesh", meshSpeedup},
+                 {"mesh_free_fcl_collides", w.meshHole}, {"mesh_collides_fcl_free", w.meshExtra}};
+      if (r.satPieces) {
+        js["sat_seconds"] = w.sat;
+        js["speedup_vs_sat"] = satSpeedup;
+        js["sat_fcl_differ_touching"] = w.satTouching;
+        js["sat_fcl_differ_beyond_touching"] = w.satWrong;
+      }
+      jr["sets"].push_back(js);
     }
     std::printf("%-70s |   mesh check: %s meshes (world/robot), %zu + %zu triangles\n", "", r.meshes.c_str(),
                 r.worldTriangles, r.robotTriangles);
+    if (r.satPieces)
+      std::printf("%-70s |   sat check: robot in %zu convex piece%s, %zu occupied pixels of %g m\n", "", r.satPieces,
+                  r.satPieces == 1 ? "" : "s", r.satPixels, r.satResolution);
     out["results"].push_back(jr);
   }
   std::printf("\nfcl = dmg's exact FCL check (walls + containment); mesh = OMPL.app's FCL mesh-mesh collide;\n"
-              "fcl@band = FCL per check on the band states alone; lookup = classify() alone;\n"
-              "grid ~ lookup + band * fcl@band.\n");
+              "sat = the robot's convex pieces by separating axes against each occupied pixel in its box (ROS\n"
+              "maps only, n/a otherwise); fcl@band = FCL per check on the band states alone; lookup = classify()\n"
+              "alone; grid ~ lookup + band * fcl@band. Ratios are baseline time / grid time in this run.\n");
   std::printf("wrong = grid valid but FCL collides / grid invalid but FCL free (both must be 0).\n");
   std::printf("hole/xtra = mesh free but FCL collides (a robot inside an obstacle: OMPL.app's semantics, not\n"
               "an error of the grid) / mesh collides but FCL free.\n");
-  std::printf("Goal (checks >= 20x faster than FCL): uniform %s (worst %.1fx), near path %s (worst %.1fx)\n",
-              worstUniform >= 20 ? "met" : "NOT met", worstUniform, worstNear >= 20 ? "met" : "NOT met", worstNear);
-  std::printf("Against OMPL.app's mesh check: worst %.1fx uniform, %.1fx near path\n", worstMeshUniform,
-              worstMeshNear);
+  std::printf("sat:t/w = SAT and FCL differ within %g m of touching (either answer is right) / farther (must be 0).\n",
+              kTouching);
+  std::printf("Smallest ratio over problems and levels:");
+  for (const auto& [set, w] : worst) {
+    std::printf("  %s: fcl %s, mesh %s", set.c_str(), fmtRatio(w.fcl).c_str(), fmtRatio(w.mesh).c_str());
+    if (w.sat < 1e300) std::printf(", sat %s", fmtRatio(w.sat).c_str());
+    std::printf(";");
+  }
+  std::printf("\n");
   std::printf("\nRun time: %.1f s\n", runTime);
   out["run_seconds"] = runTime;
   if (!dmg::bench::writeJson(opt.json, out, "bench_validity")) return 1;
   for (const Result& r : results)
     for (const Row& w : r.rows)
-      if (w.unsound) return 1;  // an unsound answer fails the smoke test
+      if (w.unsound || w.satWrong) return 1;  // an unsound answer, or a wrong baseline, fails the smoke test
   return 0;
 }
