@@ -65,3 +65,15 @@ target_compile_definitions(bench_arm_planning PRIVATE DMG_SOURCE_DIR="${PROJECT_
 target_link_libraries(bench_arm_planning PRIVATE dmg::ompl CLI11::CLI11)
 add_test(NAME bench_arm_planning_smoke COMMAND bench_arm_planning --quick)
 set_tests_properties(bench_arm_planning_smoke PROPERTIES LABELS bench TIMEOUT 120)
+
+# Motion checks: the swept check against OMPL's sampled DiscreteMotionValidator on the same
+# grid checker and motions (include/dmg/ompl/se2/motion_validation.hpp).
+add_executable(bench_motion bench_motion.cpp)
+target_compile_options(bench_motion PRIVATE ${DMG_WARNINGS})
+target_compile_definitions(bench_motion PRIVATE DMG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(bench_motion PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(bench_motion PRIVATE dmg::dmg dmg::ompl)
+# --quick: side/256 × 36 grids, 1500 motions per set; fails when the swept check accepts a
+# motion the sampled check refuses.
+add_test(NAME bench_motion_smoke COMMAND bench_motion --quick)
+set_tests_properties(bench_motion_smoke PROPERTIES LABELS bench TIMEOUT 300)
