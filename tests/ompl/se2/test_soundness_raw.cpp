@@ -16,10 +16,12 @@
 // a raw boundary edge offset by up to r_max + 2 cells); and a contact found by bisection
 // along a random ray from a free state, offset by ±ε, ε log-uniform in [1e-6 m, the grid's
 // margin]. Checked at side/400 × 72 (as test_grid_soundness.cpp) and at the planning default
-// side/1024 × 144 (planningGridOptions()). Asserted: zero wrong answers of the checker in
-// either direction, zero grid-Free states that collide, zero grid-Collision states that are
-// free, zero states on which the library's FCL check alone (FclCollisionChecker: what answers
-// the band, and all of FclValidityChecker) differs from the truth, and that each counted
+// side/1024 × 144 (planningGridOptions()): one grid per resolution, and on it a checker per
+// band check (GridCheckerOptions::band: Exact, the default, and Fcl), both asked every state.
+// Asserted: zero wrong answers of either checker in either direction, zero grid-Free states
+// that collide, zero grid-Collision states that are free, zero states on which one of the
+// band's exact checks alone differs from the truth (FclCollisionChecker, also all of
+// FclValidityChecker; PlanarCollisionChecker, the exact 2-D check), and that each counted
 // category is populated, so no zero is vacuous.
 //
 // Thin wedges: cspace.hpp's margin argument holds for obstacle corners wider than
@@ -148,13 +150,25 @@ std::vector<State> aroundContacts(const std::vector<Contact>& contacts, double e
 
 using dmg::test::envLong;
 
+/// The two band checks of the grid checker, indexed as kBands.
+constexpr dmg::BandCheck kBands[2] = {dmg::BandCheck::Exact, dmg::BandCheck::Fcl};
+
 struct Tally {
   std::size_t states = 0, truthFree = 0, truthColliding = 0;
   std::size_t cls[4] = {0, 0, 0, 0};
-  std::size_t validButColliding = 0, invalidButFree = 0;
+  /// Wrong answers of the grid checker, per band check (kBands).
+  std::size_t validButColliding[2] = {0, 0}, invalidButFree[2] = {0, 0};
   std::size_t gridFreeColliding = 0, gridCollisionFree = 0;
-  std::size_t fclWrong = 0;  ///< the library's FCL check alone disagrees with the truth
-  std::size_t wrong() const { return validButColliding + invalidButFree; }
+  std::size_t fclWrong = 0;     ///< the library's FCL check alone disagrees with the truth
+  std::size_t planarWrong = 0;  ///< the library's exact 2-D check alone disagrees
+  void add(const Tally& t) {
+    states += t.states, truthFree += t.truthFree, truthColliding += t.truthColliding;
+    for (int k = 0; k < 4; ++k) cls[k] += t.cls[k];
+    for (int b = 0; b < 2; ++b)
+      validButColliding[b] += t.validButColliding[b], invalidButFree[b] += t.invalidButFree[b];
+    gridFreeColliding += t.gridFreeColliding, gridCollisionFree += t.gridCollisionFree;
+    fclWrong += t.fclWrong, planarWrong += t.planarWrong;
+  }
 };
 
 /// A wedge for the wedge worlds: tip, axis (unit, from the tip into the wedge), angle.
@@ -265,9 +279,16 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
     auto space = std::make_shared<ob::SE2StateSpace>();
     space->setBounds(dmg::realVectorBounds(problem.bounds));
     auto si = std::make_shared<ob::SpaceInformation>(space);
-    auto checker =
-        std::make_shared<dmg::GridValidityChecker>(si, grid, problem.world, problem.robot);
-    si->setStateValidityChecker(checker);
+    // One grid, a checker per band check; the first (Exact, the default) is si's.
+    std::shared_ptr<dmg::GridValidityChecker> checkers[2];
+    for (int b = 0; b < 2; ++b) {
+      dmg::GridCheckerOptions co;
+      co.band = kBands[b];
+      checkers[b] =
+          std::make_shared<dmg::GridValidityChecker>(si, grid, problem.world, problem.robot, co);
+    }
+    const dmg::GridValidityChecker& checker = *checkers[0];
+    si->setStateValidityChecker(checkers[0]);
     si->setup();
 
     std::vector<int> tipTags;
@@ -286,7 +307,8 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
     for (const auto& [label, states] : sets) {
       if (states->empty()) continue;
       const std::size_t n = states->size();
-      std::vector<std::uint8_t> collides(n), valid(n), cls(n), fclCollides(n);
+      std::vector<std::uint8_t> collides(n), validExact(n), validFcl(n), cls(n), fclCollides(n),
+          planarCollides(n);
       std::vector<ob::ScopedState<ob::SE2StateSpace>> omplStates(
           kThreads, ob::ScopedState<ob::SE2StateSpace>(space));
       parallelFor(n, kThreads, [&](std::size_t i, Truth::Scratch& scratch) {
@@ -295,55 +317,65 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
         ob::ScopedState<ob::SE2StateSpace>& st = omplStates[scratch.thread];
         st->setXY(s.x, s.y);
         st->setYaw(s.theta);
-        valid[i] = si->isValid(st.get());
+        validExact[i] = si->isValid(st.get());
+        validFcl[i] = checkers[1]->isValid(st.get());
         cls[i] = static_cast<std::uint8_t>(grid->classify(s.x, s.y, s.theta));
-        // The band's exact check (and FclValidityChecker's) on its own, on every state.
-        fclCollides[i] = checker->fclChecker().inCollision(s.x, s.y, s.theta);
+        // The band's two exact checks on their own, on every state: FCL (also all of
+        // FclValidityChecker) and the exact 2-D check.
+        fclCollides[i] = checker.fclChecker().inCollision(s.x, s.y, s.theta);
+        planarCollides[i] = checker.planarChecker().inCollision(s.x, s.y, s.theta);
       });
       Tally t;
       for (std::size_t i = 0; i < n; ++i) {
         ++t.states;
         ++(collides[i] ? t.truthColliding : t.truthFree);
         ++t.cls[cls[i]];
-        const bool wrongValid = valid[i] && collides[i], wrongInvalid = !valid[i] && !collides[i];
-        t.validButColliding += wrongValid;
-        t.invalidButFree += wrongInvalid;
+        const std::uint8_t valid[2] = {validExact[i], validFcl[i]};
+        bool wrong = false;
+        for (int b = 0; b < 2; ++b) {
+          const bool wrongValid = valid[b] && collides[i], wrongInvalid = !valid[b] && !collides[i];
+          t.validButColliding[b] += wrongValid;
+          t.invalidButFree[b] += wrongInvalid;
+          wrong = wrong || wrongValid || wrongInvalid;
+          if (states == &tips) {
+            Tally& w = perWedge[tipTags[i]];
+            w.validButColliding[b] += wrongValid, w.invalidButFree[b] += wrongInvalid;
+          }
+        }
         t.fclWrong += fclCollides[i] != collides[i];
+        t.planarWrong += planarCollides[i] != collides[i];
         t.gridFreeColliding += cls[i] == static_cast<int>(dmg::CellClass::Free) && collides[i];
         t.gridCollisionFree +=
             cls[i] == static_cast<int>(dmg::CellClass::Collision) && !collides[i];
         if (states == &tips) {
           Tally& w = perWedge[tipTags[i]];
           ++w.states, ++(collides[i] ? w.truthColliding : w.truthFree), ++w.cls[cls[i]];
-          w.validButColliding += wrongValid, w.invalidButFree += wrongInvalid;
         }
         const bool wedgeExcused = !opt.assertWedges;
-        if ((wrongValid || wrongInvalid) && shown < 10) {
+        if ((wrong || fclCollides[i] != collides[i] || planarCollides[i] != collides[i]) &&
+            shown < 10) {
           ++shown;
           const State& s = (*states)[i];
           std::printf(
-              "    %s %s state (%.17g, %.17g, %.17g): checker %s, raw truth %s, "
-              "grid class %s, library FCL %s\n",
+              "    %s %s state (%.17g, %.17g, %.17g): checker (exact band) %s, checker (FCL "
+              "band) %s, raw truth %s, grid class %s, library FCL %s, library 2-D %s\n",
               wedgeExcused ? "[below the documented corner angle]" : "WRONG", label, s.x, s.y,
-              s.theta, valid[i] ? "valid" : "invalid", collides[i] ? "colliding" : "free",
+              s.theta, valid[0] ? "valid" : "invalid", valid[1] ? "valid" : "invalid",
+              collides[i] ? "colliding" : "free",
               dmg::toString(static_cast<dmg::CellClass>(cls[i])),
-              checker->fclChecker().inCollision(s.x, s.y, s.theta) ? "collision" : "free");
+              fclCollides[i] ? "collision" : "free", planarCollides[i] ? "collision" : "free");
         }
       }
       std::printf(
           "    %-13s %7zu states: truth free %7zu / colliding %7zu; grid free %6.2f%% "
-          "band %6.2f%% collision %6.2f%%; valid-but-colliding %zu, "
-          "invalid-but-free %zu, Free-colliding %zu, Collision-free %zu; library FCL wrong %zu\n",
+          "band %6.2f%% collision %6.2f%%; valid-but-colliding %zu (FCL band %zu), "
+          "invalid-but-free %zu (FCL band %zu), Free-colliding %zu, Collision-free %zu; "
+          "library FCL wrong %zu, library 2-D wrong %zu\n",
           label, n, t.truthFree, t.truthColliding, 100.0 * t.cls[0] / n, 100.0 * t.cls[1] / n,
-          100.0 * t.cls[2] / n, t.validButColliding, t.invalidButFree, t.gridFreeColliding,
-          t.gridCollisionFree, t.fclWrong);
-      total.states += t.states, total.truthFree += t.truthFree;
-      total.truthColliding += t.truthColliding;
-      for (int k = 0; k < 4; ++k) total.cls[k] += t.cls[k];
-      total.validButColliding += t.validButColliding, total.invalidButFree += t.invalidButFree;
-      total.gridFreeColliding += t.gridFreeColliding;
-      total.gridCollisionFree += t.gridCollisionFree;
-      total.fclWrong += t.fclWrong;
+          100.0 * t.cls[2] / n, t.validButColliding[0], t.validButColliding[1],
+          t.invalidButFree[0], t.invalidButFree[1], t.gridFreeColliding, t.gridCollisionFree,
+          t.fclWrong, t.planarWrong);
+      total.add(t);
 
       // Populated categories, so that the zeros below mean something: 5% of the states
       // free and 5% colliding, and (uniform) 5% of them answered from each grid class.
@@ -364,22 +396,28 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
     for (std::size_t w = 0; w < wedges.size(); ++w)
       std::printf(
           "    wedge %-12s %5zu tip states: truth free %5zu / colliding %5zu, band "
-          "%5zu; valid-but-colliding %zu, invalid-but-free %zu\n",
+          "%5zu; valid-but-colliding %zu (FCL band %zu), invalid-but-free %zu (FCL band %zu)\n",
           wedges[w].label.c_str(), perWedge[w].states, perWedge[w].truthFree,
-          perWedge[w].truthColliding, perWedge[w].cls[1], perWedge[w].validButColliding,
-          perWedge[w].invalidButFree);
+          perWedge[w].truthColliding, perWedge[w].cls[1], perWedge[w].validButColliding[0],
+          perWedge[w].validButColliding[1], perWedge[w].invalidButFree[0],
+          perWedge[w].invalidButFree[1]);
     std::fflush(stdout);
     if (opt.assertWedges) {
-      EXPECT_EQ(total.validButColliding, 0u) << res.label
-                                             << ": valid for the checker, "
-                                                "colliding for the raw truth";
-      EXPECT_EQ(total.invalidButFree, 0u) << res.label
-                                          << ": invalid for the checker, free "
-                                             "for the raw truth";
+      for (int b = 0; b < 2; ++b) {
+        EXPECT_EQ(total.validButColliding[b], 0u)
+            << res.label << ", band " << dmg::toString(kBands[b])
+            << ": valid for the checker, colliding for the raw truth";
+        EXPECT_EQ(total.invalidButFree[b], 0u)
+            << res.label << ", band " << dmg::toString(kBands[b])
+            << ": invalid for the checker, free for the raw truth";
+      }
       EXPECT_EQ(total.gridFreeColliding, 0u) << res.label << ": grid-Free states that collide";
       EXPECT_EQ(total.gridCollisionFree, 0u) << res.label << ": grid-Collision states, free";
       EXPECT_EQ(total.fclWrong, 0u) << res.label << ": the library's FCL check (FclCollisionChecker) "
                                                  "disagrees with the raw truth";
+      EXPECT_EQ(total.planarWrong, 0u)
+          << res.label << ": the library's exact 2-D check (PlanarCollisionChecker) disagrees "
+                          "with the raw truth";
     }
   }
 }
