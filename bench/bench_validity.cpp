@@ -1,5 +1,7 @@
-// Validity-check benchmark: the grid-first GridValidityChecker against three baselines, all
-// measured in this process on the same states, for each problem and several grid resolutions:
+// Validity-check benchmark: the grid-first GridValidityChecker, with each of its band checks
+// (--band exact, the default: the exact 2-D check of geometry/planar_collision.hpp; --band fcl:
+// FCL), against three baselines, all measured in this process on the same states, for each
+// problem and several grid resolutions:
 //  * "fcl": dmg's FclValidityChecker, the exact check the grid falls back on (FCL on the
 //    polygons' wall meshes plus containment tests, dmg/ompl/se2/fcl_world.hpp);
 //  * "mesh": OMPL.app's own check, FCL mesh–mesh collision of the robot's and the world's
@@ -26,9 +28,11 @@
 // in narrow passages, where the band is densest; and "near obst" — a point on an obstacle
 // edge (edges weighted by length) offset by up to the robot's radius, θ uniform (as the
 // soundness tests draw them), where every check has the most geometry to look at. Per set: the
-// share of states the grid sends to FCL (band), time per isValid for each checker, the ratios
-// fcl/grid, mesh/grid and sat/grid (baseline time over grid time, this run), the grid's
-// disagreements with FCL (must be 0 both ways, grid_validity_checker.hpp), the mesh check's
+// share of states the grid sends to its band check (band), time per isValid for each checker
+// ("grid" with the exact band check, "grid:f" with FCL's), the ratios fcl/grid, mesh/grid,
+// sat/grid and grid:f/grid (time over the default grid's, this run), the cost of each band
+// check on the band states alone, the grid's disagreements with FCL (both band checks; must be
+// 0 both ways, grid_validity_checker.hpp), the mesh check's
 // with FCL, and the SAT check's with FCL (within 1e-9 m of touching / beyond: must be 0).
 // The mesh check sees only crossing surfaces, so it calls a robot free that lies wholly inside
 // an obstacle mesh: those states are OMPL.app's semantics, not the grid's errors, and get
@@ -193,13 +197,15 @@ class MeshValidityChecker : public ob::StateValidityChecker {
 
 struct Row {
   std::string set;
-  double band = 0;          // share of states the grid checker sent to FCL
-  double fcl = 0, grid = 0, mesh = 0;  // seconds per isValid
+  double band = 0;          // share of states the grid checker sent to its band check
+  double fcl = 0, grid = 0, mesh = 0;  // seconds per isValid (grid: the exact band check)
+  double gridFclBand = 0;              // seconds per isValid of the grid checker with --band fcl
   double sat = 0;                      // seconds per isValid; 0 when the world is no raster
-  double fclBand = 0;        // seconds per FCL check of the band states alone (what the grid pays)
+  double fclBand = 0;        // seconds per FCL check of the band states alone (what grid:f pays)
+  double exactBand = 0;      // seconds per exact 2-D check of the band states alone (what grid pays)
   double lookup = 0;         // seconds per OverlapGrid::classify alone (the grid checker's floor)
-  std::size_t unsound = 0;   // grid valid, FCL in collision
-  std::size_t strict = 0;    // grid invalid, FCL free
+  std::size_t unsound = 0;   // grid valid, FCL in collision (either band check)
+  std::size_t strict = 0;    // grid invalid, FCL free (either band check)
   std::size_t meshHole = 0;   // mesh free, FCL collides (OMPL.app's semantics, not an error)
   std::size_t meshExtra = 0;  // mesh collides, FCL free
   std::size_t satTouching = 0;  // SAT and FCL differ within 1e-9 m of touching (either may answer)
@@ -212,8 +218,8 @@ constexpr double kTouching = 1e-9;
 volatile int gSink = 0;
 
 Row measure(const std::string& name, const StateSet& set, dmg::PlanningContext& grid,
-            dmg::PlanningContext& fcl, const MeshValidityChecker& mesh, const SatValidityChecker* sat,
-            const dmg::bench::RasterSatChecker* satRaw, int reps) {
+            dmg::PlanningContext& gridFcl, dmg::PlanningContext& fcl, const MeshValidityChecker& mesh,
+            const SatValidityChecker* sat, const dmg::bench::RasterSatChecker* satRaw, int reps) {
   const std::vector<ob::State*>& states = set.states();
   const double n = static_cast<double>(states.size());
   Row r;
@@ -221,10 +227,11 @@ Row measure(const std::string& name, const StateSet& set, dmg::PlanningContext& 
   // The checkers get the same treatment: `reps` passes each, the median taken, and the order
   // rotating by one between repetitions, so that none always runs on caches (FCL's structures,
   // the grid's pages, the raster) that another has just warmed.
-  const ob::StateValidityChecker* checkers[4] = {fcl.fclChecker.get(), grid.gridChecker.get(), &mesh, sat};
-  const int m = sat ? 4 : 3;
-  std::vector<char> valid[4];
-  std::vector<double> times[4];
+  const ob::StateValidityChecker* checkers[5] = {fcl.fclChecker.get(), grid.gridChecker.get(), &mesh,
+                                                 gridFcl.gridChecker.get(), sat};
+  const int m = sat ? 5 : 4;
+  std::vector<char> valid[5];
+  std::vector<double> times[5];
   grid.resetCounts();
   for (int k = 0; k < reps; ++k)
     for (int j = 0; j < m; ++j) {
@@ -234,19 +241,21 @@ Row measure(const std::string& name, const StateSet& set, dmg::PlanningContext& 
         for (std::size_t i = 0; i < states.size(); ++i) valid[c][i] = checkers[c]->isValid(states[i]);
       }));
     }
-  const std::vector<char>&fclValid = valid[0], &gridValid = valid[1], &meshValid = valid[2];
+  const std::vector<char>&fclValid = valid[0], &gridValid = valid[1], &meshValid = valid[2],
+                         &gridFclValid = valid[3];
   r.fcl = dmg::bench::median(times[0]) / n;
   r.grid = dmg::bench::median(times[1]) / n;
   r.mesh = dmg::bench::median(times[2]) / n;
-  if (sat) r.sat = dmg::bench::median(times[3]) / n;
+  r.gridFclBand = dmg::bench::median(times[3]) / n;
+  if (sat) r.sat = dmg::bench::median(times[4]) / n;
   r.band = 1 - grid.gridAnswers() / (n * reps);  // every other answer came from the band's check
   const dmg::FclCollisionChecker& exact = fcl.fclChecker->collisionChecker();
   for (std::size_t i = 0; i < states.size(); ++i) {
-    r.unsound += gridValid[i] && !fclValid[i];
-    r.strict += !gridValid[i] && fclValid[i];
+    r.unsound += (gridValid[i] && !fclValid[i]) + (gridFclValid[i] && !fclValid[i]);
+    r.strict += (!gridValid[i] && fclValid[i]) + (!gridFclValid[i] && fclValid[i]);
     r.meshHole += meshValid[i] && !fclValid[i];
     r.meshExtra += !meshValid[i] && fclValid[i];
-    if (sat && valid[3][i] != fclValid[i]) {
+    if (sat && valid[4][i] != fclValid[i]) {
       // Both test the bounds alike, so the two differ on collision: near touching when SAT's
       // separation is within kTouching of 0 and, where FCL calls the state free, FCL's own
       // distance too.
@@ -280,14 +289,23 @@ Row measure(const std::string& name, const StateSet& set, dmg::PlanningContext& 
   std::sort(lookups.begin(), lookups.end());
   r.lookup = lookups[lookups.size() / 2] / n;
   if (!band.empty()) {
-    std::vector<double> bandTimes;
+    const dmg::PlanarCollisionChecker& planar = grid.gridChecker->planarChecker();
+    std::vector<double> fclTimes, exactTimes;
     char sink = 0;
-    for (int k = 0; k < reps; ++k)
-      bandTimes.push_back(seconds([&] {
+    for (int k = 0; k < reps; ++k) {
+      fclTimes.push_back(seconds([&] {
         for (const ob::State* s : band) sink ^= static_cast<char>(fcl.fclChecker->isValid(s));
       }));
+      exactTimes.push_back(seconds([&] {
+        for (const ob::State* s : band) {
+          const auto* se2 = s->as<ob::SE2StateSpace::StateType>();
+          sink ^= static_cast<char>(planar.inCollision(se2->getX(), se2->getY(), se2->getYaw()));
+        }
+      }));
+    }
     gSink = sink;
-    r.fclBand = dmg::bench::median(bandTimes) / static_cast<double>(band.size());
+    r.fclBand = dmg::bench::median(fclTimes) / static_cast<double>(band.size());
+    r.exactBand = dmg::bench::median(exactTimes) / static_cast<double>(band.size());
   }
   return r;
 }
@@ -413,7 +431,10 @@ int main(int argc, char** argv) {
         dmg::saveOverlapGrid(o.gridCache, built);
       }
       o.checker = dmg::CheckerKind::Grid;
+      o.checkerOptions.band = dmg::BandCheck::Exact;
       dmg::PlanningContext grid = dmg::makePlanningContext(problem, o);  // loads the file just saved
+      o.checkerOptions.band = dmg::BandCheck::Fcl;
+      dmg::PlanningContext gridFcl = dmg::makePlanningContext(problem, o);  // the same file
       o.checker = dmg::CheckerKind::Fcl;
       dmg::PlanningContext fcl = dmg::makePlanningContext(problem, o);
       if (li == 0) {  // the path whose neighbourhood is sampled, planned once per problem
@@ -429,10 +450,10 @@ int main(int argc, char** argv) {
       if (satChecker) sat.emplace(si, *satChecker);
       const SatValidityChecker* satp = sat ? &*sat : nullptr;
       const dmg::bench::RasterSatChecker* satRaw = satChecker ? &*satChecker : nullptr;
-      res.rows.push_back(measure("uniform", StateSet(si, uniform), grid, fcl, mesh, satp, satRaw, reps));
-      res.rows.push_back(measure("near path", StateSet(si, nearPath), grid, fcl, mesh, satp, satRaw, reps));
+      res.rows.push_back(measure("uniform", StateSet(si, uniform), grid, gridFcl, fcl, mesh, satp, satRaw, reps));
+      res.rows.push_back(measure("near path", StateSet(si, nearPath), grid, gridFcl, fcl, mesh, satp, satRaw, reps));
       if (!nearObstacles.empty())
-        res.rows.push_back(measure("near obst", StateSet(si, nearObstacles), grid, fcl, mesh, satp, satRaw, reps));
+        res.rows.push_back(measure("near obst", StateSet(si, nearObstacles), grid, gridFcl, fcl, mesh, satp, satRaw, reps));
       results.push_back(res);
       fs::remove(o.gridCache);
       progress.advance();
@@ -445,14 +466,16 @@ int main(int argc, char** argv) {
   json out;
   out["machine"] = {{"hardware_concurrency", std::thread::hardware_concurrency()}, {"quick", opt.quick}};
   out["states_per_set"] = opt.states;
-  std::printf("Validity-check benchmark: grid-first checker vs dmg's FCL check (fcl), OMPL.app's mesh-mesh "
-              "FCL check (mesh) and a plain raster SAT check (sat), %zu states per set, %u hardware threads%s\n",
+  std::printf("Validity-check benchmark: grid-first checker (band check exact: grid, fcl: grid:f) vs dmg's FCL "
+              "check (fcl), OMPL.app's mesh-mesh FCL check (mesh) and a plain raster SAT check (sat), %zu states per "
+              "set, %u hardware threads%s\n",
               opt.states, std::thread::hardware_concurrency(), opt.quick ? ", --quick" : "");
-  std::printf("Per-check times are single-threaded; the grid's includes its FCL calls in the band. "
+  std::printf("Per-check times are single-threaded; the grid's include its band check's calls. "
               "Build: all threads.\n\n");
-  std::printf("%-12s %-15s %8s %9s %8s %7s | %-9s %6s %9s %9s %9s %9s %8s %9s %8s %9s %9s %7s %9s %9s\n", "problem",
-              "grid", "cell", "build", "est.mem", "classes", "states", "band", "fcl", "mesh", "sat", "grid", "fcl/grid",
-              "mesh/grid", "sat/grid", "fcl@band", "lookup", "wrong", "hole/xtra", "sat:t/w");
+  std::printf("%-12s %-15s %8s %9s %8s %7s | %-9s %6s %9s %9s %9s %9s %9s %8s %9s %8s %8s %9s %9s %8s %7s %9s %9s\n",
+              "problem", "grid", "cell", "build", "est.mem", "classes", "states", "band", "fcl", "mesh", "sat", "grid",
+              "grid:f", "fcl/grid", "mesh/grid", "sat/grid", "g:f/grid", "fcl@band", "ex@band", "lookup", "wrong",
+              "hole/xtra", "sat:t/w");
   // The smallest ratio per state set and baseline, over problems and levels.
   struct Worst {
     double fcl = 1e300, mesh = 1e300, sat = 1e300;
@@ -491,12 +514,15 @@ int main(int argc, char** argv) {
         std::snprintf(satRatio, sizeof satRatio, "%s", fmtRatio(satSpeedup).c_str());
         std::snprintf(satCount, sizeof satCount, "%zu/%zu", w.satTouching, w.satWrong);
       }
-      std::printf("%-70s | %-9s %5.1f%% %9s %9s %9s %9s %8s %9s %8s %9s %9s %3zu/%zu %4zu/%zu %9s\n", head,
+      std::printf("%-70s | %-9s %5.1f%% %9s %9s %9s %9s %9s %8s %9s %8s %8s %9s %9s %8s %3zu/%zu %4zu/%zu %9s\n", head,
                   w.set.c_str(), 100 * w.band, fmtTime(w.fcl).c_str(), fmtTime(w.mesh).c_str(), satTime,
-                  fmtTime(w.grid).c_str(), fmtRatio(speedup).c_str(), fmtRatio(meshSpeedup).c_str(), satRatio, fmtTime(w.fclBand).c_str(),
-                  fmtTime(w.lookup).c_str(), w.unsound, w.strict, w.meshHole, w.meshExtra, satCount);
+                  fmtTime(w.grid).c_str(), fmtTime(w.gridFclBand).c_str(), fmtRatio(speedup).c_str(),
+                  fmtRatio(meshSpeedup).c_str(), satRatio, fmtRatio(w.gridFclBand / w.grid).c_str(),
+                  fmtTime(w.fclBand).c_str(), fmtTime(w.exactBand).c_str(), fmtTime(w.lookup).c_str(), w.unsound,
+                  w.strict, w.meshHole, w.meshExtra, satCount);
       json js = {{"states", w.set}, {"band", w.band}, {"fcl_seconds", w.fcl},
-                 {"grid_seconds", w.grid}, {"speedup", speedup}, {"fcl_band_seconds", w.fclBand}, {"lookup_seconds", w.lookup},
+                 {"grid_seconds", w.grid}, {"speedup", speedup}, {"grid_fcl_band_seconds", w.gridFclBand},
+                 {"fcl_band_seconds", w.fclBand}, {"exact_band_seconds", w.exactBand}, {"lookup_seconds", w.lookup},
                  {"grid_valid_fcl_collides", w.unsound}, {"grid_invalid_fcl_free", w.strict},
                  {"mesh_seconds", w.mesh}, {"speedup_vs_mesh", meshSpeedup},
                  {"mesh_free_fcl_collides", w.meshHole}, {"mesh_collides_fcl_free", w.meshExtra}};
@@ -517,9 +543,11 @@ int main(int argc, char** argv) {
   }
   std::printf("\nfcl = dmg's exact FCL check (walls + containment); mesh = OMPL.app's FCL mesh-mesh collide;\n"
               "sat = the robot's convex pieces by separating axes against each occupied pixel in its box (ROS\n"
-              "maps only, n/a otherwise); fcl@band = FCL per check on the band states alone; lookup = classify()\n"
-              "alone; grid ~ lookup + band * fcl@band. Ratios are baseline time / grid time in this run.\n");
-  std::printf("wrong = grid valid but FCL collides / grid invalid but FCL free (both must be 0).\n");
+              "maps only, n/a otherwise); grid / grid:f = the grid checker with the exact 2-D / FCL band check;\n"
+              "fcl@band, ex@band = FCL, the exact 2-D check per check on the band states alone; lookup =\n"
+              "classify() alone; grid ~ lookup + band * ex@band, grid:f ~ lookup + band * fcl@band.\n"
+              "Ratios are time / grid's time in this run.\n");
+  std::printf("wrong = grid valid but FCL collides / grid invalid but FCL free, both band checks (all must be 0).\n");
   std::printf("hole/xtra = mesh free but FCL collides (a robot inside an obstacle: OMPL.app's semantics, not\n"
               "an error of the grid) / mesh collides but FCL free.\n");
   std::printf("sat:t/w = SAT and FCL differ within %g m of touching (either answer is right) / farther (must be 0).\n",
