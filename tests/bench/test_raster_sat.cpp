@@ -11,8 +11,11 @@
 //  * touching counts as collision, a gap of 1e-7 m is free.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <random>
 #include <string>
 #include <vector>
@@ -102,11 +105,26 @@ TEST(RasterSatPieces, RefusesHoles) {
   EXPECT_THROW(dmg::bench::convexPieces(ring), std::invalid_argument);
 }
 
+/// The bundled problems whose world is a ROS map (a YAML file with `image`), found from the
+/// .cfg's `world =` line without loading the problem: every test process lists them (ctest
+/// runs each test in a process of its own), and loading every problem would cost more than
+/// the short tests themselves.
 std::vector<std::string> rasterProblems() {
   std::vector<std::string> out;
   for (const std::string& p : dmg::test::bundledProblems()) {
-    const dmg::Problem problem = dmg::loadProblem(p);
-    if (dmg::bench::loadOccupancyRaster(problem.world)) out.push_back(p);
+    std::ifstream in(p);
+    for (std::string line; std::getline(in, line);) {
+      const auto eq = line.find('=');
+      if (eq == std::string::npos || line.compare(line.find_first_not_of(" \t"), 5, "world") != 0) continue;
+      std::string value = line.substr(eq + 1);
+      value = value.substr(0, value.find_first_of(";#"));
+      value.erase(0, value.find_first_not_of(" \t"));
+      value.erase(value.find_last_not_of(" \t\r") + 1);
+      const std::filesystem::path world = std::filesystem::path(p).parent_path() / value;
+      const std::string ext = world.extension().string();
+      if ((ext == ".yaml" || ext == ".yml") && YAML::LoadFile(world.string())["image"]) out.push_back(p);
+      break;
+    }
   }
   return out;
 }
@@ -115,8 +133,11 @@ TEST(RasterSatProblems, TheBundledRasterProblems) {
   const std::vector<std::string> files = rasterProblems();
   for (const char* p : {"ompl-mazes/normal.cfg", "ompl-mazes/thick.cfg", "warehouse/warehouse.cfg", "thin-maze/thin-maze.cfg"})
     EXPECT_NE(std::find(files.begin(), files.end(), std::string(DMG_SOURCE_DIR) + "/maps/" + p), files.end()) << p;
-  // Polygon worlds have no raster.
-  EXPECT_FALSE(dmg::bench::loadOccupancyRaster(dmg::loadWorld(std::string(DMG_SOURCE_DIR) + "/maps/worlds/maze.yaml")));
+  // The list is what loadOccupancyRaster accepts: polygon worlds have no raster.
+  for (const std::string& p : dmg::test::bundledProblems()) {
+    const bool listed = std::find(files.begin(), files.end(), p) != files.end();
+    EXPECT_EQ(dmg::bench::loadOccupancyRaster(dmg::loadProblem(p).world).has_value(), listed) << p;
+  }
 }
 
 class RasterSat : public ::testing::TestWithParam<std::string> {};
