@@ -1,8 +1,8 @@
 # Benchmark executables: plain programs that print tables of timings and ratios.
 # Each is also registered with ctest as bench_<name>_smoke: a run of --quick, end to end at
 # small sizes. A smoke test fails when the bench cannot run or finds a wrong answer it checks
-# (bench_validity: an unsound validity answer); the speed goals it prints as "met" /
-# "NOT met" are timings and never fail a test, since these machines are shared and noisy.
+# (bench_validity: an unsound validity answer; bench_motion: a swept acceptance the sampled
+# check refutes). Timings never fail a test, since these machines are shared and noisy.
 add_executable(bench_convolution bench_convolution.cpp)
 target_compile_options(bench_convolution PRIVATE ${DMG_WARNINGS})
 # tests/support: the same random test fields the tests use.

@@ -47,6 +47,7 @@ int runBench(const BenchArgs& a) {
   auto side = [](const PlannerRuns& p) {
     return nlohmann::json{{"log_name", p.logName}, {"runs", p.runs}, {"solved", p.solved},
                           {"median_solve_seconds", p.medianSeconds}, {"checks_per_second", p.checksPerSecond()},
+                          {"motion_checks", p.motionChecks}, {"motions_per_second", p.motionsPerSecond()},
                           {"grid_checks", p.gridChecks}, {"fcl_checks", p.fclChecks}};
   };
   for (std::size_t i = 0; i < r.planners.size(); ++i)

@@ -34,11 +34,14 @@ class CountingPlanner : public ob::Planner {
 
   ob::PlannerStatus solve(const ob::PlannerTerminationCondition& ptc) override {
     context_.resetCounts();
+    const ob::MotionValidator& motions = *si_->getMotionValidator();
+    const std::uint64_t motions0 = motions.getValidMotionCount() + motions.getInvalidMotionCount();
     const auto t0 = std::chrono::steady_clock::now();
     const ob::PlannerStatus status = inner_->solve(ptc);
     seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     grid_ = context_.gridAnswers();
     fcl_ = context_.exactAnswers();
+    motions_ = motions.getValidMotionCount() + motions.getInvalidMotionCount() - motions0;
     return status;
   }
   void setProblemDefinition(const ob::ProblemDefinitionPtr& pdef) override {
@@ -58,12 +61,13 @@ class CountingPlanner : public ob::Planner {
 
   std::uint64_t gridChecks() const { return grid_; }
   std::uint64_t fclChecks() const { return fcl_; }
+  std::uint64_t motionChecks() const { return motions_; }
   double solveSeconds() const { return seconds_; }
 
  private:
   ob::PlannerPtr inner_;
   PlanningContext& context_;
-  std::uint64_t grid_ = 0, fcl_ = 0;
+  std::uint64_t grid_ = 0, fcl_ = 0, motions_ = 0;
   double seconds_ = 0;
 };
 
@@ -178,6 +182,7 @@ CheckerBenchmark runCheckerBenchmark(PlanningContext& context, const BenchmarkRe
     run[kFclChecksColumn] = std::to_string(p->fclChecks());
     const double rate = p->solveSeconds() > 0 ? (p->gridChecks() + p->fclChecks()) / p->solveSeconds() : 0;
     run[kChecksPerSecondColumn] = ::ompl::toString(rate);
+    run[kMotionChecksColumn] = std::to_string(p->motionChecks());
     if (request.afterRun) request.afterRun();
   });
 
@@ -204,6 +209,7 @@ CheckerBenchmark runCheckerBenchmark(PlanningContext& context, const BenchmarkRe
       if (number(run, "solved BOOLEAN") != 0) ++r.solved;
       r.gridChecks += static_cast<std::uint64_t>(number(run, kGridChecksColumn));
       r.fclChecks += static_cast<std::uint64_t>(number(run, kFclChecksColumn));
+      r.motionChecks += static_cast<std::uint64_t>(number(run, kMotionChecksColumn));
     }
     r.medianSeconds = median(times);
     result.planners.push_back(r);

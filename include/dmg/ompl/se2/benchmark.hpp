@@ -16,9 +16,12 @@
 //    up. Without it RRT* would always run to the time limit (solve-time ratio 1 whatever the
 //    checker), and PRM's behaviour would depend on whether RRT* was set up before it (RRT*
 //    stores its default objective in the shared ProblemDefinition).
-//  * Our columns in each run of the .log (besides OMPL's own): the validity checks answered
-//    by the grid and by FCL during the planner's solve() (not Benchmark's simplification and
-//    path checks afterwards), and those checks per second of solve().
+//  * Our columns in each run of the .log (besides OMPL's own), during the planner's solve()
+//    (not Benchmark's simplification and path checks afterwards): the state validity checks
+//    answered by the grid and by an exact check, those per second of solve(), and the motion
+//    checks. Compare checkers by motion checks per second: the grid checker's motions are
+//    proven by the swept check (motion_validation.hpp), which asks no isValid(), while the
+//    FCL-only baseline's sampled motion check asks one per sampled state.
 #pragma once
 
 #include <cstdint>
@@ -35,6 +38,7 @@ namespace dmg {
 inline constexpr const char* kGridChecksColumn = "grid checks INTEGER";
 inline constexpr const char* kFclChecksColumn = "fcl checks INTEGER";
 inline constexpr const char* kChecksPerSecondColumn = "checks per second REAL";
+inline constexpr const char* kMotionChecksColumn = "motion checks INTEGER";
 
 /// The planner of a problem file's [planner] entry (world.hpp), its parameters applied
 /// through its ParamSet (`params().setParam(key, value)`, as OMPL.app's benchmark does) and
@@ -75,9 +79,11 @@ struct PlannerRuns {
   unsigned runs = 0, solved = 0;
   double medianSeconds = 0;  ///< Benchmark's "time" over all runs; unsolved runs count at the limit
   double solveSeconds = 0;   ///< "time" summed over the runs
-  std::uint64_t gridChecks = 0, fclChecks = 0;  ///< during solve(), summed over the runs
+  std::uint64_t gridChecks = 0, fclChecks = 0;  ///< state checks during solve(), summed over the runs
+  std::uint64_t motionChecks = 0;               ///< motion checks during solve(), summed
   double checksPerSecond() const { return solveSeconds > 0 ? (gridChecks + fclChecks) / solveSeconds : 0; }
-  /// Share of checks the grid checker sent to FCL (1 for the FCL-only checker).
+  double motionsPerSecond() const { return solveSeconds > 0 ? motionChecks / solveSeconds : 0; }
+  /// Share of state checks answered by an exact check (1 for the FCL-only checker).
   double fclFraction() const {
     const double all = static_cast<double>(gridChecks + fclChecks);
     return all > 0 ? fclChecks / all : 0;

@@ -38,8 +38,8 @@ struct CheckerComparison {
   std::array<double, 3> classes{};  ///< free, band, collision fractions
   std::string gridLog, fclLog;
   CheckerBenchmark grid, fcl;
-  /// Per planner: FCL's median solve time over the grid's, and the grid's checks per second
-  /// over FCL's (0 where the divisor is 0).
+  /// Per planner: FCL's median solve time over the grid's, and the grid's motion checks per
+  /// second over FCL's (0 where the divisor is 0).
   std::vector<double> solveRatios, checksRatios;
 };
 
@@ -53,9 +53,9 @@ struct CheckerComparison {
 CheckerComparison compareCheckers(const CheckerComparisonRequest& request);
 
 /// The comparison as a text table for people: the grid, then per planner the median solve
-/// times, the validity checks per second and the solved runs under each checker with their
-/// ratios, and whether the worst planner still meets the goal ratios the grid checker is
-/// built for (checks per second >= 20x, planning >= 5x). `problem` names the problem file.
+/// times, the motion checks per second and the solved runs under each checker with their
+/// ratios, and the share of the grid checker's state checks answered by its band's exact
+/// check. `problem` names the problem file.
 std::string comparisonReport(const CheckerComparison& comparison, const std::string& problem);
 
 }  // namespace dmg
