@@ -6,11 +6,11 @@
 #include <limits>
 #include <stdexcept>
 
-#include <ompl/base/DiscreteMotionValidator.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/SO2StateSpace.h>
 
 #include "dmg/core/se2.hpp"
+#include "dmg/ompl/arm/arm_motion_validator.hpp"
 #include "dmg/ompl/arm/arm_validity_checker.hpp"
 
 namespace dmg {
@@ -163,8 +163,8 @@ ob::MotionValidatorPtr ArmJointStateSpace::allocArmMotionValidator(const ob::Spa
   if (!checker || checker->body().options().linkWidth != width_)
     throw std::invalid_argument("ArmJointStateSpace: the checker's link width must be the space's (its levers)");
   setMotionResolution(resolution > 0 ? resolution : width_);
-  // OMPL's validator, stated: states at the space's validSegmentCount (the resolution bound).
-  return std::make_shared<ob::DiscreteMotionValidator>(si);
+  // The sweep (arm_motion_validator.hpp): every configuration of the interpolation proven free.
+  return std::make_shared<ArmJointMotionValidator>(si, std::move(checker));
 }
 
 }  // namespace dmg

@@ -27,7 +27,15 @@
 // n = validSegmentCount = ⌈d / resolution⌉, so no link point moves more than `resolution`
 // (by default the link width w) between two checked states. This is the "longest valid
 // segment" of OMPL, set as the fraction resolution / getMaximumExtent() (maximum extent
-// π Σ_i R_i); it is a resolution bound, not an exact swept-volume check.
+// π Σ_i R_i). It spaces the states of a path's dense form (ArmPlanOutcome::dense) and what
+// validSegmentCount tells OMPL; it is not what decides a motion's validity any more: a link
+// could still cut an obstacle corner between two states at the resolution.
+//
+// The motion validator (allocArmMotionValidator) is ArmJointMotionValidator
+// (arm_motion_validator.hpp): every configuration of OMPL's interpolation between the two
+// states is proven free of the obstacles and of self-collision by clearance sums, with the
+// speed bound above per link (V_m = Σ_{i <= m} |δ_i|·(Σ_{k=i}^{m-1} L_k + ρ_m)) and, for a
+// pair, the relative speed of the later link in the earlier one's frame.
 //
 // Lattice conversions: stop k of a joint with K stops is the angle 2πk/K (wrapped to [−π, π));
 // nearestStops rounds each angle to its nearest stop. At lattice angles the continuous forward
@@ -39,8 +47,8 @@
 // continuous frames (no VGT states: every segment is revolute), so ArmValidityChecker places the
 // same links, order, shapes and node ids as on the lattice and runs the same checks on them; a
 // density sample is converted by anglesOf, a uniform configuration is uniformly random angles;
-// its motion validator is OMPL's DiscreteMotionValidator at the space's validSegmentCount (the
-// resolution bound above), with the planning options' motion resolution.
+// its motion validator is ArmJointMotionValidator (the sweep above); the planning options'
+// motion resolution sets the spacing of the dense path.
 //
 // Thread safety: const methods may be used from several threads at once (immutable geometry);
 // setMotionResolution is for before planning.
@@ -100,9 +108,10 @@ class ArmJointStateSpace : public ::ompl::base::CompoundStateSpace, public ArmSp
   std::vector<double> uniformConfiguration(std::mt19937_64& rng) const override;
   /// Every angle 4 (outside [−π, π]).
   void setOutOfBounds(::ompl::base::State* state) const override;
-  /// Sets the motion resolution (`resolution`, <= 0: the link width) and returns OMPL's
-  /// DiscreteMotionValidator. Throws std::invalid_argument when the checker's link width is not
-  /// this space's (the levers R_i would not bound its links).
+  /// Sets the motion resolution (`resolution`, <= 0: the link width: the dense path's spacing)
+  /// and returns an ArmJointMotionValidator over `checker` (the sweep of the header). Throws
+  /// std::invalid_argument when the checker's link width is not this space's (the levers R_i
+  /// would not bound its links).
   ::ompl::base::MotionValidatorPtr allocArmMotionValidator(const ::ompl::base::SpaceInformationPtr& si,
                                                            std::shared_ptr<const ArmLinkChecker> checker,
                                                            double resolution) override;
