@@ -104,6 +104,7 @@ dmg_add_test(ompl/arm/test_arm_planning OMPL)
 dmg_add_test(ompl/arm/test_arm_motion OMPL)
 dmg_add_test(ompl/arm/test_arm_grid_checker OMPL)
 dmg_add_test(ompl/arm/test_arm_fold OMPL)
+dmg_add_test(ompl/arm/test_arm_sweep OMPL)
 # Continuous joint angles for revolute arms (and `dmg plan-arm --continuous`).
 dmg_add_test(ompl/arm/test_arm_joint_space OMPL CLI)
 
