@@ -15,8 +15,9 @@
 // computed once. "median s" and the checks and steps are over successful runs ("-" when none
 // succeeded), which flatters a planner that often fails; "median, fails at T" is over all runs,
 // a failed run counted at the time limit T (a lower bound on its time). Motions are checked
-// by ArmMotionValidator (the continuous swing of every lattice step at the link width), so
-// "checks" counts the swing's intermediate configurations as well as the lattice states.
+// by ArmMotionValidator's sweep (every placement of the swing proven free by clearance sums),
+// so "checks" counts the lattice states only; the sweep's own configurations are counted by
+// ArmMotionValidator::sweepConfigurations().
 //
 //   bench_arm_planning [--runs 20] [--time 5] [--goal 1.0,-1.3,-0.8] [--tolerance 0.05,0.1] [--quick]
 #include <CLI/CLI.hpp>

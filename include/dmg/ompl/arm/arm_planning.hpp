@@ -6,8 +6,8 @@
 // The setup (makeArmPlanningContext<Space>): the space, ArmValidityChecker (links vs map with
 // per-link-shape overlap grids and FCL in their band, self-collision), the space's motion
 // validator (on the lattice ArmMotionValidator: every lattice point and the continuous swing of
-// each step, at motionResolution; in joint angles OMPL's DiscreteMotionValidator at the
-// space's resolution bound), the goal an ArmGoalRegion (end frame within tolerance of the goal
+// each step proven free by clearance sums; in joint angles ArmJointMotionValidator, the same
+// argument along the straight joint-angle motion: arm_motion_validator.hpp), the goal an ArmGoalRegion (end frame within tolerance of the goal
 // frame) proposing density-guided or uniform goal configurations, and optionally the density
 // state samplers. Planners: "dlp" (DensityLatticePlanner, lattice only) and OMPL's
 // (planning.hpp's names).
