@@ -97,6 +97,7 @@ dmg_add_test(ompl/se2/test_grid_soundness OMPL)
 dmg_add_test(ompl/se2/test_band_check OMPL)
 dmg_add_test(ompl/se2/test_swept_motion OMPL)
 dmg_add_test(ompl/se2/test_soundness_raw OMPL)
+dmg_add_test(ompl/se2/test_path_soundness_raw OMPL)
 dmg_add_test(ompl/se2/test_grid_validity_checker OMPL CLI)
 
 # ompl/arm
