@@ -37,12 +37,13 @@
 // asserts on rounding in its closed-form words, and with the distribution's asserts on a
 // Dubins run can abort; such a run is counted in "aborted" and the test goes on.
 //
-// Run time: ~160 s for the binary on 2 cores shared with other jobs (measured, ~120 s CPU;
-// ctest runs one test per problem, ~35 s for each 45 m map, 8-22 s for the others, ~3 s for
-// the corner world). Most of it is planning runs that find no path within their limit
-// (Dubins in the 45 m mazes almost never does, at any cell), and that is why the curve and
-// contrast runs get 1 s and the matrix one run per planner; the grid builds at the default
-// cell take ~2 s per problem. DMG_PATH_SOUNDNESS_RUNS = runs per planner, space and cell
+// Run time: ~125 s for `ctest -R PathSoundness` on 2 cores shared with other jobs (measured,
+// ~110 s CPU; one ctest test per problem: ~28-30 s for each 45 m map, 12-18 s for the
+// warehouse and the polygon maze, ~5 s for the bug trap, ~3 s for the corner world). Most of
+// it is planning runs that find no path within their limit (Dubins in the 45 m mazes almost
+// never does, at any cell): that is why the curve and contrast runs get 1 s, the matrix one
+// run per planner, and two runs go at a time; the grid builds at the default cell take ~2 s
+// per problem. DMG_PATH_SOUNDNESS_RUNS = runs per planner, space and cell
 // (default 1; the corner world at least 3) scales it up for long runs.
 #include <gtest/gtest.h>
 
