@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <stdexcept>
 
@@ -166,6 +167,18 @@ bool PlanningContext::check(double x, double y, double theta, std::string* sourc
   return fclChecker->isValid(s.get());
 }
 
+namespace {
+// The shortest decimal that reads back as the same double: the pose as the user wrote it.
+std::string shortestExact(double v) {
+  char text[40];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(text, sizeof text, "%.*g", digits, v);
+    if (std::strtod(text, nullptr) == v || !std::isfinite(v)) break;
+  }
+  return text;
+}
+}  // namespace
+
 void checkStartAndGoal(const PlanningContext& context) {
   const Problem& p = context.problem;
   const FclCollisionChecker& exact = context.gridChecker ? context.gridChecker->fclChecker()
@@ -183,8 +196,9 @@ void checkStartAndGoal(const PlanningContext& context) {
                                                     : nullptr;
     if (!why) continue;
     char line[320];
-    std::snprintf(line, sizeof line, "%s the %s (x, y, theta) = (%.17g, %.17g, %.17g) %s",
-                  problems.empty() ? "" : ";", what, pose.x, pose.y, pose.theta, why);
+    std::snprintf(line, sizeof line, "%s the %s (x, y, theta) = (%s, %s, %s) %s", problems.empty() ? "" : ";",
+                  what, shortestExact(pose.x).c_str(), shortestExact(pose.y).c_str(),
+                  shortestExact(pose.theta).c_str(), why);
     problems += line;
   }
   if (!problems.empty())
