@@ -1,5 +1,5 @@
 // The main demo: plan a bundled problem with OMPL, validity from the precomputed overlap grid
-// (Kyatkin & Chirikjian 1999) and FCL in its near-collision band.
+// (Kyatkin & Chirikjian 1999) and an exact 2-D check in its near-collision band; motions swept.
 //
 //   dmg_plan_demo [--problem maps/ompl-mazes/normal.cfg] [--planner rrtconnect] [--runtime 10]
 //                 [--dubins | --reedsshepp] [--map MAP --robot ROBOT] [--out demo-out]
@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
     const dmg::PlanOutcome result = dmg::solvePlan(context, planner, runtime);
     std::cout << planner << (result.solved ? " solved" : " found no exact solution") << " in " << result.solveSeconds
               << " s; validity answers: " << result.gridAnswers << " from the grid, " << result.exactAnswers
-              << " from FCL\n";
+              << " from the band's exact check\n";
     if (!result.solved) return 2;
     std::cout << "simplified path (" << result.path.size() << " states, length " << result.length
               << (result.pathValid ? ", valid" : ", INVALID") << "):\n";

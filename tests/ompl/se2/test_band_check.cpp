@@ -159,11 +159,17 @@ TEST_P(BandCheck, TwoDimensionalCheckEqualsFcl) {
   };
   const auto f = perState([&](const State& s) { return fcl.inCollision(s.x, s.y, s.theta); });
   const auto q = perState([&](const State& s) { return planar.inCollision(s.x, s.y, s.theta); });
+  const auto qc = perState([&](const State& s) { return planar.clearance(s.x, s.y, s.theta, reach) > 0; });
+  const std::size_t nDistance = std::min<std::size_t>(band, 5000);
+  const auto t0 = std::chrono::steady_clock::now();
+  double sink = 0;
+  for (std::size_t i = 0; i < nDistance; ++i) sink += fcl.clearance(states[i].x, states[i].y, states[i].theta);
+  const double fc = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / nDistance * 1e9;
   std::printf("%s: %zu band + %zu near-contact states, %zu colliding, %zu within %.0e m of touching answered "
-              "differently; per band state FCL %.0f ns, 2-D %.0f ns (%.1fx); clearance worst |2-D - FCL| %.2e m "
-              "over %zu states\n",
+              "differently; per band state FCL %.0f ns, 2-D %.0f ns (%.1fx); clearance FCL %.0f ns, 2-D %.0f ns "
+              "(%.1fx), worst |2-D - FCL| %.2e m over %zu states%s\n",
               GetParam().c_str(), band, states.size() - band, colliding, tolerated, kTouching, f.first, q.first,
-              f.first / q.first, worst, exactCompared);
+              f.first / q.first, fc, qc.first, fc / qc.first, worst, exactCompared, sink < 0 ? "" : "");
 }
 
 INSTANTIATE_TEST_SUITE_P(Maps, BandCheck, ::testing::ValuesIn(dmg::test::bundledProblems()),
