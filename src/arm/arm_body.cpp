@@ -33,9 +33,11 @@ ArmLink makeLink(Point2 a, Point2 b, int shape, std::array<int, 3> nodes, int mo
   return l;
 }
 
+}  // namespace
+
 // The pieces of `l` farther than c along its axis from the joint, a point of its axis: [0, s − c]
 // and [s + c, len] (s the joint's position along l), those of positive length. Returns how many.
-int awayFromJoint(const ArmLink& l, const Point2& joint, double c, ArmLink piece[2]) {
+int linkPartsAwayFromJoint(const ArmLink& l, const Point2& joint, double c, ArmLink piece[2]) {
   const double dx = l.b.x - l.a.x, dy = l.b.y - l.a.y, len = std::hypot(dx, dy);
   if (!(len > 0)) return 0;
   const double ux = dx / len, uy = dy / len;
@@ -47,7 +49,6 @@ int awayFromJoint(const ArmLink& l, const Point2& joint, double c, ArmLink piece
   return n;
 }
 
-}  // namespace
 
 ArmBody::ArmBody(const Arm& arm, const ArmBodyOptions& options) : arm_(arm), options_(options) {
   if (!(std::isfinite(options.linkWidth) && options.linkWidth > 0))
@@ -252,7 +253,7 @@ bool linksCollide(const ArmLink& a, const ArmLink& b, double width, double clear
   const ArmLink* joint = sharesJointOf(a, b) ? &a : sharesJointOf(b, a) ? &b : nullptr;
   if (!joint) return false;  // truss geometry or a rigid mount
   ArmLink pa[2], pb[2];
-  const int na = awayFromJoint(a, joint->a, clearance, pa), nb = awayFromJoint(b, joint->a, clearance, pb);
+  const int na = linkPartsAwayFromJoint(a, joint->a, clearance, pa), nb = linkPartsAwayFromJoint(b, joint->a, clearance, pb);
   for (int i = 0; i < na; ++i)
     for (int k = 0; k < nb; ++k)
       if (linksIntersect(pa[i], pb[k], width)) return true;

@@ -17,19 +17,6 @@ using detail::Segment;
 
 namespace {
 
-void requireFinite(const PolygonSet& set, const char* what) {
-  for (const Polygon& polygon : set) {
-    auto check = [&](const Ring& ring) {
-      for (const Point2& p : ring)
-        if (!std::isfinite(p.x) || !std::isfinite(p.y))
-          throw std::invalid_argument(std::string("PlanarCollisionChecker: non-finite ") + what +
-                                      " coordinate");
-    };
-    check(polygon.outer);
-    for (const Ring& hole : polygon.holes) check(hole);
-  }
-}
-
 // Squared distance between the boxes of two segments: a lower bound on their distance².
 inline double boxGap2(const Segment& e, Point2 a, Point2 b) {
   const double gx = std::max({0.0, std::min(e.a.x, e.b.x) - std::max(a.x, b.x),
@@ -139,8 +126,8 @@ struct PlanarCollisionChecker::Impl {
 };
 
 PlanarCollisionChecker::PlanarCollisionChecker(const PolygonSet& obstacles, const PolygonSet& robot) {
-  requireFinite(obstacles, "obstacle");
-  requireFinite(robot, "robot");
+  detail::requireFinite(obstacles, "PlanarCollisionChecker: non-finite obstacle coordinate");
+  detail::requireFinite(robot, "PlanarCollisionChecker: non-finite robot coordinate");
   auto impl = std::make_shared<Impl>();
   for (const Polygon& polygon : robot) {
     if (polygon.outer.size() < 3) continue;

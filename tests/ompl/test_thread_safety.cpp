@@ -59,15 +59,21 @@ std::shared_ptr<const dmg::DensityIkSampler> revoluteSampler() {
 
 dmg::World armObstacles() { return dmg::loadWorld(kMaps + "arms/obstacles.yaml"); }
 
-TEST(ThreadSafety, GridValidityCheckerGivesTheAnswersOfOneThread) {
-  const dmg::Problem p = dmg::loadProblem(kMaps + "worlds/bugtrap.cfg");
+/// The bug trap's grid at a coarse cell, so that the band (answered by the exact check) is a
+/// good share of the states.
+std::shared_ptr<const dmg::OverlapGrid> coarseGrid(const dmg::Problem& p) {
   dmg::CspaceOptions o;
-  o.cell = 0.1;  // coarse, so that the band (answered by FCL) is a good share of the states
+  o.cell = 0.1;
   o.orientations = 36;
   o.storeOverlap = false;
   o.progress = false;
   o.threads = 2;
-  auto grid = std::make_shared<const dmg::OverlapGrid>(dmg::buildOverlapGrid(p.world, p.robot, p.bounds, o));
+  return std::make_shared<const dmg::OverlapGrid>(dmg::buildOverlapGrid(p.world, p.robot, p.bounds, o));
+}
+
+TEST(ThreadSafety, GridValidityCheckerGivesTheAnswersOfOneThread) {
+  const dmg::Problem p = dmg::loadProblem(kMaps + "worlds/bugtrap.cfg");
+  auto grid = coarseGrid(p);
   auto space = std::make_shared<ob::SE2StateSpace>();
   space->setBounds(dmg::realVectorBounds(p.bounds));
   auto si = std::make_shared<ob::SpaceInformation>(space);
@@ -115,13 +121,7 @@ TEST(ThreadSafety, GridValidityCheckerGivesTheAnswersOfOneThread) {
 // motions run along the trap's walls, so the band's exact clearances are exercised.
 TEST(ThreadSafety, SweptMotionValidatorGivesTheAnswersOfOneThread) {
   const dmg::Problem p = dmg::loadProblem(kMaps + "worlds/bugtrap.cfg");
-  dmg::CspaceOptions o;
-  o.cell = 0.1;
-  o.orientations = 36;
-  o.storeOverlap = false;
-  o.progress = false;
-  o.threads = 2;
-  auto grid = std::make_shared<const dmg::OverlapGrid>(dmg::buildOverlapGrid(p.world, p.robot, p.bounds, o));
+  auto grid = coarseGrid(p);
   auto space = std::make_shared<ob::SE2StateSpace>();
   space->setBounds(dmg::realVectorBounds(p.bounds));
   auto si = std::make_shared<ob::SpaceInformation>(space);

@@ -148,5 +148,9 @@ bool linksIntersect(const ArmLink& a, const ArmLink& b, double width);
 /// meeting at a revolute joint intersect away from it (joint clearance c); other adjacent pairs
 /// never collide.
 bool linksCollide(const ArmLink& a, const ArmLink& b, double width, double clearance);
+/// The parts of `l` farther than c along its axis from `joint` (a point of its axis), as
+/// linksCollide takes them: [0, s − c] and [s + c, len] (s the joint's position along l), those
+/// of positive length, written to piece; returns how many.
+int linkPartsAwayFromJoint(const ArmLink& l, const Point2& joint, double c, ArmLink piece[2]);
 
 }  // namespace dmg

@@ -2,6 +2,7 @@
 #include "geometry/detail/obstacle_index.hpp"
 
 #include <limits>
+#include <stdexcept>
 
 namespace dmg::detail {
 
@@ -46,6 +47,17 @@ bool setContains(const PolygonSet& set, Point2 p) {
     if (inside || boundary) return true;
   }
   return false;
+}
+
+void requireFinite(const PolygonSet& set, const char* message) {
+  for (const Polygon& polygon : set) {
+    auto check = [&](const Ring& ring) {
+      for (const Point2& p : ring)
+        if (!std::isfinite(p.x) || !std::isfinite(p.y)) throw std::invalid_argument(message);
+    };
+    check(polygon.outer);
+    for (const Ring& hole : polygon.holes) check(hole);
+  }
 }
 
 Box2 boxOf(const Ring& ring) {

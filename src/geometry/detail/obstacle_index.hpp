@@ -85,6 +85,8 @@ bool ringContains(const Ring& ring, Point2 p, bool& onBoundary);
 bool setContains(const PolygonSet& set, Point2 p);
 
 Box2 boxOf(const Ring& ring);
+/// Throws std::invalid_argument(message) when a coordinate of the set is not finite.
+void requireFinite(const PolygonSet& set, const char* message);
 
 class ObstacleIndex {
  public:

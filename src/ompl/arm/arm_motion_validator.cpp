@@ -86,26 +86,6 @@ double circleBound(const ArmLink& a, const ArmLink& b, double w) {
   return std::max(0.0, std::hypot(cx, cy) - ra - rb);
 }
 
-// The parts of `l` farther than c along its axis from `joint` (a point of its axis), as
-// linksCollide takes them (arm_body.hpp): [0, s − c] and [s + c, len], those of positive length.
-int awayFromJoint(const ArmLink& l, const Point2& joint, double c, ArmLink piece[2]) {
-  const double dx = l.b.x - l.a.x, dy = l.b.y - l.a.y, len = std::hypot(dx, dy);
-  if (!(len > 0)) return 0;
-  const double ux = dx / len, uy = dy / len;
-  const double s = (joint.x - l.a.x) * ux + (joint.y - l.a.y) * uy;
-  auto at = [&](double t) { return Point2{l.a.x + t * ux, l.a.y + t * uy}; };
-  auto make = [&](Point2 a, Point2 b) {
-    ArmLink p = l;
-    p.a = a;
-    p.b = b;
-    p.pose = Pose2{a.x, a.y, std::atan2(b.y - a.y, b.x - a.x)};
-    return p;
-  };
-  int n = 0;
-  if (s - c > 0) piece[n++] = make(l.a, at(s - c));
-  if (s + c < len) piece[n++] = make(at(s + c), l.b);
-  return n;
-}
 
 // The largest distance of a corner of the link's rectangle from (x, y).
 double farthestCorner(const ArmLink& l, double w, double x, double y) {
@@ -179,7 +159,7 @@ class ArmSweep {
           else continue;  // truss geometry or a rigid mount: never collide
           ArmLink pa[2], pb[2];
           const Point2 j = links[static_cast<std::size_t>(p.joint)].a;
-          if (!awayFromJoint(links[i], j, c, pa) || !awayFromJoint(links[k], j, c, pb)) continue;
+          if (!linkPartsAwayFromJoint(links[i], j, c, pa) || !linkPartsAwayFromJoint(links[k], j, c, pb)) continue;
         }
         out.push_back(p);
       }
@@ -215,7 +195,7 @@ class ArmSweep {
     const Point2 j = links[static_cast<std::size_t>(p.joint)].a;
     const double c = body_->options().jointClearance;
     ArmLink pa[2], pb[2];
-    const int na = awayFromJoint(a, j, c, pa), nb = awayFromJoint(b, j, c, pb);
+    const int na = linkPartsAwayFromJoint(a, j, c, pa), nb = linkPartsAwayFromJoint(b, j, c, pb);
     double best = kInf;
     for (int x = 0; x < na; ++x)
       for (int y = 0; y < nb; ++y) best = std::min(best, rectDistance(pa[x], pb[y], w));

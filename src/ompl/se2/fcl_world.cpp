@@ -20,19 +20,6 @@ namespace {
 
 using Model = detail::FclMesh;
 
-void requireFinite(const PolygonSet& set, const char* what) {
-  for (const Polygon& polygon : set) {
-    auto check = [&](const Ring& ring) {
-      for (const Point2& p : ring)
-        if (!std::isfinite(p.x) || !std::isfinite(p.y))
-          throw std::invalid_argument(std::string("FclCollisionChecker: non-finite ") + what +
-                                      " coordinate");
-    };
-    check(polygon.outer);
-    for (const Ring& hole : polygon.holes) check(hole);
-  }
-}
-
 // The side walls of the prisms over the polygons (no caps: see the header), z ∈ [−1, 1].
 std::shared_ptr<Model> wallModel(const PolygonSet& set) { return detail::fclMesh(extrude(set, -1.0, 1.0, false)); }
 
@@ -48,8 +35,8 @@ struct FclCollisionChecker::Impl {
 };
 
 FclCollisionChecker::FclCollisionChecker(const PolygonSet& obstacles, const PolygonSet& robot) {
-  requireFinite(obstacles, "obstacle");
-  requireFinite(robot, "robot");
+  detail::requireFinite(obstacles, "FclCollisionChecker: non-finite obstacle coordinate");
+  detail::requireFinite(robot, "FclCollisionChecker: non-finite robot coordinate");
   auto impl = std::make_shared<Impl>();
   impl->robot = wallModel(robot);
   if (!impl->robot) throw std::invalid_argument("FclCollisionChecker: the robot has no polygon");
