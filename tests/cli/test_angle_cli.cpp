@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "dmg/core/se2.hpp"
+#include "support/angles.hpp"
 #include "support/cli_run.hpp"
 
 namespace {
@@ -34,15 +35,9 @@ using dmg::test::runDmg;
 const std::string kMaps = std::string(DMG_SOURCE_DIR) + "/maps/";
 const std::string kMaze = kMaps + "worlds/maze.cfg";
 
-std::string exact(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.17g", v);
-  return text;
-}
-
-double circleGap(double a, double b) { return std::remainder(a - b, kTwoPi); }
-/// θ + 2πk (|k| <= 3) rounds at the size of θ + 20; the wrap subtracts one 2π.
-double tolerance(double theta) { return 1e-15 * (25 + std::fabs(theta)); }
+using dmg::test::circleGap;
+using dmg::test::exact;
+using dmg::test::tolerance;
 
 /// A number printed by dmg, read back whole (the field must be nothing but the number).
 double number(const std::string& field) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "dmg/core/se2.hpp"
+#include "support/angles.hpp"
 #include "dmg/io/states_file.hpp"
 #include "dmg/io/world.hpp"
 #include "support/world_files.hpp"
@@ -23,19 +24,9 @@ namespace {
 using dmg::kPi;
 using dmg::kTwoPi;
 
-std::string exact(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.17g", v);
-  return text;
-}
-
-/// a − b on the circle, in [−π, π]: 0 when they are the same angle.
-double circleGap(double a, double b) { return std::remainder(a - b, kTwoPi); }
-
-/// How far two doubles for one angle may be apart: θ + 2πk (|k| <= 3) rounds at the size of
-/// θ + 20, fmod is exact, the one subtraction of 2π rounds, and 2π as a double is off by
-/// 2.4e-16 per turn, which large angles accumulate.
-double tolerance(double theta) { return 1e-15 * (25 + std::fabs(theta)); }
+using dmg::test::circleGap;
+using dmg::test::exact;
+using dmg::test::tolerance;
 
 /// The angles every property runs over: the boundaries, the values of the bug report, angles
 /// near a boundary on either side, and random ones, small and large.
