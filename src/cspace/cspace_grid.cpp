@@ -164,13 +164,18 @@ CellClass OverlapGrid::classAt(int ix, int iy, int j) const {
 
 CellClass OverlapGrid::nearestSample(double x, double y, double theta, int& ix, int& iy, int& j) const {
   const GridSpec& g = storage_->spec;
-  if (!g.containsXY(x, y) || !std::isfinite(theta)) return CellClass::OutOfBounds;
-  // Nearest sample: the argument of cspace.hpp bounds the displacement to it.
-  ix = std::min(g.nx - 1, std::max(0, static_cast<int>(std::floor((x - g.originX) / g.cell + 0.5))));
-  iy = std::min(g.ny - 1, std::max(0, static_cast<int>(std::floor((y - g.originY) / g.cell + 0.5))));
-  double t = std::fmod(theta / kTwoPi * g.orientations, g.orientations);
-  if (t < 0) t += g.orientations;
-  j = static_cast<int>(std::floor(t + 0.5)) % g.orientations;
+  // containsXY()'s test, on the same quotients that give the nearest sample (the argument of
+  // cspace.hpp bounds the displacement to it).
+  const double fx = (x - g.originX) / g.cell + 0.5, fy = (y - g.originY) / g.cell + 0.5;
+  if (!(fx >= 0 && fy >= 0 && fx <= g.nx && fy <= g.ny) || !std::isfinite(theta)) return CellClass::OutOfBounds;
+  ix = std::min(g.nx - 1, static_cast<int>(fx));
+  iy = std::min(g.ny - 1, static_cast<int>(fy));
+  // θ in orientation steps, reduced mod N by floor (cheaper than fmod; exact enough while the
+  // steps stay below 2^52, beyond which fmod is used).
+  const double n = g.orientations;
+  double t = theta * (n / kTwoPi) + 0.5;
+  t = std::abs(t) < 4.5e15 ? t - n * std::floor(t / n) : std::fmod(std::fmod(t, n) + n, n);
+  j = std::min(g.orientations - 1, static_cast<int>(t));
   return classAt(ix, iy, j);
 }
 
