@@ -16,6 +16,7 @@
 #include "dmg/core/grid.hpp"  // kTwoPi
 #include "dmg/geometry/planar_collision.hpp"
 #include "dmg/ompl/arm/arm_joint_space.hpp"
+#include "ompl/se2/detail/motion_count.hpp"
 
 namespace dmg {
 
@@ -585,7 +586,7 @@ bool ArmMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) c
   }
   si_->freeState(tmp);
   for (std::size_t i = 1; ok && i < walk.size(); ++i) ok = checkStep(walk[i - 1], walk[i]);
-  ok ? ++valid_ : ++invalid_;
+  detail::countMotion(ok ? valid_ : invalid_);
   return ok;
 }
 
@@ -605,7 +606,7 @@ bool ArmMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
     lastValid.second = static_cast<double>(failed - 1) / static_cast<double>(walk.size() - 1);
   }
   si_->freeState(tmp);
-  failed ? ++invalid_ : ++valid_;
+  detail::countMotion(failed ? invalid_ : valid_);
   return !failed;
 }
 
@@ -683,7 +684,7 @@ bool ArmJointMotionValidator::check(const std::vector<double>& from, const std::
 
 bool ArmJointMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
   const bool ok = si_->isValid(s2) && check(space_->toVector(s1), space_->toVector(s2));
-  ok ? ++valid_ : ++invalid_;
+  detail::countMotion(ok ? valid_ : invalid_);
   return ok;
 }
 
@@ -699,7 +700,7 @@ bool ArmJointMotionValidator::checkMotion(const ob::State* s1, const ob::State* 
     if (lastValid.first) space_->interpolate(s1, s2, lastFree, lastValid.first);
     lastValid.second = lastFree;
   }
-  ok ? ++valid_ : ++invalid_;
+  detail::countMotion(ok ? valid_ : invalid_);
   return ok;
 }
 

@@ -14,6 +14,7 @@
 
 #include "dmg/ompl/se2/grid_validity_checker.hpp"
 #include "dmg/ompl/se2/state_spaces.hpp"
+#include "ompl/se2/detail/motion_count.hpp"
 
 #include "dmg/core/se2.hpp"
 
@@ -243,8 +244,7 @@ bool SweptMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
   if (!ok && lastValid.first) si_->getStateSpace()->interpolate(s1, s2, check.certified, lastValid.first);
   if (!ok) lastValid.second = check.certified;
   si_->freeState(scratch);
-  if (ok) ++valid_;
-  else ++invalid_;
+  detail::countMotion(ok ? valid_ : invalid_);
   return ok;
 }
 

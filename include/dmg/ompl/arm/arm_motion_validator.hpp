@@ -111,8 +111,9 @@
 // right) and the interpolated state there.
 //
 // Thread safety: const methods only touch immutable geometry (PlanarCollisionChecker is
-// thread-safe); the counters are relaxed atomics, the valid/invalid motion counters inherited
-// from OMPL plain integers, as in OMPL's own validators.
+// thread-safe); the counters are relaxed atomics, and the valid/invalid motion counters
+// inherited from OMPL (plain integers) are incremented atomically
+// (src/ompl/se2/detail/motion_count.hpp).
 #pragma once
 
 #include <atomic>

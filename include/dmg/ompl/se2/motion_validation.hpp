@@ -44,8 +44,9 @@
 // every state the check evaluates, as OMPL's sampled check does.
 // lastValid (OMPL's API): the last t up to which the motion is proven free, and its state.
 //
-// Thread safety: the validator holds no mutable state besides OMPL's valid/invalid counters
-// (plain integers in OMPL's own validators too); the checker it asks is thread-safe.
+// Thread safety: the validator holds no mutable state besides its relaxed atomic counters and
+// OMPL's valid/invalid counters (plain integers, incremented atomically here:
+// src/ompl/se2/detail/motion_count.hpp); the checker it asks is thread-safe.
 //
 // ---- The sampled check (useCellMotionValidation): the FCL-only baseline ---------------------
 // OMPL checks a motion by testing states along it (DiscreteMotionValidator): the motion is
