@@ -11,8 +11,9 @@
 //  * Curved shapes (circles, ellipses, dilation arcs) become polygons that CONTAIN the true
 //    shape (vertices on a slightly larger curve), so a check on the polygon is conservative.
 //
-// The implementation uses Boost.Geometry (union, buffer, intersection, within); the types
-// here stay plain so that public headers need nothing but the standard library.
+// The union is Clipper's (normalize(), below); buffer, intersection and point-in-polygon use
+// Boost.Geometry; the types here stay plain so that public headers need nothing but the
+// standard library.
 #pragma once
 
 #include <array>
