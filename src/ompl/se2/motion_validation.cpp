@@ -117,7 +117,9 @@ struct IntervalCheck {
   bool run(double t0, double t1, double step) {
     const double d = rate * (t1 - t0);
     const int n = static_cast<int>(std::min(1e6, std::max(1.0, std::ceil(d / step))));
-    const double need = 0.5 * d / n;
+    // At least the floor: a zero-length run (a motion that stays put, a box touched at a corner)
+    // then passes on two positive clearances instead of asking for none.
+    const double need = std::max(0.5 * d / n, floor);
     double ta = t0, La = bound(t0, need);
     if (La < 0) return false;
     for (int k = 1; k <= n; ++k) {

@@ -45,7 +45,7 @@ struct Scene {
 enum class Space { SE2, Dubins, ReedsShepp };
 const char* name(Space s) { return s == Space::SE2 ? "SE2" : s == Space::Dubins ? "Dubins" : "ReedsShepp"; }
 
-Scene makeSetup(const dmg::PolygonSet& obstacles, const dmg::PolygonSet& robot, const dmg::Box2& bounds, double cell,
+Scene makeScene(const dmg::PolygonSet& obstacles, const dmg::PolygonSet& robot, const dmg::Box2& bounds, double cell,
                 int orientations, Space kind) {
   Scene s;
   s.world.obstacles = obstacles;
@@ -126,7 +126,7 @@ TEST(SweptMotion, NoAcceptedMotionCollidesAtAnyCell) {
   for (Space kind : {Space::SE2, Space::Dubins, Space::ReedsShepp})
     for (double cell : {0.25, 0.5, 1.0, 2.0, 5.0}) {
       SCOPED_TRACE(std::string(name(kind)) + " cell " + std::to_string(cell));
-      const Scene s = makeSetup(world, robot, bounds, cell, 36, kind);
+      const Scene s = makeScene(world, robot, bounds, cell, 36, kind);
       std::uniform_real_distribution<double> u(0.0, 20.0), ut(-kTestPi, kTestPi), step(-4.0, 4.0);
       ob::State *a = s.si->allocState(), *b = s.si->allocState(), *last = s.si->allocState();
       int accepted = 0, freeByTruth = 0, acceptedFree = 0, refused = 0;
@@ -165,7 +165,7 @@ TEST(SweptMotion, NoAcceptedMotionCollidesAtAnyCell) {
 bool grazeAccepted(double cell, double miss, bool sampledBaseline) {
   const dmg::PolygonSet block = dmg::test::boxSet(5, 5, 6, 6);
   const dmg::PolygonSet robot = dmg::test::boxSet(-0.1, -0.1, 0.1, 0.1);
-  const Scene s = makeSetup(block, robot, {-10, -10, 20, 20}, cell, 72, Space::SE2);
+  const Scene s = makeScene(block, robot, {-10, -10, 20, 20}, cell, 72, Space::SE2);
   if (sampledBaseline) {
     dmg::useCellMotionValidation(*s.si, cell, std::hypot(0.1, 0.1));
     s.si->setup();
@@ -198,11 +198,32 @@ TEST(SweptMotion, ALongShortcutGrazingAConvexCornerIsRefused) {
               sampledAccepted);
 }
 
+// A motion that stays put is valid exactly when its state is: band states included, where the
+// certificate needs two positive clearances and no motion at all.
+TEST(SweptMotion, AMotionThatStaysPutIsItsState) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  const dmg::PolygonSet block = dmg::test::boxSet(4, 4, 6, 6);
+  const dmg::PolygonSet robot = dmg::test::boxSet(-0.5, -0.25, 0.5, 0.25);
+  const Scene s = makeScene(block, robot, {0, 0, 10, 10}, 0.25, 36, Space::SE2);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(2.5, 7.5), ut(-kTestPi, kTestPi);
+  ob::State* a = s.si->allocState();
+  int band = 0;
+  for (int i = 0; i < 2000; ++i) {
+    setState(a, u(rng), u(rng), ut(rng));
+    const auto* st = a->as<ob::SE2StateSpace::StateType>();
+    band += s.checker->grid().classify(st->getX(), st->getY(), st->getYaw()) == dmg::CellClass::Band;
+    EXPECT_EQ(s.si->getMotionValidator()->checkMotion(a, a), !collides(s, a));
+  }
+  EXPECT_GT(band, 100);
+  s.si->freeState(a);
+}
+
 TEST(SweptMotion, AHugeVolumeStillChecksTheWholeMotion) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const dmg::PolygonSet block = dmg::test::boxSet(-0.5, -0.5, 0.5, 0.5);
   const dmg::PolygonSet robot = dmg::test::boxSet(-0.1, -0.1, 0.1, 0.1);
-  const Scene s = makeSetup(block, robot, {-1e6, -1e6, 1e6, 1e6}, 2e6 / 64, 16, Space::SE2);
+  const Scene s = makeScene(block, robot, {-1e6, -1e6, 1e6, 1e6}, 2e6 / 64, 16, Space::SE2);
   ob::State *a = s.si->allocState(), *b = s.si->allocState();
   setState(a, -20, 0.1, 0.3);
   setState(b, 20, -0.1, -0.3);
