@@ -7,7 +7,7 @@
 #include <iterator>
 #include <stdexcept>
 
-#include "core/detail/atomic_file.hpp"
+#include "core/detail/output_file.hpp"
 #include "core/detail/hash.hpp"
 
 namespace dmg::detail {
@@ -98,7 +98,7 @@ void saveTailCache(const std::string& path, std::uint64_t digest,
   }
   put(header, checksum(header.data(), header.size()));
 
-  detail::writeFileAtomically(path, "tail cache", [&](std::ostream& out) {
+  detail::writeOutput(path, detail::OutputKind::TailCache, "tail cache", [&](std::ostream& out) {
     out.write(reinterpret_cast<const char*>(header.data()), static_cast<std::streamsize>(header.size()));
     for (const Field<float>& f : tails)
       out.write(reinterpret_cast<const char*>(f.data()), static_cast<std::streamsize>(f.size() * sizeof(float)));

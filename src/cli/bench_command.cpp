@@ -21,6 +21,7 @@ struct BenchArgs {
 
 int runBench(const BenchArgs& a) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  readsFile(a.planning.problem);
   CheckerComparisonRequest request;
   request.problem = a.planning.problem;
   request.options = a.planning.options();
@@ -75,6 +76,7 @@ void addBenchCommand(CLI::App& app, Action& action) {
                       ->check(finiteIn(0, 1e6, true, "seconds > 0"));
   cmd->add_option("--out", a->out, "folder for the .log files and the grid cache")->capture_default_str();
   cmd->add_flag("--json", a->json, "print a one-line JSON summary instead of the table");
+  addForceFlag(cmd);
 }
 
 }  // namespace dmg::cli

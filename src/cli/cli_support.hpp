@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "core/detail/atomic_file.hpp"
+#include "core/detail/output_file.hpp"
 #include "dmg/io/arm_file.hpp"
 #include "dmg/ompl/se2/planning.hpp"
 
@@ -71,7 +71,26 @@ inline CLI::Validator finiteIn(double low, double high, bool lowExclusive, const
   return CLI::Validator(check, what);
 }
 
-using detail::checkWritable;  // core/detail/atomic_file.hpp
+using detail::OutputKind;
+
+/// Every file a command writes follows core/detail/output_file.hpp's rule (docs/formats.md,
+/// "Writing files"). checkWritable claims an output before the long work: it fails at once
+/// for a path that is not a regular file, an input, a file of another kind (without --force)
+/// or in a folder that cannot be written, and lets the write notice another writer.
+inline void checkWritable(const std::string& path, OutputKind kind, const std::string& what) {
+  detail::claimOutput(path, kind, what);
+}
+
+/// A file the command reads, which no output of it may be (registered before the outputs).
+inline void readsFile(const std::string& path) { detail::addOutputInput(path); }
+
+/// --force: overwrite an existing output file of another kind, or one another process wrote
+/// meanwhile (never an input, a directory or a device).
+inline void addForceFlag(CLI::App* cmd) {
+  cmd->add_flag_function("--force", [](std::int64_t) { detail::setOutputForce(true); },
+                         "overwrite an existing output file that dmg did not write (never an input or a "
+                         "non-regular file)");
+}
 
 /// The items of a comma-separated list as written: "a,,b" holds an empty one, "a,b," does not.
 inline std::vector<std::string> splitList(const std::string& text) {

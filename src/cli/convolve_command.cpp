@@ -21,6 +21,9 @@ std::string shapeText(const GridSpec& g) {
 template <class T>
 int runConvolve(const ConvolveArgs& a) {
   const auto start = Clock::now();
+  readsFile(a.a);
+  readsFile(a.b);
+  checkWritable(a.out, OutputKind::Npy, "output");
   const Field<T> fa = readFieldNpy<T>(a.a, a.cell), fb = readFieldNpy<T>(a.b, a.cell);
   const GridSpec& g = fa.spec();
   if (g != fb.spec())
@@ -74,6 +77,7 @@ void addConvolveCommand(CLI::App& app, Action& action) {
   cmd->add_flag_function("--double", [a](std::int64_t) { a->precision = "double"; },
                          "compute and write in double precision");
   cmd->add_flag("--json", a->json, "print a one-line JSON summary");
+  addForceFlag(cmd);
   cmd->callback([a, &action] {
     action = [a] { return a->precision == "double" ? runConvolve<double>(*a) : runConvolve<float>(*a); };
   });

@@ -44,7 +44,8 @@ struct CspaceArgs {
 
 int runCspace(const CspaceArgs& a) {
   const auto start = Clock::now();
-  checkWritable(a.out, "output grid");
+  for (const std::string& in : {a.inputs.problem, a.inputs.map, a.inputs.robot}) readsFile(in);
+  checkWritable(a.out, OutputKind::Grid, "output grid");
   const Problem in = a.inputs.load();
   CspaceOptions o = a.o;
   o.method = parseOverlapMethod(a.method);
@@ -83,15 +84,17 @@ int runCspace(const CspaceArgs& a) {
 }
 
 int runQuery(const CspaceArgs& a) {
+  readsFile(a.grid);
+  readsFile(a.states);
+  if (!a.out.empty()) checkWritable(a.out, OutputKind::Csv, "output");
   const OverlapGrid grid = loadOverlapGrid(a.grid);
-  if (!a.out.empty()) checkWritable(a.out, "output");
   if (a.json && a.out.empty()) throw std::invalid_argument("--json needs -o: stdout carries the summary");
   std::array<std::size_t, 4> n;
   const std::string csv = queryStatesCsv(grid, a.states, n);
   if (a.out.empty())
     std::cout << csv;
   else  // whole or not at all, like every file dmg writes
-    detail::writeFileAtomically(a.out, "output", [&](std::ostream& file) { file << csv; });
+    detail::writeOutput(a.out, OutputKind::Csv, "output", [&](std::ostream& file) { file << csv; });
   if (a.json)
     printJson({{"command", "query"}, {"grid", a.grid}, {"output", a.out}, {"states", n[0] + n[1] + n[2] + n[3]},
                {"free", n[0]}, {"band", n[1]}, {"collision", n[2]}, {"out_of_bounds", n[3]}});
@@ -99,6 +102,8 @@ int runQuery(const CspaceArgs& a) {
 }
 
 int runRender(const CspaceArgs& a) {
+  for (const std::string& in : {a.grid, a.inputs.problem, a.inputs.map, a.inputs.robot}) readsFile(in);
+  checkWritable(a.out, OutputKind::Png, "output");
   PolygonSet obstacles;
   ExpectedInputs expected;  // with inputs given, a grid built for other ones is refused
   if (a.inputs.given()) {
@@ -119,6 +124,8 @@ int runRender(const CspaceArgs& a) {
 }
 
 int runExport(const CspaceArgs& a) {
+  readsFile(a.grid);  // the grid is memory-mapped: never written while it is read
+  checkWritable(a.out, OutputKind::Npy, "output");
   const OverlapGrid grid = loadOverlapGrid(a.grid);
   const GridSpec& g = grid.spec();
   const std::vector<std::size_t> shape{static_cast<std::size_t>(g.orientations), static_cast<std::size_t>(g.ny),
@@ -155,6 +162,7 @@ void addCspaceCommands(CLI::App& app, Action& action) {
       ->check(finiteIn(0, 1e6, false, "GiB >= 0"));
   cmd->add_flag("--no-overlap", c->noOverlap, "store only the 2-bit classes, not c");
   cmd->add_option("-o,--output", c->out, "grid file to write")->required();
+  addForceFlag(cmd);
   cmd->add_flag("--json", c->json, "print a one-line JSON summary");
 
   // query, render, export: a grid file, -o and --json.
@@ -164,6 +172,7 @@ void addCspaceCommands(CLI::App& app, Action& action) {
     sub->add_option("grid", g->grid, "grid file")->required();
     const bool query = run == runQuery;  // to stdout without -o, which its --json then needs
     sub->add_option("-o,--output", g->out, output)->required(!query);
+    addForceFlag(sub);
     sub->add_flag("--json", g->json,
                   query ? "with -o: print a one-line JSON summary (class counts)" : "print a one-line JSON summary");
     return std::make_pair(sub, g);

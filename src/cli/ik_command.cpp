@@ -24,11 +24,13 @@ int runIk(const IkArgs& a) {
   const std::vector<double> g = parseNumbers(a.goal, 3, "--goal", "x,y,theta (three finite numbers; theta in radians)");
   const std::vector<double> tol = parseNumbers(a.tolerance, 2, "--tolerance", "non-negative POS,ANG (metres, radians)", 0);
   const Pose2 goal{g[0], g[1], wrapAngleSo2(g[2])};  // θ + 2πk is the same frame, as every angle read
+  readsFile(a.arm.path);
   const Arm arm = a.arm.load();
   IkOptions options = a.options;
   if (!a.noCache)
     options.cachePath = a.cache.empty() ? defaultTailCachePath(a.arm.path, options.cell, options.orientations, a.arm.split)
                                         : a.cache;
+  detail::checkCachePath(options.cachePath, OutputKind::TailCache, "tail cache");  // never rebuilt over a user's file
   const DensityIkSampler ik = naming(a.arm.path, [&] { return DensityIkSampler(arm, options); });  // names the file
   const IkSearch found = searchIk(ik, goal, a.samples, a.top, a.seed);
   const bool reachable = ik.reachable(goal, tol[0], tol[1]);
@@ -86,6 +88,7 @@ void addIkCommand(CLI::App& app, Action& action) {
   cmd->add_option("--seed", a->seed, "random seed of the samples")->capture_default_str();
   cmd->add_option("--cache", a->cache, "tail cache file (default: beside the arm file)");
   cmd->add_flag("--no-cache", a->noCache, "neither read nor write a tail cache");
+  addForceFlag(cmd);
   cmd->add_flag("--json", a->json, "print a one-line JSON summary");
 }
 

@@ -52,7 +52,9 @@ int runPlanArm(const PlanArmArgs& args) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   PlanArmArgs a = args;
   if (a.planner.empty()) a.planner = a.continuous ? "rrtconnect" : "dlp";  // dlp plans on the lattice only
-  if (!a.png.empty()) checkWritable(a.png, "--png");
+  readsFile(a.arm);
+  readsFile(a.map);
+  if (!a.png.empty()) checkWritable(a.png, OutputKind::Png, "--png");
   makeArmPlanner(a.planner, nullptr);  // throws for an unknown name, before any long work
   ArmPlanningOptions o;
   const Pose2 goal = parsePose(a.goal, "--goal");
@@ -81,6 +83,7 @@ int runPlanArm(const PlanArmArgs& args) {
     }
   IkOptions ik;
   ik.cachePath = a.tailCache.empty() ? defaultTailCachePath(a.arm, ik.cell, ik.orientations) : a.tailCache;
+  detail::checkCachePath(ik.cachePath, OutputKind::TailCache, "--tails");  // never rebuilt over a user's file
   auto sampler = std::make_shared<const DensityIkSampler>(arm, ik);
   return a.continuous ? plan<ArmJointStateSpace>(a, arm, world, start, goal, o, sampler)
                       : plan<ArmStateSpace>(a, arm, world, start, goal, o, sampler);
@@ -106,6 +109,7 @@ void addPlanArmCommand(CLI::App& app, Action& action) {
       ->check(finiteIn(0, 1e3, true, "a width in metres > 0"));
   cmd->add_option("--tails", a->tailCache, "tail-density cache file (default: beside the arm file)");
   cmd->add_option("--png", a->png, "write a picture of the motion");
+  addForceFlag(cmd);
   cmd->add_flag("--json", a->json, "print a one-line JSON summary");
   cmd->add_flag("--continuous", a->continuous,
                 "revolute arms: plan in continuous joint angles (--start in stops; planner default rrtconnect)");

@@ -20,7 +20,8 @@ struct PlanArgs {
 
 int runPlan(const PlanArgs& a) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  if (!a.png.empty()) checkWritable(a.png, "--png");
+  readsFile(a.planning.problem);
+  if (!a.png.empty()) checkWritable(a.png, OutputKind::Png, "--png");
   if (const auto known = plannerNames(); std::find(known.begin(), known.end(), a.planner) == known.end())
     makePlanner(a.planner, nullptr);  // throws, naming the known planners, before any work
   Problem problem = loadProblem(a.planning.problem);
@@ -54,6 +55,8 @@ int runPlan(const PlanArgs& a) {
 
 int runCheck(const PlanArgs& a) {
   if (!std::ifstream(a.states)) throw std::runtime_error("states file '" + a.states + "': cannot open");
+  readsFile(a.planning.problem);
+  readsFile(a.states);
   const PlanningContext c = a.planning.context();  // after that check: building a grid takes long
   std::cout << "x,y,theta,valid,source\n";
   forEachState(a.states, [&](double x, double y, double theta) {
@@ -78,12 +81,14 @@ void addPlanCommands(CLI::App& app, Action& action) {
   cmd->add_flag("--no-simplify", p->noSimplify, "keep the planner's raw path");
   cmd->add_option("--png", p->png, "write a picture of the path");
   cmd->add_flag("--json", p->json, "print a one-line JSON summary");
+  addForceFlag(cmd);
 
   auto c = std::make_shared<PlanArgs>();
   cmd = command(app, action, "check", "Validity of states x,y,theta: prints x,y,theta,valid,source (grid or fcl)", c,
                 runCheck);
   c->planning.add(cmd);
   cmd->add_option("--states", c->states, "CSV of x,y,theta lines")->required();
+  addForceFlag(cmd);
 }
 
 }  // namespace dmg::cli

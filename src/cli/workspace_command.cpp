@@ -22,6 +22,7 @@ struct WorkspaceArgs {
 
 int runWorkspace(const WorkspaceArgs& a) {
   const auto start = Clock::now();
+  readsFile(a.arm.path);
   const Arm arm = a.arm.load();
   const GridSpec grid = naming("--cell/--orientations", [&] { return reachGrid(arm, a.cell, a.orientations); });
   const bool brute = a.method == "brute";
@@ -80,6 +81,7 @@ void addWorkspaceCommand(CLI::App& app, Action& action) {
   cmd->add_option("--pad", a->options.fourier.padding, "zero-padding factor of the FFT frame (>= 2)")->capture_default_str()
       ->check(finiteIn(2, 16, false, "a padding factor from 2 to 16"));
   cmd->add_option("-o,--output", a->out, "output .npy (float32)")->required();
+  addForceFlag(cmd);
   cmd->add_option("--png", a->png, "PNG slices, linear scale; the log scale goes to *-log.png");
   cmd->add_flag("--json", a->json, "print a one-line JSON summary");
 }

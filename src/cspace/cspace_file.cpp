@@ -1,5 +1,6 @@
-// The grid file (format in cspace.hpp and docs/formats.md#dmgc): written whole to a temporary
-// file and renamed, read by memory-mapping and checked completely before a grid is handed out.
+// The grid file (format in cspace.hpp and docs/formats.md#dmgc): written by the output rule
+// (core/detail/output_file.hpp: a unique temporary renamed over the path, never a foreign
+// file), read by memory-mapping and checked completely before a grid is handed out.
 #include <fcntl.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
@@ -13,7 +14,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/detail/atomic_file.hpp"
+#include "core/detail/output_file.hpp"
 #include "cspace/detail/cspace_storage.hpp"
 #include "core/detail/hash.hpp"
 
@@ -203,7 +204,7 @@ void saveOverlapGrid(const std::string& path, const OverlapGrid& grid) {
   const std::uint64_t hc = headerChecksum(header.data());
   std::memcpy(header.data() + kHeaderChecksumAt, &hc, 8);
 
-  detail::writeFileAtomically(path, "grid file", [&](std::ostream& out) {
+  detail::writeOutput(path, detail::OutputKind::Grid, "grid file", [&](std::ostream& out) {
     out.write(reinterpret_cast<const char*>(header.data()), static_cast<std::streamsize>(header.size()));
     out.write(reinterpret_cast<const char*>(grid.classData()), static_cast<std::streamsize>(s.classBytes));
     if (s.overlapBytes) {

@@ -14,6 +14,8 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "core/detail/output_file.hpp"
+
 namespace dmg {
 namespace {
 
@@ -314,34 +316,34 @@ void writeNpy(const std::string& path, const std::vector<std::size_t>& shape, co
   header.append(headerLen - header.size() - 1, ' ');
   header += '\n';
 
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) fail(path, "cannot open for writing");
-  unsigned char pre[12];
-  std::memcpy(pre, kMagic, kMagicSize);
-  pre[6] = prefix == 10 ? 1 : 2;
-  pre[7] = 0;
-  if (prefix == 10)
-    storeLittle(static_cast<std::uint16_t>(headerLen), pre + 8);
-  else
-    storeLittle(static_cast<std::uint32_t>(headerLen), pre + 8);
-  out.write(reinterpret_cast<const char*>(pre), static_cast<std::streamsize>(prefix));
-  out.write(header.data(), static_cast<std::streamsize>(header.size()));
+  // By the output rule (core/detail/output_file.hpp): an existing .npy is replaced whole or
+  // not at all, and a file of another kind is never overwritten.
+  detail::writeOutput(path, detail::OutputKind::Npy, "", [&](std::ostream& out) {
+    unsigned char pre[12];
+    std::memcpy(pre, kMagic, kMagicSize);
+    pre[6] = prefix == 10 ? 1 : 2;
+    pre[7] = 0;
+    if (prefix == 10)
+      storeLittle(static_cast<std::uint16_t>(headerLen), pre + 8);
+    else
+      storeLittle(static_cast<std::uint32_t>(headerLen), pre + 8);
+    out.write(reinterpret_cast<const char*>(pre), static_cast<std::streamsize>(prefix));
+    out.write(header.data(), static_cast<std::streamsize>(header.size()));
 
-  // Encode in bounded chunks: byte order is explicit and memory stays small for big fields.
-  constexpr std::size_t kChunk = 1 << 16;
-  std::vector<unsigned char> buffer(std::min(count, kChunk) * sizeof(T));
-  for (std::size_t begin = 0; begin < count && out; begin += kChunk) {
-    const std::size_t n = std::min(kChunk, count - begin);
-    for (std::size_t i = 0; i < n; ++i) {
-      BitsOf<T> bits;
-      std::memcpy(&bits, values + begin + i, sizeof bits);
-      storeLittle(bits, buffer.data() + i * sizeof(T));
+    // Encode in bounded chunks: byte order is explicit and memory stays small for big fields.
+    constexpr std::size_t kChunk = 1 << 16;
+    std::vector<unsigned char> buffer(std::min(count, kChunk) * sizeof(T));
+    for (std::size_t begin = 0; begin < count && out; begin += kChunk) {
+      const std::size_t n = std::min(kChunk, count - begin);
+      for (std::size_t i = 0; i < n; ++i) {
+        BitsOf<T> bits;
+        std::memcpy(&bits, values + begin + i, sizeof bits);
+        storeLittle(bits, buffer.data() + i * sizeof(T));
+      }
+      out.write(reinterpret_cast<const char*>(buffer.data()),
+                static_cast<std::streamsize>(n * sizeof(T)));
     }
-    out.write(reinterpret_cast<const char*>(buffer.data()),
-              static_cast<std::streamsize>(n * sizeof(T)));
-  }
-  out.close();
-  if (!out) fail(path, "write failed (disk full or I/O error?)");
+  });
 }
 
 template <class T>

@@ -8,6 +8,9 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <vector>
+
+#include "core/detail/output_file.hpp"
 
 namespace dmg {
 
@@ -60,9 +63,17 @@ void writePng(const std::string& path, const RgbImage& image) {
   png.image.width = static_cast<png_uint_32>(image.width);
   png.image.height = static_cast<png_uint_32>(image.height);
   png.image.format = PNG_FORMAT_RGB;
-  // On failure libpng closes and removes the partial file itself.
-  if (!png_image_write_to_file(&png.image, path.c_str(), 0, image.rgb.data(), 0, nullptr))
+  // Encoded in memory, then written by the output rule (core/detail/output_file.hpp): an
+  // existing PNG is replaced whole or not at all, never deleted, and no other file is touched.
+  png_alloc_size_t bytes = 0;
+  if (!png_image_write_to_memory(&png.image, nullptr, &bytes, 0, image.rgb.data(), 0, nullptr))
     throw std::runtime_error(path + ": cannot write PNG: " + png.image.message);
+  std::vector<unsigned char> encoded(bytes);
+  if (!png_image_write_to_memory(&png.image, encoded.data(), &bytes, 0, image.rgb.data(), 0, nullptr))
+    throw std::runtime_error(path + ": cannot write PNG: " + png.image.message);
+  detail::writeOutput(path, detail::OutputKind::Png, "", [&](std::ostream& out) {
+    out.write(reinterpret_cast<const char*>(encoded.data()), static_cast<std::streamsize>(bytes));
+  });
 }
 
 RgbImage readPng(const std::string& path) {

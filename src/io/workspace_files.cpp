@@ -1,6 +1,6 @@
 #include "dmg/io/workspace_files.hpp"
 
-#include "core/detail/atomic_file.hpp"
+#include "core/detail/output_file.hpp"
 #include "dmg/io/field_image.hpp"
 #include "dmg/io/npy.hpp"
 
@@ -21,10 +21,15 @@ WorkspaceFiles WorkspaceFiles::named(const std::string& npy, const std::string& 
 }
 
 ArmWorkspace writeWorkspace(const WorkspaceFiles& files, const std::function<ArmWorkspace()>& compute) {
-  detail::AtomicFiles out;
-  auto reserve = [&out](const std::string& path) { return path.empty() ? "" : out.reserve(path); };
-  const std::string density = reserve(files.density), reachable = reserve(files.reachable);
-  const std::string png = reserve(files.png), logPng = reserve(files.logPng);
+  // Every path claimed by the output rule before the work (core/detail/output_file.hpp).
+  detail::OutputFiles out;
+  using detail::OutputKind;
+  auto reserve = [&out](const std::string& path, OutputKind kind) {  // messages begin with the path
+    return path.empty() ? std::string() : out.reserve(path, kind, "");
+  };
+  const std::string density = reserve(files.density, OutputKind::Npy);
+  const std::string reachable = reserve(files.reachable, OutputKind::Npy);
+  const std::string png = reserve(files.png, OutputKind::Png), logPng = reserve(files.logPng, OutputKind::Png);
   ArmWorkspace w = compute();
   writeFieldNpy(density, w.density);
   if (!reachable.empty()) writeFieldNpy(reachable, w.reach);
