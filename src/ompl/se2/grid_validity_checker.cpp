@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 #include <ompl/base/SpaceInformation.h>
@@ -121,6 +122,21 @@ std::shared_ptr<const OverlapGrid> loadOrBuildGrid(const std::string& path, cons
   const GridSpec wanted = cspaceGrid(bounds, options);
   std::string why = "no cached grid";
   if (std::filesystem::exists(path)) {
+    // Only a grid file may be rebuilt (a stale or corrupt one): anything else at the cache path
+    // (the problem file itself, a states CSV, a device) is the user's, and an error.
+    if (!std::filesystem::is_regular_file(path))
+      throw std::runtime_error("grid cache '" + path + "': not a regular file; choose another grid path");
+    std::string head(16, '\0');
+    std::ifstream probe(path, std::ios::binary);
+    probe.read(&head[0], 16);
+    head.resize(static_cast<std::size_t>(std::max<std::streamsize>(probe.gcount(), 0)));
+    const std::string magic("DMGCSPACE\0\0\0\0\0\0\0", 16);  // a prefix: a grid cut short
+    if (!head.empty() && magic.compare(0, head.size(), head) != 0) {
+      std::string shown;
+      for (char ch : head.substr(0, head.find_first_of("\r\n"))) shown += ch >= 32 && ch < 127 ? ch : '?';
+      throw std::runtime_error("grid cache '" + path + "': not a dmg grid file (it begins '" + shown +
+                               "'); refusing to replace it: choose another grid path");
+    }
     try {
       OverlapGrid cached = loadOverlapGrid(path, {true, geometryDigest(world.obstacles), geometryDigest(robot.shape)});
       if (cached.spec() == wanted) {

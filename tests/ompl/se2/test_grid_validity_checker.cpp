@@ -196,13 +196,19 @@ TEST(GridValidityChecker, ACorruptedCacheIsRebuiltNotTrusted) {
     dmg::loadOrBuildGrid(path, worldA(), robotL(), kBounds, smallOptions(), &rebuilt, &reason);
     EXPECT_FALSE(rebuilt) << reason;
   }
-  // Garbage that is not a grid file at all.
-  dmg::test::writeFile(dir, "grid.dmgc", std::string(10000, 'x'));
-  bool rebuilt = false;
-  std::string reason;
-  dmg::loadOrBuildGrid(path, worldA(), robotL(), kBounds, smallOptions(), &rebuilt, &reason);
-  EXPECT_TRUE(rebuilt);
-  EXPECT_NE(reason.find("magic"), std::string::npos) << reason;
+  // Garbage that is not a grid file at all. This was once "rebuilt" over; but a file at the
+  // cache path that is no grid file is the user's (the problem file, a states CSV given as
+  // --grid), so it is now refused and left as it was (docs/formats.md, "Writing files").
+  const std::string garbage(10000, 'x');
+  dmg::test::writeFile(dir, "grid.dmgc", garbage);
+  try {
+    dmg::loadOrBuildGrid(path, worldA(), robotL(), kBounds, smallOptions());
+    ADD_FAILURE() << "a file that is not a grid was rebuilt over";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("not a dmg grid file"), std::string::npos) << e.what();
+  }
+  std::ifstream in(path, std::ios::binary);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()), garbage);
 }
 
 // ---- answers, bounds, counters, clearance -----------------------------------------------------
