@@ -70,6 +70,7 @@ dmg_add_test(io/test_workspace_files)
 dmg_add_test(io/test_angle_wrap)
 # Hostile inputs (tests/data/hostile): clear errors, never a crash, hang or wrong answer.
 dmg_add_test(io/test_hostile_inputs CLI)
+dmg_add_test(io/test_output_rule CLI)  # the one rule for every file dmg writes
 
 # arm
 dmg_add_test(arm/test_arm)
