@@ -2,15 +2,18 @@
 // "Writing files"): a file of another kind, an input, a directory or a FIFO is never
 // overwritten; a symlink's target is written and the link kept; two writers of one path
 // leave one complete file, and only the one whose file is in place reports success; a
-// writer killed mid-write leaves the old file intact; --force overwrites a foreign file.
+// writer killed mid-write or stopped by a full disk leaves the old file intact; --force
+// overwrites a foreign file.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -316,6 +319,43 @@ TEST(OutputRule, AWriterKilledMidWriteLeavesTheOldFileIntact) {
   EXPECT_TRUE(writing);
   EXPECT_EQ(readAll(path), before);  // byte for byte
   EXPECT_EQ(readNpy(path).values.size(), 1000u);
+}
+
+/// Runs `dmg <args>` in a child whose files may not grow past `bytes` (RLIMIT_FSIZE: a write
+/// beyond it fails with EFBIG, as on a full disk); its exit code.
+int runDmgWithFileLimit(const std::string& dir, const std::vector<std::string>& args, rlim_t bytes) {
+  const pid_t pid = ::fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{bytes, bytes};
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    std::vector<const char*> argv{DMG_CLI};
+    for (const std::string& a : args) argv.push_back(a.c_str());
+    argv.push_back(nullptr);
+    const std::string log = dir + "full.txt";
+    (void)!::freopen(log.c_str(), "w", stderr);
+    ::execv(DMG_CLI, const_cast<char* const*>(argv.data()));
+    ::_exit(127);
+  }
+  return waitFor(pid);
+}
+
+TEST(OutputRule, AFullDiskLeavesTheOldFileIntact) {
+  const std::string dir = test::testDir("dmg_out_");
+  const std::string grid = dir + "g.dmgc", npy = dir + "old.npy", png = dir + "old.png";
+  ASSERT_EQ(runDmg(dir, buildArgs(grid)).code, 0);
+  const std::vector<float> values(16, 0.25f);
+  writeNpy(npy, {16}, values.data());
+  ASSERT_EQ(runDmg(dir, "render " + quoted(grid) + " -o " + quoted(png)).code, 0);
+  const std::string oldNpy = readAll(npy), oldPng = readAll(png);
+  ASSERT_GT(oldPng.size(), 1024u);  // the limit below must cut the new one short
+  EXPECT_EQ(runDmgWithFileLimit(dir, {"export", grid, "-o", npy}, 1024), 1);
+  EXPECT_NE(readAll(dir + "full.txt").find("write failed"), std::string::npos) << readAll(dir + "full.txt");
+  EXPECT_EQ(readAll(npy), oldNpy);
+  EXPECT_EQ(runDmgWithFileLimit(dir, {"render", grid, "--zoom", "3", "-o", png}, 1024), 1);
+  EXPECT_EQ(readAll(png), oldPng);  // neither truncated nor deleted
+  expectNoTemporaries(dir);
 }
 
 TEST(OutputRule, TheLibraryRefusesForeignFilesToo) {
