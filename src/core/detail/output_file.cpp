@@ -43,6 +43,17 @@ Policy& policy() {
   return p;
 }
 
+// The policy's --force and inputs as they are now (commands set them before writing).
+struct PolicyView {
+  bool force;
+  std::vector<std::pair<dev_t, ino_t>> inputs;
+};
+PolicyView policyView() {
+  Policy& p = policy();
+  std::lock_guard<std::mutex> lock(p.mutex);
+  return {p.force, p.inputs};
+}
+
 [[noreturn]] void fail(const std::string& what, const std::string& path, const std::string& why) {
   // "grid file 'g.dmgc': why", or without a name "g.npy: why" (the style of the .npy and PNG code)
   throw std::runtime_error(what.empty() ? path + ": " + why : what + " '" + path + "': " + why);
@@ -282,16 +293,10 @@ void checkCachePath(const std::string& path, OutputKind kind, const std::string&
 void claimOutput(const std::string& path, OutputKind kind, const std::string& what) {
   if (path.empty()) fail(what, path, "empty path");
   const std::string target = resolveTarget(what, path);
-  Policy& p = policy();
-  bool force;
-  std::vector<std::pair<dev_t, ino_t>> inputs;
-  {
-    std::lock_guard<std::mutex> lock(p.mutex);
-    force = p.force;
-    inputs = p.inputs;
-  }
-  checkTarget(path, target, kind, what, force, inputs);
+  const PolicyView view = policyView();
+  checkTarget(path, target, kind, what, view.force, view.inputs);
   const Identity now = identityOf(target);
+  Policy& p = policy();
   ::unlink(createTemporary(target, what, path).c_str());  // the folder may be written
   std::lock_guard<std::mutex> lock(p.mutex);
   p.claims.emplace(target, now);
@@ -302,15 +307,8 @@ void writeOutput(const std::string& path, OutputKind kind, const std::string& wh
   if (path.empty()) fail(what, path, "empty path");
   const std::string target = resolveTarget(what, path);
   {
-    Policy& p = policy();
-    bool force;
-    std::vector<std::pair<dev_t, ino_t>> inputs;
-    {
-      std::lock_guard<std::mutex> lock(p.mutex);
-      force = p.force;
-      inputs = p.inputs;
-    }
-    checkTarget(path, target, kind, what, force, inputs);  // before the work of writing
+    const PolicyView view = policyView();
+    checkTarget(path, target, kind, what, view.force, view.inputs);  // before the work of writing
   }
   FolderLock lock(folderOf(target), what, path);
   const std::string temp = createTemporary(target, what, path);
