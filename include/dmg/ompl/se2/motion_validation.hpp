@@ -17,6 +17,9 @@
 //    valid with no further check; a Collision box makes it invalid; runs of Band boxes go to 2.
 //    The walk visits each box once, so a motion costs one class lookup per box it crosses,
 //    about what OMPL's sampled check spends, and the cell never decides what is skipped.
+//    The outermost boxes are clamped to the grid: the grid's box covers the state bounds up to
+//    1e-9 of a cell (cspaceGrid's rounding), which the build's 1e-6·(r_max + h) offset slack
+//    covers.
 //
 // 2. Clearance sums (Band runs of SE(2) motions; whole Dubins and Reeds–Shepp motions). Let
 //    D(t₁, t₂) bound how far any robot point moves between t₁ and t₂, additively in t:
@@ -35,8 +38,9 @@
 //    falls short is halved (the midpoint asks for what its neighbours lack) until it passes,
 //    until a state collides (invalid), or until D falls below the floor kMotionFloor·r_max,
 //    below which the motion is called invalid: a motion that passes within about that
-//    distance of an obstacle may be refused, never accepted through one. The bounds carry a
-//    relative slack of 1e-9 for rounding.
+//    distance of an obstacle may be refused, never accepted through one. Every state asks
+//    for at least the floor, so a zero-length run (a motion that stays put) passes on two
+//    positive clearances. The bounds carry a relative slack of 1e-9 for rounding.
 //
 // What it rests on: the grid's margin argument (obstacle corners wider than 3.2e-6 rad,
 // cspace.hpp) and the exact check's touching tolerance (~1e-9 m). The x–y bounds: SE(2)
