@@ -9,6 +9,8 @@
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
 
+#include "ompl/se2/detail/se2_bounds.hpp"
+
 namespace dmg {
 
 namespace ob = ::ompl::base;
@@ -40,7 +42,6 @@ GridValidityChecker::GridValidityChecker(const ob::SpaceInformationPtr& si,
     throw std::invalid_argument("GridValidityChecker: clearanceReach must be a finite number >= 0");
   robotRadius_ = std::max(grid_->info().robotMaxRadius, planar_.robotRadius());
   if (options_.clearanceReach == 0) options_.clearanceReach = 2.0 * robotRadius_;
-  margin_ = grid_->info().margin;
   specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::EXACT;
 }
 
@@ -60,17 +61,9 @@ bool GridValidityChecker::check(double x, double y, double theta, Source* source
   return !exactCollision(x, y, theta);
 }
 
-namespace {
-// The x–y bounds of the SE(2) space (the heading is never a bounds test: θ is taken mod 2π).
-bool withinXY(const ob::SpaceInformation& si, double x, double y) {
-  const auto& b = si.getStateSpace()->as<ob::SE2StateSpace>()->getBounds();
-  return x >= b.low[0] && x <= b.high[0] && y >= b.low[1] && y <= b.high[1];
-}
-}  // namespace
-
 bool GridValidityChecker::isValid(const ob::State* state) const {
   const auto* s = state->as<ob::SE2StateSpace::StateType>();
-  if (!withinXY(*si_, s->getX(), s->getY())) {
+  if (!detail::withinXY(*si_, state)) {
     grid_answers_.fetch_add(1, std::memory_order_relaxed);
     return false;
   }
@@ -85,7 +78,7 @@ double GridValidityChecker::clearance(double x, double y, double theta) const {
 
 double GridValidityChecker::clearance(const ob::State* state) const {
   const auto* s = state->as<ob::SE2StateSpace::StateType>();
-  if (!withinXY(*si_, s->getX(), s->getY())) return 0.0;
+  if (!detail::withinXY(*si_, state)) return 0.0;
   return clearance(s->getX(), s->getY(), s->getYaw());
 }
 
@@ -101,7 +94,8 @@ double GridValidityChecker::clearanceBound(double x, double y, double theta, dou
     const GridSpec& g = grid_->spec();
     const double dTheta = theta - g.theta(j);
     const double disp = std::hypot(x - g.x(ix), y - g.y(iy)) + 2.0 * robotRadius_ * std::abs(std::sin(0.5 * dTheta));
-    bound = margin_ - disp - 1e-9 * (margin_ + robotRadius_);
+    const double margin = grid_->info().margin;
+    bound = margin - disp - 1e-9 * (margin + robotRadius_);
     if (bound >= need) return bound;
   }
   const double exact = options_.band == BandCheck::Exact ? planar_.clearance(x, y, theta, need)

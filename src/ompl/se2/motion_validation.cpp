@@ -15,6 +15,7 @@
 #include "dmg/ompl/se2/grid_validity_checker.hpp"
 #include "dmg/ompl/se2/state_spaces.hpp"
 #include "ompl/se2/detail/motion_count.hpp"
+#include "ompl/se2/detail/se2_bounds.hpp"
 
 #include "dmg/core/se2.hpp"
 
@@ -87,15 +88,10 @@ struct IntervalCheck {
 
   double bound(double t, double need) {
     si.getStateSpace()->interpolate(from, to, t, scratch);
-    if (checkBounds && !withinBox(scratch)) return -1.0;
+    if (checkBounds && !detail::withinXY(si, scratch)) return -1.0;
     const auto* s = scratch->as<ob::SE2StateSpace::StateType>();
     queries.fetch_add(1, std::memory_order_relaxed);
     return checker.clearanceBound(s->getX(), s->getY(), s->getYaw(), need);
-  }
-  bool withinBox(const ob::State* state) const {
-    const auto* s = state->as<ob::SE2StateSpace::StateType>();
-    const auto& b = si.getStateSpace()->as<ob::SE2StateSpace>()->getBounds();
-    return s->getX() >= b.low[0] && s->getX() <= b.high[0] && s->getY() >= b.low[1] && s->getY() <= b.high[1];
   }
 
   // Both ends' bounds are known (La, Lb >= 0).
@@ -190,7 +186,7 @@ bool SweptMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
   ob::State* scratch = si_->allocState();
   IntervalCheck check{*si_, checker, s1, s2, scratch, 0.0, kMotionFloor * rMax, impl_->kind == Kind::Curve,
                       impl_->queries};
-  bool ok = check.withinBox(s1) && check.withinBox(s2);
+  bool ok = detail::withinXY(*si_, s1) && detail::withinXY(*si_, s2);
   if (ok && impl_->kind == Kind::Curve) {
     check.rate = (1.0 + rMax / impl_->rho) * si_->distance(s1, s2) * (1 + 1e-9);
     ok = std::isfinite(check.rate) && check.run(0.0, 1.0, margin);

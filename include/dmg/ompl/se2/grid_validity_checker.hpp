@@ -102,7 +102,7 @@ class GridValidityChecker : public ::ompl::base::StateValidityChecker {
   GridCheckerOptions options_;
   FclCollisionChecker fcl_;
   PlanarCollisionChecker planar_;
-  double margin_ = 0, robotRadius_ = 0;
+  double robotRadius_ = 0;
   mutable std::atomic<std::uint64_t> grid_answers_{0};
   mutable std::atomic<std::uint64_t> exact_answers_{0};
 };
