@@ -36,18 +36,18 @@ struct PlanarCollisionChecker::Impl {
   std::vector<std::uint32_t> anchors;    // first vertex of each robot polygon
   double radius = 0;
 
-  // The robot placed at (x, y, θ), and its box.
+  // The robot placed at (x, y, θ): its vertices, their box, and the pose with cos θ, sin θ.
   struct Placed {
     const std::vector<Point2>& p;
     Box2 box;
+    double x, y, c, s;
   };
   Placed place(double x, double y, double theta) const {
     thread_local std::vector<Point2> scratch;
     scratch.resize(vertices.size());
     const double c = std::cos(theta), s = std::sin(theta);
-    Box2 b{x, y, x, y};
-    b.minX = b.minY = std::numeric_limits<double>::infinity();
-    b.maxX = b.maxY = -std::numeric_limits<double>::infinity();
+    Box2 b{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+           -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
     for (std::size_t i = 0; i < vertices.size(); ++i) {
       const Point2 v = vertices[i];
       const Point2 q{x + c * v.x - s * v.y, y + s * v.x + c * v.y};
@@ -57,7 +57,7 @@ struct PlanarCollisionChecker::Impl {
       b.minY = std::min(b.minY, q.y);
       b.maxY = std::max(b.maxY, q.y);
     }
-    return {scratch, b};
+    return {scratch, b, x, y, c, s};
   }
 
   template <class F>
@@ -72,7 +72,7 @@ struct PlanarCollisionChecker::Impl {
     return false;
   }
 
-  bool collides(const Placed& placed, double x, double y, double theta) const {
+  bool collides(const Placed& placed) const {
     const std::vector<Point2>& p = placed.p;
     const Box2& rb = placed.box;
     const Box2& ext = index.extent();
@@ -96,9 +96,9 @@ struct PlanarCollisionChecker::Impl {
     // 3. An obstacle piece inside the robot.
     int x0, x1, y0, y1;
     index.cellRange(rb, x0, x1, y0, y1);
-    const double c = std::cos(theta), s = std::sin(theta);
+    const double c = placed.c, s = placed.s;
     return index.anyAnchorIn(x0, x1, y0, y1, rb, [&](Point2 q) {
-      const double dx = q.x - x, dy = q.y - y;  // into the body frame: R(−θ)(q − t)
+      const double dx = q.x - placed.x, dy = q.y - placed.y;  // into the body frame: R(−θ)(q − t)
       return detail::setContains(robotShape, {c * dx + s * dy, -s * dx + c * dy});
     });
   }
@@ -157,14 +157,14 @@ PlanarCollisionChecker::PlanarCollisionChecker(const PolygonSet& obstacles, cons
 bool PlanarCollisionChecker::inCollision(double x, double y, double theta) const {
   const Impl& m = *impl_;
   if (m.index.empty()) return false;
-  return m.collides(m.place(x, y, theta), x, y, theta);
+  return m.collides(m.place(x, y, theta));
 }
 
 double PlanarCollisionChecker::clearance(double x, double y, double theta, double reach) const {
   const Impl& m = *impl_;
   if (m.index.empty()) return std::numeric_limits<double>::infinity();
   const Impl::Placed placed = m.place(x, y, theta);
-  if (m.collides(placed, x, y, theta)) return 0.0;
+  if (m.collides(placed)) return 0.0;
   if (!(reach > 0)) return 0.0;
   // From every robot edge's box (inside the robot's box), a widening by `all` covers every
   // obstacle edge: that search is exact.
