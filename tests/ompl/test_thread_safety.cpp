@@ -79,7 +79,8 @@ TEST(ThreadSafety, GridValidityCheckerGivesTheAnswersOfOneThread) {
   auto si = std::make_shared<ob::SpaceInformation>(space);
   const dmg::GridValidityChecker checker(si, grid, p.world, p.robot);
 
-  // Uniform states, and states next to the walls of the trap, where the band sends them to FCL.
+  // Uniform states, and states next to the walls of the trap, where the band sends them to the
+  // exact check.
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> x(p.bounds.minX, p.bounds.maxX), y(p.bounds.minY, p.bounds.maxY),
       theta(-3.14159, 3.14159), near(-0.4, 0.4);
@@ -113,7 +114,7 @@ TEST(ThreadSafety, GridValidityCheckerGivesTheAnswersOfOneThread) {
   EXPECT_EQ(checker.gridAnswers() + checker.exactAnswers(), 2u * poses.size() * (1 + kThreads));
   std::size_t fcl = 0;
   for (const auto& a : one) fcl += a.second == dmg::GridValidityChecker::Source::Exact;
-  EXPECT_GT(fcl, 0u) << "no state reached FCL: the test would not exercise the band";
+  EXPECT_GT(fcl, 0u) << "no state reached the exact check: the test would not exercise the band";
 }
 
 // The swept motion check and clearance over one shared checker and validator: motions (with
