@@ -2,26 +2,20 @@
 #pragma once
 
 #include <cstddef>
-#include <fstream>
+#include <fstream>  // for the includers that rely on it
 #include <stdexcept>
 #include <string>
 
+#include "core/detail/input_file.hpp"
+
 namespace dmg::detail {
 
-/// The whole file, refusing (with the path and `kind` in the message) files over maxBytes:
-/// a description file never needs unbounded memory.
+/// The whole file by the input rule (core/detail/input_file.hpp: only a regular file, never
+/// blocking on a FIFO), refusing (with the path and `kind` in the message) files over
+/// maxBytes: a description file never needs unbounded memory. A leading UTF-8 byte order mark
+/// is removed.
 inline std::string readTextFile(const std::string& path, std::size_t maxBytes, const std::string& kind) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open " + kind);
-  in.seekg(0, std::ios::end);
-  const auto size = in.tellg();
-  if (size < 0 || static_cast<std::size_t>(size) > maxBytes)
-    throw std::runtime_error(path + ": expected a " + kind + " of at most " + std::to_string(maxBytes >> 20) + " MiB");
-  in.seekg(0);
-  std::string text(static_cast<std::size_t>(size), '\0');
-  in.read(text.data(), size);
-  if (in.gcount() != size) throw std::runtime_error(path + ": cannot read " + kind);
-  return text;
+  return readWholeFile(path, maxBytes, kind);
 }
 
 /// The file name without folder and extension: the default name of what a file describes.
