@@ -71,6 +71,7 @@ dmg_add_test(io/test_angle_wrap)
 # Hostile inputs (tests/data/hostile): clear errors, never a crash, hang or wrong answer.
 dmg_add_test(io/test_hostile_inputs CLI)
 dmg_add_test(io/test_output_rule CLI)  # the one rule for every file dmg writes
+dmg_add_test(io/test_input_files)  # the one rule for every file dmg reads
 
 # arm
 dmg_add_test(arm/test_arm)

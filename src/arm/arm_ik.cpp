@@ -6,9 +6,12 @@
 // common left factor, so the whole search runs in these local frames.
 #include "dmg/arm/arm_ik.hpp"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -387,11 +390,11 @@ DensityIkSampler::DensityIkSampler(const Arm& arm, const IkOptions& options)
       raw = detail::loadTailCache(options.cachePath, digest, grids);
       m.fromCache = true;
     } catch (const std::runtime_error& e) {
-      // A missing file is the normal first run, not worth a status line.
-      if (std::FILE* probe = std::fopen(options.cachePath.c_str(), "rb")) {
-        std::fclose(probe);
+      // A missing file is the normal first run, not worth a status line. Asked by stat, not by
+      // an open, which would block on a FIFO (core/detail/input_file.hpp).
+      struct stat st {};
+      if (::stat(options.cachePath.c_str(), &st) == 0 || errno != ENOENT)
         m.cacheStatus = std::string(e.what()) + "; rebuilt";
-      }
     }
   }
   if (!m.fromCache) {

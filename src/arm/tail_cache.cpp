@@ -1,12 +1,14 @@
 // The tail-density cache file: format and rules in tail_cache.hpp.
 #include "arm/detail/tail_cache.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
 
+#include "core/detail/input_file.hpp"
 #include "core/detail/output_file.hpp"
 #include "core/detail/hash.hpp"
 
@@ -107,11 +109,18 @@ void saveTailCache(const std::string& path, std::uint64_t digest,
 
 std::vector<Field<float>> loadTailCache(const std::string& path, std::uint64_t digest,
                                         const std::vector<GridSpec>& expected) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) refuse(path, "cannot open");
-  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
-                                         std::istreambuf_iterator<char>());
-  const std::size_t size = bytes.size();
+  // Only a regular file, opened without blocking on a FIFO (core/detail/input_file.hpp). At
+  // most the bytes a cache of the expected grids (or the largest header) holds are read, so a
+  // foreign file there cannot make us allocate without bound; `size` stays the file's, for
+  // the checks and messages below.
+  detail::InputFile file(path, "tail cache");
+  const std::size_t size = static_cast<std::size_t>(file.size());
+  std::uint64_t largest = headerBytes(expected.size());
+  for (const GridSpec& g : expected) largest += g.size() * sizeof(float);
+  const std::size_t wanted = static_cast<std::size_t>(
+      std::min<std::uint64_t>(size, std::max<std::uint64_t>(largest, headerBytes(kMaxTails))));
+  std::vector<unsigned char> bytes(wanted);
+  if (file.read(bytes.data(), wanted) != wanted) refuse(path, "truncated while read (the file changed)");
   if (size < kFixedBytes + 8)
     refuse(path, "truncated: " + std::to_string(size) + " bytes, shorter than any header");
   if (std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)

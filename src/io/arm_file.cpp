@@ -188,14 +188,8 @@ class ArmParser : public detail::YamlFields {
 };
 
 Arm parse(const std::string& yamlText, const std::string& source, bool wholeOnly) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yamlText);
-  } catch (const YAML::ParserException& e) {
-    throw std::runtime_error(source + ": YAML syntax error at line " +
-                             std::to_string(e.mark.line + 1) + ", column " +
-                             std::to_string(e.mark.column + 1) + ": " + e.msg);
-  }
+  // Duplicate keys, deep nesting and alias bombs refused (yaml_fields.hpp).
+  const YAML::Node root = detail::parseYamlDocument(yamlText, source);
   const ArmParser parser(source, wholeOnly);
   try {
     return parser.parse(root);

@@ -6,11 +6,12 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
-#include <fstream>
+#include <istream>
 #include <memory>
 #include <stdexcept>
 #include <string>
 
+#include "core/detail/input_file.hpp"
 #include "io/detail/world_detail.hpp"
 
 namespace dmg::detail {
@@ -20,10 +21,7 @@ namespace {
 /// Byte-wise reader of a PNM file that knows the line it is on (for error messages).
 class PnmReader {
  public:
-  explicit PnmReader(const std::string& path) : path_(path), in_(path, std::ios::binary) {
-    if (!in_) throw std::runtime_error(path + ": cannot open image file");
-    in_.seekg(0, std::ios::end);
-    size_ = static_cast<std::uint64_t>(std::max<std::streamoff>(0, in_.tellg()));
+  explicit PnmReader(InputFile& file) : path_(file.path()), in_(file.stream()), size_(file.size()) {
     in_.seekg(0);
   }
 
@@ -95,7 +93,7 @@ class PnmReader {
 
  private:
   std::string path_;
-  std::ifstream in_;
+  std::istream& in_;
   std::uint64_t size_ = 0;
   int line_ = 1;
 };
@@ -106,8 +104,11 @@ std::uint8_t to8(std::uint32_t v, std::uint32_t maxval) {
 
 }  // namespace
 
-MapImage readPnm(const std::string& path) {
-  PnmReader r(path);
+/// The kind every image reader names in its refusals ("expected an image file").
+constexpr const char* kImageKind = "image file (PGM/PPM or PNG)";
+
+static MapImage readPnmFrom(InputFile& file) {
+  PnmReader r(file);
   const int m0 = r.get(), m1 = r.get();
   if (m0 != 'P' || (m1 != '2' && m1 != '3' && m1 != '5' && m1 != '6'))
     r.fail("magic number", "expected P2, P3, P5 or P6 (PGM/PPM)");
@@ -205,9 +206,11 @@ struct PngReadState {
 };
 }  // namespace
 
-MapImage readMapPng(const std::string& path) {
-  PngReadState png;
-  if (!png_image_begin_read_from_file(&png.image, path.c_str()))
+static MapImage readMapPngFrom(InputFile& file) {
+  const std::string& path = file.path();
+  file.rewind();
+  PngReadState png;  // freed on return, before the caller's `file` closes the stream it reads
+  if (!png_image_begin_read_from_stdio(&png.image, file.stdio()))
     throw std::runtime_error(path + ": cannot read PNG: " + png.image.message);
   const std::uint64_t w = png.image.width, h = png.image.height;
   if (w == 0 || h == 0 || w * h > kMaxMapPixels)
@@ -215,8 +218,7 @@ MapImage readMapPng(const std::string& path) {
                              std::to_string(w) + " x " + std::to_string(h));
   // Deflate expands at most ~1032:1, so a file this small cannot hold the pixels it declares:
   // refuse it before allocating them.
-  std::ifstream probe(path, std::ios::binary | std::ios::ate);
-  const auto fileBytes = static_cast<std::uint64_t>(std::max<std::streamoff>(0, probe.tellg()));
+  const std::uint64_t fileBytes = file.size();
   if (w * h > 1100 * fileBytes + (1u << 20))
     throw std::runtime_error(path + ": PNG data: truncated or corrupt: " + std::to_string(w) +
                              " x " + std::to_string(h) + " pixels cannot fit in " +
@@ -238,17 +240,27 @@ MapImage readMapPng(const std::string& path) {
   return img;
 }
 
+MapImage readPnm(const std::string& path) {
+  InputFile file(path, kImageKind);
+  return readPnmFrom(file);
+}
+
+MapImage readMapPng(const std::string& path) {
+  InputFile file(path, kImageKind);
+  return readMapPngFrom(file);
+}
+
 MapImage readMapImage(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open image file");
+  // One open for the probe and the read: the file probed is the file read, and a FIFO or a
+  // directory is refused by the open before any byte is consumed (core/detail/input_file.hpp).
+  InputFile file(path, kImageKind);
   std::array<char, 8> magic{};
-  in.read(magic.data(), magic.size());
-  const auto got = static_cast<std::size_t>(in.gcount());
-  in.close();
+  const std::size_t got = file.read(magic.data(), magic.size());
+  file.rewind();
   static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   if (got == 8 && std::equal(magic.begin(), magic.end(), reinterpret_cast<const char*>(kPng)))
-    return readMapPng(path);
-  if (got >= 2 && magic[0] == 'P') return readPnm(path);
+    return readMapPngFrom(file);
+  if (got >= 2 && magic[0] == 'P') return readPnmFrom(file);
   throw std::runtime_error(path + ": magic number: expected a PGM/PPM (P2, P3, P5, P6) or PNG "
                            "image");
 }

@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "core/detail/input_file.hpp"
 #include "core/detail/output_file.hpp"
 
 namespace dmg {
@@ -222,12 +223,11 @@ void decode(const std::vector<unsigned char>& bytes, std::vector<double>& out) {
 }  // namespace
 
 NpyArray readNpy(const std::string& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) fail(path, "cannot open for reading");
-  const std::streamoff fileSizeOff = in.tellg();
-  if (fileSizeOff < 0) fail(path, "cannot determine the file size");
-  const auto fileSize = static_cast<std::uint64_t>(fileSizeOff);
-  in.seekg(0);
+  // Only a regular file, opened without blocking on a FIFO (core/detail/input_file.hpp); its
+  // size, from fstat of the open descriptor, bounds every allocation below.
+  detail::InputFile file(path, ".npy array");
+  std::istream& in = file.stream();
+  const std::uint64_t fileSize = file.size();
 
   // Preamble: magic, version, header length (2 bytes in v1, 4 bytes in v2 and v3).
   unsigned char pre[12] = {};

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/detail/input_file.hpp"
 #include "core/detail/output_file.hpp"
 
 namespace dmg {
@@ -77,8 +78,10 @@ void writePng(const std::string& path, const RgbImage& image) {
 }
 
 RgbImage readPng(const std::string& path) {
-  PngImageGuard png;
-  if (!png_image_begin_read_from_file(&png.image, path.c_str()))
+  // Only a regular file, opened without blocking on a FIFO (core/detail/input_file.hpp).
+  detail::InputFile file(path, "PNG image");
+  PngImageGuard png;  // freed before `file` closes the stream libpng reads
+  if (!png_image_begin_read_from_stdio(&png.image, file.stdio()))
     throw std::runtime_error(path + ": cannot read PNG: " + png.image.message);
   png.image.format = PNG_FORMAT_RGB;  // libpng converts grey, palette, 16-bit; drops alpha
   // The header alone sets the allocation, so bound it (libpng allows 10^6 × 10^6 pixels).

@@ -3,10 +3,11 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
+#include <istream>
 #include <stdexcept>
 #include <vector>
 
+#include "core/detail/input_file.hpp"
 #include "dmg/core/se2.hpp"
 
 namespace dmg {
@@ -45,13 +46,15 @@ Parsed parse(const std::string& field, double& v) {
 }  // namespace
 
 void forEachState(const std::string& path, const std::function<void(double, double, double)>& state) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("states file '" + path + "': cannot open");
+  // Streamed, so unbounded in size; only a regular file (core/detail/input_file.hpp).
+  detail::InputFile file(path, "states file (x,y,theta CSV)");
+  std::istream& in = file.stream();
   static const char* const kNames[] = {"x", "y", "theta"};
   std::string line;
   int number = 0;
   while (std::getline(in, line)) {
     ++number;
+    if (number == 1) detail::stripUtf8Bom(line);  // as spreadsheets on Windows save a CSV
     if (line.empty() || line[0] == '#') continue;
     const std::string at = "states file '" + path + "' line " + std::to_string(number) + ": ";
     const std::vector<std::string> fields = fieldsOf(line);

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "io/detail/world_detail.hpp"
+#include "io/detail/yaml_fields.hpp"
 
 namespace dmg {
 
@@ -36,14 +37,9 @@ std::string resolveRelative(const std::string& baseFile, const std::string& rela
 
 YAML::Node loadYamlFile(const std::string& path) {
   constexpr std::size_t kMaxYamlBytes = std::size_t{64} << 20;  // descriptions, not data
-  const std::string text = readTextFile(path, kMaxYamlBytes, "YAML file");
-  try {
-    return YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw std::runtime_error(path + ": YAML syntax error at line " +
-                             std::to_string(e.mark.line + 1) + ", column " +
-                             std::to_string(e.mark.column + 1) + ": " + e.msg);
-  }
+  // Only a regular file (core/detail/input_file.hpp); duplicate keys, deep nesting and alias
+  // bombs refused for every world and robot reader at once (yaml_fields.hpp).
+  return parseYamlDocument(readTextFile(path, kMaxYamlBytes, "YAML file"), path);
 }
 
 }  // namespace detail

@@ -2,11 +2,13 @@
 // file, the field, its line and what was expected (the library's error contract).
 #pragma once
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <map>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -128,5 +130,93 @@ class YamlFields {
  private:
   std::string source_;
 };
+
+/// The document checks every YAML reader makes after parsing, before any field is read:
+///
+///  - Each key at most once per mapping. yaml-cpp keeps both entries of `a: 1 / a: 2` and
+///    answers the first to a lookup, so a later correction in the file would be silently lost.
+///    Keys must be plain text (no file of ours has a list, a mapping or nothing as a key).
+///  - At most kMaxYamlDepth levels of lists and mappings inside each other. Our descriptions
+///    need fewer than ten; yaml-cpp's own guard trips near 500 levels with only "bad file".
+///  - Aliases (`*name`) may repeat what an anchor holds, but the document they expand to is
+///    bounded by the text: a document of B bytes without aliases has fewer than B + 1 nodes,
+///    so more than kYamlExpansion * B + kYamlExpansionSlack nodes is an alias bomb ("billion
+///    laughs": 10 aliases of 10 aliases ... expand 10^k-fold), refused after visiting that many
+///    nodes rather than walked (or read by a field check) without end. The depth bound also
+///    stops a cyclic alias.
+constexpr int kMaxYamlDepth = 64;
+constexpr std::size_t kYamlExpansion = 4;
+constexpr std::size_t kYamlExpansionSlack = 4096;
+
+namespace yaml_check {
+
+inline std::string lineOf(const YAML::Mark& m) {
+  return m.line >= 0 ? "line " + std::to_string(m.line + 1) : "an unknown line";
+}
+
+struct Walk {
+  const std::string& source;
+  std::size_t textBytes, limit;
+  std::size_t budget = limit;  // nodes still allowed
+
+  void visit(const YAML::Node& n, int depth) {
+    if (budget == 0)
+      throw std::runtime_error(source + ": " + lineOf(n.Mark()) + ": aliases expand the document to more than " +
+                               std::to_string(limit) + " nodes, from " + std::to_string(textBytes) +
+                               " bytes of text; refusing an alias bomb (expected aliases that repeat little)");
+    --budget;
+    if (!n.IsMap() && !n.IsSequence()) return;
+    if (depth >= kMaxYamlDepth)
+      throw std::runtime_error(source + ": " + lineOf(n.Mark()) + ": nesting deeper than " +
+                               std::to_string(kMaxYamlDepth) + " levels of lists and mappings (or a cyclic alias); "
+                               "expected a description a few levels deep");
+    if (n.IsSequence()) {
+      for (const YAML::Node& item : n) visit(item, depth + 1);
+      return;
+    }
+    std::map<std::string, YAML::Mark> seen;
+    for (const auto& kv : n) {
+      if (!kv.first.IsScalar())
+        throw std::runtime_error(source + ": " + lineOf(kv.first.Mark()) + ": expected a text key, got " +
+                                 YamlFields::describe(kv.first));
+      const auto [at, fresh] = seen.emplace(kv.first.Scalar(), kv.first.Mark());
+      if (!fresh)
+        throw std::runtime_error(source + ": key '" + kv.first.Scalar() + "' appears twice in one mapping, at " +
+                                 lineOf(at->second) + " and " + lineOf(kv.first.Mark()) +
+                                 "; expected each key once (YAML readers would silently keep one)");
+      visit(kv.first, depth + 1);
+      visit(kv.second, depth + 1);
+    }
+  }
+};
+
+}  // namespace yaml_check
+
+/// Throws std::runtime_error naming `source` (and the line) when `root`, parsed from a text of
+/// textBytes bytes, breaks a rule above.
+inline void checkYamlDocument(const YAML::Node& root, const std::string& source, std::size_t textBytes) {
+  yaml_check::Walk walk{source, textBytes, kYamlExpansion * textBytes + kYamlExpansionSlack};
+  walk.visit(root, 0);
+}
+
+/// The one parse of every YAML file dmg reads: yaml-cpp's errors turned into messages naming
+/// `source` and the line, then checkYamlDocument. A UTF-8 byte order mark is dropped first
+/// (readTextFile drops it already; a text handed in by a caller may still hold one).
+inline YAML::Node parseYamlDocument(std::string text, const std::string& source) {
+  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw std::runtime_error(source + ": " + yaml_check::lineOf(e.mark) + ": nesting deeper than " +
+                             std::to_string(kMaxYamlDepth) + " levels of lists and mappings; expected a "
+                             "description a few levels deep");
+  } catch (const YAML::ParserException& e) {
+    throw std::runtime_error(source + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) +
+                             ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+  checkYamlDocument(root, source, text.size());
+  return root;
+}
 
 }  // namespace dmg::detail
