@@ -113,7 +113,7 @@ struct InputFile::Streams {
 InputFile::InputFile(const std::string& path, const std::string& kind, std::uint64_t maxBytes)
     : path_(path), kind_(kind), maxBytes_(maxBytes) {
   fd_ = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd_ < 0) fail(path, "cannot open for reading: " + errnoText());
+  if (fd_ < 0) fail(path, "cannot open for reading: " + errnoText() + "; expected " + withArticle(kind));
   struct stat st {};
   if (::fstat(fd_, &st) != 0) {
     const std::string reason = errnoText();

@@ -27,8 +27,9 @@ class InputFile {
  public:
   /// Opens `path` by the rule above. `kind` names what the caller expects ("YAML file",
   /// ".npy array") in the messages; maxBytes 0 means no bound. Throws std::runtime_error whose
-  /// message begins with the path: "cannot open for reading: <reason>", "not a regular file
-  /// (a directory); expected a <kind>", "expected a <kind> of at most N MiB, got M bytes".
+  /// message begins with the path: "cannot open for reading: <reason>; expected a <kind>",
+  /// "not a regular file (a directory); expected a <kind>", "expected a <kind> of at most
+  /// N MiB, got M bytes".
   InputFile(const std::string& path, const std::string& kind, std::uint64_t maxBytes = 0);
   ~InputFile();
   InputFile(InputFile&& other) noexcept;
