@@ -57,8 +57,10 @@ CheckerComparison compareCheckers(const CheckerComparisonRequest& request) {
   // The grid is cached in the output folder, never beside the problem (maps/ stays clean).
   PlanningOptions options = request.options;
   out.spec = cspaceGrid(problem.bounds, options.grid);
-  if (options.gridCache.empty())
+  if (options.gridCache.empty()) {  // named after the inputs, so a mismatch means stale
     options.gridCache = defaultGridCache((fs::path(request.outDir) / stem).string() + ".cfg", out.spec);
+    options.staleGrid = StaleGrid::Rebuild;
+  }
   options.checker = CheckerKind::Grid;
   PlanningContext grid = makePlanningContext(problem, options);
   out.gridBuildSeconds = gridBuildSeconds(grid);
@@ -67,6 +69,7 @@ CheckerComparison compareCheckers(const CheckerComparisonRequest& request) {
   const Problem& p = grid.problem;
   volatile std::uint8_t sink = 0;
   for (std::size_t i = 0; i < grid.grid->classBytes(); i += 4096) sink = sink + grid.grid->classData()[i];
+  out.spec = grid.grid->spec();  // a user's grid of other options may have been used as it is
   out.gridPath = grid.gridPath;
   out.gridRebuilt = grid.gridRebuilt;
   out.gridLoadSeconds = grid.gridSeconds;

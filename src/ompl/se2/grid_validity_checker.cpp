@@ -4,11 +4,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
 
+#include "core/detail/output_file.hpp"
 #include "ompl/se2/detail/se2_bounds.hpp"
 
 namespace dmg {
@@ -109,10 +111,21 @@ void GridValidityChecker::resetCounts() {
   exact_answers_.store(0, std::memory_order_relaxed);
 }
 
+namespace {
+
+/// Whether the grid's cells cover the x–y box (centres ± cell/2, as GridSpec::containsXY).
+bool coversBounds(const GridSpec& g, const Box2& b) {
+  const double h = g.cell;
+  return g.originX - h / 2 <= b.minX && g.originX + (g.nx - 0.5) * h >= b.maxX &&
+         g.originY - h / 2 <= b.minY && g.originY + (g.ny - 0.5) * h >= b.maxY;
+}
+
+}  // namespace
+
 std::shared_ptr<const OverlapGrid> loadOrBuildGrid(const std::string& path, const World& world,
                                                    const Robot& robot, const Box2& bounds,
                                                    const CspaceOptions& options, bool* rebuilt,
-                                                   std::string* reason) {
+                                                   std::string* reason, StaleGrid stale) {
   const GridSpec wanted = cspaceGrid(bounds, options);
   std::string why = "no cached grid";
   if (std::filesystem::exists(path)) {
@@ -131,16 +144,38 @@ std::shared_ptr<const OverlapGrid> loadOrBuildGrid(const std::string& path, cons
       throw std::runtime_error("grid cache '" + path + "': not a dmg grid file (it begins '" + shown +
                                "'); refusing to replace it: choose another grid path");
     }
+    std::optional<OverlapGrid> cached;
     try {
-      OverlapGrid cached = loadOverlapGrid(path, {true, geometryDigest(world.obstacles), geometryDigest(robot.shape)});
-      if (cached.spec() == wanted) {
+      cached.emplace(loadOverlapGrid(path));  // checksums and version; the inputs are compared below
+    } catch (const std::exception& e) {
+      why = e.what();  // unreadable (cut short, corrupt, an older version): nothing usable is lost
+    }
+    if (cached) {
+      const bool sameInputs = cached->info().worldDigest == geometryDigest(world.obstacles) &&
+                              cached->info().robotDigest == geometryDigest(robot.shape);
+      if (sameInputs && cached->spec() == wanted) {
         if (rebuilt) *rebuilt = false;
         if (reason) *reason = "cached";
-        return std::make_shared<const OverlapGrid>(std::move(cached));
+        return std::make_shared<const OverlapGrid>(std::move(*cached));
       }
-      why = "cached grid is " + cached.spec().describe() + ", wanted " + wanted.describe();
-    } catch (const std::exception& e) {
-      why = e.what();
+      // A user's grid of these inputs at another cell or N is as sound as the one asked for
+      // (every class is proven for its own spec), so it is used rather than replaced.
+      if (stale == StaleGrid::Refuse && sameInputs && coversBounds(cached->spec(), bounds)) {
+        if (rebuilt) *rebuilt = false;
+        if (reason) *reason = "cached, built as " + cached->spec().describe() + " (the options ask " +
+                              wanted.describe() + "; --force rebuilds it)";
+        if (!detail::outputForced()) return std::make_shared<const OverlapGrid>(std::move(*cached));
+      }
+      const std::string what = "cached grid '" + path + "' ";
+      why = !sameInputs ? what + "was built for another " +
+                              (cached->info().worldDigest != geometryDigest(world.obstacles) ? "map" : "robot")
+                        : !coversBounds(cached->spec(), bounds)
+                            ? what + cached->spec().describe() + " does not cover the volume"
+                            : what + "is " + cached->spec().describe() + ", wanted " + wanted.describe();
+      if (stale == StaleGrid::Refuse && !detail::outputForced())
+        throw std::runtime_error(why + " (asked: " + world.source + " with " + robot.source +
+                                 "); refusing to replace a grid at a path you chose: choose another grid "
+                                 "path, or --force to rebuild it there");
     }
   }
   auto grid = std::make_shared<const OverlapGrid>(buildOverlapGrid(world, robot, bounds, options));

@@ -27,6 +27,7 @@
 #include <ompl/geometric/planners/rrt/pRRT.h>
 #include <ompl/geometric/planners/sbl/SBL.h>
 
+#include "dmg/core/planning_limits.hpp"
 #include "dmg/ompl/se2/motion_validation.hpp"
 #include "dmg/ompl/se2/state_spaces.hpp"
 #include "dmg/io/world_image.hpp"
@@ -116,14 +117,15 @@ PlanningContext makePlanningContext(Problem problem, const PlanningOptions& opti
   if (options.checker == CheckerKind::Grid) {
     c.gridPath = options.gridCache.empty() ? defaultGridCache(p.source, spec) : options.gridCache;
     const auto start = std::chrono::steady_clock::now();
-    c.grid = loadOrBuildGrid(c.gridPath, p.world, p.robot, p.bounds, options.grid, &c.gridRebuilt, &c.gridReason);
+    c.grid = loadOrBuildGrid(c.gridPath, p.world, p.robot, p.bounds, options.grid, &c.gridRebuilt, &c.gridReason,
+                             options.gridCache.empty() ? StaleGrid::Rebuild : options.staleGrid);
     c.gridSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     c.gridChecker = std::make_shared<GridValidityChecker>(si, c.grid, p.world, p.robot, options.checkerOptions);
     c.setup->setStateValidityChecker(c.gridChecker);
     // Every placement along a motion is proven free (motion_validation.hpp), at any cell.
     useSweptMotionValidation(*si, c.gridChecker);
     // The resolution then only sets how densely PathGeometric::interpolate() samples paths.
-    si->setStateValidityCheckingResolution(segmentFractionForCell(*space, spec.cell, maxRadius(p.robot.shape)));
+    si->setStateValidityCheckingResolution(segmentFractionForCell(*space, c.grid->spec().cell, maxRadius(p.robot.shape)));
   } else {
     c.fclChecker = std::make_shared<FclValidityChecker>(si, FclCollisionChecker(p.world.obstacles, p.robot.shape));
     c.setup->setStateValidityChecker(c.fclChecker);
@@ -221,6 +223,7 @@ void checkStartAndGoal(const Problem& problem) {
 
 PlanOutcome solvePlan(PlanningContext& context, const std::string& plannerName, double runtime,
                       bool simplify) {
+  requirePlanningSeconds(runtime, "runtime");  // OMPL's deadline overflows beyond the maximum
   checkStartAndGoal(context);
   PlanOutcome out;
   out.planner = plannerName;

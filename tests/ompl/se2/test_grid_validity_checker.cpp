@@ -23,6 +23,7 @@
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
 
+#include "core/detail/output_file.hpp"
 #include "dmg/cspace/cspace.hpp"
 #include "dmg/ompl/se2/fcl_world.hpp"
 #include "dmg/ompl/se2/grid_validity_checker.hpp"
@@ -161,6 +162,55 @@ TEST(GridValidityChecker, LoadOrBuildRebuildsAStaleCache) {
   EXPECT_TRUE(rebuilt);
   EXPECT_NE(reason.find("wanted"), std::string::npos) << reason;
   EXPECT_EQ(d->spec().orientations, 24);
+}
+
+// A path the user chose (plan/check --grid) may hold their only copy of another map's grid:
+// it is refused, never replaced, unless forced; a grid of the same inputs at another cell or
+// N that covers the bounds is used as it is.
+TEST(GridValidityChecker, AUsersGridIsNeverReplacedWithoutForce) {
+  const std::string dir = dmg::test::testDir("dmg_gvc_user_");
+  const std::string path = dir + "mine.dmgc";
+  const auto refuse = dmg::StaleGrid::Refuse;
+  bool rebuilt = false;
+  std::string reason;
+  dmg::loadOrBuildGrid(path, worldA(), robotL(), kBounds, smallOptions(), &rebuilt, &reason, refuse);
+  EXPECT_TRUE(rebuilt) << "an absent file is built";
+  const auto bytesOf = [&] {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  const std::string mine = bytesOf();
+
+  // Another map, another robot, a grid not covering the bounds: refused, file unchanged.
+  expectThrowNaming<std::runtime_error>(
+      [&] { dmg::loadOrBuildGrid(path, worldB(), robotL(), kBounds, smallOptions(), &rebuilt, &reason, refuse); },
+      {path, "another map", "--force", "worldB.yaml"});
+  expectThrowNaming<std::runtime_error>(
+      [&] { dmg::loadOrBuildGrid(path, worldA(), robotComb(), kBounds, smallOptions(), &rebuilt, &reason, refuse); },
+      {path, "another robot", "--force"});
+  const dmg::Box2 wider{0, 0, 12, 10};
+  expectThrowNaming<std::runtime_error>(
+      [&] { dmg::loadOrBuildGrid(path, worldA(), robotL(), wider, smallOptions(), &rebuilt, &reason, refuse); },
+      {path, "does not cover the volume"});
+  EXPECT_EQ(bytesOf(), mine);
+
+  // The same inputs with other options: the user's grid is used, and the reason says so.
+  dmg::CspaceOptions o = smallOptions();
+  o.orientations = 24;
+  auto used = dmg::loadOrBuildGrid(path, worldA(), robotL(), kBounds, o, &rebuilt, &reason, refuse);
+  EXPECT_FALSE(rebuilt) << reason;
+  EXPECT_NE(reason.find("the options ask"), std::string::npos) << reason;
+  EXPECT_EQ(used->spec(), gridA()->spec());
+  EXPECT_TRUE(sameClasses(*used, *gridA()));
+  EXPECT_EQ(bytesOf(), mine);
+
+  // --force: rebuilt for what was asked.
+  dmg::detail::setOutputForce(true);
+  auto b = dmg::loadOrBuildGrid(path, worldB(), robotL(), kBounds, smallOptions(), &rebuilt, &reason, refuse);
+  dmg::detail::setOutputForce(false);
+  EXPECT_TRUE(rebuilt);
+  EXPECT_EQ(b->info().worldDigest, dmg::geometryDigest(worldB().obstacles));
+  EXPECT_NE(bytesOf(), mine);
 }
 
 TEST(GridValidityChecker, ACorruptedCacheIsRebuiltNotTrusted) {

@@ -107,13 +107,29 @@ class GridValidityChecker : public ::ompl::base::StateValidityChecker {
   mutable std::atomic<std::uint64_t> exact_answers_{0};
 };
 
+/// What loadOrBuildGrid does with a readable grid at its path that was built for another map
+/// or robot, or with other options.
+enum class StaleGrid {
+  /// A cache dmg named after the inputs and options (defaultGridCache): it is stale, and
+  /// rebuilt in place.
+  Rebuild,
+  /// A path the user chose: the file may be their only copy of another map's grid. A grid of
+  /// the same map and robot built with another cell or N that covers the bounds is used as it
+  /// is (every class is proven for its own spec); anything else is refused, naming why,
+  /// unless --force (detail::outputForced) asks for a rebuild.
+  Refuse,
+};
+
 /// Loads the grid cached at `path` if it exists and was built from these inputs with these
-/// options' cell and orientations; otherwise builds it (progress on a TTY) and saves it there.
-/// `rebuilt` tells which happened. A corrupt or stale file is rebuilt, never trusted.
+/// options' cell and orientations (or, with StaleGrid::Refuse, any cell and N covering the
+/// bounds); otherwise builds it (progress on a TTY) and saves it there. `rebuilt` and `reason`
+/// tell which happened and why. A file that is not a grid is refused, never replaced; a grid
+/// file that cannot be read (cut short, corrupt, an older version) is rebuilt, never trusted.
 std::shared_ptr<const OverlapGrid> loadOrBuildGrid(const std::string& path, const World& world,
                                                    const Robot& robot, const Box2& bounds,
                                                    const CspaceOptions& options,
                                                    bool* rebuilt = nullptr,
-                                                   std::string* reason = nullptr);
+                                                   std::string* reason = nullptr,
+                                                   StaleGrid stale = StaleGrid::Rebuild);
 
 }  // namespace dmg

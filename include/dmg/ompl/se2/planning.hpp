@@ -44,6 +44,10 @@ struct PlanningOptions {
   GridCheckerOptions checkerOptions;  ///< the grid checker's band check and clearance reach
   CspaceOptions grid = planningGridOptions();
   std::string gridCache;          ///< "" = beside the problem file (see above)
+  /// For a gridCache that is set: Refuse (the default) when the user named it, Rebuild when
+  /// the caller named it after the inputs as defaultGridCache does. The default cache beside
+  /// the problem is always Rebuild.
+  StaleGrid staleGrid = StaleGrid::Refuse;
 };
 
 /// The OMPL planners `--planner` accepts (lower case): rrtconnect, rrt, rrtstar, prm,
