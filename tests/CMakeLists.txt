@@ -70,7 +70,10 @@ dmg_add_test(io/test_workspace_files)
 dmg_add_test(io/test_angle_wrap)
 # Hostile inputs (tests/data/hostile): clear errors, never a crash, hang or wrong answer.
 dmg_add_test(io/test_hostile_inputs CLI)
+# COLLADA scene graphs: <instance_node> cycles, references to nothing, exponential fan-outs.
+dmg_add_test(io/test_collada_instances)
 dmg_add_test(io/test_output_rule CLI)  # the one rule for every file dmg writes
+dmg_add_test(io/test_output_rule_concurrency)  # N writers of one path: the lock, the claims, the last rename
 dmg_add_test(io/test_input_files)  # the one rule for every file dmg reads
 
 # arm
@@ -127,3 +130,4 @@ dmg_add_test(cli/test_bench_cli CLI)
 dmg_add_test(cli/test_plan_arm_cli CLI)
 # θ + 2πk: one answer from check, query, plan, ik and plan-arm; NaN and ±inf named
 dmg_add_test(cli/test_angle_cli CLI)
+dmg_add_test(cli/test_hostile_cli CLI)

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <set>
 #include <pugixml.hpp>
 #include <stdexcept>
 #include <string>
@@ -45,11 +46,345 @@ struct Values {
   std::size_t count = 0;               // tokens of any kind
 };
 
+std::uint64_t saturatingAdd(std::uint64_t a, std::uint64_t b) {
+  return a > std::numeric_limits<std::uint64_t>::max() - b ? std::numeric_limits<std::uint64_t>::max()
+                                                           : a + b;
+}
+
+std::uint64_t saturatingMul(std::uint64_t a, std::uint64_t b) {
+  if (a == 0 || b == 0) return 0;
+  return a > std::numeric_limits<std::uint64_t>::max() / b ? std::numeric_limits<std::uint64_t>::max()
+                                                           : a * b;
+}
+
+/// The line (1-based) holding byte `offset`, from the offsets where lines start.
+std::size_t lineAt(const std::vector<std::size_t>& lineStarts, std::ptrdiff_t offset) {
+  const auto at = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, offset));
+  return static_cast<std::size_t>(std::upper_bound(lineStarts.begin(), lineStarts.end(), at) -
+                                  lineStarts.begin() + 1);
+}
+
+/// What a <controller>'s <skin> or <morph> reads: a geometry or another controller.
+struct ControllerSource {
+  std::string id;          // what its <skin> / <morph> source names
+  pugi::xml_node element;  // the <controller>
+};
+
 /// One <source>'s accessor: how many elements it offers.
 struct Accessor {
   std::string array;  // the id of the array it reads
   std::uint64_t count = 0, offset = 0, stride = 1;
   pugi::xml_node node;
+};
+
+/// The scene graph as Assimp's ColladaLoader builds it (collada_check.hpp says what is refused
+/// and why), resolved and counted without expanding it: the expanded tree may be exponential
+/// in the file.
+///
+/// Assimp's rules, read from its ColladaParser / ColladaLoader: every <visual_scene> and every
+/// <node> directly in <library_nodes> goes into one node library under its id (a later one
+/// replaces an earlier one with the same id); <node>s nest as children; <scene>'s
+/// <instance_visual_scene url="#id"> picks the root from that library as it stands when
+/// <scene> is read; an <instance_node url="#id"> adds, as a further child, the library node
+/// `id` or else the first node in a pre-order walk of the root's own children (instances not
+/// followed) whose id or name is `id`; <instance_geometry> / <instance_controller> place the
+/// geometry `id`, or the geometry a chain of controllers (<skin> / <morph> source) ends at.
+class SceneGraph {
+ public:
+  SceneGraph(const std::string& path, const std::vector<std::size_t>& lineStarts,
+             const pugi::xml_document& doc, const std::map<std::string, std::uint64_t>& geometryFaces,
+             const std::map<std::string, ControllerSource>& controllers)
+      : path_(path), lineStarts_(lineStarts), doc_(doc), geometryFaces_(geometryFaces),
+        controllers_(controllers) {}
+
+  void check() {
+    for (pugi::xml_node lib = doc_.document_element().first_child(); lib; lib = lib.next_sibling())
+      if (localName(lib) == "library_geometries")
+        for (pugi::xml_node g = lib.first_child(); g; g = g.next_sibling())
+          if (localName(g) == "geometry") geometries_.insert(g.attribute("id").value());
+    for (const auto& entry : controllers_) (void)endOfControllers(entry.first);
+    read();
+    resolveInstances();
+    refuseCycles();
+    countInstances();
+  }
+
+ private:
+  static constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+
+  struct Node {
+    pugi::xml_node element;  // <node> or <visual_scene>
+    std::string id, name;    // as Assimp keeps them (a <visual_scene> without a name is "Scene")
+    std::vector<std::size_t> children;      // the <node>s inside it
+    std::vector<pugi::xml_node> instances;  // its <instance_node>s, in order
+    std::vector<std::size_t> edges;         // children, then the nodes instanced
+    std::uint64_t faces = 0;                // of the geometries it places itself
+  };
+
+  // ---- messages ---------------------------------------------------------------------------
+
+  /// `<node id="a" name="b"> (line 7)`: what identifies the element.
+  std::string label(const pugi::xml_node& n) const {
+    std::string s = "<" + localName(n);
+    for (const char* attribute : {"id", "name", "url"})
+      if (const pugi::xml_attribute a = n.attribute(attribute))
+        s += " " + std::string(attribute) + "=\"" + a.value() + "\"";
+    return s + "> (line " + std::to_string(lineAt(lineStarts_, n.offset_debug())) + ")";
+  }
+
+  [[noreturn]] void fail(const pugi::xml_node& n, const std::string& what) const {
+    throw std::runtime_error(path_ + ": " + label(n) + ": " + what);
+  }
+
+  // ---- reading ----------------------------------------------------------------------------
+
+  /// Where a chain of controllers starting at `id` ends (an id that is not a controller).
+  std::string endOfControllers(std::string id) const {
+    std::vector<std::string> chain;
+    for (auto c = controllers_.find(id); c != controllers_.end(); c = controllers_.find(id)) {
+      if (std::find(chain.begin(), chain.end(), id) != chain.end()) {
+        std::string cycle;
+        for (const std::string& link : chain) cycle += "'" + link + "' -> ";
+        fail(c->second.element, "controllers read each other in a cycle (" + cycle + "'" + id +
+                                    "'): expected a chain ending at a <geometry> (Assimp follows "
+                                    "it forever)");
+      }
+      chain.push_back(id);
+      id = c->second.id;
+    }
+    return id;
+  }
+
+  /// The faces of the geometry an <instance_geometry> / <instance_controller> places.
+  std::uint64_t placedFaces(const pugi::xml_node& instance) const {
+    const std::string url = instance.attribute("url").value();
+    if (url.size() < 2 || url[0] != '#')
+      fail(instance, "attribute 'url': expected '#id' of a <geometry> or <controller> in this "
+                     "file, got '" + url + "'");
+    // Assimp looks the id up as a geometry first, then as a controller.
+    const std::string id = geometries_.count(url.substr(1)) ? url.substr(1)
+                                                             : endOfControllers(url.substr(1));
+    if (geometries_.count(id) == 0)
+      fail(instance, "'#" + id + "' names no <geometry> (nor a <controller> reading one) in this "
+                     "file; Assimp would leave it out");
+    const auto faces = geometryFaces_.find(id);
+    return faces == geometryFaces_.end() ? 0 : faces->second;
+  }
+
+  /// Adds the node (a <visual_scene> or <node>) with everything nested in it.
+  std::size_t addNode(const pugi::xml_node& element, std::string name) {
+    Node node;
+    node.element = element;
+    node.id = element.attribute("id").value();
+    node.name = std::move(name);
+    nodes_.push_back(std::move(node));
+    const std::size_t index = nodes_.size() - 1;
+    // Iteratively, as everywhere here.
+    std::vector<std::size_t> stack{index};
+    while (!stack.empty()) {
+      const std::size_t at = stack.back();
+      stack.pop_back();
+      for (pugi::xml_node c = nodes_[at].element.first_child(); c; c = c.next_sibling()) {
+        if (c.type() != pugi::node_element) continue;
+        const std::string what = localName(c);
+        if (what == "node") {
+          Node child;
+          child.element = c;
+          child.id = c.attribute("id").value();
+          child.name = c.attribute("name").value();
+          nodes_.push_back(std::move(child));
+          nodes_[at].children.push_back(nodes_.size() - 1);
+          stack.push_back(nodes_.size() - 1);
+        } else if (what == "instance_node") {
+          nodes_[at].instances.push_back(c);
+        } else if (what == "instance_geometry" || what == "instance_controller") {
+          nodes_[at].faces = saturatingAdd(nodes_[at].faces, placedFaces(c));
+        }
+      }
+    }
+    return index;
+  }
+
+  void read() {
+    for (pugi::xml_node lib = doc_.document_element().first_child(); lib; lib = lib.next_sibling()) {
+      const std::string what = localName(lib);
+      if (what == "library_visual_scenes")
+        for (pugi::xml_node v = lib.first_child(); v; v = v.next_sibling())
+          if (localName(v) == "visual_scene") {
+            const pugi::xml_attribute name = v.attribute("name");
+            const std::size_t at = addNode(v, name ? name.value() : "Scene");
+            library_[nodes_[at].id] = at;
+          }
+      if (what == "library_nodes")
+        for (pugi::xml_node n = lib.first_child(); n; n = n.next_sibling())
+          if (localName(n) == "node") {
+            const std::size_t at = addNode(n, n.attribute("name").value());
+            library_[nodes_[at].id] = at;
+          }
+      if (what == "scene") scene(lib);
+    }
+    if (root_ == kNone)
+      throw std::runtime_error(path_ +
+                               ": <scene>: missing; expected <scene><instance_visual_scene "
+                               "url=\"#id\"/></scene> after the <visual_scene> it names");
+  }
+
+  void scene(const pugi::xml_node& scene) {
+    for (pugi::xml_node i = scene.first_child(); i; i = i.next_sibling()) {
+      if (localName(i) != "instance_visual_scene") continue;
+      if (root_ != kNone) fail(i, "expected one <instance_visual_scene> in <scene>, got another");
+      const std::string url = i.attribute("url").value();
+      const auto found =
+          !url.empty() && url[0] == '#' ? library_.find(url.substr(1)) : library_.end();
+      if (found == library_.end())
+        fail(i, "attribute 'url': expected '#id' of a <visual_scene> defined before <scene>, got '" +
+                    url + "'");
+      root_ = found->second;
+    }
+  }
+
+  // ---- resolving --------------------------------------------------------------------------
+
+  void resolveInstances() {
+    // Assimp's fallback search, FindNode: pre-order from the root over nested nodes, the first
+    // node whose name or id matches. A map of first matches gives the same answer in O(log n).
+    std::map<std::string, std::size_t> firstMatch;
+    std::vector<std::size_t> stack{root_};
+    while (!stack.empty()) {
+      const std::size_t at = stack.back();
+      stack.pop_back();
+      firstMatch.try_emplace(nodes_[at].name, at);
+      firstMatch.try_emplace(nodes_[at].id, at);
+      const auto& children = nodes_[at].children;
+      for (auto c = children.rbegin(); c != children.rend(); ++c) stack.push_back(*c);
+    }
+    for (Node& node : nodes_) {
+      node.edges = node.children;
+      for (const pugi::xml_node& instance : node.instances) {
+        const pugi::xml_attribute url = instance.attribute("url");
+        const std::string value = url.value();
+        // Assimp skips these with a log line: the geometry would silently be missing.
+        if (!url || value.empty() || value[0] != '#')
+          fail(instance, "attribute 'url': expected '#id' of a <node> in this file, got " +
+                             (url ? "'" + value + "'" : std::string("none")));
+        const std::string id = value.substr(1);
+        auto found = library_.find(id);
+        if (found == library_.end()) found = firstMatch.find(id);
+        if (found == firstMatch.end())
+          fail(instance, "'#" + id + "' names no <node> (by id in <library_nodes> or "
+                         "<library_visual_scenes>, by id or name in the scene)");
+        node.edges.push_back(found->second);
+      }
+    }
+  }
+
+  /// Depth-first over every node, iteratively: an edge back into the path is a cycle, which
+  /// Assimp would expand forever.
+  void refuseCycles() const {
+    enum : unsigned char { kNew, kOnPath, kDone };
+    std::vector<unsigned char> state(nodes_.size(), kNew);
+    std::vector<std::pair<std::size_t, std::size_t>> path;  // node, next edge
+    for (std::size_t start = 0; start < nodes_.size(); ++start) {
+      if (state[start] != kNew) continue;
+      path.emplace_back(start, 0);
+      state[start] = kOnPath;
+      while (!path.empty()) {
+        auto& [at, next] = path.back();
+        if (next == nodes_[at].edges.size()) {
+          state[at] = kDone;
+          path.pop_back();
+          continue;
+        }
+        const std::size_t to = nodes_[at].edges[next++];
+        if (state[to] == kOnPath) cycle(path, to);
+        if (state[to] == kNew) {
+          state[to] = kOnPath;
+          path.emplace_back(to, 0);
+        }
+      }
+    }
+  }
+
+  [[noreturn]] void cycle(const std::vector<std::pair<std::size_t, std::size_t>>& path,
+                          std::size_t to) const {
+    std::size_t from = 0;
+    while (path[from].first != to) ++from;
+    std::string chain;
+    for (std::size_t i = from; i < path.size(); ++i) {
+      const std::size_t at = path[i].first;
+      // The edge taken from `at` (next was advanced past it): a nested node or an instance.
+      const std::size_t taken = path[i].second - 1;
+      chain += label(nodes_[at].element) +
+               (taken < nodes_[at].children.size() ? " contains " : " instances ");
+    }
+    chain += label(nodes_[to].element);
+    throw std::runtime_error(path_ + ": <instance_node> cycle: " + chain +
+                             ": expected an acyclic scene graph (Assimp would expand it forever)");
+  }
+
+  // ---- counting ---------------------------------------------------------------------------
+
+  /// Instances by dynamic programming over the (now acyclic) graph from the root: a node is
+  /// reached by the sum of its parents' paths, and places its faces once per path.
+  void countInstances() const {
+    // Reverse post-order of a depth-first walk from the root: every node after its parents.
+    std::vector<std::size_t> order;
+    std::vector<bool> seen(nodes_.size(), false);
+    std::vector<std::pair<std::size_t, std::size_t>> path{{root_, 0}};
+    seen[root_] = true;
+    while (!path.empty()) {
+      auto& [at, next] = path.back();
+      if (next == nodes_[at].edges.size()) {
+        order.push_back(at);
+        path.pop_back();
+        continue;
+      }
+      const std::size_t to = nodes_[at].edges[next++];
+      if (!seen[to]) {
+        seen[to] = true;
+        path.emplace_back(to, 0);
+      }
+    }
+    std::reverse(order.begin(), order.end());
+
+    std::vector<std::uint64_t> paths(nodes_.size(), 0);
+    std::vector<std::size_t> depth(nodes_.size(), 0);
+    paths[root_] = 1;
+    std::uint64_t instances = 0, faces = 0;
+    for (const std::size_t at : order) {
+      if (depth[at] > static_cast<std::size_t>(kMaxDepth))
+        fail(nodes_[at].element,
+             "expected the node tree Assimp builds (nested nodes and <instance_node>s) at most " +
+                 std::to_string(kMaxDepth) + " deep, got this node at depth " +
+                 std::to_string(depth[at]));
+      instances = saturatingAdd(instances, paths[at]);
+      faces = saturatingAdd(faces, saturatingMul(paths[at], nodes_[at].faces));
+      for (const std::size_t to : nodes_[at].edges) {
+        paths[to] = saturatingAdd(paths[to], paths[at]);
+        depth[to] = std::max(depth[to], depth[at] + 1);
+      }
+    }
+    const auto count = [](std::uint64_t n) {
+      return n == std::numeric_limits<std::uint64_t>::max() ? "over 1.8e19" : std::to_string(n);
+    };
+    if (instances > kMaxColladaNodeInstances || faces > kMaxColladaFaces)
+      throw std::runtime_error(
+          path_ + ": the scene (" + label(nodes_[root_].element) + ") would build " +
+          count(instances) + " nodes holding " + count(faces) +
+          " triangles and line segments, every <instance_node> expanded; expected at most " +
+          std::to_string(kMaxColladaNodeInstances) + " nodes (kMaxColladaNodeInstances) and " +
+          std::to_string(kMaxColladaFaces) + " faces (kMaxColladaFaces, collada_check.hpp)");
+  }
+
+  const std::string& path_;
+  const std::vector<std::size_t>& lineStarts_;
+  const pugi::xml_document& doc_;
+  const std::map<std::string, std::uint64_t>& geometryFaces_;
+  const std::map<std::string, ControllerSource>& controllers_;
+  std::set<std::string> geometries_;
+  std::vector<Node> nodes_;
+  std::map<std::string, std::size_t> library_;  // Assimp's node library: id → node
+  std::size_t root_ = kNone;
 };
 
 class Checker {
@@ -95,19 +430,22 @@ class Checker {
     forEach(root, [&](const pugi::xml_node& n) {
       const std::string name = localName(n);
       if (name == "triangles" || name == "polylist" || name == "polygons" || name == "lines" ||
-          name == "linestrips" || name == "trifans" || name == "tristrips")
-        primitives(n, name);
+          name == "linestrips" || name == "trifans" || name == "tristrips") {
+        const std::uint64_t faces = primitives(n, name);
+        // Assimp's mesh library is keyed by the <geometry> id (the primitives' grandparent).
+        const pugi::xml_node geometry = n.parent().parent();
+        if (const char* id = geometry.attribute("id").value(); *id)
+          geometryFaces_[id] = saturatingAdd(geometryFaces_[id], faces);
+      }
+      if (name == "controller") controller(n);
     });
+    SceneGraph(path_, lineStarts_, doc_, geometryFaces_, controllers_).check();
   }
 
  private:
   // ---- messages ---------------------------------------------------------------------------
 
-  std::size_t lineOf(std::ptrdiff_t offset) const {
-    const auto at = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, offset));
-    return static_cast<std::size_t>(std::upper_bound(lineStarts_.begin(), lineStarts_.end(), at) -
-                                    lineStarts_.begin() + 1);
-  }
+  std::size_t lineOf(std::ptrdiff_t offset) const { return lineAt(lineStarts_, offset); }
 
   /// "<p> (line 9) of <triangles> in <geometry id="g">": the element, its id or line, and
   /// the nearest ancestor with an id.
@@ -357,7 +695,18 @@ class Checker {
     return s == sources_.end() ? 0 : s->second.count;
   }
 
-  void primitives(const pugi::xml_node& n, const std::string& name) const {
+  /// <controller id> → the id its <skin> or <morph> reads (a geometry or another controller).
+  void controller(const pugi::xml_node& n) {
+    const char* id = n.attribute("id").value();
+    if (!*id) return;
+    for (const char* child : {"skin", "morph"})
+      if (const pugi::xml_node c = n.child(child)) controllers_[id] = {reference(c, "source"), n};
+  }
+
+  /// Checks the primitives element and returns the faces Assimp makes of it: triangles after
+  /// aiProcess_Triangulate (a polygon, fan or strip of v vertices gives v − 2) and line
+  /// segments (a strip of v vertices gives v − 1), counted from the indices given.
+  std::uint64_t primitives(const pugi::xml_node& n, const std::string& name) const {
     const std::uint64_t count = attributeCount(n, "count", 0);
     // Per index offset: the fewest elements any input at that offset may index (0: unknown).
     std::uint64_t stride = 1;
@@ -378,6 +727,7 @@ class Checker {
     }
 
     std::uint64_t vertices = 0;  // per <p>, where the element type fixes it
+    std::uint64_t faces = 0;
     if (name == "triangles") vertices = 3 * count;
     if (name == "polylist") {
       const pugi::xml_node vc = n.child("vcount");
@@ -387,13 +737,22 @@ class Checker {
                               " polygon sizes (the polylist's "
                               "'count'), got " +
                               std::to_string(v.count));
-      for (std::uint64_t k : v.indices) vertices += k;
+      for (std::uint64_t k : v.indices) {
+        vertices += k;
+        faces += k > 2 ? k - 2 : 0;
+      }
     }
 
     std::uint64_t indices = 0;
     auto checkP = [&](const pugi::xml_node& p) {
       const Values v = values(p, TokenKind::Index);
       indices += v.count;
+      const std::uint64_t corners = v.count / stride;
+      if (name == "triangles") faces += corners / 3;
+      if (name == "lines") faces += corners / 2;
+      if (name == "polygons" || name == "trifans" || name == "tristrips")
+        faces += corners > 2 ? corners - 2 : 0;
+      if (name == "linestrips") faces += corners > 1 ? corners - 1 : 0;
       if (vertices > 0 && v.count != vertices * stride)
         fail(p, "expected " + std::to_string(vertices) + " vertices of " + std::to_string(stride) +
                     " indices each (" + std::to_string(vertices * stride) + " values, from <" +
@@ -421,6 +780,7 @@ class Checker {
     if (name == "lines" && count > indices)
       fail(n, "attribute 'count': expected at most one line per index given (" +
                   std::to_string(indices) + "), got " + std::to_string(count));
+    return faces;
   }
 
   const std::string& path_;
@@ -430,6 +790,8 @@ class Checker {
   std::map<std::string, std::uint64_t> arrays_;       // array id → values
   std::map<std::string, Accessor> sources_;           // source id → its accessor
   std::map<std::string, std::string> vertexSources_;  // vertices id → POSITION source id
+  std::map<std::string, std::uint64_t> geometryFaces_;  // geometry id → faces (primitives())
+  std::map<std::string, ControllerSource> controllers_;  // controller id → what it reads
 };
 
 }  // namespace

@@ -26,10 +26,25 @@
 //   - an index in <p> at or above the element count of the source its input reads, where
 //     the source resolves within the file (VERTEX through <vertices> to POSITION);
 //   - node transforms (<matrix> 16, <translate> / <scale> 3, <rotate> 4, <lookat> 9,
-//     <skew> 7 values) that are not that many finite numbers; <unit meter> not finite > 0.
+//     <skew> 7 values) that are not that many finite numbers; <unit meter> not finite > 0;
+//   - a scene graph Assimp cannot build (collada_check.cpp's SceneGraph resolves it by
+//     Assimp's own rules, without expanding it): an <instance_node> cycle (a node instancing
+//     itself, or nodes instancing each other, through <library_nodes> or not), which Assimp
+//     5.2 expands by recursion until the stack overflows (SIGSEGV); an <instance_node>,
+//     <instance_geometry> or <instance_controller> whose url names nothing in the file
+//     (Assimp logs it and leaves the part out: a silently smaller shape); controllers that
+//     read each other in a cycle (Assimp follows the chain forever); no
+//     <scene><instance_visual_scene> naming a visual scene defined before it, or two;
+//   - a node tree deeper than 256 once instances are expanded (Assimp builds it, and we walk
+//     it, recursively), more nodes than kMaxColladaNodeInstances or more faces than
+//     kMaxColladaFaces once every instance is counted. The counts are paths through the
+//     graph, summed by dynamic programming over it in saturating 64-bit arithmetic: a 3 KB
+//     file whose node k instances node k + 1 twice, 26 levels deep, means 2^26 instances
+//     (Assimp reached 8 GB, then std::bad_alloc); we refuse it in milliseconds.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 namespace dmg::detail {
@@ -37,6 +52,17 @@ namespace dmg::detail {
 /// The largest COLLADA file we read: OMPL.app's meshes are below 1 MiB, and the checked DOM
 /// costs a few times the file.
 constexpr std::size_t kMaxColladaBytes = std::size_t{64} << 20;
+
+/// The most nodes the scene may build, every <instance_node> expanded. Assimp makes one aiNode
+/// of 1144 bytes (sizeof, Assimp 5.2.5) plus its child and mesh arrays per instance, so the
+/// limit bounds that tree near 160 MB; OMPL.app's meshes have a few nodes.
+constexpr std::uint64_t kMaxColladaNodeInstances = std::uint64_t{1} << 17;
+
+/// The most faces (triangles after triangulation, and line segments) the scene may hold, every
+/// instance counted: each instance is copied and projected, and a world's triangles all go
+/// into one polygon union. Measured peak memory of `dmg cspace` on flat soups (docs/formats.md,
+/// "COLLADA limits"): PLACEHOLDER.
+constexpr std::uint64_t kMaxColladaFaces = 4'000'000;
 
 /// Throws std::runtime_error naming `path`, the element (its id or line) and what was
 /// expected when the file breaks one of the rules above; returns when Assimp may read it.
