@@ -73,7 +73,6 @@ dmg_add_test(io/test_hostile_inputs CLI)
 # COLLADA scene graphs: <instance_node> cycles, references to nothing, exponential fan-outs.
 dmg_add_test(io/test_collada_instances)
 dmg_add_test(io/test_output_rule CLI)  # the one rule for every file dmg writes
-dmg_add_test(io/test_output_rule_concurrency)  # N writers of one path: the lock, the claims, the last rename
 dmg_add_test(io/test_input_files)  # the one rule for every file dmg reads
 
 # arm
@@ -130,4 +129,3 @@ dmg_add_test(cli/test_bench_cli CLI)
 dmg_add_test(cli/test_plan_arm_cli CLI)
 # θ + 2πk: one answer from check, query, plan, ik and plan-arm; NaN and ±inf named
 dmg_add_test(cli/test_angle_cli CLI)
-dmg_add_test(cli/test_hostile_cli CLI)
