@@ -7,18 +7,26 @@
 // '#' after whitespace inside a value starts a trailing comment. In [problem] and [benchmark]
 // a key may appear once; [planner] keeps every line in file order, since its entries are
 // told apart by position (a parameter belongs to the latest `type =` line of its type).
+//
+// Linear in the file's lines: a [planner] section of 10^5 parameter lines (16 MiB allows
+// some 400 000) is read by hash look-ups, never by scanning the lines before it.
+// Everything quoted from the file in a message goes through shown(), so a byte that prints
+// as nothing (a UTF-8 byte order mark, a control character) is visible as \xHH.
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
+#include "dmg/core/planning_limits.hpp"
 #include "dmg/core/se2.hpp"
 #include "io/detail/world_detail.hpp"
 
@@ -27,6 +35,41 @@ namespace dmg {
 namespace {
 
 constexpr std::size_t kMaxCfgBytes = std::size_t{16} << 20;  // a problem file is a few lines
+/// Metres, the volume's bound: the one of every world's coordinates (geometry.hpp's
+/// normalize(), the ROS map reader). Beyond it the grid's default cell (the volume's side /
+/// 1024) and its margins overflow the geometry, and OMPL's extent of the space (the volume's
+/// diagonal) overflows a double near 1e154.
+constexpr double kMaxCoordinate = 1e9;
+/// Radians, the bound of start.theta and goal.theta (world.hpp): a double of 1e6 is exact to
+/// 1.2e-10 rad, far finer than any grid's orientation step, so wrapping it into [−π, π)
+/// keeps the heading; at 1e17 the spacing of doubles is 16 rad and a written θ names no
+/// heading at all.
+constexpr double kMaxHeading = 1e6;
+
+/// `text` with every byte outside printable ASCII written as \xHH: a message never holds an
+/// invisible or partial character (a UTF-8 BOM reads as \xEF\xBB\xBF).
+std::string shown(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c >= 0x20 && c < 0x7f) {
+      out += ch;
+      continue;
+    }
+    char hex[5];
+    std::snprintf(hex, sizeof hex, "\\x%02X", c);
+    out += hex;
+  }
+  return out;
+}
+
+/// %.17g: a number as the reader took it.
+std::string exact(double v) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.17g", v);
+  return text;
+}
 
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r\f\v");
@@ -69,13 +112,14 @@ class Ini {
       const std::string s = trim(raw);
       if (s.empty() || s[0] == ';' || s[0] == '#') continue;
       if (s[0] == '[') {
-        if (s.back() != ']') failLine(line, "expected a section header '[name]', got '" + s + "'");
+        if (s.back() != ']')
+          failLine(line, "expected a section header '[name]', got '" + shown(s) + "'");
         current = trim(s.substr(1, s.size() - 2));
         if (current.empty()) failLine(line, "expected a section name inside '[]'");
         bool known = false;
         for (const char* k : kSections) known = known || current == k;
         if (!known)
-          failLine(line, "section [" + current +
+          failLine(line, "section [" + shown(current) +
                              "]: unknown; expected [problem], [benchmark] or [planner]");
         Section& sec = sections_[current];
         if (sec.line == 0) sec.line = line;
@@ -83,11 +127,11 @@ class Ini {
       }
       const auto eq = s.find('=');
       if (eq == std::string::npos)
-        failLine(line, "expected '[section]', 'key = value' or a comment, got '" + s + "'");
+        failLine(line, "expected '[section]', 'key = value' or a comment, got '" + shown(s) + "'");
       const std::string key = trim(s.substr(0, eq));
       if (key.empty()) failLine(line, "expected a key before '='");
       if (current.empty())
-        failLine(line, "key '" + key + "' before any section; expected [problem] first");
+        failLine(line, "key '" + shown(key) + "' before any section; expected [problem] first");
       std::string value = s.substr(eq + 1);
       for (std::size_t i = 0; i < value.size(); ++i)
         if ((value[i] == ';' || value[i] == '#') &&
@@ -107,7 +151,7 @@ class Ini {
   }
 
   static std::string where(const std::string& section, const std::string& key) {
-    return "[" + section + "] key '" + key + "'";
+    return "[" + shown(section) + "] key '" + shown(key) + "'";
   }
 
   const Section* section(const std::string& name) const {
@@ -138,7 +182,7 @@ class Ini {
     errno = 0;
     const double v = std::strtod(begin, &end);
     if (end == begin || *end != '\0' || errno == ERANGE || !std::isfinite(v))
-      failLine(e.line, where(section, key) + ": expected a finite number, got '" + e.value + "'");
+      failLine(e.line, where(section, key) + ": expected a finite number, got '" + shown(e.value) + "'");
     return v;
   }
 
@@ -178,53 +222,57 @@ std::string lower(std::string s) {
 }
 
 /// [planner] lines → entries: `type =` opens one, `type.param = value` joins the latest entry
-/// of its type (so two `aps =` lines with their own parameters stay two entries).
+/// of its type (so two `aps =` lines with their own parameters stay two entries). The latest
+/// entry of each type, and each entry's parameter lines, are hash maps: one look-up a line.
 std::vector<PlannerEntry> plannerEntries(const Ini& ini) {
   std::vector<PlannerEntry> entries;
-  std::vector<int> nameLines;  // per entry: the line of its `type.name`, 0 when none yet
+  struct Seen {
+    int nameLine = 0;                                ///< the line of `type.name`, 0 when none yet
+    std::unordered_map<std::string, int> parameters;  ///< parameter → its line
+  };
+  std::vector<Seen> seen;                            // per entry
+  std::unordered_map<std::string, std::size_t> latest;  // type → its latest entry
   const Section* sec = ini.section(kPlannerSection);
   if (!sec) return entries;
   for (const Entry& e : sec->lines) {
     const std::string key = lower(e.key);
-    const std::string at = Ini::where(kPlannerSection, e.key);
     const auto dot = key.find('.');
     const std::string type = key.substr(0, dot);
+    const auto at = [&] { return Ini::where(kPlannerSection, e.key); };  // only when failing
     if (type.empty())
-      ini.failLine(e.line, at + ": expected 'type =' or 'type.param = value' (a planner "
-                                "type before the '.')");
+      ini.failLine(e.line, at() + ": expected 'type =' or 'type.param = value' (a planner "
+                                  "type before the '.')");
     if (dot == std::string::npos) {
+      latest[type] = entries.size();
       entries.push_back({type, "", {}, e.line});
-      nameLines.push_back(0);
+      seen.emplace_back();
       continue;
     }
     const std::string param = key.substr(dot + 1);
     if (param.empty())
-      ini.failLine(e.line, at + ": expected a parameter name after '" + type + ".'");
-    std::size_t owner = entries.size();
-    for (std::size_t i = entries.size(); i-- > 0;)
-      if (entries[i].type == type) {
-        owner = i;
-        break;
-      }
-    if (owner == entries.size())
-      ini.failLine(e.line, at + ": a parameter before its planner; expected a '" + type +
+      ini.failLine(e.line, at() + ": expected a parameter name after '" + shown(type) + ".'");
+    const auto owner = latest.find(type);
+    if (owner == latest.end())
+      ini.failLine(e.line, at() + ": a parameter before its planner; expected a '" + shown(type) +
                                " =' line above it");
-    PlannerEntry& entry = entries[owner];
-    const std::string ofEntry =
-        " of the '" + type + "' entry at line " + std::to_string(entry.line);
+    PlannerEntry& entry = entries[owner->second];
+    Seen& lines = seen[owner->second];
+    const auto ofEntry = [&] {
+      return " of the '" + shown(type) + "' entry at line " + std::to_string(entry.line);
+    };
     if (param == "name") {
-      if (nameLines[owner] != 0)
-        ini.failLine(e.line, at + ": repeated" + ofEntry + " (first at line " +
-                                 std::to_string(nameLines[owner]) + ")");
-      if (e.value.empty()) ini.failLine(e.line, at + ": expected a display name, got nothing");
+      if (lines.nameLine != 0)
+        ini.failLine(e.line, at() + ": repeated" + ofEntry() + " (first at line " +
+                                 std::to_string(lines.nameLine) + ")");
+      if (e.value.empty()) ini.failLine(e.line, at() + ": expected a display name, got nothing");
       entry.name = e.value;
-      nameLines[owner] = e.line;
+      lines.nameLine = e.line;
       continue;
     }
-    for (const PlannerParameter& p : entry.parameters)
-      if (p.key == param)
-        ini.failLine(e.line, at + ": repeated" + ofEntry + " (first at line " +
-                                 std::to_string(p.line) + ")");
+    const auto [first, added] = lines.parameters.emplace(param, e.line);
+    if (!added)
+      ini.failLine(e.line, at() + ": repeated" + ofEntry() + " (first at line " +
+                               std::to_string(first->second) + ")");
     entry.parameters.push_back({param, e.value, e.line});
   }
   return entries;
@@ -255,36 +303,57 @@ Problem loadProblem(const std::string& cfgPath, const WorldOptions& options) {
   // Numbers first: a malformed file fails before any mesh is read. The thetas are wrapped
   // into OMPL's SE(2) range [−π, π) (wrapAngleSo2), which planning hands them to: θ and
   // θ + 2πk are the same pose, and OMPL.app's own paths end at θ = +π.
-  problem.start = {ini.requireNumber(P, "start.x"), ini.requireNumber(P, "start.y"),
-                   wrapAngleSo2(ini.optionalNumber(P, "start.theta", 0.0))};
-  problem.goal = {ini.requireNumber(P, "goal.x"), ini.requireNumber(P, "goal.y"),
-                  wrapAngleSo2(ini.optionalNumber(P, "goal.theta", 0.0))};
-  problem.bounds = {ini.requireNumber(P, "volume.min.x"), ini.requireNumber(P, "volume.min.y"),
-                    ini.requireNumber(P, "volume.max.x"), ini.requireNumber(P, "volume.max.y")};
+  const auto heading = [&](const char* key) {
+    const Entry* e = ini.find(P, key);
+    if (!e || e->value.empty()) return 0.0;
+    const double v = ini.number(P, key, *e);
+    if (std::abs(v) > kMaxHeading)
+      ini.failLine(e->line, Ini::where(P, key) + ": " + exact(v) +
+                                " rad is beyond +-1e6 rad, where a double's spacing (" +
+                                exact(std::nextafter(std::abs(v), HUGE_VAL) - std::abs(v)) +
+                                " rad here) no longer holds a heading; expected an angle within "
+                                "+-1e6 rad (it is wrapped into [-pi, pi))");
+    return wrapAngleSo2(v);
+  };
+  const auto coordinate = [&](const char* key) {
+    const double v = ini.requireNumber(P, key);
+    if (std::abs(v) > kMaxCoordinate)
+      ini.failLine(ini.find(P, key)->line,
+                   Ini::where(P, key) + ": " + exact(v) + " m is beyond +-1e9 m, the bound of "
+                   "every world's coordinates; expected a volume within +-1e9 m");
+    return v;
+  };
+  problem.start = {ini.requireNumber(P, "start.x"), ini.requireNumber(P, "start.y"), heading("start.theta")};
+  problem.goal = {ini.requireNumber(P, "goal.x"), ini.requireNumber(P, "goal.y"), heading("goal.theta")};
+  problem.bounds = {coordinate("volume.min.x"), coordinate("volume.min.y"), coordinate("volume.max.x"),
+                    coordinate("volume.max.y")};
   if (!(problem.bounds.minX < problem.bounds.maxX && problem.bounds.minY < problem.bounds.maxY))
     throw std::runtime_error(cfgPath + ": [problem] keys 'volume.min.x/y', 'volume.max.x/y' "
                              "(lines " + std::to_string(ini.find(P, "volume.min.x")->line) + "-" +
                              std::to_string(ini.find(P, "volume.max.y")->line) +
                              "): expected min < max in x and y");
 
-  const auto nonNegative = [&](const char* key, const char* expected) {
+  // The budgets are bounded by what OMPL represents (core/planning_limits.hpp), as the CLI's
+  // options are: beyond, a time limit's deadline overflows and every run fails at once.
+  const auto budget = [&](const char* key, const char* unit, double max, bool integer,
+                          const char* why) {
     const Entry* e = ini.find("benchmark", key);
     if (!e || e->value.empty()) return 0.0;
     const double v = ini.number("benchmark", key, *e);
-    if (v < 0)
-      ini.failLine(e->line, Ini::where("benchmark", key) + ": expected " + expected + ", got '" +
-                                e->value + "'");
+    if (v < 0 || v > max || (integer && v != std::floor(v)))
+      ini.failLine(e->line, Ini::where("benchmark", key) + ": expected " +
+                                (integer ? "an integer" : "a number") + " of " + unit +
+                                " in [0, " + detail::limitText(max) + "], got '" + shown(e->value) +
+                                "'" + (v > max ? std::string(" (") + why + ")" : std::string()));
     return v;
   };
-  problem.timeLimit = nonNegative("time_limit", "seconds >= 0");
-  problem.memLimit = nonNegative("mem_limit", "megabytes >= 0");
-  if (const Entry* e = ini.find("benchmark", "run_count"); e && !e->value.empty()) {
-    const double v = ini.number("benchmark", "run_count", *e);
-    if (v < 0 || v != std::floor(v) || v > 1e9)
-      ini.failLine(e->line, Ini::where("benchmark", "run_count") +
-                                ": expected an integer >= 0, got '" + e->value + "'");
-    problem.runCount = static_cast<int>(v);
-  }
+  problem.timeLimit = budget("time_limit", "seconds", kMaxPlanningSeconds, false,
+                             "OMPL's deadline, now + seconds in 64-bit nanoseconds, is "
+                             "representable up to that");
+  problem.memLimit = budget("mem_limit", "megabytes", kMaxBenchmarkMemoryMB, false,
+                            "OMPL counts memory in 64-bit bytes");
+  problem.runCount = static_cast<int>(budget("run_count", "runs", kMaxBenchmarkRuns, true,
+                                             "OMPL's Benchmark keeps every run in memory"));
   if (const Entry* e = ini.find(P, "objective")) problem.objective = e->value;
   if (const Entry* e = ini.find(P, "objective.threshold"); e && !e->value.empty())
     problem.objectiveThreshold = ini.number(P, "objective.threshold", *e);

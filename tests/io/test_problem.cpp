@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "dmg/core/planning_limits.hpp"
+#include "dmg/core/se2.hpp"
 #include "dmg/geometry/geometry.hpp"
 #include "dmg/io/world.hpp"
 #include "support/world_files.hpp"
@@ -154,7 +156,7 @@ TEST(ProblemFile, Errors) {
   bad(edited(problemText(), "run_count=30", "run_count=2.5"),
       {"[benchmark] key 'run_count'", "integer", "'2.5'"});
   bad(edited(problemText(), "time_limit=20.0", "time_limit=-1"),
-      {"[benchmark] key 'time_limit'", ">= 0"});
+      {"[benchmark] key 'time_limit'", "seconds in [0, 1e9]", "'-1'"});
   expectErrorNaming([&] { loadProblem(dir + "/none.cfg"); }, {dir + "/none.cfg", "cannot open"});
 }
 
@@ -210,6 +212,137 @@ TEST(ProblemFile, PlannerSectionErrors) {
   EXPECT_EQ(params(ok.planners[1]), (Params{{"range", "2"}}));
 }
 
+TEST(ProblemFile, BigPlannerSectionsAreReadWhole) {
+  // The reader is linear (problem_file.cpp): these took 9 s (1e5 parameters) and past 90 s
+  // (4e5) when each parameter scanned its entry's earlier ones. Counts and contents are
+  // checked here; the times are in docs, never asserted.
+  const std::string dir = setUp(scratchDir());
+  constexpr int kParams = 100000, kEntries = 100000;
+  std::string planner = "rrt =\n";
+  for (int i = 0; i < kParams; ++i) planner += "rrt.p" + std::to_string(i) + " = " + std::to_string(i) + "\n";
+  for (int i = 0; i < kEntries; ++i) planner += "prm =\n";
+  // After 1e5 entries of another type, a parameter still joins the latest rrt entry.
+  planner += "rrt.last = end\nprm.max_nearest_neighbors = 8\n";
+  const Problem p = loadProblem(writeFile(dir, "big.cfg", withPlanners(planner)));
+  ASSERT_EQ(p.planners.size(), 1u + kEntries);
+  const PlannerEntry& rrt = p.planners[0];
+  ASSERT_EQ(rrt.parameters.size(), kParams + 1u);
+  for (int i = 0; i < kParams; i += 9973) {
+    EXPECT_EQ(rrt.parameters[i].key, "p" + std::to_string(i));
+    EXPECT_EQ(rrt.parameters[i].value, std::to_string(i));
+  }
+  EXPECT_EQ(rrt.parameters[kParams - 1].key, "p" + std::to_string(kParams - 1));
+  EXPECT_EQ(rrt.parameters.back().key, "last");
+  EXPECT_EQ(rrt.parameters.back().value, "end");
+  for (std::size_t i = 1; i + 1 < p.planners.size(); ++i) ASSERT_TRUE(p.planners[i].parameters.empty()) << i;
+  EXPECT_EQ(params(p.planners.back()), (Params{{"max_nearest_neighbors", "8"}}));
+
+  // A repeat far down a big entry is found, naming both lines.
+  const std::string text = withPlanners(planner + "rrt.p5 = again\n");
+  const std::string path = writeFile(dir, "repeat.cfg", text);
+  expectErrorNaming([&] { loadProblem(path); },
+                    {path + ": line " + std::to_string(lineOf(text, "rrt.p5 = again")) + ":", "'rrt.p5'",
+                     "repeated", "(first at line " + std::to_string(lineOf(text, "rrt.p5 = 5")) + ")"});
+}
+
+// ---- limits: what the consumers represent (core/planning_limits.hpp, world.hpp) ------------
+
+TEST(ProblemFile, BudgetsBeyondWhatOmplRepresentsAreRefused) {
+  const std::string dir = setUp(scratchDir());
+  const auto with = [](const std::string& from, const std::string& to) {
+    std::string t = problemText();
+    return t.replace(t.find(from), from.size(), to);
+  };
+  const auto bad = [&](const std::string& text, const std::string& lineStart,
+                       const std::vector<std::string>& parts) {
+    const std::string path = writeFile(dir, "bad.cfg", text);
+    std::vector<std::string> all = parts;
+    all.push_back(path + ": line " + std::to_string(lineOf(text, lineStart)) + ":");
+    expectErrorNaming([&] { loadProblem(path); }, all);
+  };
+  // 1e10 s made every run "fail" in 6 ms: OMPL's deadline overflowed its nanoseconds.
+  bad(with("time_limit=20.0", "time_limit=1e10"), "time_limit",
+      {"[benchmark] key 'time_limit'", "seconds in [0, 1e9]", "'1e10'", "64-bit nanoseconds"});
+  bad(with("mem_limit=1000.0", "mem_limit=1e10"), "mem_limit",
+      {"[benchmark] key 'mem_limit'", "megabytes in [0, 1e9]", "'1e10'", "64-bit bytes"});
+  bad(with("run_count=30", "run_count=100001"), "run_count",
+      {"[benchmark] key 'run_count'", "an integer of runs in [0, 100000]", "'100001'"});
+  // The maxima themselves are accepted, as the same constants the CLI uses.
+  const Problem p = loadProblem(writeFile(
+      dir, "max.cfg",
+      with("time_limit=20.0\nmem_limit=1000.0\nrun_count=30",
+           "time_limit=" + std::to_string(kMaxPlanningSeconds) + "\nmem_limit=" +
+               std::to_string(kMaxBenchmarkMemoryMB) + "\nrun_count=" + std::to_string(static_cast<int>(kMaxBenchmarkRuns)))));
+  EXPECT_EQ(p.timeLimit, kMaxPlanningSeconds);
+  EXPECT_EQ(p.memLimit, kMaxBenchmarkMemoryMB);
+  EXPECT_EQ(p.runCount, static_cast<int>(kMaxBenchmarkRuns));
+}
+
+TEST(ProblemFile, VolumeAndHeadingsBeyondTheirBoundsAreRefusedWithTheReason) {
+  const std::string dir = setUp(scratchDir());
+  const auto bad = [&](const std::string& key, const std::string& with, const std::vector<std::string>& parts) {
+    const std::string text = problemText(key, with);
+    const std::string path = writeFile(dir, "bad.cfg", text);
+    std::vector<std::string> all = parts;
+    all.push_back(path + ": line " + std::to_string(lineOf(text, with.substr(0, with.find(' ')))) + ":");
+    expectErrorNaming([&] { loadProblem(path); }, all);
+  };
+  // It used to blame the robot's margin (grid) or "set the space's bounds first" (FCL).
+  bad("volume.min.x", "volume.min.x = -1e200",
+      {"[problem] key 'volume.min.x'", "-9.9999999999999997e+199 m", "beyond +-1e9 m"});
+  bad("volume.max.y", "volume.max.y = 1e200", {"'volume.max.y'", "beyond +-1e9 m"});
+  // 1e300 is finite, but a double there is 1e284 rad from the next: no heading survives.
+  bad("goal.theta", "goal.theta = 1e300",
+      {"[problem] key 'goal.theta'", "1.0000000000000001e+300 rad is beyond +-1e6 rad", "spacing",
+       "expected an angle within +-1e6 rad"});
+  bad("goal.theta", "goal.theta = -2e6", {"'goal.theta'", "-2000000 rad", "beyond +-1e6 rad"});
+  // Within the bounds: a big volume reads as written, a big heading is wrapped exactly.
+  // Reference: std::remainder (exact) of the same double by kTwoPi, which wrapAngleSo2 uses too;
+  // 1e-9 covers its last-bit rounding into [-pi, pi).
+  std::string text = problemText("goal.theta", "goal.theta = 1000000");
+  text.replace(text.find("volume.min.x = -10"), 18, "volume.min.x = -1e9");
+  const Problem p = loadProblem(writeFile(dir, "ok.cfg", text));
+  EXPECT_EQ(p.bounds.minX, -1e9);
+  EXPECT_NEAR(p.goal.theta, std::remainder(1e6, kTwoPi), 1e-9);
+  EXPECT_GE(p.goal.theta, -kPi);
+  EXPECT_LT(p.goal.theta, kPi);
+}
+
+TEST(ProblemFile, MessagesShowInvisibleBytesEscaped) {
+  // A byte order mark inside the file (two files pasted together), a control character and
+  // a Latin-1 byte: each quoted as \xHH, never as an invisible character.
+  const std::string dir = setUp(scratchDir());
+  const auto refused = [&](const std::string& text) {
+    const std::string path = writeFile(dir, "bad.cfg", text);
+    try {
+      loadProblem(path);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    ADD_FAILURE() << "accepted " << text;
+    return std::string();
+  };
+  const auto printable = [](const std::string& m) {
+    for (const char c : m)
+      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) return false;
+    return true;
+  };
+  std::string m = refused(problemText("goal.x", "\xEF\xBB\xBFgoal.x = 5"));
+  EXPECT_NE(m.find("[problem] key '\\xEF\\xBB\\xBFgoal.x': unknown"), std::string::npos) << m;
+  EXPECT_TRUE(printable(m)) << m;
+  m = refused(problemText("goal.x", "goal.x = 5\x01"));
+  EXPECT_NE(m.find("'5\\x01'"), std::string::npos) << m;
+  EXPECT_TRUE(printable(m)) << m;
+  m = refused(problemText("goal.x", "[pr\xE9" "blem]"));
+  EXPECT_NE(m.find("section [pr\\xE9blem]: unknown"), std::string::npos) << m;
+  EXPECT_TRUE(printable(m)) << m;
+  m = refused(problemText("goal.x", "\x7f"));
+  EXPECT_NE(m.find("got '\\x7F'"), std::string::npos) << m;
+  m = refused(withPlanners("rrt =\nrrt.r\xC3\xA4nge = 1\nrrt.r\xC3\xA4nge = 2\n"));
+  EXPECT_NE(m.find("'rrt.r\\xC3\\xA4nge': repeated"), std::string::npos) << m;
+  EXPECT_TRUE(printable(m)) << m;
+}
+
 // ---- unknown keys ----------------------------------------------------------------------------
 
 TEST(ProblemFile, OmplAppOptionalKeysAreAccepted) {
@@ -254,7 +387,7 @@ TEST(ProblemFile, UnknownKeysAndSectionsAreErrors) {
       {"[benchmark] key 'run_count'", "repeated (first at line"});
   t = problemText();
   bad(t.replace(t.find("mem_limit=1000.0"), 16, "mem_limit=-1"), "mem_limit",
-      {"[benchmark] key 'mem_limit'", ">= 0", "'-1'"});
+      {"[benchmark] key 'mem_limit'", "megabytes in [0, 1e9]", "'-1'"});
   bad(problemText("goal.theta", "objective.threshold = short"), "objective.threshold",
       {"[problem] key 'objective.threshold'", "finite number", "'short'"});
 }

@@ -18,7 +18,15 @@
 //             v < 100 → free.
 //    Unknown cells are obstacles unless WorldOptions::unknownIsObstacle is false. `negate`
 //    (0/1/true/false) and `mode` are optional; image, resolution, origin [x, y, yaw] and both
-//    thresholds are required. Images above 2^28 pixels are refused.
+//    thresholds are required. Images above 2^28 pixels are refused. Any other key is an error
+//    naming the file, the key, its line and the keys expected: Nav2's map_io and ROS 1's
+//    map_server read no other, so it can only be a typo (`negat: 1` would plan with negate 0).
+//    The rectangles are counted before any is made, and a map that makes more than
+//    kMaxMapRectangles (2^17) is refused, so memory stays linear in the pixels and bounded.
+//    Why 2^17: `dmg plan` peaks at about 7.5 KB per rectangle (FCL's bounding-volume tree
+//    over its 8 wall triangles is most of it, World's polygon 128 B) plus about 0.4 GB, 1.25 GB
+//    measured at 126k; 2^18 would pass 2 GB. Real maps make far fewer: the bundled 800 x 500
+//    warehouse with speckle makes 860, while a 1-pixel checkerboard makes one per 2 pixels.
 //  * Polygon YAML: `polygons:` a list of {outer: [[x, y], ...], holes: [[[x, y], ...], ...]}
 //    in world coordinates (metres), optional `bounds: [min_x, min_y, max_x, max_y]`.
 //  * COLLADA (.dae, OMPL.app's *_planar_env.dae) read with Assimp; the planar shape is the
@@ -36,15 +44,19 @@
 //   [problem]   robot, world (relative to the .cfg's folder; may name any world or robot file
 //               above), start.x/y/theta, goal.x/y/theta, volume.min.x/y, volume.max.x/y.
 //               Required: robot, world, start.x/y, goal.x/y and the four volume keys; the
-//               thetas default to 0, `name` to the file's stem. Every number must be finite;
-//               the thetas are then wrapped into OMPL's SE(2) range [−π, π) (wrapAngleSo2),
+//               thetas default to 0, `name` to the file's stem. Every number must be finite,
+//               the volume within ±1e9 m (every world's coordinate bound) and the thetas
+//               within ±1e6 rad (where a double still holds a heading to 1.2e-10 rad; at
+//               1e300 it holds none, so such a θ is refused, not wrapped). The thetas are
+//               wrapped into OMPL's SE(2) range [−π, π) (wrapAngleSo2),
 //               so θ and θ + 2πk read as the same pose (π as −π). OMPL.app's optional keys:
 //               `objective` and `objective.threshold` are kept (Problem::objective, dmg
 //               applies neither: `dmg bench` always stops at the first exact solution, see
 //               dmg/ompl/se2/benchmark.hpp); `control` and `threshold` (OMPL.app's kinodynamic
 //               problems) are accepted and ignored: dmg plans geometrically.
-//   [benchmark] time_limit (seconds >= 0), mem_limit (MB >= 0), run_count (integer >= 0), all
-//               optional, 0 when absent; `output` and `save_paths` are accepted and ignored
+//   [benchmark] time_limit (seconds in [0, 1e9]), mem_limit (MB in [0, 1e9]), run_count
+//               (integer in [0, 1e5]): the maxima are what OMPL represents, the CLI's too
+//               (dmg/core/planning_limits.hpp); all optional, 0 when absent; `output` and `save_paths` are accepted and ignored
 //               (`dmg bench --out` chooses the folder, paths are not saved).
 //   [planner]   `type =` starts a planner entry (value ignored, as by OMPL.app), and every
 //               `type.param = value` line after it, up to the next `type =`, belongs to that
@@ -75,6 +87,9 @@ namespace dmg {
 struct WorldOptions {
   bool unknownIsObstacle = true;  ///< ROS maps: unknown (between the thresholds) cells
 };
+
+/// ROS maps: the most obstacle rectangles a map may make (see the file comment for why).
+inline constexpr std::size_t kMaxMapRectangles = std::size_t{1} << 17;
 
 struct World {
   PolygonSet obstacles;  ///< world coordinates, disjoint interiors (see geometry.hpp)
