@@ -62,6 +62,7 @@ dmg_add_test(geometry/test_union OMPL)
 dmg_add_test(io/test_npy)
 dmg_add_test(io/test_png)
 dmg_add_test(io/test_ros_map LIBS PNG::PNG)  # writes RGBA PNGs
+dmg_add_test(io/test_raster_bounds)
 dmg_add_test(io/test_world)
 dmg_add_test(io/test_problem)
 dmg_add_test(io/test_arm_file)

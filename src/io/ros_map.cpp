@@ -87,8 +87,8 @@ std::int8_t cellValue(const MapImage& img, const std::uint8_t* px, const MapPara
   return kUnknown;
 }
 
-/// Builds the world-coordinate rectangle of grid columns [x0, x1) and grid rows [j0, j1]
-/// (grid row 0 is the image's bottom row).
+/// The world-coordinate corners of grid columns and rows (grid row 0 is the image's bottom
+/// row); the rectangle of columns [x0, x1) and rows [j0, j1] goes to `out`.
 class RectangleEmitter {
  public:
   RectangleEmitter(const MapParams& p, PolygonSet& out)
@@ -102,7 +102,7 @@ class RectangleEmitter {
     return {p_.originX + c_ * lx - s_ * ly, p_.originY + s_ * lx + c_ * ly};
   }
 
-  void emit(int x0, int x1, int j0, int j1) {
+  void operator()(int x0, int x1, int j0, int j1) {
     Polygon poly;
     poly.outer = {corner(x0, j0), corner(x1, j0), corner(x1, j1 + 1), corner(x0, j1 + 1)};
     out_.push_back(std::move(poly));
@@ -119,12 +119,14 @@ struct Run {
   int rowStart;  // first grid row of the open rectangle
 };
 
-/// Obstacle cells → disjoint rectangles: horizontal runs per row, and a run identical to one
-/// in the row below extends that rectangle upwards. Linear in the pixel count; no polygon
-/// union is needed (or affordable for tens of thousands of cells).
-PolygonSet obstacleRectangles(const MapImage& img, const MapParams& p, bool unknownIsObstacle) {
-  PolygonSet out;
-  RectangleEmitter emitter(p, out);
+/// Obstacle cells → disjoint rectangles, each handed to emit(x0, x1, j0, j1): horizontal runs
+/// per row, and a run identical to one in the row below extends that rectangle upwards. Time
+/// linear in the pixels, memory in the image's width only (the open runs), so a first call
+/// can count the rectangles before a second one makes them; no polygon union is needed (or
+/// affordable for tens of thousands of cells).
+template <class Emit>
+void forEachObstacleRectangle(const MapImage& img, const MapParams& p, bool unknownIsObstacle,
+                              Emit&& emit) {
   std::vector<Run> open, next;
   std::vector<std::pair<int, int>> runs;
   const std::size_t stride = static_cast<std::size_t>(img.width) * img.channels;
@@ -149,7 +151,7 @@ PolygonSet obstacleRectangles(const MapImage& img, const MapParams& p, bool unkn
     std::size_t i = 0, k = 0;
     while (i < open.size() || k < runs.size()) {
       if (k == runs.size() || (i < open.size() && open[i].x0 < runs[k].first)) {
-        emitter.emit(open[i].x0, open[i].x1, open[i].rowStart, j - 1);
+        emit(open[i].x0, open[i].x1, open[i].rowStart, j - 1);
         ++i;
       } else if (i == open.size() || open[i].x0 > runs[k].first) {
         next.push_back({runs[k].first, runs[k].second, j});
@@ -158,14 +160,34 @@ PolygonSet obstacleRectangles(const MapImage& img, const MapParams& p, bool unkn
         next.push_back(open[i]);
         ++i, ++k;
       } else {
-        emitter.emit(open[i].x0, open[i].x1, open[i].rowStart, j - 1);
+        emit(open[i].x0, open[i].x1, open[i].rowStart, j - 1);
         next.push_back({runs[k].first, runs[k].second, j});
         ++i, ++k;
       }
     }
     open.swap(next);
   }
-  for (const Run& r : open) emitter.emit(r.x0, r.x1, r.rowStart, img.height - 1);
+  for (const Run& r : open) emit(r.x0, r.x1, r.rowStart, img.height - 1);
+}
+
+/// The obstacle rectangles, counted first without allocating them: a map that would make
+/// more than kMaxMapRectangles is refused (world.hpp says why), so the memory they and the
+/// geometry built from them take stays bounded; below it exactly `count` are allocated.
+PolygonSet obstacleRectangles(const YamlFields& f, const YAML::Node& imageNode,
+                              const MapImage& img, const MapParams& p, bool unknownIsObstacle) {
+  std::uint64_t count = 0;
+  forEachObstacleRectangle(img, p, unknownIsObstacle, [&count](int, int, int, int) { ++count; });
+  if (count > kMaxMapRectangles)
+    f.fail("image", imageNode,
+           "the " + std::to_string(img.width) + " x " + std::to_string(img.height) +
+               " pixel image's obstacle cells make " + std::to_string(count) +
+               " rectangles, above the limit of " + std::to_string(kMaxMapRectangles) +
+               " (the exact geometry and collision checkers built from them need about 8 KB "
+               "each); use a coarser map (resample the image to fewer pixels and raise "
+               "'resolution' to match), crop it to the area you plan in, or clear speckle");
+  PolygonSet out;
+  out.reserve(static_cast<std::size_t>(count));
+  forEachObstacleRectangle(img, p, unknownIsObstacle, RectangleEmitter(p, out));
   return out;
 }
 
@@ -206,6 +228,11 @@ void checkExtent(const YamlFields& f, const YAML::Node& root, const MapParams& p
 
 World loadRosMap(const std::string& path, const YAML::Node& root, const WorldOptions& options) {
   const YamlFields f(path);
+  // Nav2's map_io and ROS 1's map_server read exactly these keys; any other is a typo that
+  // would otherwise silently keep a default (`negat: 1` reading as negate 0).
+  f.checkKeys(root, "",
+              {"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh", "mode"},
+              "a ROS map");
   MapParams p;
   const YAML::Node imageNode = f.require(root, "image", "the map image's file name");
   const std::string image = f.text(imageNode, "image");
@@ -265,7 +292,7 @@ World loadRosMap(const std::string& path, const YAML::Node& root, const WorldOpt
     world.extent.maxY = std::max(world.extent.maxY, c.y);
   }
   checkExtent(f, root, p, img, world.extent);
-  world.obstacles = obstacleRectangles(img, p, options.unknownIsObstacle);
+  world.obstacles = obstacleRectangles(f, imageNode, img, p, options.unknownIsObstacle);
   return world;
 }
 

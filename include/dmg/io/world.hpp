@@ -18,7 +18,15 @@
 //             v < 100 → free.
 //    Unknown cells are obstacles unless WorldOptions::unknownIsObstacle is false. `negate`
 //    (0/1/true/false) and `mode` are optional; image, resolution, origin [x, y, yaw] and both
-//    thresholds are required. Images above 2^28 pixels are refused.
+//    thresholds are required. Images above 2^28 pixels are refused. Any other key is an error
+//    naming the file, the key, its line and the keys expected: Nav2's map_io and ROS 1's
+//    map_server read no other, so it can only be a typo (`negat: 1` would plan with negate 0).
+//    The rectangles are counted before any is made, and a map that makes more than
+//    kMaxMapRectangles (2^17) is refused, so memory stays linear in the pixels and bounded.
+//    Why 2^17: `dmg plan` peaks at about 7.5 KB per rectangle (FCL's bounding-volume tree
+//    over its 8 wall triangles is most of it, World's polygon 128 B) plus about 0.4 GB, 1.25 GB
+//    measured at 126k; 2^18 would pass 2 GB. Real maps make far fewer: the bundled 800 x 500
+//    warehouse with speckle makes 860, while a 1-pixel checkerboard makes one per 2 pixels.
 //  * Polygon YAML: `polygons:` a list of {outer: [[x, y], ...], holes: [[[x, y], ...], ...]}
 //    in world coordinates (metres), optional `bounds: [min_x, min_y, max_x, max_y]`.
 //  * COLLADA (.dae, OMPL.app's *_planar_env.dae) read with Assimp; the planar shape is the
@@ -79,6 +87,9 @@ namespace dmg {
 struct WorldOptions {
   bool unknownIsObstacle = true;  ///< ROS maps: unknown (between the thresholds) cells
 };
+
+/// ROS maps: the most obstacle rectangles a map may make (see the file comment for why).
+inline constexpr std::size_t kMaxMapRectangles = std::size_t{1} << 17;
 
 struct World {
   PolygonSet obstacles;  ///< world coordinates, disjoint interiors (see geometry.hpp)
