@@ -196,6 +196,15 @@ endif()
 # folders (an OMPL in /opt/ompl-1.7.0 or a ROS prefix) without LD_LIBRARY_PATH: a consumer's
 # own RUNPATH does not apply to the dependencies of the libraries it loads.
 set_target_properties(dmg dmg_ompl dmg_cli PROPERTIES INSTALL_RPATH_USE_LINK_PATH TRUE)
+# ... and the installed `dmg` finds our own libraries wherever the prefix is moved: relative
+# RUNPATHs, since `cmake --install --prefix P` chooses P after the build.
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+  set(dmg_installed_libdir "${CMAKE_INSTALL_LIBDIR}")
+else()
+  set(dmg_installed_libdir "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+endif()
+set_target_properties(dmg_cli PROPERTIES INSTALL_RPATH "${dmg_installed_libdir}")
+set_target_properties(dmg dmg_ompl PROPERTIES INSTALL_RPATH "$ORIGIN")
 install(TARGETS dmg dmg_ompl dmg_cli EXPORT dmgTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -30,3 +30,20 @@ execute_process(COMMAND "${WORK_DIR}/build/consumer_ompl" WORKING_DIRECTORY "${W
 if(rc)
   message(FATAL_ERROR "consumer_ompl run failed: ${rc}")
 endif()
+# The installed tool runs from the prefix alone (its RUNPATH finds our libraries): it builds a
+# small grid of the bundled maze and answers a query from it.
+set(maze "${SOURCE_DIR}/../../maps/ompl-mazes")
+execute_process(COMMAND "${WORK_DIR}/prefix/bin/dmg" cspace --map "${maze}/normal.yaml"
+                        --robot "${maze}/../robots/car.yaml" --cell 1 --orientations 4 --no-overlap
+                        -o "${WORK_DIR}/installed.dmgc"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc)
+  message(FATAL_ERROR "installed dmg cspace failed (${rc}): ${out}${err}")
+endif()
+file(WRITE "${WORK_DIR}/states.csv" "x,y,theta\n1,1,0\n")
+execute_process(COMMAND "${WORK_DIR}/prefix/bin/dmg" query "${WORK_DIR}/installed.dmgc"
+                        --states "${WORK_DIR}/states.csv"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc OR NOT out MATCHES "(free|band|collision)")
+  message(FATAL_ERROR "installed dmg query failed (${rc}): ${out}${err}")
+endif()
