@@ -8,6 +8,7 @@
 
 #include "dmg/io/png_image.hpp"
 #include "fuzz_support.hpp"
+#include "image_seeds.hpp"
 
 namespace dmg::fuzz {
 
@@ -46,13 +47,15 @@ inline std::string worldFixture() {
   return "bounds: [0, 0, 10, 10]\npolygons:\n  - outer: [[4, 4], [6, 4], [6, 6], [4, 6]]\n";
 }
 
-/// Writes the map images once per process; returns the scratch folder.
+/// Writes the map images once per process: the small ones and the big-but-cheap ones of
+/// image_seeds.hpp (a few seconds, once).
 inline void writeMapImages() {
   static const bool written = [] {
     const ScratchDir& dir = ScratchDir::get();
     dir.write("map.pgm", pgmFixture());
     dir.write("map.ppm", ppmFixture());
     writePngFixture(dir.path() + "/map.png");
+    for (const auto& [name, bytes] : bigMapImages()) dir.write(name, bytes);
     return true;
   }();
   (void)written;

@@ -1,7 +1,10 @@
 // Writes the binary seed files of the fuzz corpora with the library's own writers, so they
 // always match the current formats (a committed binary seed would go stale with a format
-// version): make_seeds OUT_DIR creates OUT_DIR/{npy,dmgc,dmgt,map_image}/.
+// version), and the generated hostile seeds (collada_seeds.hpp, image_seeds.hpp: too big or
+// too many to commit): make_seeds OUT_DIR creates OUT_DIR/{npy,dmgc,dmgt,map_image,collada,
+// ros_map}/.
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -15,7 +18,9 @@
 #include "dmg/io/npy.hpp"
 #include "dmg/io/world.hpp"
 #include "dmg/io/arm_file.hpp"
+#include "collada_seeds.hpp"
 #include "fixtures.hpp"
+#include "image_seeds.hpp"
 #include "arm/detail/tail_cache.hpp"
 
 namespace {
@@ -74,6 +79,28 @@ void imageSeeds(const std::string& dir) {
   dmg::fuzz::writePngFixture(dir + "/rgb.png");
   std::ofstream(dir + "/grey.pgm", std::ios::binary) << dmg::fuzz::pgmFixture();
   std::ofstream(dir + "/plain.ppm", std::ios::binary) << dmg::fuzz::ppmFixture();
+  for (const auto& [name, bytes] : dmg::fuzz::cheapImageSeeds()) {
+    if (bytes.size() > 8192) throw std::runtime_error("image seed " + name + " exceeds fuzz_map_image's -max_len");
+    std::ofstream(dir + "/" + name, std::ios::binary) << bytes;
+  }
+}
+
+/// ROS map YAMLs that name the big images fuzz_ros_map writes beside them (fixtures.hpp), in
+/// each mode. Few on purpose: each one decodes millions of pixels per execution; the 2^28-pixel
+/// ones only with DMG_FUZZ_BIG_MAPS=1 (image_seeds.hpp says why).
+void rosMapSeeds(const std::string& dir) {
+  std::vector<std::pair<std::string, std::string>> seeds = {
+      {"checker-512.png", "trinary"}, {"checker-513.png", "trinary"}, {"checker-2k.png", "scale"},
+      {"stripes-2k.png", "trinary"},  {"hstripes-2k.png", "raw"},     {"flat-2k.png", "trinary"},
+      {"wide-checker.png", "scale"},  {"huge-claim.pgm", "trinary"},  {"huge-claim-plain.pgm", "raw"},
+      {"over-limit.pgm", "trinary"},
+  };
+  if (const char* big = std::getenv("DMG_FUZZ_BIG_MAPS"); big && std::string(big) == "1")
+    seeds.insert(seeds.end(), {{"checker-16k.png", "trinary"}, {"flat-16k.png", "scale"}});
+  for (const auto& [image, mode] : seeds)
+    std::ofstream(dir + "/" + image + "-" + mode + ".yaml")
+        << "image: " << image << "\nmode: " << mode
+        << "\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
 }
 
 }  // namespace
@@ -89,6 +116,8 @@ int main(int argc, char** argv) {
     gridSeeds(folder(out, "dmgc"));
     tailSeeds(folder(out, "dmgt"));
     imageSeeds(folder(out, "map_image"));
+    dmg::fuzz::writeColladaSeeds(folder(out, "collada"));
+    rosMapSeeds(folder(out, "ros_map"));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "make_seeds: %s\n", e.what());
     return 1;

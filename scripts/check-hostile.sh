@@ -9,7 +9,7 @@
 #                            [--only fuzz_a,fuzz_b] [--no-tests] [--build-dir DIR]
 #
 # --time (or DMG_FUZZ_TIME) is the fuzzing time per harness, default 45 s: with 2 harnesses
-# at a time (--jobs / DMG_FUZZ_JOBS) the ten harnesses take ~4 min, so the whole script stays
+# at a time (--jobs / DMG_FUZZ_JOBS) the eleven harnesses take ~4.5 min, so the whole script stays
 # under 15 min on 2 cores from a warm ccache. The build folder (default build-fuzz, or
 # DMG_HOSTILE_BUILD_DIR) is reused, and so are the corpora grown in it (fuzz-corpus/), so a
 # later run starts where the last one stopped. Findings of this run: fuzz-findings/<stamp>/.
@@ -57,21 +57,29 @@ require_sanitizer_tools clang clang++ cmake
 
 START=$(date +%s)
 
-# ---- harnesses: name, reader, -max_len, -timeout (s), dictionary, files of maps/ as seeds ----
+# ---- harnesses: name, reader, -max_len, -timeout (s), dictionary, files of maps/ as seeds,
+# -rss_limit_mb ----
 # -max_len keeps inputs near the size of real files of each kind (a 4 KiB grid header page
 # plus small sections for .dmgc). The COLLADA timeout is longer: Assimp parses a whole XML
-# document per input.
+# document per input. The map harnesses reach images of up to 2^28 pixels from a few KB
+# (fuzz/image_seeds.hpp): an input that needs more than 2.5 GB there is a finding, the
+# limit the map readers are meant to stay under; elsewhere 2 GB. Generated seeds
+# (fuzz_make_seeds: COLLADA instance graphs, big-but-cheap images, ROS map YAMLs naming
+# them) join the committed ones of fuzz/corpus/. fuzz_output_rule writes files by the
+# output rule (src/core/detail/output_file.hpp) over folders, FIFOs, devices, symlinks,
+# inputs and foreign files; its input is a script of 4-byte steps.
 HARNESSES=(
-  "fuzz_npy|npy (.npy)|4096|10||"
-  "fuzz_dmgc|grid file (.dmgc)|24576|10||"
-  "fuzz_dmgt|tail cache (.dmgt)|8192|10||"
-  "fuzz_ros_map|ROS map YAML|4096|10|yaml.dict|"
-  "fuzz_map_image|map image (PGM/PPM/PNG)|8192|10||"
-  "fuzz_polygon_world|polygon world YAML|8192|10|yaml.dict|maps/worlds/bugtrap.yaml maps/worlds/maze.yaml"
-  "fuzz_robot|robot YAML|4096|10|yaml.dict|maps/robots/car.yaml maps/robots/lshape.yaml"
-  "fuzz_arm|arm YAML|4096|10|yaml.dict|maps/arms/vgt12.yaml maps/arms/revolute6.yaml"
-  "fuzz_problem|problem (.cfg)|4096|10|cfg.dict|maps/worlds/bugtrap.cfg maps/ompl-mazes/normal.cfg"
-  "fuzz_collada|COLLADA (.dae)|8192|20|collada.dict|"
+  "fuzz_npy|npy (.npy)|4096|10|||2048"
+  "fuzz_dmgc|grid file (.dmgc)|24576|10|||2048"
+  "fuzz_dmgt|tail cache (.dmgt)|8192|10|||2048"
+  "fuzz_ros_map|ROS map YAML|4096|20|yaml.dict||2560"
+  "fuzz_map_image|map image (PGM/PPM/PNG)|8192|10|||2560"
+  "fuzz_polygon_world|polygon world YAML|8192|10|yaml.dict|maps/worlds/bugtrap.yaml maps/worlds/maze.yaml|2048"
+  "fuzz_robot|robot YAML|4096|10|yaml.dict|maps/robots/car.yaml maps/robots/lshape.yaml|2048"
+  "fuzz_arm|arm YAML|4096|10|yaml.dict|maps/arms/vgt12.yaml maps/arms/revolute6.yaml|2048"
+  "fuzz_problem|problem (.cfg)|4096|10|cfg.dict|maps/worlds/bugtrap.cfg maps/ompl-mazes/normal.cfg|2048"
+  "fuzz_collada|COLLADA (.dae)|8192|20|collada.dict||2048"
+  "fuzz_output_rule|output rule (writes)|64|10|||2048"
 )
 # The tests that read files or check validity, run under the same sanitizers. Excluded:
 #  * consumer_find_package: it installs the tree and builds a separate project against it
@@ -83,7 +91,8 @@ HARNESSES=(
 #    start under that limit. They run, and a failed test whose output is ASan's "failed to
 #    allocate" at start-up is listed as not runnable under ASan instead of as a failure.
 TESTS=(test_npy test_ros_map test_world test_problem test_cspace_file test_arm test_arm_ik
-       test_hostile_inputs test_grid_validity_checker)
+       test_hostile_inputs test_grid_validity_checker test_collada_instances
+       test_output_rule_concurrency)
 EXCLUDE='consumer_find_package'
 
 
@@ -136,8 +145,8 @@ mkdir -p "$FINDINGS" "$BUILD/fuzz-corpus"
 # job's executions only when the job ends, which undercounts short runs badly.) The outer
 # `timeout` is a hard stop should libFuzzer itself hang.
 run_harness() {
-  local spec=$1 name reader maxlen timeout dict maps
-  IFS='|' read -r name reader maxlen timeout dict maps <<<"$spec"
+  local spec=$1 name reader maxlen timeout dict maps rss
+  IFS='|' read -r name reader maxlen timeout dict maps rss <<<"$spec"
   [ "$INPUT_TIMEOUT" -gt 0 ] && timeout=$INPUT_TIMEOUT
   local corpus=$BUILD/fuzz-corpus/$name out=$FINDINGS/$name seeds=()
   mkdir -p "$corpus" "$out"
@@ -148,7 +157,7 @@ run_harness() {
     for f in $maps; do cp "$ROOT/$f" "$SEEDS/maps-$name/"; done
     seeds+=("$SEEDS/maps-$name")
   fi
-  local args=(-timeout="$timeout" -rss_limit_mb=2048 -malloc_limit_mb=2048 -max_len="$maxlen"
+  local args=(-timeout="$timeout" -rss_limit_mb="$rss" -malloc_limit_mb="$rss" -max_len="$maxlen"
               -artifact_prefix="$out/" -print_final_stats=1 -print_funcs=0)
   [ -n "$dict" ] && args+=(-dict="$ROOT/fuzz/dict/$dict")
   local deadline=$(( $(date +%s) + TIME )) round=0 total=0 left n log
@@ -226,9 +235,9 @@ END=$(date +%s)
 # Where a finding stops, from re-running the harness on it: a broken promise's message, a
 # UBSan report's location, or else the first stack frame in our sources.
 signature() {
-  local harness=$1 file=$2 log sig
+  local harness=$1 file=$2 rss=$3 log sig
   # Stack paths read $BUILD/../src/...: normalise them to the repository's.
-  log=$(timeout 120 "$BUILD/fuzz/$harness" -timeout=25 -rss_limit_mb=2048 -malloc_limit_mb=2048 "$file" </dev/null 2>&1 |
+  log=$(timeout 120 "$BUILD/fuzz/$harness" -timeout=25 -rss_limit_mb="$rss" -malloc_limit_mb="$rss" "$file" </dev/null 2>&1 |
         sed "s|$BUILD/\\.\\./|$ROOT/|g" || true)
   sig=$(grep -oE 'breaks a promise: .*' <<<"$log" | head -1 || true)
   [ -z "$sig" ] && sig=$(grep -oE '[^ ]*/(src|fuzz|planners)/[^ ]*: runtime error: .{0,60}' <<<"$log" | head -1 | sed "s|$ROOT/||" || true)
@@ -243,7 +252,7 @@ findings_total=0
 printf '\n%-26s %-20s %12s  %s\n' "reader" "harness" "executions" "findings"
 printf '%-26s %-20s %12s  %s\n' "------" "-------" "----------" "--------"
 for spec in "${selected[@]}"; do
-  IFS='|' read -r name reader _ <<<"$spec"
+  IFS='|' read -r name reader _ _ _ _ rss <<<"$spec"
   out=$FINDINGS/$name
   execs=$(cat "$out/executions" 2>/dev/null || echo "?")
   files=()
@@ -262,7 +271,7 @@ for spec in "${selected[@]}"; do
   printf '%-26s %-20s %12s  %s\n' "$reader" "$name" "$execs" "$summary"
   # Up to three distinct stop points per harness, so a known defect is recognised at a glance.
   if [ ${#files[@]} -gt 0 ]; then
-    for f in "${files[@]:0:8}"; do echo "$(basename "$f" | cut -d- -f1): $(signature "$name" "$f")"; done |
+    for f in "${files[@]:0:8}"; do echo "$(basename "$f" | cut -d- -f1): $(signature "$name" "$f" "$rss")"; done |
       sort | uniq -c | head -3 | sed 's/^/    /'
   fi
 done

@@ -74,6 +74,7 @@ dmg_add_test(io/test_hostile_inputs CLI)
 # COLLADA scene graphs: <instance_node> cycles, references to nothing, exponential fan-outs.
 dmg_add_test(io/test_collada_instances)
 dmg_add_test(io/test_output_rule CLI)  # the one rule for every file dmg writes
+dmg_add_test(io/test_output_rule_concurrency)  # N writers of one path: the lock, the claims, the last rename
 dmg_add_test(io/test_input_files)  # the one rule for every file dmg reads
 
 # arm
