@@ -15,10 +15,14 @@ constexpr auto kRedrawInterval = std::chrono::milliseconds(100);
 }  // namespace
 
 Progress::Progress(std::string label, std::size_t total, bool enabled)
+    : Progress(std::move(label), total, enabled, [] { return std::chrono::steady_clock::now(); }) {}
+
+Progress::Progress(std::string label, std::size_t total, bool enabled, Clock clock)
     : label_(std::move(label)),
       total_(total),
+      clock_(std::move(clock)),
       active_(enabled && isatty(STDERR_FILENO)),
-      start_(std::chrono::steady_clock::now()),
+      start_(clock_()),
       lastDraw_(start_) {
   if (active_) draw(0);  // show at once that work has started
 }
@@ -36,7 +40,7 @@ void Progress::advance(std::size_t units) {
   // Workers never wait on the bar: whoever holds the mutex draws, the others move on.
   std::unique_lock<std::mutex> lock(drawMutex_, std::try_to_lock);
   if (!lock || finished_) return;
-  const auto now = std::chrono::steady_clock::now();
+  const auto now = clock_();
   if (now - lastDraw_ < kRedrawInterval) return;
   lastDraw_ = now;
   draw(done_.load(std::memory_order_relaxed));
@@ -58,7 +62,7 @@ void Progress::draw(std::size_t units) {
                   : static_cast<double>(std::min(units, total_)) / static_cast<double>(total_);
   const int filled = static_cast<int>(fraction * kBarWidth);
   const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+      std::chrono::duration<double>(clock_() - start_).count();
   const std::string bar = std::string(filled, '#') + std::string(kBarWidth - filled, '.');
   // One fprintf per frame so a frame reaches the terminal in one piece.
   std::fprintf(stderr, "\r%s [%s] %3d%%  %.1f s", label_.c_str(), bar.c_str(),

@@ -83,6 +83,18 @@ std::size_t count(const std::string& s, char c) {
   return n;
 }
 
+/// A time source the test moves by hand (milliseconds after an arbitrary epoch).
+class FakeClock {
+ public:
+  void set(long ms) { ms_ = ms; }
+  Progress::Clock source() {
+    return [this] { return std::chrono::steady_clock::time_point(std::chrono::milliseconds(ms_.load())); };
+  }
+
+ private:
+  std::atomic<long> ms_{0};
+};
+
 void advanceFromThreads(Progress& progress, int threads, int perThread) {
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t)
@@ -128,29 +140,44 @@ GTEST_TEST(Progress, DisabledIsSilentEvenOnATerminal) {
 GTEST_TEST(Progress, DrawsBarPercentAndTimeOnATerminal) {
   PtyStderr pty;
   if (!pty.ok()) GTEST_SKIP() << "no pseudo-terminal available";
+  // A fake clock: which frames are drawn depends on the times set here, never on the machine.
+  FakeClock clock;
   {
-    Progress progress("label", 4);
+    Progress progress("label", 4, true, clock.source());
     EXPECT_TRUE(progress.active());
-    progress.advance(2);  // within 100 ms of the first frame: not drawn
-    std::this_thread::sleep_for(std::chrono::milliseconds(150));
-    progress.advance(0);  // now it is
-    progress.advance(2);
-    progress.finish();
+    clock.set(50);
+    progress.advance(2);  // 50 ms after the first frame: not drawn
+    clock.set(99);
+    progress.advance(0);  // 99 ms: still not
+    clock.set(100);
+    progress.advance(0);  // 100 ms: drawn, 50 %, 0.1 s
+    clock.set(160);
+    progress.advance(2);  // 60 ms after that frame: not drawn
+    clock.set(260);
+    progress.finish();  // the final frame is drawn whatever the time: 100 %, 0.3 s
     progress.finish();  // once only
   }                     // and the destructor adds nothing
   const std::string out = pty.stop();
-  EXPECT_EQ(count(out, '\n'), 1u) << out;
-  EXPECT_EQ(out.back(), '\n') << out;
-  EXPECT_EQ(out.rfind("\rlabel [" + std::string(30, '.') + "]   0%  0.0 s", 0), 0u) << out;
-  EXPECT_NE(out.find("\rlabel [" + std::string(15, '#') + std::string(15, '.') + "]  50%  0."),
-            std::string::npos)
+  EXPECT_EQ(out, "\rlabel [" + std::string(30, '.') + "]   0%  0.0 s" +    //
+                     "\rlabel [" + std::string(15, '#') + std::string(15, '.') + "]  50%  0.1 s" +
+                     "\rlabel [" + std::string(30, '#') + "] 100%  0.3 s\n")
       << out;
-  // Start, 50 % after the pause, final; a fourth frame only if the machine stalled > 100 ms.
-  EXPECT_GE(count(out, '\r'), 3u) << out;
-  EXPECT_LE(count(out, '\r'), 4u) << out;
+}
+
+GTEST_TEST(Progress, TheSteadyClockDrawsStartAndFinal) {
+  // The default clock, for what does not depend on timing: the first and the final frame.
+  PtyStderr pty;
+  if (!pty.ok()) GTEST_SKIP() << "no pseudo-terminal available";
+  {
+    Progress progress("label", 4);
+    progress.advance(4);
+  }
+  const std::string out = pty.stop();
+  EXPECT_EQ(out.rfind("\rlabel [" + std::string(30, '.') + "]   0%  0.0 s", 0), 0u) << out;
   const std::string last = out.substr(out.rfind('\r'));
   EXPECT_TRUE(std::regex_match(last, std::regex("\rlabel \\[#{30}\\] 100%  [0-9]+\\.[0-9] s\n")))
       << last;
+  EXPECT_EQ(count(out, '\n'), 1u) << out;
 }
 
 GTEST_TEST(Progress, ConcurrentAdvanceWhileDrawing) {
@@ -158,9 +185,10 @@ GTEST_TEST(Progress, ConcurrentAdvanceWhileDrawing) {
   if (!pty.ok()) GTEST_SKIP() << "no pseudo-terminal available";
   std::size_t done = 0;
   {
-    Progress progress("busy", 400);
+    FakeClock clock;
+    Progress progress("busy", 400, true, clock.source());
     advanceFromThreads(progress, 8, 50);
-    std::this_thread::sleep_for(std::chrono::milliseconds(110));
+    clock.set(110);  // the next advance draws, whichever thread it is on
     progress.advance(0);
     done = progress.done();
   }

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstddef>
+#include <functional>
 #include <mutex>
 #include <string>
 
@@ -14,6 +15,11 @@ class Progress {
  public:
   /// `total` units of work; `enabled` false silences it even on a TTY.
   Progress(std::string label, std::size_t total, bool enabled = true);
+  /// The time source of the redraw interval and the seconds shown: steady_clock::now by
+  /// default; a test passes a fake clock so that which frames are drawn does not depend on
+  /// how fast the machine runs.
+  using Clock = std::function<std::chrono::steady_clock::time_point()>;
+  Progress(std::string label, std::size_t total, bool enabled, Clock clock);
   ~Progress();  ///< finishes the line
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
@@ -29,6 +35,7 @@ class Progress {
   void draw(std::size_t done);
   std::string label_;
   std::size_t total_;
+  Clock clock_;
   bool active_;
   std::atomic<std::size_t> done_{0};
   std::mutex drawMutex_;
