@@ -226,7 +226,14 @@ GTEST_TEST(ArmDensity, DoublingEqualsSequentialProducts) {
     EXPECT_EQ(ss.convolutions, m);  // m − 1 inside the run, 1 to the last segment
     const int expected[] = {0, 0, 1, 2, 2, 3};  // ⌊log₂ m⌋ + popcount(m) − 1
     EXPECT_EQ(sd.convolutions, expected[m] + 1);
-    EXPECT_LT(r, 1e-9);
+    // The same convolutions in another order, so the two differ by rounding alone: every
+    // product is computed in double (rounding ≪ float's) and stored in float, a relative
+    // error of at most u/2 per value (u = 2⁻²⁴), and the two chains store at most m + 1
+    // products between them; with a factor 2 for a later product spreading an error into
+    // smaller values, r < ((m + 1)·u)² (1.3e-13 at m = 5). Measured r = 0, 1.2e-14, 1.2e-14,
+    // 1.6e-14 for m = 2..5.
+    const double u = std::ldexp(1.0, -24);
+    EXPECT_LT(r, std::pow((m + 1) * u, 2));
     EXPECT_NEAR(wd.mass() / ws.mass(), 1.0, 1e-5);
   }
 }

@@ -53,8 +53,16 @@ GTEST_TEST(DmgFourier, FloatAgreesWithDouble) {
   const auto ff = fd.cast<float>();
   const auto cd = DmgFourier<double>(g).convolve(fd, fd);
   const auto cf = DmgFourier<float>(g).convolve(ff, ff);
-  // Float rounding over sums of ~10⁴ terms: r ~ 1e-12 measured; 1e-9 leaves room.
-  EXPECT_LT(dmg::quadraticDeviation(cd, cf), 1e-9);
+  const double r = dmg::quadraticDeviation(cd, cf);
+  std::printf("float against double: r = %.3g\n", r);
+  // Float rounding only (the two run the same interpolation): the FFT frame is 48² (padding 2),
+  // log₂ n ≈ 11 butterfly stages per pass, and a convolution makes k ≈ 4 passes (two forward,
+  // the polar product, one inverse). Each stage adds a relative error of RMS at most
+  // u = 2⁻²⁴ ≈ 6e-8, independent from stage to stage, so the relative RMS error is about
+  // u·√(k·log₂ n) ≈ 4e-7 and r = e² ≈ 1.6e-13; twice that e for the interpolation taps and the
+  // casts: r < 4·u²·k·log₂ n ≈ 6.5e-13. Measured r = 3.6e-14 (fixed seed).
+  const double u = std::ldexp(1.0, -24), k = 4, log2n = std::log2(48.0 * 48.0);
+  EXPECT_LT(r, 4 * u * u * k * log2n);
 }
 
 // The convolution of a delta at the identity with f is f, in both orders.
