@@ -11,6 +11,8 @@
 //  * a refused or failed write leaves the target as it was (same file, same bytes);
 //  * after a success the target, behind its symlinks (which stay links), holds exactly the
 //    bytes written, and every write the rule allows succeeds;
+//  * several outputs of one run (OutputFiles) are all or nothing: when one is refused at the
+//    commit, the others are left as they were;
 //  * no `.part-` temporary is left behind, whatever happened.
 // A broken promise aborts (libFuzzer records the script); `fuzz_output_rule FILE` with
 // DMG_FUZZ_VERBOSE=1 prints each step.
@@ -50,10 +52,11 @@ const char* const kSetupNames[] = {"absent", "own file", "empty file", "foreign 
                                    "hard link to input", "symlink to FIFO", "symlink loop", "device",
                                    "symlink to symlink to own file", "socket"};
 
-enum Mode { Write, ClaimThenWrite, Reserve, ClaimThenReplaced, ThrowingWrite, ClaimThenRewritten, kModes };
+enum Mode { Write, ClaimThenWrite, Reserve, ClaimThenReplaced, ThrowingWrite, ClaimThenRewritten, ReserveTwo, kModes };
 const char* const kModeNames[] = {"writeOutput", "claimOutput + writeOutput", "OutputFiles reserve + commit",
                                   "claimOutput, another writer, writeOutput", "writeOutput whose writer throws",
-                                  "claimOutput, another writer in place, writeOutput"};
+                                  "claimOutput, another writer in place, writeOutput",
+                                  "OutputFiles of the path and a second file another writer replaces"};
 
 constexpr OutputKind kKinds[] = {OutputKind::Grid, OutputKind::TailCache, OutputKind::Npy, OutputKind::Png,
                                  OutputKind::Csv};
@@ -278,6 +281,19 @@ void step(const std::string& base, int index, std::uint8_t setupByte, std::uint8
         dmg::detail::writeOutput(path, kind, "", writer);
         break;
       }
+      case ReserveTwo: {
+        // All or nothing: the second output is claimed, then replaced by another process; a
+        // commit that refuses it must leave the first as it was too.
+        const std::string second = dir + "/second";
+        writeFile(second, magicOf(kind) + "second, before");
+        dmg::detail::OutputFiles files;
+        writeFile(files.reserve(path, kind, ""), content);
+        writeFile(files.reserve(second, kind, ""), magicOf(kind) + "second, ours");
+        writeFile(second + ".other", magicOf(kind) + "second, the other writer's");
+        fs::rename(second + ".other", second);
+        files.commit();
+        break;
+      }
       case Reserve: {
         dmg::detail::OutputFiles files;
         const std::string temp = files.reserve(path, kind, "");
@@ -303,22 +319,26 @@ void step(const std::string& base, int index, std::uint8_t setupByte, std::uint8
   if (special && ok) broken(what, "a folder, FIFO, device, socket or symlink loop was written over");
   if (isInput && ok) broken(what, "an input was written over");
   if (!force && !ours && ok) broken(what, "a file of another kind was replaced without force");
-  if ((mode == ClaimThenReplaced || mode == ClaimThenRewritten) && !force && ok && !special && !isInput)
+  if ((mode == ClaimThenReplaced || mode == ClaimThenRewritten || mode == ReserveTwo) && !force && ok && !special &&
+      !isInput)
     broken(what, "a claimed path that another process wrote meanwhile was overwritten without force");
   if (mode == ThrowingWrite && ok) broken(what, "a write whose writer threw reported success");
-  if (linkType(abs) != linkBefore && !(linkBefore == 0 && (ok || replaced)))
-    broken(what, "the thing at the path changed its type (a symlink must stay a symlink)");
   if (ok) {
     if (!after.exists || after.type != S_IFREG) broken(what, "after a success the target is not a regular file");
     if (after.bytes != content) broken(what, "after a success the target does not hold exactly the bytes written");
   } else if (!replaced) {
+    if (!(after == before) && mode == ReserveTwo)
+      broken(what, "OutputFiles::commit is not all or nothing: the first output was replaced though the second was refused (" + why + ")");
     if (!(after == before)) broken(what, "a refused or failed write changed the target (" + why + ")");
   } else if (after.bytes != replacedBy) {
     broken(what, "a refused write changed the file the other process wrote (" + why + ")");
   }
+  if (linkType(abs) != linkBefore && !(linkBefore == 0 && (ok || replaced)))
+    broken(what, "the thing at the path changed its type (a symlink must stay a symlink)");
   // Every write the rule allows goes through: a refusal of one is a broken promise too.
   const bool allowed = !special && !isInput && (force || ours) && mode != ThrowingWrite &&
-                       !((mode == ClaimThenReplaced || mode == ClaimThenRewritten) && !force) && setup != Socket;
+                       !((mode == ClaimThenReplaced || mode == ClaimThenRewritten || mode == ReserveTwo) && !force) &&
+                       setup != Socket;
   if (allowed && !ok) broken(what, "an allowed write was refused: " + why);
 }
 

@@ -73,7 +73,7 @@ HARNESSES=(
   "fuzz_dmgc|grid file (.dmgc)|24576|10|||2048"
   "fuzz_dmgt|tail cache (.dmgt)|8192|10|||2048"
   "fuzz_ros_map|ROS map YAML|4096|20|yaml.dict||2560"
-  "fuzz_map_image|map image (PGM/PPM/PNG)|8192|10|||2560"
+  "fuzz_map_image|map image (PGM/PPM/PNG)|8192|20|||2560"
   "fuzz_polygon_world|polygon world YAML|8192|10|yaml.dict|maps/worlds/bugtrap.yaml maps/worlds/maze.yaml|2048"
   "fuzz_robot|robot YAML|4096|10|yaml.dict|maps/robots/car.yaml maps/robots/lshape.yaml|2048"
   "fuzz_arm|arm YAML|4096|10|yaml.dict|maps/arms/vgt12.yaml maps/arms/revolute6.yaml|2048"
