@@ -131,3 +131,4 @@ dmg_add_test(cli/test_bench_cli CLI)
 dmg_add_test(cli/test_plan_arm_cli CLI)
 # θ + 2πk: one answer from check, query, plan, ik and plan-arm; NaN and ±inf named
 dmg_add_test(cli/test_angle_cli CLI)
+dmg_add_test(cli/test_hostile_cli CLI)

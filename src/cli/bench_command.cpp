@@ -71,9 +71,9 @@ void addBenchCommand(CLI::App& app, Action& action) {
                                       "comma-separated OMPL planners, replacing the problem's [planner] entries "
                                       "(default: those, else this list)")->capture_default_str();
   a->runsOption = cmd->add_option("--runs", a->runs, "runs per planner and checker (default: the problem's run_count, "
-                                                     "else 10)")->check(CLI::Range(1u, 100000u));
+                                                     "else 10)")->check(CLI::Range(1u, static_cast<unsigned>(kMaxBenchmarkRuns)));
   a->timeOption = cmd->add_option("--time", a->time, "seconds per run (default: the problem's time_limit, else 10)")
-                      ->check(finiteIn(0, 1e6, true, "seconds > 0"));
+                      ->check(planningSeconds());
   cmd->add_option("--out", a->out, "folder for the .log files and the grid cache")->capture_default_str();
   cmd->add_flag("--json", a->json, "print a one-line JSON summary instead of the table");
   addForceFlag(cmd);

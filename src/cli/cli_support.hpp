@@ -19,6 +19,7 @@
 
 #include "commands.hpp"
 #include "core/detail/output_file.hpp"
+#include "dmg/core/planning_limits.hpp"
 #include "dmg/io/arm_file.hpp"
 #include "dmg/ompl/se2/planning.hpp"
 
@@ -61,15 +62,21 @@ auto naming(const std::string& prefix, F&& f, const std::string& suffix = "") ->
 }
 
 /// A finite number in [low, high] (CLI11's Range lets NaN through: every comparison is false).
+/// The message names the range: "expected GiB in [0, 1e6], got 1e30".
 inline CLI::Validator finiteIn(double low, double high, bool lowExclusive, const std::string& what) {
+  const std::string range = what + " in " + (lowExclusive ? "(" : "[") + dmg::detail::limitText(low) + ", " +
+                            dmg::detail::limitText(high) + "]";
   auto check = [=](std::string& text) -> std::string {
     double v = 0;
     const bool ok = CLI::detail::lexical_cast(text, v) && std::isfinite(v) && v >= low && !(lowExclusive && v == low) &&
                     v <= high;
-    return ok ? "" : "expected " + what + ", got " + text;
+    return ok ? "" : "expected " + range + ", got " + text;
   };
-  return CLI::Validator(check, what);
+  return CLI::Validator(check, range);
 }
+
+/// The planning-time options (--runtime, --time): the library's maximum (core/planning_limits.hpp).
+inline CLI::Validator planningSeconds() { return finiteIn(0, kMaxPlanningSeconds, true, "seconds"); }
 
 using detail::OutputKind;
 
@@ -147,10 +154,10 @@ struct PlanningArgs {
     cmd->add_option("--space", space, "se2, dubins or reedsshepp")->capture_default_str()
         ->check(CLI::IsMember({"se2", "dubins", "reedsshepp"}));
     cmd->add_option("--turning-radius", o.turningRadius, "Dubins / Reeds–Shepp turning radius (m)")
-        ->capture_default_str()->check(finiteIn(0, 1e6, true, "a radius in metres > 0"));
+        ->capture_default_str()->check(finiteIn(0, 1e6, true, "a radius in metres"));
     cmd->add_option("--cell", o.grid.cell, "grid cell size in metres (0: the bounds' longer side / " +
                                       std::to_string(planningGridOptions().cellsPerSide) + ")")
-        ->capture_default_str()->check(finiteIn(0, 1e6, false, "a cell size in metres >= 0"));
+        ->capture_default_str()->check(finiteIn(0, 1e6, false, "a cell size in metres"));
     cmd->add_option("--orientations", o.grid.orientations, "grid orientations N")->capture_default_str()->check(CLI::Range(1, 4096));
     cmd->add_option("--grid", o.gridCache, "grid cache file (default: " + gridDefault + ")");
   }

@@ -65,10 +65,10 @@ void addConvolveCommand(CLI::App& app, Action& action) {
   cmd->add_option("a", a->a, "first factor (applied at the base: A * B)")->required();
   cmd->add_option("b", a->b, "second factor")->required();
   cmd->add_option("--cell", a->cell, "cell size h in metres")->required()
-      ->check(finiteIn(0, 1e6, true, "a finite cell size in metres, > 0 and <= 1e6"));
+      ->check(finiteIn(0, 1e6, true, "a cell size in metres"));
   cmd->add_option("-o,--output", a->out, "output .npy (float32, or float64 with --double)")->required();
   cmd->add_option("--pad", a->fourier.padding, "zero-padding factor of the FFT frame (>= 1)")->capture_default_str()
-      ->check(finiteIn(1, 16, false, "a padding factor from 1 to 16"));
+      ->check(finiteIn(1, 16, false, "a padding factor"));
   cmd->add_option("--nphi", a->fourier.nphi, "polar angles per rotation segment (0: automatic)")
       ->capture_default_str()->check(CLI::Range(0, 100000));
   cmd->add_option("--method", a->method,

@@ -149,7 +149,7 @@ void addCspaceCommands(CLI::App& app, Action& action) {
                           c, runCspace);
   c->inputs.add(cmd);
   cmd->add_option("--cell", c->o.cell, "cell size h in metres (0: the longer side / 512)")->capture_default_str()
-      ->check(finiteIn(0, 1e6, false, "a cell size in metres, 0 to 1e6"));
+      ->check(finiteIn(0, 1e6, false, "a cell size in metres (0: automatic)"));
   cmd->add_option("--orientations", c->o.orientations, "N, orientations")->capture_default_str()->check(CLI::Range(1, 4096));
   cmd->add_option("--method", c->method, "dmg (paper), rotate (Kavraki 1995), direct (sum)")->capture_default_str()
       ->check(CLI::IsMember({"dmg", "rotate", "direct"}));
@@ -157,9 +157,9 @@ void addCspaceCommands(CLI::App& app, Action& action) {
       ->check(CLI::Range(0, 100000));
   cmd->add_option("--rim", c->rim, "rim weighting V,k: weight V between the robot and its copy scaled by 1/k");
   cmd->add_option("--margin", c->o.margin, "band margin in metres (0: the worst-case displacement)")
-      ->capture_default_str()->check(finiteIn(0, 1e6, false, "a margin in metres >= 0"));
+      ->capture_default_str()->check(finiteIn(0, 1e6, false, "a margin in metres"));
   cmd->add_option("--memory-limit", c->memoryGiB, "GiB the build may use (0: 80% of available)")->capture_default_str()
-      ->check(finiteIn(0, 1e6, false, "GiB >= 0"));
+      ->check(finiteIn(0, 1e6, false, "GiB (0: 80% of available)"));
   cmd->add_flag("--no-overlap", c->noOverlap, "store only the 2-bit classes, not c");
   cmd->add_option("-o,--output", c->out, "grid file to write")->required();
   addForceFlag(cmd);
@@ -186,7 +186,7 @@ void addCspaceCommands(CLI::App& app, Action& action) {
   render->add_option("--theta", r->theta, "orientation in radians (nearest slice)")->capture_default_str()
       ->check(finiteIn(-1e6, 1e6, false, "an angle in radians"));
   render->add_option("--epsilon", r->epsilon, "contour level ε of c")->capture_default_str()
-      ->check(finiteIn(0, 1, false, "a level in [0, 1]"));
+      ->check(finiteIn(0, 1, false, "a level"));
   render->add_option("--zoom", r->zoom, "pixels per cell")->capture_default_str()->check(CLI::Range(1, 16));
   auto [exportCmd, e] = gridCommand("export", "Write a grid's overlap values (or classes) as .npy (N, ny, nx) float32",
                                     runExport, ".npy to write");

@@ -81,7 +81,7 @@ void addIkCommand(CLI::App& app, Action& action) {
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--tolerance", a->tolerance, "POS,ANG: reachable within these (metres, radians)")->capture_default_str();
   cmd->add_option("--cell", a->options.cell, "tail-density cell in metres (0: each tail's reach / 62)")->capture_default_str()
-      ->check(finiteIn(0, 1e6, false, "a cell size in metres, 0 (automatic) to 1e6"));
+      ->check(finiteIn(0, 1e6, false, "a cell size in metres (0: automatic)"));
   cmd->add_option("--orientations", a->options.orientations,
                   "tail-density N (0: the common stop count of revolute arms, else 10)")->capture_default_str()
       ->check(CLI::Range(0, 100000));

@@ -104,9 +104,9 @@ void addPlanArmCommand(CLI::App& app, Action& action) {
                   "planner (rrtconnect, the default with --continuous, ...)");
   cmd->add_option("--tolerance", a->tolerance, "goal tolerance P,A: position (m), orientation (rad)")->capture_default_str();
   cmd->add_option("--runtime", a->runtime, "planning time limit in seconds")->capture_default_str()
-      ->check(finiteIn(0, 1e6, true, "seconds > 0"));
+      ->check(planningSeconds());
   cmd->add_option("--link-width", a->linkWidth, "width of the link rectangles (m)")->capture_default_str()
-      ->check(finiteIn(0, 1e3, true, "a width in metres > 0"));
+      ->check(finiteIn(0, 1e3, true, "a width in metres"));
   cmd->add_option("--tails", a->tailCache, "tail-density cache file (default: beside the arm file)");
   cmd->add_option("--png", a->png, "write a picture of the motion");
   addForceFlag(cmd);

@@ -77,7 +77,7 @@ void addPlanCommands(CLI::App& app, Action& action) {
   p->planning.add(cmd);
   cmd->add_option("--planner", p->planner, "OMPL planner")->capture_default_str();
   cmd->add_option("--runtime", p->runtime, "planning time limit in seconds")->capture_default_str()
-      ->check(finiteIn(0, 1e6, true, "seconds > 0"));
+      ->check(planningSeconds());
   cmd->add_flag("--no-simplify", p->noSimplify, "keep the planner's raw path");
   cmd->add_option("--png", p->png, "write a picture of the path");
   cmd->add_flag("--json", p->json, "print a one-line JSON summary");

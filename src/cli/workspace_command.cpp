@@ -70,7 +70,7 @@ void addWorkspaceCommand(CLI::App& app, Action& action) {
       "centred on the base (cell (nx/2, ny/2) at the origin); --json states the grid.", a, runWorkspace);
   a->arm.add(cmd);
   cmd->add_option("--cell", a->cell, "cell size in metres (0: the arm's reach / 62)")->capture_default_str()
-      ->check(finiteIn(0, 1e6, false, "a cell size in metres, 0 (automatic) to 1e6"));
+      ->check(finiteIn(0, 1e6, false, "a cell size in metres (0: automatic)"));
   cmd->add_option("--orientations", a->orientations, "N (0: the common stop count of revolute arms, else 10)")
       ->capture_default_str()->check(CLI::Range(0, 100000));
   cmd->add_option("--method", a->method, "convolve (segments by brute force) or brute (whole arm)")
@@ -79,7 +79,7 @@ void addWorkspaceCommand(CLI::App& app, Action& action) {
                 "also compute the reachable set by the paper's boundary mode (writes "
                 "W-reachable.npy beside W.npy; the PNG contour follows it)");
   cmd->add_option("--pad", a->options.fourier.padding, "zero-padding factor of the FFT frame (>= 2)")->capture_default_str()
-      ->check(finiteIn(2, 16, false, "a padding factor from 2 to 16"));
+      ->check(finiteIn(2, 16, false, "a padding factor"));
   cmd->add_option("-o,--output", a->out, "output .npy (float32)")->required();
   addForceFlag(cmd);
   cmd->add_option("--png", a->png, "PNG slices, linear scale; the log scale goes to *-log.png");

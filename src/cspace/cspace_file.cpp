@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/detail/input_file.hpp"
 #include "core/detail/output_file.hpp"
 #include "cspace/detail/cspace_storage.hpp"
 #include "core/detail/hash.hpp"
@@ -216,21 +217,22 @@ void saveOverlapGrid(const std::string& path, const OverlapGrid& grid) {
 }
 
 OverlapGrid loadOverlapGrid(const std::string& path, const ExpectedInputs& expected) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) refuse(path, std::string("cannot open: ") + std::strerror(errno));
-  struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    ::close(fd);
-    refuse(path, "not a regular file");
+  // The input rule (core/detail/input_file.hpp): a FIFO or a folder given as a grid is
+  // refused as "not a regular file" at once, never blocked on or mapped.
+  void* map = nullptr;
+  std::size_t size = 0;
+  try {
+    const detail::InputFile file(path, "dmg grid file (.dmgc)");
+    size = static_cast<std::size_t>(file.size());
+    if (size < kHeaderBytes)
+      refuse(path, "truncated: " + std::to_string(size) + " bytes, a grid file has a " +
+                       std::to_string(kHeaderBytes) + "-byte header");
+    map = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, file.fd(), 0);  // outlives the descriptor
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    if (what.rfind("grid file '", 0) == 0) throw;
+    refuse(path, what.rfind(path + ": ", 0) == 0 ? what.substr(path.size() + 2) : what);
   }
-  const std::size_t size = static_cast<std::size_t>(st.st_size);
-  if (size < kHeaderBytes) {
-    ::close(fd);
-    refuse(path, "truncated: " + std::to_string(size) + " bytes, a grid file has a " +
-                     std::to_string(kHeaderBytes) + "-byte header");
-  }
-  void* map = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
-  ::close(fd);
   if (map == MAP_FAILED) refuse(path, std::string("cannot map: ") + std::strerror(errno));
   auto storage = std::make_shared<OverlapGrid::Storage>();
   storage->map = map;  // unmapped by the storage on every exit, thrown or not
@@ -252,6 +254,14 @@ OverlapGrid loadOverlapGrid(const std::string& path, const ExpectedInputs& expec
   Sections s;
   HeaderReader r{bytes};
   fields(r, storage->spec, storage->info, s);
+  // The writer's limit (kMaxGridSamples, cspace.hpp), named, before the spec's own checks.
+  const GridSpec& claimed = storage->spec;
+  const double claimedSamples = static_cast<double>(claimed.nx) * claimed.ny * claimed.orientations;
+  if (claimed.nx > 0 && claimed.ny > 0 && claimed.orientations > 0 &&
+      claimedSamples > static_cast<double>(kMaxGridSamples))
+    refuse(path, "grid spec: " + std::to_string(claimed.nx) + " x " + std::to_string(claimed.ny) + " x " +
+                     std::to_string(claimed.orientations) + " samples, more than the " +
+                     std::to_string(kMaxGridSamples) + " (kMaxGridSamples, 2^31 - 1) a grid file may hold");
   try {
     storage->spec.validate();
   } catch (const std::exception& e) {

@@ -2,6 +2,7 @@
 #include <sys/mman.h>
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "cspace/detail/cspace_storage.hpp"
@@ -50,9 +51,16 @@ GridSpec cspaceGrid(const Box2& bounds, const CspaceOptions& options) {
     throw std::invalid_argument("option 'orientations': expected 1..4096");
   const double cellsX = std::ceil((bounds.maxX - bounds.minX) / h - 1e-9);
   const double cellsY = std::ceil((bounds.maxY - bounds.minY) / h - 1e-9);
-  if (cellsX * cellsY * options.orientations > 4294967296.0 || cellsX > 1 << 20 || cellsY > 1 << 20)
-    throw std::invalid_argument("option 'cell': a cell of " + std::to_string(h) +
-                                " m gives more than 2^32 samples; choose a larger cell");
+  const double samples = cellsX * cellsY * options.orientations;
+  if (samples > static_cast<double>(kMaxGridSamples) || cellsX > 1 << 20 || cellsY > 1 << 20) {
+    char text[160];  // %.17g: a cell of 1e-300 m is not "0.000000 m"
+    std::snprintf(text, sizeof text, "a cell of %.17g m gives %.6g x %.6g cells x %d orientations = %.6g samples",
+                  h, cellsX, cellsY, options.orientations, samples);
+    throw std::invalid_argument(std::string("option 'cell': ") + text + "; expected at most " +
+                                std::to_string(kMaxGridSamples) + " samples (2^31 - 1, the grid file's "
+                                "limit, kMaxGridSamples) and 2^20 cells a side: choose a larger cell "
+                                "or fewer orientations");
+  }
   GridSpec g;
   g.nx = std::max(1, static_cast<int>(cellsX));
   g.ny = std::max(1, static_cast<int>(cellsY));

@@ -212,6 +212,12 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
 // + h·√2) and the collision class uses the three coverage pairs above (version 1: one). Older
 // files are refused, and loadOrBuildGrid rebuilds them.
 constexpr std::uint32_t kGridFileVersion = 4;
+/// The most samples (nx·ny·N) a grid may have: the one limit of the writer (cspaceGrid(),
+/// so a build refuses before any work) and of the reader, which validates the file's
+/// GridSpec (core/grid.hpp) — that refuses more than 2^31 − 1, since grid indices are formed
+/// in int in places. A file claiming more is refused naming this limit, never rebuilt-and-
+/// refused in a loop.
+constexpr std::uint64_t kMaxGridSamples = 2147483647;  // 2^31 − 1
 
 void saveOverlapGrid(const std::string& path, const OverlapGrid& grid);
 

@@ -11,6 +11,7 @@
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
 
+#include "dmg/core/planning_limits.hpp"
 #include "ompl/arm/detail/arm_picture.hpp"
 #include "ompl/se2/detail/ompl_compat.hpp"
 #include "dmg/ompl/arm/density_lattice_planner.hpp"
@@ -72,6 +73,7 @@ ob::PlannerPtr makeArmPlanner(const std::string& name, const ob::SpaceInformatio
 
 ArmSolution solveArmSetup(og::SimpleSetup& setup, ArmLinkChecker& checker, const std::string& plannerName,
                           double runtime, bool simplify, ArmPlanSummary& out) {
+  requirePlanningSeconds(runtime, "runtime");  // OMPL's deadline overflows beyond the maximum
   out.planner = plannerName;
   const ob::PlannerPtr planner = makeArmPlanner(plannerName, setup.getSpaceInformation());
   // Simplify only OMPL's random paths: DLP's are already lattice paths towards the goal.

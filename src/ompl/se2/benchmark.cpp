@@ -10,6 +10,8 @@
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/tools/benchmark/Benchmark.h>
 
+#include "dmg/core/planning_limits.hpp"
+
 namespace dmg {
 
 namespace ob = ::ompl::base;
@@ -150,6 +152,14 @@ void checkPlannerEntries(const std::vector<PlannerEntry>& entries, const std::st
 
 CheckerBenchmark runCheckerBenchmark(PlanningContext& context, const BenchmarkRequest& request,
                                      const std::string& logPath) {
+  // OMPL's deadline and byte count overflow beyond these (core/planning_limits.hpp).
+  requirePlanningSeconds(request.maxTime, "benchmark time limit (maxTime)");
+  if (!(request.maxMemMB > 0 && request.maxMemMB <= kMaxBenchmarkMemoryMB))
+    throw std::invalid_argument("benchmark memory limit (maxMemMB): expected megabytes in (0, " +
+                                detail::limitText(kMaxBenchmarkMemoryMB) + "], got " + std::to_string(request.maxMemMB));
+  if (request.runs < 1 || request.runs > kMaxBenchmarkRuns)
+    throw std::invalid_argument("benchmark runs: expected 1 to " + detail::limitText(kMaxBenchmarkRuns) + ", got " +
+                                std::to_string(request.runs));
   checkPlannerEntries(request.planners, request.plannerSource);
   std::ofstream log(logPath);  // opened first: fail before the long work
   if (!log) throw std::runtime_error("benchmark log '" + logPath + "': cannot be written");
