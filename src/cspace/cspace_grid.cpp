@@ -53,9 +53,14 @@ GridSpec cspaceGrid(const Box2& bounds, const CspaceOptions& options) {
   const double cellsY = std::ceil((bounds.maxY - bounds.minY) / h - 1e-9);
   const double samples = cellsX * cellsY * options.orientations;
   if (samples > static_cast<double>(kMaxGridSamples) || cellsX > 1 << 20 || cellsY > 1 << 20) {
-    char text[160];  // %.17g: a cell of 1e-300 m is not "0.000000 m"
-    std::snprintf(text, sizeof text, "a cell of %.17g m gives %.6g x %.6g cells x %d orientations = %.6g samples",
-                  h, cellsX, cellsY, options.orientations, samples);
+    const auto count = [](double n) {  // a count past a double's range says so, not "inf"
+      char c[32];
+      std::snprintf(c, sizeof c, std::isfinite(n) ? "%.6g" : "more than 1e308", n);
+      return std::string(c);
+    };
+    char text[200];  // %.17g: a cell of 1e-300 m is not "0.000000 m"
+    std::snprintf(text, sizeof text, "a cell of %.17g m gives %s x %s cells x %d orientations = %s samples", h,
+                  count(cellsX).c_str(), count(cellsY).c_str(), options.orientations, count(samples).c_str());
     throw std::invalid_argument(std::string("option 'cell': ") + text + "; expected at most " +
                                 std::to_string(kMaxGridSamples) + " samples (2^31 - 1, the grid file's "
                                 "limit, kMaxGridSamples) and 2^20 cells a side: choose a larger cell "
