@@ -61,19 +61,20 @@ START=$(date +%s)
 # -rss_limit_mb ----
 # -max_len keeps inputs near the size of real files of each kind (a 4 KiB grid header page
 # plus small sections for .dmgc). The COLLADA timeout is longer: Assimp parses a whole XML
-# document per input. The map harnesses reach images of up to 2^28 pixels from a few KB
-# (fuzz/image_seeds.hpp): an input that needs more than 2.5 GB there is a finding, the
-# limit the map readers are meant to stay under; elsewhere 2 GB. Generated seeds
-# (fuzz_make_seeds: COLLADA instance graphs, big-but-cheap images, ROS map YAMLs naming
-# them) join the committed ones of fuzz/corpus/. fuzz_output_rule writes files by the
-# output rule (src/core/detail/output_file.hpp) over folders, FIFOs, devices, symlinks,
-# inputs and foreign files; its input is a script of 4-byte steps.
+# document per input; so are the map harnesses': their seeds decode up to 5.8 M pixels twice
+# per input (0.4 s in Release, several seconds under ASan). The map harnesses reach images
+# of millions of pixels from a few KB (fuzz/image_seeds.hpp): an input that needs more than
+# 2.5 GB there is a finding, the limit the map readers are meant to stay under; elsewhere
+# 2 GB. Generated seeds (fuzz_make_seeds: COLLADA instance graphs, big-but-cheap images, ROS
+# map YAMLs naming them) join the committed ones of fuzz/corpus/. fuzz_output_rule writes
+# files by the output rule (src/core/detail/output_file.hpp) over folders, FIFOs, devices,
+# symlinks, inputs and foreign files; its input is a script of 4-byte steps.
 HARNESSES=(
   "fuzz_npy|npy (.npy)|4096|10|||2048"
   "fuzz_dmgc|grid file (.dmgc)|24576|10|||2048"
   "fuzz_dmgt|tail cache (.dmgt)|8192|10|||2048"
-  "fuzz_ros_map|ROS map YAML|4096|20|yaml.dict||2560"
-  "fuzz_map_image|map image (PGM/PPM/PNG)|8192|20|||2560"
+  "fuzz_ros_map|ROS map YAML|4096|30|yaml.dict||2560"
+  "fuzz_map_image|map image (PGM/PPM/PNG)|8192|30|||2560"
   "fuzz_polygon_world|polygon world YAML|8192|10|yaml.dict|maps/worlds/bugtrap.yaml maps/worlds/maze.yaml|2048"
   "fuzz_robot|robot YAML|4096|10|yaml.dict|maps/robots/car.yaml maps/robots/lshape.yaml|2048"
   "fuzz_arm|arm YAML|4096|10|yaml.dict|maps/arms/vgt12.yaml maps/arms/revolute6.yaml|2048"

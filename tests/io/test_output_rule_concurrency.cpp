@@ -12,6 +12,8 @@
 //    the last writer that reported success; when all claim before any writes, exactly one
 //    succeeds;
 //  * no `.part-` temporary is left.
+//  * threads of one process are one run (the claims are per process), and the lock holds
+//    between them too: each opens the folder itself, and flock locks an open file.
 // The order is read from a counter in shared memory that each callback increments.
 #include <gtest/gtest.h>
 #include <sys/mman.h>
@@ -23,6 +25,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/detail/output_file.hpp"
@@ -193,6 +196,43 @@ TEST_F(OutputRuleConcurrency, WhenAllClaimBeforeAnyWritesExactlyOneSucceeds) {
     // The one that succeeded is the first through the lock: the others found its file.
     EXPECT_EQ(shared_->order[last], 0) << "round " << r;
     EXPECT_EQ(readAll(path_), contentOf(last)) << "round " << r;
+    EXPECT_EQ(temporaryIn(dir_), "") << "round " << r;
+  }
+}
+
+TEST_F(OutputRuleConcurrency, ThreadsOfOneProcessAreSerialisedByTheLockToo) {
+  for (int r = 0; r < kRounds; ++r) {
+    Shared* s = shared_;
+    s->inside = 0;
+    s->maxInside = 0;
+    s->sequence = 0;
+    std::vector<std::thread> threads;
+    for (int i = 0; i < kWriters; ++i)
+      threads.emplace_back([s, i, this] {
+        int ok = 0;
+        try {
+          const std::string content = contentOf(i);
+          detail::writeOutput(path_, OutputKind::Npy, "output", [&](std::ostream& out) {
+            const int now = ++s->inside;
+            for (int seen = s->maxInside.load(); now > seen && !s->maxInside.compare_exchange_weak(seen, now);) {
+            }
+            s->order[i] = s->sequence++;
+            out.write(content.data(), static_cast<std::streamsize>(content.size() / 2));
+            out.flush();
+            ::usleep(2000);
+            out.write(content.data() + content.size() / 2,
+                      static_cast<std::streamsize>(content.size() - content.size() / 2));
+            --s->inside;
+          });
+          ok = 1;
+        } catch (const std::exception&) {
+        }
+        s->success[i] = ok;
+      });
+    for (std::thread& t : threads) t.join();
+    EXPECT_EQ(s->maxInside.load(), 1) << "two threads inside the locked window at once, round " << r;
+    for (int i = 0; i < kWriters; ++i) EXPECT_EQ(s->success[i], 1) << "thread " << i << ", round " << r;
+    EXPECT_EQ(readAll(path_), contentOf(lastSuccessful(s))) << "round " << r;
     EXPECT_EQ(temporaryIn(dir_), "") << "round " << r;
   }
 }
