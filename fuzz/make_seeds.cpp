@@ -2,7 +2,7 @@
 // always match the current formats (a committed binary seed would go stale with a format
 // version), and the generated hostile seeds (collada_seeds.hpp, image_seeds.hpp: too big or
 // too many to commit): make_seeds OUT_DIR creates OUT_DIR/{npy,dmgc,dmgt,map_image,collada,
-// ros_map}/.
+// ros_map,output_rule}/.
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
@@ -103,6 +103,26 @@ void rosMapSeeds(const std::string& dir) {
         << "\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
 }
 
+/// Scripts for fuzz_output_rule (its steps are 4 bytes: setup, mode/kind/force/relative,
+/// length, fill): one file per setup, each trying the 7 modes with rotating kinds, modes 4-6
+/// forced, the odd setups by relative paths. The harness reads every byte modulo its counts,
+/// so any bytes are valid; these only put every setup and mode in the first corpus. No seed
+/// breaks a promise (mode 6 unforced does, today: fuzz/findings/), or libFuzzer would stop
+/// at loading them and never fuzz.
+void outputRuleSeeds(const std::string& dir) {
+  for (int setup = 0; setup < 19; ++setup) {
+    std::string script;
+    for (int mode = 0; mode < 7; ++mode) {
+      const int kind = (setup + mode) % 5, force = mode >= 4 ? 1 : 0;
+      script += static_cast<char>(setup);
+      script += static_cast<char>(mode + 7 * kind + 35 * force + 70 * (setup % 2));  // odd setups: relative paths
+      script += static_cast<char>(16 + 8 * mode);
+      script += static_cast<char>('A' + setup);
+    }
+    std::ofstream(dir + "/setup-" + std::to_string(setup) + ".bin", std::ios::binary) << script;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -118,6 +138,7 @@ int main(int argc, char** argv) {
     imageSeeds(folder(out, "map_image"));
     dmg::fuzz::writeColladaSeeds(folder(out, "collada"));
     rosMapSeeds(folder(out, "ros_map"));
+    outputRuleSeeds(folder(out, "output_rule"));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "make_seeds: %s\n", e.what());
     return 1;
