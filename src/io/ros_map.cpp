@@ -182,9 +182,9 @@ PolygonSet obstacleRectangles(const YamlFields& f, const YAML::Node& imageNode,
            "the " + std::to_string(img.width) + " x " + std::to_string(img.height) +
                " pixel image's obstacle cells make " + std::to_string(count) +
                " rectangles, above the limit of " + std::to_string(kMaxMapRectangles) +
-               " (the exact geometry and collision checkers built from them need about 8 KB "
-               "each); use a coarser map (resample the image to fewer pixels and raise "
-               "'resolution' to match), crop it to the area you plan in, or clear speckle");
+               " (planning needs about 10 KB for each); use a coarser map (resample the image "
+               "to fewer pixels and raise 'resolution' to match), crop it to the area you plan "
+               "in, or clear speckle");
   PolygonSet out;
   out.reserve(static_cast<std::size_t>(count));
   forEachObstacleRectangle(img, p, unknownIsObstacle, RectangleEmitter(p, out));

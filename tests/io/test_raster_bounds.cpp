@@ -79,8 +79,8 @@ std::uint64_t obstaclePixels(int w, int h, const Cells& obstacle) {
 
 const Cells kChecker = [](int x, int j) { return (x + j) % 2 == 0; };
 
-// 512 columns of a 1-pixel checkerboard make 256 rectangles a row, none merged upwards.
-constexpr int kWidth = 512;
+// 500 columns of a 1-pixel checkerboard make 250 rectangles a row, none merged upwards.
+constexpr int kWidth = 500;
 constexpr int kRowsAtLimit = static_cast<int>(2 * kMaxMapRectangles / kWidth);
 static_assert(2 * kMaxMapRectangles % kWidth == 0, "the checkerboard must meet the limit exactly");
 
@@ -110,7 +110,7 @@ TEST(RasterBounds, ACheckerboardAtTheLimitIsReadWhole) {
   const World w = loadWorld(writeMap(dir, kWidth, kRowsAtLimit, kChecker));
   ASSERT_EQ(w.obstacles.size(), kMaxMapRectangles);
   // Every rectangle is one pixel here; the area is the obstacle pixels' (sums of 0.01 m^2
-  // terms: 1e-9 relative covers the rounding of 131072 additions).
+  // terms: 1e-9 relative covers the rounding of 1e5 additions).
   const double pixelArea = kResolution * kResolution;
   EXPECT_NEAR(area(w.obstacles), obstaclePixels(kWidth, kRowsAtLimit, kChecker) * pixelArea,
               1e-9 * kMaxMapRectangles * pixelArea);

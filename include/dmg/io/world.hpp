@@ -22,11 +22,12 @@
 //    naming the file, the key, its line and the keys expected: Nav2's map_io and ROS 1's
 //    map_server read no other, so it can only be a typo (`negat: 1` would plan with negate 0).
 //    The rectangles are counted before any is made, and a map that makes more than
-//    kMaxMapRectangles (2^17) is refused, so memory stays linear in the pixels and bounded.
-//    Why 2^17: `dmg plan` peaks at about 7.5 KB per rectangle (FCL's bounding-volume tree
-//    over its 8 wall triangles is most of it, World's polygon 128 B) plus about 0.4 GB, 1.25 GB
-//    measured at 126k; 2^18 would pass 2 GB. Real maps make far fewer: the bundled 800 x 500
-//    warehouse with speckle makes 860, while a 1-pixel checkerboard makes one per 2 pixels.
+//    kMaxMapRectangles (100000) is refused, so memory stays bounded and linear in the pixels.
+//    Why 1e5: a rectangle costs about 10 KB in `dmg plan` and 16 KB in `dmg bench` (both
+//    checkers), FCL's bounding-volume trees over its 8 wall triangles most of it (World's
+//    polygon: 128 B); peaks measured at 95872 rectangles 1.05 and 1.41 GB, at 125952 1.33 and
+//    1.88 GB. Real maps make far fewer: the bundled 800 x 500 warehouse with speckle makes 860
+//    (a 1-pixel checkerboard, the worst case, one per 2 pixels).
 //  * Polygon YAML: `polygons:` a list of {outer: [[x, y], ...], holes: [[[x, y], ...], ...]}
 //    in world coordinates (metres), optional `bounds: [min_x, min_y, max_x, max_y]`.
 //  * COLLADA (.dae, OMPL.app's *_planar_env.dae) read with Assimp; the planar shape is the
@@ -89,7 +90,7 @@ struct WorldOptions {
 };
 
 /// ROS maps: the most obstacle rectangles a map may make (see the file comment for why).
-inline constexpr std::size_t kMaxMapRectangles = std::size_t{1} << 17;
+inline constexpr std::size_t kMaxMapRectangles = 100000;
 
 struct World {
   PolygonSet obstacles;  ///< world coordinates, disjoint interiors (see geometry.hpp)
