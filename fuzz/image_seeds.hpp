@@ -126,16 +126,16 @@ inline std::string pgmClaiming(std::uint64_t width, std::uint64_t height, std::s
 }
 
 /// The images a fuzzed ROS map YAML may name besides map.pgm/ppm/png (fixtures.hpp), by
-/// file name. kMaxMapRectangles (world.hpp) is 2^17: a 512 x 512 checker makes exactly that
-/// many obstacle rectangles, 513 x 512 one row more. The 2^28-pixel PNGs (a few hundred KB)
+/// file name. kMaxMapRectangles (world.hpp) is 1e5: a 500 x 400 checker makes exactly that
+/// many obstacle rectangles, 501 x 400 200 more. The 2^28-pixel PNGs (a few hundred KB)
 /// are the largest maps the reader accepts; measured in Release they load in 7.6 s (checker,
 /// refused) to 11.6 s (stripes) at 273 MB peak, so the default seeds do not name them (under
 /// ASan they exceed any per-input timeout); DMG_FUZZ_BIG_MAPS=1 makes fuzz_make_seeds add
 /// seeds that do.
 inline std::vector<std::pair<std::string, std::string>> bigMapImages() {
   return {
-      {"checker-512.png", bigPng(512, 512, Pattern::Checker)},  // 2^17 rectangles: at the limit
-      {"checker-513.png", bigPng(513, 512, Pattern::Checker)},  // one rectangle row above it
+      {"checker-limit.png", bigPng(500, 400, Pattern::Checker)},     // 1e5 rectangles: at the limit
+      {"checker-over.png", bigPng(501, 400, Pattern::Checker)},      // 200 above it
       {"checker-2k.png", bigPng(2048, 2048, Pattern::Checker)},  // 2^21 rectangles
       {"stripes-2k.png", bigPng(2048, 2048, Pattern::VerticalStripes)},
       {"hstripes-2k.png", bigPng(2048, 2048, Pattern::HorizontalStripes)},
@@ -158,8 +158,8 @@ inline std::vector<std::pair<std::string, std::string>> cheapImageSeeds() {
       {"flat-2400.png", bigPng(2400, 2400, Pattern::Flat)},
       {"free-2200.png", bigPng(2200, 2200, Pattern::FlatFree)},
       {"checker-1bit-1024.png", bigPng(1024, 1024, Pattern::Checker, 1)},    // 2^20 px from ~700 bytes
-      {"checker-512.png", bigPng(512, 512, Pattern::Checker)},               // 2^17 rectangles: the limit
-      {"checker-513.png", bigPng(513, 512, Pattern::Checker)},
+      {"checker-limit.png", bigPng(500, 400, Pattern::Checker)},             // 1e5 rectangles: the limit
+      {"checker-over.png", bigPng(501, 400, Pattern::Checker)},
       {"checker-1bit-4096.png", bigPng(4096, 4096, Pattern::Checker, 1)},  // refused: too short
       {"huge-claim.pgm", pgmClaiming(16384, 16384, 64)},
       {"over-limit.pgm", pgmClaiming(1u << 30, 1u << 30, 16)},

@@ -90,7 +90,7 @@ void imageSeeds(const std::string& dir) {
 /// ones only with DMG_FUZZ_BIG_MAPS=1 (image_seeds.hpp says why).
 void rosMapSeeds(const std::string& dir) {
   std::vector<std::pair<std::string, std::string>> seeds = {
-      {"checker-512.png", "trinary"}, {"checker-513.png", "trinary"}, {"checker-2k.png", "scale"},
+      {"checker-limit.png", "trinary"}, {"checker-over.png", "trinary"}, {"checker-2k.png", "scale"},
       {"stripes-2k.png", "trinary"},  {"hstripes-2k.png", "raw"},     {"flat-2k.png", "trinary"},
       {"wide-checker.png", "scale"},  {"huge-claim.pgm", "trinary"},  {"huge-claim-plain.pgm", "raw"},
       {"over-limit.pgm", "trinary"},
