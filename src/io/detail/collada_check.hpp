@@ -59,10 +59,16 @@ constexpr std::size_t kMaxColladaBytes = std::size_t{64} << 20;
 constexpr std::uint64_t kMaxColladaNodeInstances = std::uint64_t{1} << 17;
 
 /// The most faces (triangles after triangulation, and line segments) the scene may hold, every
-/// instance counted: each instance is copied and projected, and a world's triangles all go
-/// into one polygon union. Measured peak memory of `dmg cspace` on flat soups (docs/formats.md,
-/// "COLLADA limits"): PLACEHOLDER.
-constexpr std::uint64_t kMaxColladaFaces = 4'000'000;
+/// instance counted: each instance's vertices are copied and transformed, its triangles
+/// projected, and all of a world's (or robot's) go into one polygon union. Peak memory of
+/// `dmg cspace --map F.dae --robot maps/robots/car.yaml --cell 0.1 --orientations 4` (a
+/// 1000 x 1000 x 4 grid; /usr/bin/time %M, 2 shared cores, the union as of commit eb62617):
+///   1e3 triangles 126 MB; flat soups 1e5 220 MB, 1e6 2.0 GB (a 58 MB file: its XML, read
+///   twice, costs half); one geometry of 1e4 disjoint triangles placed 100 / 200 times, i.e.
+///   1e6 / 2e6 triangles, 1.03 / 2.04 GB (151 / 278 s).
+/// So about 1 KB per triangle past the file's own cost, and 2e6 keeps a scene near 2 GB. A flat
+/// file under kMaxColladaBytes holds about 1e6 triangles; only instancing reaches the limit.
+constexpr std::uint64_t kMaxColladaFaces = 2'000'000;
 
 /// Throws std::runtime_error naming `path`, the element (its id or line) and what was
 /// expected when the file breaks one of the rules above; returns when Assimp may read it.
