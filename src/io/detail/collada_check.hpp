@@ -63,9 +63,10 @@ constexpr std::uint64_t kMaxColladaNodeInstances = std::uint64_t{1} << 17;
 /// projected, and all of a world's (or robot's) go into one polygon union. Peak memory of
 /// `dmg cspace --map F.dae --robot maps/robots/car.yaml --cell 0.1 --orientations 4` (a
 /// 1000 x 1000 x 4 grid; /usr/bin/time %M, 2 shared cores, the union as of commit eb62617):
-///   1e3 triangles 126 MB; flat soups 1e5 220 MB, 1e6 2.0 GB (a 58 MB file: its XML, read
-///   twice, costs half); one geometry of 1e4 disjoint triangles placed 100 / 200 times, i.e.
-///   1e6 / 2e6 triangles, 1.03 / 2.04 GB (151 / 278 s).
+///   1e3 triangles 130 MB; flat soups of 1e5 220 MB, of 1e6 2.0 GB (230 s; reading the 58 MB
+///   file, our DOM, Assimp's and its mesh, is the half that instancing does not cost); one
+///   geometry of 1e4 disjoint triangles placed 100 / 200 times, i.e. 1e6 / 2e6 triangles,
+///   1.03 / 2.04 GB (151 / 278 s).
 /// So about 1 KB per triangle past the file's own cost, and 2e6 keeps a scene near 2 GB. A flat
 /// file under kMaxColladaBytes holds about 1e6 triangles; only instancing reaches the limit.
 constexpr std::uint64_t kMaxColladaFaces = 2'000'000;
