@@ -11,9 +11,16 @@
 //     regions; a polygon whose holes leave nothing of it is refused (it would vanish without
 //     a word). Triangles, the bulk of a mesh export, cannot self-intersect and skip this step.
 //  3. One union of all the pieces' regions, oriented (outer CCW, holes CW), under the
-//     POSITIVE rule: a point is covered when it lies in at least one piece.
-//  4. Back to Point2 through a PolyTree, outer rings with their holes, islands in holes as
-//     polygons of their own; StrictlySimple output so that no ring touches itself.
+//     POSITIVE rule: a point is covered when it lies in at least one piece. Before Clipper
+//     sees them, the pieces' edges are summed line by line so that shared edges cancel
+//     (cancelledEdges(): exact, no new points), and what is left is chained into closed paths.
+//  4. Back to Point2: Clipper's output rings are split at repeated vertices (so that no ring
+//     touches itself, what StrictlySimple guaranteed), outer rings are those of positive
+//     area, and each hole goes to its innermost enclosing outer ring; islands in holes are
+//     polygons of their own.
+// Cost: O(n log n) in the pieces' vertices for steps 1, 3a and 4 (the hole placement adds
+// O(holes · edges per band)); Clipper's sweep then works on the union's outline and the
+// overlaps, not on a mesh's inner edges.
 #include <polyclipping/clipper.hpp>
 
 #include <algorithm>
@@ -21,6 +28,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -127,19 +135,135 @@ double pathsArea(const cl::Paths& paths) {
   return a;
 }
 
-/// Step 2 for one polygon: its region as oriented paths, appended to `out`.
-void appendPieceRegion(const Polygon& polygon, std::size_t index, const SnapGrid& grid,
-                       cl::Paths& out) {
-  cl::Path outer = snapped(polygon.outer, grid);
+
+__extension__ typedef __int128 Int128;  // GCC and Clang: exact products of 53-bit integers
+
+/// Twice the signed area of a ring, exactly (|coordinates| < 2^53: each product < 2^106, and
+/// a sum of fewer than 2^20 of them stays far below 2^127).
+Int128 area2(const cl::Path& ring) {
+  Int128 s = 0;
+  for (std::size_t i = 0, n = ring.size(); i < n; ++i) {
+    const cl::IntPoint& a = ring[i];
+    const cl::IntPoint& b = ring[(i + 1) % n];
+    s += static_cast<Int128>(a.X) * b.Y - static_cast<Int128>(b.X) * a.Y;
+  }
+  return s;
+}
+
+bool samePoint(const cl::IntPoint& a, const cl::IntPoint& b) { return a.X == b.X && a.Y == b.Y; }
+bool lessPoint(const cl::IntPoint& a, const cl::IntPoint& b) {
+  return a.X < b.X || (a.X == b.X && a.Y < b.Y);
+}
+
+// ---- Step 3a: cancelling the pieces' shared edges -----------------------------------------------
+//
+// The pieces' oriented boundaries, taken together as a 1-chain, wind around every point as
+// many times as there are pieces covering it, so the union is where that winding is positive
+// (POSITIVE rule). Any chain equal to it as a signed measure on segments has the same winding
+// everywhere off the edges. On each supporting line, the edges' signed multiplicities are
+// summed between consecutive end points, so that a face shared by two triangles, a
+// duplicated cap and a T-junction (one long edge against two short ones) cancel exactly, with
+// no new point: the break points are the edges' own integer end points. What is left is, for a
+// mesh, the outline of its union plus whatever overlaps inside; Clipper's sweep then never sees
+// the mesh's inner edges, which cost it time quadratic in the size of the rings it builds
+// through them (its joins of common edges test containment point by point).
+
+/// One end of an edge: the edge's direction (dx, dy), reduced to the half-plane dx > 0 or
+/// (dx = 0, dy > 0) but not by its divisor, the end point, and +1 where the edge starts along
+/// that direction, −1 where it ends (negated for an edge running against it).
+struct EdgeEnd {
+  cl::IntPoint d, p;
+  int w;
+};
+
+Int128 cross(const cl::IntPoint& u, cl::cInt vx, cl::cInt vy) {
+  return static_cast<Int128>(u.X) * vy - static_cast<Int128>(u.Y) * vx;
+}
+
+/// Orders edge ends by supporting line, then along it: directions by angle (all lie in one
+/// half-plane, so the sign of a cross product orders them), parallel lines by the side of one
+/// through the other, and the ends of one line lexicographically, which for such directions is
+/// the order along the line. No divisions: |coordinates| < 2^53, so products stay below 2^107.
+bool endBefore(const EdgeEnd& l, const EdgeEnd& r) {
+  const Int128 turn = cross(l.d, r.d.X, r.d.Y);
+  if (turn != 0) return turn > 0;
+  const Int128 side = cross(l.d, r.p.X - l.p.X, r.p.Y - l.p.Y);
+  if (side != 0) return side > 0;
+  return lessPoint(l.p, r.p);
+}
+
+bool sameLine(const EdgeEnd& l, const EdgeEnd& r) {
+  return cross(l.d, r.d.X, r.d.Y) == 0 && cross(l.d, r.p.X - l.p.X, r.p.Y - l.p.Y) == 0;
+}
+
+struct NetEdge {
+  cl::IntPoint a, b;
+  long multiplicity;  ///< > 0, copies of a → b
+};
+
+/// The pieces' edges, summed line by line (see above).
+class EdgeSum {
+ public:
+  void reserve(std::size_t edges) { ends_.reserve(2 * edges); }
+  void add(const cl::IntPoint& a, const cl::IntPoint& b) {
+    if (samePoint(a, b)) return;
+    cl::IntPoint d{b.X - a.X, b.Y - a.Y};
+    const bool along = d.X > 0 || (d.X == 0 && d.Y > 0);
+    if (!along) d = {-d.X, -d.Y};
+    // Along the direction the edge runs from its start end (+1) to its stop end (−1).
+    ends_.push_back({d, along ? a : b, 1});
+    ends_.push_back({d, along ? b : a, -1});
+    if (!along) std::swap(ends_[ends_.size() - 2].w, ends_.back().w);
+  }
+  void add(const cl::Paths& paths) {
+    for (const cl::Path& path : paths)
+      for (std::size_t i = 0, n = path.size(); i < n; ++i) add(path[i], path[(i + 1) % n]);
+  }
+  /// The net edges: on each line, between consecutive break points, the summed multiplicity
+  /// as that many copies of one edge (none where it is 0). Consumes the ends.
+  std::vector<NetEdge> net() {
+    std::sort(ends_.begin(), ends_.end(), endBefore);
+    std::vector<NetEdge> out;
+    for (std::size_t i = 0; i < ends_.size();) {
+      std::size_t j = i + 1;  // one line: [i, j)
+      while (j < ends_.size() && sameLine(ends_[i], ends_[j])) ++j;
+      long m = 0;  // net multiplicity along the direction, from the current break point on
+      cl::IntPoint from{};
+      for (std::size_t k = i; k < j;) {
+        const cl::IntPoint p = ends_[k].p;
+        long next = m;
+        for (; k < j && samePoint(ends_[k].p, p); ++k) next += ends_[k].w;
+        if (next == m) continue;  // the net edge runs on through p
+        if (m > 0) out.push_back({from, p, m});
+        if (m < 0) out.push_back({p, from, -m});
+        m = next;
+        from = p;
+      }
+      i = j;
+    }
+    std::vector<EdgeEnd>().swap(ends_);
+    return out;
+  }
+
+ private:
+  std::vector<EdgeEnd> ends_;
+};
+
+/// Step 2 for one polygon: its region's oriented edges, added to `out`.
+void addPieceRegion(const Polygon& polygon, std::size_t index, const SnapGrid& grid, EdgeSum& out) {
   if (polygon.holes.empty() && polygon.outer.size() == 3) {
-    // A triangle is simple: orient it and pass it on (degenerate ones add no area).
-    if (!cl::Orientation(outer)) cl::ReversePath(outer);
-    out.push_back(std::move(outer));
+    // A triangle is simple: orient it and pass it on (degenerate ones add no area), without
+    // a path of its own (a mesh has millions).
+    cl::IntPoint t[3] = {grid.snap(polygon.outer[0]), grid.snap(polygon.outer[1]), grid.snap(polygon.outer[2])};
+    const Int128 turn = static_cast<Int128>(t[1].X - t[0].X) * (t[2].Y - t[0].Y) -
+                        static_cast<Int128>(t[1].Y - t[0].Y) * (t[2].X - t[0].X);
+    if (turn < 0) std::swap(t[1], t[2]);
+    for (int k = 0; k < 3; ++k) out.add(t[k], t[(k + 1) % 3]);
     return;
   }
-  const cl::Paths outerRegion = nonZeroRegion({outer});
+  const cl::Paths outerRegion = nonZeroRegion({snapped(polygon.outer, grid)});
   if (polygon.holes.empty()) {
-    out.insert(out.end(), outerRegion.begin(), outerRegion.end());
+    out.add(outerRegion);
     return;
   }
   cl::Paths holeRings;
@@ -155,31 +279,227 @@ void appendPieceRegion(const Polygon& polygon, std::size_t index, const SnapGrid
     throw std::invalid_argument("geometry: polygon " + std::to_string(index) +
                                 ": its holes cover all of its outer ring (expected holes "
                                 "inside the outer ring, leaving an obstacle of positive area)");
-  out.insert(out.end(), region.begin(), region.end());
+  out.add(region);
 }
 
-Ring toRing(const cl::Path& path, const SnapGrid& grid, bool counterClockwise) {
-  Ring r;
-  r.reserve(path.size());
-  for (const cl::IntPoint& p : path) r.push_back(grid.unsnap(p));
-  // Clipper's Orientation() is the sign of the shoelace area in these same coordinates.
-  if (cl::Orientation(path) != counterClockwise) std::reverse(r.begin(), r.end());
-  return r;
-}
-
-/// Step 4: each outer node with its holes; islands inside holes recursively.
-void collect(const cl::PolyNode& node, const SnapGrid& grid, PolygonSet& out) {
-  for (const cl::PolyNode* outer : node.Childs) {
-    if (outer->Contour.size() < 3 || cl::Area(outer->Contour) == 0.0) continue;
-    Polygon p;
-    p.outer = toRing(outer->Contour, grid, true);
-    for (const cl::PolyNode* hole : outer->Childs) {
-      if (hole->Contour.size() >= 3 && cl::Area(hole->Contour) != 0.0)
-        p.holes.push_back(toRing(hole->Contour, grid, false));
-      collect(*hole, grid, out);
+/// Closed paths made of the net edges (each vertex has as many edges in as out, since the
+/// chain has no boundary): walk unused edges until the walk is back at its start. The paths
+/// may touch or repeat vertices; Clipper's winding rule does not mind. Multiplicities are
+/// divided by their common divisor first (the region where the winding is positive stays the
+/// same), so many copies of one piece cost one.
+cl::Paths closedPaths(std::vector<NetEdge> edges) {
+  long g = 0;
+  for (const NetEdge& e : edges) g = std::gcd(g, e.multiplicity);
+  std::vector<cl::IntPoint> points;
+  points.reserve(edges.size());
+  for (NetEdge& e : edges) {
+    e.multiplicity /= g;
+    points.push_back(e.a);
+  }
+  std::sort(points.begin(), points.end(), lessPoint);
+  points.erase(std::unique(points.begin(), points.end(), samePoint), points.end());
+  const auto id = [&](const cl::IntPoint& p) {
+    return static_cast<std::size_t>(std::lower_bound(points.begin(), points.end(), p, lessPoint) - points.begin());
+  };
+  // Out-edges per vertex (CSR), each with its remaining copies.
+  std::vector<std::size_t> start(points.size() + 1, 0), head(edges.size());
+  std::vector<long> left(edges.size());
+  for (const NetEdge& e : edges) ++start[id(e.a) + 1];
+  for (std::size_t v = 0; v < points.size(); ++v) start[v + 1] += start[v];
+  std::vector<std::size_t> fill(start.begin(), start.end() - 1), cursor(start.begin(), start.end() - 1);
+  for (const NetEdge& e : edges) {
+    const std::size_t k = fill[id(e.a)]++;
+    head[k] = id(e.b);
+    left[k] = e.multiplicity;
+  }
+  cl::Paths out;
+  const auto skipUsed = [&](std::size_t v) {
+    while (cursor[v] < start[v + 1] && left[cursor[v]] == 0) ++cursor[v];
+  };
+  for (std::size_t v0 = 0; v0 < points.size(); ++v0) {
+    for (skipUsed(v0); cursor[v0] < start[v0 + 1]; skipUsed(v0)) {
+      cl::Path path;
+      std::size_t v = v0;
+      do {
+        skipUsed(v);
+        if (cursor[v] == start[v + 1]) {
+          // Cannot happen for a chain without boundary; refuse rather than guess.
+          throw std::logic_error("normalize: the pieces' edges do not close (internal error)");
+        }
+        const std::size_t k = cursor[v];
+        --left[k];
+        path.push_back(points[v]);
+        v = head[k];
+      } while (v != v0);
+      out.push_back(std::move(path));
     }
+  }
+  return out;
+}
+
+// ---- Step 4: rings without self-touching vertices, holes under their outer rings ---------------
+
+/// Splits a ring at its repeated vertices into loops that repeat none (what Clipper's
+/// StrictlySimple does, without its pairwise vertex comparisons); loops of zero area are left
+/// out. Each loop keeps the union on its left, so its area's sign tells an outer ring (> 0)
+/// from a hole (< 0).
+void splitAtRepeatedVertices(const cl::Path& ring, std::vector<cl::Path>& loops) {
+  std::vector<std::size_t> order(ring.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return lessPoint(ring[a], ring[b]); });
+  bool repeated = false;
+  for (std::size_t i = 1; i < order.size() && !repeated; ++i) repeated = samePoint(ring[order[i - 1]], ring[order[i]]);
+  if (!repeated) {
+    if (area2(ring) != 0) loops.push_back(ring);
+    return;
+  }
+  // Vertex classes (equal points share one), then a stack walk: a vertex already on the stack
+  // closes the loop above it.
+  std::vector<std::size_t> cls(ring.size());
+  for (std::size_t i = 0, c = 0; i < order.size(); ++i) {
+    if (i > 0 && !samePoint(ring[order[i - 1]], ring[order[i]])) ++c;
+    cls[order[i]] = c;
+  }
+  constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  std::vector<std::size_t> onStack(ring.size(), kNone), stack;
+  for (std::size_t i = 0; i < ring.size(); ++i) {
+    const std::size_t c = cls[i];
+    if (onStack[c] != kNone) {
+      cl::Path loop;
+      for (std::size_t k = onStack[c]; k < stack.size(); ++k) loop.push_back(ring[stack[k]]);
+      for (std::size_t k = onStack[c] + 1; k < stack.size(); ++k) onStack[cls[stack[k]]] = kNone;
+      stack.resize(onStack[c] + 1);
+      if (loop.size() >= 3 && area2(loop) != 0) loops.push_back(std::move(loop));
+      continue;
+    }
+    onStack[c] = stack.size();
+    stack.push_back(i);
+  }
+  cl::Path rest;
+  for (std::size_t k : stack) rest.push_back(ring[k]);
+  if (rest.size() >= 3 && area2(rest) != 0) loops.push_back(std::move(rest));
+}
+
+/// The outer rings' edges in horizontal bands, for "which outer rings wind around q".
+/// Coordinates are doubled so that edge midpoints of the holes are integers too.
+class OuterBands {
+ public:
+  explicit OuterBands(const std::vector<cl::Path>& outers) {
+    std::size_t edges = 0;
+    double sumSpan = 0;
+    minY_ = std::numeric_limits<cl::cInt>::max();
+    cl::cInt maxY = std::numeric_limits<cl::cInt>::min();
+    for (const cl::Path& r : outers) {
+      edges += r.size();
+      for (std::size_t i = 0, n = r.size(); i < n; ++i) {
+        minY_ = std::min(minY_, 2 * r[i].Y);
+        maxY = std::max(maxY, 2 * r[i].Y);
+        sumSpan += 2.0 * std::abs(static_cast<double>(r[(i + 1) % n].Y - r[i].Y));
+      }
+    }
+    // About 4 edges per band, and at most ~16 band listings per edge (tall edges are listed
+    // in every band they span): listings <= sumSpan · bands / height + 2 · edges.
+    double b = static_cast<double>(edges) / 4;
+    if (sumSpan > 0 && maxY > minY_) b = std::min(b, 14.0 * static_cast<double>(edges) * static_cast<double>(maxY - minY_) / sumSpan);
+    const std::size_t bands = static_cast<std::size_t>(std::clamp(b, 1.0, 1048576.0));
+    height_ = std::max<cl::cInt>((maxY - minY_) / static_cast<cl::cInt>(bands) + 1, 1);
+    bands_.resize(bands);
+    for (std::size_t r = 0; r < outers.size(); ++r)
+      for (std::size_t i = 0, n = outers[r].size(); i < n; ++i) {
+        const cl::IntPoint a{2 * outers[r][i].X, 2 * outers[r][i].Y};
+        const cl::IntPoint b{2 * outers[r][(i + 1) % n].X, 2 * outers[r][(i + 1) % n].Y};
+        const std::size_t lo = band(std::min(a.Y, b.Y)), hi = band(std::max(a.Y, b.Y));
+        for (std::size_t k = lo; k <= hi; ++k) bands_[k].push_back({a, b, r});
+      }
+  }
+  /// The outer rings an upward-half-open ray to the right of q (doubled coordinates) crosses an
+  /// odd number of times; `onEdge` when q lies on an edge of one of them.
+  std::vector<std::size_t> around(const cl::IntPoint& q, bool& onEdge) const {
+    onEdge = false;
+    std::vector<std::size_t> hits;
+    if (q.Y < minY_) return hits;
+    const std::size_t k = band(q.Y);
+    if (k >= bands_.size()) return hits;
+    for (const Edge& e : bands_[k]) {
+      const Int128 side = static_cast<Int128>(e.b.X - e.a.X) * (q.Y - e.a.Y) -
+                          static_cast<Int128>(q.X - e.a.X) * (e.b.Y - e.a.Y);
+      if (side == 0 && q.X >= std::min(e.a.X, e.b.X) && q.X <= std::max(e.a.X, e.b.X) &&
+          q.Y >= std::min(e.a.Y, e.b.Y) && q.Y <= std::max(e.a.Y, e.b.Y)) {
+        onEdge = true;
+        return {};
+      }
+      // Crossing of the ray to the right: the edge spans q.Y half-open, and q is left of it
+      // seen upwards (side > 0 for an upward edge, < 0 for a downward one).
+      const bool up = e.a.Y <= q.Y && e.b.Y > q.Y, down = e.b.Y <= q.Y && e.a.Y > q.Y;
+      if ((up && side > 0) || (down && side < 0)) hits.push_back(e.ring);
+    }
+    std::sort(hits.begin(), hits.end());
+    std::vector<std::size_t> odd;
+    for (std::size_t i = 0; i < hits.size();) {
+      std::size_t j = i;
+      while (j < hits.size() && hits[j] == hits[i]) ++j;
+      if ((j - i) % 2 == 1) odd.push_back(hits[i]);
+      i = j;
+    }
+    return odd;
+  }
+
+ private:
+  struct Edge {
+    cl::IntPoint a, b;
+    std::size_t ring;
+  };
+  std::size_t band(cl::cInt y) const {
+    return std::min(static_cast<std::size_t>((y - minY_) / height_), bands_.size() - 1);
+  }
+  cl::cInt minY_ = 0, height_ = 1;
+  std::vector<std::vector<Edge>> bands_;
+};
+
+/// The loops as polygons: every outer ring with the holes whose innermost enclosing outer ring
+/// it is (outer rings nest, and none crosses another, so that is the containing one of least
+/// area). A hole is located by one of its edge midpoints that lies on no outer edge.
+PolygonSet assemble(const std::vector<cl::Path>& loops, const SnapGrid& grid) {
+  std::vector<cl::Path> outers, holes;
+  for (const cl::Path& l : loops) (area2(l) > 0 ? outers : holes).push_back(l);
+  std::vector<std::vector<std::size_t>> holesOf(outers.size());
+  if (!holes.empty()) {
+    std::vector<Int128> outerArea(outers.size());
+    for (std::size_t r = 0; r < outers.size(); ++r) outerArea[r] = area2(outers[r]);
+    const OuterBands bands(outers);
+    for (std::size_t h = 0; h < holes.size(); ++h) {
+      const cl::Path& ring = holes[h];
+      bool placed = false;
+      for (std::size_t i = 0, n = ring.size(); i < n && !placed; ++i) {
+        const cl::IntPoint q{ring[i].X + ring[(i + 1) % n].X, ring[i].Y + ring[(i + 1) % n].Y};
+        bool onEdge = false;
+        const std::vector<std::size_t> around = bands.around(q, onEdge);
+        if (onEdge) continue;
+        if (around.empty()) break;
+        std::size_t best = around.front();
+        for (std::size_t r : around)
+          if (outerArea[r] < outerArea[best]) best = r;
+        holesOf[best].push_back(h);
+        placed = true;
+      }
+      if (!placed) throw std::logic_error("normalize: a hole of the union lies in no outer ring (internal error)");
+    }
+  }
+  const auto toRing = [&](const cl::Path& path) {
+    Ring r;
+    r.reserve(path.size());
+    for (const cl::IntPoint& p : path) r.push_back(grid.unsnap(p));
+    return r;
+  };
+  PolygonSet out;
+  out.reserve(outers.size());
+  for (std::size_t r = 0; r < outers.size(); ++r) {
+    Polygon p;
+    p.outer = toRing(outers[r]);
+    for (std::size_t h : holesOf[r]) p.holes.push_back(toRing(holes[h]));
     out.push_back(std::move(p));
   }
+  return out;
 }
 
 }  // namespace
@@ -191,17 +511,22 @@ PolygonSet normalize(const PolygonSet& polygons) {
       checkRing(polygons[i].holes[h], i, h + 1);
   }
   const SnapGrid grid = SnapGrid::covering(polygons);
-  cl::Paths regions;
-  regions.reserve(polygons.size());
-  for (std::size_t i = 0; i < polygons.size(); ++i)
-    appendPieceRegion(polygons[i], i, grid, regions);
+  EdgeSum edges;
+  std::size_t vertices = 0;
+  for (const Polygon& p : polygons) vertices += p.outer.size();  // holes: reserve() grows
+  edges.reserve(vertices);
+  for (std::size_t i = 0; i < polygons.size(); ++i) addPieceRegion(polygons[i], i, grid, edges);
+  // Step 3: shared edges cancelled (3a), then one union of what is left. Clipper's output
+  // rings keep the union on their left; no PolyTree (its ring-containment fix-ups test point
+  // by point) and no StrictlySimple (it compares every pair of a ring's vertices): step 4 does
+  // both in O(n log n).
   cl::Clipper all;
-  all.StrictlySimple(true);
-  all.AddPaths(regions, cl::ptSubject, true);
-  cl::PolyTree tree;
-  all.Execute(cl::ctUnion, tree, cl::pftPositive, cl::pftPositive);
-  PolygonSet out;
-  collect(tree, grid, out);
+  all.AddPaths(closedPaths(edges.net()), cl::ptSubject, true);
+  cl::Paths rings;
+  all.Execute(cl::ctUnion, rings, cl::pftPositive, cl::pftPositive);
+  std::vector<cl::Path> loops;
+  for (const cl::Path& r : rings) splitAtRepeatedVertices(r, loops);
+  PolygonSet out = assemble(loops, grid);
   return out;
 }
 

@@ -16,16 +16,25 @@
 //     several small pieces only demands as much as the largest part), hence the fine lattice
 //     even for few pieces: at 78² instead of 512², the test's 2 cm hole in a 1 m box of three
 //     triangles went unseen.
+// Cost: exact duplicates among the pieces are tested once (a union of the same set twice is
+// that set); a piece of more than kPlainPieceEdges edges answers its winding and distance
+// questions through its edges in horizontal bands (PieceBands: the same predicates on fewer
+// edges), and the union's edges are banded likewise, so the check is about O(n log n) for a
+// round polygon or a mesh, not O(n²).
 // A piece's area and coverage use its own region: the raw ring for a triangle (the bulk of a
 // mesh), normalize() of that piece alone otherwise (only to resolve its own self-crossings;
 // the multi-piece overlay is what is under test).
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dmg/geometry/geometry.hpp"
@@ -77,17 +86,33 @@ double boundaryDistance(const Polygon& piece, Point2 p) {
   return d;
 }
 
+/// How many horizontal bands to cut [minY, maxY] into for `edges` edges whose y-extents add
+/// up to `sumSpan`: about one band per 4 edges (so that a query sees a few edges, not √n), but
+/// few enough that listing every edge in each band it spans stays below 16 listings per edge
+/// (a band index of tall edges would otherwise grow quadratically): the listings are at most
+/// sumSpan · bands / (maxY − minY) + 2 · edges.
+std::size_t bandCount(std::size_t edges, double sumSpan, double minY, double maxY) {
+  const double e = static_cast<double>(edges);
+  double b = e / 4;
+  if (sumSpan > 0 && maxY > minY) b = std::min(b, 14.0 * e * (maxY - minY) / sumSpan);
+  return static_cast<std::size_t>(std::clamp(b, 1.0, 1048576.0));
+}
+
 /// The union's edges bucketed by horizontal bands, for winding numbers of many points.
 class BandIndex {
  public:
   BandIndex(const PolygonSet& polygons, const Box2& box) : minY_(box.minY) {
     std::size_t edges = 0;
+    double sumSpan = 0;
+    const auto measure = [&](const Ring& r) {
+      edges += r.size();
+      for (std::size_t i = 0, n = r.size(); i < n; ++i) sumSpan += std::abs(r[(i + 1) % n].y - r[i].y);
+    };
     for (const Polygon& p : polygons) {
-      edges += p.outer.size();
-      for (const Ring& h : p.holes) edges += h.size();
+      measure(p.outer);
+      for (const Ring& h : p.holes) measure(h);
     }
-    const std::size_t bands = std::clamp<std::size_t>(
-        static_cast<std::size_t>(std::sqrt(static_cast<double>(edges))), 1, 4096);
+    const std::size_t bands = bandCount(edges, sumSpan, box.minY, box.maxY);
     height_ = std::max((box.maxY - box.minY) / static_cast<double>(bands), 1e-300);
     bands_.resize(bands);
     for (const Polygon& p : polygons) {
@@ -155,18 +180,145 @@ Box2 boxOf(const PolygonSet& a, Box2 b) {
           std::max(b.maxY, c.maxY)};
 }
 
-void checkInteriorPoints(const PolygonSet& pieces, const PolygonSet& result, const Box2& box,
-                         double delta) {
-  const BandIndex index(result, box);
+/// One piece's edges in horizontal bands, for its per-ring winding numbers and "is any edge
+/// nearer than δ" at many points: the same crossing() and segmentDistance() on the same edges
+/// as the plain loops (insidePiece(), boundaryDistance()), only fewer of them looked at. An edge
+/// is listed in every band its y-range meets; the ones that can matter at p are those whose
+/// y-range holds p.y (crossings) or comes within δ of it (distances; 2δ is scanned, so that
+/// rounding of the distance cannot drop one).
+class PieceBands {
+ public:
+  explicit PieceBands(const Polygon& piece) {
+    rings_.push_back(&piece.outer);
+    for (const Ring& h : piece.holes) rings_.push_back(&h);
+    std::size_t edges = 0;
+    double sumSpan = 0;
+    minY_ = std::numeric_limits<double>::infinity();
+    double maxY = -minY_;
+    for (const Ring* r : rings_) {
+      edges += r->size();
+      for (std::size_t i = 0, n = r->size(); i < n; ++i) {
+        minY_ = std::min(minY_, (*r)[i].y);
+        maxY = std::max(maxY, (*r)[i].y);
+        sumSpan += std::abs((*r)[(i + 1) % n].y - (*r)[i].y);
+      }
+    }
+    const std::size_t bands = bandCount(edges, sumSpan, minY_, maxY);
+    height_ = std::max((maxY - minY_) / static_cast<double>(bands), 1e-300);
+    bands_.resize(bands);
+    winding_.assign(rings_.size(), 0);
+    for (std::size_t k = 0; k < rings_.size(); ++k) {
+      const Ring& r = *rings_[k];
+      for (std::size_t i = 0, n = r.size(); i < n; ++i) {
+        const Point2 a = r[i], b = r[(i + 1) % n];
+        for (std::size_t band = bandOf(std::min(a.y, b.y)), last = bandOf(std::max(a.y, b.y)); band <= last; ++band)
+          bands_[band].push_back({a, b, k});
+      }
+    }
+  }
+  /// insidePiece(): non-zero winding about the outer ring, zero about every hole.
+  bool inside(Point2 p) {
+    if (!(p.y >= minY_)) return false;
+    const std::size_t band = bandOf(p.y);
+    for (const Edge& e : bands_[band]) winding_[e.ring] += crossing(e.a, e.b, p);
+    bool in = winding_[0] != 0;
+    for (std::size_t k = 1; k < winding_.size(); ++k) in = in && winding_[k] == 0;
+    for (const Edge& e : bands_[band]) winding_[e.ring] = 0;
+    return in;
+  }
+  /// boundaryDistance(p) < delta.
+  bool nearEdge(Point2 p, double delta) const {
+    for (std::size_t band = bandOf(p.y - 2 * delta), last = bandOf(p.y + 2 * delta); band <= last; ++band)
+      for (const Edge& e : bands_[band])
+        if (segmentDistance(p, e.a, e.b) < delta) return true;
+    return false;
+  }
+
+ private:
+  struct Edge {
+    Point2 a, b;
+    std::size_t ring;
+  };
+  std::size_t bandOf(double y) const {
+    const double f = std::floor((y - minY_) / height_);
+    if (!(f >= 0)) return 0;
+    return std::min(static_cast<std::size_t>(std::min(f, 1e18)), bands_.size() - 1);
+  }
+  std::vector<const Ring*> rings_;
+  double minY_ = 0, height_ = 1;
+  std::vector<std::vector<Edge>> bands_;
+  std::vector<int> winding_;
+};
+
+/// Rings at most this long are tested edge by edge; longer pieces get a PieceBands.
+constexpr std::size_t kPlainPieceEdges = 64;
+
+/// The pieces with exact duplicates left out (the same set twice adds nothing to a union):
+/// YAML aliases and mesh exports repeat whole pieces. Indices into `pieces`.
+std::vector<std::size_t> distinctPieces(const PolygonSet& pieces) {
+  const auto hashRing = [](const Ring& r, std::uint64_t h) {
+    for (const Point2& q : r) {
+      std::uint64_t bits[2];
+      std::memcpy(bits, &q, sizeof bits);
+      for (std::uint64_t b : bits) h = (h ^ b) * 0x100000001b3ULL + (h >> 29);
+    }
+    return h * 0x9e3779b97f4a7c15ULL + r.size();
+  };
+  std::vector<std::pair<std::uint64_t, std::size_t>> keyed(pieces.size());
   for (std::size_t i = 0; i < pieces.size(); ++i) {
-    const Ring& outer = pieces[i].outer;
+    std::uint64_t h = hashRing(pieces[i].outer, 0xcbf29ce484222325ULL);
+    for (const Ring& hole : pieces[i].holes) h = hashRing(hole, h);
+    keyed[i] = {h, i};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  const auto sameRing = [](const Ring& a, const Ring& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t k = 0; k < a.size(); ++k)
+      if (a[k].x != b[k].x || a[k].y != b[k].y) return false;
+    return true;
+  };
+  const auto samePiece = [&](const Polygon& a, const Polygon& b) {
+    if (!sameRing(a.outer, b.outer) || a.holes.size() != b.holes.size()) return false;
+    for (std::size_t h = 0; h < a.holes.size(); ++h)
+      if (!sameRing(a.holes[h], b.holes[h])) return false;
+    return true;
+  };
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < keyed.size();) {
+    std::size_t j = i;  // equal hashes: [i, j)
+    while (j < keyed.size() && keyed[j].first == keyed[i].first) ++j;
+    for (std::size_t a = i; a < j; ++a) {
+      bool seen = false;
+      for (std::size_t b = i; b < a && !seen; ++b) seen = samePiece(pieces[keyed[a].second], pieces[keyed[b].second]);
+      if (!seen) out.push_back(keyed[a].second);
+    }
+    i = j;
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void checkInteriorPoints(const PolygonSet& pieces, const std::vector<std::size_t>& distinct,
+                         const PolygonSet& result, const Box2& box, double delta) {
+  const BandIndex index(result, box);
+  for (const std::size_t i : distinct) {
+    const Polygon& piece = pieces[i];
+    const Ring& outer = piece.outer;
     Point2 c{0, 0};
     for (const Point2& v : outer) c = {c.x + v.x, c.y + v.y};
     c = {c.x / static_cast<double>(outer.size()), c.y / static_cast<double>(outer.size())};
     std::vector<Point2> candidates{c};
     for (const Point2& v : outer) candidates.push_back({v.x + 0.25 * (c.x - v.x), v.y + 0.25 * (c.y - v.y)});
+    std::size_t edges = outer.size();
+    for (const Ring& h : piece.holes) edges += h.size();
+    std::unique_ptr<PieceBands> bands;
+    if (edges > kPlainPieceEdges) bands = std::make_unique<PieceBands>(piece);
     for (const Point2& p : candidates) {
-      if (!insidePiece(pieces[i], p) || boundaryDistance(pieces[i], p) < delta) continue;
+      if (bands) {
+        if (!bands->inside(p) || bands->nearEdge(p, delta)) continue;
+      } else if (!insidePiece(piece, p) || boundaryDistance(piece, p) < delta) {
+        continue;
+      }
       if (index.winding(p) <= 0)
         fail("the point " + pointText(p) + " inside polygon " + std::to_string(i) +
              " is not covered by the union");
@@ -174,7 +326,8 @@ void checkInteriorPoints(const PolygonSet& pieces, const PolygonSet& result, con
   }
 }
 
-void checkAreasAndCoverage(const PolygonSet& pieces, const PolygonSet& result, const Box2& box) {
+void checkAreasAndCoverage(const PolygonSet& pieces, const std::vector<std::size_t>& distinct,
+                           const PolygonSet& result, const Box2& box) {
   const double side = std::max(box.maxX - box.minX, box.maxY - box.minY);
   PixelFrame frame;
   frame.cell = side / kRasterSide;
@@ -185,8 +338,8 @@ void checkAreasAndCoverage(const PolygonSet& pieces, const PolygonSet& result, c
   const std::size_t pixels = static_cast<std::size_t>(frame.nx) * static_cast<std::size_t>(frame.ny);
   std::vector<double> largest(pixels, 0.0), sum(pixels, 0.0);
   double largestArea = 0.0, sumArea = 0.0;
-  for (const Polygon& piece : pieces) {
-    const PolygonSet region = pieceRegion(piece);
+  for (const std::size_t i : distinct) {
+    const PolygonSet region = pieceRegion(pieces[i]);
     const double a = area(region);
     if (!(a > 0.0)) continue;
     largestArea = std::max(largestArea, a);
@@ -241,8 +394,9 @@ void checkUnion(const PolygonSet& pieces, const PolygonSet& result) {
   const Box2 box = boxOf(pieces, boxOf(result, Box2{1, 1, 0, 0}));
   if (box.empty()) return;
   const double extent = std::max({box.maxX - box.minX, box.maxY - box.minY, 1e-300});
-  checkInteriorPoints(pieces, result, box, 1e-9 * extent);
-  checkAreasAndCoverage(pieces, result, box);
+  const std::vector<std::size_t> distinct = distinctPieces(pieces);
+  checkInteriorPoints(pieces, distinct, result, box, 1e-9 * extent);
+  checkAreasAndCoverage(pieces, distinct, result, box);
 }
 
 PolygonSet verifiedUnion(const PolygonSet& pieces) {

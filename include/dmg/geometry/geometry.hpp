@@ -11,9 +11,10 @@
 //  * Curved shapes (circles, ellipses, dilation arcs) become polygons that CONTAIN the true
 //    shape (vertices on a slightly larger curve), so a check on the polygon is conservative.
 //
-// The union is Clipper's (normalize(), below); buffer, intersection and point-in-polygon use
-// Boost.Geometry; the types here stay plain so that public headers need nothing but the
-// standard library.
+// The union (normalize(), below) is computed by Clipper 6 (libpolyclipping) on integer
+// coordinates, after an exact cancellation of shared edges of our own; buffer, intersection and
+// point-in-polygon use Boost.Geometry; the types here stay plain so that public headers need
+// nothing but the standard library.
 #pragma once
 
 #include <array>
@@ -64,13 +65,19 @@ constexpr int kCircleVertices = 128;
 ///    edges and T-junctions) its floating-point overlay lost whole walls or invented area
 ///    (measured on maze exports: docs/results.md#geometry); an integer overlay has no such
 ///    cases.
+///  * Cost: O(n log n) in the input's vertices n, plus Clipper's sweep over what is left once
+///    edges shared by pieces (mesh faces, duplicated caps, T-junctions) cancel exactly: the
+///    union's outline and the overlaps. Measured: one 1e5-vertex polygon 0.5 s, a mesh soup of
+///    1e6 triangles 4.6 s on a loaded 2-core machine (bench/bench_union).
 PolygonSet normalize(const PolygonSet& polygons);
 
 /// Checks that `result` is the union of `pieces` by tests that share no code with the
 /// overlay of normalize() (src/geometry/union_check.cpp): points well inside each piece are covered,
 /// the area lies between the largest piece's and the pieces' sum, and per-pixel exact
 /// coverage lies between the largest piece's and min(1, the pieces' sum). Throws
-/// std::runtime_error naming the failed test and where.
+/// std::runtime_error naming the failed test and where. Exact duplicates among the pieces are
+/// checked once; cost O(n log n) for pieces of few vertices, O(n · edges per band) for big
+/// ones (each piece's edges in horizontal bands of ~4 edges).
 void checkUnion(const PolygonSet& pieces, const PolygonSet& result);
 /// normalize() followed by checkUnion(). The readers of worlds and robots use it, so a wrong
 /// union is an error at load time, never a silently wrong grid.
