@@ -77,3 +77,9 @@ target_link_libraries(bench_motion PRIVATE dmg::dmg dmg::ompl)
 # motion the sampled check refuses.
 add_test(NAME bench_motion_smoke COMMAND bench_motion --quick)
 set_tests_properties(bench_motion_smoke PROPERTIES LABELS bench TIMEOUT 300)
+
+# The union and its load-time check on large generated inputs (normalize(), checkUnion()).
+add_executable(bench_union bench_union.cpp)
+target_compile_options(bench_union PRIVATE ${DMG_WARNINGS})
+target_include_directories(bench_union PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(bench_union PRIVATE dmg::dmg)

@@ -57,6 +57,7 @@ dmg_add_test(transform/test_fft)
 dmg_add_test(geometry/test_geometry LIBS Boost::headers)
 dmg_add_test(geometry/test_rasterize LIBS Boost::headers)
 dmg_add_test(geometry/test_union OMPL)
+dmg_add_test(geometry/test_union_scale)  # 1e5-vertex and 1e5-triangle inputs
 
 # io
 dmg_add_test(io/test_npy)
