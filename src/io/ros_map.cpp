@@ -87,6 +87,47 @@ std::int8_t cellValue(const MapImage& img, const std::uint8_t* px, const MapPara
   return kUnknown;
 }
 
+/// Whether a pixel is an obstacle, by table: cellValue depends on the pixel only through its
+/// channel sum (R + G + B, or 3 × grey) and its alpha, so the answer for every (sum, alpha)
+/// pair, computed by cellValue itself, replaces its floating point in the per-pixel loops
+/// (half the time of a 2^28-pixel map's reading went there).
+class ObstacleTable {
+ public:
+  ObstacleTable(const MapImage& img, const MapParams& p, bool unknownIsObstacle)
+      : channels_(img.channels), table_(kSums * 256) {
+    MapImage probe;  // cellValue reads the image's channel layout only
+    probe.channels = img.channels;
+    const bool grey = img.channels <= 2;
+    for (int alpha = 0; alpha < 256; ++alpha)
+      for (int sum = 0; sum < kSums; ++sum) {
+        if (grey && sum % 3 != 0) continue;  // unreachable: a grey pixel's sum is 3 × grey
+        const std::uint8_t px[4] = {
+            static_cast<std::uint8_t>(grey ? sum / 3 : std::min(sum, 255)),
+            static_cast<std::uint8_t>(grey ? alpha : std::clamp(sum - 255, 0, 255)),
+            static_cast<std::uint8_t>(std::max(sum - 510, 0)), static_cast<std::uint8_t>(alpha)};
+        const std::int8_t v = cellValue(probe, px, p);
+        table_[static_cast<std::size_t>(alpha) * kSums + sum] =
+            v == kOccupied || (v == kUnknown && unknownIsObstacle);
+      }
+  }
+
+  bool operator()(const std::uint8_t* px) const {
+    int sum = 0, alpha = 255;
+    switch (channels_) {
+      case 1: sum = 3 * px[0]; break;
+      case 2: sum = 3 * px[0]; alpha = px[1]; break;
+      case 3: sum = px[0] + px[1] + px[2]; break;
+      default: sum = px[0] + px[1] + px[2]; alpha = px[3]; break;
+    }
+    return table_[static_cast<std::size_t>(alpha) * kSums + sum] != 0;
+  }
+
+ private:
+  static constexpr int kSums = 3 * 255 + 1;
+  int channels_;
+  std::vector<std::uint8_t> table_;
+};
+
 /// The world-coordinate corners of grid columns and rows (grid row 0 is the image's bottom
 /// row); the rectangle of columns [x0, x1) and rows [j0, j1] goes to `out`.
 class RectangleEmitter {
@@ -125,8 +166,7 @@ struct Run {
 /// can count the rectangles before a second one makes them; no polygon union is needed (or
 /// affordable for tens of thousands of cells).
 template <class Emit>
-void forEachObstacleRectangle(const MapImage& img, const MapParams& p, bool unknownIsObstacle,
-                              Emit&& emit) {
+void forEachObstacleRectangle(const MapImage& img, const ObstacleTable& isObstacle, Emit&& emit) {
   std::vector<Run> open, next;
   std::vector<std::pair<int, int>> runs;
   const std::size_t stride = static_cast<std::size_t>(img.width) * img.channels;
@@ -135,11 +175,8 @@ void forEachObstacleRectangle(const MapImage& img, const MapParams& p, bool unkn
     runs.clear();
     int start = -1;
     for (int x = 0; x <= img.width; ++x) {
-      bool obstacle = false;
-      if (x < img.width) {
-        const std::int8_t v = cellValue(img, row + static_cast<std::size_t>(x) * img.channels, p);
-        obstacle = v == kOccupied || (v == kUnknown && unknownIsObstacle);
-      }
+      const bool obstacle =
+          x < img.width && isObstacle(row + static_cast<std::size_t>(x) * img.channels);
       if (obstacle && start < 0) start = x;
       if (!obstacle && start >= 0) {
         runs.emplace_back(start, x);
@@ -175,8 +212,9 @@ void forEachObstacleRectangle(const MapImage& img, const MapParams& p, bool unkn
 /// geometry built from them take stays bounded; below it exactly `count` are allocated.
 PolygonSet obstacleRectangles(const YamlFields& f, const YAML::Node& imageNode,
                               const MapImage& img, const MapParams& p, bool unknownIsObstacle) {
+  const ObstacleTable isObstacle(img, p, unknownIsObstacle);
   std::uint64_t count = 0;
-  forEachObstacleRectangle(img, p, unknownIsObstacle, [&count](int, int, int, int) { ++count; });
+  forEachObstacleRectangle(img, isObstacle, [&count](int, int, int, int) { ++count; });
   if (count > kMaxMapRectangles)
     f.fail("image", imageNode,
            "the " + std::to_string(img.width) + " x " + std::to_string(img.height) +
@@ -187,7 +225,7 @@ PolygonSet obstacleRectangles(const YamlFields& f, const YAML::Node& imageNode,
                "in, or clear speckle");
   PolygonSet out;
   out.reserve(static_cast<std::size_t>(count));
-  forEachObstacleRectangle(img, p, unknownIsObstacle, RectangleEmitter(p, out));
+  forEachObstacleRectangle(img, isObstacle, RectangleEmitter(p, out));
   return out;
 }
 
