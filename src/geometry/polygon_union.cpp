@@ -249,23 +249,10 @@ class EdgeSum {
   std::vector<EdgeEnd> ends_;
 };
 
-/// Step 2 for one polygon: its region's oriented edges, added to `out`.
-void addPieceRegion(const Polygon& polygon, std::size_t index, const SnapGrid& grid, EdgeSum& out) {
-  if (polygon.holes.empty() && polygon.outer.size() == 3) {
-    // A triangle is simple: orient it and pass it on (degenerate ones add no area), without
-    // a path of its own (a mesh has millions).
-    cl::IntPoint t[3] = {grid.snap(polygon.outer[0]), grid.snap(polygon.outer[1]), grid.snap(polygon.outer[2])};
-    const Int128 turn = static_cast<Int128>(t[1].X - t[0].X) * (t[2].Y - t[0].Y) -
-                        static_cast<Int128>(t[1].Y - t[0].Y) * (t[2].X - t[0].X);
-    if (turn < 0) std::swap(t[1], t[2]);
-    for (int k = 0; k < 3; ++k) out.add(t[k], t[(k + 1) % 3]);
-    return;
-  }
-  const cl::Paths outerRegion = nonZeroRegion({snapped(polygon.outer, grid)});
-  if (polygon.holes.empty()) {
-    out.add(outerRegion);
-    return;
-  }
+/// Step 2 for a polygon that is not a triangle: its region as Clipper's oriented paths.
+cl::Paths polygonRegion(const Polygon& polygon, std::size_t index, const SnapGrid& grid) {
+  cl::Paths outerRegion = nonZeroRegion({snapped(polygon.outer, grid)});
+  if (polygon.holes.empty()) return outerRegion;
   cl::Paths holeRings;
   for (const Ring& h : polygon.holes) holeRings.push_back(snapped(h, grid));
   cl::Clipper cut;
@@ -279,7 +266,24 @@ void addPieceRegion(const Polygon& polygon, std::size_t index, const SnapGrid& g
     throw std::invalid_argument("geometry: polygon " + std::to_string(index) +
                                 ": its holes cover all of its outer ring (expected holes "
                                 "inside the outer ring, leaving an obstacle of positive area)");
-  out.add(region);
+  return region;
+}
+
+bool isTriangle(const Polygon& polygon) { return polygon.holes.empty() && polygon.outer.size() == 3; }
+
+/// Step 2 for one polygon: its region's oriented edges, added to `out`.
+void addPieceRegion(const Polygon& polygon, std::size_t index, const SnapGrid& grid, EdgeSum& out) {
+  if (isTriangle(polygon)) {
+    // A triangle is simple: orient it and pass it on (degenerate ones add no area), without
+    // a path of its own (a mesh has millions).
+    cl::IntPoint t[3] = {grid.snap(polygon.outer[0]), grid.snap(polygon.outer[1]), grid.snap(polygon.outer[2])};
+    const Int128 turn = static_cast<Int128>(t[1].X - t[0].X) * (t[2].Y - t[0].Y) -
+                        static_cast<Int128>(t[1].Y - t[0].Y) * (t[2].X - t[0].X);
+    if (turn < 0) std::swap(t[1], t[2]);
+    for (int k = 0; k < 3; ++k) out.add(t[k], t[(k + 1) % 3]);
+    return;
+  }
+  out.add(polygonRegion(polygon, index, grid));
 }
 
 /// Closed paths made of the net edges (each vertex has as many edges in as out, since the
@@ -502,15 +506,8 @@ PolygonSet assemble(const std::vector<cl::Path>& loops, const SnapGrid& grid) {
   return out;
 }
 
-}  // namespace
-
-PolygonSet normalize(const PolygonSet& polygons) {
-  for (std::size_t i = 0; i < polygons.size(); ++i) {
-    checkRing(polygons[i].outer, i, 0);
-    for (std::size_t h = 0; h < polygons[i].holes.size(); ++h)
-      checkRing(polygons[i].holes[h], i, h + 1);
-  }
-  const SnapGrid grid = SnapGrid::covering(polygons);
+/// Steps 2 and 3 for several pieces: the union's rings as Clipper gives them.
+void unionOfPieces(const PolygonSet& polygons, const SnapGrid& grid, cl::Paths& rings) {
   EdgeSum edges;
   std::size_t vertices = 0;
   for (const Polygon& p : polygons) vertices += p.outer.size();  // holes: reserve() grows
@@ -522,12 +519,28 @@ PolygonSet normalize(const PolygonSet& polygons) {
   // both in O(n log n).
   cl::Clipper all;
   all.AddPaths(closedPaths(edges.net()), cl::ptSubject, true);
-  cl::Paths rings;
   all.Execute(cl::ctUnion, rings, cl::pftPositive, cl::pftPositive);
+}
+
+}  // namespace
+
+PolygonSet normalize(const PolygonSet& polygons) {
+  for (std::size_t i = 0; i < polygons.size(); ++i) {
+    checkRing(polygons[i].outer, i, 0);
+    for (std::size_t h = 0; h < polygons[i].holes.size(); ++h)
+      checkRing(polygons[i].holes[h], i, h + 1);
+  }
+  const SnapGrid grid = SnapGrid::covering(polygons);
+  cl::Paths rings;
+  if (polygons.size() == 1 && !isTriangle(polygons[0])) {
+    // One polygon (a robot, a round obstacle): step 2's Clipper output is already its union.
+    rings = polygonRegion(polygons[0], 0, grid);
+  } else {
+    unionOfPieces(polygons, grid, rings);
+  }
   std::vector<cl::Path> loops;
   for (const cl::Path& r : rings) splitAtRepeatedVertices(r, loops);
-  PolygonSet out = assemble(loops, grid);
-  return out;
+  return assemble(loops, grid);
 }
 
 }  // namespace dmg
