@@ -247,6 +247,32 @@ TEST(OutputRule, OfTwoWritersOnlyTheOneWhoseFileIsInPlaceSucceeds) {
   }
 }
 
+// OutputFiles::commit() is all or nothing: when one target was changed by another writer after
+// the claim, none of the run's files is renamed into place (the first used to be).
+TEST(OutputRule, SeveralOutputsOfOneRunAreAllOrNothing) {
+  const std::string dir = test::testDir("dmg_out_all_");
+  const std::string first = dir + "a.csv", second = dir + "b.csv";
+  const std::string header = "x,y,theta,valid,source\n";
+  writeText(first, header + "old a\n");
+  writeText(second, header + "old b\n");
+  {
+    detail::OutputFiles files;
+    writeText(files.reserve(first, detail::OutputKind::Csv, "first"), header + "new a\n");
+    writeText(files.reserve(second, detail::OutputKind::Csv, "second"), header + "new b\n");
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // a later mtime for the rewrite
+    writeText(second, header + "another writer's b\n");
+    try {
+      files.commit();
+      ADD_FAILURE() << "a target rewritten meanwhile was overwritten";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("another process"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(readAll(first), header + "old a\n") << "the first file was renamed into place anyway";
+  EXPECT_EQ(readAll(second), header + "another writer's b\n");
+  expectNoTemporaries(dir);
+}
+
 TEST(OutputRule, TwoCommandsAtOnceLeaveOneCompleteFile) {
   const std::string dir = test::testDir("dmg_out_");
   const std::string path = dir + "same.dmgc";

@@ -197,8 +197,9 @@ void syncFile(const std::string& temp, const std::string& what, const std::strin
 }
 
 /// Under the folder's lock: the rules again, the claim, then the rename.
-void replace(const std::string& path, const std::string& target, const std::string& temp, OutputKind kind,
-             const std::string& what) {
+/// Rules 2–5 at the moment of writing, under the folder's lock (rule 5: the claim made when the
+/// run started still describes the target).
+void checkReplace(const std::string& path, const std::string& target, OutputKind kind, const std::string& what) {
   Policy& p = policy();
   bool force;
   std::vector<std::pair<dev_t, ino_t>> inputs;
@@ -214,9 +215,21 @@ void replace(const std::string& path, const std::string& target, const std::stri
   checkTarget(path, target, kind, what, force, inputs);
   if (hasClaim && !force && !(identityOf(target) == claimed))
     fail(what, path, "was written by another process while this one ran; refusing to overwrite it (--force replaces it)");
+}
+
+/// The rename, after checkReplace; a claimed target is then ours (a second write by this run
+/// is fine).
+void renameInto(const std::string& path, const std::string& target, const std::string& temp, const std::string& what) {
   if (::rename(temp.c_str(), target.c_str()) != 0) fail(what, path, "cannot rename '" + temp + "' onto it: " + errnoText());
+  Policy& p = policy();
   std::lock_guard<std::mutex> lock(p.mutex);
-  if (hasClaim) p.claims[target] = identityOf(target);  // ours now: a second write by this run is fine
+  if (const auto it = p.claims.find(target); it != p.claims.end()) it->second = identityOf(target);
+}
+
+void replace(const std::string& path, const std::string& target, const std::string& temp, OutputKind kind,
+             const std::string& what) {
+  checkReplace(path, target, kind, what);
+  renameInto(path, target, temp, what);
 }
 
 }  // namespace
@@ -356,7 +369,11 @@ void OutputFiles::commit() {
     locks.push_back(std::make_unique<FolderLock>(folder, f.what, f.path));
   }
   for (const File& f : files_) syncFile(f.temp, f.what, f.path);
-  for (const File& f : files_) replace(f.path, f.target, f.temp, f.kind, f.what);
+  // Every file is checked before any is renamed, so a refusal (another writer, a file that
+  // became foreign) leaves all targets as they were. Only a rename failing after others (an
+  // I/O error: the temporaries sit in the targets' own folders) can leave some renamed.
+  for (const File& f : files_) checkReplace(f.path, f.target, f.kind, f.what);
+  for (const File& f : files_) renameInto(f.path, f.target, f.temp, f.what);
   files_.clear();
 }
 

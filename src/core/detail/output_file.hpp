@@ -66,7 +66,8 @@ void writeOutput(const std::string& path, OutputKind kind, const std::string& wh
 
 /// Several outputs of one run, all or nothing: reserve() claims each path and creates its
 /// temporary before the work; the caller writes the temporaries (by path), and commit()
-/// renames them into place under the folders' locks. Until then the destructor removes them.
+/// checks every target under the folders' locks before it renames any into place, so a refusal
+/// changes none of them. Until then the destructor removes the temporaries.
 class OutputFiles {
  public:
   OutputFiles() = default;
