@@ -1,7 +1,8 @@
 // Continuous joint angles for revolute arms (arm_joint_space.hpp), planned by the one arm
 // planning stack (arm_planning.hpp): the lattice conversions and
 // forward kinematics against Arm::forward, the space's metric and its motion bound against
-// link displacements measured here, validity against the lattice checker, the density-guided
+// link displacements measured here, validity against an exact reference sharing no code with
+// the library (tests/support/arm_reference.hpp) and against the lattice checker, the density-guided
 // goal region and sampler, planning with RRTConnect among the bundled obstacles, and the
 // `dmg plan-arm --continuous` command with its refusal of VGT arms.
 #include <gtest/gtest.h>
@@ -23,11 +24,13 @@
 #include "dmg/ompl/arm/arm_joint_space.hpp"
 #include "dmg/io/arm_file.hpp"
 #include "dmg/ompl/arm/arm_planning.hpp"
+#include "support/arm_reference.hpp"
 #include "support/cli_run.hpp"
 
 namespace {
 
 namespace ob = ::ompl::base;
+namespace armref = dmg::test::armref;
 
 const std::string kArms = std::string(DMG_SOURCE_DIR) + "/maps/arms/";
 // The lattice planning tests' goal (tests/ompl/arm/test_arm_planning.cpp), below the block on the right.
@@ -263,32 +266,67 @@ TEST(ArmJointStateSpace, RefusesArmsThatAreNotRevolute) {
 
 // ---- validity ------------------------------------------------------------------------------
 
-TEST(ArmJointValidityChecker, EqualsTheLatticeCheckerAtLatticeAngles) {
+TEST(ArmJointValidityChecker, AgreesWithAnExactReferenceOnAndOffTheLattice) {
   const dmg::ArmPlanningContext<dmg::ArmJointStateSpace> c = jointContext();
-  // An independent lattice setup: its own ArmStateSpace and ArmValidityChecker.
+  // The reference shares no code with the library (tests/support/arm_reference.hpp): its own
+  // reading of the two files, forward kinematics and exact polygon tests.
+  const armref::RevoluteArm reference(kArms + "revolute6.yaml");
+  const std::vector<armref::Ring> refObstacles = armref::readObstacles(kArms + "obstacles.yaml");
+  const double w = c.options.linkWidth;
+  // The lattice setup (its own ArmStateSpace over the same checker code, so not independent):
+  // the joint space must give the lattice's answers at lattice angles.
   const dmg::ArmPlanningContext<dmg::ArmStateSpace> lattice =
       dmg::makeArmPlanningContext<dmg::ArmStateSpace>(revolute(), obstacles(), kStartStops, kGoal,
                                                       {}, revoluteSampler());
   std::mt19937_64 rng(17);
-  int valid = 0, obstacle = 0, self = 0, differ = 0;
+  int valid = 0, obstacle = 0, self = 0, differ = 0, differLattice = 0;
   for (int t = 0; t < 10000; ++t) {
     const auto stops = randomStops(*c.space, rng);
-    const bool expected = lattice.checker->check(stops);
+    const armref::Verdict v = reference.check(reference.anglesOf(stops), refObstacles, w);
     const bool got = c.checker->check(c.space->anglesOf(stops));
-    differ += expected != got;
-    const auto links = lattice.checker->body().links(stops);
-    const bool hitsObstacle = lattice.checker->obstacleCollision(links);
-    valid += expected;
-    obstacle += hitsObstacle;
-    self += !expected && !hitsObstacle;
+    const bool latticeAnswer = lattice.checker->check(stops);
+    differ += v.valid() != got;
+    differLattice += latticeAnswer != got;
+    if ((v.valid() != got || latticeAnswer != got) && differ + differLattice <= 5) {
+      std::string why, whyLattice;
+      c.checker->check(c.space->anglesOf(stops), &why);
+      lattice.checker->check(stops, &whyLattice);
+      std::string at;
+      for (int k : stops) at += std::to_string(k) + " ";
+      ADD_FAILURE() << "stops " << at << ": reference " << (v.valid() ? "valid" : "invalid")
+                    << (v.obstacle ? " (obstacle)" : "") << (v.self ? " (self)" : "") << ", joint space "
+                    << (got ? "valid" : "invalid: " + why) << ", lattice "
+                    << (latticeAnswer ? "valid" : "invalid: " + whyLattice);
+    }
+    valid += v.valid();
+    obstacle += v.obstacle;
+    self += !v.obstacle && v.self;
   }
-  EXPECT_EQ(differ, 0);
+  EXPECT_EQ(differ, 0) << "lattice angles: the joint space's checker against the exact reference";
+  EXPECT_EQ(differLattice, 0) << "lattice angles: the joint space's checker against the lattice checker";
   // All three answers occur, so the comparison means something.
   EXPECT_GT(valid, 1000);
   EXPECT_GT(obstacle, 200);  // the two obstacles are small: ~4%
   EXPECT_GT(self, 1000);
-  std::printf("[ info ] 10^4 lattice configurations: %d valid, %d hit obstacles, %d self-collide only\n", valid,
-              obstacle, self);
+  std::printf("[ info ] 10^4 lattice configurations (reference): %d valid, %d hit obstacles, %d self-collide only\n",
+              valid, obstacle, self);
+  // Off the lattice: uniform angles, where no lattice table can hide a bug of the continuous
+  // kinematics.
+  int offValid = 0, offObstacle = 0, offSelf = 0, offDiffer = 0;
+  for (int t = 0; t < 10000; ++t) {
+    const std::vector<double> a = randomAngles(c.space->joints(), rng);
+    const armref::Verdict v = reference.check(a, refObstacles, w);
+    offDiffer += v.valid() != c.checker->check(a);
+    offValid += v.valid();
+    offObstacle += v.obstacle;
+    offSelf += !v.obstacle && v.self;
+  }
+  EXPECT_EQ(offDiffer, 0) << "uniform angles: the joint space's checker against the exact reference";
+  EXPECT_GT(offValid, 1000);
+  EXPECT_GT(offObstacle, 200);
+  EXPECT_GT(offSelf, 1000);
+  std::printf("[ info ] 10^4 uniform angle vectors (reference): %d valid, %d hit obstacles, %d self-collide only\n",
+              offValid, offObstacle, offSelf);
   // Through OMPL states too, and off the lattice the same links are produced.
   ob::ScopedState<> s(c.space);
   c.space->fromVector(c.start, s.get());
@@ -349,30 +387,87 @@ TEST(ArmJointGoalRegion, DensitySamplesLieWithinTheTolerance) {
 }
 
 TEST(ArmJointGoalRegion, UniformProposalsAndUnreachableGoals) {
-  dmg::ArmPlanningOptions o;
-  o.goalProposal = dmg::GoalProposal::Uniform;
-  o.goalAttempts = 2000;
-  const dmg::ArmPlanningContext<dmg::ArmJointStateSpace> c = jointContext(o);
-  ob::ScopedState<> s(c.space);
-  // 2000 uniform angles rarely hit the frame tolerance: then the sample is out of bounds.
-  int hits = 0;
-  for (int i = 0; i < 5; ++i) {
-    c.goalRegion->sampleGoal(s.get());
-    if (c.space->satisfiesBounds(s.get())) {
-      ++hits;
-      expectWithinTolerance(c, c.space->toVector(s.get()));
-    }
-  }
-  if (hits == 0) {
-    EXPECT_EQ(c.goalRegion->proposals(), 5u * 2000u);
+  // Both outcomes of a batch of uniform proposals, each every run: one proposal in ~6.5·10^5 is
+  // within tolerance (ArmJointGoalRegion.UniformProposalRateIsAsDocumented), so a batch of 50
+  // almost never finds one (probability 7e-5 per batch; the seed is fixed) and one of 10^7
+  // almost always does (misses with probability e^-15).
+  {
+    dmg::ArmPlanningOptions o;
+    o.goalProposal = dmg::GoalProposal::Uniform;
+    o.goalAttempts = 50;
+    const dmg::ArmPlanningContext<dmg::ArmJointStateSpace> c = jointContext(o);
+    ob::ScopedState<> s(c.space);
+    dmg::armSamplerRng().seed(3);
+    for (int i = 0; i < 5; ++i) c.goalRegion->sampleGoal(s.get());
+    // None found: every batch drew all its proposals and the sample is out of bounds.
+    EXPECT_EQ(c.goalRegion->proposals(), 5u * 50u);
+    EXPECT_FALSE(c.space->satisfiesBounds(s.get()));
     EXPECT_FALSE(c.goalRegion->isSatisfied(s.get()));
-  } else {
-    EXPECT_LE(c.goalRegion->proposals(), 5u * 2000u);
+    EXPECT_TRUE(c.goalRegion->foundGoals().empty());
+  }
+  {
+    dmg::ArmPlanningOptions o;
+    o.goalProposal = dmg::GoalProposal::Uniform;
+    o.goalAttempts = 10000000;
+    const dmg::ArmPlanningContext<dmg::ArmJointStateSpace> c = jointContext(o);
+    ob::ScopedState<> s(c.space);
+    dmg::armSamplerRng().seed(4);
+    c.goalRegion->sampleGoal(s.get());
+    // Found: a valid configuration within tolerance, the batch stopped at it.
+    ASSERT_TRUE(c.space->satisfiesBounds(s.get()));
+    expectWithinTolerance(c, c.space->toVector(s.get()));
+    EXPECT_TRUE(c.goalRegion->isSatisfied(s.get()));
+    EXPECT_TRUE(c.checker->isValid(s.get()));
+    EXPECT_LT(c.goalRegion->proposals(), 10000000u);
+    EXPECT_EQ(c.goalRegion->foundGoals().size(), 1u);
   }
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   const auto far = dmg::makeArmPlanningContext<dmg::ArmJointStateSpace>(
-      revolute(), obstacles(), c.start, dmg::Pose2{5, 5, 0}, {}, revoluteSampler());
+      revolute(), obstacles(), jointContext().start, dmg::Pose2{5, 5, 0}, {}, revoluteSampler());
   EXPECT_FALSE(far.goalRegion->canSample());
+}
+
+// docs/results.md quotes the rate of uniform joint-angle proposals within the bundled goal's
+// tolerance. Counted here with the region's own evaluate/withinTolerance (the planner's test),
+// importance-sampled on the end orientation, which is what makes such a proposal rare: for
+// fixed a_1..a_5, a_6 ↦ θ_end = Σa is a measure-preserving bijection of the circle, so drawing
+// θ_end uniformly in the window W = [θ* − 0.1, θ* + 0.1] (every hit's orientation is in W)
+// and a_6 = θ_end − Σ_{i<6} a_i gives P(hit) = |W|/2π · P(hit | θ_end ∈ W), a rate 2π/|W|
+// ≈ 31 times the uniform one on the same draws. Measured: 100 hits in n = 2·10^6 such draws,
+// one in 6.3·10^5 uniform proposals; plain uniform draws gave 17 hits in 1.2·10^7, one in
+// 7.1·10^5; together kRate = one in 6.5·10^5. The count is binomial: it must lie within 5σ
+// of its mean at kRate (97, σ ≈ 9.8), i.e. in [48, 146].
+TEST(ArmJointGoalRegion, UniformProposalRateIsAsDocumented) {
+  constexpr double kRate = 1 / 6.5e5;  // the documented rate (docs/results.md)
+  dmg::ArmPlanningOptions o;
+  o.goalProposal = dmg::GoalProposal::Uniform;
+  const dmg::ArmPlanningContext<dmg::ArmJointStateSpace> c = jointContext(o);
+  const long n = 2000000;
+  const double window = 2 * o.orientationTolerance, boost = dmg::kTwoPi / window;
+  const double p = kRate * boost, mean = n * p, sigma = std::sqrt(mean * (1 - p));
+  std::atomic<long> hits{0};
+  std::vector<std::thread> pool;
+  for (int t = 0; t < 2; ++t)
+    pool.emplace_back([&, t] {
+      std::mt19937_64 rng(900 + t);
+      std::uniform_real_distribution<double> u(-0.5, 0.5);
+      long k = 0;
+      for (long i = 0; i < n / 2; ++i) {
+        std::vector<double> a = c.space->uniformConfiguration(rng);
+        double sum = 0;
+        for (std::size_t j = 0; j + 1 < a.size(); ++j) sum += a[j];
+        a.back() = dmg::wrapAngle(kGoal.theta + window * u(rng) - sum);
+        k += c.goalRegion->withinTolerance(c.goalRegion->evaluate(a));
+      }
+      hits += k;
+    });
+  for (std::thread& t : pool) t.join();
+  const double rate = static_cast<double>(hits.load()) / static_cast<double>(n) / boost;
+  std::printf("[ info ] uniform proposals within tolerance: %ld of %ld orientation-window draws, one in %.3g "
+              "uniform proposals (documented: one in %.3g)\n",
+              hits.load(), n, 1 / std::max(rate, 1e-300), 1 / kRate);
+  EXPECT_GE(hits.load(), mean - 5 * sigma);
+  EXPECT_LE(hits.load(), mean + 5 * sigma);
 }
 
 TEST(ArmJointGoalRegion, EightThreadsSampleAndCheckConcurrently) {
@@ -470,7 +565,8 @@ TEST(ArmJointPlanning, RrtConnectWithDensityGoalsReachesTheGoalFrame) {
 }
 
 // The baseline, measured and reported: uniformly random angles kept when within tolerance.
-// On this goal about one proposal in 3·10^5 is (measured), so it is slower, not hopeless.
+// On this goal about one proposal in 6.5·10^5 is (asserted in
+// ArmJointGoalRegion.UniformProposalRateIsAsDocumented), so it is slower, not hopeless.
 TEST(ArmJointPlanning, UniformGoalBaselineIsMeasured) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   int reached = 0;

@@ -1,7 +1,8 @@
 // The continuous motion of discretely actuated arms between lattice states: VGT geometry at
 // intermediate actuator lengths, the arm motion validator (a swing through an obstacle between
 // two valid states is rejected; the displacement bound holds), and planned paths re-checked
-// densely with an independent interpolation and Boost-backed polygon tests (geometry.hpp).
+// densely by an exact reference that shares no code with the library (its own kinematics and
+// polygon tests, tests/support/arm_reference.hpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,10 +15,12 @@
 #include "dmg/ompl/arm/arm_motion_validator.hpp"
 #include "dmg/ompl/arm/arm_planning.hpp"
 #include "dmg/io/arm_file.hpp"
+#include "support/arm_reference.hpp"
 
 namespace {
 
 namespace ob = ::ompl::base;
+namespace armref = dmg::test::armref;
 
 const std::string kArms = std::string(DMG_SOURCE_DIR) + "/maps/arms/";
 // Below the block, reachable from the start without passing it. test_arm_planning.cpp's goal
@@ -275,58 +278,17 @@ TEST(ArmMotionValidator, DisplacementBoundHoldsOnRandomStepsRevolute) { expectBo
 
 // ---- planned paths, re-checked densely -----------------------------------------------------
 
-// The VGT links at a configuration between `from` and `to` (one module differing), built here
-// from the segment's own geometry: node positions and the node labels each link joins.
-struct RefLink {
-  dmg::Polygon polygon;
-  dmg::Box2 box;
-  std::set<std::string> nodes;
-};
-
-dmg::Polygon rectangle(std::array<double, 2> a, std::array<double, 2> b, double w) {
-  const double dx = b[0] - a[0], dy = b[1] - a[1], len = std::hypot(dx, dy);
-  const double nx = -dy / len * w / 2, ny = dx / len * w / 2;
-  return dmg::Polygon{{{a[0] - nx, a[1] - ny}, {b[0] - nx, b[1] - ny}, {b[0] + nx, b[1] + ny}, {a[0] + nx, a[1] + ny}}, {}};
-}
-
-std::vector<std::array<double, 2>> refNodes(const dmg::Arm& arm, const std::vector<int>& from,
-                                             const std::vector<int>& to, double t) {
-  const dmg::ArmSegment& seg = arm.segments[0];  // vgt12: two identical segments
-  dmg::Pose2 g;
-  std::vector<std::array<double, 2>> out;  // per module: bl, br, tl, tr
-  for (std::size_t j = 0; j < from.size(); ++j) {
-    const auto qa = seg.vgtLengths(from[j]), qb = seg.vgtLengths(to[j]);
-    std::array<double, 3> q{};
-    for (int k = 0; k < 3; ++k) q[static_cast<std::size_t>(k)] = (1 - t) * qa[static_cast<std::size_t>(k)] + t * qb[static_cast<std::size_t>(k)];
-    const dmg::VgtNodes n = seg.vgtNodesAt(q[0], q[1], q[2]);
-    for (const auto& p : {n.bl, n.br, n.tl, n.tr}) out.push_back(g.apply(p[0], p[1]));
-    g = g * seg.vgtTransformAt(q[0], q[1], q[2]);
-  }
-  return out;
-}
-
-std::vector<RefLink> refLinks(const std::vector<std::array<double, 2>>& nodes, double w) {
-  std::vector<RefLink> out;
-  auto add = [&](const std::array<double, 2>& a, const std::array<double, 2>& b, std::set<std::string> labels) {
-    RefLink l{rectangle(a, b, w), {}, std::move(labels)};
-    l.box = dmg::bounds({l.polygon});
-    out.push_back(std::move(l));
-  };
-  for (std::size_t j = 0; j < nodes.size() / 4; ++j) {
-    const auto &bl = nodes[4 * j], &br = nodes[4 * j + 1], &tl = nodes[4 * j + 2], &tr = nodes[4 * j + 3];
-    const std::string l0 = "L" + std::to_string(j), r0 = "R" + std::to_string(j), l1 = "L" + std::to_string(j + 1),
-                      r1 = "R" + std::to_string(j + 1);
-    if (j == 0) add(bl, br, {l0, r0});
-    add(bl, tl, {l0, l1});
-    add(br, tr, {r0, r1});
-    add(br, tl, {r0, l1});
-    add(tl, tr, {l1, r1});
-  }
-  return out;
-}
-
-bool boxesMeet(const dmg::Box2& a, const dmg::Box2& b) {
-  return a.minX <= b.maxX && b.minX <= a.maxX && a.minY <= b.maxY && b.minY <= a.maxY;
+// The VGT links at a configuration between `from` and `to` (one module differing): actuator
+// lengths interpolated linearly, placed and checked by the exact reference that shares no
+// code with the library (tests/support/arm_reference.hpp: its own reading of vgt12.yaml and
+// obstacles.yaml, its own kinematics and polygon tests).
+std::vector<std::array<double, 3>> refLengths(const armref::VgtArm& arm, const std::vector<int>& from,
+                                              const std::vector<int>& to, double t) {
+  std::vector<std::array<double, 3>> q = arm.lengthsOf(from);
+  const std::vector<std::array<double, 3>> qb = arm.lengthsOf(to);
+  for (std::size_t j = 0; j < q.size(); ++j)
+    for (int k = 0; k < 3; ++k) q[j][k] = (1 - t) * q[j][k] + t * qb[j][k];
+  return q;
 }
 
 // Every step of the dense path at 1/10 of the resolution: the largest node displacement between
@@ -342,40 +304,32 @@ std::string denseRecheck(const dmg::ArmPlanningContext<dmg::ArmStateSpace>& c,
                          const dmg::ArmPlanOutcome<std::vector<int>>& out,
                          std::size_t* count = nullptr) {
   const double w = c.options.linkWidth, fine = swing(c).resolution() / 10;
-  std::vector<dmg::Box2> obstacleBoxes;
-  for (const auto& p : c.world.obstacles) obstacleBoxes.push_back(dmg::bounds({p}));
+  const armref::VgtArm arm(kArms + "vgt12.yaml");
+  const std::vector<armref::Ring> obstacles = armref::readObstacles(kArms + "obstacles.yaml");
   std::size_t configurations = 0;
   for (std::size_t i = 1; i < out.dense.size(); ++i) {
     const auto& a = out.dense[i - 1];
     const auto& b = out.dense[i];
-    std::vector<std::vector<std::array<double, 2>>> nodes;
+    std::vector<std::vector<armref::Link>> placed;
     for (int n = 8;; n *= 2) {
-      nodes.clear();
+      placed.clear();
       double worst = 0;
       for (int k = 0; k <= n; ++k) {
-        nodes.push_back(refNodes(c.arm, a, b, static_cast<double>(k) / n));
+        placed.push_back(arm.links(refLengths(arm, a, b, static_cast<double>(k) / n), w));
         if (k > 0)
-          for (std::size_t p = 0; p < nodes[k].size(); ++p)
-            worst = std::max(worst, std::hypot(nodes[k][p][0] - nodes[k - 1][p][0], nodes[k][p][1] - nodes[k - 1][p][1]));
+          for (std::size_t l = 0; l < placed[k].size(); ++l) {
+            const armref::Link &p = placed[k][l], &q = placed[k - 1][l];
+            worst = std::max({worst, std::hypot(p.a.x - q.a.x, p.a.y - q.a.y), std::hypot(p.b.x - q.b.x, p.b.y - q.b.y)});
+          }
       }
       if (worst <= fine || n >= (1 << 16)) break;
     }
-    for (const auto& nd : nodes) {
+    for (std::size_t k = 0; k < placed.size(); ++k) {
       ++configurations;
-      const auto links = refLinks(nd, w);
+      const armref::Verdict v = arm.check(refLengths(arm, a, b, static_cast<double>(k) / (placed.size() - 1)), obstacles, w);
       const std::string at = out.planner + " step " + std::to_string(i) + ": ";
-      for (std::size_t l = 0; l < links.size(); ++l) {
-        for (std::size_t o = 0; o < obstacleBoxes.size(); ++o)
-          if (boxesMeet(links[l].box, obstacleBoxes[o]) && dmg::intersects({links[l].polygon}, {c.world.obstacles[o]}))
-            return at + "link " + std::to_string(l) + " hits obstacle " + std::to_string(o);
-        for (std::size_t k = l + 1; k < links.size(); ++k) {
-          if (!boxesMeet(links[l].box, links[k].box)) continue;
-          bool shared = false;
-          for (const auto& label : links[l].nodes) shared = shared || links[k].nodes.count(label);
-          if (!shared && dmg::intersects({links[l].polygon}, {links[k].polygon}))
-            return at + "links " + std::to_string(l) + ", " + std::to_string(k) + " collide";
-        }
-      }
+      if (v.obstacle) return at + "a link hits an obstacle";
+      if (v.self) return at + "two links collide";
     }
   }
   if (count) *count = configurations;
@@ -407,6 +361,38 @@ dmg::ArmPlanningContext<dmg::ArmStateSpace> vgtContext() {
   return dmg::makeArmPlanningContext<dmg::ArmStateSpace>(
       vgt(), dmg::loadWorld(kArms + "obstacles.yaml"), std::vector<int>(12, 0), kGoal, {},
       vgtSampler());
+}
+
+// The reference of the dense re-check is itself held against the library's checker on random
+// lattice states of vgt12 among the bundled obstacles: the same answer on every one, each kind
+// of answer occurring (so the re-check's "no collision" is a statement about the same bodies).
+TEST(ArmMotionPlanning, TheDenseRecheckReferenceAgreesWithTheChecker) {
+  const dmg::ArmPlanningContext<dmg::ArmStateSpace> c = vgtContext();
+  const armref::VgtArm arm(kArms + "vgt12.yaml");
+  const std::vector<armref::Ring> obstacles = armref::readObstacles(kArms + "obstacles.yaml");
+  std::mt19937_64 rng(29);
+  int valid = 0, obstacle = 0, self = 0, differ = 0;
+  for (int t = 0; t < 20000; ++t) {
+    // Half uniform (self-collision is rare there: 4 in 10^4), half curled: every module in
+    // one state, a quarter of them redrawn, so that the arm winds into itself.
+    std::vector<int> q = randomStates(*c.space, rng);
+    if (t % 2) {
+      const int k = static_cast<int>(rng() % 8);
+      for (int& m : q)
+        if (rng() % 4) m = k;
+    }
+    const armref::Verdict v = arm.check(arm.lengthsOf(q), obstacles, c.options.linkWidth);
+    differ += v.valid() != c.checker->check(q);
+    valid += v.valid();
+    obstacle += v.obstacle;
+    self += !v.obstacle && v.self;
+  }
+  std::printf("20000 vgt12 lattice states, half curled (reference): %d valid, %d hit obstacles, %d self-collide only; %d differ\n",
+              valid, obstacle, self, differ);
+  EXPECT_EQ(differ, 0);
+  EXPECT_GT(valid, 1000);
+  EXPECT_GT(obstacle, 100);
+  EXPECT_GT(self, 100);
 }
 
 TEST(ArmMotionPlanning, TheSetupInstallsTheValidator) {
