@@ -12,17 +12,23 @@
 // misjudged. No state is sampled on purpose at a touching pose: the smallest offset from a
 // contact found by bisection is 1e-6 m, and uniform samples touch with probability zero.
 //
-// States per problem, θ uniform: uniform in the volume; near obstacle boundaries (a point on
-// a raw boundary edge offset by up to r_max + 2 cells); and a contact found by bisection
-// along a random ray from a free state, offset by ±ε, ε log-uniform in [1e-6 m, the grid's
-// margin]. Checked at side/400 × 72 (as test_grid_soundness.cpp) and at the planning default
-// side/1024 × 144 (planningGridOptions()): one grid per resolution, and on it a checker per
-// band check (GridCheckerOptions::band: Exact, the default, and Fcl), both asked every state.
+// States per problem, θ uniform: uniform in the volume; near obstacle boundaries, half of them
+// a point on a raw boundary edge offset by up to r_max + 2 cells and at least half within the
+// finer grid's margin of a contact (bisection toward the edge, then a uniform offset); those
+// near-contact states moved, per grid, to a cell corner and half-way between two orientations
+// (the worst case of the margin argument); and a contact found by bisection along a random
+// ray from a free state, offset by ±ε, ε log-uniform in [1e-6 m, the grid's margin]. Checked
+// at side/400 × 72 (as test_grid_soundness.cpp) and at the planning default side/1024 × 144
+// (planningGridOptions()): one grid per resolution, and on it a checker per band check
+// (GridCheckerOptions::band: Exact, the default, and Fcl), both asked every state.
 // Asserted: zero wrong answers of either checker in either direction, zero grid-Free states
 // that collide, zero grid-Collision states that are free, zero states on which one of the
 // band's exact checks alone differs from the truth (FclCollisionChecker, also all of
 // FclValidityChecker; PlanarCollisionChecker, the exact 2-D check), and that each counted
-// category is populated, so no zero is vacuous.
+// category is populated, so no zero is vacuous: the number of contacts found (ray and wedge
+// tip), of near-contact and cell-corner states, of band states and of truly colliding ones,
+// each against a lower bound argued where it is asserted, and that no free state within δ/2
+// of touching (δ = kFreeSlack·h) is answered grid-Free.
 //
 // Thin wedges: cspace.hpp's margin argument holds for obstacle corners wider than
 // α = 3.2e-6 rad (a pixel must see α·δ²/(8h²) > kTouchedCoverage of the corner). A world
@@ -132,8 +138,11 @@ std::vector<Contact> randomContacts(const Truth& truth, const Box& vol, double s
 
 /// ±ε about each contact, ε log-uniform in [1e-6 m, epsMax]: 1e-6 m keeps every state far
 /// from touching (see the header); epsMax = the grid's margin, the band's half-width.
+/// `offsets` gets each state's signed distance along its ray from the contact: −ε on the free
+/// side (before tFree), +ε past tHit.
 std::vector<State> aroundContacts(const std::vector<Contact>& contacts, double epsMax,
-                                  std::mt19937_64& rng, std::vector<int>* tags) {
+                                  std::mt19937_64& rng, std::vector<int>* tags,
+                                  std::vector<double>* offsets) {
   std::uniform_real_distribution<double> ue(std::log(1e-6), std::log(std::max(epsMax, 2e-6)));
   std::vector<State> s;
   for (const Contact& c : contacts) {
@@ -142,8 +151,35 @@ std::vector<State> aroundContacts(const std::vector<Contact>& contacts, double e
         {c.from.x + (c.tFree - eOut) * c.dx, c.from.y + (c.tFree - eOut) * c.dy, c.from.theta});
     s.push_back({c.from.x + (c.tHit + eIn) * c.dx, c.from.y + (c.tHit + eIn) * c.dy, c.from.theta});
     if (tags) tags->push_back(c.tag), tags->push_back(c.tag);
+    offsets->push_back(-eOut), offsets->push_back(eIn);
   }
   return s;
+}
+
+/// The fraction of log-uniform ε in [1e-6, epsMax] that is at most x.
+double logUniformBelow(double x, double epsMax) {
+  epsMax = std::max(epsMax, 2e-6);
+  return std::clamp(std::log(x / 1e-6) / std::log(epsMax / 1e-6), 0.0, 1.0);
+}
+
+/// A lower bound on a binomial count: n·p less 5 standard deviations (a false failure has
+/// probability below 3e-7), never below 0.
+std::size_t binomialLow(std::size_t n, double p) {
+  const double mean = static_cast<double>(n) * p;
+  return static_cast<std::size_t>(std::max(0.0, mean - 5 * std::sqrt(mean * (1 - p))));
+}
+
+/// A state moved to the worst case of the margin argument on `spec`: just inside a corner of
+/// its cell (the cells are centred on the samples) and half-way between two orientations,
+/// where the nearest sample is farthest (cspace.hpp: displacement ~ m).
+State toCellCorner(const State& s, const dmg::GridSpec& spec, std::mt19937_64& rng) {
+  std::uniform_int_distribution<int> sign(0, 1);
+  const double step = 2 * kPi / spec.orientations, eps = 1e-7;
+  auto corner = [&](double v, double origin, double h) {
+    return origin + (std::floor((v - origin) / h) + 0.5 + (sign(rng) ? eps : -eps)) * h;
+  };
+  return {corner(s.x, spec.originX, spec.cell), corner(s.y, spec.originY, spec.cell),
+          corner(s.theta, 0.0, step)};
 }
 
 // ---- the check -------------------------------------------------------------------------
@@ -209,23 +245,82 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
       ut(-kPi, kPi), u01(0, 1);
   for (State& s : uniform) s = {ux(rng), uy(rng), ut(rng)};
   const double coarseCell = side / 400;
+  // Near-boundary states: half of them a point on a raw boundary edge offset in a disc of
+  // radius r_max + 2 cells (of the coarser grid: every pose whose robot can reach the edge's
+  // neighbourhood where the band lies); the other half (at least) within a margin of a
+  // contact: from a disc state that is free, bisection along the segment to the pose whose
+  // reference point is the edge point (which touches when the robot holds its reference
+  // point), then an offset uniform in [1e-6 m, m_fine] back out or further in, m_fine the
+  // planning grid's worst-case displacement (cspace.hpp: h·√2/2 + 2·r_max·sin(π/2N)), the
+  // smaller of the two grids' margins. Without the second half most of these states lie
+  // deeper than a few margins, where the grid answers from its classes alone.
+  const dmg::CspaceOptions planning = dmg::planningGridOptions();
+  const double fineMargin = side / planning.cellsPerSide * std::sqrt(0.5) +
+                            2 * truth.robotRadius() * std::sin(kPi / (2 * planning.orientations));
   std::vector<State> near;
+  std::size_t nearContacts = 0;
   {
-    // r_max + 2 cells (of the coarser grid): every pose whose robot can reach the boundary
-    // edge's neighbourhood where the band lies.
     const double reach = truth.robotRadius() + 2 * coarseCell;
     std::vector<double> lengths;
     for (const Segment& e : truth.edges())
       lengths.push_back(std::hypot(e.b.x - e.a.x, e.b.y - e.a.y));
     std::discrete_distribution<std::size_t> pick(lengths.begin(), lengths.end());
-    for (std::size_t tries = 0; near.size() < opt.nNear && tries < 100 * opt.nNear; ++tries) {
+    struct Candidate {
+      State s;
+      Pt edge;
+    };
+    std::vector<Candidate> disc;
+    const std::size_t want = opt.nNear + 16 * (opt.nNear / 2);  // spare candidates for contacts
+    for (std::size_t tries = 0; disc.size() < want && tries < 100 * want; ++tries) {
       const Segment& e = truth.edges()[pick(rng)];
       const double t = u01(rng), r = reach * std::sqrt(u01(rng)), phi = 2 * kPi * u01(rng);
-      const double x = e.a.x + t * (e.b.x - e.a.x) + r * std::cos(phi);
-      const double y = e.a.y + t * (e.b.y - e.a.y) + r * std::sin(phi);
-      if (inVolume(vol, x, y)) near.push_back({x, y, ut(rng)});
+      const Pt p{e.a.x + t * (e.b.x - e.a.x), e.a.y + t * (e.b.y - e.a.y)};
+      const double x = p.x + r * std::cos(phi), y = p.y + r * std::sin(phi);
+      if (inVolume(vol, x, y)) disc.push_back({{x, y, ut(rng)}, p});
+    }
+    const std::size_t nDisc = std::min(disc.size(), opt.nNear - opt.nNear / 2);
+    for (std::size_t i = 0; i < nDisc; ++i) near.push_back(disc[i].s);
+    // Contacts from the remaining candidates, in parallel, in batches of nNear/2 until
+    // nNear/2 are found (15% of a batch in the wedge worlds, measured, where most disc states
+    // within r_max of a wall collide; the batches stop as soon as enough are found).
+    const std::uint64_t seed = rng();
+    for (std::size_t first = nDisc; first < disc.size() && nearContacts < opt.nNear / 2;) {
+      const std::size_t m = std::min(opt.nNear / 2, disc.size() - first);
+      std::vector<State> found(m);
+      std::vector<std::uint8_t> ok(m, 0);
+      parallelFor(m, kThreads, [&](std::size_t k, Truth::Scratch& scratch) {
+        const Candidate& c = disc[first + k];
+        const double th = c.s.theta;
+        if (truth.collides(c.s.x, c.s.y, th, scratch) || !truth.collides(c.edge.x, c.edge.y, th, scratch))
+          return;
+        const double len = std::hypot(c.edge.x - c.s.x, c.edge.y - c.s.y);
+        const double dx = (c.edge.x - c.s.x) / len, dy = (c.edge.y - c.s.y) / len;
+        double lo = 0, hi = len;  // free at lo, colliding at hi
+        // 1e-8 m: far below the smallest offset (1e-6 m) put on either side of the contact.
+        while (hi - lo > 1e-8) {
+          const double mid = 0.5 * (lo + hi);
+          (truth.collides(c.s.x + mid * dx, c.s.y + mid * dy, th, scratch) ? hi : lo) = mid;
+        }
+        std::mt19937_64 r(seed + 6007 * (first + k));
+        const double e = 1e-6 + std::uniform_real_distribution<double>(0, 1)(r) * (fineMargin - 1e-6);
+        const double t = r() % 2 ? lo - e : hi + e;
+        if (!inVolume(vol, c.s.x + t * dx, c.s.y + t * dy)) return;
+        found[k] = {c.s.x + t * dx, c.s.y + t * dy, th};
+        ok[k] = 1;
+      });
+      for (std::size_t k = 0; k < m && nearContacts < opt.nNear / 2; ++k)
+        if (ok[k]) near.push_back(found[k]), ++nearContacts;
+      first += m;
     }
   }
+  // The near-contact states are at least half of the near-boundary set. Why they are found:
+  // there are 16 candidates per state wanted, a candidate succeeds when its disc state is free
+  // (a fraction of the disc around an edge bounded below by the free side of the edge, minus
+  // what walls within r_max take) and its edge pose touches, which it does whenever the robot
+  // holds its reference point (every bundled robot and the wedge worlds' L do): 15% or more
+  // of them succeed (measured), 2.4 times what is needed.
+  EXPECT_GE(nearContacts, opt.nNear / 2) << name << ": too few near-contact states";
+  EXPECT_GE(2 * nearContacts, near.size()) << name;
   // Step of the ray march: a quarter of the finer cell, finer than every bundled wall.
   const double step = side / 1024 / 4;
   std::vector<Contact> contacts = randomContacts(truth, vol, step, opt.nContacts, rng());
@@ -249,9 +344,21 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
         found[i].tag = static_cast<int>(w);
       }
     });
+    std::size_t perTip = 0;
     for (std::size_t i = 0; i < found.size(); ++i)
-      if (ok[i]) tipContacts.push_back(found[i]);
+      if (ok[i]) tipContacts.push_back(found[i]), ++perTip;
+    // Every seed should find its contact: its start is r_max + 2 cells before the tip, on the
+    // side away from the wedge and the walls (free), and the ray passes over the tip, which
+    // the robot, holding its reference point, then covers over a chord far longer than the
+    // step. Half is asked, so that a change of robot or layout that loses a few still passes
+    // and one that loses the wedge does not.
+    EXPECT_GE(perTip, opt.nTipContacts / 2) << name << ": too few contacts at wedge " << wedges[w].label;
   }
+  // Random rays from free states: a seed fails only if 1000 free starts in a row each send
+  // their ray out of the volume before it meets an obstacle; with >= 5% of the uniform states
+  // colliding (asserted below) that takes a per-attempt success rate below 7e-4, so at least
+  // half of the seeds (in fact nearly all) find a contact.
+  EXPECT_GE(contacts.size(), opt.nContacts / 2) << name << ": too few ray contacts";
 
   std::printf(
       "\n[%s] %zu polygons (library), %zu raw boundary edges, robot r_max %.3f; "
@@ -263,7 +370,6 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
     const char* label;
     int cellsPerSide, orientations;
   };
-  const dmg::CspaceOptions planning = dmg::planningGridOptions();
   for (const Resolution& res :
        {Resolution{"side/400 x 72", 400, 72},
         Resolution{"planning default", planning.cellsPerSide, planning.orientations}}) {
@@ -292,21 +398,44 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
     si->setup();
 
     std::vector<int> tipTags;
-    const std::vector<State> bisect = aroundContacts(contacts, margin, rng, nullptr);
-    const std::vector<State> tips = aroundContacts(tipContacts, margin, rng, &tipTags);
+    std::vector<double> bisectOffset, tipOffset;
+    const std::vector<State> bisect = aroundContacts(contacts, margin, rng, nullptr, &bisectOffset);
+    const std::vector<State> tips = aroundContacts(tipContacts, margin, rng, &tipTags, &tipOffset);
+    // The worst case of the margin argument on this grid: the near-contact states (within
+    // m_fine of a contact) moved to a corner of their cell, half-way between orientations.
+    std::vector<State> corners;
+    for (std::size_t i = near.size() - nearContacts; i < near.size(); ++i) {
+      const State c = toCellCorner(near[i], grid->spec(), rng);
+      if (inVolume(vol, c.x, c.y)) corners.push_back(c);
+    }
+    // Every near-contact state's cell corner is in the volume unless its cell straddles the
+    // volume's edge; the maps' obstacles are mostly inside, so most are.
+    EXPECT_GE(2 * corners.size(), nearContacts) << res.label << ": too few cell-corner states";
     const std::vector<std::pair<const char*, const std::vector<State>*>> sets{
         {"uniform", &uniform},
         {"near-boundary", &near},
+        {"cell-corner", &corners},
         {"bisection", &bisect},
         {"wedge tips", &tips}};
+    // δ = kFreeSlack·h, the dilation beyond the margin (cspace.hpp): a free state within δ/2 of
+    // touching has, for every obstacle corner wider than ~1.3e-5 rad, a pixel touched by the
+    // obstacle and by robot(s) ⊕ D at its nearest sample s (the free-class argument with the
+    // disc B(q, δ − ε), ε <= δ/2), so it is never grid-Free.
+    const double delta = grid->info().dilation - margin;
     std::printf("  %s: cell %.5f, N %d, margin %.5f\n", res.label, grid->spec().cell,
                 grid->spec().orientations, margin);
     Tally total;
     std::vector<Tally> perWedge(wedges.size());
     std::size_t shown = 0;
     for (const auto& [label, states] : sets) {
+      // Every set is populated (sizes asserted where it is built); the wedge tips exist only
+      // in the wedge worlds.
+      if (states == &tips && wedges.empty()) continue;
+      EXPECT_FALSE(states->empty()) << res.label << ": set " << label << " is empty";
       if (states->empty()) continue;
       const std::size_t n = states->size();
+      const std::vector<double>* offsets =
+          states == &bisect ? &bisectOffset : states == &tips ? &tipOffset : nullptr;
       std::vector<std::uint8_t> collides(n), validExact(n), validFcl(n), cls(n), fclCollides(n),
           planarCollides(n);
       std::vector<ob::ScopedState<ob::SE2StateSpace>> omplStates(
@@ -326,7 +455,13 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
         planarCollides[i] = checker.planarChecker().inCollision(s.x, s.y, s.theta);
       });
       Tally t;
+      // Free-side states within δ/2 of their contact, and those of them answered grid-Free.
+      std::size_t closeFree = 0, closeFreeGridFree = 0;
       for (std::size_t i = 0; i < n; ++i) {
+        if (offsets && (*offsets)[i] < 0 && -(*offsets)[i] <= delta / 2) {
+          ++closeFree;
+          closeFreeGridFree += cls[i] == static_cast<int>(dmg::CellClass::Free);
+        }
         ++t.states;
         ++(collides[i] ? t.truthColliding : t.truthFree);
         ++t.cls[cls[i]];
@@ -385,12 +520,30 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
         EXPECT_GT(t.cls[0], n / 20) << res.label << ": too few grid-Free states";
         EXPECT_GT(t.cls[2], n / 20) << res.label << ": too few grid-Collision states";
       }
-      if (states == &bisect) {
-        // >= 1000 band states at the default counts (6000 bisection states); a quarter of
-        // them when DMG_SOUNDNESS_STATES asks for fewer.
-        EXPECT_GE(t.cls[1], std::min<std::size_t>(1000, n / 4)) << res.label;
-        EXPECT_GT(t.truthFree, n / 20) << res.label;
-        EXPECT_GT(t.truthColliding, n / 20) << res.label;
+      if (offsets) {
+        // Bisection and wedge-tip states: one free-side and one hit-side state per contact,
+        // ε log-uniform in [1e-6, margin]. A fraction f = log((δ/2)/1e-6)/log(margin/1e-6)
+        // of the free-side ones lie within δ/2 (about 0.7 here), so their count is at least
+        // the binomial bound; none of them is grid-Free (argued above; not in the sharp-wedge
+        // world, below the documented corner angle, where rays hit the wedges), so they are Band (or a
+        // Collision class on a free state, which is counted as an error below): the band
+        // holds at least as many.
+        const std::size_t low = binomialLow(n / 2, logUniformBelow(delta / 2, margin));
+        EXPECT_GE(closeFree, low) << res.label << " " << label;
+        if (opt.assertWedges) {  // the sharp wedges are hit by random rays too
+          EXPECT_EQ(closeFreeGridFree, 0u) << res.label << " " << label
+                                           << ": free states within δ/2 of touching answered grid-Free";
+          EXPECT_GE(t.cls[1], closeFree - closeFreeGridFree) << res.label << " " << label;
+        }
+        // The hit-side states are ε past a contact, colliding unless the ray crossed a
+        // feature thinner than ε (<= the margin): the bundled walls and the wedges near
+        // their tips (covered by the robot over a chord of centimetres) are not, so at least
+        // half of the hit-side states collide; the free side is free unless the ray crossed
+        // such a feature before its contact, so at least half of those are free.
+        EXPECT_GE(t.truthColliding, n / 4) << res.label << " " << label;
+        EXPECT_GE(t.truthFree, n / 4) << res.label << " " << label;
+        std::printf("    %-13s free states within delta/2 = %.2g m of touching: %zu (bound %zu), grid-Free %zu\n",
+                    label, delta / 2, closeFree, low, closeFreeGridFree);
       }
     }
     for (std::size_t w = 0; w < wedges.size(); ++w)
