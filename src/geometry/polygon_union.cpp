@@ -27,6 +27,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -506,13 +507,57 @@ PolygonSet assemble(const std::vector<cl::Path>& loops, const SnapGrid& grid) {
   return out;
 }
 
+bool sameRing(const Ring& a, const Ring& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (a[k].x != b[k].x || a[k].y != b[k].y) return false;
+  return true;
+}
+
+/// For every piece, whether an earlier piece is exactly the same (same rings, same vertex
+/// order): YAML aliases repeat a polygon, and a repeat adds nothing to the union. Big pieces
+/// only (more than 64 vertices), where a repeat costs a Clipper pass; triangles cancel anyway.
+std::vector<bool> repeats(const PolygonSet& polygons) {
+  std::vector<bool> out(polygons.size(), false);
+  std::vector<std::pair<std::uint64_t, std::size_t>> keyed;
+  for (std::size_t i = 0; i < polygons.size(); ++i) {
+    if (polygons[i].outer.size() <= 64) continue;
+    std::uint64_t h = polygons[i].holes.size();
+    const auto mix = [&](const Ring& r) {
+      for (const Point2& q : r) {
+        std::uint64_t bits[2];
+        std::memcpy(bits, &q, sizeof bits);
+        h = (h ^ bits[0]) * 0x100000001b3ULL;
+        h = (h ^ bits[1]) * 0x100000001b3ULL;
+      }
+    };
+    mix(polygons[i].outer);
+    for (const Ring& r : polygons[i].holes) mix(r);
+    keyed.push_back({h, i});
+  }
+  std::sort(keyed.begin(), keyed.end());
+  for (std::size_t a = 1; a < keyed.size(); ++a)
+    for (std::size_t b = a; b-- > 0 && keyed[b].first == keyed[a].first;) {
+      const Polygon &p = polygons[keyed[a].second], &q = polygons[keyed[b].second];
+      bool same = sameRing(p.outer, q.outer) && p.holes.size() == q.holes.size();
+      for (std::size_t k = 0; same && k < p.holes.size(); ++k) same = sameRing(p.holes[k], q.holes[k]);
+      if (same) {
+        out[keyed[a].second] = true;  // the later index of the two is the repeat
+        break;
+      }
+    }
+  return out;
+}
+
 /// Steps 2 and 3 for several pieces: the union's rings as Clipper gives them.
 void unionOfPieces(const PolygonSet& polygons, const SnapGrid& grid, cl::Paths& rings) {
   EdgeSum edges;
   std::size_t vertices = 0;
   for (const Polygon& p : polygons) vertices += p.outer.size();  // holes: reserve() grows
   edges.reserve(vertices);
-  for (std::size_t i = 0; i < polygons.size(); ++i) addPieceRegion(polygons[i], i, grid, edges);
+  const std::vector<bool> repeat = repeats(polygons);
+  for (std::size_t i = 0; i < polygons.size(); ++i)
+    if (!repeat[i]) addPieceRegion(polygons[i], i, grid, edges);
   // Step 3: shared edges cancelled (3a), then one union of what is left. Clipper's output
   // rings keep the union on their left; no PolyTree (its ring-containment fix-ups test point
   // by point) and no StrictlySimple (it compares every pair of a ring's vertices): step 4 does

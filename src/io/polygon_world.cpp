@@ -7,7 +7,10 @@
 // Overlapping polygons are allowed: the world is their union (normalize()).
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 #include <string>
 
 #include "io/detail/world_detail.hpp"
@@ -23,11 +26,21 @@ World loadPolygonWorld(const std::string& path, const YAML::Node& root) {
     f.fail("polygons", list, "expected a list of {outer, holes}, got " + YamlFields::describe(list));
   PolygonSet raw;
   raw.reserve(list.size());
+  // YAML aliases (`- *name`) give one node many times: a big polygon is read once and copied
+  // (yaml-cpp takes ~0.2 s per 1e5 points). Only polygons of more than 64 outer points are
+  // remembered, which keeps the identity tests few.
+  std::vector<std::pair<YAML::Node, std::size_t>> big;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string field = "polygons[" + std::to_string(i) + "]";
     const YAML::Node item = list[i];
     if (!item.IsMap())
       f.fail(field, item, "expected a mapping {outer, holes}, got " + YamlFields::describe(item));
+    const auto seen = std::find_if(big.begin(), big.end(), [&](const auto& b) { return b.first.is(item); });
+    if (seen != big.end()) {
+      Polygon copy = raw[seen->second];
+      raw.push_back(std::move(copy));
+      continue;
+    }
     f.checkKeys(item, field, {"outer", "holes"}, "a polygon");
     Polygon poly;
     poly.outer = f.ring(f.require(item, "outer", "a list of at least 3 points"), field + ".outer");
@@ -38,6 +51,7 @@ World loadPolygonWorld(const std::string& path, const YAML::Node& root) {
       for (std::size_t h = 0; h < holes.size(); ++h)
         poly.holes.push_back(f.ring(holes[h], field + ".holes[" + std::to_string(h) + "]"));
     }
+    if (poly.outer.size() > 64) big.emplace_back(item, raw.size());
     raw.push_back(std::move(poly));
   }
   World world;

@@ -11,11 +11,14 @@
 
 #include <cmath>
 #include <random>
+#include <sstream>
 #include <vector>
 
 #include "dmg/geometry/geometry.hpp"
 #include "geometry/detail/obstacle_index.hpp"
 #include "geometry/union_inputs.hpp"
+#include "dmg/io/world.hpp"
+#include "support/world_files.hpp"
 
 namespace dmg {
 namespace {
@@ -93,6 +96,26 @@ TEST(UnionScale, ManyCopiesOfOneBigPolygonAreOnePolygon) {
   const PolygonSet result = verifiedUnion(copies);
   ASSERT_EQ(result.size(), 1u);
   EXPECT_NEAR(area(result), shoelace(circle.outer), 1e-12 * shoelace(circle.outer));
+}
+
+TEST(UnionScale, YamlAliasesOfOnePolygonAreReadAsCopies) {
+  // A 300-vertex polygon anchored once and named 40 times, beside a triangle: the world is the
+  // same as with the polygon written once.
+  std::ostringstream points;
+  points.precision(17);
+  const Polygon circle = test::circleOf(300, 5, 5, 4);
+  for (const Point2& q : circle.outer) points << (&q == &circle.outer[0] ? "" : ", ") << "[" << q.x << ", " << q.y << "]";
+  std::string aliased = "polygons:\n  - &c {outer: [" + points.str() + "]}\n";
+  for (int k = 0; k < 40; ++k) aliased += "  - *c\n";
+  aliased += "  - {outer: [[20, 0], [21, 0], [20, 1]]}\n";
+  const std::string once = "polygons:\n  - {outer: [" + points.str() + "]}\n  - {outer: [[20, 0], [21, 0], [20, 1]]}\n";
+  const std::string dir = test::scratchDir();
+  const World a = loadWorld(test::writeFile(dir, "aliased.yaml", aliased));
+  const World b = loadWorld(test::writeFile(dir, "once.yaml", once));
+  ASSERT_EQ(a.obstacles.size(), 2u);
+  ASSERT_EQ(b.obstacles.size(), 2u);
+  EXPECT_NEAR(area(a.obstacles), shoelace(circle.outer) + 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(area(a.obstacles), area(b.obstacles));
 }
 
 TEST(UnionScale, SubdividedSquareIsTheSquare) {
