@@ -83,3 +83,5 @@ add_executable(bench_union bench_union.cpp)
 target_compile_options(bench_union PRIVATE ${DMG_WARNINGS})
 target_include_directories(bench_union PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(bench_union PRIVATE dmg::dmg)
+add_test(NAME bench_union_smoke COMMAND bench_union --quick)  # fails on a wrong union area
+set_tests_properties(bench_union_smoke PROPERTIES LABELS bench TIMEOUT 120)
