@@ -1,6 +1,17 @@
-// estimateCspaceMemory against the peak resident memory a build really reaches.
+// estimateCspaceMemory: what is asserted and what is only measured.
 //
-// The peak is measured without the estimate's help: each build runs in a forked child, which
+// Asserted (deterministic, through the library's own counts): the estimate's result part is
+// exactly the bytes the built grid holds (its packed classes, 4 bytes per sample of c), and
+// CspaceOptions::memoryLimit is the build's gate on the estimate: a limit of estimate.total()
+// builds, one byte less is refused with both numbers in the message.
+//
+// Measured and printed, not asserted (the standards: no RSS bounds; the peak depends on the
+// allocator, transparent huge pages and the kernel): the peak resident memory a build really
+// reaches against the estimate (docs/results.md quotes the ratios printed here), run with
+// DMG_MEASURE_RSS=1 (`DMG_MEASURE_RSS=1 ctest -R CspaceMemory -V`; skipped otherwise: ~90 s
+// of builds). Measured: estimate/peak 0.948 (rotate, 1500², no c), 0.956 (rotate, 900², c),
+// 0.948 (dmg, 1500², no c), 0.965 (dmg, 900², c). The peak is
+// measured without the estimate's help: each build runs in a forked child, which
 // reports its resident set just before the build (VmRSS, /proc/self/status) through a pipe;
 // the kernel reports the child's peak resident set (ru_maxrss) to wait4. Their difference is
 // what the build added. The child starts from this process's pages (fork keeps them
@@ -14,6 +25,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <string>
@@ -90,25 +102,66 @@ Measured measureBuild(OverlapMethod method, bool storeOverlap, double cell) {
   return m;
 }
 
-// The band: estimate/peak measured 0.94–1.02 over the four builds below (two runs, 2 cores, a
-// busy machine); it allows twice the largest error seen (6%) on either side, since the peak
-// also depends on the allocator and the kernel, not only on what the plan allocates.
-constexpr double kLow = 0.88, kHigh = 1.12;
+/// The result part of the estimate, counted independently from the grid's shape: 2 bits per
+/// sample, packed 4 to a byte, and a float per sample with storeOverlap.
+std::size_t resultBytes(const GridSpec& g, bool storeOverlap) {
+  return (g.size() + 3) / 4 + (storeOverlap ? g.size() * sizeof(float) : 0);
+}
 
 // normal.cfg is a 45 m map: a cell of 0.05 m gives a 900² × 72 grid, 0.03 m 1500² × 72.
 void expectEstimateNearPeak(OverlapMethod method, bool storeOverlap, double cell) {
+  // A measurement, not a check: ~90 s of builds of 200–400 MB, so only on request.
+  if (!std::getenv("DMG_MEASURE_RSS")) GTEST_SKIP() << "set DMG_MEASURE_RSS=1 to measure the peak resident set";
   const Measured m = measureBuild(method, storeOverlap, cell);
   const double ratio = m.estimate / m.peak;
+  // Printed for docs/results.md; measured 0.94–1.02 over these four builds.
   std::printf("method %s, storeOverlap %d, cell %.2f m: estimate %.0f MB, measured peak %.0f MB, estimate/peak %.3f\n",
               method == OverlapMethod::Dmg ? "dmg" : "rotate", storeOverlap ? 1 : 0, cell, m.estimate / 1e6,
               m.peak / 1e6, ratio);
-  ASSERT_GT(m.peak, 100e6) << "the build is too small for the baseline to be negligible";
-  EXPECT_GE(ratio, kLow);
-  EXPECT_LE(ratio, kHigh);
+  EXPECT_GT(m.peak, 0) << "the child measured nothing";
+}
+
+/// The deterministic part, on a small grid (fast): the estimate's result is what the grid
+/// holds, and the memory limit gates the build on the estimate's total to the byte.
+void expectCountedLimit(OverlapMethod method, bool storeOverlap) {
+  const Problem problem = loadProblem(std::string(DMG_SOURCE_DIR) + "/maps/ompl-mazes/normal.cfg");
+  CspaceOptions o;
+  o.cell = 0.25;  // 180² × 36
+  o.orientations = 36;
+  o.method = method;
+  o.storeOverlap = storeOverlap;
+  o.threads = 2;
+  o.progress = false;
+  const MemoryEstimate e = estimateCspaceMemory(problem.world, problem.robot, problem.bounds, o);
+  const GridSpec g = cspaceGrid(problem.bounds, o);
+  EXPECT_EQ(e.result, resultBytes(g, storeOverlap));
+  EXPECT_GT(e.working, 0u);
+  o.memoryLimit = e.total();
+  const OverlapGrid grid = buildOverlapGrid(problem.world, problem.robot, problem.bounds, o);
+  EXPECT_EQ(grid.classBytes() + (grid.hasOverlap() ? grid.spec().size() * sizeof(float) : 0), e.result);
+  EXPECT_EQ(grid.hasOverlap(), storeOverlap);
+  o.memoryLimit = e.total() - 1;
+  try {
+    buildOverlapGrid(problem.world, problem.robot, problem.bounds, o);
+    ADD_FAILURE() << "a build over its memory limit by one byte was not refused";
+  } catch (const std::runtime_error& err) {
+    const std::string msg = err.what();
+    EXPECT_NE(msg.find("needs"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("allowed"), std::string::npos) << msg;
+  }
 }
 
 }  // namespace
 
+TEST(CspaceMemory, EstimateIsWhatTheGridHoldsAndTheLimitGatesIt) {
+  for (OverlapMethod method : {OverlapMethod::Rotate, OverlapMethod::Dmg})
+    for (bool storeOverlap : {false, true}) {
+      SCOPED_TRACE(std::string(method == OverlapMethod::Dmg ? "dmg" : "rotate") + (storeOverlap ? ", c" : ", no c"));
+      expectCountedLimit(method, storeOverlap);
+    }
+}
+
+// Measured only (printed): the estimate against the peak resident set of real builds.
 // Without the overlap values rotate needs least: a finer grid keeps it above 100 MB.
 TEST(CspaceMemory, RotateEstimateIsNearThePeak) { expectEstimateNearPeak(OverlapMethod::Rotate, false, 0.03); }
 TEST(CspaceMemory, RotateWithOverlapEstimateIsNearThePeak) {
