@@ -4,15 +4,17 @@
 // both would pass here. The truth independent of the library (its own parsers and exact
 // predicates, also held against FclCollisionChecker) is tests/ompl/se2/test_soundness_raw.cpp.
 // Here:
-//  * >= 10^6 uniform random states in the bounds and >= 10^5 states near obstacle boundaries;
+//  * >= 10^6 uniform random states in the bounds and >= 10^5 states near obstacle boundaries,
+//    at least half of them within the margin of a contact (bisection, then a uniform offset);
 //  * ZERO states the grid checker calls valid that FCL calls in collision (the checker's
 //    promise), and ZERO states whose nearest sample is Collision (answered invalid from the
 //    grid alone) that FCL calls free (the design: every non-Free, non-Collision answer goes to
 //    FCL, so the checker is never wrong in either direction);
 //  * the same states through 8 threads on one checker: the same answers, counters summing to
 //    the state count.
-// A third set, the near-boundary states moved to the worst case of the margin argument (a
-// cell corner, half-way between orientations), is held to the same zero counts.
+// A third set, the near-contact states moved to the worst case of the margin argument (a
+// cell corner, half-way between orientations), is held to the same zero counts (and against
+// the raw truth in test_soundness_raw.cpp).
 // Printed per problem (never asserted): band fractions, class fractions, time per grid-only
 // answer and per FCL check measured in the same run.
 //
@@ -125,6 +127,53 @@ void parallelFor(std::size_t n, unsigned threads, F f) {
   for (auto& th : pool) th.join();
 }
 
+/// States within `margin` of a contact with the obstacles: a point on an obstacle edge, a
+/// state offset from it in a disc of radius `reach`; where that state is free and the pose with
+/// its reference point on the edge point collides (the robot holds its reference point), the
+/// contact between them by bisection (to 1e-8 m), then an offset uniform in [1e-6 m, margin]
+/// back out or further in along the segment. Up to 40n candidates; 2 threads.
+std::vector<State> nearContactStates(std::mt19937_64& rng, const dmg::PolygonSet& obstacles, const dmg::Box2& b,
+                                     double reach, double margin, const dmg::FclCollisionChecker& fcl,
+                                     std::size_t n) {
+  std::vector<State> out;
+  // In batches of n candidates (at most 40) until n are found: 6% (worlds/maze, narrow
+  // corridors) to 15% and more of them are (measured: most disc states within r_max of a wall
+  // collide). A candidate that fails costs one or two FCL checks.
+  for (int batch = 0; batch < 40 && out.size() < n; ++batch) {
+    const std::vector<State> disc = nearBoundaryStates(rng, obstacles, b, 0, n);  // the edge points
+    std::vector<State> from(disc.size());
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (std::size_t i = 0; i < disc.size(); ++i) {
+      const double r = reach * std::sqrt(u(rng)), phi = 2 * kPi * u(rng);
+      from[i] = {disc[i].x + r * std::cos(phi), disc[i].y + r * std::sin(phi), disc[i].theta};
+    }
+    std::vector<State> found(disc.size());
+    std::vector<std::uint8_t> ok(disc.size(), 0);
+    const std::uint64_t seed = rng();
+    parallelFor(disc.size(), 2, [&](std::size_t i) {
+      const State &s = from[i], &e = disc[i];
+      if (s.x < b.minX || s.x > b.maxX || s.y < b.minY || s.y > b.maxY) return;
+      if (fcl.inCollision(s.x, s.y, s.theta) || !fcl.inCollision(e.x, e.y, s.theta)) return;
+      const double len = std::hypot(e.x - s.x, e.y - s.y), dx = (e.x - s.x) / len, dy = (e.y - s.y) / len;
+      double lo = 0, hi = len;  // free at lo, colliding at hi
+      while (hi - lo > 1e-8) {  // far below the smallest offset, 1e-6 m
+        const double mid = 0.5 * (lo + hi);
+        (fcl.inCollision(s.x + mid * dx, s.y + mid * dy, s.theta) ? hi : lo) = mid;
+      }
+      std::mt19937_64 r(seed + 6007 * i);
+      const double off = 1e-6 + std::uniform_real_distribution<double>(0, 1)(r) * (margin - 1e-6);
+      const double t = r() % 2 ? lo - off : hi + off;
+      const State c{s.x + t * dx, s.y + t * dy, s.theta};
+      if (c.x < b.minX || c.x > b.maxX || c.y < b.minY || c.y > b.maxY) return;
+      found[i] = c;
+      ok[i] = 1;
+    });
+    for (std::size_t i = 0; i < disc.size() && out.size() < n; ++i)
+      if (ok[i]) out.push_back(found[i]);
+  }
+  return out;
+}
+
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 class GridSoundness : public ::testing::TestWithParam<std::string> {};
@@ -171,16 +220,27 @@ TEST_P(GridSoundness, GridCheckerIsNeverWrong) {
   std::mt19937_64 rng(0x5eed + std::hash<std::string>{}(fs::path(cfg).filename().string()));
   const double reach = dmg::maxRadius(problem.robot.shape) + 2 * spec.cell;
   std::vector<State> states = uniformStates(rng, b, nUniform);
-  const std::vector<State> near = nearBoundaryStates(rng, problem.world.obstacles, b, reach, nNear);
+  // Near-boundary states: half a point on an obstacle edge offset in a disc of radius
+  // r_max + 2 cells; half within the margin of a contact (nearContactStates), where the band
+  // lies. Without the second half most near-boundary states are deeper than 3 margins.
+  std::vector<State> near = nearBoundaryStates(rng, problem.world.obstacles, b, reach, nNear - nNear / 2);
+  const std::vector<State> nearContact =
+      nearContactStates(rng, problem.world.obstacles, b, reach, info.margin, fcl, nNear / 2);
+  // Up to 40 candidates per state wanted; a candidate succeeds when its disc state is free and
+  // its edge pose touches (the reference point on the edge, in the robot): 6% or more do
+  // (measured), so all are found.
+  EXPECT_EQ(nearContact.size(), nNear / 2) << "could not draw the near-contact states";
+  near.insert(near.end(), nearContact.begin(), nearContact.end());
   ASSERT_EQ(near.size(), nNear) << "could not draw the near-boundary states";
+  EXPECT_GE(2 * nearContact.size(), near.size()) << "near-contact states are fewer than half";
   states.insert(states.end(), near.begin(), near.end());
-  // The worst case of the margin argument: the near-boundary states moved to just inside a
+  // The worst case of the margin argument: the near-contact states moved to just inside a
   // corner of their cell and half-way between two orientations, where the nearest sample is
   // farthest (displacement ~ m).
   std::uniform_int_distribution<int> sign(0, 1);
   const double step = 2 * kPi / spec.orientations, eps = 1e-7;
   std::size_t nCorner = 0;
-  for (const State& s0 : near) {
+  for (const State& s0 : nearContact) {
     auto corner = [&](double v, double origin, double h) {
       return origin + (std::floor((v - origin) / h) + 0.5 + (sign(rng) ? eps : -eps)) * h;
     };
@@ -306,7 +366,7 @@ TEST_P(GridSoundness, GridCheckerIsNeverWrong) {
               static_cast<unsigned long long>(checker->gridAnswers()), static_cast<unsigned long long>(checker->exactAnswers()));
   std::fflush(stdout);
 
-  EXPECT_GE(nCorner, near.size() / 2);
+  EXPECT_GE(2 * nCorner, nearContact.size());
   for (const Tally& t : tally) {
     EXPECT_EQ(t.validButColliding, 0u) << "states valid for the grid checker, colliding for FCL";
     EXPECT_EQ(t.freeButColliding, 0u) << "Free samples whose state collides for FCL";
