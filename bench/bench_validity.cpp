@@ -206,6 +206,10 @@ struct Row {
   double lookup = 0;         // seconds per OverlapGrid::classify alone (the grid checker's floor)
   std::size_t unsound = 0;   // grid valid, FCL in collision (either band check)
   std::size_t strict = 0;    // grid invalid, FCL free (either band check)
+  // Of those, answered from the grid's Collision class (outside the band): a Collision class on
+  // a free state, which the class proof (cspace.hpp) rules out; always a bug. In the band the
+  // exact 2-D check may differ from FCL within ~1e-9 m of touching (grid_validity_checker.hpp).
+  std::size_t strictOutsideBand = 0;
   std::size_t meshHole = 0;   // mesh free, FCL collides (OMPL.app's semantics, not an error)
   std::size_t meshExtra = 0;  // mesh collides, FCL free
   std::size_t satTouching = 0;  // SAT and FCL differ within 1e-9 m of touching (either may answer)
@@ -253,6 +257,12 @@ Row measure(const std::string& name, const StateSet& set, dmg::PlanningContext& 
   for (std::size_t i = 0; i < states.size(); ++i) {
     r.unsound += (gridValid[i] && !fclValid[i]) + (gridFclValid[i] && !fclValid[i]);
     r.strict += (!gridValid[i] && fclValid[i]) + (!gridFclValid[i] && fclValid[i]);
+    if (fclValid[i] && (!gridValid[i] || !gridFclValid[i])) {
+      const auto* se2 = states[i]->as<ob::SE2StateSpace::StateType>();
+      const bool collisionClass =
+          grid.grid->classify(se2->getX(), se2->getY(), se2->getYaw()) == dmg::CellClass::Collision;
+      r.strictOutsideBand += collisionClass * ((!gridValid[i]) + (!gridFclValid[i]));
+    }
     r.meshHole += meshValid[i] && !fclValid[i];
     r.meshExtra += !meshValid[i] && fclValid[i];
     if (sat && valid[4][i] != fclValid[i]) {
@@ -524,6 +534,7 @@ int main(int argc, char** argv) {
                  {"grid_seconds", w.grid}, {"speedup", speedup}, {"grid_fcl_band_seconds", w.gridFclBand},
                  {"fcl_band_seconds", w.fclBand}, {"exact_band_seconds", w.exactBand}, {"lookup_seconds", w.lookup},
                  {"grid_valid_fcl_collides", w.unsound}, {"grid_invalid_fcl_free", w.strict},
+                 {"grid_invalid_fcl_free_outside_band", w.strictOutsideBand},
                  {"mesh_seconds", w.mesh}, {"speedup_vs_mesh", meshSpeedup},
                  {"mesh_free_fcl_collides", w.meshHole}, {"mesh_collides_fcl_free", w.meshExtra}};
       if (r.satPieces) {
@@ -547,7 +558,13 @@ int main(int argc, char** argv) {
               "fcl@band, ex@band = FCL, the exact 2-D check per check on the band states alone; lookup =\n"
               "classify() alone; grid ~ lookup + band * ex@band, grid:f ~ lookup + band * fcl@band.\n"
               "Ratios are time / grid's time in this run.\n");
-  std::printf("wrong = grid valid but FCL collides / grid invalid but FCL free, both band checks (all must be 0).\n");
+  std::printf("wrong = grid valid but FCL collides / grid invalid but FCL free, both band checks (the first must\n"
+              "be 0; the second only within ~1e-9 m of touching, in the band's exact 2-D check, never from the grid).\n");
+  std::size_t strictOutside = 0, strictAll = 0;
+  for (const Result& r : results)
+    for (const Row& w : r.rows) strictOutside += w.strictOutsideBand, strictAll += w.strict;
+  std::printf("grid invalid but FCL free: %zu in all, %zu of them from the grid's Collision class (must be 0).\n",
+              strictAll, strictOutside);
   std::printf("hole/xtra = mesh free but FCL collides (a robot inside an obstacle: OMPL.app's semantics, not\n"
               "an error of the grid) / mesh collides but FCL free.\n");
   std::printf("sat:t/w = SAT and FCL differ within %g m of touching (either answer is right) / farther (must be 0).\n",
@@ -564,6 +581,8 @@ int main(int argc, char** argv) {
   if (!dmg::bench::writeJson(opt.json, out, "bench_validity")) return 1;
   for (const Result& r : results)
     for (const Row& w : r.rows)
-      if (w.unsound || w.satWrong) return 1;  // an unsound answer, or a wrong baseline, fails the smoke test
+      // An unsound answer, a Collision class on a free state, or a wrong baseline fails the
+      // smoke test.
+      if (w.unsound || w.strictOutsideBand || w.satWrong) return 1;
   return 0;
 }
