@@ -43,6 +43,7 @@ add_test(NAME layers_include_only_down
 # core
 dmg_add_test(core/test_grid)
 dmg_add_test(core/test_progress)
+dmg_add_test(core/test_hash)
 
 # transform: against the direct sums of the paper's integrals and the ansatz
 dmg_add_test(transform/test_fourier)

@@ -70,6 +70,27 @@ TEST_F(GridFileTest, RoundTripIsBitExact) {
   EXPECT_FALSE(fs::exists(path + ".part"));
 }
 
+// Every size round-trips: the reader hashes the sections in blocks that the writer hashed
+// whole, and version 4 refused sound grids as corrupted whenever a class section whose length
+// is not a multiple of 32 bytes preceded more than one block of overlap values (90 × 90 × 4).
+TEST_F(GridFileTest, EverySizeRoundTrips) {
+  CspaceOptions o;
+  o.cell = 0.1;
+  o.orientations = 6;
+  o.method = OverlapMethod::Rotate;
+  o.progress = false;
+  // nx = ny = 90, 91, 93, 95, 97: class sections of 22, 6, 14, 2, 2 bytes past a multiple of 32
+  for (const double side : {9.0, 9.1, 9.3, 9.5, 9.7}) {
+    SCOPED_TRACE("side " + std::to_string(side));
+    const OverlapGrid g = buildOverlapGrid(world, robot, Box2{-1, -1, side - 1, side - 1}, o);
+    ASSERT_GT(g.spec().size(), 16384u * 2) << "overlap values span several of the reader's blocks";
+    saveOverlapGrid(path, g);
+    const OverlapGrid back = loadOverlapGrid(path);
+    EXPECT_EQ(back.spec(), g.spec());
+    EXPECT_EQ(0, std::memcmp(back.classData(), g.classData(), g.classBytes()));
+  }
+}
+
 TEST_F(GridFileTest, TruncatedFilesAreRefused) {
   std::vector<char> b = bytes();
   b.resize(b.size() - 1);

@@ -207,11 +207,15 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
 // wrong — a short or truncated file, a wrong magic or version, inconsistent sizes, a header
 // or data checksum mismatch, or (when expected digests are given) a grid built for another
 // world or robot. It never hands out a half-checked grid.
+// Version 5: the data checksum no longer depends on how the sections are split for hashing
+// (version 4's writer and reader disagreed, and a sound grid was refused as corrupted, when a
+// class section whose length is not a multiple of 32 bytes preceded more than 16384 overlap
+// values: 90 × 90 × 4, say).
 // Version 4: obstacle vertices mark their pixels touched (version 3 missed obstacles of area
 // below ~4e-9·h²). Version 3: the free test dilates by margin + kFreeSlack·h (version ≤ 2:
 // + h·√2) and the collision class uses the three coverage pairs above (version 1: one). Older
 // files are refused, and loadOrBuildGrid rebuilds them.
-constexpr std::uint32_t kGridFileVersion = 4;
+constexpr std::uint32_t kGridFileVersion = 5;
 /// The most samples (nx·ny·N) a grid may have: the one limit of the writer (cspaceGrid(),
 /// so a build refuses before any work) and of the reader, which validates the file's
 /// GridSpec (core/grid.hpp) — that refuses more than 2^31 − 1, since grid indices are formed

@@ -1,6 +1,9 @@
 // A fast 64-bit checksum of byte ranges (private header): four independent lanes of 64-bit
 // multiply–xorshift mixing over 8-byte words, so a gigabyte of grid hashes in well under a
 // second. It detects corruption and truncation; it is not a cryptographic hash.
+// The digest depends only on the bytes, not on how they are split into update() calls: the
+// k-th 8-byte word of the stream always goes to lane k mod 4, through the 32-byte fast path or
+// the word buffer alike (a reader may hash a section in blocks that the writer hashed whole).
 #pragma once
 
 #include <cstddef>
@@ -19,10 +22,13 @@ class Hasher64 {
       --bytes;
       if (pending_ == 8) flushBuffer();
     }
-    while (bytes >= 32) {
+    while (pending_ == 0 && bytes >= 32) {  // four words from lane next_ on: next_ is unchanged
       std::uint64_t w[4];
       std::memcpy(w, p, 32);
-      for (int i = 0; i < 4; ++i) lanes_[i] = mix(lanes_[i] ^ w[i]);
+      for (int i = 0; i < 4; ++i) {
+        std::uint64_t& lane = lanes_[(next_ + i) % 4];
+        lane = mix(lane ^ w[i]);
+      }
       p += 32;
       bytes -= 32;
     }
