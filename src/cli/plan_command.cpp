@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "cli_support.hpp"
+#include "core/detail/input_file.hpp"
 #include "dmg/io/states_file.hpp"
 
 namespace dmg::cli {
@@ -54,7 +55,8 @@ int runPlan(const PlanArgs& a) {
 }
 
 int runCheck(const PlanArgs& a) {
-  if (!std::ifstream(a.states)) throw std::runtime_error("states file '" + a.states + "': cannot open");
+  // Before the grid build, which takes long; by the input rule, so a FIFO is refused, not waited on.
+  (void)detail::InputFile(a.states, "states file (x,y,theta CSV)");
   readsFile(a.planning.problem);
   readsFile(a.states);
   const PlanningContext c = a.planning.context();  // after that check: building a grid takes long
