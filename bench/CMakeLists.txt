@@ -44,7 +44,8 @@ target_include_directories(bench_validity PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 # yaml-cpp: raster_sat.hpp reads the map's resolution and origin.
 target_link_libraries(bench_validity PRIVATE dmg::dmg dmg::ompl nlohmann_json::nlohmann_json yaml-cpp)
 # --quick: coarse grids and 2000 states per set; fails on any unsound answer of the grid
-# checker and on any SAT answer that differs from FCL's farther than 1e-9 m from touching.
+# checker, on any grid-invalid answer of its Collision class where FCL says free, and on any
+# SAT answer that differs from FCL's farther than 1e-9 m from touching.
 add_test(NAME bench_validity_smoke COMMAND bench_validity --quick)
 set_tests_properties(bench_validity_smoke PROPERTIES LABELS bench TIMEOUT 300)
 

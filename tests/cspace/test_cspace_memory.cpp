@@ -7,9 +7,10 @@
 //
 // Measured and printed, not asserted (the standards: no RSS bounds; the peak depends on the
 // allocator, transparent huge pages and the kernel): the peak resident memory a build really
-// reaches against the estimate (docs/results.md quotes the ratios printed here), run with
-// DMG_MEASURE_RSS=1 (`DMG_MEASURE_RSS=1 ctest -R CspaceMemory -V`; skipped otherwise: ~90 s
-// of builds). Measured: estimate/peak 0.948 (rotate, 1500², no c), 0.956 (rotate, 900², c),
+// reaches against the estimate (docs/results.md quotes the ratios printed here). Those four
+// tests are DISABLED_ (~90 s of builds; ctest lists them as disabled, never as passed) and run
+// on request: `build/tests/test_cspace_memory --gtest_also_run_disabled_tests
+// --gtest_filter='*NearThePeak'`. Measured: estimate/peak 0.948 (rotate, 1500², no c), 0.956 (rotate, 900², c),
 // 0.948 (dmg, 1500², no c), 0.965 (dmg, 900², c). The peak is
 // measured without the estimate's help: each build runs in a forked child, which
 // reports its resident set just before the build (VmRSS, /proc/self/status) through a pipe;
@@ -110,8 +111,6 @@ std::size_t resultBytes(const GridSpec& g, bool storeOverlap) {
 
 // normal.cfg is a 45 m map: a cell of 0.05 m gives a 900² × 72 grid, 0.03 m 1500² × 72.
 void expectEstimateNearPeak(OverlapMethod method, bool storeOverlap, double cell) {
-  // A measurement, not a check: ~90 s of builds of 200–400 MB, so only on request.
-  if (!std::getenv("DMG_MEASURE_RSS")) GTEST_SKIP() << "set DMG_MEASURE_RSS=1 to measure the peak resident set";
   const Measured m = measureBuild(method, storeOverlap, cell);
   const double ratio = m.estimate / m.peak;
   // Printed for docs/results.md; measured 0.94–1.02 over these four builds.
@@ -163,10 +162,10 @@ TEST(CspaceMemory, EstimateIsWhatTheGridHoldsAndTheLimitGatesIt) {
 
 // Measured only (printed): the estimate against the peak resident set of real builds.
 // Without the overlap values rotate needs least: a finer grid keeps it above 100 MB.
-TEST(CspaceMemory, RotateEstimateIsNearThePeak) { expectEstimateNearPeak(OverlapMethod::Rotate, false, 0.03); }
-TEST(CspaceMemory, RotateWithOverlapEstimateIsNearThePeak) {
+TEST(CspaceMemory, DISABLED_RotateEstimateIsNearThePeak) { expectEstimateNearPeak(OverlapMethod::Rotate, false, 0.03); }
+TEST(CspaceMemory, DISABLED_RotateWithOverlapEstimateIsNearThePeak) {
   expectEstimateNearPeak(OverlapMethod::Rotate, true, 0.05);
 }
 // Without c, dmg makes no polar spectrum (only c uses it) and needs what rotate needs.
-TEST(CspaceMemory, DmgEstimateIsNearThePeak) { expectEstimateNearPeak(OverlapMethod::Dmg, false, 0.03); }
-TEST(CspaceMemory, DmgWithOverlapEstimateIsNearThePeak) { expectEstimateNearPeak(OverlapMethod::Dmg, true, 0.05); }
+TEST(CspaceMemory, DISABLED_DmgEstimateIsNearThePeak) { expectEstimateNearPeak(OverlapMethod::Dmg, false, 0.03); }
+TEST(CspaceMemory, DISABLED_DmgWithOverlapEstimateIsNearThePeak) { expectEstimateNearPeak(OverlapMethod::Dmg, true, 0.05); }

@@ -32,7 +32,8 @@ using dmg::test::tolerance;
 /// near a boundary on either side, and random ones, small and large.
 std::vector<double> baseAngles() {
   std::vector<double> t = {0.0, kPi, -kPi, 4.0, kTwoPi, -3.5, std::nextafter(kPi, 0.0),
-                           std::nextafter(-kPi, 0.0), 1e-300, -1e-300, 3 * kPi / 2, 1e6 + 0.25};
+                           std::nextafter(-kPi, 0.0), 1e-300, -1e-300, 3 * kPi / 2,
+                           1e6 - 20.25};  // turned by up to ±3·2π, within the .cfg's ±1e6 rad
   std::mt19937_64 rng(2024);
   std::uniform_real_distribution<double> small(-10.0, 10.0), large(-1e5, 1e5);
   for (int i = 0; i < 24; ++i) t.push_back(small(rng));

@@ -220,8 +220,9 @@ struct Options {
 };
 
 Options defaultOptions() {
-  // 150000 uniform states per problem: the binary runs in ~41 s on 2 cores (measured), ~36 s
-  // of which are the grid builds (the same run at 4000 states), inside CI's ~90 s per binary
+  // 150000 uniform states per problem: the six problems' tests take 85 s together in a CI
+  // run on 2 cores (measured; 13–22 s each, most of it the grid builds and the near-contact
+  // and cell-corner sets), inside CI's ~90 s per test
   // even when another test shares the cores. More states cost little; the builds are fixed.
   const auto n = static_cast<std::size_t>(envLong("DMG_SOUNDNESS_STATES", 150000));
   return {n, n / 2, std::max<std::size_t>(n / 50, 100), std::max<std::size_t>(n / 150, 50)};
