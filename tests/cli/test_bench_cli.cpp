@@ -52,7 +52,11 @@ TEST(BenchCli, WritesLogsWithOurColumns) {
   ASSERT_EQ(again.code, 0) << again.err;
   const auto s = nlohmann::json::parse(again.out);
   EXPECT_FALSE(s["grid"]["rebuilt"].get<bool>());
-  EXPECT_GT(s["grid"]["build_seconds"].get<double>(), 0);
+  // The build time recorded beside the grid is the first run's, as that run printed it.
+  const std::size_t at = r.out.find("built in ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const double printed = std::stod(r.out.substr(at + 9));
+  EXPECT_NEAR(s["grid"]["build_seconds"].get<double>(), printed, 0.05 + 1e-9) << r.out;  // printed to 0.1 s
   ASSERT_EQ(s["planners"].size(), 1u);
   EXPECT_EQ(s["planners"][0]["grid"]["runs"], 2);
   EXPECT_EQ(s["planners"][0]["fcl"]["grid_checks"], 0);

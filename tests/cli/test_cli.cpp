@@ -5,6 +5,8 @@
 // is left behind.
 #include <gtest/gtest.h>
 
+#include <chrono>
+
 #include "support/cli_run.hpp"
 
 #include "support/npy_bytes.hpp"
@@ -103,8 +105,10 @@ GTEST_TEST(Cli, ConvolveDmgJsonMatchesLibrary) {
   const auto [a, b] = writeInputs(dir, g);
   ASSERT_EQ(a.spec(), g);  // the file's grid is the centred one: cell (8, 8) at the origin
 
+  const auto started = std::chrono::steady_clock::now();
   const CliRun r = runDmg(dir, convolveArgs(dir + "a.npy", dir + "b.npy", dir + "c.npy",
                                          "--cell 0.1 --json --method dmg"));
+  const double processSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err, "");
   const nlohmann::json s = parseSummary(r);
@@ -120,7 +124,9 @@ GTEST_TEST(Cli, ConvolveDmgJsonMatchesLibrary) {
   EXPECT_DOUBLE_EQ(grid.at("origin").at(0).get<double>(), -0.8);
   EXPECT_DOUBLE_EQ(grid.at("origin").at(1).get<double>(), -0.8);
   ASSERT_TRUE(s.at("seconds").is_number());
-  EXPECT_GE(s.at("seconds").get<double>(), 0.0);
+  // The convolution's own time: positive, and within the whole process's (not a bound on speed).
+  EXPECT_GT(s.at("seconds").get<double>(), 0.0);
+  EXPECT_LT(s.at("seconds").get<double>(), processSeconds);
   EXPECT_DOUBLE_EQ(s.at("padding").get<double>(), 2.0);
   EXPECT_EQ(s.at("output"), dir + "c.npy");
   EXPECT_NEAR(s.at("mass").at("a").get<double>(), a.mass(), 1e-9 * a.mass());

@@ -1,5 +1,6 @@
-// Discretely actuated planar arms: SE(2) poses, arm descriptions, forward kinematics and
-// the YAML arm files (Kyatkin & Chirikjian 1999, §1.2, §4.2–4.3).
+// Discretely actuated planar arms: arm descriptions and forward kinematics (Kyatkin &
+// Chirikjian 1999, §1.2, §4.2–4.3). SE(2) poses live in dmg/core/se2.hpp, the arm files in
+// dmg/io/arm_file.hpp.
 //
 // Conventions (docs/conventions.md §1): a pose g = (x, y, θ) rotates by θ, then translates by
 // (x, y); composition is the product of homogeneous matrices, g⁻¹ = (−R(θ)ᵀ(x, y), −θ).
