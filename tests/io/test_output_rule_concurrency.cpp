@@ -65,6 +65,24 @@ std::string readAll(const std::string& path) {
 /// mix of two would show.
 std::string contentOf(int i) { return "\x93NUMPY" + std::string(64 * 1024 + 97 * i, static_cast<char>('a' + i)); }
 
+/// Writer i's write of `path` by the rule: inside the locked window it records how many writers
+/// are in it and its place in the order, and writes half, pauses, then the rest, so that a
+/// second writer inside the window would have time to show.
+void writeSlowly(Shared* s, int i, const std::string& path) {
+  const std::string content = contentOf(i);
+  detail::writeOutput(path, OutputKind::Npy, "output", [&](std::ostream& out) {
+    const int now = ++s->inside;
+    for (int seen = s->maxInside.load(); now > seen && !s->maxInside.compare_exchange_weak(seen, now);) {
+    }
+    s->order[i] = s->sequence++;
+    out.write(content.data(), static_cast<std::streamsize>(content.size() / 2));
+    out.flush();
+    ::usleep(2000);
+    out.write(content.data() + content.size() / 2, static_cast<std::streamsize>(content.size() - content.size() / 2));
+    --s->inside;
+  });
+}
+
 std::string temporaryIn(const std::string& dir) {
   for (const auto& e : fs::directory_iterator(dir))
     if (e.path().filename().string().find(".part-") != std::string::npos) return e.path().string();
@@ -90,19 +108,7 @@ void round(Shared* s, const std::string& path, bool claim, bool claimAllFirst) {
         s->afterClaim[i] = s->sequence.load();
         ++s->claimed;
         while (claimAllFirst && s->claimed.load() < kWriters) ::usleep(100);
-        const std::string content = contentOf(i);
-        detail::writeOutput(path, OutputKind::Npy, "output", [&](std::ostream& out) {
-          const int now = ++s->inside;
-          for (int seen = s->maxInside.load(); now > seen && !s->maxInside.compare_exchange_weak(seen, now);) {
-          }
-          s->order[i] = s->sequence++;
-          // Half, a pause, the rest: a second writer inside the window would have time to show.
-          out.write(content.data(), static_cast<std::streamsize>(content.size() / 2));
-          out.flush();
-          ::usleep(2000);
-          out.write(content.data() + content.size() / 2, static_cast<std::streamsize>(content.size() - content.size() / 2));
-          --s->inside;
-        });
+        writeSlowly(s, i, path);
         ok = 1;
       } catch (const std::exception&) {
       }
@@ -211,19 +217,7 @@ TEST_F(OutputRuleConcurrency, ThreadsOfOneProcessAreSerialisedByTheLockToo) {
       threads.emplace_back([s, i, this] {
         int ok = 0;
         try {
-          const std::string content = contentOf(i);
-          detail::writeOutput(path_, OutputKind::Npy, "output", [&](std::ostream& out) {
-            const int now = ++s->inside;
-            for (int seen = s->maxInside.load(); now > seen && !s->maxInside.compare_exchange_weak(seen, now);) {
-            }
-            s->order[i] = s->sequence++;
-            out.write(content.data(), static_cast<std::streamsize>(content.size() / 2));
-            out.flush();
-            ::usleep(2000);
-            out.write(content.data() + content.size() / 2,
-                      static_cast<std::streamsize>(content.size() - content.size() / 2));
-            --s->inside;
-          });
+          writeSlowly(s, i, path_);
           ok = 1;
         } catch (const std::exception&) {
         }

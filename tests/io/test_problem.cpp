@@ -83,6 +83,16 @@ std::string setUp(const std::string& dir) {
   return dir;
 }
 
+/// `text` written as a .cfg is refused with a message naming every part, the file and the line
+/// that starts with `lineStart`.
+void expectRefusedAtLine(const std::string& dir, const std::string& text, const std::string& lineStart,
+                         const std::vector<std::string>& parts) {
+  const std::string path = writeFile(dir, "bad.cfg", text);
+  std::vector<std::string> all = parts;
+  all.push_back(path + ": line " + std::to_string(lineOf(text, lineStart)) + ":");
+  expectErrorNaming([&] { loadProblem(path); }, all);
+}
+
 TEST(ProblemFile, ReadsEveryField) {
   const std::string dir = setUp(scratchDir());
   const Problem p = loadProblem(writeFile(dir, "p.cfg", problemText()));
@@ -254,12 +264,7 @@ TEST(ProblemFile, BudgetsBeyondWhatOmplRepresentsAreRefused) {
     return t.replace(t.find(from), from.size(), to);
   };
   const auto bad = [&](const std::string& text, const std::string& lineStart,
-                       const std::vector<std::string>& parts) {
-    const std::string path = writeFile(dir, "bad.cfg", text);
-    std::vector<std::string> all = parts;
-    all.push_back(path + ": line " + std::to_string(lineOf(text, lineStart)) + ":");
-    expectErrorNaming([&] { loadProblem(path); }, all);
-  };
+                       const std::vector<std::string>& parts) { expectRefusedAtLine(dir, text, lineStart, parts); };
   // 1e10 s made every run "fail" in 6 ms: OMPL's deadline overflowed its nanoseconds.
   bad(with("time_limit=20.0", "time_limit=1e10"), "time_limit",
       {"[benchmark] key 'time_limit'", "seconds in [0, 1e9]", "'1e10'", "64-bit nanoseconds"});
@@ -364,12 +369,7 @@ TEST(ProblemFile, UnknownKeysAndSectionsAreErrors) {
   // world.hpp's policy: OMPL.app would drop these silently; a typo must not change the problem.
   const std::string dir = setUp(scratchDir());
   const auto bad = [&](const std::string& text, const std::string& lineStart,
-                       const std::vector<std::string>& parts) {
-    const std::string path = writeFile(dir, "bad.cfg", text);
-    std::vector<std::string> all = parts;
-    all.push_back(path + ": line " + std::to_string(lineOf(text, lineStart)) + ":");
-    expectErrorNaming([&] { loadProblem(path); }, all);
-  };
+                       const std::vector<std::string>& parts) { expectRefusedAtLine(dir, text, lineStart, parts); };
   bad(problemText("goal.theta", "goal.thetha = 0.8"), "goal.thetha",
       {"[problem] key 'goal.thetha'", "unknown", "expected one of", "goal.theta"});
   bad(problemText("start.y", "start.y = 1\nstart.z = 0"), "start.z",
