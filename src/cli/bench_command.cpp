@@ -66,7 +66,7 @@ void addBenchCommand(CLI::App& app, Action& action) {
   CLI::App* cmd = command(app, action, "bench",
                           "Benchmark OMPL planners with the grid-first checker against FCL only (ompl::tools::Benchmark)",
                           a, runBench);
-  a->planning.add(cmd, /*withChecker=*/false, "in --out");
+  a->planning.add(cmd, /*withChecker=*/false, "in --out", /*withMap=*/false);
   a->plannersOption = cmd->add_option("--planners", a->planners,
                                       "comma-separated OMPL planners, replacing the problem's [planner] entries "
                                       "(default: those, else this list)")->capture_default_str();

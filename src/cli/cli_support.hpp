@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -21,6 +22,7 @@
 #include "core/detail/output_file.hpp"
 #include "dmg/core/planning_limits.hpp"
 #include "dmg/io/arm_file.hpp"
+#include "dmg/io/map_problem.hpp"
 #include "dmg/ompl/se2/planning.hpp"
 
 namespace dmg::cli {
@@ -136,14 +138,31 @@ struct ArmArgs {
 };
 
 /// The options every planning command shares (`dmg plan`, `check`, `bench`): the problem, the
-/// state space and the grid's resolution and cache.
+/// state space and the grid's resolution and cache. The problem is a .cfg (--problem), or for
+/// plan and check a map and a robot with --start and --goal (x,y,theta) and the volume
+/// defaulting to the map's extent: no hand-written .cfg needed.
 struct PlanningArgs {
   std::string problem, checker = "grid", space = "se2", band = "exact";
+  std::string map, robot, start, goal, volume;
   PlanningOptions o;  // the library's defaults; space and checker from their names, in options()
 
-  /// `withChecker` false for `dmg bench`, which runs both and keeps the grid in `gridDefault`.
-  void add(CLI::App* cmd, bool withChecker = true, const std::string& gridDefault = "beside the problem") {
-    cmd->add_option("--problem", problem, "problem .cfg (OMPL.app format; world and robot may be ours)")->required();
+  /// `withChecker` false for `dmg bench`, which runs both and keeps the grid in `gridDefault`;
+  /// `withMap` false for it too (it needs a .cfg: its planners and budgets live there).
+  void add(CLI::App* cmd, bool withChecker = true, const std::string& gridDefault = "beside the problem",
+           bool withMap = true) {
+    auto* p = cmd->add_option("--problem", problem, "problem .cfg (OMPL.app format; world and robot may be ours)");
+    if (withMap) {
+      auto* m = cmd->add_option("--map", map, "instead of --problem: world (ROS map .yaml, polygon .yaml or .dae)");
+      auto* r = cmd->add_option("--robot", robot, "with --map: robot (.yaml or .dae)");
+      auto* s = cmd->add_option("--start", start, "with --map: start pose x,y,theta (m, m, rad)");
+      auto* g = cmd->add_option("--goal", goal, "with --map: goal pose x,y,theta");
+      auto* v = cmd->add_option("--volume", volume, "with --map: x-y bounds min_x,min_y,max_x,max_y (default: the map's extent)");
+      p->excludes(m);
+      for (CLI::Option* opt : {r, s, g, v}) p->excludes(opt), opt->needs(m);
+      m->needs(r);
+    } else {
+      p->required();
+    }
     if (withChecker)
       cmd->add_option("--checker", checker, "grid (grid first, an exact check in the band) or fcl (FCL only)")
           ->capture_default_str()->check(CLI::IsMember({"grid", "fcl"}));
@@ -162,6 +181,39 @@ struct PlanningArgs {
     cmd->add_option("--grid", o.gridCache, "grid cache file (default: " + gridDefault + ")");
   }
 
+  /// The files the problem is read from (none may be an output).
+  std::vector<std::string> inputs() const { return problem.empty() ? std::vector<std::string>{map, robot} : std::vector<std::string>{problem}; }
+  /// What the problem is called in outputs: the .cfg, or "MAP with ROBOT".
+  std::string name() const { return problem.empty() ? map + " with " + robot : problem; }
+
+  /// The problem: the .cfg, or the map and robot with --start, --goal and --volume. With
+  /// `needPoses` false (dmg check) the poses may be left out.
+  Problem load(bool needPoses = true) const {
+    if (!problem.empty()) return loadProblem(problem);
+    if (map.empty()) throw std::invalid_argument("expected --problem FILE.cfg, or --map and --robot");
+    if (needPoses && (start.empty() || goal.empty()))
+      throw std::invalid_argument("--map: expected --start x,y,theta and --goal x,y,theta as well");
+    Problem p = problemFromMap(map, robot);
+    p.name = std::filesystem::path(map).stem().string() + "+" + std::filesystem::path(robot).stem().string();
+    p.source = map;
+    const auto pose = [](const std::string& text, const char* option) {
+      const std::vector<double> v = parseNumbers(text, 3, option, "x,y,theta (m, m, rad)");
+      if (std::abs(v[0]) > kMaxProblemCoordinate || std::abs(v[1]) > kMaxProblemCoordinate || std::abs(v[2]) > kMaxHeading)
+        throw std::invalid_argument(std::string(option) + ": expected |x|, |y| <= 1e9 m and |theta| <= 1e6 rad, got '" + text + "'");
+      return Pose2{v[0], v[1], v[2]};
+    };
+    if (!start.empty()) p.start = pose(start, "--start");
+    if (!goal.empty()) p.goal = pose(goal, "--goal");
+    if (!volume.empty()) {
+      const std::vector<double> b = parseNumbers(volume, 4, "--volume", "min_x,min_y,max_x,max_y");
+      if (!(b[0] < b[2] && b[1] < b[3]) || std::abs(b[0]) > kMaxProblemCoordinate || std::abs(b[1]) > kMaxProblemCoordinate ||
+          std::abs(b[2]) > kMaxProblemCoordinate || std::abs(b[3]) > kMaxProblemCoordinate)
+        throw std::invalid_argument("--volume: expected min_x < max_x and min_y < max_y within +-1e9 m, got '" + volume + "'");
+      p.bounds = Box2{b[0], b[1], b[2], b[3]};
+    }
+    return p;
+  }
+
   PlanningOptions options() const {
     PlanningOptions p = o;
     p.space = space == "dubins" ? SpaceKind::Dubins : space == "reedsshepp" ? SpaceKind::ReedsShepp : SpaceKind::SE2;
@@ -169,7 +221,21 @@ struct PlanningArgs {
     p.checkerOptions.band = parseBandCheck(band);
     return p;
   }
-  PlanningContext context() const { return makePlanningContext(loadProblem(problem), options()); }
+  /// The options for `problem` as load() read it: from a map, the default grid cache sits
+  /// beside the map and is named after the robot too, so two robots on one map keep two grids.
+  PlanningOptions options(const Problem& p) const {
+    PlanningOptions out = options();
+    if (problem.empty() && out.gridCache.empty()) {
+      out.gridCache = defaultGridCache(map + "." + std::filesystem::path(robot).stem().string(), cspaceGrid(p.bounds, out.grid));
+      out.staleGrid = StaleGrid::Rebuild;  // named by us after the inputs
+    }
+    return out;
+  }
+  PlanningContext context(bool needPoses = true) const {
+    Problem p = load(needPoses);
+    const PlanningOptions opts = options(p);
+    return makePlanningContext(std::move(p), opts);
+  }
 };
 
 }  // namespace dmg::cli

@@ -21,17 +21,18 @@ struct PlanArgs {
 
 int runPlan(const PlanArgs& a) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  readsFile(a.planning.problem);
+  for (const std::string& in : a.planning.inputs()) readsFile(in);
   if (!a.png.empty()) checkWritable(a.png, OutputKind::Png, "--png");
   if (const auto known = plannerNames(); std::find(known.begin(), known.end(), a.planner) == known.end())
     makePlanner(a.planner, nullptr);  // throws, naming the known planners, before any work
-  Problem problem = loadProblem(a.planning.problem);
+  Problem problem = a.planning.load();
   checkStartAndGoal(problem);  // exactly, before the grid build, which can take minutes
-  PlanningContext c = makePlanningContext(std::move(problem), a.planning.options());
+  const PlanningOptions options = a.planning.options(problem);
+  PlanningContext c = makePlanningContext(std::move(problem), options);
   const PlanOutcome out = solvePlan(c, a.planner, a.runtime, !a.noSimplify);
   if (!a.png.empty()) drawPlan(c, out, a.png);
   nlohmann::json s = {
-      {"command", "plan"}, {"problem", a.planning.problem}, {"planner", a.planner}, {"checker", a.planning.checker}, {"band", a.planning.band},
+      {"command", "plan"}, {"problem", a.planning.name()}, {"planner", a.planner}, {"checker", a.planning.checker}, {"band", a.planning.band},
       {"solved", out.solved}, {"path_valid", out.pathValid}, {"length", out.length}, {"solve_seconds", out.solveSeconds},
       {"simplify_seconds", out.simplifySeconds}, {"grid_checks", out.gridAnswers}, {"exact_checks", out.exactAnswers},
       {"grid_seconds", c.gridSeconds}, {"grid_rebuilt", c.gridRebuilt}, {"grid_file", c.gridPath},
@@ -57,9 +58,9 @@ int runPlan(const PlanArgs& a) {
 int runCheck(const PlanArgs& a) {
   // Before the grid build, which takes long; by the input rule, so a FIFO is refused, not waited on.
   (void)detail::InputFile(a.states, "states file (x,y,theta CSV)");
-  readsFile(a.planning.problem);
+  for (const std::string& in : a.planning.inputs()) readsFile(in);
   readsFile(a.states);
-  const PlanningContext c = a.planning.context();  // after that check: building a grid takes long
+  const PlanningContext c = a.planning.context(false);  // after that check: building a grid takes long
   std::cout << "x,y,theta,valid,source\n";
   forEachState(a.states, [&](double x, double y, double theta) {
     std::string source;

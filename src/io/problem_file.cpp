@@ -35,16 +35,8 @@ namespace dmg {
 namespace {
 
 constexpr std::size_t kMaxCfgBytes = std::size_t{16} << 20;  // a problem file is a few lines
-/// Metres, the volume's bound: the one of every world's coordinates (geometry.hpp's
-/// normalize(), the ROS map reader). Beyond it the grid's default cell (the volume's side /
-/// 1024) and its margins overflow the geometry, and OMPL's extent of the space (the volume's
-/// diagonal) overflows a double near 1e154.
-constexpr double kMaxCoordinate = 1e9;
-/// Radians, the bound of start.theta and goal.theta (world.hpp): a double of 1e6 is exact to
-/// 1.2e-10 rad, far finer than any grid's orientation step, so wrapping it into [−π, π)
-/// keeps the heading; at 1e17 the spacing of doubles is 16 rad and a written θ names no
-/// heading at all.
-constexpr double kMaxHeading = 1e6;
+// The volume's and the headings' bounds, shared with the CLI, and why: core/planning_limits.hpp.
+constexpr double kMaxCoordinate = kMaxProblemCoordinate;
 
 /// `text` with every byte outside printable ASCII written as \xHH: a message never holds an
 /// invisible or partial character (a UTF-8 BOM reads as \xEF\xBB\xBF).

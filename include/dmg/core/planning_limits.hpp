@@ -30,6 +30,15 @@ constexpr double kMaxBenchmarkRuns = 100000;
 /// is beyond any machine and far from that.
 constexpr double kMaxBenchmarkMemoryMB = 1e9;
 
+/// Metres and radians: the bounds of a problem's coordinates (volume, start, goal) and of its
+/// headings, shared by the .cfg reader and the CLI's --start/--goal/--volume. Beyond 1e9 m the
+/// margins and cells that follow the map overflow the geometry, and OMPL's extent of the space
+/// (the volume's diagonal) overflows a double near 1e154. A double of 1e6 rad is exact to
+/// 1.2e-10 rad, far finer than any grid's orientation step, so wrapping it into [−π, π) keeps
+/// the heading; at 1e17 the spacing of doubles is 16 rad and a written θ names no heading.
+constexpr double kMaxProblemCoordinate = 1e9;
+constexpr double kMaxHeading = 1e6;
+
 namespace detail {
 
 /// A limit as written in messages: %g without its exponent's "+0" (1e9, 0.5, 100000), or

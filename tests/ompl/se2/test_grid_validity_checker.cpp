@@ -637,3 +637,45 @@ TEST(PlanCommand, JsonSolvesTheBugTrapWithFewFclChecks) {
 }
 
 }  // namespace
+
+// A map and a robot with --start and --goal are the .cfg's problem without the file: the plan
+// starts and ends at the poses given, the default grid sits beside the map (named after the
+// robot too), check answers as for the .cfg, and a bad pose names its option.
+TEST(PlanCommand, AMapAndARobotNeedNoProblemFile) {
+  const std::string dir = dmg::test::testDir("dmg_gvc_map_");
+  for (const char* f : {"worlds/bugtrap.yaml", "robots/lshape.yaml"}) fs::copy_file(kMaps + f, dir + fs::path(f).filename().string());
+  const std::string common = " --map " + dmg::test::quoted(dir + "bugtrap.yaml") + " --robot " +
+                             dmg::test::quoted(dir + "lshape.yaml") + " --cell 0.1 --orientations 36";
+  const dmg::test::CliRun r = dmg::test::runDmg(
+      dir, "plan --json" + common + " --start 8.5,10,0 --goal 17,16,1.5707963267949 --volume 0,0,20,20 --runtime 20");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["solved"].get<bool>());
+  EXPECT_TRUE(j["path_valid"].get<bool>());
+  EXPECT_EQ(j["grid_file"], dir + "bugtrap.yaml.lshape.0.1-36.dmgc");
+  EXPECT_TRUE(fs::exists(dir + "bugtrap.yaml.lshape.0.1-36.dmgc"));
+  ASSERT_GE(j["path"].size(), 2u);
+  EXPECT_DOUBLE_EQ(j["path"].front()[0].get<double>(), 8.5);
+  EXPECT_DOUBLE_EQ(j["path"].back()[1].get<double>(), 16.0);
+
+  // check --map answers state by state as check --problem does (the same world and robot).
+  const std::string states = dmg::test::writeFile(dir, "s.csv", "x,y,theta\n8.5,10,0\n6.2,6.2,0\n17,16,1.5\n-1,3,0\n");
+  const dmg::test::CliRun byMap = dmg::test::runDmg(dir, "check" + common + " --volume 0,0,20,20 --states " + dmg::test::quoted(states));
+  const dmg::test::CliRun byCfg = dmg::test::runDmg(
+      dir, "check --problem " + dmg::test::quoted(kMaps + "worlds/bugtrap.cfg") + " --cell 0.1 --orientations 36 --grid " +
+               dmg::test::quoted(dir + "cfg.dmgc") + " --states " + dmg::test::quoted(states));
+  ASSERT_EQ(byMap.code, 0) << byMap.err;
+  ASSERT_EQ(byCfg.code, 0) << byCfg.err;
+  EXPECT_EQ(byMap.out, byCfg.out);
+  EXPECT_NE(byMap.out.find("6.2000000000000002,6.2000000000000002,0,false"), std::string::npos) << byMap.out;
+
+  // Refusals name the option: a missing goal, a pose of two numbers, a colliding start.
+  for (const auto& [args, words] : std::vector<std::pair<std::string, std::string>>{
+           {"plan" + common + " --start 8.5,10,0", "--goal"},
+           {"plan" + common + " --start 8.5,10 --goal 17,16,0", "--start: expected x,y,theta"},
+           {"plan" + common + " --start 6.2,6.2,0 --goal 17,16,0", "collides"}}) {
+    const dmg::test::CliRun bad = dmg::test::runDmg(dir, args);
+    EXPECT_NE(bad.code, 0) << args;
+    EXPECT_NE(bad.err.find(words), std::string::npos) << args << ": " << bad.err;
+  }
+}
