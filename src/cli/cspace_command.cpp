@@ -80,6 +80,10 @@ int runCspace(const CspaceArgs& a) {
             << " s -> " << a.out << "\nworld: " << in.world.obstacles.size() << " polygons, " << area(in.world.obstacles)
             << " m^2 of obstacles, from " << in.world.source << "\nclasses: free " << 100 * f[0] << "%, band "
             << 100 * f[1] << "%, collision " << 100 * f[2] << "% (margin " << info.margin << " m)\n";
+  const GridSpec planning = cspaceGrid(in.bounds, planningGridOptions());
+  if (spec != planning)  // so that nobody wonders why plan builds another
+    std::cout << "dmg plan --grid " << a.out << " uses this grid as it is; plan's own default is "
+              << planning.describe() << ", classes only\n";
   return 0;
 }
 
@@ -145,7 +149,11 @@ void addCspaceCommands(CLI::App& app, Action& action) {
   auto c = std::make_shared<CspaceArgs>();
   CLI::App* cmd = command(app, action, "cspace",
                           "Precompute the overlap c(x, y, θ) of a robot with a map's obstacles on an SE(2) grid\n"
-                          "(Kyatkin & Chirikjian eq. 1) and the free / band / collision class of every sample.",
+                          "(Kyatkin & Chirikjian eq. 1) and the free / band / collision class of every sample.\n"
+                          "The default here (the longer side / 512, 72 orientations, with c) is for looking at\n"
+                          "C-space; `dmg plan` builds its own by default (the longer side / 1024, 144\n"
+                          "orientations, classes only: --cell <side/1024> --orientations 144 --no-overlap).\n"
+                          "`plan --grid FILE` uses any grid of the same map and robot that covers its volume.",
                           c, runCspace);
   c->inputs.add(cmd);
   cmd->add_option("--cell", c->o.cell, "cell size h in metres (0: the longer side / 512)")->capture_default_str()

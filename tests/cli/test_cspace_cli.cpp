@@ -165,5 +165,21 @@ TEST(CspaceCli, BadInputsAreNamed) {
   EXPECT_FALSE(fs::exists(dir + "x.png"));
 }
 
+// `dmg cspace` says which grid `dmg plan` builds by default, and `plan --grid` then uses the
+// cspace grid as it is (same map and robot, covering the volume) rather than rebuilding it.
+TEST(CspaceCli, SaysWhichGridPlanWantsAndPlanUsesThisOne) {
+  const std::string dir = test::testDir();
+  const std::string grid = dir + "look.dmgc";
+  const test::CliRun built = runDmg(dir, buildArgs(grid));
+  ASSERT_EQ(built.code, 0) << built.err;
+  EXPECT_NE(built.out.find("dmg plan --grid " + grid + " uses this grid as it is"), std::string::npos) << built.out;
+  EXPECT_NE(built.out.find("1024x1024x144"), std::string::npos) << built.out;
+  const std::string before = test::readAll(grid);
+  const test::CliRun plan = runDmg(dir, "plan --problem " + quoted(kProblem) + " --grid " + quoted(grid) + " --json");
+  ASSERT_EQ(plan.code, 0) << plan.err;
+  EXPECT_NE(plan.out.find("\"grid_rebuilt\":false"), std::string::npos) << plan.out;
+  EXPECT_EQ(test::readAll(grid), before) << "the cspace grid was replaced";
+}
+
 }  // namespace
 }  // namespace dmg
