@@ -151,8 +151,9 @@ std::shared_ptr<const OverlapGrid> loadOrBuildGrid(const std::string& path, cons
       why = e.what();  // unreadable (cut short, corrupt, an older version): nothing usable is lost
     }
     if (cached) {
-      const bool sameInputs = cached->info().worldDigest == geometryDigest(world.obstacles) &&
-                              cached->info().robotDigest == geometryDigest(robot.shape);
+      const bool sameWorld = cached->info().worldDigest == geometryDigest(world.obstacles);
+      const bool sameInputs = sameWorld && cached->info().robotDigest == geometryDigest(robot.shape);
+      const bool covers = coversBounds(cached->spec(), bounds);
       if (sameInputs && cached->spec() == wanted) {
         if (rebuilt) *rebuilt = false;
         if (reason) *reason = "cached";
@@ -160,19 +161,18 @@ std::shared_ptr<const OverlapGrid> loadOrBuildGrid(const std::string& path, cons
       }
       // A user's grid of these inputs at another cell or N is as sound as the one asked for
       // (every class is proven for its own spec), so it is used rather than replaced.
-      if (stale == StaleGrid::Refuse && sameInputs && coversBounds(cached->spec(), bounds)) {
+      const bool refuse = stale == StaleGrid::Refuse && !detail::outputForced();
+      if (refuse && sameInputs && covers) {
         if (rebuilt) *rebuilt = false;
         if (reason) *reason = "cached, built as " + cached->spec().describe() + " (the options ask " +
                               wanted.describe() + "; --force rebuilds it)";
-        if (!detail::outputForced()) return std::make_shared<const OverlapGrid>(std::move(*cached));
+        return std::make_shared<const OverlapGrid>(std::move(*cached));
       }
       const std::string what = "cached grid '" + path + "' ";
-      why = !sameInputs ? what + "was built for another " +
-                              (cached->info().worldDigest != geometryDigest(world.obstacles) ? "map" : "robot")
-                        : !coversBounds(cached->spec(), bounds)
-                            ? what + cached->spec().describe() + " does not cover the volume"
-                            : what + "is " + cached->spec().describe() + ", wanted " + wanted.describe();
-      if (stale == StaleGrid::Refuse && !detail::outputForced())
+      why = !sameInputs ? what + "was built for another " + (sameWorld ? "robot" : "map")
+            : !covers   ? what + cached->spec().describe() + " does not cover the volume"
+                        : what + "is " + cached->spec().describe() + ", wanted " + wanted.describe();
+      if (refuse)
         throw std::runtime_error(why + " (asked: " + world.source + " with " + robot.source +
                                  "); refusing to replace a grid at a path you chose: choose another grid "
                                  "path, or --force to rebuild it there");
