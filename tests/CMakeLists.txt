@@ -101,6 +101,7 @@ dmg_add_test(ompl/se2/test_mesh_checker OMPL)
 dmg_add_test(ompl/se2/test_fcl_validity_checker OMPL)
 dmg_add_test(ompl/se2/test_motion_validation OMPL)
 dmg_add_test(ompl/se2/test_ompl_planning OMPL)
+dmg_add_test(ompl/se2/test_new_planners OMPL)  # OMPL 2.0's AORRTC and BLIT*: offered on 2.0, refused before
 dmg_add_test(ompl/se2/test_grid_soundness OMPL)
 dmg_add_test(ompl/se2/test_band_check OMPL)
 dmg_add_test(ompl/se2/test_swept_motion OMPL)

@@ -67,9 +67,11 @@ void addBenchCommand(CLI::App& app, Action& action) {
                           "Benchmark OMPL planners with the grid-first checker against FCL only (ompl::tools::Benchmark)",
                           a, runBench);
   a->planning.add(cmd, /*withChecker=*/false, "in --out");
+  std::string known;  // this build's: OMPL >= 2.0 adds aorrtc and blitstar
+  for (const std::string& n : plannerNames()) known += (known.empty() ? "" : ", ") + n;
   a->plannersOption = cmd->add_option("--planners", a->planners,
-                                      "comma-separated OMPL planners, replacing the problem's [planner] entries "
-                                      "(default: those, else this list)")->capture_default_str();
+                                      "comma-separated OMPL planners (" + known + "), replacing the problem's "
+                                      "[planner] entries (default: those, else this list)")->capture_default_str();
   a->runsOption = cmd->add_option("--runs", a->runs, "runs per planner and checker (default: the problem's run_count, "
                                                      "else 10)")->check(CLI::Range(1u, static_cast<unsigned>(kMaxBenchmarkRuns)));
   a->timeOption = cmd->add_option("--time", a->time, "seconds per run (default: the problem's time_limit, else 10)")

@@ -77,7 +77,9 @@ void addPlanCommands(CLI::App& app, Action& action) {
   CLI::App* cmd = command(app, action, "plan", "Plan a problem with OMPL using the grid-first validity checker (or FCL only)",
                           p, runPlan);
   p->planning.add(cmd);
-  cmd->add_option("--planner", p->planner, "OMPL planner")->capture_default_str();
+  std::string known;  // this build's: OMPL >= 2.0 adds aorrtc and blitstar
+  for (const std::string& n : plannerNames()) known += (known.empty() ? "" : ", ") + n;
+  cmd->add_option("--planner", p->planner, "OMPL planner: " + known)->capture_default_str();
   cmd->add_option("--runtime", p->runtime, "planning time limit in seconds")->capture_default_str()
       ->check(planningSeconds());
   cmd->add_flag("--no-simplify", p->noSimplify, "keep the planner's raw path");

@@ -39,7 +39,11 @@ class CountingPlanner : public ob::Planner {
     const ob::MotionValidator& motions = *si_->getMotionValidator();
     const std::uint64_t motions0 = motions.getValidMotionCount() + motions.getInvalidMotionCount();
     const auto t0 = std::chrono::steady_clock::now();
-    const ob::PlannerStatus status = inner_->solve(ptc);
+    // Also ends at the first exact solution in the problem definition: for planners that do
+    // not stop on a satisfied objective (AORRTC runs to its deadline); the others stop there
+    // already.
+    const ob::PlannerStatus status =
+        inner_->solve(ob::plannerOrTerminationCondition(ptc, ob::exactSolnPlannerTerminationCondition(pdef_)));
     seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     grid_ = context_.gridAnswers();
     fcl_ = context_.exactAnswers();

@@ -31,6 +31,7 @@
 #include "dmg/ompl/se2/motion_validation.hpp"
 #include "dmg/ompl/se2/state_spaces.hpp"
 #include "dmg/io/world_image.hpp"
+#include "ompl/se2/detail/ompl_compat.hpp"
 
 namespace dmg {
 
@@ -40,8 +41,11 @@ namespace og = ::ompl::geometric;
 const char* toString(CheckerKind c) { return c == CheckerKind::Grid ? "grid" : "fcl"; }
 
 std::vector<std::string> plannerNames() {
-  return {"rrtconnect", "rrt", "rrtstar", "prm",  "prmstar", "lazyprm", "kpiece", "bkpiece",
-          "lbkpiece",   "est", "sbl",     "prrt", "cforest", "bitstar", "aps"};
+  std::vector<std::string> names = {"rrtconnect", "rrt", "rrtstar", "prm",     "prmstar",
+                                    "lazyprm",    "kpiece", "bkpiece", "lbkpiece", "est",
+                                    "sbl",        "prrt", "cforest", "bitstar", "aps"};
+  for (std::string& n : detail::newPlannerNames()) names.push_back(std::move(n));  // OMPL >= 2.0
+  return names;
 }
 
 ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPtr& si) {
@@ -66,7 +70,8 @@ ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPt
   if (name == "prrt") return std::make_shared<og::pRRT>(si);
   if (name == "cforest") return std::make_shared<og::CForest>(si);
   if (name == "bitstar") return std::make_shared<og::BITstar>(si);
-  return std::make_shared<og::AnytimePathShortening>(si);  // the last name in plannerNames()
+  if (name == "aps") return std::make_shared<og::AnytimePathShortening>(si);
+  return detail::makeNewPlanner(name, si);  // the rest of plannerNames(): this OMPL's own
 }
 
 ob::RealVectorBounds realVectorBounds(const Box2& box) {

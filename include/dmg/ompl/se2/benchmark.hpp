@@ -15,7 +15,9 @@
 //    with an infinite cost threshold, set on the ProblemDefinition before any planner is set
 //    up. Without it RRT* would always run to the time limit (solve-time ratio 1 whatever the
 //    checker), and PRM's behaviour would depend on whether RRT* was set up before it (RRT*
-//    stores its default objective in the shared ProblemDefinition).
+//    stores its default objective in the shared ProblemDefinition). Planners that ignore the
+//    threshold (OMPL 2.0's AORRTC) are also stopped by a termination condition that ends at
+//    the first exact solution the ProblemDefinition holds.
 //  * Our columns in each run of the .log (besides OMPL's own), during the planner's solve()
 //    (not Benchmark's simplification and path checks afterwards): the state validity checks
 //    answered by the grid and by an exact check, those per second of solve(), and the motion

@@ -52,7 +52,9 @@ struct PlanningOptions {
 
 /// The OMPL planners `--planner` accepts (lower case): rrtconnect, rrt, rrtstar, prm,
 /// prmstar, lazyprm, kpiece, bkpiece, lbkpiece, est, sbl, prrt, cforest, bitstar, aps
-/// (AnytimePathShortening, which OMPL.app's benchmark files list).
+/// (AnytimePathShortening, which OMPL.app's benchmark files list), and, built against
+/// OMPL >= 2.0, aorrtc (AORRTC) and blitstar (BLIT*): why these and not 2.0's TRRT* and
+/// AT-RRT is in src/ompl/se2/detail/ompl_compat.hpp.
 std::vector<std::string> plannerNames();
 /// Throws std::invalid_argument listing plannerNames() for an unknown name.
 ::ompl::base::PlannerPtr makePlanner(const std::string& name, const ::ompl::base::SpaceInformationPtr& si);

@@ -1,11 +1,28 @@
 // The one place where the library follows OMPL's API across versions (1.5 as Debian bookworm
-// ships it, 1.7 as ROS 2 Humble and Jazzy ship it). Branch here on OMPL_VERSION_VALUE, never in
-// the callers.
+// ships it, 1.7 as ROS 2 Humble and Jazzy ship it, 2.0 as later ROS 2 releases ship it).
+// Branch here on OMPL_VERSION_VALUE, never in the callers.
+//
+// What differs, per version, for what this library uses:
+//  * 1.7: PathSimplifier::shortcutPath became partialShortcutPath (below).
+//  * 2.0: nothing this library calls changed its name or signature; the package config still
+//    sets OMPL_INCLUDE_DIRS / OMPL_LIBRARIES beside the ompl::ompl target (CMakeLists.txt uses
+//    them) and needs Boost.Serialization only (1.7 also needed Filesystem and System). 2.0
+//    adds geometric planners; those that apply to our SE(2), Dubins and Reeds–Shepp spaces
+//    are offered here (newPlannerNames()).
 #pragma once
 
+#include <string>
+#include <vector>
+
+#include <ompl/base/Planner.h>
 #include <ompl/config.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
+
+#if OMPL_VERSION_VALUE >= 2000000
+#include <ompl/geometric/planners/lazyinformedtrees/BLITstar.h>
+#include <ompl/geometric/planners/rrt/AORRTC.h>
+#endif
 
 namespace dmg::detail {
 
@@ -18,6 +35,41 @@ inline bool shortcutPath(::ompl::geometric::PathSimplifier& simplifier, ::ompl::
 #else
   return simplifier.shortcutPath(path);
 #endif
+}
+
+/// The planners of this OMPL that older ones lack, as `--planner` names them (empty before 2.0):
+///  * aorrtc — AORRTC (ompl/geometric/planners/rrt/AORRTC.h): RRT-Connect searches repeated
+///    under a shrinking cost bound, asymptotically optimal; it runs to its deadline (it does
+///    not read the objective's cost threshold), so `dmg bench` ends its runs at the first
+///    exact solution through the termination condition (benchmark.cpp).
+///  * blitstar — BLIT* (ompl/geometric/planners/lazyinformedtrees/BLITstar.h): bidirectional
+///    lazy informed trees. It checks edges itself, by states sampled at the space's
+///    validity-checking resolution, not through the SpaceInformation's motion validator, so
+///    under the grid checker its edges are sampled, not proven by the swept check
+///    (solvePlan's pathValid and Benchmark's "correct solution" recheck the path with it).
+/// Not offered: TRRT* and AT-RRT (2.0's rrt/TRRTstar.h, rrt/ATRRT.h). Their transition test
+/// filters motions by the state costs of a cost map, which our problems do not have: without
+/// an objective they default to OMPL's mechanical work, whose motion cost on uniform state
+/// costs is 1e-5 × length and passes the test (near certainly at its initial temperature),
+/// and under path length the test only throttles long steps at random; either way they are
+/// slower RRT* variants here. AT-RRT also hands over its solution only at its deadline, so
+/// `dmg bench` could not end its runs at the first solution.
+inline std::vector<std::string> newPlannerNames() {
+#if OMPL_VERSION_VALUE >= 2000000
+  return {"aorrtc", "blitstar"};
+#else
+  return {};
+#endif
+}
+
+/// The planner for a name of newPlannerNames(), else nullptr.
+inline ::ompl::base::PlannerPtr makeNewPlanner([[maybe_unused]] const std::string& name,
+                                               [[maybe_unused]] const ::ompl::base::SpaceInformationPtr& si) {
+#if OMPL_VERSION_VALUE >= 2000000
+  if (name == "aorrtc") return std::make_shared<::ompl::geometric::AORRTC>(si);
+  if (name == "blitstar") return std::make_shared<::ompl::geometric::BLITstar>(si);
+#endif
+  return nullptr;
 }
 
 }  // namespace dmg::detail
