@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the project against another OMPL than Debian's 1.5.2 (by default OMPL 1.7.0, what
-# ROS 2 Humble and Jazzy ship) and runs the whole test suite there. Not part of .ci/run.
+# ROS 2 Humble and Jazzy ship; OMPL 2.0.2 with --prefix /opt/ompl-2.0.2 --tarball
+# ompl-2.0.2.tar.gz) and runs the whole test suite there. Not part of .ci/run.
 #
 #   scripts/check-ompl.sh [--prefix DIR] [--tarball FILE] [--build-dir DIR] [--jobs J]
 #
@@ -27,7 +28,7 @@ while [ $# -gt 0 ]; do
     --tarball) TARBALL=${2:?--tarball needs a file}; shift 2 ;;
     --build-dir) BUILD=${2:?--build-dir needs a folder}; shift 2 ;;
     --jobs) JOBS=${2:?--jobs needs a count}; shift 2 ;;
-    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
 done
