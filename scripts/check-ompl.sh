@@ -72,4 +72,7 @@ ctest --test-dir "$BUILD" --output-on-failure -j "$JOBS" >"$BUILD/ctest.log" 2>&
 summary=$(grep -E 'tests passed|tests failed' "$BUILD/ctest.log" | tail -1)
 grep -A200 'The following tests FAILED' "$BUILD/ctest.log" >&2 || true
 echo "check-ompl: OMPL ${version:-?}: ${summary:-ctest printed no summary (see $BUILD/ctest.log)}"
+# The consumer test builds an outside project against the installed package and this OMPL.
+consumer=$(grep -E 'Test +#[0-9]+: consumer_find_package ' "$BUILD/ctest.log" | grep -oE 'Passed|\*\*\*[A-Za-z]+|Failed' | head -1 || true)
+echo "check-ompl: consumer_find_package (find_package(dmg) with this OMPL): ${consumer:-not run}"
 exit "$status"
