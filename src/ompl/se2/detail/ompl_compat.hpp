@@ -8,7 +8,7 @@
 //    sets OMPL_INCLUDE_DIRS / OMPL_LIBRARIES beside the ompl::ompl target (CMakeLists.txt uses
 //    them) and needs Boost.Serialization only (1.7 also needed Filesystem and System). 2.0
 //    adds geometric planners; those that apply to our SE(2), Dubins and Reeds–Shepp spaces
-//    are offered here (newPlannerNames()).
+//    are offered here (newPlannerNames()), AORRTC with a fix for a crash (SetupSafeAORRTC).
 #pragma once
 
 #include <string>
@@ -62,11 +62,27 @@ inline std::vector<std::string> newPlannerNames() {
 #endif
 }
 
+#if OMPL_VERSION_VALUE >= 2000000
+/// OMPL 2.0.2's AORRTC, safe to clear and to destroy before setup(). AORRTC's freeMemory()
+/// (called by clear() and the destructor) dereferences its inner AOXRRTConnect, which only
+/// setup() makes, so an AORRTC never set up crashes when it goes away: `dmg bench` makes every
+/// planner entry once to check it before any work (checkPlannerEntries), and Benchmark clears
+/// planners between runs. An inner planner made here, with nothing in it, is what clear() and
+/// the destructor then free; setup() replaces it as before.
+class SetupSafeAORRTC : public ::ompl::geometric::AORRTC {
+ public:
+  explicit SetupSafeAORRTC(const ::ompl::base::SpaceInformationPtr& si) : AORRTC(si) {
+    aox_planner = std::make_shared<::ompl::geometric::AOXRRTConnect>(si);
+    aox_planner->setName("AOXRRTConnect");
+  }
+};
+#endif
+
 /// The planner for a name of newPlannerNames(), else nullptr.
 inline ::ompl::base::PlannerPtr makeNewPlanner([[maybe_unused]] const std::string& name,
                                                [[maybe_unused]] const ::ompl::base::SpaceInformationPtr& si) {
 #if OMPL_VERSION_VALUE >= 2000000
-  if (name == "aorrtc") return std::make_shared<::ompl::geometric::AORRTC>(si);
+  if (name == "aorrtc") return std::make_shared<SetupSafeAORRTC>(si);
   if (name == "blitstar") return std::make_shared<::ompl::geometric::BLITstar>(si);
 #endif
   return nullptr;
