@@ -48,8 +48,8 @@ TEST(NewPlanners, OfferedWithOmpl2) {
     const auto planner = dmg::makePlanner(p.name, si);
     ASSERT_NE(planner, nullptr) << p.name;
     EXPECT_EQ(planner->getName(), p.omplName);  // OMPL's class, not a fallback
-    // Cleared and destroyed before setup(), as Benchmark and checkPlannerEntries do: OMPL
-    // 2.0.2's own AORRTC crashes here (SetupSafeAORRTC in the compat header).
+    // Cleared and destroyed before setup() (SimpleSetup::clear(), checkPlannerEntries): OMPL
+    // 2.0.2's own AORRTC and BLIT* crash here (the SetupSafe classes of the compat header).
     planner->clear();
     dmg::PlannerEntry entry;
     entry.type = p.name;

@@ -8,7 +8,7 @@
 //    sets OMPL_INCLUDE_DIRS / OMPL_LIBRARIES beside the ompl::ompl target (CMakeLists.txt uses
 //    them) and needs Boost.Serialization only (1.7 also needed Filesystem and System). 2.0
 //    adds geometric planners; those that apply to our SE(2), Dubins and Reeds–Shepp spaces
-//    are offered here (newPlannerNames()), AORRTC with a fix for a crash (SetupSafeAORRTC).
+//    are offered here (newPlannerNames()), AORRTC and BLIT* with fixes for crashes before setup() (SetupSafeAORRTC, SetupSafeBLITstar).
 #pragma once
 
 #include <string>
@@ -66,14 +66,27 @@ inline std::vector<std::string> newPlannerNames() {
 /// OMPL 2.0.2's AORRTC, safe to clear and to destroy before setup(). AORRTC's freeMemory()
 /// (called by clear() and the destructor) dereferences its inner AOXRRTConnect, which only
 /// setup() makes, so an AORRTC never set up crashes when it goes away: `dmg bench` makes every
-/// planner entry once to check it before any work (checkPlannerEntries), and Benchmark clears
-/// planners between runs. An inner planner made here, with nothing in it, is what clear() and
-/// the destructor then free; setup() replaces it as before.
+/// planner entry once to check it before any work (checkPlannerEntries), and SimpleSetup's
+/// clear() clears the planner it holds, set up or not. An inner planner made here, with
+/// nothing in it, is what clear() and the destructor then free; setup() replaces it as before.
 class SetupSafeAORRTC : public ::ompl::geometric::AORRTC {
  public:
   explicit SetupSafeAORRTC(const ::ompl::base::SpaceInformationPtr& si) : AORRTC(si) {
     aox_planner = std::make_shared<::ompl::geometric::AOXRRTConnect>(si);
     aox_planner->setName("AOXRRTConnect");
+  }
+};
+
+/// OMPL 2.0.2's BLIT*, safe to clear before setup(): its clear() reads the objective that
+/// setup() takes from the problem, and crashes without one (SimpleSetup::clear() after
+/// setPlanner() and before solve(), say). Before setup() there is nothing of BLIT*'s own to
+/// clear.
+class SetupSafeBLITstar : public ::ompl::geometric::BLITstar {
+ public:
+  using BLITstar::BLITstar;
+  void clear() override {
+    if (isSetup()) BLITstar::clear();
+    else ::ompl::base::Planner::clear();
   }
 };
 #endif
@@ -83,7 +96,7 @@ inline ::ompl::base::PlannerPtr makeNewPlanner([[maybe_unused]] const std::strin
                                                [[maybe_unused]] const ::ompl::base::SpaceInformationPtr& si) {
 #if OMPL_VERSION_VALUE >= 2000000
   if (name == "aorrtc") return std::make_shared<SetupSafeAORRTC>(si);
-  if (name == "blitstar") return std::make_shared<::ompl::geometric::BLITstar>(si);
+  if (name == "blitstar") return std::make_shared<SetupSafeBLITstar>(si);
 #endif
   return nullptr;
 }
