@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <ompl/base/SpaceInformation.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/config.h>
 #include <ompl/util/Console.h>
@@ -66,9 +67,10 @@ TEST(NewPlanners, OfferedWithOmpl2) {
 
 // OMPL's normal maze (maps/ompl-mazes/normal.cfg) with the car, in SE(2): each new planner,
 // under the FCL-only checker and under the grid checker on a coarse grid (the grid's cell does
-// not change which paths are free: the band goes to FCL). AORRTC runs to its deadline (it
-// improves its path until then) and BLIT* without a cost threshold too, so the deadline is the
-// test's time; RRTConnect solves this maze in well under a second here.
+// not change which paths are free: the band goes to FCL). Each run ends at its first exact
+// solution (AORRTC would improve its path until any deadline, and the time a first solution
+// takes depends on the machine's load: a 6 s deadline failed beside the whole suite), with a
+// deadline far beyond that (2 minutes).
 TEST(NewPlanners, EachPlansTheBundledMaze) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   const dmg::Problem problem = dmg::loadProblem(DMG_SOURCE_DIR "/maps/ompl-mazes/normal.cfg");
@@ -82,10 +84,30 @@ TEST(NewPlanners, EachPlansTheBundledMaze) {
     options.grid.progress = false;
     options.gridCache = dir + "/maze.dmgc";
     dmg::PlanningContext context = dmg::makePlanningContext(problem, options);
+    // BLIT* stops at a solution that satisfies the objective, AORRTC only on the condition below.
+    auto objective = std::make_shared<::ompl::base::PathLengthOptimizationObjective>(context.setup->getSpaceInformation());
+    objective->setCostThreshold(objective->infiniteCost());
+    context.setup->setOptimizationObjective(objective);
     for (const NewPlanner& p : kNewPlanners) {
       const std::string what = std::string(p.name) + ", " + dmg::toString(checker);
-      const dmg::PlanOutcome out = dmg::solvePlan(context, p.name, 6.0);
-      ASSERT_TRUE(out.solved) << what;
+      ::ompl::geometric::SimpleSetup& setup = *context.setup;
+      setup.clear();
+      setup.setPlanner(dmg::makePlanner(p.name, setup.getSpaceInformation()));
+      context.resetCounts();
+      const auto status = setup.solve(::ompl::base::plannerOrTerminationCondition(
+          ::ompl::base::timedPlannerTerminationCondition(120.0),
+          ::ompl::base::exactSolnPlannerTerminationCondition(setup.getProblemDefinition())));
+      ASSERT_EQ(status, ::ompl::base::PlannerStatus::EXACT_SOLUTION) << what;
+      dmg::PlanOutcome out;
+      ::ompl::geometric::PathGeometric path = setup.getSolutionPath();
+      out.length = path.length();
+      out.pathValid = path.check();
+      for (const ::ompl::base::State* state : path.getStates()) {
+        const auto* se2 = state->as<::ompl::base::SE2StateSpace::StateType>();
+        out.path.push_back(dmg::Pose2{se2->getX(), se2->getY(), se2->getYaw()});
+      }
+      out.gridAnswers = context.gridAnswers();
+      out.exactAnswers = context.exactAnswers();
       EXPECT_EQ(context.setup->getPlanner()->getName(), p.omplName) << what;
       // Rechecked with the context's motion validator. AORRTC plans through it, so its path
       // passes under either checker. BLIT* checks its edges itself, by the states the
