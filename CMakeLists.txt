@@ -94,8 +94,17 @@ target_sources(dmg PRIVATE
   src/arm/arm_ik.cpp
   src/arm/tail_cache.cpp
   src/arm/arm_body.cpp)
-# io: every user-facing reader and writer (npy, PNG, ROS maps, polygon worlds, robots, arms,
-# COLLADA, OMPL.app .cfg).
+# scene: worlds, robots and problems as the grid, the checkers and the planners take them.
+target_sources(dmg PRIVATE
+  src/scene/world.cpp)
+# cspace: configuration-space obstacles, the SE(2) overlap grid and its file.
+target_sources(dmg PRIVATE
+  src/cspace/cspace_grid.cpp
+  src/cspace/cspace_build.cpp
+  src/cspace/cspace_file.cpp)
+# io: the adapter at the edge, beside the CLI: every user-facing reader and writer (npy, PNG,
+# ROS maps, polygon worlds, robots, arms, COLLADA, OMPL.app .cfg; C-space, plan and arm
+# pictures, states CSV).
 target_sources(dmg PRIVATE
   src/io/npy.cpp
   src/io/png_image.cpp
@@ -112,13 +121,11 @@ target_sources(dmg PRIVATE
   src/io/collada_mesh.cpp
   src/io/collada_check.cpp
   src/io/problem_file.cpp
-  src/io/map_problem.cpp)
-# cspace: configuration-space obstacles, the SE(2) overlap grid and its file.
-target_sources(dmg PRIVATE
-  src/cspace/cspace_grid.cpp
-  src/cspace/cspace_build.cpp
-  src/cspace/cspace_file.cpp
-  src/cspace/cspace_export.cpp)
+  src/io/map_problem.cpp
+  src/io/cspace_export.cpp
+  src/io/plan_pictures.cpp
+  src/io/arm_picture.cpp
+  src/io/omplapp_meshes.cpp)
 
 # ---- dmg::ompl: what OMPL programs plug in (validity checker, samplers, FCL) ---------------
 # A second library so that users of the core need neither OMPL nor FCL.
@@ -149,7 +156,7 @@ target_sources(dmg_ompl PRIVATE
   src/ompl/se2/benchmark.cpp
   src/ompl/se2/checker_comparison.cpp)
 # ompl/arm: discretely actuated arms: state spaces, link validity, density-guided goal
-# regions and samplers, the arm planning context, and the planners of planners/.
+# regions and samplers, the arm planning context, and the density lattice planner.
 target_sources(dmg_ompl PRIVATE
   src/ompl/arm/arm_state_space.cpp
   src/ompl/arm/arm_validity_checker.cpp
@@ -157,8 +164,7 @@ target_sources(dmg_ompl PRIVATE
   src/ompl/arm/arm_sampling.cpp
   src/ompl/arm/arm_planning.cpp
   src/ompl/arm/arm_joint_space.cpp
-  src/ompl/arm/arm_picture.cpp
-  planners/density_lattice_planner.cpp)
+  src/ompl/arm/density_lattice_planner.cpp)
 # OMPL's headers are not -Wextra -Wpedantic clean: include them as system headers, here and
 # in every target that links dmg::ompl.
 target_include_directories(dmg_ompl SYSTEM PUBLIC "$<BUILD_INTERFACE:${OMPL_INCLUDE_DIRS}>")

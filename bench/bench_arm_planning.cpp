@@ -30,6 +30,7 @@
 
 #include <ompl/util/Console.h>
 
+#include "dmg/io/world.hpp"
 #include "dmg/ompl/arm/arm_joint_space.hpp"
 #include "dmg/ompl/arm/arm_planning.hpp"
 #include "dmg/io/arm_file.hpp"

@@ -29,6 +29,7 @@
 
 #include "bench_json.hpp"
 #include "bench_support.hpp"
+#include "dmg/io/world.hpp"
 #include "dmg/cspace/cspace.hpp"
 #include "transform/detail/fft.hpp"
 #include "core/detail/parallel.hpp"

@@ -29,6 +29,7 @@
 #include <ompl/util/Console.h>
 
 #include "bench_support.hpp"
+#include "dmg/io/world.hpp"
 #include "dmg/ompl/se2/motion_validation.hpp"
 #include "dmg/ompl/se2/planning.hpp"
 #include "support/bundled_problems.hpp"

@@ -61,6 +61,8 @@
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/util/Console.h>
 
+#include "dmg/io/world.hpp"
+#include "dmg/io/omplapp_meshes.hpp"
 #include "dmg/ompl/se2/mesh_checker.hpp"
 #include "dmg/ompl/se2/planning.hpp"
 #include "dmg/core/progress.hpp"

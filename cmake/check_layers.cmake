@@ -3,15 +3,19 @@
 # (dmg/<l>/...) and private headers (<l>/detail/...) of the layers it is allowed below.
 # Run as a test: cmake -DSOURCE_DIR=<repository> -P cmake/check_layers.cmake
 cmake_minimum_required(VERSION 3.25)
-set(order core transform geometry arm io cspace ompl/se2 ompl/arm)
+# io is the adapter at the edge: above the scene, the grid and arms, beside the OMPL layers,
+# which never include it (nor does cspace or arm): the grid, the checkers and the planners
+# build and test without any file reader or writer.
+set(order core transform geometry arm scene cspace io ompl/se2 ompl/arm)
 set(allowed_core core)
 set(allowed_transform core transform)
 set(allowed_geometry core geometry)
 set(allowed_arm core transform geometry arm)
-set(allowed_io core geometry arm io)
-set(allowed_cspace core transform geometry io cspace)
-set(allowed_ompl/se2 core transform geometry io cspace ompl/se2)
-set(allowed_ompl/arm core transform geometry arm io cspace ompl/se2 ompl/arm)
+set(allowed_scene core geometry scene)
+set(allowed_cspace core transform geometry scene cspace)
+set(allowed_io core transform geometry arm scene cspace io)
+set(allowed_ompl/se2 core transform geometry scene cspace ompl/se2)
+set(allowed_ompl/arm core transform geometry arm scene cspace ompl/se2 ompl/arm)
 
 set(violations "")
 set(files_checked 0)
@@ -19,10 +23,6 @@ foreach(layer IN LISTS order)
   file(GLOB_RECURSE files
        "${SOURCE_DIR}/include/dmg/${layer}/*.hpp"
        "${SOURCE_DIR}/src/${layer}/*.hpp" "${SOURCE_DIR}/src/${layer}/*.cpp")
-  if(layer STREQUAL "ompl/arm")
-    file(GLOB planners "${SOURCE_DIR}/planners/*.cpp")
-    list(APPEND files ${planners})
-  endif()
   foreach(f IN LISTS files)
     math(EXPR files_checked "${files_checked} + 1")
     file(STRINGS "${f}" lines REGEX "^[ \t]*#[ \t]*include[ \t]*[\"<]")

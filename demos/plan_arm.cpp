@@ -13,6 +13,8 @@
 
 #include <ompl/util/Console.h>
 
+#include "dmg/io/world.hpp"
+#include "dmg/io/plan_pictures.hpp"
 #include "dmg/ompl/arm/arm_planning.hpp"
 #include "dmg/io/arm_file.hpp"
 
@@ -41,7 +43,8 @@ int main(int argc, char** argv) {
         dmg::parsePose(goalText, "--goal"), {}, sampler);
     const dmg::ArmPlanOutcome<std::vector<int>> r = dmg::solveArmPlan(c, planner, runtime);
     dmg::printArmPlan(std::cout, r);
-    dmg::drawArmPlan(c, r, out + "/plan_arm.png");
+    const dmg::ArmPlanDrawing d = dmg::armPlanDrawing(c, r);
+    dmg::drawArmMotion(c.checker->body(), c.world, d.start, d.path, d.trace, c.goal, out + "/plan_arm.png");
     std::cout << "picture: " << out << "/plan_arm.png\n";
     return r.solved ? 0 : 2;
   } catch (const std::exception& e) {

@@ -14,6 +14,8 @@
 
 #include <ompl/util/Console.h>
 
+#include "dmg/io/world.hpp"
+#include "dmg/io/plan_pictures.hpp"
 #include "dmg/ompl/se2/planning.hpp"
 
 int main(int argc, char** argv) {
@@ -64,7 +66,7 @@ int main(int argc, char** argv) {
     std::cout << "simplified path (" << result.path.size() << " states, length " << result.length
               << (result.pathValid ? ", valid" : ", INVALID") << "):\n";
     for (const dmg::Pose2& g : result.path) std::cout << "  " << g.x << " " << g.y << " " << g.theta << "\n";
-    dmg::drawPlan(context, result, out + "/plan.png");
+    dmg::drawPlan(context.problem, result.dense, out + "/plan.png");
     std::cout << "picture: " << out << "/plan.png\n";
     return result.pathValid ? 0 : 3;
   } catch (const std::exception& e) {

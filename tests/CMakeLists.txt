@@ -91,7 +91,7 @@ dmg_add_test(arm/test_ik_search)
 # cspace
 dmg_add_test(cspace/test_cspace)
 dmg_add_test(cspace/test_cspace_file)
-dmg_add_test(cspace/test_cspace_export)
+dmg_add_test(io/test_cspace_export)
 # builds of a few hundred MB in forked children: the estimate against the measured peak
 dmg_add_test(cspace/test_cspace_memory)
 

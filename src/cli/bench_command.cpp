@@ -5,6 +5,7 @@
 #include <ompl/util/Console.h>
 
 #include "cli_support.hpp"
+#include "dmg/io/world.hpp"
 #include "dmg/ompl/se2/checker_comparison.hpp"
 
 namespace dmg::cli {
@@ -23,7 +24,7 @@ int runBench(const BenchArgs& a) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   readsFile(a.planning.problem);
   CheckerComparisonRequest request;
-  request.problem = a.planning.problem;
+  request.problem = loadProblem(a.planning.problem);
   request.options = a.planning.options();
   request.outDir = a.out;
   for (const std::string& name : splitList(a.planners)) {  // entries without parameters

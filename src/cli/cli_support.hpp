@@ -20,6 +20,7 @@
 
 #include "commands.hpp"
 #include "core/detail/output_file.hpp"
+#include "dmg/io/world.hpp"
 #include "dmg/core/planning_limits.hpp"
 #include "dmg/io/arm_file.hpp"
 #include "dmg/io/map_problem.hpp"

@@ -1,8 +1,9 @@
 // dmg cspace | query | render | export: the SE(2) overlap grid (dmg/cspace/cspace.hpp) for
-// people who do not write C++; query, render and export are dmg/cspace/cspace_export.hpp's.
+// people who do not write C++; query, render and export are dmg/io/cspace_export.hpp's.
 
 #include "cli_support.hpp"
-#include "dmg/cspace/cspace_export.hpp"
+#include "dmg/io/world.hpp"
+#include "dmg/io/cspace_export.hpp"
 #include "dmg/io/map_problem.hpp"
 #include "dmg/io/npy.hpp"
 

@@ -5,6 +5,8 @@
 #include <ompl/util/Console.h>
 
 #include "cli_support.hpp"
+#include "dmg/io/world.hpp"
+#include "dmg/io/plan_pictures.hpp"
 #include "dmg/ompl/arm/arm_planning.hpp"
 
 namespace dmg::cli {
@@ -24,7 +26,10 @@ int plan(const PlanArmArgs& a, const Arm& arm, const World& world, const std::ve
   auto c = makeArmPlanningContext<Space>(arm, world, Space(arm, armBodyOptions(o)).fromStops(stops), goal, o, sampler);
   const bool reachable = c.goalRegion->canSample();
   const auto out = solveArmPlan(c, a.planner, a.runtime);
-  if (!a.png.empty()) drawArmPlan(c, out, a.png);
+  if (!a.png.empty()) {
+    const ArmPlanDrawing d = armPlanDrawing(c, out);
+    drawArmMotion(c.checker->body(), c.world, d.start, d.path, d.trace, c.goal, a.png);
+  }
   const std::size_t states = out.dense.size();  // lattice: steps + 1
   const auto& e = out.end;
   nlohmann::json s = {{"command", "plan-arm"}, {"arm", a.arm}, {"map", a.map}, {"planner", a.planner},

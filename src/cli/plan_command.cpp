@@ -7,6 +7,7 @@
 
 #include "cli_support.hpp"
 #include "core/detail/input_file.hpp"
+#include "dmg/io/plan_pictures.hpp"
 #include "dmg/io/states_file.hpp"
 
 namespace dmg::cli {
@@ -30,7 +31,7 @@ int runPlan(const PlanArgs& a) {
   const PlanningOptions options = a.planning.options(problem);
   PlanningContext c = makePlanningContext(std::move(problem), options);
   const PlanOutcome out = solvePlan(c, a.planner, a.runtime, !a.noSimplify);
-  if (!a.png.empty()) drawPlan(c, out, a.png);
+  if (!a.png.empty()) drawPlan(c.problem, out.dense, a.png);
   nlohmann::json s = {
       {"command", "plan"}, {"problem", a.planning.name()}, {"planner", a.planner}, {"checker", a.planning.checker}, {"band", a.planning.band},
       {"solved", out.solved}, {"path_valid", out.pathValid}, {"length", out.length}, {"solve_seconds", out.solveSeconds},

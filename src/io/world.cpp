@@ -1,12 +1,10 @@
-// Which reader a world or robot file goes to, the shared file helpers, and the geometry
-// digest that ties a grid file to the exact inputs it was built from.
+// Which reader a world or robot file goes to, and the shared file helpers.
 #include "dmg/io/world.hpp"
 
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cctype>
-#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -93,37 +91,6 @@ Robot loadRobot(const std::string& path) {
   }
   if (robot.name.empty()) robot.name = detail::fileStem(path);
   return robot;
-}
-
-// FNV-1a over little-endian 64-bit words: the same value on every platform and run for the
-// same coordinates, bit for bit (so -0.0 and 0.0 differ, as they would in a file).
-std::uint64_t geometryDigest(const PolygonSet& polygons) {
-  std::uint64_t h = 14695981039346656037ull;
-  const auto word = [&h](std::uint64_t w) {
-    for (int i = 0; i < 8; ++i) {
-      h ^= (w >> (8 * i)) & 0xffu;
-      h *= 1099511628211ull;
-    }
-  };
-  const auto real = [&word](double v) {
-    std::uint64_t bits;
-    std::memcpy(&bits, &v, sizeof bits);
-    word(bits);
-  };
-  const auto ring = [&](const Ring& r) {
-    word(r.size());
-    for (const Point2& p : r) {
-      real(p.x);
-      real(p.y);
-    }
-  };
-  word(polygons.size());
-  for (const Polygon& poly : polygons) {
-    word(poly.holes.size());
-    ring(poly.outer);
-    for (const Ring& hole : poly.holes) ring(hole);
-  }
-  return h;
 }
 
 }  // namespace dmg

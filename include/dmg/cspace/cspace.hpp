@@ -75,7 +75,7 @@
 
 #include "dmg/geometry/geometry.hpp"
 #include "dmg/core/grid.hpp"
-#include "dmg/io/world.hpp"
+#include "dmg/scene/world.hpp"
 
 namespace dmg {
 

@@ -1,4 +1,5 @@
-// Worlds (2-D obstacles), robots and planning problems, read from the files users have.
+// Worlds (2-D obstacles), robots and planning problems, read from the files users have
+// (the types are the scene layer's: dmg/scene/world.hpp, dmg/scene/problem.hpp).
 //
 // World files:
 //  * ROS map_server YAML (`image`, `resolution`, `origin`, `negate`, `occupied_thresh`,
@@ -76,64 +77,13 @@
 // where the format has lines) and what was expected.
 #pragma once
 
-#include <cstdint>
-#include <optional>
 #include <string>
-#include <vector>
 
 #include "dmg/geometry/geometry.hpp"
+#include "dmg/scene/problem.hpp"
+#include "dmg/scene/world.hpp"
 
 namespace dmg {
-
-struct WorldOptions {
-  bool unknownIsObstacle = true;  ///< ROS maps: unknown (between the thresholds) cells
-};
-
-/// ROS maps: the most obstacle rectangles a map may make (see the file comment for why).
-inline constexpr std::size_t kMaxMapRectangles = 100000;
-
-struct World {
-  PolygonSet obstacles;  ///< world coordinates, disjoint interiors (see geometry.hpp)
-  Box2 extent;           ///< the map's own extent: image area, `bounds`, or the obstacles' box
-  std::string source;    ///< the file it was read from
-};
-
-struct Robot {
-  PolygonSet shape;    ///< body frame, reference point at the origin, disjoint interiors
-  std::string name;
-  std::string source;  ///< the file it was read from
-};
-
-/// One `type.param = value` line of a [planner] entry.
-struct PlannerParameter {
-  std::string key;    ///< after the type's '.': "range"
-  std::string value;  ///< as written: "2.5"
-  int line = 0;       ///< in the .cfg
-};
-
-/// One [planner] entry of a problem file: a `type =` line and the parameter lines after it.
-struct PlannerEntry {
-  std::string type;  ///< the planner key, lower case: "rrtconnect", "aps"
-  std::string name;  ///< `type.name`, the display name; "" = the planner's own OMPL name
-  std::vector<PlannerParameter> parameters;  ///< the other `type.param` lines, in file order
-  int line = 0;                              ///< of the `type =` line; 0 when not read from a file
-};
-
-struct Problem {
-  std::string name;
-  std::string source;  ///< the .cfg
-  World world;
-  Robot robot;
-  Pose2 start;
-  Pose2 goal;
-  Box2 bounds;  ///< the state space's x–y bounds (volume.min/max)
-  double timeLimit = 0;  ///< [benchmark] time_limit, 0 when absent
-  double memLimit = 0;   ///< [benchmark] mem_limit in MB, 0 when absent
-  int runCount = 0;      ///< [benchmark] run_count, 0 when absent
-  std::string objective;  ///< [problem] objective as written ("" when absent); not applied
-  std::optional<double> objectiveThreshold;  ///< [problem] objective.threshold; not applied
-  std::vector<PlannerEntry> planners;        ///< [planner] entries, in file order
-};
 
 /// By content and extension: .yaml/.yml (ROS map when it has `image`, else polygon world),
 /// .dae (COLLADA).
@@ -148,8 +98,5 @@ Problem loadProblem(const std::string& cfgPath, const WorldOptions& options = {}
 /// and lines dropped, read with the same checks and import flags as loadWorld. Not shifted:
 /// OMPL.app's robot reference point is the mean of these vertices' X and Y.
 TriangleMesh loadColladaTriangles(const std::string& path);
-
-/// A 64-bit digest of the geometry (vertex coordinates, bit-exact) for grid-file checks.
-std::uint64_t geometryDigest(const PolygonSet& polygons);
 
 }  // namespace dmg

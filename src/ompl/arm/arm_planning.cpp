@@ -12,7 +12,6 @@
 #include <ompl/geometric/PathSimplifier.h>
 
 #include "dmg/core/planning_limits.hpp"
-#include "ompl/arm/detail/arm_picture.hpp"
 #include "ompl/se2/detail/ompl_compat.hpp"
 #include "dmg/ompl/arm/density_lattice_planner.hpp"
 #include "dmg/ompl/se2/planning.hpp"
@@ -99,15 +98,6 @@ ArmSolution solveArmSetup(og::SimpleSetup& setup, ArmLinkChecker& checker, const
   out.pathValid = path.check();
   solution.path = std::move(path);
   return solution;
-}
-
-void drawArmMotion(const ArmBody& body, const World& world, const std::vector<ArmLink>& start,
-                   const std::vector<std::vector<ArmLink>>& path, const std::vector<Point2>& trace, const Pose2& goal,
-                   const std::string& pngPath, int maxPixels) {
-  detail::ArmPicture picture(body.arm(), body.options(), world, maxPixels);
-  picture.drawMotion(start, path, trace);
-  picture.drawGoal(goal, body.arm().reach());
-  picture.write(pngPath);
 }
 
 std::vector<int> parseArmStates(const std::string& text, const std::string& what) {

@@ -31,7 +31,7 @@ double gridBuildSeconds(const PlanningContext& c) {
 }  // namespace
 
 CheckerComparison compareCheckers(const CheckerComparisonRequest& request) {
-  Problem problem = loadProblem(request.problem);
+  Problem problem = request.problem;
   CheckerComparison out;
   const bool fromFile = !request.plannersFirst && !problem.planners.empty();
   out.planners = fromFile ? problem.planners : request.planners;
@@ -43,7 +43,7 @@ CheckerComparison compareCheckers(const CheckerComparisonRequest& request) {
   out.timeLimit = request.timeLimit > 0 ? request.timeLimit
                   : problem.timeLimit > 0 ? problem.timeLimit : 10;
   fs::create_directories(request.outDir);
-  const std::string stem = fs::path(request.problem).stem().string();
+  const std::string stem = fs::path(problem.source).stem().string();
   const std::string base =
       (fs::path(request.outDir) / (problem.name.empty() ? stem : problem.name)).string();
   out.gridLog = base + "-grid.log";

@@ -30,7 +30,6 @@
 #include "dmg/core/planning_limits.hpp"
 #include "dmg/ompl/se2/motion_validation.hpp"
 #include "dmg/ompl/se2/state_spaces.hpp"
-#include "dmg/io/world_image.hpp"
 #include "ompl/se2/detail/ompl_compat.hpp"
 
 namespace dmg {
@@ -262,30 +261,6 @@ PlanOutcome solvePlan(PlanningContext& context, const std::string& plannerName, 
   out.gridAnswers = context.gridAnswers();
   out.exactAnswers = context.exactAnswers();
   return out;
-}
-
-void drawPlan(const PlanningContext& context, const PlanOutcome& outcome, const std::string& pngPath,
-              int maxPixels) {
-  const Problem& p = context.problem;
-  WorldCanvas canvas(p.bounds, maxPixels);
-  canvas.drawObstacles(p.world.obstacles);
-  // Robots spaced about one robot radius apart along the path, so the motion reads clearly.
-  const double spacing = std::max(maxRadius(p.robot.shape), canvas.pixelSize());
-  double travelled = spacing;
-  const std::vector<Pose2>& dense = outcome.dense;
-  for (std::size_t i = 0; i < dense.size(); ++i) {
-    if (i > 0) travelled += std::hypot(dense[i].x - dense[i - 1].x, dense[i].y - dense[i - 1].y);
-    if (travelled >= spacing || i + 1 == dense.size()) {
-      canvas.drawRobot(p.robot.shape, dense[i], {250, 160, 30}, 0.45);
-      travelled = 0;
-    }
-  }
-  std::vector<Point2> line;
-  for (const Pose2& g : dense) line.push_back(Point2{g.x, g.y});
-  canvas.drawPolyline(line, {220, 30, 30}, 2);
-  canvas.drawRobot(p.robot.shape, p.start, {30, 170, 60}, 0.9);
-  canvas.drawRobot(p.robot.shape, p.goal, {220, 30, 30}, 0.9);
-  writePng(pngPath, canvas.image());
 }
 
 }  // namespace dmg

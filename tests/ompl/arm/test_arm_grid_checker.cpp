@@ -21,6 +21,7 @@
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/util/Console.h>
 
+#include "dmg/io/world.hpp"
 #include "dmg/ompl/arm/arm_planning.hpp"
 #include "dmg/io/arm_file.hpp"
 

@@ -20,6 +20,7 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include "dmg/io/world.hpp"
 #include "dmg/core/grid.hpp"  // kTwoPi
 #include "dmg/ompl/arm/arm_joint_space.hpp"
 #include "dmg/io/arm_file.hpp"

@@ -12,6 +12,7 @@
 #include <ompl/base/DiscreteMotionValidator.h>
 #include <ompl/util/Console.h>
 
+#include "dmg/io/world.hpp"
 #include "dmg/ompl/arm/arm_motion_validator.hpp"
 #include "dmg/ompl/arm/arm_planning.hpp"
 #include "dmg/io/arm_file.hpp"

@@ -12,6 +12,7 @@
 #include <ompl/base/PlannerData.h>
 #include <ompl/util/Console.h>
 
+#include "dmg/io/world.hpp"
 #include "dmg/ompl/arm/arm_planning.hpp"
 #include "dmg/ompl/arm/density_lattice_planner.hpp"
 #include "dmg/io/arm_file.hpp"

@@ -8,6 +8,7 @@
 
 #include "dmg/geometry/geometry.hpp"
 #include "dmg/io/world.hpp"
+#include "dmg/io/omplapp_meshes.hpp"
 #include "dmg/ompl/se2/mesh_checker.hpp"
 
 namespace {

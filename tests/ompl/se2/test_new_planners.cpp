@@ -18,6 +18,7 @@
 #include <ompl/config.h>
 #include <ompl/util/Console.h>
 
+#include "dmg/io/world.hpp"
 #include "dmg/ompl/se2/benchmark.hpp"
 #include "dmg/ompl/se2/planning.hpp"
 #include "support/world_files.hpp"

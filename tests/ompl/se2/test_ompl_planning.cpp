@@ -14,6 +14,7 @@
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
 
+#include "dmg/io/world.hpp"
 #include "dmg/ompl/se2/fcl_validity_checker.hpp"
 #include "dmg/ompl/se2/motion_validation.hpp"
 #include "dmg/ompl/se2/planning.hpp"

@@ -34,7 +34,7 @@
 
 #include "dmg/arm/arm_body.hpp"
 #include "dmg/arm/arm_ik.hpp"
-#include "dmg/io/world.hpp"
+#include "dmg/scene/world.hpp"
 #include "dmg/ompl/arm/arm_joint_space.hpp"
 #include "dmg/ompl/arm/arm_motion_validator.hpp"
 #include "dmg/ompl/arm/arm_sampling.hpp"
@@ -199,35 +199,32 @@ ArmPlanOutcome<typename Space::Configuration> solveArmPlan(ArmPlanningContext<Sp
   return out;
 }
 
-/// The picture drawArmPlan writes, from placed links: the map around the arm's reach, the arm
-/// at `start` (green), at up to six configurations of `path` (blue, translucent) and at its
-/// last (orange; `path` empty: no motion), the tip's `trace` (red) and the goal frame (a red
-/// arrow). Links are drawn at least two pixels wide.
-void drawArmMotion(const ArmBody& body, const World& world, const std::vector<ArmLink>& start,
-                   const std::vector<std::vector<ArmLink>>& path, const std::vector<Point2>& trace, const Pose2& goal,
-                   const std::string& pngPath, int maxPixels = 900);
+/// What a picture of an arm plan shows (drawArmMotion, dmg/io/plan_pictures.hpp): the placed
+/// links at the start and along outcome.dense, and the tip through every configuration the
+/// motion validator checks (ArmSpace::checkedEndFrames).
+struct ArmPlanDrawing {
+  std::vector<ArmLink> start;
+  std::vector<std::vector<ArmLink>> path;
+  std::vector<Point2> trace;
+};
 
-/// A PNG of a plan: the arm along outcome.dense and the tip through every configuration the
-/// motion validator checks (ArmSpace::checkedEndFrames), as drawArmMotion.
 template <class Space>
-void drawArmPlan(const ArmPlanningContext<Space>& context,
-                 const ArmPlanOutcome<typename Space::Configuration>& outcome, const std::string& pngPath,
-                 int maxPixels = 900) {
+ArmPlanDrawing armPlanDrawing(const ArmPlanningContext<Space>& context,
+                              const ArmPlanOutcome<typename Space::Configuration>& outcome) {
   using Config = typename Space::Configuration;
   const ArmBody& body = context.checker->body();
-  std::vector<std::vector<ArmLink>> path;
-  for (const Config& q : outcome.dense) path.push_back(context.checker->links(q));
-  std::vector<Point2> trace;
+  ArmPlanDrawing d;
+  d.start = context.checker->links(context.start);
+  for (const Config& q : outcome.dense) d.path.push_back(context.checker->links(q));
   const std::vector<Config>& dense = outcome.dense.empty() ? std::vector<Config>{context.start} : outcome.dense;
   for (std::size_t i = 0; i < dense.size(); ++i) {
     const std::vector<Pose2> ends =
         i > 0 && context.motionValidator
             ? context.space->checkedEndFrames(*context.motionValidator, body, dense[i - 1], dense[i])
             : std::vector<Pose2>{context.options.base * context.space->endFrame(dense[i])};
-    for (const Pose2& e : ends) trace.push_back({e.x, e.y});
+    for (const Pose2& e : ends) d.trace.push_back({e.x, e.y});
   }
-  drawArmMotion(body, context.world, context.checker->links(context.start), path, trace, context.goal, pngPath,
-                maxPixels);
+  return d;
 }
 
 /// The outcome as text, as `dmg plan-arm` and the arm demo print it: whether the planner

@@ -13,7 +13,7 @@
 namespace dmg {
 
 struct CheckerComparisonRequest {
-  std::string problem;      ///< the problem .cfg
+  Problem problem;          ///< as loadProblem reads a .cfg (dmg/io/world.hpp)
   PlanningOptions options;  ///< the checker is set for each half; gridCache "": in outDir
   std::string outDir = ".";  ///< the logs <name>-grid.log and <name>-fcl.log, the grid cache
   /// Used when `plannersFirst` or the problem has no [planner] entries; `plannerSource`
@@ -47,7 +47,7 @@ struct CheckerComparison {
 /// checkStartAndGoal), then builds or loads the grid (its build time kept beside the cache as
 /// <grid>.build-seconds, so that a later run which only loads it can still state it) and runs
 /// the planners under both checkers, showing progress on a terminal. The grid's pages are
-/// touched before the first run so that it does not pay their faults. Throws as loadProblem,
+/// touched before the first run so that it does not pay their faults. Throws as
 /// checkPlannerEntries, checkStartAndGoal and runCheckerBenchmark, and std::runtime_error
 /// naming a log that cannot be written.
 CheckerComparison compareCheckers(const CheckerComparisonRequest& request);

@@ -43,7 +43,7 @@
 #include "dmg/cspace/cspace.hpp"
 #include "dmg/geometry/planar_collision.hpp"
 #include "dmg/ompl/se2/fcl_world.hpp"
-#include "dmg/io/world.hpp"
+#include "dmg/scene/world.hpp"
 
 namespace dmg {
 

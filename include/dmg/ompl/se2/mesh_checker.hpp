@@ -1,5 +1,5 @@
 // OMPL.app's own collision check of a planar rigid body, kept as a baseline to compare with
-// (bench/bench_validity.cpp): FCL mesh–mesh collision of the robot's and the world's triangle
+// (bench/bench_validity.cpp; the meshes from dmg/io/omplapp_meshes.hpp): FCL mesh–mesh collision of the robot's and the world's triangle
 // meshes, nothing else.
 //
 // What OMPL.app does (omplapp's FCLMethodWrapper and RigidBodyGeometry): both meshes become
@@ -18,7 +18,6 @@
 #include <memory>
 
 #include "dmg/geometry/geometry.hpp"
-#include "dmg/io/world.hpp"
 
 namespace dmg {
 
@@ -39,18 +38,5 @@ class MeshCollisionChecker {
   struct Impl;
   std::shared_ptr<const Impl> impl_;
 };
-
-/// The meshes OMPL.app collides for `problem`, the robot's shifted as OMPL.app shifts it:
-///  * a COLLADA world or robot: its triangles (loadColladaTriangles); the robot shifted by
-///    the mean of its vertices' X and Y, which is also Robot::shape's reference point;
-///  * any other world or robot (ROS maps, polygon worlds, robot YAML): its polygons extruded
-///    to prisms z ∈ [0, 1] with caps (extrude), as OMPL.app's planar meshes are made. A YAML
-///    robot keeps its own body frame: its file says where its reference point is, and
-///    moving it to the vertex mean would make it another robot than the one planned for.
-struct ProblemMeshes {
-  TriangleMesh world, robot;
-  bool worldFromCollada = false, robotFromCollada = false;  ///< triangles read, not extruded
-};
-ProblemMeshes omplAppMeshes(const Problem& problem);
 
 }  // namespace dmg

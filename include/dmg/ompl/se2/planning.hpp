@@ -21,7 +21,7 @@
 #include "dmg/cspace/cspace.hpp"
 #include "dmg/ompl/se2/fcl_validity_checker.hpp"
 #include "dmg/ompl/se2/grid_validity_checker.hpp"
-#include "dmg/io/world.hpp"
+#include "dmg/scene/problem.hpp"
 
 namespace dmg {
 
@@ -116,10 +116,6 @@ void checkStartAndGoal(const Problem& problem);
 /// Calls checkStartAndGoal() first (and throws as it does).
 PlanOutcome solvePlan(PlanningContext& context, const std::string& planner, double runtime,
                       bool simplify = true);
-
-/// A PNG of the world, the path (red) and the robot drawn along it, start green, goal red.
-void drawPlan(const PlanningContext& context, const PlanOutcome& outcome, const std::string& pngPath,
-              int maxPixels = 900);
 
 /// The grid cache path for a problem file and grid options.
 std::string defaultGridCache(const std::string& problemPath, const GridSpec& spec);

@@ -1,4 +1,4 @@
-// An overlap grid as pictures, arrays and CSV (include/dmg/cspace/cspace_export.hpp), against
+// An overlap grid as pictures, arrays and CSV (include/dmg/io/cspace_export.hpp), against
 // the grid's own per-sample answers.
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "dmg/cspace/cspace_export.hpp"
+#include "dmg/io/cspace_export.hpp"
 
 namespace dmg {
 namespace {

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "dmg/arm/arm_body.hpp"
-#include "dmg/io/world.hpp"
+#include "dmg/scene/world.hpp"
 #include "dmg/io/world_image.hpp"
 
 namespace dmg::detail {

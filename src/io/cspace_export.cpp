@@ -1,4 +1,4 @@
-#include "dmg/cspace/cspace_export.hpp"
+#include "dmg/io/cspace_export.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 // The arm motion picture (arm_picture.hpp).
-#include "ompl/arm/detail/arm_picture.hpp"
+#include "io/detail/arm_picture.hpp"
 
 #include <algorithm>
 
