@@ -57,6 +57,7 @@ dmg_add_test(transform/test_fft)
 # geometry (checked against Boost.Geometry directly: the library keeps it private)
 dmg_add_test(geometry/test_geometry LIBS Boost::headers)
 dmg_add_test(geometry/test_rasterize LIBS Boost::headers)
+dmg_add_test(geometry/test_rasterize_rows)  # rows of the raster, bit for bit (the grid update)
 dmg_add_test(geometry/test_union OMPL)
 dmg_add_test(geometry/test_union_scale)  # 1e5-vertex and 1e5-triangle inputs
 

@@ -15,10 +15,19 @@
 // v ∈ [0, ny]. Horizontally, clamp(ix + 1 − u, 0, 1) is unchanged for in-frame pixels when u
 // is clamped to [0, nx], so the part of a piece left of the frame acts as a vertical piece on
 // u = 0 (its −Δv goes into pixel 0's difference) and the part right of it is dropped.
+//
+// Rows (rasterizeCoverageRows): a row's differences and its prefix sum involve only the edge
+// pieces inside that row, so rows [b, e) are computed by clipping edges to v ∈ [b, e] instead
+// of [0, ny]. For a row j in [b, e) the piece's ends max(v0, b, j) = max(v0, j) and
+// min(v1, e, j + 1) = min(v1, j + 1) are the same doubles as in the full raster, and so is
+// everything computed from them, in the same order: the rows are bit-identical (both paths run
+// the one function below). A polygon that reaches none of the rows adds nothing to them, so
+// leaving it out changes no bit either.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "dmg/geometry/geometry.hpp"
@@ -29,7 +38,9 @@ namespace {
 /// Accumulates the row differences of one frame (see the file comment).
 class CoverageAccumulator {
  public:
-  CoverageAccumulator(std::vector<double>& diff, int nx, int ny) : diff_(diff), nx_(nx), ny_(ny) {}
+  /// Rows [rowBegin, rowEnd) of a frame nx wide; diff holds them from rowBegin on.
+  CoverageAccumulator(std::vector<double>& diff, int nx, int rowBegin, int rowEnd)
+      : diff_(diff), nx_(nx), rowBegin_(rowBegin), rowEnd_(rowEnd) {}
 
   /// Adds the edge (u0, v0) → (u1, v1) in pixel units, weighted by `sign` (+1 for rings that
   /// add area, −1 for holes, already folded with the ring's orientation).
@@ -42,8 +53,8 @@ class CoverageAccumulator {
       std::swap(v0, v1);
       w = -w;
     }
-    const double vLo = std::max(v0, 0.0);
-    const double vHi = std::min(v1, static_cast<double>(ny_));
+    const double vLo = std::max(v0, static_cast<double>(rowBegin_));
+    const double vHi = std::min(v1, static_cast<double>(rowEnd_));
     if (!(vLo < vHi)) return;
     const double uMin = std::min(u0, u1), uMax = std::max(u0, u1);
     // Abscissa at height v, interpolated from the original end points (no drift along the
@@ -54,12 +65,12 @@ class CoverageAccumulator {
       return std::clamp(u0 + (v - v0) / (v1 - v0) * (u1 - u0), uMin, uMax);
     };
     const int jFirst = static_cast<int>(std::floor(vLo));
-    const int jLast = std::min(static_cast<int>(std::ceil(vHi)) - 1, ny_ - 1);
+    const int jLast = std::min(static_cast<int>(std::ceil(vHi)) - 1, rowEnd_ - 1);
     for (int j = jFirst; j <= jLast; ++j) {
       const double va = std::max(vLo, static_cast<double>(j));
       const double vb = std::min(vHi, static_cast<double>(j + 1));
       if (!(va < vb)) continue;
-      addRowPiece(&diff_[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_)], uAt(va),
+      addRowPiece(&diff_[static_cast<std::size_t>(j - rowBegin_) * static_cast<std::size_t>(nx_)], uAt(va),
                   va, uAt(vb), vb, w);
     }
   }
@@ -121,7 +132,7 @@ class CoverageAccumulator {
 
   std::vector<double>& diff_;
   int nx_;
-  int ny_;
+  int rowBegin_, rowEnd_;
 };
 
 /// Twice the signed area in the given units (positive for counter-clockwise).
@@ -135,19 +146,24 @@ double signedArea2(const Ring& ring) {
   return s;
 }
 
-}  // namespace
-
-std::vector<double> rasterizeCoverage(const PolygonSet& polygons, const PixelFrame& frame) {
+/// Rows [rowBegin, rowEnd) of the coverage (both public functions; see the file comment).
+/// Not inlined, so that the full raster and its rows are the same machine code.
+__attribute__((noinline)) std::vector<double> coverageRows(const PolygonSet& polygons, const PixelFrame& frame,
+                                                          int rowBegin, int rowEnd, const char* caller) {
   if (!(frame.cell > 0.0) || !std::isfinite(frame.cell) || !std::isfinite(frame.originX) ||
       !std::isfinite(frame.originY))
-    throw std::invalid_argument("rasterizeCoverage: the frame needs a finite cell > 0 and a finite origin");
+    throw std::invalid_argument(std::string(caller) + ": the frame needs a finite cell > 0 and a finite origin");
   if (frame.nx < 0 || frame.ny < 0)
-    throw std::invalid_argument("rasterizeCoverage: negative frame size");
-  const std::size_t n = static_cast<std::size_t>(frame.nx) * static_cast<std::size_t>(frame.ny);
+    throw std::invalid_argument(std::string(caller) + ": negative frame size");
+  if (rowBegin < 0 || rowEnd < rowBegin || rowEnd > frame.ny)
+    throw std::invalid_argument(std::string(caller) + ": rows [" + std::to_string(rowBegin) + ", " +
+                                std::to_string(rowEnd) + "): expected 0 <= begin <= end <= ny = " +
+                                std::to_string(frame.ny));
+  const std::size_t n = static_cast<std::size_t>(frame.nx) * static_cast<std::size_t>(rowEnd - rowBegin);
   std::vector<double> coverage(n, 0.0);
   if (n == 0) return coverage;
 
-  CoverageAccumulator acc(coverage, frame.nx, frame.ny);
+  CoverageAccumulator acc(coverage, frame.nx, rowBegin, rowEnd);
   // Pixel (ix, iy) is centred on origin + i·cell, so its lower-left corner is at i − 1/2.
   const double inv = 1.0 / frame.cell;
   const double u0 = frame.originX - 0.5 * frame.cell;
@@ -170,7 +186,7 @@ std::vector<double> rasterizeCoverage(const PolygonSet& polygons, const PixelFra
   }
 
   // Prefix sums turn the row differences into coverages; clamp the rounding (~1e-13).
-  for (int iy = 0; iy < frame.ny; ++iy) {
+  for (int iy = 0; iy < rowEnd - rowBegin; ++iy) {
     double* row = &coverage[static_cast<std::size_t>(iy) * static_cast<std::size_t>(frame.nx)];
     double running = 0.0;
     for (int ix = 0; ix < frame.nx; ++ix) {
@@ -179,6 +195,17 @@ std::vector<double> rasterizeCoverage(const PolygonSet& polygons, const PixelFra
     }
   }
   return coverage;
+}
+
+}  // namespace
+
+std::vector<double> rasterizeCoverage(const PolygonSet& polygons, const PixelFrame& frame) {
+  return coverageRows(polygons, frame, 0, std::max(frame.ny, 0), "rasterizeCoverage");
+}
+
+std::vector<double> rasterizeCoverageRows(const PolygonSet& polygons, const PixelFrame& frame, int rowBegin,
+                                          int rowEnd) {
+  return coverageRows(polygons, frame, rowBegin, rowEnd, "rasterizeCoverageRows");
 }
 
 }  // namespace dmg

@@ -127,6 +127,14 @@ struct PixelFrame {
 /// rounding ~1e-12) for normalized input. Pixels outside the frame are dropped, so shapes may
 /// extend beyond it. Cost O(pixels touched by edges + pixels inside).
 std::vector<double> rasterizeCoverage(const PolygonSet& polygons, const PixelFrame& frame);
+/// Rows [rowBegin, rowEnd) of rasterizeCoverage(polygons, frame) ((rowEnd − rowBegin)·nx
+/// values), bit-identical to the full raster's rows: a row depends only on the edges inside it
+/// (rasterize.cpp). Leaving out polygons that reach none of the rows changes no bit, so a
+/// caller may pass only those whose box meets the rows (in their original order). Throws
+/// std::invalid_argument unless 0 <= rowBegin <= rowEnd <= frame.ny. Cost O(edge crossings
+/// of the rows + their pixels).
+std::vector<double> rasterizeCoverageRows(const PolygonSet& polygons, const PixelFrame& frame, int rowBegin,
+                                          int rowEnd);
 
 /// Triangles in 3-D: what FCL collides (dmg/ompl/se2/fcl_world.hpp) and what OMPL.app's
 /// COLLADA meshes hold (dmg/io/world.hpp, loadColladaTriangles).
