@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cspace/detail/cspace_plan.hpp"
 #include "cspace/detail/cspace_storage.hpp"
 #include "dmg/core/progress.hpp"
 #include "transform/detail/fft.hpp"
@@ -35,18 +36,6 @@ struct BinTaps {
   std::int32_t block[kCount];
   std::uint16_t rotation[kCount];
   float weight[kCount];
-};
-
-/// Everything about a build that follows from the inputs before anything big is allocated.
-struct Plan {
-  GridSpec grid;
-  CspaceBuildInfo info;
-  PolygonSet robot, inner, dilated, eroded;  // body frame
-  int pad = 0;             // kernel half-width in pixels
-  PixelFrame frame;        // obstacle raster = FFT frame (grid + pad on each side, good sizes)
-  PixelFrame kernel;       // (2·pad + 1)² pixels centred on the reference point
-  detail::RingGrid polar;  // Dmg only
-  unsigned threads = 1;
 };
 
 /// The FFT frame's side limit in pixels (grid plus the robot's kernel on both sides).
@@ -77,6 +66,10 @@ void checkOptions(const CspaceOptions& o) {
     throw std::invalid_argument("option 'margin': expected a finite distance >= 0 (metres)");
   if (o.nphi < 0) throw std::invalid_argument("option 'nphi': expected >= 1 (or 0 for automatic)");
 }
+
+}  // namespace
+
+namespace detail {
 
 Plan makePlan(const World& world, const Robot& robot, const Box2& bounds, const CspaceOptions& o) {
   checkOptions(o);
@@ -147,6 +140,20 @@ Plan makePlan(const World& world, const Robot& robot, const Box2& bounds, const 
   return p;
 }
 
+}  // namespace detail
+
+namespace {
+
+using detail::Plan;
+using detail::makePlan;
+using detail::KernelRasters;
+using detail::kCollisionPairs;
+using detail::kHalf;
+using detail::kernelRasters;
+using detail::weightedRaster;
+using detail::thresholded;
+using detail::touchedObstacles;
+
 MemoryEstimate estimate(const Plan& p, bool storeOverlap) {
   MemoryEstimate m;
   const std::size_t samples = p.grid.size();
@@ -186,22 +193,9 @@ std::string gib(std::size_t bytes) {
   return text;
 }
 
-/// The three pairs of coverage thresholds whose sum exceeds 1 (cspace.hpp, collision):
-/// index 0 = (obstacle, eroded robot) both > ½, 1 = obstacle full and robot touched,
-/// 2 = obstacle touched and robot full.
-constexpr double kHalf = 0.5 + kTouchedCoverage;
-struct CoveragePair {
-  double obstacle, robot;
-};
-constexpr CoveragePair kCollisionPairs[3] = {
-    {kHalf, kHalf}, {kFullCoverage, kTouchedCoverage}, {kTouchedCoverage, kFullCoverage}};
+}  // namespace
 
-/// The robot's rasters at one orientation, on the kernel frame.
-struct KernelRasters {
-  std::vector<double> weighted;  // rim-weighted coverage (eq. 1's f₂)
-  std::vector<double> touched;   // dilated robot: 1 where coverage > kTouchedCoverage
-  std::vector<double> eroded[3];  // eroded robot thresholded as kCollisionPairs[i].robot
-};
+namespace detail {
 
 std::vector<double> weightedRaster(const Plan& p, double theta, const CspaceOptions& o) {
   const Pose2 turn{0, 0, theta};
@@ -218,20 +212,22 @@ std::vector<double> thresholded(std::vector<double> coverage, double above) {
   return coverage;
 }
 
-/// The obstacles' touched raster: coverage above kTouchedCoverage, and every pixel that holds
-/// an obstacle vertex (closed pixels: a vertex on a pixel's side marks the pixel its centre is
-/// nearest to). The vertices are what make the free test see an obstacle whose whole area is
-/// below kTouchedCoverage of a pixel (a 1 m post on a 30 km cell): cspace.hpp, case A.
+bool vertexPixel(const Point2& v, const PixelFrame& frame, int& ix, int& iy) {
+  const double fx = std::floor((v.x - frame.originX) / frame.cell + 0.5);
+  const double fy = std::floor((v.y - frame.originY) / frame.cell + 0.5);
+  if (!(fx >= 0 && fy >= 0 && fx < frame.nx && fy < frame.ny)) return false;
+  ix = static_cast<int>(fx);
+  iy = static_cast<int>(fy);
+  return true;
+}
+
 std::vector<double> touchedObstacles(const std::vector<double>& coverage, const PolygonSet& obstacles,
                                      const PixelFrame& frame) {
   std::vector<double> t = thresholded(coverage, kTouchedCoverage);
   auto mark = [&](const Ring& ring) {
-    for (const Point2& v : ring) {
-      const double fx = std::floor((v.x - frame.originX) / frame.cell + 0.5);
-      const double fy = std::floor((v.y - frame.originY) / frame.cell + 0.5);
-      if (fx >= 0 && fy >= 0 && fx < frame.nx && fy < frame.ny)
-        t[static_cast<std::size_t>(fy) * frame.nx + static_cast<std::size_t>(fx)] = 1.0;
-    }
+    int ix, iy;
+    for (const Point2& v : ring)
+      if (vertexPixel(v, frame, ix, iy)) t[static_cast<std::size_t>(iy) * frame.nx + static_cast<std::size_t>(ix)] = 1.0;
   };
   for (const Polygon& polygon : obstacles) {
     mark(polygon.outer);
@@ -250,6 +246,10 @@ KernelRasters kernelRasters(const Plan& p, double theta, const CspaceOptions& o)
   for (int i = 0; i < 3; ++i) k.eroded[i] = thresholded(eroded, kCollisionPairs[i].robot);
   return k;
 }
+
+}  // namespace detail
+
+namespace {
 
 /// m for packing a slice's two counts into one FFT (Correlator::correlateCounts), or 0 when
 /// they must not share one. m is one more than the largest possible touched count (the
