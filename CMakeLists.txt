@@ -101,7 +101,8 @@ target_sources(dmg PRIVATE
 target_sources(dmg PRIVATE
   src/cspace/cspace_grid.cpp
   src/cspace/cspace_build.cpp
-  src/cspace/cspace_file.cpp)
+  src/cspace/cspace_file.cpp
+  src/cspace/grid_update.cpp)
 # io: the adapter at the edge, beside the CLI: every user-facing reader and writer (npy, PNG,
 # ROS maps, polygon worlds, robots, arms, COLLADA, OMPL.app .cfg; C-space, plan and arm
 # pictures, states CSV).
@@ -151,7 +152,9 @@ target_sources(dmg_ompl PRIVATE
   src/ompl/se2/mesh_checker.cpp
   src/ompl/se2/state_spaces.cpp
   src/ompl/se2/motion_validation.cpp
+  src/ompl/se2/grid_scene.cpp
   src/ompl/se2/grid_validity_checker.cpp
+  src/ompl/se2/published_scene.cpp
   src/ompl/se2/planning.cpp
   src/ompl/se2/benchmark.cpp
   src/ompl/se2/checker_comparison.cpp)

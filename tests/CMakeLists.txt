@@ -95,6 +95,7 @@ dmg_add_test(cspace/test_cspace_file)
 dmg_add_test(io/test_cspace_export)
 # builds of a few hundred MB in forked children: the estimate against the measured peak
 dmg_add_test(cspace/test_cspace_memory)
+dmg_add_test(cspace/test_grid_update)  # the update against a rebuild, byte for byte
 
 # ompl/se2: FCL, validity from the grid, motion validation, planning
 dmg_add_test(ompl/se2/test_fcl_world OMPL)
