@@ -86,3 +86,13 @@ target_include_directories(bench_union PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(bench_union PRIVATE dmg::dmg)
 add_test(NAME bench_union_smoke COMMAND bench_union --quick)  # fails on a wrong union area
 set_tests_properties(bench_union_smoke PROPERTIES LABELS bench TIMEOUT 120)
+
+# The C-space grid update against a full rebuild on the warehouse's planning grid; every update
+# is compared byte for byte with a rebuild (include/dmg/cspace/grid_update.hpp).
+add_executable(bench_grid_update bench_grid_update.cpp)
+target_compile_options(bench_grid_update PRIVATE ${DMG_WARNINGS})
+target_compile_definitions(bench_grid_update PRIVATE DMG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(bench_grid_update PRIVATE dmg::dmg Threads::Threads)
+# --quick: side/256 × 36, a 1 m box; fails when an update differs from the rebuild.
+add_test(NAME bench_grid_update_smoke COMMAND bench_grid_update --quick)
+set_tests_properties(bench_grid_update_smoke PROPERTIES LABELS bench TIMEOUT 300)

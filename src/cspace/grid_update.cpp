@@ -44,50 +44,56 @@ inline Word window(const Word* row, int x) {
   return r ? (row[q] >> r) | (row[q + 1] << (64 - r)) : row[q];
 }
 
-/// A kernel raster's set pixels as bit rows over its bounding box: row v − v0, bit u − u0.
+__extension__ typedef unsigned __int128 Word2;  // two words: a run's reach past 64 pixels
+
+/// A kernel raster's set pixels as runs along its rows (each at most 64 long), and its
+/// bounding box [u0, u1] × [v0, v0 + rows − 1] (rows == 0: no pixel set).
 struct KernelBits {
-  int u0 = 0, u1 = -1, v0 = 0, rows = 0, words = 0;  // rows == 0: no pixel set
-  std::vector<Word> bits;
+  struct Run {
+    int v, a, length;  // pixels (a .. a + length − 1, v) are set
+  };
+  int u0 = 0, u1 = -1, v0 = 0, rows = 0;
+  std::vector<Run> runs;
 
   KernelBits() = default;
   KernelBits(const std::vector<double>& raster, int n) {
     int v1 = -1;
-    u0 = n;
-    v0 = n;
+    u0 = v0 = n;
     for (int v = 0; v < n; ++v)
-      for (int u = 0; u < n; ++u)
-        if (raster[static_cast<std::size_t>(v) * n + u] != 0) {
-          u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+      for (int u = 0; u < n;) {
+        if (raster[static_cast<std::size_t>(v) * n + u] == 0) {
+          ++u;
+          continue;
         }
-    if (u1 < 0) {
+        const int a = u;
+        while (u < n && u - a < 64 && raster[static_cast<std::size_t>(v) * n + u] != 0) ++u;
+        runs.push_back({v, a, u - a});
+        u0 = std::min(u0, a), u1 = std::max(u1, u - 1), v0 = std::min(v0, v), v1 = std::max(v1, v);
+      }
+    if (runs.empty()) {
       u0 = v0 = 0;
-      u1 = -1;
       return;
     }
     rows = v1 - v0 + 1;
-    words = (u1 - u0) / 64 + 1;
-    bits.assign(static_cast<std::size_t>(rows) * words, 0);
-    for (int v = v0; v <= v1; ++v)
-      for (int u = u0; u <= u1; ++u)
-        if (raster[static_cast<std::size_t>(v) * n + u] != 0) setBit(&bits[static_cast<std::size_t>(v - v0) * words], u - u0);
   }
 
-  /// True when some pixel of the kernel placed at sample (ix, iy) (frame pixel (ix + u,
-  /// iy + v) for kernel pixel (u, v)) is set in `r`: the count Σ r·kernel is >= 1.
-  bool hits(const BitRaster& r, int ix, int iy) const {
-    const int x = ix + u0;
-    const Word* k = bits.data();
-    if (words == 1) {
-      for (int v = 0; v < rows; ++v)
-        if (window(r.row(iy + v0 + v), x) & k[v]) return true;
-      return false;
+  /// Bit t set when the kernel placed at sample (ix0 + t, iy) — kernel pixel (u, v) on frame
+  /// pixel (ix0 + t + u, iy + v) — meets a set pixel of `r`, i.e. when the count Σ r·kernel
+  /// at that sample is >= 1; for 64 samples at once. A run (v, a, L) meets r at sample
+  /// ix0 + t iff some bit t + s, s < L, of r's row iy + v from pixel ix0 + a is set: the OR of
+  /// that 128-pixel window shifted by 0 .. L − 1, made by doubling (log2 L shifts).
+  Word blockHits(const BitRaster& r, int ix0, int iy) const {
+    Word hit = 0;
+    for (const Run& run : runs) {
+      const Word* row = r.row(iy + run.v);
+      const int x = ix0 + run.a;
+      Word2 d = static_cast<Word2>(window(row, x)) | static_cast<Word2>(window(row, x + 64)) << 64;
+      int k = 1;
+      for (; 2 * k <= run.length; k *= 2) d |= d >> k;  // bit t: any of t .. t + 2k − 1
+      if (k < run.length) d |= d >> (run.length - k);
+      hit |= static_cast<Word>(d);
     }
-    for (int v = 0; v < rows; ++v) {
-      const Word* o = r.row(iy + v0 + v);
-      for (int w = 0; w < words; ++w)
-        if (window(o, x + 64 * w) & k[static_cast<std::size_t>(v) * words + w]) return true;
-    }
-    return false;
+    return hit;
   }
 };
 
@@ -221,12 +227,18 @@ struct GridUpdater::State {
     return i == 0 ? o.half : i == 1 ? o.full : direct ? o.touchedArea : o.touched;
   }
 
-  /// The class of sample (ix, iy) at orientation k on the rasters `o` (cspace.hpp).
-  unsigned classOf(const ObstacleBits& o, const OrientationKernels& k, int ix, int iy) const {
-    if (!k.touched.hits(o.touched, ix, iy)) return static_cast<unsigned>(CellClass::Free);
-    for (int i : kPairOrder)
-      if (k.eroded[i].hits(pairRaster(o, i), ix, iy)) return static_cast<unsigned>(CellClass::Collision);
-    return static_cast<unsigned>(CellClass::Band);
+  /// The classes (cspace.hpp) of samples ix0 .. ix0 + 63 of row iy at orientation k on the
+  /// rasters `o`, where `wanted` has their bits: not touched = Free; touched and C >= 1 =
+  /// Collision (the pairs are tried until every touched wanted sample has a hit); else Band.
+  void classesOf(const ObstacleBits& o, const OrientationKernels& k, int ix0, int iy, Word wanted, Word& touched,
+                 Word& collision) const {
+    touched = k.touched.blockHits(o.touched, ix0, iy) & wanted;
+    collision = 0;
+    for (int i : kPairOrder) {
+      if (!(touched & ~collision)) break;
+      collision |= k.eroded[i].blockHits(pairRaster(o, i), ix0, iy);
+    }
+    collision &= touched;
   }
 };
 
@@ -518,13 +530,23 @@ std::shared_ptr<const OverlapGrid> GridUpdater::update(const World& newWorld, Gr
           // Changed pixel x is in sample ix's window when ix + u0 <= x <= ix + u1.
           int runLo = 0, runHi = -1;
           const auto flush = [&] {
-            for (int ix = std::max(runLo, 0), last = std::min(runHi, g.nx - 1); ix <= last; ++ix) {
-              const std::size_t i = g.index(ix, iy, j);
-              const unsigned c = s.classOf(updated, k, ix, iy);
-              ++count;
-              if (c != packedCode(oldClasses, i)) out.push_back({i, c});
+            const int first = std::max(runLo, 0), last = std::min(runHi, g.nx - 1);
+            for (int ix0 = first; ix0 <= last; ix0 += 64) {
+              const int n = std::min(64, last - ix0 + 1);
+              const Word wanted = n == 64 ? ~Word(0) : (Word(1) << n) - 1;
+              Word touched, collision;
+              s.classesOf(updated, k, ix0, iy, wanted, touched, collision);
+              const std::size_t i0 = g.index(ix0, iy, j);
+              for (int t = 0; t < n; ++t) {
+                const unsigned c = !(touched >> t & 1) ? static_cast<unsigned>(CellClass::Free)
+                                   : (collision >> t & 1) ? static_cast<unsigned>(CellClass::Collision)
+                                                          : static_cast<unsigned>(CellClass::Band);
+                if (c != packedCode(oldClasses, i0 + t)) out.push_back({i0 + t, c});
+              }
+              count += static_cast<std::size_t>(n);
             }
           };
+
           for (int w = wordLo; w <= wordHi; ++w)
             for (Word bitsLeft = column[static_cast<std::size_t>(w)]; bitsLeft; bitsLeft &= bitsLeft - 1) {
               const int x = 64 * w + __builtin_ctzll(bitsLeft);
