@@ -96,7 +96,8 @@ target_sources(dmg PRIVATE
   src/arm/arm_body.cpp)
 # scene: worlds, robots and problems as the grid, the checkers and the planners take them.
 target_sources(dmg PRIVATE
-  src/scene/world.cpp)
+  src/scene/world.cpp
+  src/scene/occupancy_grid.cpp src/scene/shapes.cpp src/scene/footprint.cpp)
 # cspace: configuration-space obstacles, the SE(2) overlap grid and its file.
 target_sources(dmg PRIVATE
   src/cspace/cspace_grid.cpp

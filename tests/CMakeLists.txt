@@ -89,6 +89,10 @@ dmg_add_test(arm/test_arm_split)
 dmg_add_test(arm/test_arm_workspace)
 dmg_add_test(arm/test_ik_search)
 
+# scene: worlds and robots from memory, on the file readers' path (same worlds, same errors)
+dmg_add_test(scene/test_occupancy_grid)
+dmg_add_test(scene/test_shapes)
+
 # cspace
 dmg_add_test(cspace/test_cspace)
 dmg_add_test(cspace/test_cspace_file)

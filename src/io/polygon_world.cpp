@@ -8,6 +8,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -15,6 +16,7 @@
 
 #include "io/detail/world_detail.hpp"
 #include "io/detail/yaml_fields.hpp"
+#include "scene/detail/scene_checks.hpp"
 
 namespace dmg::detail {
 
@@ -54,26 +56,24 @@ World loadPolygonWorld(const std::string& path, const YAML::Node& root) {
     if (poly.outer.size() > 64) big.emplace_back(item, raw.size());
     raw.push_back(std::move(poly));
   }
-  World world;
-  world.source = path;
-  try {
-    world.obstacles = verifiedUnion(raw);
-  } catch (const std::exception& e) {
-    f.fail("polygons", list, std::string("invalid polygons: ") + e.what());
-  }
+  std::optional<Box2> bounds;
   if (f.has(root, "bounds")) {
     const YAML::Node b = root["bounds"];
     if (!b.IsSequence() || b.size() != 4)
       f.fail("bounds", b, "expected [min_x, min_y, max_x, max_y], got " + YamlFields::describe(b));
-    world.extent = {f.number(b[0], "bounds[0]"), f.number(b[1], "bounds[1]"),
-                    f.number(b[2], "bounds[2]"), f.number(b[3], "bounds[3]")};
-    if (!(world.extent.minX < world.extent.maxX && world.extent.minY < world.extent.maxY))
-      f.fail("bounds", b, "expected min_x < max_x and min_y < max_y");
-  } else {
-    if (world.obstacles.empty())
-      f.fail("bounds", root, "missing; expected bounds when there are no obstacles");
-    world.extent = bounds(world.obstacles);
+    bounds = Box2{f.number(b[0], "bounds[0]"), f.number(b[1], "bounds[1]"),
+                  f.number(b[2], "bounds[2]"), f.number(b[3], "bounds[3]")};
   }
+  // The union, its check and the extent rule: polygonWorld, the path of worldFromPolygons
+  // too (dmg/scene/shapes.hpp), its fields named after this file's keys.
+  World world;
+  try {
+    world = polygonWorld(raw, bounds);
+  } catch (const FieldError& e) {
+    if (e.field == "bounds") f.fail("bounds", bounds ? root["bounds"] : root, e.what());
+    f.fail(e.field, list, e.what());
+  }
+  world.source = path;
   return world;
 }
 

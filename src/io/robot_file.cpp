@@ -6,56 +6,15 @@
 // Curves become circumscribed polygons (geometry.hpp), so checks on them are conservative.
 #include <yaml-cpp/yaml.h>
 
-#include <cmath>
-#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
 #include "io/detail/world_detail.hpp"
 #include "io/detail/yaml_fields.hpp"
+#include "scene/detail/scene_checks.hpp"
 
 namespace dmg::detail {
-
-namespace {
-
-/// The outline encloses each point of its region once, as a simple polygon does: the
-/// magnitude of its signed (shoelace) area equals the area of the region it winds around
-/// (normalize()'s non-zero rule). A crossing makes them differ — a bow-tie has signed area 0
-/// and region 2 — while the test costs only the union of one ring.
-bool enclosesOnce(const Ring& outline, const PolygonSet& region) {
-  const double signedArea = area(Polygon{outline, {}});
-  const double regionArea = area(region);
-  return std::abs(signedArea - regionArea) <= 1e-9 * std::max(regionArea, 1e-300);
-}
-
-/// The first pair of non-adjacent edges that share a point, for the error message (quadratic:
-/// only for outlines of up to 4096 points).
-std::pair<std::size_t, std::size_t> crossingEdges(const Ring& r) {
-  const std::size_t n = r.size();
-  const auto orient = [](Point2 a, Point2 b, Point2 c) {
-    const double v = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-    return (v > 0) - (v < 0);
-  };
-  const auto onSegment = [](Point2 a, Point2 b, Point2 p) {
-    return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y &&
-           p.y <= std::max(a.y, b.y);
-  };
-  for (std::size_t i = 0; i < n && n <= 4096; ++i) {
-    for (std::size_t j = i + 2; j < n; ++j) {
-      if (i == 0 && j == n - 1) continue;  // adjacent through the closing edge
-      const Point2 a = r[i], b = r[(i + 1) % n], c = r[j], d = r[(j + 1) % n];
-      const int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
-      if ((o1 != o2 && o3 != o4) || (o1 == 0 && onSegment(a, b, c)) ||
-          (o2 == 0 && onSegment(a, b, d)) || (o3 == 0 && onSegment(c, d, a)) ||
-          (o4 == 0 && onSegment(c, d, b)))
-        return {i, j};
-    }
-  }
-  return {n, n};
-}
-
-}  // namespace
 
 Robot loadRobotYaml(const std::string& path, const YAML::Node& root) {
   const YamlFields f(path);
@@ -83,22 +42,14 @@ Robot loadRobotYaml(const std::string& path, const YAML::Node& root) {
   Robot robot;
   robot.source = path;
   if (f.has(root, "name")) robot.name = f.text(root["name"], "name");
+  // The union, its check, positive area and (for an outline) no crossing edges: robotShape,
+  // the path of robotFromPoints too (dmg/scene/shapes.hpp). A failure blames the key that
+  // gave the shape.
+  const char* field = type == "polygon" ? "points" : type == "circle" ? "radius" : "type";
   try {
-    robot.shape = verifiedUnion(raw);
-  } catch (const std::exception& e) {
-    f.fail(type == "polygon" ? "points" : "", root, std::string("invalid shape: ") + e.what());
-  }
-  if (robot.shape.empty() || !(area(robot.shape) > 0))
-    f.fail(type == "polygon" ? "points" : "type", root, "expected a shape of positive area");
-  // A robot outline that crosses itself is almost always a vertex-order mistake; repairing it
-  // (as obstacles are) would plan for a shape the user did not mean, so it is refused.
-  if (type == "polygon" && !enclosesOnce(raw.front().outer, robot.shape)) {
-    const auto [i, j] = crossingEdges(raw.front().outer);
-    const std::string where = i < raw.front().outer.size()
-                                  ? " (edges " + std::to_string(i) + " and " + std::to_string(j) +
-                                        " cross, edge k running from point k to point k+1)"
-                                  : "";
-    f.fail("points", root["points"], "expected a simple polygon whose edges do not cross" + where);
+    robot.shape = robotShape(raw, type == "polygon" ? &raw.front().outer : nullptr, field);
+  } catch (const FieldError& e) {
+    f.fail(e.field, root[field], e.what());
   }
   return robot;
 }

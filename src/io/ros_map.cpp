@@ -14,17 +14,22 @@
 // value −1 (unknown) is an obstacle unless WorldOptions::unknownIsObstacle is false; every
 // other value (0..99) is free, as Nav2's static costmap layer treats it with its default
 // trinary_costmap.
+// The image is decoded into those cell values (OccupancyGrid order: row 0 at the origin) and
+// handed to occupancyGridWorld (src/scene/detail/scene_checks.hpp), the path of an in-memory
+// grid too (dmg/scene/occupancy_grid.hpp): its limits, its rectangles, its errors, here named
+// after this file's keys.
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "dmg/scene/occupancy_grid.hpp"
 #include "io/detail/world_detail.hpp"
 #include "io/detail/yaml_fields.hpp"
+#include "scene/detail/scene_checks.hpp"
 
 namespace dmg::detail {
 
@@ -39,13 +44,6 @@ struct MapParams {
   double occupiedThresh = 0, freeThresh = 0;
   MapMode mode = MapMode::Trinary;
 };
-
-/// Metres: no real map is larger (the Earth's circumference is 4e7 m); beyond this, cell
-/// sizes and margins that follow the map make the geometry overflow (Boost.Geometry's integer
-/// rescaling refuses offsets near 1e20 m).
-constexpr double kMaxMapCoordinate = 1e9;
-/// A pixel keeps at least 2^12 doubles' steps across at 2^40 pixels from (0, 0).
-constexpr double kMaxPixelsFromZero = 1099511627776.0;
 
 constexpr std::int8_t kOccupied = 100;
 constexpr std::int8_t kUnknown = -1;
@@ -87,14 +85,13 @@ std::int8_t cellValue(const MapImage& img, const std::uint8_t* px, const MapPara
   return kUnknown;
 }
 
-/// Whether a pixel is an obstacle, by table: cellValue depends on the pixel only through its
-/// channel sum (R + G + B, or 3 × grey) and its alpha, so the answer for every (sum, alpha)
-/// pair, computed by cellValue itself, replaces its floating point in the per-pixel loops
+/// Each pixel's cell value, by table: cellValue depends on the pixel only through its
+/// channel sum (R + G + B, or 3 × grey) and its alpha, so the value for every (sum, alpha)
+/// pair, computed by cellValue itself, replaces its floating point in the per-pixel loop
 /// (half the time of a 2^28-pixel map's reading went there).
-class ObstacleTable {
+class CellTable {
  public:
-  ObstacleTable(const MapImage& img, const MapParams& p, bool unknownIsObstacle)
-      : channels_(img.channels), table_(kSums * 256) {
+  CellTable(const MapImage& img, const MapParams& p) : channels_(img.channels), table_(kSums * 256) {
     MapImage probe;  // cellValue reads the image's channel layout only
     probe.channels = img.channels;
     const bool grey = img.channels <= 2;
@@ -105,13 +102,13 @@ class ObstacleTable {
             static_cast<std::uint8_t>(grey ? sum / 3 : std::min(sum, 255)),
             static_cast<std::uint8_t>(grey ? alpha : std::clamp(sum - 255, 0, 255)),
             static_cast<std::uint8_t>(std::max(sum - 510, 0)), static_cast<std::uint8_t>(alpha)};
-        const std::int8_t v = cellValue(probe, px, p);
+        // As the byte occupancyGridWorld reads: -1 is 255.
         table_[static_cast<std::size_t>(alpha) * kSums + sum] =
-            v == kOccupied || (v == kUnknown && unknownIsObstacle);
+            static_cast<std::uint8_t>(cellValue(probe, px, p));
       }
   }
 
-  bool operator()(const std::uint8_t* px) const {
+  std::uint8_t operator()(const std::uint8_t* px) const {
     int sum = 0, alpha = 255;
     switch (channels_) {
       case 1: sum = 3 * px[0]; break;
@@ -119,7 +116,7 @@ class ObstacleTable {
       case 3: sum = px[0] + px[1] + px[2]; break;
       default: sum = px[0] + px[1] + px[2]; alpha = px[3]; break;
     }
-    return table_[static_cast<std::size_t>(alpha) * kSums + sum] != 0;
+    return table_[static_cast<std::size_t>(alpha) * kSums + sum];
   }
 
  private:
@@ -128,138 +125,20 @@ class ObstacleTable {
   std::vector<std::uint8_t> table_;
 };
 
-/// The world-coordinate corners of grid columns and rows (grid row 0 is the image's bottom
-/// row); the rectangle of columns [x0, x1) and rows [j0, j1] goes to `out`.
-class RectangleEmitter {
- public:
-  RectangleEmitter(const MapParams& p, PolygonSet& out)
-      : p_(p), out_(out), c_(std::cos(p.yaw)), s_(std::sin(p.yaw)) {}
-
-  Point2 corner(int col, int row) const {
-    // Same expression for every corner, so neighbouring rectangles share bit-identical
-    // vertices.
-    const double lx = col * p_.resolution, ly = row * p_.resolution;
-    if (p_.yaw == 0) return {p_.originX + lx, p_.originY + ly};
-    return {p_.originX + c_ * lx - s_ * ly, p_.originY + s_ * lx + c_ * ly};
-  }
-
-  void operator()(int x0, int x1, int j0, int j1) {
-    Polygon poly;
-    poly.outer = {corner(x0, j0), corner(x1, j0), corner(x1, j1 + 1), corner(x0, j1 + 1)};
-    out_.push_back(std::move(poly));
-  }
-
- private:
-  const MapParams& p_;
-  PolygonSet& out_;
-  double c_, s_;
-};
-
-struct Run {
-  int x0, x1;    // columns [x0, x1)
-  int rowStart;  // first grid row of the open rectangle
-};
-
-/// Obstacle cells → disjoint rectangles, each handed to emit(x0, x1, j0, j1): horizontal runs
-/// per row, and a run identical to one in the row below extends that rectangle upwards. Time
-/// linear in the pixels, memory in the image's width only (the open runs), so a first call
-/// can count the rectangles before a second one makes them; no polygon union is needed (or
-/// affordable for tens of thousands of cells).
-template <class Emit>
-void forEachObstacleRectangle(const MapImage& img, const ObstacleTable& isObstacle, Emit&& emit) {
-  std::vector<Run> open, next;
-  std::vector<std::pair<int, int>> runs;
-  const std::size_t stride = static_cast<std::size_t>(img.width) * img.channels;
-  for (int j = 0; j < img.height; ++j) {
-    const std::uint8_t* row = img.data.data() + static_cast<std::size_t>(img.height - 1 - j) * stride;
-    runs.clear();
-    int start = -1;
-    for (int x = 0; x <= img.width; ++x) {
-      const bool obstacle =
-          x < img.width && isObstacle(row + static_cast<std::size_t>(x) * img.channels);
-      if (obstacle && start < 0) start = x;
-      if (!obstacle && start >= 0) {
-        runs.emplace_back(start, x);
-        start = -1;
-      }
-    }
-    // Merge the sorted open rectangles with the sorted runs of this row.
-    next.clear();
-    std::size_t i = 0, k = 0;
-    while (i < open.size() || k < runs.size()) {
-      if (k == runs.size() || (i < open.size() && open[i].x0 < runs[k].first)) {
-        emit(open[i].x0, open[i].x1, open[i].rowStart, j - 1);
-        ++i;
-      } else if (i == open.size() || open[i].x0 > runs[k].first) {
-        next.push_back({runs[k].first, runs[k].second, j});
-        ++k;
-      } else if (open[i].x1 == runs[k].second) {
-        next.push_back(open[i]);
-        ++i, ++k;
-      } else {
-        emit(open[i].x0, open[i].x1, open[i].rowStart, j - 1);
-        next.push_back({runs[k].first, runs[k].second, j});
-        ++i, ++k;
-      }
-    }
-    open.swap(next);
-  }
-  for (const Run& r : open) emit(r.x0, r.x1, r.rowStart, img.height - 1);
-}
-
-/// The obstacle rectangles, counted first without allocating them: a map that would make
-/// more than kMaxMapRectangles is refused (world.hpp says why), so the memory they and the
-/// geometry built from them take stays bounded; below it exactly `count` are allocated.
-PolygonSet obstacleRectangles(const YamlFields& f, const YAML::Node& imageNode,
-                              const MapImage& img, const MapParams& p, bool unknownIsObstacle) {
-  const ObstacleTable isObstacle(img, p, unknownIsObstacle);
-  std::uint64_t count = 0;
-  forEachObstacleRectangle(img, isObstacle, [&count](int, int, int, int) { ++count; });
-  if (count > kMaxMapRectangles)
-    f.fail("image", imageNode,
-           "the " + std::to_string(img.width) + " x " + std::to_string(img.height) +
-               " pixel image's obstacle cells make " + std::to_string(count) +
-               " rectangles, above the limit of " + std::to_string(kMaxMapRectangles) +
-               " (planning needs about 10 KB for each); use a coarser map (resample the image "
-               "to fewer pixels and raise 'resolution' to match), crop it to the area you plan "
-               "in, or clear speckle");
-  PolygonSet out;
-  out.reserve(static_cast<std::size_t>(count));
-  forEachObstacleRectangle(img, isObstacle, RectangleEmitter(p, out));
-  return out;
-}
-
-std::string num(double v) {
-  std::ostringstream o;
-  o << v;
-  return o.str();
-}
-
-/// Refuses a map whose extent the rest of the library cannot work with: non-finite or beyond
-/// kMaxMapCoordinate (its extent, cell sizes and margins must stay finite and within what
-/// Boost.Geometry's integer rescaling accepts), or so far from (0, 0) that doubles no longer
-/// resolve its pixels (corners would snap to neighbouring values: silent wrong geometry).
-/// The resolution is blamed when the map alone is too large, the origin otherwise.
-void checkExtent(const YamlFields& f, const YAML::Node& root, const MapParams& p,
-                 const MapImage& img, const Box2& extent) {
-  const std::string pixels = std::to_string(img.width) + " x " + std::to_string(img.height);
-  const double side = std::max(img.width, img.height) * p.resolution;
-  if (!(side <= kMaxMapCoordinate))
-    f.fail("resolution", root["resolution"],
-           "expected a finite positive resolution whose map extent is finite (at most " +
-               num(kMaxMapCoordinate) + " m per side), got " + num(p.resolution) +
-               " m per pixel: the " + pixels + " pixel image spans " + num(side) + " m");
-  const double reach = std::max({std::abs(extent.minX), std::abs(extent.maxX),
-                                 std::abs(extent.minY), std::abs(extent.maxY)});
-  const std::string origin = "[" + num(p.originX) + ", " + num(p.originY) + "]";
-  if (!(reach <= kMaxMapCoordinate))
-    f.fail("origin", root["origin"],
-           "expected an origin whose map extent is finite (within +-" + num(kMaxMapCoordinate) +
-               " m of (0, 0)), got " + origin + ": the map reaches " + num(reach) + " m");
-  if (reach / p.resolution > kMaxPixelsFromZero)
-    f.fail("origin", root["origin"],
-           "expected an origin within 2^40 pixels of (0, 0), where doubles still resolve a " +
-               num(p.resolution) + " m pixel; got " + origin + ", " + num(reach) + " m away");
+/// The image turned, in its own buffer, into OccupancyGrid cells: one value per pixel, row 0
+/// the image's bottom row (the grid's origin; an image's row 0 is its top). In place, so a
+/// 2^28-pixel map needs no second buffer: pixel i's value goes to byte i, which its own
+/// `channels` bytes (at i · channels >= i) have already been read from.
+void decodeToCells(MapImage& img, const MapParams& p) {
+  const CellTable value(img, p);
+  const auto w = static_cast<std::size_t>(img.width), h = static_cast<std::size_t>(img.height);
+  const auto ch = static_cast<std::size_t>(img.channels);
+  std::uint8_t* d = img.data.data();
+  for (std::size_t i = 0; i < w * h; ++i) d[i] = value(d + i * ch);
+  for (std::size_t top = 0; top < h / 2; ++top)
+    std::swap_ranges(d + top * w, d + (top + 1) * w, d + (h - 1 - top) * w);
+  img.data.resize(w * h);  // no reallocation: the bytes stay where they are
+  img.channels = 1;
 }
 
 }  // namespace
@@ -314,23 +193,25 @@ World loadRosMap(const std::string& path, const YAML::Node& root, const WorldOpt
     f.fail("image", imageNode, e.what());
   }
 
+  decodeToCells(img, p);
+  OccupancyGridInfo grid;
+  grid.width = img.width;
+  grid.height = img.height;
+  grid.resolution = p.resolution;
+  grid.originX = p.originX;
+  grid.originY = p.originY;
+  grid.originYaw = p.yaw;
+  OccupancyGridOptions rule(options);  // value 100 obstacle, -1 by the option (file comment)
   World world;
-  world.source = path;
-  // The image rectangle (its bounding box when the map is rotated), checked before any
-  // geometry is made from it.
-  PolygonSet frameOnly;
-  RectangleEmitter frame(p, frameOnly);
-  const Point2 corners[4] = {frame.corner(0, 0), frame.corner(img.width, 0),
-                             frame.corner(img.width, img.height), frame.corner(0, img.height)};
-  world.extent = {corners[0].x, corners[0].y, corners[0].x, corners[0].y};
-  for (const Point2& c : corners) {
-    world.extent.minX = std::min(world.extent.minX, c.x);
-    world.extent.minY = std::min(world.extent.minY, c.y);
-    world.extent.maxX = std::max(world.extent.maxX, c.x);
-    world.extent.maxY = std::max(world.extent.maxY, c.y);
+  try {
+    world = occupancyGridWorld(img.data.data(), img.data.size(), grid, rule, kImageWords, true);
+  } catch (const FieldError& e) {
+    // The grid's fields are the file's: its cells are the image, its numbers the keys.
+    if (e.field == "resolution") f.fail("resolution", root["resolution"], e.what());
+    if (e.field.rfind("origin", 0) == 0) f.fail("origin", root["origin"], e.what());
+    f.fail("image", imageNode, e.what());
   }
-  checkExtent(f, root, p, img, world.extent);
-  world.obstacles = obstacleRectangles(f, imageNode, img, p, options.unknownIsObstacle);
+  world.source = path;
   return world;
 }
 
