@@ -5,8 +5,11 @@
 // far fewer samples than the grid holds (the locality is what the updater is for).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -22,9 +25,12 @@ namespace {
 
 Polygon rect(double x0, double y0, double x1, double y1) { return Polygon{{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, {}}; }
 
+/// A non-convex L, its reference point off its centroid, with bars 0.6 m thick: eroded by the
+/// band's margin (0.18–0.24 m at 16 orientations) it keeps an area, so the grids have
+/// Collision samples and the collision test is exercised too.
 Robot lRobot() {
   Robot r;
-  r.shape = normalize({Polygon{{{-0.3, -0.2}, {0.5, -0.2}, {0.5, 0.05}, {0.0, 0.05}, {0.0, 0.4}, {-0.3, 0.4}}, {}}});
+  r.shape = normalize({Polygon{{{-0.6, -0.4}, {0.6, -0.4}, {0.6, 0.2}, {0.0, 0.2}, {0.0, 0.6}, {-0.6, 0.6}}, {}}});
   r.name = "L";
   r.source = "test robot";
   return r;
@@ -128,6 +134,7 @@ TEST_P(GridUpdateMethods, RandomEditsGiveTheRebuildsClasses) {
     changed += c.stats.changedSamples;
   }
   EXPECT_GT(changed, 1000u) << "the edits must change classes for the comparison to mean anything";
+  for (double f : updater.grid()->classFractions()) EXPECT_GT(f, 0.01) << "every class must occur";
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, GridUpdateMethods,
@@ -193,6 +200,7 @@ TEST(GridUpdate, RasterMapPixelsSetAndClearedBoxMovedAndTheMapsEdge) {
   map.set(70, 5, 71, 6, 1);
   map.set(22, 20, 23, 30, 0);
   updateAndCompare(updater, world(map.polygons()), robot, bounds, o, "three places");
+  for (double f : updater.grid()->classFractions()) EXPECT_GT(f, 0.01) << "every class must occur";
 }
 
 TEST(GridUpdate, ChangesTouchingNothingAndTheSameWorld) {
@@ -255,6 +263,23 @@ TEST(GridUpdate, OrientationCounts) {
     obstacles.pop_back();  // and removed again: back to a world without the box
     updateAndCompare(updater, world(obstacles), robot, bounds, o, "N = " + std::to_string(n) + ", removed");
   }
+}
+
+TEST(GridUpdate, AGridLoadedFromItsFileUpdatesToo) {
+  // A memory-mapped grid (cspace_file.cpp): the updater reads it, the result owns a copy.
+  const Robot robot = lRobot();
+  const Box2 bounds{0, 0, 5, 5};
+  const CspaceOptions o = options(OverlapMethod::Rotate, 0.1, 12);
+  PolygonSet obstacles{rect(1, 1, 2, 3), rect(3, 0.5, 3.4, 4)};
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("dmg-grid-update-" + std::to_string(::getpid()) + ".dmgc")).string();
+  saveOverlapGrid(path, buildOverlapGrid(world(obstacles), robot, bounds, o));
+  auto loaded = std::make_shared<const OverlapGrid>(loadOverlapGrid(path));
+  std::filesystem::remove(path);
+  GridUpdater updater(loaded, world(obstacles), robot);
+  obstacles.push_back(rect(0.3, 4.2, 0.7, 4.7));  // in the open: Free samples become Band
+  const Checked c = updateAndCompare(updater, world(obstacles), robot, bounds, o, "loaded grid");
+  EXPECT_GT(c.stats.changedSamples, 0u);
 }
 
 TEST(GridUpdate, RefusesGridsWithOverlapValuesAndOtherInputs) {

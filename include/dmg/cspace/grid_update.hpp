@@ -14,9 +14,12 @@
 //     over the kernel window u, v ∈ [0, 2·pad] — Free iff T = 0, else Collision iff C >= 1,
 //     else Band. The build's FFTs round to exactly these integers (cspace_build.cpp,
 //     packingBase), and its Direct method sums them. Here T >= 1 and C >= 1 are decided on
-//     the same 0/1 rasters by bitwise AND (any set bit in common), which is the same predicate.
-//     The kernels are the build's own (detail::kernelRasters on the re-derived plan, checked to
-//     give the grid's GridSpec, margin and dilation).
+//     the same 0/1 rasters as "some set kernel pixel lies on a set obstacle pixel", which is
+//     the same predicate: for 64 consecutive samples at once, each kernel row as runs of set
+//     pixels, a run of length L meeting the obstacle row at sample ix0 + t iff bit t of the
+//     OR of the row's window shifted by 0 .. L − 1 is set (grid_update.cpp, blockHits).
+//     The kernels are the build's own (detail::kernelRasters on the re-derived plan, checked
+//     to give the grid's GridSpec, margin and dilation).
 //  2. The obstacle rasters are binary functions of the coverage (and of the vertex marks), so
 //     a class can change only at a sample whose window meets a pixel where one of them
 //     changed; every such sample (window = the bounding box of its orientation's kernels) is
@@ -51,11 +54,14 @@
 //
 // Cost of update(): O(polygons + their vertices) for the diff; O(rows the changed polygons'
 // boxes reach × frame width) for rasterizing and diffing those rows; and per orientation
-// O((changed box + 2·reach)² · kernel rows · ⌈kernel width / 64⌉) word operations for the
-// samples whose window meets a change (early exit on the first hit). Plus a copy of the packed
-// classes (2 bits per sample: 23 MB for 1024 × 640 × 144) and of the summaries. Measured in
-// bench/bench_grid_update (docs/results.md): on the warehouse map's planning grid, a 1 m box
-// added or removed in tens of milliseconds against seconds for a rebuild.
+// O((changed box + 2·reach)² / 64 · kernel runs · log2 64) word operations for the samples whose
+// window meets a change (the kernels' bounding boxes give the window). Plus a copy of the
+// packed classes (2 bits per sample: 23.6 MB for 1024 × 640 × 144) and of the summaries.
+// Measured (bench/bench_grid_update, `nice -n 5 build/bench/bench_grid_update`, 2 shared cores
+// at a load of ~10): on the warehouse map's planning grid (1024 × 640 × 144, robot car) a
+// rebuild takes 2.8–3.7 s; adding or removing a 0.5 / 1 / 2 m box takes 8 / 14 / 17 ms of CPU
+// time (both threads) and a median of 17–24 / 16–23 / 31–36 ms of wall time on that loaded
+// machine: 90–200× faster than the rebuild for boxes up to 1 m, ~100× for 2 m.
 // Memory: the four bitsets (1 bit per frame pixel each), the kernels' bits, a copy of the
 // world's polygons and of the summaries.
 //
