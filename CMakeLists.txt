@@ -153,7 +153,9 @@ target_sources(dmg_ompl PRIVATE
   src/ompl/se2/mesh_checker.cpp
   src/ompl/se2/state_spaces.cpp
   src/ompl/se2/motion_validation.cpp
+  src/ompl/se2/grid_scene.cpp
   src/ompl/se2/grid_validity_checker.cpp
+  src/ompl/se2/published_scene.cpp
   src/ompl/se2/planning.cpp
   src/ompl/se2/benchmark.cpp
   src/ompl/se2/checker_comparison.cpp)

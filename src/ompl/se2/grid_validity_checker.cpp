@@ -17,50 +17,44 @@ namespace dmg {
 
 namespace ob = ::ompl::base;
 
-const char* toString(BandCheck b) { return b == BandCheck::Exact ? "exact" : "fcl"; }
-
-BandCheck parseBandCheck(const std::string& name) {
-  if (name == "exact") return BandCheck::Exact;
-  if (name == "fcl") return BandCheck::Fcl;
-  throw std::invalid_argument("band check '" + name + "': expected exact or fcl");
-}
-
 GridValidityChecker::GridValidityChecker(const ob::SpaceInformationPtr& si,
                                          std::shared_ptr<const OverlapGrid> grid, const World& world,
                                          const Robot& robot, const GridCheckerOptions& options)
-    : ob::StateValidityChecker(si),
-      grid_(std::move(grid)),
-      options_(options),
-      fcl_(world.obstacles, robot.shape),
-      planar_(world.obstacles, robot.shape) {
-  if (!si || !dynamic_cast<const ob::SE2StateSpace*>(si->getStateSpace().get()))
+    : ob::StateValidityChecker(si) {
+  checkSpace();
+  fixed_ = std::make_shared<const GridScene>(std::move(grid), world, robot, options);
+  options_ = fixed_->options();
+  robotRadius_ = fixed_->robotRadius();
+}
+
+GridValidityChecker::GridValidityChecker(const ob::SpaceInformationPtr& si,
+                                         std::shared_ptr<const PublishedScene> live)
+    : ob::StateValidityChecker(si), live_(std::move(live)) {
+  checkSpace();
+  if (!live_) throw std::invalid_argument("GridValidityChecker: no live grid");
+  const std::shared_ptr<const GridScene> first = live_->scene();
+  options_ = first->options();
+  robotRadius_ = first->robotRadius();  // the robot never changes
+}
+
+void GridValidityChecker::checkSpace() {
+  if (!si_ || !dynamic_cast<const ob::SE2StateSpace*>(si_->getStateSpace().get()))
     throw std::invalid_argument("GridValidityChecker: the state space must derive from SE2StateSpace");
-  if (!grid_) throw std::invalid_argument("GridValidityChecker: no grid");
-  if (grid_->info().worldDigest != geometryDigest(world.obstacles))
-    throw std::invalid_argument("GridValidityChecker: the grid was built for another map than '" + world.source + "'");
-  if (grid_->info().robotDigest != geometryDigest(robot.shape))
-    throw std::invalid_argument("GridValidityChecker: the grid was built for another robot than '" + robot.source + "'");
-  if (!(options_.clearanceReach >= 0) || !std::isfinite(options_.clearanceReach))
-    throw std::invalid_argument("GridValidityChecker: clearanceReach must be a finite number >= 0");
-  robotRadius_ = std::max(grid_->info().robotMaxRadius, planar_.robotRadius());
-  if (options_.clearanceReach == 0) options_.clearanceReach = 2.0 * robotRadius_;
   specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::EXACT;
 }
 
-bool GridValidityChecker::exactCollision(double x, double y, double theta) const {
-  return options_.band == BandCheck::Exact ? planar_.inCollision(x, y, theta) : fcl_.inCollision(x, y, theta);
-}
+const GridScene& GridValidityChecker::scene() const { return live_ ? live_->acquire() : *fixed_; }
 
-bool GridValidityChecker::check(double x, double y, double theta, Source* source) const {
-  const CellClass c = grid_->classify(x, y, theta);
-  if (c != CellClass::Band) {
-    grid_answers_.fetch_add(1, std::memory_order_relaxed);
-    if (source) *source = Source::Grid;
-    return c == CellClass::Free;
-  }
-  exact_answers_.fetch_add(1, std::memory_order_relaxed);
-  if (source) *source = Source::Exact;
-  return !exactCollision(x, y, theta);
+std::shared_ptr<const GridScene> GridValidityChecker::pinScene() const { return live_ ? live_->scene() : fixed_; }
+
+bool GridValidityChecker::check(double x, double y, double theta, Source* source, std::uint64_t* version) const {
+  const GridScene& s = scene();
+  Source from = Source::Grid;
+  const bool valid = s.check(x, y, theta, &from);
+  (from == Source::Grid ? grid_answers_ : exact_answers_).fetch_add(1, std::memory_order_relaxed);
+  if (source) *source = from;
+  if (version) *version = s.version();
+  return valid;
 }
 
 bool GridValidityChecker::isValid(const ob::State* state) const {
@@ -73,9 +67,7 @@ bool GridValidityChecker::isValid(const ob::State* state) const {
 }
 
 double GridValidityChecker::clearance(double x, double y, double theta) const {
-  if (!std::isfinite(theta)) return 0.0;
-  if (options_.band == BandCheck::Fcl) return fcl_.clearance(x, y, theta);
-  return planar_.clearance(x, y, theta, options_.clearanceReach);
+  return scene().clearance(x, y, theta);
 }
 
 double GridValidityChecker::clearance(const ob::State* state) const {
@@ -85,25 +77,7 @@ double GridValidityChecker::clearance(const ob::State* state) const {
 }
 
 double GridValidityChecker::clearanceBound(double x, double y, double theta, double need) const {
-  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(theta)) return -1.0;
-  int ix, iy, j;
-  const CellClass c = grid_->nearestSample(x, y, theta, ix, iy, j);
-  if (c == CellClass::OutOfBounds || c == CellClass::Collision) return -1.0;
-  double bound = 0.0;
-  if (c == CellClass::Free) {
-    // robot(g) ⊂ robot(s) ⊕ disp(g, s), and Free means robot(s) ⊕ margin misses the obstacles
-    // (cspace.hpp), so robot(g) ⊕ (margin − disp) does too. 1e-9 of the scale for rounding.
-    const GridSpec& g = grid_->spec();
-    const double dTheta = theta - g.theta(j);
-    const double disp = std::hypot(x - g.x(ix), y - g.y(iy)) + 2.0 * robotRadius_ * std::abs(std::sin(0.5 * dTheta));
-    const double margin = grid_->info().margin;
-    bound = margin - disp - 1e-9 * (margin + robotRadius_);
-    if (bound >= need) return bound;
-  }
-  const double exact = options_.band == BandCheck::Exact ? planar_.clearance(x, y, theta, need)
-                                                         : fcl_.clearance(x, y, theta);
-  if (!(exact > 0)) return -1.0;
-  return std::max(bound, exact);
+  return scene().clearanceBound(x, y, theta, need);
 }
 
 void GridValidityChecker::resetCounts() {

@@ -76,7 +76,7 @@ enum class Kind { SE2, Curve };
 // Certifies [t_a, t_b] of one motion by clearance sums, halving where they fall short.
 struct IntervalCheck {
   const ob::SpaceInformation& si;
-  const GridValidityChecker& checker;
+  const GridScene& scene;  // one scene for the whole motion (GridValidityChecker::pinScene)
   const ob::State* from;
   const ob::State* to;
   ob::State* scratch;
@@ -91,7 +91,7 @@ struct IntervalCheck {
     if (checkBounds && !detail::withinXY(si, scratch)) return -1.0;
     const auto* s = scratch->as<ob::SE2StateSpace::StateType>();
     queries.fetch_add(1, std::memory_order_relaxed);
-    return checker.clearanceBound(s->getX(), s->getY(), s->getYaw(), need);
+    return scene.clearanceBound(s->getX(), s->getY(), s->getYaw(), need);
   }
 
   // Both ends' bounds are known (La, Lb >= 0).
@@ -176,15 +176,18 @@ bool SweptMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2)
 
 bool SweptMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
                                        std::pair<ob::State*, double>& lastValid) const {
-  const GridValidityChecker& checker = *impl_->checker;
-  const double rMax = checker.robotRadius();
-  const GridSpec& g = checker.grid().spec();
-  const double margin = checker.grid().info().margin;
+  // A live map may change during the motion: the whole motion is checked in one scene.
+  // (A fixed scene outlives the checker, which this validator holds: no pin needed.)
+  std::shared_ptr<const GridScene> pinned;
+  const GridScene& scene = impl_->checker->isLive() ? *(pinned = impl_->checker->pinScene()) : impl_->checker->scene();
+  const double rMax = scene.robotRadius();
+  const GridSpec& g = scene.grid().spec();
+  const double margin = scene.grid().info().margin;
   const auto* a = s1->as<ob::SE2StateSpace::StateType>();
   const auto* b = s2->as<ob::SE2StateSpace::StateType>();
 
   ob::State* scratch = si_->allocState();
-  IntervalCheck check{*si_, checker, s1, s2, scratch, 0.0, kMotionFloor * rMax, impl_->kind == Kind::Curve,
+  IntervalCheck check{*si_, scene, s1, s2, scratch, 0.0, kMotionFloor * rMax, impl_->kind == Kind::Curve,
                       impl_->queries};
   bool ok = detail::withinXY(*si_, s1) && detail::withinXY(*si_, s2);
   if (ok && impl_->kind == Kind::Curve) {
@@ -217,7 +220,7 @@ bool SweptMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
       const int ix = static_cast<int>(std::clamp<long>(idx[0], 0, g.nx - 1));
       const int iy = static_cast<int>(std::clamp<long>(idx[1], 0, g.ny - 1));
       const int j = static_cast<int>(((idx[2] % g.orientations) + g.orientations) % g.orientations);
-      const CellClass c = checker.grid().classAt(ix, iy, j);
+      const CellClass c = scene.grid().classAt(ix, iy, j);
       ++visited;
       const int axis = tMax[0] <= tMax[1] ? (tMax[0] <= tMax[2] ? 0 : 2) : (tMax[1] <= tMax[2] ? 1 : 2);
       const double tEnd = std::min(1.0, tMax[axis]);

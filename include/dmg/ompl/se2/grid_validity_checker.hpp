@@ -1,36 +1,15 @@
-// The state-validity checker: answers from the precomputed overlap grid where the grid is
-// sure, from an exact check where it is not (docs/conventions.md §4).
+// The state-validity checker: OMPL's face of a GridScene (grid_scene.hpp), which answers
+// from the precomputed overlap grid where the grid is sure and from an exact check where it
+// is not (docs/conventions.md §4; grid_scene.hpp has the rules and why they are never wrong).
+// On top of the scene: a state outside the space's x–y bounds is invalid (the heading is
+// never a bounds test), and the answers are counted.
 //
-//   state outside the space's x–y bounds or the grid's box → invalid (grid)
-//   nearest sample Free       → valid   (grid) — sound by the margin argument of cspace.hpp
-//   nearest sample Collision  → invalid (grid) — the robot overlaps an obstacle with positive
-//                                                area at every state near that sample
-//   nearest sample Band       → the band's exact check (BandCheck):
-//       Exact (default) — PlanarCollisionChecker (geometry/planar_collision.hpp), the exact
-//                         2-D test of the placed robot against the obstacle edges near it;
-//       Fcl             — FclCollisionChecker (fcl_world.hpp), the reference.
-// Both exact checks decide the same closed-set question on the same polygons; they may differ
-// only on poses within about 1e-9 m of touching (each header says why), and a test holds them
-// against each other on 10⁶ band states per bundled problem (tests/ompl/se2/
-// test_band_check.cpp) and both against an independent truth (test_soundness_raw.cpp). So
-// the checker is never wrong in either direction: a state it calls valid is collision-free,
-// and one it calls invalid from the grid really collides (or is out of bounds). The grid
-// never marks touching states Free, so those always reach the exact check.
+// A checker answers for one fixed scene, or for a LiveGrid's current one (live_grid.hpp):
+// then each query reads the scene current when it starts and answers wholly from it, and a
+// query that starts after LiveGrid::update() returned answers for the new world.
 //
-// Angles: θ is taken modulo 2π everywhere (the grid's orientation index and both exact checks
-// use only cos θ and sin θ), so θ and θ + 2πk get the same answer; the heading is never a
-// bounds test. A non-finite θ is invalid.
-//
-// Clearance (OMPL's clearance objectives call it on every state), 0 when invalid:
-//   Exact — the exact distance from the local geometry (PlanarCollisionChecker::clearance)
-//           when it is at most the options' clearanceReach, and otherwise clearanceReach
-//           itself, a lower bound (the search is bounded, so is its cost);
-//   Fcl   — FCL's distance on the wall meshes, exact at any distance (several µs).
-// The motion check's lower bounds (clearanceBound) are documented in motion_validation.hpp.
-//
-// Thread-safe: the grid is immutable (and may be a shared memory map), both exact checkers
-// are immutable, and the counters are atomic; OMPL's PRM, pRRT, CForest and GoalLazySamples
-// call isValid() from several threads.
+// Thread-safe: scenes are immutable (the grid may be a shared memory map), the counters are
+// atomic; OMPL's PRM, pRRT, CForest and GoalLazySamples call isValid() from several threads.
 #pragma once
 
 #include <atomic>
@@ -41,67 +20,65 @@
 #include <ompl/base/StateValidityChecker.h>
 
 #include "dmg/cspace/cspace.hpp"
-#include "dmg/geometry/planar_collision.hpp"
-#include "dmg/ompl/se2/fcl_world.hpp"
+#include "dmg/ompl/se2/grid_scene.hpp"
+#include "dmg/ompl/se2/published_scene.hpp"
 #include "dmg/scene/world.hpp"
 
 namespace dmg {
 
-/// Which exact check answers the band's states (see above).
-enum class BandCheck { Exact, Fcl };
-const char* toString(BandCheck b);                 ///< "exact" | "fcl"
-BandCheck parseBandCheck(const std::string& name);  ///< throws std::invalid_argument naming both
-
-struct GridCheckerOptions {
-  BandCheck band = BandCheck::Exact;
-  /// clearance() is exact up to this distance (metres); 0 = twice the robot's radius.
-  double clearanceReach = 0;
-};
-
 class GridValidityChecker : public ::ompl::base::StateValidityChecker {
  public:
   /// Where an answer came from: the grid, or the band's exact check.
-  enum class Source { Grid, Exact };
+  using Source = AnswerSource;
 
-  /// `grid` must have been built from `world` and `robot` (digests compared; throws
-  /// std::invalid_argument otherwise) and si's space must derive from SE2StateSpace.
+  /// A fixed scene: `grid` must have been built from `world` and `robot` (digests compared;
+  /// throws std::invalid_argument otherwise) and si's space must derive from SE2StateSpace.
   GridValidityChecker(const ::ompl::base::SpaceInformationPtr& si,
                       std::shared_ptr<const OverlapGrid> grid, const World& world,
                       const Robot& robot, const GridCheckerOptions& options = {});
+  /// The current scene of `live` (a LiveGrid, live_grid.hpp), whatever updates it; the
+  /// scenes' own options apply.
+  GridValidityChecker(const ::ompl::base::SpaceInformationPtr& si, std::shared_ptr<const PublishedScene> live);
 
   bool isValid(const ::ompl::base::State* state) const override;
-  /// See "Clearance" above. Not counted.
+  /// See "Clearance" in grid_scene.hpp. Not counted.
   double clearance(const ::ompl::base::State* state) const override;
   double clearance(double x, double y, double theta) const;
 
-  /// The answer for a pose, and where it came from (for `dmg check`). Counted.
-  bool check(double x, double y, double theta, Source* source = nullptr) const;
+  /// The answer for a pose, where it came from (for `dmg check`) and the version of the scene
+  /// that gave it (LiveGrid: 0 for the first world, one more per update). Counted.
+  bool check(double x, double y, double theta, Source* source = nullptr, std::uint64_t* version = nullptr) const;
 
   std::uint64_t gridAnswers() const { return grid_answers_.load(std::memory_order_relaxed); }
   std::uint64_t exactAnswers() const { return exact_answers_.load(std::memory_order_relaxed); }
   void resetCounts();
 
-  const OverlapGrid& grid() const { return *grid_; }
-  /// A lower bound L on the clearance of the pose, trying for L >= need (motion_validation.hpp
-  /// says how it is used and why it is sound): the grid's bound when the nearest sample is Free
-  /// and that bound reaches `need`, else the exact local clearance searched up to `need`.
-  /// Negative when the pose is invalid (out of the grid's box, in collision, non-finite).
-  /// Not counted.
+  /// The scene a query of this thread starts from now. With a LiveGrid the reference stays
+  /// valid only until this thread's next query of the checker: to hold a scene across queries
+  /// (a motion check does), take pinScene().
+  const GridScene& scene() const;
+  /// The current scene, kept alive by the pointer.
+  std::shared_ptr<const GridScene> pinScene() const;
+  /// Whether the checker follows a published (live) scene.
+  bool isLive() const { return live_ != nullptr; }
+  /// scene().grid(), and the same caveat for a LiveGrid.
+  const OverlapGrid& grid() const { return scene().grid(); }
+  /// scene().clearanceBound(): see grid_scene.hpp. Not counted.
   double clearanceBound(double x, double y, double theta, double need) const;
 
   const GridCheckerOptions& options() const { return options_; }
-  /// r_max: the robot's farthest point from its reference point.
+  /// r_max: the robot's farthest point from its reference point (the same in every scene).
   double robotRadius() const { return robotRadius_; }
-  const FclCollisionChecker& fclChecker() const { return fcl_; }
-  const PlanarCollisionChecker& planarChecker() const { return planar_; }
+  /// scene()'s exact checkers, with scene()'s caveat.
+  const FclCollisionChecker& fclChecker() const { return scene().fclChecker(); }
+  const PlanarCollisionChecker& planarChecker() const { return scene().planarChecker(); }
 
  private:
-  bool exactCollision(double x, double y, double theta) const;
+  void checkSpace();
 
-  std::shared_ptr<const OverlapGrid> grid_;
+  std::shared_ptr<const GridScene> fixed_;  ///< a fixed scene, or
+  std::shared_ptr<const PublishedScene> live_;  ///< a live grid's current one
   GridCheckerOptions options_;
-  FclCollisionChecker fcl_;
-  PlanarCollisionChecker planar_;
   double robotRadius_ = 0;
   mutable std::atomic<std::uint64_t> grid_answers_{0};
   mutable std::atomic<std::uint64_t> exact_answers_{0};
