@@ -156,6 +156,7 @@ target_sources(dmg_ompl PRIVATE
   src/ompl/se2/grid_scene.cpp
   src/ompl/se2/grid_validity_checker.cpp
   src/ompl/se2/published_scene.cpp
+  src/ompl/se2/live_grid.cpp
   src/ompl/se2/planning.cpp
   src/ompl/se2/benchmark.cpp
   src/ompl/se2/checker_comparison.cpp)

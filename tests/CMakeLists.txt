@@ -114,6 +114,7 @@ dmg_add_test(ompl/se2/test_swept_motion OMPL)
 dmg_add_test(ompl/se2/test_soundness_raw OMPL)
 dmg_add_test(ompl/se2/test_path_soundness_raw OMPL)
 dmg_add_test(ompl/se2/test_grid_validity_checker OMPL CLI)
+dmg_add_test(ompl/se2/test_live_grid OMPL)
 
 # ompl/arm
 dmg_add_test(ompl/arm/test_arm_planning OMPL)
