@@ -72,14 +72,12 @@ struct Run {
 
 /// Obstacle cells → disjoint rectangles, each handed to emit(x0, x1, j0, j1) (columns
 /// [x0, x1), rows [j0, j1]): horizontal runs per row, and a run identical to one in the row
-/// below extends that rectangle upwards. Time linear in the cells, memory in the width only
-/// (the open runs), so a first call can count the rectangles (and find a bad value) before a
-/// second one makes them; no polygon union is needed (or affordable for tens of thousands of
-/// cells). `onInvalid(index)` is called for a byte that is not a cell value when kCheck.
-template <bool kCheck, class Emit, class OnInvalid>
+/// below extends that rectangle upwards. Time linear in the cells; memory the open
+/// rectangles, each of which is emitted, so at most the count (countObstacleRectangles, made
+/// first). No polygon union is needed (or affordable for tens of thousands of cells).
+template <class Emit>
 void forEachObstacleRectangle(const std::uint8_t* cells, std::int64_t width, std::int64_t height,
-                              const std::array<std::uint8_t, 256>& cls, Emit&& emit,
-                              OnInvalid&& onInvalid) {
+                              const std::array<std::uint8_t, 256>& cls, Emit&& emit) {
   std::vector<Run> open, next;
   std::vector<std::pair<std::int64_t, std::int64_t>> runs;
   for (std::int64_t j = 0; j < height; ++j) {
@@ -87,13 +85,7 @@ void forEachObstacleRectangle(const std::uint8_t* cells, std::int64_t width, std
     runs.clear();
     std::int64_t start = -1;
     for (std::int64_t x = 0; x <= width; ++x) {
-      bool obstacle = false;
-      if (x < width) {
-        const std::uint8_t c = cls[row[x]];
-        if constexpr (kCheck)
-          if (c == kInvalid) onInvalid(static_cast<std::size_t>(j) * static_cast<std::size_t>(width) + x);
-        obstacle = c == kObstacle;
-      }
+      const bool obstacle = x < width && cls[row[x]] == kObstacle;
       if (obstacle && start < 0) start = x;
       if (!obstacle && start >= 0) {
         runs.emplace_back(start, x);
@@ -122,6 +114,49 @@ void forEachObstacleRectangle(const std::uint8_t* cells, std::int64_t width, std
     open.swap(next);
   }
   for (const Run& r : open) emit(r.x0, r.x1, r.rowStart, height - 1);
+}
+
+/// Whether the row below holds exactly the run [a, b): the rectangle of a run of the row
+/// above goes on upwards (forEachObstacleRectangle) exactly then.
+bool sameRunBelow(const std::uint8_t* below, std::int64_t a, std::int64_t b, std::int64_t width,
+                  const std::array<std::uint8_t, 256>& cls) {
+  const auto obstacle = [&](std::int64_t x) { return cls[below[x]] == kObstacle; };
+  if ((a > 0 && obstacle(a - 1)) || (b < width && obstacle(b))) return false;
+  for (std::int64_t x = a; x < b; ++x)
+    if (!obstacle(x)) return false;
+  return true;
+}
+
+/// The number of rectangles forEachObstacleRectangle makes, in constant memory: each one
+/// starts at a run not identical to a run of the row below (the open rectangles after a row
+/// are that row's runs). Every byte is checked to be a cell value (onInvalid(index) if not),
+/// so nothing is made from a bad grid, and a 2^28-cell row of a checkerboard is refused
+/// without holding its 2^27 runs (gigabytes).
+template <class OnInvalid>
+std::uint64_t countObstacleRectangles(const std::uint8_t* cells, std::int64_t width,
+                                      std::int64_t height, const std::array<std::uint8_t, 256>& cls,
+                                      OnInvalid&& onInvalid) {
+  std::uint64_t count = 0;
+  const auto w = static_cast<std::size_t>(width);
+  for (std::int64_t j = 0; j < height; ++j) {
+    const std::uint8_t* row = cells + static_cast<std::size_t>(j) * w;
+    const std::uint8_t* below = j > 0 ? row - w : nullptr;
+    std::int64_t start = -1;
+    for (std::int64_t x = 0; x <= width; ++x) {
+      bool obstacle = false;
+      if (x < width) {
+        const std::uint8_t c = cls[row[x]];
+        if (c == kInvalid) onInvalid(static_cast<std::size_t>(j) * w + static_cast<std::size_t>(x));
+        obstacle = c == kObstacle;
+      }
+      if (obstacle && start < 0) start = x;
+      if (!obstacle && start >= 0) {
+        if (!below || !sameRunBelow(below, start, x, width, cls)) ++count;
+        start = -1;
+      }
+    }
+  }
+  return count;
 }
 
 void checkSizes(std::size_t size, const OccupancyGridInfo& g, const GridWords& words) {
@@ -216,11 +251,8 @@ World occupancyGridWorld(const std::uint8_t* cells, std::size_t size, const Occu
   // memory they and the geometry built from them take stays bounded; below it exactly
   // `count` are allocated.
   const auto cls = classTable(options);
-  std::uint64_t count = 0;
-  forEachObstacleRectangle<true>(
-      cells, g.width, g.height, cls,
-      [&count](std::int64_t, std::int64_t, std::int64_t, std::int64_t) { ++count; },
-      [&](std::size_t i) {
+  const std::uint64_t count = countObstacleRectangles(
+      cells, g.width, g.height, cls, [&](std::size_t i) {
         const std::uint8_t b = cells[i];
         const std::string value = signedValues ? std::to_string(static_cast<std::int8_t>(b))
                                                : std::to_string(b);
@@ -241,14 +273,13 @@ World occupancyGridWorld(const std::uint8_t* cells, std::size_t size, const Occu
                          "you plan in, or clear speckle");
   world.obstacles.reserve(static_cast<std::size_t>(count));
   const Corners corner(g);
-  forEachObstacleRectangle<false>(
+  forEachObstacleRectangle(
       cells, g.width, g.height, cls,
       [&](std::int64_t x0, std::int64_t x1, std::int64_t j0, std::int64_t j1) {
         Polygon poly;
         poly.outer = {corner(x0, j0), corner(x1, j0), corner(x1, j1 + 1), corner(x0, j1 + 1)};
         world.obstacles.push_back(std::move(poly));
-      },
-      [](std::size_t) {});
+      });
   return world;
 }
 

@@ -290,6 +290,12 @@ TEST(SceneOccupancyGridErrors, TooManyRectanglesIsRefusedBeforeTheyAreMade) {
   expectInvalid([&] { worldFromOccupancyGrid(v, info(w, h, 0.05)); },
                 {"occupancy grid 'data'", "500 x 401 cell grid's obstacle cells make 100250 rectangles",
                  "limit of " + std::to_string(kMaxMapRectangles), "resample the grid to fewer cells"});
+  // One row of 2^22 cells, a checkerboard: 2^21 rectangles, counted exactly without holding
+  // its runs (the count takes constant memory; only a grid within the limit has them made).
+  std::vector<std::uint8_t> row(std::size_t{1} << 22);
+  for (std::size_t c = 0; c < row.size(); ++c) row[c] = c % 2 ? 0 : 100;
+  expectInvalid([&] { worldFromOccupancyGrid(row, info(std::int64_t{1} << 22, 1, 1e-3)); },
+                {"4194304 x 1 cell grid's obstacle cells make 2097152 rectangles"});
   // 400 rows make exactly the limit, which is read whole.
   v.resize(static_cast<std::size_t>(w * 400));
   EXPECT_EQ(worldFromOccupancyGrid(v, info(w, 400, 0.05)).obstacles.size(), kMaxMapRectangles);
