@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -501,17 +502,19 @@ std::shared_ptr<const OverlapGrid> GridUpdater::update(const World& newWorld, Gr
   std::vector<std::vector<Change>> changes(static_cast<std::size_t>(g.orientations));
   std::vector<std::size_t> recomputed(static_cast<std::size_t>(g.orientations), 0);
   {
-    detail::parallelFor(g.orientations, [&](long begin, long end) {
-      // This chunk's bytes of the classes (disjoint byte ranges, so no two threads write one byte).
-      const std::size_t b0 = g.sliceSize() * begin / 4;
-      const std::size_t b1 = end == g.orientations ? classBytes : g.sliceSize() * end / 4;
-      std::memcpy(storage->ownedClasses.data() + b0, oldClasses + b0, b1 - b0);
-      if (changedRows.empty()) return;
+    // Orientations are handed out one at a time, not in fixed chunks: on a shared machine a
+    // worker that loses its core then delays the update by one orientation, not by half of them.
+    std::atomic<int> nextOrientation{0};
+    const unsigned workers = detail::workerCount();
+    detail::parallelFor(static_cast<long>(workers), [&](long, long) {
       std::vector<Word> column(static_cast<std::size_t>(rowWords));
-      for (long jl = begin; jl < end; ++jl) {
-        const int j = static_cast<int>(jl);
+      for (int j; (j = nextOrientation.fetch_add(1)) < g.orientations;) {
+        // Slice j's bytes of the classes (disjoint byte ranges: no two threads write one byte).
+        const std::size_t b0 = g.sliceSize() * j / 4;
+        const std::size_t b1 = j + 1 == g.orientations ? classBytes : g.sliceSize() * (j + 1) / 4;
+        std::memcpy(storage->ownedClasses.data() + b0, oldClasses + b0, b1 - b0);
         const OrientationKernels& k = s.kernels[static_cast<std::size_t>(j)];
-        if (k.u1 < k.u0) continue;  // no kernel pixel: every sample stays Free
+        if (changedRows.empty() || k.u1 < k.u0) continue;  // no kernel pixel: every sample stays Free
         std::vector<Change>& out = changes[static_cast<std::size_t>(j)];
         std::size_t count = 0;
         // Sample rows iy whose window rows [iy + v0, iy + v1] hold a changed row.
@@ -563,7 +566,7 @@ std::shared_ptr<const OverlapGrid> GridUpdater::update(const World& newWorld, Gr
         }
         recomputed[static_cast<std::size_t>(j)] = count;
       }
-    });
+    }, workers);
   }
 
   // ---- The new classes and the summaries of the blocks they changed (step 4) ----------------
