@@ -57,11 +57,13 @@
 // O((changed box + 2·reach)² / 64 · kernel runs · log2 64) word operations for the samples whose
 // window meets a change (the kernels' bounding boxes give the window). Plus a copy of the
 // packed classes (2 bits per sample: 23.6 MB for 1024 × 640 × 144) and of the summaries.
-// Measured (bench/bench_grid_update, `nice -n 5 build/bench/bench_grid_update`, 2 shared cores
-// at a load of ~10): on the warehouse map's planning grid (1024 × 640 × 144, robot car) a
-// rebuild takes 2.8–3.7 s; adding or removing a 0.5 / 1 / 2 m box takes 8 / 14 / 17 ms of CPU
-// time (both threads) and a median of 17–24 / 16–23 / 31–36 ms of wall time on that loaded
-// machine: 90–200× faster than the rebuild for boxes up to 1 m, ~100× for 2 m.
+// Measured (bench/bench_grid_update: `nice -n 5 build/bench/bench_grid_update`; 2 cores shared
+// with other jobs, load average ~9): on the warehouse map's planning grid (1024 × 640 × 144,
+// robot car) a rebuild takes 2.8–3.8 s; adding or removing a 0.5 / 1 / 2 m box costs 8–9 /
+// 9–10 / 16–18 ms of CPU time (both threads together) and a median wall time of 13–23 /
+// 14–26 / 24–38 ms on that loaded machine: 140–240×, 140–190× and 80–130× faster than the
+// rebuild. The orientations are shared out one at a time (a worker that loses its core holds
+// back one orientation, not half of them).
 // Memory: the four bitsets (1 bit per frame pixel each), the kernels' bits, a copy of the
 // world's polygons and of the summaries.
 //
