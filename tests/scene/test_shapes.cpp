@@ -147,6 +147,13 @@ TEST(SceneShapes, AClockwiseOutlineIsNormalisedToTheRightArea) {
   Ring spiky = {{-0.4, -0.36}, {0.4, -0.36}, {0.4, -0.36}, {0.4, 0.0}, {0.6, 0.0}, {0.4, 0.0},
                 {0.4, 0.36}, {-0.4, 0.36}};
   EXPECT_NEAR(area(robotFromPoints(spiky).shape), 0.576, kAreaTol);
+  Ring closed = kBody;  // the first point repeated at the end, as some tools write rings
+  closed.push_back(kBody.front());
+  EXPECT_NEAR(area(robotFromPoints(closed).shape), 0.576, kAreaTol);
+  // The outline traced twice encloses the body twice: refused, not halved or doubled.
+  Ring twice = kBody;
+  twice.insert(twice.end(), kBody.begin(), kBody.end());
+  expectInvalid([&] { robotFromPoints(twice); }, {"robot 'points'", "edges do not cross"});
 }
 
 TEST(SceneShapes, ASelfOverlappingOutlineIsRefusedAsTheFileRefusesIt) {
