@@ -178,7 +178,7 @@ target_include_directories(dmg_ompl SYSTEM PUBLIC "$<BUILD_INTERFACE:${OMPL_INCL
 add_executable(dmg_cli src/cli/main.cpp src/cli/convolve_command.cpp src/cli/workspace_command.cpp
                src/cli/cspace_command.cpp src/cli/plan_command.cpp
                src/cli/bench_command.cpp src/cli/ik_command.cpp
-               src/cli/plan_arm_command.cpp)
+               src/cli/plan_arm_command.cpp src/cli/update_command.cpp)
 set_target_properties(dmg_cli PROPERTIES OUTPUT_NAME dmg)
 target_compile_options(dmg_cli PRIVATE ${DMG_WARNINGS})
 target_include_directories(dmg_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)

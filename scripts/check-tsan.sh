@@ -30,9 +30,10 @@ source "$ROOT/scripts/sanitizer-tools.sh"
 require_sanitizer_tools clang clang++ cmake ctest
 
 START=$(date +%s)
-TESTS=(test_thread_safety test_arm_planning test_arm_joint_space test_arm_grid_checker)
-# ctest names: every test of test_thread_safety, and the 8-thread tests of the others.
-REGEX='^ThreadSafety\.|\.EightThreads'
+TESTS=(test_thread_safety test_live_grid test_arm_planning test_arm_joint_space test_arm_grid_checker)
+# ctest names: every test of test_thread_safety, the 8-thread tests of the others, and the
+# live grid's checker and planner threads beside a stream of updates.
+REGEX='^ThreadSafety\.|\.EightThreads|^LiveGrid\.ThreadsBeside'
 
 echo "check-tsan: configuring $BUILD (clang, DMG_SANITIZE_THREAD=ON)"
 cmake -S "$ROOT" -B "$BUILD" "${GENERATOR[@]}" "${LAUNCHER[@]}" \

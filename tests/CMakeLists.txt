@@ -135,6 +135,7 @@ dmg_add_test(ompl/test_thread_safety OMPL)
 # cli: the `dmg` executable end to end
 dmg_add_test(cli/test_cli CLI)
 dmg_add_test(cli/test_cspace_cli CLI)
+dmg_add_test(cli/test_update_cli CLI)
 dmg_add_test(cli/test_workspace_cli CLI)
 dmg_add_test(cli/test_ik_cli CLI)
 dmg_add_test(cli/test_bench_cli CLI)

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   CLI::App app{"dmg: Fourier transform on the discrete motion group for motion planning"};
   app.require_subcommand(1);
   Action action;
-  for (auto add : {addConvolveCommand, addWorkspaceCommand, addCspaceCommands, addPlanCommands, addBenchCommand,
+  for (auto add : {addConvolveCommand, addWorkspaceCommand, addCspaceCommands, addUpdateCommand, addPlanCommands, addBenchCommand,
                    addIkCommand, addPlanArmCommand})
     add(app, action);
   try {
