@@ -26,7 +26,8 @@ namespace {
 using Word = std::uint64_t;
 
 /// A 0/1 raster as rows of 64-bit words, bit x of a row in word x/64. Each row has two zero
-/// words past its last pixel, so a 64-bit window may be read at any pixel of the row.
+/// words past its last pixel, so that 128 pixels may be read from any pixel of the row
+/// (KernelBits::blockHits).
 struct BitRaster {
   int nx = 0, ny = 0, words = 0;  // words per row
   std::vector<Word> bits;
