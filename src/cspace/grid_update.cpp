@@ -156,6 +156,18 @@ bool samePolygon(const Polygon& a, const Polygon& b) {
   return true;
 }
 
+bool finite(const Polygon& p) {
+  const auto ok = [](const Ring& r) {
+    for (const Point2& q : r)
+      if (!std::isfinite(q.x) || !std::isfinite(q.y)) return false;
+    return true;
+  };
+  if (!ok(p.outer)) return false;
+  for (const Ring& h : p.holes)
+    if (!ok(h)) return false;
+  return true;
+}
+
 /// The frame rows [lo, hi) a polygon can change: its box's rows in the rasterizer's own units
 /// (edge pieces lie in rows floor(vmin)..ceil(vmax) − 1), one more each side for the vertex
 /// rule, which rounds (y − origin)/cell + ½ instead. Clamped to [0, ny].
@@ -419,6 +431,9 @@ std::shared_ptr<const OverlapGrid> GridUpdater::update(const World& newWorld, Gr
       changedRanges.push_back(s.rows[i]);
     }
   for (std::size_t k = 0; k < next.size(); ++k) {
+    if (match[k] < 0 && !finite(next[k]))
+      throw std::invalid_argument("GridUpdater::update: world '" + newWorld.source + "', obstacle " + std::to_string(k) +
+                                  ": a non-finite coordinate; expected finite vertices");
     nextRows[k] = match[k] >= 0 ? s.rows[static_cast<std::size_t>(match[k])] : polygonRows(next[k], f);
     if (match[k] < 0) {
       ++st.polygonsAdded;

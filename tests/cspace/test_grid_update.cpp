@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -306,7 +307,13 @@ TEST(GridUpdate, RefusesGridsWithOverlapValuesAndOtherInputs) {
   other.shape = normalize({rect(-0.2, -0.2, 0.2, 0.2)});
   EXPECT_THROW(GridUpdater(grid, world(base), other), std::invalid_argument);
   EXPECT_THROW(GridUpdater(nullptr, world(base), robot), std::invalid_argument);
-  EXPECT_NO_THROW(GridUpdater(grid, world(base), robot));
+  GridUpdater updater(grid, world(base), robot);
+  // A new obstacle with a NaN vertex is refused, and the updater keeps its world.
+  PolygonSet nan = base;
+  nan.push_back(rect(0.5, 0.5, 1.0, std::nan("")));
+  EXPECT_THROW(updater.update(world(nan)), std::invalid_argument);
+  EXPECT_EQ(updater.grid().get(), grid.get());
+  EXPECT_EQ(updater.update(world(base)).get(), grid.get());
 }
 
 }  // namespace
