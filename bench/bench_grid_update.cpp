@@ -8,6 +8,8 @@
 //   bench_grid_update [--quick] [--robot PATH] [--map PATH]
 // --quick: the longer side / 256 cells × 36 orientations, one box size (the ctest smoke run).
 #include <algorithm>
+#include <cctype>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -19,6 +21,7 @@
 #include "dmg/cspace/cspace.hpp"
 #include "dmg/cspace/grid_update.hpp"
 #include "dmg/io/world.hpp"
+#include "dmg/scene/occupancy_grid.hpp"
 
 namespace {
 
@@ -35,6 +38,47 @@ double cpuSeconds() {
   timespec t{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+/// The warehouse's PGM (P5, trinary: 0 occupied, 205 unknown, 254 free) as OccupancyGrid cells,
+/// row 0 at the origin (the image's last row). Empty when the file is not such a PGM.
+std::vector<std::int8_t> occupancyCells(const std::string& pgm, int& width, int& height) {
+  std::FILE* f = std::fopen(pgm.c_str(), "rb");
+  if (!f) return {};
+  char magic[3] = {};
+  int maxValue = 0;
+  std::vector<std::int8_t> cells;
+  if (std::fscanf(f, "%2s", magic) == 1 && std::string(magic) == "P5") {
+    int c;
+    const auto skip = [&] {  // whitespace and # comments
+      while ((c = std::fgetc(f)) != EOF) {
+        if (c == '#') {
+          while ((c = std::fgetc(f)) != EOF && c != '\n') {
+          }
+        } else if (!std::isspace(c)) {
+          std::ungetc(c, f);
+          return;
+        }
+      }
+    };
+    skip();
+    if (std::fscanf(f, "%d", &width) == 1) skip();
+    if (std::fscanf(f, "%d", &height) == 1) skip();
+    if (std::fscanf(f, "%d", &maxValue) == 1 && maxValue == 255 && width > 0 && height > 0) {
+      std::fgetc(f);
+      std::vector<unsigned char> image(static_cast<std::size_t>(width) * height);
+      if (std::fread(image.data(), 1, image.size(), f) == image.size()) {
+        cells.resize(image.size());
+        for (int row = 0; row < height; ++row)
+          for (int col = 0; col < width; ++col) {
+            const unsigned char v = image[static_cast<std::size_t>(height - 1 - row) * width + col];
+            cells[static_cast<std::size_t>(row) * width + col] = v == 0 ? 100 : v == 254 ? 0 : -1;
+          }
+      }
+    }
+  }
+  std::fclose(f);
+  return cells;
 }
 
 bool same(const OverlapGrid& a, const OverlapGrid& b) {
@@ -119,6 +163,40 @@ int main(int argc, char** argv) {
                 stAdd.recomputedSamples, stAdd.changedSamples, stAdd.rowsRasterized, bench::fmtTime(tAdd).c_str(),
                 bench::fmtTime(tDel).c_str(), bench::fmtTime(minAdd).c_str(), bench::fmtTime(minDel).c_str(),
                 bench::fmtTime(bench::median(cpu)).c_str(), bench::fmtTime(tRebuild).c_str(), tRebuild / std::max(tAdd, tDel));
+  }
+  // The live path: the map as OccupancyGrid cells, a 1 m square of cells set (and cleared), the
+  // World remade by worldFromOccupancyGrid (its rectangles change around the square: rows of
+  // runs split and merge), then updated. Warehouse only (its PGM), full size only.
+  const std::string pgm = mapPath.substr(0, mapPath.size() - 4) + "pgm";
+  int width = 0, height = 0;
+  std::vector<std::int8_t> cells = quick ? std::vector<std::int8_t>{} : occupancyCells(pgm, width, height);
+  const OccupancyGridInfo info{width, height, 0.05, 0, 0, 0};
+  if (!cells.empty() && geometryDigest(worldFromOccupancyGrid(cells, info).obstacles) == geometryDigest(base.obstacles)) {
+    std::printf("\noccupancy cells (%d x %d, the map's own): a 1 m square of cells set, then cleared\n", width, height);
+    std::printf("%-8s %8s %8s %6s %9s %11s %11s %10s %10s\n", "edit", "removed", "added", "rows", "pixels", "world", "update",
+                "rebuild", "ratio");
+    std::vector<std::int8_t> edited = cells;
+    const int c0 = static_cast<int>(cx / 0.05) - 10, r0 = static_cast<int>(cy / 0.05) - 10;
+    for (int r = r0; r < r0 + 20; ++r)
+      for (int c = c0; c < c0 + 20; ++c) edited[static_cast<std::size_t>(r) * width + c] = 100;
+    for (const bool set : {true, false}) {
+      World w;
+      const double tWorld = bench::seconds([&] { w = worldFromOccupancyGrid(set ? edited : cells, info); });
+      GridUpdateStats st;
+      std::shared_ptr<const OverlapGrid> updated;
+      const double tUpdate = bench::seconds([&] { updated = updater->update(w, &st); });
+      std::shared_ptr<const OverlapGrid> reference;
+      const double tRebuild =
+          bench::seconds([&] { reference = std::make_shared<const OverlapGrid>(buildOverlapGrid(w, robot, bounds, o)); });
+      if (!same(*updated, *reference)) {
+        std::printf("WRONG: the update of the occupancy edit differs from the rebuild\n");
+        ok = false;
+      }
+      std::printf("%-8s %8zu %8zu %6zu %9zu %11s %11s %10s %9.0fx\n", set ? "set" : "cleared", st.polygonsRemoved,
+                  st.polygonsAdded, st.rowsRasterized, st.changedPixels, bench::fmtTime(tWorld).c_str(),
+                  bench::fmtTime(tUpdate).c_str(), bench::fmtTime(tRebuild).c_str(), tRebuild / (tWorld + tUpdate));
+    }
+    std::printf("world: worldFromOccupancyGrid; ratio = rebuild / (world + update), one run each\n");
   }
   std::printf("update: wall median (and min) of %d; cpu: median CPU time of all threads per update (add or "
               "remove); ratio = rebuild / the slower median. peak RSS %.0f MB\n", repeats,
