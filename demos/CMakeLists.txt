@@ -14,3 +14,9 @@ add_executable(dmg_plan_arm_demo plan_arm.cpp)
 target_compile_options(dmg_plan_arm_demo PRIVATE ${DMG_WARNINGS})
 target_link_libraries(dmg_plan_arm_demo PRIVATE dmg::ompl CLI11::CLI11)
 target_compile_definitions(dmg_plan_arm_demo PRIVATE DMG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Replanning while the map changes: a pallet dropped on the path, the grid updated, a new plan.
+add_executable(dmg_replan_demo replan_live.cpp)
+target_compile_options(dmg_replan_demo PRIVATE ${DMG_WARNINGS})
+target_link_libraries(dmg_replan_demo PRIVATE dmg::ompl CLI11::CLI11)
+target_compile_definitions(dmg_replan_demo PRIVATE DMG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

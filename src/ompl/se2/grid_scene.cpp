@@ -38,7 +38,8 @@ GridScene::GridScene(std::shared_ptr<const OverlapGrid> grid, const World& world
                      const GridCheckerOptions& options, std::uint64_t version)
     : grid_(std::move(grid)),
       options_(options),
-      fcl_(world.obstacles, robot.shape),
+      obstacles_(world.obstacles),
+      robotShape_(robot.shape),
       planar_(world.obstacles, robot.shape),
       version_(version),
       worldSource_(world.source) {
@@ -53,10 +54,16 @@ GridScene::GridScene(std::shared_ptr<const OverlapGrid> grid, const World& world
     throw std::invalid_argument("GridValidityChecker: clearanceReach must be a finite number >= 0");
   robotRadius_ = std::max(grid_->info().robotMaxRadius, planar_.robotRadius());
   if (options_.clearanceReach == 0) options_.clearanceReach = 2.0 * robotRadius_;
+  if (options_.band == BandCheck::Fcl) fclChecker();  // its queries should not pay for the trees
+}
+
+const FclCollisionChecker& GridScene::fclChecker() const {
+  std::call_once(fclOnce_, [this] { fcl_ = std::make_unique<const FclCollisionChecker>(obstacles_, robotShape_); });
+  return *fcl_;
 }
 
 bool GridScene::exactCollision(double x, double y, double theta) const {
-  return options_.band == BandCheck::Exact ? planar_.inCollision(x, y, theta) : fcl_.inCollision(x, y, theta);
+  return options_.band == BandCheck::Exact ? planar_.inCollision(x, y, theta) : fcl_->inCollision(x, y, theta);
 }
 
 bool GridScene::check(double x, double y, double theta, AnswerSource* source) const {
@@ -71,7 +78,7 @@ bool GridScene::check(double x, double y, double theta, AnswerSource* source) co
 
 double GridScene::clearance(double x, double y, double theta) const {
   if (!std::isfinite(theta)) return 0.0;
-  if (options_.band == BandCheck::Fcl) return fcl_.clearance(x, y, theta);
+  if (options_.band == BandCheck::Fcl) return fcl_->clearance(x, y, theta);
   return planar_.clearance(x, y, theta, options_.clearanceReach);
 }
 
@@ -92,7 +99,7 @@ double GridScene::clearanceBound(double x, double y, double theta, double need) 
     if (bound >= need) return bound;
   }
   const double exact = options_.band == BandCheck::Exact ? planar_.clearance(x, y, theta, need)
-                                                         : fcl_.clearance(x, y, theta);
+                                                         : fcl_->clearance(x, y, theta);
   if (!(exact > 0)) return -1.0;
   return std::max(bound, exact);
 }

@@ -29,10 +29,17 @@
 //           itself, a lower bound (the search is bounded, so is its cost);
 //   Fcl   — FCL's distance on the wall meshes, exact at any distance (several µs).
 // The motion check's lower bounds (clearanceBound) are documented in motion_validation.hpp.
+//
+// Cost of a scene: the planar check's index is built at once (linear in the obstacles'
+// edges: 1–7 ms for the bundled warehouse's 860 rectangles on a loaded 2-core machine). FCL's
+// trees cost 14–30 ms there, so with BandCheck::Exact they are built only when first asked for
+// (fclChecker(): the exact start and goal verdicts, BandCheck::Fcl's clearance), once, by
+// whichever thread asks first (std::call_once), and a LiveGrid's update does not pay for them.
 #pragma once
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "dmg/cspace/cspace.hpp"
@@ -76,7 +83,8 @@ class GridScene {
 
   const OverlapGrid& grid() const { return *grid_; }
   const std::shared_ptr<const OverlapGrid>& sharedGrid() const { return grid_; }
-  const FclCollisionChecker& fclChecker() const { return fcl_; }
+  /// Built on first use unless the band is Fcl (see "Cost of a scene"); thread-safe.
+  const FclCollisionChecker& fclChecker() const;
   const PlanarCollisionChecker& planarChecker() const { return planar_; }
   /// The options with clearanceReach resolved (never 0).
   const GridCheckerOptions& options() const { return options_; }
@@ -91,7 +99,9 @@ class GridScene {
 
   std::shared_ptr<const OverlapGrid> grid_;
   GridCheckerOptions options_;
-  FclCollisionChecker fcl_;
+  PolygonSet obstacles_, robotShape_;  ///< for FCL's trees, made on first use
+  mutable std::once_flag fclOnce_;
+  mutable std::unique_ptr<const FclCollisionChecker> fcl_;
   PlanarCollisionChecker planar_;
   double robotRadius_ = 0;
   std::uint64_t version_ = 0;
