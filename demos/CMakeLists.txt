@@ -20,3 +20,7 @@ add_executable(dmg_replan_demo replan_live.cpp)
 target_compile_options(dmg_replan_demo PRIVATE ${DMG_WARNINGS})
 target_link_libraries(dmg_replan_demo PRIVATE dmg::ompl CLI11::CLI11)
 target_compile_definitions(dmg_replan_demo PRIVATE DMG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(DMG_BUILD_TESTS)  # the demo runs end to end (it exits non-zero when a replan fails)
+  add_test(NAME ReplanDemo.ThreeEditsThreeReplans
+           COMMAND dmg_replan_demo --moves 3 --runtime 10 --out ${CMAKE_CURRENT_BINARY_DIR}/replan-smoke)
+endif()

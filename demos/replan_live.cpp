@@ -6,7 +6,8 @@
 //
 // Prints, per frame, the update's time (grid and the band's exact checkers), whether the
 // previous path is still valid in the new world, and the replan's time; writes
-// <out>/frame-<k>.png (the map, the pallet, the path, the cart along it).
+// <out>/frame-<k>.png (the map, the pallet, the path, the cart along it). Exits 2 when a
+// plan fails or the pallet finds no free spot on the path.
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -114,7 +115,7 @@ int main(int argc, char** argv) {
         dmg::Polygon pallet;
         if (!palletOnPath(path, 0.25 + 0.5 * (k - 1) / std::max(1, moves - 1), problem, pallet)) {
           std::cout << "no free spot for the pallet on the path; stopping\n";
-          break;
+          return 2;
         }
         dmg::World next = base;  // the pallet moves: only the new spot is in the map
         next.obstacles.push_back(pallet);
@@ -137,7 +138,7 @@ int main(int argc, char** argv) {
                   oldPath, planSeconds, solved ? ss.getSolutionPath().length() : 0.0);
       if (!solved) {
         std::cout << "no path within " << runtime << " s; stopping\n";
-        break;
+        return 2;
       }
       path = ss.getSolutionPath();
       og::PathGeometric dense = path;
