@@ -96,3 +96,11 @@ target_link_libraries(bench_grid_update PRIVATE dmg::dmg Threads::Threads)
 # --quick: side/256 × 36, a 1 m box; fails when an update differs from the rebuild.
 add_test(NAME bench_grid_update_smoke COMMAND bench_grid_update --quick)
 set_tests_properties(bench_grid_update_smoke PROPERTIES LABELS bench TIMEOUT 300)
+
+# A live map's query cost: the checker over a fixed scene against the same over a LiveGrid.
+add_executable(bench_live_checker bench_live_checker.cpp)
+target_compile_options(bench_live_checker PRIVATE ${DMG_WARNINGS})
+target_compile_definitions(bench_live_checker PRIVATE DMG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(bench_live_checker PRIVATE dmg::ompl Threads::Threads)
+add_test(NAME bench_live_checker_smoke COMMAND bench_live_checker --quick)
+set_tests_properties(bench_live_checker_smoke PROPERTIES LABELS bench TIMEOUT 300)
