@@ -173,10 +173,12 @@ int main(int argc, char** argv) {
   const OccupancyGridInfo info{width, height, 0.05, 0, 0, 0};
   if (!cells.empty() && geometryDigest(worldFromOccupancyGrid(cells, info).obstacles) == geometryDigest(base.obstacles)) {
     std::printf("\noccupancy cells (%d x %d, the map's own): a 1 m square of cells set, then cleared\n", width, height);
-    std::printf("%-8s %8s %8s %6s %9s %11s %11s %10s %10s\n", "edit", "removed", "added", "rows", "pixels", "world", "update",
-                "rebuild", "ratio");
+    std::printf("%-8s %8s %8s %6s %9s %11s %11s %11s %9s %10s %10s\n", "edit", "removed", "added", "rows", "pixels",
+                "recomputed", "world", "update", "cpu", "rebuild", "ratio");
+    // In the aisle, then on a rack row's end (there the rack's rectangles split and merge).
+    for (const Point2 d : {Point2{0, 0}, Point2{-4.0, 0.6}}) {
     std::vector<std::int8_t> edited = cells;
-    const int c0 = static_cast<int>(cx / 0.05) - 10, r0 = static_cast<int>(cy / 0.05) - 10;
+    const int c0 = static_cast<int>((cx + d.x) / 0.05) - 10, r0 = static_cast<int>((cy + d.y) / 0.05) - 10;
     for (int r = r0; r < r0 + 20; ++r)
       for (int c = c0; c < c0 + 20; ++c) edited[static_cast<std::size_t>(r) * width + c] = 100;
     for (const bool set : {true, false}) {
@@ -184,7 +186,9 @@ int main(int argc, char** argv) {
       const double tWorld = bench::seconds([&] { w = worldFromOccupancyGrid(set ? edited : cells, info); });
       GridUpdateStats st;
       std::shared_ptr<const OverlapGrid> updated;
+      const double cpu0 = cpuSeconds();
       const double tUpdate = bench::seconds([&] { updated = updater->update(w, &st); });
+      const double tCpu = cpuSeconds() - cpu0;
       std::shared_ptr<const OverlapGrid> reference;
       const double tRebuild =
           bench::seconds([&] { reference = std::make_shared<const OverlapGrid>(buildOverlapGrid(w, robot, bounds, o)); });
@@ -192,11 +196,14 @@ int main(int argc, char** argv) {
         std::printf("WRONG: the update of the occupancy edit differs from the rebuild\n");
         ok = false;
       }
-      std::printf("%-8s %8zu %8zu %6zu %9zu %11s %11s %10s %9.0fx\n", set ? "set" : "cleared", st.polygonsRemoved,
-                  st.polygonsAdded, st.rowsRasterized, st.changedPixels, bench::fmtTime(tWorld).c_str(),
-                  bench::fmtTime(tUpdate).c_str(), bench::fmtTime(tRebuild).c_str(), tRebuild / (tWorld + tUpdate));
+      std::printf("%-8s %8zu %8zu %6zu %9zu %11zu %11s %11s %9s %10s %9.0fx\n", set ? (d.x == 0 ? "set" : "set*") : "cleared",
+                  st.polygonsRemoved, st.polygonsAdded, st.rowsRasterized, st.changedPixels, st.recomputedSamples,
+                  bench::fmtTime(tWorld).c_str(),
+                  bench::fmtTime(tUpdate).c_str(), bench::fmtTime(tCpu).c_str(), bench::fmtTime(tRebuild).c_str(),
+                  tRebuild / (tWorld + tUpdate));
     }
-    std::printf("world: worldFromOccupancyGrid; ratio = rebuild / (world + update), one run each\n");
+    }
+    std::printf("set*: at (%.1f, %.1f), on a rack row's end. world: worldFromOccupancyGrid; ratio = rebuild / (world + update), one run each\n", cx - 4.0, cy + 0.6);
   }
   std::printf("update: wall median (and min) of %d; cpu: median CPU time of all threads per update (add or "
               "remove); ratio = rebuild / the slower median. peak RSS %.0f MB\n", repeats,

@@ -83,13 +83,18 @@ struct KernelBits {
   /// pixel (ix0 + t + u, iy + v) — meets a set pixel of `r`, i.e. when the count Σ r·kernel
   /// at that sample is >= 1; for 64 samples at once. A run (v, a, L) meets r at sample
   /// ix0 + t iff some bit t + s, s < L, of r's row iy + v from pixel ix0 + a is set: the OR of
-  /// that 128-pixel window shifted by 0 .. L − 1, made by doubling (log2 L shifts).
+  /// that 128-pixel window shifted by 0 .. L − 1, made by doubling (log2 L shifts). Two
+  /// shortcuts: a window with no set pixel adds nothing, and one whose first 64 pixels are all
+  /// set hits every sample (s = 0).
   Word blockHits(const BitRaster& r, int ix0, int iy) const {
     Word hit = 0;
     for (const Run& run : runs) {
       const Word* row = r.row(iy + run.v);
       const int x = ix0 + run.a;
-      Word2 d = static_cast<Word2>(window(row, x)) | static_cast<Word2>(window(row, x + 64)) << 64;
+      const Word lo = window(row, x), hi = window(row, x + 64);
+      if (!(lo | hi)) continue;  // nothing set within reach: most windows away from obstacles
+      if (!~lo) return ~Word(0);  // every sample's first pixel of the run is set
+      Word2 d = static_cast<Word2>(lo) | static_cast<Word2>(hi) << 64;
       int k = 1;
       for (; 2 * k <= run.length; k *= 2) d |= d >> k;  // bit t: any of t .. t + 2k − 1
       if (k < run.length) d |= d >> (run.length - k);

@@ -242,6 +242,23 @@ TEST(GridUpdate, ChangesTouchingNothingAndTheSameWorld) {
   std::reverse(reordered.begin(), reordered.end());
   c = updateAndCompare(updater, world(reordered), robot, bounds, o, "reordered");
   EXPECT_GT(c.stats.polygonsAdded, 0u);
+
+  // The same polygon twice (the multiset), then one of the two removed. Equal copies are
+  // matched first to first, so a copy inserted before the old one makes the old one count as
+  // moved: one polygon more than needed is re-rasterized, the classes are the rebuild's.
+  PolygonSet twice = reordered;
+  twice.insert(twice.begin() + 1, base[0]);
+  c = updateAndCompare(updater, world(twice), robot, bounds, o, "a polygon twice");
+  EXPECT_GE(c.stats.polygonsAdded, 1u);
+  EXPECT_LE(c.stats.polygonsAdded + c.stats.polygonsRemoved, 3u);
+  twice.erase(twice.begin() + 1);
+  c = updateAndCompare(updater, world(twice), robot, bounds, o, "one of the two removed");
+  EXPECT_GE(c.stats.polygonsRemoved, 1u);
+  EXPECT_LE(c.stats.polygonsAdded + c.stats.polygonsRemoved, 3u);
+  twice.push_back(base[0]);  // a copy appended after the other: matched in order, one added
+  c = updateAndCompare(updater, world(twice), robot, bounds, o, "a copy appended");
+  EXPECT_EQ(c.stats.polygonsAdded, 1u);
+  EXPECT_EQ(c.stats.polygonsRemoved, 0u);
 }
 
 TEST(GridUpdate, OrientationCounts) {

@@ -28,7 +28,9 @@
 //     difference of the two worlds (64-bit hash per polygon, confirmed by comparing the
 //     coordinates bit for bit). Polygons kept but reordered relative to each other (outside a
 //     longest increasing subsequence of their old positions) count as removed and added,
-//     since a pixel's coverage is a floating-point sum in polygon order. Only rows that a
+//     since a pixel's coverage is a floating-point sum in polygon order (equal copies of a
+//     polygon are matched first to first, so a copy inserted before another can make one more
+//     count as moved: more rows re-rasterized, the same result). Only rows that a
 //     removed or added polygon's box can reach (± 1 row for the vertex rule, whose rounding
 //     differs from the rasterizer's) can change: every other row gets contributions from the
 //     same kept polygons in the same order, hence the same bits. Those rows are re-rasterized
@@ -58,12 +60,14 @@
 // window meets a change (the kernels' bounding boxes give the window). Plus a copy of the
 // packed classes (2 bits per sample: 23.6 MB for 1024 × 640 × 144) and of the summaries.
 // Measured (bench/bench_grid_update: `nice -n 5 build/bench/bench_grid_update`; 2 cores shared
-// with other jobs, load average ~9): on the warehouse map's planning grid (1024 × 640 × 144,
-// robot car) a rebuild takes 2.8–3.8 s; adding or removing a 0.5 / 1 / 2 m box costs 8–9 /
-// 9–10 / 16–18 ms of CPU time (both threads together) and a median wall time of 13–23 /
-// 14–26 / 24–38 ms on that loaded machine: 140–240×, 140–190× and 80–130× faster than the
-// rebuild. The orientations are shared out one at a time (a worker that loses its core holds
-// back one orientation, not half of them).
+// with other jobs, load average ~10): on the warehouse map's planning grid (1024 × 640 × 144,
+// robot car) a rebuild takes 3.3–3.9 s; adding or removing a 0.5 / 1 / 2 m box in an aisle costs
+// 7.5–8 / 8.5–9 / 13–14 ms of CPU time (both threads together) and a median wall time of
+// 11–20 / 15–26 / 24–31 ms on that loaded machine: 140–210× faster than the rebuild. A 1 m
+// square of cells set on a rack row's end through worldFromOccupancyGrid (its rectangles split)
+// costs 15–18 ms of CPU, 40–50 ms of wall time at that load (~70×): near obstacles more
+// samples need all three collision pairs. The orientations are shared out one at a time (a
+// worker that loses its core holds back one orientation, not half of them).
 // Memory: the four bitsets (1 bit per frame pixel each), the kernels' bits, a copy of the
 // world's polygons and of the summaries.
 //
