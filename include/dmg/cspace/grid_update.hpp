@@ -61,11 +61,11 @@
 // packed classes (2 bits per sample: 23.6 MB for 1024 × 640 × 144) and of the summaries.
 // Measured (bench/bench_grid_update: `nice -n 5 build/bench/bench_grid_update`; 2 cores shared
 // with other jobs, load average ~10): on the warehouse map's planning grid (1024 × 640 × 144,
-// robot car) a rebuild takes 3.3–3.9 s; adding or removing a 0.5 / 1 / 2 m box in an aisle costs
-// 7.5–8 / 8.5–9 / 13–14 ms of CPU time (both threads together) and a median wall time of
-// 11–20 / 15–26 / 24–31 ms on that loaded machine: 140–210× faster than the rebuild. A 1 m
+// robot car) a rebuild takes 2.9–3.9 s; adding or removing a 0.5 / 1 / 2 m box in an aisle costs
+// 7.5–8 / 8.5–9 / 13–15 ms of CPU time (both threads together) and a median wall time of
+// 11–20 / 14–26 / 24–31 ms on that loaded machine: 100–230× faster than the rebuild. A 1 m
 // square of cells set on a rack row's end through worldFromOccupancyGrid (its rectangles split)
-// costs 15–18 ms of CPU, 40–50 ms of wall time at that load (~70×): near obstacles more
+// costs 15–23 ms of CPU, 22–50 ms of wall time at that load (60–125×): near obstacles more
 // samples need all three collision pairs. The orientations are shared out one at a time (a
 // worker that loses its core holds back one orientation, not half of them).
 // Memory: the four bitsets (1 bit per frame pixel each), the kernels' bits, a copy of the
