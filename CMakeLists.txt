@@ -61,6 +61,7 @@ target_link_libraries(dmg PRIVATE PkgConfig::FFTW3 Eigen3::Eigen PNG::PNG yaml-c
 target_sources(dmg PRIVATE
   src/core/grid.cpp
   src/core/se2.cpp
+  src/core/number_list.cpp
   src/core/detail/input_file.cpp
   src/core/detail/output_file.cpp
   src/core/progress.cpp)

@@ -44,6 +44,7 @@ add_test(NAME layers_include_only_down
 dmg_add_test(core/test_grid)
 dmg_add_test(core/test_progress)
 dmg_add_test(core/test_hash)
+dmg_add_test(core/test_number_list)  # the one parser of comma-separated number lists
 
 # transform: against the direct sums of the paper's integrals and the ansatz
 dmg_add_test(transform/test_fourier)

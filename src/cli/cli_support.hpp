@@ -21,6 +21,7 @@
 #include "commands.hpp"
 #include "core/detail/output_file.hpp"
 #include "dmg/io/world.hpp"
+#include "dmg/core/number_list.hpp"
 #include "dmg/core/planning_limits.hpp"
 #include "dmg/io/arm_file.hpp"
 #include "dmg/io/map_problem.hpp"
@@ -110,19 +111,11 @@ inline std::vector<std::string> splitList(const std::string& text) {
   return items;
 }
 
-/// `count` comma-separated finite numbers >= `min`, or an error naming the option and the form.
+/// `count` comma-separated finite numbers >= `min`, or an error naming the option and the form
+/// (dmg/core/number_list.hpp: the one parser of number lists, its rules and messages).
 inline std::vector<double> parseNumbers(const std::string& text, std::size_t count, const std::string& option,
                                         const std::string& form, double min = -HUGE_VAL) {
-  const std::vector<std::string> items = splitList(text);
-  std::vector<double> out;
-  for (const std::string& item : items) {
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (end != item.c_str() && *end == '\0' && std::isfinite(v) && v >= min) out.push_back(v);
-  }
-  if (out.size() != count || items.size() != count || (!text.empty() && text.back() == ','))
-    throw std::invalid_argument(option + ": expected " + form + ", got '" + text + "'");
-  return out;
+  return parseNumberList(text, {option, form, count, {}, min});
 }
 
 /// --arm and --split of the arm commands: the split is the loader's (dmg/io/arm_file.hpp).
@@ -198,7 +191,7 @@ struct PlanningArgs {
     p.name = std::filesystem::path(map).stem().string() + "+" + std::filesystem::path(robot).stem().string();
     p.source = map;
     const auto pose = [](const std::string& text, const char* option) {
-      const std::vector<double> v = parseNumbers(text, 3, option, "x,y,theta (m, m, rad)");
+      const std::vector<double> v = parseNumberList(text, poseList(option));  // θ as written: bounded, not wrapped
       if (std::abs(v[0]) > kMaxProblemCoordinate || std::abs(v[1]) > kMaxProblemCoordinate || std::abs(v[2]) > kMaxHeading)
         throw std::invalid_argument(std::string(option) + ": expected |x|, |y| <= 1e9 m and |theta| <= 1e6 rad, got '" + text + "'");
       return Pose2{v[0], v[1], v[2]};

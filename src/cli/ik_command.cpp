@@ -6,6 +6,7 @@
 
 #include "cli_support.hpp"
 #include "dmg/arm/ik_search.hpp"
+#include "dmg/core/number_list.hpp"
 
 namespace dmg::cli {
 namespace {
@@ -21,9 +22,8 @@ struct IkArgs {
 
 int runIk(const IkArgs& a) {
   const auto start = Clock::now();
-  const std::vector<double> g = parseNumbers(a.goal, 3, "--goal", "x,y,theta (three finite numbers; theta in radians)");
-  const std::vector<double> tol = parseNumbers(a.tolerance, 2, "--tolerance", "non-negative POS,ANG (metres, radians)", 0);
-  const Pose2 goal{g[0], g[1], wrapAngleSo2(g[2])};  // θ + 2πk is the same frame, as every angle read
+  const Pose2 goal = parsePose(a.goal, "--goal");  // as plan-arm's: θ + 2πk is the same frame
+  const PoseTolerance tol = parsePoseTolerance(a.tolerance, "--tolerance");
   readsFile(a.arm.path);
   const Arm arm = a.arm.load();
   IkOptions options = a.options;
@@ -33,12 +33,12 @@ int runIk(const IkArgs& a) {
   detail::checkCachePath(options.cachePath, OutputKind::TailCache, "tail cache");  // never rebuilt over a user's file
   const DensityIkSampler ik = naming(a.arm.path, [&] { return DensityIkSampler(arm, options); });  // names the file
   const IkSearch found = searchIk(ik, goal, a.samples, a.top, a.seed);
-  const bool reachable = ik.reachable(goal, tol[0], tol[1]);
+  const bool reachable = ik.reachable(goal, tol.position, tol.orientation);
   const double perSample = a.samples > 0 ? found.sampleSeconds / a.samples : 0;
   if (a.json) {
     nlohmann::json j = {
         {"command", "ik"}, {"arm", arm.name}, {"goal", {goal.x, goal.y, goal.theta}}, {"reachable", reachable},
-        {"tolerance", {{"position", tol[0]}, {"orientation", tol[1]}}}, {"samples", a.samples},
+        {"tolerance", {{"position", tol.position}, {"orientation", tol.orientation}}}, {"samples", a.samples},
         {"orientation_weight", ik.orientationWeight()}, {"results", nlohmann::json::array()},
         {"seconds", {{"tails", ik.tailSeconds()}, {"per_sample", perSample}, {"beam", found.beamSeconds},
                      {"total", secondsSince(start)}}},
@@ -59,8 +59,8 @@ int runIk(const IkArgs& a) {
   if (!ik.cacheStatus().empty()) std::cout << "cache: " << ik.cacheStatus() << "\n";
   std::cout << found.table() << a.samples << " samples, " << perSample * 1e3 << " ms per sample; beam search best("
             << a.top << ") " << found.beamSeconds * 1e3 << " ms\n";
-  std::cout << (reachable ? "reachable within " : "unreachable: no configuration of the arm comes within ") << tol[0]
-            << " m and " << tol[1] << (reachable ? " rad\n" : " rad of the goal (best effort above)\n");
+  std::cout << (reachable ? "reachable within " : "unreachable: no configuration of the arm comes within ") << tol.position
+            << " m and " << tol.orientation << (reachable ? " rad\n" : " rad of the goal (best effort above)\n");
   return reachable ? 0 : 3;
 }
 

@@ -101,62 +101,13 @@ ArmSolution solveArmSetup(og::SimpleSetup& setup, ArmLinkChecker& checker, const
 }
 
 std::vector<int> parseArmStates(const std::string& text, const std::string& what) {
-  std::vector<int> out;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    std::size_t used = 0;
-    int v = 0;
-    try {
-      v = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || item.find_first_not_of(" \t", used) != std::string::npos)
-      throw std::invalid_argument(what + " '" + text + "': expected comma-separated integers, got '" + item + "'");
-    out.push_back(v);
-  }
-  if (out.empty() || (!text.empty() && text.back() == ','))
-    throw std::invalid_argument(what + " '" + text + "': expected comma-separated integers");
-  return out;
-}
-
-Pose2 parsePose(const std::string& text, const std::string& what) {
-  static const char* const kNames[] = {"x", "y", "theta"};
-  const std::string expected = what + " '" + text + "': expected x,y,theta (three finite numbers)";
-  std::stringstream in(text);
-  std::string item;
-  std::vector<double> v;
-  while (std::getline(in, item, ',')) {
-    char* end = nullptr;
-    const double d = std::strtod(item.c_str(), &end);  // "nan", "inf" and overflow (inf) parse
-    const std::size_t used = static_cast<std::size_t>(end - item.c_str());
-    if (used == 0 || item.find_first_not_of(" \t", used) != std::string::npos) throw std::invalid_argument(expected);
-    if (!std::isfinite(d) && v.size() < 3)
-      throw std::invalid_argument(what + " '" + text + "': " + kNames[v.size()] +
-                                  " is not a finite number; expected x,y,theta (three finite numbers)");
-    v.push_back(d);
-  }
-  if (v.size() != 3 || text.back() == ',') throw std::invalid_argument(expected);
-  // θ in OMPL's SO(2) range, as every angle read: θ and θ + 2πk are the same frame.
-  return {v[0], v[1], wrapAngleSo2(v[2])};
+  return parseIntegerList(text, {what, "comma-separated integers (the module states s0,s1,...)"});
 }
 
 void parseTolerance(const std::string& text, ArmPlanningOptions& options, const std::string& what) {
-  const std::size_t comma = text.find(',');
-  std::size_t u1 = 0, u2 = 0;
-  double p = 0, a = 0;
-  try {
-    p = std::stod(text.substr(0, comma), &u1);
-    a = std::stod(text.substr(comma + 1), &u2);
-  } catch (const std::exception&) {
-    u1 = std::string::npos;
-  }
-  // Both numbers whole (nothing after them), neither negative nor NaN.
-  if (comma == std::string::npos || u1 != comma || u2 != text.size() - comma - 1 || !(p >= 0) || !(a >= 0))
-    throw std::invalid_argument(what + " '" + text + "': expected P,A (metres, radians; both >= 0)");
-  options.positionTolerance = p;
-  options.orientationTolerance = a;
+  const PoseTolerance t = parsePoseTolerance(text, what);
+  options.positionTolerance = t.position;
+  options.orientationTolerance = t.orientation;
 }
 
 }  // namespace dmg

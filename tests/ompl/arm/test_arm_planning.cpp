@@ -402,4 +402,35 @@ TEST(DensityLatticePlanner, UnknownPlannerNamesAreRefused) {
   EXPECT_EQ(dmg::parseArmStates("0,1,7"), (std::vector<int>{0, 1, 7}));
 }
 
+/// The message of the std::invalid_argument `f` throws, "" when it throws none.
+template <class F>
+std::string messageOf(F&& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// The library's parsers of options are thin wrappers of dmg/core/number_list.hpp: the same
+// bad texts get the core parser's messages, word for word.
+TEST(ArmOptionParsers, AreTheCoreNumberListParser) {
+  const dmg::NumberList states{"--start", "comma-separated integers (the module states s0,s1,...)"};
+  for (const std::string text : {"", "0,,1", "0,1,", "0,x", "0,nan", "0,1e999", "0,1.5", "3e9", " 2 , 3 "})
+    EXPECT_EQ(messageOf([&] { dmg::parseArmStates(text, "--start"); }),
+              messageOf([&] { dmg::parseIntegerList(text, states); })) << text;
+  EXPECT_EQ(dmg::parseArmStates(" 2 , 3 ", "--start"), (std::vector<int>{2, 3}));
+  for (const std::string text : {"0.1", "0.1,", "0.1,,0", "-1,0", "0,nan", "1e999,0", "0.1,0.2,0.3"}) {
+    dmg::ArmPlanningOptions o;
+    const std::string m = messageOf([&] { dmg::parseTolerance(text, o, "--tolerance"); });
+    EXPECT_FALSE(m.empty()) << text;
+    EXPECT_EQ(m, messageOf([&] { dmg::parsePoseTolerance(text, "--tolerance"); })) << text;
+  }
+  dmg::ArmPlanningOptions o;
+  dmg::parseTolerance("0.02, 0.3", o, "--tolerance");
+  EXPECT_EQ(o.positionTolerance, 0.02);
+  EXPECT_EQ(o.orientationTolerance, 0.3);
+}
+
 }  // namespace

@@ -34,6 +34,7 @@
 
 #include "dmg/arm/arm_body.hpp"
 #include "dmg/arm/arm_ik.hpp"
+#include "dmg/core/number_list.hpp"  // parsePose and the list rules of parseArmStates
 #include "dmg/scene/world.hpp"
 #include "dmg/ompl/arm/arm_joint_space.hpp"
 #include "dmg/ompl/arm/arm_motion_validator.hpp"
@@ -248,15 +249,13 @@ void printArmPlan(std::ostream& os, const ArmPlanOutcome<Config>& out) {
      << e.positionError << " m, orientation error " << e.orientationError << " rad)\n";
 }
 
-/// Parses "s0,s1,...": comma-separated integers. Throws std::invalid_argument naming `what`.
+/// Parses "s0,s1,...": comma-separated integers (parseIntegerList, dmg/core/number_list.hpp:
+/// its rules and messages). Throws std::invalid_argument naming `what`. parsePose, for the
+/// goal and base frames, is dmg/core/number_list.hpp's.
 std::vector<int> parseArmStates(const std::string& text, const std::string& what = "states");
-/// Parses "x,y,theta" (three finite numbers), theta wrapped into [−π, π) (wrapAngleSo2), so
-/// that θ and θ + 2πk give the same frame. Throws std::invalid_argument naming `what` (and
-/// the field, for NaN or ±inf).
-Pose2 parsePose(const std::string& text, const std::string& what = "pose");
 /// Parses a goal tolerance "P,A" (position in metres, orientation in radians; two numbers
-/// >= 0) into ArmPlanningOptions::positionTolerance and orientationTolerance. Throws
-/// std::invalid_argument naming `what`.
+/// >= 0; parsePoseTolerance) into ArmPlanningOptions::positionTolerance and
+/// orientationTolerance. Throws std::invalid_argument naming `what`.
 void parseTolerance(const std::string& text, ArmPlanningOptions& options, const std::string& what = "tolerance");
 
 }  // namespace dmg
