@@ -84,7 +84,7 @@ int runPlanArm(const PlanArmArgs& args) {
   for (int j = 0; j < lattice.modules(); ++j)
     if (lattice.wraps(j)) {
       const int k = lattice.statesOf(j);
-      start[j] = (start[j] % k + k) % k;
+      start[j] = wrapIndex(start[j], k);
     }
   IkOptions ik;
   ik.cachePath = a.tailCache.empty() ? defaultTailCachePath(a.arm, ik.cell, ik.orientations) : a.tailCache;

@@ -208,7 +208,8 @@ float OverlapGrid::overlap(double x, double y, double theta) const {
   const int x0 = std::min(static_cast<int>(fx), std::max(g.nx - 2, 0));
   const int y0 = std::min(static_cast<int>(fy), std::max(g.ny - 2, 0));
   const int x1 = std::min(x0 + 1, g.nx - 1), y1 = std::min(y0 + 1, g.ny - 1);
-  const int j0 = static_cast<int>(ft) % g.orientations, j1 = (j0 + 1) % g.orientations;
+  // ft + N may round to N itself for a tiny negative ft: the wrap takes it to slice 0.
+  const int j0 = g.wrapOrientation(static_cast<long long>(ft)), j1 = g.wrapOrientation(j0 + 1);
   const double wx = fx - x0, wy = fy - y0, wt = ft - std::floor(ft);
   const float* c = storage_->overlap;
   auto at = [&](int ix, int iy, int j) { return static_cast<double>(c[g.index(ix, iy, j)]); };

@@ -13,7 +13,7 @@ namespace dmg {
 int nearestSlice(const GridSpec& g, double theta) {
   double t = std::fmod(theta / kTwoPi * g.orientations, g.orientations);
   if (t < 0) t += g.orientations;
-  return static_cast<int>(std::floor(t + 0.5)) % g.orientations;
+  return g.wrapOrientation(static_cast<long long>(std::floor(t + 0.5)));  // t just below N is slice 0
 }
 
 RgbImage cspaceSliceImage(const OverlapGrid& grid, int j, double epsilon, int zoom,

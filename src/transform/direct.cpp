@@ -73,10 +73,6 @@ inline double rotatedInverse(const Field<T>& f2, int k, const Rotation& rot, dou
   return f2.sampleSlice(k, rot.c * x + rot.s * y, -rot.s * x + rot.c * y);
 }
 
-inline int wrapIndex(long j, int n) {
-  const long r = j % n;
-  return static_cast<int>(r < 0 ? r + n : r);
-}
 
 template <class T>
 bool sliceIsZero(const Field<T>& f, int j) {

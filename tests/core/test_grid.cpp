@@ -90,3 +90,21 @@ GTEST_TEST(Field, QuadraticDeviationIsTheRatioOfSquaredNorms) {
   Field<double> other(GridSpec::centered(1, 2, 1, 1.0));
   EXPECT_THROW(dmg::quadraticDeviation(a, other), std::invalid_argument);
 }
+
+// C_N's index arithmetic, against the mathematical j mod n counted out by hand (repeated
+// subtraction or addition of n, no %), for signs, multiples and the extremes of long long.
+TEST(WrapIndex, IsTheMathematicalRemainder) {
+  for (const int n : {1, 2, 7, 36, 4096})
+    for (long long j = -3 * n - 2; j <= 3 * n + 2; ++j) {
+      long long r = j;
+      while (r < 0) r += n;
+      while (r >= n) r -= n;
+      ASSERT_EQ(dmg::wrapIndex(j, n), r) << j << " mod " << n;
+    }
+  EXPECT_EQ(dmg::wrapIndex(-9223372036854775807LL - 1, 36), 28);  // −2^63 = 36·(−256204778801521551) + 28
+  EXPECT_EQ(dmg::wrapIndex(9223372036854775807LL, 36), 7);        // 2^63 − 1 = 36·256204778801521550 + 7
+  const GridSpec g = GridSpec::centered(2, 2, 8, 1.0);
+  EXPECT_EQ(g.wrapOrientation(-1), 7);
+  EXPECT_EQ(g.wrapOrientation(8), 0);
+  EXPECT_EQ(g.wrapOrientation(17), 1);
+}

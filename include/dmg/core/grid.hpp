@@ -19,6 +19,13 @@
 
 namespace dmg {
 
+/// j mod n in [0, n) for any integer j and n > 0: C_N's index arithmetic (j = −1 is n − 1).
+/// C++'s % keeps the sign of j, hence the one place that corrects it.
+inline int wrapIndex(long long j, int n) {
+  const long long r = j % n;
+  return static_cast<int>(r < 0 ? r + n : r);
+}
+
 /// The sampling of a function on G_N: translations on a regular grid times N rotations.
 struct GridSpec {
   int nx = 0;              ///< cells along x
@@ -43,6 +50,8 @@ struct GridSpec {
   double x(int ix) const { return originX + cell * ix; }
   double y(int iy) const { return originY + cell * iy; }
   double theta(int j) const { return kTwoPi * j / orientations; }
+  /// The orientation index j mod N in [0, N) (wrapIndex): j and j + kN are one rotation.
+  int wrapOrientation(long long j) const { return wrapIndex(j, orientations); }
   /// The Haar volume of one sample: cell² · 2π/N.
   double cellVolume() const { return cell * cell * kTwoPi / orientations; }
   /// True when (x, y) lies in the box covered by the cells (centres ± cell/2).

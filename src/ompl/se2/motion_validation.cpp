@@ -219,7 +219,7 @@ bool SweptMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
     while (ok) {
       const int ix = static_cast<int>(std::clamp<long>(idx[0], 0, g.nx - 1));
       const int iy = static_cast<int>(std::clamp<long>(idx[1], 0, g.ny - 1));
-      const int j = static_cast<int>(((idx[2] % g.orientations) + g.orientations) % g.orientations);
+      const int j = g.wrapOrientation(idx[2]);
       const CellClass c = scene.grid().classAt(ix, iy, j);
       ++visited;
       const int axis = tMax[0] <= tMax[1] ? (tMax[0] <= tMax[2] ? 0 : 2) : (tMax[1] <= tMax[2] ? 1 : 2);
