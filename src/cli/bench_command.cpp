@@ -22,9 +22,9 @@ struct BenchArgs {
 
 int runBench(const BenchArgs& a) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  readsFile(a.planning.problem);
+  for (const std::string& in : a.planning.inputs()) readsFile(in);
   CheckerComparisonRequest request;
-  request.problem = loadProblem(a.planning.problem);
+  request.problem = a.planning.load();  // a .cfg, or --map --robot --start --goal [--volume]
   request.options = a.planning.options();
   request.outDir = a.out;
   for (const std::string& name : splitList(a.planners)) {  // entries without parameters
@@ -39,7 +39,7 @@ int runBench(const BenchArgs& a) {
   const CheckerComparison r = compareCheckers(request);
 
   nlohmann::json s = {
-      {"command", "bench"}, {"problem", a.planning.problem}, {"runs", r.runs}, {"time_limit", r.timeLimit},
+      {"command", "bench"}, {"problem", a.planning.name()}, {"runs", r.runs}, {"time_limit", r.timeLimit},
       {"grid", {{"file", r.gridPath}, {"nx", r.spec.nx}, {"ny", r.spec.ny}, {"orientations", r.spec.orientations},
                 {"cell", r.spec.cell}, {"rebuilt", r.gridRebuilt}, {"load_seconds", r.gridLoadSeconds},
                 {"build_seconds", r.gridBuildSeconds >= 0 ? nlohmann::json(r.gridBuildSeconds) : nlohmann::json()},
@@ -56,7 +56,7 @@ int runBench(const BenchArgs& a) {
     s["planners"].push_back({{"planner", r.grid.planners[i].planner}, {"type", r.planners[i].type},
                              {"grid", side(r.grid.planners[i])}, {"fcl", side(r.fcl.planners[i])},
                              {"solve_ratio", r.solveRatios[i]}, {"checks_ratio", r.checksRatios[i]}});
-  std::cout << (a.json ? s.dump() + "\n" : comparisonReport(r, a.planning.problem));
+  std::cout << (a.json ? s.dump() + "\n" : comparisonReport(r, a.planning.name()));
   return 0;
 }
 
@@ -67,7 +67,7 @@ void addBenchCommand(CLI::App& app, Action& action) {
   CLI::App* cmd = command(app, action, "bench",
                           "Benchmark OMPL planners with the grid-first checker against FCL only (ompl::tools::Benchmark)",
                           a, runBench);
-  a->planning.add(cmd, /*withChecker=*/false, "in --out", /*withMap=*/false);
+  a->planning.add(cmd, /*withChecker=*/false, "in --out");
   std::string known;  // this build's: OMPL >= 2.0 adds aorrtc and blitstar
   for (const std::string& n : plannerNames()) known += (known.empty() ? "" : ", ") + n;
   a->plannersOption = cmd->add_option("--planners", a->planners,

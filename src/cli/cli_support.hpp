@@ -141,7 +141,7 @@ struct PlanningArgs {
   PlanningOptions o;  // the library's defaults; space and checker from their names, in options()
 
   /// `withChecker` false for `dmg bench`, which runs both and keeps the grid in `gridDefault`;
-  /// `withMap` false for it too (it needs a .cfg: its planners and budgets live there).
+  /// `withMap` false for a command that needs a .cfg.
   void add(CLI::App* cmd, bool withChecker = true, const std::string& gridDefault = "beside the problem",
            bool withMap = true) {
     auto* p = cmd->add_option("--problem", problem, "problem .cfg (OMPL.app format; world and robot may be ours)");

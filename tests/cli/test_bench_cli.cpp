@@ -154,5 +154,24 @@ TEST(BenchCli, BadPlannerIsNamed) {
   EXPECT_FALSE(fs::exists(dir + "out/bugtrap-grid.log"));
 }
 
+// The same problem as --map --robot --start --goal --volume: no .cfg needed, the logs named
+// after the map and the robot.
+TEST(BenchCli, BenchmarksAMapAndARobotWithoutACfg) {
+  const std::string dir = test::testDir();
+  const std::string worlds = std::string(DMG_SOURCE_DIR) + "/maps/worlds/";
+  const test::CliRun r = runDmg(dir, "bench --map " + quoted(worlds + "bugtrap.yaml") + " --robot " +
+                                         quoted(std::string(DMG_SOURCE_DIR) + "/maps/robots/lshape.yaml") +
+                                         " --start 8.5,10,0 --goal 17,16,1.5707963267949 --volume 0,0,20,20"
+                                         " --planners rrtconnect --runs 2 --time 1 --cell 0.2 --orientations 16"
+                                         " --json --out " + quoted(dir + "out"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto s = nlohmann::json::parse(r.out);
+  EXPECT_EQ(s["problem"], worlds + "bugtrap.yaml with " + std::string(DMG_SOURCE_DIR) + "/maps/robots/lshape.yaml");
+  EXPECT_EQ(s["runs"], 2);
+  EXPECT_TRUE(fs::exists(dir + "out/bugtrap+lshape-grid.log"));
+  EXPECT_TRUE(fs::exists(dir + "out/bugtrap+lshape-fcl.log"));
+  EXPECT_EQ(s["planners"][0]["grid"]["runs"], 2);
+}
+
 }  // namespace
 }  // namespace dmg
