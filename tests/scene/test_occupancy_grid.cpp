@@ -15,26 +15,15 @@
 #include "dmg/geometry/geometry.hpp"
 #include "dmg/io/world.hpp"
 #include "dmg/scene/occupancy_grid.hpp"
+#include "support/expect_invalid.hpp"
 #include "support/world_files.hpp"
 
 namespace dmg {
 namespace {
 
 using test::scratchDir;
+using test::expectInvalid;
 using test::writeFile;
-
-/// Expects `f` to throw std::invalid_argument whose message contains every one of `parts`.
-template <class F>
-void expectInvalid(F&& f, const std::vector<std::string>& parts) {
-  try {
-    f();
-    ADD_FAILURE() << "expected std::invalid_argument naming " << ::testing::PrintToString(parts);
-  } catch (const std::invalid_argument& e) {
-    const std::string msg = e.what();
-    for (const auto& p : parts)
-      EXPECT_NE(msg.find(p), std::string::npos) << "message lacks '" << p << "': " << msg;
-  }
-}
 
 OccupancyGridInfo info(std::int64_t w, std::int64_t h, double res = 0.5, double x = 1.0,
                        double y = 2.0, double yaw = 0.0) {

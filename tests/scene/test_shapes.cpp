@@ -13,25 +13,15 @@
 #include "dmg/geometry/geometry.hpp"
 #include "dmg/io/world.hpp"
 #include "dmg/scene/shapes.hpp"
+#include "support/expect_invalid.hpp"
 #include "support/world_files.hpp"
 
 namespace dmg {
 namespace {
 
 using test::scratchDir;
+using test::expectInvalid;
 using test::writeFile;
-
-template <class F>
-void expectInvalid(F&& f, const std::vector<std::string>& parts) {
-  try {
-    f();
-    ADD_FAILURE() << "expected std::invalid_argument naming " << ::testing::PrintToString(parts);
-  } catch (const std::invalid_argument& e) {
-    const std::string msg = e.what();
-    for (const auto& p : parts)
-      EXPECT_NE(msg.find(p), std::string::npos) << "message lacks '" << p << "': " << msg;
-  }
-}
 
 /// The error text of `f` after its "<who>: " or "<who> '<field>': " prefix.
 template <class F>
