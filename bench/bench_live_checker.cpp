@@ -93,8 +93,13 @@ int main(int argc, char** argv) {
   dmg::World same_world = p.world;
   same_world.obstacles.push_back(dmg::Polygon{{{20.0, 12.0}, {20.5, 12.0}, {20.5, 12.5}, {20.0, 12.5}}, {}});
   const auto report = live->update(same_world);
-  std::printf("\nupdate (a 0.5 m box): grid %.1f ms, exact %.1f ms, total %.1f ms\n", 1e3 * report.gridSeconds,
-              1e3 * report.exactSeconds, 1e3 * report.totalSeconds);
+  // FCL's trees for the new world, built on first use (grid_scene.hpp): what the update saved.
+  const auto fclStart = std::chrono::steady_clock::now();
+  const std::size_t triangles = live->scene()->fclChecker().worldTriangles();
+  const double fclMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - fclStart).count();
+  std::printf("\nupdate (a 0.5 m box): grid %.1f ms, exact (planar index) %.1f ms, total %.1f ms; "
+              "FCL's trees on first use %.1f ms (%zu triangles)\n",
+              1e3 * report.gridSeconds, 1e3 * report.exactSeconds, 1e3 * report.totalSeconds, fclMs, triangles);
   if (!same) {
     std::printf("FAILED: the fixed and the live checker disagreed on a state of the same world\n");
     return 1;
