@@ -11,6 +11,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libpng-dev libcli11-dev nlohmann-json3-dev libassimp-dev
   libpolyclipping-dev libpugixml-dev
+  # The Python module (python/) and its tests; without them CMake skips the module, saying why.
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,98 @@
+// Batched validity checks: dmg.Checker wraps a GridScene (dmg/ompl/se2/grid_scene.hpp), the
+// grid plus the exact check of its band, with no OMPL space.
+//
+// check(states) takes an (n, 3) C-contiguous float64 array of (x, y, θ) and refuses anything
+// else with ValueError (no silent conversion or copy: the message says how to convert). It
+// releases the GIL and splits the batch over the hardware threads (the library's parallelFor)
+// when it is big enough to pay for them; the scene is immutable, so several Python threads may
+// call it at once. A pose with a NaN or infinite coordinate is invalid (the scene's rule).
+#include <algorithm>
+#include <memory>
+
+#include "bindings.hpp"
+#include "core/detail/parallel.hpp"
+#include "dmg/cspace/cspace.hpp"
+#include "dmg/ompl/se2/grid_scene.hpp"
+
+namespace dmg::python {
+namespace {
+
+/// States per thread below which one more thread costs more than it saves (starting a
+/// std::thread costs ~20-50 µs, ~1000 grid lookups; a chunk of this size takes ~1 ms).
+constexpr long kStatesPerThread = 16384;
+
+struct Checker {
+  std::shared_ptr<const GridScene> scene;
+};
+
+const double* statesOf(const py::array& states, long& n) {
+  if (!states.dtype().is(py::dtype::of<double>()))
+    throw py::value_error("states: expected a float64 array, got dtype " +
+                          py::str(states.dtype()).cast<std::string>() +
+                          " (pass numpy.ascontiguousarray(states, dtype=numpy.float64))");
+  if (states.ndim() != 2 || states.shape(1) != 3)
+    throw py::value_error("states: expected an (n, 3) array of (x, y, theta), got shape " + shapeText(states));
+  requireContiguous(states, "states");
+  n = static_cast<long>(states.shape(0));
+  return static_cast<const double*>(states.data());
+}
+
+py::object check(const Checker& c, const py::array& states, bool returnSource, unsigned threads) {
+  long n = 0;
+  const double* s = statesOf(states, n);
+  py::array_t<bool> valid(n);
+  py::array_t<std::uint8_t> source(returnSource ? n : 0);
+  bool* v = valid.mutable_data();
+  std::uint8_t* src = returnSource ? source.mutable_data() : nullptr;
+  const GridScene& scene = *c.scene;
+  {
+    py::gil_scoped_release release;  // `states` stays referenced by the caller's frame
+    const unsigned useful = static_cast<unsigned>(std::max(1L, n / kStatesPerThread));
+    const unsigned cap = threads ? threads : detail::workerCount();
+    detail::parallelFor(
+        n,
+        [&](long begin, long end) {
+          if (src) {
+            for (long i = begin; i < end; ++i) {
+              AnswerSource a = AnswerSource::Grid;
+              v[i] = scene.check(s[3 * i], s[3 * i + 1], s[3 * i + 2], &a);
+              src[i] = a == AnswerSource::Grid ? 0 : 1;
+            }
+          } else {
+            for (long i = begin; i < end; ++i) v[i] = scene.check(s[3 * i], s[3 * i + 1], s[3 * i + 2]);
+          }
+        },
+        std::min(useful, cap));
+  }
+  if (returnSource) return py::make_tuple(valid, source);
+  return std::move(valid);
+}
+
+}  // namespace
+
+void bindChecks(py::module_& m) {
+  py::class_<Checker>(m, "Checker",
+                      "Validity of poses: the grid's answer, or the exact check in its band. Immutable; "
+                      "safe to call from several threads")
+      .def(py::init([](std::shared_ptr<OverlapGrid> grid, const World& world, const Robot& robot) {
+             py::gil_scoped_release release;  // the exact check's index is built here
+             return Checker{std::make_shared<const GridScene>(std::move(grid), world, robot)};
+           }),
+           py::arg("grid"), py::arg("world"), py::arg("robot"),
+           "grid must have been built for world and robot (ValueError otherwise)")
+      .def("check", &check, py::arg("states"), py::arg("return_source") = false, py::arg("threads") = 0u,
+           "valid = check(states): an (n, 3) C-contiguous float64 array of (x, y, theta) -> bool (n,). "
+           "With return_source=True, (valid, source) with source uint8 (n,): 0 grid, 1 exact check. "
+           "threads 0 = as many as the batch pays for, up to all")
+      .def("check_one",
+           [](const Checker& c, double x, double y, double theta) {
+             AnswerSource a = AnswerSource::Grid;
+             const bool ok = c.scene->check(x, y, theta, &a);
+             return py::make_tuple(ok, a == AnswerSource::Grid ? 0 : 1);
+           },
+           py::arg("x"), py::arg("y"), py::arg("theta"),
+           "(valid, source) for one pose: GridScene::check called directly")
+      .def_property_readonly("grid", [](const Checker& c) { return std::const_pointer_cast<OverlapGrid>(c.scene->sharedGrid()); });
+}
+
+}  // namespace dmg::python
