@@ -43,13 +43,23 @@ target_compile_options(dmg_python PRIVATE ${DMG_WARNINGS})
 target_include_directories(dmg_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(dmg_python PRIVATE dmg::dmg dmg::ompl)
 
-# Installed into the interpreter's site-packages path taken relative to its prefix
-# (Debian's /usr/bin/python3: lib/python3/dist-packages), under CMAKE_INSTALL_PREFIX; the
-# module finds libdmg in the prefix's libdir by a relative RUNPATH, so the prefix may move.
-execute_process(COMMAND "${Python3_EXECUTABLE}" -c "import sys; print(sys.prefix)"
-                OUTPUT_VARIABLE dmg_python_prefix OUTPUT_STRIP_TRAILING_WHITESPACE)
-file(RELATIVE_PATH dmg_site_relative "${dmg_python_prefix}" "${Python3_SITEARCH}")
-if(dmg_site_relative MATCHES "^\\.\\.")  # site-packages outside the prefix: a plain default
+# Installed into a site-packages folder relative to CMAKE_INSTALL_PREFIX: the interpreter's
+# own search-path entry under that prefix when it has one (Debian's python3 searches
+# /usr/local/lib/python3.X/dist-packages and /usr/lib/python3/dist-packages, so the default
+# prefix and /usr need no PYTHONPATH), else its Python3_SITEARCH taken relative to its own
+# prefix (lib/python3/dist-packages for Debian's; PYTHONPATH=<prefix>/that then). The module
+# finds libdmg in the prefix's libdir by a relative RUNPATH, so the prefix may move.
+execute_process(
+  COMMAND "${Python3_EXECUTABLE}" -c "import os, sys
+prefix = os.path.realpath(sys.argv[1])
+for p in sys.path:
+    rel = os.path.relpath(os.path.realpath(p), prefix)
+    if p.endswith(('site-packages', 'dist-packages')) and rel.startswith('lib'):
+        print(rel); break
+else:
+    print(os.path.relpath(sys.argv[2], sys.prefix))" "${CMAKE_INSTALL_PREFIX}" "${Python3_SITEARCH}"
+  OUTPUT_VARIABLE dmg_site_relative OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(NOT dmg_site_relative OR dmg_site_relative MATCHES "^\\.\\.")  # outside: a plain default
   set(dmg_site_relative "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages")
 endif()
 set(DMG_PYTHON_INSTALL_DIR "${dmg_site_relative}" CACHE STRING
