@@ -47,8 +47,11 @@ py::object check(const Checker& c, const py::array& states, bool returnSource, u
   const GridScene& scene = *c.scene;
   {
     py::gil_scoped_release release;  // `states` stays referenced by the caller's frame
+    // hardware_concurrency() reads /sys on every call (~5 µs): asked once, and never for a
+    // batch too small to split.
+    static const unsigned hardware = detail::workerCount();
     const unsigned useful = static_cast<unsigned>(std::max(1L, n / kStatesPerThread));
-    const unsigned cap = threads ? threads : detail::workerCount();
+    const unsigned cap = threads ? threads : hardware;
     detail::parallelFor(
         n,
         [&](long begin, long end) {
