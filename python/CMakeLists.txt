@@ -77,4 +77,9 @@ if(DMG_BUILD_TESTS)
   set_tests_properties(python_tests PROPERTIES
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;DMG_MAPS=${PROJECT_SOURCE_DIR}/maps"
     TIMEOUT 300)
+  add_test(NAME python_installed
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${PROJECT_BINARY_DIR}/python-install-test
+                   -DINSTALL_DIR=${DMG_PYTHON_INSTALL_DIR} -DPYTHON=${Python3_EXECUTABLE}
+                   -DMAPS=${PROJECT_SOURCE_DIR}/maps -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/installed.cmake)
+  set_tests_properties(python_installed PROPERTIES TIMEOUT 120)
 endif()
