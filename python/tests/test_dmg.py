@@ -170,7 +170,11 @@ def test_non_finite_states_are_invalid(bugtrap):
             s = list(start)
             s[k] = value
             bad.append(s)
+    for value in (1e308, -1e308, 1e19):  # far outside the grid: out of bounds, invalid
+        bad += [[value, start[1], 0.0], [start[0], value, 0.0]]
     assert not checker.check(np.array(bad)).any()
+    # A huge θ is still a rotation (θ mod 2π): the start turned by 2π·10^6 stays valid.
+    assert checker.check(np.array([[start[0], start[1], start[2] + 2 * math.pi * 1e6]]))[0]
     assert not any(checker.check_one(*s)[0] for s in bad)
 
 
