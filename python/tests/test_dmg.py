@@ -290,3 +290,16 @@ def test_robot_from_points_errors():
         dmg.robot_from_points(np.array([[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]]))  # edges cross
     with pytest.raises(ValueError):
         dmg.robot_from_points(np.array([[0.0, 0.0], [math.nan, 0.0], [1.0, 1.0]]))
+
+
+def test_build_grid_errors(bugtrap):
+    p = bugtrap[0]
+    for kw, words in ((dict(orientations=0), "orientations"), (dict(cell=-1.0), "cell"),
+                      (dict(cell=math.nan), "cell"), (dict(bounds=(5, 5, 1, 1)), "bounds"),
+                      (dict(bounds=(0, 0, math.nan, 1)), "bounds"),
+                      (dict(cell=1e-5), "samples")):  # refused before anything is allocated
+        with pytest.raises(ValueError, match=words):
+            dmg.build_grid(p.world, p.robot, **kw)
+    for kw in (dict(threads=-1), dict(bounds=(0, 0, 1))):
+        with pytest.raises(TypeError):
+            dmg.build_grid(p.world, p.robot, **kw)
