@@ -3,6 +3,14 @@
 # `PYTHONPATH=<build>/python python3 -c 'import dmg'` works, installed into the prefix's
 # site-packages by `cmake --install`.
 
+# A ThreadSanitizer build's module would not load into an uninstrumented python3 (the TSan
+# runtime must come first), and its tests would fail for that alone.
+if(DMG_SANITIZE_THREAD)
+  message(STATUS "dmg Python module: not built with DMG_SANITIZE_THREAD")
+  set(DMG_PYTHON_BUILT OFF PARENT_SCOPE)
+  return()
+endif()
+
 # The interpreter: Python3_EXECUTABLE when given; otherwise the first of `python3` on PATH and
 # /usr/bin/python3 (Debian's, where python3-numpy installs) that imports NumPy. FindPython
 # alone takes the first python3 on PATH and gives up when that one lacks NumPy (a pyenv shim,
