@@ -300,12 +300,6 @@ void copyRows(const ObstacleBits& from, int fromRow, ObstacleBits& to, int toRow
   copy(from.touchedArea, to.touchedArea);
 }
 
-std::string hex(std::uint64_t v) {
-  char text[24];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(v));
-  return text;
-}
-
 }  // namespace
 
 GridUpdater::GridUpdater(std::shared_ptr<const OverlapGrid> grid, const World& world, const Robot& robot)
@@ -319,11 +313,11 @@ GridUpdater::GridUpdater(std::shared_ptr<const OverlapGrid> grid, const World& w
   const CspaceBuildInfo& info = grid->info();
   const std::uint64_t worldDigest = geometryDigest(world.obstacles), robotDigest = geometryDigest(robot.shape);
   if (worldDigest != info.worldDigest)
-    throw std::invalid_argument("GridUpdater: the grid was built for another world (digest " + hex(info.worldDigest) +
-                                ", world '" + world.source + "' has " + hex(worldDigest) + ")");
+    throw std::invalid_argument("GridUpdater: the grid was built for another world (digest " + digestText(info.worldDigest) +
+                                ", world '" + world.source + "' has " + digestText(worldDigest) + ")");
   if (robotDigest != info.robotDigest)
-    throw std::invalid_argument("GridUpdater: the grid was built for another robot (digest " + hex(info.robotDigest) +
-                                ", robot '" + robot.source + "' has " + hex(robotDigest) + ")");
+    throw std::invalid_argument("GridUpdater: the grid was built for another robot (digest " + digestText(info.robotDigest) +
+                                ", robot '" + robot.source + "' has " + digestText(robotDigest) + ")");
   // The build's options, from what the grid records. The plan's polar ring grid serves only
   // c, so the plan is made as for Rotate; the method matters to the classes only through
   // Direct's pair 2 (grid_update.hpp).

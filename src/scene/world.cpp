@@ -1,6 +1,7 @@
 // The geometry digest that ties a grid file to the exact inputs it was built from.
 #include "dmg/scene/world.hpp"
 
+#include <cstdio>
 #include <cstring>
 
 namespace dmg {
@@ -34,6 +35,12 @@ std::uint64_t geometryDigest(const PolygonSet& polygons) {
     for (const Ring& hole : poly.holes) ring(hole);
   }
   return h;
+}
+
+std::string digestText(std::uint64_t digest) {
+  char text[24];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(digest));
+  return text;
 }
 
 }  // namespace dmg

@@ -32,5 +32,7 @@ struct Robot {
 
 /// A 64-bit digest of the geometry (vertex coordinates, bit-exact) for grid-file checks.
 std::uint64_t geometryDigest(const PolygonSet& polygons);
+/// A digest as the error messages show it: 16 lower-case hex digits.
+std::string digestText(std::uint64_t digest);
 
 }  // namespace dmg

@@ -17,17 +17,11 @@ BandCheck parseBandCheck(const std::string& name) {
 
 namespace {
 
-std::string hex(std::uint64_t v) {
-  char text[24];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(v));
-  return text;
-}
-
 /// Names both digests: after an edit in memory the world keeps its source, so "another map
 /// than 'warehouse.yaml'" alone would name the very map the grid was built from.
 std::string digestMismatch(const char* what, const std::string& source, std::uint64_t built, std::uint64_t now) {
   return std::string("GridValidityChecker: the grid was built for another ") + what + " than '" + source +
-         "' as it is now (the grid's " + what + " digest " + hex(built) + ", this " + what + "'s " + hex(now) +
+         "' as it is now (the grid's " + what + " digest " + digestText(built) + ", this " + what + "'s " + digestText(now) +
          "): the geometry changed since the grid was built; build the grid again, or follow the change with "
          "a LiveGrid (dmg/ompl/se2/live_grid.hpp) or `dmg update`";
 }
