@@ -105,9 +105,9 @@ struct FourierOptions {
   /// Interpolation is the transform's only source of error: see FourierKernel.
   FourierKernel kernel = FourierKernel::Cubic;
   // (Dividing the input by the cubic kernel's spatial taper before the FFT, NUFFT-style
-  // deapodisation, was measured and left out: the taper's ghost copies come back through the
-  // frame's periodicity, so the corrected result over-counts mass by 0.2% and its deviation
-  // at 128²×10 grew fourfold.)
+  // deapodisation, was tried and left out: the taper's ghost copies come back through the
+  // frame's periodicity, so the corrected result over-counts mass and deviates more from the
+  // direct sum than the uncorrected one. No bench keeps that variant, hence no figures here.)
   /// N_φ, polar angles per rotation segment. 0 (automatic) gives each ring of radius ρ its
   /// own N_φ(ρ), the smallest whose arc step ρ·2π/(N·N_φ) is at most one frequency step of
   /// the frame divided by `angularOversampling`. > 0: that N_φ on every ring (the paper's grid).
@@ -119,7 +119,7 @@ struct FourierOptions {
   /// N_p, polar radii. 0 chooses radii up to the corner of the frequency square plus the
   /// kernel's stencil, so the inverse never extrapolates; fewer cut the spectrum off. (Rings
   /// only up to the inscribed disk |p| <= π/h would halve the products, but the sharp circular
-  /// cutoff rings on non-smooth inputs: the boundary mode of arm densities marked 3× as many
+  /// cutoff rings on non-smooth inputs: the boundary mode of arm densities marked many more
   /// samples far from the workspace. The products are not where the time goes.)
   int nradii = 0;
   /// Worker threads for one call; 0 uses every hardware thread.
