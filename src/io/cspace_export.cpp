@@ -1,12 +1,14 @@
 #include "dmg/io/cspace_export.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <sstream>
 
 #include "dmg/geometry/geometry.hpp"
 #include "dmg/io/states_file.hpp"
+#include "io/detail/legend.hpp"
 
 namespace dmg {
 
@@ -15,6 +17,39 @@ int nearestSlice(const GridSpec& g, double theta) {
   if (t < 0) t += g.orientations;
   return g.wrapOrientation(static_cast<long long>(std::floor(t + 0.5)));  // t just below N is slice 0
 }
+
+namespace {
+
+// The picture's colours, one place for the map and its legend (so a swatch is exactly the
+// colour it explains). Channels stay double until a pixel is written, then are truncated.
+using Rgb = std::array<double, 3>;
+
+Rgb greyOf(double c) {  // c = 0 white, c >= 1 the darkest grey (not black: black is the legend's)
+  const double grey = 255 * (1 - 0.8 * std::min(1.0, c));
+  return {grey, grey, grey};
+}
+constexpr double kCollisionGrey = 80;  // without stored c
+Rgb bandTint(const Rgb& under) {  // amber, half opaque
+  return {0.5 * under[0] + 0.5 * 255, 0.5 * under[1] + 0.5 * 190, 0.5 * under[2] + 0.5 * 60};
+}
+Rgb obstacleCover(const Rgb& under, double coverage) {  // blue, at most 60% opaque
+  const double o = 0.6 * coverage;
+  return {(1 - o) * under[0] + o * 40, (1 - o) * under[1] + o * 70, (1 - o) * under[2] + o * 200};
+}
+constexpr Rgb kContour{220, 20, 20};
+
+detail::Colour pixelOf(const Rgb& c) {
+  return {static_cast<std::uint8_t>(c[0]), static_cast<std::uint8_t>(c[1]), static_cast<std::uint8_t>(c[2])};
+}
+
+std::string levelText(double epsilon) {
+  std::ostringstream out;
+  out.precision(3);
+  out << epsilon;
+  return out.str();
+}
+
+}  // namespace
 
 RgbImage cspaceSliceImage(const OverlapGrid& grid, int j, double epsilon, int zoom,
                           const PolygonSet& obstacles) {
@@ -28,24 +63,10 @@ RgbImage cspaceSliceImage(const OverlapGrid& grid, int j, double epsilon, int zo
   for (int iy = 0; iy < g.ny; ++iy)
     for (int ix = 0; ix < g.nx; ++ix) {
       const CellClass cls = grid.classAt(ix, iy, j);
-      double r, gr, b;
-      if (c) {
-        const double grey = 255 * (1 - 0.8 * std::min(1.0f, value(ix, iy)));
-        r = gr = b = grey;
-      } else {
-        r = gr = b = cls == CellClass::Collision ? 80 : 255;
-      }
-      if (cls == CellClass::Band) {  // amber tint
-        r = 0.5 * r + 0.5 * 255;
-        gr = 0.5 * gr + 0.5 * 190;
-        b = 0.5 * b + 0.5 * 60;
-      }
-      if (!cover.empty()) {
-        const double o = 0.6 * cover[static_cast<std::size_t>(iy) * g.nx + ix];
-        r = (1 - o) * r + o * 40;
-        gr = (1 - o) * gr + o * 70;
-        b = (1 - o) * b + o * 200;
-      }
+      Rgb colour = c ? greyOf(value(ix, iy)) : greyOf(0);
+      if (!c && cls == CellClass::Collision) colour = {kCollisionGrey, kCollisionGrey, kCollisionGrey};
+      if (cls == CellClass::Band) colour = bandTint(colour);
+      if (!cover.empty()) colour = obstacleCover(colour, cover[static_cast<std::size_t>(iy) * g.nx + ix]);
       bool contour = false;
       if (c && value(ix, iy) >= epsilon) {
         const int nx[4] = {ix - 1, ix + 1, ix, ix}, ny[4] = {iy, iy, iy - 1, iy + 1};
@@ -53,13 +74,25 @@ RgbImage cspaceSliceImage(const OverlapGrid& grid, int j, double epsilon, int zo
           if (nx[k] >= 0 && nx[k] < g.nx && ny[k] >= 0 && ny[k] < g.ny && value(nx[k], ny[k]) < epsilon)
             contour = true;
       }
-      if (contour) r = 220, gr = 20, b = 20;
+      if (contour) colour = kContour;
+      const detail::Colour p = pixelOf(colour);
       for (int dy = 0; dy < zoom; ++dy)
-        for (int dx = 0; dx < zoom; ++dx)
-          image.set(ix * zoom + dx, (g.ny - 1 - iy) * zoom + dy, static_cast<std::uint8_t>(r),
-                    static_cast<std::uint8_t>(gr), static_cast<std::uint8_t>(b));
+        for (int dx = 0; dx < zoom; ++dx) image.set(ix * zoom + dx, (g.ny - 1 - iy) * zoom + dy, p[0], p[1], p[2]);
     }
-  return image;
+  // The legend names what this picture can show: c's grey levels and the contour when c is
+  // stored, the classes' colours otherwise, the band (over c = 0) and the obstacles if drawn.
+  std::vector<detail::LegendEntry> legend;
+  if (c) {
+    legend.push_back({pixelOf(greyOf(0)), "OVERLAP 0"});
+    legend.push_back({pixelOf(greyOf(1)), "OVERLAP 1"});
+    legend.push_back({pixelOf(kContour), "OVERLAP = " + levelText(epsilon)});
+  } else {
+    legend.push_back({pixelOf(greyOf(0)), "FREE"});
+    legend.push_back({pixelOf({kCollisionGrey, kCollisionGrey, kCollisionGrey}), "COLLISION"});
+  }
+  legend.push_back({pixelOf(bandTint(greyOf(0))), "BAND"});
+  if (!cover.empty()) legend.push_back({pixelOf(obstacleCover(greyOf(0), 1)), "OBSTACLES"});
+  return detail::withLegend(image, legend);
 }
 
 std::vector<float> classValues(const OverlapGrid& grid) {

@@ -18,7 +18,12 @@ int nearestSlice(const GridSpec& grid, double theta);
 /// Slice `j` as a picture, `zoom` pixels per cell, y up: the C-obstacle's grey levels (c = 0
 /// white; without stored overlap, collision samples dark), the band tinted amber, the contour
 /// c = epsilon in red, and `obstacles` (may be empty) over it in semi-transparent blue, so the
-/// C-obstacle shows inside the obstacles too.
+/// C-obstacle shows inside the obstacles too. Below the map (whose pixels start at (0, 0)) a
+/// legend strip: a black line, then a swatch of exactly each colour with its label: with c
+/// "OVERLAP 0" (white), "OVERLAP 1" (the darkest grey) and "OVERLAP = ε" (the contour),
+/// without c "FREE" and "COLLISION"; then "BAND" (the tint over white) and, with obstacles,
+/// "OBSTACLES" (the blue over white). The image is wider than nx·zoom only when a legend
+/// entry would not fit.
 RgbImage cspaceSliceImage(const OverlapGrid& grid, int j, double epsilon, int zoom,
                           const PolygonSet& obstacles = {});
 
