@@ -73,6 +73,7 @@ dmg_add_test(io/test_arm_file)
 dmg_add_test(io/test_workspace_files)
 # θ + 2πk read as one wrapped angle by every reader (states files, problem files).
 dmg_add_test(io/test_angle_wrap)
+dmg_add_test(io/test_states_file)  # states files: the number-list parser's messages
 # Hostile inputs (tests/data/hostile): clear errors, never a crash, hang or wrong answer.
 dmg_add_test(io/test_hostile_inputs CLI)
 # COLLADA scene graphs: <instance_node> cycles, references to nothing, exponential fan-outs.
