@@ -104,3 +104,10 @@ target_compile_definitions(bench_live_checker PRIVATE DMG_SOURCE_DIR="${PROJECT_
 target_link_libraries(bench_live_checker PRIVATE dmg::ompl Threads::Threads)
 add_test(NAME bench_live_checker_smoke COMMAND bench_live_checker --quick)
 set_tests_properties(bench_live_checker_smoke PROPERTIES LABELS bench TIMEOUT 300)
+
+# First touch of a large buffer in 4 KiB pages against LargeBufferAllocator's huge pages.
+add_executable(bench_first_touch bench_first_touch.cpp)
+target_compile_options(bench_first_touch PRIVATE ${DMG_WARNINGS})
+target_link_libraries(bench_first_touch PRIVATE dmg::dmg)
+add_test(NAME bench_first_touch_smoke COMMAND bench_first_touch --quick)
+set_tests_properties(bench_first_touch_smoke PROPERTIES LABELS bench TIMEOUT 120)
