@@ -14,14 +14,16 @@ constexpr int kBarWidth = 30;
 constexpr auto kRedrawInterval = std::chrono::milliseconds(100);
 }  // namespace
 
-Progress::Progress(std::string label, std::size_t total, bool enabled)
-    : Progress(std::move(label), total, enabled, [] { return std::chrono::steady_clock::now(); }) {}
+Progress::Progress(std::string label, std::size_t total, bool enabled, ProgressOutput output)
+    : Progress(std::move(label), total, enabled, [] { return std::chrono::steady_clock::now(); },
+               output) {}
 
-Progress::Progress(std::string label, std::size_t total, bool enabled, Clock clock)
+Progress::Progress(std::string label, std::size_t total, bool enabled, Clock clock,
+                   ProgressOutput output)
     : label_(std::move(label)),
       total_(total),
       clock_(std::move(clock)),
-      active_(enabled && isatty(STDERR_FILENO)),
+      active_(enabled && (output == ProgressOutput::Always || isatty(STDERR_FILENO))),
       start_(clock_()),
       lastDraw_(start_) {
   if (active_) draw(0);  // show at once that work has started

@@ -632,7 +632,8 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
 
   const GridSpec& g = plan.grid;
   std::mutex packMutex;
-  Progress progress("C-space " + std::string(toString(options.method)), g.orientations, options.progress);
+  Progress progress("C-space " + std::string(toString(options.method)), g.orientations, options.progress,
+                    options.progressAlways ? ProgressOutput::Always : ProgressOutput::Terminal);
   detail::parallelFor(
       g.orientations,
       [&](long begin, long end) {

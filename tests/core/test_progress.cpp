@@ -118,6 +118,22 @@ GTEST_TEST(Progress, PrintsNothingWhenStderrIsNotATerminal) {
   EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
 }
 
+GTEST_TEST(Progress, AlwaysDrawsWhenStderrIsNotATerminal) {
+  testing::internal::CaptureStderr();
+  {
+    Progress progress("piped", 2, true, dmg::ProgressOutput::Always);
+    EXPECT_TRUE(progress.active());
+    progress.advance(2);
+  }
+  const std::string out = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(out.rfind("\rpiped [", 0), 0u) << out;
+  EXPECT_NE(out.find("] 100%  "), std::string::npos) << out;
+  // Disabled wins over Always.
+  testing::internal::CaptureStderr();
+  { Progress("off", 2, false, dmg::ProgressOutput::Always).advance(2); }
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+}
+
 GTEST_TEST(Progress, ConcurrentAdvanceCountsEveryUnit) {
   Progress progress("work", 80000);
   advanceFromThreads(progress, 8, 10000);

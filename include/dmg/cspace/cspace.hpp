@@ -113,6 +113,7 @@ struct CspaceOptions {
   std::size_t memoryLimit = 0;  ///< bytes the build may use; 0 = 80% of MemAvailable
   unsigned threads = 0;       ///< 0 = all hardware threads
   bool progress = true;       ///< progress bar on a TTY (stderr)
+  bool progressAlways = false;  ///< with progress: draw it even when stderr is no terminal
 };
 
 /// What a build will allocate, predicted before allocating anything.
