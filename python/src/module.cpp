@@ -6,4 +6,5 @@ PYBIND11_MODULE(dmg, m) {
   dmg::python::bindScenes(m);
   dmg::python::bindGrids(m);
   dmg::python::bindChecks(m);
+  dmg::python::bindLive(m);
 }
