@@ -98,6 +98,7 @@ dmg_add_test(scene/test_shapes)
 # cspace
 dmg_add_test(cspace/test_cspace)
 dmg_add_test(cspace/test_cspace_file)
+dmg_add_test(cspace/test_nearest_orientation)  # θ → slice: lookups and dmg render agree
 dmg_add_test(io/test_cspace_export)
 # builds of a few hundred MB in forked children: the estimate against the measured peak
 dmg_add_test(cspace/test_cspace_memory)

@@ -7,6 +7,7 @@
 
 #include "cspace/detail/cspace_storage.hpp"
 #include "core/detail/parallel.hpp"
+#include "dmg/core/nearest_orientation.hpp"
 
 namespace dmg {
 
@@ -183,12 +184,7 @@ CellClass OverlapGrid::nearestSample(double x, double y, double theta, int& ix, 
   if (!(fx >= 0 && fy >= 0 && fx <= g.nx && fy <= g.ny) || !std::isfinite(theta)) return CellClass::OutOfBounds;
   ix = std::min(g.nx - 1, static_cast<int>(fx));
   iy = std::min(g.ny - 1, static_cast<int>(fy));
-  // θ in orientation steps, reduced mod N by floor (cheaper than fmod; exact enough while the
-  // steps stay below 2^52, beyond which fmod is used).
-  const double n = g.orientations;
-  double t = theta * (n / kTwoPi) + 0.5;
-  t = std::abs(t) < 4.5e15 ? t - n * std::floor(t / n) : std::fmod(std::fmod(t, n) + n, n);
-  j = std::min(g.orientations - 1, static_cast<int>(t));
+  j = nearestOrientation(g, theta);  // the one rule, shared with dmg render's nearestSlice
   return classAt(ix, iy, j);
 }
 

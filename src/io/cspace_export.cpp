@@ -6,17 +6,14 @@
 #include <cstdint>
 #include <sstream>
 
+#include "dmg/core/nearest_orientation.hpp"
 #include "dmg/geometry/geometry.hpp"
 #include "dmg/io/states_file.hpp"
 #include "io/detail/legend.hpp"
 
 namespace dmg {
 
-int nearestSlice(const GridSpec& g, double theta) {
-  double t = std::fmod(theta / kTwoPi * g.orientations, g.orientations);
-  if (t < 0) t += g.orientations;
-  return g.wrapOrientation(static_cast<long long>(std::floor(t + 0.5)));  // t just below N is slice 0
-}
+int nearestSlice(const GridSpec& g, double theta) { return nearestOrientation(g, theta); }
 
 namespace {
 

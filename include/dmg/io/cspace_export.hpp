@@ -12,7 +12,8 @@
 
 namespace dmg {
 
-/// The orientation slice nearest to theta (radians, any value: wrapped onto the grid's N).
+/// The orientation slice nearest to theta (radians, any value: wrapped onto the grid's N): the
+/// rule of OverlapGrid::nearestSample, dmg/core/nearest_orientation.hpp.
 int nearestSlice(const GridSpec& grid, double theta);
 
 /// Slice `j` as a picture, `zoom` pixels per cell, y up: the C-obstacle's grey levels (c = 0
