@@ -9,7 +9,7 @@
 
 namespace dmg {
 
-void drawPlan(const Problem& p, const std::vector<Pose2>& dense, const std::string& pngPath, int maxPixels) {
+RgbImage planPicture(const Problem& p, const std::vector<Pose2>& dense, int maxPixels) {
   WorldCanvas canvas(p.bounds, maxPixels);
   canvas.drawObstacles(p.world.obstacles);
   // Robots spaced about one robot radius apart along the path, so the motion reads clearly.
@@ -27,7 +27,12 @@ void drawPlan(const Problem& p, const std::vector<Pose2>& dense, const std::stri
   canvas.drawPolyline(line, {220, 30, 30}, 2);
   canvas.drawRobot(p.robot.shape, p.start, {30, 170, 60}, 0.9);
   canvas.drawRobot(p.robot.shape, p.goal, {220, 30, 30}, 0.9);
-  writePng(pngPath, canvas.image());
+  return canvas.image();
+}
+
+void drawPlan(const Problem& p, const std::vector<Pose2>& dense, const std::string& pngPath,
+              int maxPixels) {
+  writePng(pngPath, planPicture(p, dense, maxPixels));
 }
 
 void drawArmMotion(const ArmBody& body, const World& world, const std::vector<ArmLink>& start,

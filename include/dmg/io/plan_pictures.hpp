@@ -8,12 +8,17 @@
 #include <vector>
 
 #include "dmg/arm/arm_body.hpp"
+#include "dmg/io/png_image.hpp"
 #include "dmg/scene/problem.hpp"
 
 namespace dmg {
 
-/// A PNG of the problem's world, the path `dense` (red; PlanOutcome::dense) and the robot
-/// drawn along it about one robot radius apart, start green, goal red.
+/// The picture of the problem's world, the path `dense` (red; PlanOutcome::dense) and the robot
+/// drawn along it about one robot radius apart, start green, goal red: the problem's bounds,
+/// `maxPixels` along the longer side. In memory, for callers that show it themselves (the
+/// Python module's PlanResult.picture()).
+RgbImage planPicture(const Problem& problem, const std::vector<Pose2>& dense, int maxPixels = 900);
+/// planPicture() written as a PNG.
 void drawPlan(const Problem& problem, const std::vector<Pose2>& dense, const std::string& pngPath,
               int maxPixels = 900);
 

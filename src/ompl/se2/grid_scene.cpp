@@ -71,7 +71,8 @@ bool GridScene::check(double x, double y, double theta, AnswerSource* source) co
 }
 
 double GridScene::clearance(double x, double y, double theta) const {
-  if (!std::isfinite(theta)) return 0.0;
+  // 0 when invalid (the header): a non-finite pose is, and its placement decides nothing.
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(theta)) return 0.0;
   if (options_.band == BandCheck::Fcl) return fcl_->clearance(x, y, theta);
   return planar_.clearance(x, y, theta, options_.clearanceReach);
 }

@@ -119,11 +119,18 @@ PlanningContext makePlanningContext(Problem problem, const PlanningOptions& opti
   const ob::SpaceInformationPtr si = c.setup->getSpaceInformation();
   const GridSpec spec = cspaceGrid(p.bounds, options.grid);
   if (options.checker == CheckerKind::Grid) {
-    c.gridPath = options.gridCache.empty() ? defaultGridCache(p.source, spec) : options.gridCache;
-    const auto start = std::chrono::steady_clock::now();
-    c.grid = loadOrBuildGrid(c.gridPath, p.world, p.robot, p.bounds, options.grid, &c.gridRebuilt, &c.gridReason,
-                             options.gridCache.empty() ? StaleGrid::Rebuild : options.staleGrid);
-    c.gridSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (options.prebuiltGrid) {
+      c.grid = options.prebuiltGrid;
+      c.gridReason = "given in memory";
+    } else {
+      c.gridPath = options.gridCache.empty() ? defaultGridCache(p.source, spec) : options.gridCache;
+      const auto start = std::chrono::steady_clock::now();
+      c.grid = loadOrBuildGrid(c.gridPath, p.world, p.robot, p.bounds, options.grid, &c.gridRebuilt,
+                               &c.gridReason,
+                               options.gridCache.empty() ? StaleGrid::Rebuild : options.staleGrid);
+      c.gridSeconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
     c.gridChecker = std::make_shared<GridValidityChecker>(si, c.grid, p.world, p.robot, options.checkerOptions);
     c.setup->setStateValidityChecker(c.gridChecker);
     // Every placement along a motion is proven free (motion_validation.hpp), at any cell.

@@ -48,6 +48,10 @@ struct PlanningOptions {
   /// the caller named it after the inputs as defaultGridCache does. The default cache beside
   /// the problem is always Rebuild.
   StaleGrid staleGrid = StaleGrid::Refuse;
+  /// A grid already in memory (the Python module's plan(grid=Grid)): used as it is, instead of
+  /// gridCache and `grid`'s cell and N. It must have been built for the problem's world and
+  /// robot (the checker refuses it otherwise); a pose outside its box is invalid.
+  std::shared_ptr<const OverlapGrid> prebuiltGrid;
 };
 
 /// The OMPL planners `--planner` accepts (lower case): rrtconnect, rrt, rrtstar, prm,
@@ -69,7 +73,7 @@ struct PlanningContext {
   double gridSeconds = 0;     ///< load or build time
   bool gridRebuilt = false;
   std::string gridReason;     ///< why it was (re)built, or "cached"
-  std::string gridPath;
+  std::string gridPath;       ///< "" with options.prebuiltGrid
 
   /// Answers from the grid and from an exact check so far (the FCL-only checker's are all
   /// exact).
