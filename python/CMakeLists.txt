@@ -44,6 +44,7 @@ set(DMG_PYTHON_BUILT ON PARENT_SCOPE)
 
 pybind11_add_module(dmg_python MODULE
   src/module.cpp src/scene_bindings.cpp src/grid_bindings.cpp src/check_bindings.cpp)
+target_sources(dmg_python PRIVATE src/plan_bindings.cpp)
 target_sources(dmg_python PRIVATE src/live_bindings.cpp)
 set_target_properties(dmg_python PROPERTIES OUTPUT_NAME dmg
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)

@@ -17,6 +17,7 @@ namespace py = pybind11;
 void bindScenes(py::module_& m);
 void bindGrids(py::module_& m);
 void bindChecks(py::module_& m);
+void bindPlanning(py::module_& m);
 void bindLive(py::module_& m);
 
 /// Calls f() for a function that reads `path` and maps its errors, keeping the library's

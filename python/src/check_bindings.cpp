@@ -6,8 +6,16 @@
 // releases the GIL and splits the batch over the hardware threads (the library's parallelFor)
 // when it is big enough to pay for them; the scene is immutable, so several Python threads may
 // call it at once. A pose with a NaN or infinite coordinate is invalid (the scene's rule).
+//
+// clearance(states) takes the same arrays and gives GridScene::clearance per state (the
+// distance to the obstacles, 0 in collision, capped at the scene's clearanceReach), or the
+// planar checker's distance up to a reach the caller names.
+#include <pybind11/stl.h>
+
 #include <algorithm>
+#include <cmath>
 #include <memory>
+#include <optional>
 
 #include "bindings.hpp"
 #include "core/detail/parallel.hpp"
@@ -20,6 +28,9 @@ namespace {
 /// States per thread below which one more thread costs more than it saves (starting a
 /// std::thread costs ~20-50 µs, ~1000 grid lookups; a chunk of this size takes ~1 ms).
 constexpr long kStatesPerThread = 16384;
+/// The same for clearance(), an exact local search of ~1-10 µs per state (measured by
+/// python/bench/bench_clearance.py): a chunk of this size takes ~1 ms or more.
+constexpr long kClearancesPerThread = 512;
 
 struct Checker {
   std::shared_ptr<const GridScene> scene;
@@ -37,6 +48,14 @@ const double* statesOf(const py::array& states, long& n) {
   return static_cast<const double*>(states.data());
 }
 
+/// The threads a batch of n gets: one per `perThread` states, at most `threads` (0 = all).
+unsigned threadsFor(long n, long perThread, unsigned threads) {
+  // hardware_concurrency() reads /sys on every call (~5 µs): asked once.
+  static const unsigned hardware = detail::workerCount();
+  const unsigned useful = static_cast<unsigned>(std::max(1L, n / perThread));
+  return std::min(useful, threads ? threads : hardware);
+}
+
 py::object check(const Checker& c, const py::array& states, bool returnSource, unsigned threads) {
   long n = 0;
   const double* s = statesOf(states, n);
@@ -47,11 +66,6 @@ py::object check(const Checker& c, const py::array& states, bool returnSource, u
   const GridScene& scene = *c.scene;
   {
     py::gil_scoped_release release;  // `states` stays referenced by the caller's frame
-    // hardware_concurrency() reads /sys on every call (~5 µs): asked once, and never for a
-    // batch too small to split.
-    static const unsigned hardware = detail::workerCount();
-    const unsigned useful = static_cast<unsigned>(std::max(1L, n / kStatesPerThread));
-    const unsigned cap = threads ? threads : hardware;
     detail::parallelFor(
         n,
         [&](long begin, long end) {
@@ -62,40 +76,111 @@ py::object check(const Checker& c, const py::array& states, bool returnSource, u
               src[i] = a == AnswerSource::Grid ? 0 : 1;
             }
           } else {
-            for (long i = begin; i < end; ++i) v[i] = scene.check(s[3 * i], s[3 * i + 1], s[3 * i + 2]);
+            for (long i = begin; i < end; ++i)
+              v[i] = scene.check(s[3 * i], s[3 * i + 1], s[3 * i + 2]);
           }
         },
-        std::min(useful, cap));
+        threadsFor(n, kStatesPerThread, threads));
   }
   if (returnSource) return py::make_tuple(valid, source);
   return std::move(valid);
 }
 
+// reach None: GridScene::clearance (capped at the scene's clearanceReach); a number: the
+// planar checker's clearance searched up to it (+inf: exact at any distance). A pose with a
+// non-finite coordinate gets 0, as an invalid one does (GridScene::clearance's rule, which
+// the planar checker does not have: its placement of a NaN pose decides nothing).
+py::array_t<double> clearance(const Checker& c, const py::array& states,
+                              std::optional<double> reach, unsigned threads) {
+  if (reach && !(*reach > 0))
+    throw py::value_error(
+        "reach: expected a distance > 0 in metres (or math.inf, or None for the "
+        "checker's clearance_reach), got " +
+        std::to_string(*reach));
+  long n = 0;
+  const double* s = statesOf(states, n);
+  py::array_t<double> out(n);
+  double* d = out.mutable_data();
+  const GridScene& scene = *c.scene;
+  const PlanarCollisionChecker& planar = scene.planarChecker();
+  const double r = reach.value_or(0);
+  {
+    py::gil_scoped_release release;  // `states` stays referenced by the caller's frame
+    detail::parallelFor(
+        n,
+        [&](long begin, long end) {
+          for (long i = begin; i < end; ++i) {
+            const double x = s[3 * i], y = s[3 * i + 1], theta = s[3 * i + 2];
+            if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(theta))
+              d[i] = 0.0;
+            else
+              d[i] = reach ? planar.clearance(x, y, theta, r) : scene.clearance(x, y, theta);
+          }
+        },
+        threadsFor(n, kClearancesPerThread, threads));
+  }
+  return out;
+}
+
 }  // namespace
 
 void bindChecks(py::module_& m) {
-  py::class_<Checker>(m, "Checker",
-                      "Validity of poses: the grid's answer, or the exact check in its band. Immutable; "
-                      "safe to call from several threads")
+  py::class_<Checker>(
+      m, "Checker",
+      "Validity of poses: the grid's answer, or the exact check in its band. Immutable; "
+      "safe to call from several threads")
       .def(py::init([](std::shared_ptr<OverlapGrid> grid, const World& world, const Robot& robot) {
              py::gil_scoped_release release;  // the exact check's index is built here
              return Checker{std::make_shared<const GridScene>(std::move(grid), world, robot)};
            }),
            py::arg("grid"), py::arg("world"), py::arg("robot"),
            "grid must have been built for world and robot (ValueError otherwise)")
-      .def("check", &check, py::arg("states"), py::arg("return_source") = false, py::arg("threads") = 0u,
-           "valid = check(states): an (n, 3) C-contiguous float64 array of (x, y, theta) -> bool (n,). "
-           "With return_source=True, (valid, source) with source uint8 (n,): 0 grid, 1 exact check. "
-           "threads 0 = as many as the batch pays for, up to all")
-      .def("check_one",
-           [](const Checker& c, double x, double y, double theta) {
-             AnswerSource a = AnswerSource::Grid;
-             const bool ok = c.scene->check(x, y, theta, &a);
-             return py::make_tuple(ok, a == AnswerSource::Grid ? 0 : 1);
-           },
-           py::arg("x"), py::arg("y"), py::arg("theta"),
-           "(valid, source) for one pose: GridScene::check called directly")
-      .def_property_readonly("grid", [](const Checker& c) { return std::const_pointer_cast<OverlapGrid>(c.scene->sharedGrid()); });
+      .def(
+          "check", &check, py::arg("states"), py::arg("return_source") = false,
+          py::arg("threads") = 0u,
+          "valid = check(states): an (n, 3) C-contiguous float64 array of (x, y, theta) -> bool "
+          "(n,). "
+          "With return_source=True, (valid, source) with source uint8 (n,): 0 grid, 1 exact check. "
+          "threads 0 = as many as the batch pays for, up to all")
+      .def(
+          "check_one",
+          [](const Checker& c, double x, double y, double theta) {
+            AnswerSource a = AnswerSource::Grid;
+            const bool ok = c.scene->check(x, y, theta, &a);
+            return py::make_tuple(ok, a == AnswerSource::Grid ? 0 : 1);
+          },
+          py::arg("x"), py::arg("y"), py::arg("theta"),
+          "(valid, source) for one pose: GridScene::check called directly")
+      .def(
+          "clearance", &clearance, py::arg("states"), py::arg("reach") = py::none(),
+          py::arg("threads") = 0u,
+          "d = clearance(states, reach=None): an (n, 3) C-contiguous float64 array of (x, y, "
+          "theta) "
+          "-> float64 (n,), the Euclidean distance in metres between the robot placed at each pose "
+          "and the obstacles (unsigned, >= 0): 0 when they touch or overlap (collision), exact up "
+          "to `reach` and `reach` itself beyond it (a lower bound), +inf with no obstacles. "
+          "reach=None: the checker's clearance_reach (GridScene::clearance); math.inf: exact at "
+          "any distance. It is the geometry's distance, not the grid's: a pose outside the grid's "
+          "box gets its distance although check() calls it invalid. A NaN or infinite coordinate "
+          "gives 0. States as for check(); the GIL is released and the batch split over the "
+          "threads (threads 0 = as many as the batch pays for)")
+      .def(
+          "clearance_one",
+          [](const Checker& c, double x, double y, double theta, std::optional<double> reach) {
+            if (reach && !(std::isfinite(x) && std::isfinite(y) && std::isfinite(theta)))
+              return 0.0;
+            return reach ? c.scene->planarChecker().clearance(x, y, theta, *reach)
+                         : c.scene->clearance(x, y, theta);
+          },
+          py::arg("x"), py::arg("y"), py::arg("theta"), py::arg("reach") = py::none(),
+          "clearance of one pose: GridScene::clearance (or the planar checker's, up to reach) "
+          "called directly; 0 for a non-finite pose as in clearance()")
+      .def_property_readonly(
+          "clearance_reach", [](const Checker& c) { return c.scene->options().clearanceReach; },
+          "clearance()'s default reach, metres: twice the robot's radius")
+      .def_property_readonly("grid", [](const Checker& c) {
+        return std::const_pointer_cast<OverlapGrid>(c.scene->sharedGrid());
+      });
 }
 
 }  // namespace dmg::python

@@ -6,5 +6,6 @@ PYBIND11_MODULE(dmg, m) {
   dmg::python::bindScenes(m);
   dmg::python::bindGrids(m);
   dmg::python::bindChecks(m);
+  dmg::python::bindPlanning(m);
   dmg::python::bindLive(m);
 }

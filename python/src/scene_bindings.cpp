@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 
 #include "bindings.hpp"
 #include "dmg/geometry/geometry.hpp"
@@ -56,6 +57,65 @@ Robot robotFromArray(const py::array& points, const std::string& name) {
   Ring ring(static_cast<std::size_t>(points.shape(0)));
   for (std::size_t i = 0; i < ring.size(); ++i) ring[i] = {p[2 * i], p[2 * i + 1]};
   return robotFromPoints(ring, name);
+}
+
+/// One ring of world_from_polygons: a float64 (k, 2) C-contiguous array, as robot_from_points
+/// takes (`where` names it in messages: "polygons[2][1]").
+Ring ringFromArray(const py::handle& item, const std::string& where) {
+  if (!py::isinstance<py::array>(item))
+    throw py::value_error("world_from_polygons: " + where +
+                          ": expected a float64 array of shape (k, 2), got " +
+                          py::str(py::type::of(item)).cast<std::string>());
+  const py::array a = py::reinterpret_borrow<py::array>(item);
+  if (!a.dtype().is(py::dtype::of<double>()))
+    throw py::value_error("world_from_polygons: " + where +
+                          ": expected a float64 array, got dtype " +
+                          py::str(a.dtype()).cast<std::string>());
+  if (a.ndim() != 2 || a.shape(1) != 2)
+    throw py::value_error("world_from_polygons: " + where +
+                          ": expected an (k, 2) array of points, got shape " + shapeText(a));
+  requireContiguous(a, ("world_from_polygons: " + where).c_str());
+  const double* p = static_cast<const double*>(a.data());
+  Ring ring(static_cast<std::size_t>(a.shape(0)));
+  for (std::size_t i = 0; i < ring.size(); ++i) ring[i] = {p[2 * i], p[2 * i + 1]};
+  return ring;
+}
+
+// polygons: a list whose items are an outer ring (an array), or a list/tuple [outer, hole, ...]
+// of arrays, as the polygon YAML's `outer:` and `holes:` (dmg/scene/shapes.hpp).
+World worldFromArrays(const py::sequence& polygons,
+                      const std::optional<std::array<double, 4>>& bounds) {
+  if (py::isinstance<py::array>(polygons))
+    throw py::value_error(
+        "world_from_polygons: polygons: expected a list of polygons (arrays, or lists "
+        "[outer, hole, ...] of arrays), got an array (wrap one polygon in a list)");
+  PolygonSet set;
+  for (std::size_t i = 0; i < polygons.size(); ++i) {
+    const py::object item = polygons[i];
+    const std::string where = "polygons[" + std::to_string(i) + "]";
+    Polygon poly;
+    if (py::isinstance<py::array>(item)) {
+      poly.outer = ringFromArray(item, where);
+    } else if (py::isinstance<py::list>(item) || py::isinstance<py::tuple>(item)) {
+      const py::sequence rings = py::reinterpret_borrow<py::sequence>(item);
+      if (rings.size() == 0)
+        throw py::value_error("world_from_polygons: " + where +
+                              ": expected [outer, hole, ...], got an empty list");
+      poly.outer = ringFromArray(rings[0], where + "[0]");
+      for (std::size_t k = 1; k < rings.size(); ++k)
+        poly.holes.push_back(ringFromArray(rings[k], where + "[" + std::to_string(k) + "]"));
+    } else {
+      throw py::value_error("world_from_polygons: " + where +
+                            ": expected a (k, 2) float64 array or a list "
+                            "[outer, hole, ...] of them, got " +
+                            py::str(py::type::of(item)).cast<std::string>());
+    }
+    set.push_back(std::move(poly));
+  }
+  std::optional<Box2> box;
+  if (bounds) box = Box2{(*bounds)[0], (*bounds)[1], (*bounds)[2], (*bounds)[3]};
+  py::gil_scoped_release release;  // the union of many polygons takes a while
+  return worldFromPolygons(set, box);
 }
 
 }  // namespace
@@ -111,6 +171,13 @@ void bindScenes(py::module_& m) {
         "A world from a 2-D int8 (-1 unknown) or uint8 (255 unknown) array of 0..100 occupancy "
         "values, nav_msgs/OccupancyGrid's meaning: ROW 0 AT THE ORIGIN (flip an image first), "
         "origin = (x, y, yaw) of cell (0, 0)'s outer corner");
+  m.def("world_from_polygons", &worldFromArrays, py::arg("polygons"),
+        py::arg("bounds") = py::none(),
+        "A world from polygons in world coordinates: a list whose items are (k, 2) float64 arrays "
+        "(outer rings) or lists [outer, hole, ...] of them, in any orientation; overlaps are "
+        "united and a self-crossing ring is the union of its lobes (worldFromPolygons, as the "
+        "polygon world .yaml). bounds = (min_x, min_y, max_x, max_y) is the extent (default: the "
+        "obstacles' bounding box). Bad input raises ValueError with the library's message");
   m.def("robot_from_points", &robotFromArray, py::arg("points"), py::arg("name") = "",
         "A polygon robot from its (n, 2) float64 outline in the body frame");
 }
