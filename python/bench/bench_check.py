@@ -76,7 +76,8 @@ def main():
     calls = args.calls
     singles = {
         "Checker.check(one state)": lambda: [checker.check(one) for _ in range(calls)],
-        "Checker.check_one(x, y, theta)": lambda: [checker.check_one(x, y, th) for _ in range(calls)],
+        "Checker.check_one(x, y, theta)":
+            lambda: [checker.check_one(x, y, th) for _ in range(calls)],
         "LiveGrid.check(one state)": lambda: [live.check(one) for _ in range(calls)],
     }
     times = {(k, m): [] for k in sets for m in measures}
@@ -98,7 +99,8 @@ def main():
         cpp = med[(k, "C++ loop")]
         for m in measures:
             sec = med[(k, m)]
-            print(f"| {k} ({len(s)}) | {m} | {sec:.5f} | {len(s) / sec / 1e6:.1f} | {sec / cpp:.3f} |")
+            print(f"| {k} ({len(s)}) | {m} | {sec:.5f} | {len(s) / sec / 1e6:.1f} "
+                  f"| {sec / cpp:.3f} |")
     # The ratio of each round's pair too: its spread says how much the load moved.
     for k in sets:
         ratios = [py / cpp for py, cpp in zip(times[(k, "Checker.check")], times[(k, "C++ loop")])]

@@ -123,7 +123,8 @@ GridPtr build(const World& world, const Robot& robot, const BuildArgs& a) {
   o.margin = finiteIn("margin", a.margin, 0, 1e6, "a band margin in metres (0: the worst case)");
   const double gib = finiteIn("memory_limit", a.memoryLimit, 0, 1e6, "GiB (0: 80% of available)");
   // A positive limit below one byte is one byte, not 0 (which would mean "80% of available").
-  o.memoryLimit = gib == 0 ? 0 : std::max<std::size_t>(1, static_cast<std::size_t>(gib * 1073741824.0));
+  const auto bytes = static_cast<std::size_t>(gib * 1073741824.0);
+  o.memoryLimit = gib == 0 ? 0 : std::max<std::size_t>(1, bytes);
   o.storeOverlap = a.overlap;
   o.threads = a.threads;
   setProgress(o, a.progress);
@@ -178,8 +179,8 @@ void bindGrids(py::module_& m) {
          int nphi, const py::object& rim, double margin, double memoryLimit,
          py::object progress) {
         return build(world, robot,
-                     BuildArgs{bounds, cell, orientations, method, nphi, rimOf(rim), margin, memoryLimit,
-                               overlap, threads, std::move(progress)});
+                     BuildArgs{bounds, cell, orientations, method, nphi, rimOf(rim), margin,
+                               memoryLimit, overlap, threads, std::move(progress)});
       },
       py::arg("world"), py::arg("robot"), py::arg("bounds") = py::none(), py::arg("cell") = 0.0,
       py::arg("orientations") = 144, py::arg("overlap") = false, py::arg("threads") = 0u,

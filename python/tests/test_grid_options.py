@@ -66,7 +66,8 @@ def test_methods_same_classes_and_direct_is_the_reference(problem, rotate):
 
 
 def square_robot(scale=1.0):
-    return dmg.robot_from_points(scale * np.array([[-0.4, -0.3], [0.4, -0.3], [0.4, 0.3], [-0.4, 0.3]]))
+    corners = np.array([[-0.4, -0.3], [0.4, -0.3], [0.4, 0.3], [-0.4, 0.3]])
+    return dmg.robot_from_points(scale * corners)
 
 
 def test_rim_weighting_against_two_plain_grids(problem):

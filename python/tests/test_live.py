@@ -35,7 +35,8 @@ def occupancy_world(rects):
 
 def boxes(rects):
     """(x0, y0, x1, y1) in metres of each rectangle."""
-    return [(c0 * RESOLUTION, r0 * RESOLUTION, c1 * RESOLUTION, r1 * RESOLUTION) for r0, r1, c0, c1 in rects]
+    h = RESOLUTION
+    return [(c0 * h, r0 * h, c1 * h, r1 * h) for r0, r1, c0, c1 in rects]
 
 
 def reference(rects, states, bounds):
@@ -123,7 +124,8 @@ def test_answers_and_update_report(worlds, grid):
     # The updated grid's classes are a full rebuild's (grid_update.hpp).
     rebuilt = dmg.build_grid(worlds[1], ROBOT, cell=0.05, orientations=16)
     assert np.array_equal(live.grid().classes(), rebuilt.classes())
-    assert np.array_equal(grid.classes(), dmg.build_grid(worlds[0], ROBOT, cell=0.05, orientations=16).classes())
+    first = dmg.build_grid(worlds[0], ROBOT, cell=0.05, orientations=16)
+    assert np.array_equal(grid.classes(), first.classes())  # the old grid stays whole
     assert live.grid().spec.nx == grid.spec.nx
 
 
