@@ -46,6 +46,7 @@ pybind11_add_module(dmg_python MODULE
   src/module.cpp src/scene_bindings.cpp src/grid_bindings.cpp src/check_bindings.cpp)
 target_sources(dmg_python PRIVATE src/plan_bindings.cpp)
 target_sources(dmg_python PRIVATE src/live_bindings.cpp)
+target_sources(dmg_python PRIVATE src/arm_bindings.cpp)
 set_target_properties(dmg_python PROPERTIES OUTPUT_NAME dmg
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
 target_compile_options(dmg_python PRIVATE ${DMG_WARNINGS})

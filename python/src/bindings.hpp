@@ -19,6 +19,7 @@ void bindGrids(py::module_& m);
 void bindChecks(py::module_& m);
 void bindPlanning(py::module_& m);
 void bindLive(py::module_& m);
+void bindArms(py::module_& m);
 
 /// Calls f() for a function that reads `path` and maps its errors, keeping the library's
 /// message (which names the file and what was wrong):

@@ -8,4 +8,5 @@ PYBIND11_MODULE(dmg, m) {
   dmg::python::bindChecks(m);
   dmg::python::bindPlanning(m);
   dmg::python::bindLive(m);
+  dmg::python::bindArms(m);
 }
