@@ -107,17 +107,15 @@ std::shared_ptr<const OverlapGrid> loadOrBuildGrid(const std::string& path, cons
     // (the problem file itself, a states CSV, a device) is the user's, and an error.
     if (!std::filesystem::is_regular_file(path))
       throw std::runtime_error("grid cache '" + path + "': not a regular file; choose another grid path");
-    std::string head(16, '\0');
+    // One way of recognising a grid file, the output rule's (core/detail/output_file.hpp,
+    // holdsKind, behind checkCachePath too): its magic, or a prefix of it (a grid cut short).
+    std::string head(64, '\0');
     std::ifstream probe(path, std::ios::binary);
-    probe.read(&head[0], 16);
+    probe.read(&head[0], static_cast<std::streamsize>(head.size()));
     head.resize(static_cast<std::size_t>(std::max<std::streamsize>(probe.gcount(), 0)));
-    const std::string magic("DMGCSPACE\0\0\0\0\0\0\0", 16);  // a prefix: a grid cut short
-    if (!head.empty() && magic.compare(0, head.size(), head) != 0) {
-      std::string shown;
-      for (char ch : head.substr(0, head.find_first_of("\r\n"))) shown += ch >= 32 && ch < 127 ? ch : '?';
-      throw std::runtime_error("grid cache '" + path + "': not a dmg grid file (it begins '" + shown +
-                               "'); refusing to replace it: choose another grid path");
-    }
+    if (!detail::holdsKind(detail::OutputKind::Grid, head))
+      throw std::runtime_error("grid cache '" + path + "': not a dmg grid file (it holds " +
+                               detail::describeFile(path) + "); refusing to replace it: choose another grid path");
     std::optional<OverlapGrid> cached;
     try {
       cached.emplace(loadOverlapGrid(path));  // checksums and version; the inputs are compared below

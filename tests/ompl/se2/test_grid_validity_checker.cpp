@@ -261,6 +261,37 @@ TEST(GridValidityChecker, ACorruptedCacheIsRebuiltNotTrusted) {
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()), garbage);
 }
 
+// The cache recognises a grid file as the output rule does (detail::holdsKind): a file of
+// another kind is refused and named; an empty file or a prefix of the magic (a grid cut short
+// after a few bytes) is a grid file that cannot be read, and rebuilt.
+TEST(GridValidityChecker, TheCacheRecognisesAGridFileAsTheOutputRuleDoes) {
+  const std::string dir = dmg::test::testDir("dmg_gvc_");
+  const std::string path = dir + "grid.dmgc";
+  const std::string png("\x89PNG\r\n\x1a\n and the rest of an image", 32);
+  for (const std::string& head : {std::string(), std::string("DMGCS"), std::string("DMGCSPACE\0\0", 11), png,
+                                  std::string("DMGTAILS\0\0\0\0\0\0\0\0", 16)}) {
+    SCOPED_TRACE(::testing::PrintToString(head));
+    dmg::test::writeFile(dir, "grid.dmgc", head);
+    const bool grid = dmg::detail::holdsKind(dmg::detail::OutputKind::Grid, head);
+    bool rebuilt = false;
+    std::string reason;
+    try {
+      dmg::loadOrBuildGrid(path, worldA(), robotL(), kBounds, smallOptions(), &rebuilt, &reason);
+      EXPECT_TRUE(grid) << "a file of another kind was rebuilt over";
+      EXPECT_TRUE(rebuilt);
+      dmg::loadOrBuildGrid(path, worldA(), robotL(), kBounds, smallOptions(), &rebuilt, &reason);
+      EXPECT_FALSE(rebuilt) << reason;  // the rebuilt grid was saved
+    } catch (const std::runtime_error& e) {
+      EXPECT_FALSE(grid) << e.what();
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("not a dmg grid file"), std::string::npos) << msg;
+      EXPECT_NE(msg.find(dmg::detail::describeFile(path)), std::string::npos) << msg;
+    }
+  }
+  EXPECT_FALSE(dmg::detail::holdsKind(dmg::detail::OutputKind::Grid, png));  // both kinds were tried
+  EXPECT_TRUE(dmg::detail::holdsKind(dmg::detail::OutputKind::Grid, "DMGCS"));
+}
+
 // ---- answers, bounds, counters, clearance -----------------------------------------------------
 
 TEST(GridValidityChecker, StatesOutsideTheBoundsAreInvalid) {
