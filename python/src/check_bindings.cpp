@@ -13,9 +13,11 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "bindings.hpp"
 #include "core/detail/parallel.hpp"
@@ -28,9 +30,9 @@ namespace {
 /// States per thread below which one more thread costs more than it saves (starting a
 /// std::thread costs ~20-50 µs, ~1000 grid lookups; a chunk of this size takes ~1 ms).
 constexpr long kStatesPerThread = 16384;
-/// The same for clearance(), an exact local search of ~1-10 µs per state (measured by
-/// python/bench/bench_clearance.py): a chunk of this size takes ~1 ms or more.
-constexpr long kClearancesPerThread = 512;
+/// The same for clearance(), an exact local search of 0.3-1.1 µs per state on the bundled
+/// mazes (python/bench/bench_clearance.py): a chunk of this size takes 0.6-2 ms.
+constexpr long kClearancesPerThread = 2048;
 
 struct Checker {
   std::shared_ptr<const GridScene> scene;
@@ -122,6 +124,22 @@ py::array_t<double> clearance(const Checker& c, const py::array& states,
   return out;
 }
 
+/// Checker._clearance_loop_seconds (python/bench/bench_clearance.py, not an API): the
+/// per-state loop of clearance() on one thread over `states`, timed in C++ alone, so that the
+/// bench can tell the binding's cost from the geometry's.
+double clearanceLoopSeconds(const Checker& c, const py::array& states) {
+  long n = 0;
+  const double* s = statesOf(states, n);
+  std::vector<double> d(static_cast<std::size_t>(n));
+  py::gil_scoped_release release;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long i = 0; i < n; ++i) d[i] = c.scene->clearance(s[3 * i], s[3 * i + 1], s[3 * i + 2]);
+  const auto t1 = std::chrono::steady_clock::now();
+  volatile double sink = n ? d[n - 1] : 0.0;  // keeps the loop
+  (void)sink;
+  return std::chrono::duration<double>(t1 - t0).count();
+}
+
 }  // namespace
 
 void bindChecks(py::module_& m) {
@@ -175,6 +193,8 @@ void bindChecks(py::module_& m) {
           py::arg("x"), py::arg("y"), py::arg("theta"), py::arg("reach") = py::none(),
           "clearance of one pose: GridScene::clearance (or the planar checker's, up to reach) "
           "called directly; 0 for a non-finite pose as in clearance()")
+      .def("_clearance_loop_seconds", &clearanceLoopSeconds, py::arg("states"),
+           "benchmark hook (bench_clearance.py): the C++ loop of clearance() alone, seconds")
       .def_property_readonly(
           "clearance_reach", [](const Checker& c) { return c.scene->options().clearanceReach; },
           "clearance()'s default reach, metres: twice the robot's radius")
