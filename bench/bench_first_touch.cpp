@@ -77,8 +77,8 @@ int main(int argc, char** argv) {
   std::printf("First write of a %.0f MB buffer, median of %d alternating runs\n", mb, runs);
   std::printf("%-38s %12s %10s\n", "allocation", "first write", "/ floor");
   const double f = median(floor);
-  std::printf("%-38s %12s %10.1f\n", "4 KiB pages (MADV_NOHUGEPAGE)", fmtTime(median(small)).c_str(),
-              median(small) / f);
+  std::printf("%-38s %12s %10.1f\n", "4 KiB pages (MADV_NOHUGEPAGE)",
+              fmtTime(median(small)).c_str(), median(small) / f);
   std::printf("%-38s %12s %10.1f\n", "LargeBufferAllocator (MADV_HUGEPAGE)",
               fmtTime(median(huge)).c_str(), median(huge) / f);
   std::printf("%-38s %12s %10.1f\n", "second write (touched already)", fmtTime(f).c_str(), 1.0);

@@ -36,7 +36,8 @@ Rgb obstacleCover(const Rgb& under, double coverage) {  // blue, at most 60% opa
 constexpr Rgb kContour{220, 20, 20};
 
 detail::Colour pixelOf(const Rgb& c) {
-  return {static_cast<std::uint8_t>(c[0]), static_cast<std::uint8_t>(c[1]), static_cast<std::uint8_t>(c[2])};
+  return {static_cast<std::uint8_t>(c[0]), static_cast<std::uint8_t>(c[1]),
+          static_cast<std::uint8_t>(c[2])};
 }
 
 std::string levelText(double epsilon) {
@@ -61,9 +62,11 @@ RgbImage cspaceSliceImage(const OverlapGrid& grid, int j, double epsilon, int zo
     for (int ix = 0; ix < g.nx; ++ix) {
       const CellClass cls = grid.classAt(ix, iy, j);
       Rgb colour = c ? greyOf(value(ix, iy)) : greyOf(0);
-      if (!c && cls == CellClass::Collision) colour = {kCollisionGrey, kCollisionGrey, kCollisionGrey};
+      if (!c && cls == CellClass::Collision)
+        colour = {kCollisionGrey, kCollisionGrey, kCollisionGrey};
       if (cls == CellClass::Band) colour = bandTint(colour);
-      if (!cover.empty()) colour = obstacleCover(colour, cover[static_cast<std::size_t>(iy) * g.nx + ix]);
+      if (!cover.empty())
+        colour = obstacleCover(colour, cover[static_cast<std::size_t>(iy) * g.nx + ix]);
       bool contour = false;
       if (c && value(ix, iy) >= epsilon) {
         const int nx[4] = {ix - 1, ix + 1, ix, ix}, ny[4] = {iy, iy, iy - 1, iy + 1};
@@ -74,7 +77,8 @@ RgbImage cspaceSliceImage(const OverlapGrid& grid, int j, double epsilon, int zo
       if (contour) colour = kContour;
       const detail::Colour p = pixelOf(colour);
       for (int dy = 0; dy < zoom; ++dy)
-        for (int dx = 0; dx < zoom; ++dx) image.set(ix * zoom + dx, (g.ny - 1 - iy) * zoom + dy, p[0], p[1], p[2]);
+        for (int dx = 0; dx < zoom; ++dx)
+          image.set(ix * zoom + dx, (g.ny - 1 - iy) * zoom + dy, p[0], p[1], p[2]);
     }
   // The legend names what this picture can show: c's grey levels and the contour when c is
   // stored, the classes' colours otherwise, the band (over c = 0) and the obstacles if drawn.

@@ -26,7 +26,8 @@ void forEachState(const std::string& path, const std::function<void(double, doub
     // "states file 'P' line N: expected x,y,theta (...), got 'LINE': theta is not a finite number".
     std::vector<double> v;
     try {
-      v = parseNumberList(line, poseList("states file '" + path + "' line " + std::to_string(number)));
+      v = parseNumberList(line,
+                          poseList("states file '" + path + "' line " + std::to_string(number)));
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(e.what());  // a bad file, not a bad option
     }

@@ -55,7 +55,8 @@ TEST(NearestOrientation, LookupAndRenderAgreeWithAnIndependentFormula) {
     const OverlapGrid grid = gridWith(n);
     const GridSpec& g = grid.spec();
     ASSERT_EQ(g.orientations, n);
-    std::vector<double> thetas = {0.0, -0.0, kPi, -kPi, std::nextafter(kPi, 0.0), -std::nextafter(kPi, 0.0),
+    const double belowPi = std::nextafter(kPi, 0.0);
+    std::vector<double> thetas = {0.0,     -0.0,     kPi, -kPi, belowPi,   -belowPi,
                                   kTwoPi, -kTwoPi, 1e6, -1e6, 12345.678, -12345.678};
     const double step = kTwoPi / n;
     for (int k = -2 * n; k <= 2 * n; ++k)
@@ -99,7 +100,8 @@ TEST(NearestOrientation, HugeAndNonFiniteAngles) {
   const GridSpec& g = grid.spec();
   // Where θ·N/2π reaches 10^15 or so, its double has an error of a step or more (θ no longer
   // resolves a slice, let alone a turn): the slice is still in range and both agree.
-  for (double theta : {1e15, -1e15, 4.5e15, -4.5e15, 1e17, -1e17, 1e300, -1e300, DBL_MAX, -DBL_MAX}) {
+  for (double theta :
+       {1e15, -1e15, 4.5e15, -4.5e15, 1e17, -1e17, 1e300, -1e300, DBL_MAX, -DBL_MAX}) {
     int ix, iy, j = -1;
     ASSERT_NE(grid.nearestSample(0, 0, theta, ix, iy, j), CellClass::OutOfBounds) << theta;
     EXPECT_GE(j, 0);

@@ -127,7 +127,8 @@ TEST(CspaceExport, LegendSwatchesAreTheClassColours) {
       const CellClass c = grid.classAt(ix, iy, 1);
       ++seen[c];
       for (int d = 0; d < zoom * zoom; ++d)
-        ASSERT_EQ(at(image, ix * zoom + d % zoom, (g.ny - 1 - iy) * zoom + d / zoom), classColour.at(c))
+        ASSERT_EQ(at(image, ix * zoom + d % zoom, (g.ny - 1 - iy) * zoom + d / zoom),
+                  classColour.at(c))
             << ix << ' ' << iy;
     }
   ASSERT_EQ(seen.size(), 3u);  // the slice shows all three classes

@@ -69,8 +69,8 @@ TEST(StatesFile, MessagesNameFileLineAndField) {
 
 TEST(StatesFile, HeaderCommentsBlankLinesAndCrlf) {
   const std::string dir = test::scratchDir();
-  const std::vector<double> v =
-      readStates(test::writeFile(dir, "ok.csv", "x,y,theta\r\n# a comment\r\n\r\n1, 2 ,\t0.5\r\n-3,4e-1,1\n"));
+  const std::vector<double> v = readStates(
+      test::writeFile(dir, "ok.csv", "x,y,theta\r\n# a comment\r\n\r\n1, 2 ,\t0.5\r\n-3,4e-1,1\n"));
   EXPECT_EQ(v, (std::vector<double>{1, 2, 0.5, -3, 0.4, 1}));
   // A header is only the first line: later, "x,y,theta" is a malformed state.
   std::string path;

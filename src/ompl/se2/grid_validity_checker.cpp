@@ -115,7 +115,8 @@ std::shared_ptr<const OverlapGrid> loadOrBuildGrid(const std::string& path, cons
     head.resize(static_cast<std::size_t>(std::max<std::streamsize>(probe.gcount(), 0)));
     if (!detail::holdsKind(detail::OutputKind::Grid, head))
       throw std::runtime_error("grid cache '" + path + "': not a dmg grid file (it holds " +
-                               detail::describeFile(path) + "); refusing to replace it: choose another grid path");
+                               detail::describeFile(path) +
+                               "); refusing to replace it: choose another grid path");
     std::optional<OverlapGrid> cached;
     try {
       cached.emplace(loadOverlapGrid(path));  // checksums and version; the inputs are compared below

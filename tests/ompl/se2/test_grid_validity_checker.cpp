@@ -268,8 +268,9 @@ TEST(GridValidityChecker, TheCacheRecognisesAGridFileAsTheOutputRuleDoes) {
   const std::string dir = dmg::test::testDir("dmg_gvc_");
   const std::string path = dir + "grid.dmgc";
   const std::string png("\x89PNG\r\n\x1a\n and the rest of an image", 32);
-  for (const std::string& head : {std::string(), std::string("DMGCS"), std::string("DMGCSPACE\0\0", 11), png,
-                                  std::string("DMGTAILS\0\0\0\0\0\0\0\0", 16)}) {
+  for (const std::string& head :
+       {std::string(), std::string("DMGCS"), std::string("DMGCSPACE\0\0", 11), png,
+        std::string("DMGTAILS\0\0\0\0\0\0\0\0", 16)}) {
     SCOPED_TRACE(::testing::PrintToString(head));
     dmg::test::writeFile(dir, "grid.dmgc", head);
     const bool grid = dmg::detail::holdsKind(dmg::detail::OutputKind::Grid, head);
@@ -288,7 +289,8 @@ TEST(GridValidityChecker, TheCacheRecognisesAGridFileAsTheOutputRuleDoes) {
       EXPECT_NE(msg.find(dmg::detail::describeFile(path)), std::string::npos) << msg;
     }
   }
-  EXPECT_FALSE(dmg::detail::holdsKind(dmg::detail::OutputKind::Grid, png));  // both kinds were tried
+  // Both answers were tried above.
+  EXPECT_FALSE(dmg::detail::holdsKind(dmg::detail::OutputKind::Grid, png));
   EXPECT_TRUE(dmg::detail::holdsKind(dmg::detail::OutputKind::Grid, "DMGCS"));
 }
 
