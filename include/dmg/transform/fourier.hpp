@@ -59,7 +59,8 @@ void freeLarge(void* p) noexcept;
 
 /// Allocator for spectra (hundreds of MB): 2 MiB-aligned and advised for transparent huge
 /// pages, because first-touching such a buffer in 4 KiB pages costs seconds on these
-/// machines, many times what it costs with huge pages (docs/results.md#transform-speed).
+/// machines, 3–4× what it costs with huge pages (bench/bench_first_touch,
+/// docs/results.md#transform-speed).
 /// It sits in this public header, not in a private one, because a public type names it:
 /// PolarSpectrum::values, the spectrum forward() returns and inverse() reads, is a vector
 /// with this allocator, and a public header cannot include the private src/ headers (they
