@@ -13,6 +13,7 @@ packages=(
   libpolyclipping-dev libpugixml-dev
   # The Python module (python/) and its tests; without them CMake skips the module, saying why.
   pybind11-dev python3-dev python3-numpy python3-pytest
+  python3-matplotlib  # the tests run python/examples/density_plot.py (about 44 MB, 195 MB installed)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -94,11 +94,27 @@ PoseTolerance toleranceOf(const std::array<double, 2>& t) {
   return {t[0], t[1]};
 }
 
-long long sampleCountOf(long long n, const char* name) {
-  if (n < 1 || n > kMaxIkSamples)
-    throw py::value_error(std::string(name) + ": expected a sample count in [1, " +
-                          std::to_string(kMaxIkSamples) + "], got " + std::to_string(n));
-  return n;
+/// A Python int in [low, kMaxIkSamples]; any other int (even beyond 64 bits) is ValueError.
+long long sampleCountOf(const py::int_& n, const char* name, long long low = 1) {
+  int overflow = 0;
+  const long long v = PyLong_AsLongLongAndOverflow(n.ptr(), &overflow);
+  if (v == -1 && PyErr_Occurred()) throw py::error_already_set();
+  if (overflow || v < low || v > kMaxIkSamples)
+    throw py::value_error(std::string(name) + ": expected a sample count in [" + std::to_string(low) +
+                          ", " + std::to_string(kMaxIkSamples) + "], got " +
+                          py::repr(n).cast<std::string>());
+  return v;
+}
+
+/// A Python int in [0, 2^64).
+std::uint64_t seedOf(const py::int_& seed) {
+  const unsigned long long v = PyLong_AsUnsignedLongLong(seed.ptr());
+  if (v == static_cast<unsigned long long>(-1) && PyErr_Occurred()) {
+    PyErr_Clear();
+    throw py::value_error("seed: expected an integer in [0, 2^64), got " +
+                          py::repr(seed).cast<std::string>());
+  }
+  return v;
 }
 
 // ---- arms -----------------------------------------------------------------------------------
@@ -289,10 +305,11 @@ py::tuple samplesArrays(const std::vector<IkSample>& s, int modules) {
   return py::make_tuple(states, frames);
 }
 
-py::tuple ikSample(const PyIk& p, const std::array<double, 3>& goalIn, long long n,
-                   const std::optional<std::array<double, 2>>& tolerance, std::uint64_t seed) {
+py::tuple ikSample(const PyIk& p, const std::array<double, 3>& goalIn, const py::int_& count,
+                   const std::optional<std::array<double, 2>>& tolerance, const py::int_& seedIn) {
   const Pose2 goal = goalOf(goalIn);
-  n = sampleCountOf(n, "n");
+  const long long n = sampleCountOf(count, "n");
+  const std::uint64_t seed = seedOf(seedIn);
   const std::optional<PoseTolerance> tol =
       tolerance ? std::optional<PoseTolerance>(toleranceOf(*tolerance)) : std::nullopt;
   std::vector<IkSample> kept;
@@ -308,10 +325,11 @@ py::tuple ikSample(const PyIk& p, const std::array<double, 3>& goalIn, long long
   return samplesArrays(kept, p.arm->arm.modules());
 }
 
-py::tuple ikSearch(const PyIk& p, const std::array<double, 3>& goalIn, long long samples, int top,
-                   std::uint64_t seed) {
+py::tuple ikSearch(const PyIk& p, const std::array<double, 3>& goalIn, const py::int_& count,
+                   int top, const py::int_& seedIn) {
   const Pose2 goal = goalOf(goalIn);
-  if (samples != 0) samples = sampleCountOf(samples, "samples");  // 0: the beam search alone
+  const long long samples = sampleCountOf(count, "samples", 0);  // 0: the beam search alone
+  const std::uint64_t seed = seedOf(seedIn);
   if (top < 1 || top > 100000)  // `dmg ik --top`
     throw py::value_error("top: expected a count in [1, 100000], got " + std::to_string(top));
   IkSearch found;
@@ -423,13 +441,13 @@ void bindArms(py::module_& m) {
            "arm file, or a path (a stale or corrupt cache is rebuilt; a file of another kind is\n"
            "refused with OSError); max_samples: refuse tails' grids of more samples in all")
       .def("sample", &ikSample, py::arg("goal"), py::arg("n"), py::arg("tolerance") = py::none(),
-           py::arg("seed") = 1u,
+           py::arg("seed") = py::int_(1),
            "n density-guided samples at goal (x, y, theta), n in [1, 10^6], drawn with one\n"
            "generator seeded with seed; with tolerance (position m, orientation rad) only those\n"
            "within it, in the order drawn. Returns (states int32 (k, modules), frames float64\n"
            "(k, 3), theta in [-pi, pi))")
-      .def("search", &ikSearch, py::arg("goal"), py::arg("samples") = 100, py::arg("top") = 5,
-           py::arg("seed") = 1u,
+      .def("search", &ikSearch, py::arg("goal"), py::arg("samples") = py::int_(100), py::arg("top") = 5,
+           py::arg("seed") = py::int_(1),
            "dmg ik's answer: `samples` guided samples and the beam search best(top), ranked by\n"
            "position + orientation_weight * orientation error, duplicates dropped, the first top:\n"
            "(states (k, modules) int32, frames (k, 3) float64), best first")
