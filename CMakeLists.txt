@@ -91,8 +91,8 @@ target_sources(dmg PRIVATE
   src/arm/arm_split.cpp
   src/arm/arm_workspace.cpp
   src/arm/ik_search.cpp
-  src/arm/workspace.cpp
-  src/arm/arm_density.cpp
+  src/arm/segment_density.cpp
+  src/arm/convolved_density.cpp
   src/arm/arm_ik.cpp
   src/arm/tail_cache.cpp
   src/arm/arm_body.cpp)
@@ -165,12 +165,12 @@ target_sources(dmg_ompl PRIVATE
 # ompl/arm: discretely actuated arms: state spaces, link validity, density-guided goal
 # regions and samplers, the arm planning context, and the density lattice planner.
 target_sources(dmg_ompl PRIVATE
-  src/ompl/arm/arm_state_space.cpp
+  src/ompl/arm/lattice_state_space.cpp
   src/ompl/arm/arm_validity_checker.cpp
   src/ompl/arm/arm_motion_validator.cpp
   src/ompl/arm/arm_sampling.cpp
   src/ompl/arm/arm_planning.cpp
-  src/ompl/arm/arm_joint_space.cpp
+  src/ompl/arm/joint_angle_state_space.cpp
   src/ompl/arm/density_lattice_planner.cpp)
 # OMPL's headers are not -Wextra -Wpedantic clean: include them as system headers, here and
 # in every target that links dmg::ompl.

@@ -22,7 +22,7 @@
 
 #include "dmg/arm/arm.hpp"
 #include "dmg/arm/arm_ik.hpp"
-#include "dmg/arm/workspace.hpp"
+#include "dmg/arm/segment_density.hpp"
 #include "dmg/io/arm_file.hpp"
 #include "core/detail/parallel.hpp"
 

@@ -6,7 +6,7 @@
 //       is within tolerance and they are valid: GoalProposal::Uniform);
 // and on the revolute arm (maps/arms/revolute6.yaml, start straight up: stops 15,0,0,0,0,0; the
 // same goal), (d) RRTConnect with density goals on the lattice against RRTConnect in
-// continuous joint angles (arm_joint_space.hpp) with
+// continuous joint angles (joint_angle_state_space.hpp) with
 //   (e) density goals: lattice configurations from the density sampler, as angles,
 //   (f) uniform goals: uniformly random angles kept when within tolerance and valid.
 // In continuous joint space "steps" counts the states at the motion resolution (the link
@@ -31,7 +31,7 @@
 #include <ompl/util/Console.h>
 
 #include "dmg/io/world.hpp"
-#include "dmg/ompl/arm/arm_joint_space.hpp"
+#include "dmg/ompl/arm/joint_angle_state_space.hpp"
 #include "dmg/ompl/arm/arm_planning.hpp"
 #include "dmg/io/arm_file.hpp"
 

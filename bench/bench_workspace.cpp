@@ -31,9 +31,9 @@
 #include <vector>
 
 #include "dmg/arm/arm.hpp"
-#include "dmg/arm/arm_density.hpp"
+#include "dmg/arm/convolved_density.hpp"
 #include "dmg/transform/fourier.hpp"
-#include "dmg/arm/workspace.hpp"
+#include "dmg/arm/segment_density.hpp"
 #include "dmg/io/arm_file.hpp"
 #include "transform/detail/fft.hpp"
 #include "core/detail/parallel.hpp"

@@ -14,7 +14,7 @@
 #include "dmg/transform/fourier.hpp"
 #include "dmg/io/npy.hpp"
 #include "dmg/io/png_image.hpp"
-#include "dmg/arm/workspace.hpp"
+#include "dmg/arm/segment_density.hpp"
 #include "dmg/io/arm_file.hpp"
 
 namespace {

@@ -2,7 +2,7 @@
 # ThreadSanitizer run of the multi-threaded tests: the SE(2) grid-first validity checker, the
 # density IK sampler and the density-guided arm samplers, each used by 8 threads on shared
 # objects and compared with one thread (tests/ompl/test_thread_safety.cpp, and the EightThreads*
-# tests of test_arm_planning, test_arm_joint_space and test_arm_grid_checker). Builds with
+# tests of test_arm_planning, test_joint_angle_state_space and test_arm_grid_checker). Builds with
 # DMG_SANITIZE_THREAD=ON into its own folder (default build-tsan, or DMG_TSAN_BUILD_DIR;
 # reused, ccache when present), prints one line per test and exits non-zero on any
 # ThreadSanitizer report or test failure.
@@ -30,7 +30,7 @@ source "$ROOT/scripts/sanitizer-tools.sh"
 require_sanitizer_tools clang clang++ cmake ctest
 
 START=$(date +%s)
-TESTS=(test_thread_safety test_live_grid test_arm_planning test_arm_joint_space test_arm_grid_checker)
+TESTS=(test_thread_safety test_live_grid test_arm_planning test_joint_angle_state_space test_arm_grid_checker)
 # ctest names: every test of test_thread_safety, the 8-thread tests of the others, and the
 # live grid's checker and planner threads beside a stream of updates.
 REGEX='^ThreadSafety\.|\.EightThreads|^LiveGrid\.ThreadsBeside'

@@ -84,8 +84,8 @@ dmg_add_test(io/test_input_files)  # the one rule for every file dmg reads
 
 # arm
 dmg_add_test(arm/test_arm)
-dmg_add_test(arm/test_workspace)
-dmg_add_test(arm/test_arm_density)
+dmg_add_test(arm/test_segment_density)
+dmg_add_test(arm/test_convolved_density)
 dmg_add_test(arm/test_arm_ik)
 dmg_add_test(arm/test_arm_split)
 dmg_add_test(arm/test_arm_workspace)
@@ -126,7 +126,7 @@ dmg_add_test(ompl/arm/test_arm_grid_checker OMPL)
 dmg_add_test(ompl/arm/test_arm_fold OMPL)
 dmg_add_test(ompl/arm/test_arm_sweep OMPL)
 # Continuous joint angles for revolute arms (and `dmg plan-arm --continuous`).
-dmg_add_test(ompl/arm/test_arm_joint_space OMPL CLI)
+dmg_add_test(ompl/arm/test_joint_angle_state_space OMPL CLI)
 
 # bench: the benchmarks' raster SAT baseline (bench/raster_sat.hpp) is a correct check
 dmg_add_test(bench/test_raster_sat OMPL LIBS yaml-cpp)

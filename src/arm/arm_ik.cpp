@@ -18,8 +18,8 @@
 #include <stdexcept>
 #include <utility>
 
-#include "dmg/arm/arm_density.hpp"
-#include "dmg/arm/workspace.hpp"
+#include "dmg/arm/convolved_density.hpp"
+#include "dmg/arm/segment_density.hpp"
 #include "core/detail/parallel.hpp"
 #include "arm/detail/tail_cache.hpp"
 
@@ -421,7 +421,7 @@ DensityIkSampler::DensityIkSampler(const Arm& arm, const IkOptions& options)
   for (std::size_t i = 1; i < s; ++i) {
     Field<float>& w = raw[i - 1];
     // Convolved tails carry interpolation noise of either sign, up to ~1e-3 of the maximum
-    // (arm_density.hpp); below the boundary mode's threshold a value is noise, not a way in.
+    // (convolved_density.hpp); below the boundary mode's threshold a value is noise, not a way in.
     float cut = 0;
     if (s - i > 1) {
       const float maxValue = *std::max_element(w.values().begin(), w.values().end());

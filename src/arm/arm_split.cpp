@@ -3,7 +3,7 @@
 #include <climits>
 #include <sstream>
 
-#include "dmg/arm/arm_density.hpp"
+#include "dmg/arm/convolved_density.hpp"
 
 namespace dmg {
 

@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "dmg/arm/arm_split.hpp"
-#include "dmg/arm/workspace.hpp"
+#include "dmg/arm/segment_density.hpp"
 
 namespace dmg {
 

@@ -5,7 +5,7 @@
 #include "cli_support.hpp"
 #include "dmg/arm/arm_split.hpp"
 #include "dmg/arm/arm_workspace.hpp"
-#include "dmg/arm/workspace.hpp"
+#include "dmg/arm/segment_density.hpp"
 #include "dmg/io/workspace_files.hpp"
 
 namespace dmg::cli {

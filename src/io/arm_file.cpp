@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "dmg/arm/arm_density.hpp"
+#include "dmg/arm/convolved_density.hpp"
 #include "dmg/arm/arm_split.hpp"
 #include "io/detail/text_file.hpp"
 #include "io/detail/yaml_fields.hpp"

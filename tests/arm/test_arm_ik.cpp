@@ -16,7 +16,7 @@
 
 #include "dmg/arm/arm_ik.hpp"
 #include "dmg/io/arm_file.hpp"
-#include "dmg/arm/workspace.hpp"
+#include "dmg/arm/segment_density.hpp"
 
 namespace dmg {
 namespace {

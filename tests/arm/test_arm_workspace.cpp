@@ -1,14 +1,14 @@
 // The workspace as `dmg workspace` computes it (include/dmg/arm/arm_workspace.hpp), against the
 // functions it composes: brute force of the joined arm and its support, the convolved density
 // and its threshold, and the refusals of brute force. The accuracy of the convolution itself is
-// tests/arm/test_arm_density.cpp's.
+// tests/arm/test_convolved_density.cpp's.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <string>
 
 #include "dmg/arm/arm_workspace.hpp"
-#include "dmg/arm/workspace.hpp"
+#include "dmg/arm/segment_density.hpp"
 
 namespace dmg {
 namespace {

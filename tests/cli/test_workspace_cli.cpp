@@ -17,10 +17,10 @@
 #include <vector>
 
 #include "dmg/arm/arm.hpp"
-#include "dmg/arm/arm_density.hpp"
+#include "dmg/arm/convolved_density.hpp"
 #include "dmg/io/npy.hpp"
 #include "dmg/io/png_image.hpp"
-#include "dmg/arm/workspace.hpp"
+#include "dmg/arm/segment_density.hpp"
 #include "dmg/io/arm_file.hpp"
 
 using dmg::Field;
@@ -205,7 +205,7 @@ GTEST_TEST(WorkspaceCli, BoundaryWritesTheReachableSet) {
   for (float v : reach.values()) marked += v > 0;
   EXPECT_EQ(s.at("boundary").at("reachable_samples"), marked);
   // Every sample the brute force of the joined arm occupies is in the set (tolerance and
-  // measurements: tests/arm/test_arm_density.cpp).
+  // measurements: tests/arm/test_convolved_density.cpp).
   const Field<float> brute = dmg::bruteForceDensity<float>(dmg::joinedSegment(arm), g);
   std::size_t occupied = 0, covered = 0;
   for (std::size_t i = 0; i < brute.size(); ++i) {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "dmg/arm/arm_density.hpp"
+#include "dmg/arm/convolved_density.hpp"
 #include "dmg/io/arm_file.hpp"
 
 namespace dmg {

@@ -20,7 +20,7 @@
 
 #include "dmg/arm/arm_ik.hpp"
 #include "dmg/cspace/cspace.hpp"
-#include "dmg/ompl/arm/arm_joint_space.hpp"
+#include "dmg/ompl/arm/joint_angle_state_space.hpp"
 #include "dmg/ompl/arm/arm_planning.hpp"
 #include "dmg/ompl/arm/arm_sampling.hpp"
 #include "dmg/ompl/se2/grid_validity_checker.hpp"

@@ -5,7 +5,7 @@
 // to reach, (g₁⋯gᵢ(c))⁻¹ g*, and the last segment picks its best configuration exactly.
 //
 // The tail densities W_{i+1..s} (i = 1..s−1) are computed once with the convolution machinery
-// (arm_density.hpp) on a grid covering the tail's reach, and cached on disk beside the arm file
+// (convolved_density.hpp) on a grid covering the tail's reach, and cached on disk beside the arm file
 // with the grid file's integrity rules (magic, version, arm digest, checksum; a stale or
 // corrupt cache is rebuilt, never trusted). File format: docs/formats.md#dmgt.
 //
@@ -35,7 +35,7 @@ namespace dmg {
 /// How a tail density is read at a remaining frame (measured in bench/bench_arm_ik.cpp).
 enum class IkLookup {
   Trilinear,  ///< Field::sample: trilinear between sample centres, θ wraps
-  Nearest,    ///< the value of the sample whose bin holds the frame (workspace.hpp's rule)
+  Nearest,    ///< the value of the sample whose bin holds the frame (segment_density.hpp's rule)
 };
 
 /// Each segment is enumerated whole, once per sample: more configurations than this (2^24)

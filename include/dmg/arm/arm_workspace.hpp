@@ -1,12 +1,12 @@
 // An arm's workspace as `dmg workspace` computes it: the density W(g) and the set of frames
-// the arm reaches, by convolution of the segments' brute-force densities (arm_density.hpp)
-// or by brute force of the whole arm (workspace.hpp).
+// the arm reaches, by convolution of the segments' brute-force densities (convolved_density.hpp)
+// or by brute force of the whole arm (segment_density.hpp).
 #pragma once
 
 #include <cstddef>
 
 #include "dmg/arm/arm.hpp"
-#include "dmg/arm/arm_density.hpp"
+#include "dmg/arm/convolved_density.hpp"
 #include "dmg/core/grid.hpp"
 
 namespace dmg {

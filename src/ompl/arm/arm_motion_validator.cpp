@@ -15,7 +15,7 @@
 
 #include "dmg/core/grid.hpp"  // kTwoPi
 #include "dmg/geometry/planar_collision.hpp"
-#include "dmg/ompl/arm/arm_joint_space.hpp"
+#include "dmg/ompl/arm/joint_angle_state_space.hpp"
 #include "ompl/se2/detail/motion_count.hpp"
 
 namespace dmg {

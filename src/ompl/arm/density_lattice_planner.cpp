@@ -15,7 +15,7 @@
 #include <ompl/util/Exception.h>
 
 #include "dmg/ompl/arm/arm_sampling.hpp"
-#include "dmg/ompl/arm/arm_state_space.hpp"
+#include "dmg/ompl/arm/lattice_state_space.hpp"
 
 namespace dmg {
 

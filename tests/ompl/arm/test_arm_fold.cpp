@@ -17,8 +17,8 @@
 #include <ompl/base/SpaceInformation.h>
 
 #include "dmg/core/grid.hpp"  // kTwoPi
-#include "dmg/ompl/arm/arm_joint_space.hpp"
-#include "dmg/ompl/arm/arm_state_space.hpp"
+#include "dmg/ompl/arm/joint_angle_state_space.hpp"
+#include "dmg/ompl/arm/lattice_state_space.hpp"
 #include "dmg/ompl/arm/arm_validity_checker.hpp"
 #include "dmg/io/arm_file.hpp"
 

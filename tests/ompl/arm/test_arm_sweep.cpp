@@ -18,7 +18,7 @@
 
 #include "dmg/io/arm_file.hpp"
 #include "dmg/io/world.hpp"
-#include "dmg/ompl/arm/arm_joint_space.hpp"
+#include "dmg/ompl/arm/joint_angle_state_space.hpp"
 #include "dmg/ompl/arm/arm_motion_validator.hpp"
 
 namespace {

@@ -125,7 +125,7 @@
 
 #include <ompl/base/MotionValidator.h>
 
-#include "dmg/ompl/arm/arm_state_space.hpp"
+#include "dmg/ompl/arm/lattice_state_space.hpp"
 #include "dmg/ompl/arm/arm_validity_checker.hpp"
 
 namespace dmg {

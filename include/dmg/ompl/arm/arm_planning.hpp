@@ -36,11 +36,11 @@
 #include "dmg/arm/arm_ik.hpp"
 #include "dmg/core/number_list.hpp"  // parsePose and the list rules of parseArmStates
 #include "dmg/scene/world.hpp"
-#include "dmg/ompl/arm/arm_joint_space.hpp"
+#include "dmg/ompl/arm/joint_angle_state_space.hpp"
 #include "dmg/ompl/arm/arm_motion_validator.hpp"
 #include "dmg/ompl/arm/arm_sampling.hpp"
 #include "dmg/ompl/arm/arm_space.hpp"
-#include "dmg/ompl/arm/arm_state_space.hpp"
+#include "dmg/ompl/arm/lattice_state_space.hpp"
 #include "dmg/ompl/arm/arm_validity_checker.hpp"
 
 namespace dmg {

@@ -15,8 +15,8 @@
 //    checks along a motion (what a picture traces the tip through).
 // Everything else (collision, goal frames, tolerances, sampling mixes, timing) is the stack's.
 //
-// The spaces: ArmStateSpace (arm_state_space.hpp), one integer stop per module and lattice walks;
-// ArmJointStateSpace (arm_joint_space.hpp), continuous joint angles of a revolute arm. A further
+// The spaces: ArmStateSpace (lattice_state_space.hpp), one integer stop per module and lattice walks;
+// ArmJointStateSpace (joint_angle_state_space.hpp), continuous joint angles of a revolute arm. A further
 // space derives from its OMPL state space and ArmSpace<Config>, and is constructible from
 // (const Arm&, const ArmBodyOptions&) for makeArmPlanningContext.
 //

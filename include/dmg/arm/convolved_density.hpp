@@ -30,7 +30,7 @@
 // doubling. The exact convolution of two indicators is, at a sample, the measure of the ways
 // to reach it: ≥ 0, and 0 off the reachable set. The DMG output adds interpolation noise of
 // either sign (the paper's "oscillations"). Two choices, both measured on the small arms of
-// tests/arm/test_arm_density.cpp and on the paper's arms in bench/bench_workspace.cpp (the
+// tests/arm/test_convolved_density.cpp and on the paper's arms in bench/bench_workspace.cpp (the
 // numbers: docs/results.md#arm-densities):
 //  * Threshold: reachable where the convolution exceeds kBoundaryThreshold = 5e-3 of its
 //    maximum (the low end of the paper's ε = 0.005–0.035). Far from the reachable set the
@@ -52,7 +52,7 @@
 #include "dmg/transform/fourier.hpp"
 #include "dmg/core/grid.hpp"
 #include "dmg/core/progress.hpp"
-#include "dmg/arm/workspace.hpp"
+#include "dmg/arm/segment_density.hpp"
 
 namespace dmg {
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "dmg/arm/arm.hpp"
-#include "dmg/arm/workspace.hpp"
+#include "dmg/arm/segment_density.hpp"
 #include "dmg/io/arm_file.hpp"
 
 using dmg::Arm;

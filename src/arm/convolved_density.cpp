@@ -1,5 +1,5 @@
 // Whole-arm densities: brute force per segment, spectral chain, boundary mode (see header).
-#include "dmg/arm/arm_density.hpp"
+#include "dmg/arm/convolved_density.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -11,7 +11,7 @@
 #include <utility>
 
 #include "dmg/core/progress.hpp"
-#include "dmg/arm/workspace.hpp"
+#include "dmg/arm/segment_density.hpp"
 #include "core/detail/field_check.hpp"
 
 namespace dmg {

@@ -1,4 +1,4 @@
-// Continuous joint angles for revolute arms (arm_joint_space.hpp), planned by the one arm
+// Continuous joint angles for revolute arms (joint_angle_state_space.hpp), planned by the one arm
 // planning stack (arm_planning.hpp): the lattice conversions and
 // forward kinematics against Arm::forward, the space's metric and its motion bound against
 // link displacements measured here, validity against an exact reference sharing no code with
@@ -22,7 +22,7 @@
 
 #include "dmg/io/world.hpp"
 #include "dmg/core/grid.hpp"  // kTwoPi
-#include "dmg/ompl/arm/arm_joint_space.hpp"
+#include "dmg/ompl/arm/joint_angle_state_space.hpp"
 #include "dmg/io/arm_file.hpp"
 #include "dmg/ompl/arm/arm_planning.hpp"
 #include "support/arm_reference.hpp"
@@ -46,7 +46,7 @@ dmg::World obstacles() { return dmg::loadWorld(kArms + "obstacles.yaml"); }
 std::shared_ptr<const dmg::DensityIkSampler> revoluteSampler() {
   static const auto sampler = [] {
     dmg::IkOptions o;
-    o.cachePath = std::string(DMG_BINARY_DIR) + "/test_arm_joint_space_revolute6.tails";
+    o.cachePath = std::string(DMG_BINARY_DIR) + "/test_joint_angle_state_space_revolute6.tails";
     o.progress = false;
     return std::make_shared<const dmg::DensityIkSampler>(revolute(), o);
   }();

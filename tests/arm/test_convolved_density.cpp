@@ -1,4 +1,4 @@
-// Whole-arm densities by convolution (include/dmg/arm/arm_density.hpp) against brute force of the
+// Whole-arm densities by convolution (include/dmg/arm/convolved_density.hpp) against brute force of the
 // joined arm, which is the independent reference here: it enumerates every configuration of
 // the whole chain and never touches the Fourier transform.
 //
@@ -26,8 +26,8 @@
 #include <vector>
 
 #include "dmg/arm/arm.hpp"
-#include "dmg/arm/arm_density.hpp"
-#include "dmg/arm/workspace.hpp"
+#include "dmg/arm/convolved_density.hpp"
+#include "dmg/arm/segment_density.hpp"
 #include "support/smoothing.hpp"
 
 using dmg::Arm;

@@ -1,4 +1,4 @@
-#include "dmg/arm/workspace.hpp"
+#include "dmg/arm/segment_density.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -36,7 +36,7 @@ Frame toFrame(const Pose2& p) {
   return {p.x, p.y, c, s, th};
 }
 
-/// The binning rule of workspace.hpp, for θ already in [0, 2π).
+/// The binning rule of segment_density.hpp, for θ already in [0, 2π).
 class Binner {
  public:
   explicit Binner(const GridSpec& g)

@@ -1,5 +1,5 @@
 // Continuous joint angles for revolute arms (see the header).
-#include "dmg/ompl/arm/arm_joint_space.hpp"
+#include "dmg/ompl/arm/joint_angle_state_space.hpp"
 
 #include <algorithm>
 #include <cmath>

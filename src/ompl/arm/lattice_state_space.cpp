@@ -1,5 +1,5 @@
 // The lattice state space of a discretely actuated arm (see the header).
-#include "dmg/ompl/arm/arm_state_space.hpp"
+#include "dmg/ompl/arm/lattice_state_space.hpp"
 
 #include <algorithm>
 #include <cmath>
