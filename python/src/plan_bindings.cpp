@@ -24,6 +24,7 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -149,6 +150,15 @@ PlanResult plan(const py::object& problemArg, const py::object& map, const py::o
   requirePlanningSeconds(time, "time");
   const std::optional<std::string> pngPath =
       png.is_none() ? std::nullopt : std::optional(pathOf(png));
+  if (pngPath) {  // a typo in the folder should not cost the plan (the write's own rule is later)
+    const std::filesystem::path folder = std::filesystem::path(*pngPath).parent_path();
+    std::error_code ec;
+    if (!folder.empty() && !std::filesystem::is_directory(folder, ec)) {
+      PyErr_SetString(PyExc_FileNotFoundError,
+                      ("png: " + *pngPath + ": no such folder '" + folder.string() + "'").c_str());
+      throw py::error_already_set();
+    }
+  }
   std::string cacheStem;
   Problem problem = problemFromArgs(problemArg, map, robot, start, goal, volume, cacheStem);
 
@@ -170,8 +180,10 @@ PlanResult plan(const py::object& problemArg, const py::object& map, const py::o
   PlanResult r;
   try {
     py::gil_scoped_release release;
-    ::ompl::msg::setLogLevel(
-        ::ompl::msg::LOG_WARN);  // as the CLI: OMPL's info lines are noise here
+    // As the CLI: OMPL's info lines are noise here. Once, so that concurrent calls do not
+    // race on OMPL's global level, and a level the user sets later stays theirs.
+    static std::once_flag quiet;
+    std::call_once(quiet, [] { ::ompl::msg::setLogLevel(::ompl::msg::LOG_WARN); });
     checkStartAndGoal(problem);  // exactly, before a grid build that can take minutes
     PlanningContext c = makePlanningContext(std::move(problem), options);
     r.outcome = solvePlan(c, planner, time, simplify);

@@ -218,8 +218,14 @@ def test_plan_picture_and_png(maze, maze_plan, tmp_path):
     for bad in (0, 1, 10**6):
         with pytest.raises(ValueError, match="max_pixels"):
             r.picture(max_pixels=bad)
-    with pytest.raises(OSError):
+    with pytest.raises(FileNotFoundError, match="no-such-dir"):  # before planning
         dmg.plan(p, grid=grid, time=20.0, png=str(tmp_path / "no-such-dir" / "p.png"))
+    # The library's output rule: a file that is not a PNG is not replaced.
+    other = tmp_path / "notes.png"
+    other.write_text("my notes")
+    with pytest.raises(OSError, match="notes.png"):
+        dmg.plan(p, grid=grid, time=20.0, png=other)
+    assert other.read_text() == "my notes"
 
 
 def test_plan_grid_file_rule(maze, tmp_path):
@@ -282,6 +288,32 @@ def test_plan_bad_arguments(maze):
         dmg.plan(map=maps("worlds", "no-such-map.yaml"), robot=car, start=p.start, goal=p.goal)
     with pytest.raises(FileNotFoundError):
         dmg.plan(map=m, robot=maps("robots", "no-such-robot.yaml"), start=p.start, goal=p.goal)
+
+
+def test_plan_default_grid_cache_is_the_clis(tmp_path):
+    """grid=None: cached beside the map and named after the robot (or beside the .cfg), by
+    `dmg plan`'s rule, at the planning grid's 1024 cells along the longer side x 144."""
+    m = tmp_path / "small.yaml"
+    m.write_text("name: small\nbounds: [0.0, 0.0, 6.0, 6.0]\npolygons:\n"
+                 "  - outer: [[2.5, 0.0], [3.5, 0.0], [3.5, 4.0], [2.5, 4.0]]\n")
+    car = maps("robots", "car.yaml")
+    expected = f"{m}.car.{6.0 / 1024:g}-144.dmgc"
+    r = dmg.plan(map=str(m), robot=car, start=(1.0, 1.0, 0.0), goal=(5.0, 1.0, 0.0), time=20.0)
+    assert r.solved and r.grid_rebuilt and r.grid_file == expected and os.path.exists(expected)
+    assert r.grid_seconds > 0
+    r = dmg.plan(map=str(m), robot=car, start=(1.0, 1.0, 0.0), goal=(5.0, 1.0, 0.0), time=20.0)
+    assert r.solved and not r.grid_rebuilt and r.grid_file == expected
+    # A .cfg: beside it (the grid of the same world, robot and bounds is copied there, so no
+    # second build: it is loaded as it is).
+    cfg = tmp_path / "small.cfg"
+    cfg.write_text(f"[problem]\nname = small\nrobot = {car}\nworld = small.yaml\n"
+                   "start.x = 1.0\nstart.y = 1.0\nstart.theta = 0.0\n"
+                   "goal.x = 5.0\ngoal.y = 1.0\ngoal.theta = 0.0\n"
+                   "volume.min.x = 0.0\nvolume.min.y = 0.0\nvolume.max.x = 6.0\nvolume.max.y = 6.0\n")
+    beside_cfg = f"{cfg}.{6.0 / 1024:g}-144.dmgc"
+    pathlib.Path(beside_cfg).write_bytes(pathlib.Path(expected).read_bytes())
+    r = dmg.plan(dmg.load_problem(str(cfg)), time=20.0)
+    assert r.solved and not r.grid_rebuilt and r.grid_file == beside_cfg
 
 
 def write_enclosed_goal_map(folder):
