@@ -73,7 +73,7 @@ Ring ringFromArray(const py::handle& item, const std::string& where) {
                           py::str(a.dtype()).cast<std::string>());
   if (a.ndim() != 2 || a.shape(1) != 2)
     throw py::value_error("world_from_polygons: " + where +
-                          ": expected an (k, 2) array of points, got shape " + shapeText(a));
+                          ": expected a (k, 2) array of points, got shape " + shapeText(a));
   requireContiguous(a, ("world_from_polygons: " + where).c_str());
   const double* p = static_cast<const double*>(a.data());
   Ring ring(static_cast<std::size_t>(a.shape(0)));

@@ -196,8 +196,9 @@ def test_clearance_without_obstacles_is_infinite():
     world = dmg.world_from_polygons([], bounds=(0.0, 0.0, 10.0, 10.0))
     robot = dmg.robot_from_points(CAR)
     checker = dmg.Checker(dmg.build_grid(world, robot, cell=0.5, orientations=8), world, robot)
-    d = checker.clearance(random_states(5, 6, 1, 9), reach=math.inf)
-    assert np.all(np.isinf(d))
+    states = random_states(5, 6, 1, 9)
+    assert np.all(np.isinf(checker.clearance(states, reach=math.inf)))
+    assert np.all(np.isinf(checker.clearance(states)))  # the reach caps only a found distance
 
 
 # ---- world_from_polygons ------------------------------------------------------------------
