@@ -122,9 +122,7 @@ GridPtr build(const World& world, const Robot& robot, const BuildArgs& a) {
   o.rimValue = a.rim[0], o.rimScale = a.rim[1];  // >= 1 each: checkOptions' messages
   o.margin = finiteIn("margin", a.margin, 0, 1e6, "a band margin in metres (0: the worst case)");
   const double gib = finiteIn("memory_limit", a.memoryLimit, 0, 1e6, "GiB (0: 80% of available)");
-  // A positive limit below one byte is one byte, not 0 (which would mean "80% of available").
-  const auto bytes = static_cast<std::size_t>(gib * 1073741824.0);
-  o.memoryLimit = gib == 0 ? 0 : std::max<std::size_t>(1, bytes);
+  o.memoryLimit = memoryLimitFromGiB(gib);
   o.storeOverlap = a.overlap;
   o.threads = a.threads;
   setProgress(o, a.progress);

@@ -54,7 +54,7 @@ int runCspace(const CspaceArgs& a) {
       a.rim.empty() ? std::vector<double>{o.rimValue, o.rimScale} : parseNumbers(a.rim, 2, "--rim", "V,k (e.g. 10,1.1)");
   o.rimValue = rim[0], o.rimScale = rim[1];
   o.storeOverlap = !a.noOverlap;
-  o.memoryLimit = static_cast<std::size_t>(a.memoryGiB * 1073741824.0);
+  o.memoryLimit = memoryLimitFromGiB(a.memoryGiB);
   const MemoryEstimate need = estimateCspaceMemory(in.world, in.robot, in.bounds, o);
   const GridSpec spec = cspaceGrid(in.bounds, o);
   if (!a.json)

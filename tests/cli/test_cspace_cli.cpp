@@ -155,6 +155,8 @@ TEST(CspaceCli, BadInputsAreNamed) {
   expectFailure(runDmg(dir, buildArgs(grid, "--rim 10")), {"--rim", "V,k"});
   expectFailure(runDmg(dir, buildArgs(grid, "--margin 0.001")), {"margin", "worst-case"});
   expectFailure(runDmg(dir, buildArgs(grid, "--memory-limit 0.000001")), {"GiB"});
+  // Below one byte is one byte, not 0 ("80% of available"): the build is refused.
+  expectFailure(runDmg(dir, buildArgs(grid, "--memory-limit 1e-12")), {"GiB"});
   EXPECT_FALSE(fs::exists(grid));
   ASSERT_EQ(runDmg(dir, buildArgs(grid)).code, 0);
   std::ofstream(dir + "bad.csv") << "1,2\n";

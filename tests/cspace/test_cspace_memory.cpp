@@ -169,3 +169,10 @@ TEST(CspaceMemory, DISABLED_RotateWithOverlapEstimateIsNearThePeak) {
 // Without c, dmg makes no polar spectrum (only c uses it) and needs what rotate needs.
 TEST(CspaceMemory, DISABLED_DmgEstimateIsNearThePeak) { expectEstimateNearPeak(OverlapMethod::Dmg, false, 0.03); }
 TEST(CspaceMemory, DISABLED_DmgWithOverlapEstimateIsNearThePeak) { expectEstimateNearPeak(OverlapMethod::Dmg, true, 0.05); }
+
+TEST(CspaceMemory, MemoryLimitFromGiB) {
+  EXPECT_EQ(dmg::memoryLimitFromGiB(0), 0u);              // the default: 80% of available
+  EXPECT_EQ(dmg::memoryLimitFromGiB(1e-12), 1u);          // below a byte: one byte, not the default
+  EXPECT_EQ(dmg::memoryLimitFromGiB(1), 1073741824u);     // GiB, not GB
+  EXPECT_EQ(dmg::memoryLimitFromGiB(0.5), 536870912u);
+}

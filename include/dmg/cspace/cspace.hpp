@@ -116,6 +116,16 @@ struct CspaceOptions {
   bool progressAlways = false;  ///< with progress: draw it even when stderr is no terminal
 };
 
+/// CspaceOptions::memoryLimit from GiB as the CLI and the Python module take it: 0 stays 0
+/// (80% of MemAvailable); a positive limit below one byte is one byte, so that a tiny limit
+/// refuses the build instead of turning into the default. `gib` is finite and ≥ 0 (the callers
+/// check its range and name their argument).
+inline std::size_t memoryLimitFromGiB(double gib) {
+  if (!(gib > 0)) return 0;
+  const double bytes = gib * 1073741824.0;
+  return bytes < 1 ? 1 : static_cast<std::size_t>(bytes);
+}
+
 /// What a build will allocate, predicted before allocating anything.
 struct MemoryEstimate {
   std::size_t result = 0;   ///< classes (+ overlap values)
