@@ -19,7 +19,8 @@ import numpy as np
 import dmg
 
 out = sys.argv[1] if len(sys.argv) > 1 else "density.png"
-maps = sys.argv[2] if len(sys.argv) > 2 else os.path.join(os.path.dirname(__file__), "..", "..", "maps")
+here = os.path.dirname(os.path.abspath(__file__))
+maps = sys.argv[2] if len(sys.argv) > 2 else os.path.join(here, "..", "..", "maps")
 
 # A map, a robot, their grid and a batched check.
 world = dmg.load_world(os.path.join(maps, "worlds", "bugtrap.yaml"))

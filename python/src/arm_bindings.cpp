@@ -59,17 +59,19 @@ double finiteOption(const char* name, double v, double low, double high, const c
 
 int orientationsOption(int n) {
   if (n < 0 || n > 100000)  // `dmg workspace/ik --orientations`
-    throw py::value_error("option 'orientations': expected N in [0, 100000] (0: the common stop "
-                          "count of revolute arms, else 10), got " + std::to_string(n));
+    throw py::value_error(
+        "option 'orientations': expected N in [0, 100000] (0: the common stop "
+        "count of revolute arms, else 10), got " +
+        std::to_string(n));
   return n;
 }
 
 void requireSamples(double samples, double maxSamples, const std::string& what) {
   if (samples > maxSamples)
-    throw py::value_error(what + " has " + std::to_string(static_cast<long long>(samples)) +
-                          " samples, more than max_samples = " +
-                          std::to_string(static_cast<long long>(maxSamples)) +
-                          " (choose a coarser cell or fewer orientations, or raise max_samples)");
+    throw py::value_error(
+        what + " has " + std::to_string(static_cast<long long>(samples)) +
+        " samples, more than max_samples = " + std::to_string(static_cast<long long>(maxSamples)) +
+        " (choose a coarser cell or fewer orientations, or raise max_samples)");
 }
 
 double maxSamplesOption(double v) {
@@ -89,8 +91,10 @@ Pose2 goalOf(const std::array<double, 3>& g) {
 /// (position, orientation): two finite numbers >= 0 (parsePoseTolerance's rule).
 PoseTolerance toleranceOf(const std::array<double, 2>& t) {
   if (!(std::isfinite(t[0]) && t[0] >= 0 && std::isfinite(t[1]) && t[1] >= 0))
-    throw py::value_error("tolerance: expected (position m, orientation rad), two finite numbers "
-                          ">= 0, got (" + reprOf(t[0]) + ", " + reprOf(t[1]) + ")");
+    throw py::value_error(
+        "tolerance: expected (position m, orientation rad), two finite numbers "
+        ">= 0, got (" +
+        reprOf(t[0]) + ", " + reprOf(t[1]) + ")");
   return {t[0], t[1]};
 }
 
@@ -100,8 +104,8 @@ long long sampleCountOf(const py::int_& n, const char* name, long long low = 1) 
   const long long v = PyLong_AsLongLongAndOverflow(n.ptr(), &overflow);
   if (v == -1 && PyErr_Occurred()) throw py::error_already_set();
   if (overflow || v < low || v > kMaxIkSamples)
-    throw py::value_error(std::string(name) + ": expected a sample count in [" + std::to_string(low) +
-                          ", " + std::to_string(kMaxIkSamples) + "], got " +
+    throw py::value_error(std::string(name) + ": expected a sample count in [" +
+                          std::to_string(low) + ", " + std::to_string(kMaxIkSamples) + "], got " +
                           py::repr(n).cast<std::string>());
   return v;
 }
@@ -141,7 +145,8 @@ py::array_t<double> forwardOf(const PyArm& a, const py::array& states) {
   if (states.dtype().kind() != 'i' && states.dtype().kind() != 'u')
     throw py::value_error("states: expected an integer array, got dtype " +
                           py::str(states.dtype()).cast<std::string>());
-  const auto s = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(states);
+  const auto s =
+      py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(states);
   const py::ssize_t n = states.shape(0);
   py::array_t<double> out({n, py::ssize_t{3}});
   const std::int64_t* in = s.data();
@@ -185,8 +190,10 @@ PyWorkspace workspaceOf(const PyArm& a, const std::string& method, double cell, 
                         bool boundary, double padding, unsigned threads, bool progress,
                         double maxSamples) {
   if (method != "convolve" && method != "brute")
-    throw py::value_error("option 'method': expected 'convolve' (segments by brute force, the "
-                          "arm by convolution) or 'brute' (the whole arm), got '" + method + "'");
+    throw py::value_error(
+        "option 'method': expected 'convolve' (segments by brute force, the "
+        "arm by convolution) or 'brute' (the whole arm), got '" +
+        method + "'");
   cell = finiteOption("cell", cell, 0, 1e6, "a cell size in metres (0: the arm's reach / 62)");
   orientations = orientationsOption(orientations);
   ArmDensityOptions options;
@@ -270,8 +277,10 @@ std::unique_ptr<PyIk> makeIk(std::shared_ptr<PyArm> arm, double cell, int orient
     o.cachePath = py::str(py::module_::import("os").attr("fspath")(cache)).cast<std::string>();
     if (o.cachePath.empty()) throw py::value_error("option 'cache': expected a file path, got ''");
   } else {
-    throw py::type_error("option 'cache': expected None or False (no cache), True (beside the arm "
-                         "file) or a path, got " + py::repr(cache).cast<std::string>());
+    throw py::type_error(
+        "option 'cache': expected None or False (no cache), True (beside the arm "
+        "file) or a path, got " +
+        py::repr(cache).cast<std::string>());
   }
   requireSamples(tailSamples(arm->arm, o.cell, o.orientations), maxSamplesOption(maxSamples),
                  "the tail densities' grids");
@@ -347,21 +356,25 @@ void bindArms(py::module_& m) {
   py::class_<PyArm, ArmPtr>(m, "Arm", "A discretely actuated planar arm (immutable)")
       .def_property_readonly("name", [](const PyArm& a) { return a.arm.name; })
       .def_property_readonly("source", [](const PyArm& a) { return a.source; })
-      .def_property_readonly("split", [](const PyArm& a) { return a.split; },
-                             "The split given to load_arm ([] = the file's own)")
+      .def_property_readonly(
+          "split", [](const PyArm& a) { return a.split; },
+          "The split given to load_arm ([] = the file's own)")
       .def_property_readonly("modules", [](const PyArm& a) { return a.arm.modules(); })
-      .def_property_readonly("configurations",
-                             [](const PyArm& a) { return static_cast<double>(a.arm.configurationCount()); },
-                             "K^m over the segments (a float: 8^72 does not fit 64 bits)")
-      .def_property_readonly("reach", [](const PyArm& a) { return a.arm.reach(); },
-                             "A bound on the distance of any end frame from the base (m)")
-      .def_property_readonly("segments",
-                             [](const PyArm& a) {
-                               py::list l;
-                               for (const ArmSegment& s : a.arm.segments) l.append(segmentDict(s));
-                               return l;
-                             },
-                             "Base first: dicts of type, modules, states and the parameters")
+      .def_property_readonly(
+          "configurations",
+          [](const PyArm& a) { return static_cast<double>(a.arm.configurationCount()); },
+          "K^m over the segments (a float: 8^72 does not fit 64 bits)")
+      .def_property_readonly(
+          "reach", [](const PyArm& a) { return a.arm.reach(); },
+          "A bound on the distance of any end frame from the base (m)")
+      .def_property_readonly(
+          "segments",
+          [](const PyArm& a) {
+            py::list l;
+            for (const ArmSegment& s : a.arm.segments) l.append(segmentDict(s));
+            return l;
+          },
+          "Base first: dicts of type, modules, states and the parameters")
       .def("forward", &forwardOf, py::arg("states"),
            "End frames (n, 3) float64 (x, y, theta in [-pi, pi)) of configurations (n, modules),\n"
            "one state per module, base first")
@@ -397,10 +410,12 @@ void bindArms(py::module_& m) {
       .def_readonly("convolutions", &PyWorkspace::convolutions)
       .def_readonly("threshold", &PyWorkspace::threshold,
                     "the reach threshold as a fraction of the maximum (0 for support)")
-      .def_readonly("noise", &PyWorkspace::noise, "boundary mode: max over convolutions of -min/max")
+      .def_readonly("noise", &PyWorkspace::noise,
+                    "boundary mode: max over convolutions of -min/max")
       .def_readonly("brute_force_seconds", &PyWorkspace::bruteForceSeconds)
       .def_readonly("convolution_seconds", &PyWorkspace::convolutionSeconds)
-      .def_property_readonly("cell_volume", [](const PyWorkspace& w) { return w.spec.cellVolume(); })
+      .def_property_readonly("cell_volume",
+                             [](const PyWorkspace& w) { return w.spec.cellVolume(); })
       .def_property_readonly(
           "extent",
           [](const PyWorkspace& w) {
@@ -414,10 +429,10 @@ void bindArms(py::module_& m) {
                std::to_string(w.reachable) + " reachable samples (" + w.reachMode + ")>";
       });
 
-  m.def("arm_workspace", &workspaceOf, py::arg("arm"), py::kw_only(), py::arg("method") = "convolve",
-        py::arg("cell") = 0.0, py::arg("orientations") = 0, py::arg("boundary") = false,
-        py::arg("padding") = 2.0, py::arg("threads") = 0u, py::arg("progress") = true,
-        py::arg("max_samples") = kMaxArmGridSamples,
+  m.def("arm_workspace", &workspaceOf, py::arg("arm"), py::kw_only(),
+        py::arg("method") = "convolve", py::arg("cell") = 0.0, py::arg("orientations") = 0,
+        py::arg("boundary") = false, py::arg("padding") = 2.0, py::arg("threads") = 0u,
+        py::arg("progress") = true, py::arg("max_samples") = kMaxArmGridSamples,
         "The workspace density and reachable set of `dmg workspace` (arm_workspace.hpp):\n"
         "  method: 'convolve' (segments by brute force, the arm by convolution on G_N) or\n"
         "          'brute' (the whole arm by brute force: exact, at most 2^32 configurations)\n"
@@ -430,9 +445,10 @@ void bindArms(py::module_& m) {
         "  max_samples: refuse a grid of more samples (this module's limit, default 2^26)\n"
         "Arrays are (N, ny, nx): axis 0 the orientation j (theta = 2*pi*j/N), axis 1 y, axis 2 x.");
 
-  py::class_<PyIk>(m, "IkSampler",
-                   "Density-guided inverse kinematics (`dmg ik`, arm_ik.hpp): the tails' densities\n"
-                   "are computed (or loaded from the cache) once; thread-safe")
+  py::class_<PyIk>(
+      m, "IkSampler",
+      "Density-guided inverse kinematics (`dmg ik`, arm_ik.hpp): the tails' densities\n"
+      "are computed (or loaded from the cache) once; thread-safe")
       .def(py::init(&makeIk), py::arg("arm"), py::kw_only(), py::arg("cell") = 0.0,
            py::arg("orientations") = 0, py::arg("cache") = py::none(), py::arg("threads") = 0u,
            py::arg("progress") = true, py::arg("max_samples") = kMaxArmGridSamples,
@@ -446,26 +462,31 @@ void bindArms(py::module_& m) {
            "generator seeded with seed; with tolerance (position m, orientation rad) only those\n"
            "within it, in the order drawn. Returns (states int32 (k, modules), frames float64\n"
            "(k, 3), theta in [-pi, pi))")
-      .def("search", &ikSearch, py::arg("goal"), py::arg("samples") = py::int_(100), py::arg("top") = 5,
-           py::arg("seed") = py::int_(1),
+      .def("search", &ikSearch, py::arg("goal"), py::arg("samples") = py::int_(100),
+           py::arg("top") = 5, py::arg("seed") = py::int_(1),
            "dmg ik's answer: `samples` guided samples and the beam search best(top), ranked by\n"
            "position + orientation_weight * orientation error, duplicates dropped, the first top:\n"
            "(states (k, modules) int32, frames (k, 3) float64), best first")
-      .def("reachable",
-           [](const PyIk& p, const std::array<double, 3>& goal, const std::array<double, 2>& tol) {
-             const Pose2 g = goalOf(goal);
-             const PoseTolerance t = toleranceOf(tol);
-             py::gil_scoped_release release;
-             return p.ik->reachable(g, t.position, t.orientation);
-           },
-           py::arg("goal"), py::arg("tolerance") = std::array<double, 2>{0.05, 0.1},
-           "False when no configuration comes within tolerance (dmg ik's exit code 3)")
-      .def_property_readonly("arm", [](const PyIk& p) { return std::const_pointer_cast<PyArm>(p.arm); })
-      .def_property_readonly("orientation_weight", [](const PyIk& p) { return p.ik->orientationWeight(); })
+      .def(
+          "reachable",
+          [](const PyIk& p, const std::array<double, 3>& goal, const std::array<double, 2>& tol) {
+            const Pose2 g = goalOf(goal);
+            const PoseTolerance t = toleranceOf(tol);
+            py::gil_scoped_release release;
+            return p.ik->reachable(g, t.position, t.orientation);
+          },
+          py::arg("goal"), py::arg("tolerance") = std::array<double, 2>{0.05, 0.1},
+          "False when no configuration comes within tolerance (dmg ik's exit code 3)")
+      .def_property_readonly("arm",
+                             [](const PyIk& p) { return std::const_pointer_cast<PyArm>(p.arm); })
+      .def_property_readonly("orientation_weight",
+                             [](const PyIk& p) { return p.ik->orientationWeight(); })
       .def_property_readonly("cache_path", [](const PyIk& p) { return p.cachePath; })
-      .def_property_readonly("loaded_from_cache", [](const PyIk& p) { return p.ik->loadedFromCache(); })
-      .def_property_readonly("cache_status", [](const PyIk& p) { return p.ik->cacheStatus(); },
-                             "'' or why the cache was not used or not written")
+      .def_property_readonly("loaded_from_cache",
+                             [](const PyIk& p) { return p.ik->loadedFromCache(); })
+      .def_property_readonly(
+          "cache_status", [](const PyIk& p) { return p.ik->cacheStatus(); },
+          "'' or why the cache was not used or not written")
       .def_property_readonly("tail_seconds", [](const PyIk& p) { return p.ik->tailSeconds(); });
 }
 

@@ -193,7 +193,8 @@ def test_load_arm_describes_the_file(arms):
     assert arm.reach == pytest.approx(1.7)
     v = dmg.load_arm(maps("arms", "vgt12.yaml"))
     assert v.configurations == 8.0**12 and [s["modules"] for s in v.segments] == [6, 6]
-    assert [s["modules"] for s in dmg.load_arm(maps("arms", "vgt12.yaml"), split=[4, 8]).segments] == [4, 8]
+    resplit = dmg.load_arm(maps("arms", "vgt12.yaml"), split=[4, 8])
+    assert [s["modules"] for s in resplit.segments] == [4, 8] and resplit.split == [4, 8]
 
 
 @pytest.mark.parametrize("name", ["revolute33", "vgt33"])
@@ -244,7 +245,8 @@ def test_brute_force_on_a_finer_grid_still_matches(arms):
     assert w.density.sum() * cell_volume(w.spec) == pytest.approx(k, rel=1e-6)
 
 
-@pytest.mark.parametrize("name, mass_tol, r_max", [("revolute33", 0.002, 7e-4), ("vgt33", 0.003, 0.015)])
+@pytest.mark.parametrize("name, mass_tol, r_max",
+                         [("revolute33", 0.002, 7e-4), ("vgt33", 0.003, 0.015)])
 def test_convolution_matches_numpys_enumeration(arms, name, mass_tol, r_max):
     arm, tables, k = arms[name]
     w = dmg.arm_workspace(arm, progress=False)  # convolve, the CLI's defaults
@@ -290,8 +292,9 @@ def test_workspace_arrays_are_read_only_and_extent_is_the_cells_box(arms):
     with pytest.raises(ValueError):
         w.reach[0, 0, 0] = True
     s = w.spec
-    assert w.extent == pytest.approx((s.origin[0] - s.cell / 2, s.origin[0] + (s.nx - 0.5) * s.cell,
-                                      s.origin[1] - s.cell / 2, s.origin[1] + (s.ny - 0.5) * s.cell))
+    h = s.cell / 2
+    assert w.extent == pytest.approx((s.origin[0] - h, s.origin[0] + (s.nx - 1) * s.cell + h,
+                                      s.origin[1] - h, s.origin[1] + (s.ny - 1) * s.cell + h))
     assert w.extent[0] == pytest.approx(-w.extent[1])  # centred on the base
 
 
@@ -335,7 +338,8 @@ def test_ik_sample_without_tolerance_returns_n_and_is_reproducible():
     # The paper's revolute arm (maps/arms/revolute6.yaml, as its file defines it): 60 stops
     # give many near answers, so the draws differ (a small arm's all hit one configuration).
     arm = dmg.load_arm(maps("arms", "revolute6.yaml"))
-    assert [(s["stops"], s["links"]) for s in arm.segments] == [(60, [0.2, 0.3, 0.3]), (60, [0.2, 0.3, 0.4])]
+    assert [(s["stops"], s["links"]) for s in arm.segments] == [(60, [0.2, 0.3, 0.3]),
+                                                                (60, [0.2, 0.3, 0.4])]
     tables = revolute_modules([0.2, 0.3, 0.3, 0.2, 0.3, 0.4], 60)
     ik = dmg.IkSampler(arm, progress=False)
     goal = (0.4, 0.3, 0.5)
@@ -378,7 +382,8 @@ def test_ik_cache_beside_the_arm_file(tmp_path):
     second = dmg.IkSampler(arm, cache=True, progress=False)
     assert second.loaded_from_cache
     goal = (0.4, 0.3, 0.5)
-    np.testing.assert_array_equal(first.sample(goal, 20, seed=3)[0], second.sample(goal, 20, seed=3)[0])
+    np.testing.assert_array_equal(first.sample(goal, 20, seed=3)[0],
+                                  second.sample(goal, 20, seed=3)[0])
     # a cache path that holds someone's file is refused, and the file kept
     mine = tmp_path / "notes.txt"
     mine.write_text("my notes\n")
@@ -408,7 +413,8 @@ def test_load_arm_errors(tmp_path):
 def test_workspace_errors(arms):
     arm = arms["revolute22"][0]
     for kwargs, match in [(dict(method="fft"), "method"), (dict(cell=-1.0), "cell"),
-                          (dict(cell=float("nan")), "cell"), (dict(orientations=-2), "orientations"),
+                          (dict(cell=float("nan")), "cell"),
+                          (dict(orientations=-2), "orientations"),
                           (dict(padding=1.0), "padding"), (dict(max_samples=0), "max_samples")]:
         with pytest.raises(ValueError, match=match):
             dmg.arm_workspace(arm, progress=False, **kwargs)
@@ -477,8 +483,9 @@ def test_density_plot_example_writes_its_png(tmp_path):
     Matplotlib (scripts/install-deps.sh installs python3-matplotlib); without it this fails."""
     out = tmp_path / "density.png"
     env = dict(os.environ, MPLCONFIGDIR=str(tmp_path / "mpl"))
-    run = subprocess.run([sys.executable, os.path.join(EXAMPLES, "density_plot.py"), str(out), MAPS],
-                         cwd=tmp_path, env=env, capture_output=True, text=True, timeout=240)
+    script = os.path.join(EXAMPLES, "density_plot.py")
+    run = subprocess.run([sys.executable, script, str(out), MAPS], cwd=tmp_path, env=env,
+                         capture_output=True, text=True, timeout=240)
     assert run.returncode == 0, run.stderr
     assert "uniform states valid" in run.stdout and "revolute6: mass" in run.stdout
     import matplotlib.image
