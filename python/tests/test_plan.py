@@ -329,15 +329,17 @@ def test_plan_unsolvable_releases_the_gil(tmp_path):
     m, car = write_enclosed_goal_map(tmp_path), maps("robots", "car.yaml")
     world, robot = dmg.load_world(m), dmg.load_robot(car)
     grid = dmg.build_grid(world, robot, cell=0.1, orientations=36)
-    out = {}
+    out, started = {}, threading.Event()
 
     def run():
+        started.set()
         out["r"] = dmg.plan(map=m, robot=car, start=(2.0, 2.0, 0.0), goal=(7.0, 7.0, 0.0),
-                            grid=grid, time=1.0)
+                            grid=grid, time=2.0)
 
     t = threading.Thread(target=run)
     spins = 0
     t.start()
+    started.wait()
     while t.is_alive():
         spins += 1
     t.join()
@@ -345,9 +347,10 @@ def test_plan_unsolvable_releases_the_gil(tmp_path):
     assert not r.solved and not r.path_valid
     assert r.path.shape == (0, 3) and r.dense.shape == (0, 3)
     assert r.picture(max_pixels=100).shape == (100, 100, 3)  # the world, start and goal
-    # Planning for its whole second left this thread running: with the GIL held it would
-    # have spun only before and after.
-    assert spins > 10000
+    # Planning for its whole 2 s left this thread running (~10^6 spins a second even on a
+    # loaded machine). With the GIL held it would spin only until the planning thread took the
+    # GIL (one switch interval, 5 ms: some 10^4 spins) and once after.
+    assert spins > 100000
 
 
 def test_plan_from_several_threads(maze):
