@@ -8,8 +8,9 @@
 //  * kMaxArmGridSamples: a workspace grid (or the IK tails' grids together) of more samples
 //    is refused before anything is allocated. The library itself allows 2^31 samples, which
 //    is 8 GB per float field before the transform's padded frames; 2^26 is 17 times the
-//    paper's largest grid (256²×60) and keeps one call below about 2 GB. `max_samples`
-//    raises it for a caller who has the memory.
+//    paper's largest grid (256²×60), and its arrays alone (the density and reach fields in
+//    float32, the float64 copy, the bool array) are then 1.1 GB. `max_samples` raises it
+//    for a caller who has the memory.
 //  * kMaxIkSamples: samples per call of IkSampler.sample / search (the output holds n rows).
 // Every computation releases the GIL; the objects are immutable, so several Python threads
 // may use one IkSampler at once (DensityIkSampler's const members are thread-safe).
@@ -274,7 +275,7 @@ std::unique_ptr<PyIk> makeIk(std::shared_ptr<PyArm> arm, double cell, int orient
   } else if (py::isinstance<py::bool_>(cache)) {  // True: `dmg ik`'s default, beside the arm file
     o.cachePath = defaultTailCachePath(arm->source, o.cell, o.orientations, arm->split);
   } else if (py::isinstance<py::str>(cache) || py::hasattr(cache, "__fspath__")) {
-    o.cachePath = py::str(py::module_::import("os").attr("fspath")(cache)).cast<std::string>();
+    o.cachePath = py::module_::import("os").attr("fspath")(cache).cast<std::string>();
     if (o.cachePath.empty()) throw py::value_error("option 'cache': expected a file path, got ''");
   } else {
     throw py::type_error(
@@ -292,7 +293,7 @@ std::unique_ptr<PyIk> makeIk(std::shared_ptr<PyArm> arm, double cell, int orient
     p->ik = std::make_unique<DensityIkSampler>(p->arm->arm, o);
   } catch (const std::invalid_argument&) {
     throw;
-  } catch (const std::runtime_error& e) {  // the cache path holds a user's file
+  } catch (const std::runtime_error& e) {  // checkCachePath: the path holds a user's file
     PyErr_SetString(PyExc_OSError, e.what());
     throw py::error_already_set();
   }

@@ -19,6 +19,7 @@ import math
 import os
 import subprocess
 import sys
+import threading
 
 import numpy as np
 import pytest
@@ -390,6 +391,31 @@ def test_ik_cache_beside_the_arm_file(tmp_path):
     with pytest.raises(OSError, match="notes.txt"):
         dmg.IkSampler(arm, cache=mine, progress=False)
     assert mine.read_text() == "my notes\n"
+
+
+def test_threads_give_the_same_answers(arms):
+    """Workspaces and IK from several Python threads at once (the GIL released, the library's
+    FFTW planner locked, the sampler immutable) equal the same calls made one by one."""
+    arm, tables, _ = arms["revolute33"]
+    ik = dmg.IkSampler(arm, progress=False)
+    goal = goal_of_random_configuration(tables, 9)
+    ref_w = dmg.arm_workspace(arm, progress=False).density
+    ref_s = ik.sample(goal, 30, seed=5)[0]
+    results = [None] * 4
+    barrier = threading.Barrier(len(results))
+
+    def work(k):
+        barrier.wait()
+        results[k] = (dmg.arm_workspace(arm, progress=False).density if k % 2 == 0
+                      else ik.sample(goal, 30, seed=5)[0])
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(len(results))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for k, r in enumerate(results):
+        np.testing.assert_array_equal(r, ref_w if k % 2 == 0 else ref_s)
 
 
 # ---- hostile inputs -----------------------------------------------------------------------
