@@ -99,14 +99,15 @@ PoseTolerance toleranceOf(const std::array<double, 2>& t) {
   return {t[0], t[1]};
 }
 
-/// A Python int in [low, kMaxIkSamples]; any other int (even beyond 64 bits) is ValueError.
-long long sampleCountOf(const py::int_& n, const char* name, long long low = 1) {
+/// A Python int in [low, high]; any other int (even beyond 64 bits) is ValueError.
+long long countOf(const py::int_& n, const char* name, long long low, long long high,
+                  const char* what = "a sample count") {
   int overflow = 0;
   const long long v = PyLong_AsLongLongAndOverflow(n.ptr(), &overflow);
   if (v == -1 && PyErr_Occurred()) throw py::error_already_set();
-  if (overflow || v < low || v > kMaxIkSamples)
-    throw py::value_error(std::string(name) + ": expected a sample count in [" +
-                          std::to_string(low) + ", " + std::to_string(kMaxIkSamples) + "], got " +
+  if (overflow || v < low || v > high)
+    throw py::value_error(std::string(name) + ": expected " + what + " in [" + std::to_string(low) +
+                          ", " + std::to_string(high) + "], got " +
                           py::repr(n).cast<std::string>());
   return v;
 }
@@ -318,7 +319,7 @@ py::tuple samplesArrays(const std::vector<IkSample>& s, int modules) {
 py::tuple ikSample(const PyIk& p, const std::array<double, 3>& goalIn, const py::int_& count,
                    const std::optional<std::array<double, 2>>& tolerance, const py::int_& seedIn) {
   const Pose2 goal = goalOf(goalIn);
-  const long long n = sampleCountOf(count, "n");
+  const long long n = countOf(count, "n", 1, kMaxIkSamples);
   const std::uint64_t seed = seedOf(seedIn);
   const std::optional<PoseTolerance> tol =
       tolerance ? std::optional<PoseTolerance>(toleranceOf(*tolerance)) : std::nullopt;
@@ -336,12 +337,11 @@ py::tuple ikSample(const PyIk& p, const std::array<double, 3>& goalIn, const py:
 }
 
 py::tuple ikSearch(const PyIk& p, const std::array<double, 3>& goalIn, const py::int_& count,
-                   int top, const py::int_& seedIn) {
+                   const py::int_& topIn, const py::int_& seedIn) {
   const Pose2 goal = goalOf(goalIn);
-  const long long samples = sampleCountOf(count, "samples", 0);  // 0: the beam search alone
+  const long long samples = countOf(count, "samples", 0, kMaxIkSamples);  // 0: the beam alone
+  const int top = static_cast<int>(countOf(topIn, "top", 1, 100000, "a count"));  // dmg ik --top
   const std::uint64_t seed = seedOf(seedIn);
-  if (top < 1 || top > 100000)  // `dmg ik --top`
-    throw py::value_error("top: expected a count in [1, 100000], got " + std::to_string(top));
   IkSearch found;
   {
     py::gil_scoped_release release;
@@ -464,7 +464,7 @@ void bindArms(py::module_& m) {
            "within it, in the order drawn. Returns (states int32 (k, modules), frames float64\n"
            "(k, 3), theta in [-pi, pi))")
       .def("search", &ikSearch, py::arg("goal"), py::arg("samples") = py::int_(100),
-           py::arg("top") = 5, py::arg("seed") = py::int_(1),
+           py::arg("top") = py::int_(5), py::arg("seed") = py::int_(1),
            "dmg ik's answer: `samples` guided samples and the beam search best(top), ranked by\n"
            "position + orientation_weight * orientation error, duplicates dropped, the first top:\n"
            "(states (k, modules) int32, frames (k, 3) float64), best first")

@@ -485,8 +485,9 @@ def test_ik_errors(arms):
             ik.sample((0.3, 0, 0), n)
     with pytest.raises(ValueError, match="samples"):
         ik.search((0.3, 0, 0), samples=-1)
-    with pytest.raises(ValueError, match="top"):
-        ik.search((0.3, 0, 0), top=0)
+    for top in [0, 10**30]:
+        with pytest.raises(ValueError, match=r"top: expected a count in \[1, 100000\]"):
+            ik.search((0.3, 0, 0), top=top)
     for seed in [-1, 2**64]:
         with pytest.raises(ValueError, match="seed"):
             ik.sample((0.3, 0, 0), 5, seed=seed)
