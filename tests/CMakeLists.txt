@@ -70,6 +70,7 @@ dmg_add_test(io/test_ros_map LIBS PNG::PNG)  # writes RGBA PNGs
 dmg_add_test(io/test_raster_bounds)
 dmg_add_test(io/test_world)
 dmg_add_test(io/test_problem)
+dmg_add_test(io/test_map_problem)
 dmg_add_test(io/test_arm_file)
 dmg_add_test(io/test_workspace_files)
 # θ + 2πk read as one wrapped angle by every reader (states files, problem files).

@@ -1,6 +1,6 @@
 // A batch of poses checked against one GridScene, as NumPy arrays: the code LiveGrid.check
 // runs, and the loop the benchmark hook (dmg._bench, live_bindings.cpp) times in C++ alone.
-// It is check_bindings.cpp's Checker.check, factored out (that file may call it too).
+// Checker.check (check_bindings.cpp) and LiveGrid.check (live_bindings.cpp) both call it.
 //
 // states: an (n, 3) C-contiguous float64 array of (x, y, θ); anything else is refused with
 // ValueError (no silent conversion or copy: the message says how to convert). The GIL is
@@ -52,6 +52,14 @@ inline void checkRows(const GridScene& scene, const double* s, long begin, long 
   }
 }
 
+/// The threads a batch of n gets: one per `perThread` states, at most `threads` (0 = all).
+inline unsigned threadsFor(long n, long perThread, unsigned threads) {
+  // hardware_concurrency() reads /sys on every call (~5 µs): asked once.
+  static const unsigned hardware = detail::workerCount();
+  const unsigned useful = static_cast<unsigned>(std::max(1L, n / perThread));
+  return std::min(useful, threads ? threads : hardware);
+}
+
 /// valid, or (valid, source) with returnSource; threads 0 = as many as the batch pays for.
 inline py::object checkBatch(const GridScene& scene, const py::array& states, bool returnSource,
                              unsigned threads) {
@@ -63,14 +71,9 @@ inline py::object checkBatch(const GridScene& scene, const py::array& states, bo
   std::uint8_t* src = returnSource ? source.mutable_data() : nullptr;
   {
     py::gil_scoped_release release;  // `states` stays referenced by the caller's frame
-    // hardware_concurrency() reads /sys on every call (~5 µs): asked once, and never for a
-    // batch too small to split.
-    static const unsigned hardware = detail::workerCount();
-    const unsigned useful = static_cast<unsigned>(std::max(1L, n / kBatchStatesPerThread));
-    const unsigned cap = threads ? threads : hardware;
     detail::parallelFor(
         n, [&](long begin, long end) { checkRows(scene, s, begin, end, v, src); },
-        std::min(useful, cap));
+        threadsFor(n, kBatchStatesPerThread, threads));
   }
   if (returnSource) return py::make_tuple(valid, source);
   return std::move(valid);

@@ -1,7 +1,7 @@
 // Batched validity checks: dmg.Checker wraps a GridScene (dmg/ompl/se2/grid_scene.hpp), the
 // grid plus the exact check of its band, with no OMPL space.
 //
-// check(states) takes an (n, 3) C-contiguous float64 array of (x, y, θ) and refuses anything
+// check(states) (batch_check.hpp) takes an (n, 3) C-contiguous float64 array of (x, y, θ) and refuses anything
 // else with ValueError (no silent conversion or copy: the message says how to convert). It
 // releases the GIL and splits the batch over the hardware threads (the library's parallelFor)
 // when it is big enough to pay for them; the scene is immutable, so several Python threads may
@@ -19,6 +19,7 @@
 #include <optional>
 #include <vector>
 
+#include "batch_check.hpp"
 #include "bindings.hpp"
 #include "core/detail/parallel.hpp"
 #include "dmg/cspace/cspace.hpp"
@@ -27,9 +28,6 @@
 namespace dmg::python {
 namespace {
 
-/// States per thread below which one more thread costs more than it saves (starting a
-/// std::thread costs ~20-50 µs, ~1000 grid lookups; a chunk of this size takes ~1 ms).
-constexpr long kStatesPerThread = 16384;
 /// The same for clearance(), an exact local search of 0.3-1.1 µs per state on the bundled
 /// mazes (python/bench/bench_clearance.py): a chunk of this size takes 0.6-2 ms.
 constexpr long kClearancesPerThread = 2048;
@@ -38,54 +36,8 @@ struct Checker {
   std::shared_ptr<const GridScene> scene;
 };
 
-const double* statesOf(const py::array& states, long& n) {
-  if (!states.dtype().is(py::dtype::of<double>()))
-    throw py::value_error("states: expected a float64 array, got dtype " +
-                          py::str(states.dtype()).cast<std::string>() +
-                          " (pass numpy.ascontiguousarray(states, dtype=numpy.float64))");
-  if (states.ndim() != 2 || states.shape(1) != 3)
-    throw py::value_error("states: expected an (n, 3) array of (x, y, theta), got shape " + shapeText(states));
-  requireContiguous(states, "states");
-  n = static_cast<long>(states.shape(0));
-  return static_cast<const double*>(states.data());
-}
-
-/// The threads a batch of n gets: one per `perThread` states, at most `threads` (0 = all).
-unsigned threadsFor(long n, long perThread, unsigned threads) {
-  // hardware_concurrency() reads /sys on every call (~5 µs): asked once.
-  static const unsigned hardware = detail::workerCount();
-  const unsigned useful = static_cast<unsigned>(std::max(1L, n / perThread));
-  return std::min(useful, threads ? threads : hardware);
-}
-
 py::object check(const Checker& c, const py::array& states, bool returnSource, unsigned threads) {
-  long n = 0;
-  const double* s = statesOf(states, n);
-  py::array_t<bool> valid(n);
-  py::array_t<std::uint8_t> source(returnSource ? n : 0);
-  bool* v = valid.mutable_data();
-  std::uint8_t* src = returnSource ? source.mutable_data() : nullptr;
-  const GridScene& scene = *c.scene;
-  {
-    py::gil_scoped_release release;  // `states` stays referenced by the caller's frame
-    detail::parallelFor(
-        n,
-        [&](long begin, long end) {
-          if (src) {
-            for (long i = begin; i < end; ++i) {
-              AnswerSource a = AnswerSource::Grid;
-              v[i] = scene.check(s[3 * i], s[3 * i + 1], s[3 * i + 2], &a);
-              src[i] = a == AnswerSource::Grid ? 0 : 1;
-            }
-          } else {
-            for (long i = begin; i < end; ++i)
-              v[i] = scene.check(s[3 * i], s[3 * i + 1], s[3 * i + 2]);
-          }
-        },
-        threadsFor(n, kStatesPerThread, threads));
-  }
-  if (returnSource) return py::make_tuple(valid, source);
-  return std::move(valid);
+  return checkBatch(*c.scene, states, returnSource, threads);
 }
 
 // reach None: GridScene::clearance (capped at the scene's clearanceReach); a number: the
@@ -100,7 +52,7 @@ py::array_t<double> clearance(const Checker& c, const py::array& states,
         "checker's clearance_reach), got " +
         std::to_string(*reach));
   long n = 0;
-  const double* s = statesOf(states, n);
+  const double* s = batchStates(states, n);
   py::array_t<double> out(n);
   double* d = out.mutable_data();
   const GridScene& scene = *c.scene;
@@ -129,7 +81,7 @@ py::array_t<double> clearance(const Checker& c, const py::array& states,
 /// bench can tell the binding's cost from the geometry's.
 double clearanceLoopSeconds(const Checker& c, const py::array& states) {
   long n = 0;
-  const double* s = statesOf(states, n);
+  const double* s = batchStates(states, n);
   std::vector<double> d(static_cast<std::size_t>(n));
   py::gil_scoped_release release;
   const auto t0 = std::chrono::steady_clock::now();

@@ -83,18 +83,6 @@ std::string pathOf(const py::object& p) {
   return py::module_::import("os").attr("fspath")(p).cast<std::string>();
 }
 
-/// The CLI's bounds on --start and --goal (dmg/core/planning_limits.hpp), naming the argument.
-Pose2 poseArg(const std::array<double, 3>& v, const char* what) {
-  if (!(std::abs(v[0]) <= kMaxProblemCoordinate && std::abs(v[1]) <= kMaxProblemCoordinate &&
-        std::abs(v[2]) <= kMaxHeading))
-    throw py::value_error(std::string(what) +
-                          ": expected (x, y, theta) with finite |x|, |y| <= 1e9 m and |theta| "
-                          "<= 1e6 rad, got (" +
-                          std::to_string(v[0]) + ", " + std::to_string(v[1]) + ", " +
-                          std::to_string(v[2]) + ")");
-  return Pose2{v[0], v[1], v[2]};
-}
-
 Problem problemFromArgs(const py::object& problem, const py::object& map, const py::object& robot,
                         const std::optional<std::array<double, 3>>& start,
                         const std::optional<std::array<double, 3>>& goal,
@@ -115,27 +103,17 @@ Problem problemFromArgs(const py::object& problem, const py::object& map, const 
   if (!start || !goal)
     throw py::value_error("plan: map: expected start=(x, y, theta) and goal=(x, y, theta) as well");
   const std::string mapPath = pathOf(map), robotPath = pathOf(robot);
+  const auto pose = [](const std::array<double, 3>& v) { return Pose2{v[0], v[1], v[2]}; };
+  std::optional<Box2> box;
+  if (volume) box = Box2{(*volume)[0], (*volume)[1], (*volume)[2], (*volume)[3]};
+  const auto read = [&] {  // as `dmg plan --map` (dmg/io/map_problem.hpp), with the keywords' names
+    return mapPlanningProblem(mapPath, robotPath, pose(*start), pose(*goal), box,
+                              MapProblemNames{"start", "goal", "volume"});
+  };
+  cacheStem = mapGridCacheStem(mapPath, robotPath);
   std::error_code ec;
-  if (!std::filesystem::exists(robotPath, ec))  // readingFile tells a missing map only
-    return readingFile(robotPath, [&] { return problemFromMap(mapPath, robotPath); });
-  Problem p = readingFile(mapPath, [&] { return problemFromMap(mapPath, robotPath); });
-  // As `dmg plan --map` names it (src/cli/cli_support.hpp, PlanningArgs::load and options).
-  p.name = std::filesystem::path(mapPath).stem().string() + "+" +
-           std::filesystem::path(robotPath).stem().string();
-  p.source = mapPath;
-  cacheStem = mapPath + "." + std::filesystem::path(robotPath).stem().string();
-  p.start = poseArg(*start, "start");
-  p.goal = poseArg(*goal, "goal");
-  if (volume) {
-    const auto& b = *volume;
-    const auto inRange = [](double v) { return std::abs(v) <= kMaxProblemCoordinate; };
-    if (!(b[0] < b[2] && b[1] < b[3]) || !std::all_of(b.begin(), b.end(), inRange))
-      throw py::value_error(
-          "volume: expected (min_x, min_y, max_x, max_y) with min_x < max_x and min_y < max_y "
-          "within +-1e9 m");
-    p.bounds = Box2{b[0], b[1], b[2], b[3]};
-  }
-  return p;
+  // readingFile tells a missing file by its path: the robot's when it is the one missing.
+  return readingFile(std::filesystem::exists(robotPath, ec) ? mapPath : robotPath, read);
 }
 
 PlanResult plan(const py::object& problemArg, const py::object& map, const py::object& robot,

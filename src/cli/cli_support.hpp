@@ -187,25 +187,17 @@ struct PlanningArgs {
     if (map.empty()) throw std::invalid_argument("expected --problem FILE.cfg, or --map and --robot");
     if (needPoses && (start.empty() || goal.empty()))
       throw std::invalid_argument("--map: expected --start x,y,theta and --goal x,y,theta as well");
-    Problem p = problemFromMap(map, robot);
-    p.name = std::filesystem::path(map).stem().string() + "+" + std::filesystem::path(robot).stem().string();
-    p.source = map;
-    const auto pose = [](const std::string& text, const char* option) {
-      const std::vector<double> v = parseNumberList(text, poseList(option));  // θ as written: bounded, not wrapped
-      if (std::abs(v[0]) > kMaxProblemCoordinate || std::abs(v[1]) > kMaxProblemCoordinate || std::abs(v[2]) > kMaxHeading)
-        throw std::invalid_argument(std::string(option) + ": expected |x|, |y| <= 1e9 m and |theta| <= 1e6 rad, got '" + text + "'");
+    const auto pose = [](const std::string& text, const char* option) -> std::optional<Pose2> {
+      if (text.empty()) return std::nullopt;
+      const std::vector<double> v = parseNumberList(text, poseList(option));  // θ as written: not wrapped
       return Pose2{v[0], v[1], v[2]};
     };
-    if (!start.empty()) p.start = pose(start, "--start");
-    if (!goal.empty()) p.goal = pose(goal, "--goal");
+    std::optional<Box2> box;
     if (!volume.empty()) {
       const std::vector<double> b = parseNumbers(volume, 4, "--volume", "min_x,min_y,max_x,max_y");
-      if (!(b[0] < b[2] && b[1] < b[3]) || std::abs(b[0]) > kMaxProblemCoordinate || std::abs(b[1]) > kMaxProblemCoordinate ||
-          std::abs(b[2]) > kMaxProblemCoordinate || std::abs(b[3]) > kMaxProblemCoordinate)
-        throw std::invalid_argument("--volume: expected min_x < max_x and min_y < max_y within +-1e9 m, got '" + volume + "'");
-      p.bounds = Box2{b[0], b[1], b[2], b[3]};
+      box = Box2{b[0], b[1], b[2], b[3]};
     }
-    return p;
+    return mapPlanningProblem(map, robot, pose(start, "--start"), pose(goal, "--goal"), box);
   }
 
   PlanningOptions options() const {
@@ -220,7 +212,7 @@ struct PlanningArgs {
   PlanningOptions options(const Problem& p) const {
     PlanningOptions out = options();
     if (problem.empty() && out.gridCache.empty()) {
-      out.gridCache = defaultGridCache(map + "." + std::filesystem::path(robot).stem().string(), cspaceGrid(p.bounds, out.grid));
+      out.gridCache = defaultGridCache(mapGridCacheStem(map, robot), cspaceGrid(p.bounds, out.grid));
       out.staleGrid = StaleGrid::Rebuild;  // named by us after the inputs
     }
     return out;
