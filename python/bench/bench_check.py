@@ -93,8 +93,8 @@ def main():
     med = {key: statistics.median(v) for key, v in times.items()}
 
     print(f"\nmedians of {args.rounds} interleaved rounds, one thread; {load()}")
-    print(f"| states | measure | seconds | M states/s | / C++ loop |")
-    print(f"|---|---|---|---|---|")
+    print("| states | measure | seconds | M states/s | / C++ loop |")
+    print("|---|---|---|---|---|")
     for k, s in sets.items():
         cpp = med[(k, "C++ loop")]
         for m in measures:
@@ -107,7 +107,7 @@ def main():
         print(f"{k}: Checker.check / C++ loop per round: min {min(ratios):.3f}, "
               f"median {statistics.median(ratios):.3f}, max {max(ratios):.3f}")
     print(f"\n| one call with a single state | us per call (median of {args.rounds} x {calls}) |")
-    print(f"|---|---|")
+    print("|---|---|")
     for k, v in single_times.items():
         print(f"| {k} | {statistics.median(v):.3f} |")
 

@@ -19,12 +19,12 @@ import math
 import os
 import subprocess
 import sys
-import threading
 
 import numpy as np
 import pytest
 
 import dmg
+from parallel_calls import run_in_threads
 
 MAPS = os.environ.get("DMG_MAPS") or os.path.join(os.path.dirname(__file__), "..", "..", "maps")
 EXAMPLES = os.path.join(os.path.dirname(__file__), "..", "examples")
@@ -401,20 +401,11 @@ def test_threads_give_the_same_answers(arms):
     goal = goal_of_random_configuration(tables, 9)
     ref_w = dmg.arm_workspace(arm, progress=False).density
     ref_s = ik.sample(goal, 30, seed=5)[0]
-    results = [None] * 4
-    barrier = threading.Barrier(len(results))
-
     def work(k):
-        barrier.wait()
-        results[k] = (dmg.arm_workspace(arm, progress=False).density if k % 2 == 0
-                      else ik.sample(goal, 30, seed=5)[0])
+        return (dmg.arm_workspace(arm, progress=False).density if k % 2 == 0
+                else ik.sample(goal, 30, seed=5)[0])
 
-    threads = [threading.Thread(target=work, args=(k,)) for k in range(len(results))]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    for k, r in enumerate(results):
+    for k, r in enumerate(run_in_threads(work, 4)):
         np.testing.assert_array_equal(r, ref_w if k % 2 == 0 else ref_s)
 
 

@@ -7,12 +7,12 @@ one to an edge of the other. The obstacles' union is at distance min over the ob
 Areas are the shoelace formula.
 """
 import math
-import threading
 
 import numpy as np
 import pytest
 
 import dmg
+from parallel_calls import run_in_threads
 
 # Tolerance of clearance against the NumPy reference, metres. Both sides place the robot in
 # doubles (~1e-15 m at these 20 m coordinates), the union snaps vertices to 2^-51 of the
@@ -153,21 +153,7 @@ def test_clearance_threads_and_split(scene):
     one = checker.clearance(states, threads=1)
     assert np.array_equal(one, checker.clearance(states))
     assert np.array_equal(one, checker.clearance(states, threads=2))
-    results, errors = [None] * 4, []
-
-    def run(k):
-        try:
-            results[k] = checker.clearance(states)
-        except Exception as e:  # noqa: BLE001 - reported below
-            errors.append(e)
-
-    threads = [threading.Thread(target=run, args=(k,)) for k in range(4)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    assert not errors
-    for r in results:
+    for r in run_in_threads(lambda k: checker.clearance(states), 4):
         assert np.array_equal(r, one)
 
 

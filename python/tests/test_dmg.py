@@ -2,12 +2,12 @@
 import gc
 import math
 import os
-import threading
 
 import numpy as np
 import pytest
 
 import dmg
+from parallel_calls import run_in_threads
 
 MAPS = os.environ.get("DMG_MAPS") or os.path.join(os.path.dirname(__file__), "..", "..", "maps")
 
@@ -182,24 +182,12 @@ def test_threads_give_the_same_answers(bugtrap):
     p, _, checker = bugtrap
     states = uniform_states(p.bounds, 200000, seed=5)
     reference = checker.check(states, threads=1)
-    results, errors = [None] * 6, []
-    barrier = threading.Barrier(len(results))
-
     def work(k):
-        try:
-            barrier.wait()
-            for _ in range(3):
-                results[k] = checker.check(states, return_source=(k % 2 == 0))
-        except Exception as e:  # noqa: BLE001 - reported below
-            errors.append(e)
+        for _ in range(3):
+            r = checker.check(states, return_source=(k % 2 == 0))
+        return r
 
-    threads = [threading.Thread(target=work, args=(k,)) for k in range(len(results))]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    assert not errors
-    for k, r in enumerate(results):
+    for k, r in enumerate(run_in_threads(work, 6)):
         valid = r[0] if k % 2 == 0 else r
         assert np.array_equal(valid, reference)
 

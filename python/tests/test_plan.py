@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 
 import dmg
+from parallel_calls import run_in_threads
 
 MAPS = os.environ.get("DMG_MAPS") or os.path.join(os.path.dirname(__file__), "..", "..", "maps")
 CAR = np.array([[-0.5, -0.25], [0.5, -0.25], [0.5, 0.25], [-0.5, 0.25]])
@@ -355,20 +356,7 @@ def test_plan_unsolvable_releases_the_gil(tmp_path):
 
 def test_plan_from_several_threads(maze):
     p, grid = maze
-    results, errors = [None] * 3, []
-
-    def run(k):
-        try:
-            results[k] = dmg.plan(p, grid=grid, time=20.0)
-        except Exception as e:  # noqa: BLE001 - reported below
-            errors.append(e)
-
-    threads = [threading.Thread(target=run, args=(k,)) for k in range(3)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    assert not errors
+    results = run_in_threads(lambda k: dmg.plan(p, grid=grid, time=20.0), 3)
     rects = maze_rectangles()
     for r in results:
         check_path(r, p, rects)
