@@ -66,6 +66,7 @@ dmg_add_test(geometry/test_union_scale)  # 1e5-vertex and 1e5-triangle inputs
 dmg_add_test(io/test_npy)
 dmg_add_test(io/test_png)
 dmg_add_test(io/test_plan_pictures)
+dmg_add_test(io/test_world_image)  # WorldCanvas::fill: byte-identical to the whole-frame fill
 dmg_add_test(io/test_ros_map LIBS PNG::PNG)  # writes RGBA PNGs
 dmg_add_test(io/test_raster_bounds)
 dmg_add_test(io/test_world)

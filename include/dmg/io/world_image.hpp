@@ -17,7 +17,18 @@ class WorldCanvas {
 
   /// Obstacles in dark blue over white.
   void drawObstacles(const PolygonSet& obstacles);
-  /// Polygons filled with `rgb` at `opacity` (area-weighted, so edges are smooth).
+  /// Polygons filled with `rgb` at `opacity` (area-weighted, so edges are smooth). Costs the
+  /// rows of the polygons' box times the columns from the canvas's left side to the box's
+  /// right side (both clipped to the canvas), not the whole canvas: a plan's picture fills a
+  /// small robot a hundred times. The pixels are those of rasterizing the whole frame and
+  /// blending every pixel, byte for byte (tests/io/test_world_image.cpp): rows come from
+  /// rasterizeCoverageRows, bit-identical to the full raster's; cutting the frame off right of
+  /// the box changes no value left of the cut (a pixel's coverage is a prefix sum of the
+  /// differences to its left); and the pixels outside the box get coverage 0 or a rounding
+  /// residue (~1e-16) that blends to the same byte. The box does not start the columns at its
+  /// left side because moving the frame's origin would round the pixel coordinates anew. A
+  /// shape with a non-finite coordinate falls back to the whole frame, as before. Throws
+  /// std::invalid_argument for a non-finite opacity.
   void fill(const PolygonSet& shape, const std::array<std::uint8_t, 3>& rgb, double opacity);
   /// The robot at pose g.
   void drawRobot(const PolygonSet& robot, const Pose2& g, const std::array<std::uint8_t, 3>& rgb,
