@@ -111,3 +111,12 @@ target_compile_options(bench_first_touch PRIVATE ${DMG_WARNINGS})
 target_link_libraries(bench_first_touch PRIVATE dmg::dmg)
 add_test(NAME bench_first_touch_smoke COMMAND bench_first_touch --quick)
 set_tests_properties(bench_first_touch_smoke PROPERTIES LABELS bench TIMEOUT 120)
+
+# planPicture on the maze and WorldCanvas::fill against the former whole-frame fill; fails when
+# the two pictures differ by a byte.
+add_executable(bench_plan_picture bench_plan_picture.cpp)
+target_compile_options(bench_plan_picture PRIVATE ${DMG_WARNINGS})
+target_compile_definitions(bench_plan_picture PRIVATE DMG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(bench_plan_picture PRIVATE dmg::dmg)
+add_test(NAME bench_plan_picture_smoke COMMAND bench_plan_picture --quick)
+set_tests_properties(bench_plan_picture_smoke PROPERTIES LABELS bench TIMEOUT 120)

@@ -1,0 +1,152 @@
+// The picture of a plan (planPicture, dmg/io/plan_pictures.hpp) on the bundled maze at 900 px,
+// and its fills (WorldCanvas::fill, dmg/io/world_image.hpp) against the whole-frame fill that
+// WorldCanvas used before: rasterize the coverage of the whole frame and blend every pixel,
+// kept here as the baseline. Both draw the same picture (obstacles, then the robot at the
+// poses planPicture picks, then start and goal) in one process; the pictures are compared byte
+// for byte, so a fill that differs from the baseline fails the run.
+//   bench_plan_picture [--quick] [--png PATH]
+// --quick: one timed run each (the ctest smoke run). --png: also write planPicture's picture.
+// The path is a fixed serpentine through the maze (no planner, so every run draws the same).
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "bench_support.hpp"
+#include "dmg/io/plan_pictures.hpp"
+#include "dmg/io/png_image.hpp"
+#include "dmg/io/world.hpp"
+#include "dmg/io/world_image.hpp"
+
+namespace {
+
+using namespace dmg;
+using Rgb = std::array<std::uint8_t, 3>;
+
+/// The serpentine of maps/worlds/maze.yaml, start to goal, every 2 cm, heading along the path.
+std::vector<Pose2> mazePath() {
+  const std::vector<Point2> w = {{2, 2},  {2, 3.2}, {18, 3.2}, {18, 7},  {2, 7},  {2, 11},
+                                 {8, 11}, {12, 9},  {18, 9},   {18, 13}, {2, 13}, {2, 18}};
+  std::vector<Pose2> dense;
+  for (std::size_t i = 0; i + 1 < w.size(); ++i) {
+    const double dx = w[i + 1].x - w[i].x, dy = w[i + 1].y - w[i].y;
+    const int steps = static_cast<int>(std::ceil(std::hypot(dx, dy) / 0.02));
+    for (int s = 0; s < steps; ++s)
+      dense.push_back({w[i].x + dx * s / steps, w[i].y + dy * s / steps, std::atan2(dy, dx)});
+  }
+  dense.push_back({w.back().x, w.back().y, 3.14159265358979});
+  return dense;
+}
+
+/// The baseline: WorldCanvas's frame and its former fill, the coverage of the whole frame
+/// blended into every pixel.
+struct WholeFrameCanvas {
+  PixelFrame frame;
+  RgbImage image;
+
+  WholeFrameCanvas(const Box2& view, int maxPixels) {
+    const double pixel = std::max(view.maxX - view.minX, view.maxY - view.minY) / maxPixels;
+    frame.nx = std::max(1, static_cast<int>(std::ceil((view.maxX - view.minX) / pixel - 1e-9)));
+    frame.ny = std::max(1, static_cast<int>(std::ceil((view.maxY - view.minY) / pixel - 1e-9)));
+    frame.cell = pixel;
+    frame.originX = view.minX + pixel / 2;
+    frame.originY = view.minY + pixel / 2;
+    image = RgbImage(frame.nx, frame.ny, 255);
+  }
+
+  void fill(const PolygonSet& shape, const Rgb& rgb, double opacity) {
+    const std::vector<double> coverage = rasterizeCoverage(shape, frame);
+    for (int y = 0; y < frame.ny; ++y)
+      for (int x = 0; x < frame.nx; ++x) {
+        double alpha = opacity * coverage[static_cast<std::size_t>(y) * frame.nx + x];
+        if (alpha <= 0) continue;
+        alpha = std::min(alpha, 1.0);
+        std::uint8_t* p = image.pixel(x, frame.ny - 1 - y);
+        for (int c = 0; c < 3; ++c)
+          p[c] = static_cast<std::uint8_t>(std::lround((1 - alpha) * p[c] + alpha * rgb[c]));
+      }
+  }
+};
+
+/// The fills of planPicture (everything but the red path line) on canvas `c`.
+template <class Canvas>
+int drawFills(Canvas& c, const Problem& p, const std::vector<Pose2>& dense, double pixelSize) {
+  c.fill(p.world.obstacles, {40, 70, 200}, 1.0);
+  const double spacing = std::max(maxRadius(p.robot.shape), pixelSize);
+  double travelled = spacing;
+  int robots = 0;
+  for (std::size_t i = 0; i < dense.size(); ++i) {
+    if (i > 0) travelled += std::hypot(dense[i].x - dense[i - 1].x, dense[i].y - dense[i - 1].y);
+    if (travelled >= spacing || i + 1 == dense.size()) {
+      c.fill(transformed(p.robot.shape, dense[i]), {250, 160, 30}, 0.45);
+      travelled = 0;
+      ++robots;
+    }
+  }
+  c.fill(transformed(p.robot.shape, p.start), {30, 170, 60}, 0.9);
+  c.fill(transformed(p.robot.shape, p.goal), {220, 30, 30}, 0.9);
+  return robots + 3;
+}
+
+template <class F>
+double medianSeconds(int runs, F&& f) {
+  std::vector<double> t;
+  for (int r = 0; r < runs; ++r) t.push_back(bench::seconds(f));
+  return bench::median(t);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false;
+  std::string png;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--quick") == 0) {
+      quick = true;
+    } else if (std::strcmp(argv[i], "--png") == 0 && i + 1 < argc) {
+      png = argv[++i];
+    } else {
+      std::fprintf(stderr, "usage: bench_plan_picture [--quick] [--png PATH]\n");
+      return 2;
+    }
+  }
+  const int runs = quick ? 1 : 7, maxPixels = 900;
+  const Problem p = loadProblem(std::string(DMG_SOURCE_DIR) + "/maps/worlds/maze.cfg");
+  const std::vector<Pose2> dense = mazePath();
+
+  RgbImage picture;
+  const double tPicture = medianSeconds(runs, [&] { picture = planPicture(p, dense, maxPixels); });
+  if (!png.empty()) writePng(png, picture);
+
+  int fills = 0;
+  RgbImage viaCanvas, viaBaseline;
+  const double tCanvas = medianSeconds(runs, [&] {
+    WorldCanvas c(p.bounds, maxPixels);
+    fills = drawFills(c, p, dense, c.pixelSize());
+    viaCanvas = c.image();
+  });
+  const double tBaseline = medianSeconds(runs, [&] {
+    WholeFrameCanvas c(p.bounds, maxPixels);
+    drawFills(c, p, dense, c.frame.cell);
+    viaBaseline = c.image;
+  });
+
+  std::printf("maze (maps/worlds/maze.cfg), %d x %d px, %zu path poses, %d fills, median of %d\n",
+              picture.width, picture.height, dense.size(), fills, runs);
+  std::printf("%-44s %12s\n", "step", "time");
+  std::printf("%-44s %12s\n", "planPicture (fills + path line)", bench::fmtTime(tPicture).c_str());
+  std::printf("%-44s %12s\n", "fills, WorldCanvas::fill", bench::fmtTime(tCanvas).c_str());
+  std::printf("%-44s %12s\n", "fills, whole-frame fill (baseline)",
+              bench::fmtTime(tBaseline).c_str());
+  std::printf("%-44s %12.1f\n", "ratio baseline / WorldCanvas::fill", tBaseline / tCanvas);
+  if (viaCanvas.width != viaBaseline.width || viaCanvas.height != viaBaseline.height ||
+      viaCanvas.rgb != viaBaseline.rgb) {
+    std::fprintf(stderr, "FAIL: WorldCanvas::fill's picture differs from the whole-frame fill's\n");
+    return 1;
+  }
+  std::printf("pictures identical byte for byte: yes\n");
+  return 0;
+}
