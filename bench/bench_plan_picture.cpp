@@ -5,7 +5,8 @@
 // poses planPicture picks, then start and goal) in one process; the pictures are compared byte
 // for byte, so a fill that differs from the baseline fails the run.
 //   bench_plan_picture [--quick] [--png PATH]
-// --quick: one timed run each (the ctest smoke run). --png: also write planPicture's picture.
+// --quick: one timed run each (the ctest smoke run). --png: also write planPicture's picture
+// there, and time that.
 // The path is a fixed serpentine through the maze (no planner, so every run draws the same).
 #include <array>
 #include <cmath>
@@ -119,7 +120,8 @@ int main(int argc, char** argv) {
 
   RgbImage picture;
   const double tPicture = medianSeconds(runs, [&] { picture = planPicture(p, dense, maxPixels); });
-  if (!png.empty()) writePng(png, picture);
+  // What `dmg plan --png` pays on top of the picture: the PNG encoder (png_image.hpp).
+  const double tPng = png.empty() ? 0 : medianSeconds(runs, [&] { writePng(png, picture); });
 
   int fills = 0;
   RgbImage viaCanvas, viaBaseline;
@@ -138,6 +140,8 @@ int main(int argc, char** argv) {
               picture.width, picture.height, dense.size(), fills, runs);
   std::printf("%-44s %12s\n", "step", "time");
   std::printf("%-44s %12s\n", "planPicture (fills + path line)", bench::fmtTime(tPicture).c_str());
+  if (!png.empty())
+    std::printf("%-44s %12s\n", "writePng of the picture", bench::fmtTime(tPng).c_str());
   std::printf("%-44s %12s\n", "fills, WorldCanvas::fill", bench::fmtTime(tCanvas).c_str());
   std::printf("%-44s %12s\n", "fills, whole-frame fill (baseline)",
               bench::fmtTime(tBaseline).c_str());
