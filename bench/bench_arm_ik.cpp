@@ -20,11 +20,11 @@
 #include <string>
 #include <vector>
 
+#include "core/detail/parallel.hpp"
 #include "dmg/arm/arm.hpp"
 #include "dmg/arm/arm_ik.hpp"
 #include "dmg/arm/segment_density.hpp"
 #include "dmg/io/arm_file.hpp"
-#include "core/detail/parallel.hpp"
 
 #include "bench_support.hpp"
 
@@ -51,7 +51,8 @@ struct Err {
 
 /// Errors of `frame` against `goal`.
 Err errorOf(const Pose2& frame, const Pose2& goal) {
-  return {std::hypot(frame.x - goal.x, frame.y - goal.y), std::abs(dmg::wrapAngle(frame.theta - goal.theta))};
+  return {std::hypot(frame.x - goal.x, frame.y - goal.y),
+          std::abs(dmg::wrapAngle(frame.theta - goal.theta))};
 }
 
 /// Per k: the errors (over goals) of the best of the first k candidates.
@@ -84,7 +85,8 @@ struct Case {
 
 struct Result {
   BestOfK guided, beam, uniform;
-  double tailSeconds = 0, firstSample = 0, guidedPerSample = 0, uniformPerSample = 0, beamSeconds = 0;
+  double tailSeconds = 0, firstSample = 0, guidedPerSample = 0, uniformPerSample = 0,
+         beamSeconds = 0;
   double w = 0;
   int goals = 0;
   Result(const std::vector<int>& ks) : guided(ks), beam(ks), uniform(ks) {}
@@ -97,8 +99,8 @@ std::vector<Pose2> randomGoals(const dmg::Arm& arm, int n, std::uint64_t seed) {
   return goals;
 }
 
-Result run(const dmg::Arm& arm, const dmg::IkOptions& options, const std::vector<int>& ks, int nGoals,
-           bool withBeam) {
+Result run(const dmg::Arm& arm, const dmg::IkOptions& options, const std::vector<int>& ks,
+           int nGoals, bool withBeam) {
   Result r(ks);
   r.goals = nGoals;
   const auto t0 = Clock::now();
@@ -148,11 +150,12 @@ void printMain(const Case& c, const dmg::Arm& arm, const Result& r, const Result
   const int n = o.orientations > 0 ? o.orientations : dmg::defaultOrientations(arm);
   std::printf("\n%s (%s), %d goals, orientation weight %.3f m/rad, tail grid N = %d\n", c.name,
               arm.describe().c_str(), r.goals, r.w, n);
-  std::printf("  tail build %s; per guided sample: first at a goal %s, further %s; per uniform sample %s;\n"
-              "  beam search best(k) for all k above: %s per goal\n",
-              fmtTime(r.tailSeconds).c_str(), fmtTime(r.firstSample).c_str(),
-              fmtTime(r.guidedPerSample).c_str(), fmtTime(r.uniformPerSample).c_str(),
-              fmtTime(r.beamSeconds).c_str());
+  std::printf(
+      "  tail build %s; per guided sample: first at a goal %s, further %s; per uniform sample %s;\n"
+      "  beam search best(k) for all k above: %s per goal\n",
+      fmtTime(r.tailSeconds).c_str(), fmtTime(r.firstSample).c_str(),
+      fmtTime(r.guidedPerSample).c_str(), fmtTime(r.uniformPerSample).c_str(),
+      fmtTime(r.beamSeconds).c_str());
   std::printf("  %-25s", "median error (pos m / ang rad)");
   for (int k : r.guided.ks) std::printf("   %16s", ("k = " + std::to_string(k)).c_str());
   std::printf("\n");
@@ -168,8 +171,9 @@ void printMain(const Case& c, const dmg::Arm& arm, const Result& r, const Result
   row("beam search best(k), first", r.beam);
   row("uniform random, best of k", r.uniform);
   row("guided, tail cell R/248, nearest", fine.guided);
-  std::printf("  (R/248 tails: build %s, first sample at a goal %s, further %s)\n", fmtTime(fine.tailSeconds).c_str(),
-              fmtTime(fine.firstSample).c_str(), fmtTime(fine.guidedPerSample).c_str());
+  std::printf("  (R/248 tails: build %s, first sample at a goal %s, further %s)\n",
+              fmtTime(fine.tailSeconds).c_str(), fmtTime(fine.firstSample).c_str(),
+              fmtTime(fine.guidedPerSample).c_str());
 }
 
 }  // namespace
@@ -193,12 +197,15 @@ int main(int argc, char** argv) {
                                 {"revolute 6 = 3+3, K = 60", "maps/arms/revolute6.yaml"}};
   dmg::IkOptions base;
   base.progress = false;
-  std::printf("Density-guided IK: %u threads%s\n", dmg::detail::workerCount(), quick ? ", --quick" : "");
+  std::printf("Density-guided IK: %u threads%s\n", dmg::detail::workerCount(),
+              quick ? ", --quick" : "");
 
   if (explore) {
     if (goals == 0) goals = 300;
-    std::printf("\nTail-grid and lookup variants, %d goals: median position error (m) / orientation "
-                "error (rad) of the best of k guided samples\n", goals);
+    std::printf(
+        "\nTail-grid and lookup variants, %d goals: median position error (m) / orientation "
+        "error (rad) of the best of k guided samples\n",
+        goals);
     std::printf("%-26s %-5s %-8s %-10s %-6s %20s %20s %10s %10s\n", "arm", "N", "cell", "lookup",
                 "blur", "k = 1", "k = 10", "tails", "1st sample");
     for (const Case& c : cases) {
@@ -218,7 +225,8 @@ int main(int argc, char** argv) {
       for (int n : ns)
         if (n != n0) variants.push_back({n, 62, dmg::IkLookup::Trilinear, 0});
       for (double div : {31.0, 62.0, 124.0, 248.0})
-        for (dmg::IkLookup l : {dmg::IkLookup::Trilinear, dmg::IkLookup::Nearest}) variants.push_back({n0, div, l, 0});
+        for (dmg::IkLookup l : {dmg::IkLookup::Trilinear, dmg::IkLookup::Nearest})
+          variants.push_back({n0, div, l, 0});
       for (double blur : {0.5, 1.0}) variants.push_back({n0, 62, dmg::IkLookup::Trilinear, blur});
       for (const Variant& v : variants) {
         dmg::IkOptions o = base;
@@ -231,8 +239,8 @@ int main(int argc, char** argv) {
         char cell[32];
         std::snprintf(cell, sizeof cell, "R/%.0f", v.cellDiv);
         std::printf("%-26s %-5d %-8s %-10s %-6.1f %9.4f / %7.4f %9.4f / %7.4f %10s %10s\n", c.name,
-                    v.n, cell, v.lookup == dmg::IkLookup::Trilinear ? "trilinear" : "nearest", v.blur,
-                    e1.pos, e1.ang, e10.pos, e10.ang, fmtTime(r.tailSeconds).c_str(),
+                    v.n, cell, v.lookup == dmg::IkLookup::Trilinear ? "trilinear" : "nearest",
+                    v.blur, e1.pos, e1.ang, e10.pos, e10.ang, fmtTime(r.tailSeconds).c_str(),
                     fmtTime(r.firstSample).c_str());
         std::fflush(stdout);
       }

@@ -19,7 +19,8 @@
 // so "checks" counts the lattice states only; the sweep's own configurations are counted by
 // ArmMotionValidator::sweepConfigurations().
 //
-//   bench_arm_planning [--runs 20] [--time 5] [--goal 1.0,-1.3,-0.8] [--tolerance 0.05,0.1] [--quick]
+//   bench_arm_planning [--runs 20] [--time 5] [--goal 1.0,-1.3,-0.8] [--tolerance 0.05,0.1]
+//   [--quick]
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -30,10 +31,10 @@
 
 #include <ompl/util/Console.h>
 
-#include "dmg/io/world.hpp"
-#include "dmg/ompl/arm/joint_angle_state_space.hpp"
-#include "dmg/ompl/arm/arm_planning.hpp"
 #include "dmg/io/arm_file.hpp"
+#include "dmg/io/world.hpp"
+#include "dmg/ompl/arm/arm_planning.hpp"
+#include "dmg/ompl/arm/joint_angle_state_space.hpp"
 
 namespace {
 
@@ -73,7 +74,8 @@ void printRow(const char* label, int ok, int runs, double limit, const std::vect
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Arm planning among obstacles: DLP vs RRTConnect with density / uniform goal sampling"};
+  CLI::App app{
+      "Arm planning among obstacles: DLP vs RRTConnect with density / uniform goal sampling"};
   int runs = 20;
   double time = 5;
   std::string goalText = "1.0,-1.3,-0.8", tolText = "0.05,0.1";
@@ -102,11 +104,15 @@ int main(int argc, char** argv) {
     dmg::ArmPlanningOptions options;
     options.positionTolerance = tol2.x;
     options.orientationTolerance = tol2.y;
-    std::printf("arm %s, map %s, start all 0, goal (%g, %g, %g), tolerance %g m / %g rad; %d runs of <= %g s\n",
-                arm.name.c_str(), "maps/arms/obstacles.yaml", goal.x, goal.y, goal.theta, tol2.x, tol2.y, runs, time);
-    const Variant variants[] = {{"(a) DLP (density lattice planner)", "dlp", dmg::GoalProposal::Density},
-                                {"(b) RRTConnect + density goal sampler", "rrtconnect", dmg::GoalProposal::Density},
-                                {"(c) RRTConnect + uniform goal sampling", "rrtconnect", dmg::GoalProposal::Uniform}};
+    std::printf(
+        "arm %s, map %s, start all 0, goal (%g, %g, %g), tolerance %g m / %g rad; %d runs of <= %g "
+        "s\n",
+        arm.name.c_str(), "maps/arms/obstacles.yaml", goal.x, goal.y, goal.theta, tol2.x, tol2.y,
+        runs, time);
+    const Variant variants[] = {
+        {"(a) DLP (density lattice planner)", "dlp", dmg::GoalProposal::Density},
+        {"(b) RRTConnect + density goal sampler", "rrtconnect", dmg::GoalProposal::Density},
+        {"(c) RRTConnect + uniform goal sampling", "rrtconnect", dmg::GoalProposal::Uniform}};
     std::printf("%-40s %9s %12s %18s %12s %14s %14s\n", "planner", "success", "median s",
                 "median, fails at T", "max s", "median checks", "median steps");
     bool anyFailure = false;
@@ -137,14 +143,17 @@ int main(int argc, char** argv) {
     const auto revSampler = std::make_shared<const dmg::DensityIkSampler>(rev, revIk);
     const std::vector<int> revStart{15, 0, 0, 0, 0, 0};
     const std::vector<double> revStartAngles = dmg::ArmJointStateSpace(rev).anglesOf(revStart);
-    std::printf("\narm %s, start 15,0,0,0,0,0 (straight up), same goal and tolerance\n", rev.name.c_str());
-    const Variant revVariants[] = {{"(d) lattice RRTConnect + density goals", "lattice", dmg::GoalProposal::Density},
-                                   {"(e) joint-angle RRTConnect + density", "continuous", dmg::GoalProposal::Density},
-                                   {"(f) joint-angle RRTConnect + uniform", "continuous", dmg::GoalProposal::Uniform}};
+    std::printf("\narm %s, start 15,0,0,0,0,0 (straight up), same goal and tolerance\n",
+                rev.name.c_str());
+    const Variant revVariants[] = {
+        {"(d) lattice RRTConnect + density goals", "lattice", dmg::GoalProposal::Density},
+        {"(e) joint-angle RRTConnect + density", "continuous", dmg::GoalProposal::Density},
+        {"(f) joint-angle RRTConnect + uniform", "continuous", dmg::GoalProposal::Uniform}};
     for (const Variant& v : revVariants) {
       int ok = 0;
       std::vector<double> seconds, checks, steps;
-      // Both outcomes have solved, solveSeconds, checks and dense (lattice points / checked states).
+      // Both outcomes have solved, solveSeconds, checks and dense (lattice points / checked
+      // states).
       auto record = [&](const auto& out) {
         if (!out.solved) return;
         ++ok;

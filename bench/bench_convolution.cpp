@@ -36,12 +36,12 @@
 #include <thread>
 #include <vector>
 
+#include "core/detail/parallel.hpp"
+#include "dmg/core/progress.hpp"
 #include "dmg/transform/direct.hpp"
 #include "dmg/transform/fourier.hpp"
-#include "dmg/core/progress.hpp"
-#include "transform/detail/fft.hpp"
-#include "core/detail/parallel.hpp"
 #include "support/fields.hpp"
+#include "transform/detail/fft.hpp"
 
 #include "bench_json.hpp"
 #include "bench_support.hpp"
@@ -178,8 +178,8 @@ struct Row {
   int dmgReps = 0, rotateReps = 0;
   DmgTimes dmg;
   FloorTimes floor;
-  double rotate = 0;  // median seconds
-  double r = 0;       // quadraticDeviation(rotate, DMG)
+  double rotate = 0;                                   // median seconds
+  double r = 0;                                        // quadraticDeviation(rotate, DMG)
   double massDmg = 0, massRotate = 0, massInputs = 0;  // massInputs = ∫f1·∫f2
   double dmgOverFloor() const { return dmg.convolve / floor.total(); }
   double rotateOverDmg() const { return rotate / dmg.convolve; }
@@ -188,8 +188,8 @@ struct Row {
 
 std::size_t rowSteps(int dmgReps, int rotateReps) { return 1 + 3 * dmgReps + rotateReps; }
 
-Row measureRow(const GridSpec& g, const FieldF& f1, const FieldF& f2, int dmgReps,
-               int rotateReps, dmg::Progress& progress) {
+Row measureRow(const GridSpec& g, const FieldF& f1, const FieldF& f2, int dmgReps, int rotateReps,
+               dmg::Progress& progress) {
   Row row;
   row.grid = g;
   row.dmgReps = dmgReps;
@@ -222,9 +222,8 @@ Row measureRow(const GridSpec& g, const FieldF& f1, const FieldF& f2, int dmgRep
 }
 
 void printTable(const std::vector<Row>& rows, bool inputMass) {
-  std::printf("%-12s %-9s %5s %8s | %8s %8s %8s %8s | %8s %8s %9s %9s", "grid", "frame",
-              "radii", "products", "plan", "DMG", "rotate", "floor", "DMG/flr", "rot/DMG", "r",
-              "mDMG/mrot");
+  std::printf("%-12s %-9s %5s %8s | %8s %8s %8s %8s | %8s %8s %9s %9s", "grid", "frame", "radii",
+              "products", "plan", "DMG", "rotate", "floor", "DMG/flr", "rot/DMG", "r", "mDMG/mrot");
   if (inputMass) std::printf(" %9s %9s", "mDMG/in", "mrot/in");
   std::printf("\n");
   for (const Row& r : rows) {
@@ -256,10 +255,11 @@ json rowJson(const Row& r) {
           {"multiply_s", r.dmg.multiply},
           {"inverse_s", r.dmg.inverse},
           {"rotate_s", r.rotate},
-          {"floor", {{"fft_forward_s", r.floor.fftForward},
-                     {"products_s", r.floor.products},
-                     {"fft_inverse_s", r.floor.fftInverse},
-                     {"total_s", r.floor.total()}}},
+          {"floor",
+           {{"fft_forward_s", r.floor.fftForward},
+            {"products_s", r.floor.products},
+            {"fft_inverse_s", r.floor.fftInverse},
+            {"total_s", r.floor.total()}}},
           {"dmg_over_floor", r.dmgOverFloor()},
           {"rotate_over_dmg", r.rotateOverDmg()},
           {"forward_over_fft", r.dmg.forward / r.floor.fftForward},
@@ -357,8 +357,8 @@ int main(int argc, char** argv) {
   // 2. The turning Gaussian, f1 = f2, at 256²×60.
   std::vector<Row> gaussianRows;
   if (!opt.quick) {
-    const GridSpec g = GridSpec::centered(gaussianShape.cells, gaussianShape.cells,
-                                          gaussianShape.n, kCell);
+    const GridSpec g =
+        GridSpec::centered(gaussianShape.cells, gaussianShape.cells, gaussianShape.n, kCell);
     const FieldF f = turningGaussian(g);
     gaussianRows.push_back(
         measureRow(g, f, f, gaussianShape.dmgReps, gaussianShape.rotateReps, progress));
@@ -391,38 +391,44 @@ int main(int argc, char** argv) {
   std::printf("DMG convolution benchmark: float, %u threads (hardware_concurrency %u)%s\n",
               dmg::detail::workerCount(), std::thread::hardware_concurrency(),
               opt.quick ? ", --quick" : "");
-  std::printf("Timings are wall-clock medians on a shared machine; the ratios are the meaningful "
-              "numbers.\n\n");
+  std::printf(
+      "Timings are wall-clock medians on a shared machine; the ratios are the meaningful "
+      "numbers.\n\n");
 
-  std::printf("1. DMG (fused convolve, default options) side by side with rotate in space "
-              "(convolveRotate, padding 2)\n   and the floor; smooth random fields "
-              "(test::randomSmoothField seeds 1, 2)\n");
+  std::printf(
+      "1. DMG (fused convolve, default options) side by side with rotate in space "
+      "(convolveRotate, padding 2)\n   and the floor; smooth random fields "
+      "(test::randomSmoothField seeds 1, 2)\n");
   printTable(smoothRows, false);
   std::string reps;
   for (const Row& r : smoothRows)
-    reps += (reps.empty() ? "" : ", ") + std::to_string(r.dmgReps) + "/" +
-            std::to_string(r.rotateReps);
-  std::printf("products: NxN matrix products per multiply (real for N even, complex for N odd);\n"
-              "DMG, floor, rotate: medians of (DMG/rotate runs per row) %s;\n"
-              "floor: 2N fwd + N inv real FFTs of the frame + the products;\n"
-              "r = sum|rotate - DMG|^2 / sum|rotate|^2; mDMG/mrot = mass(DMG) / mass(rotate)\n",
-              reps.c_str());
+    reps +=
+        (reps.empty() ? "" : ", ") + std::to_string(r.dmgReps) + "/" + std::to_string(r.rotateReps);
+  std::printf(
+      "products: NxN matrix products per multiply (real for N even, complex for N odd);\n"
+      "DMG, floor, rotate: medians of (DMG/rotate runs per row) %s;\n"
+      "floor: 2N fwd + N inv real FFTs of the frame + the products;\n"
+      "r = sum|rotate - DMG|^2 / sum|rotate|^2; mDMG/mrot = mass(DMG) / mass(rotate)\n",
+      reps.c_str());
   for (const Row& r : smoothRows) out["smooth"].push_back(rowJson(r));
 
   if (!gaussianRows.empty()) {
-    std::printf("\n2. The issue's field: f1 = f2 = Gaussian, sigma 20 cells, centred 40 cells "
-                "from the grid centre, turning with the slice\n");
+    std::printf(
+        "\n2. The issue's field: f1 = f2 = Gaussian, sigma 20 cells, centred 40 cells "
+        "from the grid centre, turning with the slice\n");
     printTable(gaussianRows, true);
-    std::printf("mDMG/in, mrot/in: mass over int f1 * int f2 (below 1 where the result reaches "
-                "beyond the grid)\n");
+    std::printf(
+        "mDMG/in, mrot/in: mass over int f1 * int f2 (below 1 where the result reaches "
+        "beyond the grid)\n");
     for (const Row& r : gaussianRows) out["gaussian"].push_back(rowJson(r));
   }
 
-  std::printf("\n3. DMG split (forward = both inputs; medians, one after the other) against the "
-              "floor's parts\n");
-  std::printf("%-12s %-8s | %9s %9s %9s | %9s %9s %9s | %8s %8s %8s\n", "grid", "fields",
-              "forward", "multiply", "inverse", "fft fwd", "products", "fft inv", "fwd/fft",
-              "mul/prod", "inv/fft");
+  std::printf(
+      "\n3. DMG split (forward = both inputs; medians, one after the other) against the "
+      "floor's parts\n");
+  std::printf("%-12s %-8s | %9s %9s %9s | %9s %9s %9s | %8s %8s %8s\n", "grid", "fields", "forward",
+              "multiply", "inverse", "fft fwd", "products", "fft inv", "fwd/fft", "mul/prod",
+              "inv/fft");
   auto splitRow = [](const Row& r, const char* fields) {
     const FloorTimes& f = r.floor;
     std::printf("%-12s %-8s | %9s %9s %9s | %9s %9s %9s | %7.2fx %7.2fx %7.2fx\n",
@@ -448,8 +454,8 @@ int main(int argc, char** argv) {
   double dmgTarget = 0;
   for (const Row& r : smoothRows)
     if (r.grid.nx == 128 && r.grid.orientations == 10) dmgTarget = r.dmg.convolve;
-  std::printf("time ~ work^%.3f; extrapolated to %s (work %.3g): %s, %.0fx the DMG\n",
-              fit.exponent, label(target).c_str(), work(target), fmtTime(directTarget).c_str(),
+  std::printf("time ~ work^%.3f; extrapolated to %s (work %.3g): %s, %.0fx the DMG\n", fit.exponent,
+              label(target).c_str(), work(target), fmtTime(directTarget).c_str(),
               directTarget / dmgTarget);
   out["direct"]["exponent"] = fit.exponent;
   out["direct"]["extrapolated"] = {{"grid", label(target)},
@@ -470,8 +476,7 @@ int main(int argc, char** argv) {
     if (r.grid.nx == 256 && r.grid.orientations == 60) big = &r;
   if (big) {
     std::snprintf(buf, sizeof buf, "%s (smooth fields)", fmtTime(big->dmg.convolve).c_str());
-    goal("256x256x60 DMG convolve <= 0.5 s", big->dmg.convolve <= 0.5, buf,
-         big->dmg.convolve);
+    goal("256x256x60 DMG convolve <= 0.5 s", big->dmg.convolve <= 0.5, buf, big->dmg.convolve);
     std::snprintf(buf, sizeof buf, "%.2fx", big->dmgOverFloor());
     goal("256x256x60 DMG within 2x of its floor", big->dmgOverFloor() <= 2, buf,
          big->dmgOverFloor());
@@ -505,15 +510,16 @@ int main(int argc, char** argv) {
     const Row& slowest = worst(rows, [](const Row& r) { return -r.rotateOverDmg(); });
     std::snprintf(buf, sizeof buf, "smallest rotate/DMG %.2fx (%s)", slowest.rotateOverDmg(),
                   label(slowest.grid).c_str());
-    goal("DMG faster than rotate at every size >= 128x128x10", slowest.rotateOverDmg() > 1,
-         buf, slowest.rotateOverDmg());
+    goal("DMG faster than rotate at every size >= 128x128x10", slowest.rotateOverDmg() > 1, buf,
+         slowest.rotateOverDmg());
   }
 
   out["goals"] = goals;
   const double rss = dmg::bench::peakRssBytes();
-  std::printf("\nPeak RSS of the process: %s (includes rotate's buffers, the reference results and "
-              "the split run's spectra)\n",
-              fmtBytes(rss).c_str());
+  std::printf(
+      "\nPeak RSS of the process: %s (includes rotate's buffers, the reference results and "
+      "the split run's spectra)\n",
+      fmtBytes(rss).c_str());
   std::printf("Run time: %.1f s\n", runTime);
   out["peak_rss_bytes"] = rss;
   out["run_seconds"] = runTime;

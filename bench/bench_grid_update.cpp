@@ -115,27 +115,35 @@ int main(int argc, char** argv) {
   o.progress = false;
 
   std::shared_ptr<const OverlapGrid> grid;
-  const double tBuild = bench::seconds([&] { grid = std::make_shared<const OverlapGrid>(buildOverlapGrid(base, robot, bounds, o)); });
+  const double tBuild = bench::seconds([&] {
+    grid = std::make_shared<const OverlapGrid>(buildOverlapGrid(base, robot, bounds, o));
+  });
   const GridSpec& g = grid->spec();
   std::unique_ptr<GridUpdater> updater;
-  const double tSetup = bench::seconds([&] { updater = std::make_unique<GridUpdater>(grid, base, robot); });
+  const double tSetup =
+      bench::seconds([&] { updater = std::make_unique<GridUpdater>(grid, base, robot); });
   std::printf("map %s (%zu polygons), robot %s (r_max %.3f m, dilation %.3f m)\n", mapPath.c_str(),
-              base.obstacles.size(), robot.name.c_str(), grid->info().robotMaxRadius, grid->info().dilation);
-  std::printf("grid %s = %zu samples, classes %.1f MB; build %s, updater setup %s\n", g.describe().c_str(), g.size(),
-              grid->classBytes() / 1e6, bench::fmtTime(tBuild).c_str(), bench::fmtTime(tSetup).c_str());
-  std::printf("%-6s %9s %11s %10s %6s %11s %11s %9s %9s %9s %10s %9s\n", "box", "pixels", "recomputed", "changed", "rows",
-              "update add", "update del", "min add", "min del", "cpu", "rebuild", "ratio");
+              base.obstacles.size(), robot.name.c_str(), grid->info().robotMaxRadius,
+              grid->info().dilation);
+  std::printf("grid %s = %zu samples, classes %.1f MB; build %s, updater setup %s\n",
+              g.describe().c_str(), g.size(), grid->classBytes() / 1e6,
+              bench::fmtTime(tBuild).c_str(), bench::fmtTime(tSetup).c_str());
+  std::printf("%-6s %9s %11s %10s %6s %11s %11s %9s %9s %9s %10s %9s\n", "box", "pixels",
+              "recomputed", "changed", "rows", "update add", "update del", "min add", "min del",
+              "cpu", "rebuild", "ratio");
 
   // The box's centre: the first aisle, where the warehouse problem starts (free space).
-  const double cx = bounds.minX + 0.25 * (bounds.maxX - bounds.minX), cy = bounds.minY + 0.184 * (bounds.maxY - bounds.minY);
+  const double cx = bounds.minX + 0.25 * (bounds.maxX - bounds.minX),
+               cy = bounds.minY + 0.184 * (bounds.maxY - bounds.minY);
   bool ok = true;
   const int repeats = quick ? 2 : 9;
   for (const double side : quick ? std::vector<double>{1.0} : std::vector<double>{0.5, 1.0, 2.0}) {
     World boxed = base;
     boxed.obstacles.push_back(square(cx, cy, side));
     std::shared_ptr<const OverlapGrid> reference;
-    const double tRebuild =
-        bench::seconds([&] { reference = std::make_shared<const OverlapGrid>(buildOverlapGrid(boxed, robot, bounds, o)); });
+    const double tRebuild = bench::seconds([&] {
+      reference = std::make_shared<const OverlapGrid>(buildOverlapGrid(boxed, robot, bounds, o));
+    });
     std::vector<double> add, del, cpu;
     GridUpdateStats stAdd, stDel;
     for (int r = 0; r < repeats; ++r) {
@@ -151,62 +159,78 @@ int main(int argc, char** argv) {
       del.push_back(bench::seconds([&] { removed = updater->update(base, &stDel); }));
       cpu.push_back(cpuSeconds() - c1);
       if (!same(*removed, *grid)) {
-        std::printf("WRONG: the update removing the %.1f m box differs from the first build\n", side);
+        std::printf("WRONG: the update removing the %.1f m box differs from the first build\n",
+                    side);
         ok = false;
       }
     }
     const double tAdd = bench::median(add), tDel = bench::median(del);
-    const double minAdd = *std::min_element(add.begin(), add.end()), minDel = *std::min_element(del.begin(), del.end());
+    const double minAdd = *std::min_element(add.begin(), add.end()),
+                 minDel = *std::min_element(del.begin(), del.end());
     char label[16];
     std::snprintf(label, sizeof label, "%.1f m", side);
-    std::printf("%-6s %9zu %11zu %10zu %6zu %11s %11s %9s %9s %9s %10s %8.0fx\n", label, stAdd.changedPixels,
-                stAdd.recomputedSamples, stAdd.changedSamples, stAdd.rowsRasterized, bench::fmtTime(tAdd).c_str(),
-                bench::fmtTime(tDel).c_str(), bench::fmtTime(minAdd).c_str(), bench::fmtTime(minDel).c_str(),
-                bench::fmtTime(bench::median(cpu)).c_str(), bench::fmtTime(tRebuild).c_str(), tRebuild / std::max(tAdd, tDel));
+    std::printf("%-6s %9zu %11zu %10zu %6zu %11s %11s %9s %9s %9s %10s %8.0fx\n", label,
+                stAdd.changedPixels, stAdd.recomputedSamples, stAdd.changedSamples,
+                stAdd.rowsRasterized, bench::fmtTime(tAdd).c_str(), bench::fmtTime(tDel).c_str(),
+                bench::fmtTime(minAdd).c_str(), bench::fmtTime(minDel).c_str(),
+                bench::fmtTime(bench::median(cpu)).c_str(), bench::fmtTime(tRebuild).c_str(),
+                tRebuild / std::max(tAdd, tDel));
   }
   // The live path: the map as OccupancyGrid cells, a 1 m square of cells set (and cleared), the
   // World remade by worldFromOccupancyGrid (its rectangles change around the square: rows of
   // runs split and merge), then updated. Warehouse only (its PGM), full size only.
   const std::string pgm = mapPath.substr(0, mapPath.size() - 4) + "pgm";
   int width = 0, height = 0;
-  std::vector<std::int8_t> cells = quick ? std::vector<std::int8_t>{} : occupancyCells(pgm, width, height);
+  std::vector<std::int8_t> cells =
+      quick ? std::vector<std::int8_t>{} : occupancyCells(pgm, width, height);
   const OccupancyGridInfo info{width, height, 0.05, 0, 0, 0};
-  if (!cells.empty() && geometryDigest(worldFromOccupancyGrid(cells, info).obstacles) == geometryDigest(base.obstacles)) {
-    std::printf("\noccupancy cells (%d x %d, the map's own): a 1 m square of cells set, then cleared\n", width, height);
-    std::printf("%-8s %8s %8s %6s %9s %11s %11s %11s %9s %10s %10s\n", "edit", "removed", "added", "rows", "pixels",
-                "recomputed", "world", "update", "cpu", "rebuild", "ratio");
+  if (!cells.empty() && geometryDigest(worldFromOccupancyGrid(cells, info).obstacles) ==
+                            geometryDigest(base.obstacles)) {
+    std::printf(
+        "\noccupancy cells (%d x %d, the map's own): a 1 m square of cells set, then cleared\n",
+        width, height);
+    std::printf("%-8s %8s %8s %6s %9s %11s %11s %11s %9s %10s %10s\n", "edit", "removed", "added",
+                "rows", "pixels", "recomputed", "world", "update", "cpu", "rebuild", "ratio");
     // In the aisle, then on a rack row's end (there the rack's rectangles split and merge).
     for (const Point2 d : {Point2{0, 0}, Point2{-4.0, 0.6}}) {
-    std::vector<std::int8_t> edited = cells;
-    const int c0 = static_cast<int>((cx + d.x) / 0.05) - 10, r0 = static_cast<int>((cy + d.y) / 0.05) - 10;
-    for (int r = r0; r < r0 + 20; ++r)
-      for (int c = c0; c < c0 + 20; ++c) edited[static_cast<std::size_t>(r) * width + c] = 100;
-    for (const bool set : {true, false}) {
-      World w;
-      const double tWorld = bench::seconds([&] { w = worldFromOccupancyGrid(set ? edited : cells, info); });
-      GridUpdateStats st;
-      std::shared_ptr<const OverlapGrid> updated;
-      const double cpu0 = cpuSeconds();
-      const double tUpdate = bench::seconds([&] { updated = updater->update(w, &st); });
-      const double tCpu = cpuSeconds() - cpu0;
-      std::shared_ptr<const OverlapGrid> reference;
-      const double tRebuild =
-          bench::seconds([&] { reference = std::make_shared<const OverlapGrid>(buildOverlapGrid(w, robot, bounds, o)); });
-      if (!same(*updated, *reference)) {
-        std::printf("WRONG: the update of the occupancy edit differs from the rebuild\n");
-        ok = false;
+      std::vector<std::int8_t> edited = cells;
+      const int c0 = static_cast<int>((cx + d.x) / 0.05) - 10,
+                r0 = static_cast<int>((cy + d.y) / 0.05) - 10;
+      for (int r = r0; r < r0 + 20; ++r)
+        for (int c = c0; c < c0 + 20; ++c) edited[static_cast<std::size_t>(r) * width + c] = 100;
+      for (const bool set : {true, false}) {
+        World w;
+        const double tWorld =
+            bench::seconds([&] { w = worldFromOccupancyGrid(set ? edited : cells, info); });
+        GridUpdateStats st;
+        std::shared_ptr<const OverlapGrid> updated;
+        const double cpu0 = cpuSeconds();
+        const double tUpdate = bench::seconds([&] { updated = updater->update(w, &st); });
+        const double tCpu = cpuSeconds() - cpu0;
+        std::shared_ptr<const OverlapGrid> reference;
+        const double tRebuild = bench::seconds([&] {
+          reference = std::make_shared<const OverlapGrid>(buildOverlapGrid(w, robot, bounds, o));
+        });
+        if (!same(*updated, *reference)) {
+          std::printf("WRONG: the update of the occupancy edit differs from the rebuild\n");
+          ok = false;
+        }
+        std::printf("%-8s %8zu %8zu %6zu %9zu %11zu %11s %11s %9s %10s %9.0fx\n",
+                    set ? (d.x == 0 ? "set" : "set*") : "cleared", st.polygonsRemoved,
+                    st.polygonsAdded, st.rowsRasterized, st.changedPixels, st.recomputedSamples,
+                    bench::fmtTime(tWorld).c_str(), bench::fmtTime(tUpdate).c_str(),
+                    bench::fmtTime(tCpu).c_str(), bench::fmtTime(tRebuild).c_str(),
+                    tRebuild / (tWorld + tUpdate));
       }
-      std::printf("%-8s %8zu %8zu %6zu %9zu %11zu %11s %11s %9s %10s %9.0fx\n", set ? (d.x == 0 ? "set" : "set*") : "cleared",
-                  st.polygonsRemoved, st.polygonsAdded, st.rowsRasterized, st.changedPixels, st.recomputedSamples,
-                  bench::fmtTime(tWorld).c_str(),
-                  bench::fmtTime(tUpdate).c_str(), bench::fmtTime(tCpu).c_str(), bench::fmtTime(tRebuild).c_str(),
-                  tRebuild / (tWorld + tUpdate));
     }
-    }
-    std::printf("set*: at (%.1f, %.1f), on a rack row's end. world: worldFromOccupancyGrid; ratio = rebuild / (world + update), one run each\n", cx - 4.0, cy + 0.6);
+    std::printf(
+        "set*: at (%.1f, %.1f), on a rack row's end. world: worldFromOccupancyGrid; ratio = "
+        "rebuild / (world + update), one run each\n",
+        cx - 4.0, cy + 0.6);
   }
-  std::printf("update: wall median (and min) of %d; cpu: median CPU time of all threads per update (add or "
-              "remove); ratio = rebuild / the slower median. peak RSS %.0f MB\n", repeats,
-              bench::peakRssBytes() / 1e6);
+  std::printf(
+      "update: wall median (and min) of %d; cpu: median CPU time of all threads per update (add or "
+      "remove); ratio = rebuild / the slower median. peak RSS %.0f MB\n",
+      repeats, bench::peakRssBytes() / 1e6);
   return ok ? 0 : 1;
 }

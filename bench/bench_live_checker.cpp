@@ -33,20 +33,22 @@ struct Pose {
 };
 
 /// ns per check over `poses`, split over `threads` threads; `valid` counts the valid answers.
-double nsPerCheck(const dmg::GridValidityChecker& c, const std::vector<Pose>& poses, unsigned threads,
-                  std::size_t& valid) {
+double nsPerCheck(const dmg::GridValidityChecker& c, const std::vector<Pose>& poses,
+                  unsigned threads, std::size_t& valid) {
   std::atomic<std::size_t> count{0};
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::thread> pool;
   for (unsigned t = 0; t < threads; ++t)
     pool.emplace_back([&, t] {
       std::size_t n = 0;
-      for (std::size_t i = t; i < poses.size(); i += threads) n += c.check(poses[i].x, poses[i].y, poses[i].t);
+      for (std::size_t i = t; i < poses.size(); i += threads)
+        n += c.check(poses[i].x, poses[i].y, poses[i].t);
       count += n;
     });
   for (std::thread& th : pool) th.join();
   valid = count.load();
-  return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start).count() /
+  return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start)
+             .count() /
          static_cast<double>(poses.size()) * threads;
 }
 
@@ -54,11 +56,13 @@ double nsPerCheck(const dmg::GridValidityChecker& c, const std::vector<Pose>& po
 
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
-  const dmg::Problem p = dmg::loadProblem(std::string(DMG_SOURCE_DIR) + "/maps/warehouse/warehouse.cfg");
+  const dmg::Problem p =
+      dmg::loadProblem(std::string(DMG_SOURCE_DIR) + "/maps/warehouse/warehouse.cfg");
   dmg::CspaceOptions o = dmg::planningGridOptions();
   if (quick) o.cellsPerSide = 256, o.orientations = 36;
   o.progress = true;
-  auto grid = std::make_shared<const dmg::OverlapGrid>(dmg::buildOverlapGrid(p.world, p.robot, p.bounds, o));
+  auto grid = std::make_shared<const dmg::OverlapGrid>(
+      dmg::buildOverlapGrid(p.world, p.robot, p.bounds, o));
   auto live = std::make_shared<dmg::LiveGrid>(grid, p.world, p.robot);
   auto space = std::make_shared<ob::SE2StateSpace>();
   space->setBounds(dmg::realVectorBounds(p.bounds));
@@ -66,8 +70,8 @@ int main(int argc, char** argv) {
   const dmg::GridValidityChecker fixed(si, grid, p.world, p.robot), follows(si, live);
 
   std::mt19937 rng(5);
-  std::uniform_real_distribution<double> ux(p.bounds.minX, p.bounds.maxX), uy(p.bounds.minY, p.bounds.maxY),
-      ut(-3.14159, 3.14159);
+  std::uniform_real_distribution<double> ux(p.bounds.minX, p.bounds.maxX),
+      uy(p.bounds.minY, p.bounds.maxY), ut(-3.14159, 3.14159);
   std::vector<Pose> poses(quick ? 200000 : 2000000);
   for (Pose& q : poses) q = {ux(rng), uy(rng), ut(rng)};
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
@@ -91,15 +95,20 @@ int main(int argc, char** argv) {
   }
   // The first query of a thread after an update takes the mutex once; the rest are the fast path.
   dmg::World same_world = p.world;
-  same_world.obstacles.push_back(dmg::Polygon{{{20.0, 12.0}, {20.5, 12.0}, {20.5, 12.5}, {20.0, 12.5}}, {}});
+  same_world.obstacles.push_back(
+      dmg::Polygon{{{20.0, 12.0}, {20.5, 12.0}, {20.5, 12.5}, {20.0, 12.5}}, {}});
   const auto report = live->update(same_world);
   // FCL's trees for the new world, built on first use (grid_scene.hpp): what the update saved.
   const auto fclStart = std::chrono::steady_clock::now();
   const std::size_t triangles = live->scene()->fclChecker().worldTriangles();
-  const double fclMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - fclStart).count();
-  std::printf("\nupdate (a 0.5 m box): grid %.1f ms, exact (planar index) %.1f ms, total %.1f ms; "
-              "FCL's trees on first use %.1f ms (%zu triangles)\n",
-              1e3 * report.gridSeconds, 1e3 * report.exactSeconds, 1e3 * report.totalSeconds, fclMs, triangles);
+  const double fclMs =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - fclStart)
+          .count();
+  std::printf(
+      "\nupdate (a 0.5 m box): grid %.1f ms, exact (planar index) %.1f ms, total %.1f ms; "
+      "FCL's trees on first use %.1f ms (%zu triangles)\n",
+      1e3 * report.gridSeconds, 1e3 * report.exactSeconds, 1e3 * report.totalSeconds, fclMs,
+      triangles);
   if (!same) {
     std::printf("FAILED: the fixed and the live checker disagreed on a state of the same world\n");
     return 1;

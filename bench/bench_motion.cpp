@@ -59,8 +59,8 @@ int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const std::size_t count = quick ? 1500 : 20000;
-  std::printf("%-26s %-7s | %10s %10s %9s | %8s %8s | %10s %10s\n", "problem", "set", "sampled", "swept",
-              "swept/smp", "smp ok", "swept ok", "smp-only", "swept-only");
+  std::printf("%-26s %-7s | %10s %10s %9s | %8s %8s | %10s %10s\n", "problem", "set", "sampled",
+              "swept", "swept/smp", "smp ok", "swept ok", "smp-only", "swept-only");
   int bugs = 0;
   for (const std::string& path : dmg::test::bundledProblems()) {
     dmg::PlanningOptions o;
@@ -71,13 +71,15 @@ int main(int argc, char** argv) {
     o.grid.progress = false;
     const dmg::Problem problem = dmg::loadProblem(path);
     o.gridCache = (std::filesystem::temp_directory_path() /
-                   ("dmg-bench-motion-" + dmg::test::problemTestName(path) + (quick ? "-quick" : "") + ".dmgc"))
+                   ("dmg-bench-motion-" + dmg::test::problemTestName(path) +
+                    (quick ? "-quick" : "") + ".dmgc"))
                       .string();
     dmg::PlanningContext c = dmg::makePlanningContext(problem, o);
     const ob::SpaceInformationPtr si = c.setup->getSpaceInformation();
     si->setup();
     const auto swept = si->getMotionValidator();
-    const auto sampled = std::make_shared<ob::DiscreteMotionValidator>(si.get());  // same resolution
+    const auto sampled =
+        std::make_shared<ob::DiscreteMotionValidator>(si.get());  // same resolution
     const double range = 0.2 * si->getMaximumExtent();
     const double reach = maxRadius(problem.robot.shape) + 2 * c.grid->spec().cell;
     const dmg::Box2& b = problem.bounds;
@@ -85,7 +87,8 @@ int main(int argc, char** argv) {
 
     for (const bool near : {false, true}) {
       std::mt19937_64 rng(42);
-      std::uniform_real_distribution<double> ux(b.minX, b.maxX), uy(b.minY, b.maxY), ut(-kPi, kPi), u(-1.0, 1.0);
+      std::uniform_real_distribution<double> ux(b.minX, b.maxX), uy(b.minY, b.maxY), ut(-kPi, kPi),
+          u(-1.0, 1.0);
       auto valid = [&](const dmg::Pose2& g) { return c.check(g.x, g.y, g.theta, nullptr); };
       std::vector<Motion> motions;
       while (motions.size() < count) {
@@ -130,10 +133,11 @@ int main(int argc, char** argv) {
       const double ms = dmg::bench::median(tSampled), mw = dmg::bench::median(tSwept);
       std::printf("%-26s %-7s | %10s %10s %9.2f | %8zu %8zu | %10zu %10zu\n",
                   dmg::test::problemTestName(path).c_str(), near ? "near" : "uniform",
-                  dmg::bench::fmtTime(ms).c_str(), dmg::bench::fmtTime(mw).c_str(), mw / ms, nSampled, nSwept,
-                  sampledOnly, sweptOnly);
+                  dmg::bench::fmtTime(ms).c_str(), dmg::bench::fmtTime(mw).c_str(), mw / ms,
+                  nSampled, nSwept, sampledOnly, sweptOnly);
     }
   }
-  if (bugs) std::printf("%d motions accepted by the swept check and refused by the sampled one\n", bugs);
+  if (bugs)
+    std::printf("%d motions accepted by the swept check and refused by the sampled one\n", bugs);
   return bugs ? 1 : 0;
 }

@@ -24,7 +24,9 @@ double seconds(F&& f) {
 }
 
 /// Seconds since t.
-inline double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+inline double secondsSince(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 inline double median(std::vector<double> v) {
   if (v.empty()) return 0;

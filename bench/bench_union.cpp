@@ -35,12 +35,14 @@ int main(int argc, char** argv) {
   const bool quick = argc > 1 && !std::strcmp(argv[1], "--quick");
   bool ok = true;
   const double pi = 3.14159265358979323846;
-  for (const std::size_t n : quick ? std::vector<std::size_t>{20000} : std::vector<std::size_t>{20000, 40000, 100000, 1000000}) {
+  for (const std::size_t n : quick ? std::vector<std::size_t>{20000}
+                                   : std::vector<std::size_t>{20000, 40000, 100000, 1000000}) {
     const double area = 0.5 * n * 100.0 * std::sin(2 * pi / n);
     ok &= run(("circle " + std::to_string(n)).c_str(), {dmg::test::circleOf(n, 20, 20, 10)}, area);
   }
   for (const int k : quick ? std::vector<int>{50} : std::vector<int>{50, 100, 707}) {
-    ok &= run(("square " + std::to_string(2 * k * k) + " tri").c_str(), dmg::test::subdividedSquare(k, 10), 100.0);
+    ok &= run(("square " + std::to_string(2 * k * k) + " tri").c_str(),
+              dmg::test::subdividedSquare(k, 10), 100.0);
   }
   for (const int k : quick ? std::vector<int>{28} : std::vector<int>{28, 56, 400}) {
     ok &= run(("soup k=" + std::to_string(k)).c_str(), dmg::test::meshSoup(k, 10, 1), 100.0);

@@ -15,7 +15,8 @@
 //    against dmg's FCL check on every state: a disagreement farther than 1e-9 m from touching
 //    is a bench bug and fails the run.
 //
-//   bench_validity [--quick] [--json FILE] [--levels D:N,D:N,...] [--states M] [--problems NAME,...]
+//   bench_validity [--quick] [--json FILE] [--levels D:N,D:N,...] [--states M] [--problems
+//   NAME,...]
 //
 // Problems: every .cfg below maps/, and below the folder DMG_SOUNDNESS_PROBLEMS names when set
 // (the soundness tests' variable: OMPL.app's resources/2D, say); --problems keeps those whose
@@ -61,11 +62,11 @@
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/util/Console.h>
 
-#include "dmg/io/world.hpp"
+#include "dmg/core/progress.hpp"
 #include "dmg/io/omplapp_meshes.hpp"
+#include "dmg/io/world.hpp"
 #include "dmg/ompl/se2/mesh_checker.hpp"
 #include "dmg/ompl/se2/planning.hpp"
-#include "dmg/core/progress.hpp"
 
 #include "bench_json.hpp"
 #include "bench_support.hpp"
@@ -125,8 +126,8 @@ std::vector<dmg::Pose2> uniformPoses(const dmg::Box2& b, std::size_t n, std::mt1
   return v;
 }
 
-std::vector<dmg::Pose2> nearPathPoses(const std::vector<dmg::Pose2>& path, const dmg::Box2& b, double sigma,
-                                      std::size_t n, std::mt19937_64& rng) {
+std::vector<dmg::Pose2> nearPathPoses(const std::vector<dmg::Pose2>& path, const dmg::Box2& b,
+                                      double sigma, std::size_t n, std::mt19937_64& rng) {
   std::uniform_int_distribution<std::size_t> pick(0, path.size() - 1);
   std::normal_distribution<double> d(0, sigma), dt(0, 0.5);
   std::vector<dmg::Pose2> v(n);
@@ -140,8 +141,8 @@ std::vector<dmg::Pose2> nearPathPoses(const std::vector<dmg::Pose2>& path, const
 
 /// A point on an obstacle edge (edges weighted by length, holes included) offset by a vector
 /// uniform in the disc of radius `reach`, θ uniform; redrawn until inside the bounds.
-std::vector<dmg::Pose2> nearObstaclePoses(const dmg::PolygonSet& obstacles, const dmg::Box2& b, double reach,
-                                          std::size_t n, std::mt19937_64& rng) {
+std::vector<dmg::Pose2> nearObstaclePoses(const dmg::PolygonSet& obstacles, const dmg::Box2& b,
+                                          double reach, std::size_t n, std::mt19937_64& rng) {
   std::vector<std::pair<dmg::Point2, dmg::Point2>> edges;
   std::vector<double> lengths;
   auto addRing = [&](const dmg::Ring& r) {
@@ -161,7 +162,8 @@ std::vector<dmg::Pose2> nearObstaclePoses(const dmg::PolygonSet& obstacles, cons
   for (std::size_t attempts = 0; v.size() < n && attempts < 100 * n; ++attempts) {
     const auto& [p, q] = edges[pick(rng)];
     const double a = u(rng), r = reach * std::sqrt(u(rng)), phi = 2 * M_PI * u(rng);
-    const double x = p.x + a * (q.x - p.x) + r * std::cos(phi), y = p.y + a * (q.y - p.y) + r * std::sin(phi);
+    const double x = p.x + a * (q.x - p.x) + r * std::cos(phi),
+                 y = p.y + a * (q.y - p.y) + r * std::sin(phi);
     if (x >= b.minX && x <= b.maxX && y >= b.minY && y <= b.maxY) v.push_back({x, y, t(rng)});
   }
   return v;
@@ -199,21 +201,21 @@ class MeshValidityChecker : public ob::StateValidityChecker {
 
 struct Row {
   std::string set;
-  double band = 0;          // share of states the grid checker sent to its band check
+  double band = 0;                     // share of states the grid checker sent to its band check
   double fcl = 0, grid = 0, mesh = 0;  // seconds per isValid (grid: the exact band check)
   double gridFclBand = 0;              // seconds per isValid of the grid checker with --band fcl
   double sat = 0;                      // seconds per isValid; 0 when the world is no raster
-  double fclBand = 0;        // seconds per FCL check of the band states alone (what grid:f pays)
-  double exactBand = 0;      // seconds per exact 2-D check of the band states alone (what grid pays)
-  double lookup = 0;         // seconds per OverlapGrid::classify alone (the grid checker's floor)
-  std::size_t unsound = 0;   // grid valid, FCL in collision (either band check)
-  std::size_t strict = 0;    // grid invalid, FCL free (either band check)
+  double fclBand = 0;       // seconds per FCL check of the band states alone (what grid:f pays)
+  double exactBand = 0;     // seconds per exact 2-D check of the band states alone (what grid pays)
+  double lookup = 0;        // seconds per OverlapGrid::classify alone (the grid checker's floor)
+  std::size_t unsound = 0;  // grid valid, FCL in collision (either band check)
+  std::size_t strict = 0;   // grid invalid, FCL free (either band check)
   // Of those, answered from the grid's Collision class (outside the band): a Collision class on
   // a free state, which the class proof (cspace.hpp) rules out; always a bug. In the band the
   // exact 2-D check may differ from FCL within ~1e-9 m of touching (grid_validity_checker.hpp).
   std::size_t strictOutsideBand = 0;
-  std::size_t meshHole = 0;   // mesh free, FCL collides (OMPL.app's semantics, not an error)
-  std::size_t meshExtra = 0;  // mesh collides, FCL free
+  std::size_t meshHole = 0;     // mesh free, FCL collides (OMPL.app's semantics, not an error)
+  std::size_t meshExtra = 0;    // mesh collides, FCL free
   std::size_t satTouching = 0;  // SAT and FCL differ within 1e-9 m of touching (either may answer)
   std::size_t satWrong = 0;     // SAT and FCL differ farther from touching: a bug of the baseline
 };
@@ -224,8 +226,9 @@ constexpr double kTouching = 1e-9;
 volatile int gSink = 0;
 
 Row measure(const std::string& name, const StateSet& set, dmg::PlanningContext& grid,
-            dmg::PlanningContext& gridFcl, dmg::PlanningContext& fcl, const MeshValidityChecker& mesh,
-            const SatValidityChecker* sat, const dmg::bench::RasterSatChecker* satRaw, int reps) {
+            dmg::PlanningContext& gridFcl, dmg::PlanningContext& fcl,
+            const MeshValidityChecker& mesh, const SatValidityChecker* sat,
+            const dmg::bench::RasterSatChecker* satRaw, int reps) {
   const std::vector<ob::State*>& states = set.states();
   const double n = static_cast<double>(states.size());
   Row r;
@@ -233,8 +236,8 @@ Row measure(const std::string& name, const StateSet& set, dmg::PlanningContext& 
   // The checkers get the same treatment: `reps` passes each, the median taken, and the order
   // rotating by one between repetitions, so that none always runs on caches (FCL's structures,
   // the grid's pages, the raster) that another has just warmed.
-  const ob::StateValidityChecker* checkers[5] = {fcl.fclChecker.get(), grid.gridChecker.get(), &mesh,
-                                                 gridFcl.gridChecker.get(), sat};
+  const ob::StateValidityChecker* checkers[5] = {fcl.fclChecker.get(), grid.gridChecker.get(),
+                                                 &mesh, gridFcl.gridChecker.get(), sat};
   const int m = sat ? 5 : 4;
   std::vector<char> valid[5];
   std::vector<double> times[5];
@@ -244,11 +247,12 @@ Row measure(const std::string& name, const StateSet& set, dmg::PlanningContext& 
       const int c = (k + j) % m;
       valid[c].resize(states.size());
       times[c].push_back(seconds([&] {
-        for (std::size_t i = 0; i < states.size(); ++i) valid[c][i] = checkers[c]->isValid(states[i]);
+        for (std::size_t i = 0; i < states.size(); ++i)
+          valid[c][i] = checkers[c]->isValid(states[i]);
       }));
     }
   const std::vector<char>&fclValid = valid[0], &gridValid = valid[1], &meshValid = valid[2],
-                         &gridFclValid = valid[3];
+        &gridFclValid = valid[3];
   r.fcl = dmg::bench::median(times[0]) / n;
   r.grid = dmg::bench::median(times[1]) / n;
   r.mesh = dmg::bench::median(times[2]) / n;
@@ -286,7 +290,8 @@ Row measure(const std::string& name, const StateSet& set, dmg::PlanningContext& 
   std::vector<const ob::State*> band;
   for (const ob::State* s : states) {
     const auto* se2 = s->as<ob::SE2StateSpace::StateType>();
-    if (grid.grid->classify(se2->getX(), se2->getY(), se2->getYaw()) == dmg::CellClass::Band) band.push_back(s);
+    if (grid.grid->classify(se2->getX(), se2->getY(), se2->getYaw()) == dmg::CellClass::Band)
+      band.push_back(s);
   }
   std::vector<double> lookups;
   for (int k = 0; k < reps; ++k)
@@ -355,7 +360,8 @@ int main(int argc, char** argv) {
       opt.quick = true;
     } else if (!std::strcmp(argv[i], "--json") && i + 1 < argc) {
       opt.json = argv[++i];
-    } else if (!std::strcmp(argv[i], "--levels") && i + 1 < argc && parseLevels(argv[i + 1], opt.levels)) {
+    } else if (!std::strcmp(argv[i], "--levels") && i + 1 < argc &&
+               parseLevels(argv[i + 1], opt.levels)) {
       levelsGiven = true;
       ++i;
     } else if (!std::strcmp(argv[i], "--problems") && i + 1 < argc) {
@@ -363,7 +369,10 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[i], "--states") && i + 1 < argc && std::atol(argv[i + 1]) > 0) {
       opt.states = static_cast<std::size_t>(std::atol(argv[++i]));
     } else {
-      std::fprintf(stderr, "usage: %s [--quick] [--json FILE] [--levels D:N,...] [--states M] [--problems NAME,...]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--quick] [--json FILE] [--levels D:N,...] [--states M] [--problems "
+                   "NAME,...]\n",
+                   argv[0]);
       return 2;
     }
   }
@@ -377,10 +386,12 @@ int main(int argc, char** argv) {
   for (const std::string& p : dmg::test::bundledProblems("DMG_SOUNDNESS_PROBLEMS")) {
     bool keep = opt.only.empty();
     std::stringstream names(opt.only);
-    for (std::string n; std::getline(names, n, ',');) keep = keep || (!n.empty() && p.find(n) != std::string::npos);
+    for (std::string n; std::getline(names, n, ',');)
+      keep = keep || (!n.empty() && p.find(n) != std::string::npos);
     if (keep) problems.push_back(p);
   }
-  const fs::path tmp = fs::temp_directory_path() / ("dmg_bench_validity_" + std::to_string(::getpid()));
+  const fs::path tmp =
+      fs::temp_directory_path() / ("dmg_bench_validity_" + std::to_string(::getpid()));
   fs::create_directories(tmp);
   const int reps = 3;
 
@@ -408,12 +419,13 @@ int main(int argc, char** argv) {
     const double side = std::max(b.maxX - b.minX, b.maxY - b.minY);
     // The raster SAT baseline, for ROS maps only.
     std::optional<dmg::bench::RasterSatChecker> satChecker;
-    if (std::optional<dmg::bench::OccupancyRaster> raster = dmg::bench::loadOccupancyRaster(problem.world))
+    if (std::optional<dmg::bench::OccupancyRaster> raster =
+            dmg::bench::loadOccupancyRaster(problem.world))
       satChecker.emplace(std::move(*raster), problem.robot.shape);
     std::mt19937_64 rng(42);
     const std::vector<dmg::Pose2> uniform = uniformPoses(b, opt.states, rng);
-    const std::vector<dmg::Pose2> nearObstacles =
-        nearObstaclePoses(problem.world.obstacles, b, dmg::maxRadius(problem.robot.shape), opt.states, rng);
+    const std::vector<dmg::Pose2> nearObstacles = nearObstaclePoses(
+        problem.world.obstacles, b, dmg::maxRadius(problem.robot.shape), opt.states, rng);
     std::vector<dmg::Pose2> nearPath;
     for (std::size_t li = 0; li < opt.levels.size(); ++li) {
       const Level& level = opt.levels[li];
@@ -433,18 +445,21 @@ int main(int argc, char** argv) {
         res.satResolution = satChecker->raster().resolution;
       }
       res.spec = dmg::cspaceGrid(b, o.grid);
-      res.estimateBytes = dmg::estimateCspaceMemory(problem.world, problem.robot, b, o.grid).total();
+      res.estimateBytes =
+          dmg::estimateCspaceMemory(problem.world, problem.robot, b, o.grid).total();
       o.gridCache = (tmp / (problem.name + ".dmgc")).string();
       {
         dmg::OverlapGrid built;
-        res.buildSeconds = seconds([&] { built = dmg::buildOverlapGrid(problem.world, problem.robot, b, o.grid); });
+        res.buildSeconds = seconds(
+            [&] { built = dmg::buildOverlapGrid(problem.world, problem.robot, b, o.grid); });
         res.classBytes = built.classBytes();
         res.classes = built.classFractions();
         dmg::saveOverlapGrid(o.gridCache, built);
       }
       o.checker = dmg::CheckerKind::Grid;
       o.checkerOptions.band = dmg::BandCheck::Exact;
-      dmg::PlanningContext grid = dmg::makePlanningContext(problem, o);  // loads the file just saved
+      dmg::PlanningContext grid =
+          dmg::makePlanningContext(problem, o);  // loads the file just saved
       o.checkerOptions.band = dmg::BandCheck::Fcl;
       dmg::PlanningContext gridFcl = dmg::makePlanningContext(problem, o);  // the same file
       o.checker = dmg::CheckerKind::Fcl;
@@ -462,10 +477,13 @@ int main(int argc, char** argv) {
       if (satChecker) sat.emplace(si, *satChecker);
       const SatValidityChecker* satp = sat ? &*sat : nullptr;
       const dmg::bench::RasterSatChecker* satRaw = satChecker ? &*satChecker : nullptr;
-      res.rows.push_back(measure("uniform", StateSet(si, uniform), grid, gridFcl, fcl, mesh, satp, satRaw, reps));
-      res.rows.push_back(measure("near path", StateSet(si, nearPath), grid, gridFcl, fcl, mesh, satp, satRaw, reps));
+      res.rows.push_back(
+          measure("uniform", StateSet(si, uniform), grid, gridFcl, fcl, mesh, satp, satRaw, reps));
+      res.rows.push_back(measure("near path", StateSet(si, nearPath), grid, gridFcl, fcl, mesh,
+                                 satp, satRaw, reps));
       if (!nearObstacles.empty())
-        res.rows.push_back(measure("near obst", StateSet(si, nearObstacles), grid, gridFcl, fcl, mesh, satp, satRaw, reps));
+        res.rows.push_back(measure("near obst", StateSet(si, nearObstacles), grid, gridFcl, fcl,
+                                   mesh, satp, satRaw, reps));
       results.push_back(res);
       fs::remove(o.gridCache);
       progress.advance();
@@ -476,18 +494,25 @@ int main(int argc, char** argv) {
   const double runTime = std::chrono::duration<double>(Clock::now() - start).count();
 
   json out;
-  out["machine"] = {{"hardware_concurrency", std::thread::hardware_concurrency()}, {"quick", opt.quick}};
+  out["machine"] = {{"hardware_concurrency", std::thread::hardware_concurrency()},
+                    {"quick", opt.quick}};
   out["states_per_set"] = opt.states;
-  std::printf("Validity-check benchmark: grid-first checker (band check exact: grid, fcl: grid:f) vs dmg's FCL "
-              "check (fcl), OMPL.app's mesh-mesh FCL check (mesh) and a plain raster SAT check (sat), %zu states per "
-              "set, %u hardware threads%s\n",
-              opt.states, std::thread::hardware_concurrency(), opt.quick ? ", --quick" : "");
-  std::printf("Per-check times are single-threaded; the grid's include its band check's calls. "
-              "Build: all threads.\n\n");
-  std::printf("%-12s %-15s %8s %9s %8s %7s | %-9s %6s %9s %9s %9s %9s %9s %8s %9s %8s %8s %9s %9s %8s %7s %9s %9s\n",
-              "problem", "grid", "cell", "build", "est.mem", "classes", "states", "band", "fcl", "mesh", "sat", "grid",
-              "grid:f", "fcl/grid", "mesh/grid", "sat/grid", "g:f/grid", "fcl@band", "ex@band", "lookup", "wrong",
-              "hole/xtra", "sat:t/w");
+  std::printf(
+      "Validity-check benchmark: grid-first checker (band check exact: grid, fcl: grid:f) vs dmg's "
+      "FCL "
+      "check (fcl), OMPL.app's mesh-mesh FCL check (mesh) and a plain raster SAT check (sat), %zu "
+      "states per "
+      "set, %u hardware threads%s\n",
+      opt.states, std::thread::hardware_concurrency(), opt.quick ? ", --quick" : "");
+  std::printf(
+      "Per-check times are single-threaded; the grid's include its band check's calls. "
+      "Build: all threads.\n\n");
+  std::printf(
+      "%-12s %-15s %8s %9s %8s %7s | %-9s %6s %9s %9s %9s %9s %9s %8s %9s %8s %8s %9s %9s %8s %7s "
+      "%9s %9s\n",
+      "problem", "grid", "cell", "build", "est.mem", "classes", "states", "band", "fcl", "mesh",
+      "sat", "grid", "grid:f", "fcl/grid", "mesh/grid", "sat/grid", "g:f/grid", "fcl@band",
+      "ex@band", "lookup", "wrong", "hole/xtra", "sat:t/w");
   // The smallest ratio per state set and baseline, over problems and levels.
   struct Worst {
     double fcl = 1e300, mesh = 1e300, sat = 1e300;
@@ -502,20 +527,30 @@ int main(int argc, char** argv) {
   for (const Result& r : results) {
     const std::string g = std::to_string(r.spec.nx) + "x" + std::to_string(r.spec.ny) + "x" +
                           std::to_string(r.spec.orientations);
-    json jr = {{"problem", r.problem}, {"grid", g}, {"cell", r.spec.cell}, {"build_seconds", r.buildSeconds},
-               {"estimate_bytes", r.estimateBytes}, {"class_bytes", r.classBytes},
-               {"sample_fractions", {{"free", r.classes[0]}, {"band", r.classes[1]}, {"collision", r.classes[2]}}},
-               {"mesh_source", r.meshes}, {"mesh_world_triangles", r.worldTriangles},
+    json jr = {{"problem", r.problem},
+               {"grid", g},
+               {"cell", r.spec.cell},
+               {"build_seconds", r.buildSeconds},
+               {"estimate_bytes", r.estimateBytes},
+               {"class_bytes", r.classBytes},
+               {"sample_fractions",
+                {{"free", r.classes[0]}, {"band", r.classes[1]}, {"collision", r.classes[2]}}},
+               {"mesh_source", r.meshes},
+               {"mesh_world_triangles", r.worldTriangles},
                {"mesh_robot_triangles", r.robotTriangles}};
     if (r.satPieces)
-      jr["sat"] = {{"robot_pieces", r.satPieces}, {"occupied_pixels", r.satPixels}, {"resolution", r.satResolution}};
+      jr["sat"] = {{"robot_pieces", r.satPieces},
+                   {"occupied_pixels", r.satPixels},
+                   {"resolution", r.satResolution}};
     for (std::size_t k = 0; k < r.rows.size(); ++k) {
       const Row& w = r.rows[k];
       char head[160] = "";
       if (k == 0)
-        std::snprintf(head, sizeof head, "%-12s %-15s %8.4f %9s %6.0fMB %5.1fMB", r.problem.c_str(), g.c_str(),
-                      r.spec.cell, fmtTime(r.buildSeconds).c_str(), r.estimateBytes / 1e6, r.classBytes / 1e6);
-      const double speedup = w.fcl / w.grid, meshSpeedup = w.mesh / w.grid, satSpeedup = w.sat / w.grid;
+        std::snprintf(head, sizeof head, "%-12s %-15s %8.4f %9s %6.0fMB %5.1fMB", r.problem.c_str(),
+                      g.c_str(), r.spec.cell, fmtTime(r.buildSeconds).c_str(),
+                      r.estimateBytes / 1e6, r.classBytes / 1e6);
+      const double speedup = w.fcl / w.grid, meshSpeedup = w.mesh / w.grid,
+                   satSpeedup = w.sat / w.grid;
       Worst& wr = worstFor(w.set);
       wr.fcl = std::min(wr.fcl, speedup);
       wr.mesh = std::min(wr.mesh, meshSpeedup);
@@ -526,19 +561,31 @@ int main(int argc, char** argv) {
         std::snprintf(satRatio, sizeof satRatio, "%s", fmtRatio(satSpeedup).c_str());
         std::snprintf(satCount, sizeof satCount, "%zu/%zu", w.satTouching, w.satWrong);
       }
-      std::printf("%-70s | %-9s %5.1f%% %9s %9s %9s %9s %9s %8s %9s %8s %8s %9s %9s %8s %3zu/%zu %4zu/%zu %9s\n", head,
-                  w.set.c_str(), 100 * w.band, fmtTime(w.fcl).c_str(), fmtTime(w.mesh).c_str(), satTime,
-                  fmtTime(w.grid).c_str(), fmtTime(w.gridFclBand).c_str(), fmtRatio(speedup).c_str(),
-                  fmtRatio(meshSpeedup).c_str(), satRatio, fmtRatio(w.gridFclBand / w.grid).c_str(),
-                  fmtTime(w.fclBand).c_str(), fmtTime(w.exactBand).c_str(), fmtTime(w.lookup).c_str(), w.unsound,
-                  w.strict, w.meshHole, w.meshExtra, satCount);
-      json js = {{"states", w.set}, {"band", w.band}, {"fcl_seconds", w.fcl},
-                 {"grid_seconds", w.grid}, {"speedup", speedup}, {"grid_fcl_band_seconds", w.gridFclBand},
-                 {"fcl_band_seconds", w.fclBand}, {"exact_band_seconds", w.exactBand}, {"lookup_seconds", w.lookup},
-                 {"grid_valid_fcl_collides", w.unsound}, {"grid_invalid_fcl_free", w.strict},
+      std::printf(
+          "%-70s | %-9s %5.1f%% %9s %9s %9s %9s %9s %8s %9s %8s %8s %9s %9s %8s %3zu/%zu %4zu/%zu "
+          "%9s\n",
+          head, w.set.c_str(), 100 * w.band, fmtTime(w.fcl).c_str(), fmtTime(w.mesh).c_str(),
+          satTime, fmtTime(w.grid).c_str(), fmtTime(w.gridFclBand).c_str(),
+          fmtRatio(speedup).c_str(), fmtRatio(meshSpeedup).c_str(), satRatio,
+          fmtRatio(w.gridFclBand / w.grid).c_str(), fmtTime(w.fclBand).c_str(),
+          fmtTime(w.exactBand).c_str(), fmtTime(w.lookup).c_str(), w.unsound, w.strict, w.meshHole,
+          w.meshExtra, satCount);
+      json js = {{"states", w.set},
+                 {"band", w.band},
+                 {"fcl_seconds", w.fcl},
+                 {"grid_seconds", w.grid},
+                 {"speedup", speedup},
+                 {"grid_fcl_band_seconds", w.gridFclBand},
+                 {"fcl_band_seconds", w.fclBand},
+                 {"exact_band_seconds", w.exactBand},
+                 {"lookup_seconds", w.lookup},
+                 {"grid_valid_fcl_collides", w.unsound},
+                 {"grid_invalid_fcl_free", w.strict},
                  {"grid_invalid_fcl_free_outside_band", w.strictOutsideBand},
-                 {"mesh_seconds", w.mesh}, {"speedup_vs_mesh", meshSpeedup},
-                 {"mesh_free_fcl_collides", w.meshHole}, {"mesh_collides_fcl_free", w.meshExtra}};
+                 {"mesh_seconds", w.mesh},
+                 {"speedup_vs_mesh", meshSpeedup},
+                 {"mesh_free_fcl_collides", w.meshHole},
+                 {"mesh_collides_fcl_free", w.meshExtra}};
       if (r.satPieces) {
         js["sat_seconds"] = w.sat;
         js["speedup_vs_sat"] = satSpeedup;
@@ -547,33 +594,47 @@ int main(int argc, char** argv) {
       }
       jr["sets"].push_back(js);
     }
-    std::printf("%-70s |   mesh check: %s meshes (world/robot), %zu + %zu triangles\n", "", r.meshes.c_str(),
-                r.worldTriangles, r.robotTriangles);
+    std::printf("%-70s |   mesh check: %s meshes (world/robot), %zu + %zu triangles\n", "",
+                r.meshes.c_str(), r.worldTriangles, r.robotTriangles);
     if (r.satPieces)
-      std::printf("%-70s |   sat check: robot in %zu convex piece%s, %zu occupied pixels of %g m\n", "", r.satPieces,
-                  r.satPieces == 1 ? "" : "s", r.satPixels, r.satResolution);
+      std::printf("%-70s |   sat check: robot in %zu convex piece%s, %zu occupied pixels of %g m\n",
+                  "", r.satPieces, r.satPieces == 1 ? "" : "s", r.satPixels, r.satResolution);
     out["results"].push_back(jr);
   }
-  std::printf("\nfcl = dmg's exact FCL check (walls + containment); mesh = OMPL.app's FCL mesh-mesh collide;\n"
-              "sat = the robot's convex pieces by separating axes against each occupied pixel in its box (ROS\n"
-              "maps only, n/a otherwise); grid / grid:f = the grid checker with the exact 2-D / FCL band check;\n"
-              "fcl@band, ex@band = FCL, the exact 2-D check per check on the band states alone; lookup =\n"
-              "classify() alone; grid ~ lookup + band * ex@band, grid:f ~ lookup + band * fcl@band.\n"
-              "Ratios are time / grid's time in this run.\n");
-  std::printf("wrong = grid valid but FCL collides / grid invalid but FCL free, both band checks (the first must\n"
-              "be 0; the second only within ~1e-9 m of touching, in the band's exact 2-D check, never from the grid).\n");
+  std::printf(
+      "\nfcl = dmg's exact FCL check (walls + containment); mesh = OMPL.app's FCL mesh-mesh "
+      "collide;\n"
+      "sat = the robot's convex pieces by separating axes against each occupied pixel in its box "
+      "(ROS\n"
+      "maps only, n/a otherwise); grid / grid:f = the grid checker with the exact 2-D / FCL band "
+      "check;\n"
+      "fcl@band, ex@band = FCL, the exact 2-D check per check on the band states alone; lookup =\n"
+      "classify() alone; grid ~ lookup + band * ex@band, grid:f ~ lookup + band * fcl@band.\n"
+      "Ratios are time / grid's time in this run.\n");
+  std::printf(
+      "wrong = grid valid but FCL collides / grid invalid but FCL free, both band checks (the "
+      "first must\n"
+      "be 0; the second only within ~1e-9 m of touching, in the band's exact 2-D check, never from "
+      "the grid).\n");
   std::size_t strictOutside = 0, strictAll = 0;
   for (const Result& r : results)
     for (const Row& w : r.rows) strictOutside += w.strictOutsideBand, strictAll += w.strict;
-  std::printf("grid invalid but FCL free: %zu in all, %zu of them from the grid's Collision class (must be 0).\n",
-              strictAll, strictOutside);
-  std::printf("hole/xtra = mesh free but FCL collides (a robot inside an obstacle: OMPL.app's semantics, not\n"
-              "an error of the grid) / mesh collides but FCL free.\n");
-  std::printf("sat:t/w = SAT and FCL differ within %g m of touching (either answer is right) / farther (must be 0).\n",
-              kTouching);
+  std::printf(
+      "grid invalid but FCL free: %zu in all, %zu of them from the grid's Collision class (must be "
+      "0).\n",
+      strictAll, strictOutside);
+  std::printf(
+      "hole/xtra = mesh free but FCL collides (a robot inside an obstacle: OMPL.app's semantics, "
+      "not\n"
+      "an error of the grid) / mesh collides but FCL free.\n");
+  std::printf(
+      "sat:t/w = SAT and FCL differ within %g m of touching (either answer is right) / farther "
+      "(must be 0).\n",
+      kTouching);
   std::printf("Smallest ratio over problems and levels:");
   for (const auto& [set, w] : worst) {
-    std::printf("  %s: fcl %s, mesh %s", set.c_str(), fmtRatio(w.fcl).c_str(), fmtRatio(w.mesh).c_str());
+    std::printf("  %s: fcl %s, mesh %s", set.c_str(), fmtRatio(w.fcl).c_str(),
+                fmtRatio(w.mesh).c_str());
     if (w.sat < 1e300) std::printf(", sat %s", fmtRatio(w.sat).c_str());
     std::printf(";");
   }

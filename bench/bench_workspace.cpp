@@ -30,14 +30,14 @@
 #include <thread>
 #include <vector>
 
+#include "core/detail/parallel.hpp"
 #include "dmg/arm/arm.hpp"
 #include "dmg/arm/convolved_density.hpp"
-#include "dmg/transform/fourier.hpp"
 #include "dmg/arm/segment_density.hpp"
 #include "dmg/io/arm_file.hpp"
-#include "transform/detail/fft.hpp"
-#include "core/detail/parallel.hpp"
+#include "dmg/transform/fourier.hpp"
 #include "support/smoothing.hpp"
+#include "transform/detail/fft.hpp"
 
 #include "bench_json.hpp"
 #include "bench_support.hpp"
@@ -108,9 +108,9 @@ struct Row {
     return s;
   }
   Floor floor;
-  int products = 0;           // spectral products of the chain
-  std::size_t matrices = 0;   // N×N matrix products per spectral product (t.products())
-  double peakBytes = 0;       // the process's peak RSS over plan + chain; 0 if unknown
+  int products = 0;             // spectral products of the chain
+  std::size_t matrices = 0;     // N×N matrix products per spectral product (t.products())
+  double peakBytes = 0;         // the process's peak RSS over plan + chain; 0 if unknown
   bool peakSinceReset = false;  // false: the process's peak so far (getrusage), not just this
   double smoothedR = 0, cellR = 0, massVsMc = 0, massVsCount = 0, coverage = 0, extra = 0;
   double noise = 0;
@@ -134,9 +134,8 @@ Row runCase(const Case& c, bool quick, std::uint64_t samples) {
   const auto runs = dmg::segmentRuns(arm);
   std::vector<Field<float>> densities;
   for (const auto& r : runs) {
-    row.bruteSeconds.push_back(seconds([&] {
-      densities.push_back(dmg::bruteForceDensity<float>(arm.segments[r.first], g));
-    }));
+    row.bruteSeconds.push_back(seconds(
+        [&] { densities.push_back(dmg::bruteForceDensity<float>(arm.segments[r.first], g)); }));
   }
   row.peakSinceReset = dmg::bench::resetPeakRss();
   std::unique_ptr<dmg::DmgFourier<float>> t;
@@ -169,7 +168,8 @@ Row runCase(const Case& c, bool quick, std::uint64_t samples) {
   row.samples = samples;
   Field<float> mc;
   row.monteCarlo = seconds([&] { mc = dmg::monteCarloDensity<float>(arm, g, samples, 2024); });
-  row.smoothedR = dmg::quadraticDeviation(dmg::test::smoothSlices(mc, 2.0), dmg::test::smoothSlices(w, 2.0));
+  row.smoothedR =
+      dmg::quadraticDeviation(dmg::test::smoothSlices(mc, 2.0), dmg::test::smoothSlices(w, 2.0));
   row.cellR = dmg::quadraticDeviation(mc, w);
   row.massVsMc = w.mass() / mc.mass();
   row.massVsCount = w.mass() / static_cast<double>(arm.configurationCount());
@@ -218,16 +218,18 @@ int main(int argc, char** argv) {
   for (const Row& r : rows)
     std::printf("%-18s %-12s %10.3g %10.3g %9.4f %9.4f %8.2f%% %8.2f%% %8.2g\n", r.name.c_str(),
                 (std::to_string(r.grid.nx) + "x" + std::to_string(r.grid.ny) + "x" +
-                 std::to_string(r.grid.orientations)).c_str(),
+                 std::to_string(r.grid.orientations))
+                    .c_str(),
                 r.smoothedR, r.cellR, r.massVsMc, r.massVsCount, 100 * r.coverage, 100 * r.extra,
                 r.noise);
-  std::printf("boundary: MC-occupied samples marked reachable; extra: other marked samples, "
-              "per MC-occupied one;\nnoise: -min/max of the boundary convolution\n");
+  std::printf(
+      "boundary: MC-occupied samples marked reachable; extra: other marked samples, "
+      "per MC-occupied one;\nnoise: -min/max of the boundary convolution\n");
 
   std::printf("\n2. Time (one run) and memory\n");
-  std::printf("%-18s %15s %9s %9s %9s %9s %10s %8s %8s | %8s %9s %9s\n", "arm", "brute/seg",
-              "plan", "convolve", "peak RSS", "floor", "boundary", "spectral", "NxN", "conv/flr",
-              "fft", "prod");
+  std::printf("%-18s %15s %9s %9s %9s %9s %10s %8s %8s | %8s %9s %9s\n", "arm", "brute/seg", "plan",
+              "convolve", "peak RSS", "floor", "boundary", "spectral", "NxN", "conv/flr", "fft",
+              "prod");
   for (const Row& r : rows) {
     std::string brute;
     for (double s : r.bruteSeconds) brute += (brute.empty() ? "" : "+") + fmtTime(s);
@@ -238,15 +240,16 @@ int main(int argc, char** argv) {
                 r.matrices, r.chain / r.floor.total(), fmtTime(r.floor.fft).c_str(),
                 fmtTime(r.floor.products).c_str());
   }
-  std::printf("convolve: forward of each distinct segment, the spectral products, one inverse "
-              "(plan not included);\npeak RSS: the process's resident peak while planning and "
-              "convolving (VmHWM reset before the plan%s);\nspectral: products in the chain; "
-              "NxN: matrix products per spectral product (real for N even, complex for N odd);\n"
-              "floor: those FFTs and NxN products alone; paper: 35 s and 15 min on a 250-MHz "
-              "workstation\n",
-              rows.empty() || rows.front().peakSinceReset ? ""
-                                                          : "; not resettable here: the "
-                                                            "process's peak so far");
+  std::printf(
+      "convolve: forward of each distinct segment, the spectral products, one inverse "
+      "(plan not included);\npeak RSS: the process's resident peak while planning and "
+      "convolving (VmHWM reset before the plan%s);\nspectral: products in the chain; "
+      "NxN: matrix products per spectral product (real for N even, complex for N odd);\n"
+      "floor: those FFTs and NxN products alone; paper: 35 s and 15 min on a 250-MHz "
+      "workstation\n",
+      rows.empty() || rows.front().peakSinceReset ? ""
+                                                  : "; not resettable here: the "
+                                                    "process's peak so far");
 
   // Goals: text only, a timing is never a failure.
   nlohmann::json goals = nlohmann::json::array();

@@ -11,8 +11,8 @@
 #include <complex>
 
 #include "bench_support.hpp"
-#include "dmg/transform/fourier.hpp"
 #include "core/detail/parallel.hpp"
+#include "dmg/transform/fourier.hpp"
 
 namespace dmg::bench {
 

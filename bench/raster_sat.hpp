@@ -107,7 +107,8 @@ inline std::vector<ConvexPiece> convexPieces(const PolygonSet& shape) {
   const double scale = std::max({box.maxX - box.minX, box.maxY - box.minY, 1e-300});
   const double tol = 1e-14 * scale * scale;
   for (const Polygon& poly : shape) {
-    if (!poly.holes.empty()) throw std::invalid_argument("raster SAT: robot polygons with holes are not supported");
+    if (!poly.holes.empty())
+      throw std::invalid_argument("raster SAT: robot polygons with holes are not supported");
     const std::vector<Point2> ring = detail::cleanRing(poly.outer, scale);
     if (ring.size() < 3) continue;
     // Ear clipping on indices into `ring`.
@@ -117,13 +118,15 @@ inline std::vector<ConvexPiece> convexPieces(const PolygonSet& shape) {
     while (idx.size() > 3) {
       bool cut = false;
       for (std::size_t k = 0; k < idx.size() && !cut; ++k) {
-        const std::size_t a = idx[(k + idx.size() - 1) % idx.size()], b = idx[k], c = idx[(k + 1) % idx.size()];
+        const std::size_t a = idx[(k + idx.size() - 1) % idx.size()], b = idx[k],
+                          c = idx[(k + 1) % idx.size()];
         if (cross(ring[a], ring[b], ring[c]) <= tol) continue;  // reflex or flat: not an ear
         bool empty = true;
         for (std::size_t m : idx) {
           if (m == a || m == b || m == c) continue;
           const Point2& p = ring[m];
-          const bool coincident = (p.x == ring[a].x && p.y == ring[a].y) || (p.x == ring[c].x && p.y == ring[c].y);
+          const bool coincident =
+              (p.x == ring[a].x && p.y == ring[a].y) || (p.x == ring[c].x && p.y == ring[c].y);
           if (!coincident && detail::inTriangle(p, ring[a], ring[b], ring[c])) {
             empty = false;
             break;
@@ -134,7 +137,9 @@ inline std::vector<ConvexPiece> convexPieces(const PolygonSet& shape) {
         idx.erase(idx.begin() + static_cast<std::ptrdiff_t>(k));
         cut = true;
       }
-      if (!cut) throw std::invalid_argument("raster SAT: ear clipping found no ear (is the robot's outline simple?)");
+      if (!cut)
+        throw std::invalid_argument(
+            "raster SAT: ear clipping found no ear (is the robot's outline simple?)");
     }
     pieces.push_back(idx);
     // Hertel–Mehlhorn: merge two pieces across their shared diagonal while the union is convex.
@@ -156,8 +161,10 @@ inline std::vector<ConvexPiece> convexPieces(const PolygonSet& shape) {
               // A: ... u v ...; B: ... v u ...; the union runs A from v round to u, then B
               // from after u round to before v.
               std::vector<std::size_t> m;
-              for (std::size_t k = 0; k < A.size(); ++k) m.push_back(A[(i + 1 + k) % A.size()]);  // v ... u
-              for (std::size_t k = 2; k < B.size(); ++k) m.push_back(B[(j + k) % B.size()]);      // after u .. before v
+              for (std::size_t k = 0; k < A.size(); ++k)
+                m.push_back(A[(i + 1 + k) % A.size()]);  // v ... u
+              for (std::size_t k = 2; k < B.size(); ++k)
+                m.push_back(B[(j + k) % B.size()]);  // after u .. before v
               if (detail::isConvex(points(m), tol)) {
                 pieces[s] = m;
                 pieces.erase(pieces.begin() + static_cast<std::ptrdiff_t>(t));
@@ -206,13 +213,15 @@ inline std::optional<OccupancyRaster> loadOccupancyRaster(const World& world) {
   r.originX = root["origin"][0].as<double>();
   r.originY = root["origin"][1].as<double>();
   if (root["origin"][2].as<double>() != 0)
-    throw std::runtime_error(src + ": raster SAT: a rotated map (origin yaw != 0) is not supported");
+    throw std::runtime_error(src +
+                             ": raster SAT: a rotated map (origin yaw != 0) is not supported");
   const double w = (world.extent.maxX - world.extent.minX) / r.resolution;
   const double h = (world.extent.maxY - world.extent.minY) / r.resolution;
   r.width = static_cast<int>(std::lround(w));
   r.height = static_cast<int>(std::lround(h));
   if (std::abs(w - r.width) > 1e-6 || std::abs(h - r.height) > 1e-6 || r.width < 1 || r.height < 1)
-    throw std::runtime_error(src + ": raster SAT: the map's extent is not a whole number of pixels");
+    throw std::runtime_error(src +
+                             ": raster SAT: the map's extent is not a whole number of pixels");
   PixelFrame frame;
   frame.nx = r.width;
   frame.ny = r.height;
@@ -224,8 +233,9 @@ inline std::optional<OccupancyRaster> loadOccupancyRaster(const World& world) {
   for (std::size_t k = 0; k < coverage.size(); ++k) {
     const double c = coverage[k];
     if (std::abs(c) > 1e-6 && std::abs(c - 1) > 1e-6)
-      throw std::runtime_error(src + ": raster SAT: an obstacle covers part of pixel " + std::to_string(k % r.width) +
-                               ", " + std::to_string(k / r.width) + " (coverage " + std::to_string(c) + ")");
+      throw std::runtime_error(src + ": raster SAT: an obstacle covers part of pixel " +
+                               std::to_string(k % r.width) + ", " + std::to_string(k / r.width) +
+                               " (coverage " + std::to_string(c) + ")");
     r.cells[k] = c > 0.5;
   }
   return r;
@@ -259,7 +269,8 @@ class RasterSatChecker {
         const double X0 = raster_.x(i), X1 = raster_.x(i + 1);
         const double cx = 0.5 * (X0 + X1), cy = 0.5 * (Y0 + Y1);
         for (const PlacedPiece& p : pl.pieces) {
-          if (p.maxX < X0 || p.minX > X1 || p.maxY < Y0 || p.minY > Y1) continue;  // the pixel's axes
+          if (p.maxX < X0 || p.minX > X1 || p.maxY < Y0 || p.minY > Y1)
+            continue;  // the pixel's axes
           bool separated = false;
           for (const Axis& a : p.axes) {
             const double c = a.nx * cx + a.ny * cy, r = h * (std::abs(a.nx) + std::abs(a.ny));
@@ -285,7 +296,8 @@ class RasterSatChecker {
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i) {
         if (!raster_.occupied(i, j)) continue;
-        const double X0 = raster_.x(i), X1 = raster_.x(i + 1), Y0 = raster_.y(j), Y1 = raster_.y(j + 1);
+        const double X0 = raster_.x(i), X1 = raster_.x(i + 1), Y0 = raster_.y(j),
+                     Y1 = raster_.y(j + 1);
         const Point2 sq[4] = {{X0, Y0}, {X1, Y0}, {X1, Y1}, {X0, Y1}};
         for (const PlacedPiece& p : pl.pieces) {
           // Overlap along every axis (the square's and the piece's normals): the smallest is
@@ -375,7 +387,8 @@ class RasterSatChecker {
 
   static double pointSegment(const Point2& p, const Point2& a, const Point2& b) {
     const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
-    const double t = l2 > 0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / l2, 0.0, 1.0) : 0.0;
+    const double t =
+        l2 > 0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / l2, 0.0, 1.0) : 0.0;
     return std::hypot(p.x - a.x - t * dx, p.y - a.y - t * dy);
   }
 

@@ -1,7 +1,8 @@
 // Demo: the workspace density of a discretely actuated arm as a convolution on G_N.
 // Each segment's density comes from brute force (all K^m configurations); the whole arm's is
 // their convolution W₁ * W₂ by the Fourier transform on the discrete motion group (paper
-// §4.2, Figs. 5–6). Writes PNG slices (linear grey scale, one tile per orientation) and the density as .npy.
+// §4.2, Figs. 5–6). Writes PNG slices (linear grey scale, one tile per orientation) and the density
+// as .npy.
 //
 //   dmg_convolve_demo [--arm maps/arms/vgt12.yaml] [--cell H] [--orientations N] [--out DIR]
 #include <CLI/CLI.hpp>
@@ -11,11 +12,11 @@
 #include <iostream>
 
 #include "dmg/arm/arm.hpp"
-#include "dmg/transform/fourier.hpp"
-#include "dmg/io/npy.hpp"
-#include "dmg/io/png_image.hpp"
 #include "dmg/arm/segment_density.hpp"
 #include "dmg/io/arm_file.hpp"
+#include "dmg/io/npy.hpp"
+#include "dmg/io/png_image.hpp"
+#include "dmg/transform/fourier.hpp"
 
 namespace {
 
@@ -38,14 +39,16 @@ int main(int argc, char** argv) {
   std::string outDir = "demo-out";
   double cell = 0;
   int orientations = 0;
-  app.add_option("--arm", armPath, "arm YAML (schema: include/dmg/io/arm_file.hpp)")->capture_default_str();
+  app.add_option("--arm", armPath, "arm YAML (schema: include/dmg/io/arm_file.hpp)")
+      ->capture_default_str();
   app.add_option("--cell", cell, "cell size in metres (0: reach/62)");
   app.add_option("--orientations", orientations, "N (0: the arm's stop count, or 10)");
   app.add_option("--out", outDir, "output folder")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     const dmg::Arm arm = dmg::loadArm(armPath);
-    if (arm.segments.size() < 2) throw std::runtime_error(armPath + ": expected a split into 2+ segments");
+    if (arm.segments.size() < 2)
+      throw std::runtime_error(armPath + ": expected a split into 2+ segments");
     const dmg::GridSpec grid = dmg::reachGrid(arm, cell, orientations);
     std::cout << "arm: " << arm.describe() << "\ngrid: " << grid.describe() << "\n";
     std::filesystem::create_directories(outDir);
@@ -60,7 +63,8 @@ int main(int argc, char** argv) {
     start = std::chrono::steady_clock::now();
     const dmg::DmgFourier<float> transform(grid);
     dmg::Field<float> whole = segments.front();
-    for (std::size_t i = 1; i < segments.size(); ++i) whole = transform.convolve(whole, segments[i]);
+    for (std::size_t i = 1; i < segments.size(); ++i)
+      whole = transform.convolve(whole, segments[i]);
     std::cout << "DMG convolution: " << secondsSince(start) << " s (frame " << transform.paddedNx()
               << "², N_phi " << transform.nphi() << ", " << transform.radii() << " radii)\n";
 

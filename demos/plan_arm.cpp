@@ -2,7 +2,8 @@
 // the density lattice planner (density-guided goal configurations, Ebert-Uphoff & Chirikjian
 // 1996; workspace densities, Kyatkin & Chirikjian 1999), and draws the motion.
 //
-//   dmg_plan_arm_demo [--planner dlp|rrtconnect] [--goal 1.0,-1.3,-0.8] [--runtime 10] [--out demo-out]
+//   dmg_plan_arm_demo [--planner dlp|rrtconnect] [--goal 1.0,-1.3,-0.8] [--runtime 10] [--out
+//   demo-out]
 //
 // Writes <out>/plan_arm.png: the map, the arm at several configurations along the path (start
 // green, end orange), the end-effector trace (red) and the goal frame (red arrow).
@@ -13,15 +14,16 @@
 
 #include <ompl/util/Console.h>
 
-#include "dmg/io/world.hpp"
-#include "dmg/io/plan_pictures.hpp"
-#include "dmg/ompl/arm/arm_planning.hpp"
 #include "dmg/io/arm_file.hpp"
+#include "dmg/io/plan_pictures.hpp"
+#include "dmg/io/world.hpp"
+#include "dmg/ompl/arm/arm_planning.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"Plan a discretely actuated arm among obstacles and draw its motion"};
   const std::string arms = std::string(DMG_SOURCE_DIR) + "/maps/arms/";
-  std::string armPath = arms + "vgt12.yaml", map = arms + "obstacles.yaml", planner = "dlp", goalText = "1.0,-1.3,-0.8";
+  std::string armPath = arms + "vgt12.yaml", map = arms + "obstacles.yaml", planner = "dlp",
+              goalText = "1.0,-1.3,-0.8";
   std::string out = "demo-out";
   double runtime = 10;
   app.add_option("--arm", armPath, "arm .yaml")->capture_default_str();
@@ -44,7 +46,8 @@ int main(int argc, char** argv) {
     const dmg::ArmPlanOutcome<std::vector<int>> r = dmg::solveArmPlan(c, planner, runtime);
     dmg::printArmPlan(std::cout, r);
     const dmg::ArmPlanDrawing d = dmg::armPlanDrawing(c, r);
-    dmg::drawArmMotion(c.checker->body(), c.world, d.start, d.path, d.trace, c.goal, out + "/plan_arm.png");
+    dmg::drawArmMotion(c.checker->body(), c.world, d.start, d.path, d.trace, c.goal,
+                       out + "/plan_arm.png");
     std::cout << "picture: " << out << "/plan_arm.png\n";
     return r.solved ? 0 : 2;
   } catch (const std::exception& e) {

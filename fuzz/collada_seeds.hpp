@@ -26,7 +26,8 @@ inline std::string colladaTriangleGeometry() {
          "type=\"float\"/><param name=\"Y\" type=\"float\"/><param name=\"Z\" type=\"float\"/>"
          "</accessor></technique_common></source>\n"
          "<vertices id=\"v\"><input semantic=\"POSITION\" source=\"#pos\"/></vertices>\n"
-         "<triangles count=\"1\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><p>0 1 2</p>"
+         "<triangles count=\"1\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><p>0 1 "
+         "2</p>"
          "</triangles>\n</mesh></geometry></library_geometries>\n";
 }
 
@@ -46,7 +47,8 @@ inline std::string colladaDocument(const std::string& libraryNodes, const std::s
 }
 
 /// <node id="id"> with the triangle when `geometry`, and one <instance_node> per url.
-inline std::string colladaNode(const std::string& id, bool geometry, const std::vector<std::string>& urls) {
+inline std::string colladaNode(const std::string& id, bool geometry,
+                               const std::vector<std::string>& urls) {
   std::string s = "<node id=\"" + id + "\" name=\"" + id + "\">";
   if (geometry) s += "<instance_geometry url=\"#g\"/>";
   for (const std::string& u : urls) s += "<instance_node url=\"" + u + "\"/>";
@@ -61,18 +63,22 @@ inline std::string colladaRoot(const std::string& url) { return colladaNode("roo
 inline std::string colladaFanOut(int depth, int fanOut) {
   std::string nodes = colladaNode("n0", true, {});
   for (int i = 1; i <= depth; ++i)
-    nodes += colladaNode("n" + std::to_string(i), false,
-                         std::vector<std::string>(static_cast<std::size_t>(fanOut), "#n" + std::to_string(i - 1)));
+    nodes += colladaNode(
+        "n" + std::to_string(i), false,
+        std::vector<std::string>(static_cast<std::size_t>(fanOut), "#n" + std::to_string(i - 1)));
   return colladaDocument(nodes, colladaRoot("#n" + std::to_string(depth)));
 }
 
 /// The seeds, by file stem.
 inline std::vector<std::pair<std::string, std::string>> colladaGraphSeeds() {
   std::vector<std::pair<std::string, std::string>> seeds;
-  const auto add = [&](const std::string& name, const std::string& text) { seeds.emplace_back(name, text); };
+  const auto add = [&](const std::string& name, const std::string& text) {
+    seeds.emplace_back(name, text);
+  };
   // A legal graph (a node instanced twice, a chain of three): what must keep loading.
-  add("graph-shared", colladaDocument(colladaNode("a", true, {}) + colladaNode("b", false, {"#a", "#a"}),
-                                      colladaRoot("#b") + colladaRoot("#a")));
+  add("graph-shared",
+      colladaDocument(colladaNode("a", true, {}) + colladaNode("b", false, {"#a", "#a"}),
+                      colladaRoot("#b") + colladaRoot("#a")));
   // Cycles through <library_nodes>.
   add("cycle-self", colladaDocument(colladaNode("a", true, {"#a"}), colladaRoot("#a")));
   add("cycle-2", colladaDocument(colladaNode("a", true, {"#b"}) + colladaNode("b", false, {"#a"}),
@@ -81,30 +87,38 @@ inline std::vector<std::pair<std::string, std::string>> colladaGraphSeeds() {
                                      colladaNode("c", false, {"#a"}),
                                  colladaRoot("#a")));
   // A cycle that only a legal node leads to, and one that no scene root reaches.
-  add("cycle-below", colladaDocument(colladaNode("a", true, {"#b"}) + colladaNode("b", false, {"#c"}) +
-                                         colladaNode("c", false, {"#b"}),
-                                     colladaRoot("#a")));
-  add("cycle-unreached", colladaDocument(colladaNode("a", true, {}) + colladaNode("x", false, {"#y"}) +
-                                             colladaNode("y", false, {"#x"}),
-                                         colladaRoot("#a")));
+  add("cycle-below",
+      colladaDocument(colladaNode("a", true, {"#b"}) + colladaNode("b", false, {"#c"}) +
+                          colladaNode("c", false, {"#b"}),
+                      colladaRoot("#a")));
+  add("cycle-unreached",
+      colladaDocument(colladaNode("a", true, {}) + colladaNode("x", false, {"#y"}) +
+                          colladaNode("y", false, {"#x"}),
+                      colladaRoot("#a")));
   // A cycle among the scene's own nodes (Assimp looks ids up in the scene too).
-  add("cycle-scene", colladaDocument("", colladaNode("p", true, {"#q"}) + colladaNode("q", false, {"#p"})));
+  add("cycle-scene",
+      colladaDocument("", colladaNode("p", true, {"#q"}) + colladaNode("q", false, {"#p"})));
   add("cycle-nested", colladaDocument(colladaNode("a", true, {}),
                                       "<node id=\"outer\"><instance_geometry url=\"#g\"/>" +
                                           colladaNode("inner", false, {"#outer"}) + "</node>\n"));
   // Assimp also finds a node by its name: a cycle of nodes that have names only, and an id
   // that is another node's name.
-  add("cycle-by-name", colladaDocument("", "<node name=\"p\"><instance_geometry url=\"#g\"/><instance_node url=\"#q\"/>"
-                                           "</node>\n<node name=\"q\"><instance_node url=\"#p\"/></node>\n"));
-  add("id-is-a-name", colladaDocument(colladaNode("a", true, {}) + "<node id=\"b\" name=\"a\"><instance_node url=\"#a\"/></node>\n",
-                                      colladaRoot("#b")));
+  add("cycle-by-name",
+      colladaDocument("",
+                      "<node name=\"p\"><instance_geometry url=\"#g\"/><instance_node url=\"#q\"/>"
+                      "</node>\n<node name=\"q\"><instance_node url=\"#p\"/></node>\n"));
+  add("id-is-a-name",
+      colladaDocument(colladaNode("a", true, {}) +
+                          "<node id=\"b\" name=\"a\"><instance_node url=\"#a\"/></node>\n",
+                      colladaRoot("#b")));
   // Missing and malformed targets.
   add("missing-id", colladaDocument(colladaNode("a", true, {"#nowhere"}), colladaRoot("#a")));
   add("missing-root", colladaDocument(colladaNode("a", true, {}), colladaRoot("#nowhere")));
   add("empty-url", colladaDocument(colladaNode("a", true, {"", "#"}), colladaRoot("#a")));
   add("url-without-hash", colladaDocument(colladaNode("a", true, {"a"}), colladaRoot("#a")));
-  add("missing-geometry", colladaDocument("<node id=\"a\"><instance_geometry url=\"#none\"/></node>\n",
-                                          colladaRoot("#a")));
+  add("missing-geometry",
+      colladaDocument("<node id=\"a\"><instance_geometry url=\"#none\"/></node>\n",
+                      colladaRoot("#a")));
   // Fan-out: 2^k and 3^k copies of the triangle from a few KB.
   add("fanout-2-10", colladaFanOut(10, 2));  // 1024: a legal size
   add("fanout-2-24", colladaFanOut(24, 2));  // 16.8 M triangles

@@ -21,7 +21,9 @@ inline std::string pgmFixture() {
 }
 
 /// A 2 x 2 plain PPM.
-inline std::string ppmFixture() { return "P3\n2 2\n255\n0 0 0 255 255 255\n128 128 128 10 20 30\n"; }
+inline std::string ppmFixture() {
+  return "P3\n2 2\n255\n0 0 0 255 255 255\n128 128 128 10 20 30\n";
+}
 
 /// A 3 x 3 RGB PNG, written with the library's own PNG writer.
 inline void writePngFixture(const std::string& path) {

@@ -1,4 +1,5 @@
-// libFuzzer harness: the grid file .dmgc (src/cspace/cspace_file.cpp, format in dmg/cspace/cspace.hpp).
+// libFuzzer harness: the grid file .dmgc (src/cspace/cspace_file.cpp, format in
+// dmg/cspace/cspace.hpp).
 //
 // The reader checks a header checksum and a data checksum before it trusts any field, so a
 // mutated file would almost always stop there. The harness therefore repairs both
@@ -10,9 +11,9 @@
 #include <cstring>
 #include <vector>
 
+#include "core/detail/hash.hpp"
 #include "dmg/cspace/cspace.hpp"
 #include "fuzz_support.hpp"
-#include "core/detail/hash.hpp"
 
 namespace {
 
@@ -38,11 +39,14 @@ bool inside(std::uint64_t offset, std::uint64_t bytes, std::size_t size) {
 
 void repairChecksums(std::vector<unsigned char>& b) {
   if (b.size() < kHeaderBytes) return;
-  const std::uint64_t classOffset = load64(b, kClassOffsetAt), classBytes = load64(b, kClassOffsetAt + 8);
-  const std::uint64_t overlapOffset = load64(b, kClassOffsetAt + 16), overlapBytes = load64(b, kClassOffsetAt + 24);
+  const std::uint64_t classOffset = load64(b, kClassOffsetAt),
+                      classBytes = load64(b, kClassOffsetAt + 8);
+  const std::uint64_t overlapOffset = load64(b, kClassOffsetAt + 16),
+                      overlapBytes = load64(b, kClassOffsetAt + 24);
   // Only sections that lie in the file can be hashed; for the others the stored checksum
   // stays as mutated, and the reader must refuse the offsets before it hashes them.
-  if (inside(classOffset, classBytes, b.size()) && (overlapBytes == 0 || inside(overlapOffset, overlapBytes, b.size()))) {
+  if (inside(classOffset, classBytes, b.size()) &&
+      (overlapBytes == 0 || inside(overlapOffset, overlapBytes, b.size()))) {
     dmg::detail::Hasher64 h;
     h.update(b.data() + classOffset, classBytes);
     if (overlapBytes) h.update(b.data() + overlapOffset, overlapBytes);

@@ -13,9 +13,9 @@
 #include <exception>
 #include <vector>
 
-#include "fuzz_support.hpp"
-#include "core/detail/hash.hpp"
 #include "arm/detail/tail_cache.hpp"
+#include "core/detail/hash.hpp"
+#include "fuzz_support.hpp"
 
 namespace {
 

@@ -42,24 +42,68 @@ namespace fs = std::filesystem;
 using dmg::detail::OutputKind;
 
 enum Setup {
-  Absent, Own, Empty, Foreign, OtherKind, LinkToOwn, LinkToForeign, LinkToFolder, Dangling, Fifo,
-  Folder, Input, LinkToInput, HardLinkToInput, LinkToFifo, LinkLoop, Device, LinkChain, Socket,
+  Absent,
+  Own,
+  Empty,
+  Foreign,
+  OtherKind,
+  LinkToOwn,
+  LinkToForeign,
+  LinkToFolder,
+  Dangling,
+  Fifo,
+  Folder,
+  Input,
+  LinkToInput,
+  HardLinkToInput,
+  LinkToFifo,
+  LinkLoop,
+  Device,
+  LinkChain,
+  Socket,
   kSetups
 };
-const char* const kSetupNames[] = {"absent", "own file", "empty file", "foreign file", "file of another kind",
-                                   "symlink to own file", "symlink to foreign file", "symlink to folder",
-                                   "dangling symlink", "FIFO", "folder", "input", "symlink to input",
-                                   "hard link to input", "symlink to FIFO", "symlink loop", "device",
-                                   "symlink to symlink to own file", "socket"};
+const char* const kSetupNames[] = {"absent",
+                                   "own file",
+                                   "empty file",
+                                   "foreign file",
+                                   "file of another kind",
+                                   "symlink to own file",
+                                   "symlink to foreign file",
+                                   "symlink to folder",
+                                   "dangling symlink",
+                                   "FIFO",
+                                   "folder",
+                                   "input",
+                                   "symlink to input",
+                                   "hard link to input",
+                                   "symlink to FIFO",
+                                   "symlink loop",
+                                   "device",
+                                   "symlink to symlink to own file",
+                                   "socket"};
 
-enum Mode { Write, ClaimThenWrite, Reserve, ClaimThenReplaced, ThrowingWrite, ClaimThenRewritten, ReserveTwo, kModes };
-const char* const kModeNames[] = {"writeOutput", "claimOutput + writeOutput", "OutputFiles reserve + commit",
-                                  "claimOutput, another writer, writeOutput", "writeOutput whose writer throws",
-                                  "claimOutput, another writer in place, writeOutput",
-                                  "OutputFiles of the path and a second file another writer replaces"};
+enum Mode {
+  Write,
+  ClaimThenWrite,
+  Reserve,
+  ClaimThenReplaced,
+  ThrowingWrite,
+  ClaimThenRewritten,
+  ReserveTwo,
+  kModes
+};
+const char* const kModeNames[] = {
+    "writeOutput",
+    "claimOutput + writeOutput",
+    "OutputFiles reserve + commit",
+    "claimOutput, another writer, writeOutput",
+    "writeOutput whose writer throws",
+    "claimOutput, another writer in place, writeOutput",
+    "OutputFiles of the path and a second file another writer replaces"};
 
-constexpr OutputKind kKinds[] = {OutputKind::Grid, OutputKind::TailCache, OutputKind::Npy, OutputKind::Png,
-                                 OutputKind::Csv};
+constexpr OutputKind kKinds[] = {OutputKind::Grid, OutputKind::TailCache, OutputKind::Npy,
+                                 OutputKind::Png, OutputKind::Csv};
 
 /// The bytes a file of `kind` begins with (what holdsKind looks for).
 std::string magicOf(OutputKind kind) {
@@ -74,7 +118,8 @@ std::string magicOf(OutputKind kind) {
 }
 
 [[noreturn]] void broken(const std::string& step, const std::string& what) {
-  std::fprintf(stderr, "fuzz harness: accepted input breaks a promise: %s (%s)\n", what.c_str(), step.c_str());
+  std::fprintf(stderr, "fuzz harness: accepted input breaks a promise: %s (%s)\n", what.c_str(),
+               step.c_str());
   std::abort();
 }
 
@@ -125,9 +170,10 @@ mode_t linkType(const std::string& path) {
 std::string temporariesUnder(const std::string& dir) {
   std::string found;
   std::error_code ec;
-  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
-       it.increment(ec))
-    if (it->path().filename().string().find(".part-") != std::string::npos) found += it->path().string() + " ";
+  for (auto it = fs::recursive_directory_iterator(dir, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+    if (it->path().filename().string().find(".part-") != std::string::npos)
+      found += it->path().string() + " ";
   return found;
 }
 
@@ -153,8 +199,8 @@ bool makeSocket(const std::string& path) {
 }
 
 /// One step: the thing at the path, the write, the checks.
-void step(const std::string& base, int index, std::uint8_t setupByte, std::uint8_t modeByte, std::uint8_t lengthByte,
-          std::uint8_t fillByte) {
+void step(const std::string& base, int index, std::uint8_t setupByte, std::uint8_t modeByte,
+          std::uint8_t lengthByte, std::uint8_t fillByte) {
   const auto setup = static_cast<Setup>(setupByte % kSetups);
   const auto mode = static_cast<Mode>(modeByte % kModes);
   const OutputKind kind = kKinds[(modeByte / kModes) % 5];
@@ -167,10 +213,12 @@ void step(const std::string& base, int index, std::uint8_t setupByte, std::uint8
   fs::create_directories(sub);
   // A relative path goes from the current folder (libFuzzer's paths are relative to it: the
   // harness does not change it).
-  const std::string path = (relative ? fs::relative(dir, fs::current_path()).string() : dir) + "/out";
+  const std::string path =
+      (relative ? fs::relative(dir, fs::current_path()).string() : dir) + "/out";
   const std::string abs = dir + "/out";
   const std::string what = std::string(kSetupNames[setup]) + ", " + kModeNames[mode] + ", " +
-                           dmg::detail::outputKindName(kind) + (force ? ", forced" : "") + (relative ? ", relative" : "");
+                           dmg::detail::outputKindName(kind) + (force ? ", forced" : "") +
+                           (relative ? ", relative" : "");
   if (verbose()) std::fprintf(stderr, "step %d: %s\n", index, what.c_str());
 
   dmg::detail::clearOutputInputs();
@@ -188,10 +236,14 @@ void step(const std::string& base, int index, std::uint8_t setupByte, std::uint8
     case Foreign: writeFile(abs, foreign), ours = false; break;
     case OtherKind: writeFile(abs, other), ours = false; break;
     case LinkToOwn: writeFile(sub + "/real", own), fs::create_symlink("sub/real", abs); break;
-    case LinkToForeign: writeFile(sub + "/real", foreign), fs::create_symlink(sub + "/real", abs), ours = false; break;
+    case LinkToForeign:
+      writeFile(sub + "/real", foreign), fs::create_symlink(sub + "/real", abs), ours = false;
+      break;
     case LinkToFolder: fs::create_symlink("sub", abs), special = true; break;
     case Dangling: fs::create_symlink("sub/new", abs); break;
-    case Fifo: special = ::mkfifo(abs.c_str(), 0644) == 0 || (broken(what, "mkfifo failed"), false); break;
+    case Fifo:
+      special = ::mkfifo(abs.c_str(), 0644) == 0 || (broken(what, "mkfifo failed"), false);
+      break;
     case Folder: fs::create_directory(abs), special = true; break;
     case Input:
       writeFile(abs, own);
@@ -202,8 +254,10 @@ void step(const std::string& base, int index, std::uint8_t setupByte, std::uint8
     case HardLinkToInput:
       writeFile(inputPath, own);
       dmg::detail::addOutputInput(inputPath);
-      if (setup == LinkToInput) fs::create_symlink("sub/input", abs);
-      else fs::create_hard_link(inputPath, abs);
+      if (setup == LinkToInput)
+        fs::create_symlink("sub/input", abs);
+      else
+        fs::create_hard_link(inputPath, abs);
       isInput = true;
       break;
     case LinkToFifo:
@@ -215,11 +269,13 @@ void step(const std::string& base, int index, std::uint8_t setupByte, std::uint8
       fs::create_symlink("loop", abs), fs::create_symlink("out", dir + "/loop"), special = true;
       break;
     case Device:  // the null device (a root harness can make one); else a FIFO stands in
-      special = ::mknod(abs.c_str(), S_IFCHR | 0666, makedev(1, 3)) == 0 || ::mkfifo(abs.c_str(), 0644) == 0;
+      special = ::mknod(abs.c_str(), S_IFCHR | 0666, makedev(1, 3)) == 0 ||
+                ::mkfifo(abs.c_str(), 0644) == 0;
       if (!special) broken(what, "neither mknod nor mkfifo worked");
       break;
     case LinkChain:
-      writeFile(sub + "/real", own), fs::create_symlink("real", sub + "/link"), fs::create_symlink("sub/link", abs);
+      writeFile(sub + "/real", own), fs::create_symlink("real", sub + "/link"),
+          fs::create_symlink("sub/link", abs);
       break;
     case Socket:
       special = makeSocket(abs);  // a path too long for a socket: nothing there
@@ -228,7 +284,8 @@ void step(const std::string& base, int index, std::uint8_t setupByte, std::uint8
   }
   const State before = stateOf(abs);
   const mode_t linkBefore = linkType(abs);
-  const std::string inputBefore = isInput ? (setup == Input ? before.bytes : readFile(inputPath)) : "";
+  const std::string inputBefore =
+      isInput ? (setup == Input ? before.bytes : readFile(inputPath)) : "";
   // Who is behind the path: a foreign file is "ours" when it is empty.
   if (before.exists && before.type == S_IFREG && before.bytes.empty()) ours = true;
 
@@ -271,10 +328,13 @@ void step(const std::string& base, int index, std::uint8_t setupByte, std::uint8
         const std::string target = behindLinks(abs);
         const std::string old = readFile(target);
         std::string bytes = magicOf(kind) + "rewritten in place by another process";
-        if (old.size() >= magicOf(kind).size()) bytes = magicOf(kind) + std::string(old.size() - magicOf(kind).size(), 'r');
+        if (old.size() >= magicOf(kind).size())
+          bytes = magicOf(kind) + std::string(old.size() - magicOf(kind).size(), 'r');
         std::fstream f(target, std::ios::in | std::ios::out | std::ios::binary);
-        if (f) f << bytes;
-        else writeFile(target, bytes);
+        if (f)
+          f << bytes;
+        else
+          writeFile(target, bytes);
         f.close();
         replacedBy = bytes;
         replaced = true;
@@ -316,29 +376,39 @@ void step(const std::string& base, int index, std::uint8_t setupByte, std::uint8
     const std::string inputAfter = setup == Input ? after.bytes : readFile(inputPath);
     if (inputAfter != inputBefore) broken(what, "an input was changed");
   }
-  if (special && ok) broken(what, "a folder, FIFO, device, socket or symlink loop was written over");
+  if (special && ok)
+    broken(what, "a folder, FIFO, device, socket or symlink loop was written over");
   if (isInput && ok) broken(what, "an input was written over");
   if (!force && !ours && ok) broken(what, "a file of another kind was replaced without force");
-  if ((mode == ClaimThenReplaced || mode == ClaimThenRewritten || mode == ReserveTwo) && !force && ok && !special &&
-      !isInput)
-    broken(what, "a claimed path that another process wrote meanwhile was overwritten without force");
+  if ((mode == ClaimThenReplaced || mode == ClaimThenRewritten || mode == ReserveTwo) && !force &&
+      ok && !special && !isInput)
+    broken(what,
+           "a claimed path that another process wrote meanwhile was overwritten without force");
   if (mode == ThrowingWrite && ok) broken(what, "a write whose writer threw reported success");
   if (ok) {
-    if (!after.exists || after.type != S_IFREG) broken(what, "after a success the target is not a regular file");
-    if (after.bytes != content) broken(what, "after a success the target does not hold exactly the bytes written");
+    if (!after.exists || after.type != S_IFREG)
+      broken(what, "after a success the target is not a regular file");
+    if (after.bytes != content)
+      broken(what, "after a success the target does not hold exactly the bytes written");
   } else if (!replaced) {
     if (!(after == before) && mode == ReserveTwo)
-      broken(what, "OutputFiles::commit is not all or nothing: the first output was replaced though the second was refused (" + why + ")");
-    if (!(after == before)) broken(what, "a refused or failed write changed the target (" + why + ")");
+      broken(what,
+             "OutputFiles::commit is not all or nothing: the first output was replaced though the "
+             "second was refused (" +
+                 why + ")");
+    if (!(after == before))
+      broken(what, "a refused or failed write changed the target (" + why + ")");
   } else if (after.bytes != replacedBy) {
     broken(what, "a refused write changed the file the other process wrote (" + why + ")");
   }
   if (linkType(abs) != linkBefore && !(linkBefore == 0 && (ok || replaced)))
     broken(what, "the thing at the path changed its type (a symlink must stay a symlink)");
   // Every write the rule allows goes through: a refusal of one is a broken promise too.
-  const bool allowed = !special && !isInput && (force || ours) && mode != ThrowingWrite &&
-                       !((mode == ClaimThenReplaced || mode == ClaimThenRewritten || mode == ReserveTwo) && !force) &&
-                       setup != Socket;
+  const bool allowed =
+      !special && !isInput && (force || ours) && mode != ThrowingWrite &&
+      !((mode == ClaimThenReplaced || mode == ClaimThenRewritten || mode == ReserveTwo) &&
+        !force) &&
+      setup != Socket;
   if (allowed && !ok) broken(what, "an allowed write was refused: " + why);
 }
 
@@ -347,7 +417,8 @@ void step(const std::string& base, int index, std::uint8_t setupByte, std::uint8
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::string base = dmg::fuzz::ScratchDir::get().path();
   // At most 8 steps of 4 bytes: setup, mode/kind/force/relative, length, fill.
-  for (std::size_t i = 0; i + 4 <= size && i < 32; i += 4) step(base, static_cast<int>(i / 4), data[i], data[i + 1], data[i + 2], data[i + 3]);
+  for (std::size_t i = 0; i + 4 <= size && i < 32; i += 4)
+    step(base, static_cast<int>(i / 4), data[i], data[i + 1], data[i + 2], data[i + 3]);
   dmg::detail::setOutputForce(false);
   dmg::detail::clearOutputInputs();
   return 0;

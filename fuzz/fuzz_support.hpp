@@ -110,7 +110,8 @@ inline void expectFinite(const Box2& box, const char* what) {
 
 /// Loads a map world both ways a user can (unknown cells as obstacles or free) and checks
 /// what an accepted map promises (the messages name the harness's reader).
-inline void loadMapBothWays(const std::string& yamlPath, const char* finiteVertices, const char* finiteExtent) {
+inline void loadMapBothWays(const std::string& yamlPath, const char* finiteVertices,
+                            const char* finiteExtent) {
   for (bool unknownIsObstacle : {true, false}) {
     expectRefusalOrSuccess([&] {
       WorldOptions options;

@@ -71,37 +71,44 @@ inline std::string deflateChunk(z_stream& z, const std::vector<unsigned char>& i
 /// repeat every two rows, so one chunk of rows (about 1 MB) is deflated once, up to a full
 /// flush, and its output repeated: a 16384 x 16384 image costs ~0.1 s, not the ~10 s of
 /// deflating its 268 MB.
-inline std::string bigPng(std::uint32_t width, std::uint32_t height, Pattern pattern, int bitDepth = 8) {
+inline std::string bigPng(std::uint32_t width, std::uint32_t height, Pattern pattern,
+                          int bitDepth = 8) {
   std::string png("\x89PNG\r\n\x1a\n", 8), header;
   detail::put32(header, width);
   detail::put32(header, height);
   header += static_cast<char>(bitDepth);
   header += std::string("\0\0\0\0", 4);  // greyscale, deflate, adaptive filters, no interlace
   detail::chunk(png, "IHDR", header);
-  const std::size_t rowBytes = 1 + (bitDepth == 8 ? width : (width + 7) / 8);  // filter byte 0 first
+  const std::size_t rowBytes =
+      1 + (bitDepth == 8 ? width : (width + 7) / 8);  // filter byte 0 first
   const auto rowsOf = [&](std::uint32_t y0, std::uint32_t rows) {
     std::vector<unsigned char> raw(rowBytes * rows, 0);
     for (std::uint32_t r = 0; r < rows; ++r)
       for (std::uint32_t x = 0; x < width; ++x) {
         unsigned char* row = raw.data() + r * rowBytes + 1;
         const unsigned char v = patternPixel(pattern, x, y0 + r);
-        if (bitDepth == 8) row[x] = v;
-        else if (v) row[x / 8] |= static_cast<unsigned char>(0x80 >> (x % 8));
+        if (bitDepth == 8)
+          row[x] = v;
+        else if (v)
+          row[x / 8] |= static_cast<unsigned char>(0x80 >> (x % 8));
       }
     return raw;
   };
-  std::uint32_t chunkRows = static_cast<std::uint32_t>(std::max<std::size_t>(2, (1u << 20) / rowBytes));
+  std::uint32_t chunkRows =
+      static_cast<std::uint32_t>(std::max<std::size_t>(2, (1u << 20) / rowBytes));
   chunkRows += chunkRows % 2;  // whole periods of the pattern
   chunkRows = std::min(chunkRows, height - height % 2);
   z_stream z{};
-  if (deflateInit2(&z, 9, Z_DEFLATED, -15, 9, Z_DEFAULT_STRATEGY) != Z_OK) ScratchDir::die("deflateInit2 failed");
+  if (deflateInit2(&z, 9, Z_DEFLATED, -15, 9, Z_DEFAULT_STRATEGY) != Z_OK)
+    ScratchDir::die("deflateInit2 failed");
   std::string idat("\x78\xda", 2);  // zlib header: deflate, 32 KB window, level 9
   std::uint32_t y = 0;
   uLong adler = adler32(0L, Z_NULL, 0);
   if (chunkRows > 0) {
     const std::vector<unsigned char> raw = rowsOf(0, chunkRows);
     const std::string once = deflateChunk(z, raw, Z_FULL_FLUSH);
-    if (deflateChunk(z, raw, Z_FULL_FLUSH) != once) ScratchDir::die("deflate: a full flush did not repeat");
+    if (deflateChunk(z, raw, Z_FULL_FLUSH) != once)
+      ScratchDir::die("deflate: a full flush did not repeat");
     for (; y + chunkRows <= height; y += chunkRows) {
       idat += once;
       adler = adler32(adler, raw.data(), static_cast<uInt>(raw.size()));  // ~0.1 s for 2^28 bytes
@@ -110,7 +117,8 @@ inline std::string bigPng(std::uint32_t width, std::uint32_t height, Pattern pat
   const std::vector<unsigned char> rest = rowsOf(y, height - y);
   idat += deflateChunk(z, rest, Z_FINISH);
   deflateEnd(&z);
-  if (!rest.empty()) adler = adler32(adler, rest.data(), static_cast<uInt>(rest.size()));  // NULL restarts it
+  if (!rest.empty())
+    adler = adler32(adler, rest.data(), static_cast<uInt>(rest.size()));  // NULL restarts it
   detail::put32(idat, static_cast<std::uint32_t>(adler));
   detail::chunk(png, "IDAT", idat);
   detail::chunk(png, "IEND", "");
@@ -118,10 +126,12 @@ inline std::string bigPng(std::uint32_t width, std::uint32_t height, Pattern pat
 }
 
 /// A binary PGM header that claims `width` x `height` pixels, followed by only `samples` bytes.
-inline std::string pgmClaiming(std::uint64_t width, std::uint64_t height, std::size_t samples, bool plain = false) {
-  std::string s = std::string(plain ? "P2" : "P5") + "\n" + std::to_string(width) + " " + std::to_string(height) +
-                  "\n255\n";
-  for (std::size_t i = 0; i < samples; ++i) s += plain ? (i % 2 ? "255 " : "0 ") : std::string(1, i % 2 ? '\xff' : '\0');
+inline std::string pgmClaiming(std::uint64_t width, std::uint64_t height, std::size_t samples,
+                               bool plain = false) {
+  std::string s = std::string(plain ? "P2" : "P5") + "\n" + std::to_string(width) + " " +
+                  std::to_string(height) + "\n255\n";
+  for (std::size_t i = 0; i < samples; ++i)
+    s += plain ? (i % 2 ? "255 " : "0 ") : std::string(1, i % 2 ? '\xff' : '\0');
   return s;
 }
 
@@ -134,9 +144,9 @@ inline std::string pgmClaiming(std::uint64_t width, std::uint64_t height, std::s
 /// seeds that do.
 inline std::vector<std::pair<std::string, std::string>> bigMapImages() {
   return {
-      {"checker-limit.png", bigPng(500, 400, Pattern::Checker)},     // 1e5 rectangles: at the limit
-      {"checker-over.png", bigPng(501, 400, Pattern::Checker)},      // 200 above it
-      {"checker-2k.png", bigPng(2048, 2048, Pattern::Checker)},  // 2^21 rectangles
+      {"checker-limit.png", bigPng(500, 400, Pattern::Checker)},  // 1e5 rectangles: at the limit
+      {"checker-over.png", bigPng(501, 400, Pattern::Checker)},   // 200 above it
+      {"checker-2k.png", bigPng(2048, 2048, Pattern::Checker)},   // 2^21 rectangles
       {"stripes-2k.png", bigPng(2048, 2048, Pattern::VerticalStripes)},
       {"hstripes-2k.png", bigPng(2048, 2048, Pattern::HorizontalStripes)},
       {"flat-2k.png", bigPng(2048, 2048, Pattern::Flat)},
@@ -157,8 +167,9 @@ inline std::vector<std::pair<std::string, std::string>> cheapImageSeeds() {
       {"vstripes-2200.png", bigPng(2200, 2200, Pattern::VerticalStripes)},
       {"flat-2400.png", bigPng(2400, 2400, Pattern::Flat)},
       {"free-2200.png", bigPng(2200, 2200, Pattern::FlatFree)},
-      {"checker-1bit-1024.png", bigPng(1024, 1024, Pattern::Checker, 1)},    // 2^20 px from ~700 bytes
-      {"checker-limit.png", bigPng(500, 400, Pattern::Checker)},             // 1e5 rectangles: the limit
+      {"checker-1bit-1024.png",
+       bigPng(1024, 1024, Pattern::Checker, 1)},                  // 2^20 px from ~700 bytes
+      {"checker-limit.png", bigPng(500, 400, Pattern::Checker)},  // 1e5 rectangles: the limit
       {"checker-over.png", bigPng(501, 400, Pattern::Checker)},
       {"checker-1bit-4096.png", bigPng(4096, 4096, Pattern::Checker, 1)},  // refused: too short
       {"huge-claim.pgm", pgmClaiming(16384, 16384, 64)},

@@ -4,8 +4,8 @@
 // too many to commit): make_seeds OUT_DIR creates OUT_DIR/{npy,dmgc,dmgt,map_image,collada,
 // ros_map,output_rule}/.
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -13,15 +13,15 @@
 #include <string>
 #include <vector>
 
+#include "arm/detail/tail_cache.hpp"
+#include "collada_seeds.hpp"
 #include "dmg/arm/arm.hpp"
 #include "dmg/cspace/cspace.hpp"
+#include "dmg/io/arm_file.hpp"
 #include "dmg/io/npy.hpp"
 #include "dmg/io/world.hpp"
-#include "dmg/io/arm_file.hpp"
-#include "collada_seeds.hpp"
 #include "fixtures.hpp"
 #include "image_seeds.hpp"
-#include "arm/detail/tail_cache.hpp"
 
 namespace {
 
@@ -55,9 +55,11 @@ void gridSeeds(const std::string& dir) {
   o.threads = 1;
   o.progress = false;
   // One grid with the overlap values and one with the classes only: both section layouts.
-  dmg::saveOverlapGrid(dir + "/small-overlap.dmgc", dmg::buildOverlapGrid(world, robot, world.extent, o));
+  dmg::saveOverlapGrid(dir + "/small-overlap.dmgc",
+                       dmg::buildOverlapGrid(world, robot, world.extent, o));
   o.storeOverlap = false;
-  dmg::saveOverlapGrid(dir + "/small-classes.dmgc", dmg::buildOverlapGrid(world, robot, world.extent, o));
+  dmg::saveOverlapGrid(dir + "/small-classes.dmgc",
+                       dmg::buildOverlapGrid(world, robot, world.extent, o));
 }
 
 void tailSeeds(const std::string& dir) {
@@ -80,7 +82,8 @@ void imageSeeds(const std::string& dir) {
   std::ofstream(dir + "/grey.pgm", std::ios::binary) << dmg::fuzz::pgmFixture();
   std::ofstream(dir + "/plain.ppm", std::ios::binary) << dmg::fuzz::ppmFixture();
   for (const auto& [name, bytes] : dmg::fuzz::cheapImageSeeds()) {
-    if (bytes.size() > 8192) throw std::runtime_error("image seed " + name + " exceeds fuzz_map_image's -max_len");
+    if (bytes.size() > 8192)
+      throw std::runtime_error("image seed " + name + " exceeds fuzz_map_image's -max_len");
     std::ofstream(dir + "/" + name, std::ios::binary) << bytes;
   }
 }
@@ -90,17 +93,19 @@ void imageSeeds(const std::string& dir) {
 /// ones only with DMG_FUZZ_BIG_MAPS=1 (image_seeds.hpp says why).
 void rosMapSeeds(const std::string& dir) {
   std::vector<std::pair<std::string, std::string>> seeds = {
-      {"checker-limit.png", "trinary"}, {"checker-over.png", "trinary"}, {"checker-2k.png", "scale"},
-      {"stripes-2k.png", "trinary"},  {"hstripes-2k.png", "raw"},     {"flat-2k.png", "trinary"},
-      {"wide-checker.png", "scale"},  {"huge-claim.pgm", "trinary"},  {"huge-claim-plain.pgm", "raw"},
-      {"over-limit.pgm", "trinary"},
+      {"checker-limit.png", "trinary"}, {"checker-over.png", "trinary"},
+      {"checker-2k.png", "scale"},      {"stripes-2k.png", "trinary"},
+      {"hstripes-2k.png", "raw"},       {"flat-2k.png", "trinary"},
+      {"wide-checker.png", "scale"},    {"huge-claim.pgm", "trinary"},
+      {"huge-claim-plain.pgm", "raw"},  {"over-limit.pgm", "trinary"},
   };
   if (const char* big = std::getenv("DMG_FUZZ_BIG_MAPS"); big && std::string(big) == "1")
     seeds.insert(seeds.end(), {{"checker-16k.png", "trinary"}, {"flat-16k.png", "scale"}});
   for (const auto& [image, mode] : seeds)
     std::ofstream(dir + "/" + image + "-" + mode + ".yaml")
         << "image: " << image << "\nmode: " << mode
-        << "\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+        << "\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: "
+           "0.65\nfree_thresh: 0.196\n";
 }
 
 /// Scripts for fuzz_output_rule (its steps are 4 bytes: setup, mode/kind/force/relative,
@@ -115,7 +120,8 @@ void outputRuleSeeds(const std::string& dir) {
     for (int mode = 0; mode < 7; ++mode) {
       const int kind = (setup + mode) % 5, force = mode >= 4 ? 1 : 0;
       script += static_cast<char>(setup);
-      script += static_cast<char>(mode + 7 * kind + 35 * force + 70 * (setup % 2));  // odd setups: relative paths
+      script += static_cast<char>(mode + 7 * kind + 35 * force +
+                                  70 * (setup % 2));  // odd setups: relative paths
       script += static_cast<char>(16 + 8 * mode);
       script += static_cast<char>('A' + setup);
     }

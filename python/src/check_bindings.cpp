@@ -1,11 +1,12 @@
 // Batched validity checks: dmg.Checker wraps a GridScene (dmg/ompl/se2/grid_scene.hpp), the
 // grid plus the exact check of its band, with no OMPL space.
 //
-// check(states) (batch_check.hpp) takes an (n, 3) C-contiguous float64 array of (x, y, θ) and refuses anything
-// else with ValueError (no silent conversion or copy: the message says how to convert). It
-// releases the GIL and splits the batch over the hardware threads (the library's parallelFor)
-// when it is big enough to pay for them; the scene is immutable, so several Python threads may
-// call it at once. A pose with a NaN or infinite coordinate is invalid (the scene's rule).
+// check(states) (batch_check.hpp) takes an (n, 3) C-contiguous float64 array of (x, y, θ) and
+// refuses anything else with ValueError (no silent conversion or copy: the message says how to
+// convert). It releases the GIL and splits the batch over the hardware threads (the library's
+// parallelFor) when it is big enough to pay for them; the scene is immutable, so several Python
+// threads may call it at once. A pose with a NaN or infinite coordinate is invalid (the scene's
+// rule).
 //
 // clearance(states) takes the same arrays and gives GridScene::clearance per state (the
 // distance to the obstacles, 0 in collision, capped at the scene's clearanceReach), or the

@@ -116,8 +116,10 @@ GridPtr build(const World& world, const Robot& robot, const BuildArgs& a) {
   o.orientations = a.orientations;  // 1..4096: cspaceGrid's message
   o.method = parseOverlapMethod(a.method);
   if (a.nphi < 0 || a.nphi > 100000)
-    throw py::value_error("option 'nphi': expected polar angles per rotation step in [0, 100000] "
-                          "(0: automatic), got " + std::to_string(a.nphi));
+    throw py::value_error(
+        "option 'nphi': expected polar angles per rotation step in [0, 100000] "
+        "(0: automatic), got " +
+        std::to_string(a.nphi));
   o.nphi = a.nphi;
   o.rimValue = a.rim[0], o.rimScale = a.rim[1];  // >= 1 each: checkOptions' messages
   o.margin = finiteIn("margin", a.margin, 0, 1e6, "a band margin in metres (0: the worst case)");
@@ -144,38 +146,44 @@ GridPtr build(const World& world, const Robot& robot, const BuildArgs& a) {
 }  // namespace
 
 void bindGrids(py::module_& m) {
-  py::class_<GridSpec>(m, "GridSpec", "The sampling of a grid: nx x ny cells of side `cell` times N orientations")
+  py::class_<GridSpec>(m, "GridSpec",
+                       "The sampling of a grid: nx x ny cells of side `cell` times N orientations")
       .def_readonly("nx", &GridSpec::nx)
       .def_readonly("ny", &GridSpec::ny)
       .def_readonly("orientations", &GridSpec::orientations)
       .def_readonly("cell", &GridSpec::cell)
-      .def_property_readonly("origin", [](const GridSpec& g) { return py::make_tuple(g.originX, g.originY); },
-                             "world (x, y) of the centre of cell (0, 0)")
+      .def_property_readonly(
+          "origin", [](const GridSpec& g) { return py::make_tuple(g.originX, g.originY); },
+          "world (x, y) of the centre of cell (0, 0)")
       .def("__repr__", [](const GridSpec& g) { return "<dmg.GridSpec " + g.describe() + ">"; });
 
   py::class_<OverlapGrid, GridPtr>(m, "Grid", "A C-space grid (immutable; thread-safe)")
       .def_property_readonly("spec", [](const OverlapGrid& g) { return g.spec(); })
       .def_property_readonly("has_overlap", &OverlapGrid::hasOverlap)
       .def_property_readonly("margin", [](const OverlapGrid& g) { return g.info().margin; })
-      .def("class_fractions", &OverlapGrid::classFractions, "(free, band, collision) fractions of the samples")
+      .def("class_fractions", &OverlapGrid::classFractions,
+           "(free, band, collision) fractions of the samples")
       .def("classes", &classesOf,
            "The classes (0 free, 1 band, 2 collision), uint8 (N, ny, nx), read-only; a copy (the "
            "grid packs them 2 bits per sample)")
-      .def("overlap",
-           [](py::object self) { return overlapView(self.cast<GridPtr>(), self); },
-           "The overlap values c, float32 (N, ny, nx), a read-only view without a copy that keeps "
-           "the grid alive")
-      .def("save",
-           [](const OverlapGrid& g, const std::string& path) { writingFile([&] { saveOverlapGrid(path, g); }); },
-           py::arg("path"))
-      .def("__repr__", [](const OverlapGrid& g) { return "<dmg.Grid " + g.spec().describe() + ">"; });
+      .def(
+          "overlap", [](py::object self) { return overlapView(self.cast<GridPtr>(), self); },
+          "The overlap values c, float32 (N, ny, nx), a read-only view without a copy that keeps "
+          "the grid alive")
+      .def(
+          "save",
+          [](const OverlapGrid& g, const std::string& path) {
+            writingFile([&] { saveOverlapGrid(path, g); });
+          },
+          py::arg("path"))
+      .def("__repr__",
+           [](const OverlapGrid& g) { return "<dmg.Grid " + g.spec().describe() + ">"; });
 
   m.def(
       "build_grid",
       [](const World& world, const Robot& robot, std::optional<std::array<double, 4>> bounds,
          double cell, int orientations, bool overlap, unsigned threads, const std::string& method,
-         int nphi, const py::object& rim, double margin, double memoryLimit,
-         py::object progress) {
+         int nphi, const py::object& rim, double margin, double memoryLimit, py::object progress) {
         return build(world, robot,
                      BuildArgs{bounds, cell, orientations, method, nphi, rimOf(rim), margin,
                                memoryLimit, overlap, threads, std::move(progress)});
@@ -196,11 +204,13 @@ void bindGrids(py::module_& m) {
       "  margin: the band's margin in metres, 0 = the worst-case displacement (not less)\n"
       "  memory_limit: GiB the build may use, 0 = 80% of available (MemoryError above it)\n"
       "  progress: None = a bar on stderr when it is a terminal, True = always, False = never");
-  m.def("load_grid",
-        [](const std::string& path) {
-          return readingFile(path, [&] { return std::make_shared<OverlapGrid>(loadOverlapGrid(path)); });
-        },
-        py::arg("path"), "A grid file (.dmgc), memory-mapped and checked");
+  m.def(
+      "load_grid",
+      [](const std::string& path) {
+        return readingFile(path,
+                           [&] { return std::make_shared<OverlapGrid>(loadOverlapGrid(path)); });
+      },
+      py::arg("path"), "A grid file (.dmgc), memory-mapped and checked");
 }
 
 }  // namespace dmg::python

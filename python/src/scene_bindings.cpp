@@ -19,8 +19,9 @@ namespace {
 py::tuple boxTuple(const Box2& b) { return py::make_tuple(b.minX, b.minY, b.maxX, b.maxY); }
 py::tuple poseTuple(const Pose2& p) { return py::make_tuple(p.x, p.y, p.theta); }
 
-World worldFromOccupancy(const py::array& cells, double resolution, const std::array<double, 3>& origin,
-                         bool unknownIsObstacle, int occupiedThreshold) {
+World worldFromOccupancy(const py::array& cells, double resolution,
+                         const std::array<double, 3>& origin, bool unknownIsObstacle,
+                         int occupiedThreshold) {
   const bool int8 = cells.dtype().is(py::dtype::of<std::int8_t>());
   const bool uint8 = cells.dtype().is(py::dtype::of<std::uint8_t>());
   if (!int8 && !uint8)
@@ -50,8 +51,9 @@ Robot robotFromArray(const py::array& points, const std::string& name) {
     throw py::value_error("robot_from_points: expected a float64 array, got dtype " +
                           py::str(points.dtype()).cast<std::string>());
   if (points.ndim() != 2 || points.shape(1) != 2)
-    throw py::value_error("robot_from_points: expected an (n, 2) array of outline points, got shape " +
-                          shapeText(points));
+    throw py::value_error(
+        "robot_from_points: expected an (n, 2) array of outline points, got shape " +
+        shapeText(points));
   requireContiguous(points, "robot_from_points");
   const double* p = static_cast<const double*>(points.data());
   Ring ring(static_cast<std::size_t>(points.shape(0)));
@@ -123,48 +125,57 @@ World worldFromArrays(const py::sequence& polygons,
 void bindScenes(py::module_& m) {
   py::class_<World>(m, "World", "Planar obstacles (immutable once made)")
       .def_property_readonly("source", [](const World& w) { return w.source; })
-      .def_property_readonly("extent", [](const World& w) { return boxTuple(w.extent); },
-                             "(min_x, min_y, max_x, max_y): the map's own extent")
+      .def_property_readonly(
+          "extent", [](const World& w) { return boxTuple(w.extent); },
+          "(min_x, min_y, max_x, max_y): the map's own extent")
       .def_property_readonly("polygon_count", [](const World& w) { return w.obstacles.size(); })
-      .def_property_readonly("area", [](const World& w) { return area(w.obstacles); },
-                             "obstacle area, m^2")
+      .def_property_readonly(
+          "area", [](const World& w) { return area(w.obstacles); }, "obstacle area, m^2")
       .def("__repr__", [](const World& w) {
-        return "<dmg.World " + std::to_string(w.obstacles.size()) + " polygons from '" + w.source + "'>";
+        return "<dmg.World " + std::to_string(w.obstacles.size()) + " polygons from '" + w.source +
+               "'>";
       });
   py::class_<Robot>(m, "Robot", "A planar rigid robot in its body frame (immutable once made)")
       .def_property_readonly("name", [](const Robot& r) { return r.name; })
       .def_property_readonly("source", [](const Robot& r) { return r.source; })
       .def_property_readonly("area", [](const Robot& r) { return area(r.shape); })
-      .def_property_readonly("radius", [](const Robot& r) { return maxRadius(r.shape); },
-                             "the farthest point from the reference point, m")
-      .def("__repr__", [](const Robot& r) { return "<dmg.Robot '" + r.name + "' from '" + r.source + "'>"; });
+      .def_property_readonly(
+          "radius", [](const Robot& r) { return maxRadius(r.shape); },
+          "the farthest point from the reference point, m")
+      .def("__repr__",
+           [](const Robot& r) { return "<dmg.Robot '" + r.name + "' from '" + r.source + "'>"; });
   py::class_<Problem>(m, "Problem", "An OMPL.app-style problem: world, robot, bounds, start, goal")
       .def_property_readonly("name", [](const Problem& p) { return p.name; })
       .def_property_readonly("source", [](const Problem& p) { return p.source; })
       .def_readonly("world", &Problem::world)
       .def_readonly("robot", &Problem::robot)
-      .def_property_readonly("bounds", [](const Problem& p) { return boxTuple(p.bounds); },
-                             "(min_x, min_y, max_x, max_y) of the state space")
+      .def_property_readonly(
+          "bounds", [](const Problem& p) { return boxTuple(p.bounds); },
+          "(min_x, min_y, max_x, max_y) of the state space")
       .def_property_readonly("start", [](const Problem& p) { return poseTuple(p.start); })
       .def_property_readonly("goal", [](const Problem& p) { return poseTuple(p.goal); });
 
-  m.def("load_world",
-        [](const std::string& path, bool unknownIsObstacle) {
-          WorldOptions o;
-          o.unknownIsObstacle = unknownIsObstacle;
-          return readingFile(path, [&] { return loadWorld(path, o); });
-        },
-        py::arg("path"), py::arg("unknown_is_obstacle") = true,
-        "A world from a ROS map .yaml, a polygon world .yaml or a COLLADA .dae");
-  m.def("load_robot", [](const std::string& path) { return readingFile(path, [&] { return loadRobot(path); }); },
-        py::arg("path"), "A robot from a robot .yaml (polygon, circle, ellipse) or a .dae mesh");
-  m.def("load_problem",
-        [](const std::string& path, bool unknownIsObstacle) {
-          WorldOptions o;
-          o.unknownIsObstacle = unknownIsObstacle;
-          return readingFile(path, [&] { return loadProblem(path, o); });
-        },
-        py::arg("path"), py::arg("unknown_is_obstacle") = true, "An OMPL.app-style problem .cfg");
+  m.def(
+      "load_world",
+      [](const std::string& path, bool unknownIsObstacle) {
+        WorldOptions o;
+        o.unknownIsObstacle = unknownIsObstacle;
+        return readingFile(path, [&] { return loadWorld(path, o); });
+      },
+      py::arg("path"), py::arg("unknown_is_obstacle") = true,
+      "A world from a ROS map .yaml, a polygon world .yaml or a COLLADA .dae");
+  m.def(
+      "load_robot",
+      [](const std::string& path) { return readingFile(path, [&] { return loadRobot(path); }); },
+      py::arg("path"), "A robot from a robot .yaml (polygon, circle, ellipse) or a .dae mesh");
+  m.def(
+      "load_problem",
+      [](const std::string& path, bool unknownIsObstacle) {
+        WorldOptions o;
+        o.unknownIsObstacle = unknownIsObstacle;
+        return readingFile(path, [&] { return loadProblem(path, o); });
+      },
+      py::arg("path"), py::arg("unknown_is_obstacle") = true, "An OMPL.app-style problem .cfg");
   m.def("world_from_occupancy", &worldFromOccupancy, py::arg("cells"), py::arg("resolution"),
         py::arg("origin") = std::array<double, 3>{0, 0, 0}, py::arg("unknown_is_obstacle") = true,
         py::arg("occupied_threshold") = kOccupiedCellValue,

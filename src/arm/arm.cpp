@@ -41,8 +41,8 @@ bool intersectCircles(const Vec& p0, double r0, const Vec& p1, double r1, bool l
   const double h2 = r0 * r0 - a * a;
   if (!(h2 > 0)) return false;
   const double h = std::sqrt(h2);
-  const double ux = dx / d, uy = dy / d;   // along p0 → p1
-  const double nx = -uy, ny = ux;          // left normal
+  const double ux = dx / d, uy = dy / d;  // along p0 → p1
+  const double nx = -uy, ny = ux;         // left normal
   const double sign = left ? 1.0 : -1.0;
   out = {p0[0] + a * ux + sign * h * nx, p0[1] + a * uy + sign * h * ny};
   return true;
@@ -54,11 +54,10 @@ VgtNodes solveVgt(double q1, double q2, double q3, double s, int state) {
   n.bl = {0.0, s / 2};
   n.br = {0.0, -s / 2};
   // state < 0: lengths between the states (ArmSegment::vgtNodesAt).
-  const std::string which = (state >= 0 ? "binary_vgt: fields 'l_min', 'l_max', 's': in state " +
-                                              std::to_string(state)
-                                        : std::string("binary_vgt: at intermediate actuator lengths")) +
-                            " (q1 = " + num(q1) + ", q2 = " + num(q2) + ", q3 = " + num(q3) +
-                            ", s = " + num(s) + ") ";
+  const std::string which =
+      (state >= 0 ? "binary_vgt: fields 'l_min', 'l_max', 's': in state " + std::to_string(state)
+                  : std::string("binary_vgt: at intermediate actuator lengths")) +
+      " (q1 = " + num(q1) + ", q2 = " + num(q2) + ", q3 = " + num(q3) + ", s = " + num(s) + ") ";
   // T_L: circles (B_R, q3) and (B_L, q1); from B_R to B_L the x > 0 side is on the right.
   if (!intersectCircles(n.br, q3, n.bl, q1, /*left=*/false, n.tl))
     throw std::invalid_argument(which +
@@ -105,7 +104,8 @@ ArmSegment ArmSegment::binaryVgt(int modules, double lMin, double lMax, double s
   };
   if (modules < 1) fail("modules", "at least 1 module, got " + std::to_string(modules));
   auto checkLength = [&](const std::string& field, double v) {
-    if (!(v > 0 && v <= kMaxArmLength)) fail(field, "a length in " + kLengthRange + ", got " + num(v));
+    if (!(v > 0 && v <= kMaxArmLength))
+      fail(field, "a length in " + kLengthRange + ", got " + num(v));
   };
   checkLength("l_min", lMin);
   checkLength("l_max", lMax);
@@ -161,8 +161,7 @@ void ArmSegment::buildTables() {
       for (int k = 0; k < states_; ++k) {
         double c, s;
         stopCosSin(k, states_, c, s);
-        table_[static_cast<std::size_t>(m) * states_ + k] = {L * c, L * s,
-                                                             kTwoPi * k / states_};
+        table_[static_cast<std::size_t>(m) * states_ + k] = {L * c, L * s, kTwoPi * k / states_};
       }
     }
   }
@@ -195,8 +194,7 @@ const Pose2& ArmSegment::moduleTransform(int module, int state) const {
 void ArmSegment::checkStates(const std::vector<int>& states) const {
   if (states.size() != static_cast<std::size_t>(modules_))
     throw std::invalid_argument("arm segment: expected " + std::to_string(modules_) +
-                                " states (one per module), got " +
-                                std::to_string(states.size()));
+                                " states (one per module), got " + std::to_string(states.size()));
   for (std::size_t i = 0; i < states.size(); ++i)
     if (states[i] < 0 || states[i] >= states_)
       throw std::invalid_argument("arm segment: state of module " + std::to_string(i) +
@@ -207,7 +205,8 @@ void ArmSegment::checkStates(const std::vector<int>& states) const {
 Pose2 ArmSegment::forward(const std::vector<int>& states) const {
   checkStates(states);
   Pose2 g;
-  for (int m = 0; m < modules_; ++m) g = g * table_[static_cast<std::size_t>(m) * states_ + states[m]];
+  for (int m = 0; m < modules_; ++m)
+    g = g * table_[static_cast<std::size_t>(m) * states_ + states[m]];
   return g;
 }
 
@@ -249,10 +248,11 @@ std::array<double, 3> ArmSegment::vgtLengths(int state) const {
 }
 
 Pose2 ArmSegment::revoluteTransformAt(int module, double phi) const {
-  if (type_ != Type::Revolute) throw std::logic_error("revoluteTransformAt: not a revolute segment");
+  if (type_ != Type::Revolute)
+    throw std::logic_error("revoluteTransformAt: not a revolute segment");
   if (module < 0 || module >= modules_)
-    throw std::out_of_range("revoluteTransformAt: module " + std::to_string(module) + " not in [0, " +
-                            std::to_string(modules_) + ")");
+    throw std::out_of_range("revoluteTransformAt: module " + std::to_string(module) +
+                            " not in [0, " + std::to_string(modules_) + ")");
   const double L = links_[static_cast<std::size_t>(module)];
   return {L * std::cos(phi), L * std::sin(phi), phi};
 }
@@ -263,8 +263,7 @@ std::vector<int> ArmSegment::configuration(std::uint64_t index) const {
     st[m] = static_cast<int>(index % static_cast<std::uint64_t>(states_));
     index /= static_cast<std::uint64_t>(states_);
   }
-  if (index != 0)
-    throw std::out_of_range("arm segment: configuration index beyond K^m");
+  if (index != 0) throw std::out_of_range("arm segment: configuration index beyond K^m");
   return st;
 }
 
@@ -318,8 +317,7 @@ double Arm::reach() const {
 Pose2 Arm::forward(const std::vector<int>& states) const {
   if (states.size() != static_cast<std::size_t>(modules()))
     throw std::invalid_argument("arm: expected " + std::to_string(modules()) +
-                                " states (one per module), got " +
-                                std::to_string(states.size()));
+                                " states (one per module), got " + std::to_string(states.size()));
   Pose2 g;
   std::size_t at = 0;
   for (const auto& seg : segments) {
@@ -333,8 +331,7 @@ Pose2 Arm::forward(const std::vector<int>& states) const {
 std::vector<Pose2> Arm::frames(const std::vector<int>& states) const {
   if (states.size() != static_cast<std::size_t>(modules()))
     throw std::invalid_argument("arm: expected " + std::to_string(modules()) +
-                                " states (one per module), got " +
-                                std::to_string(states.size()));
+                                " states (one per module), got " + std::to_string(states.size()));
   std::vector<Pose2> out{Pose2{}};
   std::size_t at = 0;
   for (const auto& seg : segments) {

@@ -49,11 +49,11 @@ int linkPartsAwayFromJoint(const ArmLink& l, const Point2& joint, double c, ArmL
   return n;
 }
 
-
 ArmBody::ArmBody(const Arm& arm, const ArmBodyOptions& options) : arm_(arm), options_(options) {
   if (!(std::isfinite(options.linkWidth) && options.linkWidth > 0))
     throw std::invalid_argument("arm body: link width must be finite and > 0");
-  if (!std::isfinite(options.jointClearance)) throw std::invalid_argument("arm body: joint clearance must be finite");
+  if (!std::isfinite(options.jointClearance))
+    throw std::invalid_argument("arm body: joint clearance must be finite");
   if (options_.jointClearance <= 0) options_.jointClearance = options_.linkWidth;
   for (const ArmSegment& seg : arm.segments) {
     std::vector<VgtNodes> nodes;
@@ -71,7 +71,8 @@ ArmBody::ArmBody(const Arm& arm, const ArmBodyOptions& options) : arm_(arm), opt
 
 int ArmBody::shapeOf(double length) {
   for (std::size_t i = 0; i < lengths_.size(); ++i)
-    if (std::fabs(lengths_[i] - length) <= 1e-12 * std::max(1.0, length)) return static_cast<int>(i);
+    if (std::fabs(lengths_[i] - length) <= 1e-12 * std::max(1.0, length))
+      return static_cast<int>(i);
   lengths_.push_back(length);
   return static_cast<int>(lengths_.size()) - 1;
 }
@@ -95,13 +96,13 @@ std::vector<Pose2> ArmBody::frames(const ArmPosture& posture) const {
 std::vector<ArmLink> ArmBody::links(const ArmPosture& posture) const {
   const auto modules = static_cast<std::size_t>(arm_.modules());
   if (posture.states.size() != modules || posture.frames.size() != modules + 1)
-    throw std::invalid_argument("arm body: a posture needs " + std::to_string(modules) + " module states and " +
-                                std::to_string(modules + 1) + " frames");
+    throw std::invalid_argument("arm body: a posture needs " + std::to_string(modules) +
+                                " module states and " + std::to_string(modules + 1) + " frames");
   return build(posture.states, frames(posture), -1, nullptr, nullptr);
 }
 
-std::vector<ArmLink> ArmBody::linksBetween(const std::vector<int>& states, int module, int target, double t,
-                                           std::vector<Pose2>* framesOut) const {
+std::vector<ArmLink> ArmBody::linksBetween(const std::vector<int>& states, int module, int target,
+                                           double t, std::vector<Pose2>* framesOut) const {
   if (module < 0 || static_cast<std::size_t>(module) >= states.size())
     throw std::out_of_range("linksBetween: module " + std::to_string(module) + " out of range");
   if (!(t >= 0 && t <= 1)) throw std::out_of_range("linksBetween: t must be in [0, 1]");
@@ -140,18 +141,22 @@ std::vector<ArmLink> ArmBody::linksBetween(const std::vector<int>& states, int m
   int j = 0;
   for (const ArmSegment& sg : arm_.segments)
     for (int m = 0; m < sg.modules(); ++m, ++j)
-      f.push_back(f.back() * (j == module ? moving : sg.moduleTransform(m, states[static_cast<std::size_t>(j)])));
-  std::vector<ArmLink> out = seg.type() == ArmSegment::Type::BinaryVgt ? build(states, f, module, &nodes, &q)
-                                                                        : build(states, f, -1, nullptr, nullptr);
+      f.push_back(f.back() * (j == module
+                                  ? moving
+                                  : sg.moduleTransform(m, states[static_cast<std::size_t>(j)])));
+  std::vector<ArmLink> out = seg.type() == ArmSegment::Type::BinaryVgt
+                                 ? build(states, f, module, &nodes, &q)
+                                 : build(states, f, -1, nullptr, nullptr);
   if (framesOut) *framesOut = std::move(f);
   return out;
 }
 
-std::vector<ArmLink> ArmBody::build(const std::vector<int>& states, const std::vector<Pose2>& f, int moving,
-                                    const VgtNodes* movingNodes, const std::array<double, 3>* movingLengths) const {
+std::vector<ArmLink> ArmBody::build(const std::vector<int>& states, const std::vector<Pose2>& f,
+                                    int moving, const VgtNodes* movingNodes,
+                                    const std::array<double, 3>* movingLengths) const {
   std::vector<ArmLink> out;
   out.reserve(states.size() * 4 + 1);
-  int j = 0;        // global module index = level of its base frame
+  int j = 0;                   // global module index = level of its base frame
   int centre = centreNode(0);  // id of the current level's centre (zero-length links alias it)
   for (std::size_t si = 0; si < arm_.segments.size(); ++si) {
     const ArmSegment& seg = arm_.segments[si];
@@ -164,16 +169,19 @@ std::vector<ArmLink> ArmBody::build(const std::vector<int>& states, const std::v
         const VgtNodes& n = between ? *movingNodes : nodes_[si][static_cast<std::size_t>(state)];
         // Actuator k's shape: its state's, or between l_min and l_max the l_min piece.
         auto actuator = [&](int k) {
-          if (between) return sh[(*movingLengths)[static_cast<std::size_t>(k)] == seg.lMax() ? 1 : 0];
+          if (between)
+            return sh[(*movingLengths)[static_cast<std::size_t>(k)] == seg.lMax() ? 1 : 0];
           return sh[(state >> k) & 1];
         };
-        const Point2 bl = place(g, n.bl), br = place(g, n.br), tl = place(g, n.tl), tr = place(g, n.tr);
+        const Point2 bl = place(g, n.bl), br = place(g, n.br), tl = place(g, n.tl),
+                     tr = place(g, n.tr);
         const int L0 = leftNode(j), R0 = rightNode(j), L1 = leftNode(j + 1), R1 = rightNode(j + 1);
         const int next = centreNode(j + 1);
         // The bottom crossbar is the previous module's top crossbar, unless this VGT segment
         // starts the arm, follows a revolute one or has another crossbar length.
         const ArmSegment* prev = si > 0 ? &arm_.segments[si - 1] : nullptr;
-        if (m == 0 && !(prev && prev->type() == ArmSegment::Type::BinaryVgt && prev->s() == seg.s()))
+        if (m == 0 &&
+            !(prev && prev->type() == ArmSegment::Type::BinaryVgt && prev->s() == seg.s()))
           out.push_back(makeLink(bl, br, sh[2], {L0, R0, centre}, j));
         // State bit k set: actuator q_{k+1} at l_max (arm.hpp).
         out.push_back(makeLink(bl, tl, actuator(0), {L0, L1, -1}, j));
@@ -183,9 +191,11 @@ std::vector<ArmLink> ArmBody::build(const std::vector<int>& states, const std::v
         centre = next;
       } else {
         const Pose2& h = f[static_cast<std::size_t>(j) + 1];
-        if (sh[static_cast<std::size_t>(m)] < 0) continue;  // zero length: the next level is this one
+        if (sh[static_cast<std::size_t>(m)] < 0)
+          continue;  // zero length: the next level is this one
         const int next = centreNode(j + 1);
-        out.push_back(makeLink({g.x, g.y}, {h.x, h.y}, sh[static_cast<std::size_t>(m)], {centre, next, -1}, j));
+        out.push_back(makeLink({g.x, g.y}, {h.x, h.y}, sh[static_cast<std::size_t>(m)],
+                               {centre, next, -1}, j));
         out.back().revolute = true;
         centre = next;
       }
@@ -227,7 +237,8 @@ bool linksIntersect(const ArmLink& a, const ArmLink& b, double width) {
   // Cull: each rectangle lies within (length + w) / 2 of its centre.
   const double ra = 0.5 * (std::hypot(a.b.x - a.a.x, a.b.y - a.a.y) + width);
   const double rb = 0.5 * (std::hypot(b.b.x - b.a.x, b.b.y - b.a.y) + width);
-  const double cx = 0.5 * (a.a.x + a.b.x - b.a.x - b.b.x), cy = 0.5 * (a.a.y + a.b.y - b.a.y - b.b.y);
+  const double cx = 0.5 * (a.a.x + a.b.x - b.a.x - b.b.x),
+               cy = 0.5 * (a.a.y + a.b.y - b.a.y - b.b.y);
   if (cx * cx + cy * cy > (ra + rb) * (ra + rb)) return false;
   const Point2 axes[4] = {ua, {-ua.y, ua.x}, ub, {-ub.y, ub.x}};
   for (const Point2& ax : axes) {
@@ -253,7 +264,8 @@ bool linksCollide(const ArmLink& a, const ArmLink& b, double width, double clear
   const ArmLink* joint = sharesJointOf(a, b) ? &a : sharesJointOf(b, a) ? &b : nullptr;
   if (!joint) return false;  // truss geometry or a rigid mount
   ArmLink pa[2], pb[2];
-  const int na = linkPartsAwayFromJoint(a, joint->a, clearance, pa), nb = linkPartsAwayFromJoint(b, joint->a, clearance, pb);
+  const int na = linkPartsAwayFromJoint(a, joint->a, clearance, pa),
+            nb = linkPartsAwayFromJoint(b, joint->a, clearance, pb);
   for (int i = 0; i < na; ++i)
     for (int k = 0; k < nb; ++k)
       if (linksIntersect(pa[i], pb[k], width)) return true;

@@ -10,18 +10,18 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <utility>
 
+#include "arm/detail/tail_cache.hpp"
+#include "core/detail/parallel.hpp"
 #include "dmg/arm/convolved_density.hpp"
 #include "dmg/arm/segment_density.hpp"
-#include "core/detail/parallel.hpp"
-#include "arm/detail/tail_cache.hpp"
 
 namespace dmg {
 namespace {
@@ -60,10 +60,10 @@ EndFrames enumerateEndFrames(const ArmSegment& seg) {
 class ExactSolver {
  public:
   ExactSolver(const EndFrames& f, double weight) : weight_(weight) {
-    const auto [xmin, xmax] =
-        std::minmax_element(f.begin(), f.end(), [](const RotatedPose2& a, const RotatedPose2& b) { return a.x < b.x; });
-    const auto [ymin, ymax] =
-        std::minmax_element(f.begin(), f.end(), [](const RotatedPose2& a, const RotatedPose2& b) { return a.y < b.y; });
+    const auto [xmin, xmax] = std::minmax_element(
+        f.begin(), f.end(), [](const RotatedPose2& a, const RotatedPose2& b) { return a.x < b.x; });
+    const auto [ymin, ymax] = std::minmax_element(
+        f.begin(), f.end(), [](const RotatedPose2& a, const RotatedPose2& b) { return a.y < b.y; });
     const double xlo = xmin->x, xhi = xmax->x, ylo = ymin->y, yhi = ymax->y;
     x0_ = xlo;
     y0_ = ylo;
@@ -116,8 +116,12 @@ class ExactSolver {
     double x, y, th;
     std::uint32_t index;
   };
-  int cellX(double x) const { return std::clamp(static_cast<int>(std::floor((x - x0_) / b_)), 0, nbx_ - 1); }
-  int cellY(double y) const { return std::clamp(static_cast<int>(std::floor((y - y0_) / b_)), 0, nby_ - 1); }
+  int cellX(double x) const {
+    return std::clamp(static_cast<int>(std::floor((x - x0_) / b_)), 0, nbx_ - 1);
+  }
+  int cellY(double y) const {
+    return std::clamp(static_cast<int>(std::floor((y - y0_) / b_)), 0, nby_ - 1);
+  }
 
   double weight_, x0_ = 0, y0_ = 0, b_ = 1;
   int nbx_ = 1, nby_ = 1;
@@ -132,7 +136,8 @@ void blurSlices(Field<float>& f, double sigma) {
   const int radius = static_cast<int>(std::ceil(3 * sigma));
   std::vector<double> kernel(2 * radius + 1);
   double sum = 0;
-  for (int k = -radius; k <= radius; ++k) sum += kernel[k + radius] = std::exp(-0.5 * k * k / (sigma * sigma));
+  for (int k = -radius; k <= radius; ++k)
+    sum += kernel[k + radius] = std::exp(-0.5 * k * k / (sigma * sigma));
   for (double& k : kernel) k /= sum;
   std::vector<double> tmp(g.sliceSize());
   for (int j = 0; j < g.orientations; ++j) {
@@ -194,7 +199,8 @@ Field<float> supportGap(const Field<float>& density, float cut) {
     for (std::size_t i = 0; i < g.sliceSize(); ++i) a[i] = d[i] > cut ? 0.0 : kFar;
     for (int iy = 0; iy < g.ny; ++iy) {
       distance1d(&a[static_cast<std::size_t>(iy) * g.nx], g.nx, out.data(), v, z);
-      std::copy(out.begin(), out.begin() + g.nx, a.begin() + static_cast<std::ptrdiff_t>(iy) * g.nx);
+      std::copy(out.begin(), out.begin() + g.nx,
+                a.begin() + static_cast<std::ptrdiff_t>(iy) * g.nx);
     }
     for (int ix = 0; ix < g.nx; ++ix) {
       for (int iy = 0; iy < g.ny; ++iy) col[iy] = a[static_cast<std::size_t>(iy) * g.nx + ix];
@@ -226,7 +232,8 @@ struct Tail {
     const double fx = (r.x - g.originX) / g.cell, fy = (r.y - g.originY) / g.cell;
     if (!(fx >= -0.5 && fy >= -0.5 && fx <= g.nx - 0.5 && fy <= g.ny - 0.5)) return 0.0;
     const double cx = std::clamp(fx, 0.0, g.nx - 1.0), cy = std::clamp(fy, 0.0, g.ny - 1.0);
-    const int x0 = std::min(static_cast<int>(cx), g.nx - 1), y0 = std::min(static_cast<int>(cy), g.ny - 1);
+    const int x0 = std::min(static_cast<int>(cx), g.nx - 1),
+              y0 = std::min(static_cast<int>(cy), g.ny - 1);
     const int x1 = std::min(x0 + 1, g.nx - 1), y1 = std::min(y0 + 1, g.ny - 1);
     const double wx = cx - x0, wy = cy - y0;
     const int n = g.orientations;
@@ -257,13 +264,16 @@ struct Tail {
     const GridSpec& g = gap.spec();
     const double halfDiagonal = g.cell * std::sqrt(0.5);
     if (std::hypot(r.x, r.y) - supportRadius > posTol) return false;
-    const int ix = std::clamp(static_cast<int>(std::lround((r.x - g.originX) / g.cell)), 0, g.nx - 1);
-    const int iy = std::clamp(static_cast<int>(std::lround((r.y - g.originY) / g.cell)), 0, g.ny - 1);
+    const int ix =
+        std::clamp(static_cast<int>(std::lround((r.x - g.originX) / g.cell)), 0, g.nx - 1);
+    const int iy =
+        std::clamp(static_cast<int>(std::lround((r.y - g.originY) / g.cell)), 0, g.ny - 1);
     const double slack = std::hypot(r.x - g.x(ix), r.y - g.y(iy));
     const double reach = posTol + halfDiagonal + slack;
     const double th = wrapAngle(r.theta), angReach = angTol + kPi / g.orientations;
     for (int j = 0; j < g.orientations; ++j)
-      if (angularDistance(wrapAngle(g.theta(j)), th) <= angReach && gap(ix, iy, j) <= reach) return true;
+      if (angularDistance(wrapAngle(g.theta(j)), th) <= angReach && gap(ix, iy, j) <= reach)
+        return true;
     return false;
   }
 };
@@ -318,7 +328,8 @@ struct DensityIkSampler::Impl {
     detail::parallelFor(
         static_cast<long>(f.size()),
         [&](long b, long e) {
-          for (long i = b; i < e; ++i) w[i] = t.at(f[static_cast<std::size_t>(i)].inverseTimes(q), options.lookup);
+          for (long i = b; i < e; ++i)
+            w[i] = t.at(f[static_cast<std::size_t>(i)].inverseTimes(q), options.lookup);
         },
         options.threads);
   }
@@ -363,7 +374,8 @@ DensityIkSampler::DensityIkSampler(const Arm& arm, const IkOptions& options)
   Impl& m = *impl_;
   m.arm = arm;
   m.options = options;
-  if (arm.segments.empty()) throw std::invalid_argument("DensityIkSampler: the arm has no segments");
+  if (arm.segments.empty())
+    throw std::invalid_argument("DensityIkSampler: the arm has no segments");
   if (!(options.smoothing >= 0) || !std::isfinite(options.smoothing))
     throw std::invalid_argument("DensityIkSampler: expected smoothing >= 0 (cells)");
   for (std::size_t i = 0; i < arm.segments.size(); ++i)
@@ -379,9 +391,11 @@ DensityIkSampler::DensityIkSampler(const Arm& arm, const IkOptions& options)
   const std::size_t s = arm.segments.size();
   if (s == 1) return;
   const auto t0 = Clock::now();
-  const int orientations = options.orientations > 0 ? options.orientations : defaultOrientations(arm);
+  const int orientations =
+      options.orientations > 0 ? options.orientations : defaultOrientations(arm);
   std::vector<GridSpec> grids;
-  for (std::size_t i = 1; i < s; ++i) grids.push_back(reachGrid(tailArm(arm, i), options.cell, orientations));
+  for (std::size_t i = 1; i < s; ++i)
+    grids.push_back(reachGrid(tailArm(arm, i), options.cell, orientations));
   const std::uint64_t digest = detail::tailCacheDigest(arm, grids, kTailMethod);
 
   std::vector<Field<float>> raw;
@@ -401,7 +415,8 @@ DensityIkSampler::DensityIkSampler(const Arm& arm, const IkOptions& options)
     for (std::size_t i = 1; i < s; ++i) {
       const Arm tail = tailArm(arm, i);
       if (tail.segments.size() == 1) {
-        raw.push_back(bruteForceDensity<float>(tail.segments.front(), grids[i - 1], options.threads));
+        raw.push_back(
+            bruteForceDensity<float>(tail.segments.front(), grids[i - 1], options.threads));
       } else {
         ArmDensityOptions ao;  // the transform's defaults (kTailMethod names them)
         ao.threads = options.threads;
@@ -434,7 +449,8 @@ DensityIkSampler::DensityIkSampler(const Arm& arm, const IkOptions& options)
       for (int iy = 0; iy < g.ny; ++iy)
         for (int ix = 0; ix < g.nx; ++ix)
           if (w(ix, iy, j) > 0)
-            m.tails[i].supportRadius = std::max(m.tails[i].supportRadius, std::hypot(g.x(ix), g.y(iy)) + g.cell * std::sqrt(0.5));
+            m.tails[i].supportRadius = std::max(
+                m.tails[i].supportRadius, std::hypot(g.x(ix), g.y(iy)) + g.cell * std::sqrt(0.5));
     blurSlices(w, options.smoothing);
     m.tails[i].weights = std::move(w);
   }
@@ -460,8 +476,8 @@ IkSample DensityIkSampler::sample(const Pose2& goal, std::mt19937_64& rng) const
   std::vector<double> later;
   for (std::size_t i = 0; i + 1 < s; ++i) {
     const bool base = i == 0;
-    const bool cached = base && tBase.sampler == m.id && tBase.x == q.x && tBase.y == q.y &&
-                        tBase.theta == q.theta;
+    const bool cached =
+        base && tBase.sampler == m.id && tBase.x == q.x && tBase.y == q.y && tBase.theta == q.theta;
     std::vector<double>& w = base ? tBase.running : later;
     if (!cached) {
       if (base) tBase.sampler = 0;  // invalid until complete (weights() may throw)
@@ -502,7 +518,9 @@ std::vector<IkSample> DensityIkSampler::best(const Pose2& goal, int k) const {
     const double th = wrapAngle(goal.theta);
     std::vector<std::pair<double, std::size_t>> costs(f.size());
     for (std::size_t i = 0; i < f.size(); ++i)
-      costs[i] = {std::hypot(f[i].x - goal.x, f[i].y - goal.y) + m.weight * angularDistance(f[i].theta, th), i};
+      costs[i] = {
+          std::hypot(f[i].x - goal.x, f[i].y - goal.y) + m.weight * angularDistance(f[i].theta, th),
+          i};
     const std::size_t n = std::min<std::size_t>(k, costs.size());
     std::partial_sort(costs.begin(), costs.begin() + static_cast<std::ptrdiff_t>(n), costs.end());
     for (std::size_t i = 0; i < n; ++i) out.push_back(m.makeSample({costs[i].second}, goal));
@@ -519,7 +537,8 @@ std::vector<IkSample> DensityIkSampler::best(const Pose2& goal, int k) const {
     std::vector<std::tuple<double, std::size_t, std::size_t>> candidates;
     auto better = [](const auto& a, const auto& b) {
       if (std::get<0>(a) != std::get<0>(b)) return std::get<0>(a) > std::get<0>(b);
-      return std::make_pair(std::get<1>(a), std::get<2>(a)) < std::make_pair(std::get<1>(b), std::get<2>(b));
+      return std::make_pair(std::get<1>(a), std::get<2>(a)) <
+             std::make_pair(std::get<1>(b), std::get<2>(b));
     };
     for (std::size_t b = 0; b < beam.size(); ++b) {
       m.weights(i, beam[b].q, w);
@@ -527,8 +546,9 @@ std::vector<IkSample> DensityIkSampler::best(const Pose2& goal, int k) const {
       for (std::size_t c = 0; c < w.size(); ++c)
         if (w[c] > 0) order.push_back(c);
       const std::size_t n = std::min<std::size_t>(k, order.size());
-      std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n), order.end(),
-                        [&](std::size_t a, std::size_t c) { return w[a] != w[c] ? w[a] > w[c] : a < c; });
+      std::partial_sort(
+          order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n), order.end(),
+          [&](std::size_t a, std::size_t c) { return w[a] != w[c] ? w[a] > w[c] : a < c; });
       for (std::size_t r = 0; r < n; ++r) candidates.emplace_back(w[order[r]], b, order[r]);
     }
     std::vector<Beam> next;
@@ -581,7 +601,8 @@ bool DensityIkSampler::reachable(const Pose2& goal, double positionTolerance,
       static_cast<long>(f.size()),
       [&](long b, long e) {
         for (long i = b; i < e && !found.load(std::memory_order_relaxed); ++i)
-          if (t.near(f[static_cast<std::size_t>(i)].inverseTimes(q), positionTolerance, orientationTolerance))
+          if (t.near(f[static_cast<std::size_t>(i)].inverseTimes(q), positionTolerance,
+                     orientationTolerance))
             found = true;
       },
       m.options.threads);
@@ -591,7 +612,8 @@ bool DensityIkSampler::reachable(const Pose2& goal, double positionTolerance,
 std::string defaultTailCachePath(const std::string& armPath, double cell, int orientations,
                                  const std::vector<int>& split) {
   std::string base = armPath;
-  for (std::size_t i = 0; i < split.size(); ++i) base += (i ? "-" : ".split-") + std::to_string(split[i]);
+  for (std::size_t i = 0; i < split.size(); ++i)
+    base += (i ? "-" : ".split-") + std::to_string(split[i]);
   char buf[64];
   std::snprintf(buf, sizeof buf, ".tails-%.6g-%d.dmgt", cell, orientations);
   return base + buf;

@@ -15,8 +15,8 @@ std::string countText(long double count) {
 }
 
 std::string configurationsText(const ArmSegment& segment) {
-  return std::to_string(segment.statesPerModule()) + "^" + std::to_string(segment.modules()) + " = " +
-         countText(segment.configurationCount()) + " configurations";
+  return std::to_string(segment.statesPerModule()) + "^" + std::to_string(segment.modules()) +
+         " = " + countText(segment.configurationCount()) + " configurations";
 }
 
 std::vector<ArmSegment> splitSegment(const ArmSegment& whole, const std::vector<long long>& parts) {
@@ -43,8 +43,8 @@ std::vector<ArmSegment> splitSegment(const ArmSegment& whole, const std::vector<
     ArmSegment seg =
         cut.size() == 1 ? whole
         : vgt           ? ArmSegment::binaryVgt(m, whole.lMin(), whole.lMax(), whole.s())
-                        : ArmSegment::revolute(
-                    {whole.links().begin() + at, whole.links().begin() + at + m}, whole.stops());
+              : ArmSegment::revolute({whole.links().begin() + at, whole.links().begin() + at + m},
+                                     whole.stops());
     if (!seg.bruteForceFeasible())
       throw SplitError(SplitError::Kind::TooLarge, p,
                        "a segment of " + std::to_string(m) + (vgt ? " modules" : " links") +

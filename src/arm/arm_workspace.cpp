@@ -51,7 +51,8 @@ ArmWorkspace armWorkspace(const Arm& arm, const GridSpec& grid, WorkspaceMethod 
       for (float v : w.density.values()) maxValue = std::max(maxValue, v);
       w.reach = Field<float>(grid);
       for (std::size_t i = 0; i < w.density.size(); ++i)
-        w.reach.data()[i] = w.density.data()[i] > options.boundaryThreshold * maxValue ? 1.0f : 0.0f;
+        w.reach.data()[i] =
+            w.density.data()[i] > options.boundaryThreshold * maxValue ? 1.0f : 0.0f;
       w.reachMode = ReachMode::Threshold;
     }
   }

@@ -10,9 +10,9 @@
 #include <string>
 #include <utility>
 
-#include "dmg/core/progress.hpp"
-#include "dmg/arm/segment_density.hpp"
 #include "core/detail/field_check.hpp"
+#include "dmg/arm/segment_density.hpp"
+#include "dmg/core/progress.hpp"
 
 namespace dmg {
 namespace {
@@ -59,7 +59,8 @@ V power(V x, int m, bool doubling, Mul&& mul) {
 }
 
 void checkArm(const Arm& arm, const GridSpec& grid, const char* who) {
-  if (arm.segments.empty()) throw std::invalid_argument(std::string(who) + ": the arm has no segments");
+  if (arm.segments.empty())
+    throw std::invalid_argument(std::string(who) + ": the arm has no segments");
   grid.validate();
   for (std::size_t i = 0; i < arm.segments.size(); ++i)
     if (!arm.segments[i].bruteForceFeasible())
@@ -127,19 +128,22 @@ ArmSegment joinedSegment(const Arm& arm) {
   if (arm.segments.empty()) throw std::invalid_argument("joinedSegment: the arm has no segments");
   const ArmSegment& first = arm.segments.front();
   for (const ArmSegment& s : arm.segments) {
-    const bool same = s.type() == first.type() &&
-                      (s.type() == ArmSegment::Type::Revolute
-                           ? s.stops() == first.stops()
-                           : s.lMin() == first.lMin() && s.lMax() == first.lMax() && s.s() == first.s());
+    const bool same =
+        s.type() == first.type() &&
+        (s.type() == ArmSegment::Type::Revolute
+             ? s.stops() == first.stops()
+             : s.lMin() == first.lMin() && s.lMax() == first.lMax() && s.s() == first.s());
     if (!same)
       throw std::invalid_argument(
           "brute force of the whole arm needs segments of one kind (same type; same l_min, "
-          "l_max, s or same stops); got " + first.describe() + " and " + s.describe());
+          "l_max, s or same stops); got " +
+          first.describe() + " and " + s.describe());
   }
   if (first.type() == ArmSegment::Type::BinaryVgt)
     return ArmSegment::binaryVgt(arm.modules(), first.lMin(), first.lMax(), first.s());
   std::vector<double> links;
-  for (const ArmSegment& s : arm.segments) links.insert(links.end(), s.links().begin(), s.links().end());
+  for (const ArmSegment& s : arm.segments)
+    links.insert(links.end(), s.links().begin(), s.links().end());
   return ArmSegment::revolute(links, first.stops());
 }
 
@@ -148,7 +152,8 @@ Field<T> convolveChain(const DmgFourier<T>& transform, const std::vector<const F
                        const std::vector<int>& counts, const std::vector<double>& scales,
                        bool doubling, int* convolutions, Progress* progress) {
   if (factors.empty() || factors.size() != counts.size() || factors.size() != scales.size())
-    throw std::invalid_argument("convolveChain: expected as many counts and scales as factors (>= 1)");
+    throw std::invalid_argument(
+        "convolveChain: expected as many counts and scales as factors (>= 1)");
   for (std::size_t i = 0; i < factors.size(); ++i) {
     if (!factors[i] || factors[i]->spec() != transform.grid())
       throw std::invalid_argument("convolveChain: factor " + std::to_string(i) +
@@ -312,15 +317,18 @@ Field<T> armReachableSet(const Arm& arm, const GridSpec& grid, const ArmDensityO
   return std::move(*total);
 }
 
-template Field<float> convolveChain(const DmgFourier<float>&, const std::vector<const Field<float>*>&,
+template Field<float> convolveChain(const DmgFourier<float>&,
+                                    const std::vector<const Field<float>*>&,
                                     const std::vector<int>&, const std::vector<double>&, bool, int*,
                                     Progress*);
 template Field<double> convolveChain(const DmgFourier<double>&,
                                      const std::vector<const Field<double>*>&,
-                                     const std::vector<int>&, const std::vector<double>&, bool, int*,
-                                    Progress*);
-template Field<float> armDensity(const Arm&, const GridSpec&, const ArmDensityOptions&, ArmDensityStats*);
-template Field<double> armDensity(const Arm&, const GridSpec&, const ArmDensityOptions&, ArmDensityStats*);
+                                     const std::vector<int>&, const std::vector<double>&, bool,
+                                     int*, Progress*);
+template Field<float> armDensity(const Arm&, const GridSpec&, const ArmDensityOptions&,
+                                 ArmDensityStats*);
+template Field<double> armDensity(const Arm&, const GridSpec&, const ArmDensityOptions&,
+                                  ArmDensityStats*);
 template Field<float> armReachableSet(const Arm&, const GridSpec&, const ArmDensityOptions&,
                                       ArmDensityStats*);
 template Field<double> armReachableSet(const Arm&, const GridSpec&, const ArmDensityOptions&,

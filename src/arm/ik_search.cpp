@@ -34,14 +34,16 @@ IkSearch searchIk(const DensityIkSampler& ik, const Pose2& goal, int samples, in
 }
 
 std::string IkSearch::table() const {
-  std::string text = "  #  position error  orientation error  frame (x, y, theta)             states\n";
+  std::string text =
+      "  #  position error  orientation error  frame (x, y, theta)             states\n";
   for (std::size_t i = 0; i < results.size(); ++i) {
     const IkSample& s = results[i];
     char line[160];
-    std::snprintf(line, sizeof line, "%3zu  %14.6f  %17.6f  (%8.5f, %8.5f, %8.5f)  ", i + 1, s.positionError,
-                  s.orientationError, s.frame.x, s.frame.y, s.frame.theta);
+    std::snprintf(line, sizeof line, "%3zu  %14.6f  %17.6f  (%8.5f, %8.5f, %8.5f)  ", i + 1,
+                  s.positionError, s.orientationError, s.frame.x, s.frame.y, s.frame.theta);
     text += line;
-    for (std::size_t m = 0; m < s.states.size(); ++m) text += (m ? "," : "") + std::to_string(s.states[m]);
+    for (std::size_t m = 0; m < s.states.size(); ++m)
+      text += (m ? "," : "") + std::to_string(s.states[m]);
     text += "\n";
   }
   return text;

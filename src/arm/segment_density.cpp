@@ -40,8 +40,13 @@ Frame toFrame(const Pose2& p) {
 class Binner {
  public:
   explicit Binner(const GridSpec& g)
-      : ox_(g.originX), oy_(g.originY), invH_(1.0 / g.cell), nx_(g.nx), ny_(g.ny),
-        n_(g.orientations), thScale_(g.orientations / kTwoPi) {}
+      : ox_(g.originX),
+        oy_(g.originY),
+        invH_(1.0 / g.cell),
+        nx_(g.nx),
+        ny_(g.ny),
+        n_(g.orientations),
+        thScale_(g.orientations / kTwoPi) {}
 
   /// The sample index, or −1 outside the x–y box.
   long operator()(double x, double y, double th) const {
@@ -107,8 +112,7 @@ struct Kinematics {
 class Tally {
  public:
   static constexpr std::size_t kListCapacity = std::size_t(1) << 20;
-  Tally(std::size_t gridSize, std::uint64_t expected)
-      : dense_(expected / 2 >= gridSize) {
+  Tally(std::size_t gridSize, std::uint64_t expected) : dense_(expected / 2 >= gridSize) {
     if (dense_)
       counts_.assign(gridSize, 0u);
     else
@@ -141,7 +145,8 @@ class CountMerger {
   void merge(Tally& t) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (t.dense_) {
-      for (std::size_t i = 0; i < t.counts_.size(); ++i) total_[i] += static_cast<Acc>(t.counts_[i]);
+      for (std::size_t i = 0; i < t.counts_.size(); ++i)
+        total_[i] += static_cast<Acc>(t.counts_[i]);
       std::fill(t.counts_.begin(), t.counts_.end(), 0u);
     } else {
       for (std::uint32_t i : t.list_) total_[i] += Acc(1);
@@ -206,7 +211,8 @@ void enumerateRange(const Kinematics& kin, int K, std::uint64_t begin, std::uint
       digit[d] = 0;
       --d;
     }
-    for (int e = d; e < m - 1; ++e) prefix[e + 1] = compose(prefix[e], kin.table[kin.offset[e] + digit[e]]);
+    for (int e = d; e < m - 1; ++e)
+      prefix[e + 1] = compose(prefix[e], kin.table[kin.offset[e] + digit[e]]);
   }
   tally.dropped += drop;
 }
@@ -280,8 +286,7 @@ Field<T> densityVia(const GridSpec& grid, std::uint64_t maxCount, double scale, 
   // lengths once gave a cell volume of inf, densities of 0 and a mass of NaN, silently).
   const double largest = static_cast<double>(maxCount) * scale;
   if (!(scale >= static_cast<double>(std::numeric_limits<T>::min()) &&
-        largest <= static_cast<double>(std::numeric_limits<T>::max())))
-  {
+        largest <= static_cast<double>(std::numeric_limits<T>::max()))) {
     std::ostringstream o;
     o << "workspace density: the grid " << grid.describe() << " has a cell volume of "
       << grid.cellVolume() << " (cell^2 * 2pi/N), giving " << scale
@@ -294,7 +299,8 @@ Field<T> densityVia(const GridSpec& grid, std::uint64_t maxCount, double scale, 
   const std::size_t n = f.size();
   if (maxCount <= (std::uint64_t(1) << std::numeric_limits<T>::digits)) {
     fill(out);
-    for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<T>(static_cast<double>(out[i]) * scale);
+    for (std::size_t i = 0; i < n; ++i)
+      out[i] = static_cast<T>(static_cast<double>(out[i]) * scale);
   } else if (maxCount <= std::numeric_limits<std::uint32_t>::max()) {
     std::vector<std::uint32_t> c(n, 0u);
     fill(c.data());
@@ -309,9 +315,8 @@ Field<T> densityVia(const GridSpec& grid, std::uint64_t maxCount, double scale, 
 
 /// Adds the Monte Carlo counts into `out`; returns the number dropped.
 template <class Acc>
-std::uint64_t monteCarloInto(const Kinematics& modules, const GridSpec& grid,
-                             std::uint64_t samples, std::uint64_t seed, unsigned threads,
-                             Acc* out) {
+std::uint64_t monteCarloInto(const Kinematics& modules, const GridSpec& grid, std::uint64_t samples,
+                             std::uint64_t seed, unsigned threads, Acc* out) {
   const Kinematics kin = modules.grouped(1024);  // e.g. 12 VGT modules → 4 composes of 512
   const Binner bin(grid);
   const std::uint64_t blocks = (samples + kMonteCarloBlock - 1) / kMonteCarloBlock;
@@ -334,10 +339,12 @@ std::uint64_t monteCarloInto(const Kinematics& modules, const GridSpec& grid,
             sinceFlush = 0;
           }
           for (std::uint64_t i = 0; i < n; ++i) {
-            Frame g = kin.table[kin.offset[0] + rng.below(static_cast<std::uint32_t>(kin.states[0]))];
+            Frame g =
+                kin.table[kin.offset[0] + rng.below(static_cast<std::uint32_t>(kin.states[0]))];
             for (int d = 1; d < m; ++d)
-              g = compose(g, kin.table[kin.offset[d] +
-                                       rng.below(static_cast<std::uint32_t>(kin.states[d]))]);
+              g = compose(
+                  g,
+                  kin.table[kin.offset[d] + rng.below(static_cast<std::uint32_t>(kin.states[d]))]);
             const long idx = bin(g.x, g.y, g.theta);
             if (idx < 0)
               ++tally.dropped;
@@ -387,8 +394,8 @@ std::uint64_t bruteForceInto(const ArmSegment& segment, const GridSpec& grid, un
   // Chunks of at most 2^31 configurations so that 32-bit local counters cannot overflow;
   // at most one thread per 16384 configurations (each one has its own tally).
   if (threads == 0) threads = detail::workerCount();
-  threads = static_cast<unsigned>(std::max<std::uint64_t>(
-      1, std::min<std::uint64_t>(threads, (total + 16383) / 16384)));
+  threads = static_cast<unsigned>(
+      std::max<std::uint64_t>(1, std::min<std::uint64_t>(threads, (total + 16383) / 16384)));
   const std::uint64_t chunks =
       std::max<std::uint64_t>(threads, (total + kFlushEvery - 1) / kFlushEvery);
   const std::uint64_t chunkSize = (total + chunks - 1) / chunks;
@@ -397,9 +404,8 @@ std::uint64_t bruteForceInto(const ArmSegment& segment, const GridSpec& grid, un
   detail::parallelFor(
       static_cast<long>(chunks),
       [&](long c0, long c1) {
-        const std::uint64_t mine =
-            std::min(total, static_cast<std::uint64_t>(c1) * chunkSize) -
-            std::min(total, static_cast<std::uint64_t>(c0) * chunkSize);
+        const std::uint64_t mine = std::min(total, static_cast<std::uint64_t>(c1) * chunkSize) -
+                                   std::min(total, static_cast<std::uint64_t>(c0) * chunkSize);
         Tally tally(grid.size(), mine);
         for (long c = c0; c < c1; ++c) {
           const std::uint64_t begin = static_cast<std::uint64_t>(c) * chunkSize;
@@ -446,8 +452,9 @@ int defaultOrientations(const Arm& arm) {
 GridSpec reachGrid(const Arm& arm, double cell, int orientations) {
   if (!std::isfinite(cell)) throw std::invalid_argument("reachGrid: expected a finite cell size");
   if (orientations < 0)
-    throw std::invalid_argument("reachGrid: expected orientations >= 1 (or 0 for the default), got " +
-                                std::to_string(orientations));
+    throw std::invalid_argument(
+        "reachGrid: expected orientations >= 1 (or 0 for the default), got " +
+        std::to_string(orientations));
   const double reach = arm.reach();
   if (!std::isfinite(reach))
     throw std::invalid_argument("reachGrid: expected an arm of finite reach, got " +
@@ -457,9 +464,9 @@ GridSpec reachGrid(const Arm& arm, double cell, int orientations) {
   // Cells from the centre to the outermost centre: the reach plus 2 cells (less 1e-9 of a
   // cell, so that reach/cell = 62 from the default gives 64, not 65).
   const double half = std::ceil(reach / cell - 1e-9) + 2;
-  if (!(half < 23170)) // (2·half+1)² must stay well within int and the 2^31-sample limit
-    throw std::invalid_argument("reachGrid: cell " + std::to_string(cell) + " is too small for reach " +
-                                std::to_string(reach));
+  if (!(half < 23170))  // (2·half+1)² must stay well within int and the 2^31-sample limit
+    throw std::invalid_argument("reachGrid: cell " + std::to_string(cell) +
+                                " is too small for reach " + std::to_string(reach));
   const int n = 2 * static_cast<int>(half) + 1;
   GridSpec g = GridSpec::centered(n, n, orientations, cell);
   g.validate();
@@ -527,8 +534,10 @@ Field<T> supportIndicator(const Field<T>& density, T value) {
   return out;
 }
 
-template Field<float> bruteForceDensity(const ArmSegment&, const GridSpec&, unsigned, BinningStats*);
-template Field<double> bruteForceDensity(const ArmSegment&, const GridSpec&, unsigned, BinningStats*);
+template Field<float> bruteForceDensity(const ArmSegment&, const GridSpec&, unsigned,
+                                        BinningStats*);
+template Field<double> bruteForceDensity(const ArmSegment&, const GridSpec&, unsigned,
+                                         BinningStats*);
 template Field<float> monteCarloDensity(const ArmSegment&, const GridSpec&, std::uint64_t,
                                         std::uint64_t, unsigned, BinningStats*);
 template Field<double> monteCarloDensity(const ArmSegment&, const GridSpec&, std::uint64_t,

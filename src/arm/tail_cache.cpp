@@ -8,9 +8,9 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "core/detail/hash.hpp"
 #include "core/detail/input_file.hpp"
 #include "core/detail/output_file.hpp"
-#include "core/detail/hash.hpp"
 
 namespace dmg::detail {
 namespace {
@@ -101,9 +101,11 @@ void saveTailCache(const std::string& path, std::uint64_t digest,
   put(header, checksum(header.data(), header.size()));
 
   detail::writeOutput(path, detail::OutputKind::TailCache, "tail cache", [&](std::ostream& out) {
-    out.write(reinterpret_cast<const char*>(header.data()), static_cast<std::streamsize>(header.size()));
+    out.write(reinterpret_cast<const char*>(header.data()),
+              static_cast<std::streamsize>(header.size()));
     for (const Field<float>& f : tails)
-      out.write(reinterpret_cast<const char*>(f.data()), static_cast<std::streamsize>(f.size() * sizeof(float)));
+      out.write(reinterpret_cast<const char*>(f.data()),
+                static_cast<std::streamsize>(f.size() * sizeof(float)));
   });
 }
 
@@ -120,7 +122,8 @@ std::vector<Field<float>> loadTailCache(const std::string& path, std::uint64_t d
   const std::size_t wanted = static_cast<std::size_t>(
       std::min<std::uint64_t>(size, std::max<std::uint64_t>(largest, headerBytes(kMaxTails))));
   std::vector<unsigned char> bytes(wanted);
-  if (file.read(bytes.data(), wanted) != wanted) refuse(path, "truncated while read (the file changed)");
+  if (file.read(bytes.data(), wanted) != wanted)
+    refuse(path, "truncated while read (the file changed)");
   if (size < kFixedBytes + 8)
     refuse(path, "truncated: " + std::to_string(size) + " bytes, shorter than any header");
   if (std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
@@ -130,9 +133,12 @@ std::vector<Field<float>> loadTailCache(const std::string& path, std::uint64_t d
     refuse(path, "format version " + std::to_string(version) + ", this build reads version " +
                      std::to_string(kTailCacheVersion));
   const auto count = get<std::uint32_t>(bytes.data() + 20);
-  if (count > kMaxTails) refuse(path, "implausible tail count " + std::to_string(count) + " (corrupted)");
+  if (count > kMaxTails)
+    refuse(path, "implausible tail count " + std::to_string(count) + " (corrupted)");
   const std::size_t hb = headerBytes(count);
-  if (size < hb) refuse(path, "truncated: " + std::to_string(size) + " bytes, the header alone needs " + std::to_string(hb));
+  if (size < hb)
+    refuse(path, "truncated: " + std::to_string(size) + " bytes, the header alone needs " +
+                     std::to_string(hb));
   if (get<std::uint64_t>(bytes.data() + hb - 8) != checksum(bytes.data(), hb - 8))
     refuse(path, "header checksum mismatch (corrupted)");
   // The checksum holds, so what follows is what some build wrote: now check it is ours.
@@ -152,8 +158,9 @@ std::vector<Field<float>> loadTailCache(const std::string& path, std::uint64_t d
     g.originY = get<double>(r + 32);
     const auto dataBytes = get<std::uint64_t>(r + 40);
     const auto dataChecksum = get<std::uint64_t>(r + 48);
-    if (g != expected[t]) refuse(path, "tail " + std::to_string(t) + " is on grid " + g.describe() +
-                                           ", expected " + expected[t].describe() + "; stale");
+    if (g != expected[t])
+      refuse(path, "tail " + std::to_string(t) + " is on grid " + g.describe() + ", expected " +
+                       expected[t].describe() + "; stale");
     if (dataBytes != g.size() * sizeof(float))
       refuse(path, "tail " + std::to_string(t) + " holds " + std::to_string(dataBytes) +
                        " bytes, its grid needs " + std::to_string(g.size() * sizeof(float)));
@@ -166,7 +173,9 @@ std::vector<Field<float>> loadTailCache(const std::string& path, std::uint64_t d
     tails.emplace_back(g, std::move(values));
     at += dataBytes;
   }
-  if (at != size) refuse(path, "trailing data: " + std::to_string(size) + " bytes, the header describes " + std::to_string(at));
+  if (at != size)
+    refuse(path, "trailing data: " + std::to_string(size) + " bytes, the header describes " +
+                     std::to_string(at));
   return tails;
 }
 

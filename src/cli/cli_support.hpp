@@ -20,17 +20,19 @@
 
 #include "commands.hpp"
 #include "core/detail/output_file.hpp"
-#include "dmg/io/world.hpp"
 #include "dmg/core/number_list.hpp"
 #include "dmg/core/planning_limits.hpp"
 #include "dmg/io/arm_file.hpp"
 #include "dmg/io/map_problem.hpp"
+#include "dmg/io/world.hpp"
 #include "dmg/ompl/se2/planning.hpp"
 
 namespace dmg::cli {
 
 using Clock = std::chrono::steady_clock;
-inline double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+inline double secondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
 
 /// Subcommand `name` whose action is run(*args); its callback holds `args` (CLI11 keeps one).
 template <class Args>
@@ -67,20 +69,23 @@ auto naming(const std::string& prefix, F&& f, const std::string& suffix = "") ->
 
 /// A finite number in [low, high] (CLI11's Range lets NaN through: every comparison is false).
 /// The message names the range: "expected GiB in [0, 1e6], got 1e30".
-inline CLI::Validator finiteIn(double low, double high, bool lowExclusive, const std::string& what) {
-  const std::string range = what + " in " + (lowExclusive ? "(" : "[") + dmg::detail::limitText(low) + ", " +
-                            dmg::detail::limitText(high) + "]";
+inline CLI::Validator finiteIn(double low, double high, bool lowExclusive,
+                               const std::string& what) {
+  const std::string range = what + " in " + (lowExclusive ? "(" : "[") +
+                            dmg::detail::limitText(low) + ", " + dmg::detail::limitText(high) + "]";
   auto check = [=](std::string& text) -> std::string {
     double v = 0;
-    const bool ok = CLI::detail::lexical_cast(text, v) && std::isfinite(v) && v >= low && !(lowExclusive && v == low) &&
-                    v <= high;
+    const bool ok = CLI::detail::lexical_cast(text, v) && std::isfinite(v) && v >= low &&
+                    !(lowExclusive && v == low) && v <= high;
     return ok ? "" : "expected " + range + ", got " + text;
   };
   return CLI::Validator(check, range);
 }
 
 /// The planning-time options (--runtime, --time): the library's maximum (core/planning_limits.hpp).
-inline CLI::Validator planningSeconds() { return finiteIn(0, kMaxPlanningSeconds, true, "seconds"); }
+inline CLI::Validator planningSeconds() {
+  return finiteIn(0, kMaxPlanningSeconds, true, "seconds");
+}
 
 using detail::OutputKind;
 
@@ -98,9 +103,10 @@ inline void readsFile(const std::string& path) { detail::addOutputInput(path); }
 /// --force: overwrite an existing output file of another kind, or one another process wrote
 /// meanwhile (never an input, a directory or a device).
 inline void addForceFlag(CLI::App* cmd) {
-  cmd->add_flag_function("--force", [](std::int64_t) { detail::setOutputForce(true); },
-                         "overwrite an existing output file that dmg did not write (never an input or a "
-                         "non-regular file)");
+  cmd->add_flag_function(
+      "--force", [](std::int64_t) { detail::setOutputForce(true); },
+      "overwrite an existing output file that dmg did not write (never an input or a "
+      "non-regular file)");
 }
 
 /// The items of a comma-separated list as written: "a,,b" holds an empty one, "a,b," does not.
@@ -113,8 +119,9 @@ inline std::vector<std::string> splitList(const std::string& text) {
 
 /// `count` comma-separated finite numbers >= `min`, or an error naming the option and the form
 /// (dmg/core/number_list.hpp: the one parser of number lists, its rules and messages).
-inline std::vector<double> parseNumbers(const std::string& text, std::size_t count, const std::string& option,
-                                        const std::string& form, double min = -HUGE_VAL) {
+inline std::vector<double> parseNumbers(const std::string& text, std::size_t count,
+                                        const std::string& option, const std::string& form,
+                                        double min = -HUGE_VAL) {
   return parseNumberList(text, {option, form, count, {}, min});
 }
 
@@ -125,7 +132,8 @@ struct ArmArgs {
 
   void add(CLI::App* cmd) {
     cmd->add_option("--arm", path, "arm YAML (schema: include/dmg/io/arm_file.hpp)")->required();
-    cmd->add_option("--split", split, "module counts of the segments, base first, e.g. 6,6 (overrides the file's)")
+    cmd->add_option("--split", split,
+                    "module counts of the segments, base first, e.g. 6,6 (overrides the file's)")
         ->delimiter(',');
   }
   Arm load() const { return loadArm(path, split); }
@@ -142,15 +150,19 @@ struct PlanningArgs {
 
   /// `withChecker` false for `dmg bench`, which runs both and keeps the grid in `gridDefault`;
   /// `withMap` false for a command that needs a .cfg.
-  void add(CLI::App* cmd, bool withChecker = true, const std::string& gridDefault = "beside the problem",
-           bool withMap = true) {
-    auto* p = cmd->add_option("--problem", problem, "problem .cfg (OMPL.app format; world and robot may be ours)");
+  void add(CLI::App* cmd, bool withChecker = true,
+           const std::string& gridDefault = "beside the problem", bool withMap = true) {
+    auto* p = cmd->add_option("--problem", problem,
+                              "problem .cfg (OMPL.app format; world and robot may be ours)");
     if (withMap) {
-      auto* m = cmd->add_option("--map", map, "instead of --problem: world (ROS map .yaml, polygon .yaml or .dae)");
+      auto* m = cmd->add_option(
+          "--map", map, "instead of --problem: world (ROS map .yaml, polygon .yaml or .dae)");
       auto* r = cmd->add_option("--robot", robot, "with --map: robot (.yaml or .dae)");
       auto* s = cmd->add_option("--start", start, "with --map: start pose x,y,theta (m, m, rad)");
       auto* g = cmd->add_option("--goal", goal, "with --map: goal pose x,y,theta");
-      auto* v = cmd->add_option("--volume", volume, "with --map: x-y bounds min_x,min_y,max_x,max_y (default: the map's extent)");
+      auto* v = cmd->add_option(
+          "--volume", volume,
+          "with --map: x-y bounds min_x,min_y,max_x,max_y (default: the map's extent)");
       p->excludes(m);
       for (CLI::Option* opt : {r, s, g, v}) p->excludes(opt), opt->needs(m);
       m->needs(r);
@@ -158,25 +170,38 @@ struct PlanningArgs {
       p->required();
     }
     if (withChecker)
-      cmd->add_option("--checker", checker, "grid (grid first, an exact check in the band) or fcl (FCL only)")
-          ->capture_default_str()->check(CLI::IsMember({"grid", "fcl"}));
-    cmd->add_option("--band", band,
-                    "the grid checker's exact check in the near-collision band: exact (the 2-D check on "
-                    "the obstacle edges near the robot) or fcl (FCL, the reference); both are exact")
-        ->capture_default_str()->check(CLI::IsMember({"exact", "fcl"}));
-    cmd->add_option("--space", space, "se2, dubins or reedsshepp")->capture_default_str()
+      cmd->add_option("--checker", checker,
+                      "grid (grid first, an exact check in the band) or fcl (FCL only)")
+          ->capture_default_str()
+          ->check(CLI::IsMember({"grid", "fcl"}));
+    cmd->add_option(
+           "--band", band,
+           "the grid checker's exact check in the near-collision band: exact (the 2-D check on "
+           "the obstacle edges near the robot) or fcl (FCL, the reference); both are exact")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"exact", "fcl"}));
+    cmd->add_option("--space", space, "se2, dubins or reedsshepp")
+        ->capture_default_str()
         ->check(CLI::IsMember({"se2", "dubins", "reedsshepp"}));
     cmd->add_option("--turning-radius", o.turningRadius, "Dubins / Reeds–Shepp turning radius (m)")
-        ->capture_default_str()->check(finiteIn(0, 1e6, true, "a radius in metres"));
-    cmd->add_option("--cell", o.grid.cell, "grid cell size in metres (0: the bounds' longer side / " +
-                                      std::to_string(planningGridOptions().cellsPerSide) + ")")
-        ->capture_default_str()->check(finiteIn(0, 1e6, false, "a cell size in metres"));
-    cmd->add_option("--orientations", o.grid.orientations, "grid orientations N")->capture_default_str()->check(CLI::Range(1, 4096));
+        ->capture_default_str()
+        ->check(finiteIn(0, 1e6, true, "a radius in metres"));
+    cmd->add_option("--cell", o.grid.cell,
+                    "grid cell size in metres (0: the bounds' longer side / " +
+                        std::to_string(planningGridOptions().cellsPerSide) + ")")
+        ->capture_default_str()
+        ->check(finiteIn(0, 1e6, false, "a cell size in metres"));
+    cmd->add_option("--orientations", o.grid.orientations, "grid orientations N")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 4096));
     cmd->add_option("--grid", o.gridCache, "grid cache file (default: " + gridDefault + ")");
   }
 
   /// The files the problem is read from (none may be an output).
-  std::vector<std::string> inputs() const { return problem.empty() ? std::vector<std::string>{map, robot} : std::vector<std::string>{problem}; }
+  std::vector<std::string> inputs() const {
+    return problem.empty() ? std::vector<std::string>{map, robot}
+                           : std::vector<std::string>{problem};
+  }
   /// What the problem is called in outputs: the .cfg, or "MAP with ROBOT".
   std::string name() const { return problem.empty() ? map + " with " + robot : problem; }
 
@@ -184,12 +209,14 @@ struct PlanningArgs {
   /// `needPoses` false (dmg check) the poses may be left out.
   Problem load(bool needPoses = true) const {
     if (!problem.empty()) return loadProblem(problem);
-    if (map.empty()) throw std::invalid_argument("expected --problem FILE.cfg, or --map and --robot");
+    if (map.empty())
+      throw std::invalid_argument("expected --problem FILE.cfg, or --map and --robot");
     if (needPoses && (start.empty() || goal.empty()))
       throw std::invalid_argument("--map: expected --start x,y,theta and --goal x,y,theta as well");
     const auto pose = [](const std::string& text, const char* option) -> std::optional<Pose2> {
       if (text.empty()) return std::nullopt;
-      const std::vector<double> v = parseNumberList(text, poseList(option));  // θ as written: not wrapped
+      const std::vector<double> v =
+          parseNumberList(text, poseList(option));  // θ as written: not wrapped
       return Pose2{v[0], v[1], v[2]};
     };
     std::optional<Box2> box;
@@ -202,7 +229,9 @@ struct PlanningArgs {
 
   PlanningOptions options() const {
     PlanningOptions p = o;
-    p.space = space == "dubins" ? SpaceKind::Dubins : space == "reedsshepp" ? SpaceKind::ReedsShepp : SpaceKind::SE2;
+    p.space = space == "dubins"       ? SpaceKind::Dubins
+              : space == "reedsshepp" ? SpaceKind::ReedsShepp
+                                      : SpaceKind::SE2;
     p.checker = checker == "fcl" ? CheckerKind::Fcl : CheckerKind::Grid;
     p.checkerOptions.band = parseBandCheck(band);
     return p;
@@ -212,7 +241,8 @@ struct PlanningArgs {
   PlanningOptions options(const Problem& p) const {
     PlanningOptions out = options();
     if (problem.empty() && out.gridCache.empty()) {
-      out.gridCache = defaultGridCache(mapGridCacheStem(map, robot), cspaceGrid(p.bounds, out.grid));
+      out.gridCache =
+          defaultGridCache(mapGridCacheStem(map, robot), cspaceGrid(p.bounds, out.grid));
       out.staleGrid = StaleGrid::Rebuild;  // named by us after the inputs
     }
     return out;

@@ -16,7 +16,7 @@ void addWorkspaceCommand(CLI::App& app, Action& action);
 void addCspaceCommands(CLI::App& app, Action& action);  ///< cspace, query, render, export
 void addPlanCommands(CLI::App& app, Action& action);    ///< plan, check
 void addBenchCommand(CLI::App& app, Action& action);
-void addUpdateCommand(CLI::App& app, Action& action);  ///< update (grid_update.hpp)
+void addUpdateCommand(CLI::App& app, Action& action);   ///< update (grid_update.hpp)
 void addIkCommand(CLI::App& app, Action& action);       ///< ik (arm_ik.hpp)
 void addPlanArmCommand(CLI::App& app, Action& action);  ///< plan-arm (arm_planning.hpp)
 

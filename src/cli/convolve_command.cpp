@@ -15,7 +15,8 @@ struct ConvolveArgs {
 };
 
 std::string shapeText(const GridSpec& g) {
-  return "(" + std::to_string(g.orientations) + ", " + std::to_string(g.ny) + ", " + std::to_string(g.nx) + ")";
+  return "(" + std::to_string(g.orientations) + ", " + std::to_string(g.ny) + ", " +
+         std::to_string(g.nx) + ")";
 }
 
 template <class T>
@@ -27,8 +28,8 @@ int runConvolve(const ConvolveArgs& a) {
   const Field<T> fa = readFieldNpy<T>(a.a, a.cell), fb = readFieldNpy<T>(a.b, a.cell);
   const GridSpec& g = fa.spec();
   if (g != fb.spec())
-    throw std::invalid_argument(a.b + ": expected the shape of " + a.a + " " + shapeText(g) + ", got " +
-                                shapeText(fb.spec()));
+    throw std::invalid_argument(a.b + ": expected the shape of " + a.a + " " + shapeText(g) +
+                                ", got " + shapeText(fb.spec()));
   const auto computeStart = Clock::now();
   ConvolutionInfo info;
   const Field<T> result = convolve(fa, fb, parseConvolutionMethod(a.method), a.fourier, &info);
@@ -36,20 +37,35 @@ int runConvolve(const ConvolveArgs& a) {
   writeFieldNpy(a.out, result);
   const std::string method = toString(info.method);
   // Say what ran and why when the size chose it.
-  const std::string how = a.method == "auto" ? method + " (auto: " + (method == "dmg" ? "nx·ny·N² > 64²·10²" : "nx·ny·N² <= 64²·10²") + ")" : method;
-  nlohmann::json s = {
-      {"command", "convolve"}, {"method", method}, {"requested_method", a.method}, {"precision", a.precision}, {"padding", a.fourier.padding},
-      {"grid", {{"nx", g.nx}, {"ny", g.ny}, {"orientations", g.orientations}, {"cell", g.cell},
-                {"origin", {g.originX, g.originY}}}},
-      {"mass", {{"a", fa.mass()}, {"b", fb.mass()}, {"result", result.mass()}}}, {"seconds", seconds},
-      {"total_seconds", secondsSince(start)}, {"output", a.out}};
+  const std::string how =
+      a.method == "auto"
+          ? method + " (auto: " + (method == "dmg" ? "nx·ny·N² > 64²·10²" : "nx·ny·N² <= 64²·10²") +
+                ")"
+          : method;
+  nlohmann::json s = {{"command", "convolve"},
+                      {"method", method},
+                      {"requested_method", a.method},
+                      {"precision", a.precision},
+                      {"padding", a.fourier.padding},
+                      {"grid",
+                       {{"nx", g.nx},
+                        {"ny", g.ny},
+                        {"orientations", g.orientations},
+                        {"cell", g.cell},
+                        {"origin", {g.originX, g.originY}}}},
+                      {"mass", {{"a", fa.mass()}, {"b", fb.mass()}, {"result", result.mass()}}},
+                      {"seconds", seconds},
+                      {"total_seconds", secondsSince(start)},
+                      {"output", a.out}};
   if (info.method == ConvolutionMethod::Dmg)
-    s.update({{"nphi", info.nphi}, {"radii", info.radii}, {"frame", {info.paddedNx, info.paddedNy}},
+    s.update({{"nphi", info.nphi},
+              {"radii", info.radii},
+              {"frame", {info.paddedNx, info.paddedNy}},
               {"products", info.products}});
   if (a.json) return printJson(s);
-  std::cout << "convolved " << a.a << " * " << a.b << " on " << g.describe() << " with " << how << " in "
-            << seconds << " s -> " << a.out << "\nmass: " << fa.mass() << " * " << fb.mass() << " = "
-            << fa.mass() * fb.mass() << ", result " << result.mass() << "\n";
+  std::cout << "convolved " << a.a << " * " << a.b << " on " << g.describe() << " with " << how
+            << " in " << seconds << " s -> " << a.out << "\nmass: " << fa.mass() << " * "
+            << fb.mass() << " = " << fa.mass() * fb.mass() << ", result " << result.mass() << "\n";
   return 0;
 }
 
@@ -64,22 +80,31 @@ void addConvolveCommand(CLI::App& app, Action& action) {
       "dx dy dθ, so mass(A*B) = mass(A)·mass(B); the paper's eq. (13) is this divided by (2π)².");
   cmd->add_option("a", a->a, "first factor (applied at the base: A * B)")->required();
   cmd->add_option("b", a->b, "second factor")->required();
-  cmd->add_option("--cell", a->cell, "cell size h in metres")->required()
+  cmd->add_option("--cell", a->cell, "cell size h in metres")
+      ->required()
       ->check(finiteIn(0, 1e6, true, "a cell size in metres"));
-  cmd->add_option("-o,--output", a->out, "output .npy (float32, or float64 with --double)")->required();
-  cmd->add_option("--pad", a->fourier.padding, "zero-padding factor of the FFT frame (>= 1)")->capture_default_str()
+  cmd->add_option("-o,--output", a->out, "output .npy (float32, or float64 with --double)")
+      ->required();
+  cmd->add_option("--pad", a->fourier.padding, "zero-padding factor of the FFT frame (>= 1)")
+      ->capture_default_str()
       ->check(finiteIn(1, 16, false, "a padding factor"));
   cmd->add_option("--nphi", a->fourier.nphi, "polar angles per rotation segment (0: automatic)")
-      ->capture_default_str()->check(CLI::Range(0, 100000));
-  cmd->add_option("--method", a->method,
-                  "auto (dmg from 64x64x10 up, else rotate), dmg (paper), rotate (Kavraki), direct (sum)")
-      ->capture_default_str()->check(CLI::IsMember({"auto", "dmg", "rotate", "direct"}));
-  cmd->add_flag_function("--double", [a](std::int64_t) { a->precision = "double"; },
-                         "compute and write in double precision");
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100000));
+  cmd->add_option(
+         "--method", a->method,
+         "auto (dmg from 64x64x10 up, else rotate), dmg (paper), rotate (Kavraki), direct (sum)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "dmg", "rotate", "direct"}));
+  cmd->add_flag_function(
+      "--double", [a](std::int64_t) { a->precision = "double"; },
+      "compute and write in double precision");
   cmd->add_flag("--json", a->json, "print a one-line JSON summary");
   addForceFlag(cmd);
   cmd->callback([a, &action] {
-    action = [a] { return a->precision == "double" ? runConvolve<double>(*a) : runConvolve<float>(*a); };
+    action = [a] {
+      return a->precision == "double" ? runConvolve<double>(*a) : runConvolve<float>(*a);
+    };
   });
 }
 

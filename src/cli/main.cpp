@@ -22,8 +22,8 @@ int main(int argc, char** argv) {
   CLI::App app{"dmg: Fourier transform on the discrete motion group for motion planning"};
   app.require_subcommand(1);
   Action action;
-  for (auto add : {addConvolveCommand, addWorkspaceCommand, addCspaceCommands, addUpdateCommand, addPlanCommands, addBenchCommand,
-                   addIkCommand, addPlanArmCommand})
+  for (auto add : {addConvolveCommand, addWorkspaceCommand, addCspaceCommands, addUpdateCommand,
+                   addPlanCommands, addBenchCommand, addIkCommand, addPlanArmCommand})
     add(app, action);
   try {
     app.parse(argc, argv);
@@ -31,7 +31,8 @@ int main(int argc, char** argv) {
     // CLI11 says only "A subcommand is required" for `dmg frobnicate`: name the word and the
     // commands there are (a word that is no option and chose no subcommand).
     if (app.get_subcommands().empty() && argc > 1 && argv[1][0] != '-' && e.get_exit_code() != 0) {
-      std::cerr << "dmg: unknown command '" << argv[1] << "'; expected one of: " << commandNames(app)
+      std::cerr << "dmg: unknown command '" << argv[1]
+                << "'; expected one of: " << commandNames(app)
                 << "\nRun with --help for more information.\n";
       return static_cast<int>(CLI::ExitCodes::ExtrasError);
     }

@@ -31,20 +31,28 @@ int runUpdate(const UpdateArgs& a) {
   const std::shared_ptr<const OverlapGrid> updated = updater.update(now, &stats);
   saveOverlapGrid(out, *updated);
   const auto f = updated->classFractions();
-  const nlohmann::json s = {
-      {"command", "update"}, {"grid", a.grid}, {"output", out}, {"from", a.from}, {"map", a.map},
-      {"polygons_removed", stats.polygonsRemoved}, {"polygons_added", stats.polygonsAdded},
-      {"changed_pixels", stats.changedPixels}, {"recomputed_samples", stats.recomputedSamples},
-      {"changed_samples", stats.changedSamples}, {"samples", updated->spec().size()},
-      {"classes", {{"free", f[0]}, {"band", f[1]}, {"collision", f[2]}}},
-      {"update_seconds", stats.seconds}, {"total_seconds", secondsSince(start)}};
+  const nlohmann::json s = {{"command", "update"},
+                            {"grid", a.grid},
+                            {"output", out},
+                            {"from", a.from},
+                            {"map", a.map},
+                            {"polygons_removed", stats.polygonsRemoved},
+                            {"polygons_added", stats.polygonsAdded},
+                            {"changed_pixels", stats.changedPixels},
+                            {"recomputed_samples", stats.recomputedSamples},
+                            {"changed_samples", stats.changedSamples},
+                            {"samples", updated->spec().size()},
+                            {"classes", {{"free", f[0]}, {"band", f[1]}, {"collision", f[2]}}},
+                            {"update_seconds", stats.seconds},
+                            {"total_seconds", secondsSince(start)}};
   if (a.json) return printJson(s);
-  std::cout << "grid " << updated->spec().describe() << " updated from " << a.from << " to " << a.map << " in "
-            << stats.seconds << " s -> " << out << "\n"
+  std::cout << "grid " << updated->spec().describe() << " updated from " << a.from << " to "
+            << a.map << " in " << stats.seconds << " s -> " << out << "\n"
             << stats.polygonsRemoved << " polygons removed, " << stats.polygonsAdded << " added; "
-            << stats.recomputedSamples << " of " << updated->spec().size() << " samples recomputed, "
-            << stats.changedSamples << " changed class\n"
-            << "classes: free " << 100 * f[0] << "%, band " << 100 * f[1] << "%, collision " << 100 * f[2] << "%\n";
+            << stats.recomputedSamples << " of " << updated->spec().size()
+            << " samples recomputed, " << stats.changedSamples << " changed class\n"
+            << "classes: free " << 100 * f[0] << "%, band " << 100 * f[1] << "%, collision "
+            << 100 * f[2] << "%\n";
   return 0;
 }
 
@@ -52,18 +60,23 @@ int runUpdate(const UpdateArgs& a) {
 
 void addUpdateCommand(CLI::App& app, Action& action) {
   auto a = std::make_shared<UpdateArgs>();
-  CLI::App* cmd = command(app, action, "update",
-                          "Bring a saved class grid up to date with an edited map: only the samples the change "
-                          "can reach are recomputed, and the classes equal a rebuild's",
-                          a, runUpdate);
-  cmd->add_option("grid", a->grid, "grid file built (dmg cspace --no-overlap, or dmg plan's cache) for --from")
+  CLI::App* cmd =
+      command(app, action, "update",
+              "Bring a saved class grid up to date with an edited map: only the samples the change "
+              "can reach are recomputed, and the classes equal a rebuild's",
+              a, runUpdate);
+  cmd->add_option("grid", a->grid,
+                  "grid file built (dmg cspace --no-overlap, or dmg plan's cache) for --from")
       ->required();
-  cmd->add_option("--from", a->from, "the map the grid was built for (the grid file holds only its digest)")
+  cmd->add_option("--from", a->from,
+                  "the map the grid was built for (the grid file holds only its digest)")
       ->required();
-  cmd->add_option("--map", a->map, "the edited map (any world file: ROS map, polygon .yaml, .dae)")->required();
+  cmd->add_option("--map", a->map, "the edited map (any world file: ROS map, polygon .yaml, .dae)")
+      ->required();
   cmd->add_option("--robot", a->robot, "the robot the grid was built for")->required();
   cmd->add_option("-o,--output", a->out, "grid file to write (default: replace GRID)");
-  cmd->add_flag("--unknown-free", a->unknownFree, "ROS maps: unknown cells are free (default: obstacles)");
+  cmd->add_flag("--unknown-free", a->unknownFree,
+                "ROS maps: unknown cells are free (default: obstacles)");
   cmd->add_flag("--json", a->json, "print a one-line JSON summary");
   addForceFlag(cmd);
 }

@@ -108,8 +108,8 @@ T Field<T>::sample(double x, double y, double theta) const {
 template <class T, class U>
 double quadraticDeviation(const Field<T>& reference, const Field<U>& approx) {
   if (reference.spec() != approx.spec())
-    throw std::invalid_argument("quadraticDeviation: grids differ: " +
-                                reference.spec().describe() + " vs " + approx.spec().describe());
+    throw std::invalid_argument("quadraticDeviation: grids differ: " + reference.spec().describe() +
+                                " vs " + approx.spec().describe());
   double num = 0, den = 0;
   for (std::size_t i = 0; i < reference.size(); ++i) {
     const double f = reference.data()[i];

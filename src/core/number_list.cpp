@@ -15,7 +15,8 @@ std::string itemName(const NumberList& list, std::size_t i) {
 }
 
 [[noreturn]] void refuse(const std::string& text, const NumberList& list, const std::string& why) {
-  throw std::invalid_argument(list.option + ": expected " + list.form + ", got '" + text + "': " + why);
+  throw std::invalid_argument(list.option + ": expected " + list.form + ", got '" + text +
+                              "': " + why);
 }
 
 // The items as written: one more than the commas, empty ones included.
@@ -37,7 +38,8 @@ std::vector<double> parseNumberList(const std::string& text, const NumberList& l
     const std::size_t first = items[i].find_first_not_of(kSpaces);
     if (first == std::string::npos) {
       if (items.size() == 1) refuse(text, list, "nothing");
-      refuse(text, list, i + 1 == items.size() ? "a trailing comma" : itemName(list, i) + " is empty");
+      refuse(text, list,
+             i + 1 == items.size() ? "a trailing comma" : itemName(list, i) + " is empty");
     }
     const std::string item = items[i].substr(first, items[i].find_last_not_of(kSpaces) + 1 - first);
     char* end = nullptr;
@@ -54,8 +56,9 @@ std::vector<double> parseNumberList(const std::string& text, const NumberList& l
     out.push_back(v);
   }
   if (list.count != 0 && out.size() != list.count)
-    refuse(text, list, std::to_string(out.size()) + (out.size() == 1 ? " number" : " numbers") + ", not " +
-                           std::to_string(list.count));
+    refuse(text, list,
+           std::to_string(out.size()) + (out.size() == 1 ? " number" : " numbers") + ", not " +
+               std::to_string(list.count));
   return out;
 }
 
@@ -65,7 +68,8 @@ std::vector<int> parseIntegerList(const std::string& text, const NumberList& lis
   for (std::size_t i = 0; i < numbers.size(); ++i) {
     const double v = numbers[i];
     if (v != std::floor(v)) refuse(text, list, itemName(list, i) + " is not an integer");
-    if (v < INT_MIN || v > INT_MAX) refuse(text, list, itemName(list, i) + " is out of the range of int");
+    if (v < INT_MIN || v > INT_MAX)
+      refuse(text, list, itemName(list, i) + " is out of the range of int");
     out.push_back(static_cast<int>(v));
   }
   return out;
@@ -82,8 +86,8 @@ Pose2 parsePose(const std::string& text, const std::string& option) {
 }
 
 PoseTolerance parsePoseTolerance(const std::string& text, const std::string& option) {
-  const std::vector<double> v =
-      parseNumberList(text, {option, "POS,ANG (two non-negative numbers: m, rad)", 2, {"POS", "ANG"}, 0});
+  const std::vector<double> v = parseNumberList(
+      text, {option, "POS,ANG (two non-negative numbers: m, rad)", 2, {"POS", "ANG"}, 0});
   return {v[0], v[1]};
 }
 

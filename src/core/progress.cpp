@@ -15,8 +15,9 @@ constexpr auto kRedrawInterval = std::chrono::milliseconds(100);
 }  // namespace
 
 Progress::Progress(std::string label, std::size_t total, bool enabled, ProgressOutput output)
-    : Progress(std::move(label), total, enabled, [] { return std::chrono::steady_clock::now(); },
-               output) {}
+    : Progress(
+          std::move(label), total, enabled, [] { return std::chrono::steady_clock::now(); },
+          output) {}
 
 Progress::Progress(std::string label, std::size_t total, bool enabled, Clock clock,
                    ProgressOutput output)
@@ -63,8 +64,7 @@ void Progress::draw(std::size_t units) {
       total_ == 0 ? 1.0
                   : static_cast<double>(std::min(units, total_)) / static_cast<double>(total_);
   const int filled = static_cast<int>(fraction * kBarWidth);
-  const double seconds =
-      std::chrono::duration<double>(clock_() - start_).count();
+  const double seconds = std::chrono::duration<double>(clock_() - start_).count();
   const std::string bar = std::string(filled, '#') + std::string(kBarWidth - filled, '.');
   // One fprintf per frame so a frame reaches the terminal in one piece.
   std::fprintf(stderr, "\r%s [%s] %3d%%  %.1f s", label_.c_str(), bar.c_str(),

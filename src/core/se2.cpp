@@ -20,8 +20,10 @@ double angleInTurn(double theta) {
 
 double wrapAngleSo2(double theta) {
   double v = std::fmod(theta, kTwoPi);
-  if (v < -kPi) v += kTwoPi;
-  else if (v >= kPi) v -= kTwoPi;
+  if (v < -kPi)
+    v += kTwoPi;
+  else if (v >= kPi)
+    v -= kTwoPi;
   return v;
 }
 

@@ -9,11 +9,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/detail/parallel.hpp"
 #include "cspace/detail/cspace_plan.hpp"
 #include "cspace/detail/cspace_storage.hpp"
 #include "dmg/core/progress.hpp"
 #include "transform/detail/fft.hpp"
-#include "core/detail/parallel.hpp"
 #include "transform/detail/ring_grid.hpp"
 
 namespace dmg {
@@ -89,10 +89,10 @@ Plan makePlan(const World& world, const Robot& robot, const Box2& bounds, const 
   info.displacement = worstCaseDisplacement(p.grid, info.robotMaxRadius);
   info.margin = o.margin == 0 ? info.displacement : o.margin;
   if (info.margin < info.displacement)
-    throw std::invalid_argument(
-        "option 'margin': " + std::to_string(o.margin) +
-        " m is below the worst-case displacement to the nearest sample, " +
-        std::to_string(info.displacement) + " m (cell·√2/2 + 2·r_max·sin(π/2N)); use at least that");
+    throw std::invalid_argument("option 'margin': " + std::to_string(o.margin) +
+                                " m is below the worst-case displacement to the nearest sample, " +
+                                std::to_string(info.displacement) +
+                                " m (cell·√2/2 + 2·r_max·sin(π/2N)); use at least that");
   // δ of the free test (cspace.hpp), plus slack for rounding: Boost.Geometry snaps offset
   // polygons to ~1e-8 of their extent (geometry.cpp), so offsets get 1e-6 of it.
   const double slack = 1e-6 * (info.robotMaxRadius + h);
@@ -105,9 +105,10 @@ Plan makePlan(const World& world, const Robot& robot, const Box2& bounds, const 
     p.dilated = dilate(p.robot, info.dilation);
     p.eroded = erode(p.robot, info.margin + slack);
   } catch (const std::exception& e) {  // Boost.Geometry's integer rescaling can overflow
-    throw std::invalid_argument("robot '" + robot.source + "': offsetting its shape by the margin " +
-                                number(info.dilation) + " m (cell " + number(h) +
-                                " m): " + e.what() + "; expected a cell and margin within a few "
+    throw std::invalid_argument("robot '" + robot.source +
+                                "': offsetting its shape by the margin " + number(info.dilation) +
+                                " m (cell " + number(h) + " m): " + e.what() +
+                                "; expected a cell and margin within a few "
                                 "orders of magnitude of the robot's size");
   }
   // The kernel half-width in cells, in double: a cell far below the robot's size (a default
@@ -128,15 +129,16 @@ Plan makePlan(const World& world, const Robot& robot, const Box2& bounds, const 
         number(minimumCell(p.grid, reach)) + " m");
   p.pad = static_cast<int>(padCells);
   const int wideFrame = p.grid.nx + 2 * p.pad, highFrame = p.grid.ny + 2 * p.pad;
-  p.frame = PixelFrame{detail::goodRealFftSize(wideFrame), detail::goodRealFftSize(highFrame),
-                       h, p.grid.originX - p.pad * h, p.grid.originY - p.pad * h};
+  p.frame = PixelFrame{detail::goodRealFftSize(wideFrame), detail::goodRealFftSize(highFrame), h,
+                       p.grid.originX - p.pad * h, p.grid.originY - p.pad * h};
   p.kernel = PixelFrame{2 * p.pad + 1, 2 * p.pad + 1, h, -p.pad * h, -p.pad * h};
   if (o.method == OverlapMethod::Dmg)
-    p.polar = detail::RingGrid::make(p.frame.nx, p.frame.ny, h, p.grid.orientations, o.nphi, 1.0, 1.0,
-                                     0, kPolarKernel);
+    p.polar = detail::RingGrid::make(p.frame.nx, p.frame.ny, h, p.grid.orientations, o.nphi, 1.0,
+                                     1.0, 0, kPolarKernel);
   info.nphi = o.method == OverlapMethod::Dmg ? p.polar.maxNphi() : 0;
   p.threads = o.threads ? o.threads : detail::workerCount();
-  p.threads = std::max(1u, std::min<unsigned>(p.threads, static_cast<unsigned>(p.grid.orientations)));
+  p.threads =
+      std::max(1u, std::min<unsigned>(p.threads, static_cast<unsigned>(p.grid.orientations)));
   return p;
 }
 
@@ -144,25 +146,28 @@ Plan makePlan(const World& world, const Robot& robot, const Box2& bounds, const 
 
 namespace {
 
-using detail::Plan;
-using detail::makePlan;
-using detail::KernelRasters;
 using detail::kCollisionPairs;
-using detail::kHalf;
+using detail::KernelRasters;
 using detail::kernelRasters;
-using detail::weightedRaster;
+using detail::kHalf;
+using detail::makePlan;
+using detail::Plan;
 using detail::thresholded;
 using detail::touchedObstacles;
+using detail::weightedRaster;
 
 MemoryEstimate estimate(const Plan& p, bool storeOverlap) {
   MemoryEstimate m;
   const std::size_t samples = p.grid.size();
   m.result = packedClassBytes(samples) + (storeOverlap ? samples * sizeof(float) : 0);
   const std::size_t real = static_cast<std::size_t>(p.frame.nx) * p.frame.ny * sizeof(double);
-  const std::size_t half = static_cast<std::size_t>(p.frame.ny) * (p.frame.nx / 2 + 1) * sizeof(Complex);
+  const std::size_t half =
+      static_cast<std::size_t>(p.frame.ny) * (p.frame.nx / 2 + 1) * sizeof(Complex);
   // The banded kernel transforms' buffers (Correlator::Buffers::band and work, 4 of each).
-  const std::size_t band = 4 * ((2 * static_cast<std::size_t>(p.pad) + 1) * p.frame.nx * sizeof(double) +
-                                detail::BandRealFft2D<double>::workSize(p.frame.ny, p.frame.nx, p.pad, p.pad) * sizeof(Complex));
+  const std::size_t band =
+      4 * ((2 * static_cast<std::size_t>(p.pad) + 1) * p.frame.nx * sizeof(double) +
+           detail::BandRealFft2D<double>::workSize(p.frame.ny, p.frame.nx, p.pad, p.pad) *
+               sizeof(Complex));
   const std::size_t spectra = (storeOverlap ? 4 : 3) * half;  // the obstacles' (Correlator)
   // Two phases: the spectra are made from the obstacle raster and its touched raster, one
   // frame per thread; both are freed before the workers allocate their FFT buffers and a
@@ -172,7 +177,8 @@ MemoryEstimate estimate(const Plan& p, bool storeOverlap) {
   m.working = spectra + std::max(setup, workers);
   if (p.info.method == OverlapMethod::Dmg && storeOverlap)
     m.working += p.polar.points() * sizeof(PolarValue) + p.polar.bins() * sizeof(BinTaps);
-  if (p.info.method == OverlapMethod::Direct)  // no FFT: the raster, 4 thresholded, 4 slices per worker
+  if (p.info.method ==
+      OverlapMethod::Direct)  // no FFT: the raster, 4 thresholded, 4 slices per worker
     m.working = 5 * real + p.threads * (4 * sizeof(double) + 1) * p.grid.sliceSize();
   return m;
 }
@@ -221,13 +227,14 @@ bool vertexPixel(const Point2& v, const PixelFrame& frame, int& ix, int& iy) {
   return true;
 }
 
-std::vector<double> touchedObstacles(const std::vector<double>& coverage, const PolygonSet& obstacles,
-                                     const PixelFrame& frame) {
+std::vector<double> touchedObstacles(const std::vector<double>& coverage,
+                                     const PolygonSet& obstacles, const PixelFrame& frame) {
   std::vector<double> t = thresholded(coverage, kTouchedCoverage);
   auto mark = [&](const Ring& ring) {
     int ix, iy;
     for (const Point2& v : ring)
-      if (vertexPixel(v, frame, ix, iy)) t[static_cast<std::size_t>(iy) * frame.nx + static_cast<std::size_t>(ix)] = 1.0;
+      if (vertexPixel(v, frame, ix, iy))
+        t[static_cast<std::size_t>(iy) * frame.nx + static_cast<std::size_t>(ix)] = 1.0;
   };
   for (const Polygon& polygon : obstacles) {
     mark(polygon.outer);
@@ -240,9 +247,11 @@ KernelRasters kernelRasters(const Plan& p, double theta, const CspaceOptions& o)
   const Pose2 turn{0, 0, theta};
   KernelRasters k;
   k.weighted = weightedRaster(p, theta, o);
-  k.touched = thresholded(rasterizeCoverage(transformed(p.dilated, turn), p.kernel), kTouchedCoverage);
-  const std::vector<double> eroded = p.eroded.empty() ? std::vector<double>(k.weighted.size(), 0.0)
-                                                      : rasterizeCoverage(transformed(p.eroded, turn), p.kernel);
+  k.touched =
+      thresholded(rasterizeCoverage(transformed(p.dilated, turn), p.kernel), kTouchedCoverage);
+  const std::vector<double> eroded = p.eroded.empty()
+                                         ? std::vector<double>(k.weighted.size(), 0.0)
+                                         : rasterizeCoverage(transformed(p.eroded, turn), p.kernel);
   for (int i = 0; i < 3; ++i) k.eroded[i] = thresholded(eroded, kCollisionPairs[i].robot);
   return k;
 }
@@ -265,7 +274,8 @@ double packingBase(const KernelRasters& k, const Plan& p) {
     for (double v : e) collision += v;
   const double m = touched + 1;
   const double pixels = static_cast<double>(p.frame.nx) * p.frame.ny;
-  const double errorBound = 4 * 2.3e-16 * std::log2(pixels) * std::sqrt(pixels) * m * (collision + 1);
+  const double errorBound =
+      4 * 2.3e-16 * std::log2(pixels) * std::sqrt(pixels) * m * (collision + 1);
   return errorBound < 0.1 ? m : 0;
 }
 
@@ -281,7 +291,8 @@ class Correlator {
   /// The obstacles' spectra: their coverage (only when c is wanted) and the three
   /// thresholded rasters, one per thread at a time. Each is stored divided by the frame
   /// size, the inverse FFT's missing factor, so that no product pays for it again.
-  Correlator(const Plan& p, const std::vector<double>& obstacles, const std::vector<double>& touched, bool coverage)
+  Correlator(const Plan& p, const std::vector<double>& obstacles,
+             const std::vector<double>& touched, bool coverage)
       : plan_(p), fft_(p.frame.ny, p.frame.nx), band_(p.frame.ny, p.frame.nx, p.pad, p.pad) {
     struct Job {
       Which which;
@@ -289,7 +300,8 @@ class Correlator {
     };
     std::vector<Job> jobs{{Touched, kTouchedCoverage}, {Half, kHalf}, {Full, kFullCoverage}};
     if (coverage) jobs.push_back({Coverage, -1});
-    for (const Job& job : jobs) spectra_[job.which] = detail::FftBuffer<Complex>(fft_.complexSize());
+    for (const Job& job : jobs)
+      spectra_[job.which] = detail::FftBuffer<Complex>(fft_.complexSize());
     const double scale = 1.0 / (static_cast<double>(p.frame.nx) * p.frame.ny);
     detail::parallelFor(
         static_cast<long>(jobs.size()),
@@ -354,9 +366,11 @@ class Correlator {
   /// Weighted: wT·T + wC·C (1 and m packed; 0 and 1 for C alone, when T is correlated
   /// on its own).
   void correlateCounts(const KernelRasters& k, double wT, double wC, Buffers& b) const {
-    const std::vector<double>* kernels[kCountKernels] = {&k.touched, &k.eroded[0], &k.eroded[1], &k.eroded[2]};
+    const std::vector<double>* kernels[kCountKernels] = {&k.touched, &k.eroded[0], &k.eroded[1],
+                                                         &k.eroded[2]};
     const Complex* o[kCountKernels] = {spectrum(Touched).data(), spectrum(pairObstacle(0)).data(),
-                                       spectrum(pairObstacle(1)).data(), spectrum(pairObstacle(2)).data()};
+                                       spectrum(pairObstacle(1)).data(),
+                                       spectrum(pairObstacle(2)).data()};
     for (int i = 0; i < kCountKernels; ++i) {
       placeKernel(*kernels[i], b.band[i]);
       band_.transformRows(b.band[i].data(), b.work[i].data());
@@ -370,8 +384,9 @@ class Correlator {
         const std::size_t at = (k2 + p * k1) * h, r = k1 * h;
         for (std::size_t c = 0; c < h; ++c)
           dst[at + c] = wT * timesConj(o[0][at + c], rows[0][r + c]) +
-                        wC * (timesConj(o[1][at + c], rows[1][r + c]) + timesConj(o[2][at + c], rows[2][r + c]) +
-                             timesConj(o[3][at + c], rows[3][r + c]));
+                        wC * (timesConj(o[1][at + c], rows[1][r + c]) +
+                              timesConj(o[2][at + c], rows[2][r + c]) +
+                              timesConj(o[3][at + c], rows[3][r + c]));
       }
     }
     fft_.inverse(b.half.data(), b.real.data());
@@ -435,8 +450,9 @@ class PolarRobot {
   PolarRobot(const Plan& p, const Correlator& c, const std::vector<double>& kernel0) : plan_(p) {
     const detail::RingGrid& g = p.polar;
     if (g.points() > static_cast<std::size_t>(INT32_MAX))
-      throw std::invalid_argument("method 'dmg': the polar grid of " + std::to_string(g.points()) +
-                                  " points is too large to index; use method 'rotate' or a larger cell");
+      throw std::invalid_argument(
+          "method 'dmg': the polar grid of " + std::to_string(g.points()) +
+          " points is too large to index; use method 'rotate' or a larger cell");
     Correlator::Buffers b = c.buffers();
     c.kernelSpectrum(kernel0, b);
     const int n = g.orientations;
@@ -490,7 +506,8 @@ class PolarRobot {
       std::complex<float> v(0);
       for (int i = 0; i < BinTaps::kCount; ++i) {
         const int r = t.rotation[i];
-        const std::size_t from = static_cast<std::size_t>(t.block[i]) * n + (r >= j ? r - j : r - j + n);
+        const std::size_t from =
+            static_cast<std::size_t>(t.block[i]) * n + (r >= j ? r - j : r - j + n);
         v += t.weight[i] * polar_[from];
       }
       half[bin] = Complex(v);
@@ -554,8 +571,9 @@ void classifyPacked(const GridSpec& g, const Row& packed, double m, std::uint8_t
     std::uint8_t* c = classes + static_cast<std::size_t>(iy) * g.nx;
     for (int ix = 0; ix < g.nx; ++ix) {
       const double collision = std::floor((v[ix] + 0.5) * perM), touched = v[ix] - collision * m;
-      c[ix] = static_cast<std::uint8_t>(touched < 0.5 ? CellClass::Free
-                                        : collision > 0.5 ? CellClass::Collision : CellClass::Band);
+      c[ix] = static_cast<std::uint8_t>(touched < 0.5     ? CellClass::Free
+                                        : collision > 0.5 ? CellClass::Collision
+                                                          : CellClass::Band);
     }
   }
 }
@@ -569,17 +587,19 @@ void storeOverlap(const GridSpec& g, const Row& weighted, double weightedArea, f
   for (int iy = 0; iy < g.ny; ++iy) {
     const double* w = weighted(iy);
     float* dst = c + static_cast<std::size_t>(iy) * g.nx;
-    for (int ix = 0; ix < g.nx; ++ix) dst[ix] = static_cast<float>(std::clamp(w[ix] * perArea, 0.0, 1.0));
+    for (int ix = 0; ix < g.nx; ++ix)
+      dst[ix] = static_cast<float>(std::clamp(w[ix] * perArea, 0.0, 1.0));
   }
 }
 
 /// Ors a slice's classes into the packed grid at sample `first`.
-void packSlice(const std::uint8_t* classes, std::size_t n, std::size_t first, std::uint8_t* packed) {
+void packSlice(const std::uint8_t* classes, std::size_t n, std::size_t first,
+               std::uint8_t* packed) {
   std::size_t i = 0;
   if (first % 4 == 0)  // whole bytes: four samples at a time
     for (; i + 4 <= n; i += 4)
-      packed[(first + i) / 4] |= static_cast<std::uint8_t>(classes[i] | classes[i + 1] << 2 | classes[i + 2] << 4 |
-                                                           classes[i + 3] << 6);
+      packed[(first + i) / 4] |= static_cast<std::uint8_t>(
+          classes[i] | classes[i + 1] << 2 | classes[i + 2] << 4 | classes[i + 3] << 6);
   for (; i < n; ++i) {
     const std::size_t s = first + i;
     packed[s / 4] = static_cast<std::uint8_t>(packed[s / 4] | (classes[i] << (2 * (s % 4))));
@@ -599,40 +619,46 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
   const MemoryEstimate need = estimate(plan, options.storeOverlap);
   const std::size_t limit = options.memoryLimit ? options.memoryLimit : availableMemory() / 10 * 8;
   if (need.total() > limit)
-    throw std::runtime_error("the grid " + plan.grid.describe() + " needs " + gib(need.total()) +
-                             " (" + gib(need.result) + " result, " + gib(need.working) +
-                             " working), more than the " + gib(limit) +
-                             " allowed; use a larger cell, fewer orientations or no overlap values");
+    throw std::runtime_error(
+        "the grid " + plan.grid.describe() + " needs " + gib(need.total()) + " (" +
+        gib(need.result) + " result, " + gib(need.working) + " working), more than the " +
+        gib(limit) + " allowed; use a larger cell, fewer orientations or no overlap values");
   if (options.method == OverlapMethod::Direct) {
     const double ops = 5.0 * plan.grid.size() * plan.kernel.nx * plan.kernel.ny;
     if (ops > kMaxDirectOperations)
-      throw std::invalid_argument("method 'direct' would take " + std::to_string(ops) +
-                                  " multiply-adds; it is a reference for small grids — use dmg or rotate");
+      throw std::invalid_argument(
+          "method 'direct' would take " + std::to_string(ops) +
+          " multiply-adds; it is a reference for small grids — use dmg or rotate");
   }
 
   auto storage = std::make_shared<OverlapGrid::Storage>();
   storage->spec = plan.grid;
   storage->info = plan.info;
   storage->ownedClasses.assign(packedClassBytes(plan.grid.size()), 0);
-  if (options.storeOverlap) storage->ownedOverlap.resize(plan.grid.size());  // unset: all written below
+  if (options.storeOverlap)
+    storage->ownedOverlap.resize(plan.grid.size());  // unset: all written below
 
   std::vector<double> obstacles = rasterizeCoverage(world.obstacles, plan.frame);
   std::unique_ptr<Correlator> correlator;
   std::unique_ptr<PolarRobot> polarRobot;
-  std::vector<double> touchedRaster = touchedObstacles(obstacles, world.obstacles, plan.frame), pairObstacles[3];
+  std::vector<double> touchedRaster = touchedObstacles(obstacles, world.obstacles, plan.frame),
+                      pairObstacles[3];
   if (options.method == OverlapMethod::Direct) {
-    for (int i = 0; i < 3; ++i) pairObstacles[i] = thresholded(obstacles, kCollisionPairs[i].obstacle);
+    for (int i = 0; i < 3; ++i)
+      pairObstacles[i] = thresholded(obstacles, kCollisionPairs[i].obstacle);
   } else {
     correlator = std::make_unique<Correlator>(plan, obstacles, touchedRaster, options.storeOverlap);
     std::vector<double>().swap(obstacles);  // the spectra hold everything the FFTs need
     std::vector<double>().swap(touchedRaster);
     if (options.method == OverlapMethod::Dmg && options.storeOverlap)  // only c uses it
-      polarRobot = std::make_unique<PolarRobot>(plan, *correlator, weightedRaster(plan, 0.0, options));
+      polarRobot =
+          std::make_unique<PolarRobot>(plan, *correlator, weightedRaster(plan, 0.0, options));
   }
 
   const GridSpec& g = plan.grid;
   std::mutex packMutex;
-  Progress progress("C-space " + std::string(toString(options.method)), g.orientations, options.progress,
+  Progress progress("C-space " + std::string(toString(options.method)), g.orientations,
+                    options.progress,
                     options.progressAlways ? ProgressOutput::Always : ProgressOutput::Terminal);
   detail::parallelFor(
       g.orientations,
@@ -651,7 +677,8 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
           const KernelRasters k = kernelRasters(plan, g.theta(j), options);
           double weightedArea = 0;
           for (double v : k.weighted) weightedArea += v;
-          float* c = options.storeOverlap ? storage->ownedOverlap.data() + g.sliceSize() * j : nullptr;
+          float* c =
+              options.storeOverlap ? storage->ownedOverlap.data() + g.sliceSize() * j : nullptr;
           if (options.method == OverlapMethod::Direct) {
             directCorrelate(plan, touchedRaster, k.touched, touched);
             full.assign(g.sliceSize(), 0.0);  // Σ over the collision pairs
@@ -689,7 +716,8 @@ OverlapGrid buildOverlapGrid(const World& world, const Robot& robot, const Box2&
           {
             // Slices need not start on a byte boundary: pack under a lock.
             std::lock_guard<std::mutex> lock(packMutex);
-            packSlice(classes.data(), g.sliceSize(), g.sliceSize() * j, storage->ownedClasses.data());
+            packSlice(classes.data(), g.sliceSize(), g.sliceSize() * j,
+                      storage->ownedClasses.data());
           }
           progress.advance();
         }

@@ -14,10 +14,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/detail/hash.hpp"
 #include "core/detail/input_file.hpp"
 #include "core/detail/output_file.hpp"
 #include "cspace/detail/cspace_storage.hpp"
-#include "core/detail/hash.hpp"
 
 namespace dmg {
 namespace {
@@ -127,9 +127,11 @@ bool sectionInFile(std::uint64_t offset, std::uint64_t bytes, std::uint64_t size
 /// non-negative, rim factors >= 1, the state box non-empty (the header checksum only proves
 /// the writer meant them).
 void checkBuildInfo(const std::string& path, const CspaceBuildInfo& info) {
-  const std::pair<const char*, double> distances[] = {
-      {"displacement", info.displacement}, {"margin", info.margin}, {"dilation", info.dilation},
-      {"robot radius", info.robotMaxRadius}, {"robot area", info.robotArea}};
+  const std::pair<const char*, double> distances[] = {{"displacement", info.displacement},
+                                                      {"margin", info.margin},
+                                                      {"dilation", info.dilation},
+                                                      {"robot radius", info.robotMaxRadius},
+                                                      {"robot area", info.robotArea}};
   for (const auto& [name, v] : distances)
     if (!(std::isfinite(v) && v >= 0))
       refuse(path, std::string("build info '") + name + "': expected a finite value >= 0");
@@ -206,12 +208,15 @@ void saveOverlapGrid(const std::string& path, const OverlapGrid& grid) {
   std::memcpy(header.data() + kHeaderChecksumAt, &hc, 8);
 
   detail::writeOutput(path, detail::OutputKind::Grid, "grid file", [&](std::ostream& out) {
-    out.write(reinterpret_cast<const char*>(header.data()), static_cast<std::streamsize>(header.size()));
-    out.write(reinterpret_cast<const char*>(grid.classData()), static_cast<std::streamsize>(s.classBytes));
+    out.write(reinterpret_cast<const char*>(header.data()),
+              static_cast<std::streamsize>(header.size()));
+    out.write(reinterpret_cast<const char*>(grid.classData()),
+              static_cast<std::streamsize>(s.classBytes));
     if (s.overlapBytes) {
       const std::vector<char> gap(s.overlapOffset - (s.classOffset + s.classBytes), 0);
       out.write(gap.data(), static_cast<std::streamsize>(gap.size()));
-      out.write(reinterpret_cast<const char*>(overlap), static_cast<std::streamsize>(s.overlapBytes));
+      out.write(reinterpret_cast<const char*>(overlap),
+                static_cast<std::streamsize>(s.overlapBytes));
     }
   });
 }
@@ -239,17 +244,20 @@ OverlapGrid loadOverlapGrid(const std::string& path, const ExpectedInputs& expec
   storage->mapBytes = size;
   const auto* bytes = static_cast<const unsigned char*>(map);
 
-  if (std::memcmp(bytes, kMagic, sizeof kMagic) != 0) refuse(path, "not a dmg grid file (wrong magic)");
+  if (std::memcmp(bytes, kMagic, sizeof kMagic) != 0)
+    refuse(path, "not a dmg grid file (wrong magic)");
   std::uint32_t version = 0, headerSize = 0;
   std::memcpy(&version, bytes + 16, 4);
   std::memcpy(&headerSize, bytes + 20, 4);
   if (version != kGridFileVersion)
     refuse(path, "format version " + std::to_string(version) + ", this build reads version " +
                      std::to_string(kGridFileVersion) + "; rebuild the grid with `dmg cspace`");
-  if (headerSize != kHeaderBytes) refuse(path, "header size " + std::to_string(headerSize) + ", expected 512");
+  if (headerSize != kHeaderBytes)
+    refuse(path, "header size " + std::to_string(headerSize) + ", expected 512");
   std::uint64_t storedHeaderChecksum = 0;
   std::memcpy(&storedHeaderChecksum, bytes + kHeaderChecksumAt, 8);
-  if (storedHeaderChecksum != headerChecksum(bytes)) refuse(path, "header checksum mismatch (corrupted)");
+  if (storedHeaderChecksum != headerChecksum(bytes))
+    refuse(path, "header checksum mismatch (corrupted)");
 
   Sections s;
   HeaderReader r{bytes};
@@ -259,9 +267,10 @@ OverlapGrid loadOverlapGrid(const std::string& path, const ExpectedInputs& expec
   const double claimedSamples = static_cast<double>(claimed.nx) * claimed.ny * claimed.orientations;
   if (claimed.nx > 0 && claimed.ny > 0 && claimed.orientations > 0 &&
       claimedSamples > static_cast<double>(kMaxGridSamples))
-    refuse(path, "grid spec: " + std::to_string(claimed.nx) + " x " + std::to_string(claimed.ny) + " x " +
-                     std::to_string(claimed.orientations) + " samples, more than the " +
-                     std::to_string(kMaxGridSamples) + " (kMaxGridSamples, 2^31 - 1) a grid file may hold");
+    refuse(path, "grid spec: " + std::to_string(claimed.nx) + " x " + std::to_string(claimed.ny) +
+                     " x " + std::to_string(claimed.orientations) + " samples, more than the " +
+                     std::to_string(kMaxGridSamples) +
+                     " (kMaxGridSamples, 2^31 - 1) a grid file may hold");
   try {
     storage->spec.validate();
   } catch (const std::exception& e) {
@@ -272,7 +281,8 @@ OverlapGrid loadOverlapGrid(const std::string& path, const ExpectedInputs& expec
   const std::size_t samples = storage->spec.size();
   if (s.classBytes != packedClassBytes(samples))
     refuse(path, "class section of " + std::to_string(s.classBytes) + " bytes, the grid " +
-                     storage->spec.describe() + " needs " + std::to_string(packedClassBytes(samples)));
+                     storage->spec.describe() + " needs " +
+                     std::to_string(packedClassBytes(samples)));
   if (s.overlapBytes != 0 && s.overlapBytes != samples * sizeof(float))
     refuse(path, "overlap section of " + std::to_string(s.overlapBytes) + " bytes, expected " +
                      std::to_string(samples * sizeof(float)) + " or none");
@@ -304,8 +314,8 @@ OverlapGrid loadOverlapGrid(const std::string& path, const ExpectedInputs& expec
                      std::to_string(end));
   storage->classes = bytes + s.classOffset;
   storage->classBytes = s.classBytes;
-  storage->overlap = s.overlapBytes ? reinterpret_cast<const float*>(bytes + s.overlapOffset)
-                                    : nullptr;
+  storage->overlap =
+      s.overlapBytes ? reinterpret_cast<const float*>(bytes + s.overlapOffset) : nullptr;
   if (checkedDataChecksum(path, *storage, samples) != s.dataChecksum)
     refuse(path, "data checksum mismatch (corrupted)");
   if (expected.check) {

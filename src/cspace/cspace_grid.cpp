@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "cspace/detail/cspace_storage.hpp"
 #include "core/detail/parallel.hpp"
+#include "cspace/detail/cspace_storage.hpp"
 #include "dmg/core/nearest_orientation.hpp"
 
 namespace dmg {
@@ -60,12 +60,16 @@ GridSpec cspaceGrid(const Box2& bounds, const CspaceOptions& options) {
       return std::string(c);
     };
     char text[200];  // %.17g: a cell of 1e-300 m is not "0.000000 m"
-    std::snprintf(text, sizeof text, "a cell of %.17g m gives %s x %s cells x %d orientations = %s samples", h,
-                  count(cellsX).c_str(), count(cellsY).c_str(), options.orientations, count(samples).c_str());
-    throw std::invalid_argument(std::string("option 'cell': ") + text + "; expected at most " +
-                                std::to_string(kMaxGridSamples) + " samples (2^31 - 1, the grid file's "
-                                "limit, kMaxGridSamples) and 2^20 cells a side: choose a larger cell "
-                                "or fewer orientations");
+    std::snprintf(text, sizeof text,
+                  "a cell of %.17g m gives %s x %s cells x %d orientations = %s samples", h,
+                  count(cellsX).c_str(), count(cellsY).c_str(), options.orientations,
+                  count(samples).c_str());
+    throw std::invalid_argument(
+        std::string("option 'cell': ") + text + "; expected at most " +
+        std::to_string(kMaxGridSamples) +
+        " samples (2^31 - 1, the grid file's "
+        "limit, kMaxGridSamples) and 2^20 cells a side: choose a larger cell "
+        "or fewer orientations");
   }
   GridSpec g;
   g.nx = std::max(1, static_cast<int>(cellsX));
@@ -100,7 +104,9 @@ std::size_t OverlapGrid::classBytes() const { return storage_->classBytes; }
 
 namespace {
 
-unsigned packedCode(const std::uint8_t* packed, std::size_t i) { return (packed[i / 4] >> (2 * (i % 4))) & 3u; }
+unsigned packedCode(const std::uint8_t* packed, std::size_t i) {
+  return (packed[i / 4] >> (2 * (i % 4))) & 3u;
+}
 
 }  // namespace
 
@@ -176,12 +182,14 @@ CellClass OverlapGrid::classAt(int ix, int iy, int j) const {
   return static_cast<CellClass>(packedCode(st.classes, st.spec.index(ix, iy, j)));
 }
 
-CellClass OverlapGrid::nearestSample(double x, double y, double theta, int& ix, int& iy, int& j) const {
+CellClass OverlapGrid::nearestSample(double x, double y, double theta, int& ix, int& iy,
+                                     int& j) const {
   const GridSpec& g = storage_->spec;
   // containsXY()'s test, on the same quotients that give the nearest sample (the argument of
   // cspace.hpp bounds the displacement to it).
   const double fx = (x - g.originX) / g.cell + 0.5, fy = (y - g.originY) / g.cell + 0.5;
-  if (!(fx >= 0 && fy >= 0 && fx <= g.nx && fy <= g.ny) || !std::isfinite(theta)) return CellClass::OutOfBounds;
+  if (!(fx >= 0 && fy >= 0 && fx <= g.nx && fy <= g.ny) || !std::isfinite(theta))
+    return CellClass::OutOfBounds;
   ix = std::min(g.nx - 1, static_cast<int>(fx));
   iy = std::min(g.ny - 1, static_cast<int>(fy));
   j = nearestOrientation(g, theta);  // the one rule, shared with dmg render's nearestSlice
@@ -194,7 +202,8 @@ CellClass OverlapGrid::classify(double x, double y, double theta) const {
 }
 
 float OverlapGrid::overlap(double x, double y, double theta) const {
-  if (!hasOverlap()) throw std::logic_error("OverlapGrid::overlap: this grid has no overlap values");
+  if (!hasOverlap())
+    throw std::logic_error("OverlapGrid::overlap: this grid has no overlap values");
   const GridSpec& g = storage_->spec;
   if (!g.containsXY(x, y) || !std::isfinite(theta)) return 0.0f;
   const double fx = std::min(std::max((x - g.originX) / g.cell, 0.0), g.nx - 1.0);

@@ -33,7 +33,8 @@ struct BitRaster {
   std::vector<Word> bits;
 
   BitRaster() = default;
-  BitRaster(int nx_, int ny_) : nx(nx_), ny(ny_), words((nx_ + 63) / 64 + 2), bits(static_cast<std::size_t>(words) * ny_) {}
+  BitRaster(int nx_, int ny_)
+      : nx(nx_), ny(ny_), words((nx_ + 63) / 64 + 2), bits(static_cast<std::size_t>(words) * ny_) {}
   Word* row(int y) { return bits.data() + static_cast<std::size_t>(y) * words; }
   const Word* row(int y) const { return bits.data() + static_cast<std::size_t>(y) * words; }
 };
@@ -92,7 +93,7 @@ struct KernelBits {
       const Word* row = r.row(iy + run.v);
       const int x = ix0 + run.a;
       const Word lo = window(row, x), hi = window(row, x + 64);
-      if (!(lo | hi)) continue;  // nothing set within reach: most windows away from obstacles
+      if (!(lo | hi)) continue;   // nothing set within reach: most windows away from obstacles
       if (!~lo) return ~Word(0);  // every sample's first pixel of the run is set
       Word2 d = static_cast<Word2>(lo) | static_cast<Word2>(hi) << 64;
       int k = 1;
@@ -150,7 +151,8 @@ std::uint64_t polygonHash(const Polygon& p) {
 }
 
 bool sameRing(const Ring& a, const Ring& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(Point2)) == 0);
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(Point2)) == 0);
 }
 
 /// Bit for bit (so −0.0 and 0.0 differ, as in the digest).
@@ -199,7 +201,8 @@ RowRange polygonRows(const Polygon& p, const PixelFrame& f) {
 std::vector<bool> increasingSubsequence(const std::vector<int>& a) {
   std::vector<int> tailValue, tailIndex, previous(a.size(), -1);
   for (std::size_t i = 0; i < a.size(); ++i) {
-    const std::size_t k = static_cast<std::size_t>(std::lower_bound(tailValue.begin(), tailValue.end(), a[i]) - tailValue.begin());
+    const std::size_t k = static_cast<std::size_t>(
+        std::lower_bound(tailValue.begin(), tailValue.end(), a[i]) - tailValue.begin());
     if (k > 0) previous[i] = tailIndex[k - 1];
     if (k == tailValue.size()) {
       tailValue.push_back(a[i]);
@@ -219,10 +222,14 @@ std::vector<bool> increasingSubsequence(const std::vector<int>& a) {
 struct BlockCode {
   static constexpr unsigned kUnset = 0xff;
   unsigned code = kUnset;
-  void add(unsigned c) { code = code == kUnset || code == c ? c : static_cast<unsigned>(CellClass::Band); }
+  void add(unsigned c) {
+    code = code == kUnset || code == c ? c : static_cast<unsigned>(CellClass::Band);
+  }
 };
 
-inline unsigned packedCode(const std::uint8_t* packed, std::size_t i) { return (packed[i / 4] >> (2 * (i % 4))) & 3u; }
+inline unsigned packedCode(const std::uint8_t* packed, std::size_t i) {
+  return (packed[i / 4] >> (2 * (i % 4))) & 3u;
+}
 inline void setPacked(std::uint8_t* packed, std::size_t i, unsigned c) {
   const unsigned shift = 2 * (i % 4);
   packed[i / 4] = static_cast<std::uint8_t>((packed[i / 4] & ~(3u << shift)) | (c << shift));
@@ -237,9 +244,9 @@ struct GridUpdater::State {
   bool direct = false;  // the Direct method's pair 2 (grid_update.hpp)
   std::vector<OrientationKernels> kernels;
   ObstacleBits obstacles;
-  PolygonSet polygons;                // the current world's, in its order
-  std::vector<std::uint64_t> hashes;  // per polygon
-  std::vector<RowRange> rows;         // per polygon
+  PolygonSet polygons;                    // the current world's, in its order
+  std::vector<std::uint64_t> hashes;      // per polygon
+  std::vector<RowRange> rows;             // per polygon
   std::array<ClassSummary, 2> summaries;  // the current grid's (equal to summarizeClasses of it)
 
   const BitRaster& pairRaster(const ObstacleBits& o, int i) const {
@@ -249,8 +256,8 @@ struct GridUpdater::State {
   /// The classes (cspace.hpp) of samples ix0 .. ix0 + 63 of row iy at orientation k on the
   /// rasters `o`, where `wanted` has their bits: not touched = Free; touched and C >= 1 =
   /// Collision (the pairs are tried until every touched wanted sample has a hit); else Band.
-  void classesOf(const ObstacleBits& o, const OrientationKernels& k, int ix0, int iy, Word wanted, Word& touched,
-                 Word& collision) const {
+  void classesOf(const ObstacleBits& o, const OrientationKernels& k, int ix0, int iy, Word wanted,
+                 Word& touched, Word& collision) const {
     touched = k.touched.blockHits(o.touched, ix0, iy) & wanted;
     collision = 0;
     for (int i : kPairOrder) {
@@ -266,11 +273,12 @@ namespace {
 /// Sets rows [lo, hi) of the four rasters of `o` (rows indexed from lo) from the coverage of
 /// those rows and the vertex marks of `polygons` that fall in them: the build's rules
 /// (touchedObstacles, thresholded).
-void thresholdRows(const std::vector<double>& coverage, const PolygonSet& polygons, const PixelFrame& f, int lo,
-                   int hi, ObstacleBits& o) {
+void thresholdRows(const std::vector<double>& coverage, const PolygonSet& polygons,
+                   const PixelFrame& f, int lo, int hi, ObstacleBits& o) {
   for (int y = lo; y < hi; ++y) {
     const double* c = coverage.data() + static_cast<std::size_t>(y - lo) * f.nx;
-    Word *t = o.touched.row(y - lo), *h = o.half.row(y - lo), *full = o.full.row(y - lo), *a = o.touchedArea.row(y - lo);
+    Word *t = o.touched.row(y - lo), *h = o.half.row(y - lo), *full = o.full.row(y - lo),
+         *a = o.touchedArea.row(y - lo);
     for (int x = 0; x < f.nx; ++x) {
       if (c[x] > kTouchedCoverage) setBit(t, x), setBit(a, x);
       if (c[x] > detail::kHalf) setBit(h, x);
@@ -280,7 +288,8 @@ void thresholdRows(const std::vector<double>& coverage, const PolygonSet& polygo
   const auto mark = [&](const Ring& ring) {
     int ix, iy;
     for (const Point2& v : ring)
-      if (detail::vertexPixel(v, f, ix, iy) && iy >= lo && iy < hi) setBit(o.touched.row(iy - lo), ix);
+      if (detail::vertexPixel(v, f, ix, iy) && iy >= lo && iy < hi)
+        setBit(o.touched.row(iy - lo), ix);
   };
   for (const Polygon& p : polygons) {
     mark(p.outer);
@@ -288,11 +297,14 @@ void thresholdRows(const std::vector<double>& coverage, const PolygonSet& polygo
   }
 }
 
-ObstacleBits makeBits(int nx, int ny) { return {BitRaster(nx, ny), BitRaster(nx, ny), BitRaster(nx, ny), BitRaster(nx, ny)}; }
+ObstacleBits makeBits(int nx, int ny) {
+  return {BitRaster(nx, ny), BitRaster(nx, ny), BitRaster(nx, ny), BitRaster(nx, ny)};
+}
 
 void copyRows(const ObstacleBits& from, int fromRow, ObstacleBits& to, int toRow, int count) {
   const auto copy = [&](const BitRaster& a, BitRaster& b) {
-    std::copy(a.row(fromRow), a.row(fromRow) + static_cast<std::size_t>(a.words) * count, b.row(toRow));
+    std::copy(a.row(fromRow), a.row(fromRow) + static_cast<std::size_t>(a.words) * count,
+              b.row(toRow));
   };
   copy(from.touched, to.touched);
   copy(from.half, to.half);
@@ -302,22 +314,27 @@ void copyRows(const ObstacleBits& from, int fromRow, ObstacleBits& to, int toRow
 
 }  // namespace
 
-GridUpdater::GridUpdater(std::shared_ptr<const OverlapGrid> grid, const World& world, const Robot& robot)
+GridUpdater::GridUpdater(std::shared_ptr<const OverlapGrid> grid, const World& world,
+                         const Robot& robot)
     : state_(std::make_unique<State>()) {
   State& s = *state_;
   if (!grid || grid->classBytes() == 0) throw std::invalid_argument("GridUpdater: no grid");
   if (grid->hasOverlap())
-    throw std::invalid_argument("GridUpdater: the grid holds overlap values c; only class grids are updated (c is "
-                                "a float from FFTs over the whole frame, which a local update cannot reproduce bit "
-                                "for bit): build it with storeOverlap = false");
+    throw std::invalid_argument(
+        "GridUpdater: the grid holds overlap values c; only class grids are updated (c is "
+        "a float from FFTs over the whole frame, which a local update cannot reproduce bit "
+        "for bit): build it with storeOverlap = false");
   const CspaceBuildInfo& info = grid->info();
-  const std::uint64_t worldDigest = geometryDigest(world.obstacles), robotDigest = geometryDigest(robot.shape);
+  const std::uint64_t worldDigest = geometryDigest(world.obstacles),
+                      robotDigest = geometryDigest(robot.shape);
   if (worldDigest != info.worldDigest)
-    throw std::invalid_argument("GridUpdater: the grid was built for another world (digest " + digestText(info.worldDigest) +
-                                ", world '" + world.source + "' has " + digestText(worldDigest) + ")");
+    throw std::invalid_argument("GridUpdater: the grid was built for another world (digest " +
+                                digestText(info.worldDigest) + ", world '" + world.source +
+                                "' has " + digestText(worldDigest) + ")");
   if (robotDigest != info.robotDigest)
-    throw std::invalid_argument("GridUpdater: the grid was built for another robot (digest " + digestText(info.robotDigest) +
-                                ", robot '" + robot.source + "' has " + digestText(robotDigest) + ")");
+    throw std::invalid_argument("GridUpdater: the grid was built for another robot (digest " +
+                                digestText(info.robotDigest) + ", robot '" + robot.source +
+                                "' has " + digestText(robotDigest) + ")");
   // The build's options, from what the grid records. The plan's polar ring grid serves only
   // c, so the plan is made as for Rotate; the method matters to the classes only through
   // Direct's pair 2 (grid_update.hpp).
@@ -337,10 +354,13 @@ GridUpdater::GridUpdater(std::shared_ptr<const OverlapGrid> grid, const World& w
   const CspaceBuildInfo& again = s.plan.info;
   if (s.plan.grid != spec || again.margin != info.margin || again.dilation != info.dilation ||
       again.robotMaxRadius != info.robotMaxRadius)
-    throw std::invalid_argument("GridUpdater: the grid " + spec.describe() + " (margin " + std::to_string(info.margin) +
-                                ", dilation " + std::to_string(info.dilation) + ") is not what its recorded options "
-                                "build: " + s.plan.grid.describe() + " (margin " + std::to_string(again.margin) +
-                                ", dilation " + std::to_string(again.dilation) + ")");
+    throw std::invalid_argument(
+        "GridUpdater: the grid " + spec.describe() + " (margin " + std::to_string(info.margin) +
+        ", dilation " + std::to_string(info.dilation) +
+        ") is not what its recorded options "
+        "build: " +
+        s.plan.grid.describe() + " (margin " + std::to_string(again.margin) + ", dilation " +
+        std::to_string(again.dilation) + ")");
   s.direct = info.method == OverlapMethod::Direct;
   s.grid = std::move(grid);
 
@@ -365,7 +385,8 @@ GridUpdater::GridUpdater(std::shared_ptr<const OverlapGrid> grid, const World& w
   });
 
   s.obstacles = makeBits(p.frame.nx, p.frame.ny);
-  thresholdRows(rasterizeCoverage(world.obstacles, p.frame), world.obstacles, p.frame, 0, p.frame.ny, s.obstacles);
+  thresholdRows(rasterizeCoverage(world.obstacles, p.frame), world.obstacles, p.frame, 0,
+                p.frame.ny, s.obstacles);
   s.polygons = world.obstacles;
   for (const Polygon& poly : s.polygons) {
     s.hashes.push_back(polygonHash(poly));
@@ -385,7 +406,8 @@ GridUpdater& GridUpdater::operator=(GridUpdater&&) noexcept = default;
 
 std::shared_ptr<const OverlapGrid> GridUpdater::grid() const { return state_->grid; }
 
-std::shared_ptr<const OverlapGrid> GridUpdater::update(const World& newWorld, GridUpdateStats* stats) {
+std::shared_ptr<const OverlapGrid> GridUpdater::update(const World& newWorld,
+                                                       GridUpdateStats* stats) {
   const auto start = std::chrono::steady_clock::now();
   State& s = *state_;
   const detail::Plan& p = s.plan;
@@ -397,7 +419,8 @@ std::shared_ptr<const OverlapGrid> GridUpdater::update(const World& newWorld, Gr
   const PolygonSet& next = newWorld.obstacles;
   std::unordered_map<std::uint64_t, std::vector<int>> byHash;  // old indices, increasing
   byHash.reserve(s.polygons.size());
-  for (std::size_t i = 0; i < s.polygons.size(); ++i) byHash[s.hashes[i]].push_back(static_cast<int>(i));
+  for (std::size_t i = 0; i < s.polygons.size(); ++i)
+    byHash[s.hashes[i]].push_back(static_cast<int>(i));
   std::vector<bool> oldUsed(s.polygons.size(), false);
   std::vector<std::uint64_t> nextHashes(next.size());
   std::vector<int> match(next.size(), -1);  // new index → old index
@@ -407,7 +430,8 @@ std::shared_ptr<const OverlapGrid> GridUpdater::update(const World& newWorld, Gr
     const auto it = byHash.find(nextHashes[k]);
     if (it == byHash.end()) continue;
     for (int i : it->second)
-      if (!oldUsed[static_cast<std::size_t>(i)] && samePolygon(s.polygons[static_cast<std::size_t>(i)], next[k])) {
+      if (!oldUsed[static_cast<std::size_t>(i)] &&
+          samePolygon(s.polygons[static_cast<std::size_t>(i)], next[k])) {
         oldUsed[static_cast<std::size_t>(i)] = true;
         match[k] = i;
         keptOld.push_back(i);
@@ -431,9 +455,11 @@ std::shared_ptr<const OverlapGrid> GridUpdater::update(const World& newWorld, Gr
     }
   for (std::size_t k = 0; k < next.size(); ++k) {
     if (match[k] < 0 && !finite(next[k]))
-      throw std::invalid_argument("GridUpdater::update: world '" + newWorld.source + "', obstacle " + std::to_string(k) +
+      throw std::invalid_argument("GridUpdater::update: world '" + newWorld.source +
+                                  "', obstacle " + std::to_string(k) +
                                   ": a non-finite coordinate; expected finite vertices");
-    nextRows[k] = match[k] >= 0 ? s.rows[static_cast<std::size_t>(match[k])] : polygonRows(next[k], f);
+    nextRows[k] =
+        match[k] >= 0 ? s.rows[static_cast<std::size_t>(match[k])] : polygonRows(next[k], f);
     if (match[k] < 0) {
       ++st.polygonsAdded;
       changedRanges.push_back(nextRows[k]);
@@ -447,7 +473,8 @@ std::shared_ptr<const OverlapGrid> GridUpdater::update(const World& newWorld, Gr
   if (changedRanges.empty()) return finish(s.grid);  // the same polygons in the same order
 
   // ---- The rows they reach, re-rasterized, and the changed pixels ---------------------------
-  std::sort(changedRanges.begin(), changedRanges.end(), [](const RowRange& a, const RowRange& b) { return a.lo < b.lo; });
+  std::sort(changedRanges.begin(), changedRanges.end(),
+            [](const RowRange& a, const RowRange& b) { return a.lo < b.lo; });
   std::vector<RowRange> intervals;
   for (const RowRange& r : changedRanges) {
     if (r.hi <= r.lo) continue;
@@ -461,8 +488,8 @@ std::shared_ptr<const OverlapGrid> GridUpdater::update(const World& newWorld, Gr
     ObstacleBits bits;
   };
   std::vector<NewRows> fresh;
-  std::vector<int> changedRows;        // frame rows with a changed pixel, increasing
-  std::vector<Word> changedBits;       // their changed pixels (BitRaster rows, f.nx wide)
+  std::vector<int> changedRows;   // frame rows with a changed pixel, increasing
+  std::vector<Word> changedBits;  // their changed pixels (BitRaster rows, f.nx wide)
   const int rowWords = s.obstacles.touched.words;
   int wordLo = rowWords, wordHi = -1;  // the words holding changed pixels
   for (const RowRange& r : intervals) {
@@ -473,10 +500,10 @@ std::shared_ptr<const OverlapGrid> GridUpdater::update(const World& newWorld, Gr
     thresholdRows(rasterizeCoverageRows(reaching, f, r.lo, r.hi), reaching, f, r.lo, r.hi, n.bits);
     st.rowsRasterized += static_cast<std::size_t>(r.hi - r.lo);
     for (int y = r.lo; y < r.hi; ++y) {
-      const Word* a[4] = {s.obstacles.touched.row(y), s.obstacles.half.row(y), s.obstacles.full.row(y),
-                          s.obstacles.touchedArea.row(y)};
-      const Word* b[4] = {n.bits.touched.row(y - r.lo), n.bits.half.row(y - r.lo), n.bits.full.row(y - r.lo),
-                          n.bits.touchedArea.row(y - r.lo)};
+      const Word* a[4] = {s.obstacles.touched.row(y), s.obstacles.half.row(y),
+                          s.obstacles.full.row(y), s.obstacles.touchedArea.row(y)};
+      const Word* b[4] = {n.bits.touched.row(y - r.lo), n.bits.half.row(y - r.lo),
+                          n.bits.full.row(y - r.lo), n.bits.touchedArea.row(y - r.lo)};
       std::vector<Word> diff(static_cast<std::size_t>(rowWords), 0);
       bool any = false;
       for (int w = 0; w < rowWords; ++w) {
@@ -521,67 +548,76 @@ std::shared_ptr<const OverlapGrid> GridUpdater::update(const World& newWorld, Gr
     // worker that loses its core then delays the update by one orientation, not by half of them.
     std::atomic<int> nextOrientation{0};
     const unsigned workers = detail::workerCount();
-    detail::parallelFor(static_cast<long>(workers), [&](long, long) {
-      std::vector<Word> column(static_cast<std::size_t>(rowWords));
-      for (int j; (j = nextOrientation.fetch_add(1)) < g.orientations;) {
-        // Slice j's bytes of the classes (disjoint byte ranges: no two threads write one byte).
-        const std::size_t b0 = g.sliceSize() * j / 4;
-        const std::size_t b1 = j + 1 == g.orientations ? classBytes : g.sliceSize() * (j + 1) / 4;
-        std::memcpy(storage->ownedClasses.data() + b0, oldClasses + b0, b1 - b0);
-        const OrientationKernels& k = s.kernels[static_cast<std::size_t>(j)];
-        if (changedRows.empty() || k.u1 < k.u0) continue;  // no kernel pixel: every sample stays Free
-        std::vector<Change>& out = changes[static_cast<std::size_t>(j)];
-        std::size_t count = 0;
-        // Sample rows iy whose window rows [iy + v0, iy + v1] hold a changed row.
-        const int yFirst = std::max(0, changedRows.front() - k.v1), yLast = std::min(g.ny - 1, changedRows.back() - k.v0);
-        std::size_t first = 0;  // first changed row >= iy + v0
-        for (int iy = yFirst; iy <= yLast; ++iy) {
-          while (first < changedRows.size() && changedRows[first] < iy + k.v0) ++first;
-          std::fill(column.begin() + wordLo, column.begin() + wordHi + 1, 0);
-          bool any = false;
-          for (std::size_t r = first; r < changedRows.size() && changedRows[r] <= iy + k.v1; ++r) {
-            const Word* d = changedBits.data() + r * static_cast<std::size_t>(rowWords);
-            for (int w = wordLo; w <= wordHi; ++w) column[static_cast<std::size_t>(w)] |= d[w];
-            any = true;
-          }
-          if (!any) continue;
-          // Changed pixel x is in sample ix's window when ix + u0 <= x <= ix + u1.
-          int runLo = 0, runHi = -1;
-          const auto flush = [&] {
-            const int first = std::max(runLo, 0), last = std::min(runHi, g.nx - 1);
-            for (int ix0 = first; ix0 <= last; ix0 += 64) {
-              const int n = std::min(64, last - ix0 + 1);
-              const Word wanted = n == 64 ? ~Word(0) : (Word(1) << n) - 1;
-              Word touched, collision;
-              s.classesOf(updated, k, ix0, iy, wanted, touched, collision);
-              const std::size_t i0 = g.index(ix0, iy, j);
-              for (int t = 0; t < n; ++t) {
-                const unsigned c = !(touched >> t & 1) ? static_cast<unsigned>(CellClass::Free)
-                                   : (collision >> t & 1) ? static_cast<unsigned>(CellClass::Collision)
-                                                          : static_cast<unsigned>(CellClass::Band);
-                if (c != packedCode(oldClasses, i0 + t)) out.push_back({i0 + t, c});
+    detail::parallelFor(
+        static_cast<long>(workers),
+        [&](long, long) {
+          std::vector<Word> column(static_cast<std::size_t>(rowWords));
+          for (int j; (j = nextOrientation.fetch_add(1)) < g.orientations;) {
+            // Slice j's bytes of the classes (disjoint byte ranges: no two threads write one byte).
+            const std::size_t b0 = g.sliceSize() * j / 4;
+            const std::size_t b1 =
+                j + 1 == g.orientations ? classBytes : g.sliceSize() * (j + 1) / 4;
+            std::memcpy(storage->ownedClasses.data() + b0, oldClasses + b0, b1 - b0);
+            const OrientationKernels& k = s.kernels[static_cast<std::size_t>(j)];
+            if (changedRows.empty() || k.u1 < k.u0)
+              continue;  // no kernel pixel: every sample stays Free
+            std::vector<Change>& out = changes[static_cast<std::size_t>(j)];
+            std::size_t count = 0;
+            // Sample rows iy whose window rows [iy + v0, iy + v1] hold a changed row.
+            const int yFirst = std::max(0, changedRows.front() - k.v1),
+                      yLast = std::min(g.ny - 1, changedRows.back() - k.v0);
+            std::size_t first = 0;  // first changed row >= iy + v0
+            for (int iy = yFirst; iy <= yLast; ++iy) {
+              while (first < changedRows.size() && changedRows[first] < iy + k.v0) ++first;
+              std::fill(column.begin() + wordLo, column.begin() + wordHi + 1, 0);
+              bool any = false;
+              for (std::size_t r = first; r < changedRows.size() && changedRows[r] <= iy + k.v1;
+                   ++r) {
+                const Word* d = changedBits.data() + r * static_cast<std::size_t>(rowWords);
+                for (int w = wordLo; w <= wordHi; ++w) column[static_cast<std::size_t>(w)] |= d[w];
+                any = true;
               }
-              count += static_cast<std::size_t>(n);
-            }
-          };
+              if (!any) continue;
+              // Changed pixel x is in sample ix's window when ix + u0 <= x <= ix + u1.
+              int runLo = 0, runHi = -1;
+              const auto flush = [&] {
+                const int first = std::max(runLo, 0), last = std::min(runHi, g.nx - 1);
+                for (int ix0 = first; ix0 <= last; ix0 += 64) {
+                  const int n = std::min(64, last - ix0 + 1);
+                  const Word wanted = n == 64 ? ~Word(0) : (Word(1) << n) - 1;
+                  Word touched, collision;
+                  s.classesOf(updated, k, ix0, iy, wanted, touched, collision);
+                  const std::size_t i0 = g.index(ix0, iy, j);
+                  for (int t = 0; t < n; ++t) {
+                    const unsigned c = !(touched >> t & 1) ? static_cast<unsigned>(CellClass::Free)
+                                       : (collision >> t & 1)
+                                           ? static_cast<unsigned>(CellClass::Collision)
+                                           : static_cast<unsigned>(CellClass::Band);
+                    if (c != packedCode(oldClasses, i0 + t)) out.push_back({i0 + t, c});
+                  }
+                  count += static_cast<std::size_t>(n);
+                }
+              };
 
-          for (int w = wordLo; w <= wordHi; ++w)
-            for (Word bitsLeft = column[static_cast<std::size_t>(w)]; bitsLeft; bitsLeft &= bitsLeft - 1) {
-              const int x = 64 * w + __builtin_ctzll(bitsLeft);
-              const int lo = x - k.u1, hi = x - k.u0;
-              if (runHi >= runLo && lo <= runHi + 1) {
-                runHi = std::max(runHi, hi);
-              } else {
-                if (runHi >= runLo) flush();
-                runLo = lo;
-                runHi = hi;
-              }
+              for (int w = wordLo; w <= wordHi; ++w)
+                for (Word bitsLeft = column[static_cast<std::size_t>(w)]; bitsLeft;
+                     bitsLeft &= bitsLeft - 1) {
+                  const int x = 64 * w + __builtin_ctzll(bitsLeft);
+                  const int lo = x - k.u1, hi = x - k.u0;
+                  if (runHi >= runLo && lo <= runHi + 1) {
+                    runHi = std::max(runHi, hi);
+                  } else {
+                    if (runHi >= runLo) flush();
+                    runLo = lo;
+                    runHi = hi;
+                  }
+                }
+              if (runHi >= runLo) flush();
             }
-          if (runHi >= runLo) flush();
-        }
-        recomputed[static_cast<std::size_t>(j)] = count;
-      }
-    }, workers);
+            recomputed[static_cast<std::size_t>(j)] = count;
+          }
+        },
+        workers);
   }
 
   // ---- The new classes and the summaries of the blocks they changed (step 4) ----------------
@@ -596,7 +632,8 @@ std::shared_ptr<const OverlapGrid> GridUpdater::update(const World& newWorld, Gr
     st.recomputedSamples += recomputed[j];
     for (const Change& c : changes[j]) {
       setPacked(classes, c.sample, c.code);
-      const int ix = static_cast<int>(c.sample % g.nx), iy = static_cast<int>(c.sample / g.nx % g.ny);
+      const int ix = static_cast<int>(c.sample % g.nx),
+                iy = static_cast<int>(c.sample / g.nx % g.ny);
       fineBlocks.push_back(fineIndex(ix, iy, static_cast<int>(j)));
     }
     st.changedSamples += changes[j].size();
@@ -610,27 +647,32 @@ std::shared_ptr<const OverlapGrid> GridUpdater::update(const World& newWorld, Gr
     BlockCode code;
     for (int j = 4 * bt; j < std::min(g.orientations, 4 * bt + 4); ++j)
       for (int iy = 4 * by; iy < std::min(g.ny, 4 * by + 4); ++iy)
-        for (int ix = 4 * bx; ix < std::min(g.nx, 4 * bx + 4); ++ix) code.add(packedCode(classes, g.index(ix, iy, j)));
+        for (int ix = 4 * bx; ix < std::min(g.nx, 4 * bx + 4); ++ix)
+          code.add(packedCode(classes, g.index(ix, iy, j)));
     setPacked(fine.codes.data(), b, code.code);
-    coarseBlocks.push_back((static_cast<std::size_t>(bt >> 2) * coarse.by + (by >> 2)) * coarse.bx + (bx >> 2));
+    coarseBlocks.push_back((static_cast<std::size_t>(bt >> 2) * coarse.by + (by >> 2)) * coarse.bx +
+                           (bx >> 2));
   }
   std::sort(coarseBlocks.begin(), coarseBlocks.end());
   coarseBlocks.erase(std::unique(coarseBlocks.begin(), coarseBlocks.end()), coarseBlocks.end());
   for (std::size_t b : coarseBlocks) {
-    const int cx = static_cast<int>(b % coarse.bx), cy = static_cast<int>(b / coarse.bx % coarse.by),
+    const int cx = static_cast<int>(b % coarse.bx),
+              cy = static_cast<int>(b / coarse.bx % coarse.by),
               ct = static_cast<int>(b / (static_cast<std::size_t>(coarse.bx) * coarse.by));
     BlockCode code;
     for (int bt = 4 * ct; bt < std::min(fine.bt, 4 * ct + 4); ++bt)
       for (int by = 4 * cy; by < std::min(fine.by, 4 * cy + 4); ++by)
         for (int bx = 4 * cx; bx < std::min(fine.bx, 4 * cx + 4); ++bx)
-          code.add(packedCode(fine.codes.data(), (static_cast<std::size_t>(bt) * fine.by + by) * fine.bx + bx));
+          code.add(packedCode(fine.codes.data(),
+                              (static_cast<std::size_t>(bt) * fine.by + by) * fine.bx + bx));
     setPacked(coarse.codes.data(), b, code.code);
   }
   storage->summaries = summaries;
   storage->classes = storage->ownedClasses.data();
   storage->classBytes = classBytes;
   storage->overlap = nullptr;
-  auto result = std::make_shared<const OverlapGrid>(std::shared_ptr<const OverlapGrid::Storage>(std::move(storage)));
+  auto result = std::make_shared<const OverlapGrid>(
+      std::shared_ptr<const OverlapGrid::Storage>(std::move(storage)));
 
   // ---- Commit: the updater now holds the new world (nothing below throws but allocation) ----
   std::vector<std::uint64_t> hashes = std::move(nextHashes);

@@ -46,10 +46,10 @@ class MeshBuilder {
 
   // A planar quadrilateral a b c d (in order) as two triangles; a triangle of zero area
   // (a trapezoid that narrows to a point) is left out.
-  void quad(const std::array<double, 3>& a, const std::array<double, 3>& b, const std::array<double, 3>& c,
-            const std::array<double, 3>& d) {
-    const std::uint32_t i = vertex(a[0], a[1], a[2]), j = vertex(b[0], b[1], b[2]), k = vertex(c[0], c[1], c[2]),
-                        l = vertex(d[0], d[1], d[2]);
+  void quad(const std::array<double, 3>& a, const std::array<double, 3>& b,
+            const std::array<double, 3>& c, const std::array<double, 3>& d) {
+    const std::uint32_t i = vertex(a[0], a[1], a[2]), j = vertex(b[0], b[1], b[2]),
+                        k = vertex(c[0], c[1], c[2]), l = vertex(d[0], d[1], d[2]);
     if (!degenerate(a, b, c)) mesh_.triangles.push_back({i, j, k});
     if (!degenerate(a, c, d)) mesh_.triangles.push_back({i, k, l});
   }
@@ -59,7 +59,8 @@ class MeshBuilder {
                          const std::array<double, 3>& c) {
     const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
     const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    return u[1] * v[2] - u[2] * v[1] == 0 && u[2] * v[0] - u[0] * v[2] == 0 && u[0] * v[1] - u[1] * v[0] == 0;
+    return u[1] * v[2] - u[2] * v[1] == 0 && u[2] * v[0] - u[0] * v[2] == 0 &&
+           u[0] * v[1] - u[1] * v[0] == 0;
   }
 
   TriangleMesh& mesh_;
@@ -85,13 +86,15 @@ void addCaps(const std::vector<Edge>& edges, double z0, double z1, MeshBuilder& 
     const double ya = heights[s], yb = heights[s + 1];
     crossings.clear();
     for (const Edge& e : edges)
-      if (std::min(e.a.y, e.b.y) <= ya && std::max(e.a.y, e.b.y) >= yb) crossings.push_back({xAt(e, ya), xAt(e, yb)});
+      if (std::min(e.a.y, e.b.y) <= ya && std::max(e.a.y, e.b.y) >= yb)
+        crossings.push_back({xAt(e, ya), xAt(e, yb)});
     std::sort(crossings.begin(), crossings.end(),
               [](const Crossing& p, const Crossing& q) { return p.lo + p.hi < q.lo + q.hi; });
     for (std::size_t k = 0; k + 1 < crossings.size(); k += 2) {
       const Crossing& l = crossings[k];
       const Crossing& r = crossings[k + 1];
-      for (const double z : {z0, z1}) out.quad({l.lo, ya, z}, {r.lo, ya, z}, {r.hi, yb, z}, {l.hi, yb, z});
+      for (const double z : {z0, z1})
+        out.quad({l.lo, ya, z}, {r.lo, ya, z}, {r.hi, yb, z}, {l.hi, yb, z});
     }
   }
 }
@@ -103,7 +106,8 @@ TriangleMesh extrude(const PolygonSet& polygons, double z0, double z1, bool caps
   MeshBuilder out(mesh);
   for (const Polygon& polygon : polygons) {
     const std::vector<Edge> edges = edgesOf(polygon);
-    for (const Edge& e : edges) out.quad({e.a.x, e.a.y, z0}, {e.b.x, e.b.y, z0}, {e.b.x, e.b.y, z1}, {e.a.x, e.a.y, z1});
+    for (const Edge& e : edges)
+      out.quad({e.a.x, e.a.y, z0}, {e.b.x, e.b.y, z0}, {e.b.x, e.b.y, z1}, {e.a.x, e.a.y, z1});
     if (caps) addCaps(edges, z0, z1, out);
   }
   return mesh;

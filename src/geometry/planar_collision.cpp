@@ -76,13 +76,15 @@ struct PlanarCollisionChecker::Impl {
     const std::vector<Point2>& p = placed.p;
     const Box2& rb = placed.box;
     const Box2& ext = index.extent();
-    if (rb.maxX < ext.minX || rb.minX > ext.maxX || rb.maxY < ext.minY || rb.minY > ext.maxY) return false;
+    if (rb.maxX < ext.minX || rb.minX > ext.maxX || rb.maxY < ext.minY || rb.minY > ext.maxY)
+      return false;
     // 1. A robot piece inside an obstacle.
     for (std::uint32_t a : anchors)
       if (index.contains(p[a])) return true;
     // 2. Crossing or touching boundaries.
     if (anyRobotEdge(p, [&](Point2 a, Point2 b) {
-          const Box2 eb{std::min(a.x, b.x), std::min(a.y, b.y), std::max(a.x, b.x), std::max(a.y, b.y)};
+          const Box2 eb{std::min(a.x, b.x), std::min(a.y, b.y), std::max(a.x, b.x),
+                        std::max(a.y, b.y)};
           int x0, x1, y0, y1;
           index.cellRange(eb, x0, x1, y0, y1);
           return index.anyEdgeIn(x0, x1, y0, y1, [&](const Segment& e) {
@@ -113,9 +115,10 @@ struct PlanarCollisionChecker::Impl {
       index.cellRange(eb, x0, x1, y0, y1);
       index.anyEdgeIn(x0, x1, y0, y1, [&](const Segment& e) {
         if (boxGap2(e, a, b) >= best2) return false;
-        const double d2 = std::min(
-            std::min(detail::pointSegmentDistance2(a, e.a, e.b), detail::pointSegmentDistance2(b, e.a, e.b)),
-            std::min(detail::pointSegmentDistance2(e.a, a, b), detail::pointSegmentDistance2(e.b, a, b)));
+        const double d2 = std::min(std::min(detail::pointSegmentDistance2(a, e.a, e.b),
+                                            detail::pointSegmentDistance2(b, e.a, e.b)),
+                                   std::min(detail::pointSegmentDistance2(e.a, a, b),
+                                            detail::pointSegmentDistance2(e.b, a, b)));
         best2 = std::min(best2, d2);
         return false;
       });
@@ -125,7 +128,8 @@ struct PlanarCollisionChecker::Impl {
   }
 };
 
-PlanarCollisionChecker::PlanarCollisionChecker(const PolygonSet& obstacles, const PolygonSet& robot) {
+PlanarCollisionChecker::PlanarCollisionChecker(const PolygonSet& obstacles,
+                                               const PolygonSet& robot) {
   detail::requireFinite(obstacles, "PlanarCollisionChecker: non-finite obstacle coordinate");
   detail::requireFinite(robot, "PlanarCollisionChecker: non-finite robot coordinate");
   auto impl = std::make_shared<Impl>();
@@ -144,7 +148,8 @@ PlanarCollisionChecker::PlanarCollisionChecker(const PolygonSet& obstacles, cons
     addRing(polygon.outer);
     for (const Ring& hole : polygon.holes) addRing(hole);
   }
-  if (impl->anchors.empty()) throw std::invalid_argument("PlanarCollisionChecker: the robot has no polygon");
+  if (impl->anchors.empty())
+    throw std::invalid_argument("PlanarCollisionChecker: the robot has no polygon");
   impl->ringStart.push_back(static_cast<std::uint32_t>(impl->vertices.size()));
   // Index cells no larger than a quarter of the robot's radius: a robot edge's box then spans
   // a few cells, each holding the few edges near it. Measured on the bundled problems' band
@@ -170,10 +175,13 @@ double PlanarCollisionChecker::clearance(double x, double y, double theta, doubl
   // obstacle edge: that search is exact.
   const Box2& ext = m.index.extent();
   const Box2& rb = placed.box;
-  const double all = std::max({ext.maxX - rb.minX, rb.maxX - ext.minX, ext.maxY - rb.minY, rb.maxY - ext.minY, 0.0});
+  const double all = std::max(
+      {ext.maxX - rb.minX, rb.maxX - ext.minX, ext.maxY - rb.minY, rb.maxY - ext.minY, 0.0});
   double r = std::min(reach, 2.0 * m.index.cell());
   for (;;) {
-    if (r >= all) return std::min(std::sqrt(m.nearest2(placed.p, all, std::numeric_limits<double>::infinity())), reach);
+    if (r >= all)
+      return std::min(std::sqrt(m.nearest2(placed.p, all, std::numeric_limits<double>::infinity())),
+                      reach);
     const double best = std::sqrt(m.nearest2(placed.p, r, r * r));
     if (best < r) return best;
     if (r >= reach) return reach;

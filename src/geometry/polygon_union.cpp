@@ -136,7 +136,6 @@ double pathsArea(const cl::Paths& paths) {
   return a;
 }
 
-
 __extension__ typedef __int128 Int128;  // GCC and Clang: exact products of 53-bit integers
 
 /// Twice the signed area of a ring, exactly (|coordinates| < 2^53: each product < 2^106, and
@@ -270,14 +269,17 @@ cl::Paths polygonRegion(const Polygon& polygon, std::size_t index, const SnapGri
   return region;
 }
 
-bool isTriangle(const Polygon& polygon) { return polygon.holes.empty() && polygon.outer.size() == 3; }
+bool isTriangle(const Polygon& polygon) {
+  return polygon.holes.empty() && polygon.outer.size() == 3;
+}
 
 /// Step 2 for one polygon: its region's oriented edges, added to `out`.
 void addPieceRegion(const Polygon& polygon, std::size_t index, const SnapGrid& grid, EdgeSum& out) {
   if (isTriangle(polygon)) {
     // A triangle is simple: orient it and pass it on (degenerate ones add no area), without
     // a path of its own (a mesh has millions).
-    cl::IntPoint t[3] = {grid.snap(polygon.outer[0]), grid.snap(polygon.outer[1]), grid.snap(polygon.outer[2])};
+    cl::IntPoint t[3] = {grid.snap(polygon.outer[0]), grid.snap(polygon.outer[1]),
+                         grid.snap(polygon.outer[2])};
     const Int128 turn = static_cast<Int128>(t[1].X - t[0].X) * (t[2].Y - t[0].Y) -
                         static_cast<Int128>(t[1].Y - t[0].Y) * (t[2].X - t[0].X);
     if (turn < 0) std::swap(t[1], t[2]);
@@ -304,14 +306,16 @@ cl::Paths closedPaths(std::vector<NetEdge> edges) {
   std::sort(points.begin(), points.end(), lessPoint);
   points.erase(std::unique(points.begin(), points.end(), samePoint), points.end());
   const auto id = [&](const cl::IntPoint& p) {
-    return static_cast<std::size_t>(std::lower_bound(points.begin(), points.end(), p, lessPoint) - points.begin());
+    return static_cast<std::size_t>(std::lower_bound(points.begin(), points.end(), p, lessPoint) -
+                                    points.begin());
   };
   // Out-edges per vertex (CSR), each with its remaining copies.
   std::vector<std::size_t> start(points.size() + 1, 0), head(edges.size());
   std::vector<long> left(edges.size());
   for (const NetEdge& e : edges) ++start[id(e.a) + 1];
   for (std::size_t v = 0; v < points.size(); ++v) start[v + 1] += start[v];
-  std::vector<std::size_t> fill(start.begin(), start.end() - 1), cursor(start.begin(), start.end() - 1);
+  std::vector<std::size_t> fill(start.begin(), start.end() - 1),
+      cursor(start.begin(), start.end() - 1);
   for (const NetEdge& e : edges) {
     const std::size_t k = fill[id(e.a)]++;
     head[k] = id(e.b);
@@ -351,9 +355,11 @@ cl::Paths closedPaths(std::vector<NetEdge> edges) {
 void splitAtRepeatedVertices(const cl::Path& ring, std::vector<cl::Path>& loops) {
   std::vector<std::size_t> order(ring.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return lessPoint(ring[a], ring[b]); });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return lessPoint(ring[a], ring[b]); });
   bool repeated = false;
-  for (std::size_t i = 1; i < order.size() && !repeated; ++i) repeated = samePoint(ring[order[i - 1]], ring[order[i]]);
+  for (std::size_t i = 1; i < order.size() && !repeated; ++i)
+    repeated = samePoint(ring[order[i - 1]], ring[order[i]]);
   if (!repeated) {
     if (area2(ring) != 0) loops.push_back(ring);
     return;
@@ -405,7 +411,9 @@ class OuterBands {
     // About 4 edges per band, and at most ~16 band listings per edge (tall edges are listed
     // in every band they span): listings <= sumSpan · bands / height + 2 · edges.
     double b = static_cast<double>(edges) / 4;
-    if (sumSpan > 0 && maxY > minY_) b = std::min(b, 14.0 * static_cast<double>(edges) * static_cast<double>(maxY - minY_) / sumSpan);
+    if (sumSpan > 0 && maxY > minY_)
+      b = std::min(b,
+                   14.0 * static_cast<double>(edges) * static_cast<double>(maxY - minY_) / sumSpan);
     const std::size_t bands = static_cast<std::size_t>(std::clamp(b, 1.0, 1048576.0));
     height_ = std::max<cl::cInt>((maxY - minY_) / static_cast<cl::cInt>(bands) + 1, 1);
     bands_.resize(bands);
@@ -487,7 +495,9 @@ PolygonSet assemble(const std::vector<cl::Path>& loops, const SnapGrid& grid) {
         holesOf[best].push_back(h);
         placed = true;
       }
-      if (!placed) throw std::logic_error("normalize: a hole of the union lies in no outer ring (internal error)");
+      if (!placed)
+        throw std::logic_error(
+            "normalize: a hole of the union lies in no outer ring (internal error)");
     }
   }
   const auto toRing = [&](const cl::Path& path) {
@@ -540,7 +550,8 @@ std::vector<bool> repeats(const PolygonSet& polygons) {
     for (std::size_t b = a; b-- > 0 && keyed[b].first == keyed[a].first;) {
       const Polygon &p = polygons[keyed[a].second], &q = polygons[keyed[b].second];
       bool same = sameRing(p.outer, q.outer) && p.holes.size() == q.holes.size();
-      for (std::size_t k = 0; same && k < p.holes.size(); ++k) same = sameRing(p.holes[k], q.holes[k]);
+      for (std::size_t k = 0; same && k < p.holes.size(); ++k)
+        same = sameRing(p.holes[k], q.holes[k]);
       if (same) {
         out[keyed[a].second] = true;  // the later index of the two is the repeat
         break;

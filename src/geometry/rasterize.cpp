@@ -70,8 +70,8 @@ class CoverageAccumulator {
       const double va = std::max(vLo, static_cast<double>(j));
       const double vb = std::min(vHi, static_cast<double>(j + 1));
       if (!(va < vb)) continue;
-      addRowPiece(&diff_[static_cast<std::size_t>(j - rowBegin_) * static_cast<std::size_t>(nx_)], uAt(va),
-                  va, uAt(vb), vb, w);
+      addRowPiece(&diff_[static_cast<std::size_t>(j - rowBegin_) * static_cast<std::size_t>(nx_)],
+                  uAt(va), va, uAt(vb), vb, w);
     }
   }
 
@@ -148,18 +148,21 @@ double signedArea2(const Ring& ring) {
 
 /// Rows [rowBegin, rowEnd) of the coverage (both public functions; see the file comment).
 /// Not inlined, so that the full raster and its rows are the same machine code.
-__attribute__((noinline)) std::vector<double> coverageRows(const PolygonSet& polygons, const PixelFrame& frame,
-                                                          int rowBegin, int rowEnd, const char* caller) {
+__attribute__((noinline)) std::vector<double> coverageRows(const PolygonSet& polygons,
+                                                           const PixelFrame& frame, int rowBegin,
+                                                           int rowEnd, const char* caller) {
   if (!(frame.cell > 0.0) || !std::isfinite(frame.cell) || !std::isfinite(frame.originX) ||
       !std::isfinite(frame.originY))
-    throw std::invalid_argument(std::string(caller) + ": the frame needs a finite cell > 0 and a finite origin");
+    throw std::invalid_argument(std::string(caller) +
+                                ": the frame needs a finite cell > 0 and a finite origin");
   if (frame.nx < 0 || frame.ny < 0)
     throw std::invalid_argument(std::string(caller) + ": negative frame size");
   if (rowBegin < 0 || rowEnd < rowBegin || rowEnd > frame.ny)
     throw std::invalid_argument(std::string(caller) + ": rows [" + std::to_string(rowBegin) + ", " +
                                 std::to_string(rowEnd) + "): expected 0 <= begin <= end <= ny = " +
                                 std::to_string(frame.ny));
-  const std::size_t n = static_cast<std::size_t>(frame.nx) * static_cast<std::size_t>(rowEnd - rowBegin);
+  const std::size_t n =
+      static_cast<std::size_t>(frame.nx) * static_cast<std::size_t>(rowEnd - rowBegin);
   std::vector<double> coverage(n, 0.0);
   if (n == 0) return coverage;
 
@@ -203,8 +206,8 @@ std::vector<double> rasterizeCoverage(const PolygonSet& polygons, const PixelFra
   return coverageRows(polygons, frame, 0, std::max(frame.ny, 0), "rasterizeCoverage");
 }
 
-std::vector<double> rasterizeCoverageRows(const PolygonSet& polygons, const PixelFrame& frame, int rowBegin,
-                                          int rowEnd) {
+std::vector<double> rasterizeCoverageRows(const PolygonSet& polygons, const PixelFrame& frame,
+                                          int rowBegin, int rowEnd) {
   return coverageRows(polygons, frame, rowBegin, rowEnd, "rasterizeCoverageRows");
 }
 

@@ -1,6 +1,7 @@
-// checkUnion() (and verifiedUnion(), normalize() followed by it): three checks of its result against the input pieces that
-// share no code with the overlay that computes it (polygon_union.cpp), so that a wrong union
-// is an error at load time instead of a grid that silently misses walls:
+// checkUnion() (and verifiedUnion(), normalize() followed by it): three checks of its result
+// against the input pieces that share no code with the overlay that computes it
+// (polygon_union.cpp), so that a wrong union is an error at load time instead of a grid that
+// silently misses walls:
 //  1. Interior points. For every piece, its vertex centroid and its vertices pulled a quarter
 //     of the way towards it, wherever such a point lies inside the piece (winding numbers of
 //     the raw rings, the non-zero rule that normalize() documents) and at least δ from every
@@ -106,7 +107,8 @@ class BandIndex {
     double sumSpan = 0;
     const auto measure = [&](const Ring& r) {
       edges += r.size();
-      for (std::size_t i = 0, n = r.size(); i < n; ++i) sumSpan += std::abs(r[(i + 1) % n].y - r[i].y);
+      for (std::size_t i = 0, n = r.size(); i < n; ++i)
+        sumSpan += std::abs(r[(i + 1) % n].y - r[i].y);
     };
     for (const Polygon& p : polygons) {
       measure(p.outer);
@@ -166,7 +168,8 @@ PolygonSet pieceRegion(const Polygon& piece) {
     Polygon t = piece;
     if (area(t) == 0.0) return {};
     const Point2 &a = t.outer[0], &b = t.outer[1], &c = t.outer[2];
-    if ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x) < 0) std::swap(t.outer[1], t.outer[2]);
+    if ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x) < 0)
+      std::swap(t.outer[1], t.outer[2]);
     return {t};
   }
   return normalize({piece});
@@ -211,7 +214,8 @@ class PieceBands {
       const Ring& r = *rings_[k];
       for (std::size_t i = 0, n = r.size(); i < n; ++i) {
         const Point2 a = r[i], b = r[(i + 1) % n];
-        for (std::size_t band = bandOf(std::min(a.y, b.y)), last = bandOf(std::max(a.y, b.y)); band <= last; ++band)
+        for (std::size_t band = bandOf(std::min(a.y, b.y)), last = bandOf(std::max(a.y, b.y));
+             band <= last; ++band)
           bands_[band].push_back({a, b, k});
       }
     }
@@ -228,7 +232,8 @@ class PieceBands {
   }
   /// boundaryDistance(p) < delta.
   bool nearEdge(Point2 p, double delta) const {
-    for (std::size_t band = bandOf(p.y - 2 * delta), last = bandOf(p.y + 2 * delta); band <= last; ++band)
+    for (std::size_t band = bandOf(p.y - 2 * delta), last = bandOf(p.y + 2 * delta); band <= last;
+         ++band)
       for (const Edge& e : bands_[band])
         if (segmentDistance(p, e.a, e.b) < delta) return true;
     return false;
@@ -289,7 +294,8 @@ std::vector<std::size_t> distinctPieces(const PolygonSet& pieces) {
     while (j < keyed.size() && keyed[j].first == keyed[i].first) ++j;
     for (std::size_t a = i; a < j; ++a) {
       bool seen = false;
-      for (std::size_t b = i; b < a && !seen; ++b) seen = samePiece(pieces[keyed[a].second], pieces[keyed[b].second]);
+      for (std::size_t b = i; b < a && !seen; ++b)
+        seen = samePiece(pieces[keyed[a].second], pieces[keyed[b].second]);
       if (!seen) out.push_back(keyed[a].second);
     }
     i = j;
@@ -308,7 +314,8 @@ void checkInteriorPoints(const PolygonSet& pieces, const std::vector<std::size_t
     for (const Point2& v : outer) c = {c.x + v.x, c.y + v.y};
     c = {c.x / static_cast<double>(outer.size()), c.y / static_cast<double>(outer.size())};
     std::vector<Point2> candidates{c};
-    for (const Point2& v : outer) candidates.push_back({v.x + 0.25 * (c.x - v.x), v.y + 0.25 * (c.y - v.y)});
+    for (const Point2& v : outer)
+      candidates.push_back({v.x + 0.25 * (c.x - v.x), v.y + 0.25 * (c.y - v.y)});
     std::size_t edges = outer.size();
     for (const Ring& h : piece.holes) edges += h.size();
     std::unique_ptr<PieceBands> bands;
@@ -335,7 +342,8 @@ void checkAreasAndCoverage(const PolygonSet& pieces, const std::vector<std::size
   frame.ny = static_cast<int>(std::ceil((box.maxY - box.minY) / frame.cell)) + 1;
   frame.originX = box.minX + 0.5 * frame.cell;
   frame.originY = box.minY + 0.5 * frame.cell;
-  const std::size_t pixels = static_cast<std::size_t>(frame.nx) * static_cast<std::size_t>(frame.ny);
+  const std::size_t pixels =
+      static_cast<std::size_t>(frame.nx) * static_cast<std::size_t>(frame.ny);
   std::vector<double> largest(pixels, 0.0), sum(pixels, 0.0);
   double largestArea = 0.0, sumArea = 0.0;
   for (const std::size_t i : distinct) {

@@ -7,8 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "dmg/arm/convolved_density.hpp"
 #include "dmg/arm/arm_split.hpp"
+#include "dmg/arm/convolved_density.hpp"
 #include "io/detail/text_file.hpp"
 #include "io/detail/yaml_fields.hpp"
 
@@ -59,12 +59,12 @@ class ArmParser : public detail::YamlFields {
   /// One segment description → its whole chain, its fields checked.
   ArmSegment chain(const YAML::Node& map, const std::string& prefix, bool topLevel) const {
     if (!map.IsMap())
-      fail(prefix, map, "expected a mapping with 'type' (binary_vgt or revolute), got " +
-                             describe(map));
+      fail(prefix, map,
+           "expected a mapping with 'type' (binary_vgt or revolute), got " + describe(map));
     const YAML::Node typeNode = require(map, prefix, "type", "binary_vgt or revolute");
     if (!typeNode.IsScalar())
-      fail(join(prefix, "type"), typeNode, "expected binary_vgt or revolute, got " +
-                                                describe(typeNode));
+      fail(join(prefix, "type"), typeNode,
+           "expected binary_vgt or revolute, got " + describe(typeNode));
     const std::string type = typeNode.Scalar();
     std::set<std::string> allowed{"type", "split"};
     if (topLevel) allowed.insert("name");
@@ -74,14 +74,15 @@ class ArmParser : public detail::YamlFields {
       const std::string countField = join(prefix, "modules");
       const YAML::Node mn = require(map, prefix, "modules", "an integer >= 1");
       const long long m = integer(mn, countField);
-      if (m < 1 || m > 100000) fail(countField, mn, "expected an integer in [1, 100000], got " + std::to_string(m));
+      if (m < 1 || m > 100000)
+        fail(countField, mn, "expected an integer in [1, 100000], got " + std::to_string(m));
       auto length = [&](const std::string& key, const std::string& what) {
         const YAML::Node n = require(map, prefix, key, what);
         const double v = number(n, join(prefix, key));
         if (!(v > 0)) fail(join(prefix, key), n, "expected " + what + ", got " + num(v));
         if (!(v <= kMaxArmLength))
-          fail(join(prefix, key), n, "expected a length in " + kLengthRange + " (" + what +
-                                         "), got " + num(v));
+          fail(join(prefix, key), n,
+               "expected a length in " + kLengthRange + " (" + what + "), got " + num(v));
         return v;
       };
       const double lMin = length("l_min", "a length > 0 (the short actuator state, metres)");
@@ -105,7 +106,8 @@ class ArmParser : public detail::YamlFields {
     const YAML::Node kn = require(map, prefix, "stops", "an integer K >= 1");
     const long long k = integer(kn, join(prefix, "stops"));
     if (k < 1 || k > (1 << 20))
-      fail(join(prefix, "stops"), kn, "expected an integer K in [1, 2^20], got " + std::to_string(k));
+      fail(join(prefix, "stops"), kn,
+           "expected an integer K in [1, 2^20], got " + std::to_string(k));
     const std::string countField = join(prefix, "links");
     const YAML::Node ln = require(map, prefix, "links", "a list of link lengths");
     if (!ln.IsSequence() || ln.size() == 0)
@@ -117,8 +119,9 @@ class ArmParser : public detail::YamlFields {
       const double v = number(ln[i], f);
       if (v < 0) fail(f, ln[i], "expected a length >= 0, got " + num(v));
       if (!(v <= kMaxArmLength))
-        fail(f, ln[i], "expected a link length in [0, 1e6] metres, got " + num(v) +
-                           " (longer links make the arm's reach and workspace grid overflow)");
+        fail(f, ln[i],
+             "expected a link length in [0, 1e6] metres, got " + num(v) +
+                 " (longer links make the arm's reach and workspace grid overflow)");
       links.push_back(v);
     }
     return ArmSegment::revolute(std::move(links), static_cast<int>(k));
@@ -139,8 +142,9 @@ class ArmParser : public detail::YamlFields {
     try {
       if (given) {
         if (!sp.IsSequence() || sp.size() == 0)
-          fail(splitField, sp, "expected a list of positive integers summing to " +
-                                    std::to_string(whole.modules()) + ", got " + describe(sp));
+          fail(splitField, sp,
+               "expected a list of positive integers summing to " +
+                   std::to_string(whole.modules()) + ", got " + describe(sp));
         for (std::size_t i = 0; i < sp.size(); ++i) {
           parts.push_back(integer(sp[i], splitField + "[" + std::to_string(i) + "]"));
           // The rule words a part < 1; asked at once, so that it is reported before a later
@@ -160,8 +164,8 @@ class ArmParser : public detail::YamlFields {
 
   Arm parse(const YAML::Node& root) const {
     if (!root.IsMap())
-      fail("", root, "expected a mapping with 'type' or 'segments' at the top level, got " +
-                          describe(root));
+      fail("", root,
+           "expected a mapping with 'type' or 'segments' at the top level, got " + describe(root));
     Arm arm;
     if (const YAML::Node nn = root["name"]; nn && !nn.IsNull()) {
       if (!nn.IsScalar()) fail("name", nn, "expected a string, got " + describe(nn));
@@ -169,7 +173,8 @@ class ArmParser : public detail::YamlFields {
     }
     const YAML::Node segs = root["segments"];
     if (segs) {
-      if (root["type"]) fail("type", root, "expected either 'type' or 'segments' at the top level, not both");
+      if (root["type"])
+        fail("type", root, "expected either 'type' or 'segments' at the top level, not both");
       checkKeys(root, "", {"name", "segments"}, "an arm with 'segments'");
       if (!segs.IsSequence() || segs.size() == 0)
         fail("segments", segs, "expected a non-empty list of segments, got " + describe(segs));
@@ -177,7 +182,8 @@ class ArmParser : public detail::YamlFields {
         segmentSpec(segs[i], "segments[" + std::to_string(i) + "]", false, arm.segments);
     } else {
       if (!root["type"])
-        fail("type", root, "missing; expected 'type' (binary_vgt or revolute) or a 'segments' list");
+        fail("type", root,
+             "missing; expected 'type' (binary_vgt or revolute) or a 'segments' list");
       segmentSpec(root, "", true, arm.segments);
     }
     return arm;
@@ -216,11 +222,12 @@ Arm loadArm(const std::string& path, const std::vector<int>& split) {
   try {
     return resplitArm(arm, std::vector<long long>(split.begin(), split.end()));
   } catch (const SplitError& e) {
-    const std::string field = e.kind == SplitError::Kind::NotPositive
-                                  ? "split[" + std::to_string(e.part) + "]" : "split";
+    const std::string field =
+        e.kind == SplitError::Kind::NotPositive ? "split[" + std::to_string(e.part) + "]" : "split";
     throw std::runtime_error(label + ": field '" + field + "': " + e.what());
   } catch (const std::invalid_argument& e) {  // joinedSegment: descriptions of different kinds
-    throw std::invalid_argument(label + ": the file holds segments of different kinds; " + e.what());
+    throw std::invalid_argument(label + ": the file holds segments of different kinds; " +
+                                e.what());
   }
 }
 

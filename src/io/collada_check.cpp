@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <limits>
 #include <map>
-#include <set>
 #include <pugixml.hpp>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -47,14 +47,16 @@ struct Values {
 };
 
 std::uint64_t saturatingAdd(std::uint64_t a, std::uint64_t b) {
-  return a > std::numeric_limits<std::uint64_t>::max() - b ? std::numeric_limits<std::uint64_t>::max()
-                                                           : a + b;
+  return a > std::numeric_limits<std::uint64_t>::max() - b
+             ? std::numeric_limits<std::uint64_t>::max()
+             : a + b;
 }
 
 std::uint64_t saturatingMul(std::uint64_t a, std::uint64_t b) {
   if (a == 0 || b == 0) return 0;
-  return a > std::numeric_limits<std::uint64_t>::max() / b ? std::numeric_limits<std::uint64_t>::max()
-                                                           : a * b;
+  return a > std::numeric_limits<std::uint64_t>::max() / b
+             ? std::numeric_limits<std::uint64_t>::max()
+             : a * b;
 }
 
 /// The line (1-based) holding byte `offset`, from the offsets where lines start.
@@ -92,9 +94,13 @@ struct Accessor {
 class SceneGraph {
  public:
   SceneGraph(const std::string& path, const std::vector<std::size_t>& lineStarts,
-             const pugi::xml_document& doc, const std::map<std::string, std::uint64_t>& geometryFaces,
+             const pugi::xml_document& doc,
+             const std::map<std::string, std::uint64_t>& geometryFaces,
              const std::map<std::string, ControllerSource>& controllers)
-      : path_(path), lineStarts_(lineStarts), doc_(doc), geometryFaces_(geometryFaces),
+      : path_(path),
+        lineStarts_(lineStarts),
+        doc_(doc),
+        geometryFaces_(geometryFaces),
         controllers_(controllers) {}
 
   void check() {
@@ -159,14 +165,17 @@ class SceneGraph {
   std::uint64_t placedFaces(const pugi::xml_node& instance) const {
     const std::string url = instance.attribute("url").value();
     if (url.size() < 2 || url[0] != '#')
-      fail(instance, "attribute 'url': expected '#id' of a <geometry> or <controller> in this "
-                     "file, got '" + url + "'");
+      fail(instance,
+           "attribute 'url': expected '#id' of a <geometry> or <controller> in this "
+           "file, got '" +
+               url + "'");
     // Assimp looks the id up as a geometry first, then as a controller.
-    const std::string id = geometries_.count(url.substr(1)) ? url.substr(1)
-                                                             : endOfControllers(url.substr(1));
+    const std::string id =
+        geometries_.count(url.substr(1)) ? url.substr(1) : endOfControllers(url.substr(1));
     if (geometries_.count(id) == 0)
-      fail(instance, "'#" + id + "' names no <geometry> (nor a <controller> reading one) in this "
-                     "file; Assimp would leave it out");
+      fail(instance, "'#" + id +
+                         "' names no <geometry> (nor a <controller> reading one) in this "
+                         "file; Assimp would leave it out");
     const auto faces = geometryFaces_.find(id);
     return faces == geometryFaces_.end() ? 0 : faces->second;
   }
@@ -206,7 +215,8 @@ class SceneGraph {
   }
 
   void read() {
-    for (pugi::xml_node lib = doc_.document_element().first_child(); lib; lib = lib.next_sibling()) {
+    for (pugi::xml_node lib = doc_.document_element().first_child(); lib;
+         lib = lib.next_sibling()) {
       const std::string what = localName(lib);
       if (what == "library_visual_scenes")
         for (pugi::xml_node v = lib.first_child(); v; v = v.next_sibling())
@@ -237,8 +247,9 @@ class SceneGraph {
       const auto found =
           !url.empty() && url[0] == '#' ? library_.find(url.substr(1)) : library_.end();
       if (found == library_.end())
-        fail(i, "attribute 'url': expected '#id' of a <visual_scene> defined before <scene>, got '" +
-                    url + "'");
+        fail(i,
+             "attribute 'url': expected '#id' of a <visual_scene> defined before <scene>, got '" +
+                 url + "'");
       root_ = found->second;
     }
   }
@@ -271,8 +282,9 @@ class SceneGraph {
         auto found = library_.find(id);
         if (found == library_.end()) found = firstMatch.find(id);
         if (found == firstMatch.end())
-          fail(instance, "'#" + id + "' names no <node> (by id in <library_nodes> or "
-                         "<library_visual_scenes>, by id or name in the scene)");
+          fail(instance, "'#" + id +
+                             "' names no <node> (by id in <library_nodes> or "
+                             "<library_visual_scenes>, by id or name in the scene)");
         node.edges.push_back(found->second);
       }
     }
@@ -500,12 +512,9 @@ class Checker {
 
   static const char* expectation(TokenKind kind) {
     switch (kind) {
-      case TokenKind::Index:
-        return "non-negative integers below 2^31 separated by spaces";
-      case TokenKind::SignedInteger:
-        return "integers of magnitude below 2^31 separated by spaces";
-      case TokenKind::Real:
-        return "finite numbers separated by spaces";
+      case TokenKind::Index: return "non-negative integers below 2^31 separated by spaces";
+      case TokenKind::SignedInteger: return "integers of magnitude below 2^31 separated by spaces";
+      case TokenKind::Real: return "finite numbers separated by spaces";
     }
     return "";
   }
@@ -606,13 +615,15 @@ class Checker {
         {"scene", {"COLLADA"}}};
     const std::string name = localName(n);
     const pugi::xml_node parentNode = n.parent();
-    const std::string parent =
-        parentNode && parentNode.type() == pugi::node_element ? localName(parentNode) : std::string();
+    const std::string parent = parentNode && parentNode.type() == pugi::node_element
+                                   ? localName(parentNode)
+                                   : std::string();
     std::vector<std::string> allowed;
     if (name.rfind("library_", 0) == 0) allowed = {"COLLADA"};
     const auto it = kParents.find(name);
     if (it != kParents.end()) allowed = it->second;
-    if (allowed.empty() || std::find(allowed.begin(), allowed.end(), parent) != allowed.end()) return;
+    if (allowed.empty() || std::find(allowed.begin(), allowed.end(), parent) != allowed.end())
+      return;
     std::string list;
     for (const std::string& a : allowed) list += (list.empty() ? "<" : " or <") + a + ">";
     fail(n, "expected inside " + list + " (COLLADA's structure), found inside <" + parent + ">");
@@ -787,10 +798,10 @@ class Checker {
   const std::string& text_;
   std::vector<std::size_t> lineStarts_;
   pugi::xml_document doc_;
-  std::map<std::string, std::uint64_t> arrays_;       // array id → values
-  std::map<std::string, Accessor> sources_;           // source id → its accessor
-  std::map<std::string, std::string> vertexSources_;  // vertices id → POSITION source id
-  std::map<std::string, std::uint64_t> geometryFaces_;  // geometry id → faces (primitives())
+  std::map<std::string, std::uint64_t> arrays_;          // array id → values
+  std::map<std::string, Accessor> sources_;              // source id → its accessor
+  std::map<std::string, std::string> vertexSources_;     // vertices id → POSITION source id
+  std::map<std::string, std::uint64_t> geometryFaces_;   // geometry id → faces (primitives())
   std::map<std::string, ControllerSource> controllers_;  // controller id → what it reads
 };
 

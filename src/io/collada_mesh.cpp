@@ -13,9 +13,9 @@
 // The shapes are extrusions along file y, so after projection the side walls are segments
 // (zero area) and top and bottom faces coincide: the outline is the union of the
 // non-degenerate projected triangles.
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -48,11 +48,10 @@ void walkMeshes(const aiScene& scene, const aiNode* node, const aiMatrix4x4& par
       // inf/NaN, which would poison the robot's reference point and slip through the
       // degenerate-triangle test (a NaN cross product is "not > 0").
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-        throw std::runtime_error(path + ": mesh '" + std::string(mesh->mName.C_Str()) + "' vertex " +
-                                 std::to_string(v) +
-                                 ": expected finite coordinates after the node transforms, got (" +
-                                 std::to_string(p.x) + ", " + std::to_string(p.y) + ", " +
-                                 std::to_string(p.z) + ")");
+        throw std::runtime_error(
+            path + ": mesh '" + std::string(mesh->mName.C_Str()) + "' vertex " + std::to_string(v) +
+            ": expected finite coordinates after the node transforms, got (" + std::to_string(p.x) +
+            ", " + std::to_string(p.y) + ", " + std::to_string(p.z) + ")");
       vertices[v] = p;
     }
     visit(*mesh, vertices);
@@ -138,11 +137,13 @@ TriangleMesh loadColladaTriangles(const std::string& path) {
   detail::readCollada(path, [&](const aiMesh& mesh, const std::vector<aiVector3D>& world) {
     const auto base = static_cast<std::uint32_t>(out.vertices.size());
     for (const aiVector3D& p : world)
-      out.vertices.push_back({static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(p.z)});
+      out.vertices.push_back(
+          {static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(p.z)});
     for (unsigned fi = 0; fi < mesh.mNumFaces; ++fi) {
       const aiFace& face = mesh.mFaces[fi];
       if (face.mNumIndices != 3) continue;  // points and lines, as above
-      out.triangles.push_back({base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
+      out.triangles.push_back(
+          {base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
     }
   });
   return out;

@@ -26,7 +26,7 @@ Rgb greyOf(double c) {  // c = 0 white, c >= 1 the darkest grey (not black: blac
   return {grey, grey, grey};
 }
 constexpr double kCollisionGrey = 80;  // without stored c
-Rgb bandTint(const Rgb& under) {  // amber, half opaque
+Rgb bandTint(const Rgb& under) {       // amber, half opaque
   return {0.5 * under[0] + 0.5 * 255, 0.5 * under[1] + 0.5 * 190, 0.5 * under[2] + 0.5 * 60};
 }
 Rgb obstacleCover(const Rgb& under, double coverage) {  // blue, at most 60% opaque
@@ -56,7 +56,9 @@ RgbImage cspaceSliceImage(const OverlapGrid& grid, int j, double epsilon, int zo
   if (!obstacles.empty())
     cover = rasterizeCoverage(obstacles, PixelFrame{g.nx, g.ny, g.cell, g.originX, g.originY});
   const float* c = grid.hasOverlap() ? grid.overlapData() + g.sliceSize() * j : nullptr;
-  auto value = [&](int ix, int iy) { return c ? c[static_cast<std::size_t>(iy) * g.nx + ix] : 0.0f; };
+  auto value = [&](int ix, int iy) {
+    return c ? c[static_cast<std::size_t>(iy) * g.nx + ix] : 0.0f;
+  };
   RgbImage image(g.nx * zoom, g.ny * zoom);
   for (int iy = 0; iy < g.ny; ++iy)
     for (int ix = 0; ix < g.nx; ++ix) {
@@ -71,7 +73,8 @@ RgbImage cspaceSliceImage(const OverlapGrid& grid, int j, double epsilon, int zo
       if (c && value(ix, iy) >= epsilon) {
         const int nx[4] = {ix - 1, ix + 1, ix, ix}, ny[4] = {iy, iy, iy - 1, iy + 1};
         for (int k = 0; k < 4; ++k)
-          if (nx[k] >= 0 && nx[k] < g.nx && ny[k] >= 0 && ny[k] < g.ny && value(nx[k], ny[k]) < epsilon)
+          if (nx[k] >= 0 && nx[k] < g.nx && ny[k] >= 0 && ny[k] < g.ny &&
+              value(nx[k], ny[k]) < epsilon)
             contour = true;
       }
       if (contour) colour = kContour;

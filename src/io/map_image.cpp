@@ -43,7 +43,9 @@ class PnmReader {
   }
   int peek() { return in_.peek(); }
 
-  static bool space(int c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f'; }
+  static bool space(int c) {
+    return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
+  }
 
   /// Skips whitespace and '#' comments (allowed between header tokens and, in the plain
   /// formats, between samples).
@@ -79,8 +81,7 @@ class PnmReader {
     if (peek() != EOF && !space(peek()) && peek() != '#')
       fail(field, "expected " + expected + ", got trailing '" +
                       std::string(1, static_cast<char>(peek())) + "'");
-    if (v < lo || v > hi)
-      fail(field, "expected " + expected + ", got " + std::to_string(v));
+    if (v < lo || v > hi) fail(field, "expected " + expected + ", got " + std::to_string(v));
     return v;
   }
 
@@ -119,8 +120,8 @@ static MapImage readPnmFrom(InputFile& file) {
   const auto width = r.integer("width", 1, 1u << 30, "a width >= 1");
   const auto height = r.integer("height", 1, 1u << 30, "a height >= 1");
   if (width * height > kMaxMapPixels)
-    r.fail("width x height", "expected at most 2^28 pixels, got " + std::to_string(width) +
-                                 " x " + std::to_string(height));
+    r.fail("width x height", "expected at most 2^28 pixels, got " + std::to_string(width) + " x " +
+                                 std::to_string(height));
   const auto maxval =
       static_cast<std::uint32_t>(r.integer("maxval", 1, 65535, "a maxval in [1, 65535]"));
 
@@ -141,10 +142,10 @@ static MapImage readPnmFrom(InputFile& file) {
     for (std::size_t i = 0; i < samples; ++i) {
       r.skipSpaceAndComments();
       if (r.peek() == EOF)
-        r.fail("pixel data", "truncated: expected " + std::to_string(samples) +
-                                 " samples, got " + std::to_string(i));
-      const auto v = r.integer("pixel data", 0, maxval,
-                               "a sample in [0, " + std::to_string(maxval) + "]");
+        r.fail("pixel data", "truncated: expected " + std::to_string(samples) + " samples, got " +
+                                 std::to_string(i));
+      const auto v =
+          r.integer("pixel data", 0, maxval, "a sample in [0, " + std::to_string(maxval) + "]");
       img.data[i] = to8(static_cast<std::uint32_t>(v), maxval);
     }
     return img;
@@ -162,13 +163,13 @@ static MapImage readPnmFrom(InputFile& file) {
     img.data.resize(samples);
     const std::size_t got = r.readBytes(reinterpret_cast<char*>(img.data.data()), bytes);
     if (got != bytes)
-      r.fail("pixel data", "truncated: expected " + std::to_string(bytes) + " bytes, got " +
-                               std::to_string(got));
+      r.fail("pixel data",
+             "truncated: expected " + std::to_string(bytes) + " bytes, got " + std::to_string(got));
     if (maxval != 255)
       for (auto& v : img.data) {
         if (v > maxval)
-          r.fail("pixel data", "sample " + std::to_string(v) + " exceeds maxval " +
-                                   std::to_string(maxval));
+          r.fail("pixel data",
+                 "sample " + std::to_string(v) + " exceeds maxval " + std::to_string(maxval));
         v = to8(v, maxval);
       }
     return img;
@@ -261,7 +262,8 @@ MapImage readMapImage(const std::string& path) {
   if (got == 8 && std::equal(magic.begin(), magic.end(), reinterpret_cast<const char*>(kPng)))
     return readMapPngFrom(file);
   if (got >= 2 && magic[0] == 'P') return readPnmFrom(file);
-  throw std::runtime_error(path + ": magic number: expected a PGM/PPM (P2, P3, P5, P6) or PNG "
+  throw std::runtime_error(path +
+                           ": magic number: expected a PGM/PPM (P2, P3, P5, P6) or PNG "
                            "image");
 }
 

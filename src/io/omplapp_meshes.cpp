@@ -17,7 +17,8 @@ ProblemMeshes omplAppMeshes(const Problem& problem) {
     double sx = 0, sy = 0;
     for (const auto& v : m.robot.vertices) sx += v[0], sy += v[1];
     const double n = static_cast<double>(m.robot.vertices.size());
-    for (auto& v : m.robot.vertices) v[0] -= sx / n, v[1] -= sy / n;  // z stays: OMPL.app's 2-D shift
+    for (auto& v : m.robot.vertices)
+      v[0] -= sx / n, v[1] -= sy / n;  // z stays: OMPL.app's 2-D shift
   } else {
     m.robot = extrude(problem.robot.shape, 0.0, 1.0, true);
   }

@@ -36,8 +36,8 @@ void drawPlan(const Problem& p, const std::vector<Pose2>& dense, const std::stri
 }
 
 void drawArmMotion(const ArmBody& body, const World& world, const std::vector<ArmLink>& start,
-                   const std::vector<std::vector<ArmLink>>& path, const std::vector<Point2>& trace, const Pose2& goal,
-                   const std::string& pngPath, int maxPixels) {
+                   const std::vector<std::vector<ArmLink>>& path, const std::vector<Point2>& trace,
+                   const Pose2& goal, const std::string& pngPath, int maxPixels) {
   detail::ArmPicture picture(body.arm(), body.options(), world, maxPixels);
   picture.drawMotion(start, path, trace);
   picture.drawGoal(goal, body.arm().reach());

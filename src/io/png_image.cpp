@@ -70,7 +70,8 @@ void writePng(const std::string& path, const RgbImage& image) {
   if (!png_image_write_to_memory(&png.image, nullptr, &bytes, 0, image.rgb.data(), 0, nullptr))
     throw std::runtime_error(path + ": cannot write PNG: " + png.image.message);
   std::vector<unsigned char> encoded(bytes);
-  if (!png_image_write_to_memory(&png.image, encoded.data(), &bytes, 0, image.rgb.data(), 0, nullptr))
+  if (!png_image_write_to_memory(&png.image, encoded.data(), &bytes, 0, image.rgb.data(), 0,
+                                 nullptr))
     throw std::runtime_error(path + ": cannot write PNG: " + png.image.message);
   detail::writeOutput(path, detail::OutputKind::Png, "", [&](std::ostream& out) {
     out.write(reinterpret_cast<const char*>(encoded.data()), static_cast<std::streamsize>(bytes));

@@ -10,9 +10,9 @@
 #include <algorithm>
 #include <optional>
 #include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
-#include <string>
 
 #include "io/detail/world_detail.hpp"
 #include "io/detail/yaml_fields.hpp"
@@ -25,7 +25,8 @@ World loadPolygonWorld(const std::string& path, const YAML::Node& root) {
   f.checkKeys(root, "", {"polygons", "bounds", "name"}, "a polygon world");
   const YAML::Node list = f.require(root, "polygons", "a list of {outer, holes}");
   if (!list.IsSequence())
-    f.fail("polygons", list, "expected a list of {outer, holes}, got " + YamlFields::describe(list));
+    f.fail("polygons", list,
+           "expected a list of {outer, holes}, got " + YamlFields::describe(list));
   PolygonSet raw;
   raw.reserve(list.size());
   // YAML aliases (`- *name`) give one node many times: a big polygon is read once and copied
@@ -37,7 +38,8 @@ World loadPolygonWorld(const std::string& path, const YAML::Node& root) {
     const YAML::Node item = list[i];
     if (!item.IsMap())
       f.fail(field, item, "expected a mapping {outer, holes}, got " + YamlFields::describe(item));
-    const auto seen = std::find_if(big.begin(), big.end(), [&](const auto& b) { return b.first.is(item); });
+    const auto seen =
+        std::find_if(big.begin(), big.end(), [&](const auto& b) { return b.first.is(item); });
     if (seen != big.end()) {
       Polygon copy = raw[seen->second];
       raw.push_back(std::move(copy));
@@ -49,7 +51,8 @@ World loadPolygonWorld(const std::string& path, const YAML::Node& root) {
     if (f.has(item, "holes")) {
       const YAML::Node holes = item["holes"];
       if (!holes.IsSequence())
-        f.fail(field + ".holes", holes, "expected a list of rings, got " + YamlFields::describe(holes));
+        f.fail(field + ".holes", holes,
+               "expected a list of rings, got " + YamlFields::describe(holes));
       for (std::size_t h = 0; h < holes.size(); ++h)
         poly.holes.push_back(f.ring(holes[h], field + ".holes[" + std::to_string(h) + "]"));
     }

@@ -174,7 +174,8 @@ class Ini {
     errno = 0;
     const double v = std::strtod(begin, &end);
     if (end == begin || *end != '\0' || errno == ERANGE || !std::isfinite(v))
-      failLine(e.line, where(section, key) + ": expected a finite number, got '" + shown(e.value) + "'");
+      failLine(e.line,
+               where(section, key) + ": expected a finite number, got '" + shown(e.value) + "'");
     return v;
   }
 
@@ -219,10 +220,10 @@ std::string lower(std::string s) {
 std::vector<PlannerEntry> plannerEntries(const Ini& ini) {
   std::vector<PlannerEntry> entries;
   struct Seen {
-    int nameLine = 0;                                ///< the line of `type.name`, 0 when none yet
+    int nameLine = 0;                                 ///< the line of `type.name`, 0 when none yet
     std::unordered_map<std::string, int> parameters;  ///< parameter → its line
   };
-  std::vector<Seen> seen;                            // per entry
+  std::vector<Seen> seen;                               // per entry
   std::unordered_map<std::string, std::size_t> latest;  // type → its latest entry
   const Section* sec = ini.section(kPlannerSection);
   if (!sec) return entries;
@@ -232,8 +233,9 @@ std::vector<PlannerEntry> plannerEntries(const Ini& ini) {
     const std::string type = key.substr(0, dot);
     const auto at = [&] { return Ini::where(kPlannerSection, e.key); };  // only when failing
     if (type.empty())
-      ini.failLine(e.line, at() + ": expected 'type =' or 'type.param = value' (a planner "
-                                  "type before the '.')");
+      ini.failLine(e.line, at() +
+                               ": expected 'type =' or 'type.param = value' (a planner "
+                               "type before the '.')");
     if (dot == std::string::npos) {
       latest[type] = entries.size();
       entries.push_back({type, "", {}, e.line});
@@ -276,14 +278,16 @@ Problem loadProblem(const std::string& cfgPath, const WorldOptions& options) {
   Ini ini(cfgPath);
   ini.parse(detail::readTextFile(cfgPath, kMaxCfgBytes, "problem file"));
   if (!ini.section("problem"))
-    throw std::runtime_error(cfgPath + ": section [problem]: missing; expected robot, world, "
+    throw std::runtime_error(cfgPath +
+                             ": section [problem]: missing; expected robot, world, "
                              "start, goal and volume keys");
   const std::string P = "problem";
 
   Problem problem;
   problem.source = cfgPath;
   const Entry* nameEntry = ini.find(P, "name");
-  problem.name = nameEntry && !nameEntry->value.empty() ? nameEntry->value : detail::fileStem(cfgPath);
+  problem.name =
+      nameEntry && !nameEntry->value.empty() ? nameEntry->value : detail::fileStem(cfgPath);
 
   checkKnownKeys(ini, P,
                  {"name", "robot", "world", "start.x", "start.y", "start.theta", "goal.x", "goal.y",
@@ -311,17 +315,22 @@ Problem loadProblem(const std::string& cfgPath, const WorldOptions& options) {
     const double v = ini.requireNumber(P, key);
     if (std::abs(v) > kMaxCoordinate)
       ini.failLine(ini.find(P, key)->line,
-                   Ini::where(P, key) + ": " + exact(v) + " m is beyond +-1e9 m, the bound of "
-                   "every world's coordinates; expected a volume within +-1e9 m");
+                   Ini::where(P, key) + ": " + exact(v) +
+                       " m is beyond +-1e9 m, the bound of "
+                       "every world's coordinates; expected a volume within +-1e9 m");
     return v;
   };
-  problem.start = {ini.requireNumber(P, "start.x"), ini.requireNumber(P, "start.y"), heading("start.theta")};
-  problem.goal = {ini.requireNumber(P, "goal.x"), ini.requireNumber(P, "goal.y"), heading("goal.theta")};
-  problem.bounds = {coordinate("volume.min.x"), coordinate("volume.min.y"), coordinate("volume.max.x"),
-                    coordinate("volume.max.y")};
+  problem.start = {ini.requireNumber(P, "start.x"), ini.requireNumber(P, "start.y"),
+                   heading("start.theta")};
+  problem.goal = {ini.requireNumber(P, "goal.x"), ini.requireNumber(P, "goal.y"),
+                  heading("goal.theta")};
+  problem.bounds = {coordinate("volume.min.x"), coordinate("volume.min.y"),
+                    coordinate("volume.max.x"), coordinate("volume.max.y")};
   if (!(problem.bounds.minX < problem.bounds.maxX && problem.bounds.minY < problem.bounds.maxY))
-    throw std::runtime_error(cfgPath + ": [problem] keys 'volume.min.x/y', 'volume.max.x/y' "
-                             "(lines " + std::to_string(ini.find(P, "volume.min.x")->line) + "-" +
+    throw std::runtime_error(cfgPath +
+                             ": [problem] keys 'volume.min.x/y', 'volume.max.x/y' "
+                             "(lines " +
+                             std::to_string(ini.find(P, "volume.min.x")->line) + "-" +
                              std::to_string(ini.find(P, "volume.max.y")->line) +
                              "): expected min < max in x and y");
 
@@ -334,9 +343,9 @@ Problem loadProblem(const std::string& cfgPath, const WorldOptions& options) {
     const double v = ini.number("benchmark", key, *e);
     if (v < 0 || v > max || (integer && v != std::floor(v)))
       ini.failLine(e->line, Ini::where("benchmark", key) + ": expected " +
-                                (integer ? "an integer" : "a number") + " of " + unit +
-                                " in [0, " + detail::limitText(max) + "], got '" + shown(e->value) +
-                                "'" + (v > max ? std::string(" (") + why + ")" : std::string()));
+                                (integer ? "an integer" : "a number") + " of " + unit + " in [0, " +
+                                detail::limitText(max) + "], got '" + shown(e->value) + "'" +
+                                (v > max ? std::string(" (") + why + ")" : std::string()));
     return v;
   };
   problem.timeLimit = budget("time_limit", "seconds", kMaxPlanningSeconds, false,

@@ -30,7 +30,8 @@ Robot loadRobotYaml(const std::string& path, const YAML::Node& root) {
     raw.push_back(std::move(poly));
   } else if (type == "circle") {
     f.checkKeys(root, "", {"type", "name", "radius"}, "a circle robot");
-    raw.push_back(circlePolygon(0, 0, f.positive(f.require(root, "radius", "a radius > 0"), "radius")));
+    raw.push_back(
+        circlePolygon(0, 0, f.positive(f.require(root, "radius", "a radius > 0"), "radius")));
   } else if (type == "ellipse") {
     f.checkKeys(root, "", {"type", "name", "a", "b"}, "an ellipse robot");
     const double a = f.positive(f.require(root, "a", "the semi-axis along x, > 0"), "a");

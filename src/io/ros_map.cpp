@@ -55,9 +55,15 @@ std::int8_t cellValue(const MapImage& img, const std::uint8_t* px, const MapPara
   int alpha = 255;
   switch (img.channels) {
     case 1: sum = 3.0 * px[0]; break;
-    case 2: sum = 3.0 * px[0]; alpha = px[1]; break;
+    case 2:
+      sum = 3.0 * px[0];
+      alpha = px[1];
+      break;
     case 3: sum = static_cast<double>(px[0] + px[1] + px[2]); break;
-    default: sum = static_cast<double>(px[0] + px[1] + px[2]); alpha = px[3]; break;
+    default:
+      sum = static_cast<double>(px[0] + px[1] + px[2]);
+      alpha = px[3];
+      break;
   }
   if (p.mode == MapMode::Trinary && img.hasAlpha()) {
     sum += alpha;
@@ -91,7 +97,8 @@ std::int8_t cellValue(const MapImage& img, const std::uint8_t* px, const MapPara
 /// (half the time of a 2^28-pixel map's reading went there).
 class CellTable {
  public:
-  CellTable(const MapImage& img, const MapParams& p) : channels_(img.channels), table_(kSums * 256) {
+  CellTable(const MapImage& img, const MapParams& p)
+      : channels_(img.channels), table_(kSums * 256) {
     MapImage probe;  // cellValue reads the image's channel layout only
     probe.channels = img.channels;
     const bool grey = img.channels <= 2;
@@ -112,9 +119,15 @@ class CellTable {
     int sum = 0, alpha = 255;
     switch (channels_) {
       case 1: sum = 3 * px[0]; break;
-      case 2: sum = 3 * px[0]; alpha = px[1]; break;
+      case 2:
+        sum = 3 * px[0];
+        alpha = px[1];
+        break;
       case 3: sum = px[0] + px[1] + px[2]; break;
-      default: sum = px[0] + px[1] + px[2]; alpha = px[3]; break;
+      default:
+        sum = px[0] + px[1] + px[2];
+        alpha = px[3];
+        break;
     }
     return table_[static_cast<std::size_t>(alpha) * kSums + sum];
   }
@@ -168,19 +181,25 @@ World loadRosMap(const std::string& path, const YAML::Node& root, const WorldOpt
   p.occupiedThresh = f.number(occNode, "occupied_thresh");
   p.freeThresh = f.number(freeNode, "free_thresh");
   if (p.occupiedThresh < 0 || p.occupiedThresh > 1)
-    f.fail("occupied_thresh", occNode, "expected a number in [0, 1], got " + YamlFields::describe(occNode));
+    f.fail("occupied_thresh", occNode,
+           "expected a number in [0, 1], got " + YamlFields::describe(occNode));
   if (p.freeThresh < 0 || p.freeThresh > 1)
-    f.fail("free_thresh", freeNode, "expected a number in [0, 1], got " + YamlFields::describe(freeNode));
+    f.fail("free_thresh", freeNode,
+           "expected a number in [0, 1], got " + YamlFields::describe(freeNode));
   if (p.freeThresh > p.occupiedThresh)
-    f.fail("free_thresh", freeNode, "expected free_thresh <= occupied_thresh (" +
-                                        std::to_string(p.occupiedThresh) + ")");
+    f.fail("free_thresh", freeNode,
+           "expected free_thresh <= occupied_thresh (" + std::to_string(p.occupiedThresh) + ")");
   if (f.has(root, "mode")) {
     const YAML::Node m = root["mode"];
     const std::string mode = f.text(m, "mode");
-    if (mode == "trinary") p.mode = MapMode::Trinary;
-    else if (mode == "scale") p.mode = MapMode::Scale;
-    else if (mode == "raw") p.mode = MapMode::Raw;
-    else f.fail("mode", m, "expected trinary, scale or raw, got '" + mode + "'");
+    if (mode == "trinary")
+      p.mode = MapMode::Trinary;
+    else if (mode == "scale")
+      p.mode = MapMode::Scale;
+    else if (mode == "raw")
+      p.mode = MapMode::Raw;
+    else
+      f.fail("mode", m, "expected trinary, scale or raw, got '" + mode + "'");
     if (p.mode == MapMode::Scale && !(p.freeThresh < p.occupiedThresh))
       f.fail("free_thresh", freeNode, "expected free_thresh < occupied_thresh in scale mode");
   }

@@ -10,7 +10,8 @@
 
 namespace dmg {
 
-void forEachState(const std::string& path, const std::function<void(double, double, double)>& state) {
+void forEachState(const std::string& path,
+                  const std::function<void(double, double, double)>& state) {
   // Streamed, so unbounded in size; only a regular file (core/detail/input_file.hpp).
   detail::InputFile file(path, "states file (x,y,theta CSV)");
   std::istream& in = file.stream();

@@ -16,11 +16,14 @@ std::string withSuffix(const std::string& path, const std::string& suffix) {
 
 }  // namespace
 
-WorkspaceFiles WorkspaceFiles::named(const std::string& npy, const std::string& png, bool reachable) {
-  return {npy, reachable ? withSuffix(npy, "-reachable") : "", png, png.empty() ? "" : withSuffix(png, "-log")};
+WorkspaceFiles WorkspaceFiles::named(const std::string& npy, const std::string& png,
+                                     bool reachable) {
+  return {npy, reachable ? withSuffix(npy, "-reachable") : "", png,
+          png.empty() ? "" : withSuffix(png, "-log")};
 }
 
-ArmWorkspace writeWorkspace(const WorkspaceFiles& files, const std::function<ArmWorkspace()>& compute) {
+ArmWorkspace writeWorkspace(const WorkspaceFiles& files,
+                            const std::function<ArmWorkspace()>& compute) {
   // Every path claimed by the output rule before the work (core/detail/output_file.hpp).
   detail::OutputFiles out;
   using detail::OutputKind;
@@ -29,7 +32,8 @@ ArmWorkspace writeWorkspace(const WorkspaceFiles& files, const std::function<Arm
   };
   const std::string density = reserve(files.density, OutputKind::Npy);
   const std::string reachable = reserve(files.reachable, OutputKind::Npy);
-  const std::string png = reserve(files.png, OutputKind::Png), logPng = reserve(files.logPng, OutputKind::Png);
+  const std::string png = reserve(files.png, OutputKind::Png),
+                    logPng = reserve(files.logPng, OutputKind::Png);
   ArmWorkspace w = compute();
   writeFieldNpy(density, w.density);
   if (!reachable.empty()) writeFieldNpy(reachable, w.reach);

@@ -42,7 +42,6 @@ YAML::Node loadYamlFile(const std::string& path) {
 
 }  // namespace detail
 
-
 World loadWorld(const std::string& path, const WorldOptions& options) {
   const std::string ext = detail::extensionOf(path);
   if (ext == "dae") {
@@ -53,16 +52,20 @@ World loadWorld(const std::string& path, const WorldOptions& options) {
     return world;
   }
   if (ext != "yaml" && ext != "yml")
-    throw std::runtime_error(path + ": expected a world file ending in .yaml, .yml (ROS map or "
-                             "polygon world) or .dae (COLLADA), got '." + ext + "'");
+    throw std::runtime_error(path +
+                             ": expected a world file ending in .yaml, .yml (ROS map or "
+                             "polygon world) or .dae (COLLADA), got '." +
+                             ext + "'");
   const YAML::Node root = detail::loadYamlFile(path);
   try {
     if (!root.IsMap())
-      throw std::runtime_error(path + ": expected a mapping with 'image' (ROS map) or "
+      throw std::runtime_error(path +
+                               ": expected a mapping with 'image' (ROS map) or "
                                "'polygons' (polygon world)");
     if (root["image"]) return detail::loadRosMap(path, root, options);
     if (root["polygons"]) return detail::loadPolygonWorld(path, root);
-    throw std::runtime_error(path + ": field 'image' or 'polygons': missing; expected a ROS "
+    throw std::runtime_error(path +
+                             ": field 'image' or 'polygons': missing; expected a ROS "
                              "map (image: ...) or a polygon world (polygons: ...)");
   } catch (const YAML::Exception& e) {  // anything the field checks did not anticipate
     throw std::runtime_error(path + ": malformed world description: " + e.what());
@@ -86,8 +89,10 @@ Robot loadRobot(const std::string& path) {
       throw std::runtime_error(path + ": malformed robot description: " + e.what());
     }
   } else {
-    throw std::runtime_error(path + ": expected a robot file ending in .yaml, .yml or .dae, "
-                             "got '." + ext + "'");
+    throw std::runtime_error(path +
+                             ": expected a robot file ending in .yaml, .yml or .dae, "
+                             "got '." +
+                             ext + "'");
   }
   if (robot.name.empty()) robot.name = detail::fileStem(path);
   return robot;

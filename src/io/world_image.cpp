@@ -23,7 +23,8 @@ void WorldCanvas::blend(int px, int py, const std::array<std::uint8_t, 3>& rgb, 
   if (px < 0 || py < 0 || px >= frame_.nx || py >= frame_.ny || alpha <= 0) return;
   alpha = std::min(alpha, 1.0);
   std::uint8_t* p = image_.pixel(px, frame_.ny - 1 - py);
-  for (int c = 0; c < 3; ++c) p[c] = static_cast<std::uint8_t>(std::lround((1 - alpha) * p[c] + alpha * rgb[c]));
+  for (int c = 0; c < 3; ++c)
+    p[c] = static_cast<std::uint8_t>(std::lround((1 - alpha) * p[c] + alpha * rgb[c]));
 }
 
 namespace {
@@ -84,24 +85,31 @@ void WorldCanvas::fill(const PolygonSet& shape, const std::array<std::uint8_t, 3
   }
 }
 
-void WorldCanvas::drawObstacles(const PolygonSet& obstacles) { fill(obstacles, {40, 70, 200}, 1.0); }
+void WorldCanvas::drawObstacles(const PolygonSet& obstacles) {
+  fill(obstacles, {40, 70, 200}, 1.0);
+}
 
-void WorldCanvas::drawRobot(const PolygonSet& robot, const Pose2& g, const std::array<std::uint8_t, 3>& rgb,
-                            double opacity) {
+void WorldCanvas::drawRobot(const PolygonSet& robot, const Pose2& g,
+                            const std::array<std::uint8_t, 3>& rgb, double opacity) {
   fill(transformed(robot, g), rgb, opacity);
 }
 
-void WorldCanvas::drawPolyline(const std::vector<Point2>& points, const std::array<std::uint8_t, 3>& rgb,
-                               double width) {
+void WorldCanvas::drawPolyline(const std::vector<Point2>& points,
+                               const std::array<std::uint8_t, 3>& rgb, double width) {
   const double radius = width / 2;
   for (std::size_t i = 0; i + 1 < points.size(); ++i) {
-    const double ax = (points[i].x - frame_.originX) / pixel_, ay = (points[i].y - frame_.originY) / pixel_;
-    const double bx = (points[i + 1].x - frame_.originX) / pixel_, by = (points[i + 1].y - frame_.originY) / pixel_;
+    const double ax = (points[i].x - frame_.originX) / pixel_,
+                 ay = (points[i].y - frame_.originY) / pixel_;
+    const double bx = (points[i + 1].x - frame_.originX) / pixel_,
+                 by = (points[i + 1].y - frame_.originY) / pixel_;
     const int steps = static_cast<int>(std::ceil(std::hypot(bx - ax, by - ay) * 2)) + 1;
     for (int s = 0; s <= steps; ++s) {
-      const double t = static_cast<double>(s) / steps, cx = ax + t * (bx - ax), cy = ay + t * (by - ay);
-      for (int y = static_cast<int>(std::floor(cy - radius)); y <= static_cast<int>(std::ceil(cy + radius)); ++y)
-        for (int x = static_cast<int>(std::floor(cx - radius)); x <= static_cast<int>(std::ceil(cx + radius)); ++x)
+      const double t = static_cast<double>(s) / steps, cx = ax + t * (bx - ax),
+                   cy = ay + t * (by - ay);
+      for (int y = static_cast<int>(std::floor(cy - radius));
+           y <= static_cast<int>(std::ceil(cy + radius)); ++y)
+        for (int x = static_cast<int>(std::floor(cx - radius));
+             x <= static_cast<int>(std::ceil(cx + radius)); ++x)
           if (std::hypot(x - cx, y - cy) <= radius) blend(x, y, rgb, 1.0);
     }
   }

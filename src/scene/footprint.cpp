@@ -36,8 +36,8 @@ class FootprintReader {
     skipSpace();
     if (i_ < s_.size()) fail("expected the end of the text after the closing ']'");
     if (points.size() < 3)
-      throw detail::FieldError("footprint", "expected at least 3 points [x, y], got " +
-                                                std::to_string(points.size()));
+      throw detail::FieldError(
+          "footprint", "expected at least 3 points [x, y], got " + std::to_string(points.size()));
     return points;
   }
 
@@ -45,14 +45,16 @@ class FootprintReader {
   char peek() const { return i_ < s_.size() ? s_[i_] : '\0'; }
 
   void skipSpace() {
-    while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\t' || s_[i_] == '\n' || s_[i_] == '\r')) ++i_;
+    while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\t' || s_[i_] == '\n' || s_[i_] == '\r'))
+      ++i_;
   }
 
   [[noreturn]] void fail(const std::string& expected) const {
-    std::string got = i_ < s_.size() ? "'" + s_.substr(i_, 16) + (s_.size() - i_ > 16 ? "...'" : "'")
-                                     : "the end of the text";
-    throw detail::FieldError("footprint", "at character " + std::to_string(i_ + 1) + ": " +
-                                              expected + ", got " + got);
+    std::string got = i_ < s_.size()
+                          ? "'" + s_.substr(i_, 16) + (s_.size() - i_ > 16 ? "...'" : "'")
+                          : "the end of the text";
+    throw detail::FieldError(
+        "footprint", "at character " + std::to_string(i_ + 1) + ": " + expected + ", got " + got);
   }
 
   void expect(char c, const std::string& what) {

@@ -38,9 +38,12 @@ std::array<std::uint8_t, 256> classTable(const OccupancyGridOptions& o) {
   std::array<std::uint8_t, 256> t{};
   for (int b = 0; b < 256; ++b) {
     const int v = b == 255 ? -1 : b;
-    if (v > 100) t[b] = kInvalid;
-    else if (v == -1) t[b] = o.unknownIsObstacle ? kObstacle : kFree;
-    else t[b] = v >= o.occupiedThreshold ? kObstacle : kFree;
+    if (v > 100)
+      t[b] = kInvalid;
+    else if (v == -1)
+      t[b] = o.unknownIsObstacle ? kObstacle : kFree;
+    else
+      t[b] = v >= o.occupiedThreshold ? kObstacle : kFree;
   }
   return t;
 }
@@ -184,8 +187,10 @@ void checkNumbers(const OccupancyGridInfo& g, const OccupancyGridOptions& o) {
   for (const auto& [name, v] : origin)
     if (!std::isfinite(v)) throw FieldError(name, "expected a finite number, got " + num(v));
   if (o.occupiedThreshold < 1 || o.occupiedThreshold > kOccupiedCellValue)
-    throw FieldError("occupiedThreshold", "expected a cell value in 1..100 (values >= it are "
-                                          "obstacles), got " + std::to_string(o.occupiedThreshold));
+    throw FieldError("occupiedThreshold",
+                     "expected a cell value in 1..100 (values >= it are "
+                     "obstacles), got " +
+                         std::to_string(o.occupiedThreshold));
 }
 
 /// The grid rectangle's box (rotated: its bounding box).
@@ -217,8 +222,8 @@ void checkExtent(const OccupancyGridInfo& g, const Box2& extent, const GridWords
                          num(kMaxMapCoordinate) + " m per side), got " + num(g.resolution) +
                          " m per " + words.cell + ": the " + dims + " " + words.grid + " spans " +
                          num(side) + " m");
-  const double reach = std::max({std::abs(extent.minX), std::abs(extent.maxX),
-                                 std::abs(extent.minY), std::abs(extent.maxY)});
+  const double reach = std::max(
+      {std::abs(extent.minX), std::abs(extent.maxX), std::abs(extent.minY), std::abs(extent.maxY)});
   const std::string origin = "[" + num(g.originX) + ", " + num(g.originY) + "]";
   if (!(reach <= kMaxMapCoordinate))
     throw FieldError("origin", "expected an origin whose map extent is finite (within +-" +
@@ -226,9 +231,9 @@ void checkExtent(const OccupancyGridInfo& g, const Box2& extent, const GridWords
                                    ": the map reaches " + num(reach) + " m");
   if (reach / g.resolution > kMaxCellsFromZero)
     throw FieldError("origin", "expected an origin within 2^40 " + std::string(words.cells) +
-                                   " of (0, 0), where doubles still resolve a " + num(g.resolution) +
-                                   " m " + words.cell + "; got " + origin + ", " + num(reach) +
-                                   " m away");
+                                   " of (0, 0), where doubles still resolve a " +
+                                   num(g.resolution) + " m " + words.cell + "; got " + origin +
+                                   ", " + num(reach) + " m away");
 }
 
 }  // namespace
@@ -251,11 +256,11 @@ World occupancyGridWorld(const std::uint8_t* cells, std::size_t size, const Occu
   // memory they and the geometry built from them take stays bounded; below it exactly
   // `count` are allocated.
   const auto cls = classTable(options);
-  const std::uint64_t count = countObstacleRectangles(
-      cells, g.width, g.height, cls, [&](std::size_t i) {
+  const std::uint64_t count =
+      countObstacleRectangles(cells, g.width, g.height, cls, [&](std::size_t i) {
         const std::uint8_t b = cells[i];
-        const std::string value = signedValues ? std::to_string(static_cast<std::int8_t>(b))
-                                               : std::to_string(b);
+        const std::string value =
+            signedValues ? std::to_string(static_cast<std::int8_t>(b)) : std::to_string(b);
         const auto w = static_cast<std::size_t>(g.width);
         throw FieldError("data", "cell " + std::to_string(i) + " (column " + std::to_string(i % w) +
                                      ", row " + std::to_string(i / w) + ") holds " + value +
@@ -263,14 +268,14 @@ World occupancyGridWorld(const std::uint8_t* cells, std::size_t size, const Occu
                                      (signedValues ? "" : ", 255 as uint8") + ") or 0..100");
       });
   if (count > kMaxMapRectangles)
-    throw FieldError("data",
-                     "the " + std::to_string(g.width) + " x " + std::to_string(g.height) + " " +
-                         words.grid + "'s obstacle cells make " + std::to_string(count) +
-                         " rectangles, above the limit of " + std::to_string(kMaxMapRectangles) +
-                         " (planning needs about 10 KB for each); use a coarser map (resample the " +
-                         words.thing + " to fewer " +
-                         words.cells + " and raise 'resolution' to match), crop it to the area "
-                         "you plan in, or clear speckle");
+    throw FieldError(
+        "data", "the " + std::to_string(g.width) + " x " + std::to_string(g.height) + " " +
+                    words.grid + "'s obstacle cells make " + std::to_string(count) +
+                    " rectangles, above the limit of " + std::to_string(kMaxMapRectangles) +
+                    " (planning needs about 10 KB for each); use a coarser map (resample the " +
+                    words.thing + " to fewer " + words.cells +
+                    " and raise 'resolution' to match), crop it to the area "
+                    "you plan in, or clear speckle");
   world.obstacles.reserve(static_cast<std::size_t>(count));
   const Corners corner(g);
   forEachObstacleRectangle(
@@ -290,7 +295,8 @@ namespace {
 World named(const std::uint8_t* data, std::size_t size, const OccupancyGridInfo& info,
             const OccupancyGridOptions& options, bool signedValues) {
   try {
-    World w = detail::occupancyGridWorld(data, size, info, options, detail::kGridWords, signedValues);
+    World w =
+        detail::occupancyGridWorld(data, size, info, options, detail::kGridWords, signedValues);
     w.source = "occupancy grid";
     return w;
   } catch (const detail::FieldError& e) {

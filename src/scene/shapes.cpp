@@ -47,7 +47,8 @@ std::pair<std::size_t, std::size_t> crossingEdges(const Ring& r) {
     for (std::size_t j = i + 2; j < n; ++j) {
       if (i == 0 && j == n - 1) continue;  // adjacent through the closing edge
       const Point2 a = r[i], b = r[(i + 1) % n], c = r[j], d = r[(j + 1) % n];
-      const int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+      const int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a),
+                o4 = orient(c, d, b);
       if ((o1 != o2 && o3 != o4) || (o1 == 0 && onSegment(a, b, c)) ||
           (o2 == 0 && onSegment(a, b, d)) || (o3 == 0 && onSegment(c, d, a)) ||
           (o4 == 0 && onSegment(c, d, b)))
@@ -110,7 +111,8 @@ PolygonSet robotShape(const PolygonSet& raw, const Ring* outline, const std::str
   } catch (const std::exception& e) {
     throw FieldError(field, std::string("invalid shape: ") + e.what());
   }
-  if (shape.empty() || !(area(shape) > 0)) throw FieldError(field, "expected a shape of positive area");
+  if (shape.empty() || !(area(shape) > 0))
+    throw FieldError(field, "expected a shape of positive area");
   // A robot outline that crosses itself is almost always a vertex-order mistake; repairing it
   // (as obstacles are) would plan for a shape the user did not mean, so it is refused.
   if (outline && !enclosesOnce(*outline, shape)) {

@@ -26,7 +26,8 @@ const char* toString(ConvolutionMethod method) {
 }
 
 ConvolutionMethod chooseConvolutionMethod(const GridSpec& grid) {
-  const double work = static_cast<double>(grid.nx) * grid.ny * grid.orientations * grid.orientations;
+  const double work =
+      static_cast<double>(grid.nx) * grid.ny * grid.orientations * grid.orientations;
   return work > 64.0 * 64.0 * 10.0 * 10.0 ? ConvolutionMethod::Dmg : ConvolutionMethod::Rotate;
 }
 
@@ -40,7 +41,11 @@ Field<T> convolve(const Field<T>& f1, const Field<T>& f2, ConvolutionMethod meth
   if (method == ConvolutionMethod::Rotate) return convolveRotate(f1, f2, options.padding);
   const DmgFourier<T> transform(f1.spec(), options);
   if (info)
-    *info = {method, transform.nphi(), transform.radii(), transform.paddedNx(), transform.paddedNy(),
+    *info = {method,
+             transform.nphi(),
+             transform.radii(),
+             transform.paddedNx(),
+             transform.paddedNy(),
              transform.products()};
   return transform.convolve(f1, f2);
 }

@@ -29,9 +29,9 @@
 #include <utility>
 #include <vector>
 
-#include "transform/detail/fft.hpp"
 #include "core/detail/field_check.hpp"
 #include "core/detail/parallel.hpp"
+#include "transform/detail/fft.hpp"
 
 namespace dmg {
 namespace {
@@ -51,14 +51,10 @@ struct Rotation {
 Rotation rotationOf(int i, int n) {
   if ((4 * static_cast<long>(i)) % n == 0) {
     switch ((4 * static_cast<long>(i)) / n % 4) {
-      case 0:
-        return {1, 0};
-      case 1:
-        return {0, 1};
-      case 2:
-        return {-1, 0};
-      default:
-        return {0, -1};
+      case 0: return {1, 0};
+      case 1: return {0, 1};
+      case 2: return {-1, 0};
+      default: return {0, -1};
     }
   }
   const double t = kTwoPi * i / n;
@@ -72,7 +68,6 @@ inline double rotatedInverse(const Field<T>& f2, int k, const Rotation& rot, dou
   const double x = h * mx, y = h * my;
   return f2.sampleSlice(k, rot.c * x + rot.s * y, -rot.s * x + rot.c * y);
 }
-
 
 template <class T>
 bool sliceIsZero(const Field<T>& f, int j) {

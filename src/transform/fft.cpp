@@ -34,16 +34,22 @@ struct Fftw<float> {
   static Plan c2r(int r, int c, Complex* in, float* out, unsigned f) {
     return fftwf_plan_dft_c2r_2d(r, c, in, out, f);
   }
-  static Plan manyR2c(int n, int howmany, float* in, int idist, Complex* out, int odist, unsigned f) {
-    return fftwf_plan_many_dft_r2c(1, &n, howmany, in, nullptr, 1, idist, out, nullptr, 1, odist, f);
+  static Plan manyR2c(int n, int howmany, float* in, int idist, Complex* out, int odist,
+                      unsigned f) {
+    return fftwf_plan_many_dft_r2c(1, &n, howmany, in, nullptr, 1, idist, out, nullptr, 1, odist,
+                                   f);
   }
-  static Plan manyColumns(int n, int howmany, Complex* in, int istride, Complex* out, int ostride, unsigned f) {
-    return fftwf_plan_many_dft(1, &n, howmany, in, nullptr, istride, 1, out, nullptr, ostride, 1, FFTW_FORWARD, f);
+  static Plan manyColumns(int n, int howmany, Complex* in, int istride, Complex* out, int ostride,
+                          unsigned f) {
+    return fftwf_plan_many_dft(1, &n, howmany, in, nullptr, istride, 1, out, nullptr, ostride, 1,
+                               FFTW_FORWARD, f);
   }
   static void exec(Plan p, float* in, Complex* out) { fftwf_execute_dft_r2c(p, in, out); }
   static void exec(Plan p, Complex* in, float* out) { fftwf_execute_dft_c2r(p, in, out); }
   static void exec(Plan p, Complex* in, Complex* out) { fftwf_execute_dft(p, in, out); }
-  static int alignment(const void* p) { return fftwf_alignment_of(static_cast<float*>(const_cast<void*>(p))); }
+  static int alignment(const void* p) {
+    return fftwf_alignment_of(static_cast<float*>(const_cast<void*>(p)));
+  }
   static void destroy(Plan p) { fftwf_destroy_plan(p); }
 };
 
@@ -59,16 +65,21 @@ struct Fftw<double> {
   static Plan c2r(int r, int c, Complex* in, double* out, unsigned f) {
     return fftw_plan_dft_c2r_2d(r, c, in, out, f);
   }
-  static Plan manyR2c(int n, int howmany, double* in, int idist, Complex* out, int odist, unsigned f) {
+  static Plan manyR2c(int n, int howmany, double* in, int idist, Complex* out, int odist,
+                      unsigned f) {
     return fftw_plan_many_dft_r2c(1, &n, howmany, in, nullptr, 1, idist, out, nullptr, 1, odist, f);
   }
-  static Plan manyColumns(int n, int howmany, Complex* in, int istride, Complex* out, int ostride, unsigned f) {
-    return fftw_plan_many_dft(1, &n, howmany, in, nullptr, istride, 1, out, nullptr, ostride, 1, FFTW_FORWARD, f);
+  static Plan manyColumns(int n, int howmany, Complex* in, int istride, Complex* out, int ostride,
+                          unsigned f) {
+    return fftw_plan_many_dft(1, &n, howmany, in, nullptr, istride, 1, out, nullptr, ostride, 1,
+                              FFTW_FORWARD, f);
   }
   static void exec(Plan p, double* in, Complex* out) { fftw_execute_dft_r2c(p, in, out); }
   static void exec(Plan p, Complex* in, double* out) { fftw_execute_dft_c2r(p, in, out); }
   static void exec(Plan p, Complex* in, Complex* out) { fftw_execute_dft(p, in, out); }
-  static int alignment(const void* p) { return fftw_alignment_of(static_cast<double*>(const_cast<void*>(p))); }
+  static int alignment(const void* p) {
+    return fftw_alignment_of(static_cast<double*>(const_cast<void*>(p)));
+  }
   static void destroy(Plan p) { fftw_destroy_plan(p); }
 };
 
@@ -114,8 +125,10 @@ void FftBuffer<V>::zero() {
 
 template <class V>
 void FftBuffer<V>::Free::operator()(V* p) const {
-  if (large) freeLarge(p);
-  else Fftw<typename Scalar<V>::type>::free(p);
+  if (large)
+    freeLarge(p);
+  else
+    Fftw<typename Scalar<V>::type>::free(p);
 }
 
 template <class T>
@@ -127,8 +140,8 @@ struct RealFft2D<T>::Plans {
 template <class T>
 RealFft2D<T>::RealFft2D(int rows, int cols) : rows_(rows), cols_(cols), plans_(new Plans) {
   if (rows < 1 || cols < 1)
-    throw std::invalid_argument("fft: expected positive sizes, got " + std::to_string(rows) +
-                                "x" + std::to_string(cols));
+    throw std::invalid_argument("fft: expected positive sizes, got " + std::to_string(rows) + "x" +
+                                std::to_string(cols));
   FftBuffer<T> real(realSize());
   FftBuffer<std::complex<T>> spectrum(complexSize());
   std::lock_guard<std::mutex> lock(plannerMutex());
@@ -191,9 +204,10 @@ template <class T>
 BandRealFft2D<T>::BandRealFft2D(int rows, int cols, int below, int above)
     : rows_(rows), cols_(cols), below_(below), above_(above), plans_(new Plans) {
   if (rows < 1 || cols < 1 || below < 0 || above < 0 || below + above + 1 > rows)
-    throw std::invalid_argument("fft: expected positive sizes and a band of at most the rows, got " +
-                                std::to_string(rows) + "x" + std::to_string(cols) + " with rows −" +
-                                std::to_string(below) + "..+" + std::to_string(above));
+    throw std::invalid_argument(
+        "fft: expected positive sizes and a band of at most the rows, got " + std::to_string(rows) +
+        "x" + std::to_string(cols) + " with rows −" + std::to_string(below) + "..+" +
+        std::to_string(above));
   const int band = bandRows(), h = halfCols();
   q_ = columnLength(rows, band);
   p_ = rows / q_;
@@ -204,7 +218,8 @@ BandRealFft2D<T>::BandRealFft2D(int rows, int cols, int below, int above)
       long long e = static_cast<long long>(n) * k2 % rows;
       if (e < 0) e += rows;
       const double angle = -2.0 * 3.14159265358979323846 * static_cast<double>(e) / rows;
-      twiddle_[static_cast<std::size_t>(k2) * band + n + below] = std::complex<T>(std::polar(1.0, angle));
+      twiddle_[static_cast<std::size_t>(k2) * band + n + below] =
+          std::complex<T>(std::polar(1.0, angle));
     }
 
   FftBuffer<T> bandBuffer(bandSize());
@@ -234,7 +249,8 @@ std::size_t BandRealFft2D<T>::workSize(int rows, int cols, int below, int above)
 
 template <class T>
 void BandRealFft2D<T>::transformRows(T* band, std::complex<T>* work) const {
-  if (Fftw<T>::alignment(band) != plans_->bandAlignment || Fftw<T>::alignment(work) != plans_->workAlignment)
+  if (Fftw<T>::alignment(band) != plans_->bandAlignment ||
+      Fftw<T>::alignment(work) != plans_->workAlignment)
     throw std::invalid_argument("fft: band or work buffer not aligned as planned (use FftBuffer)");
   Fftw<T>::exec(plans_->rows, band, asFftw(work));
 }
@@ -269,7 +285,8 @@ void BandRealFft2D<T>::forward(T* band, std::complex<T>* out, std::complex<T>* w
   const std::size_t h = halfCols();
   forEachBlock(band, work, [&](int k2, const std::complex<T>* rows) {
     for (int k1 = 0; k1 < q_; ++k1)
-      std::copy(rows + k1 * h, rows + (k1 + 1) * h, out + (k2 + static_cast<std::size_t>(p_) * k1) * h);
+      std::copy(rows + k1 * h, rows + (k1 + 1) * h,
+                out + (k2 + static_cast<std::size_t>(p_) * k1) * h);
   });
 }
 

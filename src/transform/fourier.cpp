@@ -9,10 +9,10 @@
 #include <stdexcept>
 #include <string>
 
-#include "transform/detail/fft.hpp"
 #include "core/detail/field_check.hpp"
-#include "transform/detail/ring_grid.hpp"
 #include "core/detail/parallel.hpp"
+#include "transform/detail/fft.hpp"
+#include "transform/detail/ring_grid.hpp"
 
 namespace dmg {
 namespace {
@@ -56,14 +56,16 @@ struct DmgFourier<T>::Impl {
   detail::RingGrid rings;
   int n = 0;  // N
   detail::RealFft2D<T> fft;
-  std::vector<Stencil<T>> toPolar;       // per polar point, ring order
-  std::vector<Complex> forwardPhase;     // h²·e^{i p·hδ} per polar point
-  std::vector<Stencil<T>> toSpectrum;    // per half-spectrum bin
-  std::vector<Complex> inversePhase;     // e^{−i p·hδ}/(Mx·My·h²) per bin
+  std::vector<Stencil<T>> toPolar;     // per polar point, ring order
+  std::vector<Complex> forwardPhase;   // h²·e^{i p·hδ} per polar point
+  std::vector<Stencil<T>> toSpectrum;  // per half-spectrum bin
+  std::vector<Complex> inversePhase;   // e^{−i p·hδ}/(Mx·My·h²) per bin
   // The (ring, φ) blocks, one N×N matrix product each, in storage order.
   std::vector<std::int32_t> blockRing, blockPhi;
-  std::vector<std::int32_t> blockSlot;   // first slot of the block
-  std::size_t blockOffset(std::size_t b) const { return static_cast<std::size_t>(blockSlot[b]) * n; }
+  std::vector<std::int32_t> blockSlot;  // first slot of the block
+  std::size_t blockOffset(std::size_t b) const {
+    return static_cast<std::size_t>(blockSlot[b]) * n;
+  }
 
   Impl(const GridSpec& g, const FourierOptions& o)
       : grid(g),
@@ -183,8 +185,7 @@ struct DmgFourier<T>::Impl {
               for (int iy = 0; iy < grid.ny; ++iy) {
                 T* dst = frame.data() + static_cast<std::size_t>(ay.frameIndex(iy)) * ax.frame;
                 const T* src = s + static_cast<std::size_t>(iy) * grid.nx;
-                for (int ix = 0; ix < grid.nx; ++ix)
-                  dst[ax.frameIndex(ix)] = src[ix];
+                for (int ix = 0; ix < grid.nx; ++ix) dst[ax.frameIndex(ix)] = src[ix];
               }
               fft.forward(frame.data(), spectra[c].data());
             }
@@ -338,8 +339,10 @@ struct DmgFourier<T>::Impl {
     const int h = n / 2;
     for (int col = 0; col < h; ++col)
       for (int row = 0; row < h; ++row) {
-        const T ar = (r(row, col) + r(row + h, col + h)) / 2, br = (r(row, col) - r(row + h, col + h)) / 2;
-        const T ai = (r(row + h, col) - r(row, col + h)) / 2, bi = (r(row + h, col) + r(row, col + h)) / 2;
+        const T ar = (r(row, col) + r(row + h, col + h)) / 2,
+                br = (r(row, col) - r(row + h, col + h)) / 2;
+        const T ai = (r(row + h, col) - r(row, col + h)) / 2,
+                bi = (r(row + h, col) + r(row, col + h)) / 2;
         const Complex a(norm * ar, norm * ai), bb(norm * br, norm * bi);
         entry(block, row, col) = a;
         entry(block, row + h, col) = std::conj(bb);

@@ -173,8 +173,8 @@ GTEST_TEST(Vgt, PaperModuleHasEightDistinctFrames) {
   for (int a = 0; a < 8; ++a)
     for (int b = a + 1; b < 8; ++b) {
       const Pose2 &fa = seg.moduleTransform(0, a), &fb = seg.moduleTransform(0, b);
-      const double d = std::hypot(fa.x - fb.x, fa.y - fb.y) +
-                       std::abs(dmg::wrapAngle(fa.theta - fb.theta));
+      const double d =
+          std::hypot(fa.x - fb.x, fa.y - fb.y) + std::abs(dmg::wrapAngle(fa.theta - fb.theta));
       EXPECT_GT(d, 1e-3) << a << " vs " << b;
     }
 }
@@ -213,10 +213,10 @@ GTEST_TEST(Revolute, TwoLinksFourStopsByHand) {
   for (int a = 0; a < 4; ++a)
     for (int b = 0; b < 4; ++b) {
       const double p1 = kPi / 2 * a, p2 = kPi / 2 * (a + b);
-      expectPoseNear(seg.forward({a, b}),
-                     Pose2{L1 * std::cos(p1) + L2 * std::cos(p2),
-                           L1 * std::sin(p1) + L2 * std::sin(p2), p2},
-                     1e-12);
+      expectPoseNear(
+          seg.forward({a, b}),
+          Pose2{L1 * std::cos(p1) + L2 * std::cos(p2), L1 * std::sin(p1) + L2 * std::sin(p2), p2},
+          1e-12);
     }
   // Quarter turns are exact.
   EXPECT_EQ(seg.moduleTransform(0, 1).x, 0.0);
@@ -354,7 +354,8 @@ GTEST_TEST(ArmYaml, SegmentsListAndDefaults) {
 namespace {
 
 // Writes `text` to a file in the test's temporary directory and returns loadArm's error.
-std::string loadError(const std::string& name, const std::string& text, std::string* path = nullptr) {
+std::string loadError(const std::string& name, const std::string& text,
+                      std::string* path = nullptr) {
   const std::string file = ::testing::TempDir() + "dmg_arm_" + name + ".yaml";
   {
     std::ofstream out(file);
@@ -375,7 +376,8 @@ void expectError(const std::string& name, const std::string& text,
   std::string file;
   const std::string msg = loadError(name, text, &file);
   EXPECT_NE(msg.find(file), std::string::npos) << "file not named: " << msg;
-  for (const auto& f : fragments) EXPECT_NE(msg.find(f), std::string::npos) << "'" << f << "' not in: " << msg;
+  for (const auto& f : fragments)
+    EXPECT_NE(msg.find(f), std::string::npos) << "'" << f << "' not in: " << msg;
 }
 
 const std::string kVgt = "type: binary_vgt\nl_min: 0.12\nl_max: 0.2\ns: 0.2\n";
@@ -401,8 +403,7 @@ GTEST_TEST(ArmYaml, ErrorsNameFileFieldAndExpectation) {
   expectError("split", kVgt + "modules: 12\nsplit: [6, 5]\n",
               {"'split'", "summing to 12", "sum of 11"});
   expectError("splitzero", kVgt + "modules: 12\nsplit: [12, 0]\n", {"'split[1]'", "positive"});
-  expectError("toolarge", kVgt + "modules: 12\n",
-              {"'modules'", "brute-force limit 2^32", "split"});
+  expectError("toolarge", kVgt + "modules: 12\n", {"'modules'", "brute-force limit 2^32", "split"});
   expectError("toolargesplit", kVgt + "modules: 12\nsplit: [11, 1]\n",
               {"'split'", "brute-force limit"});
   expectError("revtoolarge", "type: revolute\nstops: 60\nlinks: [1, 1, 1, 1, 1, 1]\n",

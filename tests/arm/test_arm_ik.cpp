@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "dmg/arm/arm_ik.hpp"
-#include "dmg/io/arm_file.hpp"
 #include "dmg/arm/segment_density.hpp"
+#include "dmg/io/arm_file.hpp"
 
 namespace dmg {
 namespace {
@@ -140,14 +140,16 @@ TEST(ArmIk, BeatsUniformSampling) {
       for (int k = 0; k < 10; ++k) {
         g = std::min(g, cost(ik.sample(goal, rng), w));
         const Pose2 f = arm.forward(randomStates(arm, rng));
-        u = std::min(u, std::hypot(f.x - goal.x, f.y - goal.y) + w * std::abs(wrapAngle(f.theta - goal.theta)));
+        u = std::min(u, std::hypot(f.x - goal.x, f.y - goal.y) +
+                            w * std::abs(wrapAngle(f.theta - goal.theta)));
       }
       guided.push_back(g);
       uniform.push_back(u);
     }
     std::nth_element(guided.begin(), guided.begin() + 30, guided.end());
     std::nth_element(uniform.begin(), uniform.begin() + 30, uniform.end());
-    EXPECT_LT(guided[30] * 10, uniform[30]) << arm.name << ": guided " << guided[30] << ", uniform " << uniform[30];
+    EXPECT_LT(guided[30] * 10, uniform[30])
+        << arm.name << ": guided " << guided[30] << ", uniform " << uniform[30];
   }
 }
 
@@ -169,7 +171,8 @@ TEST(ArmIk, PaperArmsReachTheirGoalsWithinMillimetres) {
       double bestCost = 1e18, bestPosition = 0, u = 1e18;
       for (int k = 0; k < 10; ++k) {
         const IkSample sample = ik.sample(goal, rng);
-        if (cost(sample, w) < bestCost) bestCost = cost(sample, w), bestPosition = sample.positionError;
+        if (cost(sample, w) < bestCost)
+          bestCost = cost(sample, w), bestPosition = sample.positionError;
         const Pose2 f = arm.forward(randomStates(arm, rng));
         u = std::min(u, std::hypot(f.x - goal.x, f.y - goal.y));
       }
@@ -231,7 +234,8 @@ TEST(ArmIk, CacheRoundTripsAndDamagedOrStaleCacheIsRebuilt) {
   const DensityIkSampler loaded(arm, o);
   EXPECT_TRUE(loaded.loadedFromCache());
   std::mt19937_64 a(9), b(9);
-  for (int t = 0; t < 5; ++t) EXPECT_EQ(built.sample(goal, a).states, loaded.sample(goal, b).states);
+  for (int t = 0; t < 5; ++t)
+    EXPECT_EQ(built.sample(goal, a).states, loaded.sample(goal, b).states);
 
   // Flip one byte in the data: refused (named), rebuilt, rewritten.
   const std::string good = readBytes(o.cachePath);
@@ -248,7 +252,8 @@ TEST(ArmIk, CacheRoundTripsAndDamagedOrStaleCacheIsRebuilt) {
   std::ofstream(o.cachePath, std::ios::binary | std::ios::trunc) << good.substr(0, good.size() / 2);
   const DensityIkSampler untruncated(arm, o);
   EXPECT_FALSE(untruncated.loadedFromCache());
-  EXPECT_NE(untruncated.cacheStatus().find(o.cachePath + "': truncated"), std::string::npos) << untruncated.cacheStatus();
+  EXPECT_NE(untruncated.cacheStatus().find(o.cachePath + "': truncated"), std::string::npos)
+      << untruncated.cacheStatus();
   EXPECT_EQ(readBytes(o.cachePath), good);
   // Not a cache at all.
   std::ofstream(o.cachePath, std::ios::binary | std::ios::trunc) << std::string(4096, 'x');
@@ -268,7 +273,8 @@ TEST(ArmIk, CacheRoundTripsAndDamagedOrStaleCacheIsRebuilt) {
   IkOptions nowhere = quiet();
   nowhere.cachePath = dir + "no/such/dir/x.dmgt";
   const DensityIkSampler uncached(arm, nowhere);
-  EXPECT_NE(uncached.cacheStatus().find("cannot create"), std::string::npos) << uncached.cacheStatus();
+  EXPECT_NE(uncached.cacheStatus().find("cannot create"), std::string::npos)
+      << uncached.cacheStatus();
 }
 
 TEST(ArmIk, ConcurrentSamplingIsDeterministic) {
@@ -295,7 +301,8 @@ TEST(ArmIk, ConcurrentSamplingIsDeterministic) {
   one.threads = 1;
   const DensityIkSampler single(arm, one);
   std::mt19937_64 a(5), b(5);
-  for (int k = 0; k < 10; ++k) EXPECT_EQ(single.sample(goals[0], a).states, ik.sample(goals[0], b).states);
+  for (int k = 0; k < 10; ++k)
+    EXPECT_EQ(single.sample(goals[0], a).states, ik.sample(goals[0], b).states);
 }
 
 // The base segment's weights are kept per thread for the last goal; two samplers at the same

@@ -12,15 +12,17 @@
 namespace dmg {
 namespace {
 
-void expectSplitError(const ArmSegment& whole, const std::vector<long long>& parts, SplitError::Kind kind,
-                      std::size_t part, const std::vector<std::string>& needles) {
+void expectSplitError(const ArmSegment& whole, const std::vector<long long>& parts,
+                      SplitError::Kind kind, std::size_t part,
+                      const std::vector<std::string>& needles) {
   try {
     (void)splitSegment(whole, parts);
     ADD_FAILURE() << "no SplitError";
   } catch (const SplitError& e) {
     EXPECT_EQ(e.kind, kind) << e.what();
     EXPECT_EQ(e.part, part) << e.what();
-    for (const std::string& n : needles) EXPECT_NE(std::string(e.what()).find(n), std::string::npos) << e.what();
+    for (const std::string& n : needles)
+      EXPECT_NE(std::string(e.what()).find(n), std::string::npos) << e.what();
   }
 }
 
@@ -38,7 +40,8 @@ TEST(SplitSegment, PiecesComposeToTheWholeChain) {
     for (std::size_t i = 0; i < parts.size(); ++i) EXPECT_EQ(arm.segments[i].modules(), parts[i]);
     for (int k = 0; k < 50; ++k) {
       std::vector<int> states(whole.modules());
-      for (int& s : states) s = std::uniform_int_distribution<int>(0, whole.statesPerModule() - 1)(rng);
+      for (int& s : states)
+        s = std::uniform_int_distribution<int>(0, whole.statesPerModule() - 1)(rng);
       const Pose2 a = whole.forward(states), b = arm.forward(states);
       EXPECT_NEAR(a.x, b.x, 1e-12);
       EXPECT_NEAR(a.y, b.y, 1e-12);
@@ -58,21 +61,26 @@ TEST(SplitSegment, NoPartsKeepTheChain) {
 TEST(SplitSegment, RefusalsNameThePartAndTheRule) {
   const ArmSegment vgt6 = ArmSegment::binaryVgt(6, 0.12, 0.2, 0.2);
   expectSplitError(vgt6, {2, 0, 4}, SplitError::Kind::NotPositive, 1, {"positive integer, got 0"});
-  expectSplitError(vgt6, {2, 3}, SplitError::Kind::WrongSum, 2, {"summing to 6 ('modules')", "sum of 5"});
-  expectSplitError(vgt6, {LLONG_MAX, LLONG_MAX}, SplitError::Kind::WrongSum, 2, {"summing to 6"});  // no overflow
+  expectSplitError(vgt6, {2, 3}, SplitError::Kind::WrongSum, 2,
+                   {"summing to 6 ('modules')", "sum of 5"});
+  expectSplitError(vgt6, {LLONG_MAX, LLONG_MAX}, SplitError::Kind::WrongSum, 2,
+                   {"summing to 6"});  // no overflow
   expectSplitError(ArmSegment::revolute({0.1, 0.2, 0.3}, 4), {1, 1}, SplitError::Kind::WrongSum, 2,
                    {"the number of 'links'"});
   const ArmSegment vgt12 = ArmSegment::binaryVgt(12, 0.12, 0.2, 0.2);
-  expectSplitError(vgt12, {}, SplitError::Kind::TooLarge, 0,
-                   {"8^12 = 68719476736 configurations", "brute-force limit 2^32", "expected a 'split'"});
-  expectSplitError(vgt12, {1, 11}, SplitError::Kind::TooLarge, 1, {"segment of 11 modules", "smaller parts"});
+  expectSplitError(
+      vgt12, {}, SplitError::Kind::TooLarge, 0,
+      {"8^12 = 68719476736 configurations", "brute-force limit 2^32", "expected a 'split'"});
+  expectSplitError(vgt12, {1, 11}, SplitError::Kind::TooLarge, 1,
+                   {"segment of 11 modules", "smaller parts"});
   EXPECT_EQ(splitSegment(vgt12, {6, 6}).size(), 2u);  // 8^6 each
 }
 
 TEST(ResplitArm, JoinsTheSegmentsThenCuts) {
   Arm arm;
   arm.name = "two";
-  arm.segments = {ArmSegment::binaryVgt(2, 0.12, 0.2, 0.2), ArmSegment::binaryVgt(3, 0.12, 0.2, 0.2)};
+  arm.segments = {ArmSegment::binaryVgt(2, 0.12, 0.2, 0.2),
+                  ArmSegment::binaryVgt(3, 0.12, 0.2, 0.2)};
   const Arm cut = resplitArm(arm, {1, 4});
   EXPECT_EQ(cut.name, "two");
   ASSERT_EQ(cut.segments.size(), 2u);

@@ -26,7 +26,8 @@ ArmDensityOptions quiet() {
 }
 
 std::size_t setSamples(const Field<float>& f) {
-  return static_cast<std::size_t>(std::count_if(f.values().begin(), f.values().end(), [](float v) { return v > 0; }));
+  return static_cast<std::size_t>(
+      std::count_if(f.values().begin(), f.values().end(), [](float v) { return v > 0; }));
 }
 
 TEST(ArmWorkspace, BruteIsTheJoinedArmsBruteForceAndItsSupport) {
@@ -50,7 +51,8 @@ TEST(ArmWorkspace, ConvolveThresholdsTheDensity) {
   EXPECT_EQ(w.density.values(), armDensity<float>(arm, g, o).values());
   const float maxValue = *std::max_element(w.density.values().begin(), w.density.values().end());
   for (std::size_t i = 0; i < w.density.size(); ++i)
-    ASSERT_EQ(w.reach.data()[i], w.density.data()[i] > o.boundaryThreshold * maxValue ? 1.0f : 0.0f) << i;
+    ASSERT_EQ(w.reach.data()[i], w.density.data()[i] > o.boundaryThreshold * maxValue ? 1.0f : 0.0f)
+        << i;
   EXPECT_EQ(w.reachMode, ReachMode::Threshold);
   const ArmWorkspace b = armWorkspace(arm, g, WorkspaceMethod::Convolve, true, o);
   EXPECT_EQ(b.reach.values(), armReachableSet<float>(arm, g, o).values());
@@ -59,7 +61,8 @@ TEST(ArmWorkspace, ConvolveThresholdsTheDensity) {
 
 TEST(ArmWorkspace, BruteRefusesWhatItCannotEnumerate) {
   Arm big;
-  big.segments = {ArmSegment::binaryVgt(6, 0.12, 0.2, 0.2), ArmSegment::binaryVgt(6, 0.12, 0.2, 0.2)};
+  big.segments = {ArmSegment::binaryVgt(6, 0.12, 0.2, 0.2),
+                  ArmSegment::binaryVgt(6, 0.12, 0.2, 0.2)};
   try {
     (void)bruteForceArm(big);
     ADD_FAILURE() << "no error";
@@ -68,7 +71,8 @@ TEST(ArmWorkspace, BruteRefusesWhatItCannotEnumerate) {
   }
   Arm mixed = vgt22();
   mixed.segments.push_back(ArmSegment::revolute({0.2}, 4));
-  EXPECT_THROW((void)armWorkspace(mixed, reachGrid(mixed, 0.05, 4), WorkspaceMethod::Brute), std::invalid_argument);
+  EXPECT_THROW((void)armWorkspace(mixed, reachGrid(mixed, 0.05, 4), WorkspaceMethod::Brute),
+               std::invalid_argument);
 }
 
 }  // namespace

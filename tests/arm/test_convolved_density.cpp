@@ -1,6 +1,6 @@
-// Whole-arm densities by convolution (include/dmg/arm/convolved_density.hpp) against brute force of the
-// joined arm, which is the independent reference here: it enumerates every configuration of
-// the whole chain and never touches the Fourier transform.
+// Whole-arm densities by convolution (include/dmg/arm/convolved_density.hpp) against brute force of
+// the joined arm, which is the independent reference here: it enumerates every configuration of the
+// whole chain and never touches the Fourier transform.
 //
 // Tolerances:
 //  * mass within 1% (the goal): the ρ = 0 frequency is carried exactly, and what the
@@ -46,7 +46,8 @@ Arm makeArm(std::vector<ArmSegment> segments) {
 
 // The paper's revolute halves with K = 12 stops (12^6 ≈ 3·10^6 configurations joined).
 Arm revolute33() {
-  return makeArm({ArmSegment::revolute({0.2, 0.3, 0.3}, 12), ArmSegment::revolute({0.2, 0.3, 0.4}, 12)});
+  return makeArm(
+      {ArmSegment::revolute({0.2, 0.3, 0.3}, 12), ArmSegment::revolute({0.2, 0.3, 0.4}, 12)});
 }
 
 Arm vgt33() {
@@ -59,15 +60,16 @@ struct Comparison {
 };
 
 Comparison compareWithJoined(const Arm& arm, const Field<float>& convolved) {
-  const Field<float> brute = dmg::bruteForceDensity<float>(dmg::joinedSegment(arm), convolved.spec());
+  const Field<float> brute =
+      dmg::bruteForceDensity<float>(dmg::joinedSegment(arm), convolved.spec());
   Comparison c;
   c.massRatio = convolved.mass() / brute.mass();
   c.cellR = dmg::quadraticDeviation(brute, convolved);
   c.smoothedR = dmg::quadraticDeviation(dmg::test::smoothSlices(brute, 2.0),
                                         dmg::test::smoothSlices(convolved, 2.0));
   std::printf("  %s on %s: mass ratio %.5f, smoothed r %.3g, per-cell r %.3g\n",
-              arm.describe().c_str(), convolved.spec().describe().c_str(), c.massRatio,
-              c.smoothedR, c.cellR);
+              arm.describe().c_str(), convolved.spec().describe().c_str(), c.massRatio, c.smoothedR,
+              c.cellR);
   return c;
 }
 
@@ -99,11 +101,11 @@ GTEST_TEST(ArmDensity, JoinedSegmentConcatenatesOrRefuses) {
   EXPECT_EQ(j.links(), (std::vector<double>{0.2, 0.3, 0.3, 0.2, 0.3, 0.4}));
   EXPECT_EQ(j.stops(), 12);
   EXPECT_EQ(dmg::joinedSegment(vgt33()).modules(), 6);
-  EXPECT_THROW(dmg::joinedSegment(makeArm({ArmSegment::revolute({0.2}, 12),
-                                           ArmSegment::revolute({0.2}, 10)})),
+  EXPECT_THROW(dmg::joinedSegment(
+                   makeArm({ArmSegment::revolute({0.2}, 12), ArmSegment::revolute({0.2}, 10)})),
                std::invalid_argument);
-  EXPECT_THROW(dmg::joinedSegment(makeArm({ArmSegment::revolute({0.2}, 8),
-                                           ArmSegment::binaryVgt(1, 0.12, 0.2, 0.2)})),
+  EXPECT_THROW(dmg::joinedSegment(makeArm(
+                   {ArmSegment::revolute({0.2}, 8), ArmSegment::binaryVgt(1, 0.12, 0.2, 0.2)})),
                std::invalid_argument);
 }
 
@@ -193,7 +195,8 @@ GTEST_TEST(ArmDensity, OrderIsBaseFirst) {
 // A run of two identical segments (doubled) followed by a different one, against brute force
 // of the six joined links: checks doubling and the order between runs at once.
 GTEST_TEST(ArmDensity, RunThenOtherSegmentMatchesBruteForce) {
-  const ArmSegment a = ArmSegment::revolute({0.2, 0.3}, 12), b = ArmSegment::revolute({0.3, 0.4}, 12);
+  const ArmSegment a = ArmSegment::revolute({0.2, 0.3}, 12),
+                   b = ArmSegment::revolute({0.3, 0.4}, 12);
   const Arm arm = makeArm({a, a, b});
   const GridSpec g = dmg::reachGrid(arm);
   dmg::ArmDensityStats st;
@@ -223,7 +226,7 @@ GTEST_TEST(ArmDensity, DoublingEqualsSequentialProducts) {
     const double r = dmg::quadraticDeviation(ws, wd);
     std::printf("  %d identical + 1: %d products doubled, %d sequential, r %.3g\n", m,
                 sd.convolutions, ss.convolutions, r);
-    EXPECT_EQ(ss.convolutions, m);  // m − 1 inside the run, 1 to the last segment
+    EXPECT_EQ(ss.convolutions, m);              // m − 1 inside the run, 1 to the last segment
     const int expected[] = {0, 0, 1, 2, 2, 3};  // ⌊log₂ m⌋ + popcount(m) − 1
     EXPECT_EQ(sd.convolutions, expected[m] + 1);
     // The same convolutions in another order, so the two differ by rounding alone: every
@@ -264,13 +267,14 @@ void expectBoundaryCovers(const Arm& arm, double minCoverage, double maxFar) {
   const Field<float> brute = dmg::bruteForceDensity<float>(dmg::joinedSegment(arm), g);
   const dmg::test::Coverage c = dmg::test::coverage(brute, reach);
   const std::size_t far = farMarks(brute, reach, 3);
-  std::printf("  %s: boundary mode covers %.4f of %zu occupied samples, %zu extra (%zu more "
-              "than 3 cells away); noise -min/max %.2g\n",
-              arm.describe().c_str(), c.fraction(), c.occupied, c.extra, far, st.noise);
+  std::printf(
+      "  %s: boundary mode covers %.4f of %zu occupied samples, %zu extra (%zu more "
+      "than 3 cells away); noise -min/max %.2g\n",
+      arm.describe().c_str(), c.fraction(), c.occupied, c.extra, far, st.noise);
   EXPECT_EQ(st.convolutions, 1);
   EXPECT_GE(c.fraction(), minCoverage);
   EXPECT_LE(c.extra, 1.5 * c.occupied);  // a rim, not a flood
-  EXPECT_LE(far, maxFar * c.occupied);  // marks far from the workspace
+  EXPECT_LE(far, maxFar * c.occupied);   // marks far from the workspace
   for (float v : reach.values()) ASSERT_TRUE(v == 0.0f || v == 1.0f);
 }
 

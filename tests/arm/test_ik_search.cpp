@@ -13,7 +13,8 @@ namespace {
 
 TEST(IkSearch, RanksDistinctConfigurationsBestFirst) {
   Arm arm;
-  arm.segments = {ArmSegment::binaryVgt(3, 0.12, 0.2, 0.2), ArmSegment::binaryVgt(3, 0.12, 0.2, 0.2)};
+  arm.segments = {ArmSegment::binaryVgt(3, 0.12, 0.2, 0.2),
+                  ArmSegment::binaryVgt(3, 0.12, 0.2, 0.2)};
   IkOptions o;
   o.progress = false;
   const DensityIkSampler ik(arm, o);
@@ -35,11 +36,13 @@ TEST(IkSearch, RanksDistinctConfigurationsBestFirst) {
   }
   // The goal is a configuration of the arm: the last segment's exact solve finds it.
   EXPECT_LT(s.results.front().positionError, 1e-9);
-  EXPECT_EQ(searchIk(ik, goal, 30, 4, 1).results.front().states, s.results.front().states);  // seeded
+  EXPECT_EQ(searchIk(ik, goal, 30, 4, 1).results.front().states,
+            s.results.front().states);  // seeded
 
   // The table: a header, then a line a result, its states last.
   const std::string table = s.table();
-  EXPECT_EQ(static_cast<std::size_t>(std::count(table.begin(), table.end(), '\n')), s.results.size() + 1);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(table.begin(), table.end(), '\n')),
+            s.results.size() + 1);
   EXPECT_EQ(table.rfind("  #  position error", 0), 0u);
   EXPECT_NE(table.find("\n  1  "), std::string::npos);
   std::string states;

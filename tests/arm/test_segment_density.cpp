@@ -52,8 +52,8 @@ M3 vgtModule(double q1, double q2, double q3, double s) {
 std::vector<std::vector<M3>> vgtTables(int modules, double lMin, double lMax, double s) {
   std::vector<M3> one;
   for (int st = 0; st < 8; ++st)
-    one.push_back(vgtModule((st & 1) ? lMax : lMin, (st & 2) ? lMax : lMin,
-                            (st & 4) ? lMax : lMin, s));
+    one.push_back(
+        vgtModule((st & 1) ? lMax : lMin, (st & 2) ? lMax : lMin, (st & 4) ? lMax : lMin, s));
   return std::vector<std::vector<M3>>(modules, one);
 }
 
@@ -283,8 +283,8 @@ namespace {
 
 // Every cell of a Monte Carlo count within 5 binomial standard deviations (+1) of the
 // brute-force expectation; returns the largest deviation in standard deviations.
-double maxDeviation(const std::vector<std::uint64_t>& exact, double total,
-                    const Field<double>& mc, std::uint64_t samples) {
+double maxDeviation(const std::vector<std::uint64_t>& exact, double total, const Field<double>& mc,
+                    std::uint64_t samples) {
   double worst = 0;
   for (std::size_t i = 0; i < exact.size(); ++i) {
     const double p = static_cast<double>(exact[i]) / total;

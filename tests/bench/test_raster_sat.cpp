@@ -21,8 +21,8 @@
 #include <vector>
 
 #include "bench/raster_sat.hpp"
-#include "dmg/ompl/se2/fcl_world.hpp"
 #include "dmg/io/world.hpp"
+#include "dmg/ompl/se2/fcl_world.hpp"
 #include "io/detail/world_detail.hpp"
 #include "support/bundled_problems.hpp"
 #include "support/random_polygons.hpp"
@@ -32,7 +32,9 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTouching = 1e-9;
 
-double pieceArea(const dmg::bench::ConvexPiece& p) { return std::abs(dmg::bench::detail::signedArea(p)); }
+double pieceArea(const dmg::bench::ConvexPiece& p) {
+  return std::abs(dmg::bench::detail::signedArea(p));
+}
 
 bool inPiece(const dmg::bench::ConvexPiece& p, dmg::Point2 q) {
   for (std::size_t i = 0; i < p.size(); ++i)
@@ -43,7 +45,8 @@ bool inPiece(const dmg::bench::ConvexPiece& p, dmg::Point2 q) {
 /// Pieces convex and counter-clockwise, areas summing to the robot's, and random points in the
 /// robot's box inside some piece exactly when the robot covers them (points within 1e-9 of an
 /// edge skipped).
-void expectExactCover(const dmg::PolygonSet& robot, std::mt19937_64& rng, const std::string& what, int points = 20000) {
+void expectExactCover(const dmg::PolygonSet& robot, std::mt19937_64& rng, const std::string& what,
+                      int points = 20000) {
   const std::vector<dmg::bench::ConvexPiece> pieces = dmg::bench::convexPieces(robot);
   double sum = 0;
   for (const auto& p : pieces) {
@@ -65,7 +68,8 @@ void expectExactCover(const dmg::PolygonSet& robot, std::mt19937_64& rng, const 
         const dmg::Point2 &s = poly.outer[i], &t = poly.outer[(i + 1) % poly.outer.size()];
         const double len = std::hypot(t.x - s.x, t.y - s.y);
         const double u = ((q.x - s.x) * (t.x - s.x) + (q.y - s.y) * (t.y - s.y)) / (len * len);
-        const double px = s.x + std::clamp(u, 0.0, 1.0) * (t.x - s.x), py = s.y + std::clamp(u, 0.0, 1.0) * (t.y - s.y);
+        const double px = s.x + std::clamp(u, 0.0, 1.0) * (t.x - s.x),
+                     py = s.y + std::clamp(u, 0.0, 1.0) * (t.y - s.y);
         nearEdge = nearEdge || std::hypot(q.x - px, q.y - py) < 1e-9;
       }
     if (nearEdge) continue;
@@ -94,14 +98,16 @@ TEST(RasterSatPieces, RandomSimplePolygons) {
   std::mt19937_64 rng(11);
   for (int k = 0; k < 200; ++k) {
     const int n = 4 + k % 20;
-    const dmg::PolygonSet robot = dmg::normalize({{dmg::test::starRing(rng, 0.1, -0.2, 0.2, 1.0, n), {}}});
+    const dmg::PolygonSet robot =
+        dmg::normalize({{dmg::test::starRing(rng, 0.1, -0.2, 0.2, 1.0, n), {}}});
     ASSERT_EQ(robot.size(), 1u);
     expectExactCover(robot, rng, "star " + std::to_string(k), 2000);
   }
 }
 
 TEST(RasterSatPieces, RefusesHoles) {
-  dmg::PolygonSet ring = dmg::normalize({{{{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}, {{{-0.5, -0.5}, {-0.5, 0.5}, {0.5, 0.5}, {0.5, -0.5}}}}});
+  dmg::PolygonSet ring = dmg::normalize({{{{-1, -1}, {1, -1}, {1, 1}, {-1, 1}},
+                                          {{{-0.5, -0.5}, {-0.5, 0.5}, {0.5, 0.5}, {0.5, -0.5}}}}});
   EXPECT_THROW(dmg::bench::convexPieces(ring), std::invalid_argument);
 }
 
@@ -115,14 +121,16 @@ std::vector<std::string> rasterProblems() {
     std::ifstream in(p);
     for (std::string line; std::getline(in, line);) {
       const auto eq = line.find('=');
-      if (eq == std::string::npos || line.compare(line.find_first_not_of(" \t"), 5, "world") != 0) continue;
+      if (eq == std::string::npos || line.compare(line.find_first_not_of(" \t"), 5, "world") != 0)
+        continue;
       std::string value = line.substr(eq + 1);
       value = value.substr(0, value.find_first_of(";#"));
       value.erase(0, value.find_first_not_of(" \t"));
       value.erase(value.find_last_not_of(" \t\r") + 1);
       const std::filesystem::path world = std::filesystem::path(p).parent_path() / value;
       const std::string ext = world.extension().string();
-      if ((ext == ".yaml" || ext == ".yml") && YAML::LoadFile(world.string())["image"]) out.push_back(p);
+      if ((ext == ".yaml" || ext == ".yml") && YAML::LoadFile(world.string())["image"])
+        out.push_back(p);
       break;
     }
   }
@@ -131,8 +139,11 @@ std::vector<std::string> rasterProblems() {
 
 TEST(RasterSatProblems, TheBundledRasterProblems) {
   const std::vector<std::string> files = rasterProblems();
-  for (const char* p : {"ompl-mazes/normal.cfg", "ompl-mazes/thick.cfg", "warehouse/warehouse.cfg", "thin-maze/thin-maze.cfg"})
-    EXPECT_NE(std::find(files.begin(), files.end(), std::string(DMG_SOURCE_DIR) + "/maps/" + p), files.end()) << p;
+  for (const char* p : {"ompl-mazes/normal.cfg", "ompl-mazes/thick.cfg", "warehouse/warehouse.cfg",
+                        "thin-maze/thin-maze.cfg"})
+    EXPECT_NE(std::find(files.begin(), files.end(), std::string(DMG_SOURCE_DIR) + "/maps/" + p),
+              files.end())
+        << p;
   // The list is what loadOccupancyRaster accepts: polygon worlds have no raster.
   for (const std::string& p : dmg::test::bundledProblems()) {
     const bool listed = std::find(files.begin(), files.end(), p) != files.end();
@@ -148,17 +159,20 @@ TEST_P(RasterSat, RasterIsTheImagesOccupancy) {
   const YAML::Node root = YAML::LoadFile(problem.world.source);
   ASSERT_EQ(root["mode"] ? root["mode"].as<std::string>() : "trinary", "trinary");
   ASSERT_FALSE(root["negate"] && root["negate"].as<int>() != 0);
-  const std::string image = problem.world.source.substr(0, problem.world.source.find_last_of('/') + 1) +
-                            root["image"].as<std::string>();
+  const std::string image =
+      problem.world.source.substr(0, problem.world.source.find_last_of('/') + 1) +
+      root["image"].as<std::string>();
   const dmg::detail::MapImage img = dmg::detail::readMapImage(image);
   ASSERT_EQ(img.channels, 1);
   ASSERT_EQ(img.width, r.width);
   ASSERT_EQ(img.height, r.height);
-  const double occThresh = root["occupied_thresh"].as<double>(), freeThresh = root["free_thresh"].as<double>();
+  const double occThresh = root["occupied_thresh"].as<double>(),
+               freeThresh = root["free_thresh"].as<double>();
   std::size_t wrong = 0, obstacles = 0;
   for (int j = 0; j < r.height; ++j)
     for (int i = 0; i < r.width; ++i) {
-      const double occ = 1 - img.data[static_cast<std::size_t>(r.height - 1 - j) * img.width + i] / 255.0;
+      const double occ =
+          1 - img.data[static_cast<std::size_t>(r.height - 1 - j) * img.width + i] / 255.0;
       const bool obstacle = occ > occThresh || !(occ < freeThresh);  // occupied or unknown
       obstacles += obstacle;
       wrong += obstacle != r.occupied(i, j);
@@ -169,8 +183,8 @@ TEST_P(RasterSat, RasterIsTheImagesOccupancy) {
 }
 
 /// A point on an obstacle edge (edges weighted by length) offset by up to `reach`, θ uniform.
-std::vector<dmg::Pose2> nearObstacles(std::mt19937_64& rng, const dmg::PolygonSet& obstacles, const dmg::Box2& b,
-                                      double reach, std::size_t n) {
+std::vector<dmg::Pose2> nearObstacles(std::mt19937_64& rng, const dmg::PolygonSet& obstacles,
+                                      const dmg::Box2& b, double reach, std::size_t n) {
   std::vector<std::pair<dmg::Point2, dmg::Point2>> edges;
   std::vector<double> lengths;
   for (const dmg::Polygon& p : obstacles)
@@ -185,7 +199,8 @@ std::vector<dmg::Pose2> nearObstacles(std::mt19937_64& rng, const dmg::PolygonSe
   while (out.size() < n) {
     const auto& [s, t] = edges[pick(rng)];
     const double a = u(rng), r = reach * std::sqrt(u(rng)), phi = 2 * kPi * u(rng);
-    const double x = s.x + a * (t.x - s.x) + r * std::cos(phi), y = s.y + a * (t.y - s.y) + r * std::sin(phi);
+    const double x = s.x + a * (t.x - s.x) + r * std::cos(phi),
+                 y = s.y + a * (t.y - s.y) + r * std::sin(phi);
     if (x >= b.minX && x <= b.maxX && y >= b.minY && y <= b.maxY) out.push_back({x, y, ut(rng)});
   }
   return out;
@@ -193,10 +208,12 @@ std::vector<dmg::Pose2> nearObstacles(std::mt19937_64& rng, const dmg::PolygonSe
 
 TEST_P(RasterSat, AgreesWithFclButWhereTouching) {
   const dmg::Problem problem = dmg::loadProblem(GetParam());
-  const dmg::bench::RasterSatChecker sat(*dmg::bench::loadOccupancyRaster(problem.world), problem.robot.shape);
+  const dmg::bench::RasterSatChecker sat(*dmg::bench::loadOccupancyRaster(problem.world),
+                                         problem.robot.shape);
   const dmg::FclCollisionChecker fcl(problem.world.obstacles, problem.robot.shape);
   const dmg::Box2& b = problem.bounds;
-  std::mt19937_64 rng(0x5a7 + std::hash<std::string>{}(GetParam().substr(GetParam().find_last_of('/'))));
+  std::mt19937_64 rng(0x5a7 +
+                      std::hash<std::string>{}(GetParam().substr(GetParam().find_last_of('/'))));
   std::uniform_real_distribution<double> ux(b.minX, b.maxX), uy(b.minY, b.maxY), ut(-kPi, kPi);
   const std::size_t n = 100000;
   std::vector<dmg::Pose2> states(n);
@@ -215,7 +232,8 @@ TEST_P(RasterSat, AgreesWithFclButWhereTouching) {
       if (hitStates.size() < n / 50 && fcl.inCollision(s)) hitStates.push_back(s);
     std::uniform_real_distribution<double> le(std::log(1e-9), std::log(1e-3));
     auto at = [](const dmg::Pose2& a, const dmg::Pose2& c, double t) {
-      return dmg::Pose2{a.x + t * (c.x - a.x), a.y + t * (c.y - a.y), a.theta + t * std::remainder(c.theta - a.theta, 2 * kPi)};
+      return dmg::Pose2{a.x + t * (c.x - a.x), a.y + t * (c.y - a.y),
+                        a.theta + t * std::remainder(c.theta - a.theta, 2 * kPi)};
     };
     for (std::size_t k = 0; k < std::min(freeStates.size(), hitStates.size()); ++k) {
       const dmg::Pose2 &a = freeStates[k], &c = hitStates[k];
@@ -247,12 +265,16 @@ TEST_P(RasterSat, AgreesWithFclButWhereTouching) {
       }
       ++wrong;
       if (shown++ < 5)
-        ADD_FAILURE() << labels[set] << " state (" << s.x << ", " << s.y << ", " << s.theta << "): SAT "
-                      << (a ? "collides" : "free") << ", FCL " << (f ? "collides" : "free") << ", separation " << sep;
+        ADD_FAILURE() << labels[set] << " state (" << s.x << ", " << s.y << ", " << s.theta
+                      << "): SAT " << (a ? "collides" : "free") << ", FCL "
+                      << (f ? "collides" : "free") << ", separation " << sep;
     }
-    std::printf("[%s] %s: %zu states, %.1f%% colliding for FCL, %zu disagreements within %.0e m of touching, %zu beyond\n",
-                dmg::test::problemTestName(GetParam()).c_str(), labels[set], v->size(),
-                100.0 * static_cast<double>(collide) / static_cast<double>(v->size()), touching, kTouching, wrong);
+    std::printf(
+        "[%s] %s: %zu states, %.1f%% colliding for FCL, %zu disagreements within %.0e m of "
+        "touching, %zu beyond\n",
+        dmg::test::problemTestName(GetParam()).c_str(), labels[set], v->size(),
+        100.0 * static_cast<double>(collide) / static_cast<double>(v->size()), touching, kTouching,
+        wrong);
     EXPECT_EQ(wrong, 0u) << labels[set];
     EXPECT_GT(collide, 0u) << labels[set];
     EXPECT_LT(collide, v->size()) << labels[set];
@@ -272,11 +294,12 @@ TEST(RasterSatTouching, TouchingCollidesAGapIsFree) {
   r.width = r.height = 3;
   r.resolution = 1;
   r.cells = {0, 0, 0, 0, 1, 0, 0, 0, 0};
-  const dmg::PolygonSet square = dmg::normalize({{{{-0.5, -0.5}, {0.5, -0.5}, {0.5, 0.5}, {-0.5, 0.5}}, {}}});
+  const dmg::PolygonSet square =
+      dmg::normalize({{{{-0.5, -0.5}, {0.5, -0.5}, {0.5, 0.5}, {-0.5, 0.5}}, {}}});
   const dmg::bench::RasterSatChecker sat(r, square);
   EXPECT_TRUE(sat.inCollision(1.5, 1.5, 0));
-  EXPECT_TRUE(sat.inCollision(0.5 + 1e-7, 1.5, 0));       // overlaps by 1e-7
-  EXPECT_FALSE(sat.inCollision(0.5 - 1e-7, 1.5, 0));      // 1e-7 to the left of the pixel
+  EXPECT_TRUE(sat.inCollision(0.5 + 1e-7, 1.5, 0));         // overlaps by 1e-7
+  EXPECT_FALSE(sat.inCollision(0.5 - 1e-7, 1.5, 0));        // 1e-7 to the left of the pixel
   EXPECT_TRUE(sat.inCollision(2.5 - 1e-7, 2.5 - 1e-7, 0));  // corners overlap
   EXPECT_FALSE(sat.inCollision(2.5 + 1e-7, 2.5, 0));
   // A turned square whose corner reaches into the pixel, and one whose corner stops short.

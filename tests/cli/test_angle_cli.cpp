@@ -78,7 +78,8 @@ struct Group {
 /// the angles of the bug report, then random states over the maze and near its walls.
 std::vector<Group> stateGroups() {
   std::vector<std::array<double, 3>> s;
-  for (double t : {kPi, -kPi, 0.0, 4.0, kTwoPi, -3.5, std::nextafter(kPi, 0.0)}) s.push_back({2.0, 2.0, t});
+  for (double t : {kPi, -kPi, 0.0, 4.0, kTwoPi, -3.5, std::nextafter(kPi, 0.0)})
+    s.push_back({2.0, 2.0, t});
   std::mt19937_64 rng(26);
   std::uniform_real_distribution<double> u(0.3, 19.7), wall(3.2, 4.8), t(-10.0, 10.0);
   for (int i = 0; i < 60; ++i) s.push_back({u(rng), u(rng), t(rng)});
@@ -133,8 +134,9 @@ TEST(AngleCli, CheckGivesOneAnswerForThetaPlusTwoPiKWithEitherChecker) {
   std::map<std::string, std::vector<std::string>> verdicts;  // checker → per line
   for (const std::string checker : {"fcl", "grid"}) {
     SCOPED_TRACE(checker);
-    const CliRun r = runDmg(dir, "check --checker " + checker + " --problem " + quoted(kMaze) + " --states " +
-                                     quoted(states) + " --cell 0.1 --orientations 36 --grid " + quoted(dir + "g.dmgc"));
+    const CliRun r = runDmg(
+        dir, "check --checker " + checker + " --problem " + quoted(kMaze) + " --states " +
+                 quoted(states) + " --cell 0.1 --orientations 36 --grid " + quoted(dir + "g.dmgc"));
     ASSERT_EQ(r.code, 0) << r.err;
     const auto rows = echoedRows(r, groups, "x,y,theta,valid,source", 2);
     ASSERT_EQ(rows.size(), 7 * groups.size());
@@ -145,8 +147,8 @@ TEST(AngleCli, CheckGivesOneAnswerForThetaPlusTwoPiKWithEitherChecker) {
       verdicts[checker].push_back(v);
       seen.insert(v);
       // One answer per state: every k agrees with k = 0.
-      EXPECT_EQ(v, rows[i - i % 7 + 3][1]) << "state " << i / 7 << " k " << int(i % 7) - 3 << " theta "
-                                           << exact(groups[i / 7].turns[i % 7]);
+      EXPECT_EQ(v, rows[i - i % 7 + 3][1]) << "state " << i / 7 << " k " << int(i % 7) - 3
+                                           << " theta " << exact(groups[i / 7].turns[i % 7]);
     }
     EXPECT_EQ(seen.size(), 2u) << "the states should include valid and invalid ones";
     // The free start at θ = π, 4, 2π, −3.5, ... is valid (OMPL keeps +π as −π).
@@ -160,7 +162,10 @@ TEST(AngleCli, CheckGivesOneAnswerForThetaPlusTwoPiKWithEitherChecker) {
 TEST(AngleCli, QueryGivesOneClassForThetaPlusTwoPiK) {
   const std::string dir = dmg::test::testDir("dmg_angle_");
   const std::string grid = dir + "g.dmgc";
-  ASSERT_EQ(runDmg(dir, "cspace --problem " + quoted(kMaze) + " --cell 0.25 --orientations 16 -o " + quoted(grid)).code, 0);
+  ASSERT_EQ(runDmg(dir, "cspace --problem " + quoted(kMaze) + " --cell 0.25 --orientations 16 -o " +
+                            quoted(grid))
+                .code,
+            0);
   const std::vector<Group> groups = stateGroups();
   const std::string states = writeText(dir + "states.csv", statesCsv(groups));
   const CliRun r = runDmg(dir, "query " + quoted(grid) + " --states " + quoted(states));
@@ -173,7 +178,8 @@ TEST(AngleCli, QueryGivesOneClassForThetaPlusTwoPiK) {
     classes.insert(rows[i][2]);
     EXPECT_EQ(rows[i][2], k0[2]) << "state " << i / 7 << " k " << int(i % 7) - 3;
     // The wrapped θ of two k differ in the last bits only: the interpolated overlap with them.
-    EXPECT_NEAR(number(rows[i][1]), number(k0[1]), 1e-9) << "state " << i / 7 << " k " << int(i % 7) - 3;
+    EXPECT_NEAR(number(rows[i][1]), number(k0[1]), 1e-9)
+        << "state " << i / 7 << " k " << int(i % 7) - 3;
   }
   EXPECT_GE(classes.size(), 2u);
 }
@@ -181,16 +187,21 @@ TEST(AngleCli, QueryGivesOneClassForThetaPlusTwoPiK) {
 TEST(AngleCli, CheckAndQueryRefuseNonFiniteValuesNamingTheField) {
   const std::string dir = dmg::test::testDir("dmg_angle_");
   const std::string grid = dir + "g.dmgc";
-  ASSERT_EQ(runDmg(dir, "cspace --problem " + quoted(kMaze) + " --cell 0.5 --orientations 8 -o " + quoted(grid)).code, 0);
+  ASSERT_EQ(runDmg(dir, "cspace --problem " + quoted(kMaze) + " --cell 0.5 --orientations 8 -o " +
+                            quoted(grid))
+                .code,
+            0);
   const char* const names[] = {"x", "y", "theta"};
   for (const std::string bad : {"nan", "inf", "-inf", "1e999"})
     for (int field = 0; field < 3; ++field) {
       std::string v[3] = {"2", "2", "0"};
       v[field] = bad;
-      const std::string states = writeText(dir + "bad.csv", "2,2,0\n" + v[0] + "," + v[1] + "," + v[2] + "\n");
+      const std::string states =
+          writeText(dir + "bad.csv", "2,2,0\n" + v[0] + "," + v[1] + "," + v[2] + "\n");
       const std::string needle = std::string(names[field]) + " is not a finite number";
-      for (const std::string& cmd : {"check --checker fcl --problem " + quoted(kMaze) + " --states " + quoted(states),
-                                     "query " + quoted(grid) + " --states " + quoted(states)}) {
+      for (const std::string& cmd :
+           {"check --checker fcl --problem " + quoted(kMaze) + " --states " + quoted(states),
+            "query " + quoted(grid) + " --states " + quoted(states)}) {
         SCOPED_TRACE(cmd + " with " + bad + " as " + names[field]);
         const CliRun r = runDmg(dir, cmd);
         EXPECT_EQ(r.code, 1);
@@ -204,7 +215,8 @@ TEST(AngleCli, CheckAndQueryRefuseNonFiniteValuesNamingTheField) {
 
 /// maze.cfg with the goal moved to x = 2.123456789012345 (six digits would not echo it) and
 /// its theta written as given.
-std::string mazeWithGoal(const std::string& dir, const std::string& goalTheta, const std::string& goalY = "18.0") {
+std::string mazeWithGoal(const std::string& dir, const std::string& goalTheta,
+                         const std::string& goalY = "18.0") {
   std::ifstream in(kMaze);
   std::string text, line;
   while (std::getline(in, line)) {
@@ -228,10 +240,11 @@ TEST(AngleCli, PlanReachesAGoalAtThetaPlusTwoPiK) {
       const double goal = base + kTwoPi * k;
       SCOPED_TRACE("goal theta " + exact(goal));
       // The grid checker on a coarse grid for two k (its build is cached), FCL for the rest.
-      const std::string checker = k == 0 || k == 3 ? "grid --cell 0.1 --orientations 36 --grid " + quoted(dir + "g.dmgc")
-                                                   : std::string("fcl");
-      const CliRun r = runDmg(dir, "plan --problem " + quoted(mazeWithGoal(dir, exact(goal))) + " --checker " +
-                                       checker + " --runtime 20");
+      const std::string checker =
+          k == 0 || k == 3 ? "grid --cell 0.1 --orientations 36 --grid " + quoted(dir + "g.dmgc")
+                           : std::string("fcl");
+      const CliRun r = runDmg(dir, "plan --problem " + quoted(mazeWithGoal(dir, exact(goal))) +
+                                       " --checker " + checker + " --runtime 20");
       ASSERT_EQ(r.code, 0) << r.err << r.out;
       const std::vector<std::string> out = lines(r.out);
       ASSERT_FALSE(out.empty());
@@ -260,7 +273,8 @@ TEST(AngleCli, PlanRefusesABadStartOrGoalBeforeBuildingTheGrid) {
     EXPECT_EQ(r.code, 1) << r.out;
     for (const std::string& n : c.named) EXPECT_NE(r.err.find(n), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(grid)) << "the grid was built before the goal was checked";
-    const CliRun b = runDmg(dir, "bench --problem " + quoted(c.cfg) + " --runs 1 --out " + quoted(dir + "bench"));
+    const CliRun b = runDmg(
+        dir, "bench --problem " + quoted(c.cfg) + " --runs 1 --out " + quoted(dir + "bench"));
     EXPECT_EQ(b.code, 1) << b.out;
     for (const std::string& n : c.named) EXPECT_NE(b.err.find(n), std::string::npos) << b.err;
     EXPECT_FALSE(fs::exists(dir + "bench")) << "bench started work before the goal was checked";
@@ -283,7 +297,9 @@ const std::string kArms = kMaps + "arms/";
 TEST(AngleCli, IkGivesOneAnswerForAGoalAtThetaPlusTwoPiK) {
   const std::string dir = dmg::test::testDir("dmg_angle_");
   const std::string arm = dir + "vgt6.yaml";
-  writeText(arm, "name: vgt6\ntype: binary_vgt\nmodules: 6\nl_min: 0.12\nl_max: 0.2\ns: 0.2\nsplit: [3, 3]\n");
+  writeText(
+      arm,
+      "name: vgt6\ntype: binary_vgt\nmodules: 6\nl_min: 0.12\nl_max: 0.2\ns: 0.2\nsplit: [3, 3]\n");
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> t(-kPi, kPi);
   for (const double base : {kPi, -1.2, t(rng)}) {
@@ -291,8 +307,9 @@ TEST(AngleCli, IkGivesOneAnswerForAGoalAtThetaPlusTwoPiK) {
     for (int k = -3; k <= 3; ++k) {
       const double goal = base + kTwoPi * k;
       SCOPED_TRACE("goal theta " + exact(goal));
-      const CliRun r = runDmg(dir, "ik --arm " + quoted(arm) + " --goal=0.5,0.9," + exact(goal) +
-                                       " --samples 20 --top 3 --json --cache " + quoted(dir + "tails.dmgt"));
+      const CliRun r =
+          runDmg(dir, "ik --arm " + quoted(arm) + " --goal=0.5,0.9," + exact(goal) +
+                          " --samples 20 --top 3 --json --cache " + quoted(dir + "tails.dmgt"));
       ASSERT_TRUE(r.code == 0 || r.code == 3) << r.err;
       const auto j = nlohmann::json::parse(r.out);
       expectWrapped(j["goal"][2].get<double>(), goal);
@@ -316,9 +333,9 @@ TEST(AngleCli, IkGivesOneAnswerForAGoalAtThetaPlusTwoPiK) {
 TEST(AngleCli, PlanArmTakesRevoluteStopsModuloKAndGoalsModuloTwoPi) {
   const std::string dir = dmg::test::testDir("dmg_angle_");
   auto planArm = [&](const std::string& start, const std::string& goal) {
-    return runDmg(dir, "plan-arm --arm " + quoted(kArms + "revolute6.yaml") + " --map " + quoted(kArms + "obstacles.yaml") +
-                           " --start " + start + " --goal=" + goal + " --runtime 0.5 --json --tails " +
-                           quoted(dir + "tails.dmgt"));
+    return runDmg(dir, "plan-arm --arm " + quoted(kArms + "revolute6.yaml") + " --map " +
+                           quoted(kArms + "obstacles.yaml") + " --start " + start + " --goal=" +
+                           goal + " --runtime 0.5 --json --tails " + quoted(dir + "tails.dmgt"));
   };
   // Stop s of a 60-stop joint is the angle 2πs/60: s + 60m is the same joint angle.
   const std::vector<int> stops = {15, 0, 0, 0, 0, 0};
@@ -340,7 +357,8 @@ TEST(AngleCli, PlanArmTakesRevoluteStopsModuloKAndGoalsModuloTwoPi) {
   }
   // A binary VGT module's states are no angle: out of range stays an error.
   const CliRun vgt = runDmg(dir, "plan-arm --arm " + quoted(kArms + "vgt12.yaml") + " --map " +
-                                     quoted(kArms + "obstacles.yaml") + " --start 8,0,0,0,0,0,0,0,0,0,0,0 --goal=1,0,0 " +
+                                     quoted(kArms + "obstacles.yaml") +
+                                     " --start 8,0,0,0,0,0,0,0,0,0,0,0 --goal=1,0,0 " +
                                      "--runtime 0.5 --tails " + quoted(dir + "vgt.dmgt"));
   EXPECT_EQ(vgt.code, 1) << vgt.out;
   // No wrap saves a NaN or an infinite goal: the field is named.

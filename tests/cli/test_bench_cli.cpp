@@ -23,8 +23,8 @@ const std::string kProblem = std::string(DMG_SOURCE_DIR) + "/maps/worlds/bugtrap
 
 // A coarse grid keeps the build short; the grid cache goes to the test's folder.
 std::string benchArgs(const std::string& out, const std::string& extra = "") {
-  return "bench --problem " + quoted(kProblem) + " --runs 2 --time 1 --cell 0.2 --orientations 16 --out " +
-         quoted(out) + " " + extra;
+  return "bench --problem " + quoted(kProblem) +
+         " --runs 2 --time 1 --cell 0.2 --orientations 16 --out " + quoted(out) + " " + extra;
 }
 
 TEST(BenchCli, WritesLogsWithOurColumns) {
@@ -35,8 +35,8 @@ TEST(BenchCli, WritesLogsWithOurColumns) {
     const std::string log = dir + "out/bugtrap-" + checker + ".log";
     ASSERT_TRUE(fs::exists(log)) << log;
     const std::string text = test::readAll(log);
-    for (const char* needle : {"grid checks INTEGER", "fcl checks INTEGER", "checks per second REAL",
-                               "2 runs per planner", "1 planners"})
+    for (const char* needle : {"grid checks INTEGER", "fcl checks INTEGER",
+                               "checks per second REAL", "2 runs per planner", "1 planners"})
       EXPECT_NE(text.find(needle), std::string::npos) << needle << " missing in " << log;
     EXPECT_NE(text.find("geometric_RRTConnect_" + checker), std::string::npos) << log;
   }
@@ -44,7 +44,8 @@ TEST(BenchCli, WritesLogsWithOurColumns) {
   EXPECT_NE(r.out.find("built in"), std::string::npos) << r.out;
   // The grid was cached in --out, not beside the problem.
   bool cached = false;
-  for (const auto& e : fs::directory_iterator(dir + "out")) cached = cached || e.path().extension() == ".dmgc";
+  for (const auto& e : fs::directory_iterator(dir + "out"))
+    cached = cached || e.path().extension() == ".dmgc";
   EXPECT_TRUE(cached);
 
   // A second run loads that grid and states the build time recorded beside it; --json.
@@ -56,7 +57,8 @@ TEST(BenchCli, WritesLogsWithOurColumns) {
   const std::size_t at = r.out.find("built in ");
   ASSERT_NE(at, std::string::npos) << r.out;
   const double printed = std::stod(r.out.substr(at + 9));
-  EXPECT_NEAR(s["grid"]["build_seconds"].get<double>(), printed, 0.05 + 1e-9) << r.out;  // printed to 0.1 s
+  EXPECT_NEAR(s["grid"]["build_seconds"].get<double>(), printed, 0.05 + 1e-9)
+      << r.out;  // printed to 0.1 s
   ASSERT_EQ(s["planners"].size(), 1u);
   EXPECT_EQ(s["planners"][0]["grid"]["runs"], 2);
   EXPECT_EQ(s["planners"][0]["fcl"]["grid_checks"], 0);
@@ -159,14 +161,17 @@ TEST(BenchCli, BadPlannerIsNamed) {
 TEST(BenchCli, BenchmarksAMapAndARobotWithoutACfg) {
   const std::string dir = test::testDir();
   const std::string worlds = std::string(DMG_SOURCE_DIR) + "/maps/worlds/";
-  const test::CliRun r = runDmg(dir, "bench --map " + quoted(worlds + "bugtrap.yaml") + " --robot " +
-                                         quoted(std::string(DMG_SOURCE_DIR) + "/maps/robots/lshape.yaml") +
-                                         " --start 8.5,10,0 --goal 17,16,1.5707963267949 --volume 0,0,20,20"
-                                         " --planners rrtconnect --runs 2 --time 1 --cell 0.2 --orientations 16"
-                                         " --json --out " + quoted(dir + "out"));
+  const test::CliRun r =
+      runDmg(dir, "bench --map " + quoted(worlds + "bugtrap.yaml") + " --robot " +
+                      quoted(std::string(DMG_SOURCE_DIR) + "/maps/robots/lshape.yaml") +
+                      " --start 8.5,10,0 --goal 17,16,1.5707963267949 --volume 0,0,20,20"
+                      " --planners rrtconnect --runs 2 --time 1 --cell 0.2 --orientations 16"
+                      " --json --out " +
+                      quoted(dir + "out"));
   ASSERT_EQ(r.code, 0) << r.err;
   const auto s = nlohmann::json::parse(r.out);
-  EXPECT_EQ(s["problem"], worlds + "bugtrap.yaml with " + std::string(DMG_SOURCE_DIR) + "/maps/robots/lshape.yaml");
+  EXPECT_EQ(s["problem"], worlds + "bugtrap.yaml with " + std::string(DMG_SOURCE_DIR) +
+                              "/maps/robots/lshape.yaml");
   EXPECT_EQ(s["runs"], 2);
   EXPECT_TRUE(fs::exists(dir + "out/bugtrap+lshape-grid.log"));
   EXPECT_TRUE(fs::exists(dir + "out/bugtrap+lshape-fcl.log"));

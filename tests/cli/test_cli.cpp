@@ -9,8 +9,8 @@
 
 #include "support/cli_run.hpp"
 
-#include "support/npy_bytes.hpp"
 #include <sys/wait.h>
+#include "support/npy_bytes.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -25,10 +25,10 @@
 #include <utility>
 #include <vector>
 
+#include "dmg/io/npy.hpp"
+#include "dmg/transform/convolution.hpp"
 #include "dmg/transform/direct.hpp"
 #include "dmg/transform/fourier.hpp"
-#include "dmg/transform/convolution.hpp"
-#include "dmg/io/npy.hpp"
 #include "support/fields.hpp"
 
 using dmg::Field;
@@ -63,7 +63,6 @@ std::pair<Field<float>, Field<float>> writeInputs(const std::string& dir, const 
           dmg::readFieldNpy<float>(dir + "b.npy", kCell)};
 }
 
-
 void writeBytes(const std::string& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary)
       .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
@@ -71,12 +70,13 @@ void writeBytes(const std::string& path, const std::string& bytes) {
 
 /// The failure contract: non-zero exit, nothing on stdout, every `needles` in stderr, and
 /// no output file.
-void expectFailure(const CliRun& r, const std::string& out, const std::vector<std::string>& needles) {
+void expectFailure(const CliRun& r, const std::string& out,
+                   const std::vector<std::string>& needles) {
   EXPECT_NE(r.code, 0) << r.err;
   EXPECT_EQ(r.out, "");
   for (const std::string& needle : needles)
-    EXPECT_NE(r.err.find(needle), std::string::npos)
-        << "stderr lacks \"" << needle << "\":\n" << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << "stderr lacks \"" << needle << "\":\n"
+                                                     << r.err;
   EXPECT_FALSE(fs::exists(out)) << out << " was created by a failing run";
 }
 
@@ -107,8 +107,9 @@ GTEST_TEST(Cli, ConvolveDmgJsonMatchesLibrary) {
 
   const auto started = std::chrono::steady_clock::now();
   const CliRun r = runDmg(dir, convolveArgs(dir + "a.npy", dir + "b.npy", dir + "c.npy",
-                                         "--cell 0.1 --json --method dmg"));
-  const double processSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+                                            "--cell 0.1 --json --method dmg"));
+  const double processSeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err, "");
   const nlohmann::json s = parseSummary(r);
@@ -140,26 +141,29 @@ GTEST_TEST(Cli, ConvolveDmgJsonMatchesLibrary) {
   EXPECT_EQ(s.at("products"), transform.products());
   const Field<float> reference = transform.convolve(a, b);
   EXPECT_LT(dmg::quadraticDeviation(reference, c), 1e-10);  // the same computation
-  EXPECT_NEAR(s.at("mass").at("result").get<double>(), reference.mass(),
-              1e-5 * reference.mass());
+  EXPECT_NEAR(s.at("mass").at("result").get<double>(), reference.mass(), 1e-5 * reference.mass());
 }
 
 // Without --method the size decides, and the summary says which method ran: rotate below
 // 64²·10² cells·N², dmg above.
 GTEST_TEST(Cli, ConvolveAutoMethodFollowsTheGridSize) {
   const std::string dir = testDir();
-  for (const auto& [grid, expected] : {std::pair{smallGrid(), "rotate"}, std::pair{smallGrid(96, 96, 8), "dmg"}}) {
+  for (const auto& [grid, expected] :
+       {std::pair{smallGrid(), "rotate"}, std::pair{smallGrid(96, 96, 8), "dmg"}}) {
     SCOPED_TRACE(grid.describe());
     const auto [a, b] = writeInputs(dir, grid);
-    const CliRun r = runDmg(dir, convolveArgs(dir + "a.npy", dir + "b.npy", dir + "c.npy", "--cell 0.1 --json"));
+    const CliRun r =
+        runDmg(dir, convolveArgs(dir + "a.npy", dir + "b.npy", dir + "c.npy", "--cell 0.1 --json"));
     ASSERT_EQ(r.code, 0) << r.err;
     const nlohmann::json s = parseSummary(r);
     EXPECT_EQ(s.at("requested_method"), "auto");
     EXPECT_EQ(s.at("method"), expected);
     EXPECT_EQ(dmg::toString(dmg::chooseConvolutionMethod(grid)), std::string(expected));
-    const CliRun text = runDmg(dir, convolveArgs(dir + "a.npy", dir + "b.npy", dir + "c.npy", "--cell 0.1"));
+    const CliRun text =
+        runDmg(dir, convolveArgs(dir + "a.npy", dir + "b.npy", dir + "c.npy", "--cell 0.1"));
     ASSERT_EQ(text.code, 0) << text.err;
-    EXPECT_NE(text.out.find(std::string("with ") + expected + " (auto: "), std::string::npos) << text.out;
+    EXPECT_NE(text.out.find(std::string("with ") + expected + " (auto: "), std::string::npos)
+        << text.out;
   }
 }
 
@@ -168,7 +172,7 @@ GTEST_TEST(Cli, ConvolveTextSummaryAndOptions) {
   const GridSpec g = smallGrid(12, 10, 3);  // non-square, odd N
   const auto [a, b] = writeInputs(dir, g);
   const CliRun r = runDmg(dir, convolveArgs(dir + "a.npy", dir + "b.npy", dir + "c.npy",
-                                         "--cell 0.1 --pad 3 --nphi 5 --method dmg"));
+                                            "--cell 0.1 --pad 3 --nphi 5 --method dmg"));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("convolved"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(dir + "c.npy"), std::string::npos) << r.out;
@@ -177,8 +181,7 @@ GTEST_TEST(Cli, ConvolveTextSummaryAndOptions) {
   options.padding = 3;
   options.nphi = 5;
   const Field<float> c = readOutput(dir + "c.npy", g, dmg::NpyDtype::Float32);
-  EXPECT_LT(dmg::quadraticDeviation(dmg::DmgFourier<float>(g, options).convolve(a, b), c),
-            1e-10);
+  EXPECT_LT(dmg::quadraticDeviation(dmg::DmgFourier<float>(g, options).convolve(a, b), c), 1e-10);
 }
 
 // Tolerances: `direct` is the library's convolveDirect itself (r < 1e-10, float rounding of
@@ -197,8 +200,9 @@ GTEST_TEST(Cli, ConvolveDirectAndRotateMatchDirectSum) {
   for (const auto& m : cases) {
     SCOPED_TRACE(m.method);
     const std::string out = dir + "c_" + m.method + ".npy";
-    const CliRun r = runDmg(dir, convolveArgs(dir + "a.npy", dir + "b.npy", out,
-                                           std::string("--cell 0.1 --json --method ") + m.method));
+    const CliRun r =
+        runDmg(dir, convolveArgs(dir + "a.npy", dir + "b.npy", out,
+                                 std::string("--cell 0.1 --json --method ") + m.method));
     ASSERT_EQ(r.code, 0) << r.err;
     const nlohmann::json s = parseSummary(r);
     EXPECT_EQ(s.at("method"), m.method);
@@ -216,7 +220,7 @@ GTEST_TEST(Cli, ConvolveDoubleWritesFloat64) {
   const GridSpec g = smallGrid();
   writeInputs(dir, g);
   const CliRun r = runDmg(dir, convolveArgs(dir + "a.npy", dir + "b.npy", dir + "c.npy",
-                                         "--cell 0.1 --double --json --method dmg"));
+                                            "--cell 0.1 --double --json --method dmg"));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(parseSummary(r).at("precision"), "double");
   const dmg::NpyArray array = dmg::readNpy(dir + "c.npy");
@@ -235,8 +239,8 @@ GTEST_TEST(Cli, ConvolveReadsRank2AsOneOrientation) {
   const Field<float> b = dmg::test::randomSmoothField<float>(g, 6);
   dmg::writeNpy(dir + "a.npy", {16, 16}, a.data());
   dmg::writeNpy(dir + "b.npy", {16, 16}, b.data());
-  const CliRun r = runDmg(dir, convolveArgs(dir + "a.npy", dir + "b.npy", dir + "c.npy",
-                                         "--cell 0.1 --method direct"));
+  const CliRun r = runDmg(
+      dir, convolveArgs(dir + "a.npy", dir + "b.npy", dir + "c.npy", "--cell 0.1 --method direct"));
   ASSERT_EQ(r.code, 0) << r.err;
   const Field<float> c = readOutput(dir + "c.npy", g, dmg::NpyDtype::Float32);
   EXPECT_LT(dmg::quadraticDeviation(dmg::convolveDirect(a, b), c), 1e-10);
@@ -258,8 +262,9 @@ GTEST_TEST(Cli, ConvolveWrongDtypeFails) {
   const std::string dir = testDir();
   writeInputs(dir, smallGrid());
   const std::string ints(4 * 16 * 16 * 4, '\0');
-  writeBytes(dir + "int.npy",
-             dmg::test::npyV1("{'descr': '<i4', 'fortran_order': False, 'shape': (4, 16, 16), }", ints));
+  writeBytes(
+      dir + "int.npy",
+      dmg::test::npyV1("{'descr': '<i4', 'fortran_order': False, 'shape': (4, 16, 16), }", ints));
   const std::string out = dir + "c.npy";
   expectFailure(runDmg(dir, convolveArgs(dir + "a.npy", dir + "int.npy", out)), out,
                 {dir + "int.npy", "expected dtype '<f4' or '<f8'", "'<i4'"});
@@ -278,11 +283,12 @@ GTEST_TEST(Cli, ConvolveRank4Fails) {
 GTEST_TEST(Cli, ConvolveMismatchedShapesFails) {
   const std::string dir = testDir();
   writeInputs(dir, smallGrid());
-  dmg::writeFieldNpy(dir + "other.npy", dmg::test::randomSmoothField<float>(smallGrid(12, 16, 4), 3));
+  dmg::writeFieldNpy(dir + "other.npy",
+                     dmg::test::randomSmoothField<float>(smallGrid(12, 16, 4), 3));
   const std::string out = dir + "c.npy";
-  expectFailure(runDmg(dir, convolveArgs(dir + "a.npy", dir + "other.npy", out)), out,
-                {dir + "other.npy: expected the shape of " + dir + "a.npy", "(4, 16, 16)",
-                 "(4, 16, 12)"});
+  expectFailure(
+      runDmg(dir, convolveArgs(dir + "a.npy", dir + "other.npy", out)), out,
+      {dir + "other.npy: expected the shape of " + dir + "a.npy", "(4, 16, 16)", "(4, 16, 12)"});
   // Same slices, different N.
   dmg::writeFieldNpy(dir + "n2.npy", dmg::test::randomSmoothField<float>(smallGrid(16, 16, 2), 3));
   expectFailure(runDmg(dir, convolveArgs(dir + "a.npy", dir + "n2.npy", out)), out,
@@ -322,8 +328,8 @@ GTEST_TEST(Cli, ConvolveBadOptionsFail) {
   const std::string dir = testDir();
   writeInputs(dir, smallGrid());
   const std::string a = dir + "a.npy", b = dir + "b.npy", out = dir + "c.npy";
-  expectFailure(runDmg(dir, "convolve " + quoted(a) + " " + quoted(b) + " -o " + quoted(out)),
-                out, {"--cell", "required"});
+  expectFailure(runDmg(dir, "convolve " + quoted(a) + " " + quoted(b) + " -o " + quoted(out)), out,
+                {"--cell", "required"});
   expectFailure(runDmg(dir, convolveArgs(a, b, out, "--cell -0.1")), out, {"--cell", "-0.1"});
   expectFailure(runDmg(dir, convolveArgs(a, b, out, "--cell 0")), out, {"--cell"});
   expectFailure(runDmg(dir, convolveArgs(a, b, out, "--cell abc")), out, {"--cell", "abc"});
@@ -384,8 +390,8 @@ GTEST_TEST(Cli, HelpMentionsCommandsAndOptions) {
 
   const CliRun sub = runDmg(dir, "convolve --help");
   EXPECT_EQ(sub.code, 0) << sub.err;
-  for (const char* word : {"--cell", "-o,--output", "--pad", "--nphi", "--method", "dmg",
-                           "rotate", "direct", "--double", "--json", "(nx/2, ny/2)"})
+  for (const char* word : {"--cell", "-o,--output", "--pad", "--nphi", "--method", "dmg", "rotate",
+                           "direct", "--double", "--json", "(nx/2, ny/2)"})
     EXPECT_NE(sub.out.find(word), std::string::npos) << "help lacks " << word << ":\n" << sub.out;
 
   const CliRun none = runDmg(dir, "");

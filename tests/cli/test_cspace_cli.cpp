@@ -24,7 +24,8 @@ using test::runDmg;
 const std::string kProblem = std::string(DMG_SOURCE_DIR) + "/maps/worlds/bugtrap.cfg";
 
 std::string buildArgs(const std::string& out, const std::string& extra = "") {
-  return "cspace --problem " + quoted(kProblem) + " --cell 0.2 --orientations 8 " + extra + " -o " + quoted(out);
+  return "cspace --problem " + quoted(kProblem) + " --cell 0.2 --orientations 8 " + extra + " -o " +
+         quoted(out);
 }
 
 TEST(CspaceCli, BuildsQueriesRendersAndExports) {
@@ -35,13 +36,15 @@ TEST(CspaceCli, BuildsQueriesRendersAndExports) {
   const auto summary = nlohmann::json::parse(built.out);
   EXPECT_EQ(summary["method"], "rotate");
   EXPECT_EQ(summary["grid"]["orientations"], 8);
-  const double free = summary["classes"]["free"], band = summary["classes"]["band"], col = summary["classes"]["collision"];
+  const double free = summary["classes"]["free"], band = summary["classes"]["band"],
+               col = summary["classes"]["collision"];
   EXPECT_NEAR(free + band + col, 1.0, 1e-9);
 
   // The file the CLI wrote is the library's grid: its lookups are the query's answers.
   const OverlapGrid g = loadOverlapGrid(grid);
   std::ofstream(dir + "states.csv") << "x,y,theta\n0,0,0\n1.5,-2.25,0.7\n# comment\n100,0,0\n";
-  const test::CliRun q = runDmg(dir, "query " + quoted(grid) + " --states " + quoted(dir + "states.csv"));
+  const test::CliRun q =
+      runDmg(dir, "query " + quoted(grid) + " --states " + quoted(dir + "states.csv"));
   ASSERT_EQ(q.code, 0) << q.err;
   std::istringstream lines(q.out);
   std::string line;
@@ -55,7 +58,8 @@ TEST(CspaceCli, BuildsQueriesRendersAndExports) {
   }
   EXPECT_EQ(line.substr(line.rfind(',') + 1), "out_of_bounds");
 
-  const test::CliRun r = runDmg(dir, "render " + quoted(grid) + " --problem " + quoted(kProblem) + " --theta 0.7 -o " + quoted(dir + "s.png"));
+  const test::CliRun r = runDmg(dir, "render " + quoted(grid) + " --problem " + quoted(kProblem) +
+                                         " --theta 0.7 -o " + quoted(dir + "s.png"));
   ASSERT_EQ(r.code, 0) << r.err;
   const RgbImage image = readPng(dir + "s.png");
   EXPECT_EQ(image.width, g.spec().nx * 2);
@@ -64,7 +68,8 @@ TEST(CspaceCli, BuildsQueriesRendersAndExports) {
   ASSERT_EQ(e.code, 0) << e.err;
   const NpyArray a = readNpy(dir + "c.npy");
   ASSERT_EQ(a.values.size(), g.spec().size());
-  EXPECT_FLOAT_EQ(static_cast<float>(a.values[g.spec().index(3, 4, 5)]), g.overlapData()[g.spec().index(3, 4, 5)]);
+  EXPECT_FLOAT_EQ(static_cast<float>(a.values[g.spec().index(3, 4, 5)]),
+                  g.overlapData()[g.spec().index(3, 4, 5)]);
 }
 
 // The summary reports the world as read, so a user can compare it with what the file holds:
@@ -77,8 +82,9 @@ TEST(CspaceCli, JsonReportsTheWorldRead) {
                           "  - outer: [[1, 1], [3, 1], [3, 3], [1, 3]]\n"
                           "  - outer: [[5, 5], [7, 7], [7, 5], [5, 7]]\n";
   const std::string robot = std::string(DMG_SOURCE_DIR) + "/maps/robots/car.yaml";
-  const test::CliRun r = runDmg(dir, "cspace --map " + quoted(world) + " --robot " + quoted(robot) +
-                                         " --cell 0.25 --orientations 4 --json -o " + quoted(dir + "g.dmgc"));
+  const test::CliRun r =
+      runDmg(dir, "cspace --map " + quoted(world) + " --robot " + quoted(robot) +
+                      " --cell 0.25 --orientations 4 --json -o " + quoted(dir + "g.dmgc"));
   ASSERT_EQ(r.code, 0) << r.err;
   const auto summary = nlohmann::json::parse(r.out);
   EXPECT_NEAR(summary["world"]["area"].get<double>(), 9.0, 1e-9);
@@ -93,16 +99,16 @@ TEST(CspaceCli, JsonReportsTheWorldRead) {
 TEST(CspaceCli, UnknownFreeDropsTheUnknownCells) {
   const std::string dir = test::testDir();
   std::string pixels(100, static_cast<char>(254));  // free: occ = 1 − 254/255 < free_thresh
-  for (int p : {11, 12, 21, 22}) pixels[p] = 0;       // occupied: occ = 1
+  for (int p : {11, 12, 21, 22}) pixels[p] = 0;     // occupied: occ = 1
   for (int p : {75, 76, 77}) pixels[p] = static_cast<char>(128);  // unknown: occ ≈ 0.5
   std::ofstream(dir + "m.pgm", std::ios::binary) << "P5\n10 10\n255\n" << pixels;
   std::ofstream(dir + "m.yaml") << "image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0]\n"
                                    "occupied_thresh: 0.65\nfree_thresh: 0.196\nnegate: 0\n";
   std::ofstream(dir + "r.yaml") << "type: circle\nradius: 0.2\n";
   auto build = [&](const std::string& extra) {
-    const test::CliRun r = runDmg(dir, "cspace --map " + quoted(dir + "m.yaml") + " --robot " +
-                                           quoted(dir + "r.yaml") + " --cell 0.1 --orientations 4 --json " +
-                                           extra + " -o " + quoted(dir + "g.dmgc"));
+    const test::CliRun r = runDmg(
+        dir, "cspace --map " + quoted(dir + "m.yaml") + " --robot " + quoted(dir + "r.yaml") +
+                 " --cell 0.1 --orientations 4 --json " + extra + " -o " + quoted(dir + "g.dmgc"));
     EXPECT_EQ(r.code, 0) << r.err;
     return nlohmann::json::parse(r.out);
   };
@@ -123,10 +129,12 @@ TEST(CspaceCli, LargerMarginOnlyWidensTheBand) {
   const double wanted = std::ceil(2 * minimum * 1e4) / 1e4;  // printed exactly below
   char margin[32];
   std::snprintf(margin, sizeof margin, "%.4f", wanted);
-  const test::CliRun wideRun = runDmg(dir, buildArgs(dir + "wide.dmgc", std::string("--json --margin ") + margin));
+  const test::CliRun wideRun =
+      runDmg(dir, buildArgs(dir + "wide.dmgc", std::string("--json --margin ") + margin));
   ASSERT_EQ(wideRun.code, 0) << wideRun.err;
   EXPECT_NEAR(nlohmann::json::parse(wideRun.out)["margin"].get<double>(), wanted, 1e-12);
-  const OverlapGrid narrow = loadOverlapGrid(dir + "narrow.dmgc"), wide = loadOverlapGrid(dir + "wide.dmgc");
+  const OverlapGrid narrow = loadOverlapGrid(dir + "narrow.dmgc"),
+                    wide = loadOverlapGrid(dir + "wide.dmgc");
   ASSERT_EQ(narrow.spec(), wide.spec());
   const GridSpec& g = narrow.spec();
   std::size_t widened = 0, wrong = 0;
@@ -144,14 +152,18 @@ TEST(CspaceCli, LargerMarginOnlyWidensTheBand) {
 
 void expectFailure(const test::CliRun& r, std::initializer_list<std::string> needles) {
   EXPECT_NE(r.code, 0);
-  for (const std::string& n : needles) EXPECT_NE(r.err.find(n), std::string::npos) << "missing '" << n << "' in: " << r.err;
+  for (const std::string& n : needles)
+    EXPECT_NE(r.err.find(n), std::string::npos) << "missing '" << n << "' in: " << r.err;
 }
 
 TEST(CspaceCli, BadInputsAreNamed) {
   const std::string dir = test::testDir();
   const std::string grid = dir + "g.dmgc";
-  expectFailure(runDmg(dir, buildArgs(dir + "no/such/dir/g.dmgc")), {"no/such/dir/g.dmgc", "cannot be written"});
-  expectFailure(runDmg(dir, "cspace --problem " + quoted(dir + "missing.cfg") + " -o " + quoted(grid)), {"missing.cfg"});
+  expectFailure(runDmg(dir, buildArgs(dir + "no/such/dir/g.dmgc")),
+                {"no/such/dir/g.dmgc", "cannot be written"});
+  expectFailure(
+      runDmg(dir, "cspace --problem " + quoted(dir + "missing.cfg") + " -o " + quoted(grid)),
+      {"missing.cfg"});
   expectFailure(runDmg(dir, buildArgs(grid, "--rim 10")), {"--rim", "V,k"});
   expectFailure(runDmg(dir, buildArgs(grid, "--margin 0.001")), {"margin", "worst-case"});
   expectFailure(runDmg(dir, buildArgs(grid, "--memory-limit 0.000001")), {"GiB"});
@@ -160,10 +172,13 @@ TEST(CspaceCli, BadInputsAreNamed) {
   EXPECT_FALSE(fs::exists(grid));
   ASSERT_EQ(runDmg(dir, buildArgs(grid)).code, 0);
   std::ofstream(dir + "bad.csv") << "1,2\n";
-  expectFailure(runDmg(dir, "query " + quoted(grid) + " --states " + quoted(dir + "bad.csv")), {"bad.csv", "line 1", "x,y,theta"});
+  expectFailure(runDmg(dir, "query " + quoted(grid) + " --states " + quoted(dir + "bad.csv")),
+                {"bad.csv", "line 1", "x,y,theta"});
   // A grid shown against another world is refused.
   const std::string other = std::string(DMG_SOURCE_DIR) + "/maps/worlds/maze.cfg";
-  expectFailure(runDmg(dir, "render " + quoted(grid) + " --problem " + quoted(other) + " -o " + quoted(dir + "x.png")), {"another map"});
+  expectFailure(runDmg(dir, "render " + quoted(grid) + " --problem " + quoted(other) + " -o " +
+                                quoted(dir + "x.png")),
+                {"another map"});
   EXPECT_FALSE(fs::exists(dir + "x.png"));
 }
 
@@ -174,10 +189,13 @@ TEST(CspaceCli, SaysWhichGridPlanWantsAndPlanUsesThisOne) {
   const std::string grid = dir + "look.dmgc";
   const test::CliRun built = runDmg(dir, buildArgs(grid));
   ASSERT_EQ(built.code, 0) << built.err;
-  EXPECT_NE(built.out.find("dmg plan --grid " + grid + " uses this grid as it is"), std::string::npos) << built.out;
+  EXPECT_NE(built.out.find("dmg plan --grid " + grid + " uses this grid as it is"),
+            std::string::npos)
+      << built.out;
   EXPECT_NE(built.out.find("1024x1024x144"), std::string::npos) << built.out;
   const std::string before = test::readAll(grid);
-  const test::CliRun plan = runDmg(dir, "plan --problem " + quoted(kProblem) + " --grid " + quoted(grid) + " --json");
+  const test::CliRun plan =
+      runDmg(dir, "plan --problem " + quoted(kProblem) + " --grid " + quoted(grid) + " --json");
   ASSERT_EQ(plan.code, 0) << plan.err;
   EXPECT_NE(plan.out.find("\"grid_rebuilt\":false"), std::string::npos) << plan.out;
   EXPECT_EQ(test::readAll(grid), before) << "the cspace grid was replaced";

@@ -24,7 +24,8 @@ using test::runDmg;
 
 std::string writeArm(const std::string& dir) {
   const std::string path = dir + "vgt6.yaml";
-  std::ofstream(path) << "name: vgt6\ntype: binary_vgt\nmodules: 6\nl_min: 0.12\nl_max: 0.2\ns: 0.2\nsplit: [3, 3]\n";
+  std::ofstream(path) << "name: vgt6\ntype: binary_vgt\nmodules: 6\nl_min: 0.12\nl_max: 0.2\ns: "
+                         "0.2\nsplit: [3, 3]\n";
   return path;
 }
 
@@ -80,19 +81,23 @@ TEST(IkCli, AnswersReachTheirFramesAndTheCacheIsReused) {
 TEST(IkCli, UnreachableGoalExits3) {
   const std::string dir = test::testDir("dmg_ik_cli_");
   const std::string armPath = writeArm(dir);
-  const test::CliRun r = runDmg(dir, "ik --arm " + quoted(armPath) + " --goal 5,1,0 --samples 5 --no-cache");
+  const test::CliRun r =
+      runDmg(dir, "ik --arm " + quoted(armPath) + " --goal 5,1,0 --samples 5 --no-cache");
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_NE(r.out.find("unreachable"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(armPath + ".tails-0-0.dmgt"));  // --no-cache writes nothing
-  const test::CliRun j = runDmg(dir, "ik --arm " + quoted(armPath) + " --goal 5,1,0 --samples 5 --no-cache --json");
+  const test::CliRun j =
+      runDmg(dir, "ik --arm " + quoted(armPath) + " --goal 5,1,0 --samples 5 --no-cache --json");
   EXPECT_EQ(j.code, 3);
   EXPECT_FALSE(nlohmann::json::parse(j.out)["reachable"].get<bool>());
   // A goal on the arm's own frame, but asking for a tolerance it cannot meet in orientation
   // on a one-segment arm, is unreachable too; with a loose tolerance it is not.
   const std::string one = dir + "one.yaml";
   std::ofstream(one) << "type: revolute\nstops: 4\nlinks: [0.5]\n";
-  EXPECT_EQ(runDmg(dir, "ik --arm " + quoted(one) + " --goal 0.5,0,0.5 --tolerance 0.01,0.1").code, 3);
-  EXPECT_EQ(runDmg(dir, "ik --arm " + quoted(one) + " --goal 0.5,0,0.5 --tolerance 0.01,0.6").code, 0);
+  EXPECT_EQ(runDmg(dir, "ik --arm " + quoted(one) + " --goal 0.5,0,0.5 --tolerance 0.01,0.1").code,
+            3);
+  EXPECT_EQ(runDmg(dir, "ik --arm " + quoted(one) + " --goal 0.5,0,0.5 --tolerance 0.01,0.6").code,
+            0);
 }
 
 TEST(IkCli, SplitCutsAnArmWithoutSplitBeforeItIsBuilt) {
@@ -130,12 +135,15 @@ TEST(IkCli, BadInputsAreNamed) {
   for (const char* goal : {"1,2", "a,b,c", "nan,0,0", "1,2,3,4", "1,,2", "1,2,3,", "inf,0,0"})
     expectFailure(runDmg(dir, arm + " --goal=" + quoted(goal)), {"--goal", "x,y,theta", goal});
   expectFailure(runDmg(dir, arm + " --goal 0.5,0,0 --tolerance 0.1"), {"--tolerance", "POS,ANG"});
-  expectFailure(runDmg(dir, arm + " --goal 0.5,0,0 --tolerance=-1,0.1"), {"--tolerance", "non-negative"});
+  expectFailure(runDmg(dir, arm + " --goal 0.5,0,0 --tolerance=-1,0.1"),
+                {"--tolerance", "non-negative"});
   expectFailure(runDmg(dir, arm + " --goal 0.5,0,0 --split 2,2"),
                 {"--split 2,2 of", "summing to 6"});
-  expectFailure(runDmg(dir, "ik --arm " + quoted(dir + "missing.yaml") + " --goal 0,0,0"), {"missing.yaml"});
+  expectFailure(runDmg(dir, "ik --arm " + quoted(dir + "missing.yaml") + " --goal 0,0,0"),
+                {"missing.yaml"});
   const std::string typo = dir + "typo.yaml";
-  std::ofstream(typo) << "type: binary_vgt\nmodules: 3\nl_min: 0.12\nl_max: 0.2\ns: 0.2\nsplt: [1, 2]\n";
+  std::ofstream(typo)
+      << "type: binary_vgt\nmodules: 3\nl_min: 0.12\nl_max: 0.2\ns: 0.2\nsplt: [1, 2]\n";
   expectFailure(runDmg(dir, "ik --arm " + quoted(typo) + " --goal 0,0,0"), {"typo.yaml", "splt"});
   const std::string big = dir + "big.yaml";
   std::ofstream(big) << "type: binary_vgt\nmodules: 9\nl_min: 0.12\nl_max: 0.2\ns: 0.2\n";

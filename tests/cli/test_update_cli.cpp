@@ -27,7 +27,8 @@ std::string roomYaml(double crateX) {
          "  - outer: [[0, 0], [10, 0], [10, 0.2], [0, 0.2]]\n"
          "  - outer: [[0, 5.8], [10, 5.8], [10, 6], [0, 6]]\n"
          "  - outer: [[4, 1], [4.4, 1], [4.4, 4], [4, 4]]\n"
-         "  - outer: [[" + std::to_string(crateX) + ", 3], [" + std::to_string(crateX + 0.8) + ", 3], [" +
+         "  - outer: [[" +
+         std::to_string(crateX) + ", 3], [" + std::to_string(crateX + 0.8) + ", 3], [" +
          std::to_string(crateX + 0.8) + ", 3.8], [" + std::to_string(crateX) + ", 3.8]]\n";
 }
 
@@ -45,16 +46,18 @@ struct Room {
 Room makeRoom() {
   Room r;
   r.dir = test::testDir();
-  r.old = r.dir + "old.yaml", r.now = r.dir + "new.yaml", r.robot = r.dir + "robot.yaml", r.grid = r.dir + "g.dmgc";
+  r.old = r.dir + "old.yaml", r.now = r.dir + "new.yaml", r.robot = r.dir + "robot.yaml",
+  r.grid = r.dir + "g.dmgc";
   write(r.old, roomYaml(6.0));
   write(r.now, roomYaml(7.3));
   write(r.robot, "type: polygon\npoints: [[-0.3, -0.2], [0.3, -0.2], [0.3, 0.2], [-0.3, 0.2]]\n");
   return r;
 }
 
-std::string build(const Room& r, const std::string& map, const std::string& out, const std::string& extra = "--no-overlap") {
-  return "cspace --map " + quoted(map) + " --robot " + quoted(r.robot) + " --cell 0.05 --orientations 16 " + extra +
-         " -o " + quoted(out);
+std::string build(const Room& r, const std::string& map, const std::string& out,
+                  const std::string& extra = "--no-overlap") {
+  return "cspace --map " + quoted(map) + " --robot " + quoted(r.robot) +
+         " --cell 0.05 --orientations 16 " + extra + " -o " + quoted(out);
 }
 
 TEST(UpdateCli, AnUpdatedGridEqualsTheEditedMapsBuildAndCanReplaceItsFile) {
@@ -65,9 +68,9 @@ TEST(UpdateCli, AnUpdatedGridEqualsTheEditedMapsBuildAndCanReplaceItsFile) {
   const std::vector<std::uint8_t> before = classes(r.grid);
   ASSERT_NE(before, classes(rebuilt)) << "the edit changes nothing: the test would prove nothing";
 
-  const test::CliRun u = runDmg(r.dir, "update " + quoted(r.grid) + " --from " + quoted(r.old) + " --map " +
-                                           quoted(r.now) + " --robot " + quoted(r.robot) + " -o " +
-                                           quoted(updated) + " --json");
+  const test::CliRun u = runDmg(r.dir, "update " + quoted(r.grid) + " --from " + quoted(r.old) +
+                                           " --map " + quoted(r.now) + " --robot " +
+                                           quoted(r.robot) + " -o " + quoted(updated) + " --json");
   ASSERT_EQ(u.code, 0) << u.err;
   const auto s = nlohmann::json::parse(u.out);
   EXPECT_EQ(s["polygons_removed"], 1);
@@ -79,8 +82,9 @@ TEST(UpdateCli, AnUpdatedGridEqualsTheEditedMapsBuildAndCanReplaceItsFile) {
   EXPECT_EQ(classes(r.grid), before) << "-o given: the input grid must stay as it was";
 
   // Without -o the grid file itself is replaced (atomically), and then equals the rebuild.
-  const test::CliRun inPlace = runDmg(r.dir, "update " + quoted(r.grid) + " --from " + quoted(r.old) + " --map " +
-                                                 quoted(r.now) + " --robot " + quoted(r.robot));
+  const test::CliRun inPlace =
+      runDmg(r.dir, "update " + quoted(r.grid) + " --from " + quoted(r.old) + " --map " +
+                        quoted(r.now) + " --robot " + quoted(r.robot));
   ASSERT_EQ(inPlace.code, 0) << inPlace.err;
   EXPECT_NE(inPlace.out.find("changed class"), std::string::npos) << inPlace.out;
   EXPECT_EQ(classes(r.grid), classes(rebuilt));
@@ -92,8 +96,9 @@ TEST(UpdateCli, TheWrongMapAGridWithOverlapOrAMissingFileIsRefusedAndNothingIsWr
   const std::vector<std::uint8_t> before = classes(r.grid);
   const std::string out = r.dir + "out.dmgc";
   // --from names a map the grid was not built for.
-  const test::CliRun wrong = runDmg(r.dir, "update " + quoted(r.grid) + " --from " + quoted(r.now) + " --map " +
-                                               quoted(r.old) + " --robot " + quoted(r.robot) + " -o " + quoted(out));
+  const test::CliRun wrong =
+      runDmg(r.dir, "update " + quoted(r.grid) + " --from " + quoted(r.now) + " --map " +
+                        quoted(r.old) + " --robot " + quoted(r.robot) + " -o " + quoted(out));
   EXPECT_NE(wrong.code, 0);
   EXPECT_NE(wrong.err.find("another map"), std::string::npos) << wrong.err;
   EXPECT_NE(wrong.err.find("g.dmgc"), std::string::npos) << wrong.err;
@@ -101,14 +106,16 @@ TEST(UpdateCli, TheWrongMapAGridWithOverlapOrAMissingFileIsRefusedAndNothingIsWr
   // A grid that holds overlap values c.
   const std::string withC = r.dir + "c.dmgc";
   ASSERT_EQ(runDmg(r.dir, build(r, r.old, withC, "")).code, 0);
-  const test::CliRun c = runDmg(r.dir, "update " + quoted(withC) + " --from " + quoted(r.old) + " --map " +
-                                           quoted(r.now) + " --robot " + quoted(r.robot) + " -o " + quoted(out));
+  const test::CliRun c =
+      runDmg(r.dir, "update " + quoted(withC) + " --from " + quoted(r.old) + " --map " +
+                        quoted(r.now) + " --robot " + quoted(r.robot) + " -o " + quoted(out));
   EXPECT_NE(c.code, 0);
   EXPECT_NE(c.err.find("overlap"), std::string::npos) << c.err;
   EXPECT_FALSE(fs::exists(out));
   // A missing edited map.
-  const test::CliRun missing = runDmg(r.dir, "update " + quoted(r.grid) + " --from " + quoted(r.old) +
-                                                 " --map " + quoted(r.dir + "nope.yaml") + " --robot " + quoted(r.robot));
+  const test::CliRun missing =
+      runDmg(r.dir, "update " + quoted(r.grid) + " --from " + quoted(r.old) + " --map " +
+                        quoted(r.dir + "nope.yaml") + " --robot " + quoted(r.robot));
   EXPECT_NE(missing.code, 0);
   EXPECT_NE(missing.err.find("nope.yaml"), std::string::npos) << missing.err;
   EXPECT_EQ(classes(r.grid), before) << "a refused update must leave the grid as it was";

@@ -4,8 +4,8 @@
 // expected, and that no output file (not even a partial one) is left behind.
 #include <gtest/gtest.h>
 
-#include "support/cli_run.hpp"
 #include <sys/wait.h>
+#include "support/cli_run.hpp"
 
 #include <algorithm>
 #include <cstdlib>
@@ -18,10 +18,10 @@
 
 #include "dmg/arm/arm.hpp"
 #include "dmg/arm/convolved_density.hpp"
-#include "dmg/io/npy.hpp"
-#include "dmg/io/png_image.hpp"
 #include "dmg/arm/segment_density.hpp"
 #include "dmg/io/arm_file.hpp"
+#include "dmg/io/npy.hpp"
+#include "dmg/io/png_image.hpp"
 
 using dmg::Field;
 using dmg::GridSpec;
@@ -39,7 +39,8 @@ std::string testDir() { return dmg::test::testDir("dmg_ws_cli_"); }
 void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
 // Small arms: brute force of the whole arm is affordable (12^4 and 8^4 configurations).
-const char* kRevolute = "name: rev4\ntype: revolute\nstops: 12\nlinks: [0.2, 0.3, 0.2, 0.3]\nsplit: [2, 2]\n";
+const char* kRevolute =
+    "name: rev4\ntype: revolute\nstops: 12\nlinks: [0.2, 0.3, 0.2, 0.3]\nsplit: [2, 2]\n";
 const char* kVgt = "type: binary_vgt\nmodules: 4\nl_min: 0.12\nl_max: 0.2\ns: 0.2\nsplit: [2, 2]\n";
 
 nlohmann::json parseSummary(const CliRun& r) {
@@ -48,11 +49,13 @@ nlohmann::json parseSummary(const CliRun& r) {
 }
 
 /// No output at all, a non-zero exit and every needle in stderr.
-void expectFailure(const CliRun& r, const std::string& dir, const std::vector<std::string>& needles) {
+void expectFailure(const CliRun& r, const std::string& dir,
+                   const std::vector<std::string>& needles) {
   EXPECT_NE(r.code, 0) << r.err;
   EXPECT_EQ(r.out, "");
   for (const std::string& needle : needles)
-    EXPECT_NE(r.err.find(needle), std::string::npos) << "stderr lacks \"" << needle << "\":\n" << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << "stderr lacks \"" << needle << "\":\n"
+                                                     << r.err;
   for (const auto& entry : fs::directory_iterator(dir)) {
     const std::string name = entry.path().filename().string();
     EXPECT_TRUE(name == "stdout.txt" || name == "stderr.txt" || name == "arm.yaml" ||
@@ -68,8 +71,9 @@ void expectFailure(const CliRun& r, const std::string& dir, const std::vector<st
 GTEST_TEST(WorkspaceCli, ConvolveJsonGridAndOutputsMatchLibrary) {
   const std::string dir = testDir();
   writeText(dir + "arm.yaml", kRevolute);
-  const CliRun r = runDmg(dir, "workspace --arm " + quoted(dir + "arm.yaml") + " -o " +
-                                   quoted(dir + "W.npy") + " --png " + quoted(dir + "W.png") + " --json");
+  const CliRun r =
+      runDmg(dir, "workspace --arm " + quoted(dir + "arm.yaml") + " -o " + quoted(dir + "W.npy") +
+                      " --png " + quoted(dir + "W.png") + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err, "");
   const nlohmann::json s = parseSummary(r);
@@ -233,15 +237,16 @@ GTEST_TEST(WorkspaceCli, MissingOrMalformedArmFails) {
 GTEST_TEST(WorkspaceCli, BruteRefusesTooManyConfigurations) {
   const std::string dir = testDir();
   const std::string arm = std::string(DMG_SOURCE_DIR) + "/maps/arms/vgt12.yaml";
-  expectFailure(runDmg(dir, "workspace --arm " + quoted(arm) + " --method brute -o " +
-                                quoted(dir + "W.npy")),
-                dir, {"--method brute", "vgt12.yaml", "8^12 = 68719476736", "--method convolve"});
+  expectFailure(
+      runDmg(dir, "workspace --arm " + quoted(arm) + " --method brute -o " + quoted(dir + "W.npy")),
+      dir, {"--method brute", "vgt12.yaml", "8^12 = 68719476736", "--method convolve"});
 }
 
 GTEST_TEST(WorkspaceCli, BadSplitFails) {
   const std::string dir = testDir();
   writeText(dir + "arm.yaml", kVgt);
-  const std::string base = "workspace --arm " + quoted(dir + "arm.yaml") + " -o " + quoted(dir + "W.npy");
+  const std::string base =
+      "workspace --arm " + quoted(dir + "arm.yaml") + " -o " + quoted(dir + "W.npy");
   // The arm files' own split rule (arm.hpp) words these.
   expectFailure(runDmg(dir, base + " --split 2,3"), dir,
                 {"--split 2,3 of", "summing to 4", "sum of 5"});
@@ -252,13 +257,15 @@ GTEST_TEST(WorkspaceCli, BadSplitFails) {
 GTEST_TEST(WorkspaceCli, BadOptionsFail) {
   const std::string dir = testDir();
   writeText(dir + "arm.yaml", kVgt);
-  const std::string base = "workspace --arm " + quoted(dir + "arm.yaml") + " -o " + quoted(dir + "W.npy");
+  const std::string base =
+      "workspace --arm " + quoted(dir + "arm.yaml") + " -o " + quoted(dir + "W.npy");
   expectFailure(runDmg(dir, base + " --cell -1"), dir, {"--cell", "-1"});
   expectFailure(runDmg(dir, base + " --cell nan"), dir, {"--cell"});
   expectFailure(runDmg(dir, base + " --cell 1e-6"), dir, {"cell", "too small"});
   expectFailure(runDmg(dir, base + " --orientations -2"), dir, {"--orientations"});
   expectFailure(runDmg(dir, base + " --method fft"), dir, {"--method", "fft"});
-  expectFailure(runDmg(dir, "workspace --arm " + quoted(dir + "arm.yaml")), dir, {"--output", "required"});
+  expectFailure(runDmg(dir, "workspace --arm " + quoted(dir + "arm.yaml")), dir,
+                {"--output", "required"});
   expectFailure(runDmg(dir, "workspace -o " + quoted(dir + "W.npy")), dir, {"--arm", "required"});
 }
 

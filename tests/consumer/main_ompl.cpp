@@ -24,6 +24,7 @@ int main() {
   o.gridCache = "consumer-grid.dmgc";
   dmg::PlanningContext c = dmg::makePlanningContext(p, o);
   const dmg::PlanOutcome out = dmg::solvePlan(c, "rrtconnect", 5.0);
-  std::cout << "consumer_ompl: solved " << out.solved << ", grid " << out.gridAnswers << ", fcl " << out.exactAnswers << "\n";
+  std::cout << "consumer_ompl: solved " << out.solved << ", grid " << out.gridAnswers << ", fcl "
+            << out.exactAnswers << "\n";
   return out.solved && out.pathValid ? 0 : 1;
 }

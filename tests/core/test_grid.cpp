@@ -68,15 +68,18 @@ GTEST_TEST(Field, SampleSliceIsTheTentWeightedSumOfTheCentres) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> value(-1, 1);
   for (std::size_t i = 0; i < f.size(); ++i) f.data()[i] = value(rng);
-  std::uniform_real_distribution<double> px(g.originX - 2 * g.cell, g.originX + (g.nx + 1) * g.cell);
-  std::uniform_real_distribution<double> py(g.originY - 2 * g.cell, g.originY + (g.ny + 1) * g.cell);
+  std::uniform_real_distribution<double> px(g.originX - 2 * g.cell,
+                                            g.originX + (g.nx + 1) * g.cell);
+  std::uniform_real_distribution<double> py(g.originY - 2 * g.cell,
+                                            g.originY + (g.ny + 1) * g.cell);
   int inside = 0;
   for (int k = 0; k < 5000; ++k) {
     const int j = k % g.orientations;
     const double x = px(rng), y = py(rng);
     const double expected = dmg::test::tentInterpolation(f, j, x, y);
     inside += expected != 0.0;
-    EXPECT_NEAR(f.sampleSlice(j, x, y), expected, 1e-12) << "j " << j << " at (" << x << ", " << y << ")";
+    EXPECT_NEAR(f.sampleSlice(j, x, y), expected, 1e-12)
+        << "j " << j << " at (" << x << ", " << y << ")";
   }
   EXPECT_GT(inside, 1500);  // the box is 35 of the 80 sampled cells: ~2190 points inside
   EXPECT_LT(inside, 5000);
@@ -101,8 +104,9 @@ TEST(WrapIndex, IsTheMathematicalRemainder) {
       while (r >= n) r -= n;
       ASSERT_EQ(dmg::wrapIndex(j, n), r) << j << " mod " << n;
     }
-  EXPECT_EQ(dmg::wrapIndex(-9223372036854775807LL - 1, 36), 28);  // −2^63 = 36·(−256204778801521551) + 28
-  EXPECT_EQ(dmg::wrapIndex(9223372036854775807LL, 36), 7);        // 2^63 − 1 = 36·256204778801521550 + 7
+  EXPECT_EQ(dmg::wrapIndex(-9223372036854775807LL - 1, 36),
+            28);  // −2^63 = 36·(−256204778801521551) + 28
+  EXPECT_EQ(dmg::wrapIndex(9223372036854775807LL, 36), 7);  // 2^63 − 1 = 36·256204778801521550 + 7
   const GridSpec g = GridSpec::centered(2, 2, 8, 1.0);
   EXPECT_EQ(g.wrapOrientation(-1), 7);
   EXPECT_EQ(g.wrapOrientation(8), 0);

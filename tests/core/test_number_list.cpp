@@ -70,12 +70,16 @@ TEST(NumberList, EveryRefusalNamesTheOptionTheFormTheTextAndTheItem) {
 
 TEST(NumberList, FieldNamesAndTheMinimum) {
   EXPECT_EQ(messageOf([] { parsePose("1,2,nan", "--goal"); }),
-            "--goal: expected x,y,theta (three finite numbers: m, m, rad), got '1,2,nan': theta is not a finite number");
+            "--goal: expected x,y,theta (three finite numbers: m, m, rad), got '1,2,nan': theta is "
+            "not a finite number");
   EXPECT_EQ(messageOf([] { parsePose("1,,0", "--goal"); }),
             "--goal: expected x,y,theta (three finite numbers: m, m, rad), got '1,,0': y is empty");
   EXPECT_EQ(messageOf([] { parsePoseTolerance("0.1,-0.5", "--tolerance"); }),
-            "--tolerance: expected POS,ANG (two non-negative numbers: m, rad), got '0.1,-0.5': ANG is below 0");
-  EXPECT_EQ(messageOf([] { parseNumberList("3,0.5", {"--rim", "V,k", 2, {}, 1}); }),
+            "--tolerance: expected POS,ANG (two non-negative numbers: m, rad), got '0.1,-0.5': ANG "
+            "is below 0");
+  EXPECT_EQ(messageOf([] {
+              parseNumberList("3,0.5", {"--rim", "V,k", 2, {}, 1});
+            }),
             "--rim: expected V,k, got '3,0.5': item 2 is below 1");
   const PoseTolerance t = parsePoseTolerance("0,0.25", "--tolerance");
   EXPECT_EQ(t.position, 0);
@@ -94,10 +98,12 @@ TEST(NumberList, APoseWrapsThetaIntoOmplsRange) {
 TEST(IntegerList, TheSameRulesPlusIntegrality) {
   const NumberList states{"--start", "s0,s1,..."};
   EXPECT_EQ(parseIntegerList("0, 1,-7,3.0,2e1", states), (std::vector<int>{0, 1, -7, 3, 20}));
-  EXPECT_EQ(parseIntegerList("2147483647,-2147483648", states), (std::vector<int>{2147483647, -2147483647 - 1}));
+  EXPECT_EQ(parseIntegerList("2147483647,-2147483648", states),
+            (std::vector<int>{2147483647, -2147483647 - 1}));
   // The number rules come first, with the same words.
   for (const char* text : {"", "1,,2", "1,2,", "1,x", "nan", "1e999"})
-    EXPECT_EQ(messageOf([&] { parseIntegerList(text, states); }), messageOf([&] { parseNumberList(text, states); }))
+    EXPECT_EQ(messageOf([&] { parseIntegerList(text, states); }),
+              messageOf([&] { parseNumberList(text, states); }))
         << text;
   EXPECT_EQ(messageOf([&] { parseIntegerList("1,2.5", states); }),
             "--start: expected s0,s1,..., got '1,2.5': item 2 is not an integer");

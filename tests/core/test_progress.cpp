@@ -88,7 +88,9 @@ class FakeClock {
  public:
   void set(long ms) { ms_ = ms; }
   Progress::Clock source() {
-    return [this] { return std::chrono::steady_clock::time_point(std::chrono::milliseconds(ms_.load())); };
+    return [this] {
+      return std::chrono::steady_clock::time_point(std::chrono::milliseconds(ms_.load()));
+    };
   }
 
  private:
@@ -174,7 +176,7 @@ GTEST_TEST(Progress, DrawsBarPercentAndTimeOnATerminal) {
     progress.finish();  // once only
   }                     // and the destructor adds nothing
   const std::string out = pty.stop();
-  EXPECT_EQ(out, "\rlabel [" + std::string(30, '.') + "]   0%  0.0 s" +    //
+  EXPECT_EQ(out, "\rlabel [" + std::string(30, '.') + "]   0%  0.0 s" +  //
                      "\rlabel [" + std::string(15, '#') + std::string(15, '.') + "]  50%  0.1 s" +
                      "\rlabel [" + std::string(30, '#') + "] 100%  0.3 s\n")
       << out;

@@ -20,7 +20,8 @@ Polygon rect(double x0, double y0, double x1, double y1) {
 World testWorld() {
   World w;
   PolygonSet obstacles{rect(-4, -4, 4, -3.6), rect(-4, -4, -3.6, 4), rect(1, 1, 2, 2.5),
-                       Polygon{{{-2, 1}, {0, 1}, {0, 3}, {-2, 3}}, {{{-1.5, 1.5}, {-1.5, 2.5}, {-0.5, 2.5}, {-0.5, 1.5}}}},
+                       Polygon{{{-2, 1}, {0, 1}, {0, 3}, {-2, 3}},
+                               {{{-1.5, 1.5}, {-1.5, 2.5}, {-0.5, 2.5}, {-0.5, 1.5}}}},
                        Polygon{{{0.5, -2}, {3, -0.2}, {2.9, 0}, {0.4, -1.8}}, {}}};
   w.obstacles = normalize(obstacles);
   w.extent = Box2{-4, -4, 4, 4};
@@ -31,7 +32,8 @@ World testWorld() {
 /// A non-convex L-shaped robot whose reference point is not its centroid.
 Robot lRobot() {
   Robot r;
-  r.shape = normalize({Polygon{{{-0.3, -0.2}, {0.5, -0.2}, {0.5, 0.05}, {0.0, 0.05}, {0.0, 0.4}, {-0.3, 0.4}}, {}}});
+  r.shape = normalize({Polygon{
+      {{-0.3, -0.2}, {0.5, -0.2}, {0.5, 0.05}, {0.0, 0.05}, {0.0, 0.4}, {-0.3, 0.4}}, {}}});
   r.name = "L";
   r.source = "test robot";
   return r;
@@ -65,7 +67,8 @@ int partialPixels(const Robot& r, const GridSpec& g, int ix, int iy, int j) {
 TEST(Cspace, RotateMatchesExactAreasWithinTheRasterBound) {
   const World w = testWorld();
   const Robot r = lRobot();
-  const OverlapGrid grid = buildOverlapGrid(w, r, kBounds, options(OverlapMethod::Rotate, 0.05, 12));
+  const OverlapGrid grid =
+      buildOverlapGrid(w, r, kBounds, options(OverlapMethod::Rotate, 0.05, 12));
   const GridSpec& g = grid.spec();
   std::mt19937 rng(3);
   int checked = 0, touching = 0;
@@ -75,7 +78,8 @@ TEST(Cspace, RotateMatchesExactAreasWithinTheRasterBound) {
     const double c = grid.overlapData()[g.index(ix, iy, j)];
     // Per pixel |a·b − area(A∩B∩P)/h²| <= 1/4, and only where both are partial; bound it by
     // the robot's partial pixels. Plus float storage of c (1e-6).
-    const double bound = 0.25 * partialPixels(r, g, ix, iy, j) * g.cell * g.cell / area(r.shape) + 1e-6;
+    const double bound =
+        0.25 * partialPixels(r, g, ix, iy, j) * g.cell * g.cell / area(r.shape) + 1e-6;
     EXPECT_NEAR(c, exact, bound) << "sample " << ix << "," << iy << "," << j;
     ++checked;
     touching += exact > 0 && exact < 1;
@@ -93,8 +97,9 @@ TEST(Cspace, RotateConvergesToTheExactAreaAsTheCellShrinks) {
   ASSERT_GT(exact, 0.05);
   ASSERT_LT(exact, 0.95);
   const auto errorAt = [&](double cell) {
-    const OverlapGrid grid = buildOverlapGrid(w, r, Box2{1.6 - cell / 2, 0.8 - cell / 2, 1.6 + cell / 2, 0.8 + cell / 2},
-                                              options(OverlapMethod::Rotate, cell, 4));
+    const OverlapGrid grid =
+        buildOverlapGrid(w, r, Box2{1.6 - cell / 2, 0.8 - cell / 2, 1.6 + cell / 2, 0.8 + cell / 2},
+                         options(OverlapMethod::Rotate, cell, 4));
     return std::abs(grid.overlapData()[grid.spec().index(0, 0, 1)] - exact);
   };
   // The coarsest cell only sets the baseline, so that every asserted step has a real previous
@@ -117,7 +122,8 @@ TEST(Cspace, DirectSumEqualsTheFftCorrelation) {
   ASSERT_EQ(direct.spec(), rotate.spec());
   double worst = 0;
   for (std::size_t i = 0; i < direct.spec().size(); ++i)
-    worst = std::max(worst, static_cast<double>(std::abs(direct.overlapData()[i] - rotate.overlapData()[i])));
+    worst = std::max(
+        worst, static_cast<double>(std::abs(direct.overlapData()[i] - rotate.overlapData()[i])));
   EXPECT_LT(worst, 1e-6) << "same sum, double FFT rounding, float storage";
   // The classes are integer counts: identical.
   EXPECT_EQ(0, std::memcmp(direct.classData(), rotate.classData(), direct.classBytes()));
@@ -137,9 +143,12 @@ TEST(Cspace, PackedCountsGiveTheDirectClassesForRobotsOfManyPixels) {
     // Boxes of 4² cells: inside the pillar (collision), near its left edge (band and
     // collision), in the open (free). 16 orientations: a margin of 0.13 m.
     for (const Point2 centre : {Point2{1.5, 1.75}, Point2{0.45, 1.75}, Point2{-1.0, -1.0}}) {
-      const Box2 box{centre.x - 2 * cell, centre.y - 2 * cell, centre.x + 2 * cell, centre.y + 2 * cell};
-      const OverlapGrid direct = buildOverlapGrid(w, r, box, options(OverlapMethod::Direct, cell, 16));
-      const OverlapGrid rotate = buildOverlapGrid(w, r, box, options(OverlapMethod::Rotate, cell, 16));
+      const Box2 box{centre.x - 2 * cell, centre.y - 2 * cell, centre.x + 2 * cell,
+                     centre.y + 2 * cell};
+      const OverlapGrid direct =
+          buildOverlapGrid(w, r, box, options(OverlapMethod::Direct, cell, 16));
+      const OverlapGrid rotate =
+          buildOverlapGrid(w, r, box, options(OverlapMethod::Rotate, cell, 16));
       ASSERT_EQ(direct.spec(), rotate.spec());
       const GridSpec& g = direct.spec();
       for (int j = 0; j < g.orientations; ++j)
@@ -150,16 +159,20 @@ TEST(Cspace, PackedCountsGiveTheDirectClassesForRobotsOfManyPixels) {
     }
   }
   std::printf("free %d, band %d, collision %d\n", counts[static_cast<int>(CellClass::Free)],
-              counts[static_cast<int>(CellClass::Band)], counts[static_cast<int>(CellClass::Collision)]);
+              counts[static_cast<int>(CellClass::Band)],
+              counts[static_cast<int>(CellClass::Collision)]);
   for (CellClass c : {CellClass::Free, CellClass::Band, CellClass::Collision})
-    EXPECT_GT(counts[static_cast<int>(c)], 0) << "no " << toString(c) << " sample: the check would be vacuous";
+    EXPECT_GT(counts[static_cast<int>(c)], 0)
+        << "no " << toString(c) << " sample: the check would be vacuous";
 }
 
 TEST(Cspace, DmgMethodAgreesWithRotate) {
   const World w = testWorld();
   const Robot r = lRobot();
-  const OverlapGrid dmgGrid = buildOverlapGrid(w, r, kBounds, options(OverlapMethod::Dmg, 0.05, 12));
-  const OverlapGrid rotate = buildOverlapGrid(w, r, kBounds, options(OverlapMethod::Rotate, 0.05, 12));
+  const OverlapGrid dmgGrid =
+      buildOverlapGrid(w, r, kBounds, options(OverlapMethod::Dmg, 0.05, 12));
+  const OverlapGrid rotate =
+      buildOverlapGrid(w, r, kBounds, options(OverlapMethod::Rotate, 0.05, 12));
   double num = 0, den = 0, worst = 0;
   for (std::size_t i = 0; i < rotate.spec().size(); ++i) {
     const double d = dmgGrid.overlapData()[i] - rotate.overlapData()[i];
@@ -185,8 +198,10 @@ TEST(Cspace, DmgIsAsCloseToTheExactAreasAsRotate) {
   // overlap is partial (elsewhere both are 0 or 1 to rounding).
   const World w = testWorld();
   const Robot r = lRobot();
-  const OverlapGrid dmgGrid = buildOverlapGrid(w, r, kBounds, options(OverlapMethod::Dmg, 0.05, 12));
-  const OverlapGrid rotate = buildOverlapGrid(w, r, kBounds, options(OverlapMethod::Rotate, 0.05, 12));
+  const OverlapGrid dmgGrid =
+      buildOverlapGrid(w, r, kBounds, options(OverlapMethod::Dmg, 0.05, 12));
+  const OverlapGrid rotate =
+      buildOverlapGrid(w, r, kBounds, options(OverlapMethod::Rotate, 0.05, 12));
   const GridSpec& g = rotate.spec();
   std::mt19937 rng(11);
   double dmgSq = 0, rotateSq = 0, exactSq = 0;
@@ -202,8 +217,8 @@ TEST(Cspace, DmgIsAsCloseToTheExactAreasAsRotate) {
     ++partial;
   }
   const double rDmg = dmgSq / exactSq, rRotate = rotateSq / exactSq;
-  std::printf("against exact areas (%d partial samples): r dmg = %.3g, r rotate = %.3g\n", partial, rDmg,
-              rRotate);
+  std::printf("against exact areas (%d partial samples): r dmg = %.3g, r rotate = %.3g\n", partial,
+              rDmg, rRotate);
   // Measured r dmg 8.4e-6, rotate 4.2e-6. dmg's value is the same at 4x radial and angular
   // oversampling (its interpolation has converged; what is left is that a turned raster is not
   // the raster of the turned robot); the paper's bilinear kernel gave 2.3e-5. Fixed inputs, so
@@ -216,7 +231,8 @@ TEST(Cspace, ClassesAreSoundBetweenSamples) {
   const World w = testWorld();
   Robot r = lRobot();
   r.shape = scaled(r.shape, 2);  // thick enough to keep a core after erosion by the margin
-  const OverlapGrid grid = buildOverlapGrid(w, r, kBounds, options(OverlapMethod::Rotate, 0.05, 32));
+  const OverlapGrid grid =
+      buildOverlapGrid(w, r, kBounds, options(OverlapMethod::Rotate, 0.05, 32));
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> pos(-3, 3), angle(-M_PI, M_PI);
   int counts[4] = {0, 0, 0, 0};
@@ -260,16 +276,20 @@ TEST(Cspace, LookupsThroughTheBlockSummariesEqualThePackedClasses) {
   for (const Case& k : {Case{{-0.05, -0.05, 2.25, 1.65}, 0.1, 7, 64, false},
                         Case{{-2.9, -2.9, 2.95, 2.95}, 0.05, 37, 8 * 4096, false},
                         Case{{-2.9, -2.9, 3.5, 2.95}, 0.05, 37, 8 * 4096, true}}) {
-    const OverlapGrid grid = buildOverlapGrid(world, square, k.box, options(OverlapMethod::Rotate, k.cell, k.n));
+    const OverlapGrid grid =
+        buildOverlapGrid(world, square, k.box, options(OverlapMethod::Rotate, k.cell, k.n));
     const GridSpec& g = grid.spec();
-    ASSERT_TRUE((k.byteRows ? g.nx % 4 == 0 : g.nx % 4 != 0) && g.ny % 4 && g.orientations % 4) << g.describe();
+    ASSERT_TRUE((k.byteRows ? g.nx % 4 == 0 : g.nx % 4 != 0) && g.ny % 4 && g.orientations % 4)
+        << g.describe();
     std::array<std::size_t, 3> seen{};
     for (int j = 0; j < g.orientations; ++j)
       for (int iy = 0; iy < g.ny; ++iy)
         for (int ix = 0; ix < g.nx; ++ix) {
           const std::size_t i = g.index(ix, iy, j);
-          const auto packed = static_cast<CellClass>((grid.classData()[i / 4] >> (2 * (i % 4))) & 3u);
-          ASSERT_EQ(grid.classAt(ix, iy, j), packed) << g.describe() << " at " << ix << "," << iy << "," << j;
+          const auto packed =
+              static_cast<CellClass>((grid.classData()[i / 4] >> (2 * (i % 4))) & 3u);
+          ASSERT_EQ(grid.classAt(ix, iy, j), packed)
+              << g.describe() << " at " << ix << "," << iy << "," << j;
           ++seen[static_cast<std::size_t>(packed)];
         }
     // All three classes occur in bulk, so the summaries' shortcuts and fall-through are exercised.
@@ -280,7 +300,8 @@ TEST(Cspace, LookupsThroughTheBlockSummariesEqualThePackedClasses) {
 }
 
 TEST(Cspace, OutsideTheBoxIsOutOfBounds) {
-  const OverlapGrid grid = buildOverlapGrid(testWorld(), lRobot(), kBounds, options(OverlapMethod::Rotate, 0.2, 4));
+  const OverlapGrid grid =
+      buildOverlapGrid(testWorld(), lRobot(), kBounds, options(OverlapMethod::Rotate, 0.2, 4));
   EXPECT_EQ(grid.classify(3.2, 0, 0), CellClass::OutOfBounds);
   EXPECT_EQ(grid.classify(0, -3.01, 0), CellClass::OutOfBounds);
   EXPECT_EQ(grid.classify(0, 0, std::nan("")), CellClass::OutOfBounds);

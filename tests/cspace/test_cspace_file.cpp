@@ -57,7 +57,8 @@ struct GridFileTest : ::testing::Test {
 };
 
 TEST_F(GridFileTest, RoundTripIsBitExact) {
-  const OverlapGrid back = loadOverlapGrid(path, {true, geometryDigest(world.obstacles), geometryDigest(robot.shape)});
+  const OverlapGrid back =
+      loadOverlapGrid(path, {true, geometryDigest(world.obstacles), geometryDigest(robot.shape)});
   EXPECT_EQ(back.spec(), grid.spec());
   EXPECT_EQ(back.info().margin, grid.info().margin);
   EXPECT_EQ(back.info().method, OverlapMethod::Rotate);
@@ -134,8 +135,10 @@ TEST_F(GridFileTest, WrongMagicAndVersionAreNamed) {
 }
 
 TEST_F(GridFileTest, AGridForOtherInputsIsRefused) {
-  expectRefused("another map", {true, geometryDigest(world.obstacles) ^ 1, geometryDigest(robot.shape)});
-  expectRefused("another robot", {true, geometryDigest(world.obstacles), geometryDigest(robot.shape) + 1});
+  expectRefused("another map",
+                {true, geometryDigest(world.obstacles) ^ 1, geometryDigest(robot.shape)});
+  expectRefused("another robot",
+                {true, geometryDigest(world.obstacles), geometryDigest(robot.shape) + 1});
 }
 
 TEST_F(GridFileTest, MissingFileIsNamed) {

@@ -10,15 +10,14 @@
 // reaches against the estimate (docs/results.md quotes the ratios printed here). Those four
 // tests are DISABLED_ (~90 s of builds; ctest lists them as disabled, never as passed) and run
 // on request: `build/tests/test_cspace_memory --gtest_also_run_disabled_tests
-// --gtest_filter='*NearThePeak'`. Measured: estimate/peak 0.948 (rotate, 1500², no c), 0.956 (rotate, 900², c),
-// 0.948 (dmg, 1500², no c), 0.965 (dmg, 900², c). The peak is
-// measured without the estimate's help: each build runs in a forked child, which
-// reports its resident set just before the build (VmRSS, /proc/self/status) through a pipe;
-// the kernel reports the child's peak resident set (ru_maxrss) to wait4. Their difference is
-// what the build added. The child starts from this process's pages (fork keeps them
-// resident), so the baseline is small beside a build of a few hundred MB, and nothing else
-// runs in the child. This is its own test program: a fork is only safe while no other thread
-// runs, which a single-test process guarantees.
+// --gtest_filter='*NearThePeak'`. Measured: estimate/peak 0.948 (rotate, 1500², no c), 0.956
+// (rotate, 900², c), 0.948 (dmg, 1500², no c), 0.965 (dmg, 900², c). The peak is measured without
+// the estimate's help: each build runs in a forked child, which reports its resident set just
+// before the build (VmRSS, /proc/self/status) through a pipe; the kernel reports the child's peak
+// resident set (ru_maxrss) to wait4. Their difference is what the build added. The child starts
+// from this process's pages (fork keeps them resident), so the baseline is small beside a build of
+// a few hundred MB, and nothing else runs in the child. This is its own test program: a fork is
+// only safe while no other thread runs, which a single-test process guarantees.
 #include <gtest/gtest.h>
 
 #include <sys/resource.h>
@@ -69,7 +68,8 @@ Measured measureBuild(OverlapMethod method, bool storeOverlap, double cell) {
   o.threads = 2;  // the estimate counts per-thread buffers: fix the count on any machine
   o.progress = false;
   Measured m;
-  m.estimate = static_cast<double>(estimateCspaceMemory(problem.world, problem.robot, problem.bounds, o).total());
+  m.estimate = static_cast<double>(
+      estimateCspaceMemory(problem.world, problem.robot, problem.bounds, o).total());
 
   int fds[2];
   if (pipe(fds) != 0) return m;
@@ -99,7 +99,8 @@ Measured measureBuild(OverlapMethod method, bool storeOverlap, double cell) {
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the build's child failed";
   EXPECT_EQ(got, static_cast<ssize_t>(sizeof before));
   EXPECT_GT(before, 0);
-  m.peak = 1024.0 * static_cast<double>(usage.ru_maxrss) - static_cast<double>(before);  // ru_maxrss: KiB
+  m.peak = 1024.0 * static_cast<double>(usage.ru_maxrss) -
+           static_cast<double>(before);  // ru_maxrss: KiB
   return m;
 }
 
@@ -114,9 +115,11 @@ void expectEstimateNearPeak(OverlapMethod method, bool storeOverlap, double cell
   const Measured m = measureBuild(method, storeOverlap, cell);
   const double ratio = m.estimate / m.peak;
   // Printed for docs/results.md; measured 0.94–1.02 over these four builds.
-  std::printf("method %s, storeOverlap %d, cell %.2f m: estimate %.0f MB, measured peak %.0f MB, estimate/peak %.3f\n",
-              method == OverlapMethod::Dmg ? "dmg" : "rotate", storeOverlap ? 1 : 0, cell, m.estimate / 1e6,
-              m.peak / 1e6, ratio);
+  std::printf(
+      "method %s, storeOverlap %d, cell %.2f m: estimate %.0f MB, measured peak %.0f MB, "
+      "estimate/peak %.3f\n",
+      method == OverlapMethod::Dmg ? "dmg" : "rotate", storeOverlap ? 1 : 0, cell, m.estimate / 1e6,
+      m.peak / 1e6, ratio);
   EXPECT_GT(m.peak, 0) << "the child measured nothing";
 }
 
@@ -137,7 +140,8 @@ void expectCountedLimit(OverlapMethod method, bool storeOverlap) {
   EXPECT_GT(e.working, 0u);
   o.memoryLimit = e.total();
   const OverlapGrid grid = buildOverlapGrid(problem.world, problem.robot, problem.bounds, o);
-  EXPECT_EQ(grid.classBytes() + (grid.hasOverlap() ? grid.spec().size() * sizeof(float) : 0), e.result);
+  EXPECT_EQ(grid.classBytes() + (grid.hasOverlap() ? grid.spec().size() * sizeof(float) : 0),
+            e.result);
   EXPECT_EQ(grid.hasOverlap(), storeOverlap);
   o.memoryLimit = e.total() - 1;
   try {
@@ -155,24 +159,31 @@ void expectCountedLimit(OverlapMethod method, bool storeOverlap) {
 TEST(CspaceMemory, EstimateIsWhatTheGridHoldsAndTheLimitGatesIt) {
   for (OverlapMethod method : {OverlapMethod::Rotate, OverlapMethod::Dmg})
     for (bool storeOverlap : {false, true}) {
-      SCOPED_TRACE(std::string(method == OverlapMethod::Dmg ? "dmg" : "rotate") + (storeOverlap ? ", c" : ", no c"));
+      SCOPED_TRACE(std::string(method == OverlapMethod::Dmg ? "dmg" : "rotate") +
+                   (storeOverlap ? ", c" : ", no c"));
       expectCountedLimit(method, storeOverlap);
     }
 }
 
 // Measured only (printed): the estimate against the peak resident set of real builds.
 // Without the overlap values rotate needs least: a finer grid keeps it above 100 MB.
-TEST(CspaceMemory, DISABLED_RotateEstimateIsNearThePeak) { expectEstimateNearPeak(OverlapMethod::Rotate, false, 0.03); }
+TEST(CspaceMemory, DISABLED_RotateEstimateIsNearThePeak) {
+  expectEstimateNearPeak(OverlapMethod::Rotate, false, 0.03);
+}
 TEST(CspaceMemory, DISABLED_RotateWithOverlapEstimateIsNearThePeak) {
   expectEstimateNearPeak(OverlapMethod::Rotate, true, 0.05);
 }
 // Without c, dmg makes no polar spectrum (only c uses it) and needs what rotate needs.
-TEST(CspaceMemory, DISABLED_DmgEstimateIsNearThePeak) { expectEstimateNearPeak(OverlapMethod::Dmg, false, 0.03); }
-TEST(CspaceMemory, DISABLED_DmgWithOverlapEstimateIsNearThePeak) { expectEstimateNearPeak(OverlapMethod::Dmg, true, 0.05); }
+TEST(CspaceMemory, DISABLED_DmgEstimateIsNearThePeak) {
+  expectEstimateNearPeak(OverlapMethod::Dmg, false, 0.03);
+}
+TEST(CspaceMemory, DISABLED_DmgWithOverlapEstimateIsNearThePeak) {
+  expectEstimateNearPeak(OverlapMethod::Dmg, true, 0.05);
+}
 
 TEST(CspaceMemory, MemoryLimitFromGiB) {
-  EXPECT_EQ(dmg::memoryLimitFromGiB(0), 0u);              // the default: 80% of available
-  EXPECT_EQ(dmg::memoryLimitFromGiB(1e-12), 1u);          // below a byte: one byte, not the default
-  EXPECT_EQ(dmg::memoryLimitFromGiB(1), 1073741824u);     // GiB, not GB
+  EXPECT_EQ(dmg::memoryLimitFromGiB(0), 0u);           // the default: 80% of available
+  EXPECT_EQ(dmg::memoryLimitFromGiB(1e-12), 1u);       // below a byte: one byte, not the default
+  EXPECT_EQ(dmg::memoryLimitFromGiB(1), 1073741824u);  // GiB, not GB
   EXPECT_EQ(dmg::memoryLimitFromGiB(0.5), 536870912u);
 }

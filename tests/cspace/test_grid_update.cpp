@@ -24,14 +24,17 @@
 namespace dmg {
 namespace {
 
-Polygon rect(double x0, double y0, double x1, double y1) { return Polygon{{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, {}}; }
+Polygon rect(double x0, double y0, double x1, double y1) {
+  return Polygon{{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, {}};
+}
 
 /// A non-convex L, its reference point off its centroid, with bars 0.6 m thick: eroded by the
 /// band's margin (0.18–0.24 m at 16 orientations) it keeps an area, so the grids have
 /// Collision samples and the collision test is exercised too.
 Robot lRobot() {
   Robot r;
-  r.shape = normalize({Polygon{{{-0.6, -0.4}, {0.6, -0.4}, {0.6, 0.2}, {0.0, 0.2}, {0.0, 0.6}, {-0.6, 0.6}}, {}}});
+  r.shape = normalize(
+      {Polygon{{{-0.6, -0.4}, {0.6, -0.4}, {0.6, 0.2}, {0.0, 0.2}, {0.0, 0.6}, {-0.6, 0.6}}, {}}});
   r.name = "L";
   r.source = "test robot";
   return r;
@@ -68,12 +71,14 @@ Checked updateAndCompare(GridUpdater& u, const World& next, const Robot& robot, 
   EXPECT_EQ(ref.spec(), c.grid->spec()) << what;
   EXPECT_EQ(ref.info().worldDigest, c.grid->info().worldDigest) << what;
   EXPECT_EQ(ref.classBytes(), c.grid->classBytes()) << what;
-  EXPECT_EQ(0, std::memcmp(ref.classData(), c.grid->classData(), ref.classBytes())) << what << ": classes differ";
+  EXPECT_EQ(0, std::memcmp(ref.classData(), c.grid->classData(), ref.classBytes()))
+      << what << ": classes differ";
   const GridSpec& g = ref.spec();
   std::size_t wrong = 0;
   for (int j = 0; j < g.orientations; ++j)
     for (int iy = 0; iy < g.ny; ++iy)
-      for (int ix = 0; ix < g.nx; ++ix) wrong += ref.classAt(ix, iy, j) != c.grid->classAt(ix, iy, j);
+      for (int ix = 0; ix < g.nx; ++ix)
+        wrong += ref.classAt(ix, iy, j) != c.grid->classAt(ix, iy, j);
   EXPECT_EQ(wrong, 0u) << what << ": lookups through the summaries differ";
   EXPECT_EQ(c.grid.get(), u.grid().get());
   return c;
@@ -87,7 +92,8 @@ PolygonSet starWorld(std::mt19937_64& rng, int count) {
   for (int k = 0; k < count; ++k) {
     const double cx = 10 * u(rng), cy = 10 * u(rng), r = 0.2 + 0.5 * u(rng);
     Polygon p{test::starRing(rng, cx, cy, 0.6 * r, r, 5 + k % 7), {}};
-    if (k % 3 == 0) p.holes.push_back(test::reversed(test::starRing(rng, cx, cy, 0.2 * r, 0.4 * r, 6)));
+    if (k % 3 == 0)
+      p.holes.push_back(test::reversed(test::starRing(rng, cx, cy, 0.2 * r, 0.4 * r, 6)));
     w.push_back(p);
   }
   return w;
@@ -105,7 +111,8 @@ TEST_P(GridUpdateMethods, RandomEditsGiveTheRebuildsClasses) {
   const Box2 bounds{0, 0, 10, 10};
   const CspaceOptions o = options(method, cell, 16);
   PolygonSet obstacles = starWorld(rng, 25);
-  auto grid = std::make_shared<const OverlapGrid>(buildOverlapGrid(world(obstacles), robot, bounds, o));
+  auto grid =
+      std::make_shared<const OverlapGrid>(buildOverlapGrid(world(obstacles), robot, bounds, o));
   GridUpdater updater(grid, world(obstacles), robot);
   std::size_t changed = 0;
   for (int edit = 0; edit < 8; ++edit) {
@@ -128,10 +135,12 @@ TEST_P(GridUpdateMethods, RandomEditsGiveTheRebuildsClasses) {
       obstacles.push_back(rect(x, y, x + 0.3 + u(rng), y + 0.25));
       obstacles.push_back(rect(y, x, y + 0.2, x + 0.2 + u(rng)));
     }
-    const Checked c = updateAndCompare(updater, world(obstacles), robot, bounds, o,
-                                       std::string(toString(method)) + " edit " + std::to_string(edit));
+    const Checked c =
+        updateAndCompare(updater, world(obstacles), robot, bounds, o,
+                         std::string(toString(method)) + " edit " + std::to_string(edit));
     EXPECT_GT(c.stats.rowsRasterized, 0u);
-    EXPECT_LT(c.stats.recomputedSamples, c.grid->spec().size() / 3) << "edit " << edit << ": not local";
+    EXPECT_LT(c.stats.recomputedSamples, c.grid->spec().size() / 3)
+        << "edit " << edit << ": not local";
     changed += c.stats.changedSamples;
   }
   EXPECT_GT(changed, 1000u) << "the edits must change classes for the comparison to mean anything";
@@ -139,8 +148,11 @@ TEST_P(GridUpdateMethods, RandomEditsGiveTheRebuildsClasses) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, GridUpdateMethods,
-                         ::testing::Values(OverlapMethod::Rotate, OverlapMethod::Dmg, OverlapMethod::Direct),
-                         [](const ::testing::TestParamInfo<OverlapMethod>& i) { return std::string(toString(i.param)); });
+                         ::testing::Values(OverlapMethod::Rotate, OverlapMethod::Dmg,
+                                           OverlapMethod::Direct),
+                         [](const ::testing::TestParamInfo<OverlapMethod>& i) {
+                           return std::string(toString(i.param));
+                         });
 
 /// A ROS-like raster world: one unit-square polygon per occupied pixel of a 0.1 m map, as a
 /// map server's occupancy grid would give before any merging.
@@ -152,12 +164,14 @@ struct RasterMap {
     PolygonSet out;
     for (int y = 0; y < ny; ++y)
       for (int x = 0; x < nx; ++x)
-        if (occupied[static_cast<std::size_t>(y) * nx + x]) out.push_back(rect(x * res, y * res, (x + 1) * res, (y + 1) * res));
+        if (occupied[static_cast<std::size_t>(y) * nx + x])
+          out.push_back(rect(x * res, y * res, (x + 1) * res, (y + 1) * res));
     return out;
   }
   void set(int x0, int y0, int x1, int y1, char v) {
     for (int y = std::max(0, y0); y < std::min(ny, y1); ++y)
-      for (int x = std::max(0, x0); x < std::min(nx, x1); ++x) occupied[static_cast<std::size_t>(y) * nx + x] = v;
+      for (int x = std::max(0, x0); x < std::min(nx, x1); ++x)
+        occupied[static_cast<std::size_t>(y) * nx + x] = v;
   }
 };
 
@@ -165,7 +179,7 @@ TEST(GridUpdate, RasterMapPixelsSetAndClearedBoxMovedAndTheMapsEdge) {
   std::mt19937_64 rng(99);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   RasterMap map{80, 60, 0.1, std::vector<char>(80 * 60, 0)};
-  map.set(0, 0, 80, 2, 1);    // walls
+  map.set(0, 0, 80, 2, 1);  // walls
   map.set(0, 0, 2, 60, 1);
   map.set(20, 10, 24, 50, 1);  // a rack
   map.set(50, 30, 56, 36, 1);  // a box
@@ -177,7 +191,8 @@ TEST(GridUpdate, RasterMapPixelsSetAndClearedBoxMovedAndTheMapsEdge) {
   const Box2 bounds{0, 0, 8, 6};
   // The grid's cell differs from the map's pixel, so the squares' edges fall anywhere in it.
   const CspaceOptions o = options(OverlapMethod::Rotate, 0.07, 16);
-  auto grid = std::make_shared<const OverlapGrid>(buildOverlapGrid(world(map.polygons()), robot, bounds, o));
+  auto grid = std::make_shared<const OverlapGrid>(
+      buildOverlapGrid(world(map.polygons()), robot, bounds, o));
   GridUpdater updater(grid, world(map.polygons()), robot);
   const std::size_t samples = grid->spec().size();
   struct Edit {
@@ -185,10 +200,11 @@ TEST(GridUpdate, RasterMapPixelsSetAndClearedBoxMovedAndTheMapsEdge) {
     int x0, y0, x1, y1;
     char value;
   };
-  const Edit edits[] = {{"pixel set", 40, 20, 41, 21, 1},   {"pixel cleared", 40, 20, 41, 21, 0},
-                        {"box cleared", 50, 30, 56, 36, 0}, {"box set elsewhere", 60, 40, 66, 46, 1},
-                        {"at the right edge", 76, 50, 80, 60, 1}, {"at the bottom edge", 30, 0, 36, 4, 0},
-                        {"corner cleared", 0, 0, 3, 3, 0}};
+  const Edit edits[] = {
+      {"pixel set", 40, 20, 41, 21, 1},         {"pixel cleared", 40, 20, 41, 21, 0},
+      {"box cleared", 50, 30, 56, 36, 0},       {"box set elsewhere", 60, 40, 66, 46, 1},
+      {"at the right edge", 76, 50, 80, 60, 1}, {"at the bottom edge", 30, 0, 36, 4, 0},
+      {"corner cleared", 0, 0, 3, 3, 0}};
   for (const Edit& e : edits) {
     map.set(e.x0, e.y0, e.x1, e.y1, e.value);
     const Checked c = updateAndCompare(updater, world(map.polygons()), robot, bounds, o, e.what);
@@ -268,18 +284,22 @@ TEST(GridUpdate, OrientationCounts) {
   for (int n : {8, 16, 72}) {
     PolygonSet obstacles = starWorld(rng, 20);
     const CspaceOptions o = options(OverlapMethod::Rotate, n == 72 ? 0.125 : 0.1, n);
-    auto grid = std::make_shared<const OverlapGrid>(buildOverlapGrid(world(obstacles), robot, bounds, o));
+    auto grid =
+        std::make_shared<const OverlapGrid>(buildOverlapGrid(world(obstacles), robot, bounds, o));
     GridUpdater updater(grid, world(obstacles), robot);
-    const std::vector<std::uint8_t> before(grid->classData(), grid->classData() + grid->classBytes());
+    const std::vector<std::uint8_t> before(grid->classData(),
+                                           grid->classData() + grid->classBytes());
     obstacles.push_back(rect(4.1, 4.3, 5.1, 5.3));  // a 1 m box
     obstacles.erase(obstacles.begin() + 3);
-    const Checked c = updateAndCompare(updater, world(obstacles), robot, bounds, o, "N = " + std::to_string(n));
+    const Checked c =
+        updateAndCompare(updater, world(obstacles), robot, bounds, o, "N = " + std::to_string(n));
     EXPECT_GT(c.stats.changedSamples, 0u);
     EXPECT_LT(c.stats.recomputedSamples, grid->spec().size() / 4) << "N = " << n;
     // The old grid is untouched: its readers are never disturbed.
     EXPECT_EQ(0, std::memcmp(before.data(), grid->classData(), before.size())) << "N = " << n;
     obstacles.pop_back();  // and removed again: back to a world without the box
-    updateAndCompare(updater, world(obstacles), robot, bounds, o, "N = " + std::to_string(n) + ", removed");
+    updateAndCompare(updater, world(obstacles), robot, bounds, o,
+                     "N = " + std::to_string(n) + ", removed");
   }
 }
 
@@ -289,8 +309,9 @@ TEST(GridUpdate, AGridLoadedFromItsFileUpdatesToo) {
   const Box2 bounds{0, 0, 5, 5};
   const CspaceOptions o = options(OverlapMethod::Rotate, 0.1, 12);
   PolygonSet obstacles{rect(1, 1, 2, 3), rect(3, 0.5, 3.4, 4)};
-  const std::string path =
-      (std::filesystem::temp_directory_path() / ("dmg-grid-update-" + std::to_string(::getpid()) + ".dmgc")).string();
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("dmg-grid-update-" + std::to_string(::getpid()) + ".dmgc"))
+                               .string();
   saveOverlapGrid(path, buildOverlapGrid(world(obstacles), robot, bounds, o));
   auto loaded = std::make_shared<const OverlapGrid>(loadOverlapGrid(path));
   std::filesystem::remove(path);
@@ -313,7 +334,8 @@ TEST(GridUpdate, RefusesGridsWithOverlapValuesAndOtherInputs) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("overlap values"), std::string::npos) << e.what();
   }
-  auto grid = std::make_shared<const OverlapGrid>(buildOverlapGrid(world(base), robot, bounds, options(OverlapMethod::Rotate, 0.1, 8)));
+  auto grid = std::make_shared<const OverlapGrid>(
+      buildOverlapGrid(world(base), robot, bounds, options(OverlapMethod::Rotate, 0.1, 8)));
   try {
     GridUpdater bad(grid, world({rect(1, 1, 2, 2.5)}), robot);
     ADD_FAILURE() << "a grid of another world was accepted";

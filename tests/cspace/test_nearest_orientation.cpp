@@ -56,7 +56,7 @@ TEST(NearestOrientation, LookupAndRenderAgreeWithAnIndependentFormula) {
     const GridSpec& g = grid.spec();
     ASSERT_EQ(g.orientations, n);
     const double belowPi = std::nextafter(kPi, 0.0);
-    std::vector<double> thetas = {0.0,     -0.0,     kPi, -kPi, belowPi,   -belowPi,
+    std::vector<double> thetas = {0.0,    -0.0,    kPi, -kPi, belowPi,   -belowPi,
                                   kTwoPi, -kTwoPi, 1e6, -1e6, 12345.678, -12345.678};
     const double step = kTwoPi / n;
     for (int k = -2 * n; k <= 2 * n; ++k)
@@ -77,8 +77,8 @@ TEST(NearestOrientation, LookupAndRenderAgreeWithAnIndependentFormula) {
       const int want = referenceSlice(theta, n, tie, other);
       if (tie) {
         ++ties;
-        EXPECT_TRUE(j == want || j == other) << "θ = " << theta << ": " << j << ", want " << want
-                                             << " or " << other;
+        EXPECT_TRUE(j == want || j == other)
+            << "θ = " << theta << ": " << j << ", want " << want << " or " << other;
       } else {
         EXPECT_EQ(j, want) << "θ = " << theta;
       }

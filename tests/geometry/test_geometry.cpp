@@ -41,7 +41,8 @@ double segmentDistance(Point2 p, Point2 a, Point2 b) {
 double boundaryDistance(const PolygonSet& set, Point2 p) {
   double d = std::numeric_limits<double>::infinity();
   const auto ring = [&](const Ring& r) {
-    for (std::size_t i = 0; i < r.size(); ++i) d = std::min(d, segmentDistance(p, r[i], r[(i + 1) % r.size()]));
+    for (std::size_t i = 0; i < r.size(); ++i)
+      d = std::min(d, segmentDistance(p, r[i], r[(i + 1) % r.size()]));
   };
   for (const Polygon& poly : set) {
     ring(poly.outer);
@@ -67,7 +68,9 @@ bool inside(const PolygonSet& set, Point2 p) {
   return in;
 }
 
-double distanceToSet(const PolygonSet& set, Point2 p) { return inside(set, p) ? 0.0 : boundaryDistance(set, p); }
+double distanceToSet(const PolygonSet& set, Point2 p) {
+  return inside(set, p) ? 0.0 : boundaryDistance(set, p);
+}
 
 void expectNormalized(const PolygonSet& set) {
   for (const Polygon& p : set) {
@@ -82,11 +85,14 @@ void expectNormalized(const PolygonSet& set) {
   }
 }
 
-Polygon square(double x0, double y0, double s) { return Polygon{{{x0, y0}, {x0 + s, y0}, {x0 + s, y0 + s}, {x0, y0 + s}}, {}}; }
+Polygon square(double x0, double y0, double s) {
+  return Polygon{{{x0, y0}, {x0 + s, y0}, {x0 + s, y0 + s}, {x0, y0 + s}}, {}};
+}
 
 const PolygonSet kSquare{square(0.0, 0.0, 4.0)};
 const PolygonSet kL{Polygon{{{0, 0}, {4, 0}, {4, 1}, {1, 1}, {1, 4}, {0, 4}}, {}}};
-const PolygonSet kFrameWithHole{Polygon{{{0, 0}, {6, 0}, {6, 6}, {0, 6}}, {{{2, 2}, {2, 4}, {4, 4}, {4, 2}}}}};
+const PolygonSet kFrameWithHole{
+    Polygon{{{0, 0}, {6, 0}, {6, 6}, {0, 6}}, {{{2, 2}, {2, 4}, {4, 4}, {4, 2}}}}};
 
 TEST(GeometryNormalize, UnionOrientationAndClosure) {
   // Two overlapping squares, one given clockwise: union area 16 + 16 − 4.
@@ -105,7 +111,8 @@ TEST(GeometryNormalize, UnionOrientationAndClosure) {
   expectNormalized(h);
   EXPECT_NEAR(area(h), 32.0, 1e-12);
   // Disjoint pieces stay separate; a zero-area polygon disappears.
-  const PolygonSet d = normalize({square(0, 0, 1), square(5, 5, 1), Polygon{{{0, 0}, {1, 1}, {2, 2}}, {}}});
+  const PolygonSet d =
+      normalize({square(0, 0, 1), square(5, 5, 1), Polygon{{{0, 0}, {1, 1}, {2, 2}}, {}}});
   EXPECT_EQ(d.size(), 2u);
   EXPECT_NEAR(area(d), 2.0, 1e-12);
   EXPECT_TRUE(normalize({}).empty());
@@ -126,9 +133,13 @@ TEST(GeometryNormalize, RejectsBadInputNamingThePolygon) {
     }
     return std::string("no throw");
   };
-  EXPECT_NE(message({square(0, 0, 1), Polygon{{{0, 0}, {nan, 0}, {1, 1}}, {}}}).find("polygon 1 outer ring"), std::string::npos);
-  EXPECT_NE(message({Polygon{{{0, 0}, {inf, 0}, {1, 1}}, {}}}).find("not finite"), std::string::npos);
-  EXPECT_NE(message({square(0, 0, 1), square(2, 2, 1), Polygon{{{0, 0}, {1, 0}}, {}}}).find("polygon 2 outer ring"),
+  EXPECT_NE(message({square(0, 0, 1), Polygon{{{0, 0}, {nan, 0}, {1, 1}}, {}}})
+                .find("polygon 1 outer ring"),
+            std::string::npos);
+  EXPECT_NE(message({Polygon{{{0, 0}, {inf, 0}, {1, 1}}, {}}}).find("not finite"),
+            std::string::npos);
+  EXPECT_NE(message({square(0, 0, 1), square(2, 2, 1), Polygon{{{0, 0}, {1, 0}}, {}}})
+                .find("polygon 2 outer ring"),
             std::string::npos);
   Polygon badHole = square(0, 0, 4);
   badHole.holes.push_back({{1, 1}, {2, 2}});
@@ -141,13 +152,14 @@ TEST(GeometryNormalize, FiveThousandTrianglesQuickly) {
   PolygonSet tris;
   for (int k = 0; k < 5000; ++k) {
     const double x = c(rng), y = c(rng);
-    tris.push_back(Polygon{{{x + d(rng), y + d(rng)}, {x + d(rng), y + d(rng)}, {x + d(rng), y + d(rng)}}, {}});
+    tris.push_back(Polygon{
+        {{x + d(rng), y + d(rng)}, {x + d(rng), y + d(rng)}, {x + d(rng), y + d(rng)}}, {}});
   }
   const auto t0 = std::chrono::steady_clock::now();
   const PolygonSet u = normalize(tris);
   const auto t1 = std::chrono::steady_clock::now();
-  std::printf("[ timing ] normalize 5000 random overlapping triangles -> %zu polygons: %.1f ms\n", u.size(),
-              std::chrono::duration<double, std::milli>(t1 - t0).count());
+  std::printf("[ timing ] normalize 5000 random overlapping triangles -> %zu polygons: %.1f ms\n",
+              u.size(), std::chrono::duration<double, std::milli>(t1 - t0).count());
   expectNormalized(u);
   double sum = 0.0;
   for (const Polygon& t : tris) sum += area(t);
@@ -177,7 +189,8 @@ void checkDilation(const PolygonSet& p, double m) {
   expectNormalized(d);
   const Box2 b = bounds(d);
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> x(b.minX - 0.5, b.maxX + 0.5), y(b.minY - 0.5, b.maxY + 0.5);
+  std::uniform_real_distribution<double> x(b.minX - 0.5, b.maxX + 0.5),
+      y(b.minY - 0.5, b.maxY + 0.5);
   const double outer = m / std::cos(kPi / kCircleVertices) * (1.0 + 1e-9);
   for (int k = 0; k < 40000; ++k) {
     const Point2 q{x(rng), y(rng)};
@@ -207,7 +220,8 @@ void checkErosion(const PolygonSet& p, double m) {
   expectNormalized(e);
   const Box2 b = bounds(p);
   std::mt19937 rng(12);
-  std::uniform_real_distribution<double> x(b.minX - 0.5, b.maxX + 0.5), y(b.minY - 0.5, b.maxY + 0.5);
+  std::uniform_real_distribution<double> x(b.minX - 0.5, b.maxX + 0.5),
+      y(b.minY - 0.5, b.maxY + 0.5);
   const double outer = m / std::cos(kPi / kCircleVertices) * (1.0 + 1e-9);
   int in = 0;
   for (int k = 0; k < 40000; ++k) {
@@ -241,7 +255,7 @@ TEST(GeometryMargins, DilateContainsTheMinkowskiSum) {
 TEST(GeometryMargins, ErodeLiesInsideTheErosion) {
   checkErosion(kSquare, 0.3);
   checkErosion(kL, 0.2);
-  checkErosion(kL, 0.4);   // the reflex corner of the L gets a round arc
+  checkErosion(kL, 0.4);              // the reflex corner of the L gets a round arc
   checkErosion(kFrameWithHole, 0.5);  // the hole grows round corners
   // Straight sides move in by the circumscribed margin m/cos(π/n), slightly more than m.
   const double side = 4.0 - 2.0 * 0.5 / std::cos(kPi / kCircleVertices);
@@ -272,7 +286,7 @@ TEST(GeometryPredicates, CoversIntersectsAndIntersectionArea) {
   EXPECT_NEAR(intersectionArea(kL, {square(2.0, 2.0, 1.0)}), 0.0, 1e-12);
   EXPECT_TRUE(intersects(kSquare, {square(4.0, 4.0, 1.0)}));  // touching at a corner
   EXPECT_FALSE(intersects(kSquare, {square(4.0 + 1e-9, 0.0, 1.0)}));
-  EXPECT_FALSE(intersects(kL, {square(2.0, 2.0, 1.0)}));  // in the L's notch
+  EXPECT_FALSE(intersects(kL, {square(2.0, 2.0, 1.0)}));                      // in the L's notch
   EXPECT_TRUE(intersects(kFrameWithHole, {square(2.5, 2.5, 1.0)}) == false);  // inside the hole
 }
 
@@ -331,7 +345,8 @@ double capArea(const TriangleMesh& mesh, double z, const PolygonSet& set, bool& 
     const auto &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
     if (a[2] != z || b[2] != z || c[2] != z) continue;
     sum += 0.5 * std::abs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
-    centroidsInside = centroidsInside && covers(set, {(a[0] + b[0] + c[0]) / 3, (a[1] + b[1] + c[1]) / 3});
+    centroidsInside =
+        centroidsInside && covers(set, {(a[0] + b[0] + c[0]) / 3, (a[1] + b[1] + c[1]) / 3});
   }
   return sum;
 }

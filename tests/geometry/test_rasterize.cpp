@@ -64,7 +64,8 @@ BMulti toBoost(const PolygonSet& set) {
 
 BBox pixelBox(const PixelFrame& f, int ix, int iy) {
   const double x = f.originX + ix * f.cell, y = f.originY + iy * f.cell;
-  return BBox(BPoint(x - 0.5 * f.cell, y - 0.5 * f.cell), BPoint(x + 0.5 * f.cell, y + 0.5 * f.cell));
+  return BBox(BPoint(x - 0.5 * f.cell, y - 0.5 * f.cell),
+              BPoint(x + 0.5 * f.cell, y + 0.5 * f.cell));
 }
 
 double clippedArea(const BMulti& shape, const BBox& box) {
@@ -147,7 +148,8 @@ void expectMatchesReference(const PolygonSet& raw, const PixelFrame& f) {
   EXPECT_NEAR(sum, clippedArea(shape, frameBox), 1e-9 * std::max(1.0, sum));
   EXPECT_NEAR(sum, clippedArea(b, frameBox), 1e-5 * std::max(1.0, sum));
   EXPECT_LT(maxErr, kTol);
-  std::printf("[ error  ] max |coverage - clip| = %.2e, max |coverage - Boost| = %.2e\n", maxErr, maxBoostErr);
+  std::printf("[ error  ] max |coverage - clip| = %.2e, max |coverage - Boost| = %.2e\n", maxErr,
+              maxBoostErr);
 }
 
 Polygon randomStar(std::mt19937& rng, double cx, double cy, double rMin, double rMax, int n) {
@@ -204,7 +206,8 @@ TEST(GeometryRasterize, VerticesOnPixelCornersAndEdges) {
   // Triangles with every vertex on a corner, edges along pixel boundaries and diagonals.
   expectMatchesReference({Polygon{{{0.5, 0.5}, {3.0, 0.5}, {0.5, 4.0}}, {}}}, f);
   expectMatchesReference({Polygon{{{1.0, 1.0}, {2.0, 1.0}, {2.0, 2.0}}, {}}}, f);
-  expectMatchesReference({Polygon{{{0.0, 0.0}, {6.0, 0.0}, {3.0, 5.0}}, {}}}, f);  // on the frame corner
+  expectMatchesReference({Polygon{{{0.0, 0.0}, {6.0, 0.0}, {3.0, 5.0}}, {}}},
+                         f);  // on the frame corner
   // Vertices in the middle of pixel edges, and an axis-aligned square on pixel boundaries.
   expectMatchesReference({Polygon{{{0.625, 0.25}, {4.125, 1.0}, {2.0, 3.875}}, {}}}, f);
   expectMatchesReference({Polygon{{{1.0, 1.0}, {3.0, 1.0}, {3.0, 2.5}, {1.0, 2.5}}, {}}}, f);
@@ -219,7 +222,8 @@ TEST(GeometryRasterize, ShapesCrossingTheFrameBorder) {
   // Centres on and beyond every side: coverage of in-frame pixels must stay exact.
   const double cxs[] = {0.0, 20.0, 10.0, 10.0, -3.0, 23.0, 0.0, 20.0};
   const double cys[] = {7.0, 7.0, -0.5, 14.5, 7.0, 7.0, -0.5, 14.5};
-  for (int k = 0; k < 8; ++k) expectMatchesReference({randomStar(rng, cxs[k], cys[k], 2.0, 6.0, 17)}, kFrame);
+  for (int k = 0; k < 8; ++k)
+    expectMatchesReference({randomStar(rng, cxs[k], cys[k], 2.0, 6.0, 17)}, kFrame);
   // Long thin slivers sweeping across the whole frame and beyond.
   expectMatchesReference({rotatedRect(10.0, 7.0, 60.0, 0.3, 0.2)}, kFrame);
   expectMatchesReference({rotatedRect(10.0, 7.0, 0.7, 80.0, -0.05)}, kFrame);
@@ -230,8 +234,9 @@ TEST(GeometryRasterize, WhollyOutsideAndContainingTheFrame) {
     return std::all_of(v.begin(), v.end(), [x](double c) { return std::abs(c - x) < 1e-12; });
   };
   // Left, right, below, above: nothing in frame (the left one still runs the accumulation).
-  for (const Polygon& p : {rotatedRect(-10.0, 7.0, 4.0, 30.0, 0.1), rotatedRect(30.0, 7.0, 4.0, 30.0, 0.1),
-                           rotatedRect(10.0, -10.0, 40.0, 4.0, 0.1), rotatedRect(10.0, 30.0, 40.0, 4.0, 0.1)})
+  for (const Polygon& p :
+       {rotatedRect(-10.0, 7.0, 4.0, 30.0, 0.1), rotatedRect(30.0, 7.0, 4.0, 30.0, 0.1),
+        rotatedRect(10.0, -10.0, 40.0, 4.0, 0.1), rotatedRect(10.0, 30.0, 40.0, 4.0, 0.1)})
     EXPECT_TRUE(all(rasterizeCoverage({p}, kFrame), 0.0));
   EXPECT_TRUE(all(rasterizeCoverage({rotatedRect(10.0, 7.0, 100.0, 100.0, 0.3)}, kFrame), 1.0));
   // Wide hole containing the frame inside a larger square: zero everywhere.
@@ -274,12 +279,15 @@ TEST(GeometryRasterize, LargeFrameSpeed) {
   const auto t1 = std::chrono::steady_clock::now();
   const std::vector<double> none = rasterizeCoverage({}, f);  // the O(pixels) part alone
   const auto t2 = std::chrono::steady_clock::now();
-  std::printf("[ timing ] rasterizeCoverage 2048x2048, no polygons (allocation + prefix sums): %.1f ms\n",
-              std::chrono::duration<double, std::milli>(t2 - t1).count());
+  std::printf(
+      "[ timing ] rasterizeCoverage 2048x2048, no polygons (allocation + prefix sums): %.1f ms\n",
+      std::chrono::duration<double, std::milli>(t2 - t1).count());
   double sum = 0.0;
   for (double c : cov) sum += c;
-  std::printf("[ timing ] rasterizeCoverage 2048x2048, 2000 rectangles (%zu polygons after union): %.1f ms\n",
-              shape.size(), std::chrono::duration<double, std::milli>(t1 - t0).count());
+  std::printf(
+      "[ timing ] rasterizeCoverage 2048x2048, 2000 rectangles (%zu polygons after union): %.1f "
+      "ms\n",
+      shape.size(), std::chrono::duration<double, std::milli>(t1 - t0).count());
   // The whole union's area minus what falls outside the frame, from Boost.
   const BBox frameBox(BPoint(-0.025, -0.025), BPoint(2047.5 * 0.05, 2047.5 * 0.05));
   EXPECT_NEAR(sum * f.cell * f.cell, clippedArea(shape, frameBox), 1e-8);

@@ -31,9 +31,11 @@ PolygonSet reaching(const PolygonSet& all, const PixelFrame& f, int b, int e) {
   return out;
 }
 
-bool sameBits(const std::vector<double>& full, const PixelFrame& f, int b, const std::vector<double>& rows) {
+bool sameBits(const std::vector<double>& full, const PixelFrame& f, int b,
+              const std::vector<double>& rows) {
   if (rows.size() % static_cast<std::size_t>(std::max(f.nx, 1)) != 0) return false;
-  return std::memcmp(full.data() + static_cast<std::size_t>(b) * f.nx, rows.data(), rows.size() * sizeof(double)) == 0;
+  return std::memcmp(full.data() + static_cast<std::size_t>(b) * f.nx, rows.data(),
+                     rows.size() * sizeof(double)) == 0;
 }
 
 TEST(GeometryRasterizeRows, RowsAreTheFullRastersRowsBitForBit) {
@@ -57,8 +59,10 @@ TEST(GeometryRasterizeRows, RowsAreTheFullRastersRowsBitForBit) {
       for (Ring& h : p.holes)
         for (Point2& q : h) q = {q.x + f.originX - 0.1 * size, q.y + f.originY - 0.1 * size};
     // Unnormalized overlapping boxes too: the sums of several polygons per row.
-    world.push_back({{{f.originX, f.originY}, {f.originX + 0.5 * size, f.originY},
-                      {f.originX + 0.5 * size, f.originY + 0.37 * size}, {f.originX, f.originY + 0.37 * size}},
+    world.push_back({{{f.originX, f.originY},
+                      {f.originX + 0.5 * size, f.originY},
+                      {f.originX + 0.5 * size, f.originY + 0.37 * size},
+                      {f.originX, f.originY + 0.37 * size}},
                      {}});
     const std::vector<double> full = rasterizeCoverage(world, f);
     for (double v : full) nonzero += v > 0;
@@ -92,7 +96,8 @@ TEST(GeometryRasterizeRows, VerticesOnRowBoundaries) {
   for (int b = 0; b <= f.ny; ++b)
     for (int e = b; e <= f.ny; ++e) {
       EXPECT_TRUE(sameBits(full, f, b, rasterizeCoverageRows(world, f, b, e))) << b << ".." << e;
-      EXPECT_TRUE(sameBits(full, f, b, rasterizeCoverageRows(reaching(world, f, b, e), f, b, e))) << b << ".." << e;
+      EXPECT_TRUE(sameBits(full, f, b, rasterizeCoverageRows(reaching(world, f, b, e), f, b, e)))
+          << b << ".." << e;
     }
 }
 

@@ -31,9 +31,9 @@
 
 #include "dmg/cspace/cspace.hpp"
 #include "dmg/geometry/geometry.hpp"
+#include "dmg/io/world.hpp"
 #include "dmg/ompl/se2/grid_validity_checker.hpp"
 #include "dmg/ompl/se2/planning.hpp"
-#include "dmg/io/world.hpp"
 #include "support/world_files.hpp"
 
 namespace dmg {
@@ -45,7 +45,9 @@ using test::writeFile;
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string dataFile(const std::string& name) { return std::string(DMG_SOURCE_DIR) + "/tests/data/" + name; }
+std::string dataFile(const std::string& name) {
+  return std::string(DMG_SOURCE_DIR) + "/tests/data/" + name;
+}
 
 std::string readText(const std::string& path) {
   std::ifstream in(path);
@@ -66,11 +68,14 @@ double statedArea(const std::string& path) {
 /// The raw triangles of a repro file, parsed here (not by the library's reader).
 std::vector<std::array<Point2, 3>> rawTriangles(const std::string& path) {
   const std::string text = readText(path);
-  const std::regex line(R"(outer: \[\[([-0-9.e]+), ([-0-9.e]+)\], \[([-0-9.e]+), ([-0-9.e]+)\], \[([-0-9.e]+), ([-0-9.e]+)\]\])");
+  const std::regex line(
+      R"(outer: \[\[([-0-9.e]+), ([-0-9.e]+)\], \[([-0-9.e]+), ([-0-9.e]+)\], \[([-0-9.e]+), ([-0-9.e]+)\]\])");
   std::vector<std::array<Point2, 3>> out;
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), line); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), line); it != std::sregex_iterator();
+       ++it) {
     const std::smatch& m = *it;
-    out.push_back({Point2{std::stod(m[1]), std::stod(m[2])}, Point2{std::stod(m[3]), std::stod(m[4])},
+    out.push_back({Point2{std::stod(m[1]), std::stod(m[2])},
+                   Point2{std::stod(m[3]), std::stod(m[4])},
                    Point2{std::stod(m[5]), std::stod(m[6])}});
   }
   return out;
@@ -85,12 +90,16 @@ std::vector<std::array<Point2, 3>> rawTriangles(const std::string& path) {
 /// width is the slab's exact area.
 double slabUnionArea(std::vector<std::array<Point2, 3>> tris) {
   std::sort(tris.begin(), tris.end(), [](const auto& a, const auto& b) {
-    return std::tie(a[0].x, a[0].y, a[1].x, a[1].y, a[2].x, a[2].y) < std::tie(b[0].x, b[0].y, b[1].x, b[1].y, b[2].x, b[2].y);
+    return std::tie(a[0].x, a[0].y, a[1].x, a[1].y, a[2].x, a[2].y) <
+           std::tie(b[0].x, b[0].y, b[1].x, b[1].y, b[2].x, b[2].y);
   });
-  tris.erase(std::unique(tris.begin(), tris.end(), [](const auto& a, const auto& b) {
-    for (int i = 0; i < 3; ++i) if (a[i].x != b[i].x || a[i].y != b[i].y) return false;
-    return true;
-  }), tris.end());
+  tris.erase(std::unique(tris.begin(), tris.end(),
+                         [](const auto& a, const auto& b) {
+                           for (int i = 0; i < 3; ++i)
+                             if (a[i].x != b[i].x || a[i].y != b[i].y) return false;
+                           return true;
+                         }),
+             tris.end());
   std::vector<std::pair<Point2, Point2>> edges;
   std::vector<double> xs;
   for (const auto& t : tris)
@@ -151,9 +160,11 @@ TEST(UnionRepro, WallSoupsReadToTheExactUnionOfTheirTriangles) {
     ASSERT_GT(tris.size(), 500u) << path;
     const double exact = slabUnionArea(tris);
     EXPECT_NEAR(area(w.obstacles), exact, 1e-9 * exact) << path;
-    std::printf("walls-%d: %zu raw triangles -> %zu polygons, area %.6f, slab area %.6f (rel. %.1e); line 2 states %.6f\n",
-                k, tris.size(), w.obstacles.size(), area(w.obstacles), exact,
-                std::abs(area(w.obstacles) - exact) / exact, statedArea(path));
+    std::printf(
+        "walls-%d: %zu raw triangles -> %zu polygons, area %.6f, slab area %.6f (rel. %.1e); line "
+        "2 states %.6f\n",
+        k, tris.size(), w.obstacles.size(), area(w.obstacles), exact,
+        std::abs(area(w.obstacles) - exact) / exact, statedArea(path));
   }
 }
 
@@ -167,13 +178,17 @@ struct Box {
 /// T-junction for the neighbour sharing that edge), each triangle `copies` times in both
 /// windings, coordinates rounded to float32 after an offset that makes rounding bite.
 void appendSoup(const Box& b, double offset, int copies, std::mt19937_64& rng, PolygonSet& out) {
-  const auto f = [&](double quarters) { return static_cast<double>(static_cast<float>(offset + 0.25 * quarters)); };
+  const auto f = [&](double quarters) {
+    return static_cast<double>(static_cast<float>(offset + 0.25 * quarters));
+  };
   const double x0 = f(b.x0), x1 = f(b.x1), y0 = f(b.y0), y1 = f(b.y1);
   std::uniform_real_distribution<double> u(0.2, 0.8);
   const double t = u(rng);
-  const Point2 m{static_cast<double>(static_cast<float>(x0 + t * (x1 - x0))), y0};  // on the bottom edge
-  const std::vector<std::array<Point2, 3>> tris = {
-      {Point2{x0, y0}, m, Point2{x0, y1}}, {m, Point2{x1, y1}, Point2{x0, y1}}, {m, Point2{x1, y0}, Point2{x1, y1}}};
+  const Point2 m{static_cast<double>(static_cast<float>(x0 + t * (x1 - x0))),
+                 y0};  // on the bottom edge
+  const std::vector<std::array<Point2, 3>> tris = {{Point2{x0, y0}, m, Point2{x0, y1}},
+                                                   {m, Point2{x1, y1}, Point2{x0, y1}},
+                                                   {m, Point2{x1, y0}, Point2{x1, y1}}};
   for (int c = 0; c < copies; ++c)
     for (const auto& t3 : tris) {
       Polygon p;
@@ -210,14 +225,16 @@ TEST(UnionSoup, RandomBoxSoupsMatchLatticeCounts) {
 
 PolygonSet squares(std::initializer_list<std::array<double, 3>> xys) {
   PolygonSet s;
-  for (const auto& [x, y, side] : xys) s.push_back(Polygon{{{x, y}, {x + side, y}, {x + side, y + side}, {x, y + side}}, {}});
+  for (const auto& [x, y, side] : xys)
+    s.push_back(Polygon{{{x, y}, {x + side, y}, {x + side, y + side}, {x, y + side}}, {}});
   return s;
 }
 
 TEST(UnionCheck, RefusesLostInventedAndHollowedArea) {
   std::mt19937_64 rng(7);
   PolygonSet soup;
-  for (const Box& b : {Box{0, 0, 40, 2}, Box{38, 0, 40, 40}, Box{10, 20, 30, 22}, Box{60, 60, 64, 64}})
+  for (const Box& b :
+       {Box{0, 0, 40, 2}, Box{38, 0, 40, 40}, Box{10, 20, 30, 22}, Box{60, 60, 64, 64}})
     appendSoup(b, 3.0, 2, rng, soup);
   const PolygonSet good = normalize(soup);
   ASSERT_EQ(good.size(), 3u);
@@ -235,7 +252,8 @@ TEST(UnionCheck, RefusesLostInventedAndHollowedArea) {
   // fan's interior test points (y ≈ 18.08, 18.33, 18.83): only the coverage raster sees it.
   PolygonSet hollowed = good;
   for (Polygon& p : hollowed)
-    if (bounds({p}).minX > 17.9) p.holes.push_back({{18.97, 18.45}, {18.97, 18.47}, {18.99, 18.47}, {18.99, 18.45}});
+    if (bounds({p}).minX > 17.9)
+      p.holes.push_back({{18.97, 18.45}, {18.97, 18.47}, {18.99, 18.47}, {18.99, 18.45}});
   expectErrorNaming([&] { checkUnion(soup, hollowed); }, {"union check failed", "pixel"});
 }
 
@@ -255,27 +273,36 @@ TEST(UnionFillRule, BowTieObstaclesAreTheirTwoLobes) {
 
 TEST(UnionFillRule, PolygonWhoseHolesCoverItIsRefused) {
   const std::string path = dataFile("hostile/world-hole-encloses-outer.yaml");
-  expectErrorNaming([&] { loadWorld(path); }, {path, "polygons", "polygon 0", "holes cover all of its outer ring"});
+  expectErrorNaming([&] { loadWorld(path); },
+                    {path, "polygons", "polygon 0", "holes cover all of its outer ring"});
   // A hole that only pokes out of its ring clips it: 4 × 4 minus the 1 × 1 part inside.
-  const PolygonSet clipped = normalize({Polygon{{{0, 0}, {4, 0}, {4, 4}, {0, 4}}, {{{3, 1}, {3, 2}, {5, 2}, {5, 1}}}}});
+  const PolygonSet clipped =
+      normalize({Polygon{{{0, 0}, {4, 0}, {4, 4}, {0, 4}}, {{{3, 1}, {3, 2}, {5, 2}, {5, 1}}}}});
   EXPECT_NEAR(area(clipped), 15.0, 1e-12);
 }
 
 TEST(UnionFillRule, AbsurdCoordinatesAreRefused) {
   const std::string dir = scratchDir();
-  const std::string far = writeFile(dir, "far.yaml", "polygons:\n  - outer: [[0, 0], [1e300, 0], [0, 1]]\n");
-  expectErrorNaming([&] { loadWorld(far); }, {far, "polygons", "polygon 0 outer ring vertex 1", "1e9"});
-  const std::string wide = writeFile(dir, "wide.yaml", "polygons:\n  - outer: [[-1e308, 0], [1e308, 0], [0, 1]]\n");
+  const std::string far =
+      writeFile(dir, "far.yaml", "polygons:\n  - outer: [[0, 0], [1e300, 0], [0, 1]]\n");
+  expectErrorNaming([&] { loadWorld(far); },
+                    {far, "polygons", "polygon 0 outer ring vertex 1", "1e9"});
+  const std::string wide =
+      writeFile(dir, "wide.yaml", "polygons:\n  - outer: [[-1e308, 0], [1e308, 0], [0, 1]]\n");
   expectErrorNaming([&] { loadWorld(wide); }, {wide, "polygon 0 outer ring vertex 0", "1e9"});
 }
 
 TEST(UnionFillRule, SelfCrossingRobotsAreRefused) {
   const std::string path = dataFile("hostile/robot-self-intersecting.yaml");
-  expectErrorNaming([&] { loadRobot(path); }, {path, "points", "simple polygon", "edges 0 and 2 cross"});
+  expectErrorNaming([&] { loadRobot(path); },
+                    {path, "points", "simple polygon", "edges 0 and 2 cross"});
   const std::string dir = scratchDir();
-  const std::string bow = writeFile(dir, "bow.yaml", "type: polygon\npoints: [[-1, -1], [1, 1], [1, -1], [-1, 1]]\n");
-  expectErrorNaming([&] { loadRobot(bow); }, {bow, "points", "simple polygon", "edges 0 and 2 cross"});
-  const std::string ok = writeFile(dir, "l.yaml", "type: polygon\npoints: [[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]]\n");
+  const std::string bow =
+      writeFile(dir, "bow.yaml", "type: polygon\npoints: [[-1, -1], [1, 1], [1, -1], [-1, 1]]\n");
+  expectErrorNaming([&] { loadRobot(bow); },
+                    {bow, "points", "simple polygon", "edges 0 and 2 cross"});
+  const std::string ok = writeFile(
+      dir, "l.yaml", "type: polygon\npoints: [[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]]\n");
   EXPECT_NEAR(area(loadRobot(ok).shape), 3.0, 1e-12);
 }
 
@@ -292,13 +319,15 @@ std::string wallsDae(const std::vector<Box>& boxes, double scale, double tx, dou
     const float x0 = 0.25f * static_cast<float>(b.x0), x1 = 0.25f * static_cast<float>(b.x1);
     const float z0 = 0.25f * static_cast<float>(b.y0), z1 = 0.25f * static_cast<float>(b.y1);
     for (float y : {0.0f, 7.874f})
-      for (const auto& [x, z] : {std::pair{x0, z0}, {x1, z0}, {x1, z1}, {x0, z1}}) pos << x << ' ' << y << ' ' << z << ' ';
+      for (const auto& [x, z] : {std::pair{x0, z0}, {x1, z0}, {x1, z1}, {x0, z1}})
+        pos << x << ' ' << y << ' ' << z << ' ';
     const std::size_t v = vertices;
     vertices += 8;
     std::ostringstream& p = (i % 2 == 0) ? p1 : p2;
     std::size_t& t = (i % 2 == 0) ? t1 : t2;
     for (std::size_t cap : {v, v + 4}) {
-      for (const auto& tri : {std::array<std::size_t, 3>{0, 1, 2}, {0, 2, 3}, {0, 2, 1}, {0, 3, 2}}) {
+      for (const auto& tri :
+           {std::array<std::size_t, 3>{0, 1, 2}, {0, 2, 3}, {0, 2, 1}, {0, 3, 2}}) {
         for (std::size_t k : tri) p << cap + k << ' ';
         ++t;
       }
@@ -311,28 +340,34 @@ std::string wallsDae(const std::vector<Box>& boxes, double scale, double tx, dou
        "<asset><unit meter=\"1\"/><up_axis>Z_UP</up_axis></asset>\n"
        "<library_materials><material id=\"m1\"/><material id=\"m2\"/></library_materials>\n"
        "<library_geometries><geometry id=\"g\"><mesh>\n"
-       "<source id=\"pos\"><float_array id=\"pa\" count=\"" << 3 * vertices << "\">" << pos.str()
+       "<source id=\"pos\"><float_array id=\"pa\" count=\""
+    << 3 * vertices << "\">" << pos.str()
     << "</float_array><technique_common><accessor source=\"#pa\" count=\"" << vertices
     << "\" stride=\"3\"><param name=\"X\" type=\"float\"/><param name=\"Y\" type=\"float\"/>"
        "<param name=\"Z\" type=\"float\"/></accessor></technique_common></source>\n"
        "<vertices id=\"v\"><input semantic=\"POSITION\" source=\"#pos\"/></vertices>\n"
-       "<triangles count=\"" << t1 << "\" material=\"m1\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><p>"
-    << p1.str() << "</p></triangles>\n"
-       "<triangles count=\"" << t2 << "\" material=\"m2\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><p>"
-    << p2.str() << "</p></triangles>\n"
+       "<triangles count=\""
+    << t1 << "\" material=\"m1\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><p>"
+    << p1.str()
+    << "</p></triangles>\n"
+       "<triangles count=\""
+    << t2 << "\" material=\"m2\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><p>"
+    << p2.str()
+    << "</p></triangles>\n"
        "</mesh></geometry></library_geometries>\n"
        "<library_visual_scenes><visual_scene id=\"scene\"><node id=\"walls\"><matrix>"
     << scale << " 0 0 " << tx << " 0 " << scale << " 0 0 0 0 " << scale << " " << tz
-    << " 0 0 0 1</matrix><instance_geometry url=\"#g\"/></node></visual_scene></library_visual_scenes>\n"
+    << " 0 0 0 1</matrix><instance_geometry "
+       "url=\"#g\"/></node></visual_scene></library_visual_scenes>\n"
        "<scene><instance_visual_scene url=\"#scene\"/></scene>\n</COLLADA>\n";
   return s.str();
 }
 
 TEST(UnionCollada, MazeExportReadsToItsExactArea) {
   // Walls that overlap, share edges and meet in T-junctions.
-  const std::vector<Box> boxes = {{0, 0, 80, 2},   {0, 0, 2, 80},   {78, 0, 80, 80}, {0, 78, 80, 80},
-                                  {20, 0, 22, 60}, {22, 30, 60, 32}, {40, 20, 42, 78}, {58, 10, 60, 31},
-                                  {2, 50, 21, 52}, {41, 60, 78, 62}};
+  const std::vector<Box> boxes = {
+      {0, 0, 80, 2},    {0, 0, 2, 80},    {78, 0, 80, 80},  {0, 78, 80, 80}, {20, 0, 22, 60},
+      {22, 30, 60, 32}, {40, 20, 42, 78}, {58, 10, 60, 31}, {2, 50, 21, 52}, {41, 60, 78, 62}};
   std::set<std::pair<int, int>> cells;
   for (const Box& b : boxes)
     for (int x = b.x0; x < b.x1; ++x)
@@ -340,7 +375,8 @@ TEST(UnionCollada, MazeExportReadsToItsExactArea) {
   const double scale = 2.0;
   const double exact = 0.0625 * static_cast<double>(cells.size()) * scale * scale;
   const std::string dir = scratchDir();
-  const World w = loadWorld(writeFile(dir, "maze_planar_env.dae", wallsDae(boxes, scale, -40.5, 12.25)));
+  const World w =
+      loadWorld(writeFile(dir, "maze_planar_env.dae", wallsDae(boxes, scale, -40.5, 12.25)));
   EXPECT_NEAR(area(w.obstacles), exact, 1e-6 * exact);
   // The node translation moves X by tx and Y (file z) by tz.
   EXPECT_NEAR(bounds(w.obstacles).minX, -40.5, 1e-6);
@@ -375,10 +411,12 @@ bool convexIntersect(const std::vector<Point2>& a, const std::vector<Point2>& b)
 /// The raw triangles in a uniform bucket grid, for "does this placed rectangle touch any?".
 class RawTriangles {
  public:
-  RawTriangles(std::vector<std::array<Point2, 3>> tris, double bucket) : tris_(std::move(tris)), h_(bucket) {
+  RawTriangles(std::vector<std::array<Point2, 3>> tris, double bucket)
+      : tris_(std::move(tris)), h_(bucket) {
     for (std::size_t i = 0; i < tris_.size(); ++i) {
       const auto& t = tris_[i];
-      const double area2 = (t[1].x - t[0].x) * (t[2].y - t[0].y) - (t[1].y - t[0].y) * (t[2].x - t[0].x);
+      const double area2 =
+          (t[1].x - t[0].x) * (t[2].y - t[0].y) - (t[1].y - t[0].y) * (t[2].x - t[0].x);
       if (area2 == 0.0) continue;
       const auto [x0, x1] = std::minmax({t[0].x, t[1].x, t[2].x});
       const auto [y0, y1] = std::minmax({t[0].y, t[1].y, t[2].y});
@@ -389,7 +427,8 @@ class RawTriangles {
   bool touches(const std::vector<Point2>& convex) const {
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
     for (const Point2& p : convex) {
-      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y),
+      y1 = std::max(y1, p.y);
     }
     for (long x = key(x0); x <= key(x1); ++x)
       for (long y = key(y0); y <= key(y1); ++y) {
@@ -439,9 +478,11 @@ TEST(UnionSoundness, CheckerAgreesWithTheRawTriangles) {
     si->setup();
 
     std::mt19937_64 rng(99 + k);
-    std::uniform_real_distribution<double> ux(b.minX, b.maxX), uy(b.minY, b.maxY), ut(-kPi, kPi), u01(0, 1);
+    std::uniform_real_distribution<double> ux(b.minX, b.maxX), uy(b.minY, b.maxY), ut(-kPi, kPi),
+        u01(0, 1);
     std::uniform_int_distribution<std::size_t> pick(0, tris.size() - 1);
-    std::size_t checked = 0, free = 0, wrongValid = 0, wrongInvalid = 0, gridFree = 0, gridWrong = 0;
+    std::size_t checked = 0, free = 0, wrongValid = 0, wrongInvalid = 0, gridFree = 0,
+                gridWrong = 0;
     ompl::base::ScopedState<ompl::base::SE2StateSpace> st(space);
     for (int i = 0; i < 40000; ++i) {
       double x, y;
@@ -457,7 +498,8 @@ TEST(UnionSoundness, CheckerAgreesWithTheRawTriangles) {
       const double th = ut(rng);
       std::vector<Point2> placed;
       for (const Point2& p : car)
-        placed.push_back({x + std::cos(th) * p.x - std::sin(th) * p.y, y + std::sin(th) * p.x + std::cos(th) * p.y});
+        placed.push_back({x + std::cos(th) * p.x - std::sin(th) * p.y,
+                          y + std::sin(th) * p.x + std::cos(th) * p.y});
       const bool collides = truth.touches(placed);
       st->setXY(x, y);
       st->setYaw(th);
@@ -478,8 +520,10 @@ TEST(UnionSoundness, CheckerAgreesWithTheRawTriangles) {
     EXPECT_GT(free, checked / 10) << path;
     EXPECT_GT(checked - free, checked / 10) << path;
     EXPECT_GT(gridFree, checked / 10) << path;
-    std::printf("walls-%d: %zu states, %zu free by the raw triangles, %zu grid-free; wrong: %zu valid, %zu invalid\n",
-                k, checked, free, gridFree, wrongValid, wrongInvalid);
+    std::printf(
+        "walls-%d: %zu states, %zu free by the raw triangles, %zu grid-free; wrong: %zu valid, %zu "
+        "invalid\n",
+        k, checked, free, gridFree, wrongValid, wrongInvalid);
   }
 }
 

@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "dmg/geometry/geometry.hpp"
+#include "dmg/io/world.hpp"
 #include "geometry/detail/obstacle_index.hpp"
 #include "geometry/union_inputs.hpp"
-#include "dmg/io/world.hpp"
 #include "support/world_files.hpp"
 
 namespace dmg {
@@ -40,7 +40,8 @@ bool inTriangle(const Polygon& t, Point2 p, double margin) {
   if (a2 == 0) return false;
   for (int k = 0; k < 3; ++k) {
     const Point2 a = r[k], b = r[(k + 1) % 3];
-    const double side = ((b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x)) / std::hypot(b.x - a.x, b.y - a.y);
+    const double side =
+        ((b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x)) / std::hypot(b.x - a.x, b.y - a.y);
     if ((a2 > 0 ? side : -side) < margin) return false;
   }
   return true;
@@ -56,8 +57,8 @@ bool nearTriangleBoundary(const Polygon& t, Point2 p, double margin) {
 
 /// Random points: covered by the union exactly when some raw triangle holds them (points
 /// within `margin` of a triangle's edge are skipped, unless another triangle holds them well).
-void expectMembershipAsTriangles(const PolygonSet& triangles, const PolygonSet& result, unsigned seed,
-                                 int minInside) {
+void expectMembershipAsTriangles(const PolygonSet& triangles, const PolygonSet& result,
+                                 unsigned seed, int minInside) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 11.0);
   const double margin = 1e-9;
@@ -104,11 +105,13 @@ TEST(UnionScale, YamlAliasesOfOnePolygonAreReadAsCopies) {
   std::ostringstream points;
   points.precision(17);
   const Polygon circle = test::circleOf(300, 5, 5, 4);
-  for (const Point2& q : circle.outer) points << (&q == &circle.outer[0] ? "" : ", ") << "[" << q.x << ", " << q.y << "]";
+  for (const Point2& q : circle.outer)
+    points << (&q == &circle.outer[0] ? "" : ", ") << "[" << q.x << ", " << q.y << "]";
   std::string aliased = "polygons:\n  - &c {outer: [" + points.str() + "]}\n";
   for (int k = 0; k < 40; ++k) aliased += "  - *c\n";
   aliased += "  - {outer: [[20, 0], [21, 0], [20, 1]]}\n";
-  const std::string once = "polygons:\n  - {outer: [" + points.str() + "]}\n  - {outer: [[20, 0], [21, 0], [20, 1]]}\n";
+  const std::string once =
+      "polygons:\n  - {outer: [" + points.str() + "]}\n  - {outer: [[20, 0], [21, 0], [20, 1]]}\n";
   const std::string dir = test::scratchDir();
   const World a = loadWorld(test::writeFile(dir, "aliased.yaml", aliased));
   const World b = loadWorld(test::writeFile(dir, "once.yaml", once));
@@ -125,7 +128,9 @@ TEST(UnionScale, SubdividedSquareIsTheSquare) {
   EXPECT_TRUE(result[0].holes.empty());
   EXPECT_EQ(result[0].outer.size(), 4u);  // collinear vertices of the outline are dropped
   EXPECT_NEAR(area(result), 100.0, 1e-12);
-  expectMembershipAsTriangles(test::subdividedSquare(20, 10), normalize(test::subdividedSquare(20, 10)), 1, 1200);  // (10/12)² of 2000: 1389
+  expectMembershipAsTriangles(test::subdividedSquare(20, 10),
+                              normalize(test::subdividedSquare(20, 10)), 1,
+                              1200);  // (10/12)² of 2000: 1389
 }
 
 TEST(UnionScale, MeshSoupWithDuplicatesAndTJunctionsIsTheSquare) {
@@ -145,7 +150,8 @@ TEST(UnionScale, OverlappingRandomTrianglesMatchBruteForce) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(0.0, 10.0);
   PolygonSet triangles;
-  for (int k = 0; k < 400; ++k) triangles.push_back(test::triangle({u(rng), u(rng)}, {u(rng), u(rng)}, {u(rng), u(rng)}));
+  for (int k = 0; k < 400; ++k)
+    triangles.push_back(test::triangle({u(rng), u(rng)}, {u(rng), u(rng)}, {u(rng), u(rng)}));
   expectMembershipAsTriangles(triangles, verifiedUnion(triangles), 3, 200);
 }
 
@@ -160,7 +166,8 @@ TEST(UnionScale, HolesLeftBetweenTrianglesGoToTheirOuterRing) {
         ++holes;
         continue;
       }
-      const Point2 a{1.0 * i, 1.0 * j}, b{i + 1.0, 1.0 * j}, c{i + 1.0, j + 1.0}, d{1.0 * i, j + 1.0};
+      const Point2 a{1.0 * i, 1.0 * j}, b{i + 1.0, 1.0 * j}, c{i + 1.0, j + 1.0},
+          d{1.0 * i, j + 1.0};
       triangles.push_back(test::triangle(a, b, c));
       triangles.push_back(test::triangle(c, d, a));
     }
@@ -181,8 +188,10 @@ TEST(UnionScale, RingsTouchingThemselvesAreSplit) {
   // Two squares meeting at one corner, and a square frame whose hole touches the outer ring at
   // a vertex (a notch cut to the corner): no output ring may repeat a vertex.
   const PolygonSet pieces = {
-      test::triangle({0, 0}, {1, 0}, {1, 1}), test::triangle({0, 0}, {1, 1}, {0, 1}),
-      test::triangle({1, 1}, {2, 1}, {2, 2}), test::triangle({1, 1}, {2, 2}, {1, 2}),
+      test::triangle({0, 0}, {1, 0}, {1, 1}),
+      test::triangle({0, 0}, {1, 1}, {0, 1}),
+      test::triangle({1, 1}, {2, 1}, {2, 2}),
+      test::triangle({1, 1}, {2, 2}, {1, 2}),
       Polygon{{{5, 0}, {9, 0}, {9, 4}, {5, 4}}, {{{6, 1}, {8, 1}, {9, 4}, {6, 3}}}},
   };
   const PolygonSet result = verifiedUnion(pieces);
@@ -192,7 +201,8 @@ TEST(UnionScale, RingsTouchingThemselvesAreSplit) {
     for (const Ring* r : rings)
       for (std::size_t i = 0; i < r->size(); ++i)
         for (std::size_t j = i + 1; j < r->size(); ++j)
-          EXPECT_FALSE((*r)[i].x == (*r)[j].x && (*r)[i].y == (*r)[j].y) << "repeated vertex " << (*r)[i].x << ", " << (*r)[i].y;
+          EXPECT_FALSE((*r)[i].x == (*r)[j].x && (*r)[i].y == (*r)[j].y)
+              << "repeated vertex " << (*r)[i].x << ", " << (*r)[i].y;
   }
   EXPECT_NEAR(area(result), 2.0 + 16.0 - 6.0, 1e-12);  // the hole's shoelace area is 6
 }

@@ -36,7 +36,8 @@ inline PolygonSet subdividedSquare(int k, double side) {
   const double h = side / k;
   for (int j = 0; j < k; ++j)
     for (int i = 0; i < k; ++i) {
-      const Point2 a{i * h, j * h}, b{(i + 1) * h, j * h}, c{(i + 1) * h, (j + 1) * h}, d{i * h, (j + 1) * h};
+      const Point2 a{i * h, j * h}, b{(i + 1) * h, j * h}, c{(i + 1) * h, (j + 1) * h},
+          d{i * h, (j + 1) * h};
       out.push_back(triangle(a, b, c));
       out.push_back(triangle(a, c, d));
     }
@@ -55,7 +56,8 @@ inline PolygonSet meshSoup(int k, double side, unsigned seed) {
     const int cols = (j % 2 == 0) ? k : 2 * k;
     const double w = side / cols;
     for (int i = 0; i < cols; ++i) {
-      const Point2 a{i * w, j * h}, b{(i + 1) * w, j * h}, c{(i + 1) * w, (j + 1) * h}, d{i * w, (j + 1) * h};
+      const Point2 a{i * w, j * h}, b{(i + 1) * w, j * h}, c{(i + 1) * w, (j + 1) * h},
+          d{i * w, (j + 1) * h};
       out.push_back(triangle(a, b, c));
       out.push_back(triangle(a, c, b));
       out.push_back(triangle(a, c, d));

@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "dmg/core/se2.hpp"
-#include "support/angles.hpp"
 #include "dmg/io/states_file.hpp"
 #include "dmg/io/world.hpp"
+#include "support/angles.hpp"
 #include "support/world_files.hpp"
 
 namespace {
@@ -31,8 +31,17 @@ using dmg::test::tolerance;
 /// The angles every property runs over: the boundaries, the values of the bug report, angles
 /// near a boundary on either side, and random ones, small and large.
 std::vector<double> baseAngles() {
-  std::vector<double> t = {0.0, kPi, -kPi, 4.0, kTwoPi, -3.5, std::nextafter(kPi, 0.0),
-                           std::nextafter(-kPi, 0.0), 1e-300, -1e-300, 3 * kPi / 2,
+  std::vector<double> t = {0.0,
+                           kPi,
+                           -kPi,
+                           4.0,
+                           kTwoPi,
+                           -3.5,
+                           std::nextafter(kPi, 0.0),
+                           std::nextafter(-kPi, 0.0),
+                           1e-300,
+                           -1e-300,
+                           3 * kPi / 2,
                            1e6 - 20.25};  // turned by up to ±3·2π, within the .cfg's ±1e6 rad
   std::mt19937_64 rng(2024);
   std::uniform_real_distribution<double> small(-10.0, 10.0), large(-1e5, 1e5);
@@ -96,7 +105,8 @@ TEST(StatesFileAngles, ThetaPlusTwoPiKReadsAsTheSameWrappedAngle) {
 TEST(StatesFileAngles, PiIsAcceptedAsMinusPi) {
   const std::string dir = dmg::test::scratchDir();
   const std::string path = dmg::test::writeFile(
-      dir, "pi.csv", "1,2," + exact(kPi) + "\n1,2," + exact(-kPi) + "\n1,2," + exact(3 * kPi) + "\n");
+      dir, "pi.csv",
+      "1,2," + exact(kPi) + "\n1,2," + exact(-kPi) + "\n1,2," + exact(3 * kPi) + "\n");
   std::vector<double> thetas;
   dmg::forEachState(path, [&](double, double, double t) { thetas.push_back(t); });
   ASSERT_EQ(thetas.size(), 3u);
@@ -112,11 +122,12 @@ TEST(StatesFileAngles, NonFiniteValuesAreRefusedNamingTheField) {
       SCOPED_TRACE(bad + " as " + names[field]);
       std::string v[3] = {"1.5", "2.5", "0.5"};
       v[field] = bad;
-      const std::string path =
-          dmg::test::writeFile(dir, "bad.csv", "x,y,theta\n1,2,3\n" + v[0] + "," + v[1] + "," + v[2] + "\n");
+      const std::string path = dmg::test::writeFile(
+          dir, "bad.csv", "x,y,theta\n1,2,3\n" + v[0] + "," + v[1] + "," + v[2] + "\n");
       int calls = 0;
-      dmg::test::expectErrorNaming([&] { dmg::forEachState(path, [&](double, double, double) { ++calls; }); },
-                                   {path, "line 3", std::string(names[field]) + " is not a finite number", bad});
+      dmg::test::expectErrorNaming(
+          [&] { dmg::forEachState(path, [&](double, double, double) { ++calls; }); },
+          {path, "line 3", std::string(names[field]) + " is not a finite number", bad});
       EXPECT_EQ(calls, 1);  // the good line before it was read, the bad one not
     }
   // What is not a number at all keeps its message.
@@ -128,14 +139,20 @@ TEST(StatesFileAngles, NonFiniteValuesAreRefusedNamingTheField) {
 // ---- problem files -------------------------------------------------------------------------
 
 /// A problem in `dir` with the given start and goal thetas (as written), on a small world.
-std::string writeProblem(const std::string& dir, const std::string& startTheta, const std::string& goalTheta) {
-  dmg::test::writeFile(dir, "world.yaml",
-                       "bounds: [0, 0, 10, 10]\npolygons:\n  - outer: [[4, 4], [6, 4], [6, 6], [4, 6]]\n");
-  dmg::test::writeFile(dir, "robot.yaml", "type: polygon\npoints: [[-0.5, -0.25], [0.5, -0.25], [0.5, 0.25], [-0.5, 0.25]]\n");
-  return dmg::test::writeFile(dir, "p.cfg",
-                              "[problem]\nrobot = robot.yaml\nworld = world.yaml\nstart.x = 1\nstart.y = 1\n"
-                              "start.theta = " + startTheta + "\ngoal.x = 9\ngoal.y = 9\ngoal.theta = " + goalTheta +
-                              "\nvolume.min.x = 0\nvolume.min.y = 0\nvolume.max.x = 10\nvolume.max.y = 10\n");
+std::string writeProblem(const std::string& dir, const std::string& startTheta,
+                         const std::string& goalTheta) {
+  dmg::test::writeFile(
+      dir, "world.yaml",
+      "bounds: [0, 0, 10, 10]\npolygons:\n  - outer: [[4, 4], [6, 4], [6, 6], [4, 6]]\n");
+  dmg::test::writeFile(
+      dir, "robot.yaml",
+      "type: polygon\npoints: [[-0.5, -0.25], [0.5, -0.25], [0.5, 0.25], [-0.5, 0.25]]\n");
+  return dmg::test::writeFile(
+      dir, "p.cfg",
+      "[problem]\nrobot = robot.yaml\nworld = world.yaml\nstart.x = 1\nstart.y = 1\n"
+      "start.theta = " +
+          startTheta + "\ngoal.x = 9\ngoal.y = 9\ngoal.theta = " + goalTheta +
+          "\nvolume.min.x = 0\nvolume.min.y = 0\nvolume.max.x = 10\nvolume.max.y = 10\n");
 }
 
 TEST(ProblemFileAngles, StartAndGoalThetaPlusTwoPiKReadAsTheSameWrappedAngle) {
@@ -164,7 +181,8 @@ TEST(ProblemFileAngles, StartAndGoalThetaPlusTwoPiKReadAsTheSameWrappedAngle) {
 TEST(ProblemFileAngles, PiIsAcceptedAsMinusPi) {
   const std::string dir = dmg::test::scratchDir();
   // OMPL.app's own problems write π to 15 digits; OMPL's SO(2) holds [−π, π).
-  for (const std::string& pi : std::vector<std::string>{exact(kPi), "3.14159265358979", exact(-kPi), exact(5 * kPi)}) {
+  for (const std::string& pi :
+       std::vector<std::string>{exact(kPi), "3.14159265358979", exact(-kPi), exact(5 * kPi)}) {
     const dmg::Problem p = dmg::loadProblem(writeProblem(dir, pi, pi));
     expectWrapped(p.start.theta, std::stod(pi));
     expectWrapped(p.goal.theta, std::stod(pi));

@@ -38,7 +38,8 @@ std::string loadError(const std::string& path, const std::vector<int>& split) {
 }
 
 void expectAll(const std::string& message, const std::vector<std::string>& needles) {
-  for (const std::string& n : needles) EXPECT_NE(message.find(n), std::string::npos) << "'" << n << "' not in: " << message;
+  for (const std::string& n : needles)
+    EXPECT_NE(message.find(n), std::string::npos) << "'" << n << "' not in: " << message;
 }
 
 TEST(LoadArmSplit, EqualsTheFileWithThatSplit) {
@@ -49,7 +50,8 @@ TEST(LoadArmSplit, EqualsTheFileWithThatSplit) {
   const Arm cut = loadArm(arm, {5, 6}), expected = loadArm(ref);
   EXPECT_EQ(cut.name, "arm");  // the file's stem, as without a split
   ASSERT_EQ(cut.segments.size(), expected.segments.size());
-  for (std::size_t i = 0; i < cut.segments.size(); ++i) EXPECT_TRUE(sameSegment(cut.segments[i], expected.segments[i]));
+  for (std::size_t i = 0; i < cut.segments.size(); ++i)
+    EXPECT_TRUE(sameSegment(cut.segments[i], expected.segments[i]));
   // The file's own split is replaced, not checked: a run-time split is how a wrong one is fixed.
   const std::string wrong = write(dir, "wrong.yaml", kVgt11 + "split: [5, 5]\n");
   EXPECT_EQ(loadArm(wrong, {4, 7}).segments.at(1).modules(), 7);
@@ -57,9 +59,10 @@ TEST(LoadArmSplit, EqualsTheFileWithThatSplit) {
 
 TEST(LoadArmSplit, JoinsASegmentsList) {
   const std::string dir = freshDir();
-  const std::string list = write(dir, "list.yaml",
-                                 "name: pair\nsegments:\n  - {type: revolute, stops: 8, links: [0.1, 0.2]}\n"
-                                 "  - {type: revolute, stops: 8, links: [0.3], split: [1]}\n");
+  const std::string list =
+      write(dir, "list.yaml",
+            "name: pair\nsegments:\n  - {type: revolute, stops: 8, links: [0.1, 0.2]}\n"
+            "  - {type: revolute, stops: 8, links: [0.3], split: [1]}\n");
   const Arm cut = loadArm(list, {1, 2});
   EXPECT_EQ(cut.name, "pair");
   ASSERT_EQ(cut.segments.size(), 2u);
@@ -75,9 +78,12 @@ TEST(LoadArmSplit, JoinsASegmentsList) {
 TEST(LoadArmSplit, ASplitThatDoesNotFitIsNamed) {
   const std::string dir = freshDir();
   const std::string arm = write(dir, "arm.yaml", kVgt11);
-  expectAll(loadError(arm, {5, 5}), {"--split 5,5 of " + arm + ": field 'split': ", "summing to 11", "sum of 10"});
-  expectAll(loadError(arm, {0, 11}), {"--split 0,11 of " + arm + ": field 'split[0]': ", "positive"});
-  expectAll(loadError(arm, {11}), {"--split 11 of " + arm + ": field 'split': ", "8^11 = 8589934592", "smaller parts"});
+  expectAll(loadError(arm, {5, 5}),
+            {"--split 5,5 of " + arm + ": field 'split': ", "summing to 11", "sum of 10"});
+  expectAll(loadError(arm, {0, 11}),
+            {"--split 0,11 of " + arm + ": field 'split[0]': ", "positive"});
+  expectAll(loadError(arm, {11}),
+            {"--split 11 of " + arm + ": field 'split': ", "8^11 = 8589934592", "smaller parts"});
   // The file's own errors stay the file's, with its line.
   const std::string bad = write(dir, "bad.yaml", "type: revolute\nstops: 4\nlinks: [0.2, -0.1]\n");
   expectAll(loadError(bad, {1, 1}), {bad + ": field 'links[1]' (line 3)", ">= 0"});

@@ -27,8 +27,9 @@ using test::writeFile;
 /// file's x–z plane (the planar X–Y plane, X = x, Y = z), whose area is 1/2; `body` holds
 /// the libraries of nodes and scenes, one element per line so that the tests know the lines.
 /// The geometry takes lines 1–9, so `body` starts on line 10.
-std::string dae(const std::string& body,
-                const std::string& scene = "<scene><instance_visual_scene url=\"#scene\"/></scene>\n") {
+std::string dae(
+    const std::string& body,
+    const std::string& scene = "<scene><instance_visual_scene url=\"#scene\"/></scene>\n") {
   return "<?xml version=\"1.0\"?>\n"
          "<COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" version=\"1.4.1\">\n"
          "<asset><up_axis>Z_UP</up_axis></asset>\n"
@@ -38,7 +39,8 @@ std::string dae(const std::string& body,
          "type=\"float\"/><param name=\"Y\" type=\"float\"/><param name=\"Z\" type=\"float\"/>"
          "</accessor></technique_common></source>\n"
          "<vertices id=\"v\"><input semantic=\"POSITION\" source=\"#pos\"/></vertices>\n"
-         "<triangles count=\"1\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><p>0 1 2</p>"
+         "<triangles count=\"1\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><p>0 1 "
+         "2</p>"
          "</triangles>\n"
          "</mesh></geometry></library_geometries>\n" +
          body + scene + "</COLLADA>\n";
@@ -64,23 +66,24 @@ void expectRefusedByEveryReader(const std::string& path, std::vector<std::string
 
 TEST(ColladaInstances, ANodeInstancingItselfIsRefused) {
   const std::string dir = scratchDir();
-  const std::string path = writeFile(dir, "self.dae", dae(visualScene(
-      "<node id=\"a\" name=\"A\"><instance_geometry url=\"#tri\"/>"
-      "<instance_node url=\"#a\"/></node>\n")));
+  const std::string path =
+      writeFile(dir, "self.dae",
+                dae(visualScene("<node id=\"a\" name=\"A\"><instance_geometry url=\"#tri\"/>"
+                                "<instance_node url=\"#a\"/></node>\n")));
   expectRefusedByEveryReader(
-      path, {"<instance_node> cycle", "<node id=\"a\" name=\"A\"> (line 11) instances <node id=\"a\"",
-             "acyclic"});
+      path, {"<instance_node> cycle",
+             "<node id=\"a\" name=\"A\"> (line 11) instances <node id=\"a\"", "acyclic"});
 }
 
 TEST(ColladaInstances, TwoNodesInstancingEachOtherAreRefused) {
   const std::string dir = scratchDir();
   // p sits in the visual scene (found by Assimp's search of the scene), q in the library.
-  const std::string path = writeFile(
-      dir, "two.dae",
-      dae("<library_nodes>\n"
-          "<node id=\"q\"><instance_node url=\"#p\"/></node>\n"
-          "</library_nodes>\n" +
-          visualScene("<node id=\"p\"><instance_node url=\"#q\"/></node>\n")));
+  const std::string path =
+      writeFile(dir, "two.dae",
+                dae("<library_nodes>\n"
+                    "<node id=\"q\"><instance_node url=\"#p\"/></node>\n"
+                    "</library_nodes>\n" +
+                    visualScene("<node id=\"p\"><instance_node url=\"#q\"/></node>\n")));
   expectRefusedByEveryReader(path, {"<instance_node> cycle", "<node id=\"q\"> (line 11)",
                                     "<node id=\"p\"> (line 14)", " instances "});
 }
@@ -110,8 +113,8 @@ TEST(ColladaInstances, CyclesThroughNestingOrTheVisualSceneAreRefused) {
           "</library_nodes>\n" +
           visualScene("<node id=\"r\"><instance_node url=\"#inner\"/></node>\n")));
   // `inner` is nested in a library node, so Assimp's search (of the scene) does not find it.
-  expectErrorNaming([&] { loadWorld(nested); },
-                    {nested, "'#inner' names no <node>", "<instance_node url=\"#inner\"> (line 14)"});
+  expectErrorNaming([&] { loadWorld(nested); }, {nested, "'#inner' names no <node>",
+                                                 "<instance_node url=\"#inner\"> (line 14)"});
   const std::string nested2 = writeFile(
       dir, "nested2.dae",
       dae("<library_nodes>\n"
@@ -121,55 +124,59 @@ TEST(ColladaInstances, CyclesThroughNestingOrTheVisualSceneAreRefused) {
   expectRefusedByEveryReader(nested2, {"<node id=\"outer\"> (line 11) contains <node id=\"inner\"> "
                                        "(line 11) instances <node id=\"outer\">"});
   // A node instancing the visual scene that holds it (Assimp's library holds visual scenes).
-  const std::string scene = writeFile(
-      dir, "scene.dae",
-      dae(visualScene("<node id=\"n\"><instance_geometry url=\"#tri\"/>"
-                      "<instance_node url=\"#scene\"/></node>\n")));
-  expectRefusedByEveryReader(scene, {"<visual_scene id=\"scene\"> (line 10) contains <node id=\"n\"> "
-                                     "(line 11) instances <visual_scene id=\"scene\">"});
+  const std::string scene =
+      writeFile(dir, "scene.dae",
+                dae(visualScene("<node id=\"n\"><instance_geometry url=\"#tri\"/>"
+                                "<instance_node url=\"#scene\"/></node>\n")));
+  expectRefusedByEveryReader(scene,
+                             {"<visual_scene id=\"scene\"> (line 10) contains <node id=\"n\"> "
+                              "(line 11) instances <visual_scene id=\"scene\">"});
 }
 
 TEST(ColladaInstances, ControllersReadingEachOtherAreRefused) {
   // Assimp 5.2.5 follows the chain of controllers forever (measured: killed after 10 s).
   const std::string dir = scratchDir();
-  const std::string path = writeFile(
-      dir, "controllers.dae",
-      dae("<library_controllers>\n"
-          "<controller id=\"c1\"><skin source=\"#c2\"/></controller>\n"
-          "<controller id=\"c2\"><skin source=\"#c1\"/></controller>\n"
-          "</library_controllers>\n" +
-          visualScene("<node id=\"n\"><instance_geometry url=\"#tri\"/></node>\n")));
-  expectRefusedByEveryReader(path, {"controllers read each other in a cycle", "'c1' -> 'c2' -> 'c1'"});
+  const std::string path =
+      writeFile(dir, "controllers.dae",
+                dae("<library_controllers>\n"
+                    "<controller id=\"c1\"><skin source=\"#c2\"/></controller>\n"
+                    "<controller id=\"c2\"><skin source=\"#c1\"/></controller>\n"
+                    "</library_controllers>\n" +
+                    visualScene("<node id=\"n\"><instance_geometry url=\"#tri\"/></node>\n")));
+  expectRefusedByEveryReader(path,
+                             {"controllers read each other in a cycle", "'c1' -> 'c2' -> 'c1'"});
 }
 
 // ---- references to nothing (Assimp leaves the part out: a silently smaller shape) ----------
 
 TEST(ColladaInstances, ReferencesToNothingAreRefused) {
   const std::string dir = scratchDir();
-  const std::string missing = writeFile(
-      dir, "missing.dae",
-      dae(visualScene("<node id=\"n\"><instance_geometry url=\"#tri\"/></node>\n"
-                      "<node id=\"m\"><instance_node url=\"#nowhere\"/></node>\n")));
-  expectRefusedByEveryReader(missing, {"<instance_node url=\"#nowhere\"> (line 12)",
-                                       "'#nowhere' names no <node>"});
-  const std::string external = writeFile(
-      dir, "external.dae",
-      dae(visualScene("<node id=\"n\"><instance_node url=\"other.dae#n\"/></node>\n")));
-  expectRefusedByEveryReader(external, {"(line 11)", "attribute 'url': expected '#id' of a <node> in "
+  const std::string missing =
+      writeFile(dir, "missing.dae",
+                dae(visualScene("<node id=\"n\"><instance_geometry url=\"#tri\"/></node>\n"
+                                "<node id=\"m\"><instance_node url=\"#nowhere\"/></node>\n")));
+  expectRefusedByEveryReader(
+      missing, {"<instance_node url=\"#nowhere\"> (line 12)", "'#nowhere' names no <node>"});
+  const std::string external =
+      writeFile(dir, "external.dae",
+                dae(visualScene("<node id=\"n\"><instance_node url=\"other.dae#n\"/></node>\n")));
+  expectRefusedByEveryReader(external, {"(line 11)",
+                                        "attribute 'url': expected '#id' of a <node> in "
                                         "this file, got 'other.dae#n'"});
-  const std::string geometry = writeFile(
-      dir, "geometry.dae",
-      dae(visualScene("<node id=\"n\"><instance_geometry url=\"#tri\"/>"
-                      "<instance_geometry url=\"#gone\"/></node>\n")));
-  expectRefusedByEveryReader(geometry, {"<instance_geometry url=\"#gone\"> (line 11)",
-                                        "'#gone' names no <geometry>"});
-  const std::string noScene = writeFile(
-      dir, "noscene.dae", dae(visualScene("<node id=\"n\"><instance_geometry url=\"#tri\"/></node>\n"), ""));
+  const std::string geometry =
+      writeFile(dir, "geometry.dae",
+                dae(visualScene("<node id=\"n\"><instance_geometry url=\"#tri\"/>"
+                                "<instance_geometry url=\"#gone\"/></node>\n")));
+  expectRefusedByEveryReader(
+      geometry, {"<instance_geometry url=\"#gone\"> (line 11)", "'#gone' names no <geometry>"});
+  const std::string noScene =
+      writeFile(dir, "noscene.dae",
+                dae(visualScene("<node id=\"n\"><instance_geometry url=\"#tri\"/></node>\n"), ""));
   expectRefusedByEveryReader(noScene, {"<scene>: missing"});
-  const std::string wrongScene = writeFile(
-      dir, "wrongscene.dae",
-      dae(visualScene("<node id=\"n\"><instance_geometry url=\"#tri\"/></node>\n"),
-          "<scene><instance_visual_scene url=\"#elsewhere\"/></scene>\n"));
+  const std::string wrongScene =
+      writeFile(dir, "wrongscene.dae",
+                dae(visualScene("<node id=\"n\"><instance_geometry url=\"#tri\"/></node>\n"),
+                    "<scene><instance_visual_scene url=\"#elsewhere\"/></scene>\n"));
   expectRefusedByEveryReader(wrongScene, {"<instance_visual_scene url=\"#elsewhere\"> (line 13)",
                                           "expected '#id' of a <visual_scene>"});
 }
@@ -224,8 +231,9 @@ TEST(ColladaInstances, InstancesFoundByNameInTheSceneAreCopies) {
   const std::string dir = scratchDir();
   const std::string path = writeFile(
       dir, "byname.dae",
-      dae(visualScene("<node id=\"a\"><node name=\"B\"><instance_geometry url=\"#tri\"/></node></node>\n"
-                      "<node id=\"c\"><translate>3 0 0</translate><instance_node url=\"#B\"/></node>\n")));
+      dae(visualScene(
+          "<node id=\"a\"><node name=\"B\"><instance_geometry url=\"#tri\"/></node></node>\n"
+          "<node id=\"c\"><translate>3 0 0</translate><instance_node url=\"#B\"/></node>\n")));
   EXPECT_EQ(loadColladaTriangles(path).triangles.size(), 2u);
   EXPECT_NEAR(area(loadWorld(path).obstacles), 2 * 0.5, 1e-12);
 }
@@ -248,9 +256,10 @@ TEST(ColladaInstances, AnExponentialFanOutIsRefusedWithItsCount) {
   const std::uint64_t nodes = 2 + ((std::uint64_t{1} << 27) - 1);
   const std::uint64_t faces = std::uint64_t{1} << 26;
   expectRefusedByEveryReader(
-      path, {"would build " + std::to_string(nodes) + " nodes", "holding " + std::to_string(faces) +
-             " triangles and line segments", std::to_string(detail::kMaxColladaNodeInstances),
-             std::to_string(detail::kMaxColladaFaces)});
+      path,
+      {"would build " + std::to_string(nodes) + " nodes",
+       "holding " + std::to_string(faces) + " triangles and line segments",
+       std::to_string(detail::kMaxColladaNodeInstances), std::to_string(detail::kMaxColladaFaces)});
 
   // 64 levels: 2^64 saturates, and is still refused rather than wrapped round to a small count.
   std::ostringstream huge;
@@ -261,8 +270,9 @@ TEST(ColladaInstances, AnExponentialFanOutIsRefusedWithItsCount) {
   huge << "<node id=\"n70\"><instance_geometry url=\"#tri\"/></node>\n</library_nodes>\n";
   expectErrorNaming(
       [&] {
-        detail::checkColladaText("huge.dae", dae(huge.str() + visualScene("<node><instance_node "
-                                                                          "url=\"#n0\"/></node>\n")));
+        detail::checkColladaText("huge.dae",
+                                 dae(huge.str() + visualScene("<node><instance_node "
+                                                              "url=\"#n0\"/></node>\n")));
       },
       {"huge.dae", "would build over 1.8e19 nodes"});
 }
@@ -276,13 +286,15 @@ std::string soupGeometry(int n) {
   }
   std::ostringstream s;
   s << "<library_geometries><geometry id=\"soup\"><mesh>\n"
-       "<source id=\"spos\"><float_array id=\"spa\" count=\"" << 9 * n << "\">" << pos.str()
+       "<source id=\"spos\"><float_array id=\"spa\" count=\""
+    << 9 * n << "\">" << pos.str()
     << "</float_array><technique_common><accessor source=\"#spa\" count=\"" << 3 * n
     << "\" stride=\"3\"><param name=\"X\" type=\"float\"/><param name=\"Y\" type=\"float\"/>"
        "<param name=\"Z\" type=\"float\"/></accessor></technique_common></source>\n"
        "<vertices id=\"sv\"><input semantic=\"POSITION\" source=\"#spos\"/></vertices>\n"
-       "<triangles count=\"" << n << "\"><input semantic=\"VERTEX\" source=\"#sv\" offset=\"0\"/><p>"
-    << p.str() << "</p></triangles>\n</mesh></geometry></library_geometries>\n";
+       "<triangles count=\""
+    << n << "\"><input semantic=\"VERTEX\" source=\"#sv\" offset=\"0\"/><p>" << p.str()
+    << "</p></triangles>\n</mesh></geometry></library_geometries>\n";
   return s.str();
 }
 
@@ -306,12 +318,14 @@ TEST(ColladaInstances, InstanceChainsDeeperThanTheWalkAreRefused) {
   // walk) the tree recursively.
   std::ostringstream body;
   body << "<library_nodes>\n";
-  for (int k = 0; k < 300; ++k) body << "<node id=\"d" << k << "\"><instance_node url=\"#d" << k + 1 << "\"/></node>\n";
+  for (int k = 0; k < 300; ++k)
+    body << "<node id=\"d" << k << "\"><instance_node url=\"#d" << k + 1 << "\"/></node>\n";
   body << "<node id=\"d300\"><instance_geometry url=\"#tri\"/></node>\n</library_nodes>\n";
   expectErrorNaming(
       [&] {
-        detail::checkColladaText("deep.dae", dae(body.str() + visualScene("<node><instance_node "
-                                                                          "url=\"#d0\"/></node>\n")));
+        detail::checkColladaText("deep.dae",
+                                 dae(body.str() + visualScene("<node><instance_node "
+                                                              "url=\"#d0\"/></node>\n")));
       },
       {"deep.dae", "<node id=\"d255\"> (line 266)", "at most 256 deep", "at depth 257"});
 }

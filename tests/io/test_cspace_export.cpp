@@ -67,7 +67,8 @@ TEST(CspaceExport, ClassValuesAndCsvAreTheGridsAnswers) {
     // At 17 significant digits (the CSV echoes what it read exactly, not at a stream's 6).
     std::ostringstream expected;
     expected.precision(17);
-    expected << x << ',' << y << ',' << t << ',' << grid.overlap(x, y, t) << ',' << toString(grid.classify(x, y, t));
+    expected << x << ',' << y << ',' << t << ',' << grid.overlap(x, y, t) << ','
+             << toString(grid.classify(x, y, t));
     EXPECT_EQ(line, expected.str());
   }
   EXPECT_EQ(counts[0] + counts[1] + counts[2] + counts[3], 3u);
@@ -84,7 +85,8 @@ TEST(CspaceExport, SliceImageSizeAndContour) {
   EXPECT_GT(image.height, 3 * g.ny);  // the legend strip
   // The contour c = ε is drawn red somewhere around the obstacle, and a far free corner is white.
   bool red = false;
-  for (std::size_t p = 0; p < image.rgb.size(); p += 3) red = red || (image.rgb[p] == 220 && image.rgb[p + 1] == 20);
+  for (std::size_t p = 0; p < image.rgb.size(); p += 3)
+    red = red || (image.rgb[p] == 220 && image.rgb[p + 1] == 20);
   EXPECT_TRUE(red);
   EXPECT_EQ(image.rgb[0], 255);
 }

@@ -13,17 +13,17 @@
 #include <string>
 #include <vector>
 
-#include "io/detail/collada_check.hpp"
+#include "core/detail/hash.hpp"
 #include "dmg/arm/arm.hpp"
 #include "dmg/arm/convolved_density.hpp"
+#include "dmg/arm/segment_density.hpp"
 #include "dmg/cspace/cspace.hpp"
+#include "dmg/io/arm_file.hpp"
+#include "dmg/io/npy.hpp"
+#include "dmg/io/world.hpp"
 #include "dmg/transform/direct.hpp"
 #include "dmg/transform/fourier.hpp"
-#include "dmg/io/npy.hpp"
-#include "dmg/arm/segment_density.hpp"
-#include "dmg/io/world.hpp"
-#include "dmg/io/arm_file.hpp"
-#include "core/detail/hash.hpp"
+#include "io/detail/collada_check.hpp"
 #include "support/cli_run.hpp"
 
 namespace dmg {
@@ -254,15 +254,15 @@ TEST(HostileCollada, ElementsOutsideTheirSchemaParentsAreRefused) {
   // Found by fuzzing (minimised): a <library_geometries> inside a <mesh> crashes Assimp 5.2
   // (SIGSEGV in its importer), through every reader of COLLADA.
   const std::string path = kHostile + "collada-library-inside-mesh.dae";
-  const std::vector<std::string> expected = {
-      path, "<library_geometries> (line 1) of <mesh>", "expected inside <COLLADA>",
-      "found inside <mesh>"};
+  const std::vector<std::string> expected = {path, "<library_geometries> (line 1) of <mesh>",
+                                             "expected inside <COLLADA>", "found inside <mesh>"};
   expectNames(thrownMessage([&] { loadWorld(path); }), expected);
   expectNames(thrownMessage([&] { loadRobot(path); }), expected);
   expectNames(thrownMessage([&] { loadColladaTriangles(path); }), expected);
   // The other placements the check holds to the schema, on the valid repro mesh.
-  expectNames(checkMessage(badTokenWith("<library_geometries>", "<library_geometries><library_nodes/>")),
-              {"<library_nodes>", "expected inside <COLLADA>", "found inside <library_geometries>"});
+  expectNames(
+      checkMessage(badTokenWith("<library_geometries>", "<library_geometries><library_nodes/>")),
+      {"<library_nodes>", "expected inside <COLLADA>", "found inside <library_geometries>"});
   expectNames(checkMessage(badTokenWith("<mesh>", "<mesh><geometry/>")),
               {"<geometry>", "expected inside <library_geometries>", "found inside <mesh>"});
   expectNames(checkMessage(badTokenWith("<triangles", "<node/><triangles")),

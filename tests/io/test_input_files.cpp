@@ -83,7 +83,8 @@ std::string messageInChild(const std::function<void()>& f) {
 }
 
 void expectContains(const std::string& msg, const std::vector<std::string>& parts) {
-  for (const std::string& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "lacks '" << p << "': " << msg;
+  for (const std::string& p : parts)
+    EXPECT_NE(msg.find(p), std::string::npos) << "lacks '" << p << "': " << msg;
 }
 
 std::string makeFifo(const std::string& dir, const std::string& name) {
@@ -100,8 +101,8 @@ std::string makeDir(const std::string& dir, const std::string& name) {
 
 /// Every reader, by the kind of file it reads; `path` is what it is handed.
 struct Reader {
-  const char* name;       // the file name to create (its extension picks the reader)
-  const char* expected;   // the kind the message says was expected
+  const char* name;      // the file name to create (its extension picks the reader)
+  const char* expected;  // the kind the message says was expected
   std::function<void(const std::string&)> read;
 };
 
@@ -110,14 +111,16 @@ std::vector<Reader> readers() {
       {"w.yaml", "expected a YAML file", [](const std::string& p) { loadWorld(p); }},
       {"r.yaml", "expected a YAML file", [](const std::string& p) { loadRobot(p); }},
       {"p.cfg", "expected a problem file", [](const std::string& p) { loadProblem(p); }},
-      {"s.csv", "expected a states file", [](const std::string& p) { forEachState(p, [](double, double, double) {}); }},
+      {"s.csv", "expected a states file",
+       [](const std::string& p) { forEachState(p, [](double, double, double) {}); }},
       {"m.pgm", "expected an image file", [](const std::string& p) { detail::readMapImage(p); }},
       {"m2.pgm", "expected an image file", [](const std::string& p) { detail::readPnm(p); }},
       {"m3.png", "expected an image file", [](const std::string& p) { detail::readMapPng(p); }},
       {"i.png", "expected a PNG image", [](const std::string& p) { readPng(p); }},
       {"a.npy", "expected a .npy array", [](const std::string& p) { readNpy(p); }},
       {"arm.yaml", "expected an arm file", [](const std::string& p) { loadArm(p); }},
-      {"t.tails", "expected a tail cache", [](const std::string& p) { detail::loadTailCache(p, 0, {}); }},
+      {"t.tails", "expected a tail cache",
+       [](const std::string& p) { detail::loadTailCache(p, 0, {}); }},
       {"c.dae", "expected a COLLADA mesh", [](const std::string& p) { loadWorld(p); }},
   };
 }
@@ -148,9 +151,11 @@ TEST(InputFiles, ADirectoryIsRefusedAsNotARegularFile) {
 TEST(InputFiles, ARosMapWhoseImageIsAFifoIsRefused) {
   const std::string dir = scratchDir();
   const std::string image = makeFifo(dir, "m.pgm");
-  const std::string yaml = writeFile(dir, "map.yaml", "image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0]\n"
-                                                      "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
-  expectContains(messageInChild([&] { loadWorld(yaml); }), {"threw: ", image, "not a regular file (a FIFO)"});
+  const std::string yaml = writeFile(dir, "map.yaml",
+                                     "image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0]\n"
+                                     "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  expectContains(messageInChild([&] { loadWorld(yaml); }),
+                 {"threw: ", image, "not a regular file (a FIFO)"});
 }
 
 TEST(InputFiles, TheInputFileRefusesOverItsBoundAndReadsWhatItOpened) {
@@ -171,13 +176,15 @@ const std::string kBom = "\xEF\xBB\xBF";
 
 TEST(InputFiles, ByteOrderMarkIsAcceptedInYaml) {
   const std::string dir = scratchDir();
-  const std::string world = "bounds: [0, 0, 10, 10]\npolygons:\n  - outer: [[1, 1], [3, 1], [3, 4], [1, 4]]\n";
+  const std::string world =
+      "bounds: [0, 0, 10, 10]\npolygons:\n  - outer: [[1, 1], [3, 1], [3, 4], [1, 4]]\n";
   const World a = loadWorld(writeFile(dir, "a.yaml", world));
   const World b = loadWorld(writeFile(dir, "b.yaml", kBom + world));
   EXPECT_NEAR(area(a.obstacles), 6.0, 1e-12);
   EXPECT_EQ(geometryDigest(a.obstacles), geometryDigest(b.obstacles));
 
-  const std::string robot = "type: polygon\npoints: [[-0.5, -0.25], [0.5, -0.25], [0.5, 0.25], [-0.5, 0.25]]\n";
+  const std::string robot =
+      "type: polygon\npoints: [[-0.5, -0.25], [0.5, -0.25], [0.5, 0.25], [-0.5, 0.25]]\n";
   const Robot ra = loadRobot(writeFile(dir, "ra.yaml", robot));
   const Robot rb = loadRobot(writeFile(dir, "rb.yaml", kBom + robot));
   EXPECT_NEAR(area(ra.shape), 0.5, 1e-12);
@@ -190,17 +197,21 @@ TEST(InputFiles, ByteOrderMarkIsAcceptedInYaml) {
   ASSERT_EQ(ab.segments.size(), 1u);
   EXPECT_EQ(aa.segments[0].describe(), ab.segments[0].describe());
   // A BOM in the middle is no BOM: it is refused, not silently dropped.
-  EXPECT_NE(messageInChild([&] { loadArm(writeFile(dir, "ac.yaml", arm + kBom + "x: 1\n")); }).find("threw: "),
+  EXPECT_NE(messageInChild([&] {
+              loadArm(writeFile(dir, "ac.yaml", arm + kBom + "x: 1\n"));
+            }).find("threw: "),
             std::string::npos);
 }
 
 TEST(InputFiles, ByteOrderMarkIsAcceptedInACfg) {
   const std::string dir = scratchDir();
-  writeFile(dir, "w.yaml", "bounds: [-10, -10, 10, 10]\npolygons:\n  - outer: [[1, 1], [2, 1], [2, 2], [1, 2]]\n");
+  writeFile(dir, "w.yaml",
+            "bounds: [-10, -10, 10, 10]\npolygons:\n  - outer: [[1, 1], [2, 1], [2, 2], [1, 2]]\n");
   writeFile(dir, "r.yaml", "type: circle\nradius: 0.25\n");
-  const std::string cfg = "[problem]\nname = Bom\nrobot = r.yaml\nworld = w.yaml\nstart.x = -5\nstart.y = -4.5\n"
-                          "goal.x = 5\ngoal.y = 6\ngoal.theta = 0.8\nvolume.min.x = -10\nvolume.min.y = -10\n"
-                          "volume.max.x = 10\nvolume.max.y = 10\n[planner]\nrrt=\nrrt.range = 5\n";
+  const std::string cfg =
+      "[problem]\nname = Bom\nrobot = r.yaml\nworld = w.yaml\nstart.x = -5\nstart.y = -4.5\n"
+      "goal.x = 5\ngoal.y = 6\ngoal.theta = 0.8\nvolume.min.x = -10\nvolume.min.y = -10\n"
+      "volume.max.x = 10\nvolume.max.y = 10\n[planner]\nrrt=\nrrt.range = 5\n";
   const Problem a = loadProblem(writeFile(dir, "a.cfg", cfg));
   const Problem b = loadProblem(writeFile(dir, "b.cfg", kBom + cfg));
   EXPECT_EQ(a.name, "Bom");
@@ -225,8 +236,9 @@ TEST(InputFiles, ByteOrderMarkIsAcceptedInAStatesFile) {
   const std::vector<double> plain = states(writeFile(dir, "a.csv", "x,y,theta\n" + rows));
   ASSERT_EQ(plain.size(), 6u);
   EXPECT_EQ(plain[3], -3.25);
-  EXPECT_EQ(states(writeFile(dir, "b.csv", kBom + "x,y,theta\n" + rows)), plain);  // before a header
-  EXPECT_EQ(states(writeFile(dir, "c.csv", kBom + rows)), plain);                  // before a number
+  EXPECT_EQ(states(writeFile(dir, "b.csv", kBom + "x,y,theta\n" + rows)),
+            plain);                                                // before a header
+  EXPECT_EQ(states(writeFile(dir, "c.csv", kBom + rows)), plain);  // before a number
 }
 
 // ---- YAML document checks ---------------------------------------------------------------
@@ -234,7 +246,8 @@ TEST(InputFiles, ByteOrderMarkIsAcceptedInAStatesFile) {
 TEST(InputFiles, DuplicateKeysAreRefusedNamingBothLines) {
   const std::string dir = scratchDir();
   const auto refused = [&](const std::string& name, const std::string& yaml, const std::string& key,
-                           int first, int second, const std::function<void(const std::string&)>& read) {
+                           int first, int second,
+                           const std::function<void(const std::string&)>& read) {
     SCOPED_TRACE(name);
     const std::string path = writeFile(dir, name, yaml);
     expectContains(messageInChild([&] { read(path); }),
@@ -242,22 +255,26 @@ TEST(InputFiles, DuplicateKeysAreRefusedNamingBothLines) {
                                    std::to_string(first) + " and line " + std::to_string(second)});
   };
   const auto world = [](const std::string& p) { loadWorld(p); };
-  refused("top.yaml", "polygons: []\nbounds: [0, 0, 1, 1]\npolygons:\n  - outer: [[0, 0], [1, 0], [0, 1]]\n",
+  refused("top.yaml",
+          "polygons: []\nbounds: [0, 0, 1, 1]\npolygons:\n  - outer: [[0, 0], [1, 0], [0, 1]]\n",
           "polygons", 1, 3, world);
-  refused("nested.yaml", "bounds: [0, 0, 9, 9]\npolygons:\n  - outer: [[0, 0], [1, 0], [0, 1]]\n"
-                         "    outer: [[5, 5], [6, 5], [5, 6]]\n",
+  refused("nested.yaml",
+          "bounds: [0, 0, 9, 9]\npolygons:\n  - outer: [[0, 0], [1, 0], [0, 1]]\n"
+          "    outer: [[5, 5], [6, 5], [5, 6]]\n",
           "outer", 3, 4, world);
-  refused("ros.yaml", "image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0]\nresolution: 0.05\n"
-                      "occupied_thresh: 0.65\nfree_thresh: 0.196\n",
+  refused("ros.yaml",
+          "image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0]\nresolution: 0.05\n"
+          "occupied_thresh: 0.65\nfree_thresh: 0.196\n",
           "resolution", 2, 4, world);
   refused("robot.yaml", "type: circle\nradius: 0.25\nradius: 1\n", "radius", 2, 3,
           [](const std::string& p) { loadRobot(p); });
   refused("arm.yaml", "type: revolute\nstops: 4\nlinks: [0.2, 0.1]\nstops: 8\n", "stops", 2, 4,
           [](const std::string& p) { loadArm(p); });
   // The same key in two different mappings is fine.
-  EXPECT_NO_THROW(loadWorld(writeFile(dir, "ok.yaml", "bounds: [0, 0, 9, 9]\npolygons:\n"
-                                                      "  - outer: [[0, 0], [1, 0], [0, 1]]\n"
-                                                      "  - outer: [[5, 5], [6, 5], [5, 6]]\n")));
+  EXPECT_NO_THROW(loadWorld(writeFile(dir, "ok.yaml",
+                                      "bounds: [0, 0, 9, 9]\npolygons:\n"
+                                      "  - outer: [[0, 0], [1, 0], [0, 1]]\n"
+                                      "  - outer: [[5, 5], [6, 5], [5, 6]]\n")));
 }
 
 TEST(InputFiles, AnAliasBombIsRefused) {
@@ -270,16 +287,21 @@ TEST(InputFiles, AnAliasBombIsRefused) {
   }
   const std::string dir = scratchDir();
   const std::string world = writeFile(dir, "bomb.yaml", yaml + "polygons: *l9\n");
-  expectContains(messageInChild([&] { loadWorld(world); }), {"threw: ", world + ": ", "refusing an alias bomb"});
+  expectContains(messageInChild([&] { loadWorld(world); }),
+                 {"threw: ", world + ": ", "refusing an alias bomb"});
   const std::string arm = writeFile(dir, "armbomb.yaml", yaml + "type: revolute\n");
-  expectContains(messageInChild([&] { loadArm(arm); }), {"threw: ", arm + ": ", "refusing an alias bomb"});
+  expectContains(messageInChild([&] { loadArm(arm); }),
+                 {"threw: ", arm + ": ", "refusing an alias bomb"});
   // An alias that contains itself never ends either.
-  const std::string cycle = writeFile(dir, "cycle.yaml", "bounds: [0, 0, 1, 1]\npolygons: &a [*a]\n");
-  expectContains(messageInChild([&] { loadWorld(cycle); }), {"threw: ", cycle + ": ", "nesting deeper than 64 levels"});
+  const std::string cycle =
+      writeFile(dir, "cycle.yaml", "bounds: [0, 0, 1, 1]\npolygons: &a [*a]\n");
+  expectContains(messageInChild([&] { loadWorld(cycle); }),
+                 {"threw: ", cycle + ": ", "nesting deeper than 64 levels"});
   // Aliases that repeat a little are fine: the same square twice.
-  const World w = loadWorld(writeFile(dir, "reuse.yaml", "bounds: [0, 0, 9, 9]\n"
-                                                         "polygons:\n  - outer: &sq [[0, 0], [1, 0], [1, 1], [0, 1]]\n"
-                                                         "  - outer: *sq\n"));
+  const World w = loadWorld(writeFile(dir, "reuse.yaml",
+                                      "bounds: [0, 0, 9, 9]\n"
+                                      "polygons:\n  - outer: &sq [[0, 0], [1, 0], [1, 1], [0, 1]]\n"
+                                      "  - outer: *sq\n"));
   EXPECT_NEAR(area(w.obstacles), 1.0, 1e-12);
 }
 
@@ -289,14 +311,18 @@ TEST(InputFiles, DeepNestingIsNamed) {
   std::string block = "polygons:\n";
   for (int i = 0; i < 100; ++i) block += std::string(2 * i + 2, ' ') + "- \n";
   const std::string deep = writeFile(dir, "deep.yaml", block);
-  expectContains(messageInChild([&] { loadWorld(deep); }), {"threw: ", deep + ": line ", "nesting deeper than 64 levels"});
+  expectContains(messageInChild([&] { loadWorld(deep); }),
+                 {"threw: ", deep + ": line ", "nesting deeper than 64 levels"});
   // 1000 levels: past yaml-cpp's own guard, which said only "bad file".
-  const std::string flow = writeFile(dir, "flow.yaml", "polygons: " + std::string(1000, '[') + std::string(1000, ']') + "\n");
+  const std::string flow = writeFile(
+      dir, "flow.yaml", "polygons: " + std::string(1000, '[') + std::string(1000, ']') + "\n");
   const std::string msg = messageInChild([&] { loadWorld(flow); });
   expectContains(msg, {"threw: ", flow + ": line 1: nesting deeper than 64 levels"});
   EXPECT_EQ(msg.find("bad file"), std::string::npos) << msg;
-  const std::string robot = writeFile(dir, "deep_robot.yaml", "type: " + std::string(1000, '{') + "\n");
-  expectContains(messageInChild([&] { loadRobot(robot); }), {"threw: ", robot + ": line ", "nesting deeper than 64 levels"});
+  const std::string robot =
+      writeFile(dir, "deep_robot.yaml", "type: " + std::string(1000, '{') + "\n");
+  expectContains(messageInChild([&] { loadRobot(robot); }),
+                 {"threw: ", robot + ": line ", "nesting deeper than 64 levels"});
 }
 
 }  // namespace

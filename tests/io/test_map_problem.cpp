@@ -5,10 +5,10 @@
 
 #include <cmath>
 #include <functional>
-#include <stdexcept>
-#include <vector>
 #include <limits>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "dmg/io/map_problem.hpp"
 #include "support/world_files.hpp"
@@ -23,7 +23,8 @@ void expectRefusal(const std::function<void()>& f, const std::vector<std::string
     ADD_FAILURE() << "expected std::invalid_argument naming " << ::testing::PrintToString(parts);
   } catch (const std::invalid_argument& e) {
     for (const auto& p : parts)
-      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << "lacks '" << p << "': " << e.what();
+      EXPECT_NE(std::string(e.what()).find(p), std::string::npos)
+          << "lacks '" << p << "': " << e.what();
   }
 }
 
@@ -33,14 +34,16 @@ struct Files {
 
 Files files() {
   const std::string dir = test::scratchDir();
-  return {test::writeFile(dir, "room.yaml",
-                          "bounds: [-10, -5, 10, 5]\npolygons:\n  - outer: [[1, 1], [2, 1], [2, 2], [1, 2]]\n"),
+  return {test::writeFile(
+              dir, "room.yaml",
+              "bounds: [-10, -5, 10, 5]\npolygons:\n  - outer: [[1, 1], [2, 1], [2, 2], [1, 2]]\n"),
           test::writeFile(dir, "disc.yaml", "type: circle\nradius: 0.25\n")};
 }
 
 TEST(MapProblem, NamesSourcePosesAndTheMapsExtent) {
   const Files f = files();
-  const Problem p = mapPlanningProblem(f.map, f.robot, Pose2{-5, 0, 4.0}, Pose2{5, 0, -1}, std::nullopt);
+  const Problem p =
+      mapPlanningProblem(f.map, f.robot, Pose2{-5, 0, 4.0}, Pose2{5, 0, -1}, std::nullopt);
   EXPECT_EQ(p.name, "room+disc");
   EXPECT_EQ(p.source, f.map);
   EXPECT_EQ(p.start.theta, 4.0);  // as given, not wrapped (the planner wraps)
@@ -58,16 +61,31 @@ TEST(MapProblem, NamesSourcePosesAndTheMapsExtent) {
 TEST(MapProblem, EveryArgumentIsBoundedAndNamed) {
   const Files f = files();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  expectRefusal([&] { mapPlanningProblem(f.map, f.robot, Pose2{nan, 0, 0}, Pose2{}, std::nullopt); },
-                    {"--start", "1e9 m", "nan"});
-  expectRefusal([&] { mapPlanningProblem(f.map, f.robot, Pose2{}, Pose2{0, 2e9, 0}, std::nullopt); },
-                    {"--goal", "2000000000"});
-  expectRefusal([&] { mapPlanningProblem(f.map, f.robot, Pose2{}, Pose2{0, 0, 1e7}, std::nullopt); },
-                    {"--goal", "1e6 rad"});
-  expectRefusal([&] { mapPlanningProblem(f.map, f.robot, Pose2{}, Pose2{}, Box2{1, 0, 1, 2}); },
-                    {"--volume", "min_x < max_x"});
-  expectRefusal([&] { mapPlanningProblem(f.map, f.robot, Pose2{}, Pose2{}, Box2{0, 0, 1, 2e9}); },
-                    {"--volume", "1e9 m"});
+  expectRefusal(
+      [&] {
+        mapPlanningProblem(f.map, f.robot, Pose2{nan, 0, 0}, Pose2{}, std::nullopt);
+      },
+      {"--start", "1e9 m", "nan"});
+  expectRefusal(
+      [&] {
+        mapPlanningProblem(f.map, f.robot, Pose2{}, Pose2{0, 2e9, 0}, std::nullopt);
+      },
+      {"--goal", "2000000000"});
+  expectRefusal(
+      [&] {
+        mapPlanningProblem(f.map, f.robot, Pose2{}, Pose2{0, 0, 1e7}, std::nullopt);
+      },
+      {"--goal", "1e6 rad"});
+  expectRefusal(
+      [&] {
+        mapPlanningProblem(f.map, f.robot, Pose2{}, Pose2{}, Box2{1, 0, 1, 2});
+      },
+      {"--volume", "min_x < max_x"});
+  expectRefusal(
+      [&] {
+        mapPlanningProblem(f.map, f.robot, Pose2{}, Pose2{}, Box2{0, 0, 1, 2e9});
+      },
+      {"--volume", "1e9 m"});
   const MapProblemNames python{"start", "goal", "volume"};
   try {
     mapPlanningProblem(f.map, f.robot, Pose2{0, 0, 0}, Pose2{0, 0, -2e6}, std::nullopt, python);
@@ -76,8 +94,11 @@ TEST(MapProblem, EveryArgumentIsBoundedAndNamed) {
     EXPECT_EQ(std::string(e.what()).rfind("goal: expected", 0), 0u) << e.what();
   }
   // A bad pose is refused before the map is read: a missing map does not hide it.
-  expectRefusal([&] { mapPlanningProblem("/no/such/map.yaml", f.robot, Pose2{nan, 0, 0}, Pose2{}, std::nullopt); },
-                    {"--start"});
+  expectRefusal(
+      [&] {
+        mapPlanningProblem("/no/such/map.yaml", f.robot, Pose2{nan, 0, 0}, Pose2{}, std::nullopt);
+      },
+      {"--start"});
 }
 
 }  // namespace

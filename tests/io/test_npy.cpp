@@ -29,7 +29,6 @@ void writeBytes(const std::string& path, const std::string& bytes) {
       .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
 }
 
-
 template <class T>
 std::string littleEndian(const std::vector<T>& values) {
   std::string out;
@@ -135,7 +134,8 @@ GTEST_TEST(Npy, OneAndZeroDimensionalShapesRoundTrip) {
 GTEST_TEST(Npy, ReadsTheByteLayoutNumpyWrites) {
   // np.save(p, np.arange(6.0).reshape(2, 3) / 4)
   const std::string path = tempPath("numpy_layout.npy");
-  const std::string file = dmg::test::npyV1(kDict23, littleEndian<double>({0, 0.25, 0.5, 0.75, 1, 1.25}));
+  const std::string file =
+      dmg::test::npyV1(kDict23, littleEndian<double>({0, 0.25, 0.5, 0.75, 1, 1.25}));
   ASSERT_EQ(file.size(), 128u + 48u);
   writeBytes(path, file);
   const dmg::NpyArray a = dmg::readNpy(path);
@@ -186,29 +186,33 @@ GTEST_TEST(Npy, WritesVersion2WhenTheHeaderDoesNotFitVersion1) {
 
 GTEST_TEST(Npy, RejectsBadDtypesNamingThem) {
   const std::string data(48, '\0');
-  expectRejected("i8.npy",
-                 dmg::test::npyV1("{'descr': '<i8', 'fortran_order': False, 'shape': (2, 3), }", data),
-                 "expected dtype '<f4' or '<f8', got '<i8'");
+  expectRejected(
+      "i8.npy",
+      dmg::test::npyV1("{'descr': '<i8', 'fortran_order': False, 'shape': (2, 3), }", data),
+      "expected dtype '<f4' or '<f8', got '<i8'");
   const std::string big = errorOf([&] {
     const std::string path = tempPath("big_endian.npy");
-    writeBytes(path, dmg::test::npyV1("{'descr': '>f8', 'fortran_order': False, 'shape': (2, 3), }", data));
+    writeBytes(path, dmg::test::npyV1("{'descr': '>f8', 'fortran_order': False, 'shape': (2, 3), }",
+                                      data));
     dmg::readNpy(path);
   });
   EXPECT_NE(big.find("'>f8'"), std::string::npos) << big;
   EXPECT_NE(big.find("big-endian is not supported"), std::string::npos) << big;
-  expectRejected("native.npy",
-                 dmg::test::npyV1("{'descr': '=f8', 'fortran_order': False, 'shape': (2, 3), }", data),
-                 "got '=f8'");
-  expectRejected("structured.npy",
-                 dmg::test::npyV1("{'descr': [('a', '<f8')], 'fortran_order': False, 'shape': (6,), }", data),
-                 "descr");
+  expectRejected(
+      "native.npy",
+      dmg::test::npyV1("{'descr': '=f8', 'fortran_order': False, 'shape': (2, 3), }", data),
+      "got '=f8'");
+  expectRejected(
+      "structured.npy",
+      dmg::test::npyV1("{'descr': [('a', '<f8')], 'fortran_order': False, 'shape': (6,), }", data),
+      "descr");
 }
 
 GTEST_TEST(Npy, RejectsFortranOrder) {
-  expectRejected(
-      "fortran.npy",
-      dmg::test::npyV1("{'descr': '<f8', 'fortran_order': True, 'shape': (2, 3), }", std::string(48, '\0')),
-      "fortran_order");
+  expectRejected("fortran.npy",
+                 dmg::test::npyV1("{'descr': '<f8', 'fortran_order': True, 'shape': (2, 3), }",
+                                  std::string(48, '\0')),
+                 "fortran_order");
 }
 
 GTEST_TEST(Npy, RejectsBadMagicAndTruncation) {
@@ -227,28 +231,36 @@ GTEST_TEST(Npy, RejectsBadMagicAndTruncation) {
 GTEST_TEST(Npy, RejectsHeadersThatDoNotParse) {
   const std::string d(48, '\0');
   expectRejected("no_brace.npy",
-                 dmg::test::npyV1("'descr': '<f8', 'fortran_order': False, 'shape': (2, 3)", d), "'{'");
-  expectRejected("no_shape.npy", dmg::test::npyV1("{'descr': '<f8', 'fortran_order': False, }", d), "'shape'");
+                 dmg::test::npyV1("'descr': '<f8', 'fortran_order': False, 'shape': (2, 3)", d),
+                 "'{'");
+  expectRejected("no_shape.npy", dmg::test::npyV1("{'descr': '<f8', 'fortran_order': False, }", d),
+                 "'shape'");
   expectRejected("no_descr.npy", dmg::test::npyV1("{'fortran_order': False, 'shape': (2, 3), }", d),
                  "'descr'");
-  expectRejected("extra_key.npy",
-                 dmg::test::npyV1("{'descr': '<f8', 'fortran_order': False, 'shape': (2, 3), 'x': 1}", d),
-                 "'x'");
+  expectRejected(
+      "extra_key.npy",
+      dmg::test::npyV1("{'descr': '<f8', 'fortran_order': False, 'shape': (2, 3), 'x': 1}", d),
+      "'x'");
   expectRejected("bad_bool.npy",
                  dmg::test::npyV1("{'descr': '<f8', 'fortran_order': 0, 'shape': (2, 3), }", d),
                  "fortran_order");
-  expectRejected("neg_dim.npy",
-                 dmg::test::npyV1("{'descr': '<f8', 'fortran_order': False, 'shape': (-2, 3), }", d),
-                 "'shape'");
+  expectRejected(
+      "neg_dim.npy",
+      dmg::test::npyV1("{'descr': '<f8', 'fortran_order': False, 'shape': (-2, 3), }", d),
+      "'shape'");
   expectRejected("not_tuple.npy",
-                 dmg::test::npyV1("{'descr': '<f8', 'fortran_order': False, 'shape': (6), }", d), "'shape'");
+                 dmg::test::npyV1("{'descr': '<f8', 'fortran_order': False, 'shape': (6), }", d),
+                 "'shape'");
   expectRejected("list.npy",
-                 dmg::test::npyV1("{'descr': '<f8', 'fortran_order': False, 'shape': [2, 3], }", d), "'('");
-  expectRejected("unterminated.npy", dmg::test::npyV1("{'descr': '<f8, 'fortran_order': False}", d), "header");
+                 dmg::test::npyV1("{'descr': '<f8', 'fortran_order': False, 'shape': [2, 3], }", d),
+                 "'('");
+  expectRejected("unterminated.npy", dmg::test::npyV1("{'descr': '<f8, 'fortran_order': False}", d),
+                 "header");
   expectRejected("trailing.npy", dmg::test::npyV1(kDict23 + " junk", d), "after the header");
   expectRejected(
       "huge_dim.npy",
-      dmg::test::npyV1("{'descr': '<f8', 'fortran_order': False, 'shape': (99999999999999999999999,), }", d),
+      dmg::test::npyV1(
+          "{'descr': '<f8', 'fortran_order': False, 'shape': (99999999999999999999999,), }", d),
       "'shape'");
 }
 
@@ -264,7 +276,8 @@ GTEST_TEST(Npy, RefusesHugeShapesBeforeAllocating) {
   // A product that overflows 64 bits.
   expectRejected(
       "overflow.npy",
-      dmg::test::npyV1("{'descr': '<f4', 'fortran_order': False, 'shape': (4294967296, 4294967296), }", ""),
+      dmg::test::npyV1(
+          "{'descr': '<f4', 'fortran_order': False, 'shape': (4294967296, 4294967296), }", ""),
       "overflows");
   // Header length beyond the end of the file.
   std::string longHeader = dmg::test::npyV1(kDict23, "");
@@ -277,10 +290,11 @@ GTEST_TEST(Npy, RejectsNonFiniteValues) {
   const double inf = std::numeric_limits<double>::infinity();
   expectRejected("nan.npy", dmg::test::npyV1(kDict23, littleEndian<double>({0, 1, nan, 3, 4, 5})),
                  "element 2 is nan");
-  expectRejected("inf.npy",
-                 dmg::test::npyV1("{'descr': '<f4', 'fortran_order': False, 'shape': (2,), }",
+  expectRejected(
+      "inf.npy",
+      dmg::test::npyV1("{'descr': '<f4', 'fortran_order': False, 'shape': (2,), }",
                        littleEndian<float>({-std::numeric_limits<float>::infinity(), 0})),
-                 "element 0 is -inf");
+      "element 0 is -inf");
   (void)inf;
 }
 

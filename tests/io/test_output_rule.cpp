@@ -38,11 +38,13 @@ const std::string kProblem = std::string(DMG_SOURCE_DIR) + "/maps/worlds/bugtrap
 const std::string kArm = std::string(DMG_SOURCE_DIR) + "/maps/arms/revolute6.yaml";
 
 std::string buildArgs(const std::string& out, int orientations = 8, const std::string& extra = "") {
-  return "cspace --problem " + quoted(kProblem) + " --cell 0.2 --orientations " + std::to_string(orientations) + " " +
-         extra + " -o " + quoted(out);
+  return "cspace --problem " + quoted(kProblem) + " --cell 0.2 --orientations " +
+         std::to_string(orientations) + " " + extra + " -o " + quoted(out);
 }
 
-void writeText(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+void writeText(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
 
 /// No temporary of the rule is left in `dir`.
 void expectNoTemporaries(const std::string& dir) {
@@ -63,29 +65,36 @@ TEST(OutputRule, AFileOfAnotherKindIsNeverOverwritten) {
   // The problem file as the output grid, the grid cache, the PNG, the .npy.
   expectRefused(runDmg(dir, buildArgs(cfg)), cfg, "not a grid file");
   EXPECT_EQ(readAll(cfg), original);
-  expectRefused(runDmg(dir, "plan --problem " + quoted(kProblem) + " --grid " + quoted(cfg) + " --cell 0.2 --orientations 8 --runtime 1"),
+  expectRefused(runDmg(dir, "plan --problem " + quoted(kProblem) + " --grid " + quoted(cfg) +
+                                " --cell 0.2 --orientations 8 --runtime 1"),
                 cfg, "not a dmg grid file");
   EXPECT_EQ(readAll(cfg), original);
   // A states CSV as the grid cache of `dmg check`.
   const std::string states = dir + "states.csv", statesText = "1,1,0\n2,2,0\n";
   writeText(states, statesText);
-  expectRefused(runDmg(dir, "check --problem " + quoted(kProblem) + " --grid " + quoted(states) + " --states " + quoted(states)),
+  expectRefused(runDmg(dir, "check --problem " + quoted(kProblem) + " --grid " + quoted(states) +
+                                " --states " + quoted(states)),
                 states, "not a dmg grid file");
   EXPECT_EQ(readAll(states), statesText);
   // A .cfg as the tail cache of `dmg ik`: refused, not "rebuilt".
-  expectRefused(runDmg(dir, "ik --arm " + quoted(kArm) + " --goal 0.5,0.5,0 --samples 2 --cache " + quoted(cfg)), cfg,
-                "not a tail cache");
+  expectRefused(runDmg(dir, "ik --arm " + quoted(kArm) + " --goal 0.5,0.5,0 --samples 2 --cache " +
+                                quoted(cfg)),
+                cfg, "not a tail cache");
   EXPECT_EQ(readAll(cfg), original);
 
   const std::string grid = dir + "g.dmgc";
   ASSERT_EQ(runDmg(dir, buildArgs(grid)).code, 0);
-  expectRefused(runDmg(dir, "export " + quoted(grid) + " -o " + quoted(cfg)), cfg, "not a .npy array");
-  expectRefused(runDmg(dir, "render " + quoted(grid) + " -o " + quoted(cfg)), cfg, "not a PNG image");
-  expectRefused(runDmg(dir, "query " + quoted(grid) + " --states " + quoted(states) + " -o " + quoted(cfg)), cfg,
-                "not a CSV file");
+  expectRefused(runDmg(dir, "export " + quoted(grid) + " -o " + quoted(cfg)), cfg,
+                "not a .npy array");
+  expectRefused(runDmg(dir, "render " + quoted(grid) + " -o " + quoted(cfg)), cfg,
+                "not a PNG image");
+  expectRefused(
+      runDmg(dir, "query " + quoted(grid) + " --states " + quoted(states) + " -o " + quoted(cfg)),
+      cfg, "not a CSV file");
   EXPECT_EQ(readAll(cfg), original);
   // A grid is not a .npy either (and the message says what the file holds).
-  const test::CliRun r = runDmg(dir, "export " + quoted(grid) + " --classes -o " + quoted(dir + "other.npy"));
+  const test::CliRun r =
+      runDmg(dir, "export " + quoted(grid) + " --classes -o " + quoted(dir + "other.npy"));
   ASSERT_EQ(r.code, 0) << r.err;
   expectRefused(runDmg(dir, buildArgs(dir + "other.npy")), dir + "other.npy", "holds a .npy array");
   expectNoTemporaries(dir);
@@ -93,7 +102,8 @@ TEST(OutputRule, AFileOfAnotherKindIsNeverOverwritten) {
 
 TEST(OutputRule, FilesOfTheirOwnKindAreReplaced) {
   const std::string dir = test::testDir("dmg_out_");
-  const std::string grid = dir + "g.dmgc", npy = dir + "g.npy", png = dir + "g.png", csv = dir + "q.csv";
+  const std::string grid = dir + "g.dmgc", npy = dir + "g.npy", png = dir + "g.png",
+                    csv = dir + "q.csv";
   writeText(dir + "s.csv", "0,0,0\n");
   for (int n : {8, 16}) {  // the second round replaces what the first wrote
     ASSERT_EQ(runDmg(dir, buildArgs(grid, n)).code, 0);
@@ -102,7 +112,8 @@ TEST(OutputRule, FilesOfTheirOwnKindAreReplaced) {
     EXPECT_EQ(readNpy(npy).shape[0], static_cast<std::size_t>(n));
     const test::CliRun r = runDmg(dir, "render " + quoted(grid) + " -o " + quoted(png));
     ASSERT_EQ(r.code, 0) << r.err;
-    const test::CliRun q = runDmg(dir, "query " + quoted(grid) + " --states " + quoted(dir + "s.csv") + " -o " + quoted(csv));
+    const test::CliRun q = runDmg(
+        dir, "query " + quoted(grid) + " --states " + quoted(dir + "s.csv") + " -o " + quoted(csv));
     ASSERT_EQ(q.code, 0) << q.err;
   }
   writeText(dir + "empty.npy", "");  // an empty file holds nothing to lose
@@ -125,15 +136,17 @@ TEST(OutputRule, AnInputIsNeverTheOutput) {
   ASSERT_EQ(runDmg(dir, buildArgs(grid)).code, 0);
   const std::string before = readAll(grid);
   // Even with --force, and through a symlink: refused before anything is written.
-  expectRefused(runDmg(dir, "export " + quoted(grid) + " --force -o " + quoted(grid)), grid, "same file as an input");
-  fs::create_symlink("g.dmgc", dir + "link.npy");
-  expectRefused(runDmg(dir, "export " + quoted(grid) + " --force -o " + quoted(dir + "link.npy")), dir + "link.npy",
+  expectRefused(runDmg(dir, "export " + quoted(grid) + " --force -o " + quoted(grid)), grid,
                 "same file as an input");
+  fs::create_symlink("g.dmgc", dir + "link.npy");
+  expectRefused(runDmg(dir, "export " + quoted(grid) + " --force -o " + quoted(dir + "link.npy")),
+                dir + "link.npy", "same file as an input");
   EXPECT_EQ(readAll(grid), before);
   EXPECT_EQ(loadOverlapGrid(grid).spec().orientations, 8);
   const std::string cfg = dir + "p.cfg";
   writeText(cfg, readAll(kProblem));
-  expectRefused(runDmg(dir, "cspace --problem " + quoted(cfg) + " --cell 0.2 --orientations 8 --force -o " + quoted(cfg)),
+  expectRefused(runDmg(dir, "cspace --problem " + quoted(cfg) +
+                                " --cell 0.2 --orientations 8 --force -o " + quoted(cfg)),
                 cfg, "same file as an input");
   EXPECT_EQ(readAll(cfg), readAll(kProblem));
   expectNoTemporaries(dir);
@@ -144,7 +157,9 @@ TEST(OutputRule, ASymlinkIsFollowedAndKept) {
   const std::string grid = dir + "g.dmgc";
   ASSERT_EQ(runDmg(dir, buildArgs(grid)).code, 0);
   fs::create_directories(dir + "real");
-  ASSERT_EQ(runDmg(dir, "export " + quoted(grid) + " --classes -o " + quoted(dir + "real/a.npy")).code, 0);
+  ASSERT_EQ(
+      runDmg(dir, "export " + quoted(grid) + " --classes -o " + quoted(dir + "real/a.npy")).code,
+      0);
   fs::create_symlink("real/a.npy", dir + "link.npy");
   const test::CliRun r = runDmg(dir, "export " + quoted(grid) + " -o " + quoted(dir + "link.npy"));
   ASSERT_EQ(r.code, 0) << r.err;
@@ -169,14 +184,16 @@ TEST(OutputRule, NotARegularFileIsRefused) {
   fs::create_directories(folder);
   fs::create_symlink("fifo", dir + "to-fifo.npy");  // like a link to /proc/self/fd/1 on a pipe
   for (const std::string& out : {fifo, folder, dir + "to-fifo.npy"}) {
-    expectRefused(runDmg(dir, "export " + quoted(grid) + " --force -o " + quoted(out)), out, "not a regular file");
+    expectRefused(runDmg(dir, "export " + quoted(grid) + " --force -o " + quoted(out)), out,
+                  "not a regular file");
     expectRefused(runDmg(dir, buildArgs(out, 8, "--force")), out, "not a regular file");
   }
   EXPECT_TRUE(fs::is_fifo(fifo));
   EXPECT_TRUE(fs::is_directory(folder));
   EXPECT_TRUE(fs::is_symlink(dir + "to-fifo.npy"));
   // A FIFO as a grid cache: an error, never "rebuilt".
-  expectRefused(runDmg(dir, "plan --problem " + quoted(kProblem) + " --grid " + quoted(fifo) + " --cell 0.2 --orientations 8"),
+  expectRefused(runDmg(dir, "plan --problem " + quoted(kProblem) + " --grid " + quoted(fifo) +
+                                " --cell 0.2 --orientations 8"),
                 fifo, "not a regular file");
   EXPECT_TRUE(fs::is_fifo(fifo));
   expectNoTemporaries(dir);
@@ -284,7 +301,8 @@ TEST(OutputRule, TwoCommandsAtOnceLeaveOneCompleteFile) {
       ASSERT_GE(pid, 0);
       if (pid == 0) {
         const std::string log = dir + "run" + std::to_string(n) + ".txt";
-        const std::string command = quoted(DMG_CLI) + " " + buildArgs(path, n) + " >" + quoted(log) + " 2>&1";
+        const std::string command =
+            quoted(DMG_CLI) + " " + buildArgs(path, n) + " >" + quoted(log) + " 2>&1";
         ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
         ::_exit(127);
       }
@@ -303,7 +321,8 @@ TEST(OutputRule, TwoCommandsAtOnceLeaveOneCompleteFile) {
     }
     for (int k : {8, 16}) {
       if ((k == 8 ? code8 : code16) != 0) {
-        EXPECT_NE(readAll(dir + "run" + std::to_string(k) + ".txt").find("another process"), std::string::npos);
+        EXPECT_NE(readAll(dir + "run" + std::to_string(k) + ".txt").find("another process"),
+                  std::string::npos);
       }
     }
     expectNoTemporaries(dir);
@@ -336,7 +355,8 @@ TEST(OutputRule, AWriterKilledMidWriteLeavesTheOldFileIntact) {
   bool writing = false;
   for (int i = 0; i < 2000 && !writing; ++i) {
     for (const auto& e : fs::directory_iterator(dir))
-      if (e.path().filename().string().find(".part-") != std::string::npos && fs::file_size(e.path()) > (4u << 20))
+      if (e.path().filename().string().find(".part-") != std::string::npos &&
+          fs::file_size(e.path()) > (4u << 20))
         writing = true;
     if (!writing) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
@@ -349,7 +369,8 @@ TEST(OutputRule, AWriterKilledMidWriteLeavesTheOldFileIntact) {
 
 /// Runs `dmg <args>` in a child whose files may not grow past `bytes` (RLIMIT_FSIZE: a write
 /// beyond it fails with EFBIG, as on a full disk); its exit code.
-int runDmgWithFileLimit(const std::string& dir, const std::vector<std::string>& args, rlim_t bytes) {
+int runDmgWithFileLimit(const std::string& dir, const std::vector<std::string>& args,
+                        rlim_t bytes) {
   const pid_t pid = ::fork();
   if (pid < 0) return -1;
   if (pid == 0) {
@@ -377,7 +398,8 @@ TEST(OutputRule, AFullDiskLeavesTheOldFileIntact) {
   const std::string oldNpy = readAll(npy), oldPng = readAll(png);
   ASSERT_GT(oldPng.size(), 1024u);  // the limit below must cut the new one short
   EXPECT_EQ(runDmgWithFileLimit(dir, {"export", grid, "-o", npy}, 1024), 1);
-  EXPECT_NE(readAll(dir + "full.txt").find("write failed"), std::string::npos) << readAll(dir + "full.txt");
+  EXPECT_NE(readAll(dir + "full.txt").find("write failed"), std::string::npos)
+      << readAll(dir + "full.txt");
   EXPECT_EQ(readAll(npy), oldNpy);
   EXPECT_EQ(runDmgWithFileLimit(dir, {"render", grid, "--zoom", "3", "-o", png}, 1024), 1);
   EXPECT_EQ(readAll(png), oldPng);  // neither truncated nor deleted
@@ -397,9 +419,11 @@ TEST(OutputRule, TheLibraryRefusesForeignFilesToo) {
   }
   EXPECT_EQ(readAll(path), "my notes\n");
   EXPECT_TRUE(detail::holdsKind(detail::OutputKind::Png, "\x89PNG\r\n\x1a\n...."));
-  EXPECT_TRUE(detail::holdsKind(detail::OutputKind::Grid, "DMGCS"));  // a grid cut short is still ours
+  EXPECT_TRUE(
+      detail::holdsKind(detail::OutputKind::Grid, "DMGCS"));  // a grid cut short is still ours
   EXPECT_FALSE(detail::holdsKind(detail::OutputKind::Grid, "DMGTAILS"));
-  EXPECT_TRUE(detail::holdsKind(detail::OutputKind::Csv, "x,y,theta,overlap,class\n1,2,3,0,free\n"));
+  EXPECT_TRUE(
+      detail::holdsKind(detail::OutputKind::Csv, "x,y,theta,overlap,class\n1,2,3,0,free\n"));
   EXPECT_FALSE(detail::holdsKind(detail::OutputKind::Csv, "x,y,theta\n"));
 }
 

@@ -41,17 +41,18 @@ constexpr int kRounds = 12;
 
 /// Shared between the parent and the forked writers.
 struct Shared {
-  std::atomic<int> inside;      // writers inside the locked window now
-  std::atomic<int> maxInside;   // the most seen at once
-  std::atomic<int> sequence;    // callbacks started so far
-  std::atomic<int> claimed;     // writers that have claimed the path
-  int order[kWriters];          // the sequence number of each writer's callback (-1: none)
-  int afterClaim[kWriters];     // callbacks started when the writer's claim had returned
-  int success[kWriters];        // 1 when writeOutput returned, 0 when it threw
+  std::atomic<int> inside;     // writers inside the locked window now
+  std::atomic<int> maxInside;  // the most seen at once
+  std::atomic<int> sequence;   // callbacks started so far
+  std::atomic<int> claimed;    // writers that have claimed the path
+  int order[kWriters];         // the sequence number of each writer's callback (-1: none)
+  int afterClaim[kWriters];    // callbacks started when the writer's claim had returned
+  int success[kWriters];       // 1 when writeOutput returned, 0 when it threw
 };
 
 Shared* mapShared() {
-  void* p = ::mmap(nullptr, sizeof(Shared), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  void* p =
+      ::mmap(nullptr, sizeof(Shared), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
   if (p == MAP_FAILED) return nullptr;
   return new (p) Shared{};
 }
@@ -63,7 +64,9 @@ std::string readAll(const std::string& path) {
 
 /// Writer i's contents: a .npy magic (the rule's kind), then its number, long enough that a
 /// mix of two would show.
-std::string contentOf(int i) { return "\x93NUMPY" + std::string(64 * 1024 + 97 * i, static_cast<char>('a' + i)); }
+std::string contentOf(int i) {
+  return "\x93NUMPY" + std::string(64 * 1024 + 97 * i, static_cast<char>('a' + i));
+}
 
 /// Writer i's write of `path` by the rule: inside the locked window it records how many writers
 /// are in it and its place in the order, and writes half, pauses, then the rest, so that a
@@ -72,13 +75,15 @@ void writeSlowly(Shared* s, int i, const std::string& path) {
   const std::string content = contentOf(i);
   detail::writeOutput(path, OutputKind::Npy, "output", [&](std::ostream& out) {
     const int now = ++s->inside;
-    for (int seen = s->maxInside.load(); now > seen && !s->maxInside.compare_exchange_weak(seen, now);) {
+    for (int seen = s->maxInside.load();
+         now > seen && !s->maxInside.compare_exchange_weak(seen, now);) {
     }
     s->order[i] = s->sequence++;
     out.write(content.data(), static_cast<std::streamsize>(content.size() / 2));
     out.flush();
     ::usleep(2000);
-    out.write(content.data() + content.size() / 2, static_cast<std::streamsize>(content.size() - content.size() / 2));
+    out.write(content.data() + content.size() / 2,
+              static_cast<std::streamsize>(content.size() - content.size() / 2));
     --s->inside;
   });
 }
@@ -139,7 +144,8 @@ void expectNoClaimOverwritten(const Shared* s, int round) {
   for (int w = 0; w < kWriters; ++w) {
     if (!s->success[w]) continue;
     for (int v = 0; v < kWriters; ++v)
-      EXPECT_FALSE(v != w && s->success[v] && s->order[v] >= s->afterClaim[w] && s->order[v] < s->order[w])
+      EXPECT_FALSE(v != w && s->success[v] && s->order[v] >= s->afterClaim[w] &&
+                   s->order[v] < s->order[w])
           << "round " << round << ": writer " << w << " overwrote the file writer " << v
           << " put in place after " << w << " had claimed the path";
   }
@@ -167,8 +173,10 @@ class OutputRuleConcurrency : public ::testing::Test {
 TEST_F(OutputRuleConcurrency, WithoutClaimsEveryWriterSucceedsAndTheLastRenameIsInPlace) {
   for (int r = 0; r < kRounds; ++r) {
     round(shared_, path_, false, false);
-    EXPECT_EQ(shared_->maxInside.load(), 1) << "two writers inside the locked window at once, round " << r;
-    for (int i = 0; i < kWriters; ++i) EXPECT_EQ(shared_->success[i], 1) << "writer " << i << ", round " << r;
+    EXPECT_EQ(shared_->maxInside.load(), 1)
+        << "two writers inside the locked window at once, round " << r;
+    for (int i = 0; i < kWriters; ++i)
+      EXPECT_EQ(shared_->success[i], 1) << "writer " << i << ", round " << r;
     const int last = lastSuccessful(shared_);
     ASSERT_GE(last, 0);
     EXPECT_EQ(readAll(path_), contentOf(last)) << "round " << r << ": not the last writer's file";
@@ -224,8 +232,10 @@ TEST_F(OutputRuleConcurrency, ThreadsOfOneProcessAreSerialisedByTheLockToo) {
         s->success[i] = ok;
       });
     for (std::thread& t : threads) t.join();
-    EXPECT_EQ(s->maxInside.load(), 1) << "two threads inside the locked window at once, round " << r;
-    for (int i = 0; i < kWriters; ++i) EXPECT_EQ(s->success[i], 1) << "thread " << i << ", round " << r;
+    EXPECT_EQ(s->maxInside.load(), 1)
+        << "two threads inside the locked window at once, round " << r;
+    for (int i = 0; i < kWriters; ++i)
+      EXPECT_EQ(s->success[i], 1) << "thread " << i << ", round " << r;
     EXPECT_EQ(readAll(path_), contentOf(lastSuccessful(s))) << "round " << r;
     EXPECT_EQ(temporaryIn(dir_), "") << "round " << r;
   }

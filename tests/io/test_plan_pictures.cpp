@@ -45,7 +45,7 @@ TEST(PlanPictures, PixelsShowTheWorldThePathAndTheEnds) {
   ASSERT_EQ(im.width, 200);
   ASSERT_EQ(im.height, 100);
   ASSERT_EQ(im.rgb.size(), 3u * 200 * 100);
-  EXPECT_EQ(at(im, 10.05, 5.05), (std::array<int, 3>{40, 70, 200}));  // inside the obstacle
+  EXPECT_EQ(at(im, 10.05, 5.05), (std::array<int, 3>{40, 70, 200}));   // inside the obstacle
   EXPECT_EQ(at(im, 0.55, 0.55), (std::array<int, 3>{255, 255, 255}));  // empty space
   const auto start = at(im, 3.05, 4.85), goal = at(im, 17.05, 4.85), path = at(im, 10.05, 9.05);
   EXPECT_GT(start[1], start[0] + 60) << "the start is drawn green";

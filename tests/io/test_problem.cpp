@@ -20,7 +20,8 @@ using test::expectErrorNaming;
 using test::scratchDir;
 using test::writeFile;
 
-const char* kWorld = "bounds: [-10, -10, 10, 10]\npolygons:\n  - outer: [[1, 1], [2, 1], [2, 2], [1, 2]]\n";
+const char* kWorld =
+    "bounds: [-10, -10, 10, 10]\npolygons:\n  - outer: [[1, 1], [2, 1], [2, 2], [1, 2]]\n";
 const char* kRobot = "type: circle\nradius: 0.25\n";
 
 std::string problemText(const std::string& replaceKey = "", const std::string& with = "") {
@@ -85,8 +86,8 @@ std::string setUp(const std::string& dir) {
 
 /// `text` written as a .cfg is refused with a message naming every part, the file and the line
 /// that starts with `lineStart`.
-void expectRefusedAtLine(const std::string& dir, const std::string& text, const std::string& lineStart,
-                         const std::vector<std::string>& parts) {
+void expectRefusedAtLine(const std::string& dir, const std::string& text,
+                         const std::string& lineStart, const std::vector<std::string>& parts) {
   const std::string path = writeFile(dir, "bad.cfg", text);
   std::vector<std::string> all = parts;
   all.push_back(path + ": line " + std::to_string(lineOf(text, lineStart)) + ":");
@@ -156,7 +157,8 @@ TEST(ProblemFile, Errors) {
   bad(problemText("world", "world = nowhere.yaml"),
       {"[problem] key 'world'", "line 5", dir + "/nowhere.yaml", "cannot open"});
   bad(problemText("robot", "robot = w.yaml"), {"[problem] key 'robot'", "line 4", "'type'"});
-  bad(problemText("goal.x", "goal.x = 1\ngoal.x = 2"), {"line 9", "'goal.x'", "repeated", "line 8"});
+  bad(problemText("goal.x", "goal.x = 1\ngoal.x = 2"),
+      {"line 9", "'goal.x'", "repeated", "line 8"});
   bad(problemText("goal.x", "goal.x 1"), {"line 8", "key = value", "'goal.x 1'"});
   bad(problemText("goal.x", "[problem"), {"line 8", "section header"});
   bad("[benchmark]\nrun_count = 3\n", {"section [problem]", "missing"});
@@ -229,7 +231,8 @@ TEST(ProblemFile, BigPlannerSectionsAreReadWhole) {
   const std::string dir = setUp(scratchDir());
   constexpr int kParams = 100000, kEntries = 100000;
   std::string planner = "rrt =\n";
-  for (int i = 0; i < kParams; ++i) planner += "rrt.p" + std::to_string(i) + " = " + std::to_string(i) + "\n";
+  for (int i = 0; i < kParams; ++i)
+    planner += "rrt.p" + std::to_string(i) + " = " + std::to_string(i) + "\n";
   for (int i = 0; i < kEntries; ++i) planner += "prm =\n";
   // After 1e5 entries of another type, a parameter still joins the latest rrt entry.
   planner += "rrt.last = end\nprm.max_nearest_neighbors = 8\n";
@@ -244,15 +247,17 @@ TEST(ProblemFile, BigPlannerSectionsAreReadWhole) {
   EXPECT_EQ(rrt.parameters[kParams - 1].key, "p" + std::to_string(kParams - 1));
   EXPECT_EQ(rrt.parameters.back().key, "last");
   EXPECT_EQ(rrt.parameters.back().value, "end");
-  for (std::size_t i = 1; i + 1 < p.planners.size(); ++i) ASSERT_TRUE(p.planners[i].parameters.empty()) << i;
+  for (std::size_t i = 1; i + 1 < p.planners.size(); ++i)
+    ASSERT_TRUE(p.planners[i].parameters.empty()) << i;
   EXPECT_EQ(params(p.planners.back()), (Params{{"max_nearest_neighbors", "8"}}));
 
   // A repeat far down a big entry is found, naming both lines.
   const std::string text = withPlanners(planner + "rrt.p5 = again\n");
   const std::string path = writeFile(dir, "repeat.cfg", text);
-  expectErrorNaming([&] { loadProblem(path); },
-                    {path + ": line " + std::to_string(lineOf(text, "rrt.p5 = again")) + ":", "'rrt.p5'",
-                     "repeated", "(first at line " + std::to_string(lineOf(text, "rrt.p5 = 5")) + ")"});
+  expectErrorNaming(
+      [&] { loadProblem(path); },
+      {path + ": line " + std::to_string(lineOf(text, "rrt.p5 = again")) + ":", "'rrt.p5'",
+       "repeated", "(first at line " + std::to_string(lineOf(text, "rrt.p5 = 5")) + ")"});
 }
 
 // ---- limits: what the consumers represent (core/planning_limits.hpp, world.hpp) ------------
@@ -264,7 +269,9 @@ TEST(ProblemFile, BudgetsBeyondWhatOmplRepresentsAreRefused) {
     return t.replace(t.find(from), from.size(), to);
   };
   const auto bad = [&](const std::string& text, const std::string& lineStart,
-                       const std::vector<std::string>& parts) { expectRefusedAtLine(dir, text, lineStart, parts); };
+                       const std::vector<std::string>& parts) {
+    expectRefusedAtLine(dir, text, lineStart, parts);
+  };
   // 1e10 s made every run "fail" in 6 ms: OMPL's deadline overflowed its nanoseconds.
   bad(with("time_limit=20.0", "time_limit=1e10"), "time_limit",
       {"[benchmark] key 'time_limit'", "seconds in [0, 1e9]", "'1e10'", "64-bit nanoseconds"});
@@ -273,11 +280,12 @@ TEST(ProblemFile, BudgetsBeyondWhatOmplRepresentsAreRefused) {
   bad(with("run_count=30", "run_count=100001"), "run_count",
       {"[benchmark] key 'run_count'", "an integer of runs in [0, 100000]", "'100001'"});
   // The maxima themselves are accepted, as the same constants the CLI uses.
-  const Problem p = loadProblem(writeFile(
-      dir, "max.cfg",
-      with("time_limit=20.0\nmem_limit=1000.0\nrun_count=30",
-           "time_limit=" + std::to_string(kMaxPlanningSeconds) + "\nmem_limit=" +
-               std::to_string(kMaxBenchmarkMemoryMB) + "\nrun_count=" + std::to_string(static_cast<int>(kMaxBenchmarkRuns)))));
+  const Problem p = loadProblem(
+      writeFile(dir, "max.cfg",
+                with("time_limit=20.0\nmem_limit=1000.0\nrun_count=30",
+                     "time_limit=" + std::to_string(kMaxPlanningSeconds) +
+                         "\nmem_limit=" + std::to_string(kMaxBenchmarkMemoryMB) +
+                         "\nrun_count=" + std::to_string(static_cast<int>(kMaxBenchmarkRuns)))));
   EXPECT_EQ(p.timeLimit, kMaxPlanningSeconds);
   EXPECT_EQ(p.memLimit, kMaxBenchmarkMemoryMB);
   EXPECT_EQ(p.runCount, static_cast<int>(kMaxBenchmarkRuns));
@@ -285,11 +293,13 @@ TEST(ProblemFile, BudgetsBeyondWhatOmplRepresentsAreRefused) {
 
 TEST(ProblemFile, VolumeAndHeadingsBeyondTheirBoundsAreRefusedWithTheReason) {
   const std::string dir = setUp(scratchDir());
-  const auto bad = [&](const std::string& key, const std::string& with, const std::vector<std::string>& parts) {
+  const auto bad = [&](const std::string& key, const std::string& with,
+                       const std::vector<std::string>& parts) {
     const std::string text = problemText(key, with);
     const std::string path = writeFile(dir, "bad.cfg", text);
     std::vector<std::string> all = parts;
-    all.push_back(path + ": line " + std::to_string(lineOf(text, with.substr(0, with.find(' ')))) + ":");
+    all.push_back(path + ": line " + std::to_string(lineOf(text, with.substr(0, with.find(' ')))) +
+                  ":");
     expectErrorNaming([&] { loadProblem(path); }, all);
   };
   // It used to blame the robot's margin (grid) or "set the space's bounds first" (FCL).
@@ -329,7 +339,8 @@ TEST(ProblemFile, MessagesShowInvisibleBytesEscaped) {
   };
   const auto printable = [](const std::string& m) {
     for (const char c : m)
-      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) return false;
+      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f)
+        return false;
     return true;
   };
   std::string m = refused(problemText("goal.x", "\xEF\xBB\xBFgoal.x = 5"));
@@ -338,7 +349,9 @@ TEST(ProblemFile, MessagesShowInvisibleBytesEscaped) {
   m = refused(problemText("goal.x", "goal.x = 5\x01"));
   EXPECT_NE(m.find("'5\\x01'"), std::string::npos) << m;
   EXPECT_TRUE(printable(m)) << m;
-  m = refused(problemText("goal.x", "[pr\xE9" "blem]"));
+  m = refused(problemText("goal.x",
+                          "[pr\xE9"
+                          "blem]"));
   EXPECT_NE(m.find("section [pr\\xE9blem]: unknown"), std::string::npos) << m;
   EXPECT_TRUE(printable(m)) << m;
   m = refused(problemText("goal.x", "\x7f"));
@@ -369,7 +382,9 @@ TEST(ProblemFile, UnknownKeysAndSectionsAreErrors) {
   // world.hpp's policy: OMPL.app would drop these silently; a typo must not change the problem.
   const std::string dir = setUp(scratchDir());
   const auto bad = [&](const std::string& text, const std::string& lineStart,
-                       const std::vector<std::string>& parts) { expectRefusedAtLine(dir, text, lineStart, parts); };
+                       const std::vector<std::string>& parts) {
+    expectRefusedAtLine(dir, text, lineStart, parts);
+  };
   bad(problemText("goal.theta", "goal.thetha = 0.8"), "goal.thetha",
       {"[problem] key 'goal.thetha'", "unknown", "expected one of", "goal.theta"});
   bad(problemText("start.y", "start.y = 1\nstart.z = 0"), "start.z",
@@ -404,7 +419,8 @@ TEST_P(BundledProblem, LoadsWithCollisionFreeStartAndGoal) {
   for (const Pose2& g : {p.start, p.goal}) {
     const PolygonSet placed = transformed(p.robot.shape, g);
     EXPECT_FALSE(intersects(placed, p.world.obstacles))
-        << GetParam() << ": robot in collision at (" << g.x << ", " << g.y << ", " << g.theta << ")";
+        << GetParam() << ": robot in collision at (" << g.x << ", " << g.y << ", " << g.theta
+        << ")";
     const Box2 b = bounds(placed);
     EXPECT_GE(b.minX, p.bounds.minX);
     EXPECT_GE(b.minY, p.bounds.minY);

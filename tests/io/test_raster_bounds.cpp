@@ -43,7 +43,8 @@ std::string writeMap(const std::string& dir, int w, int h, const Cells& obstacle
   writeFile(dir, "m.pgm", pgm(w, h, obstacle));
   return writeFile(dir, "m.yaml",
                    "image: m.pgm\nresolution: 0.1\norigin: [-3.0, 2.0, 0.0]\nnegate: 0\n"
-                   "occupied_thresh: 0.65\nfree_thresh: 0.196\n" + extraKeys);
+                   "occupied_thresh: 0.65\nfree_thresh: 0.196\n" +
+                       extraKeys);
 }
 
 /// The merge rule read directly: one rectangle per horizontal run of a row, except a run that
@@ -93,10 +94,10 @@ TEST(RasterBounds, ACheckerboardAboveTheLimitIsRefusedNamingFileCountAndLimit) {
   const std::uint64_t count = bruteForceCount(kWidth, h, oneOver);
   ASSERT_EQ(count, kMaxMapRectangles + 1);
   const std::string yaml = writeMap(dir, kWidth, h, oneOver);
-  expectErrorNaming([&] { loadWorld(yaml); },
-                    {yaml, "'image'", std::to_string(count) + " rectangles",
-                     "limit of " + std::to_string(kMaxMapRectangles), "coarser", "resolution",
-                     "crop"});
+  expectErrorNaming(
+      [&] { loadWorld(yaml); },
+      {yaml, "'image'", std::to_string(count) + " rectangles",
+       "limit of " + std::to_string(kMaxMapRectangles), "coarser", "resolution", "crop"});
 
   // Four times over (a plain checkerboard twice as tall and wide): the full count is named.
   const std::string big = writeMap(dir, 2 * kWidth, 2 * kRowsAtLimit, kChecker);
@@ -130,7 +131,9 @@ TEST(RasterBounds, ARandomMapMatchesTheRuleAndCoversEachObstaclePixelOnce) {
       const bool diagonal = std::abs(x - j) < 2;
       cells[static_cast<std::size_t>(j) * wd + x] = block || diagonal || rng() % 5 == 0;
     }
-  const Cells obstacle = [&](int x, int j) { return cells[static_cast<std::size_t>(j) * wd + x] != 0; };
+  const Cells obstacle = [&](int x, int j) {
+    return cells[static_cast<std::size_t>(j) * wd + x] != 0;
+  };
   const World w = loadWorld(writeMap(dir, wd, ht, obstacle));
   EXPECT_EQ(w.obstacles.size(), bruteForceCount(wd, ht, obstacle));
   // Each rectangle back to pixel indices (corners are origin + index · 0.1, so rounding is

@@ -13,8 +13,8 @@
 #include "dmg/geometry/geometry.hpp"
 #include "dmg/io/png_image.hpp"
 #include "dmg/io/world.hpp"
-#include "support/world_files.hpp"
 #include "io/detail/world_detail.hpp"
+#include "support/world_files.hpp"
 
 namespace dmg {
 namespace {
@@ -24,8 +24,8 @@ using test::scratchDir;
 using test::writeFile;
 
 std::string pgm5(int w, int h, const std::vector<int>& v, int maxval = 255) {
-  std::string s = "P5\n# written by test_ros_map\n" + std::to_string(w) + " " +
-                  std::to_string(h) + "\n" + std::to_string(maxval) + "\n";
+  std::string s = "P5\n# written by test_ros_map\n" + std::to_string(w) + " " + std::to_string(h) +
+                  "\n" + std::to_string(maxval) + "\n";
   for (int x : v) {
     if (maxval > 255) s += static_cast<char>(x >> 8);
     s += static_cast<char>(x & 0xff);
@@ -34,8 +34,8 @@ std::string pgm5(int w, int h, const std::vector<int>& v, int maxval = 255) {
 }
 
 std::string pgm2(int w, int h, const std::vector<int>& v, int maxval = 255) {
-  std::string s = "P2\n# plain\n" + std::to_string(w) + " # width\n" + std::to_string(h) +
-                  "\n" + std::to_string(maxval) + "\n";
+  std::string s = "P2\n# plain\n" + std::to_string(w) + " # width\n" + std::to_string(h) + "\n" +
+                  std::to_string(maxval) + "\n";
   for (std::size_t i = 0; i < v.size(); ++i)
     s += std::to_string(v[i]) + ((i + 1) % static_cast<std::size_t>(w) ? " " : "\n# row\n");
   return s;
@@ -43,14 +43,14 @@ std::string pgm2(int w, int h, const std::vector<int>& v, int maxval = 255) {
 
 std::string mapYaml(const std::string& image, const std::string& extra = "",
                     const std::string& origin = "[1.0, 2.0, 0.0]", double resolution = 0.5) {
-  return "image: " + image + "\nresolution: " + std::to_string(resolution) +
-         "\norigin: " + origin + "\noccupied_thresh: 0.65\nfree_thresh: 0.196\n" + extra;
+  return "image: " + image + "\nresolution: " + std::to_string(resolution) + "\norigin: " + origin +
+         "\noccupied_thresh: 0.65\nfree_thresh: 0.196\n" + extra;
 }
 
 // Top row first. 0 = black = occupied (negate 0), 255 = white = free.
-const std::vector<int> kImage = {0,   0,   255, 255,   // row 0 (top)
-                                 0,   0,   255, 0,     // row 1
-                                 255, 255, 255, 0};    // row 2 (bottom)
+const std::vector<int> kImage = {0,   0,   255, 255,  // row 0 (top)
+                                 0,   0,   255, 0,    // row 1
+                                 255, 255, 255, 0};   // row 2 (bottom)
 
 World loadMap(const std::string& dir, const std::string& image, const std::string& imageBytes,
               const std::string& yamlExtra = "", const WorldOptions& options = {},
@@ -133,7 +133,8 @@ TEST(RosMap, YawRotatesAboutTheOrigin) {
   const std::string dir = scratchDir();
   // One black pixel, 1 m cells, origin (10, 20) turned by 90 degrees: local [0,1]^2 maps to
   // x in [9, 10], y in [20, 21].
-  const World w = loadMap(dir, "m.pgm", pgm5(2, 1, {0, 255}), "", {}, "[10.0, 20.0, 1.5707963267948966]", 1.0);
+  const World w =
+      loadMap(dir, "m.pgm", pgm5(2, 1, {0, 255}), "", {}, "[10.0, 20.0, 1.5707963267948966]", 1.0);
   EXPECT_NEAR(area(w.obstacles), 1.0, 1e-12);
   const Box2 b = bounds(w.obstacles);
   EXPECT_NEAR(b.minX, 9.0, 1e-12);
@@ -200,8 +201,8 @@ TEST(RosMap, PngImagesAndAlpha) {
   const std::string dir = scratchDir();
   RgbImage rgb(4, 3);
   for (int i = 0; i < 12; ++i)
-    rgb.set(i % 4, i / 4, static_cast<std::uint8_t>(kImage[i]), static_cast<std::uint8_t>(kImage[i]),
-            static_cast<std::uint8_t>(kImage[i]));
+    rgb.set(i % 4, i / 4, static_cast<std::uint8_t>(kImage[i]),
+            static_cast<std::uint8_t>(kImage[i]), static_cast<std::uint8_t>(kImage[i]));
   writePng(dir + "/map.png", rgb);
   const World png = loadWorld(writeFile(dir, "png.yaml", mapYaml("map.png")));
   EXPECT_EQ(geometryDigest(png.obstacles),
@@ -225,10 +226,10 @@ TEST(RosMap, PngImagesAndAlpha) {
 TEST(RosMap, RunsMergeOnlyWhenIdentical) {
   const std::string dir = scratchDir();
   // A staircase and a checkerboard: rectangles stay disjoint and cover exactly the cells.
-  const std::vector<int> img = {0, 0, 0, 255,  //
-                                0, 0, 255, 0,  //
-                                0, 255, 0, 255, //
-                                0, 0, 0, 0};
+  const std::vector<int> img = {0, 0,   0,   255,  //
+                                0, 0,   255, 0,    //
+                                0, 255, 0,   255,  //
+                                0, 0,   0,   0};
   const World w = loadMap(dir, "m.pgm", pgm5(4, 4, img), "", {}, "[0, 0, 0]", 1.0);
   EXPECT_DOUBLE_EQ(area(w.obstacles), 12.0);
   double sum = 0;
@@ -255,7 +256,8 @@ TEST(RosMapErrors, YamlFields) {
   bad("image: m.pgm\norigin: [0, 0, 0]\n" + th, {"'resolution'", "missing"});
   bad("image: m.pgm\nresolution: -1\norigin: [0, 0, 0]\n" + th, {"'resolution'", "line 2", "> 0"});
   bad("image: m.pgm\nresolution: fine\norigin: [0, 0, 0]\n" + th, {"'resolution'", "'fine'"});
-  bad("image: m.pgm\nresolution: 0.5\norigin: [0, 0]\n" + th, {"'origin'", "line 3", "[x, y, yaw]"});
+  bad("image: m.pgm\nresolution: 0.5\norigin: [0, 0]\n" + th,
+      {"'origin'", "line 3", "[x, y, yaw]"});
   bad("image: m.pgm\nresolution: 0.5\n" + th, {"'origin'", "missing"});
   bad(ok + "occupied_thresh: 1.5\nfree_thresh: 0.196\n", {"'occupied_thresh'", "[0, 1]"});
   bad(ok + "occupied_thresh: 0.65\n", {"'free_thresh'", "missing"});

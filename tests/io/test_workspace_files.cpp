@@ -17,7 +17,8 @@ TEST(WorkspaceFiles, NamesGoBeforeTheExtension) {
   const WorkspaceFiles f = WorkspaceFiles::named("out/W.npy", "out/W.png", true);
   EXPECT_EQ(f.reachable, "out/W-reachable.npy");
   EXPECT_EQ(f.logPng, "out/W-log.png");
-  EXPECT_EQ(WorkspaceFiles::named("a.d/W", "", true).reachable, "a.d/W-reachable");  // a dot in a folder
+  EXPECT_EQ(WorkspaceFiles::named("a.d/W", "", true).reachable,
+            "a.d/W-reachable");  // a dot in a folder
   EXPECT_EQ(WorkspaceFiles::named("d/.npy", "", true).reachable, "d/.npy-reachable");
   const WorkspaceFiles plain = WorkspaceFiles::named("W.npy", "", false);
   EXPECT_EQ(plain.reachable, "");
@@ -37,14 +38,19 @@ TEST(WorkspaceFiles, AllOrNothing) {
   const GridSpec g = reachGrid(arm, 0.02, 4);
   bool ran = false;
   EXPECT_THROW(writeWorkspace(WorkspaceFiles::named(dir + "missing/W.npy", "", false),
-                              [&] { ran = true; return armWorkspace(arm, g, WorkspaceMethod::Brute); }),
+                              [&] {
+                                ran = true;
+                                return armWorkspace(arm, g, WorkspaceMethod::Brute);
+                              }),
                std::runtime_error);
   EXPECT_FALSE(ran);  // refused before the work
   EXPECT_THROW(writeWorkspace(files, []() -> ArmWorkspace { throw std::invalid_argument("no"); }),
                std::invalid_argument);
   EXPECT_TRUE(fs::is_empty(dir));  // not even a temporary
-  const ArmWorkspace w = writeWorkspace(files, [&] { return armWorkspace(arm, g, WorkspaceMethod::Brute, false, o); });
-  for (const std::string& f : {files.density, files.reachable, files.png, files.logPng}) EXPECT_TRUE(fs::exists(f)) << f;
+  const ArmWorkspace w =
+      writeWorkspace(files, [&] { return armWorkspace(arm, g, WorkspaceMethod::Brute, false, o); });
+  for (const std::string& f : {files.density, files.reachable, files.png, files.logPng})
+    EXPECT_TRUE(fs::exists(f)) << f;
   EXPECT_EQ(readFieldNpy<float>(files.reachable, g.cell).values(), w.reach.values());
 }
 

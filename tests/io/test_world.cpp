@@ -63,7 +63,8 @@ TEST(PolygonWorld, Errors) {
   bad("polygons:\n  - outer: [[0, 0], [1, 0]]\n", {"'polygons[0].outer'", "line 2", "at least 3"});
   bad("polygons:\n  - outer: [[0, 0], [1, 0], [1, 1]]\n  - outer: [[0, 0], [1, 0], [x, 1]]\n",
       {"'polygons[1].outer[2][0]'", "line 3", "'x'"});
-  bad("polygons:\n  - outer: [[0, 0], [1, 0], [1, .inf]]\n", {"'polygons[0].outer[2][1]'", "finite"});
+  bad("polygons:\n  - outer: [[0, 0], [1, 0], [1, .inf]]\n",
+      {"'polygons[0].outer[2][1]'", "finite"});
   bad("polygons:\n  - outer: [[0, 0], [1, 0, 2], [1, 1]]\n", {"'polygons[0].outer[1]'", "[x, y]"});
   bad("polygons:\n  - inner: [[0, 0], [1, 0], [1, 1]]\n", {"'polygons[0].inner'", "unknown key"});
   bad("polygons:\n  - holes: []\n", {"'outer'", "missing"});
@@ -73,7 +74,8 @@ TEST(PolygonWorld, Errors) {
   bad("polygons: []\nbounds: [0, 0, 1]\n", {"'bounds'", "line 2", "[min_x, min_y, max_x, max_y]"});
   bad("polygons: []\nbounds: [0, 0, -1, 1]\n", {"'bounds'", "min_x < max_x"});
   bad("polygons: []\nbounds: [0, 0, 1, 1]\ncolour: red\n", {"'colour'", "unknown key"});
-  expectErrorNaming([&] { loadWorld(dir + "/missing.yaml"); }, {dir + "/missing.yaml", "cannot open"});
+  expectErrorNaming([&] { loadWorld(dir + "/missing.yaml"); },
+                    {dir + "/missing.yaml", "cannot open"});
   expectErrorNaming([&] { loadWorld(writeFile(dir, "w.txt", "x")); }, {"w.txt", ".yaml", ".dae"});
 }
 
@@ -160,8 +162,8 @@ struct DaeWriter {
     };
     if (!sideWallsOnly)
       for (std::size_t i = 1; i + 1 < n; ++i) {
-        tri(0, i, i + 1, 0, 1);              // bottom, both sides
-        tri(n, n + i, n + i + 1, 1, 0);      // top, both sides
+        tri(0, i, i + 1, 0, 1);          // bottom, both sides
+        tri(n, n + i, n + i + 1, 1, 0);  // top, both sides
       }
     for (std::size_t i = 0; i < n; ++i) {  // side walls: zero area in the plane
       const std::size_t j = (i + 1) % n;
@@ -171,23 +173,31 @@ struct DaeWriter {
     std::ostringstream s;
     s << "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
          "<COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" version=\"1.4.1\">\n"
-         "  <asset><unit meter=\"" << unitMeter << "\"/><up_axis>Z_UP</up_axis></asset>\n"
+         "  <asset><unit meter=\""
+      << unitMeter
+      << "\"/><up_axis>Z_UP</up_axis></asset>\n"
          "  <library_geometries><geometry id=\"g\"><mesh>\n"
-         "    <source id=\"pos\"><float_array id=\"pa\" count=\"" << 6 * n << "\">" << pos.str()
+         "    <source id=\"pos\"><float_array id=\"pa\" count=\""
+      << 6 * n << "\">" << pos.str()
       << "</float_array>\n"
-         "      <technique_common><accessor source=\"#pa\" count=\"" << 2 * n
+         "      <technique_common><accessor source=\"#pa\" count=\""
+      << 2 * n
       << "\" stride=\"3\"><param name=\"X\" type=\"float\"/><param name=\"Y\" type=\"float\"/>"
          "<param name=\"Z\" type=\"float\"/></accessor></technique_common></source>\n"
-         "    <source id=\"nor\"><float_array id=\"na\" count=\"18\">" << nor.str()
+         "    <source id=\"nor\"><float_array id=\"na\" count=\"18\">"
+      << nor.str()
       << "</float_array>\n"
          "      <technique_common><accessor source=\"#na\" count=\"6\" stride=\"3\"><param "
          "name=\"X\" type=\"float\"/><param name=\"Y\" type=\"float\"/><param name=\"Z\" "
          "type=\"float\"/></accessor></technique_common></source>\n"
          "    <vertices id=\"v\"><input semantic=\"POSITION\" source=\"#pos\"/></vertices>\n"
-         "    <triangles count=\"" << triangles << "\"><input semantic=\"VERTEX\" source=\"#v\" "
+         "    <triangles count=\""
+      << triangles
+      << "\"><input semantic=\"VERTEX\" source=\"#v\" "
          "offset=\"0\"/>"
       << (normals ? "<input semantic=\"NORMAL\" source=\"#nor\" offset=\"1\"/>" : "") << "<p>"
-      << p.str() << "</p></triangles>\n"
+      << p.str()
+      << "</p></triangles>\n"
          "  </mesh></geometry></library_geometries>\n"
          "  <library_nodes><node id=\"shape\" name=\"shape\"><instance_geometry url=\"#g\"/>"
          "</node></library_nodes>\n"
@@ -225,7 +235,7 @@ TEST(Collada, WorldIsTheXZOutlineAfterNodeTransforms) {
   EXPECT_NEAR(w.extent.minX, 0, 1e-9);
   EXPECT_NEAR(w.extent.maxX, 1400, 1e-9);
   EXPECT_NEAR(w.extent.minY, 0, 1e-9);
-  EXPECT_NEAR(w.extent.maxY, 200, 1e-9);  // the file's z (the extrusion along y is dropped)
+  EXPECT_NEAR(w.extent.maxY, 200, 1e-9);          // the file's z (the extrusion along y is dropped)
   EXPECT_TRUE(covers(w.obstacles, {50, 150}));    // near the (0, 2) corner
   EXPECT_FALSE(covers(w.obstacles, {300, 150}));  // beyond the slanted side
   EXPECT_TRUE(covers(w.obstacles, {1050, 150}));

@@ -132,16 +132,11 @@ class ShapeMaker {
       default: {  // degenerate: collinear, two points, one point, empty ring, empty set
         const double dx = uniform(-r, r), dy = uniform(-r, r);
         switch (n % 5) {
-          case 0:
-            return {Polygon{{{cx, cy}, {cx + dx, cy + dy}, {cx + 2 * dx, cy + 2 * dy}}, {}}};
-          case 1:
-            return {Polygon{{{cx, cy}, {cx + dx, cy + dy}}, {}}};
-          case 2:
-            return {Polygon{{{cx, cy}}, {}}};
-          case 3:
-            return {Polygon{{}, {}}};
-          default:
-            return {};
+          case 0: return {Polygon{{{cx, cy}, {cx + dx, cy + dy}, {cx + 2 * dx, cy + 2 * dy}}, {}}};
+          case 1: return {Polygon{{{cx, cy}, {cx + dx, cy + dy}}, {}}};
+          case 2: return {Polygon{{{cx, cy}}, {}}};
+          case 3: return {Polygon{{}, {}}};
+          default: return {};
         }
       }
     }

@@ -1,7 +1,7 @@
 // Shared objects used from 8 threads give the answers of one thread: the SE(2) grid-first
-// validity checker and its swept motion check, the density IK sampler, and the density-guided state samplers of the
-// lattice and joint-angle arm spaces (one sampler per thread, as OMPL gives each planner
-// thread its own, over a shared DensityIkSampler and checker). OMPL's parallel planners
+// validity checker and its swept motion check, the density IK sampler, and the density-guided state
+// samplers of the lattice and joint-angle arm spaces (one sampler per thread, as OMPL gives each
+// planner thread its own, over a shared DensityIkSampler and checker). OMPL's parallel planners
 // (pRRT, PRM, CForest) call these concurrently. scripts/check-tsan.sh runs this test under
 // ThreadSanitizer, which also reports any data race the comparisons cannot see.
 #include <gtest/gtest.h>
@@ -20,14 +20,14 @@
 
 #include "dmg/arm/arm_ik.hpp"
 #include "dmg/cspace/cspace.hpp"
-#include "dmg/ompl/arm/joint_angle_state_space.hpp"
+#include "dmg/io/arm_file.hpp"
+#include "dmg/io/world.hpp"
 #include "dmg/ompl/arm/arm_planning.hpp"
 #include "dmg/ompl/arm/arm_sampling.hpp"
+#include "dmg/ompl/arm/joint_angle_state_space.hpp"
 #include "dmg/ompl/se2/grid_validity_checker.hpp"
 #include "dmg/ompl/se2/motion_validation.hpp"
 #include "dmg/ompl/se2/planning.hpp"
-#include "dmg/io/world.hpp"
-#include "dmg/io/arm_file.hpp"
 
 namespace {
 
@@ -52,7 +52,8 @@ std::shared_ptr<const dmg::DensityIkSampler> revoluteSampler() {
     dmg::IkOptions o;
     o.cachePath = std::string(DMG_BINARY_DIR) + "/test_thread_safety_revolute6.tails";
     o.progress = false;
-    return std::make_shared<const dmg::DensityIkSampler>(dmg::loadArm(kMaps + "arms/revolute6.yaml"), o);
+    return std::make_shared<const dmg::DensityIkSampler>(
+        dmg::loadArm(kMaps + "arms/revolute6.yaml"), o);
   }();
   return sampler;
 }
@@ -68,7 +69,8 @@ std::shared_ptr<const dmg::OverlapGrid> coarseGrid(const dmg::Problem& p) {
   o.storeOverlap = false;
   o.progress = false;
   o.threads = 2;
-  return std::make_shared<const dmg::OverlapGrid>(dmg::buildOverlapGrid(p.world, p.robot, p.bounds, o));
+  return std::make_shared<const dmg::OverlapGrid>(
+      dmg::buildOverlapGrid(p.world, p.robot, p.bounds, o));
 }
 
 TEST(ThreadSafety, GridValidityCheckerGivesTheAnswersOfOneThread) {
@@ -82,8 +84,8 @@ TEST(ThreadSafety, GridValidityCheckerGivesTheAnswersOfOneThread) {
   // Uniform states, and states next to the walls of the trap, where the band sends them to the
   // exact check.
   std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> x(p.bounds.minX, p.bounds.maxX), y(p.bounds.minY, p.bounds.maxY),
-      theta(-3.14159, 3.14159), near(-0.4, 0.4);
+  std::uniform_real_distribution<double> x(p.bounds.minX, p.bounds.maxX),
+      y(p.bounds.minY, p.bounds.maxY), theta(-3.14159, 3.14159), near(-0.4, 0.4);
   std::vector<std::array<double, 3>> poses;
   for (int i = 0; i < 3000; ++i) poses.push_back({x(rng), y(rng), theta(rng)});
   for (const dmg::Point2& v : p.world.obstacles.front().outer)
@@ -107,8 +109,12 @@ TEST(ThreadSafety, GridValidityCheckerGivesTheAnswersOfOneThread) {
   };
   const auto one = answers(0);
   std::vector<std::vector<std::pair<bool, dmg::GridValidityChecker::Source>>> many(kThreads);
-  inThreads([&](int t) { many[static_cast<std::size_t>(t)] = answers(poses.size() * static_cast<std::size_t>(t) / kThreads); });
-  for (int t = 0; t < kThreads; ++t) EXPECT_EQ(many[static_cast<std::size_t>(t)], one) << "thread " << t;
+  inThreads([&](int t) {
+    many[static_cast<std::size_t>(t)] =
+        answers(poses.size() * static_cast<std::size_t>(t) / kThreads);
+  });
+  for (int t = 0; t < kThreads; ++t)
+    EXPECT_EQ(many[static_cast<std::size_t>(t)], one) << "thread " << t;
 
   // The atomic counters lose no answer: two per state (isValid and check) in 1 + 8 runs.
   EXPECT_EQ(checker.gridAnswers() + checker.exactAnswers(), 2u * poses.size() * (1 + kThreads));
@@ -138,7 +144,8 @@ TEST(ThreadSafety, SweptMotionValidatorGivesTheAnswersOfOneThread) {
   const dmg::Ring& wall = p.world.obstacles.front().outer;
   for (int i = 0; i < 400; ++i) {
     const dmg::Point2 v = wall[static_cast<std::size_t>(i) % wall.size()];
-    motions.push_back({v.x + near(rng), v.y + near(rng), theta(rng), v.x + near(rng), v.y + near(rng), theta(rng)});
+    motions.push_back({v.x + near(rng), v.y + near(rng), theta(rng), v.x + near(rng),
+                       v.y + near(rng), theta(rng)});
   }
   struct Answer {
     bool valid;
@@ -166,8 +173,12 @@ TEST(ThreadSafety, SweptMotionValidatorGivesTheAnswersOfOneThread) {
   };
   const auto one = answers(0);
   std::vector<std::vector<Answer>> many(kThreads);
-  inThreads([&](int t) { many[static_cast<std::size_t>(t)] = answers(motions.size() * static_cast<std::size_t>(t) / kThreads); });
-  for (int t = 0; t < kThreads; ++t) EXPECT_TRUE(many[static_cast<std::size_t>(t)] == one) << "thread " << t;
+  inThreads([&](int t) {
+    many[static_cast<std::size_t>(t)] =
+        answers(motions.size() * static_cast<std::size_t>(t) / kThreads);
+  });
+  for (int t = 0; t < kThreads; ++t)
+    EXPECT_TRUE(many[static_cast<std::size_t>(t)] == one) << "thread " << t;
   std::size_t valid = 0;
   for (const Answer& a : one) valid += a.valid;
   EXPECT_GT(valid, 0u);
@@ -179,7 +190,8 @@ TEST(ThreadSafety, SweptMotionValidatorGivesTheAnswersOfOneThread) {
 
 TEST(ThreadSafety, DensityIkSamplerGivesTheSamplesOfOneThread) {
   const auto sampler = revoluteSampler();
-  const std::vector<dmg::Pose2> goals = {kArmGoal, {0.5, 0.8, 1.0}, {-1.2, 0.3, 2.5}, {0.9, 0.0, 0.0}};
+  const std::vector<dmg::Pose2> goals = {
+      kArmGoal, {0.5, 0.8, 1.0}, {-1.2, 0.3, 2.5}, {0.9, 0.0, 0.0}};
   constexpr int kSeeds = 64;
   auto run = [&](int seed) {
     std::mt19937_64 rng(500 + seed);
@@ -253,7 +265,8 @@ TEST(ThreadSafety, JointDensitySamplersShareTheirSamplerAndChecker) {
       jointSampler.sampleUniform(st);
       states[static_cast<std::size_t>(t)].emplace_back(space.toVector(st), c.checker->isValid(st));
       jointSampler.sampleUniformNear(near, st, 0.3);
-      states[static_cast<std::size_t>(t)].emplace_back(space.toVector(near), c.checker->isValid(near));
+      states[static_cast<std::size_t>(t)].emplace_back(space.toVector(near),
+                                                       c.checker->isValid(near));
     }
     space.freeState(near);
     space.freeState(st);

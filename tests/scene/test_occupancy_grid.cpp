@@ -21,8 +21,8 @@
 namespace dmg {
 namespace {
 
-using test::scratchDir;
 using test::expectInvalid;
+using test::scratchDir;
 using test::writeFile;
 
 OccupancyGridInfo info(std::int64_t w, std::int64_t h, double res = 0.5, double x = 1.0,
@@ -52,7 +52,8 @@ void expectCellsMatch(const World& w, const std::vector<std::int8_t>& v, const O
     for (std::int64_t c = 0; c < g.width; ++c) {
       const bool obstacle = obstacleValue(v[r * g.width + c], unknownIsObstacle, threshold);
       count += obstacle;
-      const Point2 centre{g.originX + (c + 0.5) * g.resolution, g.originY + (r + 0.5) * g.resolution};
+      const Point2 centre{g.originX + (c + 0.5) * g.resolution,
+                          g.originY + (r + 0.5) * g.resolution};
       EXPECT_EQ(covers(w.obstacles, centre), obstacle) << "cell " << c << ", " << r;
     }
   const double truth = count * g.resolution * g.resolution;
@@ -61,9 +62,9 @@ void expectCellsMatch(const World& w, const std::vector<std::int8_t>& v, const O
 
 TEST(SceneOccupancyGrid, RowZeroIsAtTheOriginAndCellsFollowTheRule) {
   // Row 0 first (at the origin, y in [2, 2.5]): unlike an image, the first row is the bottom.
-  const std::vector<std::int8_t> v = {100, 100, 0,  -1,   // row 0
-                                      100, 0,   99, 100,  // row 1
-                                      0,   0,   50, 100}; // row 2 (top, y in [3, 3.5])
+  const std::vector<std::int8_t> v = {100, 100, 0,  -1,    // row 0
+                                      100, 0,   99, 100,   // row 1
+                                      0,   0,   50, 100};  // row 2 (top, y in [3, 3.5])
   const OccupancyGridInfo g = info(4, 3);
   const World w = worldFromOccupancyGrid(v, g);
   expectCellsMatch(w, v, g, true);
@@ -207,8 +208,9 @@ TEST(SceneOccupancyGridErrors, SizesThatDoNotMatchTheData) {
                 {"occupancy grid 'data'", "1099511627776 x 1099511627776", "overflows"});
   // A product that fits but claims far more than the array holds: never read past it.
   expectInvalid([&] { worldFromOccupancyGrid(six, info(big, 3)); }, {"'data'", "got 6"});
-  expectInvalid([&] { worldFromOccupancyGrid(static_cast<const std::int8_t*>(nullptr), 0, info(1, 1)); },
-                {"'data'", "got 0"});
+  expectInvalid(
+      [&] { worldFromOccupancyGrid(static_cast<const std::int8_t*>(nullptr), 0, info(1, 1)); },
+      {"'data'", "got 0"});
 }
 
 TEST(SceneOccupancyGridErrors, NumbersThatAreNotFiniteOrMakeNoMap) {
@@ -276,9 +278,10 @@ TEST(SceneOccupancyGridErrors, TooManyRectanglesIsRefusedBeforeTheyAreMade) {
   for (std::int64_t r = 0; r < h; ++r)
     for (std::int64_t c = 0; c < w; ++c) v[r * w + c] = (r + c) % 2 ? 0 : 100;
   ASSERT_GT(static_cast<std::size_t>(w / 2 * h), kMaxMapRectangles);
-  expectInvalid([&] { worldFromOccupancyGrid(v, info(w, h, 0.05)); },
-                {"occupancy grid 'data'", "500 x 401 cell grid's obstacle cells make 100250 rectangles",
-                 "limit of " + std::to_string(kMaxMapRectangles), "resample the grid to fewer cells"});
+  expectInvalid(
+      [&] { worldFromOccupancyGrid(v, info(w, h, 0.05)); },
+      {"occupancy grid 'data'", "500 x 401 cell grid's obstacle cells make 100250 rectangles",
+       "limit of " + std::to_string(kMaxMapRectangles), "resample the grid to fewer cells"});
   // One row of 2^22 cells, a checkerboard: 2^21 rectangles, counted exactly without holding
   // its runs (the count takes constant memory; only a grid within the limit has them made).
   std::vector<std::uint8_t> row(std::size_t{1} << 22);

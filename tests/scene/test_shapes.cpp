@@ -19,8 +19,8 @@
 namespace dmg {
 namespace {
 
-using test::scratchDir;
 using test::expectInvalid;
+using test::scratchDir;
 using test::writeFile;
 
 /// The error text of `f` after its "<who>: " or "<who> '<field>': " prefix.
@@ -31,7 +31,8 @@ std::string messageAfter(const std::string& prefix, F&& f) {
   } catch (const std::exception& e) {
     const std::string msg = e.what();
     const auto at = msg.find(prefix);
-    return at == std::string::npos ? "(no '" + prefix + "' in) " + msg : msg.substr(at + prefix.size());
+    return at == std::string::npos ? "(no '" + prefix + "' in) " + msg
+                                   : msg.substr(at + prefix.size());
   }
   return "(no error)";
 }
@@ -79,10 +80,10 @@ TEST(SceneShapes, PolygonWorldIsTheUnionAsTheFileReadsIt) {
   EXPECT_EQ(w.source, "polygons");
 
   const std::string dir = scratchDir();
-  const World file = loadWorld(writeFile(dir, "w.yaml",
-                                         "polygons:\n  - outer: " + yamlPoints(a) + "\n  - outer: " +
-                                             yamlPoints(b) + "\n  - outer: " + yamlPoints(outer) +
-                                             "\n    holes: [" + yamlPoints(hole) + "]\n"));
+  const World file = loadWorld(writeFile(
+      dir, "w.yaml",
+      "polygons:\n  - outer: " + yamlPoints(a) + "\n  - outer: " + yamlPoints(b) +
+          "\n  - outer: " + yamlPoints(outer) + "\n    holes: [" + yamlPoints(hole) + "]\n"));
   EXPECT_EQ(geometryDigest(file.obstacles), geometryDigest(w.obstacles));
 
   const World boxed = worldFromPolygons({{a, {}}}, Box2{-5, -6, 20, 21});
@@ -95,23 +96,44 @@ TEST(SceneShapesErrors, PolygonWorlds) {
   const Ring tri = {{0, 0}, {1, 0}, {0, 1}};
   expectInvalid([&] { worldFromPolygons({}); },
                 {"polygon world 'bounds'", "missing", "no obstacles"});
-  expectInvalid([&] { worldFromPolygons({{tri, {}}}, Box2{0, 0, -1, 1}); },
-                {"polygon world 'bounds'", "min_x < max_x"});
+  expectInvalid(
+      [&] {
+        worldFromPolygons({{tri, {}}}, Box2{0, 0, -1, 1});
+      },
+      {"polygon world 'bounds'", "min_x < max_x"});
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  expectInvalid([&] { worldFromPolygons({{tri, {}}}, Box2{0, 0, std::numeric_limits<double>::infinity(), 1}); },
-                {"'bounds'", "finite"});
-  expectInvalid([&] { worldFromPolygons({{tri, {}}, {{{0, 0}, {1, 0}}, {}}}); },
-                {"polygon world 'polygons[1].outer'", "at least 3 points", "got a list of 2"});
-  expectInvalid([&] { worldFromPolygons({{tri, {Ring{}}}}); },
-                {"'polygons[0].holes[0]'", "at least 3"});
-  expectInvalid([&] { worldFromPolygons({{{{0, 0}, {1, 0}, {1, nan}}, {}}}); },
-                {"polygon world 'polygons[0].outer[2][1]'", "finite number", "nan"});
-  expectInvalid([&] { worldFromPolygons({{{{0, 0}, {1e300, 0}, {0, 1}}, {}}}); },
-                {"polygon world 'polygons'", "invalid polygons", "polygon 0 outer ring vertex 1", "1e9"});
+  expectInvalid(
+      [&] {
+        worldFromPolygons({{tri, {}}}, Box2{0, 0, std::numeric_limits<double>::infinity(), 1});
+      },
+      {"'bounds'", "finite"});
+  expectInvalid(
+      [&] {
+        worldFromPolygons({{tri, {}}, {{{0, 0}, {1, 0}}, {}}});
+      },
+      {"polygon world 'polygons[1].outer'", "at least 3 points", "got a list of 2"});
+  expectInvalid(
+      [&] {
+        worldFromPolygons({{tri, {Ring{}}}});
+      },
+      {"'polygons[0].holes[0]'", "at least 3"});
+  expectInvalid(
+      [&] {
+        worldFromPolygons({{{{0, 0}, {1, 0}, {1, nan}}, {}}});
+      },
+      {"polygon world 'polygons[0].outer[2][1]'", "finite number", "nan"});
+  expectInvalid(
+      [&] {
+        worldFromPolygons({{{{0, 0}, {1e300, 0}, {0, 1}}, {}}});
+      },
+      {"polygon world 'polygons'", "invalid polygons", "polygon 0 outer ring vertex 1", "1e9"});
   // A hole covering its outer ring: the same refusal as the file's.
   const Ring square = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-  expectInvalid([&] { worldFromPolygons({{square, {Ring{{-1, -1}, {2, -1}, {2, 2}, {-1, 2}}}}}); },
-                {"'polygons'", "invalid polygons", "holes cover all of its outer ring"});
+  expectInvalid(
+      [&] {
+        worldFromPolygons({{square, {Ring{{-1, -1}, {2, -1}, {2, 2}, {-1, 2}}}}});
+      },
+      {"'polygons'", "invalid polygons", "holes cover all of its outer ring"});
 }
 
 // ---- robots --------------------------------------------------------------------------------
@@ -134,8 +156,8 @@ TEST(SceneShapes, AClockwiseOutlineIsNormalisedToTheRightArea) {
   for (double c : rasterizeCoverage(r.shape, frame)) covered += c;
   EXPECT_NEAR(covered * 1e-4, 0.576, 1e-9);
   // Repeated points and a zero-area spike are normalised away, as the file reader does.
-  Ring spiky = {{-0.4, -0.36}, {0.4, -0.36}, {0.4, -0.36}, {0.4, 0.0}, {0.6, 0.0}, {0.4, 0.0},
-                {0.4, 0.36}, {-0.4, 0.36}};
+  Ring spiky = {{-0.4, -0.36}, {0.4, -0.36}, {0.4, -0.36}, {0.4, 0.0},
+                {0.6, 0.0},    {0.4, 0.0},   {0.4, 0.36},  {-0.4, 0.36}};
   EXPECT_NEAR(area(robotFromPoints(spiky).shape), 0.576, kAreaTol);
   Ring closed = kBody;  // the first point repeated at the end, as some tools write rings
   closed.push_back(kBody.front());
@@ -150,8 +172,9 @@ TEST(SceneShapes, ASelfOverlappingOutlineIsRefusedAsTheFileRefusesIt) {
   // The body, then a loop inside it around a 0.1 x 0.06 patch: the shoelace counts the patch
   // twice (0.582), the region it encloses is the body (0.576). The robot file refuses such an
   // outline (its union would be a shape the user did not mean), and so does robotFromPoints.
-  const Ring overlapping = {{-0.4, -0.36}, {0.4, -0.36}, {0.4, 0.36}, {-0.4, 0.36}, {-0.4, -0.36},
-                            {-0.3, -0.30}, {-0.2, -0.30}, {-0.2, -0.24}, {-0.3, -0.24}, {-0.3, -0.30}};
+  const Ring overlapping = {{-0.4, -0.36}, {0.4, -0.36},  {0.4, 0.36},   {-0.4, 0.36},
+                            {-0.4, -0.36}, {-0.3, -0.30}, {-0.2, -0.30}, {-0.2, -0.24},
+                            {-0.3, -0.24}, {-0.3, -0.30}};
   ASSERT_NEAR(shoelace(overlapping), 0.582, kAreaTol);
   EXPECT_NEAR(area(Polygon{overlapping, {}}), 0.582, kAreaTol);  // the wrong area of the report
   const auto memory = [&] { robotFromPoints(overlapping); };
@@ -167,13 +190,15 @@ TEST(SceneShapes, ASelfOverlappingOutlineIsRefusedAsTheFileRefusesIt) {
 }
 
 TEST(SceneShapes, PointsGiveTheFileReadersRobot) {
-  const Ring ell = {{-0.5, -0.3}, {0.5, -0.3}, {0.5, -0.05}, {-0.25, -0.05}, {-0.25, 0.3}, {-0.5, 0.3}};
+  const Ring ell = {{-0.5, -0.3},   {0.5, -0.3},  {0.5, -0.05},
+                    {-0.25, -0.05}, {-0.25, 0.3}, {-0.5, 0.3}};
   const std::string dir = scratchDir();
   for (const Ring& r : {ell, reversed(ell)}) {
     const Robot m = robotFromPoints(r);
     EXPECT_NEAR(area(m.shape), std::abs(shoelace(ell)), kAreaTol);
     EXPECT_NEAR(area(m.shape), 1.0 * 0.25 + 0.25 * 0.35, kAreaTol);
-    const Robot f = loadRobot(writeFile(dir, "l.yaml", "type: polygon\npoints: " + yamlPoints(r) + "\n"));
+    const Robot f =
+        loadRobot(writeFile(dir, "l.yaml", "type: polygon\npoints: " + yamlPoints(r) + "\n"));
     EXPECT_EQ(geometryDigest(f.shape), geometryDigest(m.shape));
   }
 }
@@ -191,7 +216,8 @@ TEST(SceneShapes, Nav2FootprintStrings) {
   EXPECT_EQ(r.source, "footprint");
   EXPECT_EQ(geometryDigest(r.shape), geometryDigest(robotFromPoints(pts).shape));
   // Spacing and line breaks between tokens, a '+' sign, exponents.
-  const Ring same = parseFootprint(" [ [ +5e-1 ,0.3 ],\n\t[0.5,-3E-1],[-0.5,-0.3] , [-0.5, .3] ] \n");
+  const Ring same =
+      parseFootprint(" [ [ +5e-1 ,0.3 ],\n\t[0.5,-3E-1],[-0.5,-0.3] , [-0.5, .3] ] \n");
   ASSERT_EQ(same.size(), 4u);
   for (std::size_t i = 0; i < 4; ++i) {
     EXPECT_EQ(same[i].x, pts[i].x);
@@ -205,15 +231,30 @@ TEST(SceneShapes, Nav2FootprintStrings) {
 TEST(SceneShapesErrors, RobotPoints) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  expectInvalid([] { robotFromPoints({}); }, {"robot 'points'", "at least 3 points", "got a list of 0"});
+  expectInvalid([] { robotFromPoints({}); },
+                {"robot 'points'", "at least 3 points", "got a list of 0"});
   expectInvalid([] { robotFromPoints({{0, 0}, {1, 1}}); }, {"robot 'points'", "got a list of 2"});
-  expectInvalid([] { robotFromPoints({{0, 0}, {1, 0}, {2, 0}}); }, {"robot 'points'", "positive area"});
+  expectInvalid(
+      [] {
+        robotFromPoints({{0, 0}, {1, 0}, {2, 0}});
+      },
+      {"robot 'points'", "positive area"});
   expectInvalid([] { robotFromPoints({{0, 0}, {0, 0}, {0, 0}}); }, {"robot 'points'"});
-  expectInvalid([&] { robotFromPoints({{0, 0}, {nan, 0}, {0, 1}}); },
-                {"robot 'points[1][0]'", "finite number", "nan"});
-  expectInvalid([&] { robotFromPoints({{0, 0}, {1, 0}, {0, -inf}}); }, {"robot 'points[2][1]'", "inf"});
-  expectInvalid([] { robotFromPoints({{0, 0}, {1e10, 0}, {0, 1}}); },
-                {"robot 'points'", "invalid shape", "1e9"});
+  expectInvalid(
+      [&] {
+        robotFromPoints({{0, 0}, {nan, 0}, {0, 1}});
+      },
+      {"robot 'points[1][0]'", "finite number", "nan"});
+  expectInvalid(
+      [&] {
+        robotFromPoints({{0, 0}, {1, 0}, {0, -inf}});
+      },
+      {"robot 'points[2][1]'", "inf"});
+  expectInvalid(
+      [] {
+        robotFromPoints({{0, 0}, {1e10, 0}, {0, 1}});
+      },
+      {"robot 'points'", "invalid shape", "1e9"});
 }
 
 TEST(SceneShapesErrors, MalformedFootprints) {
@@ -228,7 +269,8 @@ TEST(SceneShapesErrors, MalformedFootprints) {
   bad("[]", {"at least 3 points", "got 0"});
   bad("[[1, 2], [3, 4]]", {"at least 3 points", "got 2"});
   bad("[[1, 2], [3, 4], [5, 6]", {"expected ',' or ']' after point 2", "the end of the text"});
-  bad("[[1, 2], [3, 4], [5, 6]]x", {"character 25", "end of the text after the closing ']'", "'x'"});
+  bad("[[1, 2], [3, 4], [5, 6]]x",
+      {"character 25", "end of the text after the closing ']'", "'x'"});
   bad("[[1, 2], [3, 4], [5, 6]], [[7, 8]]", {"end of the text after the closing ']'"});
   bad("[[1, 2, 3], [3, 4], [5, 6]]", {"character 7", "']' closing point 0", "exactly [x, y]"});
   bad("[[1], [3, 4], [5, 6]]", {"',' between point 0's x and y"});

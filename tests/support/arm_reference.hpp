@@ -83,7 +83,8 @@ inline std::vector<Ring> readObstacles(const std::string& path) {
   std::vector<Ring> rings;
   for (std::string line; std::getline(in, line);) {
     line = line.substr(0, line.find('#'));
-    if (line.find("holes") != std::string::npos) throw std::runtime_error(path + ": holes are not read here");
+    if (line.find("holes") != std::string::npos)
+      throw std::runtime_error(path + ": holes are not read here");
     const std::size_t k = line.find("outer:");
     if (k == std::string::npos) continue;
     const std::vector<double> v = numbersIn(line.substr(k + 6));
@@ -115,8 +116,10 @@ inline bool segmentsMeet(const P& a, const P& b, const P& c, const P& d) {
   if (std::max(a.x, b.x) < std::min(c.x, d.x) || std::max(c.x, d.x) < std::min(a.x, b.x) ||
       std::max(a.y, b.y) < std::min(c.y, d.y) || std::max(c.y, d.y) < std::min(a.y, b.y))
     return false;
-  const double d1 = orient(c, d, a), d2 = orient(c, d, b), d3 = orient(a, b, c), d4 = orient(a, b, d);
-  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return true;
+  const double d1 = orient(c, d, a), d2 = orient(c, d, b), d3 = orient(a, b, c),
+               d4 = orient(a, b, d);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
+    return true;
   return (d1 == 0 && withinBox(c, d, a)) || (d2 == 0 && withinBox(c, d, b)) ||
          (d3 == 0 && withinBox(a, b, c)) || (d4 == 0 && withinBox(a, b, d));
 }
@@ -146,7 +149,8 @@ inline bool ringsMeet(const Ring& a, const Ring& b) {
 
 /// The rectangle of width w along the part [t0, t1] (metres from a) of the segment a → b.
 inline Ring strip(const P& a, const P& b, double w, double t0, double t1) {
-  const double len = std::hypot(b.x - a.x, b.y - a.y), ux = (b.x - a.x) / len, uy = (b.y - a.y) / len;
+  const double len = std::hypot(b.x - a.x, b.y - a.y), ux = (b.x - a.x) / len,
+               uy = (b.y - a.y) / len;
   const double nx = -uy * w / 2, ny = ux * w / 2;
   const P p{a.x + t0 * ux, a.y + t0 * uy}, q{a.x + t1 * ux, a.y + t1 * uy};
   return {{p.x - nx, p.y - ny}, {q.x - nx, q.y - ny}, {q.x + nx, q.y + ny}, {p.x + nx, p.y + ny}};
@@ -178,8 +182,10 @@ struct RevoluteArm {
   std::vector<double> lengths;
   int stops = 0;
   explicit RevoluteArm(const std::string& path)
-      : lengths(numbersIn(valueOf(path, "links"))), stops(static_cast<int>(numberOf(path, "stops"))) {
-    if (valueOf(path, "type").find("revolute") == std::string::npos) throw std::runtime_error(path + ": not revolute");
+      : lengths(numbersIn(valueOf(path, "links"))),
+        stops(static_cast<int>(numberOf(path, "stops"))) {
+    if (valueOf(path, "type").find("revolute") == std::string::npos)
+      throw std::runtime_error(path + ": not revolute");
   }
   /// Joint positions p_0 = base … p_n, link i along the sum of the first i + 1 angles.
   std::vector<P> joints(const std::vector<double>& angles) const {
@@ -198,12 +204,14 @@ struct RevoluteArm {
     return a;
   }
   /// w: link width; c: joint clearance (<= 0: w).
-  Verdict check(const std::vector<double>& angles, const std::vector<Ring>& obstacles, double w, double c = 0) const {
+  Verdict check(const std::vector<double>& angles, const std::vector<Ring>& obstacles, double w,
+                double c = 0) const {
     if (c <= 0) c = w;
     const std::vector<P> p = joints(angles);
     std::vector<Link> links;
     for (std::size_t i = 0; i + 1 < p.size(); ++i)
-      links.push_back({p[i], p[i + 1], int(i), int(i + 1), strip(p[i], p[i + 1], w, 0, lengths[i])});
+      links.push_back(
+          {p[i], p[i + 1], int(i), int(i + 1), strip(p[i], p[i + 1], w, 0, lengths[i])});
     Verdict v;
     v.obstacle = hitsObstacles(links, obstacles);
     for (std::size_t i = 0; i < links.size() && !v.self; ++i)
@@ -211,7 +219,8 @@ struct RevoluteArm {
         if (j == i + 1) {
           // At joint j: link i keeps [0, L_i − c], link j keeps [c, L_j] (nothing when L <= c).
           if (lengths[i] <= c || lengths[j] <= c) continue;
-          v.self = ringsMeet(strip(p[i], p[j], w, 0, lengths[i] - c), strip(p[j], p[j + 1], w, c, lengths[j]));
+          v.self = ringsMeet(strip(p[i], p[j], w, 0, lengths[i] - c),
+                             strip(p[j], p[j + 1], w, c, lengths[j]));
         } else {
           v.self = ringsMeet(links[i].rect, links[j].rect);
         }
@@ -229,7 +238,8 @@ struct VgtArm {
         lMin(numberOf(path, "l_min")),
         lMax(numberOf(path, "l_max")),
         s(numberOf(path, "s")) {
-    if (valueOf(path, "type").find("binary_vgt") == std::string::npos) throw std::runtime_error(path + ": not a VGT");
+    if (valueOf(path, "type").find("binary_vgt") == std::string::npos)
+      throw std::runtime_error(path + ": not a VGT");
   }
   double length(int state, int bit) const { return (state >> bit) & 1 ? lMax : lMin; }
 
@@ -247,9 +257,12 @@ struct VgtArm {
     std::vector<Link> out;
     double ox = 0, oy = 0, th = 0;  // the module's base frame
     auto world = [&](P p) {
-      return P{ox + std::cos(th) * p.x - std::sin(th) * p.y, oy + std::sin(th) * p.x + std::cos(th) * p.y};
+      return P{ox + std::cos(th) * p.x - std::sin(th) * p.y,
+               oy + std::sin(th) * p.x + std::cos(th) * p.y};
     };
-    auto add = [&](P a, P b, int na, int nb) { out.push_back({a, b, na, nb, strip(a, b, w, 0, std::hypot(b.x - a.x, b.y - a.y))}); };
+    auto add = [&](P a, P b, int na, int nb) {
+      out.push_back({a, b, na, nb, strip(a, b, w, 0, std::hypot(b.x - a.x, b.y - a.y))});
+    };
     for (std::size_t m = 0; m < q.size(); ++m) {
       const P bl{0, s / 2}, br{0, -s / 2};
       // T_L: x > 0 is to the right of B_R → B_L (which points along +y).
@@ -274,13 +287,15 @@ struct VgtArm {
     for (int st : states) q.push_back({length(st, 0), length(st, 1), length(st, 2)});
     return q;
   }
-  Verdict check(const std::vector<std::array<double, 3>>& q, const std::vector<Ring>& obstacles, double w) const {
+  Verdict check(const std::vector<std::array<double, 3>>& q, const std::vector<Ring>& obstacles,
+                double w) const {
     const std::vector<Link> l = links(q, w);
     Verdict v;
     v.obstacle = hitsObstacles(l, obstacles);
     for (std::size_t i = 0; i < l.size() && !v.self; ++i)
       for (std::size_t j = i + 1; j < l.size() && !v.self; ++j) {
-        const bool shared = l[i].na == l[j].na || l[i].na == l[j].nb || l[i].nb == l[j].na || l[i].nb == l[j].nb;
+        const bool shared =
+            l[i].na == l[j].na || l[i].na == l[j].nb || l[i].nb == l[j].na || l[i].nb == l[j].nb;
         if (!shared) v.self = ringsMeet(l[i].rect, l[j].rect);
       }
     return v;

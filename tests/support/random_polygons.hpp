@@ -33,7 +33,8 @@ inline Ring reversed(Ring ring) {
 
 /// `count` star polygons in [0, size]², about half with a hole and some with an island in it;
 /// normalized (overlaps merged).
-inline PolygonSet randomWorld(std::mt19937_64& rng, int count, double size, double rmin, double rmax) {
+inline PolygonSet randomWorld(std::mt19937_64& rng, int count, double size, double rmin,
+                              double rmax) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   PolygonSet world;
   for (int k = 0; k < count; ++k) {
@@ -52,18 +53,32 @@ inline PolygonSet randomWorld(std::mt19937_64& rng, int count, double size, doub
 
 /// An L-shaped (non-convex) robot about 2 × 1.5, reference point inside.
 inline PolygonSet lRobot() {
-  return normalize({{{{-1.0, -0.75}, {1.0, -0.75}, {1.0, -0.25}, {-0.5, -0.25}, {-0.5, 0.75}, {-1.0, 0.75}}, {}}});
+  return normalize(
+      {{{{-1.0, -0.75}, {1.0, -0.75}, {1.0, -0.25}, {-0.5, -0.25}, {-0.5, 0.75}, {-1.0, 0.75}},
+        {}}});
 }
 
 /// A comb (U with a tooth) robot: strongly non-convex.
 inline PolygonSet combRobot() {
-  return normalize({{{{-1.2, -0.6}, {1.2, -0.6}, {1.2, 0.8}, {0.8, 0.8}, {0.8, -0.2}, {0.2, -0.2}, {0.2, 0.8},
-                      {-0.2, 0.8}, {-0.2, -0.2}, {-0.8, -0.2}, {-0.8, 0.8}, {-1.2, 0.8}}, {}}});
+  return normalize({{{{-1.2, -0.6},
+                      {1.2, -0.6},
+                      {1.2, 0.8},
+                      {0.8, 0.8},
+                      {0.8, -0.2},
+                      {0.2, -0.2},
+                      {0.2, 0.8},
+                      {-0.2, 0.8},
+                      {-0.2, -0.2},
+                      {-0.8, -0.2},
+                      {-0.8, 0.8},
+                      {-1.2, 0.8}},
+                     {}}});
 }
 
 /// A thick ring robot: square 6 × 6 with a 2 × 2 hole, reference point at the centre.
 inline PolygonSet ringRobot() {
-  return normalize({{{{-3, -3}, {3, -3}, {3, 3}, {-3, 3}}, {{{-1, -1}, {-1, 1}, {1, 1}, {1, -1}}}}});
+  return normalize(
+      {{{{-3, -3}, {3, -3}, {3, 3}, {-3, 3}}, {{{-1, -1}, {-1, 1}, {1, 1}, {1, -1}}}}});
 }
 
 inline PolygonSet boxSet(double x0, double y0, double x1, double y1) {

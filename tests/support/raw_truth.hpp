@@ -68,7 +68,9 @@ struct Box {
   bool contains(Pt p) const { return minX <= p.x && p.x <= maxX && minY <= p.y && p.y <= maxY; }
 };
 
-inline double orient(Pt o, Pt a, Pt b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
+inline double orient(Pt o, Pt a, Pt b) {
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
 
 /// p on the closed segment ab, given that o, a, b are collinear.
 inline bool withinBox(Pt a, Pt b, Pt p) {

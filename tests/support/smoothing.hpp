@@ -35,7 +35,8 @@ Field<T> smoothSlices(const Field<T>& f, double sigmaCells) {
         double acc = 0;
         for (int k = -radius; k <= radius; ++k) {
           const int x = ix + k;
-          if (x >= 0 && x < g.nx) acc += kernel[k + radius] * in[static_cast<std::size_t>(iy) * g.nx + x];
+          if (x >= 0 && x < g.nx)
+            acc += kernel[k + radius] * in[static_cast<std::size_t>(iy) * g.nx + x];
         }
         rows[static_cast<std::size_t>(iy) * g.nx + ix] = acc;
       }
@@ -45,7 +46,8 @@ Field<T> smoothSlices(const Field<T>& f, double sigmaCells) {
         double acc = 0;
         for (int k = -radius; k <= radius; ++k) {
           const int y = iy + k;
-          if (y >= 0 && y < g.ny) acc += kernel[k + radius] * rows[static_cast<std::size_t>(y) * g.nx + ix];
+          if (y >= 0 && y < g.ny)
+            acc += kernel[k + radius] * rows[static_cast<std::size_t>(y) * g.nx + ix];
         }
         o[static_cast<std::size_t>(iy) * g.nx + ix] = static_cast<T>(acc);
       }

@@ -33,7 +33,8 @@ inline std::string writeFile(const std::string& dir, const std::string& name,
 }
 
 /// Expects `f` to throw std::runtime_error whose message contains every one of `parts`.
-inline void expectErrorNaming(const std::function<void()>& f, const std::vector<std::string>& parts) {
+inline void expectErrorNaming(const std::function<void()>& f,
+                              const std::vector<std::string>& parts) {
   try {
     f();
     ADD_FAILURE() << "expected a std::runtime_error naming " << ::testing::PrintToString(parts);

@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <vector>
 
-#include "dmg/transform/ansatz.hpp"
 #include "dmg/core/grid.hpp"
+#include "dmg/transform/ansatz.hpp"
 
 using dmg::AnsatzParams;
 using dmg::Field;

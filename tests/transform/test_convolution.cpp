@@ -14,7 +14,8 @@ namespace {
 Field<float> randomField(const GridSpec& g, unsigned seed) {
   Field<float> f(g);
   std::mt19937 rng(seed);
-  for (std::size_t i = 0; i < f.size(); ++i) f.data()[i] = std::uniform_real_distribution<float>(0, 1)(rng);
+  for (std::size_t i = 0; i < f.size(); ++i)
+    f.data()[i] = std::uniform_real_distribution<float>(0, 1)(rng);
   return f;
 }
 
@@ -24,11 +25,14 @@ TEST(Convolution, IsTheNamedMethod) {
   FourierOptions o;
   o.padding = 2;
   ConvolutionInfo info;
-  EXPECT_EQ(convolve(a, b, ConvolutionMethod::Direct, o, &info).values(), convolveDirect(a, b).values());
+  EXPECT_EQ(convolve(a, b, ConvolutionMethod::Direct, o, &info).values(),
+            convolveDirect(a, b).values());
   EXPECT_EQ(info.nphi, 0);
-  EXPECT_EQ(convolve(a, b, ConvolutionMethod::Rotate, o).values(), convolveRotate(a, b, 2.0).values());
+  EXPECT_EQ(convolve(a, b, ConvolutionMethod::Rotate, o).values(),
+            convolveRotate(a, b, 2.0).values());
   const DmgFourier<float> transform(g, o);
-  EXPECT_EQ(convolve(a, b, ConvolutionMethod::Dmg, o, &info).values(), transform.convolve(a, b).values());
+  EXPECT_EQ(convolve(a, b, ConvolutionMethod::Dmg, o, &info).values(),
+            transform.convolve(a, b).values());
   EXPECT_EQ(info.nphi, transform.nphi());
   EXPECT_EQ(info.radii, transform.radii());
   EXPECT_EQ(info.paddedNx, transform.paddedNx());
@@ -43,11 +47,16 @@ TEST(Convolution, IsTheNamedMethod) {
 
 // The size rule's two sides, at its threshold nx·ny·N² = 64²·10².
 TEST(Convolution, AutoChoosesRotateOnSmallGridsAndDmgOnLarge) {
-  EXPECT_EQ(dmg::chooseConvolutionMethod(GridSpec::centered(64, 64, 10, 0.1)), ConvolutionMethod::Rotate);
-  EXPECT_EQ(dmg::chooseConvolutionMethod(GridSpec::centered(65, 64, 10, 0.1)), ConvolutionMethod::Dmg);
-  EXPECT_EQ(dmg::chooseConvolutionMethod(GridSpec::centered(128, 128, 10, 0.1)), ConvolutionMethod::Dmg);
-  EXPECT_EQ(dmg::chooseConvolutionMethod(GridSpec::centered(256, 256, 4, 0.1)), ConvolutionMethod::Dmg);
-  EXPECT_EQ(dmg::chooseConvolutionMethod(GridSpec::centered(16, 16, 4, 0.1)), ConvolutionMethod::Rotate);
+  EXPECT_EQ(dmg::chooseConvolutionMethod(GridSpec::centered(64, 64, 10, 0.1)),
+            ConvolutionMethod::Rotate);
+  EXPECT_EQ(dmg::chooseConvolutionMethod(GridSpec::centered(65, 64, 10, 0.1)),
+            ConvolutionMethod::Dmg);
+  EXPECT_EQ(dmg::chooseConvolutionMethod(GridSpec::centered(128, 128, 10, 0.1)),
+            ConvolutionMethod::Dmg);
+  EXPECT_EQ(dmg::chooseConvolutionMethod(GridSpec::centered(256, 256, 4, 0.1)),
+            ConvolutionMethod::Dmg);
+  EXPECT_EQ(dmg::chooseConvolutionMethod(GridSpec::centered(16, 16, 4, 0.1)),
+            ConvolutionMethod::Rotate);
 }
 
 TEST(Convolution, MethodNames) {

@@ -1,5 +1,5 @@
-// The reference convolutions (include/dmg/transform/direct.hpp): they are the ground truth every other
-// convolution in the library is checked against, so they are checked here against facts that
+// The reference convolutions (include/dmg/transform/direct.hpp): they are the ground truth every
+// other convolution in the library is checked against, so they are checked here against facts that
 // need no other code — deltas, masses, the group law — and against each other.
 #include <gtest/gtest.h>
 
@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "dmg/transform/direct.hpp"
 #include "dmg/core/grid.hpp"
+#include "dmg/transform/direct.hpp"
 #include "support/tent_interpolation.hpp"
 
 using dmg::Field;
@@ -199,7 +199,8 @@ GTEST_TEST(ConvolveRotate, DeltaAtIdentityReturnsF2) {
 // A delta at g = (t, A_1): (δ_g * f)(r, A_j) = f(A_1⁻¹(r − t), A_{j−1}), the left translation
 // by g. Expected values come from the tests' own tent-weighted interpolation
 // (tests/support/tent_interpolation.hpp), not from Field::sampleSlice, which the reference
-// convolutions use; N = 6 makes A_1 a 60° turn, so the points fall between cell centres. Same tolerances as the identity (only rounding).
+// convolutions use; N = 6 makes A_1 a 60° turn, so the points fall between cell centres. Same
+// tolerances as the identity (only rounding).
 GTEST_TEST(ConvolveDirect, DeltaAtMotionTranslatesAndRotates) {
   for (const GridSpec& g : {GridSpec::centered(20, 24, 6, 0.1), unaligned(17, 13, 5, 1.0)}) {
     const Field<double> f = bumps<double>(g, 13);
@@ -211,8 +212,8 @@ GTEST_TEST(ConvolveDirect, DeltaAtMotionTranslatesAndRotates) {
       for (int iy = 0; iy < g.ny; ++iy)
         for (int ix = 0; ix < g.nx; ++ix) {
           const double dx = g.cell * (ix - tx), dy = g.cell * (iy - ty);  // r − t
-          expected(ix, iy, j) = dmg::test::tentInterpolation(f, (j + g.orientations - 1) % g.orientations,
-                                                             c * dx + s * dy, -s * dx + c * dy);
+          expected(ix, iy, j) = dmg::test::tentInterpolation(
+              f, (j + g.orientations - 1) % g.orientations, c * dx + s * dy, -s * dx + c * dy);
         }
     EXPECT_LT(maxRelError(dmg::convolveDirect(d, f), expected), 1e-12) << g.describe();
     EXPECT_LT(maxRelError(dmg::convolveRotate(d, f), expected), 1e-12) << g.describe();

@@ -31,8 +31,10 @@ double bandError(int rows, int cols, int below, int above, unsigned seed) {
       frame[static_cast<std::size_t>(y) * cols + c] = v;
       rasterBand[static_cast<std::size_t>(r) * cols + c] = v;
     }
-  FftBuffer<std::complex<T>> expected(full.complexSize()), got(band.complexSize()), work(band.workSize());
-  std::fill(got.data(), got.data() + got.size(), std::complex<T>(T(1e30)));  // every value must be written
+  FftBuffer<std::complex<T>> expected(full.complexSize()), got(band.complexSize()),
+      work(band.workSize());
+  std::fill(got.data(), got.data() + got.size(),
+            std::complex<T>(T(1e30)));  // every value must be written
   full.forward(frame.data(), expected.data());
   band.forward(rasterBand.data(), got.data(), work.data());
   double worst = 0, scale = 0;
@@ -50,8 +52,9 @@ TEST(BandFft, MatchesTheFullTransformInDouble) {
   struct Case {
     int rows, cols, below, above;
   };
-  const Case cases[] = {{2160, 2160, 56, 56}, {240, 243, 20, 20}, {250, 125, 3, 9}, {96, 97, 0, 0},
-                        {64, 80, 31, 32},     {49, 50, 24, 24},   {98, 66, 0, 40},  {101, 30, 5, 5}};
+  const Case cases[] = {{2160, 2160, 56, 56}, {240, 243, 20, 20}, {250, 125, 3, 9},
+                        {96, 97, 0, 0},       {64, 80, 31, 32},   {49, 50, 24, 24},
+                        {98, 66, 0, 40},      {101, 30, 5, 5}};
   unsigned seed = 1;
   for (const Case& c : cases)
     EXPECT_LT(bandError<double>(c.rows, c.cols, c.below, c.above, seed++), 1e-12)

@@ -30,8 +30,8 @@ FourierOptions padded(double padding) {
 GTEST_TEST(DmgFourier, RoundTripReproducesSmoothFunctions) {
   const GridSpec g = GridSpec::centered(32, 32, 8, 0.1);
   const auto f = dmg::test::randomSmoothField<double>(g, 7);
-  const double r2 = dmg::quadraticDeviation(f, DmgFourier<double>(g, padded(2)).inverse(
-                                                   DmgFourier<double>(g, padded(2)).forward(f)));
+  const double r2 = dmg::quadraticDeviation(
+      f, DmgFourier<double>(g, padded(2)).inverse(DmgFourier<double>(g, padded(2)).forward(f)));
   const DmgFourier<double> t4(g, padded(4));
   const double r4 = dmg::quadraticDeviation(f, t4.inverse(t4.forward(f)));
   RecordProperty("r_pad2", std::to_string(r2));
@@ -89,8 +89,8 @@ GTEST_TEST(DmgFourier, DeltaAtGShiftsByG) {
     for (int iy = 0; iy < g.ny; ++iy)
       for (int ix = 0; ix < g.nx; ++ix) {
         const double rx = g.x(ix) - tx * g.cell, ry = g.y(iy) - ty * g.cell;
-        expected(ix, iy, j) =
-            f.sampleSlice((j - k + g.orientations) % g.orientations, c * rx + s * ry, -s * rx + c * ry);
+        expected(ix, iy, j) = f.sampleSlice((j - k + g.orientations) % g.orientations,
+                                            c * rx + s * ry, -s * rx + c * ry);
       }
   // The expected field itself interpolates f bilinearly in space (error ~4e-4 in r for these
   // widths: it is most of the deviation); the DMG result interpolates in frequency. Measured
@@ -127,7 +127,8 @@ GTEST_TEST(DmgFourier, FusedConvolveEqualsForwardMultiplyInverse) {
   for (int n : {6, 7}) {
     const GridSpec g = GridSpec::centered(24, 20, n, 0.1);
     const DmgFourier<double> t(g);
-    const auto f1 = dmg::test::randomSmoothField<double>(g, 3), f2 = dmg::test::randomSmoothField<double>(g, 4);
+    const auto f1 = dmg::test::randomSmoothField<double>(g, 3),
+               f2 = dmg::test::randomSmoothField<double>(g, 4);
     const auto split = t.inverse(t.multiply(t.forward(f1), t.forward(f2)));
     const double r = dmg::quadraticDeviation(split, t.convolve(f1, f2));
     std::printf("N = %d: r(split, fused) = %.3g\n", n, r);

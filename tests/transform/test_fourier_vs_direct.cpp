@@ -109,7 +109,8 @@ TEST(ClosedForm, TurningGaussiansMatchBothMethods) {
   RecordProperty("r_dmg", std::to_string(rDmg));
   RecordProperty("r_rotate", std::to_string(rRotate));
   RecordProperty("mass_dmg", std::to_string(massDmg));
-  std::printf("  closed form: r(dmg) %.3g, r(rotate) %.3g, mass(dmg)/exact %.6f\n", rDmg, rRotate, massDmg);
+  std::printf("  closed form: r(dmg) %.3g, r(rotate) %.3g, mass(dmg)/exact %.6f\n", rDmg, rRotate,
+              massDmg);
   // Measured (double): r(dmg) 2.65e-7, r(rotate) 5.8e-7, mass(dmg) 0.99972. Bounds ~2×. DMG
   // errs by interpolating the spectra (and smears 0.03% of the mass into the margin), rotate
   // by resampling f₂ bilinearly; on this 5-cell-wide Gaussian the transform is the more

@@ -23,7 +23,8 @@ namespace {
 
 /// The samples of `fine` at the cell centres of `coarse`: both grids are centred on the origin
 /// and the coarse cell is `factor` fine cells, so each coarse centre is a fine centre (checked).
-dmg::Field<float> atCoarseCentres(const dmg::Field<float>& fine, const GridSpec& coarse, int factor) {
+dmg::Field<float> atCoarseCentres(const dmg::Field<float>& fine, const GridSpec& coarse,
+                                  int factor) {
   const GridSpec& f = fine.spec();
   const int offX = f.nx / 2 - factor * (coarse.nx / 2), offY = f.ny / 2 - factor * (coarse.ny / 2);
   for (int i : {0, coarse.nx - 1}) EXPECT_NEAR(f.x(offX + factor * i), coarse.x(i), 1e-12);
@@ -31,7 +32,8 @@ dmg::Field<float> atCoarseCentres(const dmg::Field<float>& fine, const GridSpec&
   dmg::Field<float> out(coarse);
   for (int j = 0; j < coarse.orientations; ++j)
     for (int iy = 0; iy < coarse.ny; ++iy)
-      for (int ix = 0; ix < coarse.nx; ++ix) out(ix, iy, j) = fine(offX + factor * ix, offY + factor * iy, j);
+      for (int ix = 0; ix < coarse.nx; ++ix)
+        out(ix, iy, j) = fine(offX + factor * ix, offY + factor * iy, j);
   return out;
 }
 

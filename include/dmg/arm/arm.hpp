@@ -57,7 +57,7 @@ class ArmSegment {
   static ArmSegment revolute(std::vector<double> links, int stops);
 
   Type type() const { return type_; }
-  const char* typeName() const;  ///< "binary_vgt" or "revolute", as in the YAML files
+  const char* typeName() const;             ///< "binary_vgt" or "revolute", as in the YAML files
   int modules() const { return modules_; }  ///< m: modules (VGT) or joints (revolute)
   int statesPerModule() const { return states_; }  ///< 8 (VGT) or K (revolute)
   /// K^m, exact for every count below 2^64 (long double has a 64-bit mantissa).

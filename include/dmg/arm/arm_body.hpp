@@ -57,9 +57,9 @@
 namespace dmg {
 
 struct ArmBodyOptions {
-  double linkWidth = 0.01;      ///< width of every link rectangle (m), > 0
-  Pose2 base;                   ///< the arm's base frame in the world
-  bool selfCollision = true;    ///< check the links against each other (the header)
+  double linkWidth = 0.01;    ///< width of every link rectangle (m), > 0
+  Pose2 base;                 ///< the arm's base frame in the world
+  bool selfCollision = true;  ///< check the links against each other (the header)
   /// c (m): at a revolute joint only the parts of its two links farther than c from the joint
   /// are checked against each other (the header); <= 0: the link width. ArmBody::options()
   /// holds the value used. Throws (ArmBody) when not finite.
@@ -69,12 +69,12 @@ struct ArmBodyOptions {
 /// One placed link: a rectangle of `length` × width along the x axis of `pose`, starting at its
 /// origin (body frame [0, length] × [−w/2, w/2]).
 struct ArmLink {
-  Point2 a, b;                 ///< the nodes it joins, in the world
-  Pose2 pose;                  ///< origin a, x axis towards b
-  int shape = 0;               ///< index into ArmBody::shapeLengths()
+  Point2 a, b;                             ///< the nodes it joins, in the world
+  Pose2 pose;                              ///< origin a, x axis towards b
+  int shape = 0;                           ///< index into ArmBody::shapeLengths()
   std::array<int, 3> nodes{{-1, -1, -1}};  ///< the node ids it touches (−1: unused)
-  int module = 0;              ///< the module it belongs to
-  bool revolute = false;       ///< a revolute joint's link: it turns about node a (nodes[0])
+  int module = 0;                          ///< the module it belongs to
+  bool revolute = false;  ///< a revolute joint's link: it turns about node a (nodes[0])
 };
 
 /// What the links of one configuration are built from (the header), in any state space.
@@ -124,15 +124,16 @@ class ArmBody {
   /// ArmLinkChecker::checkLinks covers it with); its length is |b − a|. `frames`
   /// (optional) receives the world frames of the configuration. Throws std::out_of_range for
   /// a bad module, target or t.
-  std::vector<ArmLink> linksBetween(const std::vector<int>& states, int module, int target, double t,
-                                    std::vector<Pose2>* frames = nullptr) const;
+  std::vector<ArmLink> linksBetween(const std::vector<int>& states, int module, int target,
+                                    double t, std::vector<Pose2>* frames = nullptr) const;
 
  private:
   int shapeOf(double length);
   /// The links of `states` placed by world frames `f`; module `moving` (if >= 0) uses the
   /// given nodes and actuator lengths instead of its state's (VGT only).
-  std::vector<ArmLink> build(const std::vector<int>& states, const std::vector<Pose2>& f, int moving,
-                             const VgtNodes* movingNodes, const std::array<double, 3>* movingLengths) const;
+  std::vector<ArmLink> build(const std::vector<int>& states, const std::vector<Pose2>& f,
+                             int moving, const VgtNodes* movingNodes,
+                             const std::array<double, 3>* movingLengths) const;
   Arm arm_;
   ArmBodyOptions options_;
   std::vector<double> lengths_;

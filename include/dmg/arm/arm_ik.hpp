@@ -5,8 +5,8 @@
 // to reach, (g₁⋯gᵢ(c))⁻¹ g*, and the last segment picks its best configuration exactly.
 //
 // The tail densities W_{i+1..s} (i = 1..s−1) are computed once with the convolution machinery
-// (convolved_density.hpp) on a grid covering the tail's reach, and cached on disk beside the arm file
-// with the grid file's integrity rules (magic, version, arm digest, checksum; a stale or
+// (convolved_density.hpp) on a grid covering the tail's reach, and cached on disk beside the arm
+// file with the grid file's integrity rules (magic, version, arm digest, checksum; a stale or
 // corrupt cache is rebuilt, never trusted). File format: docs/formats.md#dmgt.
 //
 // Thread safety: a DensityIkSampler is immutable after construction; every const member may be
@@ -43,11 +43,11 @@ enum class IkLookup {
 constexpr double kMaxIkSegmentConfigurations = 16777216.0;
 
 struct IkOptions {
-  double cell = 0;         ///< tail-density grid cell; 0 = reach / 62 (as reachGrid)
-  int orientations = 0;    ///< 0 = defaultOrientations(arm)
-  std::string cachePath;   ///< "" = no disk cache; see defaultTailCachePath()
+  double cell = 0;        ///< tail-density grid cell; 0 = reach / 62 (as reachGrid)
+  int orientations = 0;   ///< 0 = defaultOrientations(arm)
+  std::string cachePath;  ///< "" = no disk cache; see defaultTailCachePath()
   unsigned threads = 0;
-  bool progress = true;    ///< progress bar on a TTY while the tails are computed
+  bool progress = true;  ///< progress bar on a TTY while the tails are computed
   IkLookup lookup = IkLookup::Trilinear;
   /// Gaussian σ, in cells, of a blur of each tail slice in x–y before lookups (0: none). Only
   /// the weights see it; reachable() uses the unblurred support.
@@ -56,10 +56,10 @@ struct IkOptions {
 
 /// One configuration of the whole arm and how well it reaches the goal.
 struct IkSample {
-  std::vector<int> states;       ///< one state per module, base first (Arm::forward's input)
-  Pose2 frame;                   ///< Arm::forward(states)
-  double positionError = 0;      ///< |frame.xy − goal.xy|
-  double orientationError = 0;   ///< |wrapAngle(frame.θ − goal.θ)|
+  std::vector<int> states;      ///< one state per module, base first (Arm::forward's input)
+  Pose2 frame;                  ///< Arm::forward(states)
+  double positionError = 0;     ///< |frame.xy − goal.xy|
+  double orientationError = 0;  ///< |wrapAngle(frame.θ − goal.θ)|
 };
 
 class DensityIkSampler {

@@ -49,10 +49,10 @@
 #include <vector>
 
 #include "dmg/arm/arm.hpp"
-#include "dmg/transform/fourier.hpp"
+#include "dmg/arm/segment_density.hpp"
 #include "dmg/core/grid.hpp"
 #include "dmg/core/progress.hpp"
-#include "dmg/arm/segment_density.hpp"
+#include "dmg/transform/fourier.hpp"
 
 namespace dmg {
 
@@ -64,24 +64,24 @@ struct ArmDensityOptions {
   /// its reach grid, and at these options the convolution keeps its mass to within 0.1%
   /// (docs/results.md#arm-densities). Any padding >= 2 keeps the chain free of wrap-around.
   FourierOptions fourier;
-  bool doubling = true;             ///< false multiplies identical segments one by one
+  bool doubling = true;  ///< false multiplies identical segments one by one
   double boundaryThreshold = kBoundaryThreshold;  ///< boundary mode, fraction of the maximum
-  unsigned threads = 0;             ///< brute force and transform; 0: all hardware threads
-  bool progress = true;             ///< a progress bar on stderr when it is a terminal
+  unsigned threads = 0;  ///< brute force and transform; 0: all hardware threads
+  bool progress = true;  ///< a progress bar on stderr when it is a terminal
 };
 
 /// What a whole-arm computation did.
 struct ArmDensityStats {
-  long double configurations = 0;      ///< of the whole arm (Π over segments)
-  long double dropped = 0;             ///< whole-arm configurations lost because a segment's
-                                       ///< end frame fell outside the grid (0 on reachGrid)
-  int bruteForceSegments = 0;          ///< distinct segments computed by brute force
-  int convolutions = 0;                ///< spectral products (density) or convolutions (boundary)
+  long double configurations = 0;  ///< of the whole arm (Π over segments)
+  long double dropped = 0;         ///< whole-arm configurations lost because a segment's
+                                   ///< end frame fell outside the grid (0 on reachGrid)
+  int bruteForceSegments = 0;      ///< distinct segments computed by brute force
+  int convolutions = 0;            ///< spectral products (density) or convolutions (boundary)
   double bruteForceSeconds = 0;
-  double convolutionSeconds = 0;       ///< transform plan, forward, products and inverse
-  double maxValue = 0;                 ///< boundary mode: maximum of the last convolution
-  double minValue = 0;                 ///< boundary mode: its minimum (noise; exact value ≥ 0)
-  double noise = 0;                    ///< boundary mode: max over convolutions of −min/max
+  double convolutionSeconds = 0;  ///< transform plan, forward, products and inverse
+  double maxValue = 0;            ///< boundary mode: maximum of the last convolution
+  double minValue = 0;            ///< boundary mode: its minimum (noise; exact value ≥ 0)
+  double noise = 0;               ///< boundary mode: max over convolutions of −min/max
 };
 
 /// Consecutive identical segments of an arm: (first segment index, count), base first.

@@ -67,13 +67,11 @@ Field<T> bruteForceDensity(const ArmSegment& segment, const GridSpec& grid, unsi
 /// and the block index). The Arm overload samples the whole arm, so it is a reference for
 /// the convolution of segment densities.
 template <class T>
-Field<T> monteCarloDensity(const ArmSegment& segment, const GridSpec& grid,
-                           std::uint64_t samples, std::uint64_t seed, unsigned threads = 0,
-                           BinningStats* stats = nullptr);
+Field<T> monteCarloDensity(const ArmSegment& segment, const GridSpec& grid, std::uint64_t samples,
+                           std::uint64_t seed, unsigned threads = 0, BinningStats* stats = nullptr);
 template <class T>
 Field<T> monteCarloDensity(const Arm& arm, const GridSpec& grid, std::uint64_t samples,
-                           std::uint64_t seed, unsigned threads = 0,
-                           BinningStats* stats = nullptr);
+                           std::uint64_t seed, unsigned threads = 0, BinningStats* stats = nullptr);
 
 /// The paper's boundary mode (§4.2): `value` where density > 0, else 0.
 template <class T>

@@ -28,12 +28,12 @@ inline int wrapIndex(long long j, int n) {
 
 /// The sampling of a function on G_N: translations on a regular grid times N rotations.
 struct GridSpec {
-  int nx = 0;              ///< cells along x
-  int ny = 0;              ///< cells along y
-  int orientations = 1;    ///< N, the order of the rotation group C_N
-  double cell = 1.0;       ///< h, the side of a square cell in metres
-  double originX = 0.0;    ///< world x of the centre of cell (0, 0)
-  double originY = 0.0;    ///< world y of the centre of cell (0, 0)
+  int nx = 0;            ///< cells along x
+  int ny = 0;            ///< cells along y
+  int orientations = 1;  ///< N, the order of the rotation group C_N
+  double cell = 1.0;     ///< h, the side of a square cell in metres
+  double originX = 0.0;  ///< world x of the centre of cell (0, 0)
+  double originY = 0.0;  ///< world y of the centre of cell (0, 0)
 
   /// A grid whose cell (nx/2, ny/2) (integer division) is centred on the world origin.
   static GridSpec centered(int nx, int ny, int orientations, double cell);

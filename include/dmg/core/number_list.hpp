@@ -28,9 +28,13 @@ namespace dmg {
 
 /// What a list must hold, and how its errors name it.
 struct NumberList {
-  NumberList(std::string option_, std::string form_, std::size_t count_ = 0, std::vector<std::string> fields_ = {},
-             double min_ = -HUGE_VAL)
-      : option(std::move(option_)), form(std::move(form_)), count(count_), fields(std::move(fields_)), min(min_) {}
+  NumberList(std::string option_, std::string form_, std::size_t count_ = 0,
+             std::vector<std::string> fields_ = {}, double min_ = -HUGE_VAL)
+      : option(std::move(option_)),
+        form(std::move(form_)),
+        count(count_),
+        fields(std::move(fields_)),
+        min(min_) {}
 
   std::string option;               ///< named first in every error, e.g. "--goal"
   std::string form;                 ///< what is expected, e.g. "x,y,theta (m, m, rad)"

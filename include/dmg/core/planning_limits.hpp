@@ -65,9 +65,11 @@ inline void requirePlanningSeconds(double seconds, const std::string& field) {
   if (!(seconds > 0 && seconds <= kMaxPlanningSeconds)) {
     char got[40];
     std::snprintf(got, sizeof got, "%.17g", seconds);
-    throw std::invalid_argument(field + ": expected seconds in (0, " + detail::limitText(kMaxPlanningSeconds) +
-                                "], got " + got + " (OMPL's deadline, now + seconds in 64-bit "
-                                "nanoseconds, is representable up to that; core/planning_limits.hpp)");
+    throw std::invalid_argument(
+        field + ": expected seconds in (0, " + detail::limitText(kMaxPlanningSeconds) + "], got " +
+        got +
+        " (OMPL's deadline, now + seconds in 64-bit "
+        "nanoseconds, is representable up to that; core/planning_limits.hpp)");
   }
 }
 

@@ -28,8 +28,10 @@ double wrapAngleSo2(double theta);
 /// remainder, since inverse kinematics calls it once per candidate configuration.
 inline double angularDistance(double a, double b) {
   double d = a - b;
-  if (d > kPi) d -= kTwoPi;
-  else if (d < -kPi) d += kTwoPi;
+  if (d > kPi)
+    d -= kTwoPi;
+  else if (d < -kPi)
+    d += kTwoPi;
   return d < 0 ? -d : d;
 }
 
@@ -65,7 +67,8 @@ struct RotatedPose2 {
   Pose2 pose() const { return {x, y, theta}; }
   /// this · b.
   RotatedPose2 operator*(const RotatedPose2& b) const {
-    return {x + c * b.x - s * b.y, y + s * b.x + c * b.y, c * b.c - s * b.s, s * b.c + c * b.s, theta + b.theta};
+    return {x + c * b.x - s * b.y, y + s * b.x + c * b.y, c * b.c - s * b.s, s * b.c + c * b.s,
+            theta + b.theta};
   }
   /// this⁻¹ · q: q expressed in this frame (θ not wrapped).
   Pose2 inverseTimes(const Pose2& q) const {

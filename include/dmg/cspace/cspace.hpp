@@ -49,8 +49,8 @@
 //    as touched by the obstacles, and if a vertex v lies within δ/2 of p, the disc B(v, δ/2)
 //    lies in robot(s) ⊕ D and covers a quarter disc, 4.9e-4·h², of v's pixel (case A). If no
 //    vertex is that near, the obstacle's boundary crosses B(p, δ/2) in straight edges only, and
-//    only a sliver between two such edges can have less area than the bound (below). (Version 1 and 2 grids used
-//    δ = h·√2 — pixel-sized, assumption-free, and twice the band.)
+//    only a sliver between two such edges can have less area than the bound (below). (Version 1 and
+//    2 grids used δ = h·√2 — pixel-sized, assumption-free, and twice the band.)
 //  * collision ⇔ some pixel is covered by the obstacles and by the robot eroded by `margin`
 //    with coverages a + b > 1: then the two share more than a·cell² + b·cell² − cell² > 0 of
 //    that pixel, so they overlap with positive area, and robot(g) ⊇ robot(s) ⊖ margin overlaps
@@ -73,8 +73,8 @@
 #include <memory>
 #include <string>
 
-#include "dmg/geometry/geometry.hpp"
 #include "dmg/core/grid.hpp"
+#include "dmg/geometry/geometry.hpp"
 #include "dmg/scene/world.hpp"
 
 namespace dmg {
@@ -96,23 +96,23 @@ constexpr double kFullCoverage = 1 - 0.5e-9;
 constexpr double kFreeSlack = 0.05;
 
 struct CspaceOptions {
-  double cell = 0;            ///< h in metres; 0: the state box's longer side / cellsPerSide
-  int cellsPerSide = 512;     ///< used when cell is 0
-  int orientations = 72;      ///< N
+  double cell = 0;         ///< h in metres; 0: the state box's longer side / cellsPerSide
+  int cellsPerSide = 512;  ///< used when cell is 0
+  int orientations = 72;   ///< N
   /// Rotate by default: it was faster than Dmg in every full-size case measured
   /// (bench/bench_cspace, docs/results.md#cspace-build) — for a robot much smaller than the
   /// map, rasterizing it at θ_j and one FFT cost less than the polar rotation of a whole
   /// frame's spectrum — and it is exact; Dmg's c stays close to it. The classes do not depend
   /// on the method.
   OverlapMethod method = OverlapMethod::Rotate;
-  int nphi = 0;               ///< Dmg: polar angles per rotation step on every ring, 0 = per ring (fourier.hpp)
-  double rimValue = 1;        ///< V >= 1 (1: no rim)
-  double rimScale = 1;        ///< k >= 1: the inner robot is scaled by 1/k
-  double margin = 0;          ///< the band's margin; 0 = the worst-case displacement m; < m refused
-  bool storeOverlap = true;   ///< keep c (float per sample) besides the 2-bit classes
+  int nphi = 0;  ///< Dmg: polar angles per rotation step on every ring, 0 = per ring (fourier.hpp)
+  double rimValue = 1;       ///< V >= 1 (1: no rim)
+  double rimScale = 1;       ///< k >= 1: the inner robot is scaled by 1/k
+  double margin = 0;         ///< the band's margin; 0 = the worst-case displacement m; < m refused
+  bool storeOverlap = true;  ///< keep c (float per sample) besides the 2-bit classes
   std::size_t memoryLimit = 0;  ///< bytes the build may use; 0 = 80% of MemAvailable
-  unsigned threads = 0;       ///< 0 = all hardware threads
-  bool progress = true;       ///< progress bar on a TTY (stderr)
+  unsigned threads = 0;         ///< 0 = all hardware threads
+  bool progress = true;         ///< progress bar on a TTY (stderr)
   bool progressAlways = false;  ///< with progress: draw it even when stderr is no terminal
 };
 

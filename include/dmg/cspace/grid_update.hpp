@@ -42,7 +42,8 @@
 //     sample whose class changed (the fine 4³ blocks, then the coarse 16³ blocks above them),
 //     by summarize()'s rule: a block's code is its samples' class when they all agree, Band
 //     otherwise; every other block's samples are unchanged.
-// Tested byte for byte against buildOverlapGrid of the new world (tests/cspace/test_grid_update.cpp).
+// Tested byte for byte against buildOverlapGrid of the new world
+// (tests/cspace/test_grid_update.cpp).
 //
 // Refused (std::invalid_argument): grids that hold overlap values c — c is a float made by
 // FFTs over the whole frame, whose rounding depends on every pixel, so a local update could
@@ -84,13 +85,13 @@
 namespace dmg {
 
 struct GridUpdateStats {
-  std::size_t polygonsRemoved = 0;     ///< including kept polygons whose relative order changed
-  std::size_t polygonsAdded = 0;       ///< the same
-  std::size_t rowsRasterized = 0;      ///< frame rows re-rasterized
-  std::size_t changedPixels = 0;       ///< frame pixels where Touched, Half or Full changed
-  std::size_t recomputedSamples = 0;   ///< samples whose window meets a changed pixel
-  std::size_t changedSamples = 0;      ///< samples whose class changed
-  double seconds = 0;                  ///< wall time of update()
+  std::size_t polygonsRemoved = 0;    ///< including kept polygons whose relative order changed
+  std::size_t polygonsAdded = 0;      ///< the same
+  std::size_t rowsRasterized = 0;     ///< frame rows re-rasterized
+  std::size_t changedPixels = 0;      ///< frame pixels where Touched, Half or Full changed
+  std::size_t recomputedSamples = 0;  ///< samples whose window meets a changed pixel
+  std::size_t changedSamples = 0;     ///< samples whose class changed
+  double seconds = 0;                 ///< wall time of update()
 };
 
 class GridUpdater {
@@ -105,7 +106,8 @@ class GridUpdater {
   /// The grid of `newWorld`: a new grid (the current one when the worlds' polygons are the
   /// same, in the same order). Its info().worldDigest is newWorld's digest. Afterwards the
   /// updater holds newWorld's state. On an exception the updater is unchanged.
-  std::shared_ptr<const OverlapGrid> update(const World& newWorld, GridUpdateStats* stats = nullptr);
+  std::shared_ptr<const OverlapGrid> update(const World& newWorld,
+                                            GridUpdateStats* stats = nullptr);
 
   /// The grid of the current world (the last update's result).
   std::shared_ptr<const OverlapGrid> grid() const;

@@ -72,8 +72,8 @@ constexpr int kCircleVertices = 128;
 PolygonSet normalize(const PolygonSet& polygons);
 
 /// Checks that `result` is the union of `pieces` by tests that share no code with the
-/// overlay of normalize() (src/geometry/union_check.cpp): points well inside each piece are covered,
-/// the area lies between the largest piece's and the pieces' sum, and per-pixel exact
+/// overlay of normalize() (src/geometry/union_check.cpp): points well inside each piece are
+/// covered, the area lies between the largest piece's and the pieces' sum, and per-pixel exact
 /// coverage lies between the largest piece's and min(1, the pieces' sum). Throws
 /// std::runtime_error naming the failed test and where. Exact duplicates among the pieces are
 /// checked once; cost O(n log n) for pieces of few vertices, O(n · edges per band) for big
@@ -83,7 +83,7 @@ void checkUnion(const PolygonSet& pieces, const PolygonSet& result);
 /// union is an error at load time, never a silently wrong grid.
 PolygonSet verifiedUnion(const PolygonSet& pieces);
 
-double area(const Polygon& polygon);     ///< holes subtracted; any orientation
+double area(const Polygon& polygon);      ///< holes subtracted; any orientation
 double area(const PolygonSet& polygons);  ///< sum of the members (normalize() first)
 Box2 bounds(const PolygonSet& polygons);
 /// The largest distance of any vertex from the origin (the robot's r_max).
@@ -133,8 +133,8 @@ std::vector<double> rasterizeCoverage(const PolygonSet& polygons, const PixelFra
 /// caller may pass only those whose box meets the rows (in their original order). Throws
 /// std::invalid_argument unless 0 <= rowBegin <= rowEnd <= frame.ny. Cost O(edge crossings
 /// of the rows + their pixels).
-std::vector<double> rasterizeCoverageRows(const PolygonSet& polygons, const PixelFrame& frame, int rowBegin,
-                                          int rowEnd);
+std::vector<double> rasterizeCoverageRows(const PolygonSet& polygons, const PixelFrame& frame,
+                                          int rowBegin, int rowEnd);
 
 /// Triangles in 3-D: what FCL collides (dmg/ompl/se2/fcl_world.hpp) and what OMPL.app's
 /// COLLADA meshes hold (dmg/io/world.hpp, loadColladaTriangles).

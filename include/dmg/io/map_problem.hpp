@@ -13,7 +13,8 @@ namespace dmg {
 
 /// The world of `mapPath` (loadWorld) and the robot of `robotPath` (loadRobot), bounded by the
 /// map's extent; no name, start, goal or planners. Throws as loadWorld and loadRobot.
-Problem problemFromMap(const std::string& mapPath, const std::string& robotPath, const WorldOptions& options = {});
+Problem problemFromMap(const std::string& mapPath, const std::string& robotPath,
+                       const WorldOptions& options = {});
 
 /// How the arguments of mapPlanningProblem are called in its messages: the CLI's options
 /// ("--start") or the Python keywords ("start").

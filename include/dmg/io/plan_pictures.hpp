@@ -27,7 +27,7 @@ void drawPlan(const Problem& problem, const std::vector<Pose2>& dense, const std
 /// last (orange; `path` empty: no motion), the tip's `trace` (red) and the goal frame (a red
 /// arrow). Links are drawn at least two pixels wide.
 void drawArmMotion(const ArmBody& body, const World& world, const std::vector<ArmLink>& start,
-                   const std::vector<std::vector<ArmLink>>& path, const std::vector<Point2>& trace, const Pose2& goal,
-                   const std::string& pngPath, int maxPixels = 900);
+                   const std::vector<std::vector<ArmLink>>& path, const std::vector<Point2>& trace,
+                   const Pose2& goal, const std::string& pngPath, int maxPixels = 900);
 
 }  // namespace dmg

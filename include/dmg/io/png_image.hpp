@@ -18,7 +18,9 @@ struct RgbImage {
   RgbImage() = default;
   RgbImage(int w, int h, std::uint8_t grey = 255);
   void set(int x, int y, std::uint8_t r, std::uint8_t g, std::uint8_t b);
-  std::uint8_t* pixel(int x, int y) { return rgb.data() + 3 * (static_cast<std::size_t>(y) * width + x); }
+  std::uint8_t* pixel(int x, int y) {
+    return rgb.data() + 3 * (static_cast<std::size_t>(y) * width + x);
+  }
 };
 
 /// Throws std::runtime_error naming the file when it cannot be written (and

@@ -14,6 +14,7 @@ namespace dmg {
 /// first malformed line with that parser's message led by "states file 'PATH' line N": what
 /// was expected, the line, and why (the field x, y or theta when one is empty, text or
 /// non-finite). A CRLF line end is accepted.
-void forEachState(const std::string& path, const std::function<void(double, double, double)>& state);
+void forEachState(const std::string& path,
+                  const std::function<void(double, double, double)>& state);
 
 }  // namespace dmg

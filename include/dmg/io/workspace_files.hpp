@@ -24,6 +24,7 @@ struct WorkspaceFiles {
 /// as a temporary) before compute() runs, so an unwritable path fails at once rather than after
 /// the work, and a failure leaves none of them behind. Throws std::runtime_error naming the
 /// file ("cannot open for writing"), and whatever compute() throws.
-ArmWorkspace writeWorkspace(const WorkspaceFiles& files, const std::function<ArmWorkspace()>& compute);
+ArmWorkspace writeWorkspace(const WorkspaceFiles& files,
+                            const std::function<ArmWorkspace()>& compute);
 
 }  // namespace dmg

@@ -58,7 +58,8 @@
 //               problems) are accepted and ignored: dmg plans geometrically.
 //   [benchmark] time_limit (seconds in [0, 1e9]), mem_limit (MB in [0, 1e9]), run_count
 //               (integer in [0, 1e5]): the maxima are what OMPL represents, the CLI's too
-//               (dmg/core/planning_limits.hpp); all optional, 0 when absent; `output` and `save_paths` are accepted and ignored
+//               (dmg/core/planning_limits.hpp); all optional, 0 when absent; `output` and
+//               `save_paths` are accepted and ignored
 //               (`dmg bench --out` chooses the folder, paths are not saved).
 //   [planner]   `type =` starts a planner entry (value ignored, as by OMPL.app), and every
 //               `type.param = value` line after it, up to the next `type =`, belongs to that

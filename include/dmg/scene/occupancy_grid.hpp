@@ -61,7 +61,7 @@ struct OccupancyGridInfo {
   double resolution = 0;    ///< metres per cell side
   double originX = 0;       ///< world position of cell (0, 0)'s outer corner
   double originY = 0;
-  double originYaw = 0;     ///< radians: the grid's +x direction in the world
+  double originYaw = 0;  ///< radians: the grid's +x direction in the world
 };
 
 /// Nav2's default lethal threshold, the map files' rule (see the file comment).
@@ -78,10 +78,12 @@ struct OccupancyGridOptions {
 
 /// `size` cells from `data` (OccupancyGrid::data is std::vector<int8_t>).
 World worldFromOccupancyGrid(const std::int8_t* data, std::size_t size,
-                             const OccupancyGridInfo& info, const OccupancyGridOptions& options = {});
+                             const OccupancyGridInfo& info,
+                             const OccupancyGridOptions& options = {});
 /// The same for unsigned bytes (numpy, images): 255 is unknown, 101..254 are errors.
 World worldFromOccupancyGrid(const std::uint8_t* data, std::size_t size,
-                             const OccupancyGridInfo& info, const OccupancyGridOptions& options = {});
+                             const OccupancyGridInfo& info,
+                             const OccupancyGridOptions& options = {});
 
 inline World worldFromOccupancyGrid(const std::vector<std::int8_t>& data,
                                     const OccupancyGridInfo& info,

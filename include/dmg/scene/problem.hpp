@@ -32,10 +32,10 @@ struct Problem {
   Robot robot;
   Pose2 start;
   Pose2 goal;
-  Box2 bounds;  ///< the state space's x–y bounds (volume.min/max)
-  double timeLimit = 0;  ///< [benchmark] time_limit, 0 when absent
-  double memLimit = 0;   ///< [benchmark] mem_limit in MB, 0 when absent
-  int runCount = 0;      ///< [benchmark] run_count, 0 when absent
+  Box2 bounds;            ///< the state space's x–y bounds (volume.min/max)
+  double timeLimit = 0;   ///< [benchmark] time_limit, 0 when absent
+  double memLimit = 0;    ///< [benchmark] mem_limit in MB, 0 when absent
+  int runCount = 0;       ///< [benchmark] run_count, 0 when absent
   std::string objective;  ///< [problem] objective as written ("" when absent); not applied
   std::optional<double> objectiveThreshold;  ///< [problem] objective.threshold; not applied
   std::vector<PlannerEntry> planners;        ///< [planner] entries, in file order

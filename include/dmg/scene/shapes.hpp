@@ -31,7 +31,8 @@ namespace dmg {
 /// Obstacles from polygons (outer ring + holes, as the polygon YAML's `polygons:` list), in
 /// world coordinates. extent = `bounds` (min < max on both axes) when given, else the
 /// obstacles' bounding box (then at least one obstacle is needed). source = "polygons".
-World worldFromPolygons(const PolygonSet& polygons, const std::optional<Box2>& bounds = std::nullopt);
+World worldFromPolygons(const PolygonSet& polygons,
+                        const std::optional<Box2>& bounds = std::nullopt);
 
 /// A polygon robot from its outline in the body frame (reference point at the origin), as
 /// the robot YAML's `type: polygon` `points:`: at least 3 points, finite, any orientation,

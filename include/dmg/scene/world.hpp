@@ -25,7 +25,7 @@ struct World {
 };
 
 struct Robot {
-  PolygonSet shape;    ///< body frame, reference point at the origin, disjoint interiors
+  PolygonSet shape;  ///< body frame, reference point at the origin, disjoint interiors
   std::string name;
   std::string source;  ///< the file it was read from
 };

@@ -30,10 +30,10 @@ ConvolutionMethod chooseConvolutionMethod(const GridSpec& grid);
 /// What was run (`method` never Auto), and what the DMG transform used (zero otherwise).
 struct ConvolutionInfo {
   ConvolutionMethod method = ConvolutionMethod::Dmg;
-  int nphi = 0;                   ///< N_φ of the outermost ring
-  int radii = 0;                  ///< N_p
+  int nphi = 0;                    ///< N_φ of the outermost ring
+  int radii = 0;                   ///< N_p
   int paddedNx = 0, paddedNy = 0;  ///< the FFT frame
-  std::size_t products = 0;       ///< N×N matrix products
+  std::size_t products = 0;        ///< N×N matrix products
 };
 
 /// f1 * f2 (f1 applied at the base); both on one grid. `options` are the transform's (Rotate

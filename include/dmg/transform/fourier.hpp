@@ -85,9 +85,13 @@ struct LargeBufferAllocator {
     ::new (static_cast<void*>(p)) U(std::forward<A>(a), std::forward<Args>(args)...);
   }
   template <class U>
-  bool operator==(const LargeBufferAllocator<U>&) const noexcept { return true; }
+  bool operator==(const LargeBufferAllocator<U>&) const noexcept {
+    return true;
+  }
   template <class U>
-  bool operator!=(const LargeBufferAllocator<U>&) const noexcept { return false; }
+  bool operator!=(const LargeBufferAllocator<U>&) const noexcept {
+    return false;
+  }
 };
 }  // namespace detail
 
@@ -148,14 +152,14 @@ class DmgFourier {
   DmgFourier& operator=(DmgFourier&&) noexcept;
 
   const GridSpec& grid() const;
-  int paddedNx() const;   ///< FFT frame along x
-  int paddedNy() const;   ///< FFT frame along y
-  int nphi() const;       ///< N_φ of the outermost ring (of every ring if given)
-  int radii() const;      ///< N_p
-  int angles() const;     ///< N·N_φ of the outermost ring
+  int paddedNx() const;          ///< FFT frame along x
+  int paddedNy() const;          ///< FFT frame along y
+  int nphi() const;              ///< N_φ of the outermost ring (of every ring if given)
+  int radii() const;             ///< N_p
+  int angles() const;            ///< N·N_φ of the outermost ring
   std::size_t points() const;    ///< polar points per slice, all rings
   std::size_t products() const;  ///< N×N matrix products per multiply (Σ over rings of N_φ)
-  double radialStep() const;  ///< Δρ in rad/m
+  double radialStep() const;     ///< Δρ in rad/m
 
   /// Eq. (11): the polar spectra of every slice. f must live on grid().
   PolarSpectrum<T> forward(const Field<T>& f) const;

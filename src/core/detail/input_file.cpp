@@ -23,8 +23,12 @@ std::string errnoText() { return std::strerror(errno); }
 }
 
 const char* typeName(mode_t m) {
-  return S_ISDIR(m) ? "a directory" : S_ISCHR(m) ? "a character device" : S_ISBLK(m) ? "a block device"
-         : S_ISFIFO(m) ? "a FIFO" : S_ISSOCK(m) ? "a socket" : "not a file";
+  return S_ISDIR(m)    ? "a directory"
+         : S_ISCHR(m)  ? "a character device"
+         : S_ISBLK(m)  ? "a block device"
+         : S_ISFIFO(m) ? "a FIFO"
+         : S_ISSOCK(m) ? "a socket"
+                       : "not a file";
 }
 
 std::string sizeText(std::uint64_t bytes) {
@@ -84,7 +88,9 @@ class FdBuffer : public std::streambuf {
       const off_t at = ::lseek(fd_, 0, SEEK_CUR);
       return at < 0 ? pos_type(off_type(-1)) : pos_type(at - ahead);
     }
-    const int whence = dir == std::ios_base::beg ? SEEK_SET : dir == std::ios_base::cur ? SEEK_CUR : SEEK_END;
+    const int whence = dir == std::ios_base::beg   ? SEEK_SET
+                       : dir == std::ios_base::cur ? SEEK_CUR
+                                                   : SEEK_END;
     if (dir == std::ios_base::cur) off -= ahead;
     const off_t at = ::lseek(fd_, off, whence);
     if (at < 0) return pos_type(off_type(-1));
@@ -113,7 +119,8 @@ struct InputFile::Streams {
 InputFile::InputFile(const std::string& path, const std::string& kind, std::uint64_t maxBytes)
     : path_(path), kind_(kind), maxBytes_(maxBytes) {
   fd_ = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd_ < 0) fail(path, "cannot open for reading: " + errnoText() + "; expected " + withArticle(kind));
+  if (fd_ < 0)
+    fail(path, "cannot open for reading: " + errnoText() + "; expected " + withArticle(kind));
   struct stat st {};
   if (::fstat(fd_, &st) != 0) {
     const std::string reason = errnoText();
@@ -122,7 +129,8 @@ InputFile::InputFile(const std::string& path, const std::string& kind, std::uint
   }
   if (!S_ISREG(st.st_mode)) {
     ::close(fd_);
-    fail(path, std::string("not a regular file (") + typeName(st.st_mode) + "); expected " + withArticle(kind));
+    fail(path, std::string("not a regular file (") + typeName(st.st_mode) + "); expected " +
+                   withArticle(kind));
   }
   const int flags = ::fcntl(fd_, F_GETFL);
   if (flags < 0 || ::fcntl(fd_, F_SETFL, flags & ~O_NONBLOCK) != 0) {
@@ -144,8 +152,12 @@ InputFile::~InputFile() {
 }
 
 InputFile::InputFile(InputFile&& other) noexcept
-    : path_(std::move(other.path_)), kind_(std::move(other.kind_)), maxBytes_(other.maxBytes_),
-      size_(other.size_), fd_(other.fd_), streams_(std::move(other.streams_)) {
+    : path_(std::move(other.path_)),
+      kind_(std::move(other.kind_)),
+      maxBytes_(other.maxBytes_),
+      size_(other.size_),
+      fd_(other.fd_),
+      streams_(std::move(other.streams_)) {
   other.fd_ = -1;
 }
 

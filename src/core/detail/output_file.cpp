@@ -27,7 +27,8 @@ struct Identity {
   off_t size = 0;
   long long mtimeNs = 0;
   bool operator==(const Identity& o) const {
-    return exists == o.exists && (!exists || (dev == o.dev && ino == o.ino && size == o.size && mtimeNs == o.mtimeNs));
+    return exists == o.exists &&
+           (!exists || (dev == o.dev && ino == o.ino && size == o.size && mtimeNs == o.mtimeNs));
   }
 };
 
@@ -95,8 +96,12 @@ std::string resolveTarget(const std::string& what, const std::string& path) {
 }
 
 const char* typeName(mode_t m) {
-  return S_ISDIR(m) ? "a directory" : S_ISCHR(m) ? "a character device" : S_ISBLK(m) ? "a block device"
-         : S_ISFIFO(m) ? "a FIFO" : S_ISSOCK(m) ? "a socket" : "not a file";
+  return S_ISDIR(m)    ? "a directory"
+         : S_ISCHR(m)  ? "a character device"
+         : S_ISBLK(m)  ? "a block device"
+         : S_ISFIFO(m) ? "a FIFO"
+         : S_ISSOCK(m) ? "a socket"
+                       : "not a file";
 }
 
 std::string headOf(const std::string& target) {
@@ -114,28 +119,35 @@ bool startsWith(const std::string& head, const char* magic, std::size_t size) {
   return std::memcmp(head.data(), magic, n) == 0;
 }
 
-std::string firstLine(const std::string& head) { return head.substr(0, head.find_first_of("\r\n")); }
+std::string firstLine(const std::string& head) {
+  return head.substr(0, head.find_first_of("\r\n"));
+}
 
 /// The rules that hold before and again under the lock; `head` of an existing regular file.
-void checkTarget(const std::string& path, const std::string& target, OutputKind kind, const std::string& what,
-                 bool force, const std::vector<std::pair<dev_t, ino_t>>& inputs) {
+void checkTarget(const std::string& path, const std::string& target, OutputKind kind,
+                 const std::string& what, bool force,
+                 const std::vector<std::pair<dev_t, ino_t>>& inputs) {
   struct stat st {};
   if (::stat(path.c_str(), &st) == 0) {
     if (!S_ISREG(st.st_mode))
-      fail(what, path, std::string("not a regular file (") + typeName(st.st_mode) + "); dmg writes only regular files");
+      fail(what, path,
+           std::string("not a regular file (") + typeName(st.st_mode) +
+               "); dmg writes only regular files");
     for (const auto& in : inputs)
       if (in.first == st.st_dev && in.second == st.st_ino)
         fail(what, path, "the same file as an input of this command; refusing to overwrite it");
     if (!force && !holdsKind(kind, headOf(target)))
-      fail(what, path, "holds " + describeFile(target) + ", not a " + outputKindName(kind) +
-                           "; refusing to overwrite it (--force replaces it)");
+      fail(what, path,
+           "holds " + describeFile(target) + ", not a " + outputKindName(kind) +
+               "; refusing to overwrite it (--force replaces it)");
   } else if (errno != ENOENT) {
     fail(what, path, "cannot inspect: " + errnoText());
   }
 }
 
 /// A new, empty temporary beside `target`, opened O_CREAT|O_EXCL; its mode that of the target.
-std::string createTemporary(const std::string& target, const std::string& what, const std::string& path) {
+std::string createTemporary(const std::string& target, const std::string& what,
+                            const std::string& path) {
   static const char letters[] = "abcdefghijklmnopqrstuvwxyz0123456789";
   std::random_device device;
   std::mt19937_64 random(device() ^ (static_cast<std::uint64_t>(::getpid()) << 32));
@@ -147,8 +159,9 @@ std::string createTemporary(const std::string& target, const std::string& what, 
     const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd < 0) {
       if (errno == EEXIST) continue;
-      fail(what, path, "cannot open for writing (cannot create '" + temp + "': " + errnoText() +
-                           "); it cannot be written: does its folder exist, may it be written?");
+      fail(what, path,
+           "cannot open for writing (cannot create '" + temp + "': " + errnoText() +
+               "); it cannot be written: does its folder exist, may it be written?");
     }
     if (exists) (void)::fchmod(fd, old.st_mode & 07777);
     ::close(fd);
@@ -164,8 +177,9 @@ class FolderLock {
   FolderLock(const std::string& folder, const std::string& what, const std::string& path)
       : fd_(::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)) {
     if (fd_ < 0)
-      fail(what, path, "cannot open for writing (cannot create a temporary in its folder '" + folder +
-                           "': " + errnoText() + "); does its folder exist?");
+      fail(what, path,
+           "cannot open for writing (cannot create a temporary in its folder '" + folder +
+               "': " + errnoText() + "); does its folder exist?");
     // A file system without flock on folders (some network mounts: ENOLCK, EBADF) writes
     // unlocked; the claim (claimOutput) still notices another writer there.
     while (::flock(fd_, LOCK_EX) != 0 && errno == EINTR) {
@@ -199,7 +213,8 @@ void syncFile(const std::string& temp, const std::string& what, const std::strin
 /// Under the folder's lock: the rules again, the claim, then the rename.
 /// Rules 2–5 at the moment of writing, under the folder's lock (rule 5: the claim made when the
 /// run started still describes the target).
-void checkReplace(const std::string& path, const std::string& target, OutputKind kind, const std::string& what) {
+void checkReplace(const std::string& path, const std::string& target, OutputKind kind,
+                  const std::string& what) {
   Policy& p = policy();
   bool force;
   std::vector<std::pair<dev_t, ino_t>> inputs;
@@ -214,20 +229,24 @@ void checkReplace(const std::string& path, const std::string& target, OutputKind
   }
   checkTarget(path, target, kind, what, force, inputs);
   if (hasClaim && !force && !(identityOf(target) == claimed))
-    fail(what, path, "was written by another process while this one ran; refusing to overwrite it (--force replaces it)");
+    fail(what, path,
+         "was written by another process while this one ran; refusing to overwrite it (--force "
+         "replaces it)");
 }
 
 /// The rename, after checkReplace; a claimed target is then ours (a second write by this run
 /// is fine).
-void renameInto(const std::string& path, const std::string& target, const std::string& temp, const std::string& what) {
-  if (::rename(temp.c_str(), target.c_str()) != 0) fail(what, path, "cannot rename '" + temp + "' onto it: " + errnoText());
+void renameInto(const std::string& path, const std::string& target, const std::string& temp,
+                const std::string& what) {
+  if (::rename(temp.c_str(), target.c_str()) != 0)
+    fail(what, path, "cannot rename '" + temp + "' onto it: " + errnoText());
   Policy& p = policy();
   std::lock_guard<std::mutex> lock(p.mutex);
   if (const auto it = p.claims.find(target); it != p.claims.end()) it->second = identityOf(target);
 }
 
-void replace(const std::string& path, const std::string& target, const std::string& temp, OutputKind kind,
-             const std::string& what) {
+void replace(const std::string& path, const std::string& target, const std::string& temp,
+             OutputKind kind, const std::string& what) {
   checkReplace(path, target, kind, what);
   renameInto(path, target, temp, what);
 }
@@ -286,7 +305,8 @@ bool holdsKind(OutputKind kind, const std::string& head) {
 std::string describeFile(const std::string& path) {
   const std::string head = headOf(path);
   if (head.empty()) return "an empty file";
-  for (OutputKind k : {OutputKind::Grid, OutputKind::TailCache, OutputKind::Npy, OutputKind::Png, OutputKind::Csv})
+  for (OutputKind k :
+       {OutputKind::Grid, OutputKind::TailCache, OutputKind::Npy, OutputKind::Png, OutputKind::Csv})
     if (holdsKind(k, head)) return std::string("a ") + outputKindName(k);
   std::string shown;
   for (char c : firstLine(head).substr(0, 32)) shown += (c >= 32 && c < 127) ? c : '?';
@@ -297,10 +317,13 @@ void checkCachePath(const std::string& path, OutputKind kind, const std::string&
   struct stat st {};
   if (path.empty() || ::stat(path.c_str(), &st) != 0) return;
   if (!S_ISREG(st.st_mode))
-    fail(what, path, std::string("not a regular file (") + typeName(st.st_mode) + "); choose another cache path");
+    fail(what, path,
+         std::string("not a regular file (") + typeName(st.st_mode) +
+             "); choose another cache path");
   if (!outputForced() && !holdsKind(kind, headOf(path)))
-    fail(what, path, "holds " + describeFile(path) + ", not a " + outputKindName(kind) +
-                         "; refusing to replace it (choose another cache path, or --force)");
+    fail(what, path,
+         "holds " + describeFile(path) + ", not a " + outputKindName(kind) +
+             "; refusing to replace it (choose another cache path, or --force)");
 }
 
 void claimOutput(const std::string& path, OutputKind kind, const std::string& what) {
@@ -347,7 +370,8 @@ OutputFiles::~OutputFiles() {
   for (const File& f : files_) ::unlink(f.temp.c_str());
 }
 
-std::string OutputFiles::reserve(const std::string& path, OutputKind kind, const std::string& what) {
+std::string OutputFiles::reserve(const std::string& path, OutputKind kind,
+                                 const std::string& what) {
   claimOutput(path, kind, what);
   const std::string target = resolveTarget(what, path);
   files_.push_back({path, target, createTemporary(target, what, path), what, kind});

@@ -28,7 +28,7 @@ struct Plan {
   GridSpec grid;
   CspaceBuildInfo info;
   PolygonSet robot, inner, dilated, eroded;  // body frame
-  int pad = 0;             // kernel half-width in pixels
+  int pad = 0;                               // kernel half-width in pixels
   PixelFrame frame;        // obstacle raster = FFT frame (grid + pad on each side, good sizes)
   PixelFrame kernel;       // (2·pad + 1)² pixels centred on the reference point
   detail::RingGrid polar;  // Dmg only
@@ -41,8 +41,8 @@ Plan makePlan(const World& world, const Robot& robot, const Box2& bounds, const 
 
 /// The robot's rasters at one orientation, on the kernel frame.
 struct KernelRasters {
-  std::vector<double> weighted;  // rim-weighted coverage (eq. 1's f₂)
-  std::vector<double> touched;   // dilated robot: 1 where coverage > kTouchedCoverage
+  std::vector<double> weighted;   // rim-weighted coverage (eq. 1's f₂)
+  std::vector<double> touched;    // dilated robot: 1 where coverage > kTouchedCoverage
   std::vector<double> eroded[3];  // eroded robot thresholded as kCollisionPairs[i].robot
 };
 
@@ -57,8 +57,8 @@ std::vector<double> thresholded(std::vector<double> coverage, double above);
 /// an obstacle vertex (closed pixels: a vertex on a pixel's side marks the pixel its centre is
 /// nearest to). The vertices are what make the free test see an obstacle whose whole area is
 /// below kTouchedCoverage of a pixel (a 1 m post on a 30 km cell): cspace.hpp, case A.
-std::vector<double> touchedObstacles(const std::vector<double>& coverage, const PolygonSet& obstacles,
-                                     const PixelFrame& frame);
+std::vector<double> touchedObstacles(const std::vector<double>& coverage,
+                                     const PolygonSet& obstacles, const PixelFrame& frame);
 
 /// The pixel of `frame` that the vertex rule of touchedObstacles marks for v, if inside: false
 /// otherwise. The one definition of that rule (the update marks vertices row by row).

@@ -24,7 +24,8 @@ struct ClassSummary {
   std::vector<std::uint8_t> codes;  ///< block b's code: bits 2(b mod 4)..+1 of byte b/4
 
   unsigned code(int ix, int iy, int j) const {
-    const std::size_t b = (static_cast<std::size_t>(j >> shift) * by + (iy >> shift)) * bx + (ix >> shift);
+    const std::size_t b =
+        (static_cast<std::size_t>(j >> shift) * by + (iy >> shift)) * bx + (ix >> shift);
     return (codes[b / 4] >> (2 * (b % 4))) & 3u;
   }
 };
@@ -34,7 +35,7 @@ struct OverlapGrid::Storage {
   CspaceBuildInfo info;
   const std::uint8_t* classes = nullptr;  ///< 2 bits per sample, sample i in byte i/4
   std::size_t classBytes = 0;
-  const float* overlap = nullptr;         ///< grid layout, or nullptr
+  const float* overlap = nullptr;  ///< grid layout, or nullptr
 
   /// Filled by summarizeClasses() once the classes are in place: blocks of 16³, then 4³.
   std::array<ClassSummary, 2> summaries;

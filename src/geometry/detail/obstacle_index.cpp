@@ -81,7 +81,8 @@ bool ObstacleIndex::crossingParity(Point2 r, Point2 p, long c1, long c2) const {
   if (c2 >= 0)
     for (std::uint32_t k = edgeStart_[c2]; k < edgeStart_[c2 + 1]; ++k) {
       const std::uint32_t e = edgeList_[k];
-      if (std::binary_search(edgeList_.begin() + edgeStart_[c1], edgeList_.begin() + edgeStart_[c1 + 1], e))
+      if (std::binary_search(edgeList_.begin() + edgeStart_[c1],
+                             edgeList_.begin() + edgeStart_[c1 + 1], e))
         continue;
       parity ^= crosses(r, p, edges_[e]);
     }
@@ -134,10 +135,14 @@ void ObstacleIndex::build(const PolygonSet& obstacles, double targetCell) {
   for (std::uint32_t k = 0; k < edges_.size(); ++k) {
     const Segment& e = edges_[k];
     const double slack = 1e-9 * cell_;
-    const int x0 = std::max(0, static_cast<int>((std::min(e.a.x, e.b.x) - slack - originX_) / cell_));
-    const int x1 = std::min(nx_ - 1, static_cast<int>((std::max(e.a.x, e.b.x) + slack - originX_) / cell_));
-    const int y0 = std::max(0, static_cast<int>((std::min(e.a.y, e.b.y) - slack - originY_) / cell_));
-    const int y1 = std::min(ny_ - 1, static_cast<int>((std::max(e.a.y, e.b.y) + slack - originY_) / cell_));
+    const int x0 =
+        std::max(0, static_cast<int>((std::min(e.a.x, e.b.x) - slack - originX_) / cell_));
+    const int x1 =
+        std::min(nx_ - 1, static_cast<int>((std::max(e.a.x, e.b.x) + slack - originX_) / cell_));
+    const int y0 =
+        std::max(0, static_cast<int>((std::min(e.a.y, e.b.y) - slack - originY_) / cell_));
+    const int y1 =
+        std::min(ny_ - 1, static_cast<int>((std::max(e.a.y, e.b.y) + slack - originY_) / cell_));
     const double len = std::hypot(e.b.x - e.a.x, e.b.y - e.a.y);
     for (int iy = y0; iy <= y1; ++iy)
       for (int ix = x0; ix <= x1; ++ix) {
@@ -152,7 +157,8 @@ void ObstacleIndex::build(const PolygonSet& obstacles, double targetCell) {
       }
   }
   edgeStart_.assign(static_cast<std::size_t>(cells) + 1, 0);
-  for (long c = 0; c < cells; ++c) edgeStart_[c + 1] = edgeStart_[c] + static_cast<std::uint32_t>(perCell[c].size());
+  for (long c = 0; c < cells; ++c)
+    edgeStart_[c + 1] = edgeStart_[c] + static_cast<std::uint32_t>(perCell[c].size());
   edgeList_.reserve(edgeStart_.back());
   for (auto& list : perCell) edgeList_.insert(edgeList_.end(), list.begin(), list.end());  // sorted
   perCell.clear();
@@ -161,8 +167,10 @@ void ObstacleIndex::build(const PolygonSet& obstacles, double targetCell) {
 
   // Reference points at an off-centre offset (axis-aligned maps put edges on simple
   // fractions of the cell); move them if one lands too near an edge.
-  static const double offsets[][2] = {{0.5123456789, 0.4876543211}, {0.3141592653, 0.7182818284},
-                                      {0.6180339887, 0.2718281828}, {0.1414213562, 0.8660254037}};
+  static const double offsets[][2] = {{0.5123456789, 0.4876543211},
+                                      {0.3141592653, 0.7182818284},
+                                      {0.6180339887, 0.2718281828},
+                                      {0.1414213562, 0.8660254037}};
   for (const auto& off : offsets) {
     ref_.resize(static_cast<std::size_t>(cells));
     for (int iy = 0; iy < ny_; ++iy)
@@ -180,14 +188,16 @@ void ObstacleIndex::build(const PolygonSet& obstacles, double targetCell) {
       const long c = static_cast<long>(iy) * nx_ + ix;
       if (c == 0) continue;
       const long prev = ix > 0 ? c - 1 : c - nx_;
-      refInside_[c] = static_cast<std::uint8_t>(refInside_[prev] ^ crossingParity(ref_[prev], ref_[c], prev, c));
+      refInside_[c] = static_cast<std::uint8_t>(refInside_[prev] ^
+                                                crossingParity(ref_[prev], ref_[c], prev, c));
     }
 
   // Anchors.
   std::vector<std::vector<std::uint32_t>> anchorsPerCell(static_cast<std::size_t>(cells));
   for (std::uint32_t k = 0; k < anchor_.size(); ++k) {
     int ix, iy;
-    if (cellOf(anchor_[k], ix, iy)) anchorsPerCell[static_cast<std::size_t>(iy) * nx_ + ix].push_back(k);
+    if (cellOf(anchor_[k], ix, iy))
+      anchorsPerCell[static_cast<std::size_t>(iy) * nx_ + ix].push_back(k);
   }
   anchorStart_.assign(static_cast<std::size_t>(cells) + 1, 0);
   for (long c = 0; c < cells; ++c)

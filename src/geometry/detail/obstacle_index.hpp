@@ -118,8 +118,8 @@ class ObstacleIndex {
     x1 = clampCell((b.maxX - originX_) / cell_, nx_);
     y0 = clampCell((b.minY - originY_) / cell_, ny_);
     y1 = clampCell((b.maxY - originY_) / cell_, ny_);
-    if (nx_ == 0 || !(b.maxX >= originX_ && b.minX <= originX_ + nx_ * cell_ && b.maxY >= originY_ &&
-          b.minY <= originY_ + ny_ * cell_))
+    if (nx_ == 0 || !(b.maxX >= originX_ && b.minX <= originX_ + nx_ * cell_ &&
+                      b.maxY >= originY_ && b.minY <= originY_ + ny_ * cell_))
       x0 = 1, x1 = 0;
   }
 
@@ -146,7 +146,8 @@ class ObstacleIndex {
       for (std::uint32_t k = anchorStart_[row + x0]; k < end; ++k) {
         const std::uint32_t poly = anchorList_[k];
         const Box2& b = box_[poly];
-        if (b.minX < inside.minX || b.maxX > inside.maxX || b.minY < inside.minY || b.maxY > inside.maxY)
+        if (b.minX < inside.minX || b.maxX > inside.maxX || b.minY < inside.minY ||
+            b.maxY > inside.maxY)
           continue;
         if (f(anchor_[poly])) return true;
       }
@@ -181,8 +182,8 @@ class ObstacleIndex {
   std::vector<Segment> cellEdges_;                   // the same lists as copies, for the queries
   std::vector<Point2> ref_;
   std::vector<std::uint8_t> refInside_;
-  std::vector<Point2> anchor_;  // per obstacle polygon
-  std::vector<Box2> box_;       // per obstacle polygon
+  std::vector<Point2> anchor_;                           // per obstacle polygon
+  std::vector<Box2> box_;                                // per obstacle polygon
   std::vector<std::uint32_t> anchorStart_, anchorList_;  // CSR: cell → polygons
 };
 

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "dmg/arm/arm_body.hpp"
-#include "dmg/scene/world.hpp"
 #include "dmg/io/world_image.hpp"
+#include "dmg/scene/world.hpp"
 
 namespace dmg::detail {
 
@@ -34,7 +34,8 @@ class ArmPicture {
   /// arm, so the same shape indices as the checker's).
   ArmBody wideBody;
 
-  void drawArm(const std::vector<ArmLink>& links, const std::array<std::uint8_t, 3>& rgb, double opacity);
+  void drawArm(const std::vector<ArmLink>& links, const std::array<std::uint8_t, 3>& rgb,
+               double opacity);
 };
 
 }  // namespace dmg::detail

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "io/detail/tiny_font.hpp"
 #include "dmg/io/png_image.hpp"
+#include "io/detail/tiny_font.hpp"
 
 namespace dmg::detail {
 

@@ -14,14 +14,16 @@ namespace dmg::detail {
 /// blocking on a FIFO), refusing (with the path and `kind` in the message) files over
 /// maxBytes: a description file never needs unbounded memory. A leading UTF-8 byte order mark
 /// is removed.
-inline std::string readTextFile(const std::string& path, std::size_t maxBytes, const std::string& kind) {
+inline std::string readTextFile(const std::string& path, std::size_t maxBytes,
+                                const std::string& kind) {
   return readWholeFile(path, maxBytes, kind);
 }
 
 /// The file name without folder and extension: the default name of what a file describes.
 inline std::string fileStem(const std::string& path) {
   std::string base = path.substr(path.find_last_of("/\\") + 1);
-  if (const auto dot = base.find_last_of('.'); dot != std::string::npos && dot > 0) base = base.substr(0, dot);
+  if (const auto dot = base.find_last_of('.'); dot != std::string::npos && dot > 0)
+    base = base.substr(0, dot);
   return base;
 }
 

@@ -22,7 +22,7 @@ constexpr std::uint64_t kMaxMapPixels = std::uint64_t{1} << 28;
 struct MapImage {
   int width = 0;
   int height = 0;
-  int channels = 0;  ///< 1 grey, 2 grey + alpha, 3 RGB, 4 RGBA
+  int channels = 0;                ///< 1 grey, 2 grey + alpha, 3 RGB, 4 RGBA
   std::vector<std::uint8_t> data;  ///< row-major, `channels` bytes per pixel
   bool hasAlpha() const { return channels == 2 || channels == 4; }
 };

@@ -60,8 +60,9 @@ class YamlFields {
     } catch (const YAML::Exception&) {
       // yaml-cpp refuses a decimal beyond double's range like any other non-number; say why.
       if (overflowsDouble(n.Scalar()))
-        fail(field, n, "expected a finite number, got " + describe(n) +
-                           ", which overflows double (magnitude above 1.8e308)");
+        fail(field, n,
+             "expected a finite number, got " + describe(n) +
+                 ", which overflows double (magnitude above 1.8e308)");
       fail(field, n, "expected a number, got " + describe(n));
     }
     if (!std::isfinite(v)) fail(field, n, "expected a finite number, got " + describe(n));
@@ -161,14 +162,16 @@ struct Walk {
 
   void visit(const YAML::Node& n, int depth) {
     if (budget == 0)
-      throw std::runtime_error(source + ": " + lineOf(n.Mark()) + ": aliases expand the document to more than " +
-                               std::to_string(limit) + " nodes, from " + std::to_string(textBytes) +
-                               " bytes of text; refusing an alias bomb (expected aliases that repeat little)");
+      throw std::runtime_error(
+          source + ": " + lineOf(n.Mark()) + ": aliases expand the document to more than " +
+          std::to_string(limit) + " nodes, from " + std::to_string(textBytes) +
+          " bytes of text; refusing an alias bomb (expected aliases that repeat little)");
     --budget;
     if (!n.IsMap() && !n.IsSequence()) return;
     if (depth >= kMaxYamlDepth)
       throw std::runtime_error(source + ": " + lineOf(n.Mark()) + ": nesting deeper than " +
-                               std::to_string(kMaxYamlDepth) + " levels of lists and mappings (or a cyclic alias); "
+                               std::to_string(kMaxYamlDepth) +
+                               " levels of lists and mappings (or a cyclic alias); "
                                "expected a description a few levels deep");
     if (n.IsSequence()) {
       for (const YAML::Node& item : n) visit(item, depth + 1);
@@ -177,12 +180,13 @@ struct Walk {
     std::map<std::string, YAML::Mark> seen;
     for (const auto& kv : n) {
       if (!kv.first.IsScalar())
-        throw std::runtime_error(source + ": " + lineOf(kv.first.Mark()) + ": expected a text key, got " +
-                                 YamlFields::describe(kv.first));
+        throw std::runtime_error(source + ": " + lineOf(kv.first.Mark()) +
+                                 ": expected a text key, got " + YamlFields::describe(kv.first));
       const auto [at, fresh] = seen.emplace(kv.first.Scalar(), kv.first.Mark());
       if (!fresh)
-        throw std::runtime_error(source + ": key '" + kv.first.Scalar() + "' appears twice in one mapping, at " +
-                                 lineOf(at->second) + " and " + lineOf(kv.first.Mark()) +
+        throw std::runtime_error(source + ": key '" + kv.first.Scalar() +
+                                 "' appears twice in one mapping, at " + lineOf(at->second) +
+                                 " and " + lineOf(kv.first.Mark()) +
                                  "; expected each key once (YAML readers would silently keep one)");
       visit(kv.first, depth + 1);
       visit(kv.second, depth + 1);
@@ -194,7 +198,8 @@ struct Walk {
 
 /// Throws std::runtime_error naming `source` (and the line) when `root`, parsed from a text of
 /// textBytes bytes, breaks a rule above.
-inline void checkYamlDocument(const YAML::Node& root, const std::string& source, std::size_t textBytes) {
+inline void checkYamlDocument(const YAML::Node& root, const std::string& source,
+                              std::size_t textBytes) {
   yaml_check::Walk walk{source, textBytes, kYamlExpansion * textBytes + kYamlExpansionSlack};
   walk.visit(root, 0);
 }
@@ -209,11 +214,13 @@ inline YAML::Node parseYamlDocument(std::string text, const std::string& source)
     root = YAML::Load(text);
   } catch (const YAML::DeepRecursion& e) {
     throw std::runtime_error(source + ": " + yaml_check::lineOf(e.mark) + ": nesting deeper than " +
-                             std::to_string(kMaxYamlDepth) + " levels of lists and mappings; expected a "
+                             std::to_string(kMaxYamlDepth) +
+                             " levels of lists and mappings; expected a "
                              "description a few levels deep");
   } catch (const YAML::ParserException& e) {
-    throw std::runtime_error(source + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) +
-                             ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
+    throw std::runtime_error(source + ": YAML syntax error at line " +
+                             std::to_string(e.mark.line + 1) + ", column " +
+                             std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
   checkYamlDocument(root, source, text.size());
   return root;

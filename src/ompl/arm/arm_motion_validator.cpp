@@ -26,7 +26,8 @@ namespace {
 
 const ArmStateSpace* armSpaceOf(const ob::SpaceInformationPtr& si) {
   const auto* space = si ? dynamic_cast<const ArmStateSpace*>(si->getStateSpace().get()) : nullptr;
-  if (!space) throw std::invalid_argument("ArmMotionValidator: the state space must be an ArmStateSpace");
+  if (!space)
+    throw std::invalid_argument("ArmMotionValidator: the state space must be an ArmStateSpace");
   return space;
 }
 
@@ -37,7 +38,7 @@ double dist(const Point2& p, double x, double y) { return std::hypot(p.x - x, p.
 constexpr int kMaxDepth = 30;
 // The sweep's halving stops here at the latest (2^-60 of a motion), whatever the floor says.
 constexpr int kMaxSweepDepth = 60;
-constexpr double kRelSlack = 1e-9;  // on the displacement sums (the header)
+constexpr double kRelSlack = 1e-9;   // on the displacement sums (the header)
 constexpr double kAbsSlack = 1e-12;  // × the arm's size
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -83,10 +84,10 @@ double rectDistance(const ArmLink& a, const ArmLink& b, double w) {
 double circleBound(const ArmLink& a, const ArmLink& b, double w) {
   const double ra = 0.5 * std::hypot(std::hypot(a.b.x - a.a.x, a.b.y - a.a.y), w);
   const double rb = 0.5 * std::hypot(std::hypot(b.b.x - b.a.x, b.b.y - b.a.y), w);
-  const double cx = 0.5 * (a.a.x + a.b.x - b.a.x - b.b.x), cy = 0.5 * (a.a.y + a.b.y - b.a.y - b.b.y);
+  const double cx = 0.5 * (a.a.x + a.b.x - b.a.x - b.b.x),
+               cy = 0.5 * (a.a.y + a.b.y - b.a.y - b.b.y);
   return std::max(0.0, std::hypot(cx, cy) - ra - rb);
 }
-
 
 // The largest distance of a corner of the link's rectangle from (x, y).
 double farthestCorner(const ArmLink& l, double w, double x, double y) {
@@ -130,9 +131,11 @@ class ArmSweep {
   };
 
   explicit ArmSweep(const ArmLinkChecker& checker) : body_(&checker.body()) {
-    for (double L : body_->shapeLengths()) pcc_.emplace_back(checker.obstacles(), body_->linkShape(L));
+    for (double L : body_->shapeLengths())
+      pcc_.emplace_back(checker.obstacles(), body_->linkShape(L));
     const std::vector<double>& lengths = body_->shapeLengths();
-    scale_ = body_->arm().reach() + (lengths.empty() ? 0.0 : *std::max_element(lengths.begin(), lengths.end())) +
+    scale_ = body_->arm().reach() +
+             (lengths.empty() ? 0.0 : *std::max_element(lengths.begin(), lengths.end())) +
              body_->options().linkWidth;
   }
 
@@ -153,14 +156,20 @@ class ArmSweep {
         if (ArmBody::adjacent(links[i], links[k])) {
           // As linksCollide: only at a revolute joint (one link's node a shared by the other).
           auto sharesJointOf = [](const ArmLink& r, const ArmLink& o) {
-            return r.revolute && std::find(o.nodes.begin(), o.nodes.end(), r.nodes[0]) != o.nodes.end();
+            return r.revolute &&
+                   std::find(o.nodes.begin(), o.nodes.end(), r.nodes[0]) != o.nodes.end();
           };
-          if (sharesJointOf(links[i], links[k])) p.joint = p.i;
-          else if (sharesJointOf(links[k], links[i])) p.joint = p.k;
-          else continue;  // truss geometry or a rigid mount: never collide
+          if (sharesJointOf(links[i], links[k]))
+            p.joint = p.i;
+          else if (sharesJointOf(links[k], links[i]))
+            p.joint = p.k;
+          else
+            continue;  // truss geometry or a rigid mount: never collide
           ArmLink pa[2], pb[2];
           const Point2 j = links[static_cast<std::size_t>(p.joint)].a;
-          if (!linkPartsAwayFromJoint(links[i], j, c, pa) || !linkPartsAwayFromJoint(links[k], j, c, pb)) continue;
+          if (!linkPartsAwayFromJoint(links[i], j, c, pa) ||
+              !linkPartsAwayFromJoint(links[k], j, c, pb))
+            continue;
         }
         out.push_back(p);
       }
@@ -183,7 +192,8 @@ class ArmSweep {
     double best = kInf;
     for (int k = 0; k < n && best > 0; ++k) {
       const double o = n > 1 ? k * (len - L) / (n - 1) : 0.0;
-      best = std::min(best, pcc_[shape].clearance(l.pose.x + o * c, l.pose.y + o * s, l.pose.theta, reach));
+      best = std::min(
+          best, pcc_[shape].clearance(l.pose.x + o * c, l.pose.y + o * s, l.pose.theta, reach));
     }
     return best;
   }
@@ -191,7 +201,8 @@ class ArmSweep {
   /// The distance of a pair in a configuration (0: they collide, as linksCollide says).
   double pairDistance(const Pair& p, const std::vector<ArmLink>& links) const {
     const double w = body_->options().linkWidth;
-    const ArmLink &a = links[static_cast<std::size_t>(p.i)], &b = links[static_cast<std::size_t>(p.k)];
+    const ArmLink &a = links[static_cast<std::size_t>(p.i)],
+                  &b = links[static_cast<std::size_t>(p.k)];
     if (p.joint < 0) return rectDistance(a, b, w);
     const Point2 j = links[static_cast<std::size_t>(p.joint)].a;
     const double c = body_->options().jointClearance;
@@ -207,7 +218,8 @@ class ArmSweep {
   /// (t = 1), placed by the caller (the header). `inOrder`: intervals left to right, so that
   /// `lastFree` (optional) gets the end of the longest prefix proven free; otherwise coarse to
   /// fine (a collision is found sooner).
-  bool run(const Motion& m, Conf a, Conf b, bool inOrder, std::string* why, double* lastFree) const {
+  bool run(const Motion& m, Conf a, Conf b, bool inOrder, std::string* why,
+           double* lastFree) const {
     const std::size_t nLinks = a.links.size(), nPairs = m.pairs.size();
     std::deque<Conf> confs;
     auto init = [&](Conf& c) {
@@ -227,7 +239,8 @@ class ArmSweep {
     for (std::size_t l = 0; l < nLinks; ++l) reach[l] = std::max(fl, v[l] * (1 + kRelSlack));
     auto clearanceAt = [&](Conf& c, int l) {
       double& x = c.clearance[static_cast<std::size_t>(l)];
-      if (std::isnan(x)) x = clearance(c.links[static_cast<std::size_t>(l)], reach[static_cast<std::size_t>(l)]);
+      if (std::isnan(x))
+        x = clearance(c.links[static_cast<std::size_t>(l)], reach[static_cast<std::size_t>(l)]);
       return x;
     };
     auto boundAt = [&](Conf& c, int p, bool exact) {
@@ -235,8 +248,9 @@ class ArmSweep {
       const Pair& pr = m.pairs[k];
       if (std::isnan(c.pairBound[k])) {
         if (pr.joint < 0) {
-          c.pairBound[k] = circleBound(c.links[static_cast<std::size_t>(pr.i)], c.links[static_cast<std::size_t>(pr.k)],
-                                       body_->options().linkWidth);
+          c.pairBound[k] =
+              circleBound(c.links[static_cast<std::size_t>(pr.i)],
+                          c.links[static_cast<std::size_t>(pr.k)], body_->options().linkWidth);
           if (c.pairBound[k] > 0) return c.pairBound[k];
         }
         c.pairBound[k] = pairDistance(pr, c.links);
@@ -286,28 +300,34 @@ class ArmSweep {
         if (ca + cb > D * (1 + kRelSlack) + abs) continue;
         if (D <= fl || iv.depth >= kMaxSweepDepth)
           return fail("link " + std::to_string(l) + " (module " + std::to_string(link.module) +
-                      ") passes within the floor " + num(fl) + " m of an obstacle near t = " + num(A.t));
+                      ") passes within the floor " + num(fl) +
+                      " m of an obstacle near t = " + num(A.t));
         failL.push_back(l);
       }
       for (int p : iv.pairs) {
         const Pair& pr = m.pairs[static_cast<std::size_t>(p)];
         const double D = (pr.speed >= 0 ? pr.speed
-                                        : v[static_cast<std::size_t>(pr.i)] + v[static_cast<std::size_t>(pr.k)]) * dt;
+                                        : v[static_cast<std::size_t>(pr.i)] +
+                                              v[static_cast<std::size_t>(pr.k)]) *
+                         dt;
         const double need = D * (1 + kRelSlack) + abs;
         double da = boundAt(A, p, false), db = boundAt(B, p, false);
         if (da + db <= need) {
           da = boundAt(A, p, true);
           db = boundAt(B, p, true);
         }
-        const std::string names = "links " + std::to_string(pr.i) + " and " + std::to_string(pr.k) + " (modules " +
-                                  std::to_string(A.links[static_cast<std::size_t>(pr.i)].module) + ", " +
-                                  std::to_string(A.links[static_cast<std::size_t>(pr.k)].module) + ")";
+        const std::string names =
+            "links " + std::to_string(pr.i) + " and " + std::to_string(pr.k) + " (modules " +
+            std::to_string(A.links[static_cast<std::size_t>(pr.i)].module) + ", " +
+            std::to_string(A.links[static_cast<std::size_t>(pr.k)].module) + ")";
         if (da == 0 || db == 0)
-          return fail(names + " collide" + (pr.joint >= 0 ? " (folded over each other at their joint)" : "") +
+          return fail(names + " collide" +
+                      (pr.joint >= 0 ? " (folded over each other at their joint)" : "") +
                       " at t = " + num(da == 0 ? A.t : B.t));
         if (da + db > need) continue;
         if (D <= fl || iv.depth >= kMaxSweepDepth)
-          return fail(names + " pass within the floor " + num(fl) + " m of each other near t = " + num(A.t));
+          return fail(names + " pass within the floor " + num(fl) +
+                      " m of each other near t = " + num(A.t));
         failP.push_back(p);
       }
       if (failL.empty() && failP.empty()) {
@@ -321,7 +341,8 @@ class ArmSweep {
       init(mid);
       const std::size_t a = iv.a, b = iv.b, c = confs.size();
       confs.push_back(std::move(mid));  // a deque: A and B stay where they are
-      Interval left{a, c, iv.depth + 1, failL, failP}, right{c, b, iv.depth + 1, std::move(failL), std::move(failP)};
+      Interval left{a, c, iv.depth + 1, failL, failP},
+          right{c, b, iv.depth + 1, std::move(failL), std::move(failP)};
       if (inOrder) {
         work.push_back(std::move(right));
         work.push_back(std::move(left));
@@ -349,21 +370,28 @@ using detail::ArmSweep;
 // ---- the lattice validator ----------------------------------------------------------------
 
 ArmMotionValidator::ArmMotionValidator(const ob::SpaceInformationPtr& si,
-                                       std::shared_ptr<const ArmLinkChecker> checker, double resolution)
-    : ob::MotionValidator(si), space_(armSpaceOf(si)), checker_(std::move(checker)), resolution_(resolution) {
+                                       std::shared_ptr<const ArmLinkChecker> checker,
+                                       double resolution)
+    : ob::MotionValidator(si),
+      space_(armSpaceOf(si)),
+      checker_(std::move(checker)),
+      resolution_(resolution) {
   if (!checker_) throw std::invalid_argument("ArmMotionValidator: no validity checker");
   if (!(resolution_ > 0)) resolution_ = checker_->body().options().linkWidth;
-  if (!std::isfinite(resolution_)) throw std::invalid_argument("ArmMotionValidator: the resolution must be finite");
+  if (!std::isfinite(resolution_))
+    throw std::invalid_argument("ArmMotionValidator: the resolution must be finite");
   sweep_ = std::make_shared<const ArmSweep>(*checker_);
 }
 
 double ArmMotionValidator::floor() const { return sweep_->floor(); }
 std::uint64_t ArmMotionValidator::sweepConfigurations() const { return sweep_->placed(); }
 
-double ArmMotionValidator::displacementBound(const Sample& a, const Sample& b, int moving, double width) {
+double ArmMotionValidator::displacementBound(const Sample& a, const Sample& b, int moving,
+                                             double width) {
   if (a.links.size() != b.links.size() || a.frames.size() != b.frames.size() || moving < 0 ||
       static_cast<std::size_t>(moving) + 1 >= a.frames.size())
-    throw std::invalid_argument("displacementBound: configurations of different arms or a bad module");
+    throw std::invalid_argument(
+        "displacementBound: configurations of different arms or a bad module");
   double bound = 0, r = -1;  // r: the rigid part's radius about o (−1: no rigid links)
   const Pose2& ea = a.frames[static_cast<std::size_t>(moving) + 1];
   const Pose2& eb = b.frames[static_cast<std::size_t>(moving) + 1];
@@ -380,7 +408,8 @@ double ArmMotionValidator::displacementBound(const Sample& a, const Sample& b, i
   }
   if (r >= 0) {
     const double dtheta = wrapAngle(eb.theta - ea.theta);
-    bound = std::max(bound, std::hypot(eb.x - ea.x, eb.y - ea.y) + 2 * std::fabs(std::sin(dtheta / 2)) * (r + width / 2));
+    bound = std::max(bound, std::hypot(eb.x - ea.x, eb.y - ea.y) +
+                                2 * std::fabs(std::sin(dtheta / 2)) * (r + width / 2));
   }
   return bound;
 }
@@ -388,17 +417,20 @@ double ArmMotionValidator::displacementBound(const Sample& a, const Sample& b, i
 namespace {
 
 // The module a lattice step moves (exactly one, a revolute joint by one stop), or throws.
-int stepModule(const ArmStateSpace& space, const std::vector<int>& from, const std::vector<int>& to, const char* who) {
+int stepModule(const ArmStateSpace& space, const std::vector<int>& from, const std::vector<int>& to,
+               const char* who) {
   if (from.size() != to.size() || static_cast<int>(from.size()) != space.modules())
     throw std::invalid_argument(std::string(who) + ": configurations of the wrong size");
   int module = -1;
   for (int m = 0; m < space.modules(); ++m)
     if (from[static_cast<std::size_t>(m)] != to[static_cast<std::size_t>(m)]) {
-      if (module >= 0) throw std::invalid_argument(std::string(who) + ": more than one module changes");
+      if (module >= 0)
+        throw std::invalid_argument(std::string(who) + ": more than one module changes");
       module = m;
     }
   if (module < 0) throw std::invalid_argument(std::string(who) + ": no module changes");
-  if (space.moduleDistance(module, from[static_cast<std::size_t>(module)], to[static_cast<std::size_t>(module)]) != 1)
+  if (space.moduleDistance(module, from[static_cast<std::size_t>(module)],
+                           to[static_cast<std::size_t>(module)]) != 1)
     throw std::invalid_argument(std::string(who) + ": a revolute joint must change by one stop");
   return module;
 }
@@ -406,7 +438,8 @@ int stepModule(const ArmStateSpace& space, const std::vector<int>& from, const s
 // 16·Area² of a triangle with sides x, y, z (Heron), bounded below on an interval where each
 // side is linear in t: each factor is linear, so at least its smaller end value.
 double heronLow(double x0, double y0, double z0, double x1, double y1, double z1) {
-  const double f1 = std::min(x0 + y0 + z0, x1 + y1 + z1), f2 = std::min(-x0 + y0 + z0, -x1 + y1 + z1);
+  const double f1 = std::min(x0 + y0 + z0, x1 + y1 + z1),
+               f2 = std::min(-x0 + y0 + z0, -x1 + y1 + z1);
   const double f3 = std::min(x0 - y0 + z0, x1 - y1 + z1), f4 = std::min(x0 + y0 - z0, x1 + y1 - z1);
   if (!(f1 > 0 && f2 > 0 && f3 > 0 && f4 > 0)) return 0;
   return f1 * f2 * f3 * f4;
@@ -414,8 +447,8 @@ double heronLow(double x0, double y0, double z0, double x1, double y1, double z1
 
 }  // namespace
 
-std::vector<ArmMotionValidator::Sample> ArmMotionValidator::stepSamples(const std::vector<int>& from,
-                                                                        const std::vector<int>& to) const {
+std::vector<ArmMotionValidator::Sample> ArmMotionValidator::stepSamples(
+    const std::vector<int>& from, const std::vector<int>& to) const {
   const int module = stepModule(*space_, from, to, "stepSamples");
   const ArmBody& body = checker_->body();
   const double w = body.options().linkWidth;
@@ -434,7 +467,8 @@ std::vector<ArmMotionValidator::Sample> ArmMotionValidator::stepSamples(const st
       out.push_back(std::move(b));
       return;
     }
-    if (depth >= kMaxDepth) throw std::logic_error("ArmMotionValidator: a step's motion is not continuous");
+    if (depth >= kMaxDepth)
+      throw std::logic_error("ArmMotionValidator: a step's motion is not continuous");
     Sample m = at(0.5 * (a.t + b.t));
     self(a, m, depth + 1, self);
     self(out.back(), std::move(b), depth + 1, self);
@@ -450,7 +484,8 @@ std::vector<ArmMotionValidator::Sample> ArmMotionValidator::stepSamples(const st
   return out;
 }
 
-bool ArmMotionValidator::checkStep(const std::vector<int>& from, const std::vector<int>& to, std::string* why) const {
+bool ArmMotionValidator::checkStep(const std::vector<int>& from, const std::vector<int>& to,
+                                   std::string* why) const {
   const int module = stepModule(*space_, from, to, "checkStep");
   const ArmBody& body = checker_->body();
   const double w = body.options().linkWidth;
@@ -473,21 +508,26 @@ bool ArmMotionValidator::checkStep(const std::vector<int>& from, const std::vect
   // farthest corner from the point they turn about (o_j, or the end frame's origin).
   std::vector<int> group(n, 0);
   std::vector<double> rho(n, 0.0);
-  std::vector<std::array<int, 2>> node(n, {{0, 0}});  // module j's link ends: 0 B_L, 1 B_R, 2 T_L, 3 T_R
+  std::vector<std::array<int, 2>> node(
+      n, {{0, 0}});  // module j's link ends: 0 B_L, 1 B_R, 2 T_L, 3 T_R
   ArmSweep::Motion motion;
-  motion.place = [&](double t, ArmSweep::Conf& c) { c.links = body.linksBetween(from, module, target, t, &c.frames); };
+  motion.place = [&](double t, ArmSweep::Conf& c) {
+    c.links = body.linksBetween(from, module, target, t, &c.frames);
+  };
   if (seg.type() == ArmSegment::Type::Revolute) {
     const int K = seg.stops();
     const int up = ((target - from[jm]) % K + K) % K;
     const int stops = std::min(up, K - up);
     const double rate = kTwoPi * stops / K;  // |φ̇|
-    const Pose2& o = a.frames[jm];            // the joint: fixed during the step
+    const Pose2& o = a.frames[jm];           // the joint: fixed during the step
     for (std::size_t l = 0; l < n; ++l) {
       if (a.links[l].module < module) continue;
       group[l] = 2;
-      rho[l] = std::max(farthestCorner(a.links[l], w, o.x, o.y), farthestCorner(b.links[l], w, o.x, o.y));
+      rho[l] = std::max(farthestCorner(a.links[l], w, o.x, o.y),
+                        farthestCorner(b.links[l], w, o.x, o.y));
     }
-    motion.speeds = [&, rate](const ArmSweep::Conf&, const ArmSweep::Conf&, std::vector<double>& v) {
+    motion.speeds = [&, rate](const ArmSweep::Conf&, const ArmSweep::Conf&,
+                              std::vector<double>& v) {
       for (std::size_t l = 0; l < n; ++l) v[l] = group[l] ? rate * rho[l] : 0.0;
     };
   } else {
@@ -496,7 +536,8 @@ bool ArmMotionValidator::checkStep(const std::vector<int>& from, const std::vect
     auto nodesOf = [&](const std::vector<Pose2>& f) {
       const auto bl = f[jm].apply(0, s / 2), br = f[jm].apply(0, -s / 2);
       const auto tl = f[jm + 1].apply(0, s / 2), tr = f[jm + 1].apply(0, -s / 2);
-      return std::array<Point2, 4>{{{bl[0], bl[1]}, {br[0], br[1]}, {tl[0], tl[1]}, {tr[0], tr[1]}}};
+      return std::array<Point2, 4>{
+          {{bl[0], bl[1]}, {br[0], br[1]}, {tl[0], tl[1]}, {tr[0], tr[1]}}};
     };
     const std::array<Point2, 4> nodes = nodesOf(a.frames);
     auto nearest = [&](const Point2& p) {
@@ -517,9 +558,11 @@ bool ArmMotionValidator::checkStep(const std::vector<int>& from, const std::vect
         group[l] = 2;
       }
       if (group[l] == 2)
-        rho[l] = std::max(farthestCorner(a.links[l], w, ea.x, ea.y), farthestCorner(b.links[l], w, eb.x, eb.y));
+        rho[l] = std::max(farthestCorner(a.links[l], w, ea.x, ea.y),
+                          farthestCorner(b.links[l], w, eb.x, eb.y));
     }
-    motion.speeds = [&, s, qa, qb](const ArmSweep::Conf& A, const ArmSweep::Conf& B, std::vector<double>& v) {
+    motion.speeds = [&, s, qa, qb](const ArmSweep::Conf& A, const ArmSweep::Conf& B,
+                                   std::vector<double>& v) {
       std::array<double, 3> q0{}, q1{}, dq{};
       for (std::size_t k = 0; k < 3; ++k) {
         q0[k] = qa[k] + A.t * (qb[k] - qa[k]);
@@ -545,8 +588,10 @@ bool ArmMotionValidator::checkStep(const std::vector<int>& from, const std::vect
         if (A.links[l].module == module) {
           const double sa = speed[node[l][0]], sb = speed[node[l][1]];
           const double lenMin =
-              std::min(std::hypot(A.links[l].b.x - A.links[l].a.x, A.links[l].b.y - A.links[l].a.y),
-                       std::hypot(B.links[l].b.x - B.links[l].a.x, B.links[l].b.y - B.links[l].a.y)) * (1 - 1e-12);
+              std::min(
+                  std::hypot(A.links[l].b.x - A.links[l].a.x, A.links[l].b.y - A.links[l].a.y),
+                  std::hypot(B.links[l].b.x - B.links[l].a.x, B.links[l].b.y - B.links[l].a.y)) *
+              (1 - 1e-12);
           bound = std::min(bound, std::max(sa, sb) + 0.5 * w * (sa + sb) / lenMin);
         }
         v[l] = bound;
@@ -559,7 +604,8 @@ bool ArmMotionValidator::checkStep(const std::vector<int>& from, const std::vect
   return sweep_->run(motion, std::move(a), std::move(b), false, why, nullptr);
 }
 
-bool ArmMotionValidator::check(const std::vector<int>& from, const std::vector<int>& to, std::string* why) const {
+bool ArmMotionValidator::check(const std::vector<int>& from, const std::vector<int>& to,
+                               std::string* why) const {
   const std::vector<std::vector<int>> walk = space_->walk(from, to);
   // The lattice points first (one check each, as OMPL's discrete validator), then the swings.
   for (std::size_t i = 1; i < walk.size(); ++i)
@@ -576,7 +622,8 @@ bool ArmMotionValidator::check(const std::vector<int>& from, const std::vector<i
 }
 
 bool ArmMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
-  const std::vector<std::vector<int>> walk = space_->walk(space_->toVector(s1), space_->toVector(s2));
+  const std::vector<std::vector<int>> walk =
+      space_->walk(space_->toVector(s1), space_->toVector(s2));
   ob::State* tmp = si_->allocState();
   bool ok = true;
   // Through si's validity checker, so the lattice points count as checks and respect bounds.
@@ -592,7 +639,8 @@ bool ArmMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) c
 
 bool ArmMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
                                      std::pair<ob::State*, double>& lastValid) const {
-  const std::vector<std::vector<int>> walk = space_->walk(space_->toVector(s1), space_->toVector(s2));
+  const std::vector<std::vector<int>> walk =
+      space_->walk(space_->toVector(s1), space_->toVector(s2));
   ob::State* tmp = si_->allocState();
   std::size_t failed = 0;  // the first step that fails (0: none)
   // Step by step, so the first failing step is found; which configuration within it fails
@@ -616,17 +664,20 @@ ArmJointMotionValidator::ArmJointMotionValidator(const ob::SpaceInformationPtr& 
                                                  std::shared_ptr<const ArmLinkChecker> checker)
     : ob::MotionValidator(si), checker_(std::move(checker)) {
   space_ = si ? dynamic_cast<const ArmJointStateSpace*>(si->getStateSpace().get()) : nullptr;
-  if (!space_) throw std::invalid_argument("ArmJointMotionValidator: the state space must be an ArmJointStateSpace");
+  if (!space_)
+    throw std::invalid_argument(
+        "ArmJointMotionValidator: the state space must be an ArmJointStateSpace");
   if (!checker_ || checker_->body().options().linkWidth != space_->linkWidth())
-    throw std::invalid_argument("ArmJointMotionValidator: the checker's link width must be the space's");
+    throw std::invalid_argument(
+        "ArmJointMotionValidator: the checker's link width must be the space's");
   sweep_ = std::make_shared<const ArmSweep>(*checker_);
 }
 
 double ArmJointMotionValidator::floor() const { return sweep_->floor(); }
 std::uint64_t ArmJointMotionValidator::sweepConfigurations() const { return sweep_->placed(); }
 
-bool ArmJointMotionValidator::check(const std::vector<double>& from, const std::vector<double>& to, std::string* why,
-                                    double* lastFree) const {
+bool ArmJointMotionValidator::check(const std::vector<double>& from, const std::vector<double>& to,
+                                    std::string* why, double* lastFree) const {
   const ArmBody& body = checker_->body();
   const double w = body.options().linkWidth;
   ob::State *sa = si_->allocState(), *sb = si_->allocState(), *st = si_->allocState();
@@ -662,20 +713,26 @@ bool ArmJointMotionValidator::check(const std::vector<double>& from, const std::
   b.links = body.links(space_->posture(fb));
   const std::size_t n = a.links.size();
   std::vector<double> speed(n);
-  for (std::size_t l = 0; l < n; ++l) speed[l] = lever(-1, static_cast<std::size_t>(a.links[l].module));
+  for (std::size_t l = 0; l < n; ++l)
+    speed[l] = lever(-1, static_cast<std::size_t>(a.links[l].module));
   ArmSweep::Motion motion;
   motion.place = [&](double t, ArmSweep::Conf& c) {
     space_->interpolate(sa, sb, t, st);
     c.links = body.links(space_->posture(space_->toVector(st)));
   };
-  motion.speeds = [&](const ArmSweep::Conf&, const ArmSweep::Conf&, std::vector<double>& v) { v = speed; };
+  motion.speeds = [&](const ArmSweep::Conf&, const ArmSweep::Conf&, std::vector<double>& v) {
+    v = speed;
+  };
   for (std::size_t l = 0; l < n; ++l) motion.obstacleLinks.push_back(static_cast<int>(l));
   motion.pairs = sweep_->pairs(a.links, std::vector<int>(n, 1));
   for (ArmSweep::Pair& p : motion.pairs) {
-    const int mi = a.links[static_cast<std::size_t>(p.i)].module, mk = a.links[static_cast<std::size_t>(p.k)].module;
-    p.speed = mi < mk ? lever(mi, static_cast<std::size_t>(mk)) : lever(mk, static_cast<std::size_t>(mi));
+    const int mi = a.links[static_cast<std::size_t>(p.i)].module,
+              mk = a.links[static_cast<std::size_t>(p.k)].module;
+    p.speed =
+        mi < mk ? lever(mi, static_cast<std::size_t>(mk)) : lever(mk, static_cast<std::size_t>(mi));
   }
-  const bool ok = sweep_->run(motion, std::move(a), std::move(b), lastFree != nullptr, why, lastFree);
+  const bool ok =
+      sweep_->run(motion, std::move(a), std::move(b), lastFree != nullptr, why, lastFree);
   si_->freeState(sa);
   si_->freeState(sb);
   si_->freeState(st);

@@ -1,4 +1,5 @@
-// Arm planning: option mapping, planner names, the space-independent solve and the picture (see the header).
+// Arm planning: option mapping, planner names, the space-independent solve and the picture (see the
+// header).
 #include "dmg/ompl/arm/arm_planning.hpp"
 
 #include <algorithm>
@@ -12,9 +13,9 @@
 #include <ompl/geometric/PathSimplifier.h>
 
 #include "dmg/core/planning_limits.hpp"
-#include "ompl/se2/detail/ompl_compat.hpp"
 #include "dmg/ompl/arm/density_lattice_planner.hpp"
 #include "dmg/ompl/se2/planning.hpp"
+#include "ompl/se2/detail/ompl_compat.hpp"
 
 namespace dmg {
 
@@ -57,8 +58,9 @@ ob::PlannerPtr makeArmPlanner(const std::string& name, const ob::SpaceInformatio
   if (name == "dlp") {
     if (!si) return nullptr;  // the name alone (the header)
     if (!dynamic_cast<const ArmStateSpace*>(si->getStateSpace().get()))
-      throw std::invalid_argument("planner 'dlp' plans on the stop lattice (ArmStateSpace); in continuous joint "
-                                  "angles use an OMPL planner (rrtconnect, ...)");
+      throw std::invalid_argument(
+          "planner 'dlp' plans on the stop lattice (ArmStateSpace); in continuous joint "
+          "angles use an OMPL planner (rrtconnect, ...)");
     return std::make_shared<DensityLatticePlanner>(si);
   }
   const std::vector<std::string> names = plannerNames();
@@ -70,8 +72,9 @@ ob::PlannerPtr makeArmPlanner(const std::string& name, const ob::SpaceInformatio
   return si ? makePlanner(name, si) : nullptr;
 }
 
-ArmSolution solveArmSetup(og::SimpleSetup& setup, ArmLinkChecker& checker, const std::string& plannerName,
-                          double runtime, bool simplify, ArmPlanSummary& out) {
+ArmSolution solveArmSetup(og::SimpleSetup& setup, ArmLinkChecker& checker,
+                          const std::string& plannerName, double runtime, bool simplify,
+                          ArmPlanSummary& out) {
   requirePlanningSeconds(runtime, "runtime");  // OMPL's deadline overflows beyond the maximum
   out.planner = plannerName;
   const ob::PlannerPtr planner = makeArmPlanner(plannerName, setup.getSpaceInformation());

@@ -27,7 +27,8 @@ std::mt19937_64& armSamplerRng() {
 // ---- goal region ---------------------------------------------------------------------------
 
 template <class Config>
-ArmGoalRegion<Config>::ArmGoalRegion(const ob::SpaceInformationPtr& si, std::shared_ptr<const DensityIkSampler> sampler,
+ArmGoalRegion<Config>::ArmGoalRegion(const ob::SpaceInformationPtr& si,
+                                     std::shared_ptr<const DensityIkSampler> sampler,
                                      const Pose2& goal, const ArmGoalOptions& options)
     : ob::GoalSampleableRegion(si),
       space_(&armSpaceOf<Config>(si, "ArmGoalRegion")),
@@ -42,10 +43,14 @@ ArmGoalRegion<Config>::ArmGoalRegion(const ob::SpaceInformationPtr& si, std::sha
   weight_ = options.orientationWeight > 0 ? options.orientationWeight
             : sampler_                    ? sampler_->orientationWeight()
                                           : space_->arm().reach() / kPi;
-  attempts_ = options.attempts > 0 ? options.attempts : options.proposal == GoalProposal::Density ? 50 : 100000;
+  attempts_ = options.attempts > 0                        ? options.attempts
+              : options.proposal == GoalProposal::Density ? 50
+                                                          : 100000;
   setThreshold(options.positionTolerance + weight_ * options.orientationTolerance);
   // The density sampler can prove a goal unreachable; then there is nothing to sample.
-  if (sampler_) reachable_ = sampler_->reachable(localGoal_, options.positionTolerance, options.orientationTolerance);
+  if (sampler_)
+    reachable_ =
+        sampler_->reachable(localGoal_, options.positionTolerance, options.orientationTolerance);
 }
 
 template <class Config>
@@ -60,7 +65,8 @@ ArmGoalSample<Config> ArmGoalRegion<Config>::evaluate(const Config& config) cons
 
 template <class Config>
 bool ArmGoalRegion<Config>::withinTolerance(const ArmGoalSample<Config>& s) const {
-  return s.positionError <= options_.positionTolerance && s.orientationError <= options_.orientationTolerance;
+  return s.positionError <= options_.positionTolerance &&
+         s.orientationError <= options_.orientationTolerance;
 }
 
 template <class Config>
@@ -73,7 +79,8 @@ bool ArmGoalRegion<Config>::propose(Config& out, std::mt19937_64& rng) const {
     const Config c = options_.proposal == GoalProposal::Density
                          ? space_->fromStops(sampler_->sample(localGoal_, rng).states)
                          : space_->uniformConfiguration(rng);
-    if (!withinTolerance(evaluate(c))) continue;  // cheap forward kinematics before the collision check
+    if (!withinTolerance(evaluate(c)))
+      continue;  // cheap forward kinematics before the collision check
     space_->fromVector(c, st);
     if (!si_->isValid(st)) continue;
     out = space_->toVector(st);  // as the state holds it (angles wrapped)
@@ -131,12 +138,14 @@ template class ArmGoalRegion<std::vector<double>>;
 namespace {
 const ArmSpaceBase* armSpaceBase(const ob::StateSpace* space, const char* who) {
   const auto* arm = dynamic_cast<const ArmSpaceBase*>(space);
-  if (!arm) throw std::invalid_argument(std::string(who) + ": the state space must be an arm space");
+  if (!arm)
+    throw std::invalid_argument(std::string(who) + ": the state space must be an arm space");
   return arm;
 }
 }  // namespace
 
-DensityArmStateSampler::DensityArmStateSampler(const ob::StateSpace* space, std::shared_ptr<const DensityIkSampler> sampler,
+DensityArmStateSampler::DensityArmStateSampler(const ob::StateSpace* space,
+                                               std::shared_ptr<const DensityIkSampler> sampler,
                                                const Pose2& localGoal, double probability)
     : ob::StateSampler(space),
       arm_(armSpaceBase(space, "DensityArmStateSampler")),
@@ -156,18 +165,21 @@ void DensityArmStateSampler::sampleUniform(ob::State* state) {
     uniform_->sampleUniform(state);
 }
 
-void DensityArmStateSampler::sampleUniformNear(ob::State* state, const ob::State* near, double distance) {
+void DensityArmStateSampler::sampleUniformNear(ob::State* state, const ob::State* near,
+                                               double distance) {
   uniform_->sampleUniformNear(state, near, distance);
 }
 
-void DensityArmStateSampler::sampleGaussian(ob::State* state, const ob::State* mean, double stdDev) {
+void DensityArmStateSampler::sampleGaussian(ob::State* state, const ob::State* mean,
+                                            double stdDev) {
   uniform_->sampleGaussian(state, mean, stdDev);
 }
 
-DensityArmValidStateSampler::DensityArmValidStateSampler(const ob::SpaceInformation* si,
-                                                         std::shared_ptr<const DensityIkSampler> sampler,
-                                                         const Pose2& localGoal, double probability)
-    : ob::ValidStateSampler(si), sampler_(si->getStateSpace().get(), std::move(sampler), localGoal, probability) {
+DensityArmValidStateSampler::DensityArmValidStateSampler(
+    const ob::SpaceInformation* si, std::shared_ptr<const DensityIkSampler> sampler,
+    const Pose2& localGoal, double probability)
+    : ob::ValidStateSampler(si),
+      sampler_(si->getStateSpace().get(), std::move(sampler), localGoal, probability) {
   name_ = "density_arm";
 }
 
@@ -179,7 +191,8 @@ bool DensityArmValidStateSampler::sample(ob::State* state) {
   return false;
 }
 
-bool DensityArmValidStateSampler::sampleNear(ob::State* state, const ob::State* near, double distance) {
+bool DensityArmValidStateSampler::sampleNear(ob::State* state, const ob::State* near,
+                                             double distance) {
   for (unsigned int i = 0; i < attempts_; ++i) {
     sampler_.sampleUniformNear(state, near, distance);
     if (si_->isValid(state)) return true;
@@ -187,22 +200,25 @@ bool DensityArmValidStateSampler::sampleNear(ob::State* state, const ob::State* 
   return false;
 }
 
-void useDensityStateSampler(ob::StateSpace& space, std::shared_ptr<const DensityIkSampler> sampler, const Pose2& goal,
-                            const Pose2& base, double probability) {
+void useDensityStateSampler(ob::StateSpace& space, std::shared_ptr<const DensityIkSampler> sampler,
+                            const Pose2& goal, const Pose2& base, double probability) {
   armSpaceBase(&space, "useDensityStateSampler");  // fail here rather than in a planner thread
   const Pose2 local = base.inverse() * goal;
-  space.setStateSamplerAllocator([sampler, local, probability](const ob::StateSpace* s) -> ob::StateSamplerPtr {
-    return std::make_shared<DensityArmStateSampler>(s, sampler, local, probability);
-  });
+  space.setStateSamplerAllocator(
+      [sampler, local, probability](const ob::StateSpace* s) -> ob::StateSamplerPtr {
+        return std::make_shared<DensityArmStateSampler>(s, sampler, local, probability);
+      });
 }
 
-void useDensityValidStateSampler(ob::SpaceInformation& si, std::shared_ptr<const DensityIkSampler> sampler,
-                                 const Pose2& goal, const Pose2& base, double probability) {
+void useDensityValidStateSampler(ob::SpaceInformation& si,
+                                 std::shared_ptr<const DensityIkSampler> sampler, const Pose2& goal,
+                                 const Pose2& base, double probability) {
   armSpaceBase(si.getStateSpace().get(), "useDensityValidStateSampler");
   const Pose2 local = base.inverse() * goal;
-  si.setValidStateSamplerAllocator([sampler, local, probability](const ob::SpaceInformation* s) -> ob::ValidStateSamplerPtr {
-    return std::make_shared<DensityArmValidStateSampler>(s, sampler, local, probability);
-  });
+  si.setValidStateSamplerAllocator(
+      [sampler, local, probability](const ob::SpaceInformation* s) -> ob::ValidStateSamplerPtr {
+        return std::make_shared<DensityArmValidStateSampler>(s, sampler, local, probability);
+      });
 }
 
 }  // namespace dmg

@@ -19,15 +19,16 @@ std::string foldNote(const ArmLink& a, const ArmLink& b) {
 
 }  // namespace
 
-ArmLinkChecker::ArmLinkChecker(const Arm& arm, const PolygonSet& obstacles, const ArmBodyOptions& options,
-                               const ArmCheckerOptions& checker)
+ArmLinkChecker::ArmLinkChecker(const Arm& arm, const PolygonSet& obstacles,
+                               const ArmBodyOptions& options, const ArmCheckerOptions& checker)
     : body_(arm, options), obstacles_(obstacles), checker_(checker) {
   for (double L : body_.shapeLengths()) fcl_.emplace_back(obstacles_, body_.linkShape(L));
   if (!checker_.useGrid || obstacles_.empty()) return;
   const auto t0 = std::chrono::steady_clock::now();
   const Box2 box = gridBounds();
   CspaceOptions o;
-  o.cell = checker_.gridCell > 0 ? checker_.gridCell : (box.maxX - box.minX) / 256;  // why: the header
+  o.cell =
+      checker_.gridCell > 0 ? checker_.gridCell : (box.maxX - box.minX) / 256;  // why: the header
   o.orientations = checker_.gridOrientations;
   o.storeOverlap = false;  // only the classes are looked up
   o.threads = checker_.gridThreads;
@@ -42,7 +43,8 @@ ArmLinkChecker::ArmLinkChecker(const Arm& arm, const PolygonSet& obstacles, cons
 
 Box2 ArmLinkChecker::gridBounds() const {
   const std::vector<double>& lengths = body_.shapeLengths();
-  const double r = body_.arm().reach() + (lengths.empty() ? 0.0 : *std::max_element(lengths.begin(), lengths.end()));
+  const double r = body_.arm().reach() +
+                   (lengths.empty() ? 0.0 : *std::max_element(lengths.begin(), lengths.end()));
   const Pose2& b = body_.options().base;
   return {b.x - r, b.y - r, b.x + r, b.y + r};
 }
@@ -79,7 +81,8 @@ bool ArmLinkChecker::obstacleCollision(const std::vector<ArmLink>& links, int* w
   return false;
 }
 
-bool ArmLinkChecker::selfCollision(const std::vector<ArmLink>& links, int* first, int* second) const {
+bool ArmLinkChecker::selfCollision(const std::vector<ArmLink>& links, int* first,
+                                   int* second) const {
   const double w = body_.options().linkWidth, c = body_.options().jointClearance;
   for (std::size_t i = 0; i < links.size(); ++i)
     for (std::size_t k = i + 1; k < links.size(); ++k) {
@@ -92,7 +95,8 @@ bool ArmLinkChecker::selfCollision(const std::vector<ArmLink>& links, int* first
   return false;
 }
 
-bool ArmLinkChecker::checkLinks(const std::vector<ArmLink>& links, int moving, std::string* why) const {
+bool ArmLinkChecker::checkLinks(const std::vector<ArmLink>& links, int moving,
+                                std::string* why) const {
   countCheck();
   return checkPlaced(links, moving, why);
 }
@@ -101,7 +105,8 @@ bool ArmLinkChecker::linksValid(const std::vector<ArmLink>& links, std::string* 
   return checkPlaced(links, -1, why);
 }
 
-bool ArmLinkChecker::checkPlaced(const std::vector<ArmLink>& links, int moving, std::string* why) const {
+bool ArmLinkChecker::checkPlaced(const std::vector<ArmLink>& links, int moving,
+                                 std::string* why) const {
   const std::vector<double>& lengths = body_.shapeLengths();
   auto fail = [&](const std::string& what) {
     if (why) *why = what;
@@ -126,7 +131,9 @@ bool ArmLinkChecker::checkPlaced(const std::vector<ArmLink>& links, int moving, 
         hit = linkHitsObstacles(l.shape, Pose2{l.pose.x + o * c, l.pose.y + o * s, l.pose.theta});
       }
     }
-    if (hit) return fail("link " + std::to_string(i) + " (module " + std::to_string(l.module) + ") hits an obstacle");
+    if (hit)
+      return fail("link " + std::to_string(i) + " (module " + std::to_string(l.module) +
+                  ") hits an obstacle");
   }
   if (body_.options().selfCollision) {
     const double w = body_.options().linkWidth, c = body_.options().jointClearance;
@@ -137,8 +144,9 @@ bool ArmLinkChecker::checkPlaced(const std::vector<ArmLink>& links, int moving, 
         // the links at the turning joint, which are never both).
         if (moving >= 0 && ((mi < moving && mk < moving) || (mi > moving && mk > moving))) continue;
         if (!linksCollide(links[i], links[k], w, c)) continue;
-        return fail("links " + std::to_string(i) + " and " + std::to_string(k) + " (modules " + std::to_string(mi) +
-                    ", " + std::to_string(mk) + ") collide" + foldNote(links[i], links[k]));
+        return fail("links " + std::to_string(i) + " and " + std::to_string(k) + " (modules " +
+                    std::to_string(mi) + ", " + std::to_string(mk) + ") collide" +
+                    foldNote(links[i], links[k]));
       }
   }
   if (why) why->clear();

@@ -22,7 +22,8 @@ namespace dmg {
 namespace ob = ::ompl::base;
 namespace og = ::ompl::geometric;
 
-DensityLatticePlanner::DensityLatticePlanner(const ob::SpaceInformationPtr& si) : ob::Planner(si, "DLP") {
+DensityLatticePlanner::DensityLatticePlanner(const ob::SpaceInformationPtr& si)
+    : ob::Planner(si, "DLP") {
   specs_.approximateSolutions = true;
   specs_.directed = true;
   declareParam<int>("goal_samples", this, &DensityLatticePlanner::setGoalSamples,
@@ -49,8 +50,8 @@ void DensityLatticePlanner::setup() {
     throw ::ompl::Exception(getName(), "the arm has 2^64 configurations or more");
   radix_.assign(static_cast<std::size_t>(space_->modules()), 1);
   for (int m = space_->modules() - 2; m >= 0; --m)
-    radix_[static_cast<std::size_t>(m)] =
-        radix_[static_cast<std::size_t>(m) + 1] * static_cast<std::uint64_t>(space_->statesOf(m + 1));
+    radix_[static_cast<std::size_t>(m)] = radix_[static_cast<std::size_t>(m) + 1] *
+                                          static_cast<std::uint64_t>(space_->statesOf(m + 1));
 }
 
 void DensityLatticePlanner::clear() {
@@ -84,7 +85,9 @@ ob::PlannerStatus DensityLatticePlanner::solve(const ob::PlannerTerminationCondi
   // 1. Goal configurations.
   const auto* armGoal = dynamic_cast<const ArmGoalRegion<std::vector<int>>*>(goal);
   ob::State* tmp = si_->allocState();
-  for (int tries = 0; static_cast<int>(targets_.size()) < goalSamples_ && tries < 4 * goalSamples_ && !ptc; ++tries) {
+  for (int tries = 0;
+       static_cast<int>(targets_.size()) < goalSamples_ && tries < 4 * goalSamples_ && !ptc;
+       ++tries) {
     std::vector<int> c;
     if (armGoal) {
       if (!armGoal->propose(c, armSamplerRng())) continue;
@@ -93,7 +96,8 @@ ob::PlannerStatus DensityLatticePlanner::solve(const ob::PlannerTerminationCondi
       if (!si_->satisfiesBounds(tmp) || !si_->isValid(tmp) || !goal->isSatisfied(tmp)) continue;
       c = space_->toVector(tmp);
     }
-    if (std::find(targets_.begin(), targets_.end(), c) == targets_.end()) targets_.push_back(std::move(c));
+    if (std::find(targets_.begin(), targets_.end(), c) == targets_.end())
+      targets_.push_back(std::move(c));
   }
   if (targets_.empty()) {
     si_->freeState(tmp);
@@ -106,7 +110,9 @@ ob::PlannerStatus DensityLatticePlanner::solve(const ob::PlannerTerminationCondi
   const std::size_t T = targets_.size();
   auto key = [&](const std::vector<int>& v) {
     std::uint64_t k = 0;
-    for (int m = 0; m < M; ++m) k += radix_[static_cast<std::size_t>(m)] * static_cast<std::uint64_t>(v[static_cast<std::size_t>(m)]);
+    for (int m = 0; m < M; ++m)
+      k += radix_[static_cast<std::size_t>(m)] *
+           static_cast<std::uint64_t>(v[static_cast<std::size_t>(m)]);
     return k;
   };
   struct Entry {
@@ -116,7 +122,7 @@ ob::PlannerStatus DensityLatticePlanner::solve(const ob::PlannerTerminationCondi
     bool operator<(const Entry& o) const { return f != o.f ? f > o.f : tie > o.tie; }  // min-heap
   };
   std::priority_queue<Entry> open;
-  std::unordered_map<std::uint64_t, double> bestG;  // lowest g pushed per state
+  std::unordered_map<std::uint64_t, double> bestG;     // lowest g pushed per state
   std::unordered_map<std::uint64_t, bool> closed;      // expanded (true) or an invalid state
   std::unordered_map<std::uint64_t, bool> stateValid;  // isValid per state, checked once
   std::vector<std::uint64_t> nodeKey;
@@ -125,7 +131,9 @@ ob::PlannerStatus DensityLatticePlanner::solve(const ob::PlannerTerminationCondi
   auto targetDistances = [&](const std::vector<int>& v, std::vector<int>& d) {
     d.assign(T, 0);
     for (std::size_t t = 0; t < T; ++t)
-      for (int m = 0; m < M; ++m) d[t] += space_->moduleDistance(m, v[static_cast<std::size_t>(m)], targets_[t][static_cast<std::size_t>(m)]);
+      for (int m = 0; m < M; ++m)
+        d[t] += space_->moduleDistance(m, v[static_cast<std::size_t>(m)],
+                                       targets_[t][static_cast<std::size_t>(m)]);
   };
   auto goalDistance = [&](const std::vector<int>& v) {
     space_->fromVector(v, tmp);
@@ -136,7 +144,8 @@ ob::PlannerStatus DensityLatticePlanner::solve(const ob::PlannerTerminationCondi
   nodes_.push_back(Node{});
   nodeKey.push_back(key(cur));
   startNode_ = 0;
-  open.push(Entry{weight_ * *std::min_element(dist.begin(), dist.end()), goalDistance(cur), 0, 0.0});
+  open.push(
+      Entry{weight_ * *std::min_element(dist.begin(), dist.end()), goalDistance(cur), 0, 0.0});
   bestG[nodeKey[0]] = 0;
 
   int bestNode = -1;
@@ -199,8 +208,9 @@ ob::PlannerStatus DensityLatticePlanner::solve(const ob::PlannerTerminationCondi
           if (v != v0) values.push_back(v);
       }
       for (int v : values) {
-        const std::uint64_t nk = k - radix_[static_cast<std::size_t>(m)] * static_cast<std::uint64_t>(v0) +
-                                 radix_[static_cast<std::size_t>(m)] * static_cast<std::uint64_t>(v);
+        const std::uint64_t nk =
+            k - radix_[static_cast<std::size_t>(m)] * static_cast<std::uint64_t>(v0) +
+            radix_[static_cast<std::size_t>(m)] * static_cast<std::uint64_t>(v);
         if (closed.count(nk)) continue;
         auto it = bestG.find(nk);
         if (it != bestG.end() && it->second <= g) continue;
@@ -208,7 +218,8 @@ ob::PlannerStatus DensityLatticePlanner::solve(const ob::PlannerTerminationCondi
         int h = std::numeric_limits<int>::max();
         for (std::size_t t = 0; t < T; ++t) {
           const int tm = targets_[t][static_cast<std::size_t>(m)];
-          h = std::min(h, dist[t] - space_->moduleDistance(m, v0, tm) + space_->moduleDistance(m, v, tm));
+          h = std::min(
+              h, dist[t] - space_->moduleDistance(m, v0, tm) + space_->moduleDistance(m, v, tm));
         }
         neighbour[static_cast<std::size_t>(m)] = v;
         const double tie = goalDistance(neighbour);
@@ -228,12 +239,14 @@ ob::PlannerStatus DensityLatticePlanner::solve(const ob::PlannerTerminationCondi
   if (last < 0) return ptc ? ob::PlannerStatus::TIMEOUT : ob::PlannerStatus::ABORT;
   std::vector<const ob::State*> chain;
   for (int i = last; i >= 0; i = nodes_[static_cast<std::size_t>(i)].parent)
-    chain.push_back(expandedStates_[static_cast<std::size_t>(nodes_[static_cast<std::size_t>(i)].expanded)]);
+    chain.push_back(
+        expandedStates_[static_cast<std::size_t>(nodes_[static_cast<std::size_t>(i)].expanded)]);
   auto path = std::make_shared<og::PathGeometric>(si_);
   for (auto it = chain.rbegin(); it != chain.rend(); ++it) path->append(*it);
   pdef_->addSolutionPath(path, !exact, exact ? 0.0 : bestDistance, getName());
   OMPL_INFORM("%s: %s after %llu expansions (%llu generated, %zu targets)", getName().c_str(),
-              exact ? "solved" : "approximate solution", static_cast<unsigned long long>(expansions_),
+              exact ? "solved" : "approximate solution",
+              static_cast<unsigned long long>(expansions_),
               static_cast<unsigned long long>(generated_), targets_.size());
   return exact ? ob::PlannerStatus::EXACT_SOLUTION : ob::PlannerStatus::APPROXIMATE_SOLUTION;
 }
@@ -247,7 +260,8 @@ void DensityLatticePlanner::getPlannerData(ob::PlannerData& data) const {
       data.addStartVertex(v);
       continue;
     }
-    const ob::State* parent = expandedStates_[static_cast<std::size_t>(nodes_[static_cast<std::size_t>(n.parent)].expanded)];
+    const ob::State* parent = expandedStates_[static_cast<std::size_t>(
+        nodes_[static_cast<std::size_t>(n.parent)].expanded)];
     if (expandedNode_[i] == goalNode_) data.addGoalVertex(v);
     data.addEdge(ob::PlannerDataVertex(parent), v);
   }

@@ -28,25 +28,27 @@ double angleAt(const ob::State* s, int joint) {
 
 void expectCount(std::size_t got, std::size_t want, const char* what) {
   if (got != want)
-    throw std::invalid_argument("ArmJointStateSpace: expected " + std::to_string(want) + " " + what + ", got " +
-                                std::to_string(got));
+    throw std::invalid_argument("ArmJointStateSpace: expected " + std::to_string(want) + " " +
+                                what + ", got " + std::to_string(got));
 }
 
 }  // namespace
 
 // ---- the space -----------------------------------------------------------------------------
 
-ArmJointStateSpace::ArmJointStateSpace(const Arm& arm, double linkWidth) : arm_(arm), width_(linkWidth) {
+ArmJointStateSpace::ArmJointStateSpace(const Arm& arm, double linkWidth)
+    : arm_(arm), width_(linkWidth) {
   if (!(std::isfinite(linkWidth) && linkWidth > 0))
     throw std::invalid_argument("ArmJointStateSpace: link width must be finite and > 0");
   std::vector<double> lengths;
   for (std::size_t s = 0; s < arm.segments.size(); ++s) {
     const ArmSegment& seg = arm.segments[s];
     if (seg.type() != ArmSegment::Type::Revolute)
-      throw std::invalid_argument("ArmJointStateSpace: arm '" + arm.name + "' segment " + std::to_string(s) + " is " +
-                                  seg.typeName() +
-                                  "; continuous joint angles need a revolute arm (a binary VGT module has no joint "
-                                  "angle: plan it on the lattice)");
+      throw std::invalid_argument(
+          "ArmJointStateSpace: arm '" + arm.name + "' segment " + std::to_string(s) + " is " +
+          seg.typeName() +
+          "; continuous joint angles need a revolute arm (a binary VGT module has no joint "
+          "angle: plan it on the lattice)");
     for (int m = 0; m < seg.modules(); ++m) {
       stops_.push_back(seg.stops());
       lengths.push_back(seg.links()[static_cast<std::size_t>(m)]);
@@ -101,7 +103,8 @@ void ArmJointStateSpace::fromVector(const std::vector<double>& angles, ob::State
   for (int j = 0; j < joints(); ++j) {
     const double a = angles[static_cast<std::size_t>(j)];
     if (!std::isfinite(a))
-      throw std::invalid_argument("ArmJointStateSpace: joint " + std::to_string(j) + " angle is not finite");
+      throw std::invalid_argument("ArmJointStateSpace: joint " + std::to_string(j) +
+                                  " angle is not finite");
     angleAt(state, j) = wrapAngleSo2(a);
   }
 }
@@ -113,8 +116,10 @@ std::vector<double> ArmJointStateSpace::anglesOf(const std::vector<int>& stops) 
     const int K = stops_[j];
     if (stops[j] < 0 || stops[j] >= K)
       throw std::invalid_argument("ArmJointStateSpace: joint " + std::to_string(j) + " stop " +
-                                  std::to_string(stops[j]) + " not in [0, " + std::to_string(K) + ")");
-    out[j] = wrapAngleSo2(kTwoPi * stops[j] / K);  // the lattice's own angle expression (ArmSegment)
+                                  std::to_string(stops[j]) + " not in [0, " + std::to_string(K) +
+                                  ")");
+    out[j] =
+        wrapAngleSo2(kTwoPi * stops[j] / K);  // the lattice's own angle expression (ArmSegment)
   }
   return out;
 }
@@ -136,11 +141,14 @@ std::vector<Pose2> ArmJointStateSpace::frames(const std::vector<double>& angles)
   f.reserve(angles.size() + 1);
   std::size_t j = 0;
   for (const ArmSegment& seg : arm_.segments)
-    for (int m = 0; m < seg.modules(); ++m, ++j) f.push_back(f.back() * seg.revoluteTransformAt(m, angles[j]));
+    for (int m = 0; m < seg.modules(); ++m, ++j)
+      f.push_back(f.back() * seg.revoluteTransformAt(m, angles[j]));
   return f;
 }
 
-Pose2 ArmJointStateSpace::forward(const std::vector<double>& angles) const { return frames(angles).back(); }
+Pose2 ArmJointStateSpace::forward(const std::vector<double>& angles) const {
+  return frames(angles).back();
+}
 
 ArmPosture ArmJointStateSpace::posture(const std::vector<double>& angles) const {
   return {std::vector<int>(stops_.size(), 0), frames(angles)};
@@ -157,11 +165,12 @@ void ArmJointStateSpace::setOutOfBounds(ob::State* state) const {
   for (int j = 0; j < joints(); ++j) angleAt(state, j) = 4.0;
 }
 
-ob::MotionValidatorPtr ArmJointStateSpace::allocArmMotionValidator(const ob::SpaceInformationPtr& si,
-                                                                   std::shared_ptr<const ArmLinkChecker> checker,
-                                                                   double resolution) {
+ob::MotionValidatorPtr ArmJointStateSpace::allocArmMotionValidator(
+    const ob::SpaceInformationPtr& si, std::shared_ptr<const ArmLinkChecker> checker,
+    double resolution) {
   if (!checker || checker->body().options().linkWidth != width_)
-    throw std::invalid_argument("ArmJointStateSpace: the checker's link width must be the space's (its levers)");
+    throw std::invalid_argument(
+        "ArmJointStateSpace: the checker's link width must be the space's (its levers)");
   setMotionResolution(resolution > 0 ? resolution : width_);
   // The sweep (arm_motion_validator.hpp): every configuration of the interpolation proven free.
   return std::make_shared<ArmJointMotionValidator>(si, std::move(checker));

@@ -31,7 +31,9 @@ ArmStateSpace::ArmStateSpace(const Arm& arm) : arm_(arm) {
 
 ArmStateSpace::ArmStateSpace(const Arm& arm, const ArmBodyOptions&) : ArmStateSpace(arm) {}
 
-ArmPosture ArmStateSpace::posture(const std::vector<int>& values) const { return {values, arm_.frames(values)}; }
+ArmPosture ArmStateSpace::posture(const std::vector<int>& values) const {
+  return {values, arm_.frames(values)};
+}
 
 Pose2 ArmStateSpace::endFrame(const std::vector<int>& values) const { return arm_.forward(values); }
 
@@ -46,20 +48,23 @@ void ArmStateSpace::setOutOfBounds(ob::State* state) const {
   std::fill(vals(state), vals(state) + states_.size(), -1);
 }
 
-std::vector<Pose2> ArmStateSpace::checkedEndFrames(const ob::MotionValidator& validator, const ArmBody& body,
-                                                   const std::vector<int>& from, const std::vector<int>& to) const {
+std::vector<Pose2> ArmStateSpace::checkedEndFrames(const ob::MotionValidator& validator,
+                                                   const ArmBody& body,
+                                                   const std::vector<int>& from,
+                                                   const std::vector<int>& to) const {
   const auto* swing = dynamic_cast<const ArmMotionValidator*>(&validator);
   if (!swing) return ArmSpace::checkedEndFrames(validator, body, from, to);
   std::vector<Pose2> out;
   const std::vector<std::vector<int>> w = walk(from, to);
   for (std::size_t i = 1; i < w.size(); ++i)
-    for (const ArmMotionValidator::Sample& s : swing->stepSamples(w[i - 1], w[i])) out.push_back(s.frames.back());
+    for (const ArmMotionValidator::Sample& s : swing->stepSamples(w[i - 1], w[i]))
+      out.push_back(s.frames.back());
   return out;
 }
 
-ob::MotionValidatorPtr ArmStateSpace::allocArmMotionValidator(const ob::SpaceInformationPtr& si,
-                                                              std::shared_ptr<const ArmLinkChecker> checker,
-                                                              double resolution) {
+ob::MotionValidatorPtr ArmStateSpace::allocArmMotionValidator(
+    const ob::SpaceInformationPtr& si, std::shared_ptr<const ArmLinkChecker> checker,
+    double resolution) {
   return std::make_shared<ArmMotionValidator>(si, std::move(checker), resolution);
 }
 
@@ -75,7 +80,8 @@ void ArmStateSpace::fromVector(const std::vector<int>& values, ob::State* state)
   for (std::size_t i = 0; i < values.size(); ++i)
     if (values[i] < 0 || values[i] >= states_[i])
       throw std::invalid_argument("arm state: module " + std::to_string(i) + " state " +
-                                  std::to_string(values[i]) + " not in [0, " + std::to_string(states_[i]) + ")");
+                                  std::to_string(values[i]) + " not in [0, " +
+                                  std::to_string(states_[i]) + ")");
   std::copy(values.begin(), values.end(), vals(state));
 }
 
@@ -99,7 +105,8 @@ void ArmStateSpace::stepToward(int* values, int module, int target) const {
   v = up <= K - up ? (v + 1) % K : (v + K - 1) % K;
 }
 
-std::vector<std::vector<int>> ArmStateSpace::walk(const std::vector<int>& from, const std::vector<int>& to) const {
+std::vector<std::vector<int>> ArmStateSpace::walk(const std::vector<int>& from,
+                                                  const std::vector<int>& to) const {
   std::vector<std::vector<int>> out{from};
   std::vector<int> cur = from;
   for (int m = 0; m < modules(); ++m)
@@ -110,7 +117,9 @@ std::vector<std::vector<int>> ArmStateSpace::walk(const std::vector<int>& from, 
   return out;
 }
 
-unsigned int ArmStateSpace::getDimension() const { return static_cast<unsigned int>(states_.size()); }
+unsigned int ArmStateSpace::getDimension() const {
+  return static_cast<unsigned int>(states_.size());
+}
 
 double ArmStateSpace::getMaximumExtent() const {
   double e = 0;
@@ -169,7 +178,8 @@ bool ArmStateSpace::equalStates(const ob::State* a, const ob::State* b) const {
   return std::memcmp(vals(a), vals(b), states_.size() * sizeof(int)) == 0;
 }
 
-void ArmStateSpace::interpolate(const ob::State* from, const ob::State* to, double t, ob::State* state) const {
+void ArmStateSpace::interpolate(const ob::State* from, const ob::State* to, double t,
+                                ob::State* state) const {
   const double total = distance(from, to);
   const int steps = static_cast<int>(std::lround(std::clamp(t, 0.0, 1.0) * total));
   // `state` may alias `from` or `to`: read the target first.
@@ -212,7 +222,8 @@ void ArmStateSpace::printSettings(std::ostream& out) const {
 
 // ---- uniform sampler ---------------------------------------------------------------------
 
-ArmUniformStateSampler::ArmUniformStateSampler(const ArmStateSpace* space) : ob::StateSampler(space), arm_(space) {}
+ArmUniformStateSampler::ArmUniformStateSampler(const ArmStateSpace* space)
+    : ob::StateSampler(space), arm_(space) {}
 
 void ArmUniformStateSampler::sampleUniform(ob::State* state) {
   int* v = vals(state);
@@ -233,12 +244,14 @@ void ArmUniformStateSampler::randomWalk(ob::State* state, const ob::State* from,
   }
 }
 
-void ArmUniformStateSampler::sampleUniformNear(ob::State* state, const ob::State* near, double distance) {
+void ArmUniformStateSampler::sampleUniformNear(ob::State* state, const ob::State* near,
+                                               double distance) {
   const int maxSteps = static_cast<int>(std::floor(std::max(0.0, distance)));
   randomWalk(state, near, rng_.uniformInt(0, maxSteps));
 }
 
-void ArmUniformStateSampler::sampleGaussian(ob::State* state, const ob::State* mean, double stdDev) {
+void ArmUniformStateSampler::sampleGaussian(ob::State* state, const ob::State* mean,
+                                            double stdDev) {
   randomWalk(state, mean, static_cast<int>(std::lround(std::fabs(rng_.gaussian(0.0, stdDev)))));
 }
 

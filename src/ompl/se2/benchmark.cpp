@@ -26,7 +26,8 @@ class CountingPlanner : public ob::Planner {
  public:
   CountingPlanner(ob::PlannerPtr inner, PlanningContext& context, const std::string& suffix)
       : ob::Planner(inner->getSpaceInformation(), inner->getName() + suffix),
-        inner_(std::move(inner)), context_(context) {
+        inner_(std::move(inner)),
+        context_(context) {
     // What Benchmark reads from the planner it runs: specs, parameters and progress
     // properties (these stay bound to the inner planner).
     specs_ = inner_->getSpecs();
@@ -42,8 +43,8 @@ class CountingPlanner : public ob::Planner {
     // Also ends at the first exact solution in the problem definition: for planners that do
     // not stop on a satisfied objective (AORRTC runs to its deadline); the others stop there
     // already.
-    const ob::PlannerStatus status =
-        inner_->solve(ob::plannerOrTerminationCondition(ptc, ob::exactSolnPlannerTerminationCondition(pdef_)));
+    const ob::PlannerStatus status = inner_->solve(
+        ob::plannerOrTerminationCondition(ptc, ob::exactSolnPlannerTerminationCondition(pdef_)));
     seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     grid_ = context_.gridAnswers();
     fcl_ = context_.exactAnswers();
@@ -160,9 +161,11 @@ CheckerBenchmark runCheckerBenchmark(PlanningContext& context, const BenchmarkRe
   requirePlanningSeconds(request.maxTime, "benchmark time limit (maxTime)");
   if (!(request.maxMemMB > 0 && request.maxMemMB <= kMaxBenchmarkMemoryMB))
     throw std::invalid_argument("benchmark memory limit (maxMemMB): expected megabytes in (0, " +
-                                detail::limitText(kMaxBenchmarkMemoryMB) + "], got " + std::to_string(request.maxMemMB));
+                                detail::limitText(kMaxBenchmarkMemoryMB) + "], got " +
+                                std::to_string(request.maxMemMB));
   if (request.runs < 1 || request.runs > kMaxBenchmarkRuns)
-    throw std::invalid_argument("benchmark runs: expected 1 to " + detail::limitText(kMaxBenchmarkRuns) + ", got " +
+    throw std::invalid_argument("benchmark runs: expected 1 to " +
+                                detail::limitText(kMaxBenchmarkRuns) + ", got " +
                                 std::to_string(request.runs));
   checkPlannerEntries(request.planners, request.plannerSource);
   std::ofstream log(logPath);  // opened first: fail before the long work
@@ -189,21 +192,24 @@ CheckerBenchmark runCheckerBenchmark(PlanningContext& context, const BenchmarkRe
   for (const PlannerEntry& entry : request.planners)
     bench.addPlanner(std::make_shared<CountingPlanner>(
         makeConfiguredPlanner(entry, si, request.plannerSource), context, suffix));
-  bench.setPostRunEvent([&request](const ob::PlannerPtr& planner, ot::Benchmark::RunProperties& run) {
-    const auto* p = dynamic_cast<const CountingPlanner*>(planner.get());
-    if (!p) return;
-    run[kGridChecksColumn] = std::to_string(p->gridChecks());
-    run[kFclChecksColumn] = std::to_string(p->fclChecks());
-    const double rate = p->solveSeconds() > 0 ? (p->gridChecks() + p->fclChecks()) / p->solveSeconds() : 0;
-    run[kChecksPerSecondColumn] = ::ompl::toString(rate);
-    run[kMotionChecksColumn] = std::to_string(p->motionChecks());
-    if (request.afterRun) request.afterRun();
-  });
+  bench.setPostRunEvent(
+      [&request](const ob::PlannerPtr& planner, ot::Benchmark::RunProperties& run) {
+        const auto* p = dynamic_cast<const CountingPlanner*>(planner.get());
+        if (!p) return;
+        run[kGridChecksColumn] = std::to_string(p->gridChecks());
+        run[kFclChecksColumn] = std::to_string(p->fclChecks());
+        const double rate =
+            p->solveSeconds() > 0 ? (p->gridChecks() + p->fclChecks()) / p->solveSeconds() : 0;
+        run[kChecksPerSecondColumn] = ::ompl::toString(rate);
+        run[kMotionChecksColumn] = std::to_string(p->motionChecks());
+        if (request.afterRun) request.afterRun();
+      });
 
   // Benchmark's own progress bar writes to stdout and its console log to a file in the
   // working directory: both off (the CLI draws dmg::Progress on stderr instead).
   ot::Benchmark::Request req(request.maxTime, request.maxMemMB, request.runs, 0.05,
-                             /*displayProgress=*/false, /*saveConsoleOutput=*/false, /*simplify=*/true);
+                             /*displayProgress=*/false, /*saveConsoleOutput=*/false,
+                             /*simplify=*/true);
   bench.benchmark(req);
   if (!bench.saveResultsToStream(log) || !log.flush())
     throw std::runtime_error("benchmark log '" + logPath + "': cannot be written");

@@ -11,11 +11,13 @@ namespace dmg {
 
 namespace ob = ::ompl::base;
 
-FclValidityChecker::FclValidityChecker(const ob::SpaceInformationPtr& si, FclCollisionChecker checker)
+FclValidityChecker::FclValidityChecker(const ob::SpaceInformationPtr& si,
+                                       FclCollisionChecker checker)
     : ob::StateValidityChecker(si), checker_(std::move(checker)) {
   // The casts in isValid() are static: make sure here that they are right.
   if (!si || !dynamic_cast<const ob::SE2StateSpace*>(si->getStateSpace().get()))
-    throw std::invalid_argument("FclValidityChecker: the state space must derive from SE2StateSpace");
+    throw std::invalid_argument(
+        "FclValidityChecker: the state space must derive from SE2StateSpace");
   specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::EXACT;
 }
 

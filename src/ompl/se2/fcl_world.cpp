@@ -21,7 +21,9 @@ namespace {
 using Model = detail::FclMesh;
 
 // The side walls of the prisms over the polygons (no caps: see the header), z ∈ [−1, 1].
-std::shared_ptr<Model> wallModel(const PolygonSet& set) { return detail::fclMesh(extrude(set, -1.0, 1.0, false)); }
+std::shared_ptr<Model> wallModel(const PolygonSet& set) {
+  return detail::fclMesh(extrude(set, -1.0, 1.0, false));
+}
 
 }  // namespace
 

@@ -19,17 +19,20 @@ namespace {
 
 /// Names both digests: after an edit in memory the world keeps its source, so "another map
 /// than 'warehouse.yaml'" alone would name the very map the grid was built from.
-std::string digestMismatch(const char* what, const std::string& source, std::uint64_t built, std::uint64_t now) {
-  return std::string("GridValidityChecker: the grid was built for another ") + what + " than '" + source +
-         "' as it is now (the grid's " + what + " digest " + digestText(built) + ", this " + what + "'s " + digestText(now) +
-         "): the geometry changed since the grid was built; build the grid again, or follow the change with "
+std::string digestMismatch(const char* what, const std::string& source, std::uint64_t built,
+                           std::uint64_t now) {
+  return std::string("GridValidityChecker: the grid was built for another ") + what + " than '" +
+         source + "' as it is now (the grid's " + what + " digest " + digestText(built) +
+         ", this " + what + "'s " + digestText(now) +
+         "): the geometry changed since the grid was built; build the grid again, or follow the "
+         "change with "
          "a LiveGrid (dmg/ompl/se2/live_grid.hpp) or `dmg update`";
 }
 
 }  // namespace
 
-GridScene::GridScene(std::shared_ptr<const OverlapGrid> grid, const World& world, const Robot& robot,
-                     const GridCheckerOptions& options, std::uint64_t version)
+GridScene::GridScene(std::shared_ptr<const OverlapGrid> grid, const World& world,
+                     const Robot& robot, const GridCheckerOptions& options, std::uint64_t version)
     : grid_(std::move(grid)),
       options_(options),
       obstacles_(world.obstacles),
@@ -40,10 +43,12 @@ GridScene::GridScene(std::shared_ptr<const OverlapGrid> grid, const World& world
   if (!grid_) throw std::invalid_argument("GridValidityChecker: no grid");
   const std::uint64_t worldDigest = geometryDigest(world.obstacles);
   if (grid_->info().worldDigest != worldDigest)
-    throw std::invalid_argument(digestMismatch("map", world.source, grid_->info().worldDigest, worldDigest));
+    throw std::invalid_argument(
+        digestMismatch("map", world.source, grid_->info().worldDigest, worldDigest));
   const std::uint64_t robotDigest = geometryDigest(robot.shape);
   if (grid_->info().robotDigest != robotDigest)
-    throw std::invalid_argument(digestMismatch("robot", robot.source, grid_->info().robotDigest, robotDigest));
+    throw std::invalid_argument(
+        digestMismatch("robot", robot.source, grid_->info().robotDigest, robotDigest));
   if (!(options_.clearanceReach >= 0) || !std::isfinite(options_.clearanceReach))
     throw std::invalid_argument("GridValidityChecker: clearanceReach must be a finite number >= 0");
   robotRadius_ = std::max(grid_->info().robotMaxRadius, planar_.robotRadius());
@@ -52,12 +57,15 @@ GridScene::GridScene(std::shared_ptr<const OverlapGrid> grid, const World& world
 }
 
 const FclCollisionChecker& GridScene::fclChecker() const {
-  std::call_once(fclOnce_, [this] { fcl_ = std::make_unique<const FclCollisionChecker>(obstacles_, robotShape_); });
+  std::call_once(fclOnce_, [this] {
+    fcl_ = std::make_unique<const FclCollisionChecker>(obstacles_, robotShape_);
+  });
   return *fcl_;
 }
 
 bool GridScene::exactCollision(double x, double y, double theta) const {
-  return options_.band == BandCheck::Exact ? planar_.inCollision(x, y, theta) : fcl_->inCollision(x, y, theta);
+  return options_.band == BandCheck::Exact ? planar_.inCollision(x, y, theta)
+                                           : fcl_->inCollision(x, y, theta);
 }
 
 bool GridScene::check(double x, double y, double theta, AnswerSource* source) const {
@@ -88,7 +96,8 @@ double GridScene::clearanceBound(double x, double y, double theta, double need) 
     // (cspace.hpp), so robot(g) ⊕ (margin − disp) does too. 1e-9 of the scale for rounding.
     const GridSpec& g = grid_->spec();
     const double dTheta = theta - g.theta(j);
-    const double disp = std::hypot(x - g.x(ix), y - g.y(iy)) + 2.0 * robotRadius_ * std::abs(std::sin(0.5 * dTheta));
+    const double disp = std::hypot(x - g.x(ix), y - g.y(iy)) +
+                        2.0 * robotRadius_ * std::abs(std::sin(0.5 * dTheta));
     const double margin = grid_->info().margin;
     bound = margin - disp - 1e-9 * (margin + robotRadius_);
     if (bound >= need) return bound;

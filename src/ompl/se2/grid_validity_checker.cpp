@@ -18,8 +18,9 @@ namespace dmg {
 namespace ob = ::ompl::base;
 
 GridValidityChecker::GridValidityChecker(const ob::SpaceInformationPtr& si,
-                                         std::shared_ptr<const OverlapGrid> grid, const World& world,
-                                         const Robot& robot, const GridCheckerOptions& options)
+                                         std::shared_ptr<const OverlapGrid> grid,
+                                         const World& world, const Robot& robot,
+                                         const GridCheckerOptions& options)
     : ob::StateValidityChecker(si) {
   checkSpace();
   fixed_ = std::make_shared<const GridScene>(std::move(grid), world, robot, options);
@@ -39,15 +40,19 @@ GridValidityChecker::GridValidityChecker(const ob::SpaceInformationPtr& si,
 
 void GridValidityChecker::checkSpace() {
   if (!si_ || !dynamic_cast<const ob::SE2StateSpace*>(si_->getStateSpace().get()))
-    throw std::invalid_argument("GridValidityChecker: the state space must derive from SE2StateSpace");
+    throw std::invalid_argument(
+        "GridValidityChecker: the state space must derive from SE2StateSpace");
   specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::EXACT;
 }
 
 const GridScene& GridValidityChecker::scene() const { return live_ ? live_->acquire() : *fixed_; }
 
-std::shared_ptr<const GridScene> GridValidityChecker::pinScene() const { return live_ ? live_->scene() : fixed_; }
+std::shared_ptr<const GridScene> GridValidityChecker::pinScene() const {
+  return live_ ? live_->scene() : fixed_;
+}
 
-bool GridValidityChecker::check(double x, double y, double theta, Source* source, std::uint64_t* version) const {
+bool GridValidityChecker::check(double x, double y, double theta, Source* source,
+                                std::uint64_t* version) const {
   const GridScene& s = scene();
   Source from = Source::Grid;
   const bool valid = s.check(x, y, theta, &from);
@@ -106,7 +111,8 @@ std::shared_ptr<const OverlapGrid> loadOrBuildGrid(const std::string& path, cons
     // Only a grid file may be rebuilt (a stale or corrupt one): anything else at the cache path
     // (the problem file itself, a states CSV, a device) is the user's, and an error.
     if (!std::filesystem::is_regular_file(path))
-      throw std::runtime_error("grid cache '" + path + "': not a regular file; choose another grid path");
+      throw std::runtime_error("grid cache '" + path +
+                               "': not a regular file; choose another grid path");
     // One way of recognising a grid file, the output rule's (core/detail/output_file.hpp,
     // holdsKind, behind checkCachePath too): its magic, or a prefix of it (a grid cut short).
     std::string head(64, '\0');
@@ -119,13 +125,15 @@ std::shared_ptr<const OverlapGrid> loadOrBuildGrid(const std::string& path, cons
                                "); refusing to replace it: choose another grid path");
     std::optional<OverlapGrid> cached;
     try {
-      cached.emplace(loadOverlapGrid(path));  // checksums and version; the inputs are compared below
+      cached.emplace(
+          loadOverlapGrid(path));  // checksums and version; the inputs are compared below
     } catch (const std::exception& e) {
       why = e.what();  // unreadable (cut short, corrupt, an older version): nothing usable is lost
     }
     if (cached) {
       const bool sameWorld = cached->info().worldDigest == geometryDigest(world.obstacles);
-      const bool sameInputs = sameWorld && cached->info().robotDigest == geometryDigest(robot.shape);
+      const bool sameInputs =
+          sameWorld && cached->info().robotDigest == geometryDigest(robot.shape);
       const bool covers = coversBounds(cached->spec(), bounds);
       if (sameInputs && cached->spec() == wanted) {
         if (rebuilt) *rebuilt = false;
@@ -137,18 +145,20 @@ std::shared_ptr<const OverlapGrid> loadOrBuildGrid(const std::string& path, cons
       const bool refuse = stale == StaleGrid::Refuse && !detail::outputForced();
       if (refuse && sameInputs && covers) {
         if (rebuilt) *rebuilt = false;
-        if (reason) *reason = "cached, built as " + cached->spec().describe() + " (the options ask " +
-                              wanted.describe() + "; --force rebuilds it)";
+        if (reason)
+          *reason = "cached, built as " + cached->spec().describe() + " (the options ask " +
+                    wanted.describe() + "; --force rebuilds it)";
         return std::make_shared<const OverlapGrid>(std::move(*cached));
       }
       const std::string what = "cached grid '" + path + "' ";
       why = !sameInputs ? what + "was built for another " + (sameWorld ? "robot" : "map")
             : !covers   ? what + cached->spec().describe() + " does not cover the volume"
-                        : what + "is " + cached->spec().describe() + ", wanted " + wanted.describe();
+                      : what + "is " + cached->spec().describe() + ", wanted " + wanted.describe();
       if (refuse)
-        throw std::runtime_error(why + " (asked: " + world.source + " with " + robot.source +
-                                 "); refusing to replace a grid at a path you chose: choose another grid "
-                                 "path, or --force to rebuild it there");
+        throw std::runtime_error(
+            why + " (asked: " + world.source + " with " + robot.source +
+            "); refusing to replace a grid at a path you chose: choose another grid "
+            "path, or --force to rebuild it there");
     }
   }
   auto grid = std::make_shared<const OverlapGrid>(buildOverlapGrid(world, robot, bounds, options));

@@ -36,7 +36,8 @@ LiveGrid::UpdateReport LiveGrid::update(const World& newWorld) {
   const auto exactStart = std::chrono::steady_clock::now();
   std::shared_ptr<const GridScene> scene;
   try {
-    scene = std::make_shared<const GridScene>(std::move(grid), newWorld, robot_, options_, report.version);
+    scene = std::make_shared<const GridScene>(std::move(grid), newWorld, robot_, options_,
+                                              report.version);
   } catch (...) {
     updater_.update(world_);  // back in step with the scene that stays current
     throw;

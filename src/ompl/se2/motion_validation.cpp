@@ -52,7 +52,8 @@ double segmentFractionForCell(const ob::StateSpace& space, double cellSize, doub
     const double position = se2->getSubspace(0)->getMaximumExtent();
     return usable(cellSize / (position + robotRadius * kPi), position);
   } else
-    throw std::invalid_argument("segmentFractionForCell: the state space must derive from SE2StateSpace");
+    throw std::invalid_argument(
+        "segmentFractionForCell: the state space must derive from SE2StateSpace");
   const double extent = space.getMaximumExtent();
   return usable(cellSize / ((1.0 + robotRadius / rho) * extent), extent);
 }
@@ -160,14 +161,20 @@ SweptMotionValidator::SweptMotionValidator(ob::SpaceInformation* si,
   } else if (dynamic_cast<const ob::DubinsStateSpace*>(&space) ||
              dynamic_cast<const ob::ReedsSheppStateSpace*>(&space)) {
     throw std::invalid_argument(
-        "SweptMotionValidator: use dmg::DubinsStateSpace / dmg::ReedsSheppStateSpace (state_spaces.hpp)");
+        "SweptMotionValidator: use dmg::DubinsStateSpace / dmg::ReedsSheppStateSpace "
+        "(state_spaces.hpp)");
   } else if (!dynamic_cast<const ob::SE2StateSpace*>(&space)) {
-    throw std::invalid_argument("SweptMotionValidator: the state space must derive from SE2StateSpace");
+    throw std::invalid_argument(
+        "SweptMotionValidator: the state space must derive from SE2StateSpace");
   }
 }
 
-std::uint64_t SweptMotionValidator::boundQueries() const { return impl_->queries.load(std::memory_order_relaxed); }
-std::uint64_t SweptMotionValidator::voxelLookups() const { return impl_->voxels.load(std::memory_order_relaxed); }
+std::uint64_t SweptMotionValidator::boundQueries() const {
+  return impl_->queries.load(std::memory_order_relaxed);
+}
+std::uint64_t SweptMotionValidator::voxelLookups() const {
+  return impl_->voxels.load(std::memory_order_relaxed);
+}
 
 bool SweptMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
   std::pair<ob::State*, double> unused{nullptr, 0.0};
@@ -179,7 +186,8 @@ bool SweptMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
   // A live map may change during the motion: the whole motion is checked in one scene.
   // (A fixed scene outlives the checker, which this validator holds: no pin needed.)
   std::shared_ptr<const GridScene> pinned;
-  const GridScene& scene = impl_->checker->isLive() ? *(pinned = impl_->checker->pinScene()) : impl_->checker->scene();
+  const GridScene& scene =
+      impl_->checker->isLive() ? *(pinned = impl_->checker->pinScene()) : impl_->checker->scene();
   const double rMax = scene.robotRadius();
   const GridSpec& g = scene.grid().spec();
   const double margin = scene.grid().info().margin;
@@ -187,8 +195,9 @@ bool SweptMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
   const auto* b = s2->as<ob::SE2StateSpace::StateType>();
 
   ob::State* scratch = si_->allocState();
-  IntervalCheck check{*si_, scene, s1, s2, scratch, 0.0, kMotionFloor * rMax, impl_->kind == Kind::Curve,
-                      impl_->queries};
+  IntervalCheck check{
+      *si_,          scene, s1, s2, scratch, 0.0, kMotionFloor * rMax, impl_->kind == Kind::Curve,
+      impl_->queries};
   bool ok = detail::withinXY(*si_, s1) && detail::withinXY(*si_, s2);
   if (ok && impl_->kind == Kind::Curve) {
     check.rate = (1.0 + rMax / impl_->rho) * si_->distance(s1, s2) * (1 + 1e-9);
@@ -200,7 +209,8 @@ bool SweptMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
     ok = std::isfinite(check.rate);
     // The voxel walk in grid units: x, y in cells (+½ so that floor gives the nearest
     // sample), θ in orientation steps; box k along an axis covers [k, k + 1).
-    const double p0[3] = {(a->getX() - g.originX) / g.cell + 0.5, (a->getY() - g.originY) / g.cell + 0.5,
+    const double p0[3] = {(a->getX() - g.originX) / g.cell + 0.5,
+                          (a->getY() - g.originY) / g.cell + 0.5,
                           a->getYaw() / kTwoPi * g.orientations + 0.5};
     const double dp[3] = {dx / g.cell, dy / g.cell, turn / kTwoPi * g.orientations};
     long idx[3];
@@ -209,7 +219,8 @@ bool SweptMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
     for (int k = 0; k < 3; ++k) {
       idx[k] = static_cast<long>(std::floor(p0[k]));
       stepDir[k] = dp[k] > 0 ? 1 : (dp[k] < 0 ? -1 : 0);
-      tDelta[k] = stepDir[k] != 0 ? 1.0 / std::fabs(dp[k]) : std::numeric_limits<double>::infinity();
+      tDelta[k] =
+          stepDir[k] != 0 ? 1.0 / std::fabs(dp[k]) : std::numeric_limits<double>::infinity();
       tMax[k] = stepDir[k] > 0   ? (idx[k] + 1 - p0[k]) / dp[k]
                 : stepDir[k] < 0 ? (p0[k] - idx[k]) / -dp[k]
                                  : std::numeric_limits<double>::infinity();
@@ -222,7 +233,8 @@ bool SweptMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
       const int j = g.wrapOrientation(idx[2]);
       const CellClass c = scene.grid().classAt(ix, iy, j);
       ++visited;
-      const int axis = tMax[0] <= tMax[1] ? (tMax[0] <= tMax[2] ? 0 : 2) : (tMax[1] <= tMax[2] ? 1 : 2);
+      const int axis =
+          tMax[0] <= tMax[1] ? (tMax[0] <= tMax[2] ? 0 : 2) : (tMax[1] <= tMax[2] ? 1 : 2);
       const double tEnd = std::min(1.0, tMax[axis]);
       if (c == CellClass::Band) {
         if (bandStart < 0) bandStart = t;
@@ -242,14 +254,16 @@ bool SweptMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
     if (ok && bandStart >= 0) ok = check.run(bandStart, 1.0, margin);
     impl_->voxels.fetch_add(visited, std::memory_order_relaxed);
   }
-  if (!ok && lastValid.first) si_->getStateSpace()->interpolate(s1, s2, check.certified, lastValid.first);
+  if (!ok && lastValid.first)
+    si_->getStateSpace()->interpolate(s1, s2, check.certified, lastValid.first);
   if (!ok) lastValid.second = check.certified;
   si_->freeState(scratch);
   detail::countMotion(ok ? valid_ : invalid_);
   return ok;
 }
 
-void useSweptMotionValidation(ob::SpaceInformation& si, std::shared_ptr<const GridValidityChecker> checker) {
+void useSweptMotionValidation(ob::SpaceInformation& si,
+                              std::shared_ptr<const GridValidityChecker> checker) {
   si.setMotionValidator(std::make_shared<SweptMotionValidator>(&si, std::move(checker)));
 }
 

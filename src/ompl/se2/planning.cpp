@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 #include <ompl/geometric/PathGeometric.h>
@@ -40,9 +40,9 @@ namespace og = ::ompl::geometric;
 const char* toString(CheckerKind c) { return c == CheckerKind::Grid ? "grid" : "fcl"; }
 
 std::vector<std::string> plannerNames() {
-  std::vector<std::string> names = {"rrtconnect", "rrt", "rrtstar", "prm",     "prmstar",
+  std::vector<std::string> names = {"rrtconnect", "rrt",    "rrtstar", "prm",      "prmstar",
                                     "lazyprm",    "kpiece", "bkpiece", "lbkpiece", "est",
-                                    "sbl",        "prrt", "cforest", "bitstar", "aps"};
+                                    "sbl",        "prrt",   "cforest", "bitstar",  "aps"};
   for (std::string& n : detail::newPlannerNames()) names.push_back(std::move(n));  // OMPL >= 2.0
   return names;
 }
@@ -131,14 +131,17 @@ PlanningContext makePlanningContext(Problem problem, const PlanningOptions& opti
       c.gridSeconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
-    c.gridChecker = std::make_shared<GridValidityChecker>(si, c.grid, p.world, p.robot, options.checkerOptions);
+    c.gridChecker =
+        std::make_shared<GridValidityChecker>(si, c.grid, p.world, p.robot, options.checkerOptions);
     c.setup->setStateValidityChecker(c.gridChecker);
     // Every placement along a motion is proven free (motion_validation.hpp), at any cell.
     useSweptMotionValidation(*si, c.gridChecker);
     // The resolution then only sets how densely PathGeometric::interpolate() samples paths.
-    si->setStateValidityCheckingResolution(segmentFractionForCell(*space, c.grid->spec().cell, maxRadius(p.robot.shape)));
+    si->setStateValidityCheckingResolution(
+        segmentFractionForCell(*space, c.grid->spec().cell, maxRadius(p.robot.shape)));
   } else {
-    c.fclChecker = std::make_shared<FclValidityChecker>(si, FclCollisionChecker(p.world.obstacles, p.robot.shape));
+    c.fclChecker = std::make_shared<FclValidityChecker>(
+        si, FclCollisionChecker(p.world.obstacles, p.robot.shape));
     c.setup->setStateValidityChecker(c.fclChecker);
     // The baseline checks motions as OMPL.app does: sampled states, one cell of motion apart.
     useCellMotionValidation(*si, spec.cell, maxRadius(p.robot.shape));
@@ -152,7 +155,9 @@ PlanningContext makePlanningContext(Problem problem, const PlanningOptions& opti
   return c;
 }
 
-std::uint64_t PlanningContext::gridAnswers() const { return gridChecker ? gridChecker->gridAnswers() : 0; }
+std::uint64_t PlanningContext::gridAnswers() const {
+  return gridChecker ? gridChecker->gridAnswers() : 0;
+}
 std::uint64_t PlanningContext::exactAnswers() const {
   return gridChecker ? gridChecker->exactAnswers() : fclChecker->checkCount();
 }
@@ -173,7 +178,9 @@ bool PlanningContext::check(double x, double y, double theta, std::string* sourc
     }
     GridValidityChecker::Source from;
     const bool valid = gridChecker->check(x, y, theta, &from);
-    if (source) *source = from == GridValidityChecker::Source::Grid ? "grid" : toString(gridChecker->options().band);
+    if (source)
+      *source = from == GridValidityChecker::Source::Grid ? "grid"
+                                                          : toString(gridChecker->options().band);
     return valid;
   }
   if (source) *source = "fcl";
@@ -203,15 +210,15 @@ void checkStartAndGoal(const PlanningContext& context) {
     ob::ScopedState<ob::SE2StateSpace> s(si->getStateSpace());
     s->setXY(pose.x, pose.y);
     s->setYaw(wrapAngleSo2(pose.theta));
-    const char* why = !std::isfinite(pose.theta)     ? "has a heading that is not a finite number"
+    const char* why = !std::isfinite(pose.theta)      ? "has a heading that is not a finite number"
                       : !si->satisfiesBounds(s.get()) ? "lies outside the volume (volume.min/max)"
-                      : exact.inCollision(pose)     ? "collides with an obstacle"
-                                                    : nullptr;
+                      : exact.inCollision(pose)       ? "collides with an obstacle"
+                                                      : nullptr;
     if (!why) continue;
     char line[320];
-    std::snprintf(line, sizeof line, "%s the %s (x, y, theta) = (%s, %s, %s) %s", problems.empty() ? "" : ";",
-                  what, shortestExact(pose.x).c_str(), shortestExact(pose.y).c_str(),
-                  shortestExact(pose.theta).c_str(), why);
+    std::snprintf(line, sizeof line, "%s the %s (x, y, theta) = (%s, %s, %s) %s",
+                  problems.empty() ? "" : ";", what, shortestExact(pose.x).c_str(),
+                  shortestExact(pose.y).c_str(), shortestExact(pose.theta).c_str(), why);
     problems += line;
   }
   if (!problems.empty())
@@ -228,7 +235,8 @@ void checkStartAndGoal(const Problem& problem) {
   space->setBounds(realVectorBounds(problem.bounds));
   c.setup = std::make_shared<og::SimpleSetup>(space);
   c.fclChecker = std::make_shared<FclValidityChecker>(
-      c.setup->getSpaceInformation(), FclCollisionChecker(problem.world.obstacles, problem.robot.shape));
+      c.setup->getSpaceInformation(),
+      FclCollisionChecker(problem.world.obstacles, problem.robot.shape));
   checkStartAndGoal(c);
 }
 
@@ -249,7 +257,8 @@ PlanOutcome solvePlan(PlanningContext& context, const std::string& plannerName, 
   out.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
   if (out.solved) {
     if (simplify) setup.simplifySolution();
-    out.simplifySeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    out.simplifySeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     og::PathGeometric path = setup.getSolutionPath();
     out.length = path.length();
     out.pathValid = path.check();

@@ -21,7 +21,9 @@ thread_local SceneCache sceneCache;
 }  // namespace
 
 PublishedScene::PublishedScene(std::shared_ptr<const GridScene> first)
-    : id_(nextPublisherId.fetch_add(1)), current_(std::move(first)), version_(current_ ? current_->version() : 0) {
+    : id_(nextPublisherId.fetch_add(1)),
+      current_(std::move(first)),
+      version_(current_ ? current_->version() : 0) {
   if (!current_) throw std::invalid_argument("PublishedScene: no scene");
 }
 
@@ -44,8 +46,9 @@ void PublishedScene::publish(std::shared_ptr<const GridScene> next) {
   if (!next) throw std::invalid_argument("PublishedScene::publish: no scene");
   std::lock_guard<std::mutex> lock(mutex_);
   if (next->version() <= current_->version())
-    throw std::invalid_argument("PublishedScene::publish: version " + std::to_string(next->version()) +
-                                " does not follow the current " + std::to_string(current_->version()));
+    throw std::invalid_argument("PublishedScene::publish: version " +
+                                std::to_string(next->version()) + " does not follow the current " +
+                                std::to_string(current_->version()));
   current_ = std::move(next);
   version_.store(current_->version());
 }

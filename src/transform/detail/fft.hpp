@@ -70,7 +70,8 @@ class RealFft2D {
 /// its column FFTs are as long as the frame although each column has only the band's
 /// entries. Here the rows' r2c runs on the band rows only, and the columns use the pruned
 /// DFT: with rows = p·q and q >= band rows, output row k = k₂ + p·k₁ is
-///     X[k₂ + p·k₁] = Σ_{n=−below}^{above} (x[n]·w^{n·k₂}) · w_q^{(n mod q)·k₁},  w = e^{−2πi/rows},
+///     X[k₂ + p·k₁] = Σ_{n=−below}^{above} (x[n]·w^{n·k₂}) · w_q^{(n mod q)·k₁},  w =
+///     e^{−2πi/rows},
 /// so each k₂ is one twiddle of the band and FFTs of length q instead of rows: rows·log q
 /// instead of rows·log(rows), in cache. Measured on a 2160² frame with a 113-row band:
 /// about 15 ms instead of 60 for the full transform.
@@ -114,7 +115,6 @@ class BandRealFft2D {
   void forward(T* band, std::complex<T>* out, std::complex<T>* work) const;
 
  private:
-
   struct Plans;
   int rows_, cols_, below_, above_;
   int q_ = 0, p_ = 0;                     // rows = p·q, q >= bandRows()

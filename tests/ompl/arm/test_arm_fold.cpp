@@ -17,10 +17,10 @@
 #include <ompl/base/SpaceInformation.h>
 
 #include "dmg/core/grid.hpp"  // kTwoPi
+#include "dmg/io/arm_file.hpp"
+#include "dmg/ompl/arm/arm_validity_checker.hpp"
 #include "dmg/ompl/arm/joint_angle_state_space.hpp"
 #include "dmg/ompl/arm/lattice_state_space.hpp"
-#include "dmg/ompl/arm/arm_validity_checker.hpp"
-#include "dmg/io/arm_file.hpp"
 
 namespace {
 
@@ -82,20 +82,23 @@ TEST(ArmFold, MiddleJointStopsFollowTheLargestTurn) {
   const int K = 60;
   std::vector<bool> expected(K);
   for (int k = 0; k < K; ++k) expected[k] = std::fabs(dmg::wrapAngle(dmg::kTwoPi * k / K)) < phiMax;
-  for (int k = 0; k < K; ++k) EXPECT_EQ(expected[k], k <= 21 || k >= 39) << "stop " << k;  // the header's numbers
+  for (int k = 0; k < K; ++k)
+    EXPECT_EQ(expected[k], k <= 21 || k >= 39) << "stop " << k;  // the header's numbers
   // A three-link arm turning its middle joint, and revolute6 turning joint 2 (both links 0.3 m).
   struct Case {
     dmg::Arm arm;
     std::size_t joint;
   };
-  for (const Case& c : {Case{revoluteArm({0.3, 0.3, 0.3}), 1}, Case{dmg::loadArm(kArms + "revolute6.yaml"), 2}}) {
+  for (const Case& c :
+       {Case{revoluteArm({0.3, 0.3, 0.3}), 1}, Case{dmg::loadArm(kArms + "revolute6.yaml"), 2}}) {
     const Lattice r = lattice(c.arm);
     std::vector<int> s(static_cast<std::size_t>(r.space->modules()), 0);
     EXPECT_TRUE(r.checker->check(s)) << c.arm.name << ": straight";
     for (int k = 0; k < K; ++k) {
       s[c.joint] = k;
       std::string why;
-      EXPECT_EQ(r.checker->check(s, &why), expected[k]) << c.arm.name << " stop " << k << ": " << why;
+      EXPECT_EQ(r.checker->check(s, &why), expected[k])
+          << c.arm.name << " stop " << k << ": " << why;
     }
     // Stop 30 lays the links onto each other; stop 22 (132°) only just folds them, which no
     // non-adjacent pair notices: the reason is the fold at the joint. The two links stay
@@ -115,7 +118,8 @@ TEST(ArmFold, MiddleJointStopsFollowTheLargestTurn) {
 // for several clearances and unequal lengths, in both directions.
 TEST(ArmFold, TheLargestTurnIsWhereTheShortenedLinksFirstTouch) {
   for (double c : {0.0 /* default: w */, 0.5 * kWidth, 2 * kWidth, 0.05}) {
-    for (const std::vector<double>& lengths : {std::vector<double>{0.3, 0.3}, std::vector<double>{0.12, 0.4}}) {
+    for (const std::vector<double>& lengths :
+         {std::vector<double>{0.3, 0.3}, std::vector<double>{0.12, 0.4}}) {
       dmg::ArmBodyOptions o;
       o.jointClearance = c;
       const Joints r = joints(revoluteArm(lengths), o);
@@ -193,7 +197,8 @@ TEST(ArmFold, VgtPairsStayExemptAndALinkOnACrossbarTurnsAgainstIt) {
 dmg::Polygon rectangle(const dmg::Point2& a, const dmg::Point2& b, double w) {
   const double dx = b.x - a.x, dy = b.y - a.y, len = std::hypot(dx, dy);
   const double nx = -dy / len * w / 2, ny = dx / len * w / 2;
-  return dmg::Polygon{{{a.x - nx, a.y - ny}, {b.x - nx, b.y - ny}, {b.x + nx, b.y + ny}, {a.x + nx, a.y + ny}}, {}};
+  return dmg::Polygon{
+      {{a.x - nx, a.y - ny}, {b.x - nx, b.y - ny}, {b.x + nx, b.y + ny}, {a.x + nx, a.y + ny}}, {}};
 }
 
 struct Reference {
@@ -253,9 +258,10 @@ TEST(ArmFold, MatchesAPolygonReferenceOnRandomRevolute6Configurations) {
   // somewhere (1 − (43/60)^5 ≈ 81%), and the comparison has both answers.
   EXPECT_GT(becameInvalid, trials / 4);
   EXPECT_GT(valid, trials / 20);
-  std::printf("[ info ] %d random revolute6 configurations: %d valid without the fold rule, %d with it "
-              "(%d changed from valid to invalid)\n",
-              trials, oldValid, valid, becameInvalid);
+  std::printf(
+      "[ info ] %d random revolute6 configurations: %d valid without the fold rule, %d with it "
+      "(%d changed from valid to invalid)\n",
+      trials, oldValid, valid, becameInvalid);
 }
 
 // ---- continuous angles and lattice steps ---------------------------------------------------
@@ -291,7 +297,8 @@ TEST(ArmFold, StepMotionsCheckTheTurningJoint) {
     EXPECT_TRUE(r.checker->checkLinks(r.checker->body().linksBetween(s21, 2, 22, t), 2)) << t;
   for (double t : {0.15, 0.5, 1.0}) {
     std::string why;
-    EXPECT_FALSE(r.checker->checkLinks(r.checker->body().linksBetween(s21, 2, 22, t), 2, &why)) << t;
+    EXPECT_FALSE(r.checker->checkLinks(r.checker->body().linksBetween(s21, 2, 22, t), 2, &why))
+        << t;
     EXPECT_NE(why.find("folded over each other"), std::string::npos) << why;
   }
   // Turning a joint nearer the base leaves a folded pair's relative pose alone: links 2 and 3,

@@ -5,25 +5,25 @@
 // checks and the time per isValid.
 #include <gtest/gtest.h>
 
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
-#include <string>
-#include <vector>
 #include <random>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/util/Console.h>
 
+#include "dmg/io/arm_file.hpp"
 #include "dmg/io/world.hpp"
 #include "dmg/ompl/arm/arm_planning.hpp"
-#include "dmg/io/arm_file.hpp"
 
 namespace {
 
@@ -60,7 +60,8 @@ Rig rig(const std::string& armFile, double cell = 0, int orientations = 72) {
 
 Config randomConfig(const dmg::ArmStateSpace& s, std::mt19937_64& rng) {
   Config v(static_cast<std::size_t>(s.modules()));
-  for (int m = 0; m < s.modules(); ++m) v[static_cast<std::size_t>(m)] = static_cast<int>(rng() % s.statesOf(m));
+  for (int m = 0; m < s.modules(); ++m)
+    v[static_cast<std::size_t>(m)] = static_cast<int>(rng() % s.statesOf(m));
   return v;
 }
 
@@ -133,11 +134,13 @@ bool segmentsMeet(const Pt& a, const Pt& b, const Pt& c, const Pt& d) {
   return (d1 == 0 && onSegment(a, c, d)) || (d2 == 0 && onSegment(b, c, d)) ||
          (d3 == 0 && onSegment(c, a, b)) || (d4 == 0 && onSegment(d, a, b));
 }
-bool inside(const Pt& p, const Poly& poly) {  // crossing number; boundary points are caught by the edges
+bool inside(const Pt& p,
+            const Poly& poly) {  // crossing number; boundary points are caught by the edges
   bool in = false;
   for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
     if ((poly[i][1] > p[1]) != (poly[j][1] > p[1]) &&
-        p[0] < (poly[j][0] - poly[i][0]) * (p[1] - poly[i][1]) / (poly[j][1] - poly[i][1]) + poly[i][0])
+        p[0] < (poly[j][0] - poly[i][0]) * (p[1] - poly[i][1]) / (poly[j][1] - poly[i][1]) +
+                   poly[i][0])
       in = !in;
   return in;
 }
@@ -157,7 +160,8 @@ double gap(const Poly& rect, const std::vector<Poly>& obstacles) {
         const Pt& a = to[e];
         const Pt& b = to[(e + 1) % to.size()];
         const double dx = b[0] - a[0], dy = b[1] - a[1];
-        const double t = std::clamp(((v[0] - a[0]) * dx + (v[1] - a[1]) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
+        const double t =
+            std::clamp(((v[0] - a[0]) * dx + (v[1] - a[1]) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
         best = std::min(best, std::hypot(v[0] - a[0] - t * dx, v[1] - a[1] - t * dy));
       }
   };
@@ -204,8 +208,8 @@ void expectSameAnswers(const Rig& r, const std::vector<Config>& configs, const c
       const std::uint64_t fcl0 = r.grid->fclAnswers();
       const bool gridHit = r.grid->linkHitsObstacles(l.shape, l.pose);
       linkDiffer += gridHit != hit;
-      const Poly rect = linkRectangle(l.pose, body.shapeLengths()[static_cast<std::size_t>(l.shape)],
-                                      body.options().linkWidth);
+      const Poly rect = linkRectangle(
+          l.pose, body.shapeLengths()[static_cast<std::size_t>(l.shape)], body.options().linkWidth);
       bool exact = false;
       for (const Poly& o : raw) exact = exact || polygonsMeet(rect, o);
       if (gridHit != exact) {
@@ -221,12 +225,17 @@ void expectSameAnswers(const Rig& r, const std::vector<Config>& configs, const c
   EXPECT_EQ(differ, 0) << what;
   EXPECT_EQ(linkDiffer, 0) << what;
   EXPECT_EQ(exactDiffer, 0) << what << ": against the exact rectangle-polygon test";
-  std::printf("[ exact    ] %-34s %ld links touch an obstacle to within 1e-9 m and got the other answer\n", what, ties);
+  std::printf(
+      "[ exact    ] %-34s %ld links touch an obstacle to within 1e-9 m and got the other answer\n",
+      what, ties);
   EXPECT_EQ(raw.size(), 2u);  // the file's two obstacles were read
   EXPECT_GT(fclFree, 0) << what << ": the band's free side was exercised";
-  std::printf("[ grid     ] %-34s %zu configs (%d invalid): grid answers %.1f%% of the link checks of check(), "
-              "%.1f%% of all links (%ld hit: %ld answered by FCL; %ld free links answered by FCL)\n",
-              what, configs.size(), invalid, 100 * checkShare, 100 * share(*r.grid), hits, fclHits, fclFree);
+  std::printf(
+      "[ grid     ] %-34s %zu configs (%d invalid): grid answers %.1f%% of the link checks of "
+      "check(), "
+      "%.1f%% of all links (%ld hit: %ld answered by FCL; %ld free links answered by FCL)\n",
+      what, configs.size(), invalid, 100 * checkShare, 100 * share(*r.grid), hits, fclHits,
+      fclFree);
 }
 
 void soundness(const std::string& armFile) {
@@ -255,7 +264,8 @@ void motionSoundness(const std::string& armFile) {
     int module = 0;
     while (c[static_cast<std::size_t>(module)] == to[static_cast<std::size_t>(module)]) ++module;
     for (double t : {0.25, 0.5, 0.75}) {
-      const auto links = r.fcl->body().linksBetween(c, module, to[static_cast<std::size_t>(module)], t);
+      const auto links =
+          r.fcl->body().linksBetween(c, module, to[static_cast<std::size_t>(module)], t);
       const bool valid = r.fcl->checkLinks(links, module);
       differ += r.grid->checkLinks(links, module) != valid;
       invalid += !valid;
@@ -266,8 +276,9 @@ void motionSoundness(const std::string& armFile) {
   EXPECT_GT(r.grid->gridAnswers(), 0u);
   EXPECT_GT(invalid, 0);
   EXPECT_LT(invalid, steps);
-  std::printf("[ grid     ] %s motion: %d intermediate configurations (%d invalid), grid answers %.1f%%\n",
-              armFile.c_str(), steps, invalid, 100 * share(*r.grid));
+  std::printf(
+      "[ grid     ] %s motion: %d intermediate configurations (%d invalid), grid answers %.1f%%\n",
+      armFile.c_str(), steps, invalid, 100 * share(*r.grid));
 }
 
 TEST(ArmGridChecker, SameAnswersOnStepMotionsVgt12) { motionSoundness("vgt12.yaml"); }
@@ -335,13 +346,15 @@ TEST(ArmGridChecker, EightThreadsGiveTheAnswersOfOne) {
     inThreads(8, [&](int t) {
       ob::State* st = r.space->allocState();
       for (std::size_t k = 0; k < configs.size(); ++k) {
-        const std::size_t i = (k + static_cast<std::size_t>(t) * configs.size() / 8) % configs.size();
+        const std::size_t i =
+            (k + static_cast<std::size_t>(t) * configs.size() / 8) % configs.size();
         r.space->fromVector(configs[i], st);
         many[static_cast<std::size_t>(t)][i] = r.grid->isValid(st);
       }
       r.space->freeState(st);
     });
-    for (int t = 0; t < 8; ++t) EXPECT_EQ(many[static_cast<std::size_t>(t)], one) << armFile << " thread " << t;
+    for (int t = 0; t < 8; ++t)
+      EXPECT_EQ(many[static_cast<std::size_t>(t)], one) << armFile << " thread " << t;
   }
 }
 
@@ -442,7 +455,8 @@ double microsecondsPerIsValid(const dmg::ArmValidityChecker<std::vector<int>>& c
     space.fromVector(c, s);
     valid += checker.isValid(s);
   }
-  const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  const double us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   space.freeState(s);
   gSink = valid;  // keeps the timed loop from being optimised away (a measurement: no assertion)
   return us / static_cast<double>(configs.size());
@@ -454,7 +468,8 @@ double microsecondsPerObstacleCheck(const dmg::ArmValidityChecker<std::vector<in
   int hits = 0;
   const auto t0 = std::chrono::steady_clock::now();
   for (const auto& l : links) hits += checker.obstacleCollision(l);
-  const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  const double us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   gSink = hits;
   return us / static_cast<double>(links.size());
 }
@@ -464,7 +479,8 @@ double microsecondsPerObstacleCheck(const dmg::ArmValidityChecker<std::vector<in
 double report(const std::string& armFile, double cell, int orientations) {
   const Rig r = rig(armFile, cell, orientations);
   std::size_t bytes = 0;
-  for (std::size_t k = 0; k < r.grid->body().shapeLengths().size(); ++k) bytes += r.grid->grid(static_cast<int>(k))->classBytes();
+  for (std::size_t k = 0; k < r.grid->body().shapeLengths().size(); ++k)
+    bytes += r.grid->grid(static_cast<int>(k))->classBytes();
   std::mt19937_64 rng(77);
   std::vector<Config> uniform(20000);
   for (Config& c : uniform) c = randomConfig(*r.space, rng);
@@ -485,13 +501,17 @@ double report(const std::string& armFile, double cell, int orientations) {
   const double fclObstacle = microsecondsPerObstacleCheck(*r.fcl, links);
   const double gridObstacle = microsecondsPerObstacleCheck(*r.grid, links);
   const auto& spec = r.grid->grid(0)->spec();
-  std::printf("[ grid     ] %-15s cell %.4f N %3d: obstacle part of isValid, uniform: %.2f us FCL / %.2f us grid\n",
-              armFile.c_str(), spec.cell, orientations, fclObstacle, gridObstacle);
-  std::printf("[ grid     ] %-15s cell %.4f N %3d (%dx%d): %zu grids %.2f MB, built in %.2f s; isValid uniform "
-              "%.2f us FCL / %.2f us grid (grid share %.1f%%), near obstacles %.2f / %.2f us (%.1f%%)\n",
-              armFile.c_str(), spec.cell, orientations, spec.nx, spec.ny, r.grid->body().shapeLengths().size(),
-              bytes / 1e6, r.grid->gridBuildSeconds(), fclUs, gridUs, 100 * uniformShare, fclNear, gridNear,
-              100 * nearShare);
+  std::printf(
+      "[ grid     ] %-15s cell %.4f N %3d: obstacle part of isValid, uniform: %.2f us FCL / %.2f "
+      "us grid\n",
+      armFile.c_str(), spec.cell, orientations, fclObstacle, gridObstacle);
+  std::printf(
+      "[ grid     ] %-15s cell %.4f N %3d (%dx%d): %zu grids %.2f MB, built in %.2f s; isValid "
+      "uniform "
+      "%.2f us FCL / %.2f us grid (grid share %.1f%%), near obstacles %.2f / %.2f us (%.1f%%)\n",
+      armFile.c_str(), spec.cell, orientations, spec.nx, spec.ny,
+      r.grid->body().shapeLengths().size(), bytes / 1e6, r.grid->gridBuildSeconds(), fclUs, gridUs,
+      100 * uniformShare, fclNear, gridNear, 100 * nearShare);
   return uniformShare;
 }
 
@@ -499,7 +519,8 @@ double report(const std::string& armFile, double cell, int orientations) {
 // deterministic: the grid answers most link checks of uniformly random configurations.
 // DMG_ARM_GRID_SWEEP=1 also prints the cell and orientation sweep behind the defaults.
 TEST(ArmGridChecker, ReportTimings) {
-  for (const char* armFile : {"vgt12.yaml", "revolute6.yaml"}) EXPECT_GT(report(armFile, 0, 72), 0.9) << armFile;
+  for (const char* armFile : {"vgt12.yaml", "revolute6.yaml"})
+    EXPECT_GT(report(armFile, 0, 72), 0.9) << armFile;
   if (std::getenv("DMG_ARM_GRID_SWEEP"))
     for (const char* armFile : {"vgt12.yaml", "revolute6.yaml"})
       for (double cell : {0.005, 0.01, 0.02, 0.04})

@@ -12,10 +12,10 @@
 #include <ompl/base/DiscreteMotionValidator.h>
 #include <ompl/util/Console.h>
 
+#include "dmg/io/arm_file.hpp"
 #include "dmg/io/world.hpp"
 #include "dmg/ompl/arm/arm_motion_validator.hpp"
 #include "dmg/ompl/arm/arm_planning.hpp"
-#include "dmg/io/arm_file.hpp"
 #include "support/arm_reference.hpp"
 
 namespace {
@@ -34,7 +34,11 @@ dmg::Arm vgt() { return dmg::loadArm(kArms + "vgt12.yaml"); }
 dmg::Arm revolute() { return dmg::loadArm(kArms + "revolute6.yaml"); }
 
 dmg::Polygon square(double cx, double cy, double half) {
-  return dmg::Polygon{{{cx - half, cy - half}, {cx + half, cy - half}, {cx + half, cy + half}, {cx - half, cy + half}}, {}};
+  return dmg::Polygon{{{cx - half, cy - half},
+                       {cx + half, cy - half},
+                       {cx + half, cy + half},
+                       {cx - half, cy + half}},
+                      {}};
 }
 
 // A bare space + checker + validator for `arm` among `obstacles`.
@@ -60,17 +64,20 @@ Rig rig(const dmg::Arm& arm, const dmg::PolygonSet& obstacles, double resolution
 
 std::vector<int> randomStates(const dmg::ArmStateSpace& s, std::mt19937_64& rng) {
   std::vector<int> v(static_cast<std::size_t>(s.modules()));
-  for (int m = 0; m < s.modules(); ++m) v[static_cast<std::size_t>(m)] = static_cast<int>(rng() % s.statesOf(m));
+  for (int m = 0; m < s.modules(); ++m)
+    v[static_cast<std::size_t>(m)] = static_cast<int>(rng() % s.statesOf(m));
   return v;
 }
 
 // A random lattice step from `from`: one module, a VGT to another state, a revolute joint ±1.
-std::vector<int> randomStep(const dmg::ArmStateSpace& s, const std::vector<int>& from, std::mt19937_64& rng) {
+std::vector<int> randomStep(const dmg::ArmStateSpace& s, const std::vector<int>& from,
+                            std::mt19937_64& rng) {
   std::vector<int> to = from;
   const int m = static_cast<int>(rng() % s.modules());
   const int K = s.statesOf(m);
   int& v = to[static_cast<std::size_t>(m)];
-  v = s.wraps(m) ? (v + (rng() % 2 ? 1 : K - 1)) % K : (v + 1 + static_cast<int>(rng() % (K - 1))) % K;
+  v = s.wraps(m) ? (v + (rng() % 2 ? 1 : K - 1)) % K
+                 : (v + 1 + static_cast<int>(rng() % (K - 1))) % K;
   return to;
 }
 
@@ -94,7 +101,8 @@ TEST(ArmSegmentAt, LatticeLengthsReproduceTheStatesExactly) {
   }
   const dmg::ArmSegment rev = revolute().segments[1];
   for (int k : {0, 1, 15, 29, 30, 59}) {
-    const dmg::Pose2 g = rev.revoluteTransformAt(2, dmg::kTwoPi * k / 60), h = rev.moduleTransform(2, k);
+    const dmg::Pose2 g = rev.revoluteTransformAt(2, dmg::kTwoPi * k / 60),
+                     h = rev.moduleTransform(2, k);
     EXPECT_NEAR(g.x, h.x, 1e-12);
     EXPECT_NEAR(g.y, h.y, 1e-12);
     EXPECT_NEAR(g.theta, h.theta, 1e-12);
@@ -105,7 +113,9 @@ TEST(ArmSegmentAt, IntermediateLengthsKeepTheTrussAndImpossibleOnesThrow) {
   const dmg::ArmSegment seg = vgt().segments[0];
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> len(seg.lMin(), seg.lMax());
-  auto d = [](const std::array<double, 2>& p, const std::array<double, 2>& q) { return std::hypot(p[0] - q[0], p[1] - q[1]); };
+  auto d = [](const std::array<double, 2>& p, const std::array<double, 2>& q) {
+    return std::hypot(p[0] - q[0], p[1] - q[1]);
+  };
   for (int i = 0; i < 100; ++i) {
     const double q1 = len(rng), q2 = len(rng), q3 = len(rng);
     const dmg::VgtNodes n = seg.vgtNodesAt(q1, q2, q3);
@@ -128,7 +138,8 @@ TEST(ArmBodyBetween, EndsAreTheLatticeLinks) {
     int m = 0;
     while (a[static_cast<std::size_t>(m)] == b[static_cast<std::size_t>(m)]) ++m;
     const auto& body = r.checker->body();
-    const auto l0 = body.linksBetween(a, m, b[static_cast<std::size_t>(m)], 0), l1 = body.linksBetween(a, m, b[static_cast<std::size_t>(m)], 1);
+    const auto l0 = body.linksBetween(a, m, b[static_cast<std::size_t>(m)], 0),
+               l1 = body.linksBetween(a, m, b[static_cast<std::size_t>(m)], 1);
     const auto e0 = body.links(a), e1 = body.links(b);
     ASSERT_EQ(l0.size(), e0.size());
     for (std::size_t k = 0; k < e0.size(); ++k) {
@@ -220,14 +231,16 @@ TEST(ArmMotionValidator, RevoluteSwingAndLastValid) {
 }
 
 // The largest displacement of sampled link points (u along, v across) from configuration a to b.
-double measuredDisplacement(const std::vector<dmg::ArmLink>& a, const std::vector<dmg::ArmLink>& b, double w) {
+double measuredDisplacement(const std::vector<dmg::ArmLink>& a, const std::vector<dmg::ArmLink>& b,
+                            double w) {
   double worst = 0;
   for (std::size_t i = 0; i < a.size(); ++i)
     for (double u : {0.0, 0.25, 0.5, 0.75, 1.0})
       for (double v : {-w / 2, 0.0, w / 2}) {
         auto point = [&](const dmg::ArmLink& l) {
           const double c = std::cos(l.pose.theta), s = std::sin(l.pose.theta);
-          return std::array<double, 2>{l.a.x + u * (l.b.x - l.a.x) - v * s, l.a.y + u * (l.b.y - l.a.y) + v * c};
+          return std::array<double, 2>{l.a.x + u * (l.b.x - l.a.x) - v * s,
+                                       l.a.y + u * (l.b.y - l.a.y) + v * c};
         };
         const auto p = point(a[i]), q = point(b[i]);
         worst = std::max(worst, std::hypot(p[0] - q[0], p[1] - q[1]));
@@ -262,20 +275,24 @@ void expectBoundHolds(const dmg::Arm& arm, unsigned seed) {
       // chord bound is a bound on the arc for these smooth swings, up to curvature).
       for (double f : {0.25, 0.5, 0.75}) {
         const double t = steps[i - 1].t + f * (steps[i].t - steps[i - 1].t);
-        const auto mid = r.checker->body().linksBetween(from, m, to[static_cast<std::size_t>(m)], t);
+        const auto mid =
+            r.checker->body().linksBetween(from, m, to[static_cast<std::size_t>(m)], t);
         worstArc = std::max(worstArc, measuredDisplacement(steps[i - 1].links, mid, w) / res);
       }
     }
   }
   EXPECT_LE(worstArc, 1.01);
   EXPECT_GT(worstRatio, 0.3);  // the subdivision is not wastefully fine
-  std::printf("%s: %zu samples in 60 steps, worst measured displacement %.3f x resolution (within a "
-              "chord %.3f x)\n",
-              arm.name.c_str(), samples, worstRatio, worstArc);
+  std::printf(
+      "%s: %zu samples in 60 steps, worst measured displacement %.3f x resolution (within a "
+      "chord %.3f x)\n",
+      arm.name.c_str(), samples, worstRatio, worstArc);
 }
 
 TEST(ArmMotionValidator, DisplacementBoundHoldsOnRandomStepsVgt) { expectBoundHolds(vgt(), 21); }
-TEST(ArmMotionValidator, DisplacementBoundHoldsOnRandomStepsRevolute) { expectBoundHolds(revolute(), 22); }
+TEST(ArmMotionValidator, DisplacementBoundHoldsOnRandomStepsRevolute) {
+  expectBoundHolds(revolute(), 22);
+}
 
 // ---- planned paths, re-checked densely -----------------------------------------------------
 
@@ -283,7 +300,8 @@ TEST(ArmMotionValidator, DisplacementBoundHoldsOnRandomStepsRevolute) { expectBo
 // lengths interpolated linearly, placed and checked by the exact reference that shares no
 // code with the library (tests/support/arm_reference.hpp: its own reading of vgt12.yaml and
 // obstacles.yaml, its own kinematics and polygon tests).
-std::vector<std::array<double, 3>> refLengths(const armref::VgtArm& arm, const std::vector<int>& from,
+std::vector<std::array<double, 3>> refLengths(const armref::VgtArm& arm,
+                                              const std::vector<int>& from,
                                               const std::vector<int>& to, double t) {
   std::vector<std::array<double, 3>> q = arm.lengthsOf(from);
   const std::vector<std::array<double, 3>> qb = arm.lengthsOf(to);
@@ -320,14 +338,16 @@ std::string denseRecheck(const dmg::ArmPlanningContext<dmg::ArmStateSpace>& c,
         if (k > 0)
           for (std::size_t l = 0; l < placed[k].size(); ++l) {
             const armref::Link &p = placed[k][l], &q = placed[k - 1][l];
-            worst = std::max({worst, std::hypot(p.a.x - q.a.x, p.a.y - q.a.y), std::hypot(p.b.x - q.b.x, p.b.y - q.b.y)});
+            worst = std::max({worst, std::hypot(p.a.x - q.a.x, p.a.y - q.a.y),
+                              std::hypot(p.b.x - q.b.x, p.b.y - q.b.y)});
           }
       }
       if (worst <= fine || n >= (1 << 16)) break;
     }
     for (std::size_t k = 0; k < placed.size(); ++k) {
       ++configurations;
-      const armref::Verdict v = arm.check(refLengths(arm, a, b, static_cast<double>(k) / (placed.size() - 1)), obstacles, w);
+      const armref::Verdict v = arm.check(
+          refLengths(arm, a, b, static_cast<double>(k) / (placed.size() - 1)), obstacles, w);
       const std::string at = out.planner + " step " + std::to_string(i) + ": ";
       if (v.obstacle) return at + "a link hits an obstacle";
       if (v.self) return at + "two links collide";
@@ -344,7 +364,8 @@ void expectDenseRecheck(const dmg::ArmPlanningContext<dmg::ArmStateSpace>& c,
     EXPECT_TRUE(swing(c).check(out.dense[i - 1], out.dense[i])) << out.planner << " step " << i;
   std::size_t n = 0;
   EXPECT_EQ(denseRecheck(c, out, &n), "");
-  std::printf("%s: %zu lattice steps re-checked at %zu configurations\n", out.planner.c_str(), out.dense.size() - 1, n);
+  std::printf("%s: %zu lattice steps re-checked at %zu configurations\n", out.planner.c_str(),
+              out.dense.size() - 1, n);
 }
 
 std::shared_ptr<const dmg::DensityIkSampler> vgtSampler() {
@@ -388,8 +409,10 @@ TEST(ArmMotionPlanning, TheDenseRecheckReferenceAgreesWithTheChecker) {
     obstacle += v.obstacle;
     self += !v.obstacle && v.self;
   }
-  std::printf("20000 vgt12 lattice states, half curled (reference): %d valid, %d hit obstacles, %d self-collide only; %d differ\n",
-              valid, obstacle, self, differ);
+  std::printf(
+      "20000 vgt12 lattice states, half curled (reference): %d valid, %d hit obstacles, %d "
+      "self-collide only; %d differ\n",
+      valid, obstacle, self, differ);
   EXPECT_EQ(differ, 0);
   EXPECT_GT(valid, 1000);
   EXPECT_GT(obstacle, 100);

@@ -12,10 +12,10 @@
 #include <ompl/base/PlannerData.h>
 #include <ompl/util/Console.h>
 
+#include "dmg/io/arm_file.hpp"
 #include "dmg/io/world.hpp"
 #include "dmg/ompl/arm/arm_planning.hpp"
 #include "dmg/ompl/arm/density_lattice_planner.hpp"
-#include "dmg/io/arm_file.hpp"
 
 namespace {
 
@@ -48,7 +48,8 @@ dmg::ArmPlanningContext<dmg::ArmStateSpace> vgtContext(const dmg::ArmPlanningOpt
 
 std::vector<int> randomStates(const dmg::ArmStateSpace& s, std::mt19937_64& rng) {
   std::vector<int> v(static_cast<std::size_t>(s.modules()));
-  for (int m = 0; m < s.modules(); ++m) v[static_cast<std::size_t>(m)] = static_cast<int>(rng() % s.statesOf(m));
+  for (int m = 0; m < s.modules(); ++m)
+    v[static_cast<std::size_t>(m)] = static_cast<int>(rng() % s.statesOf(m));
   return v;
 }
 
@@ -79,7 +80,8 @@ TEST(ArmStateSpace, ConversionsRoundTripAndRejectBadStates) {
 void expectLatticeWalks(const dmg::Arm& arm) {
   dmg::ArmStateSpace space(arm);
   std::mt19937_64 rng(7);
-  ob::State *a = space.allocState(), *b = space.allocState(), *p = space.allocState(), *q = space.allocState();
+  ob::State *a = space.allocState(), *b = space.allocState(), *p = space.allocState(),
+            *q = space.allocState();
   for (int trial = 0; trial < 200; ++trial) {
     const auto va = randomStates(space, rng), vb = randomStates(space, rng);
     space.fromVector(va, a);
@@ -96,7 +98,8 @@ void expectLatticeWalks(const dmg::Arm& arm) {
       EXPECT_DOUBLE_EQ(space.distance(p, q), 1.0) << "step " << j;
       int changed = 0;
       const auto vp = space.toVector(p), vq = space.toVector(q);
-      for (int m = 0; m < space.modules(); ++m) changed += vp[static_cast<std::size_t>(m)] != vq[static_cast<std::size_t>(m)];
+      for (int m = 0; m < space.modules(); ++m)
+        changed += vp[static_cast<std::size_t>(m)] != vq[static_cast<std::size_t>(m)];
       EXPECT_EQ(changed, 1);
       EXPECT_DOUBLE_EQ(space.distance(a, q) + space.distance(q, b), d);
       space.copyState(p, q);
@@ -111,7 +114,9 @@ void expectLatticeWalks(const dmg::Arm& arm) {
 }
 
 TEST(ArmStateSpace, InterpolationIsALatticeWalkVgt) { expectLatticeWalks(vgt()); }
-TEST(ArmStateSpace, InterpolationIsALatticeWalkRevolute) { expectLatticeWalks(dmg::loadArm(kArms + "revolute6.yaml")); }
+TEST(ArmStateSpace, InterpolationIsALatticeWalkRevolute) {
+  expectLatticeWalks(dmg::loadArm(kArms + "revolute6.yaml"));
+}
 
 TEST(ArmStateSpace, RevoluteDistanceWrapsAround) {
   dmg::ArmStateSpace space(dmg::loadArm(kArms + "revolute6.yaml"));
@@ -137,10 +142,15 @@ struct RefLink {
 dmg::Polygon rectangle(std::array<double, 2> a, std::array<double, 2> b, double w) {
   const double dx = b[0] - a[0], dy = b[1] - a[1], len = std::hypot(dx, dy);
   const double nx = -dy / len * w / 2, ny = dx / len * w / 2;
-  return dmg::Polygon{{{a[0] - nx, a[1] - ny}, {b[0] - nx, b[1] - ny}, {b[0] + nx, b[1] + ny}, {a[0] + nx, a[1] + ny}}, {}};
+  return dmg::Polygon{{{a[0] - nx, a[1] - ny},
+                       {b[0] - nx, b[1] - ny},
+                       {b[0] + nx, b[1] + ny},
+                       {a[0] + nx, a[1] + ny}},
+                      {}};
 }
 
-std::vector<RefLink> referenceVgtLinks(const dmg::Arm& arm, const std::vector<int>& states, double w) {
+std::vector<RefLink> referenceVgtLinks(const dmg::Arm& arm, const std::vector<int>& states,
+                                       double w) {
   const auto frames = arm.frames(states);
   std::vector<RefLink> out;
   int j = 0;
@@ -150,8 +160,10 @@ std::vector<RefLink> referenceVgtLinks(const dmg::Arm& arm, const std::vector<in
       const auto& g = frames[static_cast<std::size_t>(j)];
       const auto bl = g.apply(n.bl[0], n.bl[1]), br = g.apply(n.br[0], n.br[1]);
       const auto tl = g.apply(n.tl[0], n.tl[1]), tr = g.apply(n.tr[0], n.tr[1]);
-      const std::string l0 = "L" + std::to_string(j), r0 = "R" + std::to_string(j), c0 = "C" + std::to_string(j);
-      const std::string l1 = "L" + std::to_string(j + 1), r1 = "R" + std::to_string(j + 1), c1 = "C" + std::to_string(j + 1);
+      const std::string l0 = "L" + std::to_string(j), r0 = "R" + std::to_string(j),
+                        c0 = "C" + std::to_string(j);
+      const std::string l1 = "L" + std::to_string(j + 1), r1 = "R" + std::to_string(j + 1),
+                        c1 = "C" + std::to_string(j + 1);
       if (j == 0) out.push_back({rectangle(bl, br, w), {l0, r0, c0}});
       out.push_back({rectangle(bl, tl, w), {l0, l1}});
       out.push_back({rectangle(br, tr, w), {r0, r1}});
@@ -231,7 +243,8 @@ TEST(ArmValidityChecker, RevoluteSelfCollisionMatchesReference) {
     std::vector<dmg::Polygon> polys, head, tail;  // link i; without its last w; without its first w
     for (std::size_t i = 0; i + 1 < frames.size(); ++i) {
       const std::array<double, 2> a{frames[i].x, frames[i].y}, b{frames[i + 1].x, frames[i + 1].y};
-      const double L = std::hypot(b[0] - a[0], b[1] - a[1]), ux = (b[0] - a[0]) / L * w, uy = (b[1] - a[1]) / L * w;
+      const double L = std::hypot(b[0] - a[0], b[1] - a[1]), ux = (b[0] - a[0]) / L * w,
+                   uy = (b[1] - a[1]) / L * w;
       polys.push_back(rectangle(a, b, w));
       head.push_back(rectangle(a, {b[0] - ux, b[1] - uy}, w));
       tail.push_back(rectangle({a[0] + ux, a[1] + uy}, b, w));
@@ -239,7 +252,8 @@ TEST(ArmValidityChecker, RevoluteSelfCollisionMatchesReference) {
     bool ref = false;
     for (std::size_t i = 0; i < polys.size(); ++i) {
       if (i + 1 < polys.size()) ref = ref || dmg::intersects({head[i]}, {tail[i + 1]});
-      for (std::size_t k = i + 2; k < polys.size(); ++k) ref = ref || dmg::intersects({polys[i]}, {polys[k]});
+      for (std::size_t k = i + 2; k < polys.size(); ++k)
+        ref = ref || dmg::intersects({polys[i]}, {polys[k]});
     }
     EXPECT_EQ(checker.selfCollision(checker.body().links(s)), ref) << "trial " << trial;
     collide += ref;
@@ -315,7 +329,8 @@ TEST(ArmGoalRegion, EightThreadsSampleGoalsConcurrently) {
       for (int i = 0; i < 4; ++i) {
         c.goalRegion->sampleGoal(s);
         ++total;
-        if (!c.space->satisfiesBounds(s) || !c.goalRegion->isSatisfied(s) || !c.checker->check(c.space->toVector(s)))
+        if (!c.space->satisfiesBounds(s) || !c.goalRegion->isSatisfied(s) ||
+            !c.checker->check(c.space->toVector(s)))
           ++bad;
       }
       c.space->freeState(s);
@@ -330,7 +345,8 @@ TEST(ArmGoalRegion, EightThreadsSampleGoalsConcurrently) {
 TEST(DensityArmSamplers, StateSamplerMixesDensityAndUniform) {
   const dmg::ArmPlanningContext<dmg::ArmStateSpace> c = vgtContext();
   const dmg::Pose2 local = kGoal;  // base at the origin
-  dmg::DensityArmStateSampler all(c.space.get(), vgtSampler(), local, 1.0), none(c.space.get(), vgtSampler(), local, 0.0);
+  dmg::DensityArmStateSampler all(c.space.get(), vgtSampler(), local, 1.0),
+      none(c.space.get(), vgtSampler(), local, 0.0);
   ob::ScopedState<dmg::ArmStateSpace> s(c.space);
   int nearAll = 0, nearNone = 0;
   for (int i = 0; i < 20; ++i) {
@@ -341,7 +357,8 @@ TEST(DensityArmSamplers, StateSamplerMixesDensityAndUniform) {
   }
   EXPECT_GE(nearAll, 14);
   EXPECT_LE(nearNone, 3);
-  dmg::DensityArmValidStateSampler valid(c.setup->getSpaceInformation().get(), vgtSampler(), local, 0.5);
+  dmg::DensityArmValidStateSampler valid(c.setup->getSpaceInformation().get(), vgtSampler(), local,
+                                         0.5);
   int sampled = 0;
   for (int i = 0; i < 5; ++i)
     if (valid.sample(s.get())) {
@@ -355,8 +372,9 @@ TEST(DensityArmSamplers, StateSamplerMixesDensityAndUniform) {
 
 void expectGoodPath(const dmg::ArmPlanningContext<dmg::ArmStateSpace>& c,
                     const dmg::ArmPlanOutcome<std::vector<int>>& out) {
-  ASSERT_TRUE(out.solved) << out.planner << ": path valid " << out.pathValid << ", " << out.path.size()
-                          << " states, end errors " << out.end.positionError << ", " << out.end.orientationError;
+  ASSERT_TRUE(out.solved) << out.planner << ": path valid " << out.pathValid << ", "
+                          << out.path.size() << " states, end errors " << out.end.positionError
+                          << ", " << out.end.orientationError;
   EXPECT_TRUE(out.pathValid);
   ASSERT_GE(out.dense.size(), 2u);
   EXPECT_EQ(out.dense.front(), c.start);
@@ -417,11 +435,14 @@ std::string messageOf(F&& f) {
 // bad texts get the core parser's messages, word for word.
 TEST(ArmOptionParsers, AreTheCoreNumberListParser) {
   const dmg::NumberList states{"--start", "comma-separated integers (the module states s0,s1,...)"};
-  for (const std::string text : {"", "0,,1", "0,1,", "0,x", "0,nan", "0,1e999", "0,1.5", "3e9", " 2 , 3 "})
+  for (const std::string text :
+       {"", "0,,1", "0,1,", "0,x", "0,nan", "0,1e999", "0,1.5", "3e9", " 2 , 3 "})
     EXPECT_EQ(messageOf([&] { dmg::parseArmStates(text, "--start"); }),
-              messageOf([&] { dmg::parseIntegerList(text, states); })) << text;
+              messageOf([&] { dmg::parseIntegerList(text, states); }))
+        << text;
   EXPECT_EQ(dmg::parseArmStates(" 2 , 3 ", "--start"), (std::vector<int>{2, 3}));
-  for (const std::string text : {"0.1", "0.1,", "0.1,,0", "-1,0", "0,nan", "1e999,0", "0.1,0.2,0.3"}) {
+  for (const std::string text :
+       {"0.1", "0.1,", "0.1,,0", "-1,0", "0,nan", "1e999,0", "0.1,0.2,0.3"}) {
     dmg::ArmPlanningOptions o;
     const std::string m = messageOf([&] { dmg::parseTolerance(text, o, "--tolerance"); });
     EXPECT_FALSE(m.empty()) << text;

@@ -18,8 +18,8 @@
 
 #include "dmg/io/arm_file.hpp"
 #include "dmg/io/world.hpp"
-#include "dmg/ompl/arm/joint_angle_state_space.hpp"
 #include "dmg/ompl/arm/arm_motion_validator.hpp"
+#include "dmg/ompl/arm/joint_angle_state_space.hpp"
 
 namespace {
 
@@ -45,8 +45,11 @@ struct Truth {
   dmg::Polygon rectangle(const dmg::ArmLink& l) const {
     const double dx = l.b.x - l.a.x, dy = l.b.y - l.a.y, len = std::hypot(dx, dy);
     const double nx = -dy / len * width / 2, ny = dx / len * width / 2;
-    return dmg::Polygon{
-        {{l.a.x - nx, l.a.y - ny}, {l.b.x - nx, l.b.y - ny}, {l.b.x + nx, l.b.y + ny}, {l.a.x + nx, l.a.y + ny}}, {}};
+    return dmg::Polygon{{{l.a.x - nx, l.a.y - ny},
+                         {l.b.x - nx, l.b.y - ny},
+                         {l.b.x + nx, l.b.y + ny},
+                         {l.a.x + nx, l.a.y + ny}},
+                        {}};
   }
   bool hitsObstacles(const std::vector<dmg::ArmLink>& links) const {
     for (const dmg::ArmLink& l : links) {
@@ -61,7 +64,8 @@ struct Truth {
   }
 };
 
-bool configurationCollides(const Truth& truth, const dmg::ArmLinkChecker& checker, const std::vector<dmg::ArmLink>& links) {
+bool configurationCollides(const Truth& truth, const dmg::ArmLinkChecker& checker,
+                           const std::vector<dmg::ArmLink>& links) {
   return truth.hitsObstacles(links) || checker.selfCollision(links);
 }
 
@@ -79,7 +83,8 @@ LatticeRig latticeRig(const dmg::Arm& arm, const dmg::PolygonSet& obstacles) {
   LatticeRig r;
   r.space = std::make_shared<dmg::ArmStateSpace>(arm);
   r.si = std::make_shared<ob::SpaceInformation>(r.space);
-  r.checker = std::make_shared<dmg::ArmValidityChecker<std::vector<int>>>(r.si, dmg::normalize(obstacles));
+  r.checker =
+      std::make_shared<dmg::ArmValidityChecker<std::vector<int>>>(r.si, dmg::normalize(obstacles));
   r.si->setStateValidityChecker(r.checker);
   r.validator = std::make_shared<dmg::ArmMotionValidator>(r.si, r.checker);
   r.dense = std::make_shared<dmg::ArmMotionValidator>(r.si, r.checker, kDense);
@@ -105,7 +110,8 @@ bool oldCheckStep(const LatticeRig& r, const std::vector<int>& a, const std::vec
 }
 
 // The truth of a step whose ends are valid: some configuration of the 1 mm resampling collides.
-bool denseStepCollides(const LatticeRig& r, const Truth& truth, const std::vector<int>& a, const std::vector<int>& b) {
+bool denseStepCollides(const LatticeRig& r, const Truth& truth, const std::vector<int>& a,
+                       const std::vector<int>& b) {
   for (const auto& s : r.dense->stepSamples(a, b))
     if (configurationCollides(truth, *r.checker, s.links)) return true;
   return false;
@@ -116,11 +122,15 @@ struct Tally {
   int oldAccepted = 0, oldAcceptedButHit = 0;
   double sweepSeconds = 0, oldSeconds = 0;
   void print(const char* what) const {
-    std::printf("%s: %d motions, %d free by the 1 mm resampling, %d colliding; sweep accepts %d (%d of them "
-                "colliding), refuses %d free ones; old check accepts %d (%d colliding); %.1f us/motion sweep, %.1f "
-                "us old\n",
-                what, motions, denseFree, denseHit, accepted, acceptedButHit, refusedFree, oldAccepted,
-                oldAcceptedButHit, 1e6 * sweepSeconds / std::max(1, motions), 1e6 * oldSeconds / std::max(1, motions));
+    std::printf(
+        "%s: %d motions, %d free by the 1 mm resampling, %d colliding; sweep accepts %d (%d of "
+        "them "
+        "colliding), refuses %d free ones; old check accepts %d (%d colliding); %.1f us/motion "
+        "sweep, %.1f "
+        "us old\n",
+        what, motions, denseFree, denseHit, accepted, acceptedButHit, refusedFree, oldAccepted,
+        oldAcceptedButHit, 1e6 * sweepSeconds / std::max(1, motions),
+        1e6 * oldSeconds / std::max(1, motions));
   }
 };
 
@@ -142,8 +152,8 @@ bool nearObstacles(const Truth& truth, const std::vector<dmg::ArmLink>& links, d
 
 // `count` random lattice steps between valid states, most of them (3 in 4) from a state with a
 // link near an obstacle (boxes within `near`), so that the resampling finds collisions to miss.
-Tally latticeTrial(const dmg::Arm& arm, unsigned seed, int count, const dmg::PolygonSet& obstacles = mapObstacles(),
-                   double near = 0.05) {
+Tally latticeTrial(const dmg::Arm& arm, unsigned seed, int count,
+                   const dmg::PolygonSet& obstacles = mapObstacles(), double near = 0.05) {
   const LatticeRig r = latticeRig(arm, obstacles);
   const Truth truth(r.checker->obstacles(), r.checker->body().options().linkWidth);
   std::mt19937_64 rng(seed);
@@ -151,7 +161,8 @@ Tally latticeTrial(const dmg::Arm& arm, unsigned seed, int count, const dmg::Pol
   for (int attempts = 0; t.motions < count && attempts < 1000 * count; ++attempts) {
     std::vector<int> at(static_cast<std::size_t>(r.space->modules()));
     for (int m = 0; m < r.space->modules(); ++m)
-      at[static_cast<std::size_t>(m)] = static_cast<int>(rng() % static_cast<unsigned>(r.space->statesOf(m)));
+      at[static_cast<std::size_t>(m)] =
+          static_cast<int>(rng() % static_cast<unsigned>(r.space->statesOf(m)));
     if (t.motions % 4 != 3 && !nearObstacles(truth, r.checker->links(at), near)) continue;
     if (!r.checker->check(at)) continue;
     std::vector<int> to = at;
@@ -175,7 +186,8 @@ Tally latticeTrial(const dmg::Arm& arm, unsigned seed, int count, const dmg::Pol
     t.refusedFree += !ok && !hit;
     t.oldAccepted += old;
     t.oldAcceptedButHit += old && hit;
-    EXPECT_FALSE(ok && hit) << "accepted a step whose resampling collides: " << ::testing::PrintToString(at) << " -> "
+    EXPECT_FALSE(ok && hit) << "accepted a step whose resampling collides: "
+                            << ::testing::PrintToString(at) << " -> "
                             << ::testing::PrintToString(to);
   }
   return t;
@@ -183,7 +195,8 @@ Tally latticeTrial(const dmg::Arm& arm, unsigned seed, int count, const dmg::Pol
 
 void expectSoundAndUseful(const Tally& t, int minHits) {
   EXPECT_EQ(t.acceptedButHit, 0);
-  EXPECT_GE(t.denseHit, minHits) << "too few motions collide between valid ends: the trial tests little";
+  EXPECT_GE(t.denseHit, minHits)
+      << "too few motions collide between valid ends: the trial tests little";
   // Not vacuous: the sweep accepts most of what the resampling finds free.
   EXPECT_GE(t.accepted, 0.9 * t.denseFree);
 }
@@ -196,7 +209,8 @@ dmg::PolygonSet scattered(double reach, unsigned seed, int count) {
   std::uniform_real_distribution<double> pos(-reach, reach), size(0.005, 0.02);
   for (int i = 0; i < count; ++i) {
     const double x = pos(rng), y = pos(rng), h = size(rng);
-    out.push_back(dmg::Polygon{{{x - h, y - h}, {x + h, y - h}, {x + h, y + h}, {x - h, y + h}}, {}});
+    out.push_back(
+        dmg::Polygon{{{x - h, y - h}, {x + h, y - h}, {x + h, y + h}, {x - h, y + h}}, {}});
   }
   return dmg::normalize(out);
 }
@@ -228,7 +242,8 @@ TEST(ArmSweep, WalksThroughCheckAgreeWithTheirSteps) {
   int agreed = 0;
   for (int i = 0; i < 40; ++i) {
     std::vector<int> a(12, 0), b(12, 0);
-    for (int m = 0; m < 12; ++m) b[static_cast<std::size_t>(m)] = static_cast<int>(rng() % 8) * (rng() % 3 == 0);
+    for (int m = 0; m < 12; ++m)
+      b[static_cast<std::size_t>(m)] = static_cast<int>(rng() % 8) * (rng() % 3 == 0);
     if (!r.checker->check(b)) continue;
     const auto walk = r.space->walk(a, b);
     bool steps = true;
@@ -257,7 +272,8 @@ JointRig jointRig(const dmg::Arm& arm, const dmg::PolygonSet& obstacles) {
   JointRig r;
   r.space = std::make_shared<dmg::ArmJointStateSpace>(arm);
   r.si = std::make_shared<ob::SpaceInformation>(r.space);
-  r.checker = std::make_shared<dmg::ArmValidityChecker<std::vector<double>>>(r.si, dmg::normalize(obstacles));
+  r.checker = std::make_shared<dmg::ArmValidityChecker<std::vector<double>>>(
+      r.si, dmg::normalize(obstacles));
   r.si->setStateValidityChecker(r.checker);
   r.validator = r.space->allocArmMotionValidator(r.si, r.checker, 0);
   r.si->setMotionValidator(r.validator);
@@ -290,7 +306,8 @@ TEST(ArmSweep, JointAngleMotionsAreNeverAcceptedThroughACollision) {
     if (rng() % 5 == 0) {
       for (double& x : vb) x = angle(rng);  // a long motion
     } else {
-      for (double& x : vb) x += small(rng);  // planner-sized: RRT's range is a fraction of the extent
+      for (double& x : vb)
+        x += small(rng);  // planner-sized: RRT's range is a fraction of the extent
     }
     r.space->fromVector(va, a.get());
     r.space->fromVector(vb, b.get());
@@ -353,30 +370,38 @@ void expectCornerCutRefused(const dmg::Arm& arm, const std::vector<int>& start, 
     std::vector<int> from = start;
     for (int k = 0; k < 3; ++k) {  // a few random changes, then one step
       const int m = static_cast<int>(rng() % static_cast<unsigned>(empty.space->modules()));
-      from[static_cast<std::size_t>(m)] = static_cast<int>(rng() % static_cast<unsigned>(empty.space->statesOf(m)));
+      from[static_cast<std::size_t>(m)] =
+          static_cast<int>(rng() % static_cast<unsigned>(empty.space->statesOf(m)));
     }
     std::vector<int> to = from;
     const int m = static_cast<int>(rng() % static_cast<unsigned>(empty.space->modules()));
     const int K = empty.space->statesOf(m);
-    to[static_cast<std::size_t>(m)] = empty.space->wraps(m) ? (from[static_cast<std::size_t>(m)] + 1) % K
-                                                             : (from[static_cast<std::size_t>(m)] + 1 + static_cast<int>(rng() % 7)) % K;
+    to[static_cast<std::size_t>(m)] =
+        empty.space->wraps(m)
+            ? (from[static_cast<std::size_t>(m)] + 1) % K
+            : (from[static_cast<std::size_t>(m)] + 1 + static_cast<int>(rng() % 7)) % K;
     if (!empty.checker->check(from) || !empty.checker->check(to)) continue;
     const auto samples = empty.validator->stepSamples(from, to);
     if (samples.size() < 4) continue;
     const Truth none({}, w);
     const std::size_t k = 1 + static_cast<std::size_t>(rng() % (samples.size() - 2));
     const double tMid = 0.5 * (samples[k - 1].t + samples[k].t);
-    const auto mid = empty.checker->body().linksBetween(from, m, to[static_cast<std::size_t>(m)], tMid);
+    const auto mid =
+        empty.checker->body().linksBetween(from, m, to[static_cast<std::size_t>(m)], tMid);
     for (std::size_t l = 0; l < mid.size(); ++l) {
       if (mid[l].module < m) continue;
       const dmg::Polygon rect = none.rectangle(mid[l]);
       for (const dmg::Point2& c : rect.outer) {
         // The square's centre just inside the rectangle from its corner, so it overlaps it.
-        const double cx = 0.5 * (rect.outer[0].x + rect.outer[2].x), cy = 0.5 * (rect.outer[0].y + rect.outer[2].y);
+        const double cx = 0.5 * (rect.outer[0].x + rect.outer[2].x),
+                     cy = 0.5 * (rect.outer[0].y + rect.outer[2].y);
         const double dx = cx - c.x, dy = cy - c.y, dn = std::hypot(dx, dy);
         const dmg::Point2 p{c.x + dx / dn * 0.5 * half, c.y + dy / dn * 0.5 * half};
-        const dmg::PolygonSet obstacle{dmg::Polygon{
-            {{p.x - half, p.y - half}, {p.x + half, p.y - half}, {p.x + half, p.y + half}, {p.x - half, p.y + half}}, {}}};
+        const dmg::PolygonSet obstacle{dmg::Polygon{{{p.x - half, p.y - half},
+                                                     {p.x + half, p.y - half},
+                                                     {p.x + half, p.y + half},
+                                                     {p.x - half, p.y + half}},
+                                                    {}}};
         const Truth truth(obstacle, w);
         if (!truth.hitsObstacles(mid)) continue;
         bool missed = true;
@@ -391,9 +416,11 @@ void expectCornerCutRefused(const dmg::Arm& arm, const std::vector<int>& start, 
         EXPECT_FALSE(r.validator->checkStep(from, to, &why));
         EXPECT_FALSE(r.validator->check(from, to));
         EXPECT_TRUE(denseStepCollides(r, Truth(r.checker->obstacles(), w), from, to));
-        std::printf("%s: corner cut of link %zu between old configurations %zu and %zu of %zu (t = %.4f): the old "
-                    "check accepts, the sweep refuses: %s\n",
-                    arm.name.c_str(), l, k - 1, k, samples.size(), tMid, why.c_str());
+        std::printf(
+            "%s: corner cut of link %zu between old configurations %zu and %zu of %zu (t = %.4f): "
+            "the old "
+            "check accepts, the sweep refuses: %s\n",
+            arm.name.c_str(), l, k - 1, k, samples.size(), tMid, why.c_str());
         return;
       }
     }

@@ -20,11 +20,11 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
-#include "dmg/io/world.hpp"
 #include "dmg/core/grid.hpp"  // kTwoPi
-#include "dmg/ompl/arm/joint_angle_state_space.hpp"
 #include "dmg/io/arm_file.hpp"
+#include "dmg/io/world.hpp"
 #include "dmg/ompl/arm/arm_planning.hpp"
+#include "dmg/ompl/arm/joint_angle_state_space.hpp"
 #include "support/arm_reference.hpp"
 #include "support/cli_run.hpp"
 
@@ -34,7 +34,8 @@ namespace ob = ::ompl::base;
 namespace armref = dmg::test::armref;
 
 const std::string kArms = std::string(DMG_SOURCE_DIR) + "/maps/arms/";
-// The lattice planning tests' goal (tests/ompl/arm/test_arm_planning.cpp), below the block on the right.
+// The lattice planning tests' goal (tests/ompl/arm/test_arm_planning.cpp), below the block on the
+// right.
 const dmg::Pose2 kGoal{1.0, -1.3, -0.8};
 // The revolute arm's start: straight up (joint 0 at stop 15 of 60). Straight along x (all
 // stops 0) it would pass through the block.
@@ -63,7 +64,8 @@ dmg::ArmPlanningContext<dmg::ArmJointStateSpace> jointContext(
 
 std::vector<int> randomStops(const dmg::ArmJointStateSpace& s, std::mt19937_64& rng) {
   std::vector<int> v(static_cast<std::size_t>(s.joints()));
-  for (int j = 0; j < s.joints(); ++j) v[static_cast<std::size_t>(j)] = static_cast<int>(rng() % s.stopsOf(j));
+  for (int j = 0; j < s.joints(); ++j)
+    v[static_cast<std::size_t>(j)] = static_cast<int>(rng() % s.stopsOf(j));
   return v;
 }
 
@@ -89,7 +91,8 @@ dmg::Pose2 referenceForward(const dmg::Arm& arm, const std::vector<double>& angl
 
 // The largest displacement of any link point between two configurations: each link moves
 // rigidly (an affine map of its points), so the largest is at a corner of its rectangle.
-double maxLinkDisplacement(const std::vector<dmg::ArmLink>& a, const std::vector<dmg::ArmLink>& b, double w) {
+double maxLinkDisplacement(const std::vector<dmg::ArmLink>& a, const std::vector<dmg::ArmLink>& b,
+                           double w) {
   double worst = 0;
   for (std::size_t i = 0; i < a.size(); ++i)
     for (double u : {0.0, 1.0})
@@ -124,7 +127,8 @@ TEST(ArmJointStateSpace, ForwardKinematicsAtLatticeAnglesIsArmForward) {
       for (std::size_t i = 0; i < f.size(); ++i) {
         EXPECT_NEAR(f[i].x, g[i].x, 1e-12) << arm.name << " frame " << i;
         EXPECT_NEAR(f[i].y, g[i].y, 1e-12) << arm.name << " frame " << i;
-        EXPECT_NEAR(dmg::wrapAngle(f[i].theta - g[i].theta), 0.0, 1e-12) << arm.name << " frame " << i;
+        EXPECT_NEAR(dmg::wrapAngle(f[i].theta - g[i].theta), 0.0, 1e-12)
+            << arm.name << " frame " << i;
       }
       const dmg::Pose2 e = space.forward(angles), r = referenceForward(arm, angles);
       EXPECT_NEAR(e.x, r.x, 1e-12);
@@ -146,8 +150,8 @@ TEST(ArmJointStateSpace, LatticeConversions) {
   EXPECT_NEAR(a[4], -dmg::kTwoPi / 60, 1e-15);
   // Nearest stops of perturbed angles, with wrapping (any finite angle).
   const double stop = dmg::kTwoPi / 60;
-  const std::vector<double> near{0.4 * stop, -0.4 * stop, M_PI - 0.1 * stop, -M_PI + 0.1 * stop, 7 * M_PI / 2,
-                                 -0.6 * stop};
+  const std::vector<double> near{0.4 * stop,         -0.4 * stop,  M_PI - 0.1 * stop,
+                                 -M_PI + 0.1 * stop, 7 * M_PI / 2, -0.6 * stop};
   EXPECT_EQ(space.nearestStops(near), (std::vector<int>{0, 0, 30, 30, 45, 59}));
   EXPECT_THROW(space.anglesOf({0, 0, 0, 0, 0, 60}), std::invalid_argument);
   EXPECT_THROW(space.anglesOf({0, 0, 0}), std::invalid_argument);
@@ -295,8 +299,8 @@ TEST(ArmJointValidityChecker, AgreesWithAnExactReferenceOnAndOffTheLattice) {
       std::string at;
       for (int k : stops) at += std::to_string(k) + " ";
       ADD_FAILURE() << "stops " << at << ": reference " << (v.valid() ? "valid" : "invalid")
-                    << (v.obstacle ? " (obstacle)" : "") << (v.self ? " (self)" : "") << ", joint space "
-                    << (got ? "valid" : "invalid: " + why) << ", lattice "
+                    << (v.obstacle ? " (obstacle)" : "") << (v.self ? " (self)" : "")
+                    << ", joint space " << (got ? "valid" : "invalid: " + why) << ", lattice "
                     << (latticeAnswer ? "valid" : "invalid: " + whyLattice);
     }
     valid += v.valid();
@@ -304,13 +308,16 @@ TEST(ArmJointValidityChecker, AgreesWithAnExactReferenceOnAndOffTheLattice) {
     self += !v.obstacle && v.self;
   }
   EXPECT_EQ(differ, 0) << "lattice angles: the joint space's checker against the exact reference";
-  EXPECT_EQ(differLattice, 0) << "lattice angles: the joint space's checker against the lattice checker";
+  EXPECT_EQ(differLattice, 0)
+      << "lattice angles: the joint space's checker against the lattice checker";
   // All three answers occur, so the comparison means something.
   EXPECT_GT(valid, 1000);
   EXPECT_GT(obstacle, 200);  // the two obstacles are small: ~4%
   EXPECT_GT(self, 1000);
-  std::printf("[ info ] 10^4 lattice configurations (reference): %d valid, %d hit obstacles, %d self-collide only\n",
-              valid, obstacle, self);
+  std::printf(
+      "[ info ] 10^4 lattice configurations (reference): %d valid, %d hit obstacles, %d "
+      "self-collide only\n",
+      valid, obstacle, self);
   // Off the lattice: uniform angles, where no lattice table can hide a bug of the continuous
   // kinematics.
   int offValid = 0, offObstacle = 0, offSelf = 0, offDiffer = 0;
@@ -322,12 +329,15 @@ TEST(ArmJointValidityChecker, AgreesWithAnExactReferenceOnAndOffTheLattice) {
     offObstacle += v.obstacle;
     offSelf += !v.obstacle && v.self;
   }
-  EXPECT_EQ(offDiffer, 0) << "uniform angles: the joint space's checker against the exact reference";
+  EXPECT_EQ(offDiffer, 0)
+      << "uniform angles: the joint space's checker against the exact reference";
   EXPECT_GT(offValid, 1000);
   EXPECT_GT(offObstacle, 200);
   EXPECT_GT(offSelf, 1000);
-  std::printf("[ info ] 10^4 uniform angle vectors (reference): %d valid, %d hit obstacles, %d self-collide only\n",
-              offValid, offObstacle, offSelf);
+  std::printf(
+      "[ info ] 10^4 uniform angle vectors (reference): %d valid, %d hit obstacles, %d "
+      "self-collide only\n",
+      offValid, offObstacle, offSelf);
   // Through OMPL states too, and off the lattice the same links are produced.
   ob::ScopedState<> s(c.space);
   c.space->fromVector(c.start, s.get());
@@ -355,7 +365,8 @@ TEST(ArmJointValidityChecker, AgreesWithAnExactReferenceOnAndOffTheLattice) {
 
 void expectWithinTolerance(const dmg::ArmPlanningContext<dmg::ArmJointStateSpace>& c,
                            const std::vector<double>& angles) {
-  const dmg::Pose2 end = c.options.base * referenceForward(c.arm, angles);  // forward kinematics here
+  const dmg::Pose2 end =
+      c.options.base * referenceForward(c.arm, angles);  // forward kinematics here
   EXPECT_LE(std::hypot(end.x - kGoal.x, end.y - kGoal.y), c.options.positionTolerance);
   EXPECT_LE(std::fabs(dmg::wrapAngle(end.theta - kGoal.theta)), c.options.orientationTolerance);
   EXPECT_TRUE(c.checker->check(angles));
@@ -376,7 +387,8 @@ TEST(ArmJointGoalRegion, DensitySamplesLieWithinTheTolerance) {
     expectWithinTolerance(c, a);
     // Density samples are lattice configurations.
     const auto back = c.space->anglesOf(c.space->nearestStops(a));
-    for (std::size_t j = 0; j < a.size(); ++j) EXPECT_NEAR(dmg::wrapAngle(a[j] - back[j]), 0.0, 1e-12);
+    for (std::size_t j = 0; j < a.size(); ++j)
+      EXPECT_NEAR(dmg::wrapAngle(a[j] - back[j]), 0.0, 1e-12);
   }
   ob::ScopedState<> start(c.space);
   c.space->fromVector(c.start, start.get());
@@ -464,9 +476,11 @@ TEST(ArmJointGoalRegion, UniformProposalRateIsAsDocumented) {
     });
   for (std::thread& t : pool) t.join();
   const double rate = static_cast<double>(hits.load()) / static_cast<double>(n) / boost;
-  std::printf("[ info ] uniform proposals within tolerance: %ld of %ld orientation-window draws, one in %.3g "
-              "uniform proposals (documented: one in %.3g)\n",
-              hits.load(), n, 1 / std::max(rate, 1e-300), 1 / kRate);
+  std::printf(
+      "[ info ] uniform proposals within tolerance: %ld of %ld orientation-window draws, one in "
+      "%.3g "
+      "uniform proposals (documented: one in %.3g)\n",
+      hits.load(), n, 1 / std::max(rate, 1e-300), 1 / kRate);
   EXPECT_GE(hits.load(), mean - 5 * sigma);
   EXPECT_LE(hits.load(), mean + 5 * sigma);
 }
@@ -485,7 +499,8 @@ TEST(ArmJointGoalRegion, EightThreadsSampleAndCheckConcurrently) {
       for (int i = 0; i < 4; ++i) {
         c.goalRegion->sampleGoal(s);
         ++total;
-        if (!c.space->satisfiesBounds(s) || !c.goalRegion->isSatisfied(s) || !c.checker->isValid(s)) ++bad;
+        if (!c.space->satisfiesBounds(s) || !c.goalRegion->isSatisfied(s) || !c.checker->isValid(s))
+          ++bad;
         const auto stops = randomStops(*c.space, rng);
         if (c.checker->check(c.space->anglesOf(stops)) != lattice.checker->check(stops)) ++bad;
       }
@@ -534,8 +549,8 @@ void expectGoodPath(const dmg::ArmPlanningContext<dmg::ArmJointStateSpace>& c,
   for (std::size_t i = 0; i < out.dense.size(); ++i) {
     ASSERT_TRUE(c.checker->check(out.dense[i])) << "state " << i << " of " << out.dense.size();
     if (i > 0) {
-      const double moved =
-          maxLinkDisplacement(c.checker->links(out.dense[i - 1]), c.checker->links(out.dense[i]), c.options.linkWidth);
+      const double moved = maxLinkDisplacement(c.checker->links(out.dense[i - 1]),
+                                               c.checker->links(out.dense[i]), c.options.linkWidth);
       ASSERT_LE(moved, w + 1e-12) << "state " << i;
     }
   }
@@ -586,8 +601,8 @@ TEST(ArmJointPlanning, UniformGoalBaselineIsMeasured) {
     seconds.push_back(out.solveSeconds);
     expectGoodPath(c, out);
   }
-  std::printf("[ info ] uniform goals: %d/10 reached, median %.3f s, median %.0f goal proposals\n", reached,
-              median(seconds), median(proposals));
+  std::printf("[ info ] uniform goals: %d/10 reached, median %.3f s, median %.0f goal proposals\n",
+              reached, median(seconds), median(proposals));
 }
 
 TEST(ArmJointPlanning, DensityStateSamplingAndRefusedPlanners) {
@@ -606,15 +621,16 @@ TEST(ArmJointPlanning, DensityStateSamplingAndRefusedPlanners) {
 
 std::string planArgs(const std::string& dir, const std::string& arm, const std::string& start,
                      const std::string& extra) {
-  return "plan-arm --arm " + dmg::test::quoted(kArms + arm) + " --map " + dmg::test::quoted(kArms + "obstacles.yaml") +
-         " --start " + start + " --goal=1.0,-1.3,-0.8 --tails " + dmg::test::quoted(dir + "tails.dmgt") + " " + extra;
+  return "plan-arm --arm " + dmg::test::quoted(kArms + arm) + " --map " +
+         dmg::test::quoted(kArms + "obstacles.yaml") + " --start " + start +
+         " --goal=1.0,-1.3,-0.8 --tails " + dmg::test::quoted(dir + "tails.dmgt") + " " + extra;
 }
 
 TEST(PlanArmContinuousCli, ReachesTheGoalFrameInJointAngles) {
   const std::string dir = dmg::test::testDir("dmg_plan_arm_joint_");
   const std::string png = dmg::test::quoted(dir + "a.png");
-  const auto r =
-      dmg::test::runDmg(dir, planArgs(dir, "revolute6.yaml", "15,0,0,0,0,0", "--continuous --json --png " + png));
+  const auto r = dmg::test::runDmg(
+      dir, planArgs(dir, "revolute6.yaml", "15,0,0,0,0,0", "--continuous --json --png " + png));
   ASSERT_EQ(r.code, 0) << r.err << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j["continuous"].get<bool>());
@@ -629,12 +645,14 @@ TEST(PlanArmContinuousCli, ReachesTheGoalFrameInJointAngles) {
 
 TEST(PlanArmContinuousCli, VgtArmsAndTheLatticePlannerAreRefusedClearly) {
   const std::string dir = dmg::test::testDir("dmg_plan_arm_joint_");
-  auto r = dmg::test::runDmg(dir, planArgs(dir, "vgt12.yaml", "0,0,0,0,0,0,0,0,0,0,0,0", "--continuous"));
+  auto r = dmg::test::runDmg(
+      dir, planArgs(dir, "vgt12.yaml", "0,0,0,0,0,0,0,0,0,0,0,0", "--continuous"));
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("--continuous"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("binary_vgt"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("revolute arm"), std::string::npos) << r.err;
-  r = dmg::test::runDmg(dir, planArgs(dir, "revolute6.yaml", "15,0,0,0,0,0", "--continuous --planner dlp"));
+  r = dmg::test::runDmg(
+      dir, planArgs(dir, "revolute6.yaml", "15,0,0,0,0,0", "--continuous --planner dlp"));
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("dlp"), std::string::npos) << r.err;
 }

@@ -67,11 +67,12 @@ TEST_P(BandCheck, TwoDimensionalCheckEqualsFcl) {
   options.progress = false;
   const dmg::OverlapGrid grid = dmg::buildOverlapGrid(p.world, p.robot, p.bounds, options);
   const double cell = grid.spec().cell;
-  const std::size_t total = static_cast<std::size_t>(dmg::test::envLong("DMG_BAND_STATES", 1000000));
+  const std::size_t total =
+      static_cast<std::size_t>(dmg::test::envLong("DMG_BAND_STATES", 1000000));
 
   std::mt19937_64 rng(20261223);
-  std::uniform_real_distribution<double> ux(p.bounds.minX, p.bounds.maxX), uy(p.bounds.minY, p.bounds.maxY),
-      ut(-kPi, kPi), u01(0.0, 1.0);
+  std::uniform_real_distribution<double> ux(p.bounds.minX, p.bounds.maxX),
+      uy(p.bounds.minY, p.bounds.maxY), ut(-kPi, kPi), u01(0.0, 1.0);
   std::vector<State> states;
   states.reserve(total);
   for (std::size_t tries = 0; states.size() < total / 2 && tries < 200 * total; ++tries) {
@@ -84,18 +85,23 @@ TEST_P(BandCheck, TwoDimensionalCheckEqualsFcl) {
   for (std::size_t tries = 0; states.size() < total && tries < 50 * total; ++tries) {
     const State a = states[tries % band];
     const double phi = 2 * kPi * u01(rng), len = 2 * rmax;
-    const State b{a.x + len * std::cos(phi), a.y + len * std::sin(phi), a.theta + 0.5 * (u01(rng) - 0.5)};
-    const bool ca = planar.inCollision(a.x, a.y, a.theta), cb = planar.inCollision(b.x, b.y, b.theta);
+    const State b{a.x + len * std::cos(phi), a.y + len * std::sin(phi),
+                  a.theta + 0.5 * (u01(rng) - 0.5)};
+    const bool ca = planar.inCollision(a.x, a.y, a.theta),
+               cb = planar.inCollision(b.x, b.y, b.theta);
     if (ca == cb) continue;
     double lo = 0, hi = 1;  // lo on a's side
     for (int k = 0; k < 30; ++k) {
       const double m = 0.5 * (lo + hi);
-      const bool cm = planar.inCollision(a.x + m * (b.x - a.x), a.y + m * (b.y - a.y), a.theta + m * (b.theta - a.theta));
+      const bool cm = planar.inCollision(a.x + m * (b.x - a.x), a.y + m * (b.y - a.y),
+                                         a.theta + m * (b.theta - a.theta));
       (cm == ca ? lo : hi) = m;
     }
-    const double eps = std::exp(std::log(1e-7) + u01(rng) * (std::log(cell) - std::log(1e-7))) / len;
+    const double eps =
+        std::exp(std::log(1e-7) + u01(rng) * (std::log(cell) - std::log(1e-7))) / len;
     for (double t : {lo - eps, hi + eps})
-      states.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.theta + t * (b.theta - a.theta)});
+      states.push_back(
+          {a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.theta + t * (b.theta - a.theta)});
   }
   ASSERT_GE(band, total / 4) << "too few band states";
   ASSERT_GE(states.size() - band, total / 4) << "too few near-contact states";
@@ -112,14 +118,15 @@ TEST_P(BandCheck, TwoDimensionalCheckEqualsFcl) {
     if (planarHit[i] == fclHit[i]) continue;
     const State& s = states[i];
     // The check that says "free" measures how far from touching the state is.
-    const double d = planarHit[i] ? fcl.clearance(s.x, s.y, s.theta) : planar.clearance(s.x, s.y, s.theta);
+    const double d =
+        planarHit[i] ? fcl.clearance(s.x, s.y, s.theta) : planar.clearance(s.x, s.y, s.theta);
     if (d <= kTouching) {
       ++tolerated;
       continue;
     }
     if (++disagree <= 10)
-      ADD_FAILURE() << "state (" << s.x << ", " << s.y << ", " << s.theta << "): 2-D " << int(planarHit[i])
-                    << ", FCL " << int(fclHit[i]) << ", distance " << d;
+      ADD_FAILURE() << "state (" << s.x << ", " << s.y << ", " << s.theta << "): 2-D "
+                    << int(planarHit[i]) << ", FCL " << int(fclHit[i]) << ", distance " << d;
   }
   EXPECT_EQ(disagree, 0u);
   // Both outcomes populated, so the zero is not vacuous.
@@ -159,17 +166,24 @@ TEST_P(BandCheck, TwoDimensionalCheckEqualsFcl) {
   };
   const auto f = perState([&](const State& s) { return fcl.inCollision(s.x, s.y, s.theta); });
   const auto q = perState([&](const State& s) { return planar.inCollision(s.x, s.y, s.theta); });
-  const auto qc = perState([&](const State& s) { return planar.clearance(s.x, s.y, s.theta, reach) > 0; });
+  const auto qc =
+      perState([&](const State& s) { return planar.clearance(s.x, s.y, s.theta, reach) > 0; });
   const std::size_t nDistance = std::min<std::size_t>(band, 5000);
   const auto t0 = std::chrono::steady_clock::now();
   double sink = 0;
-  for (std::size_t i = 0; i < nDistance; ++i) sink += fcl.clearance(states[i].x, states[i].y, states[i].theta);
-  const double fc = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / nDistance * 1e9;
-  std::printf("%s: %zu band + %zu near-contact states, %zu colliding, %zu within %.0e m of touching answered "
-              "differently; per band state FCL %.0f ns, 2-D %.0f ns (%.1fx); clearance FCL %.0f ns, 2-D %.0f ns "
-              "(%.1fx), worst |2-D - FCL| %.2e m over %zu states%s\n",
-              GetParam().c_str(), band, states.size() - band, colliding, tolerated, kTouching, f.first, q.first,
-              f.first / q.first, fc, qc.first, fc / qc.first, worst, exactCompared, sink < 0 ? "" : "");
+  for (std::size_t i = 0; i < nDistance; ++i)
+    sink += fcl.clearance(states[i].x, states[i].y, states[i].theta);
+  const double fc = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
+                    nDistance * 1e9;
+  std::printf(
+      "%s: %zu band + %zu near-contact states, %zu colliding, %zu within %.0e m of touching "
+      "answered "
+      "differently; per band state FCL %.0f ns, 2-D %.0f ns (%.1fx); clearance FCL %.0f ns, 2-D "
+      "%.0f ns "
+      "(%.1fx), worst |2-D - FCL| %.2e m over %zu states%s\n",
+      GetParam().c_str(), band, states.size() - band, colliding, tolerated, kTouching, f.first,
+      q.first, f.first / q.first, fc, qc.first, fc / qc.first, worst, exactCompared,
+      sink < 0 ? "" : "");
 }
 
 INSTANTIATE_TEST_SUITE_P(Maps, BandCheck, ::testing::ValuesIn(dmg::test::bundledProblems()),

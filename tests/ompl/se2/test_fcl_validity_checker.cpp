@@ -56,7 +56,10 @@ TEST(FclValidityChecker, AnswersFromGeometryAndBounds) {
   EXPECT_FALSE(si->isValid(s.get()));
   setState(s.get(), 2.0, 2.0, 0.3);  // free
   EXPECT_TRUE(si->isValid(s.get()));
-  EXPECT_NEAR(checker->clearance(s.get()), dmg::FclCollisionChecker(dmg::test::boxSet(4, 4, 6, 6), dmg::test::lRobot()).clearance(2.0, 2.0, 0.3), 1e-12);
+  EXPECT_NEAR(checker->clearance(s.get()),
+              dmg::FclCollisionChecker(dmg::test::boxSet(4, 4, 6, 6), dmg::test::lRobot())
+                  .clearance(2.0, 2.0, 0.3),
+              1e-12);
   EXPECT_GT(checker->clearance(s.get()), 0.5);
   setState(s.get(), 10.5, 2.0, 0.3);  // free but outside the bounds
   EXPECT_FALSE(si->isValid(s.get()));
@@ -71,10 +74,12 @@ TEST(FclValidityChecker, AnswersFromGeometryAndBounds) {
 
 TEST(FclValidityChecker, WorksOnDubinsAndReedsSheppSpaces) {
   for (auto space : std::vector<std::shared_ptr<ob::SE2StateSpace>>{
-           std::make_shared<dmg::DubinsStateSpace>(1.0), std::make_shared<dmg::ReedsSheppStateSpace>(1.0),
+           std::make_shared<dmg::DubinsStateSpace>(1.0),
+           std::make_shared<dmg::ReedsSheppStateSpace>(1.0),
            std::make_shared<ob::DubinsStateSpace>(1.0)}) {
     auto si = makeSpace(space, 10.0);
-    dmg::FclValidityChecker checker(si, dmg::FclCollisionChecker(dmg::test::boxSet(4, 4, 6, 6), dmg::test::lRobot()));
+    dmg::FclValidityChecker checker(
+        si, dmg::FclCollisionChecker(dmg::test::boxSet(4, 4, 6, 6), dmg::test::lRobot()));
     ob::ScopedState<ob::SE2StateSpace> s(si);
     setState(s.get(), 5.0, 5.0, 0.0);
     EXPECT_FALSE(checker.isValid(s.get()));
@@ -85,7 +90,8 @@ TEST(FclValidityChecker, WorksOnDubinsAndReedsSheppSpaces) {
 
 TEST(FclValidityChecker, RefusesOtherStateSpaces) {
   auto si = std::make_shared<ob::SpaceInformation>(std::make_shared<ob::RealVectorStateSpace>(2));
-  EXPECT_THROW(dmg::FclValidityChecker(si, dmg::FclCollisionChecker(dmg::test::boxSet(0, 0, 1, 1), dmg::test::lRobot())),
+  EXPECT_THROW(dmg::FclValidityChecker(si, dmg::FclCollisionChecker(dmg::test::boxSet(0, 0, 1, 1),
+                                                                    dmg::test::lRobot())),
                std::invalid_argument);
 }
 
@@ -107,7 +113,8 @@ TEST(FclValidityChecker, EightThreadsAnswerLikeOne) {
   std::vector<char> reference(n);
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < n; ++i) reference[i] = checker->isValid(states[i]);
-  const double oneThread = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double oneThread =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   long valid = 0;
   for (char r : reference) valid += r;
   EXPECT_GT(valid, n / 10);
@@ -134,8 +141,9 @@ TEST(FclValidityChecker, EightThreadsAnswerLikeOne) {
     EXPECT_EQ(differ, 0) << "thread " << t;
   }
   EXPECT_EQ(checker->checkCount(), static_cast<std::uint64_t>(n) * (threads + 1));
-  std::printf("isValid: one thread %.2f us per check; 8 threads %.2f us per check (wall / checks)\n",
-              1e6 * oneThread / n, 1e6 * eight / (static_cast<double>(n) * threads));
+  std::printf(
+      "isValid: one thread %.2f us per check; 8 threads %.2f us per check (wall / checks)\n",
+      1e6 * oneThread / n, 1e6 * eight / (static_cast<double>(n) * threads));
   for (auto* state : states) si->freeState(state);
 }
 

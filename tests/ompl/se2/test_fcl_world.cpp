@@ -28,11 +28,15 @@ double segmentPointDistance(Point2 a, Point2 b, Point2 p) {
   return std::hypot(a.x + t * dx - p.x, a.y + t * dy - p.y);
 }
 
-double orient(Point2 a, Point2 b, Point2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
+double orient(Point2 a, Point2 b, Point2 c) {
+  return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+}
 
 double segmentDistance(Point2 a, Point2 b, Point2 c, Point2 d) {
-  const double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
-  if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0))) return 0.0;
+  const double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a),
+               o4 = orient(c, d, b);
+  if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0)))
+    return 0.0;
   return std::min({segmentPointDistance(a, b, c), segmentPointDistance(a, b, d),
                    segmentPointDistance(c, d, a), segmentPointDistance(c, d, b)});
 }
@@ -88,15 +92,16 @@ Tally compare(const char* name, const PolygonSet& obstacles, const PolygonSet& r
         ++t.touching;
       } else {
         ++t.disagreements;
-        ADD_FAILURE() << name << ": pose (" << g.x << ", " << g.y << ", " << g.theta << ") fcl=" << fcl
-                      << " boost=" << boost << " boundary distance " << d;
+        ADD_FAILURE() << name << ": pose (" << g.x << ", " << g.y << ", " << g.theta
+                      << ") fcl=" << fcl << " boost=" << boost << " boundary distance " << d;
       }
     }
   }
-  std::printf("[%s] %ld poses, %ld in collision, %ld touching (<1e-9) disagreements, %ld others; "
-              "FCL check %.2f us, Boost.Geometry check %.2f us (%zu world / %zu robot triangles)\n",
-              name, t.poses, t.collisions, t.touching, t.disagreements, 1e6 * t.fclSeconds / t.poses,
-              1e6 * t.boostSeconds / t.poses, checker.worldTriangles(), checker.robotTriangles());
+  std::printf(
+      "[%s] %ld poses, %ld in collision, %ld touching (<1e-9) disagreements, %ld others; "
+      "FCL check %.2f us, Boost.Geometry check %.2f us (%zu world / %zu robot triangles)\n",
+      name, t.poses, t.collisions, t.touching, t.disagreements, 1e6 * t.fclSeconds / t.poses,
+      1e6 * t.boostSeconds / t.poses, checker.worldTriangles(), checker.robotTriangles());
   return t;
 }
 
@@ -122,12 +127,13 @@ TEST(FclWorld, AgreesWithBoostGeometryForANonConvexRobot) {
 TEST(FclWorld, RobotWhollyInsideAnObstacleCollides) {
   // A 10 × 10 block with a 3 × 3 hole, and a small robot: many poses put it wholly inside the
   // block (walls never cross) or wholly inside the hole (free).
-  PolygonSet block = dmg::normalize({{{{0, 0}, {10, 0}, {10, 10}, {0, 10}}, {{{3.5, 3.5}, {3.5, 6.5}, {6.5, 6.5}, {6.5, 3.5}}}}});
+  PolygonSet block = dmg::normalize(
+      {{{{0, 0}, {10, 0}, {10, 10}, {0, 10}}, {{{3.5, 3.5}, {3.5, 6.5}, {6.5, 6.5}, {6.5, 3.5}}}}});
   const PolygonSet robot = dmg::normalize({{dmg::circlePolygon(0, 0, 0.4)}});
   const FclCollisionChecker checker(block, robot);
-  EXPECT_TRUE(checker.inCollision(1.5, 1.5, 0.3));   // inside the block's material
-  EXPECT_FALSE(checker.inCollision(5.0, 5.0, 0.3));  // inside the hole
-  EXPECT_FALSE(checker.inCollision(12.0, 5.0, 0.0)); // outside
+  EXPECT_TRUE(checker.inCollision(1.5, 1.5, 0.3));    // inside the block's material
+  EXPECT_FALSE(checker.inCollision(5.0, 5.0, 0.3));   // inside the hole
+  EXPECT_FALSE(checker.inCollision(12.0, 5.0, 0.0));  // outside
   const Tally t = compare("robot-inside", block, robot, -1, -1, 11, 11, 20000, 3);
   EXPECT_EQ(t.disagreements, 0);
   EXPECT_GT(t.collisions, t.poses / 2);
@@ -138,7 +144,8 @@ TEST(FclWorld, ObstacleWhollyInsideTheRobotCollides) {
   // the robot's material (collision without crossing walls) or in its hole (free).
   PolygonSet pillars;
   for (int i = 0; i < 6; ++i)
-    for (int j = 0; j < 6; ++j) pillars.push_back(dmg::circlePolygon(2.0 + 9.0 * i, 2.0 + 9.0 * j, 0.15));
+    for (int j = 0; j < 6; ++j)
+      pillars.push_back(dmg::circlePolygon(2.0 + 9.0 * i, 2.0 + 9.0 * j, 0.15));
   pillars = dmg::normalize(pillars);
   const PolygonSet robot = dmg::test::ringRobot();
   const FclCollisionChecker checker(pillars, robot);
@@ -177,7 +184,8 @@ TEST(FclWorld, ClearanceIsTheDistanceBetweenTheSets) {
 TEST(FclWorld, NearTouching) {
   // Unit square obstacle, 1 × 1 robot: at x = 1 + 1 + gap the robot's left edge is `gap` to
   // the right of the obstacle's right edge (collinear walls when gap = 0).
-  const FclCollisionChecker checker(dmg::test::boxSet(0, 0, 1, 1), dmg::test::boxSet(-0.5, -0.5, 0.5, 0.5));
+  const FclCollisionChecker checker(dmg::test::boxSet(0, 0, 1, 1),
+                                    dmg::test::boxSet(-0.5, -0.5, 0.5, 0.5));
   for (double gap : {1e-6, 1e-9}) {
     EXPECT_FALSE(checker.inCollision(1.5 + gap, 0.5, 0.0)) << gap;
     EXPECT_TRUE(checker.inCollision(1.5 - gap, 0.5, 0.0)) << gap;
@@ -198,7 +206,8 @@ TEST(FclWorld, EdgeCases) {
   EXPECT_FALSE(empty.inCollision(0, 0, 0));
   EXPECT_EQ(empty.clearance(0, 0, 0), std::numeric_limits<double>::infinity());
   EXPECT_THROW(FclCollisionChecker(dmg::test::boxSet(0, 0, 1, 1), {}), std::invalid_argument);
-  EXPECT_THROW(FclCollisionChecker(dmg::test::boxSet(0, 0, std::nan(""), 1), robot), std::invalid_argument);
+  EXPECT_THROW(FclCollisionChecker(dmg::test::boxSet(0, 0, std::nan(""), 1), robot),
+               std::invalid_argument);
   EXPECT_NEAR(empty.robotRadius(), std::hypot(1.0, 0.75), 1e-12);
   // A copy shares the geometry and answers alike.
   const FclCollisionChecker box(dmg::test::boxSet(0, 0, 1, 1), robot);

@@ -26,16 +26,16 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cctype>
-#include <functional>
-#include <iomanip>
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
+#include <iomanip>
 #include <memory>
 #include <random>
 #include <string>
@@ -48,10 +48,10 @@
 #include <ompl/util/Console.h>
 
 #include "dmg/cspace/cspace.hpp"
+#include "dmg/io/world.hpp"
 #include "dmg/ompl/se2/fcl_world.hpp"
 #include "dmg/ompl/se2/grid_validity_checker.hpp"
 #include "dmg/ompl/se2/planning.hpp"
-#include "dmg/io/world.hpp"
 #include "support/bundled_problems.hpp"
 
 namespace {
@@ -63,7 +63,9 @@ constexpr double kPi = 3.14159265358979323846;
 
 using dmg::test::envLong;
 
-std::vector<std::string> problemFiles() { return dmg::test::bundledProblems("DMG_SOUNDNESS_PROBLEMS"); }
+std::vector<std::string> problemFiles() {
+  return dmg::test::bundledProblems("DMG_SOUNDNESS_PROBLEMS");
+}
 std::string testName(const std::string& path) { return dmg::test::problemTestName(path); }
 
 struct State {
@@ -80,8 +82,8 @@ std::vector<State> uniformStates(std::mt19937_64& rng, const dmg::Box2& b, std::
 
 /// A point on an obstacle edge (edges weighted by length), offset by a vector uniform in the
 /// disc of radius `reach`, θ uniform; resampled until inside the bounds.
-std::vector<State> nearBoundaryStates(std::mt19937_64& rng, const dmg::PolygonSet& obstacles, const dmg::Box2& b,
-                                      double reach, std::size_t n) {
+std::vector<State> nearBoundaryStates(std::mt19937_64& rng, const dmg::PolygonSet& obstacles,
+                                      const dmg::Box2& b, double reach, std::size_t n) {
   struct Edge {
     dmg::Point2 a, b;
   };
@@ -132,9 +134,9 @@ void parallelFor(std::size_t n, unsigned threads, F f) {
 /// its reference point on the edge point collides (the robot holds its reference point), the
 /// contact between them by bisection (to 1e-8 m), then an offset uniform in [1e-6 m, margin]
 /// back out or further in along the segment. Up to 40n candidates; 2 threads.
-std::vector<State> nearContactStates(std::mt19937_64& rng, const dmg::PolygonSet& obstacles, const dmg::Box2& b,
-                                     double reach, double margin, const dmg::FclCollisionChecker& fcl,
-                                     std::size_t n) {
+std::vector<State> nearContactStates(std::mt19937_64& rng, const dmg::PolygonSet& obstacles,
+                                     const dmg::Box2& b, double reach, double margin,
+                                     const dmg::FclCollisionChecker& fcl, std::size_t n) {
   std::vector<State> out;
   // In batches of n candidates (at most 40) until n are found: 6% (worlds/maze, narrow
   // corridors) to 15% and more of them are (measured: most disc states within r_max of a wall
@@ -154,7 +156,8 @@ std::vector<State> nearContactStates(std::mt19937_64& rng, const dmg::PolygonSet
       const State &s = from[i], &e = disc[i];
       if (s.x < b.minX || s.x > b.maxX || s.y < b.minY || s.y > b.maxY) return;
       if (fcl.inCollision(s.x, s.y, s.theta) || !fcl.inCollision(e.x, e.y, s.theta)) return;
-      const double len = std::hypot(e.x - s.x, e.y - s.y), dx = (e.x - s.x) / len, dy = (e.y - s.y) / len;
+      const double len = std::hypot(e.x - s.x, e.y - s.y), dx = (e.x - s.x) / len,
+                   dy = (e.y - s.y) / len;
       double lo = 0, hi = len;  // free at lo, colliding at hi
       while (hi - lo > 1e-8) {  // far below the smallest offset, 1e-6 m
         const double mid = 0.5 * (lo + hi);
@@ -174,15 +177,20 @@ std::vector<State> nearContactStates(std::mt19937_64& rng, const dmg::PolygonSet
   return out;
 }
 
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 class GridSoundness : public ::testing::TestWithParam<std::string> {};
 
 TEST(GridSoundnessProblems, MapsHoldTheBundledProblems) {
   const std::vector<std::string> files = problemFiles();
   EXPECT_GE(files.size(), 4u) << "expected at least the four bundled problems in maps/";
-  for (const char* p : {"ompl-mazes/normal.cfg", "ompl-mazes/thick.cfg", "worlds/maze.cfg", "worlds/bugtrap.cfg"})
-    EXPECT_NE(std::find(files.begin(), files.end(), std::string(DMG_SOURCE_DIR) + "/maps/" + p), files.end()) << p;
+  for (const char* p :
+       {"ompl-mazes/normal.cfg", "ompl-mazes/thick.cfg", "worlds/maze.cfg", "worlds/bugtrap.cfg"})
+    EXPECT_NE(std::find(files.begin(), files.end(), std::string(DMG_SOURCE_DIR) + "/maps/" + p),
+              files.end())
+        << p;
 }
 
 TEST_P(GridSoundness, GridCheckerIsNeverWrong) {
@@ -192,7 +200,8 @@ TEST_P(GridSoundness, GridCheckerIsNeverWrong) {
   const dmg::Box2& b = problem.bounds;
   const bool custom = std::getenv("DMG_SOUNDNESS_STATES") != nullptr;
   const std::size_t nUniform = static_cast<std::size_t>(envLong("DMG_SOUNDNESS_STATES", 1000000));
-  const std::size_t nNear = custom ? std::max<std::size_t>(nUniform / 10, 1) : std::max<std::size_t>(nUniform / 10, 100000);
+  const std::size_t nNear = custom ? std::max<std::size_t>(nUniform / 10, 1)
+                                   : std::max<std::size_t>(nUniform / 10, 100000);
   const long resolution = envLong("DMG_SOUNDNESS_RESOLUTION", 400);
 
   // ---- the grid, in memory ----
@@ -203,7 +212,8 @@ TEST_P(GridSoundness, GridCheckerIsNeverWrong) {
   o.progress = false;
   o.threads = 2;
   const auto tBuild = Clock::now();
-  auto grid = std::make_shared<const dmg::OverlapGrid>(dmg::buildOverlapGrid(problem.world, problem.robot, b, o));
+  auto grid = std::make_shared<const dmg::OverlapGrid>(
+      dmg::buildOverlapGrid(problem.world, problem.robot, b, o));
   const double buildSeconds = secondsSince(tBuild);
   const dmg::GridSpec& spec = grid->spec();
   const dmg::CspaceBuildInfo& info = grid->info();
@@ -223,7 +233,8 @@ TEST_P(GridSoundness, GridCheckerIsNeverWrong) {
   // Near-boundary states: half a point on an obstacle edge offset in a disc of radius
   // r_max + 2 cells; half within the margin of a contact (nearContactStates), where the band
   // lies. Without the second half most near-boundary states are deeper than 3 margins.
-  std::vector<State> near = nearBoundaryStates(rng, problem.world.obstacles, b, reach, nNear - nNear / 2);
+  std::vector<State> near =
+      nearBoundaryStates(rng, problem.world.obstacles, b, reach, nNear - nNear / 2);
   const std::vector<State> nearContact =
       nearContactStates(rng, problem.world.obstacles, b, reach, info.margin, fcl, nNear / 2);
   // Up to 40 candidates per state wanted; a candidate succeeds when its disc state is free and
@@ -256,7 +267,9 @@ TEST_P(GridSoundness, GridCheckerIsNeverWrong) {
   // ---- the exact reference: FCL on every state (2 threads) ----
   std::vector<std::uint8_t> collides(n);
   const auto tRef = Clock::now();
-  parallelFor(n, 2, [&](std::size_t i) { collides[i] = fcl.inCollision(states[i].x, states[i].y, states[i].theta); });
+  parallelFor(n, 2, [&](std::size_t i) {
+    collides[i] = fcl.inCollision(states[i].x, states[i].y, states[i].theta);
+  });
   const double refSeconds = secondsSince(tRef);
 
   // ---- timings on one thread, same run: grid-only answers vs FCL checks ----
@@ -267,16 +280,20 @@ TEST_P(GridSoundness, GridCheckerIsNeverWrong) {
     sink = sink + static_cast<unsigned>(grid->classify(states[i].x, states[i].y, states[i].theta));
   const double gridNs = secondsSince(t0) / static_cast<double>(nUniform) * 1e9;
   t0 = Clock::now();
-  for (std::size_t i = 0; i < nTime; ++i) sink = sink + fcl.inCollision(states[i].x, states[i].y, states[i].theta);
+  for (std::size_t i = 0; i < nTime; ++i)
+    sink = sink + fcl.inCollision(states[i].x, states[i].y, states[i].theta);
   const double fclNs = secondsSince(t0) / static_cast<double>(nTime) * 1e9;
 
   // FCL on the states the checker sends to it (band states, near obstacles: dearer than average).
   std::vector<std::size_t> bandIdx;
   for (std::size_t i = 0; i < nUniform && bandIdx.size() < nTime; ++i)
-    if (grid->classify(states[i].x, states[i].y, states[i].theta) == dmg::CellClass::Band) bandIdx.push_back(i);
+    if (grid->classify(states[i].x, states[i].y, states[i].theta) == dmg::CellClass::Band)
+      bandIdx.push_back(i);
   t0 = Clock::now();
-  for (std::size_t i : bandIdx) sink = sink + fcl.inCollision(states[i].x, states[i].y, states[i].theta);
-  const double fclBandNs = bandIdx.empty() ? 0.0 : secondsSince(t0) / static_cast<double>(bandIdx.size()) * 1e9;
+  for (std::size_t i : bandIdx)
+    sink = sink + fcl.inCollision(states[i].x, states[i].y, states[i].theta);
+  const double fclBandNs =
+      bandIdx.empty() ? 0.0 : secondsSince(t0) / static_cast<double>(bandIdx.size()) * 1e9;
 
   // ---- the checker, one thread, through OMPL's isValid ----
   std::vector<std::uint8_t> valid(n), cls(n);
@@ -310,7 +327,8 @@ TEST_P(GridSoundness, GridCheckerIsNeverWrong) {
     Tally& t = tally[i < nUniform ? 0 : i < firstCorner ? 1 : 2];
     ++t.cls[cls[i]];
     if (valid[i] && collides[i]) ++t.validButColliding, bad.push_back(i);
-    if (cls[i] == static_cast<std::uint8_t>(dmg::CellClass::Free) && collides[i]) ++t.freeButColliding;
+    if (cls[i] == static_cast<std::uint8_t>(dmg::CellClass::Free) && collides[i])
+      ++t.freeButColliding;
     if (cls[i] == static_cast<std::uint8_t>(dmg::CellClass::Collision) && !collides[i])
       ++t.gridInvalidButFree, bad.push_back(i);
     if (cls[i] == static_cast<std::uint8_t>(dmg::CellClass::Band) && collides[i]) ++t.bandColliding;
@@ -338,32 +356,42 @@ TEST_P(GridSoundness, GridCheckerIsNeverWrong) {
   EXPECT_EQ(checker->exactAnswers(), exactAnswers);
 
   // ---- report ----
-  auto pct = [](std::size_t k, std::size_t of) { return 100.0 * static_cast<double>(k) / static_cast<double>(of); };
-  std::printf("\n[%s] %s: world %zu polygons, robot '%s' r_max %.3f; grid %s, margin %.4f, dilation %.4f, "
-              "built in %.2f s (%.1f%% free / %.1f%% band / %.1f%% collision of samples)\n",
-              testName(cfg).c_str(), problem.name.c_str(), problem.world.obstacles.size(), problem.robot.name.c_str(),
-              info.robotMaxRadius, spec.describe().c_str(), info.margin, info.dilation, buildSeconds,
-              100 * grid->classFractions()[0], 100 * grid->classFractions()[1], 100 * grid->classFractions()[2]);
+  auto pct = [](std::size_t k, std::size_t of) {
+    return 100.0 * static_cast<double>(k) / static_cast<double>(of);
+  };
+  std::printf(
+      "\n[%s] %s: world %zu polygons, robot '%s' r_max %.3f; grid %s, margin %.4f, dilation %.4f, "
+      "built in %.2f s (%.1f%% free / %.1f%% band / %.1f%% collision of samples)\n",
+      testName(cfg).c_str(), problem.name.c_str(), problem.world.obstacles.size(),
+      problem.robot.name.c_str(), info.robotMaxRadius, spec.describe().c_str(), info.margin,
+      info.dilation, buildSeconds, 100 * grid->classFractions()[0], 100 * grid->classFractions()[1],
+      100 * grid->classFractions()[2]);
   const char* labels[3] = {"uniform", "near-boundary", "cell-corner"};
   for (int k = 0; k < 3; ++k) {
     const Tally& t = tally[k];
     const std::size_t m = k == 0 ? nUniform : k == 1 ? near.size() : nCorner;
     if (m == 0) continue;
-    std::printf("  %-13s %8zu states: grid free %6.2f%%, collision %6.2f%%, band (sent to FCL) %6.2f%% "
-                "[band states colliding for FCL %5.1f%%]; valid-but-colliding %zu, grid-invalid-but-free %zu\n",
-                labels[k], m, pct(t.cls[0], m), pct(t.cls[2], m), pct(t.cls[1], m),
-                t.cls[1] ? pct(t.bandColliding, t.cls[1]) : 0.0, t.validButColliding, t.gridInvalidButFree);
+    std::printf(
+        "  %-13s %8zu states: grid free %6.2f%%, collision %6.2f%%, band (sent to FCL) %6.2f%% "
+        "[band states colliding for FCL %5.1f%%]; valid-but-colliding %zu, grid-invalid-but-free "
+        "%zu\n",
+        labels[k], m, pct(t.cls[0], m), pct(t.cls[2], m), pct(t.cls[1], m),
+        t.cls[1] ? pct(t.bandColliding, t.cls[1]) : 0.0, t.validButColliding, t.gridInvalidButFree);
   }
   std::printf("  checker counters: %llu grid + %llu fcl = %zu (uniform part: %.2f%% grid)\n",
-              static_cast<unsigned long long>(gridAnswers), static_cast<unsigned long long>(exactAnswers), n,
-              pct(gridCountUniform, nUniform));
-  std::printf("  time per answer (1 thread, this run): grid-only (classify) %.1f ns, FCL inCollision %.0f ns "
-              "(%.0fx; %.0f ns on band states); checker isValid mean %.1f ns on uniform states (FCL/checker %.1fx), %.1f ns on "
-              "near-boundary states (%.1fx); reference FCL pass %.2f s on 2 threads\n",
-              gridNs, fclNs, fclNs / gridNs, fclBandNs, checkerUniformNs, fclNs / checkerUniformNs, checkerNearNs,
-              fclNs / checkerNearNs, refSeconds);
+              static_cast<unsigned long long>(gridAnswers),
+              static_cast<unsigned long long>(exactAnswers), n, pct(gridCountUniform, nUniform));
+  std::printf(
+      "  time per answer (1 thread, this run): grid-only (classify) %.1f ns, FCL inCollision %.0f "
+      "ns "
+      "(%.0fx; %.0f ns on band states); checker isValid mean %.1f ns on uniform states "
+      "(FCL/checker %.1fx), %.1f ns on "
+      "near-boundary states (%.1fx); reference FCL pass %.2f s on 2 threads\n",
+      gridNs, fclNs, fclNs / gridNs, fclBandNs, checkerUniformNs, fclNs / checkerUniformNs,
+      checkerNearNs, fclNs / checkerNearNs, refSeconds);
   std::printf("  8 threads: %zu answers differ, counters %llu + %llu\n", mismatches,
-              static_cast<unsigned long long>(checker->gridAnswers()), static_cast<unsigned long long>(checker->exactAnswers()));
+              static_cast<unsigned long long>(checker->gridAnswers()),
+              static_cast<unsigned long long>(checker->exactAnswers()));
   std::fflush(stdout);
 
   EXPECT_GE(2 * nCorner, nearContact.size());
@@ -379,18 +407,26 @@ TEST_P(GridSoundness, GridCheckerIsNeverWrong) {
     double tt = std::fmod(s.theta / (2 * kPi) * spec.orientations, spec.orientations);
     if (tt < 0) tt += spec.orientations;
     const int j = static_cast<int>(std::floor(tt + 0.5)) % spec.orientations;
-    ADD_FAILURE() << "state " << bad[k] << (bad[k] < nUniform ? " (uniform)" : bad[k] < firstCorner ? " (near-boundary)" : " (cell-corner)") << " ("
-                  << s.x << ", " << s.y << ", " << s.theta << ") [exactly " << std::setprecision(17) << s.x << ", " << s.y
-                  << ", " << s.theta << std::setprecision(6) << "]: class " << dmg::toString(static_cast<dmg::CellClass>(cls[bad[k]]))
-                  << " at sample (" << ix << ", " << iy << ", " << j << ") = (" << spec.originX + ix * spec.cell << ", "
-                  << spec.originY + iy * spec.cell << ", " << 2 * kPi * j / spec.orientations << "), checker "
-                  << (valid[bad[k]] ? "valid" : "invalid") << ", FCL " << (collides[bad[k]] ? "collision" : "free")
-                  << ", FCL clearance " << fcl.clearance(s.x, s.y, s.theta);
+    ADD_FAILURE() << "state " << bad[k]
+                  << (bad[k] < nUniform      ? " (uniform)"
+                      : bad[k] < firstCorner ? " (near-boundary)"
+                                             : " (cell-corner)")
+                  << " (" << s.x << ", " << s.y << ", " << s.theta << ") [exactly "
+                  << std::setprecision(17) << s.x << ", " << s.y << ", " << s.theta
+                  << std::setprecision(6) << "]: class "
+                  << dmg::toString(static_cast<dmg::CellClass>(cls[bad[k]])) << " at sample (" << ix
+                  << ", " << iy << ", " << j << ") = (" << spec.originX + ix * spec.cell << ", "
+                  << spec.originY + iy * spec.cell << ", " << 2 * kPi * j / spec.orientations
+                  << "), checker " << (valid[bad[k]] ? "valid" : "invalid") << ", FCL "
+                  << (collides[bad[k]] ? "collision" : "free") << ", FCL clearance "
+                  << fcl.clearance(s.x, s.y, s.theta);
   }
   (void)sink;
 }
 
 INSTANTIATE_TEST_SUITE_P(Maps, GridSoundness, ::testing::ValuesIn(problemFiles()),
-                         [](const ::testing::TestParamInfo<std::string>& info) { return testName(info.param); });
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           return testName(info.param);
+                         });
 
 }  // namespace

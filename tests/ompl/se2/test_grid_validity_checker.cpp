@@ -6,11 +6,11 @@
 
 #include <array>
 #include <cmath>
-#include <map>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -25,10 +25,10 @@
 
 #include "core/detail/output_file.hpp"
 #include "dmg/cspace/cspace.hpp"
+#include "dmg/io/world.hpp"
 #include "dmg/ompl/se2/fcl_world.hpp"
 #include "dmg/ompl/se2/grid_validity_checker.hpp"
 #include "dmg/ompl/se2/planning.hpp"
-#include "dmg/io/world.hpp"
 #include "support/cli_run.hpp"
 #include "support/random_polygons.hpp"
 #include "support/world_files.hpp"
@@ -78,7 +78,8 @@ std::string expectThrowNaming(F f, const std::vector<std::string>& parts) {
     ADD_FAILURE() << "expected an exception naming " << ::testing::PrintToString(parts);
   } catch (const E& e) {
     const std::string msg = e.what();
-    for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "message lacks '" << p << "': " << msg;
+    for (const auto& p : parts)
+      EXPECT_NE(msg.find(p), std::string::npos) << "message lacks '" << p << "': " << msg;
     return msg;
   }
   return {};
@@ -101,10 +102,12 @@ const std::shared_ptr<const dmg::OverlapGrid>& gridA() {
 TEST(GridValidityChecker, RefusesAGridBuiltForAnotherMapOrRobot) {
   auto si = makeSi(kBounds);
   EXPECT_NO_THROW(dmg::GridValidityChecker(si, gridA(), worldA(), robotL()));
-  expectThrowNaming<std::invalid_argument>([&] { dmg::GridValidityChecker(si, gridA(), worldB(), robotL()); },
-                                           {"another map", "worldB.yaml"});
-  expectThrowNaming<std::invalid_argument>([&] { dmg::GridValidityChecker(si, gridA(), worldA(), robotComb()); },
-                                           {"another robot", "comb.yaml"});
+  expectThrowNaming<std::invalid_argument>(
+      [&] { dmg::GridValidityChecker(si, gridA(), worldB(), robotL()); },
+      {"another map", "worldB.yaml"});
+  expectThrowNaming<std::invalid_argument>(
+      [&] { dmg::GridValidityChecker(si, gridA(), worldA(), robotComb()); },
+      {"another robot", "comb.yaml"});
   // The same geometry under another name is the same map: the digest is of the geometry.
   dmg::World renamed = worldA();
   renamed.source = "copy-of-A.yaml";
@@ -121,19 +124,22 @@ TEST(GridValidityChecker, LoadOrBuildRebuildsAStaleCache) {
   const std::string path = dir + "grid.dmgc";
   bool rebuilt = false;
   std::string reason;
-  auto a = dmg::loadOrBuildGrid(path, worldA(), robotL(), kBounds, smallOptions(), &rebuilt, &reason);
+  auto a =
+      dmg::loadOrBuildGrid(path, worldA(), robotL(), kBounds, smallOptions(), &rebuilt, &reason);
   EXPECT_TRUE(rebuilt);
   EXPECT_NE(reason.find("no cached grid"), std::string::npos) << reason;
   ASSERT_TRUE(fs::exists(path));
   EXPECT_TRUE(sameClasses(*a, *gridA()));
   // Same inputs: loaded.
-  auto a2 = dmg::loadOrBuildGrid(path, worldA(), robotL(), kBounds, smallOptions(), &rebuilt, &reason);
+  auto a2 =
+      dmg::loadOrBuildGrid(path, worldA(), robotL(), kBounds, smallOptions(), &rebuilt, &reason);
   EXPECT_FALSE(rebuilt);
   EXPECT_EQ(reason, "cached");
   EXPECT_TRUE(sameClasses(*a2, *a));
 
   // World B at A's path: rebuilt for B, and says why.
-  auto b = dmg::loadOrBuildGrid(path, worldB(), robotL(), kBounds, smallOptions(), &rebuilt, &reason);
+  auto b =
+      dmg::loadOrBuildGrid(path, worldB(), robotL(), kBounds, smallOptions(), &rebuilt, &reason);
   EXPECT_TRUE(rebuilt);
   EXPECT_NE(reason.find("another map"), std::string::npos) << reason;
   EXPECT_NE(reason.find(path), std::string::npos) << reason;
@@ -150,7 +156,8 @@ TEST(GridValidityChecker, LoadOrBuildRebuildsAStaleCache) {
   EXPECT_FALSE(rebuilt) << reason;
 
   // Another robot: rebuilt.
-  auto c = dmg::loadOrBuildGrid(path, worldB(), robotComb(), kBounds, smallOptions(), &rebuilt, &reason);
+  auto c =
+      dmg::loadOrBuildGrid(path, worldB(), robotComb(), kBounds, smallOptions(), &rebuilt, &reason);
   EXPECT_TRUE(rebuilt);
   EXPECT_NE(reason.find("another robot"), std::string::npos) << reason;
   EXPECT_EQ(c->info().robotDigest, dmg::geometryDigest(robotComb().shape));
@@ -173,7 +180,8 @@ TEST(GridValidityChecker, AUsersGridIsNeverReplacedWithoutForce) {
   const auto refuse = dmg::StaleGrid::Refuse;
   bool rebuilt = false;
   std::string reason;
-  dmg::loadOrBuildGrid(path, worldA(), robotL(), kBounds, smallOptions(), &rebuilt, &reason, refuse);
+  dmg::loadOrBuildGrid(path, worldA(), robotL(), kBounds, smallOptions(), &rebuilt, &reason,
+                       refuse);
   EXPECT_TRUE(rebuilt) << "an absent file is built";
   const auto bytesOf = [&] {
     std::ifstream in(path, std::ios::binary);
@@ -183,14 +191,23 @@ TEST(GridValidityChecker, AUsersGridIsNeverReplacedWithoutForce) {
 
   // Another map, another robot, a grid not covering the bounds: refused, file unchanged.
   expectThrowNaming<std::runtime_error>(
-      [&] { dmg::loadOrBuildGrid(path, worldB(), robotL(), kBounds, smallOptions(), &rebuilt, &reason, refuse); },
+      [&] {
+        dmg::loadOrBuildGrid(path, worldB(), robotL(), kBounds, smallOptions(), &rebuilt, &reason,
+                             refuse);
+      },
       {path, "another map", "--force", "worldB.yaml"});
   expectThrowNaming<std::runtime_error>(
-      [&] { dmg::loadOrBuildGrid(path, worldA(), robotComb(), kBounds, smallOptions(), &rebuilt, &reason, refuse); },
+      [&] {
+        dmg::loadOrBuildGrid(path, worldA(), robotComb(), kBounds, smallOptions(), &rebuilt,
+                             &reason, refuse);
+      },
       {path, "another robot", "--force"});
   const dmg::Box2 wider{0, 0, 12, 10};
   expectThrowNaming<std::runtime_error>(
-      [&] { dmg::loadOrBuildGrid(path, worldA(), robotL(), wider, smallOptions(), &rebuilt, &reason, refuse); },
+      [&] {
+        dmg::loadOrBuildGrid(path, worldA(), robotL(), wider, smallOptions(), &rebuilt, &reason,
+                             refuse);
+      },
       {path, "does not cover the volume"});
   EXPECT_EQ(bytesOf(), mine);
 
@@ -206,7 +223,8 @@ TEST(GridValidityChecker, AUsersGridIsNeverReplacedWithoutForce) {
 
   // --force: rebuilt for what was asked.
   dmg::detail::setOutputForce(true);
-  auto b = dmg::loadOrBuildGrid(path, worldB(), robotL(), kBounds, smallOptions(), &rebuilt, &reason, refuse);
+  auto b = dmg::loadOrBuildGrid(path, worldB(), robotL(), kBounds, smallOptions(), &rebuilt,
+                                &reason, refuse);
   dmg::detail::setOutputForce(false);
   EXPECT_TRUE(rebuilt);
   EXPECT_EQ(b->info().worldDigest, dmg::geometryDigest(worldB().obstacles));
@@ -221,7 +239,8 @@ TEST(GridValidityChecker, ACorruptedCacheIsRebuiltNotTrusted) {
   ASSERT_GT(size, 4096u + 16u);
   // A byte in the class section (just after the 4096-byte aligned header area), then one in
   // the header, then a truncated file.
-  for (const std::uintmax_t at : {std::uintmax_t{4096 + (size - 4096) / 2}, std::uintmax_t{40}, std::uintmax_t{0}}) {
+  for (const std::uintmax_t at :
+       {std::uintmax_t{4096 + (size - 4096) / 2}, std::uintmax_t{40}, std::uintmax_t{0}}) {
     SCOPED_TRACE("corruption at byte " + std::to_string(at));
     dmg::saveOverlapGrid(path, *gridA());
     if (at == 0) {
@@ -238,7 +257,8 @@ TEST(GridValidityChecker, ACorruptedCacheIsRebuiltNotTrusted) {
     EXPECT_THROW(dmg::loadOverlapGrid(path), std::runtime_error);
     bool rebuilt = false;
     std::string reason;
-    auto g = dmg::loadOrBuildGrid(path, worldA(), robotL(), kBounds, smallOptions(), &rebuilt, &reason);
+    auto g =
+        dmg::loadOrBuildGrid(path, worldA(), robotL(), kBounds, smallOptions(), &rebuilt, &reason);
     EXPECT_TRUE(rebuilt);
     EXPECT_NE(reason.find(at == 0 ? "truncated" : "checksum"), std::string::npos) << reason;
     EXPECT_TRUE(sameClasses(*g, *gridA())) << "the rebuilt grid differs from a fresh build";
@@ -258,7 +278,8 @@ TEST(GridValidityChecker, ACorruptedCacheIsRebuiltNotTrusted) {
     EXPECT_NE(std::string(e.what()).find("not a dmg grid file"), std::string::npos) << e.what();
   }
   std::ifstream in(path, std::ios::binary);
-  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()), garbage);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()),
+            garbage);
 }
 
 // The cache recognises a grid file as the output rule does (detail::holdsKind): a file of
@@ -323,7 +344,8 @@ TEST(GridValidityChecker, StatesOutsideTheBoundsAreInvalid) {
   EXPECT_FALSE(checker->check(2.0, 2.0, std::nan("")));
   // On the bounds' edge the state is in bounds: answered by the geometry (free here; only the
   // reference point is bounded, the robot may reach beyond).
-  for (const auto& xy : std::vector<std::pair<double, double>>{{0, 2}, {10, 2}, {2, 0}, {2, 10}, {0, 0}, {10, 10}}) {
+  for (const auto& xy :
+       std::vector<std::pair<double, double>>{{0, 2}, {10, 2}, {2, 0}, {2, 10}, {0, 0}, {10, 10}}) {
     s->setXY(xy.first, xy.second);
     s->setYaw(0.0);
     EXPECT_TRUE(si->isValid(s.get())) << xy.first << ", " << xy.second;
@@ -358,7 +380,8 @@ TEST(GridValidityChecker, CountsGridAndFclAnswersAndMatchesFcl) {
     // The class decides the source.
     dmg::GridValidityChecker::Source src;
     checker->check(x, y, t, &src);
-    EXPECT_EQ(src == dmg::GridValidityChecker::Source::Exact, gridA()->classify(x, y, t) == dmg::CellClass::Band);
+    EXPECT_EQ(src == dmg::GridValidityChecker::Source::Exact,
+              gridA()->classify(x, y, t) == dmg::CellClass::Band);
   }
   EXPECT_GT(sawGrid, 0u);
   EXPECT_GT(sawFcl, 0u);
@@ -454,13 +477,21 @@ const std::string kMaps = std::string(DMG_SOURCE_DIR) + "/maps/";
 
 /// bugtrap.cfg's [problem] section with absolute paths, `drop` left out, and `world`/`robot`
 /// replaced when given.
-std::string problemCfg(const std::string& drop, const std::string& world = "", const std::string& robot = "") {
+std::string problemCfg(const std::string& drop, const std::string& world = "",
+                       const std::string& robot = "") {
   const std::vector<std::pair<std::string, std::string>> keys{
       {"robot", robot.empty() ? kMaps + "robots/lshape.yaml" : robot},
       {"world", world.empty() ? kMaps + "worlds/bugtrap.yaml" : world},
-      {"start.x", "8.5"}, {"start.y", "10.0"}, {"start.theta", "0.0"},
-      {"goal.x", "17.0"}, {"goal.y", "16.0"}, {"goal.theta", "1.5707963267949"},
-      {"volume.min.x", "0.0"}, {"volume.min.y", "0.0"}, {"volume.max.x", "20.0"}, {"volume.max.y", "20.0"}};
+      {"start.x", "8.5"},
+      {"start.y", "10.0"},
+      {"start.theta", "0.0"},
+      {"goal.x", "17.0"},
+      {"goal.y", "16.0"},
+      {"goal.theta", "1.5707963267949"},
+      {"volume.min.x", "0.0"},
+      {"volume.min.y", "0.0"},
+      {"volume.max.x", "20.0"},
+      {"volume.max.y", "20.0"}};
   std::string s = "[problem]\n";
   for (const auto& kv : keys)
     if (kv.first != drop) s += kv.first + " = " + kv.second + "\n";
@@ -482,9 +513,15 @@ std::vector<BadInput> badInputs(const std::string& dir) {
       {"missing volume.max.x", problemCfg("volume.max.x"), {"volume.max.x", "missing"}},
       {"missing world key", problemCfg("world"), {"'world'", "missing"}},
       {"missing robot key", problemCfg("robot"), {"'robot'", "missing"}},
-      {"missing world file", problemCfg("", dir + "no-such-world.yaml"), {"no-such-world.yaml", "'world'"}},
-      {"missing world mesh", problemCfg("", dir + "no_such_planar_env.dae"), {"no_such_planar_env.dae", "'world'"}},
-      {"missing robot mesh", problemCfg("", "", dir + "no_such_robot.dae"), {"no_such_robot.dae", "'robot'"}},
+      {"missing world file",
+       problemCfg("", dir + "no-such-world.yaml"),
+       {"no-such-world.yaml", "'world'"}},
+      {"missing world mesh",
+       problemCfg("", dir + "no_such_planar_env.dae"),
+       {"no_such_planar_env.dae", "'world'"}},
+      {"missing robot mesh",
+       problemCfg("", "", dir + "no_such_robot.dae"),
+       {"no_such_robot.dae", "'robot'"}},
       {"missing map image", problemCfg("", dir + "noimage.yaml"), {"missing-image.pgm", "'world'"}},
   };
 }
@@ -499,7 +536,8 @@ TEST(PlanningBadInputs, LoadProblemNamesTheFileAndTheKey) {
     dmg::test::expectErrorNaming([&] { dmg::loadProblem(cfg); }, named);
   }
   // A missing .cfg.
-  dmg::test::expectErrorNaming([&] { dmg::loadProblem(dir + "nowhere.cfg"); }, {dir + "nowhere.cfg"});
+  dmg::test::expectErrorNaming([&] { dmg::loadProblem(dir + "nowhere.cfg"); },
+                               {dir + "nowhere.cfg"});
   // The good one loads (the cases above differ from it only in the key named).
   EXPECT_NO_THROW(dmg::loadProblem(dmg::test::writeFile(dir, "good.cfg", problemCfg(""))));
 }
@@ -513,24 +551,29 @@ TEST(PlanningBadInputs, PlanAndCheckCommandsNameTheFileAndTheKey) {
     std::vector<std::string> named = b.named;
     named.push_back(cfg);
     for (const std::string& cmd :
-         {"plan --problem " + dmg::test::quoted(cfg) + " --grid " + dmg::test::quoted(dir + "g.dmgc") + " --runtime 1",
-          "plan --json --problem " + dmg::test::quoted(cfg) + " --grid " + dmg::test::quoted(dir + "g.dmgc"),
-          "check --problem " + dmg::test::quoted(cfg) + " --states " + dmg::test::quoted(states) + " --grid " +
+         {"plan --problem " + dmg::test::quoted(cfg) + " --grid " +
+              dmg::test::quoted(dir + "g.dmgc") + " --runtime 1",
+          "plan --json --problem " + dmg::test::quoted(cfg) + " --grid " +
               dmg::test::quoted(dir + "g.dmgc"),
-          "check --checker fcl --problem " + dmg::test::quoted(cfg) + " --states " + dmg::test::quoted(states)}) {
+          "check --problem " + dmg::test::quoted(cfg) + " --states " + dmg::test::quoted(states) +
+              " --grid " + dmg::test::quoted(dir + "g.dmgc"),
+          "check --checker fcl --problem " + dmg::test::quoted(cfg) + " --states " +
+              dmg::test::quoted(states)}) {
       SCOPED_TRACE(cmd);
       const dmg::test::CliRun r = dmg::test::runDmg(dir, cmd);
       EXPECT_NE(r.code, 0);
       EXPECT_NE(r.code, 2) << "exit 2 means 'no solution'; a bad input must fail as an error";
-      for (const std::string& p : named) EXPECT_NE(r.err.find(p), std::string::npos) << "stderr lacks '" << p << "': " << r.err;
-      EXPECT_EQ(r.out.find("x,y,theta"), std::string::npos) << "printed a header before failing: " << r.out;
+      for (const std::string& p : named)
+        EXPECT_NE(r.err.find(p), std::string::npos) << "stderr lacks '" << p << "': " << r.err;
+      EXPECT_EQ(r.out.find("x,y,theta"), std::string::npos)
+          << "printed a header before failing: " << r.out;
     }
   }
   EXPECT_FALSE(fs::exists(dir + "g.dmgc")) << "a grid was written for a problem that did not load";
   // A missing states file is named too.
   const dmg::test::CliRun r = dmg::test::runDmg(
-      dir, "check --checker fcl --problem " + dmg::test::quoted(kMaps + "worlds/bugtrap.cfg") + " --states " +
-               dmg::test::quoted(dir + "no-states.csv"));
+      dir, "check --checker fcl --problem " + dmg::test::quoted(kMaps + "worlds/bugtrap.cfg") +
+               " --states " + dmg::test::quoted(dir + "no-states.csv"));
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("no-states.csv"), std::string::npos) << r.err;
 }
@@ -555,8 +598,10 @@ TEST(CheckCommand, AgreesWithFclOnEveryLine) {
   std::uniform_real_distribution<double> u(-0.5, 20.5), un(5.5, 14.5), ut(-3.14, 3.14);
   std::vector<std::array<double, 3>> states;
   auto round3 = [](double v) { return std::round(v * 1000) / 1000; };
-  for (int i = 0; i < 1500; ++i) states.push_back({round3(u(rng)), round3(u(rng)), round3(ut(rng))});
-  for (int i = 0; i < 1500; ++i) states.push_back({round3(un(rng)), round3(un(rng)), round3(ut(rng))});
+  for (int i = 0; i < 1500; ++i)
+    states.push_back({round3(u(rng)), round3(u(rng)), round3(ut(rng))});
+  for (int i = 0; i < 1500; ++i)
+    states.push_back({round3(un(rng)), round3(un(rng)), round3(ut(rng))});
   std::string csv = "x,y,theta\n# a comment\n";
   for (const auto& s : states) {
     char line[96];
@@ -566,9 +611,10 @@ TEST(CheckCommand, AgreesWithFclOnEveryLine) {
   const std::string statesPath = dmg::test::writeFile(dir, "states.csv", csv);
   for (const std::string checker : {"grid", "fcl"}) {
     SCOPED_TRACE(checker);
-    const dmg::test::CliRun r =
-        dmg::test::runDmg(dir, "check --checker " + checker + " --problem " + dmg::test::quoted(cfg) + " --states " +
-                                   dmg::test::quoted(statesPath) + " --grid " + dmg::test::quoted(dir + "bugtrap.dmgc"));
+    const dmg::test::CliRun r = dmg::test::runDmg(
+        dir, "check --checker " + checker + " --problem " + dmg::test::quoted(cfg) + " --states " +
+                 dmg::test::quoted(statesPath) + " --grid " +
+                 dmg::test::quoted(dir + "bugtrap.dmgc"));
     ASSERT_EQ(r.code, 0) << r.err;
     const std::vector<std::string> lines = splitLines(r.out);
     ASSERT_EQ(lines.size(), states.size() + 1) << r.out.substr(0, 500);
@@ -580,7 +626,8 @@ TEST(CheckCommand, AgreesWithFclOnEveryLine) {
       char c1, c2, c3;
       std::string rest;
       std::istringstream f(lines[i + 1]);
-      ASSERT_TRUE(f >> x >> c1 >> y >> c2 >> t >> c3 && c1 == ',' && c2 == ',' && c3 == ',') << lines[i + 1];
+      ASSERT_TRUE(f >> x >> c1 >> y >> c2 >> t >> c3 && c1 == ',' && c2 == ',' && c3 == ',')
+          << lines[i + 1];
       std::getline(f, rest);
       EXPECT_NEAR(x, s[0], 1e-9);
       EXPECT_NEAR(y, s[1], 1e-9);
@@ -594,11 +641,13 @@ TEST(CheckCommand, AgreesWithFclOnEveryLine) {
         EXPECT_EQ(source, "fcl") << lines[i + 1];
       }
       (source == "grid" ? fromGrid : fromFcl)++;
-      const bool inBounds = s[0] >= p.bounds.minX && s[0] <= p.bounds.maxX && s[1] >= p.bounds.minY && s[1] <= p.bounds.maxY;
+      const bool inBounds = s[0] >= p.bounds.minX && s[0] <= p.bounds.maxX &&
+                            s[1] >= p.bounds.minY && s[1] <= p.bounds.maxY;
       const bool expected = inBounds && !fcl.inCollision(s[0], s[1], s[2]);
       if ((v == "true") != expected) {
         ++disagreements;
-        ADD_FAILURE() << "line " << i + 2 << ": " << lines[i + 1] << ", FCL says " << (expected ? "valid" : "invalid");
+        ADD_FAILURE() << "line " << i + 2 << ": " << lines[i + 1] << ", FCL says "
+                      << (expected ? "valid" : "invalid");
       }
       if (!inBounds && checker == "grid") {
         EXPECT_EQ(source, "grid") << lines[i + 1];
@@ -612,8 +661,8 @@ TEST(CheckCommand, AgreesWithFclOnEveryLine) {
       EXPECT_GT(fromGrid, 0u);
       EXPECT_GT(fromFcl, 0u);
     }
-    std::printf("dmg check --checker %s: %zu states, %zu valid, %zu from the grid, %zu from FCL\n", checker.c_str(),
-                states.size(), valid, fromGrid, fromFcl);
+    std::printf("dmg check --checker %s: %zu states, %zu valid, %zu from the grid, %zu from FCL\n",
+                checker.c_str(), states.size(), valid, fromGrid, fromFcl);
   }
   // The grid went to --grid, not beside the problem.
   EXPECT_TRUE(fs::exists(dir + "bugtrap.dmgc"));
@@ -625,14 +674,16 @@ TEST(PlanCommand, JsonSolvesTheBugTrapWithFewFclChecks) {
   const std::string grid = dir + "bugtrap.dmgc";
   auto mapsFolder = [] {
     std::map<std::string, fs::file_time_type> files;
-    for (const auto& e : fs::directory_iterator(kMaps + "worlds")) files[e.path().string()] = e.last_write_time();
+    for (const auto& e : fs::directory_iterator(kMaps + "worlds"))
+      files[e.path().string()] = e.last_write_time();
     return files;
   };
   const auto before = mapsFolder();
   for (int run = 0; run < 2; ++run) {  // the first builds the grid, the second loads it
     SCOPED_TRACE(run);
-    const dmg::test::CliRun r = dmg::test::runDmg(
-        dir, "plan --json --problem " + dmg::test::quoted(cfg) + " --runtime 20 --grid " + dmg::test::quoted(grid));
+    const dmg::test::CliRun r =
+        dmg::test::runDmg(dir, "plan --json --problem " + dmg::test::quoted(cfg) +
+                                   " --runtime 20 --grid " + dmg::test::quoted(grid));
     ASSERT_EQ(r.code, 0) << r.out << r.err;
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_EQ(j["command"], "plan");
@@ -640,7 +691,8 @@ TEST(PlanCommand, JsonSolvesTheBugTrapWithFewFclChecks) {
     EXPECT_EQ(j["planner"], "rrtconnect");
     EXPECT_TRUE(j["solved"].get<bool>());
     EXPECT_TRUE(j["path_valid"].get<bool>());
-    const auto gridChecks = j["grid_checks"].get<std::uint64_t>(), fclChecks = j["exact_checks"].get<std::uint64_t>();
+    const auto gridChecks = j["grid_checks"].get<std::uint64_t>(),
+               fclChecks = j["exact_checks"].get<std::uint64_t>();
     EXPECT_GT(gridChecks + fclChecks, 0u);
     // "Few": FCL answers only states in the near-collision band. Measured over 5 plans of
     // this problem: 0.07% – 2.1% of the checks; bound 10% (5x the worst seen), since the
@@ -659,12 +711,15 @@ TEST(PlanCommand, JsonSolvesTheBugTrapWithFewFclChecks) {
     const dmg::Problem p = dmg::loadProblem(cfg);
     const dmg::FclCollisionChecker fcl(p.world.obstacles, p.robot.shape);
     for (const auto& w : j["path"])
-      EXPECT_FALSE(fcl.inCollision(w[0].get<double>(), w[1].get<double>(), w[2].get<double>())) << w.dump();
-    std::printf("dmg plan --json bugtrap (run %d): solve %.3f s, grid %.2f s (%s), %llu grid + %llu fcl checks (%.2f%% fcl)\n",
-                run, j["solve_seconds"].get<double>(), j["grid_seconds"].get<double>(),
-                run == 0 ? "built" : "loaded", static_cast<unsigned long long>(gridChecks),
-                static_cast<unsigned long long>(fclChecks),
-                100.0 * static_cast<double>(fclChecks) / static_cast<double>(gridChecks + fclChecks));
+      EXPECT_FALSE(fcl.inCollision(w[0].get<double>(), w[1].get<double>(), w[2].get<double>()))
+          << w.dump();
+    std::printf(
+        "dmg plan --json bugtrap (run %d): solve %.3f s, grid %.2f s (%s), %llu grid + %llu fcl "
+        "checks (%.2f%% fcl)\n",
+        run, j["solve_seconds"].get<double>(), j["grid_seconds"].get<double>(),
+        run == 0 ? "built" : "loaded", static_cast<unsigned long long>(gridChecks),
+        static_cast<unsigned long long>(fclChecks),
+        100.0 * static_cast<double>(fclChecks) / static_cast<double>(gridChecks + fclChecks));
   }
   EXPECT_TRUE(mapsFolder() == before) << "dmg plan --grid wrote into maps/worlds/";
 }
@@ -676,11 +731,14 @@ TEST(PlanCommand, JsonSolvesTheBugTrapWithFewFclChecks) {
 // robot too), check answers as for the .cfg, and a bad pose names its option.
 TEST(PlanCommand, AMapAndARobotNeedNoProblemFile) {
   const std::string dir = dmg::test::testDir("dmg_gvc_map_");
-  for (const char* f : {"worlds/bugtrap.yaml", "robots/lshape.yaml"}) fs::copy_file(kMaps + f, dir + fs::path(f).filename().string());
+  for (const char* f : {"worlds/bugtrap.yaml", "robots/lshape.yaml"})
+    fs::copy_file(kMaps + f, dir + fs::path(f).filename().string());
   const std::string common = " --map " + dmg::test::quoted(dir + "bugtrap.yaml") + " --robot " +
-                             dmg::test::quoted(dir + "lshape.yaml") + " --cell 0.1 --orientations 36";
+                             dmg::test::quoted(dir + "lshape.yaml") +
+                             " --cell 0.1 --orientations 36";
   const dmg::test::CliRun r = dmg::test::runDmg(
-      dir, "plan --json" + common + " --start 8.5,10,0 --goal 17,16,1.5707963267949 --volume 0,0,20,20 --runtime 20");
+      dir, "plan --json" + common +
+               " --start 8.5,10,0 --goal 17,16,1.5707963267949 --volume 0,0,20,20 --runtime 20");
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j["solved"].get<bool>());
@@ -692,15 +750,19 @@ TEST(PlanCommand, AMapAndARobotNeedNoProblemFile) {
   EXPECT_DOUBLE_EQ(j["path"].back()[1].get<double>(), 16.0);
 
   // check --map answers state by state as check --problem does (the same world and robot).
-  const std::string states = dmg::test::writeFile(dir, "s.csv", "x,y,theta\n8.5,10,0\n6.2,6.2,0\n17,16,1.5\n-1,3,0\n");
-  const dmg::test::CliRun byMap = dmg::test::runDmg(dir, "check" + common + " --volume 0,0,20,20 --states " + dmg::test::quoted(states));
+  const std::string states =
+      dmg::test::writeFile(dir, "s.csv", "x,y,theta\n8.5,10,0\n6.2,6.2,0\n17,16,1.5\n-1,3,0\n");
+  const dmg::test::CliRun byMap = dmg::test::runDmg(
+      dir, "check" + common + " --volume 0,0,20,20 --states " + dmg::test::quoted(states));
   const dmg::test::CliRun byCfg = dmg::test::runDmg(
-      dir, "check --problem " + dmg::test::quoted(kMaps + "worlds/bugtrap.cfg") + " --cell 0.1 --orientations 36 --grid " +
-               dmg::test::quoted(dir + "cfg.dmgc") + " --states " + dmg::test::quoted(states));
+      dir, "check --problem " + dmg::test::quoted(kMaps + "worlds/bugtrap.cfg") +
+               " --cell 0.1 --orientations 36 --grid " + dmg::test::quoted(dir + "cfg.dmgc") +
+               " --states " + dmg::test::quoted(states));
   ASSERT_EQ(byMap.code, 0) << byMap.err;
   ASSERT_EQ(byCfg.code, 0) << byCfg.err;
   EXPECT_EQ(byMap.out, byCfg.out);
-  EXPECT_NE(byMap.out.find("6.2000000000000002,6.2000000000000002,0,false"), std::string::npos) << byMap.out;
+  EXPECT_NE(byMap.out.find("6.2000000000000002,6.2000000000000002,0,false"), std::string::npos)
+      << byMap.out;
 
   // Refusals name the option: a missing goal, a pose of two numbers, a colliding start.
   for (const auto& [args, words] : std::vector<std::pair<std::string, std::string>>{

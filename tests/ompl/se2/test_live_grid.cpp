@@ -12,8 +12,8 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <memory>
 #include <random>
 #include <thread>
@@ -42,8 +42,9 @@ struct Rect {
 
 const Rect kRoom{0, 0, 12, 8};
 /// The fixed walls and shelves of the room, disjoint.
-const std::vector<Rect> kFixed = {{0, 0, 12, 0.2},   {0, 7.8, 12, 8},   {0, 0.2, 0.2, 7.8},
-                                  {11.8, 0.2, 12, 7.8}, {3, 2, 3.4, 6}, {6, 0.2, 6.4, 4}, {8, 5, 10, 5.5}};
+const std::vector<Rect> kFixed = {{0, 0, 12, 0.2},      {0, 7.8, 12, 8}, {0, 0.2, 0.2, 7.8},
+                                  {11.8, 0.2, 12, 7.8}, {3, 2, 3.4, 6},  {6, 0.2, 6.4, 4},
+                                  {8, 5, 10, 5.5}};
 
 dmg::Polygon polygonOf(const Rect& r) {
   dmg::Polygon p;
@@ -65,7 +66,8 @@ struct Edit {
 dmg::Robot testRobot() {
   dmg::Robot robot;
   dmg::Polygon p;
-  p.outer = {{-0.35, -0.2}, {0.35, -0.2}, {0.45, 0.0}, {0.35, 0.2}, {-0.35, 0.2}};  // a pointed cart
+  p.outer = {
+      {-0.35, -0.2}, {0.35, -0.2}, {0.45, 0.0}, {0.35, 0.2}, {-0.35, 0.2}};  // a pointed cart
   robot.shape = {p};
   robot.name = "cart";
   robot.source = "test cart";
@@ -137,7 +139,8 @@ const dmg::Box2 kBounds{0.0, 0.0, 12.0, 8.0};
 ob::SpaceInformationPtr roomSpace() {
   auto space = std::make_shared<ob::SE2StateSpace>();
   ob::RealVectorBounds b(2);
-  b.setLow(0, kBounds.minX), b.setHigh(0, kBounds.maxX), b.setLow(1, kBounds.minY), b.setHigh(1, kBounds.maxY);
+  b.setLow(0, kBounds.minX), b.setHigh(0, kBounds.maxX), b.setLow(1, kBounds.minY),
+      b.setHigh(1, kBounds.maxY);
   space->setBounds(b);
   return std::make_shared<ob::SpaceInformation>(space);
 }
@@ -161,7 +164,8 @@ TEST(LiveGrid, EachUpdateEqualsARebuildAndTheCheckerFollows) {
     const dmg::LiveGrid::UpdateReport report = live->update(stream[k].world);
     EXPECT_EQ(report.version, k);
     EXPECT_EQ(live->version(), k);
-    const dmg::OverlapGrid rebuilt = dmg::buildOverlapGrid(stream[k].world, robot, kBounds, gridOptions());
+    const dmg::OverlapGrid rebuilt =
+        dmg::buildOverlapGrid(stream[k].world, robot, kBounds, gridOptions());
     ASSERT_EQ(classBytes(live->scene()->grid()), classBytes(rebuilt)) << "update " << k;
     EXPECT_EQ(live->scene()->grid().classFractions(), rebuilt.classFractions());
     // The checker answers for the new world at once, from the grid and from its exact check.
@@ -192,7 +196,8 @@ TEST(LiveGrid, AnUpdateThatCannotBeCheckedLeavesTheSceneInPlace) {
   EXPECT_EQ(classBytes(live.scene()->grid()), classBytes(*grid));
   // And the live grid still follows a good edit afterwards.
   live.update(stream[1].world);
-  const dmg::OverlapGrid rebuilt = dmg::buildOverlapGrid(stream[1].world, robot, kBounds, gridOptions());
+  const dmg::OverlapGrid rebuilt =
+      dmg::buildOverlapGrid(stream[1].world, robot, kBounds, gridOptions());
   EXPECT_EQ(classBytes(live.scene()->grid()), classBytes(rebuilt));
 }
 
@@ -208,7 +213,8 @@ struct Answer {
 /// A validity checker for the planner that records what the live checker answered.
 class RecordingChecker : public ob::StateValidityChecker {
  public:
-  RecordingChecker(const ob::SpaceInformationPtr& si, std::shared_ptr<const dmg::GridValidityChecker> inner,
+  RecordingChecker(const ob::SpaceInformationPtr& si,
+                   std::shared_ptr<const dmg::GridValidityChecker> inner,
                    const std::atomic<std::uint64_t>& published, std::vector<Answer>& out)
       : ob::StateValidityChecker(si), inner_(std::move(inner)), published_(published), out_(out) {}
   bool isValid(const ob::State* state) const override {
@@ -255,7 +261,8 @@ TEST(LiveGrid, ThreadsBesideUpdatesAnswerForOneWholeWorldAndNeverAStaleOne) {
     });
   threads.emplace_back([&] {  // a planner, replanning across the room while the map changes
     og::SimpleSetup ss(si);
-    ss.setStateValidityChecker(std::make_shared<RecordingChecker>(si, checker, published, answers[kCheckers]));
+    ss.setStateValidityChecker(
+        std::make_shared<RecordingChecker>(si, checker, published, answers[kCheckers]));
     ss.setPlanner(std::make_shared<og::RRTConnect>(si));
     ob::ScopedState<ob::SE2StateSpace> start(si->getStateSpace()), goal(si->getStateSpace());
     start->setXY(1.0, 1.0), start->setYaw(0.0);
@@ -285,7 +292,8 @@ TEST(LiveGrid, ThreadsBesideUpdatesAnswerForOneWholeWorldAndNeverAStaleOne) {
       ++perVersion[a.version];
       stale += a.version < a.publishedBefore;
       const bool inBounds = a.x >= 0 && a.x <= 12 && a.y >= 0 && a.y <= 8;
-      if (inBounds) wrong += a.valid == stream[a.version].truth->collides(a.x, a.y, a.theta, scratch);
+      if (inBounds)
+        wrong += a.valid == stream[a.version].truth->collides(a.x, a.y, a.theta, scratch);
     }
   EXPECT_EQ(stale, 0u) << "answers from a scene older than one whose update() had returned";
   EXPECT_EQ(wrong, 0u) << "of " << total << " answers";
@@ -294,8 +302,10 @@ TEST(LiveGrid, ThreadsBesideUpdatesAnswerForOneWholeWorldAndNeverAStaleOne) {
   // apart and each thread asks thousands of times per millisecond).
   int asked = 0;
   for (std::size_t n : perVersion) asked += n > 0;
-  EXPECT_GE(asked, kUpdates / 2) << "answers came from too few of the " << kUpdates + 1 << " worlds";
-  std::printf("%zu answers over %d of %d worlds, 0 wrong required, %zu wrong\n", total, asked, kUpdates + 1, wrong);
+  EXPECT_GE(asked, kUpdates / 2) << "answers came from too few of the " << kUpdates + 1
+                                 << " worlds";
+  std::printf("%zu answers over %d of %d worlds, 0 wrong required, %zu wrong\n", total, asked,
+              kUpdates + 1, wrong);
 }
 
 }  // namespace

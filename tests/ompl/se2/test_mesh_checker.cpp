@@ -7,8 +7,8 @@
 #include <string>
 
 #include "dmg/geometry/geometry.hpp"
-#include "dmg/io/world.hpp"
 #include "dmg/io/omplapp_meshes.hpp"
+#include "dmg/io/world.hpp"
 #include "dmg/ompl/se2/mesh_checker.hpp"
 
 namespace {
@@ -52,7 +52,8 @@ TEST(MeshChecker, ExtrudedBundledProblemAgreesWithPolygonIntersection) {
     const Pose2 g{x(rng), y(rng), t(rng)};
     const bool reference = intersects(transformed(problem.robot.shape, g), problem.world.obstacles);
     const bool mesh = checker.inCollision(g.x, g.y, g.theta);
-    EXPECT_FALSE(mesh && !reference) << "a collision the polygons do not have at " << g.x << ", " << g.y << ", " << g.theta;
+    EXPECT_FALSE(mesh && !reference)
+        << "a collision the polygons do not have at " << g.x << ", " << g.y << ", " << g.theta;
     missed += reference && !mesh;
     collisions += reference;
   }

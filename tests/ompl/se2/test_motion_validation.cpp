@@ -12,12 +12,12 @@
 #include <stdexcept>
 #include <vector>
 
-#include <ompl/config.h>
 #include <ompl/base/DiscreteMotionValidator.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/config.h>
 
 #include "dmg/ompl/se2/motion_validation.hpp"
 #include "dmg/ompl/se2/state_spaces.hpp"
@@ -61,7 +61,8 @@ template <class Ours, class Theirs>
 std::pair<double, unsigned> compareCounts(const char* name) {
   auto ours = bounded(std::make_shared<Ours>(2.0), 20.0);
   auto theirs = bounded(std::make_shared<Theirs>(2.0), 20.0);
-  for (ob::StateSpace* s : {static_cast<ob::StateSpace*>(ours.get()), static_cast<ob::StateSpace*>(theirs.get())}) {
+  for (ob::StateSpace* s :
+       {static_cast<ob::StateSpace*>(ours.get()), static_cast<ob::StateSpace*>(theirs.get())}) {
     s->setLongestValidSegmentFraction(0.01);
     s->setup();
   }
@@ -75,8 +76,10 @@ std::pair<double, unsigned> compareCounts(const char* name) {
   const unsigned theirsCount = theirs->validSegmentCount(a, b);
   const double segment = ours->getLongestValidSegmentLength();
   EXPECT_EQ(oursCount, static_cast<unsigned>(std::ceil(length / segment)));
-  std::printf("%s: curve length %.3f, segment %.4f: %u segments along the curve, OMPL %d.%d.%d %u\n", name,
-              length, segment, oursCount, OMPL_MAJOR_VERSION, OMPL_MINOR_VERSION, OMPL_PATCH_VERSION, theirsCount);
+  std::printf(
+      "%s: curve length %.3f, segment %.4f: %u segments along the curve, OMPL %d.%d.%d %u\n", name,
+      length, segment, oursCount, OMPL_MAJOR_VERSION, OMPL_MINOR_VERSION, OMPL_PATCH_VERSION,
+      theirsCount);
   EXPECT_GT(length, 4.0);
   expectOmplCount(oursCount, theirsCount);
   ours->freeState(a);
@@ -105,10 +108,13 @@ TEST(StateSpaces, ReedsSheppCountsSegmentsAlongTheCurve) {
   setState(a, 10.0, 10.0, 0.0);
   setState(b, 10.0, 11.0, 0.0);  // 1 m sideways: a parallel-parking manoeuvre
   const double length = ours->distance(a, b);
-  const unsigned oursCount = ours->validSegmentCount(a, b), theirsCount = theirs->validSegmentCount(a, b);
-  EXPECT_EQ(oursCount, static_cast<unsigned>(std::ceil(length / ours->getLongestValidSegmentLength())));
-  std::printf("Reeds-Shepp: curve length %.3f: %u segments along the curve, OMPL %d.%d.%d %u\n", length,
-              oursCount, OMPL_MAJOR_VERSION, OMPL_MINOR_VERSION, OMPL_PATCH_VERSION, theirsCount);
+  const unsigned oursCount = ours->validSegmentCount(a, b),
+                 theirsCount = theirs->validSegmentCount(a, b);
+  EXPECT_EQ(oursCount,
+            static_cast<unsigned>(std::ceil(length / ours->getLongestValidSegmentLength())));
+  std::printf("Reeds-Shepp: curve length %.3f: %u segments along the curve, OMPL %d.%d.%d %u\n",
+              length, oursCount, OMPL_MAJOR_VERSION, OMPL_MINOR_VERSION, OMPL_PATCH_VERSION,
+              theirsCount);
   EXPECT_GT(length, 3.0);
   expectOmplCount(oursCount, theirsCount);
   ours->freeState(a);
@@ -120,7 +126,8 @@ TEST(StateSpaces, ReedsSheppCountsSegmentsAlongTheCurve) {
 double maxStepDisplacement(const ob::StateSpace& space, const dmg::PolygonSet& robot, int motions) {
   std::mt19937_64 rng(31);
   std::uniform_real_distribution<double> u(0.0, 20.0), ut(-kTestPi, kTestPi);
-  ob::State *a = space.allocState(), *b = space.allocState(), *p = space.allocState(), *q = space.allocState();
+  ob::State *a = space.allocState(), *b = space.allocState(), *p = space.allocState(),
+            *q = space.allocState();
   double worst = 0;
   for (int m = 0; m < motions; ++m) {
     setState(a, u(rng), u(rng), ut(rng));
@@ -161,7 +168,8 @@ TEST(MotionValidation, NoRobotPointMovesMoreThanACellBetweenChecks) {
     dmg::useCellMotionValidation(*si, cell, rmax);
     si->setup();
     EXPECT_NE(dynamic_cast<ob::DiscreteMotionValidator*>(si->getMotionValidator().get()), nullptr);
-    EXPECT_DOUBLE_EQ(si->getStateValidityCheckingResolution(), dmg::segmentFractionForCell(*space, cell, rmax));
+    EXPECT_DOUBLE_EQ(si->getStateValidityCheckingResolution(),
+                     dmg::segmentFractionForCell(*space, cell, rmax));
     const double worst = maxStepDisplacement(*space, robot, 300);
     std::printf("%s: fraction %.3g, longest segment %.4f, max vertex step %.4f (cell %.2f)\n",
                 space->getName().c_str(), si->getStateValidityCheckingResolution(),
@@ -177,11 +185,13 @@ TEST(MotionValidation, RefusesSpacesThatCountWrongly) {
   auto rs = bounded(std::make_shared<ob::ReedsSheppStateSpace>(1.0), 10.0);
   EXPECT_THROW(dmg::segmentFractionForCell(*dubins, 0.1, 1.0), std::invalid_argument);
   EXPECT_THROW(dmg::segmentFractionForCell(*rs, 0.1, 1.0), std::invalid_argument);
-  EXPECT_THROW(dmg::segmentFractionForCell(ob::RealVectorStateSpace(2), 0.1, 1.0), std::invalid_argument);
+  EXPECT_THROW(dmg::segmentFractionForCell(ob::RealVectorStateSpace(2), 0.1, 1.0),
+               std::invalid_argument);
   auto se2 = bounded(std::make_shared<ob::SE2StateSpace>(), 10.0);
   EXPECT_THROW(dmg::segmentFractionForCell(*se2, 0.0, 1.0), std::invalid_argument);
   EXPECT_THROW(dmg::segmentFractionForCell(*se2, 0.1, -1.0), std::invalid_argument);
-  EXPECT_THROW(dmg::segmentFractionForCell(ob::SE2StateSpace(), 0.1, 1.0), std::invalid_argument);  // no bounds
+  EXPECT_THROW(dmg::segmentFractionForCell(ob::SE2StateSpace(), 0.1, 1.0),
+               std::invalid_argument);  // no bounds
   // A cell larger than the space: the fraction stays below 1 as OMPL requires.
   EXPECT_LT(dmg::segmentFractionForCell(*se2, 1000.0, 0.0), 1.0);
 }

@@ -75,7 +75,8 @@ TEST(NewPlanners, OfferedWithOmpl2) {
 TEST(NewPlanners, EachPlansTheBundledMaze) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   const dmg::Problem problem = dmg::loadProblem(DMG_SOURCE_DIR "/maps/ompl-mazes/normal.cfg");
-  const double straight = std::hypot(problem.goal.x - problem.start.x, problem.goal.y - problem.start.y);
+  const double straight =
+      std::hypot(problem.goal.x - problem.start.x, problem.goal.y - problem.start.y);
   const std::string dir = dmg::test::scratchDir();
   for (const dmg::CheckerKind checker : {dmg::CheckerKind::Fcl, dmg::CheckerKind::Grid}) {
     dmg::PlanningOptions options;
@@ -86,7 +87,8 @@ TEST(NewPlanners, EachPlansTheBundledMaze) {
     options.gridCache = dir + "/maze.dmgc";
     dmg::PlanningContext context = dmg::makePlanningContext(problem, options);
     // BLIT* stops at a solution that satisfies the objective, AORRTC only on the condition below.
-    auto objective = std::make_shared<::ompl::base::PathLengthOptimizationObjective>(context.setup->getSpaceInformation());
+    auto objective = std::make_shared<::ompl::base::PathLengthOptimizationObjective>(
+        context.setup->getSpaceInformation());
     objective->setCostThreshold(objective->infiniteCost());
     context.setup->setOptimizationObjective(objective);
     for (const NewPlanner& p : kNewPlanners) {
@@ -117,12 +119,15 @@ TEST(NewPlanners, EachPlansTheBundledMaze) {
       // validator is the swept check, which proves what BLIT*'s samples only suggest, and may
       // refuse an edge that cuts a corner between samples (1 raw path in 10 in `dmg bench`,
       // docs/results.md#ompl-versions). What holds there is that every state of it is valid.
-      const bool sampledEdges = std::string(p.name) == "blitstar" && checker == dmg::CheckerKind::Grid;
+      const bool sampledEdges =
+          std::string(p.name) == "blitstar" && checker == dmg::CheckerKind::Grid;
       if (!sampledEdges) EXPECT_TRUE(out.pathValid) << what;
       const auto& si = context.setup->getSpaceInformation();
       for (const ::ompl::base::State* s : context.setup->getSolutionPath().getStates())
         EXPECT_TRUE(si->isValid(s)) << what;
-      if (sampledEdges) std::printf("%s: the swept check %s the path\n", what.c_str(), out.pathValid ? "accepts" : "refuses");
+      if (sampledEdges)
+        std::printf("%s: the swept check %s the path\n", what.c_str(),
+                    out.pathValid ? "accepts" : "refuses");
       ASSERT_GE(out.path.size(), 2u) << what;
       EXPECT_DOUBLE_EQ(out.path.front().x, problem.start.x) << what;
       EXPECT_DOUBLE_EQ(out.path.front().y, problem.start.y) << what;
@@ -150,8 +155,11 @@ TEST(NewPlanners, RefusedBeforeOmpl2WithTheKnownPlanners) {
       message = e.what();
     }
     ASSERT_FALSE(message.empty()) << p.name << " was not refused";
-    EXPECT_NE(message.find(std::string("planner '") + p.name + "': expected one of "), std::string::npos) << message;
-    for (const std::string& n : names) EXPECT_NE(message.find(n), std::string::npos) << n << ": " << message;
+    EXPECT_NE(message.find(std::string("planner '") + p.name + "': expected one of "),
+              std::string::npos)
+        << message;
+    for (const std::string& n : names)
+      EXPECT_NE(message.find(n), std::string::npos) << n << ": " << message;
     // dmg bench's check of its entries refuses it the same way, naming where it came from.
     dmg::PlannerEntry entry;
     entry.type = p.name;

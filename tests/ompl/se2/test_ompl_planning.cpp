@@ -92,7 +92,9 @@ void plan(const std::shared_ptr<ob::SE2StateSpace>& space, const char* name) {
 
 TEST(OmplPlanning, RRTConnectInSE2) { plan(std::make_shared<ob::SE2StateSpace>(), "SE2"); }
 
-TEST(OmplPlanning, RRTConnectWithDubins) { plan(std::make_shared<dmg::DubinsStateSpace>(1.0), "Dubins"); }
+TEST(OmplPlanning, RRTConnectWithDubins) {
+  plan(std::make_shared<dmg::DubinsStateSpace>(1.0), "Dubins");
+}
 
 TEST(OmplPlanning, RRTConnectWithReedsShepp) {
   plan(std::make_shared<dmg::ReedsSheppStateSpace>(1.0), "Reeds-Shepp");

@@ -33,9 +33,9 @@
 // the motion collides for the truth and is refused by the grid's motion validator is asserted
 // first, so the case is what it claims.
 //
-// Each planning run happens in a forked child (runJobs, two at a time): OMPL 1.5.2's DubinsStateSpace
-// asserts on rounding in its closed-form words, and with the distribution's asserts on a
-// Dubins run can abort; such a run is counted in "aborted" and the test goes on.
+// Each planning run happens in a forked child (runJobs, two at a time): OMPL 1.5.2's
+// DubinsStateSpace asserts on rounding in its closed-form words, and with the distribution's
+// asserts on a Dubins run can abort; such a run is counted in "aborted" and the test goes on.
 //
 // Run time: ~125 s for `ctest -R PathSoundness` on 2 cores shared with other jobs (measured,
 // ~110 s CPU; one ctest test per problem: ~28-30 s for each 45 m map, 12-18 s for the
@@ -66,8 +66,8 @@
 
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/ScopedState.h>
-#include <ompl/base/goals/GoalState.h>
 #include <ompl/base/SpaceInformation.h>
+#include <ompl/base/goals/GoalState.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/Console.h>
@@ -93,7 +93,7 @@ constexpr double kTurningRadius = 0.5;
 
 struct CellCase {
   std::string label;
-  double cell;       ///< metres; 0 = planningGridOptions() (side/1024)
+  double cell;  ///< metres; 0 = planningGridOptions() (side/1024)
   int orientations;
 };
 
@@ -292,9 +292,9 @@ Count judgePath(const og::PathGeometric& path, bool curve, double rho, const Tru
     msg.precision(17);
     msg << "    COLLIDING PATH (" << what << "): " << c.colliding << " of " << c.resampled
         << " resampled states collide; the first at t = " << s.t << " of segment " << s.segment
-        << " from " << poseText(a) << " to " << poseText(b) << ", state (" << s.s.x << ", "
-        << s.s.y << ", " << s.s.theta << "); the motion validator now "
-        << (accepted ? "accepts" : "refuses") << " that segment. Path states:\n";
+        << " from " << poseText(a) << " to " << poseText(b) << ", state (" << s.s.x << ", " << s.s.y
+        << ", " << s.s.theta << "); the motion validator now " << (accepted ? "accepts" : "refuses")
+        << " that segment. Path states:\n";
     for (std::size_t i = 0; i < path.getStateCount(); ++i)
       msg << "      " << poseText(path.getState(i)) << "\n";
     *report += msg.str();
@@ -318,8 +318,11 @@ struct Matrix {
 Matrix defaultMatrix() {
   Matrix m;
   const dmg::CspaceOptions d = dmg::planningGridOptions();
-  m.cells = {{"default", 0, d.orientations}, {"0.5 m", 0.5, 72}, {"1 m", 1, 72},
-             {"2 m", 2, 72}, {"5 m", 5, 72}};
+  m.cells = {{"default", 0, d.orientations},
+             {"0.5 m", 0.5, 72},
+             {"1 m", 1, 72},
+             {"2 m", 2, 72},
+             {"5 m", 5, 72}};
   m.runs = static_cast<int>(dmg::test::envLong("DMG_PATH_SOUNDNESS_RUNS", 1));
   return m;
 }
@@ -343,10 +346,11 @@ Count checkProblem(const std::string& name, const std::string& cfg, const Matrix
   }
   const Truth& truth = *raw.truth;
   const dmg::Problem problem = dmg::loadProblem(cfg);
-  std::printf("\n[%s] %zu raw boundary edges, robot r_max %.3f, rho %.2f m, %d run(s) per "
-              "planner, limits %.1f s (SE2), %.1f s (Dubins, RS), %.1f s (FCL contrast)\n",
-              name.c_str(), truth.edges().size(), truth.robotRadius(), kTurningRadius, m.runs,
-              m.limitSE2, m.limitCurve, m.limitContrast);
+  std::printf(
+      "\n[%s] %zu raw boundary edges, robot r_max %.3f, rho %.2f m, %d run(s) per "
+      "planner, limits %.1f s (SE2), %.1f s (Dubins, RS), %.1f s (FCL contrast)\n",
+      name.c_str(), truth.edges().size(), truth.robotRadius(), kTurningRadius, m.runs, m.limitSE2,
+      m.limitCurve, m.limitContrast);
   std::printf("  %-8s %-10s %-5s %5s %7s %5s %9s %9s %7s %7s %7s\n", "cell", "space", "check",
               "runs", "aborted", "paths", "resampled", "colliding", "c.paths", "outside",
               "refused");
@@ -403,9 +407,9 @@ Count checkProblem(const std::string& name, const std::string& cfg, const Matrix
         for (std::size_t j = 0; j < results.size(); ++j)
           if (jobKind[j] == k) c.add(results[j]);
         std::printf("  %-8s %-10s %-5s %5zu %7zu %5zu %9zu %9zu %7zu %7zu %7zu%s\n",
-                    cc.label.c_str(), spaceName(space), dmg::toString(kinds[k]), c.runs,
-                    c.aborted, c.solved, c.resampled, c.colliding, c.collidingPaths, c.outside,
-                    c.checkRefused, grid ? "" : "  (contrast, not asserted)");
+                    cc.label.c_str(), spaceName(space), dmg::toString(kinds[k]), c.runs, c.aborted,
+                    c.solved, c.resampled, c.colliding, c.collidingPaths, c.outside, c.checkRefused,
+                    grid ? "" : "  (contrast, not asserted)");
         std::fflush(stdout);
         if (!grid) continue;
         EXPECT_EQ(c.colliding, 0u) << name << ", cell " << cc.label << ", " << spaceName(space)
@@ -431,8 +435,7 @@ TEST_P(RawPathSoundness, NoResampledStateOfAPlannedPathCollides) {
   EXPECT_GT(c.resampled, 0u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Maps, RawPathSoundness,
-                         ::testing::ValuesIn(dmg::test::bundledProblems()),
+INSTANTIATE_TEST_SUITE_P(Maps, RawPathSoundness, ::testing::ValuesIn(dmg::test::bundledProblems()),
                          [](const ::testing::TestParamInfo<std::string>& info) {
                            return dmg::test::problemTestName(info.param);
                          });
@@ -450,8 +453,9 @@ std::string writeCornerWorld(const std::string& dir, double cut) {
   w << "polygons:\n  - outer: [[8, " << b << "], [10, " << b << "], [10, " << b + 2 << "], [8, "
     << b + 2 << "]]\n";
   dmg::test::writeFile(dir, "corner.yaml", w.str());
-  dmg::test::writeFile(dir, "robot.yaml",
-                       "type: polygon\npoints: [[-0.2, -0.1], [0.2, -0.1], [0.2, 0.1], [-0.2, 0.1]]\n");
+  dmg::test::writeFile(
+      dir, "robot.yaml",
+      "type: polygon\npoints: [[-0.2, -0.1], [0.2, -0.1], [0.2, 0.1], [-0.2, 0.1]]\n");
   std::ostringstream cfg;
   cfg.precision(17);
   cfg << "[problem]\nrobot = robot.yaml\nworld = corner.yaml\nstart.x = 3\nstart.y = 3\n"
@@ -503,10 +507,11 @@ TEST(RawPathSoundnessCorner, AShortcutGrazingAConvexCornerIsNotTaken) {
                                   kTurningRadius, *raw.truth, raw.volume, "", nullptr);
         EXPECT_GT(c.colliding, 0u);
         EXPECT_LT(c.colliding, c.resampled / 10);
-        std::printf("straight start-goal motion, cell %s, %s: %zu of %zu resampled states "
-                    "collide (truth); the grid checker %s it",
-                    cc.label.c_str(), spaceName(space), c.colliding, c.resampled,
-                    accepted ? "ACCEPTS" : "refuses");
+        std::printf(
+            "straight start-goal motion, cell %s, %s: %zu of %zu resampled states "
+            "collide (truth); the grid checker %s it",
+            cc.label.c_str(), spaceName(space), c.colliding, c.resampled,
+            accepted ? "ACCEPTS" : "refuses");
       }
       std::printf(", the sampled FCL-only check %s it\n", sampledAccepts ? "accepts" : "refuses");
     }

@@ -63,9 +63,9 @@
 #include <ompl/util/Console.h>
 
 #include "dmg/cspace/cspace.hpp"
+#include "dmg/io/world.hpp"
 #include "dmg/ompl/se2/grid_validity_checker.hpp"
 #include "dmg/ompl/se2/planning.hpp"
-#include "dmg/io/world.hpp"
 #include "support/bundled_problems.hpp"
 #include "support/raw_truth.hpp"
 #include "support/world_files.hpp"
@@ -292,7 +292,8 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
       parallelFor(m, kThreads, [&](std::size_t k, Truth::Scratch& scratch) {
         const Candidate& c = disc[first + k];
         const double th = c.s.theta;
-        if (truth.collides(c.s.x, c.s.y, th, scratch) || !truth.collides(c.edge.x, c.edge.y, th, scratch))
+        if (truth.collides(c.s.x, c.s.y, th, scratch) ||
+            !truth.collides(c.edge.x, c.edge.y, th, scratch))
           return;
         const double len = std::hypot(c.edge.x - c.s.x, c.edge.y - c.s.y);
         const double dx = (c.edge.x - c.s.x) / len, dy = (c.edge.y - c.s.y) / len;
@@ -303,7 +304,8 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
           (truth.collides(c.s.x + mid * dx, c.s.y + mid * dy, th, scratch) ? hi : lo) = mid;
         }
         std::mt19937_64 r(seed + 6007 * (first + k));
-        const double e = 1e-6 + std::uniform_real_distribution<double>(0, 1)(r) * (fineMargin - 1e-6);
+        const double e =
+            1e-6 + std::uniform_real_distribution<double>(0, 1)(r) * (fineMargin - 1e-6);
         const double t = r() % 2 ? lo - e : hi + e;
         if (!inVolume(vol, c.s.x + t * dx, c.s.y + t * dy)) return;
         found[k] = {c.s.x + t * dx, c.s.y + t * dy, th};
@@ -353,7 +355,8 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
     // the robot, holding its reference point, then covers over a chord far longer than the
     // step. Half is asked, so that a change of robot or layout that loses a few still passes
     // and one that loses the wedge does not.
-    EXPECT_GE(perTip, opt.nTipContacts / 2) << name << ": too few contacts at wedge " << wedges[w].label;
+    EXPECT_GE(perTip, opt.nTipContacts / 2)
+        << name << ": too few contacts at wedge " << wedges[w].label;
   }
   // Random rays from free states: a seed fails only if 1000 free starts in a row each send
   // their ray out of the volume before it meets an obstacle; with >= 5% of the uniform states
@@ -435,8 +438,9 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
       EXPECT_FALSE(states->empty()) << res.label << ": set " << label << " is empty";
       if (states->empty()) continue;
       const std::size_t n = states->size();
-      const std::vector<double>* offsets =
-          states == &bisect ? &bisectOffset : states == &tips ? &tipOffset : nullptr;
+      const std::vector<double>* offsets = states == &bisect ? &bisectOffset
+                                           : states == &tips ? &tipOffset
+                                                             : nullptr;
       std::vector<std::uint8_t> collides(n), validExact(n), validFcl(n), cls(n), fclCollides(n),
           planarCollides(n);
       std::vector<ob::ScopedState<ob::SE2StateSpace>> omplStates(
@@ -508,9 +512,8 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
           "invalid-but-free %zu (FCL band %zu), Free-colliding %zu, Collision-free %zu; "
           "library FCL wrong %zu, library 2-D wrong %zu\n",
           label, n, t.truthFree, t.truthColliding, 100.0 * t.cls[0] / n, 100.0 * t.cls[1] / n,
-          100.0 * t.cls[2] / n, t.validButColliding[0], t.validButColliding[1],
-          t.invalidButFree[0], t.invalidButFree[1], t.gridFreeColliding, t.gridCollisionFree,
-          t.fclWrong, t.planarWrong);
+          100.0 * t.cls[2] / n, t.validButColliding[0], t.validButColliding[1], t.invalidButFree[0],
+          t.invalidButFree[1], t.gridFreeColliding, t.gridCollisionFree, t.fclWrong, t.planarWrong);
       total.add(t);
 
       // Populated categories, so that the zeros below mean something: 5% of the states
@@ -526,14 +529,15 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
         // ε log-uniform in [1e-6, margin]. A fraction f = log((δ/2)/1e-6)/log(margin/1e-6)
         // of the free-side ones lie within δ/2 (about 0.7 here), so their count is at least
         // the binomial bound; none of them is grid-Free (argued above; not in the sharp-wedge
-        // world, below the documented corner angle, where rays hit the wedges), so they are Band (or a
-        // Collision class on a free state, which is counted as an error below): the band
+        // world, below the documented corner angle, where rays hit the wedges), so they are Band
+        // (or a Collision class on a free state, which is counted as an error below): the band
         // holds at least as many.
         const std::size_t low = binomialLow(n / 2, logUniformBelow(delta / 2, margin));
         EXPECT_GE(closeFree, low) << res.label << " " << label;
         if (opt.assertWedges) {  // the sharp wedges are hit by random rays too
-          EXPECT_EQ(closeFreeGridFree, 0u) << res.label << " " << label
-                                           << ": free states within δ/2 of touching answered grid-Free";
+          EXPECT_EQ(closeFreeGridFree, 0u)
+              << res.label << " " << label
+              << ": free states within δ/2 of touching answered grid-Free";
           EXPECT_GE(t.cls[1], closeFree - closeFreeGridFree) << res.label << " " << label;
         }
         // The hit-side states are ε past a contact, colliding unless the ray crossed a
@@ -543,8 +547,10 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
         // such a feature before its contact, so at least half of those are free.
         EXPECT_GE(t.truthColliding, n / 4) << res.label << " " << label;
         EXPECT_GE(t.truthFree, n / 4) << res.label << " " << label;
-        std::printf("    %-13s free states within delta/2 = %.2g m of touching: %zu (bound %zu), grid-Free %zu\n",
-                    label, delta / 2, closeFree, low, closeFreeGridFree);
+        std::printf(
+            "    %-13s free states within delta/2 = %.2g m of touching: %zu (bound %zu), grid-Free "
+            "%zu\n",
+            label, delta / 2, closeFree, low, closeFreeGridFree);
       }
     }
     for (std::size_t w = 0; w < wedges.size(); ++w)
@@ -567,11 +573,13 @@ void checkProblem(const std::string& name, const std::string& cfg, const Options
       }
       EXPECT_EQ(total.gridFreeColliding, 0u) << res.label << ": grid-Free states that collide";
       EXPECT_EQ(total.gridCollisionFree, 0u) << res.label << ": grid-Collision states, free";
-      EXPECT_EQ(total.fclWrong, 0u) << res.label << ": the library's FCL check (FclCollisionChecker) "
-                                                 "disagrees with the raw truth";
+      EXPECT_EQ(total.fclWrong, 0u) << res.label
+                                    << ": the library's FCL check (FclCollisionChecker) "
+                                       "disagrees with the raw truth";
       EXPECT_EQ(total.planarWrong, 0u)
-          << res.label << ": the library's exact 2-D check (PlanarCollisionChecker) disagrees "
-                          "with the raw truth";
+          << res.label
+          << ": the library's exact 2-D check (PlanarCollisionChecker) disagrees "
+             "with the raw truth";
     }
   }
 }

@@ -43,10 +43,12 @@ struct Scene {
 };
 
 enum class Space { SE2, Dubins, ReedsShepp };
-const char* name(Space s) { return s == Space::SE2 ? "SE2" : s == Space::Dubins ? "Dubins" : "ReedsShepp"; }
+const char* name(Space s) {
+  return s == Space::SE2 ? "SE2" : s == Space::Dubins ? "Dubins" : "ReedsShepp";
+}
 
-Scene makeScene(const dmg::PolygonSet& obstacles, const dmg::PolygonSet& robot, const dmg::Box2& bounds, double cell,
-                int orientations, Space kind) {
+Scene makeScene(const dmg::PolygonSet& obstacles, const dmg::PolygonSet& robot,
+                const dmg::Box2& bounds, double cell, int orientations, Space kind) {
   Scene s;
   s.world.obstacles = obstacles;
   s.world.extent = bounds;
@@ -54,11 +56,15 @@ Scene makeScene(const dmg::PolygonSet& obstacles, const dmg::PolygonSet& robot, 
   s.robot.shape = robot;
   s.robot.source = "test robot";
   std::shared_ptr<ob::SE2StateSpace> space;
-  if (kind == Space::Dubins) space = std::make_shared<dmg::DubinsStateSpace>(1.5);
-  else if (kind == Space::ReedsShepp) space = std::make_shared<dmg::ReedsSheppStateSpace>(1.5);
-  else space = std::make_shared<ob::SE2StateSpace>();
+  if (kind == Space::Dubins)
+    space = std::make_shared<dmg::DubinsStateSpace>(1.5);
+  else if (kind == Space::ReedsShepp)
+    space = std::make_shared<dmg::ReedsSheppStateSpace>(1.5);
+  else
+    space = std::make_shared<ob::SE2StateSpace>();
   ob::RealVectorBounds b(2);
-  b.setLow(0, bounds.minX), b.setLow(1, bounds.minY), b.setHigh(0, bounds.maxX), b.setHigh(1, bounds.maxY);
+  b.setLow(0, bounds.minX), b.setLow(1, bounds.minY), b.setHigh(0, bounds.maxX),
+      b.setHigh(1, bounds.maxY);
   space->setBounds(b);
   s.si = std::make_shared<ob::SpaceInformation>(space);
   dmg::CspaceOptions options;
@@ -66,7 +72,8 @@ Scene makeScene(const dmg::PolygonSet& obstacles, const dmg::PolygonSet& robot, 
   options.orientations = orientations;
   options.storeOverlap = false;
   options.progress = false;
-  auto grid = std::make_shared<const dmg::OverlapGrid>(dmg::buildOverlapGrid(s.world, s.robot, bounds, options));
+  auto grid = std::make_shared<const dmg::OverlapGrid>(
+      dmg::buildOverlapGrid(s.world, s.robot, bounds, options));
   s.checker = std::make_shared<dmg::GridValidityChecker>(s.si, grid, s.world, s.robot);
   s.si->setStateValidityChecker(s.checker);
   dmg::useSweptMotionValidation(*s.si, s.checker);
@@ -77,13 +84,15 @@ Scene makeScene(const dmg::PolygonSet& obstacles, const dmg::PolygonSet& robot, 
 // The truth: Boost.Geometry on the placed polygons.
 bool collides(const Scene& s, const ob::State* state) {
   const auto* st = state->as<ob::SE2StateSpace::StateType>();
-  return dmg::intersects(dmg::transformed(s.robot.shape, {st->getX(), st->getY(), st->getYaw()}), s.world.obstacles);
+  return dmg::intersects(dmg::transformed(s.robot.shape, {st->getX(), st->getY(), st->getYaw()}),
+                         s.world.obstacles);
 }
 
 bool outOfBounds(const Scene& s, const ob::State* state) {
   const auto* st = state->as<ob::SE2StateSpace::StateType>();
   const auto& b = s.si->getStateSpace()->as<ob::SE2StateSpace>()->getBounds();
-  return st->getX() < b.low[0] || st->getX() > b.high[0] || st->getY() < b.low[1] || st->getY() > b.high[1];
+  return st->getX() < b.low[0] || st->getX() > b.high[0] || st->getY() < b.low[1] ||
+         st->getY() > b.high[1];
 }
 
 // Resampled states of [0, upTo] of the motion that collide (1 cm, 0.2°), and, with
@@ -97,9 +106,11 @@ int collidingSamples(const Scene& s, const ob::State* a, const ob::State* b, dou
   double turn = std::abs(sb->getYaw() - sa->getYaw());
   if (turn > kTestPi) turn = 2 * kTestPi - turn;
   const bool se2 = !dynamic_cast<const dmg::DubinsStateSpace*>(s.si->getStateSpace().get()) &&
-                     !dynamic_cast<const dmg::ReedsSheppStateSpace*>(s.si->getStateSpace().get());
+                   !dynamic_cast<const dmg::ReedsSheppStateSpace*>(s.si->getStateSpace().get());
   const double rotation = se2 ? turn : length / 1.5;  // a curve's heading turns ≤ L/ρ
-  const int n = static_cast<int>(std::ceil(upTo * std::max(length / 0.01, rotation / (0.2 * kTestPi / 180)))) + 1;
+  const int n = static_cast<int>(
+                    std::ceil(upTo * std::max(length / 0.01, rotation / (0.2 * kTestPi / 180)))) +
+                1;
   ob::State* q = s.si->allocState();
   int hits = 0;
   for (int k = 0; k <= n; ++k) {
@@ -120,8 +131,8 @@ TEST(SweptMotion, NoAcceptedMotionCollidesAtAnyCell) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   std::mt19937_64 rng(7);
   const dmg::PolygonSet world = dmg::test::randomWorld(rng, 10, 20.0, 0.5, 2.0);
-  const dmg::PolygonSet robot =
-      dmg::normalize({{{{-0.6, -0.3}, {0.6, -0.3}, {0.6, 0.3}, {0.1, 0.3}, {0.1, 0.05}, {-0.6, 0.05}}, {}}});
+  const dmg::PolygonSet robot = dmg::normalize(
+      {{{{-0.6, -0.3}, {0.6, -0.3}, {0.6, 0.3}, {0.1, 0.3}, {0.1, 0.05}, {-0.6, 0.05}}, {}}});
   const dmg::Box2 bounds{0, 0, 20, 20};
   for (Space kind : {Space::SE2, Space::Dubins, Space::ReedsShepp})
     for (double cell : {0.25, 0.5, 1.0, 2.0, 5.0}) {
@@ -134,7 +145,9 @@ TEST(SweptMotion, NoAcceptedMotionCollidesAtAnyCell) {
         do setState(a, u(rng), u(rng), ut(rng));
         while (collides(s, a));
         const auto* sa = a->as<ob::SE2StateSpace::StateType>();
-        do setState(b, std::clamp(sa->getX() + step(rng), 0.0, 20.0), std::clamp(sa->getY() + step(rng), 0.0, 20.0), ut(rng));
+        do
+          setState(b, std::clamp(sa->getX() + step(rng), 0.0, 20.0),
+                   std::clamp(sa->getY() + step(rng), 0.0, 20.0), ut(rng));
         while (collides(s, b));
         std::pair<ob::State*, double> lastValid{last, -1.0};
         const bool ok = s.si->getMotionValidator()->checkMotion(a, b, lastValid);
@@ -149,12 +162,14 @@ TEST(SweptMotion, NoAcceptedMotionCollidesAtAnyCell) {
           ++refused;
           ASSERT_GE(lastValid.second, 0.0);
           ASSERT_LE(lastValid.second, 1.0);
-          EXPECT_EQ(collidingSamples(s, a, b, lastValid.second), 0) << "lastValid " << lastValid.second;
+          EXPECT_EQ(collidingSamples(s, a, b, lastValid.second), 0)
+              << "lastValid " << lastValid.second;
         }
       }
-      std::printf("%s cell %.2f: %d accepted, %d refused, %d free by the truth (in bounds)\n", name(kind), cell, accepted, refused,
-                  freeByTruth);
-      EXPECT_GE(acceptedFree, freeByTruth * 8 / 10) << "refuses too many motions the truth finds free";
+      std::printf("%s cell %.2f: %d accepted, %d refused, %d free by the truth (in bounds)\n",
+                  name(kind), cell, accepted, refused, freeByTruth);
+      EXPECT_GE(acceptedFree, freeByTruth * 8 / 10)
+          << "refuses too many motions the truth finds free";
       EXPECT_GT(refused, 0);
       for (ob::State* st : {a, b, last}) s.si->freeState(st);
     }
@@ -194,8 +209,9 @@ TEST(SweptMotion, ALongShortcutGrazingAConvexCornerIsRefused) {
     sampledAccepted += grazeAccepted(cell, -1e-3, true);
   }
   // What the sampled check did with the same cuts (printed: it depends on where samples fall).
-  std::printf("OMPL's sampled check at one cell per step accepted the 1 mm corner cut at %d of 6 cells\n",
-              sampledAccepted);
+  std::printf(
+      "OMPL's sampled check at one cell per step accepted the 1 mm corner cut at %d of 6 cells\n",
+      sampledAccepted);
 }
 
 // A motion that stays put is valid exactly when its state is: band states included, where the
@@ -212,7 +228,8 @@ TEST(SweptMotion, AMotionThatStaysPutIsItsState) {
   for (int i = 0; i < 2000; ++i) {
     setState(a, u(rng), u(rng), ut(rng));
     const auto* st = a->as<ob::SE2StateSpace::StateType>();
-    band += s.checker->grid().classify(st->getX(), st->getY(), st->getYaw()) == dmg::CellClass::Band;
+    band +=
+        s.checker->grid().classify(st->getX(), st->getY(), st->getYaw()) == dmg::CellClass::Band;
     EXPECT_EQ(s.si->getMotionValidator()->checkMotion(a, a), !collides(s, a));
   }
   EXPECT_GT(band, 100);

@@ -125,8 +125,8 @@
 
 #include <ompl/base/MotionValidator.h>
 
-#include "dmg/ompl/arm/lattice_state_space.hpp"
 #include "dmg/ompl/arm/arm_validity_checker.hpp"
+#include "dmg/ompl/arm/lattice_state_space.hpp"
 
 namespace dmg {
 
@@ -151,8 +151,8 @@ class ArmMotionValidator : public ::ompl::base::MotionValidator {
   /// si's space must be an ArmStateSpace and `checker` its validity checker (both
   /// std::invalid_argument otherwise); resolution <= 0 means the checker's link width (it only
   /// sets stepSamples' spacing, see the header). Builds one PlanarCollisionChecker per link shape.
-  ArmMotionValidator(const ::ompl::base::SpaceInformationPtr& si, std::shared_ptr<const ArmLinkChecker> checker,
-                     double resolution = 0);
+  ArmMotionValidator(const ::ompl::base::SpaceInformationPtr& si,
+                     std::shared_ptr<const ArmLinkChecker> checker, double resolution = 0);
 
   bool checkMotion(const ::ompl::base::State* s1, const ::ompl::base::State* s2) const override;
   bool checkMotion(const ::ompl::base::State* s1, const ::ompl::base::State* s2,
@@ -160,7 +160,8 @@ class ArmMotionValidator : public ::ompl::base::MotionValidator {
 
   /// The motion along the walk from `from` to `to`; `why` (optional) says which step fails and
   /// what collides. `from` is assumed valid (OMPL's convention).
-  bool check(const std::vector<int>& from, const std::vector<int>& to, std::string* why = nullptr) const;
+  bool check(const std::vector<int>& from, const std::vector<int>& to,
+             std::string* why = nullptr) const;
   /// The resolution sampling of one lattice step (exactly one module differs: a VGT module in
   /// any way, a revolute joint by one stop), t = 0 and t = 1 included, in order; consecutive
   /// ones are within `resolution` by displacementBound. Throws std::invalid_argument otherwise.
@@ -168,7 +169,8 @@ class ArmMotionValidator : public ::ompl::base::MotionValidator {
   /// Every configuration of one lattice step strictly between its ends against obstacles and
   /// self-collision, by the clearance sums of the header (the ends are the caller's: a link or
   /// pair colliding at an end makes it false too). Throws as stepSamples for a bad step.
-  bool checkStep(const std::vector<int>& from, const std::vector<int>& to, std::string* why = nullptr) const;
+  bool checkStep(const std::vector<int>& from, const std::vector<int>& to,
+                 std::string* why = nullptr) const;
 
   /// The chord bound of the header on how far any link point moves from `a` to `b`, two
   /// configurations (links and world frames, as from ArmBody::linksBetween) of one step of
@@ -196,7 +198,8 @@ class ArmJointMotionValidator : public ::ompl::base::MotionValidator {
  public:
   /// si's space must be an ArmJointStateSpace whose link width is the checker's (both
   /// std::invalid_argument otherwise).
-  ArmJointMotionValidator(const ::ompl::base::SpaceInformationPtr& si, std::shared_ptr<const ArmLinkChecker> checker);
+  ArmJointMotionValidator(const ::ompl::base::SpaceInformationPtr& si,
+                          std::shared_ptr<const ArmLinkChecker> checker);
 
   /// s2 through si's validity checker (s1 is assumed valid), then the motion in between.
   bool checkMotion(const ::ompl::base::State* s1, const ::ompl::base::State* s2) const override;
@@ -205,8 +208,8 @@ class ArmJointMotionValidator : public ::ompl::base::MotionValidator {
   /// The configurations strictly between `from` and `to` (joint angles, OMPL's interpolation);
   /// `why` (optional) says what collides or cannot be certified. `lastFree` (optional) receives
   /// the end of the longest prefix [0, t] proven free (1 when valid).
-  bool check(const std::vector<double>& from, const std::vector<double>& to, std::string* why = nullptr,
-             double* lastFree = nullptr) const;
+  bool check(const std::vector<double>& from, const std::vector<double>& to,
+             std::string* why = nullptr, double* lastFree = nullptr) const;
 
   const ArmLinkChecker& checker() const { return *checker_; }
   double floor() const;

@@ -7,10 +7,10 @@
 // per-link-shape overlap grids and FCL in their band, self-collision), the space's motion
 // validator (on the lattice ArmMotionValidator: every lattice point and the continuous swing of
 // each step proven free by clearance sums; in joint angles ArmJointMotionValidator, the same
-// argument along the straight joint-angle motion: arm_motion_validator.hpp), the goal an ArmGoalRegion (end frame within tolerance of the goal
-// frame) proposing density-guided or uniform goal configurations, and optionally the density
-// state samplers. Planners: "dlp" (DensityLatticePlanner, lattice only) and OMPL's
-// (planning.hpp's names).
+// argument along the straight joint-angle motion: arm_motion_validator.hpp), the goal an
+// ArmGoalRegion (end frame within tolerance of the goal frame) proposing density-guided or uniform
+// goal configurations, and optionally the density state samplers. Planners: "dlp"
+// (DensityLatticePlanner, lattice only) and OMPL's (planning.hpp's names).
 //
 // Only the space differs between the setups; everything a space supplies is its ArmSpace
 // interface, so a further space plans with this same code.
@@ -35,32 +35,32 @@
 #include "dmg/arm/arm_body.hpp"
 #include "dmg/arm/arm_ik.hpp"
 #include "dmg/core/number_list.hpp"  // parsePose and the list rules of parseArmStates
-#include "dmg/scene/world.hpp"
-#include "dmg/ompl/arm/joint_angle_state_space.hpp"
 #include "dmg/ompl/arm/arm_motion_validator.hpp"
 #include "dmg/ompl/arm/arm_sampling.hpp"
 #include "dmg/ompl/arm/arm_space.hpp"
-#include "dmg/ompl/arm/lattice_state_space.hpp"
 #include "dmg/ompl/arm/arm_validity_checker.hpp"
+#include "dmg/ompl/arm/joint_angle_state_space.hpp"
+#include "dmg/ompl/arm/lattice_state_space.hpp"
+#include "dmg/scene/world.hpp"
 
 namespace dmg {
 
 struct ArmPlanningOptions {
-  Pose2 base;                       ///< the arm's base in the world
-  double linkWidth = 0.01;          ///< ArmBodyOptions::linkWidth
+  Pose2 base;               ///< the arm's base in the world
+  double linkWidth = 0.01;  ///< ArmBodyOptions::linkWidth
   bool selfCollision = true;
   /// The motion validator's resolution: the most any link point moves between two checked
   /// configurations (m); <= 0: the link width.
   double motionResolution = 0;
-  double positionTolerance = 0.05;  ///< metres
+  double positionTolerance = 0.05;    ///< metres
   double orientationTolerance = 0.1;  ///< radians
   GoalProposal goalProposal = GoalProposal::Density;
-  int goalAttempts = 0;             ///< ArmGoalOptions::attempts
+  int goalAttempts = 0;  ///< ArmGoalOptions::attempts
   /// > 0: install DensityArmStateSampler (and the valid-state sampler) with this probability.
   double densitySamplingProbability = 0;
   /// ArmCheckerOptions: per-link-shape overlap grids in front of FCL (same answers, faster).
   bool useGrid = true;
-  double gridCell = 0;              ///< 0: the grids' box side / 256 (arm_validity_checker.hpp)
+  double gridCell = 0;  ///< 0: the grids' box side / 256 (arm_validity_checker.hpp)
   int gridOrientations = 72;
 };
 
@@ -95,11 +95,13 @@ struct ArmPlanningContext {
 /// what collides).
 template <class Space>
 ArmPlanningContext<Space> makeArmPlanningContext(const Arm& arm, const World& world,
-                                                 const typename Space::Configuration& start, const Pose2& goal,
+                                                 const typename Space::Configuration& start,
+                                                 const Pose2& goal,
                                                  const ArmPlanningOptions& options,
                                                  std::shared_ptr<const DensityIkSampler> sampler) {
   using Config = typename Space::Configuration;
-  static_assert(std::is_base_of_v<::ompl::base::StateSpace, Space> && std::is_base_of_v<ArmSpace<Config>, Space>,
+  static_assert(std::is_base_of_v<::ompl::base::StateSpace, Space> &&
+                    std::is_base_of_v<ArmSpace<Config>, Space>,
                 "an arm planning space is an OMPL state space and an ArmSpace (arm_space.hpp)");
   namespace ob = ::ompl::base;
   ArmPlanningContext<Space> c;
@@ -110,27 +112,32 @@ ArmPlanningContext<Space> makeArmPlanningContext(const Arm& arm, const World& wo
   c.sampler = std::move(sampler);
   c.space = std::make_shared<Space>(arm, armBodyOptions(options));
   if (options.densitySamplingProbability > 0) {
-    if (!c.sampler) throw std::invalid_argument("arm planning: density sampling needs a DensityIkSampler");
-    useDensityStateSampler(*c.space, c.sampler, goal, options.base, options.densitySamplingProbability);
+    if (!c.sampler)
+      throw std::invalid_argument("arm planning: density sampling needs a DensityIkSampler");
+    useDensityStateSampler(*c.space, c.sampler, goal, options.base,
+                           options.densitySamplingProbability);
   }
   c.setup = std::make_shared<::ompl::geometric::SimpleSetup>(c.space);
   const ob::SpaceInformationPtr si = c.setup->getSpaceInformation();
-  c.checker = std::make_shared<ArmValidityChecker<Config>>(si, world.obstacles, armBodyOptions(options),
-                                                           armCheckerOptions(options));
+  c.checker = std::make_shared<ArmValidityChecker<Config>>(
+      si, world.obstacles, armBodyOptions(options), armCheckerOptions(options));
   c.setup->setStateValidityChecker(c.checker);
   c.motionValidator = c.space->allocArmMotionValidator(si, c.checker, options.motionResolution);
   si->setMotionValidator(c.motionValidator);
   if (options.densitySamplingProbability > 0)
-    useDensityValidStateSampler(*si, c.sampler, goal, options.base, options.densitySamplingProbability);
+    useDensityValidStateSampler(*si, c.sampler, goal, options.base,
+                                options.densitySamplingProbability);
 
   ob::ScopedState<> s(c.space);
   c.space->fromVector(start, s.get());  // throws for a malformed start
   c.start = c.space->toVector(s.get());
   std::string why;
-  if (!c.checker->check(c.start, &why)) throw std::runtime_error("the start configuration is invalid: " + why);
+  if (!c.checker->check(c.start, &why))
+    throw std::runtime_error("the start configuration is invalid: " + why);
   c.setup->setStartState(s);
 
-  c.goalRegion = std::make_shared<ArmGoalRegion<Config>>(si, c.sampler, goal, armGoalOptions(options));
+  c.goalRegion =
+      std::make_shared<ArmGoalRegion<Config>>(si, c.sampler, goal, armGoalOptions(options));
   c.setup->setGoal(c.goalRegion);
   c.setup->setup();
   return c;
@@ -141,21 +148,22 @@ std::vector<std::string> armPlannerNames();
 /// Throws std::invalid_argument listing armPlannerNames() for an unknown name, and for "dlp" on
 /// a space that is not the lattice (ArmStateSpace). A null `si` checks the name only and
 /// returns null (so that a command refuses a bad name before any long work).
-::ompl::base::PlannerPtr makeArmPlanner(const std::string& name, const ::ompl::base::SpaceInformationPtr& si);
+::ompl::base::PlannerPtr makeArmPlanner(const std::string& name,
+                                        const ::ompl::base::SpaceInformationPtr& si);
 
 /// What a solve reports, whatever the configurations.
 struct ArmPlanSummary {
   std::string planner;
-  bool solved = false;        ///< exact solution, valid path, end frame within tolerance
+  bool solved = false;  ///< exact solution, valid path, end frame within tolerance
   double solveSeconds = 0;
-  bool pathValid = false;     ///< PathGeometric::check()
-  std::uint64_t checks = 0;   ///< validity checks during solve
+  bool pathValid = false;    ///< PathGeometric::check()
+  std::uint64_t checks = 0;  ///< validity checks during solve
   std::uint64_t goalProposals = 0;
 };
 
 template <class Config>
 struct ArmPlanOutcome : ArmPlanSummary {
-  std::vector<Config> path;   ///< waypoints
+  std::vector<Config> path;  ///< waypoints
   /// The path at the space's validSegmentCount: the states OMPL's interpolation gives between
   /// the waypoints (on the lattice every lattice point of the walk, in joint angles the states
   /// at the motion resolution), consecutive equal states once.
@@ -174,29 +182,35 @@ struct ArmSolution {
   bool exact = false;                                    ///< PlannerStatus::EXACT_SOLUTION
   std::optional<::ompl::geometric::PathGeometric> path;  ///< none unless exact or approximate
 };
-ArmSolution solveArmSetup(::ompl::geometric::SimpleSetup& setup, ArmLinkChecker& checker, const std::string& planner,
-                          double runtime, bool simplify, ArmPlanSummary& out);
+ArmSolution solveArmSetup(::ompl::geometric::SimpleSetup& setup, ArmLinkChecker& checker,
+                          const std::string& planner, double runtime, bool simplify,
+                          ArmPlanSummary& out);
 
 /// Plans with `planner` for up to `runtime` seconds (simplifying OMPL's paths when `simplify`).
 template <class Space>
 ArmPlanOutcome<typename Space::Configuration> solveArmPlan(ArmPlanningContext<Space>& context,
-                                                           const std::string& planner, double runtime,
-                                                           bool simplify = true) {
+                                                           const std::string& planner,
+                                                           double runtime, bool simplify = true) {
   ArmPlanOutcome<typename Space::Configuration> out;
   const std::uint64_t proposals0 = context.goalRegion->proposals();
-  const ArmSolution solution = solveArmSetup(*context.setup, *context.checker, planner, runtime, simplify, out);
+  const ArmSolution solution =
+      solveArmSetup(*context.setup, *context.checker, planner, runtime, simplify, out);
   out.goalProposals = context.goalRegion->proposals() - proposals0;
   if (!solution.path) return out;
-  ::ompl::geometric::PathGeometric path = *solution.path;  // non-const: OMPL 1.5 has no const getStates()
-  for (const ::ompl::base::State* s : path.getStates()) out.path.push_back(context.space->toVector(s));
+  ::ompl::geometric::PathGeometric path =
+      *solution.path;  // non-const: OMPL 1.5 has no const getStates()
+  for (const ::ompl::base::State* s : path.getStates())
+    out.path.push_back(context.space->toVector(s));
   path.interpolate();  // validSegmentCount per segment: the states a discrete motion check visits
   const ::ompl::base::State* previous = nullptr;
   for (const ::ompl::base::State* s : path.getStates()) {
-    if (!previous || !context.space->equalStates(previous, s)) out.dense.push_back(context.space->toVector(s));
+    if (!previous || !context.space->equalStates(previous, s))
+      out.dense.push_back(context.space->toVector(s));
     previous = s;
   }
   if (!out.path.empty()) out.end = context.goalRegion->evaluate(out.path.back());
-  out.solved = solution.exact && out.pathValid && !out.path.empty() && context.goalRegion->withinTolerance(out.end);
+  out.solved = solution.exact && out.pathValid && !out.path.empty() &&
+               context.goalRegion->withinTolerance(out.end);
   return out;
 }
 
@@ -217,11 +231,13 @@ ArmPlanDrawing armPlanDrawing(const ArmPlanningContext<Space>& context,
   ArmPlanDrawing d;
   d.start = context.checker->links(context.start);
   for (const Config& q : outcome.dense) d.path.push_back(context.checker->links(q));
-  const std::vector<Config>& dense = outcome.dense.empty() ? std::vector<Config>{context.start} : outcome.dense;
+  const std::vector<Config>& dense =
+      outcome.dense.empty() ? std::vector<Config>{context.start} : outcome.dense;
   for (std::size_t i = 0; i < dense.size(); ++i) {
     const std::vector<Pose2> ends =
         i > 0 && context.motionValidator
-            ? context.space->checkedEndFrames(*context.motionValidator, body, dense[i - 1], dense[i])
+            ? context.space->checkedEndFrames(*context.motionValidator, body, dense[i - 1],
+                                              dense[i])
             : std::vector<Pose2>{context.options.base * context.space->endFrame(dense[i])};
     for (const Pose2& e : ends) d.trace.push_back({e.x, e.y});
   }
@@ -235,15 +251,17 @@ template <class Config>
 void printArmPlan(std::ostream& os, const ArmPlanOutcome<Config>& out) {
   constexpr bool radians = std::is_floating_point_v<typename Config::value_type>;
   const std::size_t states = out.dense.size(), steps = states ? states - 1 : 0;
-  os << out.planner << (out.solved ? " reached the goal" : " did not reach the goal") << " in " << out.solveSeconds
-     << " s; " << out.checks << " validity checks, " << out.goalProposals << " goal proposals\n";
+  os << out.planner << (out.solved ? " reached the goal" : " did not reach the goal") << " in "
+     << out.solveSeconds << " s; " << out.checks << " validity checks, " << out.goalProposals
+     << " goal proposals\n";
   if (out.path.empty()) return;
   os << "path (" << out.path.size() << " waypoints"
      << (radians ? " in radians, " + std::to_string(states) + " states at the motion resolution"
                  : ", " + std::to_string(steps) + " lattice steps")
      << ", " << (out.pathValid ? "valid" : "INVALID") << "):\n";
   for (const Config& p : out.path)
-    for (std::size_t i = 0; i < p.size(); ++i) os << (i ? "," : "") << p[i] << (i + 1 < p.size() ? "" : "\n");
+    for (std::size_t i = 0; i < p.size(); ++i)
+      os << (i ? "," : "") << p[i] << (i + 1 < p.size() ? "" : "\n");
   const auto& e = out.end;
   os << "end frame " << e.frame.x << " " << e.frame.y << " " << e.frame.theta << " (position error "
      << e.positionError << " m, orientation error " << e.orientationError << " rad)\n";
@@ -256,6 +274,7 @@ std::vector<int> parseArmStates(const std::string& text, const std::string& what
 /// Parses a goal tolerance "P,A" (position in metres, orientation in radians; two numbers
 /// >= 0; parsePoseTolerance) into ArmPlanningOptions::positionTolerance and
 /// orientationTolerance. Throws std::invalid_argument naming `what`.
-void parseTolerance(const std::string& text, ArmPlanningOptions& options, const std::string& what = "tolerance");
+void parseTolerance(const std::string& text, ArmPlanningOptions& options,
+                    const std::string& what = "tolerance");
 
 }  // namespace dmg

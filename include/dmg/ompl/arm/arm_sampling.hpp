@@ -42,9 +42,9 @@ enum class GoalProposal {
 };
 
 struct ArmGoalOptions {
-  Pose2 base;                          ///< the arm's base frame in the world
-  double positionTolerance = 0.05;     ///< metres
-  double orientationTolerance = 0.1;   ///< radians
+  Pose2 base;                         ///< the arm's base frame in the world
+  double positionTolerance = 0.05;    ///< metres
+  double orientationTolerance = 0.1;  ///< radians
   /// Weight of orientation error in distanceGoal (metres per radian); 0 = the sampler's
   /// orientationWeight(), or reach / π without a sampler.
   double orientationWeight = 0;
@@ -91,15 +91,15 @@ struct ArmGoalSample {
   double orientationError = 0;  ///< radians, wrapped
 };
 
-/// The goal "end frame within tolerance of g*": isSatisfied() iff position error <= positionTolerance
-/// and orientation error <= orientationTolerance (the space's forward kinematics); distanceGoal()
-/// = position error + weight · orientation error. sampleGoal() returns valid configurations
-/// within tolerance: it draws up to `attempts` proposals — density-guided lattice
-/// configurations as configurations of the space (GoalProposal::Density), or uniformly random
-/// ones (GoalProposal::Uniform, the baseline) — keeping the first valid one within tolerance;
-/// when there is none it returns one found earlier at random, and when there is none yet, a
-/// state outside the bounds (which OMPL's PlannerInputStates skips). canSample() is false when
-/// the density sampler says the goal is unreachable.
+/// The goal "end frame within tolerance of g*": isSatisfied() iff position error <=
+/// positionTolerance and orientation error <= orientationTolerance (the space's forward
+/// kinematics); distanceGoal() = position error + weight · orientation error. sampleGoal() returns
+/// valid configurations within tolerance: it draws up to `attempts` proposals — density-guided
+/// lattice configurations as configurations of the space (GoalProposal::Density), or uniformly
+/// random ones (GoalProposal::Uniform, the baseline) — keeping the first valid one within
+/// tolerance; when there is none it returns one found earlier at random, and when there is none
+/// yet, a state outside the bounds (which OMPL's PlannerInputStates skips). canSample() is false
+/// when the density sampler says the goal is unreachable.
 ///
 /// Density proposals are lattice configurations, so in a continuous space their end frames are
 /// still lattice end frames: a tolerance tighter than the lattice's best error at the goal is
@@ -115,8 +115,9 @@ class ArmGoalRegion : public ::ompl::base::GoalSampleableRegion {
  public:
   /// `sampler` may be null only for GoalProposal::Uniform. Throws std::invalid_argument for a
   /// space that is not an ArmSpace<Config>, negative tolerances or a missing sampler.
-  ArmGoalRegion(const ::ompl::base::SpaceInformationPtr& si, std::shared_ptr<const DensityIkSampler> sampler,
-                const Pose2& goal, const ArmGoalOptions& options = {});
+  ArmGoalRegion(const ::ompl::base::SpaceInformationPtr& si,
+                std::shared_ptr<const DensityIkSampler> sampler, const Pose2& goal,
+                const ArmGoalOptions& options = {});
 
   void sampleGoal(::ompl::base::State* st) const override;
   unsigned int maxSampleCount() const override;
@@ -161,11 +162,14 @@ class DensityArmStateSampler : public ::ompl::base::StateSampler {
  public:
   /// `space` must be an arm space (ArmSpaceBase); throws std::invalid_argument otherwise, for
   /// a null sampler or a probability outside [0, 1].
-  DensityArmStateSampler(const ::ompl::base::StateSpace* space, std::shared_ptr<const DensityIkSampler> sampler,
-                         const Pose2& localGoal, double probability);
+  DensityArmStateSampler(const ::ompl::base::StateSpace* space,
+                         std::shared_ptr<const DensityIkSampler> sampler, const Pose2& localGoal,
+                         double probability);
   void sampleUniform(::ompl::base::State* state) override;
-  void sampleUniformNear(::ompl::base::State* state, const ::ompl::base::State* near, double distance) override;
-  void sampleGaussian(::ompl::base::State* state, const ::ompl::base::State* mean, double stdDev) override;
+  void sampleUniformNear(::ompl::base::State* state, const ::ompl::base::State* near,
+                         double distance) override;
+  void sampleGaussian(::ompl::base::State* state, const ::ompl::base::State* mean,
+                      double stdDev) override;
 
  private:
   const ArmSpaceBase* arm_;
@@ -180,20 +184,24 @@ class DensityArmStateSampler : public ::ompl::base::StateSampler {
 /// PRM-family planners, which sample valid states.
 class DensityArmValidStateSampler : public ::ompl::base::ValidStateSampler {
  public:
-  DensityArmValidStateSampler(const ::ompl::base::SpaceInformation* si, std::shared_ptr<const DensityIkSampler> sampler,
+  DensityArmValidStateSampler(const ::ompl::base::SpaceInformation* si,
+                              std::shared_ptr<const DensityIkSampler> sampler,
                               const Pose2& localGoal, double probability);
   bool sample(::ompl::base::State* state) override;
-  bool sampleNear(::ompl::base::State* state, const ::ompl::base::State* near, double distance) override;
+  bool sampleNear(::ompl::base::State* state, const ::ompl::base::State* near,
+                  double distance) override;
 
  private:
   DensityArmStateSampler sampler_;
 };
 
 /// Installs DensityArmStateSampler on an arm space (the goal in the world, `base` the arm's base).
-void useDensityStateSampler(::ompl::base::StateSpace& space, std::shared_ptr<const DensityIkSampler> sampler,
-                            const Pose2& goal, const Pose2& base, double probability);
+void useDensityStateSampler(::ompl::base::StateSpace& space,
+                            std::shared_ptr<const DensityIkSampler> sampler, const Pose2& goal,
+                            const Pose2& base, double probability);
 /// Installs DensityArmValidStateSampler on the SpaceInformation of an arm space.
-void useDensityValidStateSampler(::ompl::base::SpaceInformation& si, std::shared_ptr<const DensityIkSampler> sampler,
-                                 const Pose2& goal, const Pose2& base, double probability);
+void useDensityValidStateSampler(::ompl::base::SpaceInformation& si,
+                                 std::shared_ptr<const DensityIkSampler> sampler, const Pose2& goal,
+                                 const Pose2& base, double probability);
 
 }  // namespace dmg

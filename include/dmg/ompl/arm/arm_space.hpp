@@ -15,10 +15,10 @@
 //    checks along a motion (what a picture traces the tip through).
 // Everything else (collision, goal frames, tolerances, sampling mixes, timing) is the stack's.
 //
-// The spaces: ArmStateSpace (lattice_state_space.hpp), one integer stop per module and lattice walks;
-// ArmJointStateSpace (joint_angle_state_space.hpp), continuous joint angles of a revolute arm. A further
-// space derives from its OMPL state space and ArmSpace<Config>, and is constructible from
-// (const Arm&, const ArmBodyOptions&) for makeArmPlanningContext.
+// The spaces: ArmStateSpace (lattice_state_space.hpp), one integer stop per module and lattice
+// walks; ArmJointStateSpace (joint_angle_state_space.hpp), continuous joint angles of a revolute
+// arm. A further space derives from its OMPL state space and ArmSpace<Config>, and is constructible
+// from (const Arm&, const ArmBodyOptions&) for makeArmPlanningContext.
 //
 // ArmSpaceBase is the part that does not depend on the configuration type, for the parts of the
 // stack that only move OMPL states (the density state samplers).
@@ -58,9 +58,9 @@ class ArmSpaceBase {
   /// The motion validator of a planning setup on `si` (whose space is this one) with `checker`;
   /// `resolution` (m, <= 0: the link width) is ArmPlanningOptions::motionResolution, the most
   /// any link point may move between two checked configurations.
-  virtual ::ompl::base::MotionValidatorPtr allocArmMotionValidator(const ::ompl::base::SpaceInformationPtr& si,
-                                                                   std::shared_ptr<const ArmLinkChecker> checker,
-                                                                   double resolution) = 0;
+  virtual ::ompl::base::MotionValidatorPtr allocArmMotionValidator(
+      const ::ompl::base::SpaceInformationPtr& si, std::shared_ptr<const ArmLinkChecker> checker,
+      double resolution) = 0;
 
  protected:
   ArmSpaceBase() = default;
@@ -90,8 +90,9 @@ class ArmSpace : public ArmSpaceBase {
   /// allocArmMotionValidator) checks on the motion from `from` to `to`, in order; `body` places
   /// the arm. By default the end frame of `to` alone, for a validator that checks only states of
   /// the path at the space's resolution (OMPL's DiscreteMotionValidator).
-  virtual std::vector<Pose2> checkedEndFrames(const ::ompl::base::MotionValidator& validator, const ArmBody& body,
-                                              const Config& from, const Config& to) const {
+  virtual std::vector<Pose2> checkedEndFrames(const ::ompl::base::MotionValidator& validator,
+                                              const ArmBody& body, const Config& from,
+                                              const Config& to) const {
     (void)validator;
     (void)from;
     return {body.options().base * endFrame(to)};
@@ -105,11 +106,13 @@ class ArmSpace : public ArmSpaceBase {
 /// si's state space as an ArmSpace<Config>; throws std::invalid_argument naming `who` otherwise.
 template <class Config>
 const ArmSpace<Config>& armSpaceOf(const ::ompl::base::SpaceInformationPtr& si, const char* who) {
-  const auto* space = si ? dynamic_cast<const ArmSpace<Config>*>(si->getStateSpace().get()) : nullptr;
+  const auto* space =
+      si ? dynamic_cast<const ArmSpace<Config>*>(si->getStateSpace().get()) : nullptr;
   if (!space)
-    throw std::invalid_argument(std::string(who) +
-                                ": the state space must be an arm space (ArmStateSpace, ArmJointStateSpace) of "
-                                "this configuration type");
+    throw std::invalid_argument(
+        std::string(who) +
+        ": the state space must be an arm space (ArmStateSpace, ArmJointStateSpace) of "
+        "this configuration type");
   return *space;
 }
 

@@ -8,9 +8,9 @@
 // pose — up to rounding: a link whose edge lies on an obstacle's edge to within ~1e-16 m can be
 // answered free, as FCL answers it; tests/ompl/arm/test_arm_grid_checker.cpp finds 7 such
 // lattice links of vgt12 in 1.2 million, every other link agreeing with an exact
-// rectangle-polygon test), and, unless disabled, no two links collide (linksCollide: non-adjacent links share a
-// point, or adjacent ones fold over each other at a revolute joint, arm_body.hpp; exact
-// separating-axis tests on the rectangles, after a bounding-circle cull). The checks work on
+// rectangle-polygon test), and, unless disabled, no two links collide (linksCollide: non-adjacent
+// links share a point, or adjacent ones fold over each other at a revolute joint, arm_body.hpp;
+// exact separating-axis tests on the rectangles, after a bounding-circle cull). The checks work on
 // placed links only (ArmLinkChecker), so every space — lattice states, continuous joint angles,
 // the intermediate configurations of a lattice step — is checked by the same code.
 //
@@ -28,8 +28,9 @@
 // obstacle, and any pose outside its box — goes to FCL. The band is about the distance to the
 // obstacles, not about thinness: a link far from every obstacle is Free. Thinness only takes
 // away the Collision class (a link thinner than twice the margin, ~2 cm, erodes to nothing), so
-// colliding links are answered by FCL. The copies of a lattice shape that checkLinks covers a VGT actuator between
-// l_min and l_max with are placed links of that shape, so they are served the same way.
+// colliding links are answered by FCL. The copies of a lattice shape that checkLinks covers a VGT
+// actuator between l_min and l_max with are placed links of that shape, so they are served the same
+// way.
 //
 // The grids' box: the base ± (Arm::reach() + the longest shape length) on both axes. Every
 // link origin is a truss node, a frame origin (within reach of the base) or a node at most s/2
@@ -90,7 +91,8 @@ class ArmLinkChecker {
   /// (grid first, FCL where the grid is unsure). Counted in gridAnswers()/fclAnswers().
   bool linkHitsObstacles(int shape, const Pose2& pose) const;
   bool obstacleCollision(const std::vector<ArmLink>& links, int* which = nullptr) const;
-  bool selfCollision(const std::vector<ArmLink>& links, int* first = nullptr, int* second = nullptr) const;
+  bool selfCollision(const std::vector<ArmLink>& links, int* first = nullptr,
+                     int* second = nullptr) const;
   /// linksValid() of an explicit list of placed links, e.g. an intermediate configuration from
   /// ArmBody::linksBetween. A link's length is |b − a|; when that is not its shape's length (an
   /// actuator between l_min and l_max) the link is covered exactly by ⌈|b − a| / L⌉
@@ -104,7 +106,8 @@ class ArmLinkChecker {
   /// belongs to a lower module, the joint's link to `moving` or (after zero-length links) a
   /// higher one — so their fold is checked at every intermediate configuration.
   /// Counts as one check (checkCount).
-  bool checkLinks(const std::vector<ArmLink>& links, int moving = -1, std::string* why = nullptr) const;
+  bool checkLinks(const std::vector<ArmLink>& links, int moving = -1,
+                  std::string* why = nullptr) const;
 
   const ArmBody& body() const { return body_; }
   const PolygonSet& obstacles() const { return obstacles_; }
@@ -132,7 +135,7 @@ class ArmLinkChecker {
   ArmBody body_;
   PolygonSet obstacles_;
   ArmCheckerOptions checker_;
-  std::vector<FclCollisionChecker> fcl_;  ///< one per shape
+  std::vector<FclCollisionChecker> fcl_;                   ///< one per shape
   std::vector<std::shared_ptr<const OverlapGrid>> grids_;  ///< one per shape, or none
   double grid_seconds_ = 0;
   mutable std::atomic<std::uint64_t> checks_{0};
@@ -152,7 +155,8 @@ class ArmValidityChecker : public ::ompl::base::StateValidityChecker, public Arm
   ArmValidityChecker(const ::ompl::base::SpaceInformationPtr& si, const PolygonSet& obstacles,
                      const ArmBodyOptions& options = {}, const ArmCheckerOptions& checker = {})
       : ::ompl::base::StateValidityChecker(si),
-        ArmLinkChecker(armSpaceOf<Config>(si, "ArmValidityChecker").arm(), obstacles, options, checker),
+        ArmLinkChecker(armSpaceOf<Config>(si, "ArmValidityChecker").arm(), obstacles, options,
+                       checker),
         space_(&armSpaceOf<Config>(si, "ArmValidityChecker")) {}
 
   /// Bounds, then check(); counts as one check.
@@ -162,11 +166,17 @@ class ArmValidityChecker : public ::ompl::base::StateValidityChecker, public Arm
   }
   /// The same answer for a configuration (linksValid of its links); `why` (optional) says what
   /// collides. Not counted.
-  bool check(const Config& config, std::string* why = nullptr) const { return linksValid(links(config), why); }
+  bool check(const Config& config, std::string* why = nullptr) const {
+    return linksValid(links(config), why);
+  }
   /// The placed links of a configuration in the world.
-  std::vector<ArmLink> links(const Config& config) const { return body().links(space_->posture(config)); }
+  std::vector<ArmLink> links(const Config& config) const {
+    return body().links(space_->posture(config));
+  }
   /// World frames: the base, then each module's end frame.
-  std::vector<Pose2> frames(const Config& config) const { return body().frames(space_->posture(config)); }
+  std::vector<Pose2> frames(const Config& config) const {
+    return body().frames(space_->posture(config));
+  }
 
  private:
   const ArmSpace<Config>* space_;

@@ -69,10 +69,10 @@ class DensityLatticePlanner : public ::ompl::base::Planner {
 
  private:
   struct Node {
-    int parent = -1;       ///< node it was generated from
-    int module = -1;       ///< the module that changed (−1: the start)
-    int value = 0;         ///< its new state
-    int expanded = -1;     ///< index into expandedStates_ once expanded
+    int parent = -1;    ///< node it was generated from
+    int module = -1;    ///< the module that changed (−1: the start)
+    int value = 0;      ///< its new state
+    int expanded = -1;  ///< index into expandedStates_ once expanded
   };
   void freeStates();
 
@@ -83,7 +83,7 @@ class DensityLatticePlanner : public ::ompl::base::Planner {
   std::vector<std::uint64_t> radix_;  ///< mixed-radix weight of each module
   std::vector<Node> nodes_;
   std::vector<::ompl::base::State*> expandedStates_;
-  std::vector<int> expandedNode_;     ///< node of each expanded state
+  std::vector<int> expandedNode_;  ///< node of each expanded state
   std::vector<std::vector<int>> targets_;
   std::uint64_t expansions_ = 0, generated_ = 0;
   int startNode_ = -1, goalNode_ = -1;

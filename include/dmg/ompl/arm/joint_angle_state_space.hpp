@@ -9,8 +9,8 @@
 // The space (ArmJointStateSpace): one relative joint angle per joint, base first, in
 // [−π, π) (SO2's range), wrapping. It is an OMPL CompoundStateSpace of SO2StateSpaces rather
 // than a custom space because SO2 already gives what is needed — short-way interpolation,
-// wrapped distance, bounds, serialization and uniform / near / Gaussian samplers — and the compound's weighted
-// sum of component distances is exactly the metric wanted here:
+// wrapped distance, bounds, serialization and uniform / near / Gaussian samplers — and the
+// compound's weighted sum of component distances is exactly the metric wanted here:
 //
 //   d(a, b) = Σ_i R_i · |a_i − b_i|_wrapped,   R_i = Σ_{j >= i} L_j + w/2,
 //
@@ -66,7 +66,8 @@
 
 namespace dmg {
 
-class ArmJointStateSpace : public ::ompl::base::CompoundStateSpace, public ArmSpace<std::vector<double>> {
+class ArmJointStateSpace : public ::ompl::base::CompoundStateSpace,
+                           public ArmSpace<std::vector<double>> {
  public:
   /// Throws std::invalid_argument for an arm without joints, with a segment that is not
   /// revolute (a VGT module has no joint angle: plan it on the lattice, ArmStateSpace), or for
@@ -103,7 +104,9 @@ class ArmJointStateSpace : public ::ompl::base::CompoundStateSpace, public ArmSp
   /// No VGT states (zeros, not read) and frames(angles).
   ArmPosture posture(const std::vector<double>& angles) const override;
   Pose2 endFrame(const std::vector<double>& angles) const override { return forward(angles); }
-  std::vector<double> fromStops(const std::vector<int>& stops) const override { return anglesOf(stops); }
+  std::vector<double> fromStops(const std::vector<int>& stops) const override {
+    return anglesOf(stops);
+  }
   /// Uniformly random angles in [−π, π).
   std::vector<double> uniformConfiguration(std::mt19937_64& rng) const override;
   /// Every angle 4 (outside [−π, π]).
@@ -112,16 +115,17 @@ class ArmJointStateSpace : public ::ompl::base::CompoundStateSpace, public ArmSp
   /// and returns an ArmJointMotionValidator over `checker` (the sweep of the header). Throws
   /// std::invalid_argument when the checker's link width is not this space's (the levers R_i
   /// would not bound its links).
-  ::ompl::base::MotionValidatorPtr allocArmMotionValidator(const ::ompl::base::SpaceInformationPtr& si,
-                                                           std::shared_ptr<const ArmLinkChecker> checker,
-                                                           double resolution) override;
+  ::ompl::base::MotionValidatorPtr allocArmMotionValidator(
+      const ::ompl::base::SpaceInformationPtr& si, std::shared_ptr<const ArmLinkChecker> checker,
+      double resolution) override;
 
   /// The most any link point moves between two states a motion validator checks (m): sets
   /// OMPL's longest valid segment fraction to metres / getMaximumExtent(). Default: linkWidth.
   void setMotionResolution(double metres);
   double motionResolution() const { return resolution_; }
   /// ⌈distance / longest valid segment⌉ (see the header), at least 1 between distinct states.
-  unsigned int validSegmentCount(const ::ompl::base::State* a, const ::ompl::base::State* b) const override;
+  unsigned int validSegmentCount(const ::ompl::base::State* a,
+                                 const ::ompl::base::State* b) const override;
   /// Every angle in the closed [−π, π] (SO2's own test excludes π, which its interpolation
   /// can return).
   bool satisfiesBounds(const ::ompl::base::State* state) const override;

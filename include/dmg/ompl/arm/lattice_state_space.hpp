@@ -65,17 +65,19 @@ class ArmStateSpace : public ::ompl::base::StateSpace, public ArmSpace<std::vect
   /// With an ArmMotionValidator, the end frames of its step samples (the continuous swing of
   /// every lattice step, not straight lines between lattice points: those cut corners the arm
   /// does not); else the end frame of `to`.
-  std::vector<Pose2> checkedEndFrames(const ::ompl::base::MotionValidator& validator, const ArmBody& body,
-                                      const std::vector<int>& from, const std::vector<int>& to) const override;
+  std::vector<Pose2> checkedEndFrames(const ::ompl::base::MotionValidator& validator,
+                                      const ArmBody& body, const std::vector<int>& from,
+                                      const std::vector<int>& to) const override;
   /// ArmMotionValidator (arm_motion_validator.hpp) at `resolution`.
-  ::ompl::base::MotionValidatorPtr allocArmMotionValidator(const ::ompl::base::SpaceInformationPtr& si,
-                                                           std::shared_ptr<const ArmLinkChecker> checker,
-                                                           double resolution) override;
+  ::ompl::base::MotionValidatorPtr allocArmMotionValidator(
+      const ::ompl::base::SpaceInformationPtr& si, std::shared_ptr<const ArmLinkChecker> checker,
+      double resolution) override;
 
   /// Lattice distance of one module between states a and b.
   int moduleDistance(int module, int a, int b) const;
   /// The whole walk from `from` to `to` as configurations (from first, to last).
-  std::vector<std::vector<int>> walk(const std::vector<int>& from, const std::vector<int>& to) const;
+  std::vector<std::vector<int>> walk(const std::vector<int>& from,
+                                     const std::vector<int>& to) const;
 
   unsigned int getDimension() const override;
   double getMaximumExtent() const override;
@@ -84,9 +86,11 @@ class ArmStateSpace : public ::ompl::base::StateSpace, public ArmSpace<std::vect
   bool hasSymmetricInterpolate() const override { return false; }
   void enforceBounds(::ompl::base::State* state) const override;
   bool satisfiesBounds(const ::ompl::base::State* state) const override;
-  void copyState(::ompl::base::State* destination, const ::ompl::base::State* source) const override;
+  void copyState(::ompl::base::State* destination,
+                 const ::ompl::base::State* source) const override;
   double distance(const ::ompl::base::State* a, const ::ompl::base::State* b) const override;
-  unsigned int validSegmentCount(const ::ompl::base::State* a, const ::ompl::base::State* b) const override;
+  unsigned int validSegmentCount(const ::ompl::base::State* a,
+                                 const ::ompl::base::State* b) const override;
   unsigned int getSerializationLength() const override;
   void serialize(void* serialization, const ::ompl::base::State* state) const override;
   void deserialize(::ompl::base::State* state, const void* serialization) const override;
@@ -115,8 +119,10 @@ class ArmUniformStateSampler : public ::ompl::base::StateSampler {
  public:
   explicit ArmUniformStateSampler(const ArmStateSpace* space);
   void sampleUniform(::ompl::base::State* state) override;
-  void sampleUniformNear(::ompl::base::State* state, const ::ompl::base::State* near, double distance) override;
-  void sampleGaussian(::ompl::base::State* state, const ::ompl::base::State* mean, double stdDev) override;
+  void sampleUniformNear(::ompl::base::State* state, const ::ompl::base::State* near,
+                         double distance) override;
+  void sampleGaussian(::ompl::base::State* state, const ::ompl::base::State* mean,
+                      double stdDev) override;
 
  private:
   void randomWalk(::ompl::base::State* state, const ::ompl::base::State* from, int steps);

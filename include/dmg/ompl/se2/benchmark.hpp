@@ -63,14 +63,14 @@ struct BenchmarkRequest {
   /// parameters are two planners); `plannerSource` names them in errors.
   std::vector<PlannerEntry> planners;
   std::string plannerSource;
-  unsigned runs = 10;                 ///< per planner
-  double maxTime = 10;                ///< seconds per run
-  double maxMemMB = 4096;             ///< per run, as ompl::tools::Benchmark counts it
-  std::string experiment;             ///< the .log's experiment name
+  unsigned runs = 10;      ///< per planner
+  double maxTime = 10;     ///< seconds per run
+  double maxMemMB = 4096;  ///< per run, as ompl::tools::Benchmark counts it
+  std::string experiment;  ///< the .log's experiment name
   /// Experiment properties for the .log: "name TYPE" (one word, TYPE REAL, INTEGER or
   /// BOOLEAN) → value.
   std::map<std::string, std::string> parameters;
-  std::function<void()> afterRun;     ///< called after every run (progress)
+  std::function<void()> afterRun;  ///< called after every run (progress)
 };
 
 /// One planner's runs under one checker, read back from the recorded experiment (the .log's
@@ -81,9 +81,12 @@ struct PlannerRuns {
   unsigned runs = 0, solved = 0;
   double medianSeconds = 0;  ///< Benchmark's "time" over all runs; unsolved runs count at the limit
   double solveSeconds = 0;   ///< "time" summed over the runs
-  std::uint64_t gridChecks = 0, fclChecks = 0;  ///< state checks during solve(), summed over the runs
-  std::uint64_t motionChecks = 0;               ///< motion checks during solve(), summed
-  double checksPerSecond() const { return solveSeconds > 0 ? (gridChecks + fclChecks) / solveSeconds : 0; }
+  std::uint64_t gridChecks = 0,
+                fclChecks = 0;     ///< state checks during solve(), summed over the runs
+  std::uint64_t motionChecks = 0;  ///< motion checks during solve(), summed
+  double checksPerSecond() const {
+    return solveSeconds > 0 ? (gridChecks + fclChecks) / solveSeconds : 0;
+  }
   double motionsPerSecond() const { return solveSeconds > 0 ? motionChecks / solveSeconds : 0; }
   /// Share of state checks answered by an exact check (1 for the FCL-only checker).
   double fclFraction() const {

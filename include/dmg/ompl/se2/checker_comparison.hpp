@@ -13,16 +13,16 @@
 namespace dmg {
 
 struct CheckerComparisonRequest {
-  Problem problem;          ///< as loadProblem reads a .cfg (dmg/io/world.hpp)
-  PlanningOptions options;  ///< the checker is set for each half; gridCache "": in outDir
+  Problem problem;           ///< as loadProblem reads a .cfg (dmg/io/world.hpp)
+  PlanningOptions options;   ///< the checker is set for each half; gridCache "": in outDir
   std::string outDir = ".";  ///< the logs <name>-grid.log and <name>-fcl.log, the grid cache
   /// Used when `plannersFirst` or the problem has no [planner] entries; `plannerSource`
   /// names them in errors ("--planners").
   std::vector<PlannerEntry> planners;
   std::string plannerSource;
   bool plannersFirst = false;
-  unsigned runs = 0;      ///< per planner and checker; 0: the problem's run_count, else 10
-  double timeLimit = 0;   ///< seconds per run; 0: the problem's time_limit, else 10
+  unsigned runs = 0;     ///< per planner and checker; 0: the problem's run_count, else 10
+  double timeLimit = 0;  ///< seconds per run; 0: the problem's time_limit, else 10
 };
 
 struct CheckerComparison {

@@ -20,10 +20,10 @@
 // collision. Where it can tell, the check errs towards collision: the point tests count a
 // point on an edge as inside, and FCL 0.7's triangle test reports exactly touching walls
 // (collinear edges, a vertex on an edge, corner on corner) as colliding while a gap of 1e-12
-// is free (tests/ompl/se2/test_fcl_world.cpp, NearTouching). That is not guaranteed for every exactly
-// touching pose (floating-point rounding of the placed robot decides), so poses within about
-// 1e-9 of touching may be answered either way; beyond that the answer is exact (compared
-// with Boost.Geometry on 10⁵ random poses). The grid checker treats touching as band anyway.
+// is free (tests/ompl/se2/test_fcl_world.cpp, NearTouching). That is not guaranteed for every
+// exactly touching pose (floating-point rounding of the placed robot decides), so poses within
+// about 1e-9 of touching may be answered either way; beyond that the answer is exact (compared with
+// Boost.Geometry on 10⁵ random poses). The grid checker treats touching as band anyway.
 //
 // Thread safety: the FCL models and the index are built once and never modified; each call
 // makes its own fcl::CollisionRequest/Result (and DistanceRequest/Result), so any number of

@@ -32,9 +32,10 @@
 //
 // Cost of a scene: the planar check's index is built at once (linear in the obstacles'
 // edges: 1–7 ms for the bundled warehouse's 860 rectangles on a loaded 2-core machine). FCL's
-// trees cost 14–30 ms there (bench/bench_live_checker prints both), so with BandCheck::Exact they are built only when first asked for
-// (fclChecker(): the exact start and goal verdicts, BandCheck::Fcl's clearance), once, by
-// whichever thread asks first (std::call_once), and a LiveGrid's update does not pay for them.
+// trees cost 14–30 ms there (bench/bench_live_checker prints both), so with BandCheck::Exact they
+// are built only when first asked for (fclChecker(): the exact start and goal verdicts,
+// BandCheck::Fcl's clearance), once, by whichever thread asks first (std::call_once), and a
+// LiveGrid's update does not pay for them.
 #pragma once
 
 #include <cstdint>
@@ -51,7 +52,7 @@ namespace dmg {
 
 /// Which exact check answers the band's states (see above).
 enum class BandCheck { Exact, Fcl };
-const char* toString(BandCheck b);                 ///< "exact" | "fcl"
+const char* toString(BandCheck b);                  ///< "exact" | "fcl"
 BandCheck parseBandCheck(const std::string& name);  ///< throws std::invalid_argument naming both
 
 struct GridCheckerOptions {

@@ -38,7 +38,8 @@ class GridValidityChecker : public ::ompl::base::StateValidityChecker {
                       const Robot& robot, const GridCheckerOptions& options = {});
   /// The current scene of `live` (a LiveGrid, live_grid.hpp), whatever updates it; the
   /// scenes' own options apply.
-  GridValidityChecker(const ::ompl::base::SpaceInformationPtr& si, std::shared_ptr<const PublishedScene> live);
+  GridValidityChecker(const ::ompl::base::SpaceInformationPtr& si,
+                      std::shared_ptr<const PublishedScene> live);
 
   bool isValid(const ::ompl::base::State* state) const override;
   /// See "Clearance" in grid_scene.hpp. Not counted.
@@ -47,7 +48,8 @@ class GridValidityChecker : public ::ompl::base::StateValidityChecker {
 
   /// The answer for a pose, where it came from (for `dmg check`) and the version of the scene
   /// that gave it (LiveGrid: 0 for the first world, one more per update). Counted.
-  bool check(double x, double y, double theta, Source* source = nullptr, std::uint64_t* version = nullptr) const;
+  bool check(double x, double y, double theta, Source* source = nullptr,
+             std::uint64_t* version = nullptr) const;
 
   std::uint64_t gridAnswers() const { return grid_answers_.load(std::memory_order_relaxed); }
   std::uint64_t exactAnswers() const { return exact_answers_.load(std::memory_order_relaxed); }
@@ -76,7 +78,7 @@ class GridValidityChecker : public ::ompl::base::StateValidityChecker {
  private:
   void checkSpace();
 
-  std::shared_ptr<const GridScene> fixed_;  ///< a fixed scene, or
+  std::shared_ptr<const GridScene> fixed_;      ///< a fixed scene, or
   std::shared_ptr<const PublishedScene> live_;  ///< a live grid's current one
   GridCheckerOptions options_;
   double robotRadius_ = 0;

@@ -1,6 +1,6 @@
 // OMPL.app's own collision check of a planar rigid body, kept as a baseline to compare with
-// (bench/bench_validity.cpp; the meshes from dmg/io/omplapp_meshes.hpp): FCL mesh–mesh collision of the robot's and the world's triangle
-// meshes, nothing else.
+// (bench/bench_validity.cpp; the meshes from dmg/io/omplapp_meshes.hpp): FCL mesh–mesh collision of
+// the robot's and the world's triangle meshes, nothing else.
 //
 // What OMPL.app does (omplapp's FCLMethodWrapper and RigidBodyGeometry): both meshes become
 // fcl::BVHModel<fcl::OBBRSSd>, built once; the robot's triangles are shifted by its vertex

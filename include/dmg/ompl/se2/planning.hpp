@@ -6,7 +6,8 @@
 // segments along the curve, state_spaces.hpp) with those bounds. The validity checker is the
 // grid-first GridValidityChecker, whose motions are checked by the sound SweptMotionValidator
 // (every placement along a motion proven free), or the FCL-only baseline, whose motions are
-// sampled one cell apart as OMPL.app samples them (motion_validation.hpp). The grid is cached beside the problem:
+// sampled one cell apart as OMPL.app samples them (motion_validation.hpp). The grid is cached
+// beside the problem:
 // `<problem>.<cell>-<N>.dmgc`, rebuilt whenever it is missing, corrupt or stale.
 #pragma once
 
@@ -39,11 +40,11 @@ CspaceOptions planningGridOptions();
 
 struct PlanningOptions {
   SpaceKind space = SpaceKind::SE2;
-  double turningRadius = 1.0;     ///< Dubins / Reeds–Shepp
+  double turningRadius = 1.0;  ///< Dubins / Reeds–Shepp
   CheckerKind checker = CheckerKind::Grid;
   GridCheckerOptions checkerOptions;  ///< the grid checker's band check and clearance reach
   CspaceOptions grid = planningGridOptions();
-  std::string gridCache;          ///< "" = beside the problem file (see above)
+  std::string gridCache;  ///< "" = beside the problem file (see above)
   /// For a gridCache that is set: Refuse (the default) when the user named it, Rebuild when
   /// the caller named it after the inputs as defaultGridCache does. The default cache beside
   /// the problem is always Rebuild.
@@ -61,7 +62,8 @@ struct PlanningOptions {
 /// AT-RRT is in src/ompl/se2/detail/ompl_compat.hpp.
 std::vector<std::string> plannerNames();
 /// Throws std::invalid_argument listing plannerNames() for an unknown name.
-::ompl::base::PlannerPtr makePlanner(const std::string& name, const ::ompl::base::SpaceInformationPtr& si);
+::ompl::base::PlannerPtr makePlanner(const std::string& name,
+                                     const ::ompl::base::SpaceInformationPtr& si);
 
 /// Everything a planning run needs, ready to solve. Owns the checker it installs.
 struct PlanningContext {
@@ -70,10 +72,10 @@ struct PlanningContext {
   std::shared_ptr<GridValidityChecker> gridChecker;  ///< set with CheckerKind::Grid
   std::shared_ptr<FclValidityChecker> fclChecker;    ///< set with CheckerKind::Fcl
   std::shared_ptr<const OverlapGrid> grid;           ///< the grid (Grid checker only)
-  double gridSeconds = 0;     ///< load or build time
+  double gridSeconds = 0;                            ///< load or build time
   bool gridRebuilt = false;
-  std::string gridReason;     ///< why it was (re)built, or "cached"
-  std::string gridPath;       ///< "" with options.prebuiltGrid
+  std::string gridReason;  ///< why it was (re)built, or "cached"
+  std::string gridPath;    ///< "" with options.prebuiltGrid
 
   /// Answers from the grid and from an exact check so far (the FCL-only checker's are all
   /// exact).
@@ -99,8 +101,8 @@ struct PlanOutcome {
   double simplifySeconds = 0;
   std::vector<Pose2> path;   ///< the (simplified) solution's waypoints
   std::vector<Pose2> dense;  ///< the same path interpolated at the motion-check resolution
-  double length = 0;        ///< in the space's distance
-  bool pathValid = false;   ///< PathGeometric::check() of the final path
+  double length = 0;         ///< in the space's distance
+  bool pathValid = false;    ///< PathGeometric::check() of the final path
   std::uint64_t gridAnswers = 0, exactAnswers = 0;  ///< during solve + simplify
 };
 

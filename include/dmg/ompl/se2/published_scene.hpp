@@ -11,8 +11,9 @@
 // The fast path of a query is one atomic load and a compare against a thread-local cache of
 // (publisher, version, scene), so a live checker costs a fixed checker's time but for that
 // load: 1.08× on one thread and 0.98× on two (medians of 7 interleaved rounds of 2·10⁶
-// uniform states on the warehouse's planning grid, bench/bench_live_checker, 2 shared cores). The price: a thread keeps the scene of its last query alive until its next query of
-// any published scene (or its exit), so at most one old scene per idle thread stays in memory.
+// uniform states on the warehouse's planning grid, bench/bench_live_checker, 2 shared cores). The
+// price: a thread keeps the scene of its last query alive until its next query of any published
+// scene (or its exit), so at most one old scene per idle thread stays in memory.
 #pragma once
 
 #include <atomic>
@@ -46,7 +47,7 @@ class PublishedScene {
   void publish(std::shared_ptr<const GridScene> next);
 
  private:
-  const std::uint64_t id_;  ///< unique for the process's life: the cache's key
+  const std::uint64_t id_;    ///< unique for the process's life: the cache's key
   mutable std::mutex mutex_;  ///< guards current_
   std::shared_ptr<const GridScene> current_;
   std::atomic<std::uint64_t> version_;

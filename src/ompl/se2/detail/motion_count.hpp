@@ -7,6 +7,8 @@
 
 namespace dmg::detail {
 
-inline void countMotion(unsigned int& counter) { __atomic_fetch_add(&counter, 1u, __ATOMIC_RELAXED); }
+inline void countMotion(unsigned int& counter) {
+  __atomic_fetch_add(&counter, 1u, __ATOMIC_RELAXED);
+}
 
 }  // namespace dmg::detail

@@ -8,7 +8,8 @@
 //    sets OMPL_INCLUDE_DIRS / OMPL_LIBRARIES beside the ompl::ompl target (CMakeLists.txt uses
 //    them) and needs Boost.Serialization only (1.7 also needed Filesystem and System). 2.0
 //    adds geometric planners; those that apply to our SE(2), Dubins and Reeds–Shepp spaces
-//    are offered here (newPlannerNames()), AORRTC and BLIT* with fixes for crashes before setup() (SetupSafeAORRTC, SetupSafeBLITstar).
+//    are offered here (newPlannerNames()), AORRTC and BLIT* with fixes for crashes before setup()
+//    (SetupSafeAORRTC, SetupSafeBLITstar).
 #pragma once
 
 #include <string>
@@ -29,7 +30,8 @@ namespace dmg::detail {
 /// PathSimplifier's shortcutting by random pairs of states (OMPL 1.7 renamed shortcutPath to
 /// partialShortcutPath, same parameters, and added ropeShortcutPath). True when the path
 /// changed.
-inline bool shortcutPath(::ompl::geometric::PathSimplifier& simplifier, ::ompl::geometric::PathGeometric& path) {
+inline bool shortcutPath(::ompl::geometric::PathSimplifier& simplifier,
+                         ::ompl::geometric::PathGeometric& path) {
 #if OMPL_VERSION_VALUE >= 1007000
   return simplifier.partialShortcutPath(path);
 #else
@@ -85,15 +87,18 @@ class SetupSafeBLITstar : public ::ompl::geometric::BLITstar {
  public:
   using BLITstar::BLITstar;
   void clear() override {
-    if (isSetup()) BLITstar::clear();
-    else ::ompl::base::Planner::clear();
+    if (isSetup())
+      BLITstar::clear();
+    else
+      ::ompl::base::Planner::clear();
   }
 };
 #endif
 
 /// The planner for a name of newPlannerNames(), else nullptr.
-inline ::ompl::base::PlannerPtr makeNewPlanner([[maybe_unused]] const std::string& name,
-                                               [[maybe_unused]] const ::ompl::base::SpaceInformationPtr& si) {
+inline ::ompl::base::PlannerPtr makeNewPlanner(
+    [[maybe_unused]] const std::string& name,
+    [[maybe_unused]] const ::ompl::base::SpaceInformationPtr& si) {
 #if OMPL_VERSION_VALUE >= 2000000
   if (name == "aorrtc") return std::make_shared<SetupSafeAORRTC>(si);
   if (name == "blitstar") return std::make_shared<SetupSafeBLITstar>(si);

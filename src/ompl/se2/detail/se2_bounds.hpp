@@ -11,7 +11,8 @@ namespace dmg::detail {
 inline bool withinXY(const ::ompl::base::SpaceInformation& si, const ::ompl::base::State* state) {
   const auto* s = state->as<::ompl::base::SE2StateSpace::StateType>();
   const auto& b = si.getStateSpace()->as<::ompl::base::SE2StateSpace>()->getBounds();
-  return s->getX() >= b.low[0] && s->getX() <= b.high[0] && s->getY() >= b.low[1] && s->getY() <= b.high[1];
+  return s->getX() >= b.low[0] && s->getX() <= b.high[0] && s->getY() >= b.low[1] &&
+         s->getY() <= b.high[1];
 }
 
 }  // namespace dmg::detail
