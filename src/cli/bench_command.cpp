@@ -86,7 +86,7 @@ int runBench(const BenchArgs& a) {
 void addBenchCommand(CLI::App& app, Action& action) {
   auto a = std::make_shared<BenchArgs>();
   CLI::App* cmd = command(app, action, "bench",
-                          "Benchmark OMPL planners with the grid-first checker against FCL only "
+                          "Benchmark OMPL planners with the grid-first checker against FCL only\n"
                           "(ompl::tools::Benchmark)",
                           a, runBench);
   a->planning.add(cmd, /*withChecker=*/false, "in --out");

@@ -49,14 +49,6 @@ inline int printJson(const nlohmann::json& summary, int code = 0) {
   return code;
 }
 
-/// A pose or state number as printed by the commands: %.17g, which reads back as the same
-/// double, so that an echoed input can be compared with what was written.
-inline std::string exactNumber(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.17g", v);
-  return text;
-}
-
 /// f(), a std::invalid_argument it throws said in terms of the options: "prefix: what suffix".
 template <class F>
 auto naming(const std::string& prefix, F&& f, const std::string& suffix = "") -> decltype(f()) {
@@ -139,6 +131,10 @@ struct ArmArgs {
   Arm load() const { return loadArm(path, split); }
 };
 
+/// Where `dmg plan` and `dmg check` keep their grid unless --grid names one.
+inline const std::string kGridBesideTheInputs =
+    "beside the problem, or with --map beside the map as <map>.<robot>.<cell>-<N>.dmgc";
+
 /// The options every planning command shares (`dmg plan`, `check`, `bench`): the problem, the
 /// state space and the grid's resolution and cache. The problem is a .cfg (--problem), or for
 /// plan and check a map and a robot with --start and --goal (x,y,theta) and the volume
@@ -149,22 +145,27 @@ struct PlanningArgs {
   PlanningOptions o;  // the library's defaults; space and checker from their names, in options()
 
   /// `withChecker` false for `dmg bench`, which runs both and keeps the grid in `gridDefault`;
-  /// `withMap` false for a command that needs a .cfg.
+  /// `withMap` false for a command that needs a .cfg; `withPoses` false for one that plans
+  /// nothing (`dmg check`), so that it neither shows nor takes --start and --goal.
   void add(CLI::App* cmd, bool withChecker = true,
-           const std::string& gridDefault = "beside the problem", bool withMap = true) {
+           const std::string& gridDefault = kGridBesideTheInputs, bool withMap = true,
+           bool withPoses = true) {
     auto* p = cmd->add_option("--problem", problem,
                               "problem .cfg (OMPL.app format; world and robot may be ours)");
     if (withMap) {
       auto* m = cmd->add_option(
           "--map", map, "instead of --problem: world (ROS map .yaml, polygon .yaml or .dae)");
       auto* r = cmd->add_option("--robot", robot, "with --map: robot (.yaml or .dae)");
-      auto* s = cmd->add_option("--start", start, "with --map: start pose x,y,theta (m, m, rad)");
-      auto* g = cmd->add_option("--goal", goal, "with --map: goal pose x,y,theta");
       auto* v = cmd->add_option(
           "--volume", volume,
           "with --map: x-y bounds min_x,min_y,max_x,max_y (default: the map's extent)");
       p->excludes(m);
-      for (CLI::Option* opt : {r, s, g, v}) p->excludes(opt), opt->needs(m);
+      for (CLI::Option* opt : {r, v}) p->excludes(opt), opt->needs(m);
+      if (withPoses) {
+        auto* s = cmd->add_option("--start", start, "with --map: start pose x,y,theta (m, m, rad)");
+        auto* g = cmd->add_option("--goal", goal, "with --map: goal pose x,y,theta");
+        for (CLI::Option* opt : {s, g}) p->excludes(opt), opt->needs(m);
+      }
       m->needs(r);
     } else {
       p->required();

@@ -240,7 +240,9 @@ void addCspaceCommands(CLI::App& app, Action& action) {
                   runQuery, "output CSV (default: stdout)");
   query->add_option("--states", q->states, "CSV of x,y,theta lines")->required();
   auto [render, r] = gridCommand(
-      "render", "PNG of one orientation slice: C-obstacle grey levels, contour c = ε, band",
+      "render",
+      "PNG of one orientation slice with a legend: C-obstacle grey levels, contour c = ε,\n"
+      "band; a grid without c (--no-overlap) is drawn by its classes",
       runRender, "PNG to write");
   r->inputs.add(render);
   render->add_option("--theta", r->theta, "orientation in radians (nearest slice)")

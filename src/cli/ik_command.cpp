@@ -64,8 +64,8 @@ int runIk(const IkArgs& a) {
                               {"orientation_error", s.orientationError}});
     return printJson(j, reachable ? 0 : 3);
   }
-  std::cout << "ik for " << arm.describe() << "\ngoal (" << exactNumber(goal.x) << ", "
-            << exactNumber(goal.y) << ", " << exactNumber(goal.theta) << ")\n";
+  std::cout << "ik for " << arm.describe() << "\ngoal (" << shortestNumber(goal.x) << ", "
+            << shortestNumber(goal.y) << ", " << shortestNumber(goal.theta) << ")\n";
   if (options.cachePath.empty())
     std::cout << "tails computed in " << ik.tailSeconds() << " s (no cache)\n";
   else

@@ -63,8 +63,8 @@ int runPlan(const PlanArgs& a) {
     std::cout << "path (" << out.path.size() << " states, length " << out.length << ", "
               << (out.pathValid ? "valid" : "INVALID") << "):\n";
     for (const Pose2& g : out.path)
-      std::cout << exactNumber(g.x) << " " << exactNumber(g.y) << " " << exactNumber(g.theta)
-                << "\n";
+      std::cout << shortestNumber(g.x) << " " << shortestNumber(g.y) << " "
+                << shortestNumber(g.theta) << "\n";
   }
   if (!a.png.empty()) std::cout << "picture: " << a.png << "\n";
   return out.solved && out.pathValid ? 0 : 2;
@@ -82,8 +82,8 @@ int runCheck(const PlanArgs& a) {
   forEachState(a.states, [&](double x, double y, double theta) {
     std::string source;
     const bool valid = c.check(x, y, theta, &source);
-    std::cout << exactNumber(x) << ',' << exactNumber(y) << ',' << exactNumber(theta) << ','
-              << (valid ? "true" : "false") << ',' << source << '\n';
+    std::cout << shortestNumber(x) << ',' << shortestNumber(y) << ',' << shortestNumber(theta)
+              << ',' << (valid ? "true" : "false") << ',' << source << '\n';
   });
   return 0;
 }
@@ -109,9 +109,11 @@ void addPlanCommands(CLI::App& app, Action& action) {
 
   auto c = std::make_shared<PlanArgs>();
   cmd = command(app, action, "check",
-                "Validity of states x,y,theta: prints x,y,theta,valid,source (grid or fcl)", c,
-                runCheck);
-  c->planning.add(cmd);
+                "Validity of states x,y,theta: prints x,y,theta,valid,source (grid, exact or\n"
+                "fcl: the check that answered)",
+                c, runCheck);
+  c->planning.add(cmd, /*withChecker=*/true, kGridBesideTheInputs, /*withMap=*/true,
+                  /*withPoses=*/false);
   cmd->add_option("--states", c->states, "CSV of x,y,theta lines")->required();
   addForceFlag(cmd);
 }

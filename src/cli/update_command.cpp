@@ -62,8 +62,8 @@ void addUpdateCommand(CLI::App& app, Action& action) {
   auto a = std::make_shared<UpdateArgs>();
   CLI::App* cmd =
       command(app, action, "update",
-              "Bring a saved class grid up to date with an edited map: only the samples the change "
-              "can reach are recomputed, and the classes equal a rebuild's",
+              "Bring a saved class grid up to date with an edited map: only the samples the\n"
+              "change can reach are recomputed, and the classes equal a rebuild's",
               a, runUpdate);
   cmd->add_option("grid", a->grid,
                   "grid file built (dmg cspace --no-overlap, or dmg plan's cache) for --from")

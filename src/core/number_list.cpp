@@ -1,5 +1,6 @@
 #include "dmg/core/number_list.hpp"
 
+#include <charconv>
 #include <climits>
 #include <cstdlib>
 #include <sstream>
@@ -89,6 +90,12 @@ PoseTolerance parsePoseTolerance(const std::string& text, const std::string& opt
   const std::vector<double> v = parseNumberList(
       text, {option, "POS,ANG (two non-negative numbers: m, rad)", 2, {"POS", "ANG"}, 0});
   return {v[0], v[1]};
+}
+
+std::string shortestNumber(double v) {
+  char text[32];  // the longest shortest form of a double is 24 characters
+  const std::to_chars_result r = std::to_chars(text, text + sizeof text, v);
+  return std::string(text, r.ptr);
 }
 
 }  // namespace dmg

@@ -1,10 +1,10 @@
 #include "dmg/io/map_problem.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 
+#include "dmg/core/number_list.hpp"
 #include "dmg/core/planning_limits.hpp"
 
 namespace dmg {
@@ -15,11 +15,7 @@ bool withinCoordinates(double v) { return std::abs(v) <= kMaxProblemCoordinate; 
 
 std::string numbers(std::initializer_list<double> v) {
   std::string out;
-  for (double x : v) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.17g", x);
-    out += (out.empty() ? "" : ", ") + std::string(text);
-  }
+  for (double x : v) out += (out.empty() ? "" : ", ") + shortestNumber(x);
   return "(" + out + ")";
 }
 

@@ -5,6 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -115,3 +120,24 @@ TEST(IntegerList, TheSameRulesPlusIntegrality) {
 
 }  // namespace
 }  // namespace dmg
+
+TEST(ShortestNumber, ReadsBackExactlyWithoutNoise) {
+  EXPECT_EQ(dmg::shortestNumber(10), "10");        // not "1e+01"
+  EXPECT_EQ(dmg::shortestNumber(16.65), "16.65");  // not "16.649999999999999"
+  EXPECT_EQ(dmg::shortestNumber(-0.5), "-0.5");
+  EXPECT_EQ(dmg::shortestNumber(0), "0");
+  EXPECT_EQ(dmg::shortestNumber(2e9), "2e+09");  // the shorter of the two forms
+  EXPECT_EQ(dmg::shortestNumber(1e21), "1e+21");
+  EXPECT_EQ(dmg::shortestNumber(std::numeric_limits<double>::infinity()), "inf");
+  // Every double reads back as itself (strtod, the library's parser), whatever its size.
+  std::mt19937_64 random(7);
+  for (int i = 0; i < 100000; ++i) {
+    double v;
+    const std::uint64_t bits = random();
+    std::memcpy(&v, &bits, sizeof v);
+    if (!std::isfinite(v)) continue;
+    const std::string text = dmg::shortestNumber(v);
+    ASSERT_EQ(std::strtod(text.c_str(), nullptr), v) << text;
+    ASSERT_LE(text.size(), 24u) << text;
+  }
+}

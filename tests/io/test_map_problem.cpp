@@ -70,7 +70,7 @@ TEST(MapProblem, EveryArgumentIsBoundedAndNamed) {
       [&] {
         mapPlanningProblem(f.map, f.robot, Pose2{}, Pose2{0, 2e9, 0}, std::nullopt);
       },
-      {"--goal", "2000000000"});
+      {"--goal", "2e+09"});
   expectRefusal(
       [&] {
         mapPlanningProblem(f.map, f.robot, Pose2{}, Pose2{0, 0, 1e7}, std::nullopt);

@@ -64,4 +64,9 @@ struct PoseTolerance {
 /// "POS,ANG": two finite numbers >= 0, position then orientation. Errors name `option`.
 PoseTolerance parsePoseTolerance(const std::string& text, const std::string& option = "tolerance");
 
+/// The shortest text that reads back as exactly `v` (std::to_chars: 10 → "10", 0.1 → "0.1",
+/// 1e21 → "1e+21"; "nan", "inf", "-inf"), for messages and outputs that must give the value a
+/// user wrote without 17-digit noise ("16.65", not "16.649999999999999").
+std::string shortestNumber(double v);
+
 }  // namespace dmg

@@ -27,6 +27,7 @@
 #include <ompl/geometric/planners/rrt/pRRT.h>
 #include <ompl/geometric/planners/sbl/SBL.h>
 
+#include "dmg/core/number_list.hpp"
 #include "dmg/core/planning_limits.hpp"
 #include "dmg/ompl/se2/motion_validation.hpp"
 #include "dmg/ompl/se2/state_spaces.hpp"
@@ -187,18 +188,6 @@ bool PlanningContext::check(double x, double y, double theta, std::string* sourc
   return fclChecker->isValid(s.get());
 }
 
-namespace {
-// The shortest decimal that reads back as the same double: the pose as the user wrote it.
-std::string shortestExact(double v) {
-  char text[40];
-  for (int digits = 1; digits <= 17; ++digits) {
-    std::snprintf(text, sizeof text, "%.*g", digits, v);
-    if (std::strtod(text, nullptr) == v || !std::isfinite(v)) break;
-  }
-  return text;
-}
-}  // namespace
-
 void checkStartAndGoal(const PlanningContext& context) {
   const Problem& p = context.problem;
   const FclCollisionChecker& exact = context.gridChecker ? context.gridChecker->fclChecker()
@@ -211,20 +200,24 @@ void checkStartAndGoal(const PlanningContext& context) {
     s->setXY(pose.x, pose.y);
     s->setYaw(wrapAngleSo2(pose.theta));
     const char* why = !std::isfinite(pose.theta)      ? "has a heading that is not a finite number"
-                      : !si->satisfiesBounds(s.get()) ? "lies outside the volume (volume.min/max)"
+                      : !si->satisfiesBounds(s.get()) ? "lies outside the volume"
                       : exact.inCollision(pose)       ? "collides with an obstacle"
                                                       : nullptr;
     if (!why) continue;
     char line[320];
     std::snprintf(line, sizeof line, "%s the %s (x, y, theta) = (%s, %s, %s) %s",
-                  problems.empty() ? "" : ";", what, shortestExact(pose.x).c_str(),
-                  shortestExact(pose.y).c_str(), shortestExact(pose.theta).c_str(), why);
+                  problems.empty() ? "" : ";", what, shortestNumber(pose.x).c_str(),
+                  shortestNumber(pose.y).c_str(), shortestNumber(pose.theta).c_str(), why);
     problems += line;
   }
   if (!problems.empty())
     throw std::runtime_error(p.source + ":" + problems +
-                             "; expected a collision-free start and goal "
-                             "inside the volume (checked exactly, before planning)");
+                             "; expected a collision-free start and goal inside the volume x in [" +
+                             shortestNumber(p.bounds.minX) + ", " + shortestNumber(p.bounds.maxX) +
+                             "], y in [" + shortestNumber(p.bounds.minY) + ", " +
+                             shortestNumber(p.bounds.maxY) +
+                             "] (a .cfg's volume.min/max, --volume, or the map's extent; checked "
+                             "exactly, before planning)");
 }
 
 void checkStartAndGoal(const Problem& problem) {

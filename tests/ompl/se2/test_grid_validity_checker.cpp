@@ -761,14 +761,16 @@ TEST(PlanCommand, AMapAndARobotNeedNoProblemFile) {
   ASSERT_EQ(byMap.code, 0) << byMap.err;
   ASSERT_EQ(byCfg.code, 0) << byCfg.err;
   EXPECT_EQ(byMap.out, byCfg.out);
-  EXPECT_NE(byMap.out.find("6.2000000000000002,6.2000000000000002,0,false"), std::string::npos)
-      << byMap.out;
+  EXPECT_NE(byMap.out.find("6.2,6.2,0,false"), std::string::npos) << byMap.out;
 
   // Refusals name the option: a missing goal, a pose of two numbers, a colliding start.
   for (const auto& [args, words] : std::vector<std::pair<std::string, std::string>>{
            {"plan" + common + " --start 8.5,10,0", "--goal"},
            {"plan" + common + " --start 8.5,10 --goal 17,16,0", "--start: expected x,y,theta"},
-           {"plan" + common + " --start 6.2,6.2,0 --goal 17,16,0", "collides"}}) {
+           {"plan" + common + " --start 6.2,6.2,0 --goal 17,16,0", "collides"},
+           // check plans nothing: poses it would ignore are refused, not taken.
+           {"check" + common + " --start 8.5,10,0 --states " + dmg::test::quoted(states),
+            "--start"}}) {
     const dmg::test::CliRun bad = dmg::test::runDmg(dir, args);
     EXPECT_NE(bad.code, 0) << args;
     EXPECT_NE(bad.err.find(words), std::string::npos) << args << ": " << bad.err;

@@ -137,7 +137,8 @@ TEST(OmplPlanning, InvalidStartOrGoalIsNamedBeforePlanning) {
        nullptr},
       {"start.x = -1\nstart.y = 5\n",
        freeGoal,
-       {"the start (x, y, theta) = (-1, 5, 0) lies outside the volume"},
+       {"the start (x, y, theta) = (-1, 5, 0) lies outside the volume",
+        "inside the volume x in [0, 10], y in [0, 10]"},
        "the goal"},
   };
   for (const dmg::CheckerKind checker : {dmg::CheckerKind::Fcl, dmg::CheckerKind::Grid}) {
