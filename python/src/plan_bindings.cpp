@@ -16,17 +16,30 @@
 // The GIL is released from the start/goal check to the picture: other Python threads run
 // while OMPL plans. Each call has its own context, so calls from several threads are
 // independent (two of them building the same missing cache file both build it).
+//
+// Ctrl-C: Python runs signal handlers only on the main thread (PyErr_CheckSignals is a no-op
+// elsewhere, so OMPL's own condition thread could not see one). So a plan() called on the
+// main thread solves on a worker thread (solveInterruptibly) while the calling thread waits,
+// every kSignalPoll taking the GIL for PyErr_CheckSignals; a raised KeyboardInterrupt
+// sets solvePlan's stop flag, planning and simplification end and plan() raises it. A grid
+// build is not interrupted: the interrupt is raised when it ends. A plan() on another thread
+// solves on that thread as before and is never interrupted (signals go to the main thread).
 #include <ompl/util/Console.h>
 #include <pybind11/stl.h>
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
 #include <filesystem>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bindings.hpp"
@@ -41,6 +54,54 @@ namespace {
 /// The largest picture side plan() draws: 8192² RGB is 200 MB, beyond any screen; a larger
 /// max_pixels is refused rather than allocated.
 constexpr int kMaxPicturePixels = 8192;
+
+/// How often a plan() on the main thread looks for Ctrl-C: well under the ~0.1 s a person
+/// notices, and the GIL taken 20 times a second for a few microseconds costs the other
+/// Python threads nothing measurable.
+constexpr std::chrono::milliseconds kSignalPoll{50};
+
+/// The calling thread is Python's main thread, the one its signal handlers run on.
+bool onMainThread() {
+  const py::module_ threading = py::module_::import("threading");
+  return threading.attr("current_thread")().is(threading.attr("main_thread")());
+}
+
+/// solvePlan on a worker thread while this one (the main thread, GIL released) polls
+/// PyErr_CheckSignals. Returns false when a signal handler raised: the Python error is then
+/// set, for the caller to throw with the GIL held. solvePlan's own exceptions are rethrown.
+bool solveInterruptibly(PlanningContext& c, const std::string& planner, double time, bool simplify,
+                        PlanOutcome& outcome) {
+  std::atomic<bool> stop{false};
+  std::mutex m;
+  std::condition_variable cv;
+  bool done = false;
+  std::exception_ptr error;
+  std::thread worker([&] {
+    try {
+      outcome = solvePlan(c, planner, time, simplify, [&] { return stop.load(); });
+    } catch (...) {
+      error = std::current_exception();
+    }
+    const std::lock_guard<std::mutex> lock(m);
+    done = true;
+    cv.notify_one();
+  });
+  {
+    std::unique_lock<std::mutex> lock(m);
+    while (!cv.wait_for(lock, kSignalPoll, [&] { return done; }) && !stop) {
+      lock.unlock();
+      {
+        py::gil_scoped_acquire gil;
+        if (PyErr_CheckSignals() != 0) stop = true;  // the handler's exception is now set
+      }
+      lock.lock();
+    }
+    cv.wait(lock, [&] { return done; });  // after a stop: solvePlan returns within a poll
+  }
+  worker.join();
+  if (error) std::rethrow_exception(error);
+  return !stop;
+}
 
 struct PlanResult {
   std::shared_ptr<const Problem> problem;
@@ -156,6 +217,8 @@ PlanResult plan(const py::object& problemArg, const py::object& map, const py::o
   }
 
   PlanResult r;
+  const bool interruptible = onMainThread();
+  bool interrupted = false;
   try {
     py::gil_scoped_release release;
     // As the CLI: OMPL's info lines are noise here. Once, so that concurrent calls do not
@@ -164,7 +227,10 @@ PlanResult plan(const py::object& problemArg, const py::object& map, const py::o
     std::call_once(quiet, [] { ::ompl::msg::setLogLevel(::ompl::msg::LOG_WARN); });
     checkStartAndGoal(problem);  // exactly, before a grid build that can take minutes
     PlanningContext c = makePlanningContext(std::move(problem), options);
-    r.outcome = solvePlan(c, planner, time, simplify);
+    if (interruptible)
+      interrupted = !solveInterruptibly(c, planner, time, simplify, r.outcome);
+    else
+      r.outcome = solvePlan(c, planner, time, simplify);
     r.gridSeconds = c.gridSeconds;
     r.gridRebuilt = c.gridRebuilt;
     r.gridFile = c.gridPath;
@@ -176,6 +242,7 @@ PlanResult plan(const py::object& problemArg, const py::object& map, const py::o
     PyErr_SetString(PyExc_ValueError, e.what());
     throw py::error_already_set();
   }
+  if (interrupted) throw py::error_already_set();  // KeyboardInterrupt, with the GIL held
   if (pngPath) writingFile([&] { drawPlan(*r.problem, r.outcome.dense, *pngPath); });
   return r;
 }
@@ -236,7 +303,8 @@ void bindPlanning(py::module_& m) {
         "dmg.planner_names(); time: the limit in seconds; grid: None (cached beside the problem or "
         "map, as the CLI), a path (the CLI's --grid) or a dmg.Grid; simplify=False keeps the "
         "planner's raw path; png: a file to draw the plan in. A bad start or goal, an unknown "
-        "planner or a refused grid file raises ValueError. The GIL is released while it plans");
+        "planner or a refused grid file raises ValueError. The GIL is released while it plans; on "
+        "the main thread, Ctrl-C stops it within ~0.1 s and raises KeyboardInterrupt");
   m.def("planner_names", &plannerNames, "The planner names plan() accepts (this build's OMPL)");
 }
 

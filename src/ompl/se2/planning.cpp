@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <stdexcept>
 
 #include <ompl/geometric/PathGeometric.h>
@@ -234,7 +235,7 @@ void checkStartAndGoal(const Problem& problem) {
 }
 
 PlanOutcome solvePlan(PlanningContext& context, const std::string& plannerName, double runtime,
-                      bool simplify) {
+                      bool simplify, const std::function<bool()>& stop) {
   requirePlanningSeconds(runtime, "runtime");  // OMPL's deadline overflows beyond the maximum
   checkStartAndGoal(context);
   PlanOutcome out;
@@ -244,12 +245,25 @@ PlanOutcome solvePlan(PlanningContext& context, const std::string& plannerName, 
   setup.setPlanner(makePlanner(plannerName, setup.getSpaceInformation()));
   context.resetCounts();
   const auto t0 = std::chrono::steady_clock::now();
-  const ob::PlannerStatus status = setup.solve(runtime);
+  // With a stop: OMPL's own timed condition for `runtime` (Planner::solve(double)'s, which
+  // for a second or more checks the clock on its own thread every min(runtime / 100, 0.1) s),
+  // or'ed with `stop`. Without: setup.solve(runtime) itself, so `dmg plan` is unchanged.
+  const ob::PlannerStatus status =
+      stop
+          ? setup.solve(ob::plannerOrTerminationCondition(
+                runtime < 1.0
+                    ? ob::timedPlannerTerminationCondition(runtime)
+                    : ob::timedPlannerTerminationCondition(runtime, std::min(runtime / 100.0, 0.1)),
+                ob::PlannerTerminationCondition(stop)))
+          : setup.solve(runtime);
   const auto t1 = std::chrono::steady_clock::now();
   out.solveSeconds = std::chrono::duration<double>(t1 - t0).count();
   out.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
   if (out.solved) {
-    if (simplify) setup.simplifySolution();
+    if (simplify && stop)
+      setup.simplifySolution(ob::PlannerTerminationCondition(stop));  // simplifyMax, stoppable
+    else if (simplify)
+      setup.simplifySolution();
     out.simplifySeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     og::PathGeometric path = setup.getSolutionPath();

@@ -11,6 +11,7 @@
 // `<problem>.<cell>-<N>.dmgc`, rebuilt whenever it is missing, corrupt or stale.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -120,8 +121,16 @@ void checkStartAndGoal(const Problem& problem);
 
 /// Plans with `planner` for up to `runtime` seconds, simplifies, checks the final path.
 /// Calls checkStartAndGoal() first (and throws as it does).
+///
+/// `stop`, when set, ends planning and simplification early as soon as it returns true (the
+/// Python module's Ctrl-C): OMPL calls it as often as its time limit, from the planner's
+/// threads (several at once for prrt, cforest and aps), so it must be cheap and thread-safe,
+/// e.g. the load of an atomic flag. A stopped solve is reported as OMPL left it (not solved
+/// unless an exact solution was already found); a stopped simplification still makes the one
+/// pass OMPL's simplifier always makes. Unset (the default, and `dmg plan`): the time limit
+/// alone, exactly as before.
 PlanOutcome solvePlan(PlanningContext& context, const std::string& planner, double runtime,
-                      bool simplify = true);
+                      bool simplify = true, const std::function<bool()>& stop = {});
 
 /// The grid cache path for a problem file and grid options.
 std::string defaultGridCache(const std::string& problemPath, const GridSpec& spec);
