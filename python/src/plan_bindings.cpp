@@ -56,8 +56,8 @@ namespace {
 constexpr int kMaxPicturePixels = 8192;
 
 /// How often a plan() on the main thread looks for Ctrl-C: well under the ~0.1 s a person
-/// notices, and the GIL taken 20 times a second for a few microseconds costs the other
-/// Python threads nothing measurable.
+/// notices. Each look holds the GIL only for PyErr_CheckSignals (microseconds), 20 times a
+/// second: a negligible share of other Python threads' time (reasoned, not measured).
 constexpr std::chrono::milliseconds kSignalPoll{50};
 
 /// The calling thread is Python's main thread, the one its signal handlers run on.
