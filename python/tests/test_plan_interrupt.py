@@ -24,8 +24,12 @@ CHILD = textwrap.dedent("""
     m, car = sys.argv[1], sys.argv[2]
     grid = dmg.build_grid(dmg.load_world(m), dmg.load_robot(car), cell=0.1, orientations=36)
     print("planning", flush=True)
-    dmg.plan(map=m, robot=car, start=(2.0, 2.0, 0.0), goal=(7.0, 7.0, 0.0), grid=grid,
-             time=30.0, planner=sys.argv[3])
+    try:
+        dmg.plan(map=m, robot=car, start=(2.0, 2.0, 0.0), goal=(7.0, 7.0, 0.0), grid=grid,
+                 time=30.0, planner=sys.argv[3])
+    except KeyboardInterrupt:
+        print("interrupted in plan", flush=True)  # raised by plan(), not between statements
+        raise
     print("returned", flush=True)
 """)
 PLAN_LIMIT = 30.0
@@ -54,7 +58,7 @@ def interrupt_child(tmp_path, planner):
 def test_sigint_stops_plan_with_keyboard_interrupt(tmp_path):
     code, out, err, took = interrupt_child(tmp_path, "rrtconnect")
     assert "KeyboardInterrupt" in err, err
-    assert "returned" not in out
+    assert "interrupted in plan" in out and "returned" not in out
     assert code != 0
     assert took < EXIT_BOUND < PLAN_LIMIT
 
@@ -63,7 +67,7 @@ def test_sigint_stops_a_multithreaded_planner(tmp_path):
     # pRRT evaluates the stop condition on its own worker threads only.
     code, out, err, took = interrupt_child(tmp_path, "prrt")
     assert "KeyboardInterrupt" in err, err
-    assert "returned" not in out and code != 0
+    assert "interrupted in plan" in out and "returned" not in out and code != 0
     assert took < EXIT_BOUND < PLAN_LIMIT
 
 
