@@ -25,8 +25,14 @@ function(dmg_add_test path)
     target_compile_definitions(${name} PRIVATE DMG_CLI="$<TARGET_FILE:dmg_cli>")
     target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # ::testing::TempDir() is this build's test_tmp, not /tmp: the tests name their folders after
+  # the test, so two suites on one machine (CI beside a developer's build, Debug beside
+  # Release) would otherwise write into each other's files.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 600 ENVIRONMENT "TEST_TMPDIR=${DMG_TEST_TMPDIR}")
 endfunction()
+set(DMG_TEST_TMPDIR ${PROJECT_BINARY_DIR}/test_tmp)
+file(MAKE_DIRECTORY ${DMG_TEST_TMPDIR})
 
 # The installed package works for another CMake project (find_package(dmg), dmg::dmg and
 # dmg::ompl); the consumer is pointed at the OMPL this build used (scripts/check-ompl.sh).
