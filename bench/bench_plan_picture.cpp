@@ -21,6 +21,7 @@
 #include "dmg/io/png_image.hpp"
 #include "dmg/io/world.hpp"
 #include "dmg/io/world_image.hpp"
+#include "support/reference_canvas.hpp"
 
 namespace {
 
@@ -42,35 +43,8 @@ std::vector<Pose2> mazePath() {
   return dense;
 }
 
-/// The baseline: WorldCanvas's frame and its former fill, the coverage of the whole frame
-/// blended into every pixel.
-struct WholeFrameCanvas {
-  PixelFrame frame;
-  RgbImage image;
-
-  WholeFrameCanvas(const Box2& view, int maxPixels) {
-    const double pixel = std::max(view.maxX - view.minX, view.maxY - view.minY) / maxPixels;
-    frame.nx = std::max(1, static_cast<int>(std::ceil((view.maxX - view.minX) / pixel - 1e-9)));
-    frame.ny = std::max(1, static_cast<int>(std::ceil((view.maxY - view.minY) / pixel - 1e-9)));
-    frame.cell = pixel;
-    frame.originX = view.minX + pixel / 2;
-    frame.originY = view.minY + pixel / 2;
-    image = RgbImage(frame.nx, frame.ny, 255);
-  }
-
-  void fill(const PolygonSet& shape, const Rgb& rgb, double opacity) {
-    const std::vector<double> coverage = rasterizeCoverage(shape, frame);
-    for (int y = 0; y < frame.ny; ++y)
-      for (int x = 0; x < frame.nx; ++x) {
-        double alpha = opacity * coverage[static_cast<std::size_t>(y) * frame.nx + x];
-        if (alpha <= 0) continue;
-        alpha = std::min(alpha, 1.0);
-        std::uint8_t* p = image.pixel(x, frame.ny - 1 - y);
-        for (int c = 0; c < 3; ++c)
-          p[c] = static_cast<std::uint8_t>(std::lround((1 - alpha) * p[c] + alpha * rgb[c]));
-      }
-  }
-};
+/// The baseline: WorldCanvas's frame and its former whole-frame fill.
+using WholeFrameCanvas = test::ReferenceCanvas;
 
 /// The fills of planPicture (everything but the red path line) on canvas `c`.
 template <class Canvas>

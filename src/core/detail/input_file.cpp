@@ -22,15 +22,6 @@ std::string errnoText() { return std::strerror(errno); }
   throw std::runtime_error(path + ": " + what);
 }
 
-const char* typeName(mode_t m) {
-  return S_ISDIR(m)    ? "a directory"
-         : S_ISCHR(m)  ? "a character device"
-         : S_ISBLK(m)  ? "a block device"
-         : S_ISFIFO(m) ? "a FIFO"
-         : S_ISSOCK(m) ? "a socket"
-                       : "not a file";
-}
-
 std::string sizeText(std::uint64_t bytes) {
   constexpr std::uint64_t kMiB = std::uint64_t{1} << 20;
   if (bytes >= kMiB && bytes % kMiB == 0) return std::to_string(bytes / kMiB) + " MiB";
@@ -129,7 +120,7 @@ InputFile::InputFile(const std::string& path, const std::string& kind, std::uint
   }
   if (!S_ISREG(st.st_mode)) {
     ::close(fd_);
-    fail(path, std::string("not a regular file (") + typeName(st.st_mode) + "); expected " +
+    fail(path, std::string("not a regular file (") + fileTypeName(st.st_mode) + "); expected " +
                    withArticle(kind));
   }
   const int flags = ::fcntl(fd_, F_GETFL);
@@ -236,6 +227,16 @@ std::string readWholeFile(const std::string& path, std::uint64_t maxBytes, const
   std::string text = file.readAll();
   if (stripBom) stripUtf8Bom(text);
   return text;
+}
+
+const char* fileTypeName(unsigned mode) {
+  const mode_t m = static_cast<mode_t>(mode);
+  return S_ISDIR(m)    ? "a directory"
+         : S_ISCHR(m)  ? "a character device"
+         : S_ISBLK(m)  ? "a block device"
+         : S_ISFIFO(m) ? "a FIFO"
+         : S_ISSOCK(m) ? "a socket"
+                       : "not a file";
 }
 
 std::string withArticle(const std::string& kind) {

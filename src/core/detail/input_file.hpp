@@ -79,4 +79,9 @@ bool stripUtf8Bom(std::string& text);
 /// "a YAML file", "an arm file": the kind with its article, for messages.
 std::string withArticle(const std::string& kind);
 
+/// What a file that is not a regular one is, for the input and output rules' messages:
+/// "a directory", "a character device", "a block device", "a FIFO", "a socket", "not a file";
+/// `mode` is a stat() st_mode.
+const char* fileTypeName(unsigned mode);
+
 }  // namespace dmg::detail

@@ -1,6 +1,8 @@
 // The output rule (output_file.hpp): unique temporaries, fsync and rename, under a folder lock.
 #include "core/detail/output_file.hpp"
 
+#include "core/detail/input_file.hpp"
+
 #include <fcntl.h>
 #include <sys/file.h>
 #include <sys/stat.h>
@@ -95,15 +97,6 @@ std::string resolveTarget(const std::string& what, const std::string& path) {
   }
 }
 
-const char* typeName(mode_t m) {
-  return S_ISDIR(m)    ? "a directory"
-         : S_ISCHR(m)  ? "a character device"
-         : S_ISBLK(m)  ? "a block device"
-         : S_ISFIFO(m) ? "a FIFO"
-         : S_ISSOCK(m) ? "a socket"
-                       : "not a file";
-}
-
 std::string headOf(const std::string& target) {
   const int fd = ::open(target.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) return {};
@@ -131,7 +124,7 @@ void checkTarget(const std::string& path, const std::string& target, OutputKind 
   if (::stat(path.c_str(), &st) == 0) {
     if (!S_ISREG(st.st_mode))
       fail(what, path,
-           std::string("not a regular file (") + typeName(st.st_mode) +
+           std::string("not a regular file (") + fileTypeName(st.st_mode) +
                "); dmg writes only regular files");
     for (const auto& in : inputs)
       if (in.first == st.st_dev && in.second == st.st_ino)
@@ -318,7 +311,7 @@ void checkCachePath(const std::string& path, OutputKind kind, const std::string&
   if (path.empty() || ::stat(path.c_str(), &st) != 0) return;
   if (!S_ISREG(st.st_mode))
     fail(what, path,
-         std::string("not a regular file (") + typeName(st.st_mode) +
+         std::string("not a regular file (") + fileTypeName(st.st_mode) +
              "); choose another cache path");
   if (!outputForced() && !holdsKind(kind, headOf(path)))
     fail(what, path,
