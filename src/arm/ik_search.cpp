@@ -40,7 +40,8 @@ std::string IkSearch::table() const {
     const IkSample& s = results[i];
     char line[160];
     std::snprintf(line, sizeof line, "%3zu  %14.6f  %17.6f  (%8.5f, %8.5f, %8.5f)  ", i + 1,
-                  s.positionError, s.orientationError, s.frame.x, s.frame.y, s.frame.theta);
+                  s.positionError, s.orientationError, s.frame.x, s.frame.y,
+                  wrapAngleSo2(s.frame.theta));  // the sum of the joint angles, as a heading
     text += line;
     for (std::size_t m = 0; m < s.states.size(); ++m)
       text += (m ? "," : "") + std::to_string(s.states[m]);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "dmg/arm/ik_search.hpp"
@@ -48,6 +49,16 @@ TEST(IkSearch, RanksDistinctConfigurationsBestFirst) {
   std::string states;
   for (int v : s.results.front().states) states += (states.empty() ? "" : ",") + std::to_string(v);
   EXPECT_NE(table.find(states + "\n"), std::string::npos) << table;
+  // Each frame's heading is printed in [−π, π], the same direction as the frame's.
+  std::size_t at = 0;
+  for (const IkSample& r : s.results) {
+    at = table.find('(', table.find('\n', at) + 1);
+    double x = 0, y = 0, theta = 0;
+    ASSERT_EQ(std::sscanf(table.c_str() + at, "(%lf, %lf, %lf)", &x, &y, &theta), 3) << table;
+    EXPECT_LE(std::abs(theta), 3.14160) << table;
+    EXPECT_NEAR(std::cos(theta), std::cos(r.frame.theta), 1e-4) << table;
+    EXPECT_NEAR(std::sin(theta), std::sin(r.frame.theta), 1e-4) << table;
+  }
 }
 
 }  // namespace
