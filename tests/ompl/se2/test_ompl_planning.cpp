@@ -3,6 +3,8 @@
 // solvePlan refuses a problem whose start or goal is invalid, naming which, before planning.
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -175,3 +177,39 @@ TEST(OmplPlanning, InvalidStartOrGoalIsNamedBeforePlanning) {
 }
 
 }  // namespace
+
+// ---- a stop condition ends planning before its time limit -------------------------------------
+
+// The goal sits in a walled room no motion reaches, so only the time limit or `stop` ends the
+// solve. These are statements about what ended it, not about speed: a solve that returns
+// before its 30 s limit was ended by the stop (OMPL's timed condition never fires early), and
+// without a stop (the CLI's call) the solve runs to its limit.
+TEST(OmplPlanning, AStopConditionEndsAnUnsolvablePlanEarly) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  const std::string dir = dmg::test::scratchDir();
+  dmg::test::writeFile(dir, "w.yaml",
+                       "bounds: [0, 0, 10, 10]\npolygons:\n"
+                       "  - outer: [[6, 6], [9.5, 6], [9.5, 9.5], [6, 9.5]]\n"
+                       "    holes: [[[7, 7], [8.5, 7], [8.5, 8.5], [7, 8.5]]]\n");
+  dmg::test::writeFile(dir, "r.yaml", "type: circle\nradius: 0.25\n");
+  const std::string cfg = dmg::test::writeFile(
+      dir, "room.cfg",
+      "[problem]\nrobot = r.yaml\nworld = w.yaml\nstart.x = 1\nstart.y = 1\ngoal.x = 7.75\n"
+      "goal.y = 7.75\nvolume.min.x = 0\nvolume.min.y = 0\nvolume.max.x = 10\n"
+      "volume.max.y = 10\n");
+  dmg::PlanningOptions options;
+  options.grid.cell = 0.25;
+  options.grid.orientations = 8;
+  options.gridCache = dir + "/room.dmgc";
+  dmg::PlanningContext context = dmg::makePlanningContext(dmg::loadProblem(cfg), options);
+  std::atomic<int> asked{0};
+  const dmg::PlanOutcome stopped = dmg::solvePlan(context, "rrtconnect", 30.0, true, [&] {
+    return ++asked > 3;  // lets the planner start, then stops it
+  });
+  EXPECT_FALSE(stopped.solved);
+  EXPECT_GT(asked.load(), 3);
+  EXPECT_LT(stopped.solveSeconds, 30.0);
+  const dmg::PlanOutcome unstopped = dmg::solvePlan(context, "rrtconnect", 1.0);
+  EXPECT_FALSE(unstopped.solved);
+  EXPECT_GE(unstopped.solveSeconds, 1.0);
+}
