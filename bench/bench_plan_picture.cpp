@@ -21,6 +21,7 @@
 #include "dmg/io/png_image.hpp"
 #include "dmg/io/world.hpp"
 #include "dmg/io/world_image.hpp"
+#include "support/maze_path.hpp"
 #include "support/reference_canvas.hpp"
 
 namespace {
@@ -28,20 +29,7 @@ namespace {
 using namespace dmg;
 using Rgb = std::array<std::uint8_t, 3>;
 
-/// The serpentine of maps/worlds/maze.yaml, start to goal, every 2 cm, heading along the path.
-std::vector<Pose2> mazePath() {
-  const std::vector<Point2> w = {{2, 2},  {2, 3.2}, {18, 3.2}, {18, 7},  {2, 7},  {2, 11},
-                                 {8, 11}, {12, 9},  {18, 9},   {18, 13}, {2, 13}, {2, 18}};
-  std::vector<Pose2> dense;
-  for (std::size_t i = 0; i + 1 < w.size(); ++i) {
-    const double dx = w[i + 1].x - w[i].x, dy = w[i + 1].y - w[i].y;
-    const int steps = static_cast<int>(std::ceil(std::hypot(dx, dy) / 0.02));
-    for (int s = 0; s < steps; ++s)
-      dense.push_back({w[i].x + dx * s / steps, w[i].y + dy * s / steps, std::atan2(dy, dx)});
-  }
-  dense.push_back({w.back().x, w.back().y, 3.14159265358979});
-  return dense;
-}
+using test::mazePath;
 
 /// The baseline: WorldCanvas's frame and its former whole-frame fill.
 using WholeFrameCanvas = test::ReferenceCanvas;

@@ -18,6 +18,7 @@
 #include "dmg/io/plan_pictures.hpp"
 #include "dmg/io/world.hpp"
 #include "dmg/io/world_image.hpp"
+#include "support/maze_path.hpp"
 #include "support/reference_canvas.hpp"
 
 namespace {
@@ -178,20 +179,7 @@ TEST(WorldImage, FillRejectsANonFiniteOpacity) {
   EXPECT_TRUE(canvas.image().rgb == RgbImage(20, 20, 255).rgb) << "nothing drawn";
 }
 
-/// The serpentine of maps/worlds/maze.yaml every 2 cm (bench/bench_plan_picture.cpp draws it).
-std::vector<Pose2> mazePath() {
-  const std::vector<Point2> w = {{2, 2},  {2, 3.2}, {18, 3.2}, {18, 7},  {2, 7},  {2, 11},
-                                 {8, 11}, {12, 9},  {18, 9},   {18, 13}, {2, 13}, {2, 18}};
-  std::vector<Pose2> dense;
-  for (std::size_t i = 0; i + 1 < w.size(); ++i) {
-    const double dx = w[i + 1].x - w[i].x, dy = w[i + 1].y - w[i].y;
-    const int steps = static_cast<int>(std::ceil(std::hypot(dx, dy) / 0.02));
-    for (int s = 0; s < steps; ++s)
-      dense.push_back({w[i].x + dx * s / steps, w[i].y + dy * s / steps, std::atan2(dy, dx)});
-  }
-  dense.push_back({w.back().x, w.back().y, M_PI});
-  return dense;
-}
+using test::mazePath;
 
 // planPicture on the bundled maze at 900 px against the same picture drawn with the reference
 // fill: planPicture's steps (obstacles, the robot about one radius apart, the path line, start
