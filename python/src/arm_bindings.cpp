@@ -50,14 +50,6 @@ struct PyArm {
 
 std::string reprOf(double v) { return py::repr(py::float_(v)).cast<std::string>(); }
 
-/// A finite number in [low, high], or ValueError naming the option (the CLI's ranges).
-double finiteOption(const char* name, double v, double low, double high, const char* what) {
-  if (!(std::isfinite(v) && v >= low && v <= high))
-    throw py::value_error("option '" + std::string(name) + "': expected " + what + " in [" +
-                          reprOf(low) + ", " + reprOf(high) + "], got " + reprOf(v));
-  return v;
-}
-
 int orientationsOption(int n) {
   if (n < 0 || n > 100000)  // `dmg workspace/ik --orientations`
     throw py::value_error(
@@ -76,7 +68,7 @@ void requireSamples(double samples, double maxSamples, const std::string& what) 
 }
 
 double maxSamplesOption(double v) {
-  return finiteOption("max_samples", v, 1, 2147483648.0, "a sample count");
+  return finiteIn("max_samples", v, 1, 2147483648.0, "a sample count");
 }
 
 /// (x, y, θ) with finite coordinates; θ wrapped into [−π, π) as `dmg ik --goal` does.
@@ -196,10 +188,10 @@ PyWorkspace workspaceOf(const PyArm& a, const std::string& method, double cell, 
         "option 'method': expected 'convolve' (segments by brute force, the "
         "arm by convolution) or 'brute' (the whole arm), got '" +
         method + "'");
-  cell = finiteOption("cell", cell, 0, 1e6, "a cell size in metres (0: the arm's reach / 62)");
+  cell = finiteIn("cell", cell, 0, 1e6, "a cell size in metres (0: the arm's reach / 62)");
   orientations = orientationsOption(orientations);
   ArmDensityOptions options;
-  options.fourier.padding = finiteOption("padding", padding, 2, 16, "a padding factor");
+  options.fourier.padding = finiteIn("padding", padding, 2, 16, "a padding factor");
   options.threads = threads;
   options.progress = progress;
   maxSamples = maxSamplesOption(maxSamples);
@@ -267,7 +259,7 @@ std::unique_ptr<PyIk> makeIk(std::shared_ptr<PyArm> arm, double cell, int orient
                              double maxSamples) {
   auto p = std::make_unique<PyIk>();
   IkOptions o;
-  o.cell = finiteOption("cell", cell, 0, 1e6, "a cell size in metres (0: each tail's reach / 62)");
+  o.cell = finiteIn("cell", cell, 0, 1e6, "a cell size in metres (0: each tail's reach / 62)");
   o.orientations = orientationsOption(orientations);
   o.threads = threads;
   o.progress = progress;

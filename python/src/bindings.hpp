@@ -5,10 +5,13 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <utility>
+
+#include "dmg/core/planning_limits.hpp"  // detail::limitText
 
 namespace dmg::python {
 
@@ -62,6 +65,16 @@ inline void requireContiguous(const py::array& a, const char* what) {
   if (!(a.flags() & py::array::c_style))
     throw py::value_error(std::string(what) +
                           ": expected a C-contiguous array (pass numpy.ascontiguousarray(a))");
+}
+
+/// A finite number in [low, high], or ValueError naming the option and the range, the ranges
+/// written as the CLI's messages write them (detail::limitText: "[0, 1e6]").
+inline double finiteIn(const char* name, double v, double low, double high, const char* what) {
+  if (!(std::isfinite(v) && v >= low && v <= high))
+    throw py::value_error("option '" + std::string(name) + "': expected " + what + " in [" +
+                          detail::limitText(low) + ", " + detail::limitText(high) + "], got " +
+                          py::repr(py::float_(v)).cast<std::string>());
+  return v;
 }
 
 /// "(3, 4)" for messages.

@@ -21,7 +21,6 @@
 #include <string>
 
 #include "bindings.hpp"
-#include "dmg/core/planning_limits.hpp"  // detail::limitText: limits in messages
 #include "dmg/cspace/cspace.hpp"
 
 namespace dmg::python {
@@ -50,16 +49,6 @@ py::array overlapView(const GridPtr& grid, py::handle self) {
   const GridSpec& g = grid->spec();
   // base = the grid's Python object: NumPy holds a reference to it as long as the view lives.
   return readOnly(py::array(py::dtype::of<float>(), gridShape(g), {}, grid->overlapData(), self));
-}
-
-/// A finite number in [low, high], or ValueError naming the argument and the range (the
-/// ranges are `dmg cspace`'s: cli/cspace_command.cpp).
-double finiteIn(const char* name, double v, double low, double high, const char* what) {
-  if (!(std::isfinite(v) && v >= low && v <= high))
-    throw py::value_error("option '" + std::string(name) + "': expected " + what + " in [" +
-                          detail::limitText(low) + ", " + detail::limitText(high) + "], got " +
-                          py::repr(py::float_(v)).cast<std::string>());
-  return v;
 }
 
 /// progress: None = on when stderr is a terminal (the library's rule), True = always (a pipe,

@@ -4,29 +4,19 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "dmg/io/map_problem.hpp"
+#include "support/expect_invalid.hpp"
 #include "support/world_files.hpp"
 
 namespace dmg {
 namespace {
 
-/// Expects `f` to throw std::invalid_argument whose message contains every one of `parts`.
-void expectRefusal(const std::function<void()>& f, const std::vector<std::string>& parts) {
-  try {
-    f();
-    ADD_FAILURE() << "expected std::invalid_argument naming " << ::testing::PrintToString(parts);
-  } catch (const std::invalid_argument& e) {
-    for (const auto& p : parts)
-      EXPECT_NE(std::string(e.what()).find(p), std::string::npos)
-          << "lacks '" << p << "': " << e.what();
-  }
-}
+using test::expectInvalid;
 
 struct Files {
   std::string map, robot;
@@ -61,27 +51,27 @@ TEST(MapProblem, NamesSourcePosesAndTheMapsExtent) {
 TEST(MapProblem, EveryArgumentIsBoundedAndNamed) {
   const Files f = files();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  expectRefusal(
+  expectInvalid(
       [&] {
         mapPlanningProblem(f.map, f.robot, Pose2{nan, 0, 0}, Pose2{}, std::nullopt);
       },
       {"--start", "1e9 m", "nan"});
-  expectRefusal(
+  expectInvalid(
       [&] {
         mapPlanningProblem(f.map, f.robot, Pose2{}, Pose2{0, 2e9, 0}, std::nullopt);
       },
       {"--goal", "2e+09"});
-  expectRefusal(
+  expectInvalid(
       [&] {
         mapPlanningProblem(f.map, f.robot, Pose2{}, Pose2{0, 0, 1e7}, std::nullopt);
       },
       {"--goal", "1e6 rad"});
-  expectRefusal(
+  expectInvalid(
       [&] {
         mapPlanningProblem(f.map, f.robot, Pose2{}, Pose2{}, Box2{1, 0, 1, 2});
       },
       {"--volume", "min_x < max_x"});
-  expectRefusal(
+  expectInvalid(
       [&] {
         mapPlanningProblem(f.map, f.robot, Pose2{}, Pose2{}, Box2{0, 0, 1, 2e9});
       },
@@ -94,7 +84,7 @@ TEST(MapProblem, EveryArgumentIsBoundedAndNamed) {
     EXPECT_EQ(std::string(e.what()).rfind("goal: expected", 0), 0u) << e.what();
   }
   // A bad pose is refused before the map is read: a missing map does not hide it.
-  expectRefusal(
+  expectInvalid(
       [&] {
         mapPlanningProblem("/no/such/map.yaml", f.robot, Pose2{nan, 0, 0}, Pose2{}, std::nullopt);
       },
